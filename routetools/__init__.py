@@ -1,0 +1,10 @@
+"""routetools: offline analysis and replay of landmark-and-compass robot routes."""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("routetools")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0.0.0+unknown"
+
+__all__ = ["__version__"]

@@ -1,0 +1,71 @@
+"""What every command shares: the error boundary, progress bars, output checks."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Any
+
+import typer
+from rich.console import Console
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
+from typer.core import TyperGroup
+
+from routetools.errors import RouteToolsError
+
+QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="Show no progress bar.")
+FORCE_OPTION = typer.Option(False, "--force", "-f", help="Replace an existing output.")
+
+
+def stderr_console() -> Console:
+    """A console on standard error (wide enough not to wrap sentences mid-word)."""
+    return Console(stderr=True, width=None if sys.stderr.isatty() else 120, highlight=False)
+
+
+def stdout_console() -> Console:
+    """A console on standard output for tables and summaries."""
+    return Console(width=None if sys.stdout.isatty() else 120, highlight=False)
+
+
+class RouteToolsGroup(TyperGroup):
+    """The one place where our errors become ``error: <sentence>`` and exit status 1.
+
+    Unknown exceptions are bugs and keep their traceback; ``--debug`` shows the traceback
+    of our own errors too.
+    """
+
+    def invoke(self, ctx: Any) -> Any:
+        """Run the command, turning :class:`RouteToolsError` into a one-line message."""
+        try:
+            return super().invoke(ctx)
+        except RouteToolsError as err:
+            if (ctx.obj or {}).get("debug"):
+                raise
+            message = str(err)
+            sys.stderr.write(f"error: {message}\n")
+            sys.stderr.flush()
+            raise typer.Exit(1) from None
+
+
+@contextmanager
+def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
+    """A rich progress bar on stderr (count, rate, time left); silent when ``quiet``."""
+    columns = (
+        TextColumn("[progress.description]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn(f"{{task.fields[rate]}} {unit}/s"),
+        TimeElapsedColumn(),
+        TextColumn("left"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=stderr_console(), disable=quiet, transient=False) as bar:
+        yield bar

@@ -1,0 +1,83 @@
+"""The ``routetools.run`` record: one recorded or simulated run, as tables.
+
+A run is what ingest and the simulator produce and what scene building, replay and report
+consume. On disk it is a directory (see :mod:`routetools.io.rundir`):
+
+- ``meta.json``: format tag, provenance (``source``), units (``tick_s``, ``cell_m``), counts.
+- ``frames.parquet``: one row per observation instant (:data:`FRAME_COLUMNS`).
+- ``sightings.parquet``: one row per object seen per instant (:data:`SIGHTING_COLUMNS`).
+- ``events.jsonl`` (optional): one JSON object a line, each with ``tick`` and ``type``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+RUN_FORMAT = "routetools.run"
+RUN_VERSION = 1
+
+FRAME_COLUMNS: dict[str, str] = {"tick": "int64", "t_ns": "int64", "compass_deg": "float64"}
+"""Required columns of ``frames.parquet`` and their dtypes."""
+
+FRAME_OPTIONAL_COLUMNS: dict[str, str] = {
+    "x": "float64",
+    "y": "float64",
+    "yaw_deg": "float64",
+    "pass": "int64",
+    "state": "string",
+}
+"""Optional columns of ``frames.parquet`` with a fixed dtype (pose in cells, compass-style
+``yaw_deg`` clockwise from north, the simulator's pass number and automaton states)."""
+
+SIGHTING_COLUMNS: dict[str, str] = {
+    "tick": "int64",
+    "id": "string",
+    "kind": "string",
+    "left_dir_deg": "float64",
+    "left_dist": "float64",
+    "center_dir_deg": "float64",
+    "center_dist": "float64",
+    "right_dir_deg": "float64",
+    "right_dist": "float64",
+}
+"""Columns of ``sightings.parquet`` (bearings relative to the heading, clockwise positive,
+degrees; distances in cells)."""
+
+EVENT_TYPES = (
+    "scene_memorised",
+    "scene_matched",
+    "lost",
+    "reached_resource",
+    "reached_base",
+)
+"""Event types with a documented meaning; other types are allowed and kept."""
+
+
+@dataclass(frozen=True, slots=True)
+class Run:
+    """One run in memory. The tables are sorted by ``tick``; treat them as read-only."""
+
+    meta: dict[str, Any]
+    frames: pd.DataFrame
+    sightings: pd.DataFrame
+    events: tuple[dict[str, Any], ...] = ()
+    path: Path | None = field(default=None, compare=False)
+
+    @property
+    def tick_s(self) -> float:
+        """Seconds per tick."""
+        return float(self.meta["tick_s"])
+
+    @property
+    def cell_m(self) -> float:
+        """Metres per cell."""
+        return float(self.meta["cell_m"])
+
+
+def empty_sightings() -> pd.DataFrame:
+    """A sightings table with no rows and the right dtypes."""
+    return pd.DataFrame({name: pd.Series(dtype=dtype) for name, dtype in SIGHTING_COLUMNS.items()})

@@ -78,7 +78,7 @@ def normalise_table(
     Raises:
         RunFormatError: naming ``where`` (the file) and the offending column.
     """
-    for name, dtype in required.items():
+    for name in required:
         if name not in table.columns:
             raise RunFormatError(f"{where}: column {name!r} is missing.")
     out = table.copy()

@@ -114,9 +114,8 @@ class Integer(Spec):
 
     def check(self, value: Any, path: str, problems: list[str]) -> None:
         """Check that ``value`` is an integer in range."""
-        if not isinstance(value, int) or isinstance(value, bool):
-            self._fail(problems, path, self._expected(), value)
-        elif self.minimum is not None and value < self.minimum:
+        wrong_type = not isinstance(value, int) or isinstance(value, bool)
+        if wrong_type or (self.minimum is not None and value < self.minimum):
             self._fail(problems, path, self._expected(), value)
 
     def _expected(self) -> str:

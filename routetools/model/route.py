@@ -59,20 +59,24 @@ class Bypass(enum.StrEnum):
 
 
 def wrap_dir_deg(value: float) -> float:
-    """Wrap a relative bearing into [-180, 180)."""
+    """Wrap a relative bearing into [-180, 180) (values already in range are kept exactly)."""
+    if -180.0 <= value < 180.0:
+        return value + 0.0  # + 0.0 turns -0.0 into 0.0
     wrapped = math.fmod(value + 180.0, 360.0)
     if wrapped < 0:
         wrapped += 360.0
-    result = wrapped - 180.0
+    result = wrapped - 180.0 + 0.0
     return -180.0 if result >= 180.0 else result
 
 
 def wrap_heading_deg(value: float) -> float:
     """Wrap a heading or compass reading into [0, 360)."""
+    if 0.0 <= value < 360.0:
+        return value + 0.0
     wrapped = math.fmod(value, 360.0)
     if wrapped < 0:
         wrapped += 360.0
-    return 0.0 if wrapped >= 360.0 else wrapped
+    return 0.0 if wrapped >= 360.0 else wrapped + 0.0
 
 
 @dataclass(frozen=True, slots=True)

@@ -1,0 +1,93 @@
+"""Outcome categories and Table 1 against hand-counted runs."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from routetools.model.outcome import (
+    Category,
+    RoundTrip,
+    RunResult,
+    classify,
+    table1,
+    table1_markdown,
+    wilson_interval,
+)
+
+
+
+@pytest.mark.parametrize(
+    ("trips", "category"),
+    [
+        ([(1, 1), (1, 1)], Category.FULL),
+        ([(0, 1), (0, 1), (1, 1), (1, 1)], Category.FULL_LATE),
+        ([(1, 1), (0, 0)], Category.REPEAT_LOST),
+        ([(1, 1), (0, 1)], Category.REPEAT_FAILED_RETURNED),
+        ([(0, 1)] * 9, Category.NEVER_FOUND),
+        ([(1, 0)], Category.NOT_RETURNED),
+        ([(0, 1), (1, 0)], Category.NOT_RETURNED),
+        ([(1, 1), (1, 0)], Category.REPEAT_FOUND_NOT_RETURNED),
+        ([(1, 1)], Category.FOUND_ONCE),
+        ([(0, 1), (0, 0)], Category.LOST_SEARCHING),
+    ],
+)
+def test_classify(trips, category):
+    assert classify([RoundTrip(bool(f), bool(r)) for f, r in trips]) is category
+
+
+def row(category, passes, round_trips, returned, not_returned, run=0):
+    return RunResult("w", run, 0, 0.0, category, passes, round_trips, returned, not_returned, 1)
+
+
+def test_table1_hand_counted():
+    results = [
+        row(Category.FULL, 4, 2, 2, 0),
+        row(Category.FULL, 4, 2, 2, 0),
+        row(Category.FULL_LATE, 8, 4, 4, 0),
+        row(Category.REPEAT_LOST, 4, 2, 1, 1),
+        row(Category.REPEAT_FAILED_RETURNED, 4, 2, 2, 0),
+        row(Category.NEVER_FOUND, 20, 10, 9, 1),
+        row(Category.NOT_RETURNED, 2, 1, 0, 1),
+    ]
+    table = table1(results)
+    by = {r.category: r for r in table.rows}
+    assert [r.category for r in table.rows][:5] == [
+        Category.FULL, Category.FULL_LATE, Category.REPEAT_LOST,
+        Category.REPEAT_FAILED_RETURNED, Category.NEVER_FOUND]
+    assert by[Category.FULL].experiments == 2 and by[Category.FULL].returned == 4
+    assert (by[Category.NEVER_FOUND].passes_min, by[Category.NEVER_FOUND].passes_max) == (20, 20)
+    assert by[Category.NOT_RETURNED].not_returned == 1
+    # by hand over the 6 runs that are not never_found: returned 2+2+4+1+2+0 = 11,
+    # attempted 11 + (1 + 1) = 13; full or full_late: 3 of 6.
+    assert (table.return_rate.successes, table.return_rate.total) == (11, 13)
+    assert (table.full_success_rate.successes, table.full_success_rate.total) == (3, 6)
+    text = table1_markdown(table)
+    assert "| 2 | found resource, returned, went a 2nd time, returned (`full`) | 4 | 2 | 0 | 4 |" \
+        in text
+    assert "Return rate: 84.6% (11 of 13 round trips" in text
+
+
+def wilson_by_quadratic(k, n, z=1.959963984540054):
+    """Independent form: the roots p of (p - k/n)^2 = z^2 p (1 - p) / n."""
+    phat = k / n
+    a = 1 + z * z / n
+    b = -(2 * phat + z * z / n)
+    c = phat * phat
+    disc = math.sqrt(b * b - 4 * a * c)
+    return (-b - disc) / (2 * a), (-b + disc) / (2 * a)
+
+
+@pytest.mark.parametrize(("k", "n"), [(94, 101), (38, 45), (0, 10), (10, 10), (1, 2)])
+def test_wilson_matches_quadratic_form(k, n):
+    got = wilson_interval(k, n)
+    low, high = wilson_by_quadratic(k, n)
+    assert got.value == pytest.approx(k / n)
+    assert got.ci_low == pytest.approx(max(low, 0.0), abs=1e-12)
+    assert got.ci_high == pytest.approx(min(high, 1.0), abs=1e-12)
+
+
+def test_wilson_empty():
+    p = wilson_interval(0, 0)
+    assert math.isnan(p.value) and (p.ci_low, p.ci_high) == (0.0, 1.0)

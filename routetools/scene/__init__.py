@@ -1,0 +1,55 @@
+"""Scenes: ordinal scales, landmarks from objects, route building, scene matching.
+
+Public names (stable; the simulator, ingest and replay call them):
+"""
+
+from routetools.scene.config import (
+    DIRECTION_CATEGORIES,
+    DISTANCE_CATEGORIES,
+    SceneConfig,
+    cells_to_metres,
+    config_to_dict,
+    config_with_overrides,
+    default_scene_config,
+    load_scene_config,
+    metres_to_cells,
+    parse_set_options,
+    seconds_to_ticks,
+    ticks_to_seconds,
+)
+from routetools.scene.match import MatchResult, match_scene
+from routetools.scene.observe import (
+    group_landmarks,
+    landmark_bearing,
+    landmark_label,
+    object_distance_cells,
+    objects_from_sightings,
+    observe,
+    parse_object_id,
+)
+from routetools.scene.reference import choose_reference
+
+__all__ = [
+    "DIRECTION_CATEGORIES",
+    "DISTANCE_CATEGORIES",
+    "MatchResult",
+    "SceneConfig",
+    "cells_to_metres",
+    "choose_reference",
+    "config_to_dict",
+    "config_with_overrides",
+    "default_scene_config",
+    "group_landmarks",
+    "landmark_bearing",
+    "landmark_label",
+    "load_scene_config",
+    "match_scene",
+    "metres_to_cells",
+    "object_distance_cells",
+    "objects_from_sightings",
+    "observe",
+    "parse_object_id",
+    "parse_set_options",
+    "seconds_to_ticks",
+    "ticks_to_seconds",
+]

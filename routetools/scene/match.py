@@ -1,0 +1,369 @@
+"""Does what is seen now match a memorised scene? Pseudo-physical relations, explained.
+
+:func:`match_scene` is pure and small-n fast (no pandas; O(m * n) for the assignment and
+O(m^2) for the pairwise relations, m memorised and n observed landmarks). The verdict:
+
+1. **Presence.** A memorised landmark can correspond to an observed one when they share
+   object ids (a landmark of objects ``{1, 3}`` and one of ``{3}`` share one: similarity
+   = Dice coefficient of the id multisets, 2|A & B| / (|A| + |B|)); goal landmarks
+   (resource, base) correspond by kind, whatever their ids. Ids need not be unique, so the
+   assignment is chosen: the best order-preserving one (a dynamic programme over the
+   left-to-right order) and the best unconstrained one (greedy by similarity) are both
+   scored; the one explaining more memorised landmarks (similarity sum) wins, on a tie
+   the better verdict. The reference landmark is assigned first whenever
+   any candidate exists.
+2. **Reference.** No reference landmark found -> not matched.
+3. **Left-of / right-of.** For every pair of matched landmarks, the memorised order must
+   hold in the observation; pairs whose bearings differ less than ``order_tolerance_deg``
+   (in either view) cannot fail. More than ``max_order_violations`` failures -> not matched.
+4. **Nearer / farther** on the distance scale: a pair fails when one view has the first
+   landmark in a nearer category and the other view in a farther one.
+5. **Categories.** Each matched landmark's direction and distance categories are compared
+   (1 - (direction steps + distance steps) / 4, at least 0).
+6. **Compass.** Readings farther apart than ``compass_tolerance_deg`` -> not matched; an
+   unknown reading (``None`` or NaN, either side) is not checked and the reasons say so.
+
+The score is the weighted mean of the terms presence (similarity sum / m), clutter (matched
+/ (matched + unrelated observed)), order and nearer/farther (fraction of pairs held),
+categories (mean), and compass (1 - difference / 180, left out when unknown); a scene
+matched against itself scores exactly 1. It matches when the reference is found, the
+compass and order rules pass and the score reaches ``match_threshold``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from routetools.model import Landmark, ObjectKind, Scene, wrap_dir_deg
+from routetools.scene.config import SceneConfig
+from routetools.scene.observe import id_key, landmark_bearing, landmark_kind, landmark_label
+
+_REFERENCE_BONUS = 1000.0
+_GEOMETRY_TIEBREAK = 0.1
+
+
+@dataclass(frozen=True, slots=True)
+class MatchResult:
+    """The verdict of :func:`match_scene`.
+
+    Attributes:
+        matched: whether the observation is the memorised scene.
+        score: in [0, 1]; a scene matched against itself scores 1.0.
+        correspondence: ``(memorised index, observed index or None)`` for every memorised
+            landmark, in memorised order.
+        reference_index: index in the OBSERVED landmarks of the memorised reference
+            landmark, ``None`` if it was not found.
+        reasons: human-readable sentences: which relation held, which failed, the verdict.
+        terms: the score terms ``(name, value)`` that entered the weighted mean.
+    """
+
+    matched: bool
+    score: float
+    correspondence: tuple[tuple[int, int | None], ...]
+    reference_index: int | None
+    reasons: tuple[str, ...]
+    terms: tuple[tuple[str, float], ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class _View:
+    label: str
+    kind: ObjectKind
+    ids: Counter[str]
+    size: int
+    dir_deg: float | None
+    dist_cells: float | None
+    dir_index: int | None
+    dist_index: int | None
+
+
+def _view(landmark: Landmark, config: SceneConfig) -> _View:
+    where = landmark_bearing(landmark)
+    ids = Counter(id_key(obj.id) for obj in landmark.objects)
+    return _View(
+        label=landmark_label(landmark),
+        kind=landmark_kind(landmark),
+        ids=ids,
+        size=len(landmark.objects),
+        dir_deg=None if where is None else where.dir_deg,
+        dist_cells=None if where is None else where.dist_cells,
+        dir_index=None if where is None else config.direction_index(where.dir_deg),
+        dist_index=None if where is None else config.distance_index(where.dist_cells),
+    )
+
+
+def landmark_similarity(memorised: _View, observed: _View) -> float:
+    """Similarity in [0, 1] of two landmarks by identity (0 = they cannot correspond)."""
+    if memorised.kind is not ObjectKind.LANDMARK or observed.kind is not ObjectKind.LANDMARK:
+        return 1.0 if memorised.kind is observed.kind else 0.0
+    common = sum((memorised.ids & observed.ids).values())
+    if common == 0:
+        return 0.0
+    return 2.0 * common / (memorised.size + observed.size)
+
+
+def _is_unknown(value: float | None) -> bool:
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+def _direction_steps(a: int, b: int) -> int:
+    # Direction indices -4..4 lie on a circle of 8 steps (behind = -4 = 4).
+    diff = abs(a - b) % 8
+    return min(diff, 8 - diff)
+
+
+def _assign_ordered(weights: list[list[float | None]]) -> list[int | None]:
+    """Best order-preserving partial assignment (maximum total weight), by DP."""
+    m = len(weights)
+    n = len(weights[0]) if m else 0
+    best = [[0.0] * (n + 1) for _ in range(m + 1)]
+    for i in range(m - 1, -1, -1):
+        row, below = best[i], best[i + 1]
+        w_row = weights[i]
+        for j in range(n - 1, -1, -1):
+            value = max(below[j], row[j + 1])
+            w = w_row[j]
+            if w is not None:
+                value = max(value, w + below[j + 1])
+            row[j] = value
+    out: list[int | None] = [None] * m
+    i = j = 0
+    while i < m and j < n:
+        w = weights[i][j]
+        if w is not None and best[i][j] == w + best[i + 1][j + 1]:
+            out[i] = j
+            i += 1
+            j += 1
+        elif best[i][j] == best[i + 1][j]:
+            i += 1
+        else:
+            j += 1
+    return out
+
+
+def _assign_greedy(weights: list[list[float | None]]) -> list[int | None]:
+    """Greedy unconstrained assignment: heaviest compatible pairs first."""
+    pairs = sorted(
+        ((w, i, j) for i, row in enumerate(weights) for j, w in enumerate(row) if w is not None),
+        key=lambda p: (-p[0], p[1], p[2]),
+    )
+    out: list[int | None] = [None] * len(weights)
+    used: set[int] = set()
+    for _, i, j in pairs:
+        if out[i] is None and j not in used:
+            out[i] = j
+            used.add(j)
+    return out
+
+
+def match_scene(
+    memorised: Scene,
+    observed: Sequence[Landmark],
+    compass_deg: float | None,
+    config: SceneConfig,
+    explain: bool = True,
+) -> MatchResult:
+    """Compare a memorised scene with the landmarks seen now (see the module docstring).
+
+    Args:
+        memorised: the scene of the route (its reference landmark has a ``bypass``).
+        observed: the landmarks seen now, left to right (e.g. from ``group_landmarks``).
+        compass_deg: the compass reading now; ``None`` or NaN when unknown.
+        config: scales, tolerance, threshold and weights.
+        explain: build the per-relation reasons (the verdict sentence is always given).
+    """
+    mem = [_view(lm, config) for lm in memorised.landmarks]
+    obs = [_view(lm, config) for lm in observed]
+    ref = next((i for i, lm in enumerate(memorised.landmarks) if lm.bypass is not None), None)
+
+    similarity = [[landmark_similarity(a, b) for b in obs] for a in mem]
+    weights: list[list[float | None]] = []
+    for i, a in enumerate(mem):
+        row: list[float | None] = []
+        for j, b in enumerate(obs):
+            s = similarity[i][j]
+            if s <= 0:
+                row.append(None)
+                continue
+            if a.dir_deg is not None and b.dir_deg is not None:
+                geo = 1.0 - abs(wrap_dir_deg(a.dir_deg - b.dir_deg)) / 180.0
+            else:
+                geo = 0.5
+            row.append(s * (1.0 + _GEOMETRY_TIEBREAK * geo) + (_REFERENCE_BONUS if i == ref else 0))
+        weights.append(row)
+
+    candidates = [_assign_ordered(weights)] if mem and obs else [[None] * len(mem)]
+    if mem and obs:
+        greedy = _assign_greedy(weights)
+        if greedy != candidates[0]:
+            candidates.append(greedy)
+    # The assignment that explains more memorised landmarks wins (so a left-right swap is
+    # reported as a swap, not hidden by leaving a landmark out); on a tie, the better verdict.
+    best: MatchResult | None = None
+    best_key: tuple[float, bool, float] | None = None
+    for assignment in candidates:
+        result = _evaluate(
+            memorised, mem, obs, ref, assignment, similarity, compass_deg, config, explain
+        )
+        explained = sum(similarity[i][j] for i, j in enumerate(assignment) if j is not None)
+        key = (round(explained, 9), result.matched, result.score)
+        if best_key is None or key > best_key:
+            best, best_key = result, key
+    assert best is not None
+    return best
+
+
+def _evaluate(
+    memorised: Scene,
+    mem: list[_View],
+    obs: list[_View],
+    ref: int | None,
+    assignment: list[int | None],
+    similarity: list[list[float]],
+    compass_deg: float | None,
+    config: SceneConfig,
+    explain: bool,
+) -> MatchResult:
+    reasons: list[str] = []
+    failures: list[str] = []
+    matched_pairs = [(i, j) for i, j in enumerate(assignment) if j is not None]
+    m = len(mem)
+
+    # Presence and the reference landmark.
+    reference_index = assignment[ref] if ref is not None else None
+    if ref is None:
+        failures.append("the memorised scene has no reference landmark")
+    elif reference_index is None:
+        failures.append(f"reference landmark {mem[ref].label} not found")
+    if explain:
+        for i, j in enumerate(assignment):
+            what = "reference landmark" if i == ref else "landmark"
+            if j is None:
+                if i != ref:
+                    reasons.append(f"{what} {mem[i].label} not seen")
+            else:
+                partial = "" if similarity[i][j] >= 1.0 else f" (similarity {similarity[i][j]:.2f})"
+                reasons.append(f"{what} {mem[i].label} found as observed #{j}{partial}")
+        used = {j for _, j in matched_pairs}
+        for j, view in enumerate(obs):
+            if j not in used:
+                reasons.append(f"observed #{j} {view.label} is not in the memorised scene")
+    presence = sum(similarity[i][j] for i, j in matched_pairs) / m if m else 0.0
+    extra = len(obs) - len(matched_pairs)
+    clutter = len(matched_pairs) / (len(matched_pairs) + extra) if matched_pairs else 0.0
+
+    # Pairwise relations: left-of / right-of and nearer / farther.
+    order_pairs = order_held = 0
+    rel_pairs = rel_held = 0
+    tol = config.order_tolerance_deg
+    for x in range(len(matched_pairs)):
+        i, j = matched_pairs[x]
+        for y in range(x + 1, len(matched_pairs)):
+            k, h = matched_pairs[y]
+            a_i, a_k, o_j, o_h = mem[i], mem[k], obs[j], obs[h]
+            if None in (a_i.dir_deg, a_k.dir_deg, o_j.dir_deg, o_h.dir_deg):
+                continue
+            mem_diff = wrap_dir_deg(a_k.dir_deg - a_i.dir_deg)  # type: ignore[operator]
+            obs_diff = wrap_dir_deg(o_h.dir_deg - o_j.dir_deg)  # type: ignore[operator]
+            order_pairs += 1
+            ok = (mem_diff >= 0) == (obs_diff >= 0) or abs(mem_diff) < tol or abs(obs_diff) < tol
+            mem_side = "left" if mem_diff >= 0 else "right"
+            if ok:
+                order_held += 1
+                if explain:
+                    reasons.append(f"order {a_i.label} {mem_side} of {a_k.label} held")
+            else:
+                obs_side = "left" if obs_diff >= 0 else "right"
+                reasons.append(
+                    f"order {a_i.label} {mem_side} of {a_k.label} failed: observed #{j} is "
+                    f"{obs_side} of #{h} (swapped left-right)"
+                )
+            rel_pairs += 1
+            mem_rel = _sign(a_i.dist_index - a_k.dist_index)  # type: ignore[operator]
+            obs_rel = _sign(o_j.dist_index - o_h.dist_index)  # type: ignore[operator]
+            if mem_rel * obs_rel >= 0:
+                rel_held += 1
+            elif explain:
+                word = "nearer" if mem_rel < 0 else "farther"
+                reasons.append(
+                    f"nearer/farther failed: memorised {a_i.label} {word} than {a_k.label}, "
+                    f"observed the other way round"
+                )
+    order_violations = order_pairs - order_held
+    if order_violations > config.max_order_violations:
+        failures.append(
+            f"{order_violations} left-right order violation{'s' if order_violations != 1 else ''}"
+            f" (at most {config.max_order_violations} allowed)"
+        )
+    if explain and rel_pairs:
+        reasons.append(f"nearer/farther: {rel_held} of {rel_pairs} pairs held")
+    order = order_held / order_pairs if order_pairs else 1.0
+    relations = rel_held / rel_pairs if rel_pairs else 1.0
+
+    # Categories of each matched landmark.
+    steps: list[float] = []
+    for i, j in matched_pairs:
+        a, b = mem[i], obs[j]
+        if a.dir_index is None or b.dir_index is None:
+            steps.append(1.0 if a.dir_index is None and b.dir_index is None else 0.5)
+            continue
+        moved = _direction_steps(a.dir_index, b.dir_index) + abs(a.dist_index - b.dist_index)  # type: ignore[operator]
+        steps.append(max(0.0, 1.0 - moved / 4.0))
+        if explain and moved:
+            reasons.append(
+                f"landmark {a.label}: memorised {config.direction_category(a.dir_deg)}, "  # type: ignore[arg-type]
+                f"{config.distance_category(a.dist_cells)}; observed "  # type: ignore[arg-type]
+                f"{config.direction_category(b.dir_deg)}, {config.distance_category(b.dist_cells)}"  # type: ignore[arg-type]
+            )
+    categories = sum(steps) / len(steps) if steps else 0.0
+
+    # Compass.
+    terms: list[tuple[str, float, float]] = [
+        ("presence", presence, config.weight_presence),
+        ("clutter", clutter, config.weight_clutter),
+        ("order", order, config.weight_order),
+        ("relations", relations, config.weight_relations),
+        ("categories", categories, config.weight_categories),
+    ]
+    if _is_unknown(compass_deg) or _is_unknown(memorised.compass_deg):
+        side = "observed" if _is_unknown(compass_deg) else "memorised"
+        reasons.append(f"compass unknown ({side} reading missing), not checked")
+    else:
+        diff = abs(wrap_dir_deg(compass_deg - memorised.compass_deg))  # type: ignore[operator]
+        within = diff <= config.compass_tolerance_deg
+        text = (
+            f"compass {compass_deg:.1f} vs {memorised.compass_deg:.1f} "
+            f"{'within' if within else 'beyond'} tolerance {config.compass_tolerance_deg:g}"
+        )
+        if within:
+            if explain:
+                reasons.append(text)
+        else:
+            failures.append(text)
+        terms.append(("compass", 1.0 - diff / 180.0, config.weight_compass))
+
+    total_weight = sum(w for _, _, w in terms if w > 0)
+    score = sum(v * w for _, v, w in terms) / total_weight if total_weight > 0 else 0.0
+    score = min(1.0, max(0.0, score))
+    if score < config.match_threshold:
+        failures.append(f"score {score:.2f} below threshold {config.match_threshold:g}")
+    matched = not failures
+    if matched:
+        reasons.append(f"matched: score {score:.2f} >= threshold {config.match_threshold:g}")
+    else:
+        reasons.append(f"not matched: {'; '.join(failures)}")
+    return MatchResult(
+        matched=matched,
+        score=score,
+        correspondence=tuple(enumerate(assignment)),
+        reference_index=reference_index,
+        reasons=tuple(reasons),
+        terms=tuple((name, value) for name, value, _ in terms),
+    )
+
+
+def _sign(value: int) -> int:
+    return (value > 0) - (value < 0)

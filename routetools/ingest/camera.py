@@ -1,0 +1,182 @@
+"""Camera intrinsics: from CameraInfo messages (ROS 1 ``K/D``, ROS 2 ``k/d``) or calibration files.
+
+Calibration files: a ROS ``camera_info`` YAML (``camera_matrix: {rows, cols, data}``,
+``distortion_coefficients``, ``image_width``, ``image_height``) or an OpenCV FileStorage file
+(``%YAML:1.0`` with ``!!opencv-matrix`` ``camera_matrix`` and ``distortion_coefficients``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from routetools.errors import IngestError
+
+
+@dataclass(frozen=True, slots=True)
+class CameraModel:
+    """A pinhole camera with plumb-bob (OpenCV) distortion.
+
+    Attributes:
+        width_px, height_px: image size (0 when unknown).
+        k: the 3x3 camera matrix, row-major, 9 numbers.
+        d: distortion coefficients (k1, k2, p1, p2[, k3...]); empty = none.
+        model: distortion model name (``plumb_bob``).
+    """
+
+    width_px: int
+    height_px: int
+    k: tuple[float, ...]
+    d: tuple[float, ...] = ()
+    model: str = "plumb_bob"
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """K as a 3x3 float64 array."""
+        return np.asarray(self.k, dtype=np.float64).reshape(3, 3)
+
+    @property
+    def dist(self) -> np.ndarray:
+        """The distortion coefficients as a float64 array (at least 4, zeros when none)."""
+        values = list(self.d) + [0.0] * max(0, 4 - len(self.d))
+        return np.asarray(values, dtype=np.float64)
+
+    @property
+    def hfov_deg(self) -> float:
+        """Horizontal field of view of the undistorted pinhole, in degrees."""
+        fx, cx = self.k[0], self.k[2]
+        width = self.width_px or 2 * cx
+        return math.degrees(math.atan(cx / fx) + math.atan((width - cx) / fx))
+
+    def describe(self) -> dict[str, Any]:
+        """A JSON-friendly form for the run's meta."""
+        return {
+            "width": self.width_px,
+            "height": self.height_px,
+            "k": list(self.k),
+            "d": list(self.d),
+            "distortion_model": self.model,
+        }
+
+
+def pinhole_camera(width_px: int, height_px: int, hfov_deg: float) -> CameraModel:
+    """A distortion-free camera with square pixels, centred, with the given horizontal FOV."""
+    if not 0 < hfov_deg < 180:
+        raise IngestError(f"a pinhole camera needs a field of view in (0, 180) degrees, "
+                          f"got {hfov_deg}.")
+    f = (width_px / 2) / math.tan(math.radians(hfov_deg) / 2)
+    k = (f, 0.0, width_px / 2, 0.0, f, height_px / 2, 0.0, 0.0, 1.0)
+    return CameraModel(width_px, height_px, k, (0.0, 0.0, 0.0, 0.0, 0.0))
+
+
+def _check(k: list[float], d: list[float], source: str) -> None:
+    if len(k) != 9 or not all(math.isfinite(v) for v in k + d):
+        raise IngestError(f"{source} has no usable camera matrix (9 finite numbers needed).")
+    if k[0] <= 0 or k[4] <= 0:
+        raise IngestError(
+            f"{source} has a camera matrix with focal lengths {k[0]} and {k[4]}; the camera "
+            "is not calibrated. Give a calibration with --camera-info FILE."
+        )
+
+
+def camera_from_message(msg: Any, source: str) -> CameraModel:
+    """A :class:`CameraModel` from a deserialised ``sensor_msgs/CameraInfo`` (ROS 1 or ROS 2)."""
+    k = getattr(msg, "k", None)
+    if k is None:
+        k = getattr(msg, "K", None)
+    d = getattr(msg, "d", None)
+    if d is None:
+        d = getattr(msg, "D", None)
+    k_list = [float(v) for v in (k if k is not None else [])]
+    d_list = [float(v) for v in (d if d is not None else [])]
+    _check(k_list, d_list, source)
+    model = str(getattr(msg, "distortion_model", "") or "plumb_bob")
+    if d_list and model not in {"plumb_bob", "rational_polynomial"}:
+        raise IngestError(
+            f"{source} uses the distortion model {model!r}; only plumb_bob and "
+            "rational_polynomial are supported. Give a calibration with --camera-info FILE."
+        )
+    return CameraModel(int(msg.width), int(msg.height), tuple(k_list), tuple(d_list), model)
+
+
+def _yaml_matrix(value: Any, name: str, source: str) -> list[float]:
+    if isinstance(value, dict) and "data" in value:
+        value = value["data"]
+    if not isinstance(value, list):
+        raise IngestError(f"{source}: {name} is not a matrix (a list or {{rows, cols, data}}).")
+    flat: list[float] = []
+    for row in value:
+        flat.extend(row if isinstance(row, list) else [row])
+    try:
+        return [float(v) for v in flat]
+    except (TypeError, ValueError) as err:
+        raise IngestError(f"{source}: {name} holds values that are not numbers.") from err
+
+
+def _load_opencv_storage(path: Path) -> CameraModel:
+    import cv2
+
+    try:
+        storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
+    except cv2.error as err:
+        raise IngestError(f"calibration file {path} cannot be read by OpenCV: {err}.") from err
+    try:
+        matrix = storage.getNode("camera_matrix").mat()
+        dist = storage.getNode("distortion_coefficients").mat()
+        width = storage.getNode("image_width")
+        height = storage.getNode("image_height")
+        w = int(width.real()) if not width.empty() else 0
+        h = int(height.real()) if not height.empty() else 0
+    finally:
+        storage.release()
+    if matrix is None:
+        raise IngestError(
+            f"calibration file {path} has no camera_matrix; give a ROS camera_info YAML or "
+            "an OpenCV calibration file with camera_matrix and distortion_coefficients."
+        )
+    k = [float(v) for v in np.asarray(matrix, dtype=np.float64).ravel()]
+    d = [] if dist is None else [float(v) for v in np.asarray(dist, dtype=np.float64).ravel()]
+    _check(k, d, f"calibration file {path}")
+    return CameraModel(w, h, tuple(k), tuple(d))
+
+
+def load_camera_file(path: Path) -> CameraModel:
+    """Read a ROS camera_info YAML or an OpenCV FileStorage calibration file.
+
+    Raises:
+        IngestError: the file is missing, unreadable, or has no camera matrix.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise IngestError(f"calibration file {path} does not exist; check the --camera-info path.")
+    try:
+        head = path.read_bytes()[:64]
+    except OSError as err:
+        raise IngestError(f"calibration file {path} cannot be read: {err.strerror}.") from err
+    if head.lstrip().startswith(b"%YAML:1.0") or head.lstrip().startswith(b"<?xml"):
+        return _load_opencv_storage(path)
+    import yaml
+
+    try:
+        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except (yaml.YAMLError, UnicodeDecodeError) as err:
+        raise IngestError(f"calibration file {path} is not valid YAML: {err}.") from err
+    source = f"calibration file {path}"
+    if not isinstance(doc, dict) or not ({"camera_matrix", "K", "k"} & set(doc)):
+        raise IngestError(
+            f"{source} has no camera_matrix; give a ROS camera_info YAML or an OpenCV "
+            "calibration file with camera_matrix and distortion_coefficients."
+        )
+    k_value = doc.get("camera_matrix", doc.get("K", doc.get("k")))
+    d_value = doc.get("distortion_coefficients", doc.get("D", doc.get("d", [])))
+    k = _yaml_matrix(k_value, "camera_matrix", source)
+    d = _yaml_matrix(d_value, "distortion_coefficients", source) if d_value else []
+    _check(k, d, source)
+    width = int(doc.get("image_width", doc.get("width", 0)) or 0)
+    height = int(doc.get("image_height", doc.get("height", 0)) or 0)
+    model = str(doc.get("distortion_model", "plumb_bob"))
+    return CameraModel(width, height, tuple(k), tuple(d), model)

@@ -1,0 +1,184 @@
+"""From frames and samples to a :class:`~routetools.model.run.Run` (the ingest pipeline).
+
+One tick per camera frame (tick = the frame's index in the selected range), unless
+``tick_s`` resamples: then tick = round((t - t_first) / tick_s), the last frame of a tick wins
+and its ``t_ns`` becomes ``t_first + tick * tick_s``. Frames that do not decode are counted
+(``counts.frames_failed``) and leave a gap in the ticks. Compass and pose are interpolated at
+each frame time (on the circle for angles), held for one second after the last sample, and
+NaN when unknown.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from routetools.errors import IngestError
+from routetools.ingest.camera import load_camera_file
+from routetools.ingest.defaults import HEADING_HOLD_NS
+from routetools.ingest.detect import DetectConfig, check_dictionary
+from routetools.ingest.frames import FrameResult, detect_frames
+from routetools.ingest.heading import interpolate_angles_deg, interpolate_values
+from routetools.ingest.options import IngestOptions, MarkerSizes
+from routetools.ingest.readers.base import READERS, FrameReader, Recording
+from routetools.model.run import RUN_FORMAT, RUN_VERSION, SIGHTING_COLUMNS, Run
+
+ProgressFn = Callable[[int, int | None], None]
+"""Called as ``progress(frames_done, frames_total_or_None)`` after every frame."""
+
+
+def _hint_sizes(hints: dict[str, Any]) -> MarkerSizes | None:
+    size = hints.get("marker_size_m")
+    if isinstance(size, int | float) and size > 0:
+        return MarkerSizes(default_m=float(size))
+    return None
+
+
+def _resample(
+    results: list[FrameResult], tick_s: float | None
+) -> tuple[np.ndarray, np.ndarray, list[FrameResult]]:
+    """Ticks, tick times and the frame kept for each tick."""
+    decoded = [r for r in results if r.decoded]
+    if tick_s is None:
+        ticks = np.asarray([r.index for r in decoded], dtype=np.int64)
+        times = np.asarray([r.t_ns for r in decoded], dtype=np.int64)
+        return ticks, times, decoded
+    tick_ns = round(tick_s * 1e9)
+    t0 = results[0].t_ns
+    kept: dict[int, FrameResult] = {}
+    for r in decoded:
+        kept[round((r.t_ns - t0) / tick_ns)] = r
+    order = sorted(k for k in kept if k >= 0)
+    ticks = np.asarray(order, dtype=np.int64)
+    times = t0 + ticks * tick_ns
+    return ticks, times.astype(np.int64), [kept[k] for k in order]
+
+
+def build_run(
+    results: list[FrameResult],
+    recording: Recording,
+    options: IngestOptions,
+    config: DetectConfig,
+    cell_m: float,
+) -> Run:
+    """Assemble the run from the per-frame detections and the recording's samples."""
+    if not results:
+        where = " in the selected --start/--end range" if (
+            options.start_s is not None or options.end_s is not None) else ""
+        raise IngestError(
+            f"{recording.source.get('path')} has no camera frames{where}; nothing to ingest."
+        )
+    failed = sum(1 for r in results if not r.decoded)
+    if failed == len(results):
+        raise IngestError(
+            f"none of the {len(results)} camera frames of {recording.source.get('path')} "
+            "could be decoded; the images are corrupt or in an unsupported encoding."
+        )
+    ticks, times, kept = _resample(results, options.tick_s)
+    if options.tick_s is not None:
+        tick_s = float(options.tick_s)
+    else:
+        stamps = np.asarray([r.t_ns for r in results], dtype=np.int64)
+        diffs = np.diff(stamps)
+        diffs = diffs[diffs > 0]
+        tick_s = float(np.median(diffs)) / 1e9 if len(diffs) else 0.1
+    heads = recording.headings
+    compass = interpolate_angles_deg(heads.t_ns, heads.values.get("compass_deg", np.zeros(0)),
+                                     times, HEADING_HOLD_NS)
+    frames = pd.DataFrame({"tick": ticks, "t_ns": times, "compass_deg": compass})
+    poses = recording.poses
+    if len(poses):
+        frames["x"] = interpolate_values(poses.t_ns, poses.values["x_m"], times,
+                                         HEADING_HOLD_NS) / cell_m
+        frames["y"] = interpolate_values(poses.t_ns, poses.values["y_m"], times,
+                                         HEADING_HOLD_NS) / cell_m
+        frames["yaw_deg"] = interpolate_angles_deg(poses.t_ns, poses.values["yaw_deg"], times,
+                                                   HEADING_HOLD_NS)
+    rows: list[tuple[Any, ...]] = []
+    for tick, result in zip(ticks.tolist(), kept, strict=True):
+        for s in result.sightings:
+            rows.append((tick, str(s.marker_id), "landmark",
+                         s.left_dir_deg, s.left_dist_m / cell_m,
+                         s.center_dir_deg, s.center_dist_m / cell_m,
+                         s.right_dir_deg, s.right_dist_m / cell_m))
+    sightings = pd.DataFrame(rows, columns=list(SIGHTING_COLUMNS))
+    for name, dtype in SIGHTING_COLUMNS.items():
+        sightings[name] = sightings[name].astype(dtype)
+    source = dict(recording.source)
+    source.update({
+        "camera": config.camera.describe(),
+        "dictionary": config.dictionary,
+        "marker_size_m": config.marker_sizes.describe(),
+        "ids": config.ids.describe(),
+    })
+    meta = {
+        "format": RUN_FORMAT,
+        "version": RUN_VERSION,
+        "source": source,
+        "tick_s": tick_s,
+        "cell_m": cell_m,
+        "counts": {
+            "frames_read": len(results),
+            "frames_decoded": len(results) - failed,
+            "frames_failed": failed,
+            "sightings": len(sightings),
+        },
+    }
+    return Run(meta=meta, frames=frames, sightings=sightings)
+
+
+def ingest_reader(
+    reader: FrameReader, options: IngestOptions, progress: ProgressFn | None = None
+) -> Run:
+    """Run the pipeline on an opened reader: samples, camera, streamed detection, the run."""
+    recording = reader.recording()
+    dictionary, sizes, cell_m = options.resolved(
+        recording.hints.get("dictionary"), _hint_sizes(recording.hints),
+        recording.hints.get("cell_m"),
+    )
+    dictionary = check_dictionary(dictionary)
+    camera = load_camera_file(options.camera_info) if options.camera_info else recording.camera
+    if camera is None:
+        raise IngestError(
+            f"{reader.path} has no camera calibration (no CameraInfo message); give one with "
+            "--camera-info FILE (a ROS camera_info YAML or an OpenCV calibration file)."
+        )
+    config = DetectConfig(dictionary, options.ids, sizes, camera)
+    total = recording.frame_count
+    done = 0
+
+    def tick(_: FrameResult) -> None:
+        nonlocal done
+        done += 1
+        if progress:
+            progress(done, total)
+
+    results = list(detect_frames(reader.frames(), config, options.jobs, options.chunk_frames,
+                                 on_result=tick))
+    return build_run(results, recording, options, config, cell_m)
+
+
+def ingest_path(
+    kind: str, path: Path, options: IngestOptions, progress: ProgressFn | None = None
+) -> Run:
+    """Ingest ``path`` with the registered reader of ``kind`` (``bag``, ``images``)."""
+    if kind not in READERS:
+        raise IngestError(f"unknown input kind {kind!r}; choose one of {', '.join(READERS)}.")
+    with READERS[kind](Path(path), options) as reader:
+        return ingest_reader(reader, options, progress)
+
+
+def ingest_bag(path: Path, options: IngestOptions | None = None,
+               progress: ProgressFn | None = None) -> Run:
+    """Ingest a ROS 1/ROS 2 bag or MCAP file into a run (see the module docs)."""
+    return ingest_path("bag", path, options or IngestOptions(), progress)
+
+
+def ingest_images(path: Path, options: IngestOptions | None = None,
+                  progress: ProgressFn | None = None) -> Run:
+    """Ingest a folder of images (needs ``options.camera_info``) into a run."""
+    return ingest_path("images", path, options or IngestOptions(), progress)

@@ -1,0 +1,177 @@
+"""ArUco detection and marker geometry: bearings and distances of a marker's edges and centre.
+
+Conventions (camera frame of OpenCV: x right, y down, z forward): a bearing is the angle in the
+camera's horizontal (x-z) plane, ``atan(x / z)``, positive to the right (clockwise seen from
+above, as in routes); a distance is the horizontal range ``hypot(x, z)`` in metres.
+
+- centre: bearing of the intersection of the undistorted marker's diagonals (the image of the
+  square's centre), distance = horizontal range of the ``solvePnP`` (``SOLVEPNP_IPPE_SQUARE``)
+  translation, i.e. of the marker centre;
+- left / right edge: the corner with the smallest / largest undistorted normalised x gives the
+  bearing; its distance is the horizontal range of that corner in the estimated pose.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from routetools.errors import IngestError
+from routetools.ingest.camera import CameraModel
+from routetools.ingest.options import IdFilter, MarkerSizes
+
+
+class MarkerSighting(NamedTuple):
+    """One detected marker in one frame (metres and degrees, camera-relative)."""
+
+    marker_id: int
+    left_dir_deg: float
+    left_dist_m: float
+    center_dir_deg: float
+    center_dist_m: float
+    right_dir_deg: float
+    right_dist_m: float
+    width_px: float
+
+
+@dataclass(frozen=True, slots=True)
+class DetectConfig:
+    """What a detector needs; hashable so worker processes can cache their detector."""
+
+    dictionary: str
+    ids: IdFilter
+    marker_sizes: MarkerSizes
+    camera: CameraModel
+
+
+def dictionary_names() -> list[str]:
+    """The predefined ArUco dictionary names that this OpenCV knows."""
+    import cv2
+
+    return sorted(n for n in dir(cv2.aruco) if n.startswith("DICT_"))
+
+
+def get_dictionary(name: str) -> Any:
+    """The OpenCV predefined dictionary called ``name`` (e.g. ``DICT_4X4_50``).
+
+    Raises:
+        IngestError: the name is unknown; the message lists the known names.
+    """
+    import cv2
+
+    key = name.strip().upper()
+    if not key.startswith("DICT_"):
+        key = "DICT_" + key
+    value = getattr(cv2.aruco, key, None)
+    if not key.startswith("DICT_") or not isinstance(value, int):
+        raise IngestError(
+            f"--dictionary {name!r} is not an OpenCV predefined ArUco dictionary; choose one of "
+            f"{', '.join(dictionary_names())}."
+        )
+    return cv2.aruco.getPredefinedDictionary(value)
+
+
+def dictionary_size(name: str) -> int:
+    """How many marker ids the dictionary ``name`` has."""
+    return int(get_dictionary(name).bytesList.shape[0])
+
+
+def _object_points(size_m: float) -> np.ndarray:
+    h = size_m / 2
+    # Corner order of ArUco detections: top-left, top-right, bottom-right, bottom-left.
+    return np.array([[-h, h, 0], [h, h, 0], [h, -h, 0], [-h, -h, 0]], dtype=np.float64)
+
+
+def _diagonal_intersection(p: np.ndarray) -> np.ndarray:
+    """Intersection of the lines p0-p2 and p1-p3 (2D points)."""
+    d1 = p[2] - p[0]
+    d2 = p[3] - p[1]
+    denom = d1[0] * d2[1] - d1[1] * d2[0]
+    if abs(denom) < 1e-15:
+        return p.mean(axis=0)
+    r = p[1] - p[0]
+    s = (r[0] * d2[1] - r[1] * d2[0]) / denom
+    return p[0] + s * d1
+
+
+def marker_geometry(
+    corners_px: np.ndarray, camera: CameraModel, size_m: float
+) -> tuple[float, float, float, float, float, float] | None:
+    """Left/centre/right bearings (deg) and horizontal ranges (m) of one marker.
+
+    Args:
+        corners_px: the four detected corners, shape (4, 2), in ArUco order.
+        camera: the intrinsics the image was taken with.
+        size_m: the marker's side in metres.
+
+    Returns:
+        ``(left_dir, left_dist, center_dir, center_dist, right_dir, right_dist)`` or ``None``
+        when no pose can be estimated.
+    """
+    import cv2
+
+    pts = np.asarray(corners_px, dtype=np.float64).reshape(4, 1, 2)
+    norm = cv2.undistortPoints(pts, camera.matrix, camera.dist).reshape(4, 2)
+    ok, rvec, tvec = cv2.solvePnP(
+        _object_points(size_m), norm.reshape(4, 1, 2), np.eye(3), None,
+        flags=cv2.SOLVEPNP_IPPE_SQUARE,
+    )
+    if not ok:
+        return None
+    rot, _ = cv2.Rodrigues(rvec)
+    corners3d = (rot @ _object_points(size_m).T).T + tvec.reshape(1, 3)
+    centre = _diagonal_intersection(norm)
+    t = tvec.ravel()
+    if t[2] <= 0:
+        return None
+    left = int(np.argmin(norm[:, 0]))
+    right = int(np.argmax(norm[:, 0]))
+    return (
+        math.degrees(math.atan(norm[left, 0])),
+        float(math.hypot(corners3d[left, 0], corners3d[left, 2])),
+        math.degrees(math.atan(centre[0])),
+        float(math.hypot(t[0], t[2])),
+        math.degrees(math.atan(norm[right, 0])),
+        float(math.hypot(corners3d[right, 0], corners3d[right, 2])),
+    )
+
+
+class MarkerDetector:
+    """An OpenCV ArUco detector plus the geometry of :func:`marker_geometry`."""
+
+    def __init__(self, config: DetectConfig) -> None:
+        import cv2
+
+        self.config = config
+        params = cv2.aruco.DetectorParameters()
+        params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+        self._detector = cv2.aruco.ArucoDetector(get_dictionary(config.dictionary), params)
+
+    def detect(self, gray: np.ndarray) -> list[MarkerSighting]:
+        """Detect the accepted markers in a grayscale image, sorted by centre bearing."""
+        corners, ids, _ = self._detector.detectMarkers(gray)
+        if ids is None or len(ids) == 0:
+            return []
+        out: list[MarkerSighting] = []
+        for quad, marker_id in zip(corners, np.asarray(ids).ravel(), strict=True):
+            mid = int(marker_id)
+            if not self.config.ids.accepts(mid):
+                continue
+            quad2 = np.asarray(quad, dtype=np.float64).reshape(4, 2)
+            geo = marker_geometry(quad2, self.config.camera, self.config.marker_sizes.size_m(mid))
+            if geo is None:
+                continue
+            width = float(quad2[:, 0].max() - quad2[:, 0].min())
+            out.append(MarkerSighting(mid, *geo, width_px=width))
+        out.sort(key=lambda s: (s.center_dir_deg, s.marker_id))
+        return out
+
+
+def check_dictionary(name: str) -> str:
+    """Validate a dictionary name early (before any output is made); return its canonical form."""
+    get_dictionary(name)
+    key = name.strip().upper()
+    return key if key.startswith("DICT_") else "DICT_" + key

@@ -1,0 +1,197 @@
+"""Ingest options: one frozen config object, and the parsers of ``--ids`` and ``--marker-size``."""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from routetools.errors import IngestError
+from routetools.ingest.defaults import DEFAULT_CELL_M, DEFAULT_DICTIONARY, DEFAULT_MARKER_SIZE_M
+
+
+@dataclass(frozen=True, slots=True)
+class IdFilter:
+    """Accepted marker ids as inclusive ranges; no ranges means every id is accepted."""
+
+    ranges: tuple[tuple[int, int], ...] = ()
+
+    def accepts(self, marker_id: int) -> bool:
+        """Whether ``marker_id`` is accepted."""
+        return not self.ranges or any(lo <= marker_id <= hi for lo, hi in self.ranges)
+
+    def describe(self) -> str:
+        """The filter in ``--ids`` syntax (``all`` when everything is accepted)."""
+        if not self.ranges:
+            return "all"
+        return ",".join(str(lo) if lo == hi else f"{lo}-{hi}" for lo, hi in self.ranges)
+
+
+_RANGE = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$")
+
+
+def parse_ids(text: str | None) -> IdFilter:
+    """Parse ``--ids``: ``all``, ``7``, ``1-9`` or a comma list of those (``1-4,7,9``).
+
+    Raises:
+        IngestError: naming the part that is not a non-negative id or an ascending range.
+    """
+    if text is None or text.strip().lower() in {"", "all"}:
+        return IdFilter()
+    ranges: list[tuple[int, int]] = []
+    for part in text.split(","):
+        match = _RANGE.match(part)
+        if not match:
+            raise IngestError(
+                f"--ids {text!r}: {part.strip()!r} is not a marker id or a range like 1-9; "
+                "give ids and ranges separated by commas, e.g. --ids 1-9 or --ids 1,3,5-7."
+            )
+        lo = int(match.group(1))
+        hi = int(match.group(2)) if match.group(2) is not None else lo
+        if hi < lo:
+            raise IngestError(
+                f"--ids {text!r}: the range {part.strip()!r} ends before it starts; "
+                f"write it as {hi}-{lo}."
+            )
+        ranges.append((lo, hi))
+    return IdFilter(tuple(sorted(ranges)))
+
+
+@dataclass(frozen=True, slots=True)
+class MarkerSizes:
+    """Marker side lengths in metres: a default and optional per-id sizes."""
+
+    default_m: float = DEFAULT_MARKER_SIZE_M
+    per_id_m: tuple[tuple[int, float], ...] = ()
+
+    def size_m(self, marker_id: int) -> float:
+        """The side of marker ``marker_id`` in metres."""
+        for key, value in self.per_id_m:
+            if key == marker_id:
+                return value
+        return self.default_m
+
+    def describe(self) -> dict[str, float]:
+        """A JSON-friendly form: ``{"default": s, "7": s7, ...}``."""
+        return {"default": self.default_m, **{str(k): v for k, v in self.per_id_m}}
+
+
+def _positive_size(text: str, whole: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or value <= 0:
+        raise IngestError(
+            f"--marker-size {whole!r}: {text.strip()!r} is not a positive size in metres; "
+            "give one size (0.1) or per-id sizes (1=0.1,2=0.15, optionally default=0.1)."
+        )
+    return value
+
+
+def parse_marker_size(text: str | None) -> MarkerSizes:
+    """Parse ``--marker-size``: ``0.1`` for all markers, or ``1=0.1,2=0.15[,default=0.1]``.
+
+    Raises:
+        IngestError: naming the part that is not a positive size or not ``id=size``.
+    """
+    if text is None or not text.strip():
+        return MarkerSizes()
+    if "=" not in text:
+        return MarkerSizes(default_m=_positive_size(text, text))
+    default = DEFAULT_MARKER_SIZE_M
+    per_id: dict[int, float] = {}
+    for part in text.split(","):
+        key, sep, value = part.partition("=")
+        key = key.strip()
+        if not sep:
+            raise IngestError(
+                f"--marker-size {text!r}: {part.strip()!r} is not of the form id=size; "
+                "write per-id sizes as 1=0.1,2=0.15."
+            )
+        size = _positive_size(value, text)
+        if key.lower() == "default":
+            default = size
+        elif key.isdigit():
+            per_id[int(key)] = size
+        else:
+            raise IngestError(
+                f"--marker-size {text!r}: {key!r} is not a marker id (a non-negative integer) "
+                "or 'default'."
+            )
+    return MarkerSizes(default_m=default, per_id_m=tuple(sorted(per_id.items())))
+
+
+@dataclass(frozen=True, slots=True)
+class TopicChoice:
+    """Topics named on the command line; ``None`` means found by message type."""
+
+    camera: str | None = None
+    camera_info: str | None = None
+    compass: str | None = None
+    odom: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class IngestOptions:
+    """Everything that steers an ingest (all inputs).
+
+    Attributes:
+        dictionary: OpenCV predefined ArUco dictionary name (``DICT_4X4_50``...); ``None`` =
+            what the recording says (a rendered bag's render info) or the shared default.
+        ids: accepted marker ids.
+        marker_sizes: marker sides in metres; ``None`` = recording's or shared default.
+        camera_info: a calibration file used instead of the recording's CameraInfo.
+        cell_m: metres per cell; ``None`` = recording's or shared default.
+        tick_s: resample to this clock (seconds per tick); ``None`` = one tick per frame.
+        jobs: worker processes for decoding and detection (1 = in this process).
+        start_s, end_s: time range relative to the recording's first message, in seconds.
+        topics: topics named explicitly.
+        timestamps: timestamps CSV of an image folder.
+        chunk_frames: frames per work unit handed to a worker.
+    """
+
+    dictionary: str | None = None
+    ids: IdFilter = field(default_factory=IdFilter)
+    marker_sizes: MarkerSizes | None = None
+    camera_info: Path | None = None
+    cell_m: float | None = None
+    tick_s: float | None = None
+    jobs: int = 1
+    start_s: float | None = None
+    end_s: float | None = None
+    topics: TopicChoice = field(default_factory=TopicChoice)
+    timestamps: Path | None = None
+    chunk_frames: int = 16
+
+    def __post_init__(self) -> None:
+        if self.cell_m is not None and not (math.isfinite(self.cell_m) and self.cell_m > 0):
+            raise IngestError(f"--cell-size {self.cell_m} must be a positive number of metres.")
+        if self.tick_s is not None and not (math.isfinite(self.tick_s) and self.tick_s > 0):
+            raise IngestError(f"--tick {self.tick_s} must be a positive number of seconds.")
+        if self.jobs < 1:
+            raise IngestError(f"--jobs {self.jobs} must be at least 1.")
+        if (
+            self.start_s is not None
+            and self.end_s is not None
+            and self.end_s <= self.start_s
+        ):
+            raise IngestError(
+                f"--end {self.end_s} must be after --start {self.start_s} (seconds from the "
+                "recording's start)."
+            )
+
+    def resolved(
+        self,
+        dictionary: str | None = None,
+        marker_sizes: MarkerSizes | None = None,
+        cell_m: float | None = None,
+    ) -> tuple[str, MarkerSizes, float]:
+        """Dictionary, marker sizes and cell size: the options', else the recording's (the
+        arguments), else the shared defaults."""
+        return (
+            self.dictionary or dictionary or DEFAULT_DICTIONARY,
+            self.marker_sizes or marker_sizes or MarkerSizes(),
+            self.cell_m or cell_m or DEFAULT_CELL_M,
+        )

@@ -1,0 +1,398 @@
+"""ROS 1 ``.bag``, ROS 2 bags (directory, ``.db3``, ``.mcap``) and bare MCAP, via rosbags.
+
+Topics are found by message type unless named; heading sources in order of preference:
+Imu orientation, MagneticField, a Float32/Float64 topic whose name mentions heading, compass
+or yaw, Odometry orientation. The pose comes from Odometry (metres, ENU).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from routetools.errors import IngestError
+from routetools.ingest.camera import CameraModel, camera_from_message
+from routetools.ingest.frames import FramePayload
+from routetools.ingest.heading import (
+    enu_yaw_to_compass_deg,
+    magnetic_compass_deg,
+    quaternion_yaw_enu_deg,
+)
+from routetools.ingest.readers.base import FrameReader, Recording, Samples, register
+
+IMAGE_TYPES = ("sensor_msgs/msg/CompressedImage", "sensor_msgs/msg/Image")
+CAMERA_INFO_TYPE = "sensor_msgs/msg/CameraInfo"
+IMU_TYPE = "sensor_msgs/msg/Imu"
+MAG_TYPE = "sensor_msgs/msg/MagneticField"
+ODOM_TYPE = "nav_msgs/msg/Odometry"
+FLOAT_TYPES = ("std_msgs/msg/Float32", "std_msgs/msg/Float64")
+HEADING_TYPES = (IMU_TYPE, MAG_TYPE, *FLOAT_TYPES, ODOM_TYPE)
+RENDER_INFO_TOPIC = "/routetools/render_info"
+"""A std_msgs/String topic (JSON) in which the renderer records its dictionary, marker size
+and cell size."""
+
+
+@dataclass(frozen=True, slots=True)
+class TopicInfo:
+    """One topic of a bag."""
+
+    topic: str
+    msgtype: str
+    count: int
+
+
+@dataclass(frozen=True, slots=True)
+class BagListing:
+    """What ``ingest inspect`` prints: the topics and what ingest would use for what."""
+
+    path: str
+    storage: str
+    topics: tuple[TopicInfo, ...]
+    messages: int
+    duration_s: float
+    start_ns: int
+    camera: str | None
+    camera_info: str | None
+    compass: str | None
+    compass_type: str | None
+    odom: str | None
+
+    def topic_lines(self) -> str:
+        """The topics as ``topic (type, N messages)``, joined by ``; ``."""
+        if not self.topics:
+            return "none"
+        return "; ".join(f"{t.topic} ({t.msgtype}, {t.count})" for t in self.topics)
+
+
+def _storage(path: Path) -> str:
+    if path.is_dir():
+        meta = path / "metadata.yaml"
+        if meta.is_file():
+            text = meta.read_text(encoding="utf-8", errors="replace")
+            return "ros2-mcap" if "storage_identifier: mcap" in text else "ros2-sqlite3"
+        return "ros2"
+    suffix = path.suffix.lower()
+    return {".bag": "ros1", ".db3": "ros2-sqlite3", ".mcap": "ros2-mcap"}.get(suffix, "unknown")
+
+
+def _open_reader(path: Path) -> Any:
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    if not path.exists():
+        raise IngestError(f"the recording {path} does not exist; check the path.")
+    store = Stores.ROS1_NOETIC if path.suffix.lower() == ".bag" else Stores.ROS2_HUMBLE
+    reader = AnyReader([path], default_typestore=get_typestore(store))
+    try:
+        reader.open()
+    except Exception as err:
+        raise IngestError(
+            f"{path} cannot be read as a ROS bag or MCAP file ({_why(err)}); it may be truncated "
+            "or corrupt, or not a bag at all."
+        ) from err
+    return reader
+
+
+def _why(err: BaseException) -> str:
+    text = str(err).strip().rstrip(".") or type(err).__name__
+    return text.splitlines()[0]
+
+
+def _pick(candidates: list[TopicInfo]) -> TopicInfo | None:
+    if not candidates:
+        return None
+    return sorted(candidates, key=lambda t: (-t.count, t.topic))[0]
+
+
+def _namespace(topic: str) -> str:
+    return topic.strip("/").split("/")[0] if topic.strip("/") else ""
+
+
+class BagTopics:
+    """Topic selection by message type, honouring topics named in the options."""
+
+    def __init__(self, topics: list[TopicInfo], path: Path, named: Any) -> None:
+        self.topics = topics
+        self.path = path
+        by_topic = {t.topic: t for t in topics}
+
+        def named_topic(name: str | None, types: tuple[str, ...], role: str) -> TopicInfo | None:
+            if name is None:
+                return None
+            info = by_topic.get(name) or by_topic.get(name.lstrip("/")) or by_topic.get(
+                "/" + name.lstrip("/"))
+            if info is None:
+                raise IngestError(
+                    f"{path} has no topic {name!r} (given as the {role} topic); its topics are: "
+                    f"{_listing(topics)}."
+                )
+            if info.msgtype not in types:
+                raise IngestError(
+                    f"topic {info.topic} of {path} has type {info.msgtype}, which is not a "
+                    f"{role} message type ({', '.join(types)})."
+                )
+            return info
+
+        self.camera = named_topic(named.camera, IMAGE_TYPES, "camera") or _pick(
+            [t for t in topics if t.msgtype == IMAGE_TYPES[0] and t.count]
+        ) or _pick([t for t in topics if t.msgtype == IMAGE_TYPES[1] and t.count])
+        self.camera_info = named_topic(named.camera_info, (CAMERA_INFO_TYPE,), "camera info")
+        if self.camera_info is None:
+            infos = [t for t in topics if t.msgtype == CAMERA_INFO_TYPE and t.count]
+            if self.camera is not None:
+                same = [t for t in infos if _namespace(t.topic) == _namespace(self.camera.topic)]
+                infos = same or infos
+            self.camera_info = _pick(infos)
+        self.compass = named_topic(named.compass, HEADING_TYPES, "compass")
+        if self.compass is None:
+            for kind in (IMU_TYPE, MAG_TYPE, "float", ODOM_TYPE):
+                if kind == "float":
+                    pool = [t for t in topics if t.msgtype in FLOAT_TYPES and any(
+                        w in t.topic.lower() for w in ("heading", "compass", "yaw"))]
+                else:
+                    pool = [t for t in topics if t.msgtype == kind]
+                self.compass = _pick([t for t in pool if t.count])
+                if self.compass:
+                    break
+        self.odom = named_topic(named.odom, (ODOM_TYPE,), "odometry") or _pick(
+            [t for t in topics if t.msgtype == ODOM_TYPE and t.count]
+        )
+
+
+def _listing(topics: list[TopicInfo]) -> str:
+    if not topics:
+        return "none"
+    return "; ".join(f"{t.topic} ({t.msgtype}, {t.count})" for t in topics)
+
+
+def _topics(reader: Any) -> list[TopicInfo]:
+    counts: dict[tuple[str, str], int] = {}
+    for conn in reader.connections:
+        key = (conn.topic, conn.msgtype)
+        counts[key] = counts.get(key, 0) + int(conn.msgcount)
+    return [TopicInfo(topic, msgtype, n) for (topic, msgtype), n in sorted(counts.items())]
+
+
+def inspect_bag(path: Path, named: Any = None) -> BagListing:
+    """List a bag's topics, types, counts and duration, and which topics ingest would use."""
+    from routetools.ingest.options import TopicChoice
+
+    path = Path(path)
+    reader = _open_reader(path)
+    try:
+        topics = _topics(reader)
+        total = sum(t.count for t in topics)
+        chosen = BagTopics(topics, path, named or TopicChoice())
+        start = int(reader.start_time) if total else 0
+        duration = (int(reader.end_time) - start) / 1e9 if total else 0.0
+    finally:
+        reader.close()
+    return BagListing(
+        path=str(path), storage=_storage(path), topics=tuple(topics), messages=total,
+        duration_s=duration, start_ns=start,
+        camera=chosen.camera.topic if chosen.camera else None,
+        camera_info=chosen.camera_info.topic if chosen.camera_info else None,
+        compass=chosen.compass.topic if chosen.compass else None,
+        compass_type=chosen.compass.msgtype if chosen.compass else None,
+        odom=chosen.odom.topic if chosen.odom else None,
+    )
+
+
+def _stamp_ns(msg: Any, log_ns: int) -> int:
+    header = getattr(msg, "header", None)
+    stamp = getattr(header, "stamp", None)
+    if stamp is None:
+        return int(log_ns)
+    sec = getattr(stamp, "sec", None)
+    nsec = getattr(stamp, "nanosec", None)
+    if sec is None:
+        sec, nsec = getattr(stamp, "secs", 0), getattr(stamp, "nsecs", 0)
+    value = int(sec) * 1_000_000_000 + int(nsec or 0)
+    return value if value > 0 else int(log_ns)
+
+
+def heading_of(msg: Any, msgtype: str) -> float | None:
+    """Compass heading (degrees, clockwise from north) of one heading message, or ``None``."""
+    if msgtype == IMU_TYPE:
+        cov = getattr(msg, "orientation_covariance", None)
+        if cov is not None and len(cov) and float(cov[0]) == -1.0:
+            return None
+        q = msg.orientation
+        if q.x == q.y == q.z == q.w == 0:
+            return None
+        return enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(q.x, q.y, q.z, q.w))
+    if msgtype == MAG_TYPE:
+        field = msg.magnetic_field
+        if field.x == field.y == 0:
+            return None
+        return magnetic_compass_deg(field.x, field.y)
+    if msgtype in FLOAT_TYPES:
+        value = float(msg.data)
+        return value % 360.0 if math.isfinite(value) else None
+    if msgtype == ODOM_TYPE:
+        q = msg.pose.pose.orientation
+        if q.x == q.y == q.z == q.w == 0:
+            return None
+        return enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(q.x, q.y, q.z, q.w))
+    return None
+
+
+@register
+class BagReader(FrameReader):
+    """Camera frames, CameraInfo, heading and odometry from a ROS bag or MCAP file."""
+
+    kind = "bag"
+
+    def open(self) -> None:
+        """Open the bag and choose its topics (errors list the topics when nothing fits)."""
+        self._reader = _open_reader(self.path)
+        topics = _topics(self._reader)
+        if not topics or sum(t.count for t in topics) == 0:
+            self.close()
+            raise IngestError(
+                f"{self.path} is an empty bag (no messages); record the camera topic and try again."
+            )
+        try:
+            self.topics = BagTopics(topics, self.path, self.options.topics)
+        except IngestError:
+            self.close()
+            raise
+        if self.topics.camera is None:
+            self.close()
+            raise IngestError(
+                f"{self.path} has no camera topic (sensor_msgs Image or CompressedImage); its "
+                f"topics are: {_listing(topics)}. Name one with --camera-topic if it is there."
+            )
+        start = int(self._reader.start_time)
+        self._start_ns = start + (
+            int(self.options.start_s * 1e9) if self.options.start_s is not None else 0
+        )
+        self._end_ns = (
+            start + int(self.options.end_s * 1e9) if self.options.end_s is not None else None
+        )
+
+    def close(self) -> None:
+        """Close the bag."""
+        reader = getattr(self, "_reader", None)
+        if reader is not None:
+            reader.close()
+            self._reader = None
+
+    def _connections(self, info: Any) -> list[Any]:
+        return [c for c in self._reader.connections
+                if c.topic == info.topic and c.msgtype == info.msgtype]
+
+    def _messages(
+        self, infos: list[Any], start: int | None = None, stop: int | None = None
+    ) -> Iterator[tuple[Any, int, Any]]:
+        """Deserialised messages of the given topics; corrupt data -> IngestError."""
+        conns = [c for info in infos for c in self._connections(info)]
+        if not conns:
+            return
+        iterator = self._reader.messages(connections=conns, start=start, stop=stop)
+        while True:
+            try:
+                conn, log_ns, raw = next(iterator)
+            except StopIteration:
+                return
+            except Exception as err:
+                raise IngestError(
+                    f"{self.path} is truncated or corrupt: reading its messages failed "
+                    f"({_why(err)})."
+                ) from err
+            try:
+                msg = self._reader.deserialize(raw, conn.msgtype)
+            except Exception as err:
+                raise IngestError(
+                    f"a {conn.msgtype} message on {conn.topic} of {self.path} cannot be decoded "
+                    f"({_why(err)}); the bag is corrupt or uses an unknown message definition."
+                ) from err
+            yield conn, int(log_ns), msg
+
+    def recording(self) -> Recording:
+        """Read CameraInfo, heading and odometry samples (a pass that skips the images)."""
+        t = self.topics
+        wanted = [x for x in {id(i): i for i in (t.camera_info, t.compass, t.odom)
+                              if i is not None}.values()]
+        info_topics = [x for x in wanted if x.msgtype == CAMERA_INFO_TYPE]
+        render_info = [c for c in t.topics if c.topic == RENDER_INFO_TOPIC
+                       and c.msgtype == "std_msgs/msg/String"]
+        camera: CameraModel | None = None
+        head_t: list[int] = []
+        head_v: list[float] = []
+        pose_t: list[int] = []
+        px: list[float] = []
+        py: list[float] = []
+        pyaw: list[float] = []
+        hints: dict[str, Any] = {}
+        for conn, log_ns, msg in self._messages(wanted + render_info):
+            if conn.topic == RENDER_INFO_TOPIC:
+                try:
+                    doc = json.loads(msg.data)
+                    hints = doc if isinstance(doc, dict) else {}
+                except ValueError:
+                    hints = {}
+                continue
+            stamp = _stamp_ns(msg, log_ns)
+            if info_topics and conn.topic == t.camera_info.topic and camera is None:
+                camera = camera_from_message(msg, f"the CameraInfo on {conn.topic} of {self.path}")
+            if t.compass is not None and conn.topic == t.compass.topic:
+                heading = heading_of(msg, conn.msgtype)
+                if heading is not None:
+                    head_t.append(stamp)
+                    head_v.append(heading)
+            if t.odom is not None and conn.topic == t.odom.topic:
+                pos = msg.pose.pose.position
+                pose_t.append(stamp)
+                px.append(float(pos.x))
+                py.append(float(pos.y))
+                q = msg.pose.pose.orientation
+                pyaw.append(enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(q.x, q.y, q.z, q.w)))
+        count = t.camera.count if self.options.start_s is None and self.options.end_s is None \
+            else None
+        source = {
+            "kind": "bag",
+            "path": str(self.path),
+            "storage": _storage(self.path),
+            "topics": {
+                "camera": t.camera.topic,
+                "camera_type": t.camera.msgtype,
+                "camera_info": t.camera_info.topic if t.camera_info else None,
+                "compass": t.compass.topic if t.compass else None,
+                "compass_type": t.compass.msgtype if t.compass else None,
+                "odom": t.odom.topic if t.odom else None,
+            },
+        }
+        return Recording(
+            source=source,
+            camera=camera,
+            headings=Samples(np.asarray(head_t, dtype=np.int64),
+                             {"compass_deg": np.asarray(head_v, dtype=np.float64)}),
+            poses=Samples(np.asarray(pose_t, dtype=np.int64), {
+                "x_m": np.asarray(px, dtype=np.float64),
+                "y_m": np.asarray(py, dtype=np.float64),
+                "yaw_deg": np.asarray(pyaw, dtype=np.float64),
+            }),
+            frame_count=count,
+            hints=hints,
+        )
+
+    def frames(self) -> Iterator[FramePayload]:
+        """Stream the camera frames of the selected range."""
+        compressed = self.topics.camera.msgtype == IMAGE_TYPES[0]
+        stop = self._end_ns + 1 if self._end_ns is not None else None
+        messages = self._messages([self.topics.camera], self._start_ns, stop)
+        for index, (_conn, _log_ns, msg) in enumerate(messages):
+            stamp = _stamp_ns(msg, _log_ns)
+            data = np.asarray(msg.data, dtype=np.uint8).tobytes()
+            if compressed:
+                yield FramePayload(index, stamp, data)
+            else:
+                yield FramePayload(index, stamp, data, str(msg.encoding), int(msg.width),
+                                   int(msg.height), int(msg.step))

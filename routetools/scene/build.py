@@ -1,7 +1,486 @@
-"""Building a direct route from a recorded or simulated run."""
+"""Building a direct route from a recorded or simulated run.
+
+The steps (documented in ``docs/scene.md``):
+
+1. **Window.** When the run's events contain ``reached_resource``, the route is the stretch
+   from the last ``reached_base`` before the first ``reached_resource`` (or the first frame)
+   to that ``reached_resource``; otherwise up to the first ``reached_base`` after the start,
+   if any; otherwise the whole run.
+2. **Segments.** From the ``scene_memorised`` events in the window when there are any, else
+   from heading changes: the heading (``yaw_deg`` where known, else ``compass_deg``) is
+   smoothed by a running median of ``heading_smooth_ticks`` frames; a turn of more than
+   ``heading_change_deg`` from the segment's heading ends the segment, and the next one
+   starts where the turn settles (the heading changes by less than
+   ``settle_rate_deg_per_tick``). Segments shorter than ``min_segment_ticks`` are merged.
+3. **Scenes.** Each segment's scene is what was seen at its first frame with sightings
+   (:func:`routetools.scene.observe.observe`); a segment in which nothing is seen is merged
+   into the previous one. The heading is the median of the headings that stay within
+   ``heading_change_deg`` of the heading at the memorised frame; the compass is the
+   reading at the memorised frame (or the first known one, or the heading when the run
+   has no compass).
+4. **Reference and bypass side.** Every memorised landmark is tracked through the segment
+   (same ids, nearest bearing to its previous one). The reference is the landmark the animat
+   passed: approached (its distance fell) and lost from view at a side (last seen with
+   ``|bearing| >= fov_deg / 4``) before the segment ended, the one passed closest winning;
+   failing that, the one approached closest; failing that,
+   :func:`routetools.scene.reference.choose_reference`. The side it was last seen on gives
+   the bypass: lost on the right -> the animat kept it on its right -> ``left``; lost on the
+   left -> ``right``.
+5. **Goal.** When a resource is seen in the window, the scene that first shows it leads to
+   it: if it is visible when a scene is memorised, that scene's reference is the resource
+   (``bypass: none``); if it comes into view mid-segment, a last scene is memorised where it
+   is first seen. Later scenes are dropped.
+"""
 
 from __future__ import annotations
 
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from routetools.errors import SceneError
+from routetools.model import (
+    Bypass,
+    Goal,
+    Landmark,
+    ObjectKind,
+    Route,
+    RouteKind,
+    Run,
+    Scene,
+    SceneObject,
+    wrap_dir_deg,
+    wrap_heading_deg,
+)
+from routetools.scene.config import SceneConfig, config_to_dict
+from routetools.scene.observe import (
+    group_landmarks,
+    id_key,
+    landmark_bearing,
+    landmark_kind,
+    objects_by_tick,
+)
 from routetools.scene.reference import choose_reference
 
-__all__ = ["choose_reference"]
+__all__ = ["Segment", "build_route", "choose_reference", "route_window", "segment_starts"]
+
+
+@dataclass(frozen=True, slots=True)
+class Segment:
+    """A straight stretch of a run: frame indices ``[start, end)`` and its ticks."""
+
+    start: int
+    end: int
+    t_start_tick: int
+    t_end_tick: int
+
+
+def _fill_nan(values: np.ndarray) -> np.ndarray:
+    """Forward-fill NaN, then back-fill the leading ones."""
+    out = values.astype(float).copy()
+    known = ~np.isnan(out)
+    if not known.any():
+        return out
+    index = np.where(known, np.arange(out.size), 0)
+    np.maximum.accumulate(index, out=index)
+    out = out[index]
+    first = int(np.argmax(known))
+    out[:first] = out[first]
+    return out
+
+
+def _running_median(values: np.ndarray, window: int) -> np.ndarray:
+    if window <= 1 or values.size < 2:
+        return values.copy()
+    half = window // 2
+    padded = np.pad(values, (half, window - 1 - half), mode="edge")
+    windows = np.lib.stride_tricks.sliding_window_view(padded, window)
+    return np.median(windows, axis=1)
+
+
+def run_headings(run: Run) -> tuple[np.ndarray, str]:
+    """Per-frame heading in degrees (NaN where unknown) and where it came from."""
+    frames = run.frames
+    if "yaw_deg" in frames.columns:
+        yaw = frames["yaw_deg"].to_numpy(dtype=float, na_value=np.nan)
+        if not np.isnan(yaw).all():
+            compass = frames["compass_deg"].to_numpy(dtype=float, na_value=np.nan)
+            return np.where(np.isnan(yaw), compass, yaw), "yaw_deg"
+    return frames["compass_deg"].to_numpy(dtype=float, na_value=np.nan), "compass_deg"
+
+
+def segment_starts(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig) -> list[int]:
+    """Frame indices where straight segments start, from heading changes (see module doc).
+
+    ``headings`` are degrees clockwise from north, NaN where unknown (filled from the
+    neighbours). The first frame always starts a segment.
+    """
+    n = ticks.size
+    if n == 0:
+        return []
+    filled = _fill_nan(headings)
+    if np.isnan(filled).all():
+        return [0]
+    unwrapped = np.degrees(np.unwrap(np.radians(filled)))
+    smooth = _running_median(unwrapped, config.heading_smooth_ticks)
+    starts = [0]
+    reference = smooth[0]
+    i = 1
+    while i < n:
+        if abs(smooth[i] - reference) > config.heading_change_deg:
+            j = i
+            while j + 1 < n:
+                rate = abs(smooth[j + 1] - smooth[j]) / max(1, int(ticks[j + 1] - ticks[j]))
+                if rate <= config.settle_rate_deg_per_tick:
+                    break
+                j += 1
+            starts.append(j)
+            reference = smooth[j]
+            i = j + 1
+        else:
+            i += 1
+    kept = [starts[0]]
+    for start in starts[1:]:
+        if ticks[start] - ticks[kept[-1]] >= config.min_segment_ticks:
+            kept.append(start)
+    if len(kept) > 1 and ticks[-1] - ticks[kept[-1]] < config.min_segment_ticks:
+        kept.pop()
+    return kept
+
+
+def route_window(run: Run) -> tuple[int, int]:
+    """Frame index range ``[first, last]`` (inclusive) of the outbound search (see module doc)."""
+    ticks = run.frames["tick"].to_numpy()
+    events = sorted(run.events, key=lambda e: e["tick"])
+    reached = [e["tick"] for e in events if e["type"] == "reached_resource"]
+    bases = [e["tick"] for e in events if e["type"] == "reached_base"]
+    begin_tick, end_tick = int(ticks[0]), int(ticks[-1])
+    if reached:
+        end_tick = reached[0]
+        before = [t for t in bases if t < end_tick]
+        if before:
+            begin_tick = before[-1]
+    else:
+        after = [t for t in bases if t > begin_tick]
+        if after:
+            end_tick = after[0]
+    first = int(np.searchsorted(ticks, begin_tick, side="left"))
+    last = int(np.searchsorted(ticks, end_tick, side="right")) - 1
+    first = min(first, ticks.size - 1)
+    last = max(last, first)
+    return first, last
+
+
+@dataclass(slots=True)
+class _Track:
+    dists: list[float]
+    dirs: list[float]
+    ticks: list[int]
+
+
+def _track(
+    landmark: Landmark,
+    frame_ticks: Sequence[int],
+    seen: dict[int, tuple[Landmark, ...]],
+) -> _Track:
+    """Follow one memorised landmark through frames: same ids, nearest bearing."""
+    keys = {id_key(obj.id) for obj in landmark.objects}
+    where = landmark_bearing(landmark)
+    track = _Track([], [], [])
+    if where is None:
+        return track
+    previous = where.dir_deg
+    for tick in frame_ticks:
+        best: tuple[float, float, float] | None = None
+        for candidate in seen.get(tick, ()):
+            if landmark_kind(candidate) is not ObjectKind.LANDMARK:
+                continue
+            if not keys.intersection(id_key(obj.id) for obj in candidate.objects):
+                continue
+            pos = landmark_bearing(candidate)
+            if pos is None:
+                continue
+            jump = abs(wrap_dir_deg(pos.dir_deg - previous))
+            if best is None or jump < best[0]:
+                best = (jump, pos.dir_deg, pos.dist_cells)
+        if best is not None:
+            previous = best[1]
+            track.ticks.append(tick)
+            track.dirs.append(best[1])
+            track.dists.append(best[2])
+    return track
+
+
+def _side(dir_deg: float) -> Bypass:
+    # Lost from view on the right = kept on the animat's right = it passes the left side.
+    return Bypass.LEFT if dir_deg >= 0 else Bypass.RIGHT
+
+
+def _choose_passed(
+    landmarks: tuple[Landmark, ...],
+    frame_ticks: Sequence[int],
+    seen: dict[int, tuple[Landmark, ...]],
+    config: SceneConfig,
+) -> tuple[int | None, Bypass | None, str]:
+    """The landmark the run shows being passed, its bypass side, and the rule that chose."""
+    end_tick = frame_ticks[-1] if frame_ticks else 0
+    passed: list[tuple[float, int, int, Bypass]] = []
+    approached: list[tuple[float, int, Bypass]] = []
+    for index, landmark in enumerate(landmarks):
+        if landmark_kind(landmark) is not ObjectKind.LANDMARK:
+            continue
+        track = _track(landmark, frame_ticks, seen)
+        if len(track.ticks) < 2:
+            continue
+        nearest = min(track.dists)
+        if not nearest < track.dists[0]:
+            continue
+        side = _side(track.dirs[-1])
+        lost_at_side = abs(track.dirs[-1]) >= config.fov_deg / 4
+        if track.ticks[-1] < end_tick and lost_at_side:
+            passed.append((nearest, -track.ticks[-1], index, side))
+        approached.append((nearest, index, side))
+    if passed:
+        _, _, index, side = min(passed)
+        return index, side, "passed"
+    if approached:
+        _, index, side = min(approached)
+        return index, side, "approached"
+    return None, None, "none"
+
+
+def _with_reference(landmarks: tuple[Landmark, ...], index: int, bypass: Bypass) -> tuple[
+    Landmark, ...
+]:
+    return tuple(
+        dataclasses.replace(lm, bypass=bypass if i == index else None)
+        for i, lm in enumerate(landmarks)
+    )
+
+
+def _is_resource_visible(landmarks: tuple[Landmark, ...]) -> int | None:
+    for index, landmark in enumerate(landmarks):
+        if landmark_kind(landmark) is ObjectKind.RESOURCE and landmark_bearing(landmark):
+            return index
+    return None
+
+
+def build_route(run: Run, config: SceneConfig) -> Route:
+    """Build the direct route a run shows (see the module docstring for every rule).
+
+    Raises:
+        SceneError: the run is unusable: no frames, no heading or compass to segment it,
+            or no landmark seen at all.
+    """
+    frames = run.frames
+    where = f"the run {run.path}" if run.path is not None else "the run"
+    if len(frames) == 0:
+        raise SceneError(f"{where} has no frames; record or simulate a run with frames.")
+    ticks_all = frames["tick"].to_numpy().astype(np.int64)
+    headings_all, heading_source = run_headings(run)
+    compass_all = frames["compass_deg"].to_numpy(dtype=float, na_value=np.nan)
+    first, last = route_window(run)
+    ticks = ticks_all[first : last + 1]
+    headings = headings_all[first : last + 1]
+    compass = compass_all[first : last + 1]
+    if np.isnan(headings).all():
+        raise SceneError(
+            f"{where} has no compass_deg or yaw_deg reading in ticks {ticks[0]}..{ticks[-1]}; "
+            "a route needs headings, so ingest or simulate the run with a compass."
+        )
+    headings = _fill_nan(headings)
+    window_sightings = run.sightings[
+        (run.sightings["tick"] >= ticks[0]) & (run.sightings["tick"] <= ticks[-1])
+    ]
+    objects = objects_by_tick(window_sightings)
+    seen: dict[int, tuple[Landmark, ...]] = {
+        tick: group_landmarks(objs, config) for tick, objs in objects.items()
+    }
+    if not any(seen.values()):
+        raise SceneError(
+            f"{where} shows no object in ticks {ticks[0]}..{ticks[-1]}; "
+            "there is no scene to memorise."
+        )
+
+    memorised = [e["tick"] for e in run.events if e["type"] == "scene_memorised"]
+    memorised = sorted({t for t in memorised if ticks[0] <= t <= ticks[-1]})
+    if memorised:
+        segmentation = "events"
+        starts = sorted({int(np.searchsorted(ticks, t, side="left")) for t in memorised})
+        starts = [s for s in starts if s < ticks.size]
+    else:
+        segmentation = "heading"
+        starts = segment_starts(ticks, headings, config)
+
+    # Segment bounds, and the frame at which each scene is memorised (first with sightings).
+    bounds = [*starts, ticks.size]
+    segments: list[tuple[int, int, int]] = []  # (start index, end index, memorise index)
+    for k in range(len(starts)):
+        start, end = bounds[k], bounds[k + 1]
+        memorise = next((i for i in range(start, end) if seen.get(int(ticks[i]))), None)
+        if memorise is None:
+            if segments:
+                s0, _, m0 = segments[-1]
+                segments[-1] = (s0, end, m0)
+            continue
+        segments.append((start, end, memorise))
+    if not segments:
+        raise SceneError(f"{where} shows no object at any segment; there is no scene to memorise.")
+
+    resource_ticks = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
+    resource_tick = resource_ticks[0] if resource_ticks else None
+    final_index = ticks.size - 1
+
+    scenes: list[Scene] = []
+    references: list[dict[str, Any]] = []
+    for start, end, memorise in segments:
+        landmarks = seen[int(ticks[memorise])]
+        end_index = min(end, final_index)  # the next segment's first frame ends this one
+        t_end = int(ticks[end_index])
+        goal_index = _is_resource_visible(landmarks)
+        if resource_tick is not None and goal_index is None and resource_tick <= t_end:
+            # The resource comes into view during this segment: close it there and add a
+            # last scene memorised where the resource is first seen.
+            cut = int(np.searchsorted(ticks, resource_tick, side="left"))
+            if cut > memorise:
+                scenes.append(
+                    _scene(ticks, headings, compass, start, cut, memorise, landmarks, config,
+                           frame_ticks=[int(t) for t in ticks[memorise : cut + 1]], seen=seen,
+                           references=references)
+                )
+            landmarks = seen[int(ticks[cut])]
+            goal_index = _is_resource_visible(landmarks)
+            start = memorise = cut
+        if goal_index is not None:
+            scenes.append(
+                _goal_scene(ticks, headings, compass, start, final_index, memorise, landmarks,
+                            goal_index, config, references)
+            )
+            break
+        scenes.append(
+            _scene(ticks, headings, compass, start, end_index, memorise, landmarks, config,
+                   frame_ticks=[int(t) for t in ticks[memorise : end_index + 1]], seen=seen,
+                   references=references)
+        )
+
+    meta: dict[str, Any] = {
+        "built_by": "routetools scene build",
+        "run": str(run.path) if run.path is not None else None,
+        "source": run.meta.get("source"),
+        "tick_s": run.meta.get("tick_s"),
+        "cell_m": run.meta.get("cell_m"),
+        "window_ticks": [int(ticks[0]), int(ticks[-1])],
+        "segmentation": segmentation,
+        "heading_from": heading_source,
+        "resource_seen": resource_tick is not None,
+        "resource_reached": any(e["type"] == "reached_resource" for e in run.events),
+        "references": references,
+        "scene_config": config_to_dict(config),
+    }
+    return Route(kind=RouteKind.DIRECT, goal=Goal.RESOURCE, scenes=tuple(scenes), meta=meta)
+
+
+def _heading_of(headings: np.ndarray, start: int, end: int, config: SceneConfig) -> float:
+    """The median heading of the segment's frames that stay near its starting heading.
+
+    Frames turning away (more than ``heading_change_deg`` from the start) are left out, so
+    the turn that ends a segment does not bend its heading.
+    """
+    part = headings[start : max(end, start + 1)]
+    known = part[~np.isnan(part)]
+    if known.size == 0:
+        return math.nan
+    head = float(known[0])
+    deviation = (known - head + 180.0) % 360.0 - 180.0
+    near = deviation[np.abs(deviation) <= config.heading_change_deg]
+    return wrap_heading_deg(head + float(np.median(near)))
+
+
+def _compass_of(compass: np.ndarray, memorise: int, end: int, heading_deg: float) -> float:
+    if not math.isnan(compass[memorise]):
+        return wrap_heading_deg(float(compass[memorise]))
+    later = compass[memorise : max(end, memorise + 1)]
+    later = later[~np.isnan(later)]
+    if later.size:
+        return wrap_heading_deg(float(later[0]))
+    return heading_deg
+
+
+def _scene(
+    ticks: np.ndarray,
+    headings: np.ndarray,
+    compass: np.ndarray,
+    start: int,
+    end_index: int,
+    memorise: int,
+    landmarks: tuple[Landmark, ...],
+    config: SceneConfig,
+    *,
+    frame_ticks: list[int],
+    seen: dict[int, tuple[Landmark, ...]],
+    references: list[dict[str, Any]],
+) -> Scene:
+    heading = _heading_of(headings, memorise, end_index, config)
+    index, bypass, rule = _choose_passed(landmarks, frame_ticks, seen, config)
+    if index is None:
+        index = choose_reference(landmarks, config, goal_kind=None)
+        rule = "choose_reference"
+        if index is None:
+            index, rule = 0, "first"
+        where = landmark_bearing(landmarks[index])
+        bypass = _side(where.dir_deg) if where is not None else Bypass.LEFT
+    assert bypass is not None
+    references.append(
+        {
+            "scene": len(references),
+            "rule": rule,
+            "ids": [obj.id for obj in landmarks[index].objects],
+            "bypass": bypass.value,
+        }
+    )
+    return Scene(
+        t_start_tick=int(ticks[start]),
+        t_end_tick=int(ticks[end_index]),
+        heading_deg=heading,
+        compass_deg=_compass_of(compass, memorise, end_index + 1, heading),
+        landmarks=_with_reference(landmarks, index, bypass),
+    )
+
+
+def _goal_scene(
+    ticks: np.ndarray,
+    headings: np.ndarray,
+    compass: np.ndarray,
+    start: int,
+    end_index: int,
+    memorise: int,
+    landmarks: tuple[Landmark, ...],
+    goal_index: int,
+    config: SceneConfig,
+    references: list[dict[str, Any]],
+) -> Scene:
+    heading = _heading_of(headings, memorise, end_index, config)
+    references.append(
+        {
+            "scene": len(references),
+            "rule": "goal",
+            "ids": [obj.id for obj in landmarks[goal_index].objects],
+            "bypass": Bypass.NONE.value,
+        }
+    )
+    return Scene(
+        t_start_tick=int(ticks[start]),
+        t_end_tick=int(ticks[end_index]),
+        heading_deg=heading,
+        compass_deg=_compass_of(compass, memorise, end_index + 1, heading),
+        landmarks=_with_reference(landmarks, goal_index, Bypass.NONE),
+    )
+
+
+def objects_of(landmarks: Sequence[Landmark]) -> tuple[SceneObject, ...]:
+    """Every object of some landmarks, in order (a convenience for callers and tests)."""
+    return tuple(obj for lm in landmarks for obj in lm.objects)

@@ -47,33 +47,34 @@ def _edge(dir_deg: float, dist: float) -> Edge | None:
     return Edge(float(dir_deg), float(dist))
 
 
-def objects_from_sightings(rows: pd.DataFrame) -> tuple[SceneObject, ...]:
-    """The objects of the sightings rows of ONE tick (columns of ``sightings.parquet``).
+_SIGHTING_FIELDS = (
+    "id",
+    "kind",
+    "left_dir_deg",
+    "left_dist",
+    "center_dir_deg",
+    "center_dist",
+    "right_dir_deg",
+    "right_dist",
+)
 
-    A missing (NaN) edge is replaced by the centre; a missing centre by the midpoint of the
-    edges; an object with no geometry at all keeps three ``None`` edges. Objects are ordered
-    left to right.
 
-    Raises:
-        SceneError: a row's ``kind`` is not landmark, resource or base.
-    """
-    if len(rows) == 0:
-        return ()
-    columns = [
-        rows[name].to_numpy()
-        for name in (
-            "id",
-            "kind",
-            "left_dir_deg",
-            "left_dist",
-            "center_dir_deg",
-            "center_dist",
-            "right_dir_deg",
-            "right_dist",
-        )
-    ]
+def _columns(rows: pd.DataFrame) -> list[np.ndarray]:
+    out = []
+    for name in _SIGHTING_FIELDS:
+        if name in ("id", "kind"):
+            out.append(rows[name].astype(object).to_numpy())
+        else:
+            out.append(rows[name].to_numpy(dtype=float, na_value=np.nan))
+    return out
+
+
+def _objects_from_columns(
+    columns: list[np.ndarray], start: int, end: int
+) -> tuple[SceneObject, ...]:
     out: list[SceneObject] = []
-    for raw_id, raw_kind, ld, lr, cd, cr, rd, rr in zip(*columns, strict=True):
+    for index in range(start, end):
+        raw_id, raw_kind, ld, lr, cd, cr, rd, rr = (column[index] for column in columns)
         kind = _KINDS.get(str(raw_kind))
         if kind is None:
             raise SceneError(
@@ -92,6 +93,21 @@ def objects_from_sightings(rows: pd.DataFrame) -> tuple[SceneObject, ...]:
             left = right = None
         out.append(SceneObject(parse_object_id(raw_id), kind, left, center, right))
     return tuple(sorted(out, key=_object_order))
+
+
+def objects_from_sightings(rows: pd.DataFrame) -> tuple[SceneObject, ...]:
+    """The objects of the sightings rows of ONE tick (columns of ``sightings.parquet``).
+
+    Ids that are decimal strings become integers (``"7"`` -> ``7``). A missing (NaN) edge
+    is replaced by the centre; a missing centre by the midpoint of the edges; an object with
+    no geometry at all keeps three ``None`` edges. Objects are ordered left to right.
+
+    Raises:
+        SceneError: a row's ``kind`` is not landmark, resource or base.
+    """
+    if len(rows) == 0:
+        return ()
+    return _objects_from_columns(_columns(rows), 0, len(rows))
 
 
 def _object_order(obj: SceneObject) -> tuple[int, float, float, str]:
@@ -182,3 +198,20 @@ def landmark_kind(landmark: Landmark) -> ObjectKind:
         if any(obj.kind is kind for obj in landmark.objects):
             return kind
     return ObjectKind.LANDMARK
+
+
+def objects_by_tick(sightings: pd.DataFrame) -> dict[int, tuple[SceneObject, ...]]:
+    """The objects of every tick of a sightings table (one pass over the table)."""
+    if len(sightings) == 0:
+        return {}
+    ticks = sightings["tick"].to_numpy()
+    order = np.argsort(ticks, kind="stable")
+    sorted_ticks = ticks[order]
+    columns = [column[order] for column in _columns(sightings)]
+    bounds = np.flatnonzero(np.diff(sorted_ticks)) + 1
+    starts = np.concatenate(([0], bounds)).tolist()
+    ends = np.concatenate((bounds, [len(sorted_ticks)])).tolist()
+    return {
+        int(sorted_ticks[start]): _objects_from_columns(columns, start, end)
+        for start, end in zip(starts, ends, strict=True)
+    }

@@ -92,6 +92,8 @@ def normalise_table(
             )
         if dtype == "string":
             out[name] = out[name].astype(object).where(out[name].notna(), None).astype("string")
+        elif dtype == "int64" and out[name].isna().any():
+            raise RunFormatError(f"{where}: column {name!r} has missing values.")
         else:
             out[name] = out[name].astype(dtype)
     if ptypes.is_integer_dtype(out["tick"]) and (out["tick"] < 0).any():

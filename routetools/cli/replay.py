@@ -2,8 +2,221 @@
 
 from __future__ import annotations
 
+import time
+from pathlib import Path
+from typing import Annotated, Any
+
 import typer
+
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar, stdout_console
+from routetools.errors import ReplayError
+
+
+def _ticker(bar: Any, task: Any) -> Any:
+    start = time.perf_counter()
+    done = [0]
+
+    def advance(count: int) -> None:
+        done[0] += count
+        elapsed = max(time.perf_counter() - start, 1e-9)
+        bar.update(task, advance=count, rate=f"{done[0] / elapsed:.0f}")
+
+    return advance
 
 
 def register(app: typer.Typer) -> None:
     """Add the `replay` command to the root app."""
+
+    @app.command()
+    def replay(
+        route_path: Annotated[
+            Path, typer.Argument(metavar="ROUTE", help="The route to follow (routetools.route).")
+        ],
+        runs: Annotated[
+            list[Path], typer.Argument(metavar="RUN_DIR...", help="Run directories to replay on.")
+        ],
+        output: Annotated[Path, typer.Option("--output", "-o", help="Output directory.")],
+        reverse: Annotated[
+            bool,
+            typer.Option(
+                "--reverse", help="Reverse the (direct) route first; min_period is then a key."
+            ),
+        ] = False,
+        pass_number: Annotated[
+            int | None,
+            typer.Option("--pass", help="Replay only this pass (leg, 1-based) of each run."),
+        ] = None,
+        from_tick: Annotated[int | None, typer.Option(help="First tick to replay.")] = None,
+        to_tick: Annotated[int | None, typer.Option(help="Last tick to replay.")] = None,
+        config_path: Annotated[
+            Path | None,
+            typer.Option("--config", help="Scene configuration file (.toml or .yaml)."),
+        ] = None,
+        set_items: Annotated[
+            list[str] | None,
+            typer.Option("--set", metavar="KEY=VALUE", help="Override a setting (repeatable)."),
+        ] = None,
+        sweep_items: Annotated[
+            list[str] | None,
+            typer.Option(
+                "--sweep", metavar="KEY=V1,V2,...", help="Sweep a setting (repeatable)."
+            ),
+        ] = None,
+        jobs: Annotated[
+            int | None, typer.Option("--jobs", "-j", help="Worker processes (default: all cores).")
+        ] = None,
+        explain: Annotated[
+            bool, typer.Option("--explain", help="Record every relation checked in reasons.")
+        ] = False,
+        quiet: bool = QUIET_OPTION,
+        force: bool = FORCE_OPTION,
+    ) -> None:
+        """Follow a route over runs' logged observations; with --sweep, tune settings.
+
+        One run and no --sweep: OUT_DIR gets timeline.parquet, outcome.json and route.json,
+        and a summary is printed. Several runs or --sweep: OUT_DIR/sweep.csv has one row per
+        combination of settings and run.
+        """
+        from routetools.io.files import check_output
+        from routetools.io.routefile import load_route
+        from routetools.io.rundir import read_run
+        from routetools.replay import (
+            FrameWindow,
+            ReplayConfig,
+            parse_assignments,
+            parse_sweeps,
+            prepare_route,
+            replay_config_to_dict,
+            replay_document,
+            replay_route,
+            run_sweep,
+            select_frames,
+            split_overrides,
+            sweep_csv,
+            write_replay_dir,
+            write_sweep_dir,
+        )
+        from routetools.replay.sweep import check_min_period_use
+        from routetools.scene import config_to_dict, load_scene_config
+
+        if jobs is not None and jobs < 1:
+            raise ReplayError(f"--jobs must be at least 1, got {jobs}.")
+        check_output(output, force)
+        for run in runs:
+            if output.resolve() == run.resolve():
+                raise ReplayError(f"the output {output} is an input run; give another directory.")
+        route = load_route(route_path)
+        settings = parse_assignments(set_items or [], "--set")
+        sweeps = parse_sweeps(sweep_items or [])
+        clash = sorted(set(settings) & set(sweeps))
+        if clash:
+            raise ReplayError(
+                f"{clash[0]!r} is given with both --set and --sweep; use only one of them."
+            )
+        check_min_period_use([*settings, *sweeps], reverse)
+        scene_config, config = split_overrides(
+            load_scene_config(config_path), ReplayConfig(), settings, source="--set"
+        )
+        window = FrameWindow(pass_number, from_tick, to_tick)
+        console = stdout_console()
+
+        if len(runs) == 1 and not sweeps:
+            followed = prepare_route(route, reverse, config)
+            run = select_frames(read_run(runs[0]), pass_number, from_tick, to_tick)
+            with progress_bar(quiet, unit="ticks") as bar:
+                task = bar.add_task("replaying", total=len(run.frames), rate="-")
+                result = replay_route(
+                    followed, run, scene_config, config, explain, progress=_ticker(bar, task)
+                )
+            document = replay_document(
+                result,
+                followed,
+                str(route_path),
+                str(runs[0]),
+                {
+                    "reverse": reverse,
+                    "pass": pass_number,
+                    "from_tick": from_tick,
+                    "to_tick": to_tick,
+                    "set": settings,
+                    "replay": replay_config_to_dict(config),
+                    "scene": config_to_dict(scene_config),
+                },
+            )
+            write_replay_dir(output, result, followed, document, force=force)
+            _print_summary(console, followed, result, output)
+            return
+
+        total = len(runs) * max(1, _product(sweeps))
+        with progress_bar(quiet, unit="replays") as bar:
+            task = bar.add_task("sweeping", total=total, rate="-")
+            rows = run_sweep(
+                route,
+                [str(r) for r in runs],
+                scene_config,
+                config,
+                sweeps,
+                reverse=reverse,
+                window=window,
+                jobs=jobs,
+                progress=_ticker(bar, task),
+            )
+        meta = {
+            "route": str(route_path),
+            "runs": [str(r) for r in runs],
+            "reverse": reverse,
+            "pass": pass_number,
+            "from_tick": from_tick,
+            "to_tick": to_tick,
+            "set": settings,
+            "sweep": {k: list(v) for k, v in sweeps.items()},
+            "rows": len(rows),
+        }
+        write_sweep_dir(output, sweep_csv(list(sweeps), rows), meta, force=force)
+        reached = sum(r.reached_goal for r in rows)
+        console.print(
+            f"wrote {output}/sweep.csv: {len(rows)} rows "
+            f"({max(1, _product(sweeps))} combinations x {len(runs)} runs); "
+            f"goal reached in {reached}."
+        )
+
+
+def _product(sweeps: dict[str, tuple[str, ...]]) -> int:
+    count = 1
+    for values in sweeps.values():
+        count *= len(values)
+    return count if sweeps else 0
+
+
+def _print_summary(console: Any, route: Any, result: Any, output: Path) -> None:
+    from rich.table import Table
+
+    from routetools.scene import landmark_label
+
+    recognised = {r.scene: r.tick for r in result.recognised}
+    table = Table(title=f"replay of a {route.kind.value} route to the {route.goal.value}")
+    table.add_column("scene", justify="right")
+    table.add_column("reference")
+    table.add_column("period", justify="right")
+    table.add_column("recognised at tick", justify="right")
+    for index, scene in enumerate(route.scenes):
+        mark = str(recognised[index]) if index in recognised else "-"
+        if result.lost is not None and result.lost.scene == index:
+            mark += f"  lost at {result.lost.tick}"
+        table.add_row(str(index), landmark_label(scene.reference), str(scene.period_ticks), mark)
+    console.print(table)
+    if result.reached_goal:
+        console.print(
+            f"goal reached at tick {result.goal_tick} ({result.goal_how}); "
+            f"{result.scenes_recognised} of {result.scene_count} scenes recognised."
+        )
+    elif result.lost is not None:
+        console.print(
+            f"lost at scene {result.lost.scene}, tick {result.lost.tick}: {result.lost.why}"
+        )
+    else:
+        console.print(
+            f"the run ended before the goal; {result.scenes_recognised} of "
+            f"{result.scene_count} scenes recognised."
+        )
+    console.print(f"wrote {output} (timeline.parquet, outcome.json, route.json)")

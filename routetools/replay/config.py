@@ -1,0 +1,208 @@
+"""Settings of a replay and their ``--set`` / ``--sweep`` handling.
+
+A replay is configured by two frozen objects: the scene module's
+:class:`~routetools.scene.SceneConfig` (scales, compass tolerance, matcher threshold and
+weights) and :class:`ReplayConfig` (how a route is followed over time). ``--set`` and
+``--sweep`` accept the keys of both; :func:`split_overrides` sends each key to its owner.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from routetools.errors import ReplayError, ValidationError
+from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS
+from routetools.scene import SceneConfig, config_with_overrides
+from routetools.scene.config import field_names as scene_field_names
+
+
+@dataclass(frozen=True, slots=True)
+class ReplayConfig:
+    """How a route is followed over logged observations (documented defaults).
+
+    Attributes:
+        lost_after_ticks: slack, in ticks, after the last tick on which the active or the
+            next scene matched (or after the start) before the route counts as lost.
+        period_factor: the allowance grows by this times the active scene's period
+            (``t_end - t_start``): after recognising a scene the animat may travel its whole
+            segment before the next scene comes into view. The route is lost when neither
+            the active nor the next scene matched for more than
+            ``lost_after_ticks + period_factor * period`` ticks.
+        passed_dist_cells: the active scene's reference landmark counts as *passed* when it
+            was seen at most this far away (centre distance) and is then out of sight for
+            ``passed_gap_ticks``; the next scene becomes active. 0 disables the rule.
+        passed_gap_ticks: see ``passed_dist_cells``.
+        goal_dist_cells: the goal counts as reached when the last scene is active and an
+            object of the goal's kind (resource or base) is seen at most this far away.
+        goal_events: also accept the run's ``reached_resource`` / ``reached_base`` event
+            (simulated runs log them; the base has no geometry of its own) while the last
+            scene is active.
+        min_period_ticks: with ``--reverse``, the reversal's minimum period (key alias
+            ``min_period``); scenes whose assigned period is shorter are skipped.
+    """
+
+    lost_after_ticks: int = 60
+    period_factor: float = 1.5
+    passed_dist_cells: float = 4.0
+    passed_gap_ticks: int = 5
+    goal_dist_cells: float = 4.0
+    goal_events: bool = True
+    min_period_ticks: int = DEFAULT_MIN_PERIOD_TICKS
+
+    def __post_init__(self) -> None:
+        problems = replay_config_problems(self)
+        if problems:
+            raise ValidationError("the replay configuration", problems)
+
+
+_INT_FIELDS = ("lost_after_ticks", "passed_gap_ticks", "min_period_ticks")
+_BOOL_FIELDS = ("goal_events",)
+KEY_ALIASES: dict[str, str] = {"min_period": "min_period_ticks"}
+"""Short keys accepted by ``--set``/``--sweep`` for :class:`ReplayConfig` fields."""
+
+
+def replay_field_names() -> tuple[str, ...]:
+    """Names of every setting of :class:`ReplayConfig`, in order."""
+    return tuple(f.name for f in dataclasses.fields(ReplayConfig))
+
+
+def replay_config_problems(config: ReplayConfig) -> list[str]:
+    """Every problem of a replay configuration, each as ``key: message``."""
+    problems = []
+    for name in replay_field_names():
+        value = getattr(config, name)
+        if name in _BOOL_FIELDS:
+            if not isinstance(value, bool):
+                problems.append(f"{name}: expected true or false, got {value!r}")
+        elif name in _INT_FIELDS:
+            if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+                problems.append(f"{name}: expected an integer >= 0, got {value!r}")
+        elif (
+            not isinstance(value, int | float)
+            or isinstance(value, bool)
+            or not math.isfinite(value)
+            or value < 0
+        ):
+            problems.append(f"{name}: expected a number >= 0, got {value!r}")
+    return problems
+
+
+def replay_config_to_dict(config: ReplayConfig) -> dict[str, Any]:
+    """Every replay setting as a plain dict (recorded in ``outcome.json``)."""
+    return {name: getattr(config, name) for name in replay_field_names()}
+
+
+def _coerce(name: str, value: Any, source: str) -> Any:
+    if name in _BOOL_FIELDS:
+        if isinstance(value, bool):
+            return value
+        text = str(value).strip().lower()
+        if text in {"true", "1", "yes", "on"}:
+            return True
+        if text in {"false", "0", "no", "off"}:
+            return False
+        raise ValidationError(source, [f"{name}: expected true or false, got {value!r}"])
+    if isinstance(value, bool):
+        raise ValidationError(source, [f"{name}: expected a number, got {value!r}"])
+    if name in _INT_FIELDS:
+        if isinstance(value, int):
+            return value
+        if isinstance(value, float) and value.is_integer():
+            return int(value)
+        try:
+            return int(str(value).strip())
+        except ValueError:
+            raise ValidationError(source, [f"{name}: expected an integer, got {value!r}"]) from None
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise ValidationError(source, [f"{name}: expected a number, got {value!r}"]) from None
+
+
+def canonical_key(key: str) -> str:
+    """The setting a key names (aliases resolved); unknown keys are returned unchanged."""
+    return KEY_ALIASES.get(key, key)
+
+
+def all_keys() -> tuple[str, ...]:
+    """Every key ``--set``/``--sweep`` accept: replay settings, aliases, scene settings."""
+    return (*replay_field_names(), *KEY_ALIASES, *scene_field_names())
+
+
+def split_overrides(
+    scene: SceneConfig,
+    replay: ReplayConfig,
+    overrides: Mapping[str, Any],
+    source: str = "--set",
+) -> tuple[SceneConfig, ReplayConfig]:
+    """Apply ``KEY=VALUE`` overrides to whichever configuration owns each key.
+
+    Raises:
+        ValidationError: an unknown key (the message lists every valid key) or a bad value.
+    """
+    replay_names = replay_field_names()
+    scene_names = scene_field_names()
+    unknown = [
+        k for k in overrides if canonical_key(k) not in replay_names and k not in scene_names
+    ]
+    if unknown:
+        raise ValidationError(
+            source,
+            [f"{k}: unknown setting (valid: {', '.join(all_keys())})" for k in unknown],
+        )
+    replay_changes = {
+        canonical_key(k): _coerce(canonical_key(k), v, source)
+        for k, v in overrides.items()
+        if canonical_key(k) in replay_names
+    }
+    scene_changes = {k: v for k, v in overrides.items() if k in scene_names}
+    try:
+        new_replay = dataclasses.replace(replay, **replay_changes)
+    except ValidationError as err:
+        raise ValidationError(source, err.problems) from None
+    new_scene = config_with_overrides(scene, scene_changes, source) if scene_changes else scene
+    return new_scene, new_replay
+
+
+def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
+    """``KEY=VALUE`` strings of ``--set`` into a dict (later ones win)."""
+    out: dict[str, str] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip() or not value.strip():
+            raise ReplayError(
+                f"{option} {item!r} is not KEY=VALUE; write e.g. {option} delta_cells=6."
+            )
+        out[key.strip()] = value.strip()
+    return out
+
+
+def parse_sweeps(items: Sequence[str]) -> dict[str, tuple[str, ...]]:
+    """``KEY=V1,V2,...`` strings of ``--sweep`` into ``{key: values}`` in the given order."""
+    out: dict[str, tuple[str, ...]] = {}
+    for item in items:
+        key, sep, raw = item.partition("=")
+        values = tuple(v.strip() for v in raw.split(",") if v.strip())
+        if not sep or not key.strip() or not values:
+            raise ReplayError(
+                f"--sweep {item!r} is not KEY=V1,V2,...; write e.g. --sweep delta_cells=4,6,8."
+            )
+        key = key.strip()
+        if key in out:
+            raise ReplayError(f"--sweep names {key!r} twice; give all its values in one option.")
+        out[key] = values
+    return out
+
+
+def combinations(sweeps: Mapping[str, Sequence[str]]) -> list[dict[str, str]]:
+    """Every combination of swept values, the last key varying fastest (deterministic)."""
+    keys = list(sweeps)
+    return [
+        dict(zip(keys, values, strict=True))
+        for values in itertools.product(*(sweeps[k] for k in keys))
+    ]

@@ -1,0 +1,440 @@
+"""Following a route over a run's logged observations, tick by tick (pure).
+
+At every tick the scene module's matcher (:func:`routetools.scene.match_scene`, the code the
+simulator's forager uses) compares the *active* route scene ``k`` and the next scene
+``k + 1`` with the landmarks seen at that tick (:func:`routetools.scene.group_landmarks`).
+The verdict of a tick is one of :class:`Verdict`:
+
+- ``advanced``: the next scene matched (and scored at least as well as the active one, or
+  the active one did not match): it becomes active and is recognised;
+- ``matched``: the active scene matched (the first time, it is recognised);
+- ``passed``: the active scene was recognised and its reference landmark, seen at most
+  ``passed_dist_cells`` away, has been out of sight for ``passed_gap_ticks``: the animat has
+  gone round it, the next scene becomes active (not yet recognised);
+- ``searching``: neither matched, and the allowance has not run out;
+- ``lost``: neither the active nor the next scene matched (nor was a reference passed) for
+  more than ``lost_after_ticks + period_factor * period`` ticks, where ``period`` is that of
+  the last recognised scene (the segment being travelled; 0 before any); the replay ends;
+- ``reached_goal``: the last scene is active and the goal is reached: an object of the
+  goal's kind seen at most ``goal_dist_cells`` away, or (``goal_events``) the run's
+  ``reached_resource`` / ``reached_base`` event; the replay ends.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from routetools.errors import ReplayError
+from routetools.model import Goal, Route, Run, SceneObject
+from routetools.replay.config import ReplayConfig
+from routetools.scene import SceneConfig, group_landmarks, match_scene, objects_from_sightings
+from routetools.scene.observe import id_key
+
+
+class Verdict(enum.StrEnum):
+    """What a tick of the replay concluded."""
+
+    MATCHED = "matched"
+    ADVANCED = "advanced"
+    PASSED = "passed"
+    SEARCHING = "searching"
+    LOST = "lost"
+    REACHED_GOAL = "reached_goal"
+
+
+class Ending(enum.StrEnum):
+    """How a replay ended."""
+
+    REACHED_GOAL = "reached_goal"
+    LOST = "lost"
+    RUN_ENDED = "run_ended"
+
+
+PROGRESS_EVERY = 500
+
+GOAL_EVENTS = {Goal.RESOURCE: "reached_resource", Goal.BASE: "reached_base"}
+
+TIMELINE_COLUMNS: dict[str, str] = {
+    "tick": "int64",
+    "scene": "int64",
+    "score": "float64",
+    "next_score": "float64",
+    "verdict": "string",
+    "reasons": "string",
+}
+"""Columns of ``timeline.parquet``: ``scene`` is the active scene's index (0-based, into the
+route's ``scenes``) after the tick's verdict, ``score`` its match score, ``next_score`` the
+score of the scene after it (NaN when there is none or it was not compared)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Observations:
+    """A run's observations prepared once for any number of replays.
+
+    Attributes:
+        ticks: frame ticks, increasing.
+        compass_deg: the compass reading of each frame (NaN when unknown).
+        objects: the objects seen at each frame, left to right.
+        goal_event_ticks: ticks of ``reached_resource`` / ``reached_base`` events by type.
+        source: what the observations came from (the run directory), for messages.
+    """
+
+    ticks: tuple[int, ...]
+    compass_deg: tuple[float, ...]
+    objects: tuple[tuple[SceneObject, ...], ...]
+    goal_event_ticks: dict[str, tuple[int, ...]]
+    source: str = "the run"
+
+
+@dataclass(frozen=True, slots=True)
+class TickRecord:
+    """One row of the timeline."""
+
+    tick: int
+    scene: int
+    score: float
+    next_score: float
+    verdict: Verdict
+    reasons: str
+
+
+@dataclass(frozen=True, slots=True)
+class Recognition:
+    """A route scene recognised at a tick."""
+
+    scene: int
+    tick: int
+
+
+@dataclass(frozen=True, slots=True)
+class Loss:
+    """Where and why the route was lost."""
+
+    scene: int
+    tick: int
+    why: str
+
+
+@dataclass(frozen=True, slots=True)
+class ReplayResult:
+    """The outcome of one replay."""
+
+    scene_count: int
+    timeline: tuple[TickRecord, ...]
+    recognised: tuple[Recognition, ...]
+    ending: Ending
+    goal_tick: int | None
+    goal_how: str | None
+    lost: Loss | None
+
+    @property
+    def reached_goal(self) -> bool:
+        """Whether the route's goal was reached."""
+        return self.ending is Ending.REACHED_GOAL
+
+    @property
+    def scenes_recognised(self) -> int:
+        """How many route scenes were recognised."""
+        return len(self.recognised)
+
+    def timeline_frame(self) -> pd.DataFrame:
+        """The timeline as a table with :data:`TIMELINE_COLUMNS`."""
+        rows = self.timeline
+        return pd.DataFrame(
+            {
+                "tick": pd.Series([r.tick for r in rows], dtype="int64"),
+                "scene": pd.Series([r.scene for r in rows], dtype="int64"),
+                "score": pd.Series([r.score for r in rows], dtype="float64"),
+                "next_score": pd.Series([r.next_score for r in rows], dtype="float64"),
+                "verdict": pd.Series([r.verdict.value for r in rows], dtype="string"),
+                "reasons": pd.Series([r.reasons for r in rows], dtype="string"),
+            }
+        )
+
+
+def prepare_observations(run: Run) -> Observations:
+    """Split a run's sightings by frame once (the objects do not depend on any setting)."""
+    frames = run.frames
+    if len(frames) == 0:
+        raise ReplayError(f"{run.path or 'the run'} has no frames; there is nothing to replay.")
+    ticks = frames["tick"].to_numpy()
+    compass = frames["compass_deg"].to_numpy(dtype=float)
+    sightings = run.sightings
+    s_ticks = sightings["tick"].to_numpy()
+    lo = np.searchsorted(s_ticks, ticks, side="left")
+    hi = np.searchsorted(s_ticks, ticks, side="right")
+    objects = []
+    for start, stop in zip(lo.tolist(), hi.tolist(), strict=True):
+        objects.append(objects_from_sightings(sightings.iloc[start:stop]) if stop > start else ())
+    events: dict[str, list[int]] = {}
+    for event in run.events:
+        if event.get("type") in GOAL_EVENTS.values():
+            events.setdefault(str(event["type"]), []).append(int(event["tick"]))
+    return Observations(
+        ticks=tuple(int(t) for t in ticks),
+        compass_deg=tuple(float(c) for c in compass),
+        objects=tuple(objects),
+        goal_event_ticks={k: tuple(sorted(v)) for k, v in events.items()},
+        source=str(run.path) if run.path is not None else "the run",
+    )
+
+
+def select_frames(
+    run: Run,
+    pass_number: int | None = None,
+    from_tick: int | None = None,
+    to_tick: int | None = None,
+) -> Run:
+    """The part of a run to replay: one pass (leg) and/or a tick range (inclusive).
+
+    Raises:
+        ReplayError: the run has no ``pass`` column but a pass was asked for, or nothing
+            is left.
+    """
+    frames = run.frames
+    keep = np.ones(len(frames), dtype=bool)
+    if pass_number is not None:
+        if "pass" not in frames.columns:
+            raise ReplayError(
+                f"{run.path or 'the run'} has no 'pass' column, so --pass {pass_number} "
+                "cannot select a leg; use --from-tick/--to-tick instead."
+            )
+        keep &= frames["pass"].to_numpy() == pass_number
+    if from_tick is not None:
+        keep &= frames["tick"].to_numpy() >= from_tick
+    if to_tick is not None:
+        keep &= frames["tick"].to_numpy() <= to_tick
+    if not keep.any():
+        raise ReplayError(
+            f"no frames of {run.path or 'the run'} are left after selecting "
+            f"pass={pass_number}, from_tick={from_tick}, to_tick={to_tick}; check the range."
+        )
+    if keep.all():
+        return run
+    chosen = frames.loc[keep].reset_index(drop=True)
+    tick_set = set(chosen["tick"].tolist())
+    first, last = int(chosen["tick"].iloc[0]), int(chosen["tick"].iloc[-1])
+    sightings = run.sightings[run.sightings["tick"].isin(tick_set)].reset_index(drop=True)
+    events = tuple(e for e in run.events if first <= int(e["tick"]) <= last)
+    return Run(meta=run.meta, frames=chosen, sightings=sightings, events=events, path=run.path)
+
+
+def _verdict_text(prefix: str, reasons: Sequence[str]) -> str:
+    return f"{prefix}: " + "; ".join(reasons)
+
+
+def _nan_to_none(value: float) -> float | None:
+    return None if math.isnan(value) else value
+
+
+def replay_observations(
+    route: Route,
+    observations: Observations,
+    scene_config: SceneConfig,
+    config: ReplayConfig,
+    explain: bool = False,
+    progress: Callable[[int], None] | None = None,
+) -> ReplayResult:
+    """Follow ``route`` over prepared observations (see the module docstring).
+
+    Args:
+        route: a direct or reverse route with at least one scene.
+        observations: from :func:`prepare_observations`.
+        scene_config: scales and matcher settings.
+        config: how the route is followed.
+        explain: put every relation the matcher checked into ``reasons`` (slower), not
+            only its verdict sentences.
+        progress: called with the number of ticks done since the last call (every
+            ``PROGRESS_EVERY`` ticks and at the end).
+    """
+    scenes = route.scenes
+    count = len(scenes)
+    if count == 0:
+        raise ReplayError("the route has no scenes; there is nothing to replay.")
+    reference_ids = [
+        {id_key(obj.id) for obj in scene.reference.objects} for scene in scenes
+    ]
+    goal_kind = route.goal.value
+    goal_event = GOAL_EVENTS[route.goal]
+    event_ticks = observations.goal_event_ticks.get(goal_event, ()) if config.goal_events else ()
+
+    k = 0
+    recognised: dict[int, int] = {}
+    last_recognised: int | None = None
+    progress_tick = observations.ticks[0]
+    ref_close_tick: int | None = None
+    ref_last_seen: int | None = None
+    previous_tick: int | None = None
+    timeline: list[TickRecord] = []
+    ending = Ending.RUN_ENDED
+    lost: Loss | None = None
+    goal_tick: int | None = None
+    goal_how: str | None = None
+
+    for tick, compass, objects in zip(
+        observations.ticks, observations.compass_deg, observations.objects, strict=True
+    ):
+        landmarks = group_landmarks(objects, scene_config) if objects else ()
+        compass_now = _nan_to_none(compass)
+        current = match_scene(scenes[k], landmarks, compass_now, scene_config, explain=explain)
+        following = (
+            match_scene(scenes[k + 1], landmarks, compass_now, scene_config, explain=explain)
+            if k + 1 < count
+            else None
+        )
+        reasons = [_verdict_text(f"scene {k}", current.reasons)]
+        if following is not None:
+            reasons.append(_verdict_text(f"scene {k + 1}", following.reasons))
+
+        # Where is the active scene's reference landmark?
+        seen_now = [
+            obj
+            for obj in objects
+            if id_key(obj.id) in reference_ids[k] and obj.center is not None
+        ]
+        if seen_now:
+            ref_last_seen = tick
+            nearest = min(obj.center.dist_cells for obj in seen_now)  # type: ignore[union-attr]
+            if nearest <= config.passed_dist_cells:
+                ref_close_tick = tick
+
+        score, next_score = current.score, following.score if following else math.nan
+        if following is not None and following.matched and (
+            not current.matched or following.score >= current.score
+        ):
+            k += 1
+            verdict = Verdict.ADVANCED
+            score, next_score = following.score, math.nan
+            recognised.setdefault(k, tick)
+            last_recognised = k
+            progress_tick = tick
+            ref_close_tick = ref_last_seen = None
+        elif current.matched:
+            verdict = Verdict.MATCHED
+            recognised.setdefault(k, tick)
+            last_recognised = k
+            progress_tick = tick
+        elif (
+            k + 1 < count
+            and k in recognised
+            and config.passed_dist_cells > 0
+            and ref_close_tick is not None
+            and not seen_now
+            and ref_last_seen is not None
+            and tick - ref_last_seen >= config.passed_gap_ticks
+        ):
+            reasons.append(
+                f"reference landmark of scene {k} passed: seen within "
+                f"{config.passed_dist_cells:g} cells at tick {ref_close_tick}, out of sight "
+                f"since tick {ref_last_seen}"
+            )
+            k += 1
+            verdict = Verdict.PASSED
+            score, next_score = math.nan, math.nan
+            progress_tick = tick
+            ref_close_tick = ref_last_seen = None
+        else:
+            period = scenes[last_recognised].period_ticks if last_recognised is not None else 0
+            allowance = config.lost_after_ticks + config.period_factor * period
+            gap = tick - progress_tick
+            if gap > allowance:
+                verdict = Verdict.LOST
+                never = "" if k in recognised else f"; scene {k} was never recognised"
+                nxt = f" nor scene {k + 1}" if k + 1 < count else ""
+                why = (
+                    f"neither scene {k}{nxt} matched for {gap} ticks (allowed "
+                    f"{allowance:g}){never}; last verdict: {current.reasons[-1]}"
+                )
+                lost = Loss(scene=k, tick=tick, why=why)
+                reasons.append(why)
+            else:
+                verdict = Verdict.SEARCHING
+
+        if verdict is not Verdict.LOST and k == count - 1:
+            close = [
+                obj
+                for obj in objects
+                if obj.kind.value == goal_kind
+                and obj.center is not None
+                and obj.center.dist_cells <= config.goal_dist_cells
+            ]
+            lower = -math.inf if previous_tick is None else previous_tick
+            event_hit = any(lower < t <= tick for t in event_ticks)
+            if close or event_hit:
+                goal_tick = tick
+                if close:
+                    nearest_goal = min(obj.center.dist_cells for obj in close)  # type: ignore[union-attr]
+                    goal_how = "sighting"
+                    reasons.append(
+                        f"goal ({goal_kind}) seen {nearest_goal:.1f} cells away "
+                        f"(<= {config.goal_dist_cells:g})"
+                    )
+                else:
+                    goal_how = "event"
+                    reasons.append(f"goal ({goal_kind}) reached: the run logged {goal_event}")
+                verdict = Verdict.REACHED_GOAL
+                ending = Ending.REACHED_GOAL
+
+        timeline.append(
+            TickRecord(tick, k, score, next_score, verdict, " | ".join(reasons))
+        )
+        previous_tick = tick
+        if progress is not None and len(timeline) % PROGRESS_EVERY == 0:
+            progress(PROGRESS_EVERY)
+        if verdict is Verdict.LOST:
+            ending = Ending.LOST
+            break
+        if verdict is Verdict.REACHED_GOAL:
+            break
+
+    if progress is not None:
+        progress(len(timeline) % PROGRESS_EVERY)
+    return ReplayResult(
+        scene_count=count,
+        timeline=tuple(timeline),
+        recognised=tuple(Recognition(s, t) for s, t in sorted(recognised.items())),
+        ending=ending,
+        goal_tick=goal_tick,
+        goal_how=goal_how,
+        lost=lost,
+    )
+
+
+def replay_route(
+    route: Route,
+    run: Run,
+    scene_config: SceneConfig,
+    config: ReplayConfig,
+    explain: bool = False,
+    progress: Callable[[int], None] | None = None,
+) -> ReplayResult:
+    """Follow ``route`` over the whole of ``run``; select a leg first with :func:`select_frames`."""
+    observations = prepare_observations(run)
+    return replay_observations(route, observations, scene_config, config, explain, progress)
+
+
+def outcome_document(result: ReplayResult) -> dict[str, Any]:
+    """The result part of ``outcome.json`` (the caller adds route, run and settings)."""
+    ticks = [r.tick for r in result.timeline]
+    return {
+        "reached_goal": result.reached_goal,
+        "ending": result.ending.value,
+        "goal_tick": result.goal_tick,
+        "goal_how": result.goal_how,
+        "scenes": result.scene_count,
+        "scenes_recognised": result.scenes_recognised,
+        "recognised": [{"scene": r.scene, "tick": r.tick} for r in result.recognised],
+        "lost": None
+        if result.lost is None
+        else {"scene": result.lost.scene, "tick": result.lost.tick, "why": result.lost.why},
+        "ticks_replayed": len(ticks),
+        "first_tick": ticks[0] if ticks else None,
+        "last_tick": ticks[-1] if ticks else None,
+    }

@@ -1,0 +1,216 @@
+"""Replaying one route with many settings over many runs, on a process pool.
+
+Rows come out in a fixed order: combinations in the order of
+:func:`routetools.replay.config.combinations` (the last swept key varying fastest), and
+within a combination the runs in the order given; the number of worker processes does not
+change the result.
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import io
+import os
+from collections.abc import Callable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+from routetools.errors import ReplayError, RouteToolsError
+from routetools.io.rundir import read_run
+from routetools.model import Route, RouteKind
+from routetools.replay.config import (
+    ReplayConfig,
+    canonical_key,
+    combinations,
+    split_overrides,
+)
+from routetools.replay.core import (
+    Observations,
+    prepare_observations,
+    replay_observations,
+    select_frames,
+)
+from routetools.reverse import reverse_route
+from routetools.scene import SceneConfig
+
+
+@dataclass(frozen=True, slots=True)
+class FrameWindow:
+    """Which frames of each run are replayed (``None`` = no limit)."""
+
+    pass_number: int | None = None
+    from_tick: int | None = None
+    to_tick: int | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class SweepRow:
+    """One row of ``sweep.csv``: one combination of settings on one run."""
+
+    values: tuple[str, ...]
+    run: str
+    scenes: int
+    recognised: int
+    reached_goal: bool
+    ending: str
+    lost_scene: int | None
+    lost_tick: int | None
+    goal_tick: int | None
+
+
+SWEEP_RESULT_COLUMNS = (
+    "run",
+    "scenes",
+    "recognised",
+    "reached_goal",
+    "ending",
+    "lost_scene",
+    "lost_tick",
+    "goal_tick",
+)
+"""Columns of ``sweep.csv`` after the swept keys."""
+
+
+@dataclass(frozen=True, slots=True)
+class _Task:
+    route: Route
+    run: str
+    window: FrameWindow
+    scene_config: SceneConfig
+    config: ReplayConfig
+    values: tuple[str, ...]
+
+
+def prepare_route(route: Route, reverse: bool, config: ReplayConfig) -> Route:
+    """The route to follow: ``route`` itself, or its reverse route when ``reverse`` is set."""
+    if not reverse:
+        return route
+    if route.kind is not RouteKind.DIRECT:
+        raise ReplayError(
+            "--reverse needs a direct route, but this route is already a reverse route; "
+            "drop --reverse to replay it as it is."
+        )
+    return reverse_route(route, min_period_ticks=config.min_period_ticks)
+
+
+def check_min_period_use(keys: Sequence[str], reverse: bool) -> None:
+    """``min_period`` only means something when the route is reversed here."""
+    if not reverse and any(canonical_key(k) == "min_period_ticks" for k in keys):
+        raise ReplayError(
+            "min_period applies only with --reverse (when the direct route is reversed "
+            "before the replay); add --reverse or drop the min_period setting."
+        )
+
+
+@functools.lru_cache(maxsize=4)
+def _observations(run: str, window: FrameWindow) -> Observations:
+    loaded = read_run(Path(run))
+    chosen = select_frames(loaded, window.pass_number, window.from_tick, window.to_tick)
+    return prepare_observations(chosen)
+
+
+def _run_task(task: _Task) -> SweepRow:
+    try:
+        observations = _observations(task.run, task.window)
+        result = replay_observations(task.route, observations, task.scene_config, task.config)
+    except RouteToolsError as err:
+        # Re-raised as a plain ReplayError so it crosses the process boundary intact.
+        raise ReplayError(str(err)) from None
+    return SweepRow(
+        values=task.values,
+        run=task.run,
+        scenes=result.scene_count,
+        recognised=result.scenes_recognised,
+        reached_goal=result.reached_goal,
+        ending=result.ending.value,
+        lost_scene=None if result.lost is None else result.lost.scene,
+        lost_tick=None if result.lost is None else result.lost.tick,
+        goal_tick=result.goal_tick,
+    )
+
+
+def run_sweep(
+    route: Route,
+    runs: Sequence[str],
+    scene_config: SceneConfig,
+    config: ReplayConfig,
+    sweeps: Mapping[str, Sequence[str]],
+    reverse: bool = False,
+    window: FrameWindow = FrameWindow(),
+    jobs: int | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> list[SweepRow]:
+    """Replay ``route`` for every combination of ``sweeps`` on every run.
+
+    Args:
+        route: the route (a direct route when ``reverse``; it is reversed per combination,
+            so ``min_period`` can be swept).
+        runs: run directories, as given (the ``run`` column repeats them).
+        scene_config, config: the base settings (``--set`` already applied).
+        sweeps: key -> values (strings, as on the command line); empty = one combination.
+        reverse: reverse the direct route before replaying.
+        window: which frames of each run to replay.
+        jobs: worker processes (default: all cores); 1 runs in this process.
+        progress: called with 1 after each finished row.
+
+    Raises:
+        ReplayError / ValidationError: a bad key or value (checked before any work starts),
+            or an unreadable run.
+    """
+    check_min_period_use(list(sweeps), reverse)
+    for run in runs:  # fail early, in this process, with the reader's message
+        read_run(Path(run))
+    tasks = []
+    for combo in combinations(sweeps) if sweeps else [{}]:
+        scene_c, replay_c = split_overrides(scene_config, config, combo, source="--sweep")
+        followed = prepare_route(route, reverse, replay_c)
+        values = tuple(combo[k] for k in sweeps)
+        for run in runs:
+            tasks.append(_Task(followed, str(run), window, scene_c, replay_c, values))
+    workers = min(jobs or os.cpu_count() or 1, len(tasks)) if tasks else 1
+    rows: list[SweepRow] = []
+    if workers <= 1:
+        for task in tasks:
+            rows.append(_run_task(task))
+            if progress:
+                progress(1)
+        return rows
+    chunk = max(1, len(tasks) // (workers * 4))
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        for row in pool.map(_run_task, tasks, chunksize=chunk):
+            rows.append(row)
+            if progress:
+                progress(1)
+    return rows
+
+
+def _cell(value: object) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    return str(value)
+
+
+def sweep_csv(keys: Sequence[str], rows: Sequence[SweepRow]) -> str:
+    """``sweep.csv``: the swept keys, then :data:`SWEEP_RESULT_COLUMNS`; empty cell = none."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow([*keys, *SWEEP_RESULT_COLUMNS])
+    for row in rows:
+        writer.writerow(
+            [
+                *row.values,
+                row.run,
+                row.scenes,
+                row.recognised,
+                _cell(row.reached_goal),
+                row.ending,
+                _cell(row.lost_scene),
+                _cell(row.lost_tick),
+                _cell(row.goal_tick),
+            ]
+        )
+    return out.getvalue()

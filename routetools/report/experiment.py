@@ -1,0 +1,84 @@
+"""Figures of an experiment (``sim experiment`` output): success by world."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from typing import Any
+
+from routetools.model.outcome import Category, RunResult
+from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style
+
+CATEGORY_COLOURS: dict[Category, str] = {
+    Category.FULL: OKABE_ITO["green"],
+    Category.FULL_LATE: OKABE_ITO["sky"],
+    Category.REPEAT_FAILED_RETURNED: OKABE_ITO["orange"],
+    Category.REPEAT_LOST: OKABE_ITO["vermillion"],
+    Category.NEVER_FOUND: GREY,
+    Category.NOT_RETURNED: OKABE_ITO["purple"],
+    Category.REPEAT_FOUND_NOT_RETURNED: OKABE_ITO["yellow"],
+    Category.FOUND_ONCE: OKABE_ITO["blue"],
+    Category.LOST_SEARCHING: OKABE_ITO["black"],
+}
+"""One fixed colour per outcome category, used by every report figure."""
+
+
+def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
+    """Sort key that orders ``w2`` before ``w10``."""
+    parts = re.split(r"(\d+)", name)
+    return tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts if p)
+
+
+def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
+    """Stacked bars: per world, how many runs ended in each outcome category.
+
+    Worlds are ordered by name (numeric suffixes numerically); the label above each bar is
+    the number of full successes (``full`` or ``full_late``) over the runs of that world.
+    Returns the figure.
+    """
+    with figure_style():
+        worlds = sorted({r.world for r in results}, key=natural_key)
+        fig, ax = figure_of(ax, max(4.0, 0.45 * len(worlds) + 2.5), 3.2)
+        present = [c for c in Category if any(r.category is c for r in results)]
+        bottoms = [0] * len(worlds)
+        positions = list(range(len(worlds)))
+        for category in present:
+            counts = [
+                sum(1 for r in results if r.world == w and r.category is category) for w in worlds
+            ]
+            ax.bar(
+                positions,
+                counts,
+                bottom=bottoms,
+                color=CATEGORY_COLOURS[category],
+                edgecolor="white",
+                linewidth=0.5,
+                label=category.value,
+            )
+            bottoms = [b + c for b, c in zip(bottoms, counts, strict=True)]
+        for x, world, total in zip(positions, worlds, bottoms, strict=True):
+            full = sum(
+                1
+                for r in results
+                if r.world == world and r.category in (Category.FULL, Category.FULL_LATE)
+            )
+            ax.annotate(
+                f"{full}/{total}",
+                (x, total),
+                xytext=(0, 2),
+                textcoords="offset points",
+                ha="center",
+                va="bottom",
+                fontsize=7,
+            )
+        many = len(worlds) > 6
+        ax.set_xticks(
+            positions, worlds, rotation=45 if many else 0, ha="right" if many else "center"
+        )
+        ax.set_xlabel("world (landmark configuration)")
+        ax.set_ylabel("runs")
+        ax.set_ylim(0, max(bottoms, default=1) * 1.18 + 0.5)
+        ax.yaxis.get_major_locator().set_params(integer=True)
+        ax.set_title("Outcome by world (label: full successes / runs)")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), title="outcome")
+    return fig

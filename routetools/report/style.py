@@ -1,0 +1,113 @@
+"""The one figure style of routetools reports, and deterministic figure saving.
+
+Everything visual is set inside :func:`figure_style` (a ``matplotlib.rc_context``), so
+importing this module changes no global state. Colours are the Okabe-Ito colour-blind-safe
+palette.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+OKABE_ITO: dict[str, str] = {
+    "blue": "#0072B2",
+    "orange": "#E69F00",
+    "green": "#009E73",
+    "vermillion": "#D55E00",
+    "purple": "#CC79A7",
+    "sky": "#56B4E9",
+    "yellow": "#F0E442",
+    "black": "#000000",
+}
+"""The Okabe-Ito palette by name."""
+
+PALETTE: tuple[str, ...] = tuple(OKABE_ITO.values())
+"""Series colours in order of use (blue, orange, green, vermillion, purple, sky, yellow, black)."""
+
+GREY = "#999999"
+LIGHT_GREY = "#DDDDDD"
+
+FORMATS: tuple[str, ...] = ("pdf", "png", "svg")
+"""Figure formats a report can write; PNG is always written."""
+
+SVG_HASHSALT = "routetools"
+
+_RC: dict[str, Any] = {
+    "font.family": "DejaVu Sans",
+    "font.size": 9.0,
+    "axes.titlesize": 10.0,
+    "axes.labelsize": 9.0,
+    "xtick.labelsize": 8.0,
+    "ytick.labelsize": 8.0,
+    "legend.fontsize": 8.0,
+    "legend.frameon": False,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "axes.linewidth": 0.8,
+    "lines.linewidth": 1.4,
+    "lines.markersize": 5.0,
+    "axes.grid": False,
+    "figure.dpi": 100,
+    "savefig.dpi": 200,
+    "savefig.bbox": "tight",
+    "savefig.pad_inches": 0.05,
+    "figure.constrained_layout.use": True,
+    "pdf.fonttype": 42,
+    "ps.fonttype": 42,
+    "svg.fonttype": "path",
+    "svg.hashsalt": SVG_HASHSALT,
+    "path.simplify": False,
+    "image.cmap": "cividis",
+}
+
+_METADATA: dict[str, dict[str, Any]] = {
+    "pdf": {"CreationDate": None, "ModDate": None, "Producer": "routetools", "Creator": None},
+    "svg": {"Date": None, "Creator": "routetools"},
+    "png": {"Software": "routetools"},
+}
+
+
+@contextmanager
+def figure_style() -> Iterator[None]:
+    """Apply the report style (fonts, palette, Agg-safe settings) within the block only."""
+    import matplotlib as mpl
+    from cycler import cycler
+
+    rc = dict(_RC)
+    rc["axes.prop_cycle"] = cycler(color=list(PALETTE))
+    with mpl.rc_context(rc):
+        yield
+
+
+def new_figure(width_in: float = 6.0, height_in: float = 3.5) -> tuple[Any, Any]:
+    """A new figure with one axes, not registered with pyplot (no global figure state)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width_in, height_in))
+    return fig, fig.add_subplot()
+
+
+def figure_of(ax: Any, width_in: float = 6.0, height_in: float = 3.5) -> tuple[Any, Any]:
+    """``(figure, axes)``: the given axes and its figure, or a new figure when ``ax`` is None."""
+    if ax is None:
+        return new_figure(width_in, height_in)
+    return ax.figure, ax
+
+
+def save_figure(fig: Any, out_dir: Path, stem: str, formats: Sequence[str]) -> list[Path]:
+    """Write ``fig`` as ``stem.<fmt>`` for every format (PNG always), deterministically.
+
+    Dates are left out of the metadata and SVG ids come from a fixed salt, so the same
+    figure gives the same bytes. Returns the paths written, PNG first.
+    """
+    wanted = ["png", *[f for f in formats if f != "png"]]
+    written = []
+    for fmt in wanted:
+        path = out_dir / f"{stem}.{fmt}"
+        with figure_style():
+            fig.savefig(path, format=fmt, metadata=_METADATA[fmt])
+        written.append(path)
+    return written

@@ -1,0 +1,163 @@
+"""Replay over hand-built runs whose expected verdicts are worked out by hand.
+
+The sample route's scenes start at ticks 0, 120, 150 and 260 with periods 120, 30, 110 and
+70; default settings: lost after 60 + 1.5 * period of the last recognised scene.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from routetools.io.rundir import read_run
+from routetools.model import Bypass, Goal, Landmark, Route, RouteKind, Scene
+from routetools.replay import (
+    Ending,
+    ReplayConfig,
+    Verdict,
+    replay_route,
+    select_frames,
+)
+from routetools.reverse import BASE_OBJECT
+from routetools.scene import default_scene_config
+
+
+def test_run_that_follows_the_route_reaches_the_goal(tmp_path, sample_route, build_following):
+    run = read_run(build_following(tmp_path / "run", sample_route))
+    result = replay_route(sample_route, run, default_scene_config(), ReplayConfig())
+
+    assert [(r.scene, r.tick) for r in result.recognised] == [(0, 0), (1, 120), (2, 150), (3, 260)]
+    assert result.reached_goal is True
+    assert result.ending is Ending.REACHED_GOAL
+    assert result.goal_tick == 325 and result.goal_how == "sighting"
+    assert result.lost is None
+    frame = result.timeline_frame()
+    assert list(frame.columns) == ["tick", "scene", "score", "next_score", "verdict", "reasons"]
+    # Replay stops at the goal: ticks 0..325.
+    assert frame["tick"].tolist() == list(range(326))
+    by_tick = frame.set_index("tick")
+    assert by_tick.loc[0, "verdict"] == "matched" and by_tick.loc[0, "score"] == 1.0
+    assert by_tick.loc[9, "verdict"] == "matched"
+    assert by_tick.loc[10, "verdict"] == "searching"
+    for tick, scene in ((120, 1), (150, 2), (260, 3)):
+        assert by_tick.loc[tick, "verdict"] == "advanced"
+        assert by_tick.loc[tick, "scene"] == scene
+        assert by_tick.loc[tick - 1, "scene"] == scene - 1
+    assert by_tick.loc[325, "verdict"] == "reached_goal"
+    assert "goal (resource) seen 2.0 cells away" in by_tick.loc[325, "reasons"]
+    assert "reference landmark {1,3} not found" in by_tick.loc[10, "reasons"]
+
+
+def test_run_that_went_elsewhere_is_lost_at_the_expected_scene_and_tick(
+    tmp_path, sample_route, build_following
+):
+    # Scenes 0 and 1 seen (scene 1 at ticks 120..129); from tick 150 only landmarks 7, 8.
+    path = build_following(
+        tmp_path / "run", sample_route, until_scene=1, elsewhere=True, goal_tick=None
+    )
+    result = replay_route(sample_route, read_run(path), default_scene_config(), ReplayConfig())
+    # Last progress at tick 129; allowance 60 + 1.5 * 30 = 105 ticks: lost at 129 + 106.
+    assert result.lost is not None
+    assert (result.lost.scene, result.lost.tick) == (1, 235)
+    assert "neither scene 1 nor scene 2 matched for 106 ticks (allowed 105)" in result.lost.why
+    assert "reference landmark {4} not found" in result.lost.why
+    assert result.reached_goal is False and result.ending is Ending.LOST
+    assert [(r.scene, r.tick) for r in result.recognised] == [(0, 0), (1, 120)]
+    frame = result.timeline_frame()
+    assert frame["tick"].iloc[-1] == 235 and frame["verdict"].iloc[-1] == "lost"
+    assert (frame["verdict"].iloc[:-1] != "lost").all()
+
+
+def test_lost_allowance_follows_the_settings(tmp_path, sample_route, build_following):
+    path = build_following(
+        tmp_path / "run", sample_route, until_scene=1, elsewhere=True, goal_tick=None
+    )
+    config = ReplayConfig(lost_after_ticks=10, period_factor=0.0)
+    result = replay_route(sample_route, read_run(path), default_scene_config(), config)
+    # Scene 0 is seen at ticks 0..9 and scene 1 only from tick 120: lost at 9 + 11.
+    assert (result.lost.scene, result.lost.tick) == (0, 20)
+    config = ReplayConfig(lost_after_ticks=100, period_factor=0.1)
+    result = replay_route(sample_route, read_run(path), default_scene_config(), config)
+    # Allowance after scene 0: 100 + 0.1 * 120 = 112 >= 110; after scene 1: 100 + 3 = 103.
+    assert (result.lost.scene, result.lost.tick) == (1, 233)  # 129 + 104
+
+
+def test_first_scene_never_seen_is_lost_at_scene_zero(tmp_path, sample_route, build_run,
+                                                      one_sighting):
+    rows = [one_sighting(t, 9, "landmark", 0.0, 20.0) for t in range(100)]
+    run = read_run(build_run(tmp_path / "run", range(100), [40.0] * 100, rows))
+    result = replay_route(sample_route, run, default_scene_config(), ReplayConfig())
+    assert (result.lost.scene, result.lost.tick) == (0, 61)  # allowance 60 from tick 0
+    assert "scene 0 was never recognised" in result.lost.why
+    assert result.recognised == ()
+
+
+def test_run_that_ends_early_reports_neither_goal_nor_loss(tmp_path, sample_route,
+                                                           build_following):
+    path = build_following(tmp_path / "run", sample_route, end_tick=200, goal_tick=None)
+    result = replay_route(sample_route, read_run(path), default_scene_config(), ReplayConfig())
+    assert result.ending is Ending.RUN_ENDED
+    assert result.lost is None and not result.reached_goal
+    assert result.scenes_recognised == 3
+
+
+def test_passing_the_reference_makes_the_next_scene_active(
+    tmp_path, sample_route, build_run, scene_sightings, one_sighting
+):
+    first = sample_route.scenes[0]
+    rows = scene_sightings(first, 0)
+    # Reference {1,3}: object 1 approached to 3 cells at tick 5, then out of sight.
+    rows += [one_sighting(t, 1, "landmark", 30.0, 3.0) for t in range(1, 6)]
+    run = read_run(build_run(tmp_path / "run", range(40), [first.compass_deg] * 40, rows))
+    result = replay_route(sample_route, run, default_scene_config(), ReplayConfig())
+    frame = result.timeline_frame().set_index("tick")
+    # Last seen at tick 5, passed_gap_ticks 5: passed at tick 10.
+    assert frame.loc[9, "scene"] == 0
+    assert frame.loc[10, "verdict"] == Verdict.PASSED.value
+    assert frame.loc[10, "scene"] == 1
+    assert math.isnan(frame.loc[10, "score"])
+    assert "reference landmark of scene 0 passed" in frame.loc[10, "reasons"]
+    assert [r.scene for r in result.recognised] == [0]
+    # With the rule off the active scene stays 0.
+    off = replay_route(sample_route, run, default_scene_config(),
+                       ReplayConfig(passed_dist_cells=0.0))
+    assert set(off.timeline_frame()["scene"]) == {0}
+
+
+def _base_route() -> Route:
+    base = Scene(0, 50, 180.0, 180.0, (Landmark(objects=(BASE_OBJECT,), bypass=Bypass.NONE),))
+    return Route(kind=RouteKind.REVERSE, goal=Goal.BASE, scenes=(base,), meta={})
+
+
+def test_base_reached_by_the_runs_event(tmp_path, build_run, one_sighting):
+    events = [{"tick": 30, "type": "reached_base"}]
+    rows = [one_sighting(2, 99, "landmark", 0.0, 50.0)]
+    run = read_run(build_run(tmp_path / "run", range(50), [180.0] * 50, rows, events=events))
+    result = replay_route(_base_route(), run, default_scene_config(), ReplayConfig())
+    assert result.reached_goal and result.goal_tick == 30 and result.goal_how == "event"
+    ignored = replay_route(_base_route(), run, default_scene_config(),
+                           ReplayConfig(goal_events=False, lost_after_ticks=100))
+    assert not ignored.reached_goal and ignored.ending is Ending.RUN_ENDED
+
+
+def test_base_reached_by_a_close_sighting(tmp_path, build_run, one_sighting):
+    rows = [one_sighting(12, "base", "base", 5.0, 3.5), one_sighting(8, "base", "base", 0.0, 9.0)]
+    run = read_run(build_run(tmp_path / "run", range(50), [180.0] * 50, rows))
+    result = replay_route(_base_route(), run, default_scene_config(), ReplayConfig())
+    assert result.goal_tick == 12 and result.goal_how == "sighting"
+
+
+def test_select_frames_by_pass_and_ticks(tmp_path, build_run, one_sighting):
+    passes = [1] * 10 + [2] * 10
+    rows = [one_sighting(t, 1, "landmark", 0.0, 10.0) for t in range(20)]
+    events = [{"tick": 3, "type": "x"}, {"tick": 15, "type": "reached_base"}]
+    run = read_run(build_run(tmp_path / "run", range(20), [0.0] * 20, rows, events,
+                             extra={"pass": passes}))
+    leg = select_frames(run, pass_number=2)
+    assert leg.frames["tick"].tolist() == list(range(10, 20))
+    assert leg.sightings["tick"].tolist() == list(range(10, 20))
+    assert [e["tick"] for e in leg.events] == [15]
+    assert select_frames(run, from_tick=5, to_tick=7).frames["tick"].tolist() == [5, 6, 7]
+    with pytest.raises(Exception, match="no frames"):
+        select_frames(run, pass_number=3)

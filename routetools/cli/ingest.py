@@ -1,7 +1,216 @@
-"""`routetools ingest ...` commands."""
+"""`routetools ingest ...` commands: bag, inspect, images, log."""
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Annotated, Any
+
 import typer
 
-app = typer.Typer(no_args_is_help=True, help="Turn ROS bags, MCAP files, image folders and simulation logs into runs.")
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
+
+app = typer.Typer(
+    no_args_is_help=True,
+    help="Turn ROS bags, MCAP files, image folders and simulation logs into runs.",
+)
+
+OUTPUT = typer.Option("--output", "-o", help="The run directory to create.")
+DICTIONARY = typer.Option(help="OpenCV ArUco dictionary [default: DICT_4X4_50, or the "
+                               "rendered bag's].")
+IDS = typer.Option(help="Accepted marker ids: all, 7, 1-9, 1-4,7 [default: all].")
+MARKER_SIZE = typer.Option(help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
+                                " [default: 0.5, or the rendered bag's].")
+CAMERA_INFO = typer.Option(help="Calibration file (ROS camera_info YAML or OpenCV .yml) used "
+                                "instead of the recording's CameraInfo.")
+CELL_SIZE = typer.Option(help="Metres per cell [default: 0.1, or the rendered bag's].")
+TICK = typer.Option(help="Resample to this many seconds per tick [default: one tick per frame].")
+JOBS = typer.Option(help="Worker processes for decoding and detection.")
+START = typer.Option(help="Start, seconds after the recording's first message.")
+END = typer.Option(help="End, seconds after the recording's first message.")
+
+
+def _options(**kwargs: Any) -> Any:
+    from routetools.ingest import IngestOptions, TopicChoice, parse_ids, parse_marker_size
+
+    topics = TopicChoice(
+        camera=kwargs.pop("camera_topic", None),
+        camera_info=kwargs.pop("camera_info_topic", None),
+        compass=kwargs.pop("compass_topic", None),
+        odom=kwargs.pop("odom_topic", None),
+    )
+    return IngestOptions(
+        dictionary=kwargs["dictionary"],
+        ids=parse_ids(kwargs["ids"]),
+        marker_sizes=parse_marker_size(kwargs["marker_size"]) if kwargs["marker_size"] else None,
+        camera_info=kwargs["camera_info"],
+        cell_m=kwargs["cell_size"],
+        tick_s=kwargs["tick"],
+        jobs=kwargs["jobs"],
+        start_s=kwargs["start"],
+        end_s=kwargs["end"],
+        topics=topics,
+        timestamps=kwargs.get("timestamps"),
+    )
+
+
+def _check_output(output: Path, inputs: list[Path], force: bool) -> None:
+    from routetools.errors import IngestError
+    from routetools.io.files import check_output
+
+    for path in inputs:
+        if path is not None and output.resolve() == Path(path).resolve():
+            raise IngestError(f"the output {output} is the input; give another name.")
+    check_output(output, force)
+
+
+def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
+    import time
+
+    from routetools.cli.common import progress_bar
+    from routetools.ingest import ingest_reader
+    from routetools.ingest.readers import READERS
+
+    with READERS[kind](path, options) as reader:
+        recording_checked = reader  # opened: bad input fails before the bar appears
+        with progress_bar(quiet, unit="frames") as bar:
+            task = bar.add_task("ingest", total=None, rate="-")
+            started = time.perf_counter()
+
+            def progress(done: int, total: int | None) -> None:
+                if done % 8 and done != total:
+                    return
+                elapsed = time.perf_counter() - started
+                rate = f"{done / elapsed:.0f}" if elapsed > 0 else "-"
+                bar.update(task, completed=done, total=total, rate=rate)
+
+            run = ingest_reader(recording_checked, options, progress)
+            done = run.meta["counts"]["frames_read"]
+            elapsed = time.perf_counter() - started
+            bar.update(task, completed=done, total=done,
+                       rate=f"{done / elapsed:.0f}" if elapsed > 0 else "-")
+    return run
+
+
+def _finish(run: Any, output: Path, force: bool) -> None:
+    from routetools.io.rundir import write_run
+
+    write_run(output, run, force=force)
+    counts = run.meta["counts"]
+    failed = f", {counts['frames_failed']} failed to decode" if counts["frames_failed"] else ""
+    typer.echo(
+        f"wrote {output}: {counts['frames_read']} frames{failed}, {counts['sightings']} "
+        f"sightings, {len(run.frames)} ticks of {run.meta['tick_s']:g} s, cell "
+        f"{run.meta['cell_m']:g} m",
+        err=True,
+    )
+
+
+@app.command()
+def bag(
+    path: Annotated[Path, typer.Argument(help="ROS 1 .bag, ROS 2 bag directory, .db3 or .mcap.")],
+    output: Annotated[Path, OUTPUT],
+    camera_topic: Annotated[str | None, typer.Option(help="Image topic.")] = None,
+    camera_info_topic: Annotated[str | None, typer.Option(help="CameraInfo topic.")] = None,
+    compass_topic: Annotated[str | None, typer.Option(
+        help="Heading topic (Imu, MagneticField, Odometry, Float32/64 degrees).")] = None,
+    odom_topic: Annotated[str | None, typer.Option(help="Odometry topic (pose).")] = None,
+    dictionary: Annotated[str | None, DICTIONARY] = None,
+    ids: Annotated[str | None, IDS] = None,
+    marker_size: Annotated[str | None, MARKER_SIZE] = None,
+    camera_info: Annotated[Path | None, CAMERA_INFO] = None,
+    cell_size: Annotated[float | None, CELL_SIZE] = None,
+    tick: Annotated[float | None, TICK] = None,
+    jobs: Annotated[int, JOBS] = 1,
+    start: Annotated[float | None, START] = None,
+    end: Annotated[float | None, END] = None,
+    force: bool = FORCE_OPTION,
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
+    options = _options(**locals())
+    _check_output(output, [path], force)
+    run = _run_with_progress("bag", path, options, quiet)
+    _finish(run, output, force)
+
+
+@app.command()
+def images(
+    path: Annotated[Path, typer.Argument(help="A folder of images, taken in name order.")],
+    output: Annotated[Path, OUTPUT],
+    camera_info: Annotated[Path | None, CAMERA_INFO] = None,
+    timestamps: Annotated[Path | None, typer.Option(
+        help="CSV with a header: file[,t_s][,compass_deg].")] = None,
+    dictionary: Annotated[str | None, DICTIONARY] = None,
+    ids: Annotated[str | None, IDS] = None,
+    marker_size: Annotated[str | None, MARKER_SIZE] = None,
+    cell_size: Annotated[float | None, CELL_SIZE] = None,
+    tick: Annotated[float | None, TICK] = None,
+    jobs: Annotated[int, JOBS] = 1,
+    start: Annotated[float | None, START] = None,
+    end: Annotated[float | None, END] = None,
+    force: bool = FORCE_OPTION,
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Ingest a folder of camera frames (a calibration is required: --camera-info)."""
+    from routetools.errors import IngestError
+
+    if camera_info is None:
+        raise IngestError(
+            f"images in {path} need a camera calibration; give it with --camera-info FILE "
+            "(a ROS camera_info YAML or an OpenCV calibration file)."
+        )
+    options = _options(**locals())
+    _check_output(output, [path], force)
+    run = _run_with_progress("images", path, options, quiet)
+    _finish(run, output, force)
+
+
+@app.command()
+def log(
+    path: Annotated[Path, typer.Argument(help="A simulation log (.csv or .jsonl).")],
+    output: Annotated[Path, OUTPUT],
+    ids: Annotated[str | None, IDS] = None,
+    cell_size: Annotated[float | None, CELL_SIZE] = None,
+    tick: Annotated[float | None, typer.Option(
+        help="Seconds per tick of the log [default: the log's header, else 0.1].")] = None,
+    start: Annotated[float | None, START] = None,
+    end: Annotated[float | None, END] = None,
+    force: bool = FORCE_OPTION,
+) -> None:
+    """Ingest another simulator's log (per tick: pose, heading, visible objects)."""
+    from routetools.ingest import IngestOptions, ingest_log, parse_ids
+
+    options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick, start_s=start,
+                            end_s=end)
+    _check_output(output, [path], force)
+    _finish(ingest_log(path, options), output, force)
+
+
+@app.command()
+def inspect(
+    path: Annotated[Path, typer.Argument(help="ROS 1 .bag, ROS 2 bag directory, .db3 or .mcap.")],
+) -> None:
+    """List a bag's topics, types, counts and duration, and what ingest would use."""
+    from rich.table import Table
+
+    from routetools.cli.common import stdout_console
+    from routetools.ingest import inspect_bag
+
+    listing = inspect_bag(path)
+    console = stdout_console()
+    console.print(f"{listing.path}: {listing.storage}, {listing.messages} messages, "
+                  f"{listing.duration_s:.2f} s")
+    table = Table("topic", "type", "messages", "used as")
+    roles = {listing.camera: "camera", listing.camera_info: "camera info",
+             listing.odom: "odometry (pose)"}
+    for info in listing.topics:
+        used = []
+        if roles.get(info.topic):
+            used.append(roles[info.topic])
+        if info.topic == listing.compass:
+            used.append("compass (heading)")
+        table.add_row(info.topic, info.msgtype, str(info.count), ", ".join(used))
+    console.print(table)
+    for role, value in (("camera", listing.camera), ("camera info", listing.camera_info),
+                        ("compass", listing.compass), ("odometry", listing.odom)):
+        console.print(f"{role}: {value or 'none found'}")

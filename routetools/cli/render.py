@@ -2,8 +2,73 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Annotated
+
 import typer
+
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
 
 
 def register(app: typer.Typer) -> None:
     """Add the `render` command to the `sim` app."""
+    app.command(name="render")(render)
+
+
+def render(
+    run_dir: Annotated[Path, typer.Argument(help="A simulated run directory (meta.world).")],
+    output: Annotated[Path, typer.Option("--output", "-o", help=(
+        "The bag: X.mcap (ros2-mcap), X.db3 or a directory (ros2-sqlite3), X.bag (ros1)."))],
+    format: Annotated[str, typer.Option(
+        "--format", help="ros2-mcap, ros2-sqlite3 or ros1.")] = "ros2-mcap",
+    size: Annotated[str, typer.Option(help="Image size WIDTHxHEIGHT in pixels.")] = "640x480",
+    fov: Annotated[float | None, typer.Option(
+        help="Horizontal field of view, degrees [default: the world's animat fov_deg].")] = None,
+    dictionary: Annotated[str, typer.Option(help="ArUco dictionary.")] = "DICT_4X4_50",
+    marker_size: Annotated[float, typer.Option(help="Marker side in metres.")] = 0.5,
+    image_format: Annotated[str, typer.Option(help="png (lossless) or jpeg.")] = "png",
+    max_range: Annotated[float | None, typer.Option(
+        help="Draw landmarks up to this many cells away [default: the animat's range; "
+             "inf = all].")] = None,
+    force: bool = FORCE_OPTION,
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Render a simulated run's camera frames (ArUco markers on landmarks) into a real bag."""
+    import time
+
+    from routetools.cli.common import progress_bar
+    from routetools.errors import SimError
+    from routetools.ingest.detect import check_dictionary
+    from routetools.io.files import check_output
+    from routetools.io.rundir import read_run
+    from routetools.render import BagFormat, ImageFormat, RenderOptions, parse_size, render_run
+
+    try:
+        bag_format = BagFormat(format)
+    except ValueError:
+        raise SimError(f"--format {format!r} is not one of "
+                       f"{', '.join(f.value for f in BagFormat)}.") from None
+    try:
+        img_format = ImageFormat(image_format.lower().replace("jpg", "jpeg"))
+    except ValueError:
+        raise SimError(f"--image-format {image_format!r} is not png or jpeg.") from None
+    width, height = parse_size(size)
+    options = RenderOptions(width_px=width, height_px=height, fov_deg=fov,
+                            dictionary=check_dictionary(dictionary), marker_size_m=marker_size,
+                            image_format=img_format, bag_format=bag_format,
+                            max_range_cells=max_range)
+    check_output(output, force)
+    run = read_run(run_dir)
+    with progress_bar(quiet, unit="frames") as bar:
+        task = bar.add_task("render", total=len(run.frames), rate="-")
+        started = time.perf_counter()
+
+        def progress(done: int, total: int) -> None:
+            if done % 8 and done != total:
+                return
+            elapsed = time.perf_counter() - started
+            bar.update(task, completed=done, rate=f"{done / elapsed:.0f}" if elapsed else "-")
+
+        summary = render_run(run, output, options, force=force, progress=progress)
+    typer.echo(f"wrote {output}: {summary.frames} frames ({bag_format.value}), "
+               f"{summary.markers_drawn} markers drawn", err=True)

@@ -11,8 +11,9 @@ from __future__ import annotations
 DEFAULT_DICTIONARY = "DICT_4X4_50"
 """ArUco dictionary: 4x4 bits leave the largest modules for a given marker size in pixels."""
 
-DEFAULT_MARKER_SIZE_M = 0.3
-"""Side of the black marker square in metres (without its white quiet zone)."""
+DEFAULT_MARKER_SIZE_M = 0.5
+"""Side of the black marker square in metres (without its white quiet zone): at the
+simulator's 60-cell (6 m) range a 0.5 m marker is ~15 px wide in the default camera."""
 
 DEFAULT_QUIET_ZONE = 0.25
 """Width of the white quiet zone drawn around a rendered marker, as a fraction of its side."""

@@ -1,7 +1,7 @@
 """From frames and samples to a :class:`~routetools.model.run.Run` (the ingest pipeline).
 
 One tick per camera frame (tick = the frame's index in the selected range), unless
-``tick_s`` resamples: then tick = round((t - t_first) / tick_s), the last frame of a tick wins
+``tick_s`` resamples: then tick = floor((t - t_first) / tick_s + 1/2), the last frame of a tick wins
 and its ``t_ns`` becomes ``t_first + tick * tick_s``. Frames that do not decode are counted
 (``counts.frames_failed``) and leave a gap in the ticks. Compass and pose are interpolated at
 each frame time (on the circle for angles), held for one second after the last sample, and
@@ -10,6 +10,7 @@ NaN when unknown.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -51,7 +52,7 @@ def _resample(
     t0 = results[0].t_ns
     kept: dict[int, FrameResult] = {}
     for r in decoded:
-        kept[round((r.t_ns - t0) / tick_ns)] = r
+        kept[math.floor((r.t_ns - t0) / tick_ns + 0.5)] = r
     order = sorted(k for k in kept if k >= 0)
     ticks = np.asarray(order, dtype=np.int64)
     times = t0 + ticks * tick_ns

@@ -325,18 +325,20 @@ def load_scene_config(path: Path | None) -> SceneConfig:
     if path is None:
         return default_scene_config()
     path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in {".toml", ".yaml", ".yml"}:
+        raise SceneError(f"{path}: a scene configuration must be a .toml, .yaml or .yml file.")
     try:
         text = read_text(path, "scene configuration")
     except FileFormatError as err:
         raise SceneError(str(err)) from err
-    suffix = path.suffix.lower()
     document: Any
     if suffix == ".toml":
         try:
             document = tomllib.loads(text)
         except tomllib.TOMLDecodeError as err:
             raise SceneError(f"{path} is not valid TOML: {err}.") from err
-    elif suffix in {".yaml", ".yml"}:
+    else:
         import yaml
 
         try:
@@ -345,10 +347,6 @@ def load_scene_config(path: Path | None) -> SceneConfig:
             raise SceneError(f"{path} is not valid YAML: {err}.") from err
         if document is None:
             document = {}
-    else:
-        raise SceneError(
-            f"{path}: a scene configuration must be a .toml, .yaml or .yml file."
-        )
     if not isinstance(document, dict):
         raise ValidationError(str(path), ["(document): expected a mapping of settings"])
     if set(document) == {"scene"} and isinstance(document["scene"], dict):

@@ -1,0 +1,202 @@
+"""Building a direct route from runs with a known, hand-placed layout."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from routetools.errors import SceneError
+from routetools.io.routefile import dumps_route, parse_route
+from routetools.io.rundir import read_run
+from routetools.model import Bypass, Goal, ObjectKind, Run
+from routetools.scene import SceneConfig, default_scene_config, landmark_label
+from routetools.scene.build import build_route, route_window, segment_starts
+
+from .conftest import Disc, LShape, Pose, make_run, straight, turn
+
+CONFIG = default_scene_config()
+
+
+def summary(route) -> list[tuple[str, str | None]]:
+    """(reference label, bypass) per scene."""
+    return [(landmark_label(s.reference), s.reference.bypass.value) for s in route.scenes]
+
+
+def test_heading_segmentation_reference_and_bypass(write_lshape, lshape: LShape) -> None:
+    path = write_lshape()
+    route = build_route(read_run(path), CONFIG)
+    assert route.goal is Goal.RESOURCE
+    assert route.scenes[0].t_start_tick == 0
+    # The turn ends at tick 69; the running median (5 frames) may shift it by 2 ticks.
+    assert abs(route.scenes[1].t_start_tick - lshape.turn_end_tick) <= 2
+    # The last scene starts where the resource first comes into view.
+    assert route.scenes[2].t_start_tick == lshape.resource_first_tick
+    assert route.scenes[2].t_end_tick == lshape.poses[-1].tick
+    # Landmark 1 leaves the view on the right (bypass left); landmark 2 on the left.
+    assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{resource}", "none")]
+    # The group {3,4} is memorised with the first scene, left of {1}.
+    assert [landmark_label(lm) for lm in route.scenes[0].landmarks] == ["{3,4}", "{1}"]
+    assert route.scenes[0].heading_deg == pytest.approx(0.0)
+    assert route.scenes[1].heading_deg == pytest.approx(90.0)
+    assert route.scenes[2].landmarks[0].objects[0].kind is ObjectKind.RESOURCE
+    assert [s.t_end_tick for s in route.scenes[:-1]] == [s.t_start_tick for s in route.scenes[1:]]
+    meta = route.meta
+    assert meta["segmentation"] == "heading"
+    assert meta["run"] == str(path)
+    assert meta["scene_config"]["delta_cells"] == CONFIG.delta_cells
+    assert meta["resource_seen"] is True
+    assert [r["rule"] for r in meta["references"]] == ["passed", "passed", "goal"]
+    # A valid route file that reads back to the same route, byte-identical when rebuilt.
+    text = dumps_route(route)
+    assert parse_route(text, "built") == route
+    assert dumps_route(build_route(read_run(path), CONFIG)) == text
+
+
+def test_segments_from_events(write_lshape, lshape: LShape) -> None:
+    events = [
+        {"tick": 0, "type": "scene_memorised"},
+        {"tick": 75, "type": "scene_memorised"},
+        {"tick": lshape.poses[-1].tick, "type": "reached_resource"},
+    ]
+    route = build_route(read_run(write_lshape(events)), CONFIG)
+    assert route.meta["segmentation"] == "events"
+    assert route.meta["resource_reached"] is True
+    assert [s.t_start_tick for s in route.scenes] == [0, 75, lshape.resource_first_tick]
+    assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{resource}", "none")]
+
+
+def mirrored(poses, discs):
+    """The layout reflected in x = 0: headings h -> -h, positions x -> -x."""
+    return (
+        [Pose(p.tick, -p.x, p.y, (360.0 - p.heading) % 360.0) for p in poses],
+        [dataclasses.replace(d, x=-d.x) for d in discs],
+    )
+
+
+def test_mirrored_layout_swaps_the_bypass_sides(lshape: LShape) -> None:
+    poses, discs = mirrored(lshape.poses, lshape.discs)
+    route = build_route(make_run(poses, discs), CONFIG)
+    assert summary(route) == [("{1}", "right"), ("{2}", "left"), ("{resource}", "none")]
+    assert route.scenes[1].heading_deg == pytest.approx(270.0)
+    # Mirrored, the group lies to the right and its members swap: 4 is now left of 3.
+    assert [landmark_label(lm) for lm in route.scenes[0].landmarks] == ["{1}", "{4,3}"]
+
+
+def test_compass_only_and_noisy_compass(lshape: LShape, rng: np.random.Generator) -> None:
+    run = make_run(lshape.poses, lshape.discs, with_yaw=False)
+    route = build_route(run, CONFIG)
+    assert route.meta["heading_from"] == "compass_deg"
+    assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{resource}", "none")]
+    noise = rng.uniform(-4.0, 4.0, size=len(run.frames))
+    noisy_frames = run.frames.assign(compass_deg=(run.frames["compass_deg"] + noise) % 360)
+    noisy = build_route(dataclasses.replace(run, frames=noisy_frames), CONFIG)
+    assert summary(noisy) == summary(route)
+    assert abs(noisy.scenes[1].t_start_tick - lshape.turn_end_tick) <= 3
+    assert abs(noisy.scenes[1].heading_deg - 90.0) < 3.0
+
+
+def test_missing_compass_readings_fall_back_to_the_heading(lshape: LShape) -> None:
+    run = make_run(lshape.poses, lshape.discs)
+    frames = run.frames.assign(compass_deg=np.nan)
+    route = build_route(dataclasses.replace(run, frames=frames), CONFIG)
+    assert [round(s.compass_deg) for s in route.scenes] == [0, 90, 90]
+
+
+def test_resource_in_view_at_the_start_is_the_reference() -> None:
+    start = Pose(0, 0.0, 0.0, 45.0)
+    poses = [start, *straight(start, 20)]
+    discs = [Disc("resource", "resource", 20, 22), Disc("6", "landmark", -5, 30)]
+    route = build_route(make_run(poses, discs), CONFIG)
+    assert len(route.scenes) == 1
+    assert summary(route) == [("{resource}", "none")]
+    assert [landmark_label(lm) for lm in route.scenes[0].landmarks] == ["{6}", "{resource}"]
+
+
+def test_without_a_resource_the_route_ends_with_a_landmark_scene(lshape: LShape) -> None:
+    discs = [d for d in lshape.discs if d.kind != "resource"]
+    route = build_route(make_run(lshape.poses, discs), CONFIG)
+    assert route.meta["resource_seen"] is False
+    assert summary(route) == [("{1}", "left"), ("{2}", "right")]
+    assert route.scenes[-1].t_end_tick == lshape.poses[-1].tick
+
+
+def test_a_landmark_still_in_view_takes_its_side_from_the_last_bearing() -> None:
+    # Straight north with a landmark that stays ahead-left until the end (never lost).
+    start = Pose(0, 0.0, 0.0, 0.0)
+    poses = [start, *straight(start, 20)]
+    route = build_route(make_run(poses, [Disc("5", "landmark", -6, 40)]), CONFIG)
+    assert summary(route) == [("{5}", "right")]
+    assert route.meta["references"][0]["rule"] == "approached"
+
+
+def test_two_turns_give_three_segments_and_short_wiggles_are_merged() -> None:
+    start = Pose(0, 0.0, 0.0, 0.0)
+    leg1 = straight(start, 40)
+    t1 = turn(leg1[-1], 60, 15)
+    leg2 = straight(t1[-1], 40)
+    t2 = turn(leg2[-1], -90, 15)
+    leg3 = straight(t2[-1], 40)
+    poses = [start, *leg1, *t1, *leg2, *t2, *leg3]
+    ticks = np.array([p.tick for p in poses])
+    headings = np.array([p.heading for p in poses])
+    starts = segment_starts(ticks, headings, CONFIG)
+    assert len(starts) == 3
+    assert abs(ticks[starts[1]] - t1[-1].tick) <= 2
+    assert abs(ticks[starts[2]] - t2[-1].tick) <= 2
+    # A segment shorter than min_segment_ticks is merged away.
+    strict = SceneConfig(min_segment_ticks=50)
+    assert len(segment_starts(ticks, headings, strict)) == 1
+
+
+def test_route_window_follows_the_events() -> None:
+    frames = pd.DataFrame(
+        {"tick": np.arange(200), "t_ns": np.arange(200) * 10, "compass_deg": np.zeros(200)}
+    )
+    meta = {"format": "routetools.run", "version": 1, "source": {}, "tick_s": 1, "cell_m": 1}
+
+    def window(events):
+        run = Run(meta, frames, pd.DataFrame(), tuple(events))
+        return route_window(run)
+
+    assert window([]) == (0, 199)
+    failed_then_found = [
+        {"tick": 40, "type": "reached_base"},
+        {"tick": 120, "type": "reached_resource"},
+        {"tick": 180, "type": "reached_base"},
+    ]
+    assert window(failed_then_found) == (40, 120)
+    assert window([{"tick": 90, "type": "reached_base"}]) == (0, 90)
+
+
+def test_unusable_runs_are_rejected_with_a_sentence(lshape: LShape) -> None:
+    run = make_run(lshape.poses, lshape.discs)
+    with pytest.raises(SceneError, match="has no frames"):
+        build_route(dataclasses.replace(run, frames=run.frames.iloc[:0]), CONFIG)
+    with pytest.raises(SceneError, match="shows no object"):
+        build_route(dataclasses.replace(run, sightings=run.sightings.iloc[:0]), CONFIG)
+    blind = run.frames.assign(compass_deg=np.nan, yaw_deg=np.nan)
+    with pytest.raises(SceneError, match="has no compass_deg or yaw_deg reading"):
+        build_route(dataclasses.replace(run, frames=blind), CONFIG)
+
+
+def test_the_route_starts_at_the_first_scene_with_sightings(lshape: LShape) -> None:
+    # Drop every sighting before tick 10: the first scene is memorised at tick 10 but
+    # still starts with the segment.
+    run = make_run(lshape.poses, lshape.discs)
+    late = run.sightings[run.sightings["tick"] >= 10]
+    route = build_route(dataclasses.replace(run, sightings=late), CONFIG)
+    first = route.scenes[0]
+    assert first.t_start_tick == 0
+    d = 50 - 10  # landmark 1 at (4, 50), animat at (0, 10): centre distance sqrt(4^2 + 40^2)
+    assert first.reference.objects[0].center.dist_cells == pytest.approx(np.hypot(4, d))
+    assert first.reference.bypass is Bypass.LEFT
+
+
+def test_output_paths_in_meta_are_as_given(tmp_path: Path, write_lshape) -> None:
+    route = build_route(read_run(write_lshape()), CONFIG)
+    assert route.meta["run"].endswith("run")
+    assert route.meta["tick_s"] == 0.1 and route.meta["cell_m"] == 0.1

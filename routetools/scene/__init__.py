@@ -1,8 +1,10 @@
 """Scenes: ordinal scales, landmarks from objects, route building, scene matching.
 
-Public names (stable; the simulator, ingest and replay call them):
+The names below are the stable API that the simulator, ingest and replay call;
+:func:`routetools.scene.build.build_route` builds a direct route from a run.
 """
 
+from routetools.scene.build import build_route
 from routetools.scene.config import (
     DIRECTION_CATEGORIES,
     DISTANCE_CATEGORIES,
@@ -23,6 +25,7 @@ from routetools.scene.observe import (
     landmark_bearing,
     landmark_label,
     object_distance_cells,
+    objects_by_tick,
     objects_from_sightings,
     observe,
     parse_object_id,
@@ -34,6 +37,7 @@ __all__ = [
     "DISTANCE_CATEGORIES",
     "MatchResult",
     "SceneConfig",
+    "build_route",
     "cells_to_metres",
     "choose_reference",
     "config_to_dict",
@@ -46,6 +50,7 @@ __all__ = [
     "match_scene",
     "metres_to_cells",
     "object_distance_cells",
+    "objects_by_tick",
     "objects_from_sightings",
     "observe",
     "parse_object_id",

@@ -1,0 +1,1 @@
+"""The animat simulator: worlds, locator, three-level automata, runs and experiments."""

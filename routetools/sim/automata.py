@@ -1,0 +1,247 @@
+"""Finite automata with output (Mealy machines) as data, and the engine that runs them.
+
+An :class:`Automaton` is a transition table: for the current state, the first row whose
+input condition holds fires, its output actions are executed and the machine moves to the
+row's next state. Conditions and actions are only *named* in the tables; the controller
+supplies the functions (conditions are pure functions of the sensors and the memory).
+
+A condition is a name, ``!name`` (negation), ``a&b`` (conjunction) or ``always``. A row
+whose state is ``*`` applies in every non-final state before that state's own rows; a
+next state ``=`` keeps the current state. Actions are ``name`` or ``name:argument``.
+"""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+ANY_STATE = "*"
+SAME_STATE = "="
+ALWAYS = "always"
+
+
+class Level(enum.IntEnum):
+    """The three levels of the paper's control system."""
+
+    BASIC = 1
+    META = 2
+    BEHAVIOUR = 3
+
+
+@dataclass(frozen=True, slots=True)
+class Transition:
+    """One row: in ``state``, when ``condition`` holds, do ``actions``, go to ``next_state``."""
+
+    state: str
+    condition: str
+    next_state: str
+    actions: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class Automaton:
+    """A Mealy machine as a table."""
+
+    name: str
+    level: Level
+    initial: str
+    finals: tuple[str, ...]
+    transitions: tuple[Transition, ...]
+    description: str = ""
+
+    @property
+    def states(self) -> tuple[str, ...]:
+        """Every state named in the table, initial first, in order of appearance."""
+        seen = [self.initial]
+        for row in self.transitions:
+            for name in (row.state, row.next_state):
+                if name not in (ANY_STATE, SAME_STATE) and name not in seen:
+                    seen.append(name)
+        for name in self.finals:
+            if name not in seen:
+                seen.append(name)
+        return tuple(seen)
+
+    def rows_for(self, state: str) -> tuple[Transition, ...]:
+        """The rows that apply in ``state`` (wildcard rows first); none in a final state."""
+        if state in self.finals:
+            return ()
+        wild = tuple(r for r in self.transitions if r.state == ANY_STATE)
+        return wild + tuple(r for r in self.transitions if r.state == state)
+
+
+def condition_names(condition: str) -> tuple[str, ...]:
+    """The plain condition names used in a condition expression."""
+    if condition == ALWAYS:
+        return ()
+    return tuple(part.strip().lstrip("!") for part in condition.split("&"))
+
+
+def action_name(action: str) -> str:
+    """The name of an action (``start:move_on_bearing`` -> ``start``)."""
+    return action.partition(":")[0]
+
+
+def compile_condition(
+    condition: str, conditions: Mapping[str, Callable[[Any], bool]]
+) -> Callable[[Any], bool]:
+    """Turn a condition expression into one function of the context."""
+    if condition == ALWAYS:
+        return lambda ctx: True
+    parts = []
+    for part in condition.split("&"):
+        part = part.strip()
+        negate = part.startswith("!")
+        fn = conditions[part.lstrip("!")]
+        parts.append((negate, fn))
+    if len(parts) == 1:
+        negate, fn = parts[0]
+        return (lambda ctx: not fn(ctx)) if negate else fn
+    return lambda ctx: all(fn(ctx) != negate for negate, fn in parts)
+
+
+class Machine:
+    """A running automaton: its table, compiled, and its current state."""
+
+    __slots__ = ("_rows", "automaton", "state")
+
+    def __init__(
+        self,
+        automaton: Automaton,
+        conditions: Mapping[str, Callable[[Any], bool]],
+    ) -> None:
+        self.automaton = automaton
+        self.state = automaton.initial
+        self._rows: dict[str, list[tuple[Callable[[Any], bool], Transition]]] = {}
+        for state in automaton.states:
+            self._rows[state] = [
+                (compile_condition(r.condition, conditions), r) for r in automaton.rows_for(state)
+            ]
+
+    @property
+    def finished(self) -> bool:
+        """Whether the machine is in a final state."""
+        return self.state in self.automaton.finals
+
+    def step(self, ctx: Any, run_action: Callable[[str], None]) -> Transition | None:
+        """Fire the first row of the current state whose condition holds."""
+        for test, row in self._rows[self.state]:
+            if test(ctx):
+                for action in row.actions:
+                    run_action(action)
+                if row.next_state != SAME_STATE:
+                    self.state = row.next_state
+                return row
+        return None
+
+
+def table_problems(
+    automata: Mapping[str, Automaton],
+    conditions: Mapping[str, Any],
+    actions: Mapping[str, Any],
+    starts: Mapping[str, Level] | None = None,
+) -> list[str]:
+    """Every problem of a set of tables: unknown conditions or actions, missing states,
+    states without a way out, and ``start``/``push``/``basic`` actions naming an automaton
+    that does not exist or sits on the wrong level."""
+    problems: list[str] = []
+    child_level = {
+        "start": Level.META,
+        "push": Level.META,
+        "basic": Level.BASIC,
+        **(starts or {}),
+    }
+    for name, automaton in automata.items():
+        if automaton.name != name:
+            problems.append(f"{name}: the automaton calls itself {automaton.name!r}")
+        states = automaton.states
+        for index, row in enumerate(automaton.transitions):
+            where = f"{name}.transitions[{index}]"
+            if row.state not in (*states, ANY_STATE):
+                problems.append(f"{where}: unknown state {row.state!r}")
+            if row.state in automaton.finals:
+                problems.append(f"{where}: a final state has no transitions")
+            for cond in condition_names(row.condition):
+                if cond not in conditions:
+                    problems.append(f"{where}: unknown condition {cond!r}")
+            for action in row.actions:
+                verb, _, arg = action.partition(":")
+                if verb not in actions:
+                    problems.append(f"{where}: unknown action {verb!r}")
+                if verb in child_level:
+                    target = automata.get(arg)
+                    if target is None:
+                        problems.append(f"{where}: action {action!r} names no automaton")
+                    elif target.level is not child_level[verb]:
+                        problems.append(
+                            f"{where}: action {action!r} starts a level {int(target.level)} "
+                            f"automaton, expected level {int(child_level[verb])}"
+                        )
+                    elif target.level >= automaton.level:
+                        problems.append(f"{where}: {action!r} starts an automaton of its level")
+        for state in states:
+            if state in automaton.finals:
+                continue
+            rows = automaton.rows_for(state)
+            if not rows:
+                problems.append(f"{name}: state {state!r} has no transitions")
+            elif not any(r.condition == ALWAYS for r in rows) and automaton.level is Level.BASIC:
+                problems.append(f"{name}: basic state {state!r} has no 'always' row")
+    return problems
+
+
+def _label(row: Transition) -> str:
+    out = row.condition
+    if row.actions:
+        out += " / " + ", ".join(row.actions)
+    return out
+
+
+def to_dot(automata: Mapping[str, Automaton]) -> str:
+    """The tables as one Graphviz ``dot`` document, one cluster per automaton."""
+    lines = ["digraph automata {", "  rankdir=LR;", '  node [shape=ellipse, fontsize=10];']
+    for name, automaton in automata.items():
+        lines.append(f'  subgraph "cluster_{name}" {{')
+        lines.append(f'    label="{name} (level {int(automaton.level)})";')
+        for state in automaton.states:
+            shape = "doublecircle" if state in automaton.finals else "ellipse"
+            lines.append(f'    "{name}.{state}" [label="{state}", shape={shape}];')
+        lines.append(f'    "{name}.__start" [shape=point, label=""];')
+        lines.append(f'    "{name}.__start" -> "{name}.{automaton.initial}";')
+        for row in automaton.transitions:
+            sources = (
+                [s for s in automaton.states if s not in automaton.finals]
+                if row.state == ANY_STATE
+                else [row.state]
+            )
+            for source in sources:
+                target = source if row.next_state == SAME_STATE else row.next_state
+                label = _label(row).replace('"', '\\"')
+                lines.append(f'    "{name}.{source}" -> "{name}.{target}" [label="{label}"];')
+        lines.append("  }")
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def to_mermaid(automata: Mapping[str, Automaton]) -> str:
+    """The tables as Mermaid state diagrams (one ``stateDiagram-v2`` block each)."""
+    blocks = []
+    for name, automaton in automata.items():
+        lines = [f"%% {name} (level {int(automaton.level)})", "stateDiagram-v2"]
+        lines.append(f"    [*] --> {automaton.initial}")
+        for row in automaton.transitions:
+            sources = (
+                [s for s in automaton.states if s not in automaton.finals]
+                if row.state == ANY_STATE
+                else [row.state]
+            )
+            for source in sources:
+                target = source if row.next_state == SAME_STATE else row.next_state
+                label = _label(row).replace(":", "#58;")
+                lines.append(f"    {source} --> {target}: {label}")
+        for final in automaton.finals:
+            lines.append(f"    {final} --> [*]")
+        blocks.append("\n".join(lines))
+    return "\n\n".join(blocks) + "\n"

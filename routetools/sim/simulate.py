@@ -1,0 +1,255 @@
+"""One simulated foraging run: the tick loop, the physics, and what the run produced."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from routetools import __version__
+from routetools.model import RUN_FORMAT, RUN_VERSION, Route, Run
+from routetools.model.outcome import CATEGORY_TEXT, Category, RoundTrip, RunResult, classify
+from routetools.reverse import reverse_route
+from routetools.scene import SceneConfig, default_scene_config
+from routetools.sim.config import CELL_M, TICK_S, SimOptions
+from routetools.sim.controller import Controller, Percept
+from routetools.sim.geometry import Field
+from routetools.sim.world import World, world_document
+
+
+@dataclass(frozen=True, slots=True)
+class Outcome:
+    """What a run achieved, counted the way ``method.md`` decides."""
+
+    passes: int
+    round_trips: int
+    returned: int
+    not_returned: int
+    ticks: int
+    category: Category
+    trips: tuple[RoundTrip, ...]
+    pass_kinds: tuple[str, ...]
+
+    def document(self) -> dict[str, Any]:
+        """The outcome as ``outcome.json``."""
+        return {
+            "passes": self.passes,
+            "round_trips": self.round_trips,
+            "returned": self.returned,
+            "not_returned": self.not_returned,
+            "ticks": self.ticks,
+            "category": self.category.value,
+            "description": CATEGORY_TEXT[self.category],
+            "trips": [{"found": t.found, "returned": t.returned} for t in self.trips],
+            "pass_kinds": list(self.pass_kinds),
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class SimResult:
+    """A finished run: the tables (empty unless recorded), the routes and the outcome."""
+
+    world: World
+    options: SimOptions
+    outcome: Outcome
+    direct: Route | None
+    back: Route | None
+    frames: pd.DataFrame | None
+    sightings: pd.DataFrame | None
+    events: tuple[dict[str, Any], ...]
+
+    def result_row(self, run: int = 0) -> RunResult:
+        """The run as one row of ``results.csv``."""
+        o = self.outcome
+        return RunResult(
+            world=self.world.name,
+            run=run,
+            seed=self.options.seed,
+            heading_deg=self.options.heading_deg,
+            category=o.category,
+            passes=o.passes,
+            round_trips=o.round_trips,
+            returned=o.returned,
+            not_returned=o.not_returned,
+            ticks=o.ticks,
+        )
+
+    def to_run(self, world_file: str | None = None) -> Run:
+        """The run in the ``routetools.run`` format (needs ``options.record``)."""
+        if self.frames is None or self.sightings is None:
+            raise ValueError("the run was simulated without recording")
+        meta = {
+            "format": RUN_FORMAT,
+            "version": RUN_VERSION,
+            "source": {
+                "kind": "sim",
+                "world": self.world.name,
+                "world_file": world_file,
+                "seed": self.options.seed,
+                "heading_deg": self.options.heading_deg,
+                "options": self.options.document(),
+                "version": __version__,
+            },
+            "tick_s": TICK_S,
+            "cell_m": CELL_M,
+            "units": "conventional: 1 cell = the robot's size, 1 tick = one control step",
+            "world": world_document(self.world),
+            "counts": {
+                "frames": len(self.frames),
+                "sightings": len(self.sightings),
+                "events": len(self.events),
+            },
+        }
+        return Run(meta=meta, frames=self.frames, sightings=self.sightings, events=self.events)
+
+
+def simulate(
+    world: World, options: SimOptions, scene_config: SceneConfig | None = None
+) -> SimResult:
+    """Run the foraging task in ``world`` until the passes are done or the ticks run out.
+
+    Everything random (compass, locator and odometry noise) comes from one generator
+    seeded with ``options.seed``: the same world, seed and options give the same result.
+    """
+    config = scene_config or default_scene_config()
+    animat = world.animat
+    field_ = Field(world)
+    rng = np.random.default_rng(options.seed)
+    controller = Controller(world, field_, options, config, record_events=options.record)
+    x, y, yaw = world.base.x, world.base.y, options.heading_deg
+    body = animat.radius_cells
+    base, resource = world.base, world.resource
+    base_reach = base.radius_cells + body
+    res_reach = resource.radius_cells + body + 0.5
+    margin = options.control.corridor_margin_cells
+    blocked = False
+    record = options.record
+    f_tick: list[int] = []
+    f_compass: list[float] = []
+    f_x: list[float] = []
+    f_y: list[float] = []
+    f_yaw: list[float] = []
+    f_pass: list[int] = []
+    f_state: list[str] = []
+    s_rows: list[tuple[Any, ...]] = []
+    tick = 0
+    for tick in range(options.ticks):  # noqa: B007 - the last tick is used below
+        compass = (yaw + rng.normal(0.0, animat.compass_noise_deg)) % 360.0
+        seen = field_.sense(
+            x, y, yaw, rng, animat.bearing_noise_deg, animat.distance_noise
+        )
+        free, side = field_.clearance_ahead(x, y, yaw, margin)
+        percept = Percept(
+            compass_deg=compass,
+            seen=seen,
+            free_ahead_cells=free,
+            block_dir_deg=side,
+            at_base=math.hypot(x - base.x, y - base.y) <= base_reach,
+            at_resource=math.hypot(x - resource.x, y - resource.y) <= res_reach,
+            blocked=blocked,
+        )
+        turn, forward = controller.step(tick, percept)
+        if record:
+            f_tick.append(tick)
+            f_compass.append(compass)
+            f_x.append(x)
+            f_y.append(y)
+            f_yaw.append(yaw)
+            f_pass.append(controller.mem.passes[-1].number)
+            f_state.append(controller.state_label())
+            for k in range(len(seen)):
+                index = int(seen.index[k])
+                s_rows.append(
+                    (
+                        tick,
+                        field_.id_strings[index],
+                        field_.kind_names[index],
+                        float(seen.left_dir[k]),
+                        float(seen.left_dist[k]),
+                        float(seen.center_dir[k]),
+                        float(seen.center_dist[k]),
+                        float(seen.right_dir[k]),
+                        float(seen.right_dist[k]),
+                    )
+                )
+        if controller.mem.finished:
+            break
+        # physics: turn (limited), then move forward unless blocked
+        turn = max(-animat.turn_deg_per_tick, min(animat.turn_deg_per_tick, turn))
+        yaw = (yaw + turn) % 360.0
+        step = max(0.0, min(forward, animat.speed_cells_per_tick))
+        rad = math.radians(yaw)
+        moved = 0.0
+        blocked = False
+        if step > 0:
+            nx, ny = x + step * math.sin(rad), y + step * math.cos(rad)
+            if field_.collides(nx, ny):
+                blocked = True
+            else:
+                x, y, moved = nx, ny, step
+        odometer = moved * (1.0 + rng.normal(0.0, animat.odometry_noise))
+        controller.odometry(odometer, (compass + turn) % 360.0)
+    outcome = _outcome(controller, tick + 1)
+    frames = sightings = None
+    if record:
+        frames = pd.DataFrame(
+            {
+                "tick": np.asarray(f_tick, dtype=np.int64),
+                "t_ns": np.asarray([round(t * TICK_S * 1e9) for t in f_tick], dtype=np.int64),
+                "compass_deg": np.asarray(f_compass, dtype=float),
+                "x": np.asarray(f_x, dtype=float),
+                "y": np.asarray(f_y, dtype=float),
+                "yaw_deg": np.asarray(f_yaw, dtype=float),
+                "pass": np.asarray(f_pass, dtype=np.int64),
+                "state": pd.array(f_state, dtype="string"),
+            }
+        )
+        columns = [
+            "tick", "id", "kind", "left_dir_deg", "left_dist", "center_dir_deg", "center_dist",
+            "right_dir_deg", "right_dist",
+        ]
+        sightings = pd.DataFrame.from_records(s_rows, columns=columns)
+        sightings["tick"] = sightings["tick"].astype(np.int64)
+        for name in ("id", "kind"):
+            sightings[name] = sightings[name].astype("string")
+        for name in columns[3:]:
+            sightings[name] = sightings[name].astype(float)
+    mem = controller.mem
+    direct = mem.direct
+    back = reverse_route(direct) if direct is not None else None
+    return SimResult(
+        world=world,
+        options=options,
+        outcome=outcome,
+        direct=direct,
+        back=back,
+        frames=frames,
+        sightings=sightings,
+        events=tuple(controller.events),
+    )
+
+
+def _outcome(controller: Controller, ticks: int) -> Outcome:
+    mem = controller.mem
+    trips = list(mem.trips)
+    current = mem.passes[-1]
+    if current.end_tick is None:
+        if current.kind == "homing":
+            trips.append(RoundTrip(found=mem.outbound_found, returned=False))
+        elif current.kind == "forager" or current.found:
+            trips.append(RoundTrip(found=current.found, returned=False))
+        # a scout search cut by the tick limit before finding anything is not a trip
+    returned = sum(t.returned for t in trips)
+    return Outcome(
+        passes=len(mem.passes),
+        round_trips=len(trips),
+        returned=returned,
+        not_returned=len(trips) - returned,
+        ticks=ticks,
+        category=classify(trips),
+        trips=tuple(trips),
+        pass_kinds=tuple(p.kind for p in mem.passes),
+    )

@@ -1,0 +1,334 @@
+"""The ``routetools.world`` file format, version 1 (YAML): the animat's field and objects.
+
+Coordinates are in cells, origin at the bottom-left corner, ``+y`` is north. Every object
+is a disc. The format is described once in :data:`WORLD_SPEC`; the validator and the
+published JSON Schema (``routetools schema world``) both derive from it. Cross-field rules
+(objects inside the field, discs that do not overlap) are checked in
+:func:`validate_world_document`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from routetools.errors import SimError, ValidationError
+from routetools.io.files import read_text
+from routetools.io.spec import (
+    AnyOf,
+    Array,
+    Const,
+    Field,
+    Integer,
+    Number,
+    Object,
+    String,
+    items_of,
+    join_path,
+)
+from routetools.model import ObjectId
+
+WORLD_FORMAT = "routetools.world"
+WORLD_VERSION = 1
+
+
+@dataclass(frozen=True, slots=True)
+class AnimatConfig:
+    """The animat's body and sensors (defaults follow the paper; units in the names).
+
+    The cell is the robot's characteristic length, so the body radius is 1 cell. The
+    locator's 120 degree sector matches the robots' camera; its 60 cell range is 30% of
+    the 200 cell field (the paper gives no number; this keeps a few landmarks in view).
+    """
+
+    fov_deg: float = 120.0
+    range_cells: float = 60.0
+    speed_cells_per_tick: float = 1.0
+    turn_deg_per_tick: float = 10.0
+    radius_cells: float = 1.0
+    compass_noise_deg: float = 2.0
+    bearing_noise_deg: float = 0.5
+    distance_noise: float = 0.02
+    odometry_noise: float = 0.02
+
+
+ANIMAT_KEYS: dict[str, str] = {
+    "fov_deg": "fov_deg",
+    "range": "range_cells",
+    "speed": "speed_cells_per_tick",
+    "turn_deg": "turn_deg_per_tick",
+    "radius": "radius_cells",
+    "compass_noise_deg": "compass_noise_deg",
+    "bearing_noise_deg": "bearing_noise_deg",
+    "distance_noise": "distance_noise",
+    "odometry_noise": "odometry_noise",
+}
+"""World-file key -> :class:`AnimatConfig` field."""
+
+
+@dataclass(frozen=True, slots=True)
+class Disc:
+    """A round object on the field."""
+
+    x: float
+    y: float
+    radius_cells: float
+
+
+@dataclass(frozen=True, slots=True)
+class WorldLandmark:
+    """A recognisable object; ids need not be unique."""
+
+    id: ObjectId
+    disc: Disc
+
+
+@dataclass(frozen=True, slots=True)
+class World:
+    """A validated world."""
+
+    name: str
+    width_cells: float
+    height_cells: float
+    base: Disc
+    resource: Disc
+    landmarks: tuple[WorldLandmark, ...]
+    obstacles: tuple[Disc, ...] = ()
+    animat: AnimatConfig = field(default_factory=AnimatConfig)
+
+
+_POSITIVE = Number(minimum_exclusive=0)
+_COORD = Number(minimum=0)
+
+DISC_SPEC = Object(
+    {
+        "x": Field(_COORD, description="Centre, cells from the left edge."),
+        "y": Field(_COORD, description="Centre, cells from the bottom edge."),
+        "radius": Field(_POSITIVE, description="Radius in cells."),
+    }
+)
+LANDMARK_SPEC = Object(
+    {
+        "id": Field(
+            AnyOf((Integer(minimum=0), String()), "an integer id >= 0 or a non-empty string"),
+            description="Marker id or colour; identical ids are allowed.",
+        ),
+        "x": Field(_COORD),
+        "y": Field(_COORD),
+        "radius": Field(_POSITIVE),
+    }
+)
+_DEFAULTS = AnimatConfig()
+ANIMAT_SPEC = Object(
+    {
+        "fov_deg": Field(
+            Number(minimum_exclusive=0, maximum=360), required=False,
+            description=f"Locator sector, degrees (default {_DEFAULTS.fov_deg:g})."
+        ),
+        "range": Field(
+            _POSITIVE, required=False,
+            description=f"Locator range, cells (default {_DEFAULTS.range_cells:g}).",
+        ),
+        "speed": Field(
+            _POSITIVE, required=False,
+            description=f"Cells per tick (default {_DEFAULTS.speed_cells_per_tick:g}).",
+        ),
+        "turn_deg": Field(
+            Number(minimum_exclusive=0, maximum=180), required=False,
+            description=f"Degrees per tick (default {_DEFAULTS.turn_deg_per_tick:g}).",
+        ),
+        "radius": Field(
+            _POSITIVE, required=False,
+            description=f"Body radius, cells (default {_DEFAULTS.radius_cells:g}).",
+        ),
+        "compass_noise_deg": Field(
+            _COORD, required=False, description="Standard deviation of the compass, degrees."
+        ),
+        "bearing_noise_deg": Field(
+            _COORD, required=False, description="Standard deviation of locator bearings."
+        ),
+        "distance_noise": Field(
+            Number(minimum=0, maximum=0.5), required=False,
+            description="Relative standard deviation of locator distances.",
+        ),
+        "odometry_noise": Field(
+            Number(minimum=0, maximum=0.5), required=False,
+            description="Relative standard deviation of the distance travelled per tick.",
+        ),
+    }
+)
+WORLD_SPEC = Object(
+    {
+        "format": Field(Const(WORLD_FORMAT)),
+        "version": Field(Const(WORLD_VERSION)),
+        "name": Field(String(), description="Short name used in results."),
+        "size": Field(
+            Array(_POSITIVE, exact_items=2), description="[width, height] in cells."
+        ),
+        "base": Field(DISC_SPEC, description="Where every pass starts and ends."),
+        "resource": Field(DISC_SPEC, description="The target of the search."),
+        "landmarks": Field(Array(LANDMARK_SPEC), description="Recognisable objects."),
+        "obstacles": Field(
+            Array(DISC_SPEC), required=False, description="Objects to go around, not recognised."
+        ),
+        "animat": Field(ANIMAT_SPEC, required=False, description="Body and sensors."),
+    },
+    title="routetools.world version 1",
+)
+
+
+def world_schema() -> dict[str, Any]:
+    """The JSON Schema (draft 2020-12) of the world format, generated from WORLD_SPEC."""
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "https://routetools.invalid/schema/routetools.world.v1.json",
+        **WORLD_SPEC.schema(),
+    }
+
+
+def _disc_of(value: Any) -> tuple[float, float, float] | None:
+    if not isinstance(value, dict):
+        return None
+    try:
+        x, y, r = (value[k] for k in ("x", "y", "radius"))
+    except KeyError:
+        return None
+    if all(isinstance(v, int | float) and not isinstance(v, bool) for v in (x, y, r)):
+        return float(x), float(y), float(r)
+    return None
+
+
+def validate_world_document(document: Any) -> list[str]:
+    """Every problem of a parsed world document, each as ``path: message``."""
+    problems: list[str] = []
+    if isinstance(document, dict):
+        for key, expected in (("format", WORLD_FORMAT), ("version", WORLD_VERSION)):
+            if key not in document:
+                problems.append(f"{key}: missing (expected {expected!r})")
+            else:
+                Const(expected).check(document[key], key, problems)
+        if problems:
+            return problems
+    WORLD_SPEC.check(document, "", problems)
+    if not isinstance(document, dict):
+        return problems
+    size = document.get("size")
+    width = height = None
+    if isinstance(size, list) and len(size) == 2 and all(
+        isinstance(v, int | float) and not isinstance(v, bool) for v in size
+    ):
+        width, height = float(size[0]), float(size[1])
+    discs: list[tuple[str, tuple[float, float, float]]] = []
+    for key in ("base", "resource"):
+        disc = _disc_of(document.get(key))
+        if disc is not None:
+            discs.append((key, disc))
+    for key in ("landmarks", "obstacles"):
+        for index, item in enumerate(items_of(document, key)):
+            disc = _disc_of(item)
+            if disc is not None:
+                discs.append((join_path(key, index), disc))
+    for path, (x, y, r) in discs:
+        if width is not None and height is not None and (
+            x - r < 0 or y - r < 0 or x + r > width or y + r > height
+        ):
+            problems.append(
+                f"{path}: expected a disc inside the {width:g} x {height:g} field, "
+                f"got centre ({x:g}, {y:g}) radius {r:g}"
+            )
+    for i, (path_a, (xa, ya, ra)) in enumerate(discs):
+        for path_b, (xb, yb, rb) in discs[i + 1 :]:
+            if math.hypot(xa - xb, ya - yb) < ra + rb:
+                problems.append(f"{path_b}: overlaps {path_a}; move one of them apart")
+    return problems
+
+
+def world_from_document(document: dict[str, Any]) -> World:
+    """Build a :class:`World` from a document that passed validation."""
+
+    def disc(d: dict[str, Any]) -> Disc:
+        return Disc(float(d["x"]), float(d["y"]), float(d["radius"]))
+
+    animat_doc = document.get("animat") or {}
+    animat = AnimatConfig(
+        **{ANIMAT_KEYS[k]: float(v) for k, v in animat_doc.items()}
+    )
+    return World(
+        name=str(document["name"]),
+        width_cells=float(document["size"][0]),
+        height_cells=float(document["size"][1]),
+        base=disc(document["base"]),
+        resource=disc(document["resource"]),
+        landmarks=tuple(
+            WorldLandmark(id=lm["id"], disc=disc(lm)) for lm in document["landmarks"]
+        ),
+        obstacles=tuple(disc(o) for o in document.get("obstacles") or ()),
+        animat=animat,
+    )
+
+
+def parse_world(text: str, source: str) -> World:
+    """Parse and validate world YAML text; raise with every problem found.
+
+    Raises:
+        ValidationError: the YAML cannot be parsed (with its line) or breaks the format.
+    """
+    import yaml
+
+    try:
+        document = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f"line {mark.line + 1} column {mark.column + 1}" if mark is not None else "?"
+        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+        raise ValidationError(source, [f"(document): not valid YAML at {where}: {problem}"]) from err
+    problems = validate_world_document(document)
+    if problems:
+        raise ValidationError(source, problems)
+    return world_from_document(document)
+
+
+def load_world(path: Path) -> World:
+    """Read, validate and return the world stored at ``path``."""
+    return parse_world(read_text(Path(path), "world file"), str(path))
+
+
+def _disc_document(d: Disc) -> dict[str, float]:
+    return {"x": d.x, "y": d.y, "radius": d.radius_cells}
+
+
+def world_document(world: World) -> dict[str, Any]:
+    """The world as a plain document with every default filled in (for ``meta.json``)."""
+    animat = asdict(world.animat)
+    return {
+        "format": WORLD_FORMAT,
+        "version": WORLD_VERSION,
+        "name": world.name,
+        "size": [world.width_cells, world.height_cells],
+        "base": _disc_document(world.base),
+        "resource": _disc_document(world.resource),
+        "landmarks": [{"id": lm.id, **_disc_document(lm.disc)} for lm in world.landmarks],
+        "obstacles": [_disc_document(o) for o in world.obstacles],
+        "animat": {key: animat[name] for key, name in ANIMAT_KEYS.items()},
+    }
+
+
+def dumps_world(world: World) -> str:
+    """The world as YAML text that :func:`parse_world` reads back."""
+    import yaml
+
+    text = yaml.safe_dump(world_document(world), sort_keys=False, default_flow_style=None)
+    problems = validate_world_document(yaml.safe_load(text))
+    if problems:
+        raise ValidationError("the world to be written", problems)
+    return text
+
+
+def check_world(world: World) -> World:
+    """Re-validate a world built in code (e.g. by the generator); return it unchanged."""
+    problems = validate_world_document(world_document(world))
+    if problems:
+        raise SimError(f"the world {world.name!r} is not valid: {problems[0]}.")
+    return world

@@ -59,6 +59,18 @@ def _resample(
     return ticks, times.astype(np.int64), [kept[k] for k in order]
 
 
+def sightings_table(rows: list[tuple[Any, ...]]) -> pd.DataFrame:
+    """Sightings rows (in :data:`SIGHTING_COLUMNS` order) as a table with the run dtypes.
+
+    An empty table keeps ``object`` columns for the strings: the run validator cannot reduce
+    an empty pandas ``string`` column (pandas 3).
+    """
+    table = pd.DataFrame(rows, columns=list(SIGHTING_COLUMNS))
+    for name, dtype in SIGHTING_COLUMNS.items():
+        table[name] = table[name].astype(object if dtype == "string" and not rows else dtype)
+    return table
+
+
 def build_run(
     results: list[FrameResult],
     recording: Recording,
@@ -106,9 +118,7 @@ def build_run(
                          s.left_dir_deg, s.left_dist_m / cell_m,
                          s.center_dir_deg, s.center_dist_m / cell_m,
                          s.right_dir_deg, s.right_dist_m / cell_m))
-    sightings = pd.DataFrame(rows, columns=list(SIGHTING_COLUMNS))
-    for name, dtype in SIGHTING_COLUMNS.items():
-        sightings[name] = sightings[name].astype(dtype)
+    sightings = sightings_table(rows)
     source = dict(recording.source)
     source.update({
         "camera": config.camera.describe(),

@@ -114,7 +114,11 @@ def marker_geometry(
     import cv2
 
     pts = np.asarray(corners_px, dtype=np.float64).reshape(4, 1, 2)
-    norm = cv2.undistortPoints(pts, camera.matrix, camera.dist).reshape(4, 2)
+    # By default undistortPoints runs 5 iterations, too few for strong distortion at wide
+    # angles; iterate to convergence (COUNT + EPS, as its documentation recommends).
+    criteria = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 40, 1e-10)
+    norm = cv2.undistortPoints(pts, camera.matrix, camera.dist, None, None, None,
+                               criteria).reshape(4, 2)
     # IPPE_SQUARE returns NaN for an exactly fronto-parallel square; general IPPE and the
     # iterative solver are the fallbacks.
     for flags in (cv2.SOLVEPNP_IPPE_SQUARE, cv2.SOLVEPNP_IPPE, cv2.SOLVEPNP_ITERATIVE):

@@ -31,9 +31,10 @@ from typing import Any
 import pandas as pd
 
 from routetools.errors import IngestError
+from routetools.ingest.core import sightings_table
 from routetools.ingest.defaults import DEFAULT_CELL_M, DEFAULT_TICK_S
 from routetools.ingest.options import IngestOptions
-from routetools.model.run import RUN_FORMAT, RUN_VERSION, SIGHTING_COLUMNS, Run
+from routetools.model.run import RUN_FORMAT, RUN_VERSION, Run
 
 LOG_FORMAT = "routetools.log"
 KINDS = ("landmark", "resource", "base")
@@ -109,7 +110,7 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
     for name in ("x", "y", "yaw_deg"):
         if frames_df[name].isna().all():
             frames_df = frames_df.drop(columns=name)
-    sightings = pd.DataFrame(rows, columns=list(SIGHTING_COLUMNS))
+    sightings = sightings_table(rows)
     meta = {
         "format": RUN_FORMAT,
         "version": RUN_VERSION,

@@ -1,8 +1,9 @@
-"""Hand-placed worlds and runs for the ingest tests, and the truth computed by plain trigonometry."""
+"""Hand-placed world and runs for the ingest tests; the truth by plain trigonometry."""
 
 from __future__ import annotations
 
 import math
+
 import numpy as np
 import pandas as pd
 import pytest

@@ -87,7 +87,7 @@ def test_cell_size_of_the_simulated_run_travels_in_the_bag(tmp_path, run_factory
     assert ingested.meta["cell_m"] == 0.05
     assert np.allclose(ingested.frames["x"], run.frames["x"])
     expected = marker_truth(run)
-    found, dir_err, dist_err, _ = _match(ingested, expected)
+    found, _, dist_err, _ = _match(ingested, expected)
     assert found >= 0.9 * len(expected) > 0
     assert np.median(dist_err) <= 0.05
 

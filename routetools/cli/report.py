@@ -2,8 +2,46 @@
 
 from __future__ import annotations
 
+import contextlib
+from pathlib import Path
+from typing import Annotated
+
 import typer
+
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, stderr_console
 
 
 def register(app: typer.Typer) -> None:
     """Add the `report` command to the root app."""
+
+    @app.command()
+    def report(
+        path: Annotated[
+            Path,
+            typer.Argument(help="An experiment, run, replay or sweep directory."),
+        ],
+        output: Annotated[Path, typer.Option("--output", "-o", help="Report directory.")],
+        formats: Annotated[
+            str,
+            typer.Option("--format", help="Figure formats, comma-separated (PNG always)."),
+        ] = "pdf,png,svg",
+        quiet: bool = QUIET_OPTION,
+        force: bool = FORCE_OPTION,
+    ) -> None:
+        """Tables, figures and an offline index.html for a paper or a quick look."""
+        from routetools.io.files import check_output
+        from routetools.report import parse_formats, write_report
+
+        wanted = parse_formats(formats)
+        check_output(output, force)
+        console = stderr_console()
+        status = console.status("writing the report", spinner="dots")
+        with contextlib.nullcontext() if quiet else status:
+            summary = write_report(path, output, wanted, force=force)
+        figures = sum(1 for f in summary.files if f.endswith(".png"))
+        typer.echo(
+            f"wrote {output}/index.html: {summary.kind.value} report, {figures} figures, "
+            f"{len(summary.files)} files"
+        )
+        for note in summary.notes:
+            typer.echo(f"note: {note}", err=True)

@@ -17,7 +17,9 @@ The verdict of a tick is one of :class:`Verdict`:
   the last recognised scene (the segment being travelled; 0 before any); the replay ends;
 - ``reached_goal``: the last scene is active and the goal is reached: an object of the
   goal's kind seen at most ``goal_dist_cells`` away, or (``goal_events``) the run's
-  ``reached_resource`` / ``reached_base`` event; the replay ends.
+  ``reached_resource`` / ``reached_base`` event; the replay ends. A base scene (its base
+  object has no geometry, so it may never be recognised by sight) also lets the goal count
+  while the scene before it is active and recognised.
 """
 
 from __future__ import annotations
@@ -265,6 +267,7 @@ def replay_observations(
     goal_event = GOAL_EVENTS[route.goal]
     event_ticks = observations.goal_event_ticks.get(goal_event, ()) if config.goal_events else ()
 
+    base_scene_last = not any(obj.has_geometry for obj in scenes[-1].reference.objects)
     k = 0
     recognised: dict[int, int] = {}
     last_recognised: int | None = None
@@ -357,7 +360,12 @@ def replay_observations(
             else:
                 verdict = Verdict.SEARCHING
 
-        if verdict is not Verdict.LOST and k == count - 1:
+        # The base of a base scene has no geometry, so the scene may never be recognised
+        # by sight: its goal also counts while the scene before it is active and recognised.
+        goal_open = k == count - 1 or (
+            k == count - 2 and base_scene_last and k in recognised
+        )
+        if verdict is not Verdict.LOST and goal_open:
             close = [
                 obj
                 for obj in objects
@@ -381,6 +389,7 @@ def replay_observations(
                     reasons.append(f"goal ({goal_kind}) reached: the run logged {goal_event}")
                 verdict = Verdict.REACHED_GOAL
                 ending = Ending.REACHED_GOAL
+                k = count - 1
 
         timeline.append(
             TickRecord(tick, k, score, next_score, verdict, " | ".join(reasons))

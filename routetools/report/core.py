@@ -1,0 +1,412 @@
+"""``write_report``: detect what a path holds and write its tables, figures and index page."""
+
+from __future__ import annotations
+
+import enum
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from routetools.errors import ReportError, RouteToolsError
+from routetools.io.files import atomic_directory, dump_json, parse_json, read_text
+from routetools.report.html import Page
+from routetools.report.style import FORMATS, save_figure
+
+
+class ReportKind(enum.StrEnum):
+    """What a report is made from."""
+
+    EXPERIMENT = "experiment"
+    RUN = "run"
+    REPLAY = "replay"
+    SWEEP = "sweep"
+
+
+@dataclass(frozen=True, slots=True)
+class ReportSummary:
+    """What :func:`write_report` wrote."""
+
+    kind: ReportKind
+    out_dir: Path
+    files: tuple[str, ...]
+    notes: tuple[str, ...]
+
+
+def detect_kind(path: Path) -> ReportKind:
+    """Which kind of directory ``path`` is.
+
+    Raises:
+        ReportError: not a directory, or none of the known kinds.
+    """
+    path = Path(path)
+    if not path.is_dir():
+        raise ReportError(
+            f"{path} is not a directory; give an experiment, run, replay or sweep directory."
+        )
+    if (path / "results.csv").is_file():
+        return ReportKind.EXPERIMENT
+    if (path / "timeline.parquet").is_file() and (path / "outcome.json").is_file():
+        return ReportKind.REPLAY
+    if (path / "sweep.csv").is_file():
+        return ReportKind.SWEEP
+    if (path / "meta.json").is_file() and (path / "frames.parquet").is_file():
+        return ReportKind.RUN
+    raise ReportError(
+        f"{path} holds none of results.csv (experiment), timeline.parquet + outcome.json "
+        "(replay), sweep.csv (sweep) or meta.json + frames.parquet (run); "
+        "give one of those directories."
+    )
+
+
+def parse_formats(text: str) -> tuple[str, ...]:
+    """``"pdf,svg"`` -> ``("pdf", "svg")``, checked against the supported formats."""
+    wanted = tuple(dict.fromkeys(f.strip().lower() for f in text.split(",") if f.strip()))
+    bad = [f for f in wanted if f not in FORMATS]
+    if bad or not wanted:
+        raise ReportError(
+            f"--format {text!r} is not a list of {', '.join(FORMATS)}; write e.g. --format pdf,png."
+        )
+    return wanted
+
+
+class _Writer:
+    """Collects the files of one report inside the temporary directory."""
+
+    def __init__(self, tmp: Path, formats: Sequence[str]) -> None:
+        self.tmp = tmp
+        self.formats = tuple(["png", *[f for f in formats if f != "png"]])
+        self.files: list[str] = []
+        self.notes: list[str] = []
+
+    def text(self, name: str, data: str) -> None:
+        (self.tmp / name).write_text(data, encoding="utf-8")
+        self.files.append(name)
+
+    def figure(self, page: Page, stem: str, caption: str, make: Callable[[], Any]) -> None:
+        fig = make()
+        written = save_figure(fig, self.tmp, stem, self.formats)
+        self.files.extend(p.name for p in written)
+        page.figure(stem, caption, self.formats)
+
+    def note(self, page: Page, text: str) -> None:
+        page.note(text)
+        self.notes.append(text)
+
+
+def write_report(
+    path: Path,
+    out_dir: Path,
+    formats: Sequence[str] = FORMATS,
+    force: bool = False,
+) -> ReportSummary:
+    """Write the report of an experiment, run, replay or sweep directory into ``out_dir``.
+
+    Figures are written in every format of ``formats`` and always as PNG; ``index.html``
+    shows everything. The directory appears only when complete.
+
+    Raises:
+        ReportError: the path is no known kind, or its files are broken.
+        OutputExistsError: ``out_dir`` exists and ``force`` is not set.
+    """
+    path = Path(path)
+    kind = detect_kind(path)
+    if Path(out_dir).resolve() == path.resolve():
+        raise ReportError(f"the report directory {out_dir} is the input; give another one.")
+    builders = {
+        ReportKind.EXPERIMENT: _experiment,
+        ReportKind.RUN: _run,
+        ReportKind.REPLAY: _replay,
+        ReportKind.SWEEP: _sweep,
+    }
+    with atomic_directory(Path(out_dir), force=force) as tmp:
+        writer = _Writer(tmp, formats)
+        page = builders[kind](path, writer)
+        page.heading("Files")
+        page.files(sorted(writer.files))
+        writer.text("index.html", page.render())
+    return ReportSummary(kind, Path(out_dir), tuple(sorted(writer.files)), tuple(writer.notes))
+
+
+def _read_json(path: Path, what: str) -> Any:
+    try:
+        return parse_json(read_text(path, what), str(path))
+    except RouteToolsError as err:
+        raise ReportError(str(err)) from err
+
+
+# -- experiments -----------------------------------------------------------------------
+
+
+def _experiment(path: Path, writer: _Writer) -> Page:
+    from routetools.model.outcome import CATEGORY_TEXT, table1, table1_markdown
+    from routetools.report.experiment import plot_success_by_world
+    from routetools.report.tables import (
+        read_results,
+        summary_document,
+        table1_csv,
+        table1_latex,
+    )
+
+    results = read_results(path / "results.csv")
+    if not results:
+        raise ReportError(f"{path / 'results.csv'} has no runs; there is nothing to report.")
+    table = table1(results)
+    writer.text("table1.md", table1_markdown(table))
+    writer.text("table1.csv", table1_csv(table))
+    writer.text("table1.tex", table1_latex(table))
+    summary = summary_document(table, results)
+    writer.text("summary.json", dump_json(summary))
+
+    page = Page(f"Experiment report: {path.name}")
+    page.paragraph(f"Source: {path}. {table.experiments} runs in {summary['worlds']} worlds.")
+    page.heading("Headline figures")
+    rows = []
+    for name, p in (("return rate", table.return_rate),
+                    ("full-success rate", table.full_success_rate)):
+        value = "n/a" if p.total == 0 else f"{p.value:.1%}"
+        interval = "n/a" if p.total == 0 else f"{p.ci_low:.1%} - {p.ci_high:.1%}"
+        rows.append((name, value, p.successes, p.total, interval))
+    page.table(("figure", "value", "successes", "of", "95% CI (Wilson)"), rows)
+    page.paragraph(
+        "Both leave out never_found runs. Return rate: returned round trips over round "
+        "trips that returned or not; full-success rate: runs full or full_late."
+    )
+    page.heading("Table 1")
+    page.table(
+        ("experiments", "outcome", "passes", "round trips", "not returned",
+         "returned round trips"),
+        [
+            (
+                row.experiments,
+                f"{CATEGORY_TEXT[row.category]} ({row.category.value})",
+                _span(row.passes_min, row.passes_max) if row.experiments else "-",
+                _span(row.round_trips_min, row.round_trips_max) if row.experiments else "-",
+                row.not_returned,
+                row.returned,
+            )
+            for row in table.rows
+        ],
+    )
+    page.paragraph("Also as table1.md, table1.csv and table1.tex (booktabs, ready to \\input).")
+    page.heading("Success by world")
+    writer.figure(page, "success_by_world", "Outcome categories per world",
+                  lambda: plot_success_by_world(results))
+    meta_path = path / "meta.json"
+    if meta_path.is_file():
+        meta = _read_json(meta_path, "experiment meta")
+        page.heading("Experiment settings (meta.json)")
+        page.parts.append(
+            "<pre>" + _escape(json.dumps(meta, indent=2, ensure_ascii=False)) + "</pre>"
+        )
+    return page
+
+
+def _span(low: int, high: int) -> str:
+    return str(low) if low == high else f"{low}-{high}"
+
+
+def _escape(text: str) -> str:
+    import html
+
+    return html.escape(text)
+
+
+# -- runs ------------------------------------------------------------------------------
+
+
+def _optional_route(path: Path, writer: _Writer, page: Page) -> Any:
+    from routetools.io.routefile import load_route
+
+    if not path.is_file():
+        return None
+    try:
+        return load_route(path)
+    except RouteToolsError as err:
+        writer.note(page, f"{path.name} is not used: {err}")
+        return None
+
+
+def _run(path: Path, writer: _Writer) -> Page:
+    from routetools.io.rundir import read_run
+    from routetools.report.runplots import (
+        has_pose,
+        plot_compass,
+        plot_run_map,
+        plot_sightings,
+        plot_states,
+    )
+
+    try:
+        run = read_run(path)
+    except RouteToolsError as err:
+        raise ReportError(str(err)) from err
+    page = Page(f"Run report: {path.name}")
+    frames = run.frames
+    ticks = frames["tick"]
+    page.paragraph(
+        f"Source: {path}. {len(frames)} frames (ticks {int(ticks.iloc[0])}-"
+        f"{int(ticks.iloc[-1])}), {len(run.sightings)} sightings of "
+        f"{run.sightings['id'].nunique()} objects, {len(run.events)} events; "
+        f"tick {run.tick_s:g} s, cell {run.cell_m:g} m."
+        if len(frames) else f"Source: {path}. The run has no frames."
+    )
+    route = _optional_route(path / "route.json", writer, page)
+    back = _optional_route(path / "back.json", writer, page)
+    outcome_path = path / "outcome.json"
+    if outcome_path.is_file():
+        outcome = _read_json(outcome_path, "run outcome")
+        if isinstance(outcome, dict):
+            page.heading("Outcome")
+            page.table(("key", "value"),
+                       [(k, json.dumps(v, ensure_ascii=False)) for k, v in outcome.items()])
+    counts: dict[str, int] = {}
+    for event in run.events:
+        counts[str(event.get("type"))] = counts.get(str(event.get("type")), 0) + 1
+    if counts:
+        page.heading("Events")
+        page.table(("type", "count"), sorted(counts.items()))
+    if len(frames) == 0:
+        writer.note(page, "The run has no frames, so no figure can be drawn.")
+        return page
+    page.heading("Map")
+    if has_pose(run):
+        caption = "Field, objects and trajectory by pass"
+        if route is not None:
+            caption += "; memorised scenes S<i> and their reference landmarks"
+        if back is not None:
+            caption += "; the reverse route's reference landmarks R<i> (dashed)"
+        if run.meta.get("world") is None:
+            writer.note(page, "The run's meta has no world, so the map shows the trajectory "
+                              "only (no field or objects).")
+        writer.figure(page, "map", caption, lambda: plot_run_map(run, route, back))
+    else:
+        writer.note(page, "No map: the run has no pose (x, y), e.g. a recording without "
+                          "localisation; the other figures follow.")
+    page.heading("Compass")
+    writer.figure(page, "compass", "Compass reading over time", lambda: plot_compass(run))
+    page.heading("Sightings")
+    writer.figure(page, "sightings", "When each marker was seen (colour: kind)",
+                  lambda: plot_sightings(run))
+    if "state" in frames.columns and frames["state"].notna().any():
+        page.heading("Automaton states")
+        writer.figure(page, "states", "Behaviour, meta-automaton and basic automaton over "
+                      "time", lambda: plot_states(run))
+    else:
+        writer.note(page, "No automaton state timeline: the run has no state column.")
+    if route is not None:
+        page.heading("Route (route.json)")
+        page.table(("scene", "t_start", "t_end", "heading", "compass", "reference"),
+                   _route_rows(route))
+    if back is not None:
+        page.heading("Reverse route (back.json)")
+        page.table(("scene", "t_start", "t_end", "heading", "compass", "reference"),
+                   _route_rows(back))
+    return page
+
+
+def _route_rows(route: Any) -> list[tuple[object, ...]]:
+    from routetools.scene import landmark_label
+
+    return [
+        (i, s.t_start_tick, s.t_end_tick, round(s.heading_deg, 1), round(s.compass_deg, 1),
+         f"{landmark_label(s.reference)} ({s.reference.bypass.value})")
+        for i, s in enumerate(route.scenes)
+    ]
+
+
+# -- replays ---------------------------------------------------------------------------
+
+
+def _replay(path: Path, writer: _Writer) -> Page:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from routetools.report.replayplots import plot_replay
+
+    outcome = _read_json(path / "outcome.json", "replay outcome")
+    if not isinstance(outcome, dict) or outcome.get("format") != "routetools.replay":
+        raise ReportError(
+            f"{path / 'outcome.json'} is not a routetools.replay outcome; give the directory "
+            "written by `routetools replay`."
+        )
+    try:
+        timeline = pq.read_table(path / "timeline.parquet").to_pandas()
+    except (pa.ArrowException, OSError) as err:
+        raise ReportError(f"{path / 'timeline.parquet'} cannot be read: {err}.") from err
+    missing = [c for c in ("tick", "scene", "score", "next_score", "verdict")
+               if c not in timeline.columns]
+    if missing:
+        raise ReportError(f"{path / 'timeline.parquet'} lacks the column {missing[0]!r}.")
+    page = Page(f"Replay report: {path.name}")
+    route = _optional_route(path / "route.json", writer, page)
+    summary = outcome.get("route") or {}
+    page.paragraph(
+        f"Source: {path}. A {summary.get('kind', '?')} route to the {summary.get('goal', '?')} "
+        f"({outcome.get('scenes')} scenes) replayed over {outcome.get('run')}, ticks "
+        f"{outcome.get('first_tick')}-{outcome.get('last_tick')}."
+    )
+    page.heading("Outcome")
+    lost = outcome.get("lost")
+    page.table(
+        ("reached goal", "scenes recognised", "goal tick", "lost at scene", "lost at tick"),
+        [(
+            "yes" if outcome.get("reached_goal") else "no",
+            f"{outcome.get('scenes_recognised')} of {outcome.get('scenes')}",
+            "-" if outcome.get("goal_tick") is None else outcome["goal_tick"],
+            "-" if not lost else lost["scene"],
+            "-" if not lost else lost["tick"],
+        )],
+    )
+    if lost:
+        page.paragraph(f"Why it was lost: {lost['why']}")
+    recognised = {r["scene"]: r["tick"] for r in outcome.get("recognised") or []}
+    if route is not None:
+        page.heading("Scenes")
+        page.table(
+            ("scene", "reference", "period", "recognised at tick"),
+            [
+                (i, row[5], s.period_ticks, recognised.get(i, "-"))
+                for (i, s), row in zip(enumerate(route.scenes), _route_rows(route),
+                                       strict=True)
+            ],
+        )
+    threshold = ((outcome.get("settings") or {}).get("scene") or {}).get("match_threshold")
+    page.heading("Timeline")
+    writer.figure(page, "replay", "Active route scene and match score per tick; the dashed "
+                  "line marks the loss", lambda: plot_replay(timeline, outcome, threshold))
+    counts = timeline["verdict"].astype(str).value_counts()
+    page.table(("verdict", "ticks"), sorted((str(k), int(v)) for k, v in counts.items()))
+    return page
+
+
+# -- sweeps ----------------------------------------------------------------------------
+
+
+def _sweep(path: Path, writer: _Writer) -> Page:
+    import csv
+
+    from routetools.report.sweepplots import plot_sweep
+
+    try:
+        text = read_text(path / "sweep.csv", "sweep table")
+    except RouteToolsError as err:
+        raise ReportError(str(err)) from err
+    rows = list(csv.DictReader(text.splitlines()))
+    if not rows:
+        raise ReportError(f"{path / 'sweep.csv'} has no rows; there is nothing to report.")
+    header = list(rows[0])
+    if "run" not in header or "reached_goal" not in header or "recognised" not in header:
+        raise ReportError(
+            f"{path / 'sweep.csv'} is not a sweep table (it needs the columns run, "
+            "recognised and reached_goal)."
+        )
+    keys = header[: header.index("run")]
+    page = Page(f"Sweep report: {path.name}")
+    page.paragraph(f"Source: {path}. {len(rows)} replays; swept: {', '.join(keys) or 'nothing'}.")
+    writer.figure(page, "sweep", "Goal reached and scenes recognised per combination",
+                  lambda: plot_sweep(rows, keys))
+    page.heading("Rows")
+    page.table(header, [[r[h] for h in header] for r in rows])
+    return page

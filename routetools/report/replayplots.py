@@ -1,0 +1,150 @@
+"""Figures of a replay: the route's scenes along the timeline, match scores, the loss point."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style
+
+VERDICT_COLOURS: dict[str, str] = {
+    "matched": OKABE_ITO["green"],
+    "advanced": OKABE_ITO["blue"],
+    "passed": OKABE_ITO["sky"],
+    "searching": GREY,
+    "lost": OKABE_ITO["vermillion"],
+    "reached_goal": OKABE_ITO["orange"],
+}
+"""One colour per replay verdict."""
+
+VERDICT_MARKERS: dict[str, str] = {
+    "matched": "o",
+    "advanced": "D",
+    "passed": "v",
+    "searching": ".",
+    "lost": "X",
+    "reached_goal": "*",
+}
+
+
+def plot_replay_scenes(
+    timeline: pd.DataFrame, outcome: Mapping[str, Any], ax: Any = None
+) -> Any:
+    """The active route scene over time: recognitions as dots, the loss as a cross."""
+    from matplotlib.lines import Line2D
+
+    with figure_style():
+        fig, ax = figure_of(ax, 6.5, 2.6)
+        ticks = timeline["tick"].to_numpy(dtype=float)
+        scenes = timeline["scene"].to_numpy(dtype=float)
+        count = int(outcome.get("scenes") or (scenes.max() + 1 if len(scenes) else 1))
+        ax.step(ticks, scenes, where="post", color=OKABE_ITO["blue"], linewidth=1.3,
+                label="active scene")
+        handles = [Line2D([], [], color=OKABE_ITO["blue"], label="active scene")]
+        recognised = outcome.get("recognised") or []
+        if recognised:
+            ax.plot([r["tick"] for r in recognised], [r["scene"] for r in recognised],
+                    linestyle="", marker="o", markersize=5, color=OKABE_ITO["green"],
+                    markeredgecolor="black", markeredgewidth=0.5, zorder=5)
+            handles.append(Line2D([], [], linestyle="", marker="o", color=OKABE_ITO["green"],
+                                  markeredgecolor="black", label="scene recognised"))
+        lost = outcome.get("lost")
+        if lost:
+            ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--",
+                       linewidth=1.0)
+            ax.plot([lost["tick"]], [lost["scene"]], linestyle="", marker="X", markersize=9,
+                    color=OKABE_ITO["vermillion"], markeredgecolor="black", zorder=6)
+            ax.annotate(f"lost: scene {lost['scene']}, tick {lost['tick']}",
+                        (lost["tick"], lost["scene"]), xytext=(-6, 8),
+                        textcoords="offset points", ha="right", fontsize=7,
+                        color=OKABE_ITO["vermillion"])
+            handles.append(Line2D([], [], linestyle="", marker="X", markersize=8,
+                                  color=OKABE_ITO["vermillion"], markeredgecolor="black",
+                                  label="route lost"))
+        if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
+            ax.plot([outcome["goal_tick"]], [count - 1], linestyle="", marker="*",
+                    markersize=12, color=OKABE_ITO["orange"], markeredgecolor="black", zorder=6)
+            handles.append(Line2D([], [], linestyle="", marker="*", markersize=10,
+                                  color=OKABE_ITO["orange"], markeredgecolor="black",
+                                  label="goal reached"))
+        ax.set_yticks(range(count))
+        ax.set_ylim(-0.5, count - 0.5)
+        ax.set_ylabel("route scene")
+        ax.set_xlabel("tick")
+        ax.set_title("Route scenes along the replay")
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return fig
+
+
+def plot_replay_scores(
+    timeline: pd.DataFrame,
+    outcome: Mapping[str, Any],
+    threshold: float | None = None,
+    ax: Any = None,
+) -> Any:
+    """The active scene's match score per tick, coloured by verdict, with the threshold."""
+    from matplotlib.lines import Line2D
+
+    with figure_style():
+        fig, ax = figure_of(ax, 6.5, 2.6)
+        ticks = timeline["tick"].to_numpy(dtype=float)
+        score = timeline["score"].to_numpy(dtype=float)
+        next_score = timeline["next_score"].to_numpy(dtype=float)
+        verdicts = timeline["verdict"].astype(str).to_numpy()
+        if np.isfinite(next_score).any():
+            ax.plot(ticks, next_score, color=GREY, linewidth=0.8, linestyle=":",
+                    label="next scene's score")
+        ax.plot(ticks, score, color=OKABE_ITO["black"], linewidth=0.6, alpha=0.5)
+        handles = []
+        for verdict, colour in VERDICT_COLOURS.items():
+            chosen = verdicts == verdict
+            if not chosen.any():
+                continue
+            big = verdict in ("lost", "reached_goal")
+            ax.plot(ticks[chosen], np.nan_to_num(score[chosen], nan=0.0), linestyle="",
+                    marker=VERDICT_MARKERS[verdict], markersize=8 if big else 3.5,
+                    color=colour, markeredgecolor="black" if big else colour,
+                    markeredgewidth=0.5, zorder=5 if big else 3)
+            handles.append(Line2D([], [], linestyle="", marker=VERDICT_MARKERS[verdict],
+                                  color=colour, label=verdict))
+        if threshold is not None:
+            ax.axhline(threshold, color=OKABE_ITO["purple"], linestyle="--", linewidth=1.0)
+            handles.append(Line2D([], [], color=OKABE_ITO["purple"], linestyle="--",
+                                  label=f"threshold {threshold:g}"))
+        if np.isfinite(next_score).any():
+            handles.append(Line2D([], [], color=GREY, linestyle=":", label="next scene"))
+        lost = outcome.get("lost")
+        if lost:
+            ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--",
+                       linewidth=1.0)
+        ax.set_ylim(-0.03, 1.05)
+        ax.set_ylabel("match score")
+        ax.set_xlabel("tick")
+        ax.set_title("Match scores (active scene)")
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return fig
+
+
+def plot_replay(
+    timeline: pd.DataFrame,
+    outcome: Mapping[str, Any],
+    threshold: float | None = None,
+    axes: Any = None,
+) -> Any:
+    """Scenes (top) and scores (bottom) on a shared tick axis; ``axes`` = a pair or None."""
+    from matplotlib.figure import Figure
+
+    with figure_style():
+        if axes is None:
+            fig = Figure(figsize=(6.5, 4.6))
+            top, bottom = fig.subplots(2, 1, sharex=True)
+        else:
+            top, bottom = axes
+            fig = top.figure
+        plot_replay_scenes(timeline, outcome, ax=top)
+        plot_replay_scores(timeline, outcome, threshold, ax=bottom)
+        top.set_xlabel("")
+    return fig

@@ -1,0 +1,204 @@
+"""Every report writes every figure (non-empty, every format), an offline index, same bytes."""
+
+from __future__ import annotations
+
+import json
+import re
+
+import matplotlib as mpl
+import pytest
+from typer.testing import CliRunner
+
+from routetools.cli.main import app
+from routetools.io.rundir import read_run
+from routetools.report import (
+    plot_compass,
+    plot_run_map,
+    plot_sightings,
+    plot_states,
+    plot_success_by_world,
+    read_results,
+    write_report,
+)
+from routetools.report.style import new_figure
+from tests.replay.conftest import SAMPLE_ROUTE, following_run
+from tests.report.conftest import write_sim_like_run
+
+runner = CliRunner()
+
+
+def report(path, out, *extra):
+    result = runner.invoke(app, ["report", str(path), "-o", str(out), "-q", *extra],
+                           catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return result
+
+
+def check_figures(out, stems, formats=("png", "pdf", "svg")):
+    for stem in stems:
+        for fmt in formats:
+            path = out / f"{stem}.{fmt}"
+            assert path.is_file(), path
+            assert path.stat().st_size > 1000, path
+    for stem in stems:
+        assert (out / f"{stem}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        if "pdf" in formats:
+            assert (out / f"{stem}.pdf").read_bytes()[:5] == b"%PDF-"
+        if "svg" in formats:
+            assert b"<svg" in (out / f"{stem}.svg").read_bytes()[:1000]
+
+
+def check_index(out):
+    index = (out / "index.html").read_text()
+    images = re.findall(r'<img src="([^"]+)"', index)
+    links = re.findall(r'href="([^"]+)"', index)
+    for target in images + links:
+        assert "://" not in target and not target.startswith("/"), target
+        assert (out / target).is_file(), target
+    assert "http://" not in index and "https://" not in index
+    assert "<script" not in index
+    return index, images
+
+
+def test_experiment_report_files(experiment_dir, tmp_path):
+    out = tmp_path / "rep"
+    result = report(experiment_dir, out)
+    assert "experiment report" in result.output
+    check_figures(out, ["success_by_world"])
+    index, images = check_index(out)
+    assert images == ["success_by_world.png"]
+    assert "94.1%" in index and "Table 1" in index
+    for name in ("table1.md", "table1.csv", "table1.tex", "summary.json"):
+        assert (out / name).stat().st_size > 0
+
+
+def test_reports_are_deterministic_and_not_overwritten(experiment_dir, sim_like_run, tmp_path):
+    for source, name in ((experiment_dir, "e"), (sim_like_run, "r")):
+        report(source, tmp_path / f"{name}1")
+        report(source, tmp_path / f"{name}2")
+        names = sorted(p.name for p in (tmp_path / f"{name}1").iterdir())
+        assert names == sorted(p.name for p in (tmp_path / f"{name}2").iterdir())
+        for file in names:
+            a = (tmp_path / f"{name}1" / file).read_bytes()
+            assert a == (tmp_path / f"{name}2" / file).read_bytes(), file
+    again = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "e1")])
+    assert again.exit_code == 1 and "use --force" in again.output
+    forced = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "e1"),
+                                 "--force", "-q"])
+    assert forced.exit_code == 0
+
+
+def test_format_option_limits_the_vector_formats(experiment_dir, tmp_path):
+    out = tmp_path / "rep"
+    report(experiment_dir, out, "--format", "svg")
+    assert (out / "success_by_world.svg").is_file() and (out / "success_by_world.png").is_file()
+    assert not (out / "success_by_world.pdf").exists()
+    bad = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "x"),
+                              "--format", "jpg"])
+    assert bad.exit_code == 1 and "--format 'jpg'" in bad.output
+    assert not (tmp_path / "x").exists()
+
+
+def test_run_report_draws_map_compass_sightings_and_states(sim_like_run, tmp_path):
+    out = tmp_path / "rep"
+    report(sim_like_run, out)
+    stems = ["map", "compass", "sightings", "states"]
+    check_figures(out, stems)
+    index, images = check_index(out)
+    assert images == [f"{s}.png" for s in stems]
+    assert "Reverse route (back.json)" in index and "reached_base" in index
+
+
+def test_run_without_pose_or_world_skips_the_map_with_a_note(tmp_path):
+    run = write_sim_like_run(tmp_path / "run", with_pose=False, with_world=False,
+                             with_state=False)
+    out = tmp_path / "rep"
+    result = report(run, out)
+    assert not (out / "map.png").exists()
+    check_figures(out, ["compass", "sightings"])
+    index, images = check_index(out)
+    assert images == ["compass.png", "sightings.png"]
+    assert "No map: the run has no pose" in index
+    assert "no state column" in index
+    assert "note: No map" in result.output
+
+
+def test_run_with_pose_but_no_world_draws_the_trajectory(tmp_path):
+    run = write_sim_like_run(tmp_path / "run", with_world=False)
+    out = tmp_path / "rep"
+    report(run, out, "--format", "png")
+    check_figures(out, ["map", "compass", "sightings", "states"], formats=("png",))
+    assert "has no world" in (out / "index.html").read_text()
+
+
+def test_replay_report_shows_scenes_scores_and_loss(tmp_path):
+    from routetools.io.routefile import load_route
+
+    route = load_route(SAMPLE_ROUTE)
+    run = following_run(tmp_path / "run", route, until_scene=1, elsewhere=True,
+                        goal_tick=None)
+    replay_dir = tmp_path / "replay"
+    result = runner.invoke(app, ["replay", str(SAMPLE_ROUTE), str(run), "-o", str(replay_dir),
+                                 "-q"], catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    out = tmp_path / "rep"
+    assert "replay report" in report(replay_dir, out).output
+    check_figures(out, ["replay"])
+    index, images = check_index(out)
+    assert images == ["replay.png"]
+    assert "Why it was lost: neither scene 1 nor scene 2 matched" in index
+    assert "<td class=\"num\">235</td>" in index
+
+
+def test_sweep_report(tmp_path):
+    from routetools.io.routefile import load_route
+
+    route = load_route(SAMPLE_ROUTE)
+    run = following_run(tmp_path / "run", route)
+    sweep_dir = tmp_path / "sweep"
+    result = runner.invoke(app, ["replay", str(SAMPLE_ROUTE), str(run), "-o", str(sweep_dir),
+                                 "-q", "-j", "1", "--sweep", "lost_after_ticks=10,200"],
+                           catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    out = tmp_path / "rep"
+    report(sweep_dir, out)
+    check_figures(out, ["sweep"])
+    check_index(out)
+
+
+def test_unknown_directory_is_refused(tmp_path):
+    (tmp_path / "empty").mkdir()
+    result = runner.invoke(app, ["report", str(tmp_path / "empty"), "-o", str(tmp_path / "o")])
+    assert result.exit_code == 1
+    assert "holds none of results.csv" in result.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_plot_functions_draw_on_a_given_axes_and_leave_rc_alone(experiment_dir,
+                                                                 sim_like_run):
+    before = dict(mpl.rcParams)
+    run = read_run(sim_like_run)
+    results = read_results(experiment_dir / "results.csv")
+    for plot, args in (
+        (plot_success_by_world, (results,)),
+        (plot_run_map, (run,)),
+        (plot_compass, (run,)),
+        (plot_sightings, (run,)),
+        (plot_states, (run,)),
+    ):
+        fig, ax = new_figure()
+        assert plot(*args, ax=ax) is fig
+        assert ax.has_data() or ax.patches
+        own = plot(*args)
+        assert own is not fig and own.axes
+    after = dict(mpl.rcParams)
+    assert {k for k in before if before[k] != after[k]} == set()
+
+
+def test_write_report_api(experiment_dir, tmp_path):
+    summary = write_report(experiment_dir, tmp_path / "api", formats=("pdf",))
+    assert summary.kind.value == "experiment"
+    assert "success_by_world.pdf" in summary.files and "index.html" in summary.files
+    assert json.loads((tmp_path / "api" / "summary.json").read_text())["experiments"] == 8
+    with pytest.raises(Exception, match="is the input"):
+        write_report(experiment_dir, experiment_dir)

@@ -1,0 +1,136 @@
+"""Table 1 files and the summary checked against a results.csv counted by hand."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+
+import pytest
+from typer.testing import CliRunner
+
+from routetools.cli.main import app
+from routetools.errors import ReportError
+from routetools.report import latex_escape, parse_results
+from tests.report.conftest import RESULT_ROWS, results_csv
+
+runner = CliRunner()
+
+# Hand count of RESULT_ROWS (8 runs):
+#   full: w1/0, w1/1, w10/1 -> 3 runs, 4 passes, 2 round trips, 0 not returned, 6 returned
+#   full_late: w2/0 (6, 3, 3), w2/2 (8, 4, 4) -> 2 runs, passes 6-8, trips 3-4, 0, 7
+#   repeat_lost: w1/2 -> 1, 3, 2, 1 not returned, 1 returned
+#   repeat_failed_returned: w10/0 -> 1, 3, 2, 0, 2
+#   never_found: w2/1 -> 1, 14, 7, 0, 7
+# Without never_found: returned 6 + 7 + 1 + 2 = 16 of 16 + 1 = 17 round trips;
+# full or full_late: 5 of 7 runs.
+EXPECTED_CSV = [
+    ["3", "full", "4", "4", "2", "2", "0", "6"],
+    ["2", "full_late", "6", "8", "3", "4", "0", "7"],
+    ["1", "repeat_lost", "3", "3", "2", "2", "1", "1"],
+    ["1", "repeat_failed_returned", "3", "3", "2", "2", "0", "2"],
+    ["1", "never_found", "14", "14", "7", "7", "0", "7"],
+]
+Z = 1.959963984540054
+
+
+def wilson_by_quadratic(k: int, n: int) -> tuple[float, float]:
+    """Wilson bounds as the roots of (p - x)^2 = z^2 x (1 - x) / n (independent form)."""
+    p = k / n
+    a = 1 + Z * Z / n
+    b = -(2 * p + Z * Z / n)
+    c = p * p
+    disc = math.sqrt(b * b - 4 * a * c)
+    return (-b - disc) / (2 * a), (-b + disc) / (2 * a)
+
+
+def make_report(experiment_dir, tmp_path, *extra):
+    out = tmp_path / "report"
+    result = runner.invoke(app, ["report", str(experiment_dir), "-o", str(out), "-q", *extra],
+                           catch_exceptions=False)
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_table1_csv_matches_the_hand_count(experiment_dir, tmp_path):
+    out = make_report(experiment_dir, tmp_path)
+    rows = list(csv.reader((out / "table1.csv").open()))
+    assert rows[0] == ["experiments", "category", "outcome", "passes_min", "passes_max",
+                       "round_trips_min", "round_trips_max", "not_returned", "returned"]
+    assert [[r[0], r[1], *r[3:]] for r in rows[1:]] == EXPECTED_CSV
+    assert rows[1][2] == "found resource, returned, went a 2nd time, returned"
+
+
+def test_summary_json_has_fractions_and_wilson_intervals(experiment_dir, tmp_path):
+    out = make_report(experiment_dir, tmp_path)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["experiments"] == 8
+    rr, fs = summary["return_rate"], summary["full_success_rate"]
+    assert (rr["successes"], rr["total"]) == (16, 17)
+    assert rr["value"] == pytest.approx(16 / 17)
+    low, high = wilson_by_quadratic(16, 17)
+    assert rr["ci95_low"] == pytest.approx(low, abs=1e-12)
+    assert rr["ci95_high"] == pytest.approx(high, abs=1e-12)
+    assert (fs["successes"], fs["total"]) == (5, 7)
+    assert fs["value"] == pytest.approx(5 / 7)
+    low, high = wilson_by_quadratic(5, 7)
+    assert (fs["ci95_low"], fs["ci95_high"]) == (pytest.approx(low), pytest.approx(high))
+    assert summary["categories"] == {"full": 3, "full_late": 2, "repeat_lost": 1,
+                                     "repeat_failed_returned": 1, "never_found": 1}
+    assert summary["worlds"] == 3
+
+
+def test_table1_tex_is_booktabs_with_the_hand_counted_cells(experiment_dir, tmp_path):
+    tex = (make_report(experiment_dir, tmp_path) / "table1.tex").read_text()
+    lines = tex.splitlines()
+    assert "\\begin{tabular}{rlcccr}" in lines
+    for rule in ("\\toprule", "\\midrule", "\\bottomrule", "\\end{tabular}"):
+        assert rule in lines
+    assert lines.index("\\toprule") < lines.index("\\midrule") < lines.index("\\bottomrule")
+    assert "3 & found resource, returned, went a 2nd time, returned & 4 & 2 & 0 & 6 \\\\" in lines
+    assert ("2 & found resource not at once, returned, went a 2nd time, returned & 6--8 & "
+            "3--4 & 0 & 7 \\\\") in lines
+    assert "% Return rate: 94.1\\% (16/17; 95\\% CI" in tex
+    assert "_" not in tex.replace("\\_", "")  # nothing unescaped
+
+
+def test_table1_md_rows(experiment_dir, tmp_path):
+    md = (make_report(experiment_dir, tmp_path) / "table1.md").read_text()
+    assert ("| 2 | found resource not at once, returned, went a 2nd time, returned "
+            "(`full_late`) | 6-8 | 3-4 | 0 | 7 |") in md
+    assert "Return rate: 94.1% (16 of 17 round trips" in md
+
+
+def test_latex_escape_of_every_special_character():
+    assert latex_escape("a_b & 50% #1 {x} $y ~ ^ \\") == (
+        "a\\_b \\& 50\\% \\#1 \\{x\\} \\$y \\textasciitilde{} \\textasciicircum{} "
+        "\\textbackslash{}"
+    )
+
+
+def test_results_parser_reads_the_columns():
+    results = parse_results(results_csv(), "results.csv")
+    assert len(results) == len(RESULT_ROWS)
+    assert results[5].world == "w2" and results[5].passes == 8 and results[5].heading_deg == 144
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("world,run\nw1,0\n", "expected exactly 'world,run,seed"),
+        (results_csv([("w1", 0, 1, 0.0, "great", 4, 2, 2, 0, 1)]), "category 'great'"),
+        (results_csv([("w1", 0, 1, 0.0, "full", "x", 2, 2, 0, 1)]), "'passes' must hold"),
+        (results_csv([("w1", 0, 1, 0.0, "full", 4, 2, 2, 1, 1)]), "exceeds round_trips"),
+        ("", "is empty"),
+    ],
+)
+def test_bad_results_are_one_sentence_errors(tmp_path, text, message):
+    with pytest.raises(ReportError, match=message):
+        parse_results(text, "results.csv")
+    exp = tmp_path / "exp"
+    exp.mkdir()
+    (exp / "results.csv").write_text(text)
+    result = runner.invoke(app, ["report", str(exp), "-o", str(tmp_path / "out")])
+    assert result.exit_code == 1
+    assert result.output.startswith("error: ") and "Traceback" not in result.output
+    assert not (tmp_path / "out").exists()

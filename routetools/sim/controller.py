@@ -316,6 +316,10 @@ class Controller:
             self._cache[key] = record
         return self._cache[key]
 
+    def _direct(self) -> Route:
+        assert self.mem.direct is not None
+        return self.mem.direct
+
     def _home_bearing(self) -> float:
         return math.degrees(math.atan2(-self.mem.ex, -self.mem.ey)) % 360.0
 
@@ -452,7 +456,7 @@ class Controller:
         if mem.goal == "base" and self.percept.at_base:
             return True
         gx, gy = mem.goal_xy
-        reach = 1.5 if mem.goal in ("home", "scene_place") else 0.5
+        reach = 1.5 if mem.goal in ("home", "next_place") else 0.5
         return math.hypot(gx - mem.ex, gy - mem.ey) < reach
 
     def cond_timeout(self, _: Any = None) -> bool:
@@ -607,9 +611,12 @@ class Controller:
                 mem.goal_xy = (float(px[index]), float(py[index]))
             elif kind == "base":
                 mem.goal_xy = (0.0, 0.0)
-        elif kind == "scene_place":
+        elif kind == "next_place":
+            # the lost scene is skipped: go where the scout memorised the next one
             places = mem.direct_places
-            mem.goal_xy = places[min(mem.scene_index, len(places) - 1)] if places else (0.0, 0.0)
+            mem.scene_index = min(mem.scene_index + 1, len(places) - 1)
+            mem.goal_xy = places[mem.scene_index]
+            mem.turn_target_deg = self._direct().scenes[mem.scene_index].compass_deg
 
     def act_set_search(self, mode: str) -> None:
         """Set what search_landmark looks for: a new landmark, the base, or a scene."""

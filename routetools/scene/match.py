@@ -33,7 +33,6 @@ compass and order rules pass and the score reaches ``match_threshold``.
 from __future__ import annotations
 
 import math
-from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -70,21 +69,44 @@ class MatchResult:
 
 @dataclass(frozen=True, slots=True)
 class _View:
-    label: str
+    landmark: Landmark
     kind: ObjectKind
-    ids: Counter[str]
+    ids: dict[str, int]
     size: int
     dir_deg: float | None
     dist_cells: float | None
     dir_index: int | None
     dist_index: int | None
 
+    @property
+    def label(self) -> str:
+        return landmark_label(self.landmark)
+
 
 def _view(landmark: Landmark, config: SceneConfig) -> _View:
+    objects = landmark.objects
+    if len(objects) == 1:  # the common case, without the general bookkeeping
+        only = objects[0]
+        center = only.center
+        if center is None:
+            return _View(landmark, only.kind, {id_key(only.id): 1}, 1, None, None, None, None)
+        return _View(
+            landmark,
+            only.kind,
+            {id_key(only.id): 1},
+            1,
+            center.dir_deg,
+            center.dist_cells,
+            config.direction_index(center.dir_deg),
+            config.distance_index(center.dist_cells),
+        )
     where = landmark_bearing(landmark)
-    ids = Counter(id_key(obj.id) for obj in landmark.objects)
+    ids: dict[str, int] = {}
+    for obj in landmark.objects:
+        key = id_key(obj.id)
+        ids[key] = ids.get(key, 0) + 1
     return _View(
-        label=landmark_label(landmark),
+        landmark=landmark,
         kind=landmark_kind(landmark),
         ids=ids,
         size=len(landmark.objects),
@@ -99,10 +121,45 @@ def landmark_similarity(memorised: _View, observed: _View) -> float:
     """Similarity in [0, 1] of two landmarks by identity (0 = they cannot correspond)."""
     if memorised.kind is not ObjectKind.LANDMARK or observed.kind is not ObjectKind.LANDMARK:
         return 1.0 if memorised.kind is observed.kind else 0.0
-    common = sum((memorised.ids & observed.ids).values())
+    small, large = (
+        (memorised.ids, observed.ids)
+        if len(memorised.ids) <= len(observed.ids)
+        else (observed.ids, memorised.ids)
+    )
+    common = 0
+    for key, count in small.items():
+        other = large.get(key)
+        if other:
+            common += min(count, other)
     if common == 0:
         return 0.0
     return 2.0 * common / (memorised.size + observed.size)
+
+
+def _similarities(mem: list[_View], obs: list[_View]) -> list[list[float]]:
+    """The m x n similarity matrix, computing only pairs that share an id or a goal kind."""
+    by_key: dict[str, set[int]] = {}
+    by_kind: dict[ObjectKind, list[int]] = {}
+    for j, view in enumerate(obs):
+        if view.kind is ObjectKind.LANDMARK:
+            for key in view.ids:
+                by_key.setdefault(key, set()).add(j)
+        else:
+            by_kind.setdefault(view.kind, []).append(j)
+    out = []
+    for view in mem:
+        row = [0.0] * len(obs)
+        if view.kind is ObjectKind.LANDMARK:
+            candidates: set[int] = set()
+            for key in view.ids:
+                candidates |= by_key.get(key, set())
+            for j in candidates:
+                row[j] = landmark_similarity(view, obs[j])
+        else:
+            for j in by_kind.get(view.kind, ()):
+                row[j] = 1.0
+        out.append(row)
+    return out
 
 
 def _is_unknown(value: float | None) -> bool:
@@ -179,7 +236,7 @@ def match_scene(
     obs = [_view(lm, config) for lm in observed]
     ref = next((i for i, lm in enumerate(memorised.landmarks) if lm.bypass is not None), None)
 
-    similarity = [[landmark_similarity(a, b) for b in obs] for a in mem]
+    similarity = _similarities(mem, obs)
     weights: list[list[float | None]] = []
     for i, a in enumerate(mem):
         row: list[float | None] = []

@@ -154,12 +154,29 @@ def group_landmarks(objects: Sequence[SceneObject], config: SceneConfig) -> tupl
         return i
 
     groupable = [obj.kind is ObjectKind.LANDMARK and obj.has_geometry for obj in ordered]
+    # Each object's centre and the largest distance from it to one of its edges: by the
+    # triangle inequality, centre distance - both spreads is a lower bound of the object
+    # distance, which skips the nine point distances of pairs that are clearly apart.
+    spread = [
+        max(
+            (point_distance_cells(obj.center, e) for e in (obj.left, obj.right) if e is not None),
+            default=0.0,
+        )
+        if groupable[index] and obj.center is not None
+        else 0.0
+        for index, obj in enumerate(ordered)
+    ]
     delta = config.delta_cells
     for i in range(count):
         if not groupable[i]:
             continue
+        a = ordered[i]
         for j in range(i + 1, count):
-            if groupable[j] and object_distance_cells(ordered[i], ordered[j]) <= delta:
+            if not groupable[j]:
+                continue
+            b = ordered[j]
+            bound = point_distance_cells(a.center, b.center) - spread[i] - spread[j]  # type: ignore[arg-type]
+            if bound <= delta and object_distance_cells(a, b) <= delta:
                 root_i, root_j = find(i), find(j)
                 if root_i != root_j:
                     parent[max(root_i, root_j)] = min(root_i, root_j)

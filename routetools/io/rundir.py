@@ -59,8 +59,10 @@ def _dtype_ok(series: pd.Series, dtype: str) -> bool:
         return ptypes.is_float_dtype(series) or (
             ptypes.is_integer_dtype(series) and not ptypes.is_bool_dtype(series)
         )
-    if ptypes.is_string_dtype(series):
-        return bool(series.map(lambda v: isinstance(v, str) or v is None or v != v).all())
+    if isinstance(series.dtype, pd.StringDtype):
+        return True
+    if ptypes.is_object_dtype(series):
+        return all(isinstance(v, str) or v is None or v != v for v in series.tolist())
     return False
 
 

@@ -35,9 +35,6 @@ def test_non_aruco_fiducial_gives_no_sightings_and_a_valid_run(realdata, tmp_pat
     assert pq.read_table(tmp_path / "run" / "sightings.parquet").num_rows == 0
 
 
-@pytest.mark.xfail(raises=TypeError, strict=False,
-                   reason="routetools.io.rundir cannot validate an empty string column read "
-                          "from Parquet under pandas 3 (reported to the lead)")
 def test_run_without_sightings_reads_back(realdata, tmp_path):
     run = ingest_bag(realdata / "fiducials" / "fiducial_board_611.bag",
                      IngestOptions(dictionary="DICT_5X5_1000"))

@@ -10,10 +10,14 @@ from routetools.errors import RouteToolsError
 from routetools.io.files import parse_json, read_text
 from routetools.io.routefile import ROUTE_FORMAT, load_route, route_schema
 from routetools.io.rundir import read_run
+from routetools.sim.world import WORLD_FORMAT, load_world, world_schema
 
-SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"route": route_schema}
+SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"route": route_schema, "world": world_schema}
 
-FILE_VALIDATORS: dict[str, Callable[[Path], Any]] = {ROUTE_FORMAT: load_route}
+FILE_VALIDATORS: dict[str, Callable[[Path], Any]] = {
+    ROUTE_FORMAT: load_route,
+    WORLD_FORMAT: load_world,
+}
 """format tag -> loader that raises with every problem; later stages register theirs."""
 
 

@@ -2,12 +2,144 @@
 
 from __future__ import annotations
 
+import os
+import time
+from pathlib import Path
+from typing import Annotated
+
 import typer
+
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar
 
 app = typer.Typer(
     no_args_is_help=True,
     help="The animat simulator: runs, experiments, automata, rendered recordings.",
 )
+
+TICKS_OPTION = typer.Option(help="Ticks per run (the run ends earlier when its passes are done).")
+PASSES_OPTION = typer.Option(help="Passes of the task: out, back, out by the route, back.")
+SEED_OPTION = typer.Option(help="Seed of everything random (compass, locator, odometry).")
+
+
+@app.command("run")
+def run_command(
+    world: Annotated[Path, typer.Argument(help="A world file (routetools.world YAML).")],
+    output: Annotated[Path, typer.Option("--output", "-o", help="Run directory to write.")],
+    seed: Annotated[int, SEED_OPTION] = 0,
+    heading: Annotated[float, typer.Option(help="Start heading, degrees from north.")] = 0.0,
+    ticks: Annotated[int, TICKS_OPTION] = 20000,
+    passes: Annotated[int, PASSES_OPTION] = 4,
+    force: bool = FORCE_OPTION,
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Simulate one foraging run and write it as a routetools.run directory."""
+    from routetools.io.files import check_output
+    from routetools.sim.config import SimOptions
+    from routetools.sim.experiment import write_sim_run
+    from routetools.sim.simulate import simulate
+    from routetools.sim.world import load_world
+
+    check_output(output, force)
+    loaded = load_world(world)
+    options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes)
+    with progress_bar(quiet, unit="runs") as bar:
+        task = bar.add_task(f"simulating {loaded.name}", total=1, rate="-")
+        result = simulate(loaded, options)
+        write_sim_run(output, result, str(world), force=force)
+        bar.update(task, advance=1, rate="-")
+    o = result.outcome
+    typer.echo(
+        f"wrote {output}: {o.category.value}, {o.passes} passes, {o.round_trips} round trips "
+        f"({o.returned} returned), {o.ticks} ticks",
+        err=True,
+    )
+
+
+@app.command("experiment")
+def experiment_command(
+    worlds: Annotated[list[Path], typer.Argument(help="World files.")],
+    output: Annotated[Path, typer.Option("--output", "-o", help="Experiment directory.")],
+    runs: Annotated[int, typer.Option(help="Runs per world, in evenly spaced headings.")] = 5,
+    ticks: Annotated[int, TICKS_OPTION] = 20000,
+    passes: Annotated[int, PASSES_OPTION] = 4,
+    seed: Annotated[int, SEED_OPTION] = 0,
+    jobs: Annotated[
+        int | None, typer.Option(help="Worker processes (default: the number of CPUs).")
+    ] = None,
+    keep_runs: Annotated[
+        bool, typer.Option("--keep-runs", help="Also write every run directory under runs/.")
+    ] = False,
+    force: bool = FORCE_OPTION,
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Run the paper's experiment: every world --runs times; write results.csv and table1.md."""
+    from routetools.errors import SimError
+    from routetools.io.files import check_output
+    from routetools.model.outcome import table1
+    from routetools.sim.config import SimOptions
+    from routetools.sim.experiment import write_experiment
+    from routetools.sim.world import load_world
+
+    if runs < 1:
+        raise SimError(f"--runs must be at least 1, got {runs}.")
+    if jobs is not None and jobs < 1:
+        raise SimError(f"--jobs must be at least 1, got {jobs}.")
+    check_output(output, force)
+    loaded = [load_world(path) for path in worlds]
+    options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False)
+    total = len(loaded) * runs
+    start = time.monotonic()
+    with progress_bar(quiet, unit="runs") as bar:
+        task = bar.add_task("simulating", total=total, rate="0.0")
+
+        def done(count: int) -> None:
+            elapsed = max(time.monotonic() - start, 1e-9)
+            bar.update(task, completed=count, rate=f"{count / elapsed:.1f}")
+
+        result = write_experiment(
+            output, loaded, [str(p) for p in worlds], options, runs=runs,
+            jobs=jobs or os.cpu_count() or 1, keep_runs=keep_runs, force=force, on_done=done,
+        )
+    table = table1(result.results)
+    rr, fs = table.return_rate, table.full_success_rate
+    typer.echo(
+        f"wrote {output}: {len(result.results)} runs in {time.monotonic() - start:.1f} s; "
+        f"return rate {rr.value:.1%} ({rr.successes}/{rr.total}), "
+        f"full-success rate {fs.value:.1%} ({fs.successes}/{fs.total})",
+        err=True,
+    )
+
+
+@app.command("automata")
+def automata_command(
+    format: Annotated[
+        str, typer.Option("--format", help="Output: table, dot or mermaid.")
+    ] = "table",
+) -> None:
+    """Print the controller's automata (transition tables) as text, dot or mermaid."""
+    from routetools.errors import SimError
+    from routetools.sim.automata import to_dot, to_mermaid
+    from routetools.sim.tables import AUTOMATA
+
+    if format == "dot":
+        typer.echo(to_dot(AUTOMATA), nl=False)
+    elif format == "mermaid":
+        typer.echo(to_mermaid(AUTOMATA), nl=False)
+    elif format == "table":
+        for automaton in AUTOMATA.values():
+            typer.echo(
+                f"# {automaton.name} (level {int(automaton.level)}): {automaton.description}"
+            )
+            typer.echo(f"initial: {automaton.initial}; final: {', '.join(automaton.finals) or '-'}")
+            for row in automaton.transitions:
+                actions = ", ".join(row.actions) or "-"
+                typer.echo(
+                    f"  {row.state:<18} {row.condition:<28} -> {row.next_state:<18} / {actions}"
+                )
+            typer.echo("")
+    else:
+        raise SimError(f"--format must be table, dot or mermaid, got {format!r}.")
+
 
 from routetools.cli import render as render_cli  # noqa: E402
 

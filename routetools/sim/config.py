@@ -28,6 +28,8 @@ class ControlConfig:
     """Extra half-width of the range finder's corridor beyond the body."""
     sidestep_ticks: int = 6
     """Ticks of straight movement after turning away from an obstacle."""
+    depart_ticks: int = 8
+    """Ticks of straight movement after passing a reference landmark."""
     match_every_ticks: int = 3
     """How often scenes are matched while scanning or homing (ticks)."""
     max_segments: int = 12

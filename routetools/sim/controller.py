@@ -65,7 +65,8 @@ class Track:
         cx = sum(self.xs) / len(self.xs)
         cy = sum(self.ys) / len(self.ys)
         radius = max(
-            math.hypot(x - cx, y - cy) + r for x, y, r in zip(self.xs, self.ys, self.rs, strict=True)
+            math.hypot(x - cx, y - cy) + r
+            for x, y, r in zip(self.xs, self.ys, self.rs, strict=True)
         )
         return cx, cy, radius
 
@@ -245,7 +246,11 @@ class Controller:
                 objects.append(
                     SceneObject(
                         id=self.field.ids[index],
-                        kind=ObjectKind.RESOURCE if kind == DiscKind.RESOURCE else ObjectKind.LANDMARK,
+                        kind=(
+                            ObjectKind.RESOURCE
+                            if kind == DiscKind.RESOURCE
+                            else ObjectKind.LANDMARK
+                        ),
                         left=Edge(float(seen.left_dir[k]), float(seen.left_dist[k])),
                         center=Edge(float(seen.center_dir[k]), float(seen.center_dist[k])),
                         right=Edge(float(seen.right_dir[k]), float(seen.right_dist[k])),
@@ -468,7 +473,7 @@ class Controller:
         track = self.mem.track
         if track is None:
             return True
-        cx, cy, radius = track.disc()
+        cx, cy, _ = track.disc()
         bearing = math.degrees(math.atan2(cx - self.mem.ex, cy - self.mem.ey))
         rel = abs(wrap_dir_deg(bearing - self.percept.compass_deg))
         return rel >= 80.0
@@ -484,6 +489,10 @@ class Controller:
     def cond_sidestep_done(self, _: Any = None) -> bool:
         """The side-step after turning away is long enough."""
         return self.tick - self.mem.sidestep_start >= self.cc.sidestep_ticks
+
+    def cond_departed(self, _: Any = None) -> bool:
+        """The animat has moved on clear of the landmark it passed."""
+        return self.tick - self.mem.sidestep_start >= self.cc.depart_ticks
 
     def cond_turned_too_far(self, _: Any = None) -> bool:
         """Turning away has gone almost all the way round (boxed in)."""

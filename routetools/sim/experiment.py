@@ -95,7 +95,10 @@ def _one(spec: RunSpec) -> tuple[RunSpec, RunResult, dict[str, Any]]:
     world = _WORKER["worlds"][spec.world_index]
     keep_dir = _WORKER["keep_dir"]
     options = replace(
-        _WORKER["options"], seed=spec.seed, heading_deg=spec.heading_deg, record=keep_dir is not None
+        _WORKER["options"],
+        seed=spec.seed,
+        heading_deg=spec.heading_deg,
+        record=keep_dir is not None,
     )
     result = simulate(world, options)
     if keep_dir is not None:

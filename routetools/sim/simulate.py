@@ -136,7 +136,7 @@ def simulate(
     f_state: list[str] = []
     s_rows: list[tuple[Any, ...]] = []
     tick = 0
-    for tick in range(options.ticks):  # noqa: B007 - the last tick is used below
+    for tick in range(options.ticks):
         compass = (yaw + rng.normal(0.0, animat.compass_noise_deg)) % 360.0
         seen = field_.sense(
             x, y, yaw, rng, animat.bearing_noise_deg, animat.distance_noise

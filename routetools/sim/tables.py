@@ -75,11 +75,14 @@ GO_AROUND_LANDMARK = Automaton(
     initial="approach",
     finals=("done", "failed"),
     transitions=(
-        T("approach", "abeam", "done", ("basic:stop",)),
+        T("approach", "abeam", "depart", ("hold_heading", "basic:move")),
         T("approach", "timeout", "failed", ("basic:stop",)),
         T("approach", "always", SAME_STATE, ("track", "aim_tangent", "basic:move")),
+        T("depart", "departed", "done", ("basic:stop",)),
+        T("depart", "timeout", "failed", ("basic:stop",)),
+        T("depart", "always", SAME_STATE, ("basic:move",)),
     ),
-    description="Approach the reference landmark on its bypass side and pass it.",
+    description="Approach the reference landmark on its bypass side, pass it, move clear.",
 )
 GO_AROUND_OBSTACLE = Automaton(
     name="go_around_obstacle",

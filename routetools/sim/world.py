@@ -283,7 +283,8 @@ def parse_world(text: str, source: str) -> World:
         mark = getattr(err, "problem_mark", None)
         where = f"line {mark.line + 1} column {mark.column + 1}" if mark is not None else "?"
         problem = getattr(err, "problem", None) or str(err).splitlines()[0]
-        raise ValidationError(source, [f"(document): not valid YAML at {where}: {problem}"]) from err
+        message = f"(document): not valid YAML at {where}: {problem}"
+        raise ValidationError(source, [message]) from err
     problems = validate_world_document(document)
     if problems:
         raise ValidationError(source, problems)

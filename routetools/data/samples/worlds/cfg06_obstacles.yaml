@@ -1,0 +1,22 @@
+format: routetools.world
+version: 1
+name: cfg06_obstacles
+size: [200.0, 200.0]
+base: {x: 30, y: 30, radius: 3.0}
+resource: {x: 165, y: 165, radius: 2.0}
+landmarks:
+- {id: 1, x: 55, y: 55, radius: 3}
+- {id: 2, x: 95, y: 70, radius: 3}
+- {id: 3, x: 75, y: 105, radius: 3}
+- {id: 4, x: 120, y: 115, radius: 3}
+- {id: 5, x: 140, y: 145, radius: 3}
+- {id: 6, x: 160, y: 100, radius: 3}
+- {id: 7, x: 100, y: 160, radius: 3}
+obstacles:
+- {x: 75, y: 75, radius: 6}
+- {x: 110, y: 95, radius: 5}
+- {x: 130, y: 130, radius: 4}
+- {x: 50, y: 90, radius: 5}
+- {x: 150, y: 120, radius: 4}
+animat: {fov_deg: 120.0, range: 60.0, speed: 1.0, turn_deg: 10.0, radius: 1.0, compass_noise_deg: 2.0,
+  bearing_noise_deg: 0.5, distance_noise: 0.02, odometry_noise: 0.02}

@@ -1,0 +1,19 @@
+format: routetools.world
+version: 1
+name: cfg09_long_diagonal
+size: [200.0, 200.0]
+base: {x: 15, y: 15, radius: 3.0}
+resource: {x: 185, y: 185, radius: 2.0}
+landmarks:
+- {id: 1, x: 40, y: 45, radius: 3}
+- {id: 2, x: 70, y: 60, radius: 3}
+- {id: 3, x: 85, y: 95, radius: 3}
+- {id: 4, x: 115, y: 105, radius: 3}
+- {id: 5, x: 130, y: 140, radius: 3}
+- {id: 6, x: 160, y: 150, radius: 3}
+- {id: 7, x: 30, y: 90, radius: 3}
+- {id: 8, x: 100, y: 30, radius: 3}
+- {id: 9, x: 170, y: 100, radius: 3}
+obstacles: []
+animat: {fov_deg: 120.0, range: 60.0, speed: 1.0, turn_deg: 10.0, radius: 1.0, compass_noise_deg: 2.0,
+  bearing_noise_deg: 0.5, distance_noise: 0.02, odometry_noise: 0.02}

@@ -13,23 +13,27 @@ The steps (documented in ``docs/scene.md``):
    starts where the turn settles (the heading changes by less than
    ``settle_rate_deg_per_tick``). Segments shorter than ``min_segment_ticks`` are merged.
 3. **Scenes.** Each segment's scene is what was seen at its first frame with sightings
-   (:func:`routetools.scene.observe.observe`); a segment in which nothing is seen is merged
-   into the previous one. The heading is the median of the headings that stay within
-   ``heading_change_deg`` of the heading at the memorised frame; the compass is the
-   reading at the memorised frame (or the first known one, or the heading when the run
-   has no compass).
+   (:func:`routetools.scene.observe.observe`; base objects are left out: the base is where
+   a direct route starts, not one of its landmarks); a segment in which nothing is seen is
+   merged into the previous one. The heading is the segment's dominant heading (the median
+   of the frames around the heading held by most frames, within ``ahead_max_deg``); the
+   compass is the reading at the memorised frame (or the first known one, or the heading
+   when the run has no compass).
 4. **Reference and bypass side.** Every memorised landmark is tracked through the segment
-   (same ids, nearest bearing to its previous one). The reference is the landmark the animat
-   passed: approached (its distance fell) and lost from view at a side (last seen with
-   ``|bearing| >= fov_deg / 4``) before the segment ended, the one passed closest winning;
-   failing that, the one approached closest; failing that,
-   :func:`routetools.scene.reference.choose_reference`. The side it was last seen on gives
-   the bypass: lost on the right -> the animat kept it on its right -> ``left``; lost on the
-   left -> ``right``.
+   (same ids, nearest bearing to its previous one). It is *approached* when its distance
+   falls by at least Delta, and *passed* when, approached, it then leaves the view at a side
+   (last seen at ``|bearing| >= fov_deg / 4``, gone in the next frame); only its first
+   exit counts. The reference is the passed landmark that came closest; failing that, the
+   approached one that came closest; failing that,
+   :func:`routetools.scene.reference.choose_reference`, excluding the ids of the earlier
+   references. The side it left the view on gives the bypass: lost on the right -> the
+   animat kept it on its right -> ``left``; lost on the left -> ``right`` (for an approached
+   landmark: its side at the closest approach; for a chosen one: its side when memorised).
 5. **Goal.** When a resource is seen in the window, the scene that first shows it leads to
    it: if it is visible when a scene is memorised, that scene's reference is the resource
-   (``bypass: none``); if it comes into view mid-segment, a last scene is memorised where it
-   is first seen. Later scenes are dropped.
+   (``bypass: none``); if it comes into view mid-segment (and, with events, no later
+   ``scene_memorised`` shows it), a last scene is memorised where it is first seen. Later
+   scenes are dropped.
 """
 
 from __future__ import annotations
@@ -226,8 +230,16 @@ def _choose_passed(
     seen: dict[int, tuple[Landmark, ...]],
     config: SceneConfig,
 ) -> tuple[int | None, Bypass | None, str]:
-    """The landmark the run shows being passed, its bypass side, and the rule that chose."""
-    end_tick = frame_ticks[-1] if frame_ticks else 0
+    """The landmark the run shows being passed, its bypass side, and the rule that chose.
+
+    A landmark is *approached* when its distance falls by at least Delta; it is *passed*
+    when, approached, it then leaves the view at a side (the frame after it was last seen
+    at ``|dir| >= fov_deg / 4`` does not show it). Only the first exit counts: a landmark
+    that sweeps back through the view while the animat turns is still passed on the side
+    where it first left.
+    """
+    next_tick = {tick: frame_ticks[i + 1] for i, tick in enumerate(frame_ticks[:-1])}
+    side_limit = config.fov_deg / 4
     passed: list[tuple[float, int, int, Bypass]] = []
     approached: list[tuple[float, int, Bypass]] = []
     for index, landmark in enumerate(landmarks):
@@ -236,14 +248,25 @@ def _choose_passed(
         track = _track(landmark, frame_ticks, seen)
         if len(track.ticks) < 2:
             continue
-        nearest = min(track.dists)
-        if not nearest < track.dists[0]:
-            continue
-        side = _side(track.dirs[-1])
-        lost_at_side = abs(track.dirs[-1]) >= config.fov_deg / 4
-        if track.ticks[-1] < end_tick and lost_at_side:
-            passed.append((nearest, -track.ticks[-1], index, side))
-        approached.append((nearest, index, side))
+        start_dist = track.dists[0]
+        nearest = start_dist
+        nearest_dir = track.dirs[0]
+        exit_found = False
+        for k, tick in enumerate(track.ticks):
+            if track.dists[k] < nearest:
+                nearest, nearest_dir = track.dists[k], track.dirs[k]
+            if start_dist - nearest < config.delta_cells:
+                continue
+            following = next_tick.get(tick)
+            gone = following is not None and (
+                k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
+            )
+            if gone and abs(track.dirs[k]) >= side_limit:
+                passed.append((nearest, tick, index, _side(track.dirs[k])))
+                exit_found = True
+                break
+        if not exit_found and start_dist - nearest >= config.delta_cells:
+            approached.append((nearest, index, _side(nearest_dir)))
     if passed:
         _, _, index, side = min(passed)
         return index, side, "passed"
@@ -297,12 +320,14 @@ def build_route(run: Run, config: SceneConfig) -> Route:
         (run.sightings["tick"] >= ticks[0]) & (run.sightings["tick"] <= ticks[-1])
     ]
     objects = objects_by_tick(window_sightings)
+    # The base is where a direct route starts, not a landmark of its scenes.
     seen: dict[int, tuple[Landmark, ...]] = {
-        tick: group_landmarks(objs, config) for tick, objs in objects.items()
+        tick: group_landmarks([o for o in objs if o.kind is not ObjectKind.BASE], config)
+        for tick, objs in objects.items()
     }
     if not any(seen.values()):
         raise SceneError(
-            f"{where} shows no object in ticks {ticks[0]}..{ticks[-1]}; "
+            f"{where} shows no landmark or resource in ticks {ticks[0]}..{ticks[-1]}; "
             "there is no scene to memorise."
         )
 
@@ -329,7 +354,9 @@ def build_route(run: Run, config: SceneConfig) -> Route:
             continue
         segments.append((start, end, memorise))
     if not segments:
-        raise SceneError(f"{where} shows no object at any segment; there is no scene to memorise.")
+        raise SceneError(
+            f"{where} shows no landmark or resource in any segment; there is no scene to memorise."
+        )
 
     resource_ticks = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
     resource_tick = resource_ticks[0] if resource_ticks else None
@@ -337,12 +364,24 @@ def build_route(run: Run, config: SceneConfig) -> Route:
 
     scenes: list[Scene] = []
     references: list[dict[str, Any]] = []
-    for start, end, memorise in segments:
+    goal_at = [
+        _is_resource_visible(seen[int(ticks[memorise])]) is not None
+        for _, _, memorise in segments
+    ]
+    for k, (start, end, memorise) in enumerate(segments):
         landmarks = seen[int(ticks[memorise])]
         end_index = min(end, final_index)  # the next segment's first frame ends this one
         t_end = int(ticks[end_index])
         goal_index = _is_resource_visible(landmarks)
-        if resource_tick is not None and goal_index is None and resource_tick <= t_end:
+        # With events, a later memorised scene that shows the resource is the goal scene;
+        # otherwise the segment is cut where the resource first comes into view.
+        wait_for_event = segmentation == "events" and any(goal_at[k + 1 :])
+        if (
+            resource_tick is not None
+            and goal_index is None
+            and resource_tick <= t_end
+            and not wait_for_event
+        ):
             # The resource comes into view during this segment: close it there and add a
             # last scene memorised where the resource is first seen.
             cut = int(np.searchsorted(ticks, resource_tick, side="left"))
@@ -385,19 +424,25 @@ def build_route(run: Run, config: SceneConfig) -> Route:
 
 
 def _heading_of(headings: np.ndarray, start: int, end: int, config: SceneConfig) -> float:
-    """The median heading of the segment's frames that stay near its starting heading.
+    """The segment's movement direction: the dominant heading of its frames.
 
-    Frames turning away (more than ``heading_change_deg`` from the start) are left out, so
-    the turn that ends a segment does not bend its heading.
+    The heading held by the most frames (within ``ahead_max_deg``, found on one-degree
+    bins around the circle) is refined to the median of those frames, so the turns
+    at the ends of a segment (towards the movement direction, around the reference) do not
+    bend it.
     """
     part = headings[start : max(end, start + 1)]
-    known = part[~np.isnan(part)]
+    known = np.mod(part[~np.isnan(part)], 360.0)
     if known.size == 0:
         return math.nan
-    head = float(known[0])
-    deviation = (known - head + 180.0) % 360.0 - 180.0
-    near = deviation[np.abs(deviation) <= config.heading_change_deg]
-    return wrap_heading_deg(head + float(np.median(near)))
+    width = max(1, round(config.ahead_max_deg))
+    counts = np.bincount(np.floor(known).astype(int) % 360, minlength=360)
+    tiled = np.concatenate((counts[-width:], counts, counts[:width]))
+    window = np.convolve(tiled, np.ones(2 * width + 1, dtype=int), mode="valid")
+    centre = float(np.argmax(window)) + 0.5
+    deviation = (known - centre + 180.0) % 360.0 - 180.0
+    near = deviation[np.abs(deviation) <= width + 0.5]
+    return wrap_heading_deg(centre + float(np.median(near)))
 
 
 def _compass_of(compass: np.ndarray, memorise: int, end: int, heading_deg: float) -> float:
@@ -427,7 +472,10 @@ def _scene(
     heading = _heading_of(headings, memorise, end_index, config)
     index, bypass, rule = _choose_passed(landmarks, frame_ticks, seen, config)
     if index is None:
-        index = choose_reference(landmarks, config, goal_kind=None)
+        used = [i for ref in references for i in ref["ids"]]
+        index = choose_reference(landmarks, config, exclude=used, goal_kind=None)
+        if index is None:
+            index = choose_reference(landmarks, config, goal_kind=None)
         rule = "choose_reference"
         if index is None:
             index, rule = 0, "first"

@@ -176,7 +176,7 @@ def test_unusable_runs_are_rejected_with_a_sentence(lshape: LShape) -> None:
     run = make_run(lshape.poses, lshape.discs)
     with pytest.raises(SceneError, match="has no frames"):
         build_route(dataclasses.replace(run, frames=run.frames.iloc[:0]), CONFIG)
-    with pytest.raises(SceneError, match="shows no object"):
+    with pytest.raises(SceneError, match="shows no landmark or resource"):
         build_route(dataclasses.replace(run, sightings=run.sightings.iloc[:0]), CONFIG)
     blind = run.frames.assign(compass_deg=np.nan, yaw_deg=np.nan)
     with pytest.raises(SceneError, match="has no compass_deg or yaw_deg reading"):

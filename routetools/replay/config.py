@@ -28,20 +28,23 @@ class ReplayConfig:
     Attributes:
         lost_after_ticks: slack, in ticks, after the last tick on which the active or the
             next scene matched (or after the start) before the route counts as lost.
-        period_factor: the allowance grows by this times the active scene's period
-            (``t_end - t_start``): after recognising a scene the animat may travel its whole
-            segment before the next scene comes into view. The route is lost when neither
-            the active nor the next scene matched for more than
-            ``lost_after_ticks + period_factor * period`` ticks.
+        period_factor: the allowance grows by this times the route's own time from the
+            last recognised scene to the next (``t_start`` difference; for a reverse route
+            it includes the periods of skipped scenes): after recognising a scene the animat
+            may travel its whole segment before the next scene comes into view. The route
+            is lost when neither the active nor the next scene matched for more than
+            ``lost_after_ticks + period_factor * gap`` ticks.
         passed_dist_cells: the active scene's reference landmark counts as *passed* when it
             was seen at most this far away (centre distance) and is then out of sight for
             ``passed_gap_ticks``; the next scene becomes active. 0 disables the rule.
         passed_gap_ticks: see ``passed_dist_cells``.
-        goal_dist_cells: the goal counts as reached when the last scene is active and an
-            object of the goal's kind (resource or base) is seen at most this far away.
+        goal_dist_cells: the goal counts as reached when an object of the goal's kind
+            (resource or base) is seen at most this far away (centre distance), after the
+            animat has been farther away.
         goal_events: also accept the run's ``reached_resource`` / ``reached_base`` event
-            (simulated runs log them; the base has no geometry of its own) while the last
-            scene is active.
+            (simulated runs log them; the base has no geometry of its own).
+        stop_at_loss: end the replay at the first loss instead of going on (then the goal
+            can only be reached by following the route without a loss).
         min_period_ticks: with ``--reverse``, the reversal's minimum period (key alias
             ``min_period``); scenes whose assigned period is shorter are skipped.
     """
@@ -52,6 +55,7 @@ class ReplayConfig:
     passed_gap_ticks: int = 5
     goal_dist_cells: float = 4.0
     goal_events: bool = True
+    stop_at_loss: bool = False
     min_period_ticks: int = DEFAULT_MIN_PERIOD_TICKS
 
     def __post_init__(self) -> None:
@@ -61,7 +65,7 @@ class ReplayConfig:
 
 
 _INT_FIELDS = ("lost_after_ticks", "passed_gap_ticks", "min_period_ticks")
-_BOOL_FIELDS = ("goal_events",)
+_BOOL_FIELDS = ("goal_events", "stop_at_loss")
 KEY_ALIASES: dict[str, str] = {"min_period": "min_period_ticks"}
 """Short keys accepted by ``--set``/``--sweep`` for :class:`ReplayConfig` fields."""
 

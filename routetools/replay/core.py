@@ -13,13 +13,24 @@ The verdict of a tick is one of :class:`Verdict`:
   gone round it, the next scene becomes active (not yet recognised);
 - ``searching``: neither matched, and the allowance has not run out;
 - ``lost``: neither the active nor the next scene matched (nor was a reference passed) for
-  more than ``lost_after_ticks + period_factor * period`` ticks, where ``period`` is that of
-  the last recognised scene (the segment being travelled; 0 before any); the replay ends;
-- ``reached_goal``: the last scene is active and the goal is reached: an object of the
-  goal's kind seen at most ``goal_dist_cells`` away, or (``goal_events``) the run's
-  ``reached_resource`` / ``reached_base`` event; the replay ends. A base scene (its base
-  object has no geometry, so it may never be recognised by sight) also lets the goal count
-  while the scene before it is active and recognised.
+  more than ``lost_after_ticks + period_factor * gap`` ticks, where ``gap`` is the route's
+  own time from the last recognised scene to the next one (``t_start`` difference, which
+  for a reverse route includes skipped scenes; the period for the last scene; before any
+  recognition, the time from the route's start to its first scene: 0 for a direct route,
+  ``t_start - now_tick`` of the reversal for a reverse one). The loss is recorded (scene,
+  tick, why) and, unless ``stop_at_loss``, the replay goes on like the animat does (the
+  forager searches for the current or next scene, the homing animat heads for the base):
+  a later match puts it back on track, and each further allowance without one is another
+  loss;
+- ``reached_goal``: the goal is reached: an object of the goal's kind (resource or base)
+  seen at most ``goal_dist_cells`` away after the animat has been away from it (so a route
+  home replayed from the base does not end at once), or (``goal_events``) the run's
+  ``reached_resource`` / ``reached_base`` event; the replay ends. Which scenes were
+  recognised on the way, and where the route was lost, tell how much of the route led
+  there.
+
+The replay ends as ``reached_goal``, ``lost`` (the run ended, or ``stop_at_loss`` stopped
+it, while the route was lost) or ``run_ended`` (the frames ran out while on track).
 """
 
 from __future__ import annotations
@@ -34,7 +45,7 @@ import numpy as np
 import pandas as pd
 
 from routetools.errors import ReplayError
-from routetools.model import Goal, Route, Run, SceneObject
+from routetools.model import Goal, Route, RouteKind, Run, SceneObject
 from routetools.replay.config import ReplayConfig
 from routetools.scene import SceneConfig, group_landmarks, match_scene, objects_from_sightings
 from routetools.scene.observe import id_key
@@ -134,7 +145,12 @@ class ReplayResult:
     ending: Ending
     goal_tick: int | None
     goal_how: str | None
-    lost: Loss | None
+    losses: tuple[Loss, ...] = ()
+
+    @property
+    def lost(self) -> Loss | None:
+        """The first loss (where the route was lost), ``None`` if it never was."""
+        return self.losses[0] if self.losses else None
 
     @property
     def reached_goal(self) -> bool:
@@ -224,7 +240,14 @@ def select_frames(
     tick_set = set(chosen["tick"].tolist())
     first, last = int(chosen["tick"].iloc[0]), int(chosen["tick"].iloc[-1])
     sightings = run.sightings[run.sightings["tick"].isin(tick_set)].reset_index(drop=True)
-    events = tuple(e for e in run.events if first <= int(e["tick"]) <= last)
+    # Events of the selected pass belong to it even when logged at the next pass's first
+    # tick (the simulator logs reaching the resource at the tick the return starts).
+    events = tuple(
+        e
+        for e in run.events
+        if first <= int(e["tick"]) <= last
+        or (pass_number is not None and e.get("pass") == pass_number)
+    )
     return Run(meta=run.meta, frames=chosen, sightings=sightings, events=events, path=run.path)
 
 
@@ -234,6 +257,30 @@ def _verdict_text(prefix: str, reasons: Sequence[str]) -> str:
 
 def _nan_to_none(value: float) -> float | None:
     return None if math.isnan(value) else value
+
+
+def _expected_gaps(route: Route) -> dict[int, int]:
+    """Ticks the animat may travel after recognising scene ``j`` until scene ``j + 1``.
+
+    ``t_start`` of the next scene minus ``t_start`` of scene ``j`` (for a reverse route this
+    includes the periods of skipped scenes), the period for the last scene; key ``-1`` is
+    the time from the start to the first scene (``t_start`` of the first scene minus the
+    reversal's ``now_tick`` for a reverse route, else 0).
+    """
+    scenes = route.scenes
+    gaps = {
+        j: max(0, scenes[j + 1].t_start_tick - scenes[j].t_start_tick)
+        for j in range(len(scenes) - 1)
+    }
+    gaps[len(scenes) - 1] = max(0, scenes[-1].period_ticks)
+    origin = scenes[0].t_start_tick
+    reverse_meta = route.meta.get("reverse") if isinstance(route.meta, dict) else None
+    if route.kind is RouteKind.REVERSE and isinstance(reverse_meta, dict):
+        now = reverse_meta.get("now_tick")
+        if isinstance(now, int) and not isinstance(now, bool):
+            origin = now
+    gaps[-1] = max(0, scenes[0].t_start_tick - origin)
+    return gaps
 
 
 def replay_observations(
@@ -267,7 +314,7 @@ def replay_observations(
     goal_event = GOAL_EVENTS[route.goal]
     event_ticks = observations.goal_event_ticks.get(goal_event, ()) if config.goal_events else ()
 
-    base_scene_last = not any(obj.has_geometry for obj in scenes[-1].reference.objects)
+    expected = _expected_gaps(route)
     k = 0
     recognised: dict[int, int] = {}
     last_recognised: int | None = None
@@ -275,11 +322,14 @@ def replay_observations(
     ref_close_tick: int | None = None
     ref_last_seen: int | None = None
     previous_tick: int | None = None
+    last_tick = observations.ticks[-1]
     timeline: list[TickRecord] = []
-    ending = Ending.RUN_ENDED
-    lost: Loss | None = None
+    losses: list[Loss] = []
+    on_track = True
+    been_away = False
     goal_tick: int | None = None
     goal_how: str | None = None
+    stopped = False
 
     for tick, compass, objects in zip(
         observations.ticks, observations.compass_deg, observations.objects, strict=True
@@ -318,12 +368,14 @@ def replay_observations(
             recognised.setdefault(k, tick)
             last_recognised = k
             progress_tick = tick
+            on_track = True
             ref_close_tick = ref_last_seen = None
         elif current.matched:
             verdict = Verdict.MATCHED
             recognised.setdefault(k, tick)
             last_recognised = k
             progress_tick = tick
+            on_track = True
         elif (
             k + 1 < count
             and k in recognised
@@ -342,10 +394,12 @@ def replay_observations(
             verdict = Verdict.PASSED
             score, next_score = math.nan, math.nan
             progress_tick = tick
+            on_track = True
             ref_close_tick = ref_last_seen = None
         else:
-            period = scenes[last_recognised].period_ticks if last_recognised is not None else 0
-            allowance = config.lost_after_ticks + config.period_factor * period
+            allowance = config.lost_after_ticks + config.period_factor * expected[
+                -1 if last_recognised is None else last_recognised
+            ]
             gap = tick - progress_tick
             if gap > allowance:
                 verdict = Verdict.LOST
@@ -355,56 +409,58 @@ def replay_observations(
                     f"neither scene {k}{nxt} matched for {gap} ticks (allowed "
                     f"{allowance:g}){never}; last verdict: {current.reasons[-1]}"
                 )
-                lost = Loss(scene=k, tick=tick, why=why)
+                losses.append(Loss(scene=k, tick=tick, why=why))
                 reasons.append(why)
+                on_track = False
+                progress_tick = tick  # a further loss needs another allowance
+                stopped = config.stop_at_loss
             else:
                 verdict = Verdict.SEARCHING
 
-        # The base of a base scene has no geometry, so the scene may never be recognised
-        # by sight: its goal also counts while the scene before it is active and recognised.
-        goal_open = k == count - 1 or (
-            k == count - 2 and base_scene_last and k in recognised
-        )
-        if verdict is not Verdict.LOST and goal_open:
-            close = [
-                obj
-                for obj in objects
-                if obj.kind.value == goal_kind
-                and obj.center is not None
-                and obj.center.dist_cells <= config.goal_dist_cells
-            ]
-            lower = -math.inf if previous_tick is None else previous_tick
-            event_hit = any(lower < t <= tick for t in event_ticks)
-            if close or event_hit:
-                goal_tick = tick
-                if close:
-                    nearest_goal = min(obj.center.dist_cells for obj in close)  # type: ignore[union-attr]
-                    goal_how = "sighting"
-                    reasons.append(
-                        f"goal ({goal_kind}) seen {nearest_goal:.1f} cells away "
-                        f"(<= {config.goal_dist_cells:g})"
-                    )
-                else:
-                    goal_how = "event"
-                    reasons.append(f"goal ({goal_kind}) reached: the run logged {goal_event}")
-                verdict = Verdict.REACHED_GOAL
-                ending = Ending.REACHED_GOAL
-                k = count - 1
+        # The goal: an object of its kind within reach, or the run's goal event, once the
+        # animat has been away from it (a route home does not end at the start on the base).
+        close = [
+            obj
+            for obj in objects
+            if obj.kind.value == goal_kind
+            and obj.center is not None
+            and obj.center.dist_cells <= config.goal_dist_cells
+        ]
+        lower = -math.inf if previous_tick is None else previous_tick
+        upper = math.inf if tick == last_tick else tick
+        event_hit = any(lower < t <= upper for t in event_ticks)
+        if not stopped and ((close and been_away) or event_hit):
+            goal_tick = tick
+            if close and been_away:
+                nearest_goal = min(obj.center.dist_cells for obj in close)  # type: ignore[union-attr]
+                goal_how = "sighting"
+                reasons.append(
+                    f"goal ({goal_kind}) seen {nearest_goal:.1f} cells away "
+                    f"(<= {config.goal_dist_cells:g})"
+                )
+            else:
+                goal_how = "event"
+                reasons.append(f"goal ({goal_kind}) reached: the run logged {goal_event}")
+            verdict = Verdict.REACHED_GOAL
+            stopped = True
+        if not close:
+            been_away = True
 
-        timeline.append(
-            TickRecord(tick, k, score, next_score, verdict, " | ".join(reasons))
-        )
+        timeline.append(TickRecord(tick, k, score, next_score, verdict, " | ".join(reasons)))
         previous_tick = tick
         if progress is not None and len(timeline) % PROGRESS_EVERY == 0:
             progress(PROGRESS_EVERY)
-        if verdict is Verdict.LOST:
-            ending = Ending.LOST
-            break
-        if verdict is Verdict.REACHED_GOAL:
+        if stopped:
             break
 
     if progress is not None:
         progress(len(timeline) % PROGRESS_EVERY)
+    if goal_tick is not None:
+        ending = Ending.REACHED_GOAL
+    elif not on_track:
+        ending = Ending.LOST
+    else:
+        ending = Ending.RUN_ENDED
     return ReplayResult(
         scene_count=count,
         timeline=tuple(timeline),
@@ -412,7 +468,7 @@ def replay_observations(
         ending=ending,
         goal_tick=goal_tick,
         goal_how=goal_how,
-        lost=lost,
+        losses=tuple(losses),
     )
 
 
@@ -443,6 +499,7 @@ def outcome_document(result: ReplayResult) -> dict[str, Any]:
         "lost": None
         if result.lost is None
         else {"scene": result.lost.scene, "tick": result.lost.tick, "why": result.lost.why},
+        "losses": [{"scene": x.scene, "tick": x.tick} for x in result.losses],
         "ticks_replayed": len(ticks),
         "first_tick": ticks[0] if ticks else None,
         "last_tick": ticks[-1] if ticks else None,

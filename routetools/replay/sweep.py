@@ -57,6 +57,7 @@ class SweepRow:
     ending: str
     lost_scene: int | None
     lost_tick: int | None
+    losses: int
     goal_tick: int | None
 
 
@@ -68,6 +69,7 @@ SWEEP_RESULT_COLUMNS = (
     "ending",
     "lost_scene",
     "lost_tick",
+    "losses",
     "goal_tick",
 )
 """Columns of ``sweep.csv`` after the swept keys."""
@@ -127,6 +129,7 @@ def _run_task(task: _Task) -> SweepRow:
         ending=result.ending.value,
         lost_scene=None if result.lost is None else result.lost.scene,
         lost_tick=None if result.lost is None else result.lost.tick,
+        losses=len(result.losses),
         goal_tick=result.goal_tick,
     )
 
@@ -210,6 +213,7 @@ def sweep_csv(keys: Sequence[str], rows: Sequence[SweepRow]) -> str:
                 row.ending,
                 _cell(row.lost_scene),
                 _cell(row.lost_tick),
+                row.losses,
                 _cell(row.goal_tick),
             ]
         )

@@ -103,7 +103,7 @@ def test_sweep_writes_one_row_per_combination_and_run(tmp_path, sample_route,
     assert len(rows) == 3 * 2 * 2
     assert list(rows[0]) == ["lost_after_ticks", "match_threshold", "run", "scenes",
                              "recognised", "reached_goal", "ending", "lost_scene", "lost_tick",
-                             "goal_tick"]
+                             "losses", "goal_tick"]
     order = [(r["lost_after_ticks"], r["match_threshold"], r["run"]) for r in rows]
     expected = [(a, m, str(p)) for a in ("10", "60", "200") for m in ("0.5", "0.9")
                 for p in (good, lost)]
@@ -111,8 +111,10 @@ def test_sweep_writes_one_row_per_combination_and_run(tmp_path, sample_route,
     # Exact copies of the memorised scenes score 1.0, so both thresholds behave alike.
     by = {(r["lost_after_ticks"], r["match_threshold"], r["run"]): r for r in rows}
     # lost_after 10: scene 0 seen at 0..9, scene 1 only from 120 -> lost at scene 0, tick 20.
+    # The replay goes on after a loss, so the good run still reaches the goal.
     assert by[("10", "0.5", str(good))]["lost_tick"] == "20"
-    assert by[("10", "0.5", str(good))]["reached_goal"] == "false"
+    assert by[("10", "0.5", str(good))]["reached_goal"] == "true"
+    assert by[("200", "0.9", str(good))]["losses"] == "0"
     # lost_after 200 covers every gap of the good run (largest: 160 -> 260, 100 ticks).
     assert by[("200", "0.9", str(good))]["reached_goal"] == "true"
     assert by[("200", "0.9", str(good))]["recognised"] == "4"

@@ -64,9 +64,16 @@ def test_run_that_went_elsewhere_is_lost_at_the_expected_scene_and_tick(
     assert "reference landmark {4} not found" in result.lost.why
     assert result.reached_goal is False and result.ending is Ending.LOST
     assert [(r.scene, r.tick) for r in result.recognised] == [(0, 0), (1, 120)]
-    frame = result.timeline_frame()
-    assert frame["tick"].iloc[-1] == 235 and frame["verdict"].iloc[-1] == "lost"
-    assert (frame["verdict"].iloc[:-1] != "lost").all()
+    # The replay goes on searching; a second loss would need 105 more ticks (340 > 330).
+    assert len(result.losses) == 1
+    frame = result.timeline_frame().set_index("tick")
+    assert frame.index[-1] == 330 and frame.loc[330, "verdict"] == "searching"
+    assert frame.loc[235, "verdict"] == "lost"
+    assert (frame["verdict"] == "lost").sum() == 1
+
+    strict = replay_route(sample_route, read_run(path), default_scene_config(),
+                          ReplayConfig(stop_at_loss=True))
+    assert strict.timeline[-1].tick == 235 and strict.ending is Ending.LOST
 
 
 def test_lost_allowance_follows_the_settings(tmp_path, sample_route, build_following):
@@ -75,8 +82,12 @@ def test_lost_allowance_follows_the_settings(tmp_path, sample_route, build_follo
     )
     config = ReplayConfig(lost_after_ticks=10, period_factor=0.0)
     result = replay_route(sample_route, read_run(path), default_scene_config(), config)
-    # Scene 0 is seen at ticks 0..9 and scene 1 only from tick 120: lost at 9 + 11.
-    assert (result.lost.scene, result.lost.tick) == (0, 20)
+    # Scene 0 is seen at ticks 0..9 and scene 1 only from tick 120: lost at 9 + 11, then
+    # every 11 ticks (31, 42, ..., 119) until scene 1 matches at 120; lost again at 140.
+    assert [(x.scene, x.tick) for x in result.losses[:3]] == [(0, 20), (0, 31), (0, 42)]
+    assert (1, 120) in [(r.scene, r.tick) for r in result.recognised]
+    assert (1, 140) in [(x.scene, x.tick) for x in result.losses]
+    assert [x.tick for x in result.losses if x.tick < 120] == list(range(20, 120, 11))
     config = ReplayConfig(lost_after_ticks=100, period_factor=0.1)
     result = replay_route(sample_route, read_run(path), default_scene_config(), config)
     # Allowance after scene 0: 100 + 0.1 * 120 = 112 >= 110; after scene 1: 100 + 3 = 103.
@@ -139,6 +150,17 @@ def test_base_reached_by_the_runs_event(tmp_path, build_run, one_sighting):
     ignored = replay_route(_base_route(), run, default_scene_config(),
                            ReplayConfig(goal_events=False, lost_after_ticks=100))
     assert not ignored.reached_goal and ignored.ending is Ending.RUN_ENDED
+
+
+def test_goal_counts_only_after_being_away_from_it(tmp_path, build_run, one_sighting):
+    # On the base at ticks 0-2 (as a route home replayed over a whole run starts), away,
+    # back on it at tick 40.
+    rows = [one_sighting(t, "base", "base", 0.0, 1.0) for t in (0, 1, 2, 40)]
+    rows.append(one_sighting(20, 99, "landmark", 0.0, 50.0))
+    run = read_run(build_run(tmp_path / "run", range(50), [180.0] * 50, rows))
+    config = ReplayConfig(lost_after_ticks=100)
+    result = replay_route(_base_route(), run, default_scene_config(), config)
+    assert result.goal_tick == 40 and result.goal_how == "sighting"
 
 
 def test_base_reached_by_a_close_sighting(tmp_path, build_run, one_sighting):

@@ -137,15 +137,26 @@ def detect_frames(
     ``frames`` is consumed lazily; ``on_result`` is called for every result (progress).
     """
     if jobs <= 1:
-        for chunk in _chunks(frames, chunk_frames):
-            for result in process_chunk(config, chunk):
-                if on_result:
-                    on_result(result)
-                yield result
+        import cv2
+
+        # one job = one core: OpenCV's own threads would blur the --jobs comparison
+        threads = cv2.getNumThreads()
+        cv2.setNumThreads(1)
+        try:
+            for chunk in _chunks(frames, chunk_frames):
+                for result in process_chunk(config, chunk):
+                    if on_result:
+                        on_result(result)
+                    yield result
+        finally:
+            cv2.setNumThreads(threads)
         return
     import multiprocessing
 
+    # forkserver: workers start clean (no inherited threads or open bags); the server
+    # preloads OpenCV and this module once, so each worker starts fast.
     context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(["cv2", "numpy", "routetools.ingest.frames"])
     pending: deque[Future[list[FrameResult]]] = deque()
     with ProcessPoolExecutor(max_workers=jobs, mp_context=context,
                              initializer=_worker_init) as pool:

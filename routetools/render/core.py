@@ -38,7 +38,7 @@ from routetools.ingest.defaults import (
 from routetools.ingest.heading import compass_to_enu_yaw_deg, yaw_quaternion
 from routetools.model.run import Run
 from routetools.render.bagwrite import BagFormat, BagSink, open_bag
-from routetools.render.draw import MarkerAtlas, draw_frame
+from routetools.render.draw import MarkerAtlas, draw_frame, floor_background
 from routetools.render.scene import MarkerView, marker_views
 
 IMAGE_TOPIC = "/camera/image/compressed"
@@ -253,8 +253,9 @@ def render_run(
                 camera_height_m=options.camera_height_m,
                 dictionary_size=setup.dictionary_size, max_range_cells=setup.max_range)
             drawn += len(views)
-            image = draw_frame(views, atlas, options.width_px, options.height_px,
-                               float(k[1, 2]))
+            eye = (xs[i] * setup.cell_m, ys[i] * setup.cell_m, options.camera_height_m)
+            image = draw_frame(views, atlas, floor_background(
+                options.width_px, options.height_px, k, eye, yaws[i]))
             data, fmt = _encode(image, options)
             sink.write(IMAGE_TOPIC, "sensor_msgs/msg/CompressedImage", t,
                        types["sensor_msgs/msg/CompressedImage"](

@@ -40,19 +40,49 @@ class MarkerAtlas:
 
 
 def background(width_px: int, height_px: int, horizon_px: float) -> np.ndarray:
-    """Sky above the horizon, floor below (grayscale)."""
+    """Plain sky above the horizon, plain floor below (grayscale)."""
     image = np.full((height_px, width_px), FLOOR_GRAY, dtype=np.uint8)
     image[: max(0, min(height_px, round(horizon_px)))] = SKY_GRAY
     return image
 
 
-def draw_frame(
-    views: list[MarkerView], atlas: MarkerAtlas, width_px: int, height_px: int, horizon_px: float
+def floor_background(
+    width_px: int,
+    height_px: int,
+    k: np.ndarray,
+    eye_m: tuple[float, float, float],
+    yaw_deg: float,
+    tile_m: float = 0.5,
 ) -> np.ndarray:
-    """Paint the billboards (farthest first) onto the background; returns a mono8 image."""
+    """Sky, and a floor of ``tile_m`` checker tiles seen in perspective from ``eye_m``.
+
+    The tiles give the detector what a lab floor gives it (edges and quadrilateral
+    candidates that are not markers); their contrast fades with distance, which keeps the
+    far floor free of aliasing patterns.
+    """
+    fx, fy, cx, cy = k[0, 0], k[1, 1], k[0, 2], k[1, 2]
+    image = np.full((height_px, width_px), SKY_GRAY, dtype=np.uint8)
+    first = max(0, math.floor(cy) + 1)
+    if first >= height_px:
+        return image
+    v = np.arange(first, height_px, dtype=np.float64)[:, None] - cy
+    u = np.arange(width_px, dtype=np.float64)[None, :] - cx
+    depth = eye_m[2] * fy / v  # metres ahead along the optical axis, per row
+    lateral = depth * u / fx  # metres to the right
+    h = math.radians(yaw_deg)
+    east = eye_m[0] + depth * math.sin(h) + lateral * math.cos(h)
+    north = eye_m[1] + depth * math.cos(h) - lateral * math.sin(h)
+    checker = (np.floor(east / tile_m) + np.floor(north / tile_m)) % 2
+    contrast = 18.0 * np.clip(1.0 - depth / 6.0, 0.0, 1.0)
+    image[first:] = np.clip(FLOOR_GRAY + contrast * (2 * checker - 1), 0, 255).astype(np.uint8)
+    return image
+
+
+def draw_frame(views: list[MarkerView], atlas: MarkerAtlas, frame: np.ndarray) -> np.ndarray:
+    """Paint the billboards (farthest first) onto ``frame`` (a mono8 background, modified)."""
     import cv2
 
-    frame = background(width_px, height_px, horizon_px)
+    height_px, width_px = frame.shape
     for view in views:
         quad = view.quad_px.astype(np.float32)
         x0 = max(0, math.floor(quad[:, 0].min()))

@@ -262,7 +262,7 @@ def _choose_passed(
                 k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
             )
             if gone and abs(track.dirs[k]) >= side_limit:
-                passed.append((nearest, tick, index, _side(track.dirs[k])))
+                passed.append((-(start_dist - nearest), tick, index, _side(track.dirs[k])))
                 exit_found = True
                 break
         if not exit_found and start_dist - nearest >= config.delta_cells:

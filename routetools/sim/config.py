@@ -30,6 +30,8 @@ class ControlConfig:
     """Ticks of straight movement after turning away from an obstacle."""
     depart_ticks: int = 8
     """Ticks of straight movement after passing a reference landmark."""
+    min_period_ticks: int = 20
+    """The reverse route skips scenes whose assigned period is shorter (ticks)."""
     match_every_ticks: int = 3
     """How often scenes are matched while scanning or homing (ticks)."""
     max_segments: int = 12

@@ -380,9 +380,7 @@ class Controller:
         period = 3 * max(1, self.cc.match_every_ticks)
         if mem.back is not None and self.tick % period == 0:
             last = len(mem.back.scenes) - 1
-            for index in (mem.back_index, mem.back_index + 1):
-                if index >= last:
-                    break
+            for index in range(mem.back_index, last):
                 record = self._match(mem.back, index, "back")
                 if record is not None:
                     break
@@ -705,7 +703,9 @@ class Controller:
             if source is None and mem.scenes:
                 source = _route_of(mem.scenes, self.tick)
             if source is not None:
-                mem.back = reverse_route(source, now_tick=self.tick)
+                mem.back = reverse_route(
+                    source, min_period_ticks=self.cc.min_period_ticks, now_tick=self.tick
+                )
 
     def act_end_pass(self, _: str = "") -> None:
         """End the current leg; count round trips and the task's passes."""

@@ -219,7 +219,11 @@ def simulate(
             sightings[name] = sightings[name].astype(float)
     mem = controller.mem
     direct = mem.direct
-    back = reverse_route(direct) if direct is not None else None
+    back = (
+        reverse_route(direct, min_period_ticks=options.control.min_period_ticks)
+        if direct is not None
+        else None
+    )
     return SimResult(
         world=world,
         options=options,

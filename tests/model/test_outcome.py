@@ -17,7 +17,6 @@ from routetools.model.outcome import (
 )
 
 
-
 @pytest.mark.parametrize(
     ("trips", "category"),
     [

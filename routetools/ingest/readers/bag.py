@@ -320,7 +320,6 @@ class BagReader(FrameReader):
         t = self.topics
         wanted = [x for x in {id(i): i for i in (t.camera_info, t.compass, t.odom)
                               if i is not None}.values()]
-        info_topics = [x for x in wanted if x.msgtype == CAMERA_INFO_TYPE]
         render_info = [c for c in t.topics if c.topic == RENDER_INFO_TOPIC
                        and c.msgtype == "std_msgs/msg/String"]
         camera: CameraModel | None = None
@@ -331,6 +330,13 @@ class BagReader(FrameReader):
         py: list[float] = []
         pyaw: list[float] = []
         hints: dict[str, Any] = {}
+        # only the first CameraInfo is used: read it on its own and stop
+        if t.camera_info is not None:
+            for conn, _, msg in self._messages([t.camera_info]):
+                camera = camera_from_message(
+                    msg, f"the CameraInfo on {conn.topic} of {self.path}")
+                break
+        wanted = [x for x in wanted if x.msgtype != CAMERA_INFO_TYPE]
         for conn, log_ns, msg in self._messages(wanted + render_info):
             if conn.topic == RENDER_INFO_TOPIC:
                 try:
@@ -340,8 +346,6 @@ class BagReader(FrameReader):
                     hints = {}
                 continue
             stamp = _stamp_ns(msg, log_ns)
-            if info_topics and conn.topic == t.camera_info.topic and camera is None:
-                camera = camera_from_message(msg, f"the CameraInfo on {conn.topic} of {self.path}")
             if t.compass is not None and conn.topic == t.compass.topic:
                 heading = heading_of(msg, conn.msgtype)
                 if heading is not None:

@@ -1,0 +1,102 @@
+"""The behaviours of the issue, checked on small worlds against independent geometry."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from routetools.model.outcome import Category
+from routetools.sim.config import SimOptions
+from routetools.sim.simulate import simulate
+
+from .helpers import STRAIGHT, make_world
+
+
+def events_of(result, kind):
+    return [e for e in result.events if e["type"] == kind]
+
+
+def pass_frames(result, kind):
+    """Frames of the passes of one kind (by the events), as {pass: frames}."""
+    kinds = {e["pass"]: e["kind"] for e in events_of(result, "pass_start")}
+    frames = result.frames
+    return {p: frames[frames["pass"] == p] for p, k in kinds.items() if k == kind}
+
+
+def test_scout_in_an_empty_world_gives_up_and_returns():
+    world = make_world(landmarks=[], base=(100, 100), resource=(100, 190))
+    result = simulate(world, SimOptions(seed=1, ticks=1500))
+    failed = events_of(result, "search_failed")
+    assert failed, "the scout must give its search up"
+    assert len(events_of(result, "reached_base")) >= len(failed) - 1
+    assert not events_of(result, "scene_memorised")
+    # it never left the base (nothing to go to) and every round trip ended there
+    xy = result.frames[["x", "y"]].to_numpy()
+    assert np.hypot(xy[:, 0] - 100, xy[:, 1] - 100).max() < 1e-9
+    assert result.outcome.category is Category.NEVER_FOUND
+    assert result.outcome.not_returned == 0 and result.outcome.returned >= 1
+    # it searched again after resting: several scout passes
+    assert result.outcome.pass_kinds.count("scout") >= 2
+
+
+def test_forager_replays_a_straight_route():
+    world = make_world(**STRAIGHT)
+    result = simulate(world, SimOptions(seed=3, heading_deg=0.0, ticks=4000))
+    assert result.outcome.category is Category.FULL
+    assert result.direct is not None and len(result.direct.scenes) >= 4
+    scouts = pass_frames(result, "scout")
+    foragers = pass_frames(result, "forager")
+    assert len(scouts) == 1 and len(foragers) == 1
+    scout = next(iter(scouts.values()))[["x", "y"]].to_numpy()
+    forager = next(iter(foragers.values()))[["x", "y"]].to_numpy()
+    # the forager ends on the resource ...
+    end = forager[-1]
+    assert math.hypot(end[0] - 100, end[1] - 180) <= 2 + 1 + 0.5 + 1
+    # ... having stayed close to the scout's path all the way
+    gaps = np.min(np.hypot(forager[:, None, 0] - scout[None, :, 0],
+                           forager[:, None, 1] - scout[None, :, 1]), axis=1)
+    assert gaps.max() < 6.0
+    matched = [e["scene"] for e in events_of(result, "scene_matched") if e["route"] == "direct"]
+    assert matched == sorted(matched) and len(matched) >= 3
+
+
+def test_homing_by_the_reverse_route_reaches_the_base():
+    world = make_world(**STRAIGHT)
+    result = simulate(world, SimOptions(seed=5, heading_deg=0.0, ticks=4000))
+    assert result.back is not None
+    assert result.back.scenes[-1].landmarks[0].objects[0].kind.value == "base"
+    homing = pass_frames(result, "homing")
+    assert len(homing) == 2
+    for frames in homing.values():
+        x, y = frames["x"].to_numpy()[-1], frames["y"].to_numpy()[-1]
+        assert math.hypot(x - 100, y - 20) <= 3 + 1  # on the base disc
+    back_matches = [e for e in events_of(result, "scene_matched") if e["route"] == "back"]
+    assert back_matches, "homing should recognise reverse-route scenes on the way"
+    assert result.outcome.returned == 2 and result.outcome.not_returned == 0
+
+
+def test_an_obstacle_on_the_bearing_is_gone_around():
+    # the resource is in view from the base, an obstacle sits on the straight line to it
+    world = make_world(landmarks=[], obstacles=[(95, 45, 5)], base=(100, 20),
+                       resource=(101, 75))
+    result = simulate(world, SimOptions(seed=2, ticks=600, passes=2))
+    assert events_of(result, "reached_resource") and events_of(result, "reached_base")
+    xy = result.frames[["x", "y"]].to_numpy()
+    clearance = np.hypot(xy[:, 0] - 95, xy[:, 1] - 45) - 5
+    assert clearance.min() > 1.0 - 1e-9  # the body (radius 1) never overlaps the disc
+    assert result.frames["state"].str.contains("go_around_obstacle").any()
+    assert result.outcome.category in (Category.FOUND_ONCE, Category.FULL)
+
+
+def test_positions_never_inside_a_disc_or_outside_the_field():
+    world = make_world(**STRAIGHT, obstacles=[(100, 65, 4), (100, 125, 4)])
+    result = simulate(world, SimOptions(seed=9, ticks=3000))
+    xy = result.frames[["x", "y"]].to_numpy()
+    for lm in world.landmarks:
+        d = np.hypot(xy[:, 0] - lm.disc.x, xy[:, 1] - lm.disc.y)
+        assert d.min() >= lm.disc.radius_cells + 1 - 1e-9
+    for ob in world.obstacles:
+        d = np.hypot(xy[:, 0] - ob.x, xy[:, 1] - ob.y)
+        assert d.min() >= ob.radius_cells + 1 - 1e-9
+    assert xy.min() >= 1 and xy.max() <= 199

@@ -1,0 +1,104 @@
+"""The world format: every problem reported with its path; YAML errors with their line."""
+
+from __future__ import annotations
+
+import pytest
+from typer.testing import CliRunner
+
+from routetools.cli.main import app
+from routetools.errors import ValidationError
+from routetools.sim.world import dumps_world, load_world, parse_world, world_document
+
+from .helpers import STRAIGHT, make_world
+
+GOOD = """\
+format: routetools.world
+version: 1
+name: cfg01
+size: [200, 200]
+base: {x: 30, y: 30, radius: 3}
+resource: {x: 160, y: 150, radius: 2}
+landmarks:
+  - {id: 1, x: 60, y: 55, radius: 3}
+obstacles:
+  - {x: 100, y: 90, radius: 5}
+animat:
+  fov_deg: 90
+  range: 40
+"""
+
+BAD = """\
+format: routetools.world
+version: 1
+name: ""
+size: [200, 200]
+base: {x: 30, y: 30}
+resource: {x: 199, y: 150, radius: 2}
+landmarks:
+  - {id: 1, x: 60, y: 55, radius: 3}
+  - {id: true, x: 62, y: 56, radius: -1}
+  - {id: 2, x: 61, y: 57, radius: 3}
+obstacles:
+  - {x: 100, y: 90, radius: 5, colour: red}
+animat:
+  fov_deg: 400
+  rnage: 40
+"""
+
+
+def test_good_world_loads_with_defaults_filled(tmp_path):
+    path = tmp_path / "w.yaml"
+    path.write_text(GOOD)
+    world = load_world(path)
+    assert world.animat.fov_deg == 90 and world.animat.range_cells == 40
+    assert world.animat.turn_deg_per_tick == 10.0  # default
+    doc = world_document(world)
+    assert doc["base"] == {"x": 30.0, "y": 30.0, "radius": 3.0}
+    assert doc["animat"]["range"] == 40 and doc["animat"]["speed"] == 1.0
+    assert parse_world(dumps_world(world), "again") == world
+
+
+def test_every_problem_is_reported_with_its_path():
+    with pytest.raises(ValidationError) as info:
+        parse_world(BAD, "bad.yaml")
+    problems = info.value.problems
+    text = "\n".join(problems)
+    for path in (
+        "name:",
+        "base.radius: missing",
+        "resource: expected a disc inside",
+        "landmarks[1].id:",
+        "landmarks[1].radius:",
+        "landmarks[2]: overlaps landmarks[0]",
+        "obstacles[0].colour: unknown key",
+        "animat.fov_deg:",
+        "animat.rnage: unknown key",
+    ):
+        assert any(p.startswith(path) for p in problems), (path, text)
+    assert "bad.yaml is not valid (" in str(info.value)
+
+
+def test_wrong_version_is_reported_alone():
+    with pytest.raises(ValidationError) as info:
+        parse_world(GOOD.replace("version: 1", "version: 2"), "w")
+    assert info.value.problems == ["version: expected 1, got 2"]
+
+
+def test_yaml_syntax_error_names_the_line():
+    with pytest.raises(ValidationError) as info:
+        parse_world("format: routetools.world\nname: [unclosed\nsize: 3\n", "broken.yaml")
+    assert "line" in info.value.problems[0] and "not valid YAML" in info.value.problems[0]
+
+
+def test_cli_validate_and_schema(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(BAD)
+    good = tmp_path / "good.yaml"
+    good.write_text(dumps_world(make_world(**STRAIGHT)))
+    runner = CliRunner()
+    result = runner.invoke(app, ["validate", str(good), str(bad)])
+    assert result.exit_code == 1
+    assert "good.yaml: valid routetools.world" in result.output
+    assert "landmarks[2]: overlaps landmarks[0]" in result.output
+    schema = runner.invoke(app, ["schema", "world"])
+    assert schema.exit_code == 0 and '"routetools.world version 1"' in schema.output

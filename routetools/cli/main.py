@@ -11,6 +11,7 @@ import typer
 
 from routetools import __version__
 from routetools.cli import ingest as ingest_cli
+from routetools.cli import pipeline as pipeline_cli
 from routetools.cli import replay as replay_cli
 from routetools.cli import report as report_cli
 from routetools.cli import scene as scene_cli
@@ -114,6 +115,7 @@ app.add_typer(sim_cli.app, name="sim")
 app.add_typer(ingest_cli.app, name="ingest")
 replay_cli.register(app)
 report_cli.register(app)
+pipeline_cli.register(app)
 
 
 def main() -> None:

@@ -119,7 +119,8 @@ def quality(truth_run: Run, run: Run) -> dict[str, float]:
             if j in hidden or not view.inside or view.width_px < 15:
                 continue
             want += 1
-            lm = world["landmarks"][view.landmark_index]
+            lm = (world["landmarks"][view.landmark_index] if view.kind == "landmark"
+                  else world[view.kind])
             dx, dy = (lm["x"] - x) * cell_m, (lm["y"] - y) * cell_m
             h = math.radians(yaw)
             bearing = math.degrees(math.atan2(dx * math.cos(h) - dy * math.sin(h),
@@ -127,7 +128,8 @@ def quality(truth_run: Run, run: Run) -> dict[str, float]:
             dist = math.hypot(lm["x"] - x, lm["y"] - y)
             if seen is None:
                 continue
-            rows = seen[seen["id"] == str(view.marker_id)]
+            rows = seen[seen["id"] == (str(view.marker_id) if view.kind == "landmark"
+                                       else view.kind)]
             if len(rows) == 0:
                 continue
             found += 1

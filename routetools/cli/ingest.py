@@ -17,7 +17,12 @@ app = typer.Typer(
 OUTPUT = typer.Option("--output", "-o", help="The run directory to create.")
 DICTIONARY = typer.Option(help="OpenCV ArUco dictionary [default: DICT_4X4_50, or the "
                                "rendered bag's].")
-IDS = typer.Option(help="Accepted marker ids: all, 7, 1-9, 1-4,7 [default: all].")
+IDS = typer.Option(help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 [default: all]. "
+                        "Goal markers (--resource-ids, --base-ids) are kept whatever this says.")
+RESOURCE_IDS = typer.Option(help="Marker ids of the resource (same syntax as --ids), or none "
+                                 "[default: 48, or the rendered bag's].")
+BASE_IDS = typer.Option(help="Marker ids of the base (same syntax as --ids), or none "
+                             "[default: 49, or the rendered bag's].")
 MARKER_SIZE = typer.Option(help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
                                 " [default: 0.5, or the rendered bag's].")
 CAMERA_INFO = typer.Option(help="Calibration file (ROS camera_info YAML or OpenCV .yml) used "
@@ -31,6 +36,7 @@ END = typer.Option(help="End, seconds after the recording's first message.")
 
 def _options(**kwargs: Any) -> Any:
     from routetools.ingest import IngestOptions, TopicChoice, parse_ids, parse_marker_size
+    from routetools.ingest.options import parse_goal_ids
 
     topics = TopicChoice(
         camera=kwargs.pop("camera_topic", None),
@@ -41,6 +47,8 @@ def _options(**kwargs: Any) -> Any:
     return IngestOptions(
         dictionary=kwargs["dictionary"],
         ids=parse_ids(kwargs["ids"]),
+        resource_ids=parse_goal_ids(kwargs["resource_ids"], "--resource-ids"),
+        base_ids=parse_goal_ids(kwargs["base_ids"], "--base-ids"),
         marker_sizes=parse_marker_size(kwargs["marker_size"]) if kwargs["marker_size"] else None,
         camera_info=kwargs["camera_info"],
         cell_m=kwargs["cell_size"],
@@ -116,6 +124,8 @@ def bag(
     odom_topic: Annotated[str | None, typer.Option(help="Odometry topic (pose).")] = None,
     dictionary: Annotated[str | None, DICTIONARY] = None,
     ids: Annotated[str | None, IDS] = None,
+    resource_ids: Annotated[str | None, RESOURCE_IDS] = None,
+    base_ids: Annotated[str | None, BASE_IDS] = None,
     marker_size: Annotated[str | None, MARKER_SIZE] = None,
     camera_info: Annotated[Path | None, CAMERA_INFO] = None,
     cell_size: Annotated[float | None, CELL_SIZE] = None,
@@ -142,6 +152,8 @@ def images(
         help="CSV with a header: file[,t_s][,compass_deg].")] = None,
     dictionary: Annotated[str | None, DICTIONARY] = None,
     ids: Annotated[str | None, IDS] = None,
+    resource_ids: Annotated[str | None, RESOURCE_IDS] = None,
+    base_ids: Annotated[str | None, BASE_IDS] = None,
     marker_size: Annotated[str | None, MARKER_SIZE] = None,
     cell_size: Annotated[float | None, CELL_SIZE] = None,
     tick: Annotated[float | None, TICK] = None,

@@ -30,10 +30,15 @@ def render(
     max_range: Annotated[float | None, typer.Option(
         help="Draw landmarks up to this many cells away [default: the animat's range; "
              "inf = all].")] = None,
+    resource_id: Annotated[str | None, typer.Option(
+        help="ArUco id drawn on the resource, or none [default: 48].")] = None,
+    base_id: Annotated[str | None, typer.Option(
+        help="ArUco id drawn on the base, or none [default: 49].")] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
-    """Render a simulated run's camera frames (ArUco markers on landmarks) into a real bag."""
+    """Render a simulated run's camera frames (ArUco markers on landmarks, the resource and
+    the base) into a real bag."""
     import time
 
     from routetools.cli.common import progress_bar
@@ -41,7 +46,25 @@ def render(
     from routetools.ingest.detect import check_dictionary
     from routetools.io.files import check_output
     from routetools.io.rundir import read_run
-    from routetools.render import BagFormat, ImageFormat, RenderOptions, parse_size, render_run
+    from routetools.render import (
+        BagFormat,
+        ImageFormat,
+        RenderOptions,
+        parse_size,
+        render_run,
+    )
+
+    defaults = RenderOptions()
+
+    def goal_id(text: str | None, name: str) -> int | None:
+        if text is None:
+            return getattr(defaults, f"{name}_marker_id")  # type: ignore[no-any-return]
+        if text.strip().lower() == "none":
+            return None
+        if not text.strip().isdigit():
+            raise SimError(f"--{name}-id {text!r} is not a marker id (a non-negative integer) "
+                           "or none.")
+        return int(text)
 
     try:
         bag_format = BagFormat(format)
@@ -56,9 +79,12 @@ def render(
     options = RenderOptions(width_px=width, height_px=height, fov_deg=fov,
                             dictionary=check_dictionary(dictionary), marker_size_m=marker_size,
                             image_format=img_format, bag_format=bag_format,
-                            max_range_cells=max_range)
+                            max_range_cells=max_range,
+                            resource_marker_id=goal_id(resource_id, "resource"),
+                            base_marker_id=goal_id(base_id, "base"))
     check_output(output, force)
     run = read_run(run_dir)
+
     with progress_bar(quiet, unit="frames") as bar:
         task = bar.add_task("render", total=len(run.frames), rate="-")
         started = time.perf_counter()

@@ -114,7 +114,9 @@ def build_run(
     rows: list[tuple[Any, ...]] = []
     for tick, result in zip(ticks.tolist(), kept, strict=True):
         for s in result.sightings:
-            rows.append((tick, str(s.marker_id), "landmark",
+            # a goal marker is the goal object itself: id = kind, as in the simulator's runs
+            ident = str(s.marker_id) if s.kind == "landmark" else s.kind
+            rows.append((tick, ident, s.kind,
                          s.left_dir_deg, s.left_dist_m / cell_m,
                          s.center_dir_deg, s.center_dist_m / cell_m,
                          s.right_dir_deg, s.right_dist_m / cell_m))
@@ -125,6 +127,7 @@ def build_run(
         "dictionary": config.dictionary,
         "marker_size_m": config.marker_sizes.describe(),
         "ids": config.ids.describe(),
+        "goal_marker_ids": config.goals.describe(),
     })
     meta = {
         "format": RUN_FORMAT,
@@ -137,6 +140,8 @@ def build_run(
             "frames_decoded": len(results) - failed,
             "frames_failed": failed,
             "sightings": len(sightings),
+            "goal_sightings": {kind: int((sightings["kind"] == kind).sum())
+                               for kind in ("resource", "base")},
         },
     }
     return Run(meta=meta, frames=frames, sightings=sightings)
@@ -158,7 +163,7 @@ def ingest_reader(
             f"{reader.path} has no camera calibration (no CameraInfo message); give one with "
             "--camera-info FILE (a ROS camera_info YAML or an OpenCV calibration file)."
         )
-    config = DetectConfig(dictionary, options.ids, sizes, camera)
+    config = DetectConfig(dictionary, options.ids, sizes, camera, options.goals(recording.hints))
     total = recording.frame_count
     done = 0
 

@@ -14,14 +14,14 @@ above, as in routes); a distance is the horizontal range ``hypot(x, z)`` in metr
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, NamedTuple
 
 import numpy as np
 
 from routetools.errors import IngestError
 from routetools.ingest.camera import CameraModel
-from routetools.ingest.options import IdFilter, MarkerSizes
+from routetools.ingest.options import GoalMarkers, IdFilter, MarkerSizes
 
 
 class MarkerSighting(NamedTuple):
@@ -35,16 +35,23 @@ class MarkerSighting(NamedTuple):
     right_dir_deg: float
     right_dist_m: float
     width_px: float
+    kind: str = "landmark"
+    """``landmark``, or ``resource`` / ``base`` for a goal marker."""
 
 
 @dataclass(frozen=True, slots=True)
 class DetectConfig:
-    """What a detector needs; hashable so worker processes can cache their detector."""
+    """What a detector needs; hashable so worker processes can cache their detector.
+
+    ``ids`` selects landmark markers; a marker whose id is in ``goals`` is a goal marker and
+    is kept whatever ``ids`` says (``--ids 1-9`` does not drop the resource's marker 48).
+    """
 
     dictionary: str
     ids: IdFilter
     marker_sizes: MarkerSizes
     camera: CameraModel
+    goals: GoalMarkers = field(default_factory=GoalMarkers)
 
 
 def dictionary_names() -> list[str]:
@@ -166,21 +173,23 @@ class MarkerDetector:
         self._detector = cv2.aruco.ArucoDetector(get_dictionary(config.dictionary), params)
 
     def detect(self, gray: np.ndarray) -> list[MarkerSighting]:
-        """Detect the accepted markers in a grayscale image, sorted by centre bearing."""
+        """Detect the accepted landmark markers and the goal markers in a grayscale image,
+        sorted by centre bearing."""
         corners, ids, _ = self._detector.detectMarkers(gray)
         if ids is None or len(ids) == 0:
             return []
         out: list[MarkerSighting] = []
         for quad, marker_id in zip(corners, np.asarray(ids).ravel(), strict=True):
             mid = int(marker_id)
-            if not self.config.ids.accepts(mid):
+            kind = self.config.goals.kind_of(mid)
+            if kind is None and not self.config.ids.accepts(mid):
                 continue
             quad2 = np.asarray(quad, dtype=np.float64).reshape(4, 2)
             geo = marker_geometry(quad2, self.config.camera, self.config.marker_sizes.size_m(mid))
             if geo is None:
                 continue
             width = float(quad2[:, 0].max() - quad2[:, 0].min())
-            out.append(MarkerSighting(mid, *geo, width_px=width))
+            out.append(MarkerSighting(mid, *geo, width_px=width, kind=kind or "landmark"))
         out.sort(key=lambda s: (s.center_dir_deg, s.marker_id))
         return out
 

@@ -8,7 +8,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from routetools.errors import IngestError
-from routetools.ingest.defaults import DEFAULT_CELL_M, DEFAULT_DICTIONARY, DEFAULT_MARKER_SIZE_M
+from routetools.ingest.defaults import (
+    DEFAULT_BASE_MARKER_IDS,
+    DEFAULT_CELL_M,
+    DEFAULT_DICTIONARY,
+    DEFAULT_MARKER_SIZE_M,
+    DEFAULT_RESOURCE_MARKER_IDS,
+)
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,6 +62,96 @@ def parse_ids(text: str | None) -> IdFilter:
             )
         ranges.append((lo, hi))
     return IdFilter(tuple(sorted(ranges)))
+
+
+@dataclass(frozen=True, slots=True)
+class MarkerIds:
+    """A set of marker ids as inclusive ranges; no ranges means no id (``none``)."""
+
+    ranges: tuple[tuple[int, int], ...] = ()
+
+    @classmethod
+    def of(cls, ids: tuple[int, ...] | list[int]) -> MarkerIds:
+        """The set of the given ids (one range per id)."""
+        return cls(tuple(sorted((int(i), int(i)) for i in set(ids))))
+
+    def contains(self, marker_id: int) -> bool:
+        """Whether ``marker_id`` is in the set."""
+        return any(lo <= marker_id <= hi for lo, hi in self.ranges)
+
+    def overlaps(self, other: MarkerIds) -> bool:
+        """Whether the two sets share an id."""
+        return any(lo <= ohi and olo <= hi for lo, hi in self.ranges
+                   for olo, ohi in other.ranges)
+
+    def ids(self) -> list[int]:
+        """The ids in ascending order (for meta.json)."""
+        return sorted({i for lo, hi in self.ranges for i in range(lo, hi + 1)})
+
+    def describe(self) -> str:
+        """The set in ``--ids`` syntax (``none`` when empty)."""
+        if not self.ranges:
+            return "none"
+        return ",".join(str(lo) if lo == hi else f"{lo}-{hi}" for lo, hi in self.ranges)
+
+
+def parse_goal_ids(text: str | None, option: str = "--resource-ids") -> MarkerIds | None:
+    """Parse ``--resource-ids`` / ``--base-ids``: ``48``, ``48-49``, ``1,5-7`` or ``none``.
+
+    ``None`` (option not given) stays ``None``: the recording's or the shared default applies.
+
+    Raises:
+        IngestError: ``all`` (every marker cannot be a goal) or a malformed id list.
+    """
+    if text is None:
+        return None
+    if text.strip().lower() in {"none", ""}:
+        return MarkerIds()
+    if text.strip().lower() == "all":
+        raise IngestError(
+            f"{option} all would make every marker the goal; give the goal's marker ids "
+            f"(e.g. {option} 48 or 48-49) or none."
+        )
+    try:
+        ranges = parse_ids(text).ranges
+    except IngestError as err:
+        raise IngestError(str(err).replace("--ids", option)) from None
+    return MarkerIds(ranges)
+
+
+@dataclass(frozen=True, slots=True)
+class GoalMarkers:
+    """Which marker ids mark the resource and the base (empty sets = no goal markers)."""
+
+    resource: MarkerIds = field(
+        default_factory=lambda: MarkerIds.of(DEFAULT_RESOURCE_MARKER_IDS))
+    base: MarkerIds = field(default_factory=lambda: MarkerIds.of(DEFAULT_BASE_MARKER_IDS))
+
+    def __post_init__(self) -> None:
+        if self.resource.overlaps(self.base):
+            raise IngestError(
+                f"--resource-ids {self.resource.describe()} and --base-ids "
+                f"{self.base.describe()} share an id; a marker can mark only one goal."
+            )
+
+    def kind_of(self, marker_id: int) -> str | None:
+        """``"resource"``, ``"base"`` or ``None`` (not a goal marker)."""
+        if self.resource.contains(marker_id):
+            return "resource"
+        if self.base.contains(marker_id):
+            return "base"
+        return None
+
+    def describe(self) -> dict[str, list[int]]:
+        """A JSON-friendly form: ``{"resource": [48], "base": [49]}``."""
+        return {"resource": self.resource.ids(), "base": self.base.ids()}
+
+
+def _hint_ids(value: object) -> MarkerIds | None:
+    if isinstance(value, list) and all(isinstance(i, int) and not isinstance(i, bool)
+                                       and i >= 0 for i in value):
+        return MarkerIds.of(value)
+    return None
 
 
 @dataclass(frozen=True, slots=True)
@@ -140,7 +236,11 @@ class IngestOptions:
     Attributes:
         dictionary: OpenCV predefined ArUco dictionary name (``DICT_4X4_50``...); ``None`` =
             what the recording says (a rendered bag's render info) or the shared default.
-        ids: accepted marker ids.
+        ids: accepted landmark marker ids (goal markers are kept whatever this says).
+        resource_ids, base_ids: marker ids of the resource / the base; ``None`` = what the
+            recording says (a rendered bag's render info) or the shared defaults
+            (:data:`~routetools.ingest.defaults.DEFAULT_RESOURCE_MARKER_IDS`...); an empty
+            set turns them off.
         marker_sizes: marker sides in metres; ``None`` = recording's or shared default.
         camera_info: a calibration file used instead of the recording's CameraInfo.
         cell_m: metres per cell; ``None`` = recording's or shared default.
@@ -154,6 +254,8 @@ class IngestOptions:
 
     dictionary: str | None = None
     ids: IdFilter = field(default_factory=IdFilter)
+    resource_ids: MarkerIds | None = None
+    base_ids: MarkerIds | None = None
     marker_sizes: MarkerSizes | None = None
     camera_info: Path | None = None
     cell_m: float | None = None
@@ -195,3 +297,16 @@ class IngestOptions:
             self.marker_sizes or marker_sizes or MarkerSizes(),
             self.cell_m or cell_m or DEFAULT_CELL_M,
         )
+
+    def goals(self, hints: dict[str, object] | None = None) -> GoalMarkers:
+        """Goal marker ids: the options', else the recording's render info, else the defaults."""
+        hints = hints or {}
+
+        def pick(given: MarkerIds | None, key: str, default: tuple[int, ...]) -> MarkerIds:
+            if given is not None:
+                return given
+            return _hint_ids(hints.get(key)) or MarkerIds.of(default)
+
+        return GoalMarkers(pick(self.resource_ids, "resource_marker_ids",
+                                DEFAULT_RESOURCE_MARKER_IDS),
+                           pick(self.base_ids, "base_marker_ids", DEFAULT_BASE_MARKER_IDS))

@@ -9,8 +9,13 @@ Imu when present). Topics (every message stamped with the frame's ``t_ns``):
 - ``/imu/data`` sensor_msgs/Imu: orientation = the compass heading as an ENU yaw quaternion;
 - ``/odom`` nav_msgs/Odometry: the true pose in metres, ENU, and its finite-difference twist;
 - ``/cmd_vel`` geometry_msgs/Twist: the same velocities as commands;
-- ``/routetools/render_info`` std_msgs/String (once): JSON with dictionary, marker size and
-  cell size, which ingest uses as its defaults.
+- ``/routetools/render_info`` std_msgs/String (once): JSON with dictionary, marker size, cell
+  size and the goal marker ids, which ingest uses as its defaults.
+
+Besides one marker per landmark, the resource and the base each carry a marker (ids
+:data:`~routetools.ingest.defaults.DEFAULT_RESOURCE_MARKER_IDS` /
+:data:`~routetools.ingest.defaults.DEFAULT_BASE_MARKER_IDS` by default), so an ingested
+recording sees its goals.
 """
 
 from __future__ import annotations
@@ -28,18 +33,20 @@ import numpy as np
 from routetools.errors import SimError
 from routetools.ingest.camera import CameraModel, pinhole_camera
 from routetools.ingest.defaults import (
+    DEFAULT_BASE_MARKER_IDS,
     DEFAULT_CAMERA_HEIGHT_M,
     DEFAULT_DICTIONARY,
     DEFAULT_FOV_DEG,
     DEFAULT_IMAGE_SIZE,
     DEFAULT_MARKER_SIZE_M,
     DEFAULT_QUIET_ZONE,
+    DEFAULT_RESOURCE_MARKER_IDS,
 )
 from routetools.ingest.heading import compass_to_enu_yaw_deg, yaw_quaternion
 from routetools.model.run import Run
 from routetools.render.bagwrite import BagFormat, BagSink, open_bag
 from routetools.render.draw import MarkerAtlas, draw_frame, floor_background
-from routetools.render.scene import MarkerView, marker_views
+from routetools.render.scene import MarkerView, billboards, marker_views
 
 IMAGE_TOPIC = "/camera/image/compressed"
 CAMERA_INFO_TOPIC = "/camera/camera_info"
@@ -72,6 +79,8 @@ class RenderOptions:
         bag_format: ros2-mcap, ros2-sqlite3 or ros1.
         max_range_cells: draw landmarks up to this far; ``None`` = the world's ``animat.range``
             (60 when absent); ``math.inf`` draws every landmark in front of the camera.
+        resource_marker_id, base_marker_id: the ArUco id drawn on the resource / the base
+            (``None`` = no marker there).
     """
 
     width_px: int = DEFAULT_IMAGE_SIZE[0]
@@ -85,6 +94,18 @@ class RenderOptions:
     jpeg_quality: int = 95
     bag_format: BagFormat = BagFormat.ROS2_MCAP
     max_range_cells: float | None = None
+    resource_marker_id: int | None = DEFAULT_RESOURCE_MARKER_IDS[0]
+    base_marker_id: int | None = DEFAULT_BASE_MARKER_IDS[0]
+
+    @property
+    def goal_marker_ids(self) -> dict[str, int]:
+        """``{"resource": id, "base": id}`` for the goals that carry a marker."""
+        out = {}
+        if self.resource_marker_id is not None:
+            out["resource"] = self.resource_marker_id
+        if self.base_marker_id is not None:
+            out["base"] = self.base_marker_id
+        return out
 
     def __post_init__(self) -> None:
         if self.width_px < 16 or self.height_px < 16:
@@ -95,6 +116,10 @@ class RenderOptions:
                            "of metres.")
         if self.fov_deg is not None and not 1 <= self.fov_deg <= 170:
             raise SimError(f"--fov {self.fov_deg} must be between 1 and 170 degrees.")
+        if (self.resource_marker_id is not None
+                and self.resource_marker_id == self.base_marker_id):
+            raise SimError(f"the resource and the base both have marker id "
+                           f"{self.base_marker_id}; give them different ids.")
 
 
 @dataclass(frozen=True, slots=True)
@@ -122,6 +147,7 @@ class _Setup:
     camera: CameraModel
     max_range: float | None
     dictionary_size: int
+    carriers: list[tuple[int, int, str, float, float]]
 
 
 def _setup(run: Run, options: RenderOptions) -> _Setup:
@@ -146,8 +172,9 @@ def _setup(run: Run, options: RenderOptions) -> _Setup:
         max_range = float(animat.get("range", 60.0))
     from routetools.ingest.detect import dictionary_size
 
+    size = dictionary_size(options.dictionary)
     return _Setup(world, run.cell_m, pinhole_camera(options.width_px, options.height_px, fov),
-                  max_range, dictionary_size(options.dictionary))
+                  max_range, size, billboards(world, size, options.goal_marker_ids))
 
 
 def frame_views(run: Run, options: RenderOptions | None = None) -> list[list[MarkerView]]:
@@ -162,7 +189,7 @@ def frame_views(run: Run, options: RenderOptions | None = None) -> list[list[Mar
             width_px=options.width_px, height_px=options.height_px,
             marker_size_m=options.marker_size_m, quiet_zone=options.quiet_zone,
             camera_height_m=options.camera_height_m, dictionary_size=setup.dictionary_size,
-            max_range_cells=setup.max_range))
+            max_range_cells=setup.max_range, carriers=setup.carriers))
     return out
 
 
@@ -185,7 +212,11 @@ def _write_static(sink: BagSink, t_ns: int, camera: CameraModel, options: Render
     types = sink.types
     info = {"dictionary": options.dictionary, "marker_size_m": options.marker_size_m,
             "cell_m": cell_m, "quiet_zone": options.quiet_zone,
-            "camera_height_m": options.camera_height_m}
+            "camera_height_m": options.camera_height_m,
+            "resource_marker_ids": [options.resource_marker_id]
+            if options.resource_marker_id is not None else [],
+            "base_marker_ids": [options.base_marker_id]
+            if options.base_marker_id is not None else []}
     sink.write(RENDER_INFO_TOPIC, "std_msgs/msg/String", t_ns,
                types["std_msgs/msg/String"](data=json.dumps(info, sort_keys=True)))
 
@@ -251,7 +282,8 @@ def render_run(
                 width_px=options.width_px, height_px=options.height_px,
                 marker_size_m=options.marker_size_m, quiet_zone=options.quiet_zone,
                 camera_height_m=options.camera_height_m,
-                dictionary_size=setup.dictionary_size, max_range_cells=setup.max_range)
+                dictionary_size=setup.dictionary_size, max_range_cells=setup.max_range,
+                carriers=setup.carriers)
             drawn += len(views)
             eye = (xs[i] * setup.cell_m, ys[i] * setup.cell_m, options.camera_height_m)
             image = draw_frame(views, atlas, floor_background(

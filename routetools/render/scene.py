@@ -4,7 +4,8 @@ World: cells, origin bottom-left, +y north; metres = cells * cell_m (ENU: x east
 The animat's heading ``yaw_deg`` is clockwise from north and is the camera's optical axis; the
 camera is level at ``camera_height_m``, and each marker is a square billboard of side
 ``marker_size_m`` (plus a white quiet zone) centred on its landmark's centre at camera height,
-facing the camera (its plane is perpendicular to the line of sight). Camera coordinates
+facing the camera (its plane is perpendicular to the line of sight). The resource and the
+base carry one too (their goal marker ids), centred on their centres. Camera coordinates
 follow OpenCV: x right, y down, z forward.
 """
 
@@ -24,7 +25,7 @@ class MarkerView:
     """One landmark's billboard seen from one pose.
 
     Attributes:
-        landmark_index: position of the landmark in the world's list.
+        landmark_index: position of the landmark in the world's list (-1 for a goal).
         marker_id: the ArUco id drawn.
         depth_m: distance of the centre along the optical axis.
         center_dir_deg, center_dist_cells: true bearing (clockwise from the heading) and
@@ -44,6 +45,8 @@ class MarkerView:
     marker_px: np.ndarray
     width_px: float
     inside: bool
+    kind: str = "landmark"
+    """``landmark``, ``resource`` or ``base``."""
 
 
 def landmark_marker_id(landmark: dict[str, Any], dictionary_size: int) -> int | None:
@@ -58,6 +61,40 @@ def landmark_marker_id(landmark: dict[str, Any], dictionary_size: int) -> int | 
     else:
         return None
     return ident if 0 <= ident < dictionary_size else None
+
+
+def billboards(
+    world: dict[str, Any], dictionary_size: int, goal_marker_ids: dict[str, int] | None = None
+) -> list[tuple[int, int, str, float, float]]:
+    """What carries a marker: ``(landmark_index, marker_id, kind, x, y)`` for every landmark
+    with a usable id, and for the resource / base when ``goal_marker_ids`` gives them an id.
+
+    Raises:
+        SimError: a goal id is not in the dictionary, or a landmark uses a goal's id.
+    """
+    out = []
+    goals = goal_marker_ids or {}
+    for kind, marker_id in goals.items():
+        if not 0 <= marker_id < dictionary_size:
+            raise SimError(f"the {kind} marker id {marker_id} is not in the dictionary "
+                           f"(ids 0..{dictionary_size - 1}); choose another --{kind}-id.")
+    for index, landmark in enumerate(world.get("landmarks") or []):
+        marker_id = landmark_marker_id(landmark, dictionary_size)
+        if marker_id is None:
+            continue
+        for kind, goal_id in goals.items():
+            if goal_id == marker_id:
+                raise SimError(
+                    f"landmark {landmark.get('id')!r} of the world has ArUco id {marker_id}, "
+                    f"which marks the {kind}; give the {kind} another id (--{kind}-id) or "
+                    "renumber the landmark."
+                )
+        out.append((index, marker_id, "landmark", float(landmark["x"]), float(landmark["y"])))
+    for kind, marker_id in goals.items():
+        disc = world.get(kind)
+        if isinstance(disc, dict) and "x" in disc and "y" in disc:
+            out.append((-1, marker_id, kind, float(disc["x"]), float(disc["y"])))
+    return out
 
 
 def _square(centre: np.ndarray, right: np.ndarray, side: float) -> np.ndarray:
@@ -87,23 +124,27 @@ def marker_views(
     camera_height_m: float,
     dictionary_size: int,
     max_range_cells: float | None,
+    goal_marker_ids: dict[str, int] | None = None,
+    carriers: list[tuple[int, int, str, float, float]] | None = None,
 ) -> list[MarkerView]:
-    """The billboards in front of the camera, farthest first (the order to paint them)."""
+    """The billboards in front of the camera, farthest first (the order to paint them).
+
+    ``goal_marker_ids`` maps ``resource`` / ``base`` to the id drawn on them (absent = none);
+    ``carriers`` (from :func:`billboards`) saves working them out again for every frame.
+    """
     landmarks = world.get("landmarks")
     if not isinstance(landmarks, list):
         raise SimError("the run's meta.world has no landmarks list; render needs the world.")
+    if carriers is None:
+        carriers = billboards(world, dictionary_size, goal_marker_ids)
     heading = math.radians(yaw_deg)
     forward = np.array([math.sin(heading), math.cos(heading)])
     right = np.array([math.cos(heading), -math.sin(heading)])
     eye = np.array([x_cells * cell_m, y_cells * cell_m, camera_height_m])
     fx, fy, cx, cy = k[0, 0], k[1, 1], k[0, 2], k[1, 2]
     views = []
-    for index, landmark in enumerate(landmarks):
-        marker_id = landmark_marker_id(landmark, dictionary_size)
-        if marker_id is None:
-            continue
-        centre = np.array([float(landmark["x"]) * cell_m, float(landmark["y"]) * cell_m,
-                           camera_height_m])
+    for index, marker_id, kind, x_lm, y_lm in carriers:
+        centre = np.array([x_lm * cell_m, y_lm * cell_m, camera_height_m])
         rel = centre[:2] - eye[:2]
         dist_m = float(np.hypot(*rel))
         if dist_m < 1e-9:
@@ -132,7 +173,8 @@ def marker_views(
                       and (quad[:, 1] >= 0).all() and (quad[:, 1] <= height_px - 1).all())
         marker = corners["marker"]
         views.append(MarkerView(index, marker_id, depth, bearing, dist_m / cell_m, quad,
-                                marker, float(marker[:, 0].max() - marker[:, 0].min()), inside))
+                                marker, float(marker[:, 0].max() - marker[:, 0].min()), inside,
+                                kind))
     views.sort(key=lambda v: -v.depth_m)
     return views
 

@@ -138,7 +138,8 @@ def test_missing_calibration_and_undecodable_frames(tmp_path):
     assert "1 failed to decode" in result.output
     run = read_run(out)
     assert run.meta["counts"] == {"frames_read": 3, "frames_decoded": 2, "frames_failed": 1,
-                                  "sightings": 2}
+                                  "sightings": 2,
+                                  "goal_sightings": {"resource": 0, "base": 0}}
     assert run.frames["tick"].tolist() == [0, 2]  # the failed frame leaves a gap
     # marker centred at x = 320 (pixels 260..379 -> centre 319.5): bearing ~0; its 120 px
     # at f = 400 px with 0.2 m side: distance 0.2 * 400 / 120 = 0.667 m = 6.67 cells

@@ -58,7 +58,8 @@ def test_render_ingest_matches_trigonometry(tmp_path, world_run, marker_truth, f
     assert run.meta["tick_s"] == pytest.approx(0.1)
     assert run.meta["cell_m"] == pytest.approx(0.1)
     assert run.meta["counts"] == {"frames_read": 24, "frames_decoded": 24, "frames_failed": 0,
-                                  "sightings": len(run.sightings)}
+                                  "sightings": len(run.sightings),
+                                  "goal_sightings": {"resource": 0, "base": 0}}
     assert run.meta["source"]["kind"] == "bag"
     assert run.meta["source"]["dictionary"] == "DICT_4X4_50"
 

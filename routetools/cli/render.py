@@ -30,6 +30,9 @@ def render(
     max_range: Annotated[float | None, typer.Option(
         help="Draw landmarks up to this many cells away [default: the animat's range; "
              "inf = all].")] = None,
+    pass_number: Annotated[int | None, typer.Option(
+        "--pass", help="Render only the frames of this pass (the run's 'pass' column: "
+                       "1 = first outbound leg, 2 = first way home...).")] = None,
     resource_id: Annotated[str | None, typer.Option(
         help="ArUco id drawn on the resource, or none [default: 48].")] = None,
     base_id: Annotated[str | None, typer.Option(
@@ -52,6 +55,7 @@ def render(
         RenderOptions,
         parse_size,
         render_run,
+        select_pass,
     )
 
     defaults = RenderOptions()
@@ -84,7 +88,8 @@ def render(
                             base_marker_id=goal_id(base_id, "base"))
     check_output(output, force)
     run = read_run(run_dir)
-
+    if pass_number is not None:
+        run = select_pass(run, pass_number)
     with progress_bar(quiet, unit="frames") as bar:
         task = bar.add_task("render", total=len(run.frames), rate="-")
         started = time.perf_counter()

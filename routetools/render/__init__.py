@@ -4,6 +4,7 @@ Public API::
 
     render_run(run, out_path, options=None, force=False, progress=None) -> RenderSummary
     frame_views(run, options=None) -> list[list[MarkerView]]   # per-frame truth
+    select_pass(run, number) -> Run   # the frames of one pass (leg)
     RenderOptions, BagFormat, ImageFormat, parse_size
 """
 
@@ -15,6 +16,7 @@ from routetools.render.core import (
     frame_views,
     parse_size,
     render_run,
+    select_pass,
 )
 from routetools.render.scene import MarkerView, marker_views
 
@@ -28,4 +30,5 @@ __all__ = [
     "marker_views",
     "parse_size",
     "render_run",
+    "select_pass",
 ]

@@ -140,6 +140,28 @@ def parse_size(text: str) -> tuple[int, int]:
     return int(parts[0]), int(parts[1])
 
 
+def select_pass(run: Run, number: int) -> Run:
+    """The run restricted to the frames of pass ``number`` (the ``pass`` column).
+
+    Raises:
+        SimError: the run has no ``pass`` column, or no frame of that pass.
+    """
+    frames = run.frames
+    if "pass" not in frames.columns:
+        raise SimError("the run's frames have no 'pass' column, so --pass cannot pick a leg; "
+                       "render the whole run (leave out --pass).")
+    passes = frames["pass"].dropna()
+    keep = frames["pass"] == number
+    if not keep.any():
+        have = ", ".join(str(int(p)) for p in sorted(passes.unique()))
+        raise SimError(f"the run has no pass {number}; its passes are: {have or 'none'}.")
+    chosen = frames[keep.fillna(False).to_numpy(dtype=bool)].reset_index(drop=True)
+    ticks = set(chosen["tick"].tolist())
+    sightings = run.sightings[run.sightings["tick"].isin(ticks)].reset_index(drop=True)
+    return Run(meta=run.meta, frames=chosen, sightings=sightings,
+               events=tuple(e for e in run.events if e.get("tick") in ticks), path=run.path)
+
+
 @dataclass(frozen=True, slots=True)
 class _Setup:
     world: dict[str, Any]

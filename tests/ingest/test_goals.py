@@ -15,7 +15,7 @@ from routetools.cli.main import app
 from routetools.errors import IngestError, SimError
 from routetools.ingest import IngestOptions, ingest_bag, parse_ids
 from routetools.ingest.options import GoalMarkers, MarkerIds, parse_goal_ids
-from routetools.io.rundir import read_run
+from routetools.io.rundir import read_run, write_run
 from routetools.model.run import Run, empty_sightings
 from routetools.render import RenderOptions, render_run
 
@@ -185,3 +185,19 @@ def test_cli_goal_options(tmp_path, goal_bag):
         assert res.exit_code == 1 and "error: " in res.output and match in res.output
         assert "Traceback" not in res.output and not bad.exists()
 
+
+def test_sim_render_pass_and_goal_ids_cli(tmp_path):
+    run_dir = tmp_path / "sim"
+    write_run(run_dir, goal_walk())
+    out = tmp_path / "back.mcap"
+    result = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(out), "--pass", "2",
+                                 "-q", "--resource-id", "none", "--base-id", "30"])
+    assert result.exit_code == 0, result.output
+    ingested = ingest_bag(out)
+    # only the ten homing frames, stamped as in the run (ticks 10..19 of the run)
+    assert ingested.meta["counts"]["frames_read"] == 10
+    assert ingested.frames["t_ns"].tolist() == [2_000_000_000 + k * 100_000_000
+                                               for k in range(10, 20)]
+    assert set(ingested.sightings["kind"]) <= {"landmark", "base"}
+    assert len(_goal_rows(ingested, "base")) >= 8
+    assert ingested.meta["source"]["goal_marker_ids"] == {"resource": [], "base": [30]}

@@ -124,3 +124,34 @@ def test_sim_render_cli(tmp_path, walk_run):
         assert not (tmp_path / "n.mcap").exists()
     ingest = runner.invoke(app, ["ingest", "bag", str(out), "-o", str(tmp_path / "run"), "-q"])
     assert ingest.exit_code == 0, ingest.output
+
+
+def test_sim_render_one_pass(tmp_path, walk_run):
+    from dataclasses import replace
+
+    from routetools.render import select_pass
+
+    frames = walk_run.frames.assign(**{"pass": [1, 1, 2, 2, 2]})
+    legs = replace(walk_run, frames=frames)
+    second = select_pass(legs, 2)
+    assert second.frames["tick"].tolist() == [2, 3, 4]
+    assert set(second.sightings["tick"]) == {2, 3, 4}
+    with pytest.raises(SimError, match="no pass 3; its passes are: 1, 2"):
+        select_pass(legs, 3)
+    with pytest.raises(SimError, match="no 'pass' column"):
+        select_pass(walk_run, 1)
+    run_dir = tmp_path / "legs"
+    write_run(run_dir, legs)
+    out = tmp_path / "leg.mcap"
+    result = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(out), "--pass", "1",
+                                 "-q"])
+    assert result.exit_code == 0, result.output
+    stamps = [t for t, _ in _messages(out)["/camera/image/compressed"]]
+    assert stamps == walk_run.frames["t_ns"].tolist()[:2]
+    flat = tmp_path / "flat"
+    write_run(flat, walk_run)
+    for run_path, number, match in ((run_dir, "7", "no pass 7"), (flat, "1", "no 'pass'")):
+        bad = runner.invoke(app, ["sim", "render", str(run_path), "-o", str(tmp_path / "n.mcap"),
+                                  "--pass", number])
+        assert bad.exit_code == 1 and "error: " in bad.output and match in bad.output
+        assert "Traceback" not in bad.output and not (tmp_path / "n.mcap").exists()

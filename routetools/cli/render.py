@@ -27,6 +27,9 @@ def render(
     dictionary: Annotated[str, typer.Option(help="ArUco dictionary.")] = "DICT_4X4_50",
     marker_size: Annotated[float, typer.Option(help="Marker side in metres.")] = 0.5,
     image_format: Annotated[str, typer.Option(help="png (lossless) or jpeg.")] = "png",
+    jpeg_quality: Annotated[int, typer.Option(help="JPEG quality, 1..100.")] = 95,
+    png_compression: Annotated[int, typer.Option(
+        help="PNG compression level, 0..9 (1 is fast, 9 is smallest).")] = 1,
     max_range: Annotated[float | None, typer.Option(
         help="Draw landmarks up to this many cells away [default: the animat's range; "
              "inf = all].")] = None,
@@ -82,7 +85,8 @@ def render(
     width, height = parse_size(size)
     options = RenderOptions(width_px=width, height_px=height, fov_deg=fov,
                             dictionary=check_dictionary(dictionary), marker_size_m=marker_size,
-                            image_format=img_format, bag_format=bag_format,
+                            image_format=img_format, jpeg_quality=jpeg_quality,
+                            png_compression=png_compression, bag_format=bag_format,
                             max_range_cells=max_range,
                             resource_marker_id=goal_id(resource_id, "resource"),
                             base_marker_id=goal_id(base_id, "base"))

@@ -76,6 +76,7 @@ class RenderOptions:
         camera_height_m: camera (and marker centre) height above the floor.
         image_format: PNG (lossless, default) or JPEG.
         jpeg_quality: JPEG quality 1..100.
+        png_compression: PNG (zlib) compression level 0..9: 1 is fast, 9 is smallest.
         bag_format: ros2-mcap, ros2-sqlite3 or ros1.
         max_range_cells: draw landmarks up to this far; ``None`` = the world's ``animat.range``
             (60 when absent); ``math.inf`` draws every landmark in front of the camera.
@@ -92,6 +93,7 @@ class RenderOptions:
     camera_height_m: float = DEFAULT_CAMERA_HEIGHT_M
     image_format: ImageFormat = ImageFormat.PNG
     jpeg_quality: int = 95
+    png_compression: int = 1
     bag_format: BagFormat = BagFormat.ROS2_MCAP
     max_range_cells: float | None = None
     resource_marker_id: int | None = DEFAULT_RESOURCE_MARKER_IDS[0]
@@ -116,6 +118,10 @@ class RenderOptions:
                            "of metres.")
         if self.fov_deg is not None and not 1 <= self.fov_deg <= 170:
             raise SimError(f"--fov {self.fov_deg} must be between 1 and 170 degrees.")
+        if not 1 <= self.jpeg_quality <= 100:
+            raise SimError(f"--jpeg-quality {self.jpeg_quality} must be between 1 and 100.")
+        if not 0 <= self.png_compression <= 9:
+            raise SimError(f"--png-compression {self.png_compression} must be between 0 and 9.")
         if (self.resource_marker_id is not None
                 and self.resource_marker_id == self.base_marker_id):
             raise SimError(f"the resource and the base both have marker id "
@@ -222,7 +228,8 @@ def _encode(image: np.ndarray, options: RenderOptions) -> tuple[bytes, str]:
         ok, buf = cv2.imencode(".jpg", image, [cv2.IMWRITE_JPEG_QUALITY, options.jpeg_quality])
         fmt = "mono8; jpeg compressed mono8"
     else:
-        ok, buf = cv2.imencode(".png", image, [cv2.IMWRITE_PNG_COMPRESSION, 1])
+        ok, buf = cv2.imencode(".png", image,
+                               [cv2.IMWRITE_PNG_COMPRESSION, options.png_compression])
         fmt = "mono8; png compressed mono8"
     if not ok:
         raise SimError("OpenCV could not encode a rendered frame.")

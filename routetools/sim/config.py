@@ -44,14 +44,15 @@ class ControlConfig:
     """Each new search starts this much clockwise of the previous one."""
     max_lost: int = 3
     """How often the forager goes to where a lost scene should be before giving up."""
-    on_way_deg: float = 60.0
-    """Homing passes a matched reverse-scene landmark only within this of the home bearing."""
     aligned_deg: float = 6.0
     """A turn to a heading is over within this many degrees."""
     track_gate_cells: float = 3.0
     """A sighting updates a tracked object when it is this near to the prediction."""
     move_timeout_ticks: int = 3000
     """Longest single movement to a goal."""
+    spiral_step_cells: float = 20.0
+    """Growth of the legs of the square spiral searched for the base around where it
+    should be."""
 
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():

@@ -9,6 +9,7 @@ path-integration frame (origin = where it started, the base), never the true pos
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -33,7 +34,7 @@ from routetools.scene import SceneConfig, choose_reference, group_landmarks, mat
 from routetools.sim.automata import Automaton, Machine
 from routetools.sim.config import SimOptions
 from routetools.sim.geometry import EMPTY_SEEN, DiscKind, Field, Seen
-from routetools.sim.tables import AUTOMATA, FORAGE, STOP
+from routetools.sim.tables import AUTOMATA, STOP
 from routetools.sim.world import World
 
 
@@ -127,6 +128,7 @@ class Memory:
     back_index: int = 0
     scene_index: int = 0
     lost: int = 0
+    spiral: int = 0
     last_match: MatchRecord | None = None
     passes: list[PassRecord] = field(default_factory=list)
     trips: list[RoundTrip] = field(default_factory=list)
@@ -145,6 +147,7 @@ class Controller:
         options: SimOptions,
         scene_config: SceneConfig,
         record_events: bool = True,
+        automata: Mapping[str, Automaton] | None = None,
     ) -> None:
         self.world = world
         self.field = field_
@@ -166,8 +169,8 @@ class Controller:
         self.actions = {
             name[4:]: getattr(self, name) for name in dir(self) if name.startswith("act_")
         }
-        self._machines: dict[str, Automaton] = dict(AUTOMATA)
-        self.behaviour = Machine(FORAGE, self.conditions)
+        self._machines: dict[str, Automaton] = dict(automata or AUTOMATA)
+        self.behaviour = Machine(self._machines["forage"], self.conditions)
         self.meta: list[Machine] = []
         self.basic = Machine(STOP, self.conditions)
         self._basic_cache: dict[str, Machine] = {}
@@ -372,37 +375,42 @@ class Controller:
             or self.tick - mem.search_start >= self.cc.max_search_ticks
         )
 
-    def _back_candidate(self) -> MatchRecord | None:
-        if "back" in self._cache:
-            return self._cache["back"]
-        record = None
-        mem = self.mem
-        period = 3 * max(1, self.cc.match_every_ticks)
-        if mem.back is not None and self.tick % period == 0:
-            last = len(mem.back.scenes) - 1
-            for index in range(mem.back_index, last):
-                record = self._match(mem.back, index, "back")
-                if record is not None:
-                    break
-        self._cache["back"] = record
-        return record
+    def _back_match(self, first: int, stop: int) -> MatchRecord | None:
+        """The first reverse-route scene in [first, stop) that matches the view."""
+        back = self.mem.back
+        if back is None:
+            return None
+        for index in range(max(0, first), min(stop, len(back.scenes) - 1)):
+            record = self._match(back, index, "back")
+            if record is not None and record.track is not None:
+                return record
+        return None
+
+    def cond_back_route_left(self, _: Any = None) -> bool:
+        """Scenes of the reverse route are left before its base scene."""
+        back = self.mem.back
+        return back is not None and self.mem.back_index < len(back.scenes) - 1
 
     def cond_back_scene_matched(self, _: Any = None) -> bool:
-        """A scene of the reverse route matches the view."""
-        return self._back_candidate() is not None
+        """The reverse route's current scene (or the next) matches the view."""
+        index = self.mem.back_index
+        record = self._back_match(index, index + 2)
+        if record is not None:
+            self.mem.last_match = record
+        return record is not None
 
-    def cond_back_scene_on_way(self, _: Any = None) -> bool:
-        """A reverse-route scene matches and its reference landmark lies on the way home."""
-        record = self._back_candidate()
-        if record is None or record.track is None:
+    def cond_later_back_scene_matched(self, _: Any = None) -> bool:
+        """Some scene of the reverse route not passed yet matches the view (checked every
+        few ticks: the animat is lost and looks for a way back onto the route)."""
+        if self.tick % (3 * max(1, self.cc.match_every_ticks)):
             return False
-        cx, cy, radius = record.track.disc()
-        home = math.hypot(self.mem.ex, self.mem.ey)
-        to_lm = math.hypot(cx - self.mem.ex, cy - self.mem.ey)
-        if math.hypot(cx, cy) >= home or to_lm <= radius + self.cc.clearance_cells + 1:
+        back = self.mem.back
+        if back is None:
             return False
-        bearing = math.degrees(math.atan2(cx - self.mem.ex, cy - self.mem.ey))
-        return abs(wrap_dir_deg(bearing - self._home_bearing())) <= self.cc.on_way_deg
+        record = self._back_match(self.mem.back_index, len(back.scenes))
+        if record is not None:
+            self.mem.last_match = record
+        return record is not None
 
     def _forager_candidate(self, include_next: bool) -> MatchRecord | None:
         direct = self.mem.direct
@@ -459,7 +467,7 @@ class Controller:
         if mem.goal == "base" and self.percept.at_base:
             return True
         gx, gy = mem.goal_xy
-        reach = 1.5 if mem.goal in ("home", "next_place") else 0.5
+        reach = 1.5 if mem.goal in ("home", "next_place", "spiral") else 0.5
         return math.hypot(gx - mem.ex, gy - mem.ey) < reach
 
     def cond_timeout(self, _: Any = None) -> bool:
@@ -505,12 +513,14 @@ class Controller:
         mode = self.mem.search_mode
         if mode == "base":
             return self.cond_base_seen() or self.percept.at_base
-        if self.cond_resource_seen():
+        if mode != "back" and self.cond_resource_seen():
             return True
         if mode == "new":
             return self.cond_reference_available()
         if self.tick % max(1, self.cc.match_every_ticks):
             return False
+        if mode == "back":
+            return self.cond_back_scene_matched()
         record = self._forager_candidate(include_next=True)
         if record is not None:
             self.mem.last_match = record
@@ -540,6 +550,10 @@ class Controller:
                 cx, cy, _ = mem.track.disc()
                 dist = math.hypot(cx - mem.ex, cy - mem.ey)
                 mem.meta_limit = int(4 * dist / self.speed) + 200
+            elif name == "move_on_bearing" and mem.goal == "spiral":
+                gx, gy = mem.goal_xy
+                dist = math.hypot(gx - mem.ex, gy - mem.ey)
+                mem.meta_limit = int(2 * dist / self.speed) + 100
             else:
                 mem.meta_limit = self.cc.move_timeout_ticks
             if name == "search_landmark":
@@ -618,6 +632,9 @@ class Controller:
                 mem.goal_xy = (float(px[index]), float(py[index]))
             elif kind == "base":
                 mem.goal_xy = (0.0, 0.0)
+        elif kind == "spiral":
+            mem.spiral += 1
+            mem.goal_xy = spiral_corner(mem.spiral, self.cc.spiral_step_cells)
         elif kind == "next_place":
             # the lost scene is skipped: go where the scout memorised the next one
             places = mem.direct_places
@@ -659,8 +676,11 @@ class Controller:
             self._event("scene_matched", scene=record.scene_index, score=round(record.score, 6),
                         route=record.route)
         elif kind == "lost":
-            mem.lost += 1
-            self._event("lost", scene=mem.scene_index,
+            homing = mem.passes[-1].kind == "homing"
+            if not homing:
+                mem.lost += 1
+            self._event("lost", scene=mem.back_index if homing else mem.scene_index,
+                        route="back" if homing else "direct",
                         why="the scene and the next were not found by a full scan")
         elif kind == "reached_resource":
             mem.passes[-1].found = True
@@ -670,20 +690,29 @@ class Controller:
 
     def act_note_match(self, _: str = "") -> None:
         """Take the reverse-route scene that matched: follow its reference landmark."""
-        record = self._back_candidate()
-        if record is None:
+        record = self.mem.last_match
+        if record is None or record.route != "back":
             return
         self.mem.back_index = record.scene_index + 1
         self.mem.track = record.track
         self._event("scene_matched", scene=record.scene_index, score=round(record.score, 6),
                     route="back")
 
+    def act_next_back_scene(self, _: str = "") -> None:
+        """Turn to the compass reading of the reverse route's next scene (home if none)."""
+        mem = self.mem
+        back = mem.back
+        if back is not None and mem.back_index < len(back.scenes):
+            mem.turn_target_deg = back.scenes[mem.back_index].compass_deg
+        else:
+            mem.turn_target_deg = self._home_bearing()
+
     def act_begin_pass(self, kind: str) -> None:
         """Start a leg: scout search, homing or forager."""
         mem = self.mem
         number = self._pass_no() + 1
         mem.passes.append(PassRecord(number=number, kind=kind, start_tick=self.tick))
-        self._event("pass_start", **{"pass": number, "kind": kind})
+        scenes = 0
         if kind == "scout":
             mem.tried.extend(mem.used)
             mem.scenes, mem.places, mem.used = [], [], []
@@ -696,6 +725,7 @@ class Controller:
             mem.scene_index = 0
             mem.lost = 0
             mem.turn_target_deg = mem.direct.scenes[0].compass_deg
+            scenes = len(mem.direct.scenes)
         elif kind == "homing":
             mem.back = None
             mem.back_index = 0
@@ -706,6 +736,12 @@ class Controller:
                 mem.back = reverse_route(
                     source, min_period_ticks=self.cc.min_period_ticks, now_tick=self.tick
                 )
+            mem.last_match = None
+            mem.spiral = 0
+            self.act_next_back_scene()
+            scenes = len(mem.back.scenes) - 1 if mem.back is not None else 0
+        # route_scenes: scenes to follow (the reverse route's without its base scene)
+        self._event("pass_start", **{"pass": number, "kind": kind, "route_scenes": scenes})
 
     def act_end_pass(self, _: str = "") -> None:
         """End the current leg; count round trips and the task's passes."""
@@ -715,6 +751,8 @@ class Controller:
         self._event("pass_end", **{"pass": current.number, "kind": current.kind})
         if current.kind == "homing":
             mem.trips.append(RoundTrip(found=mem.outbound_found, returned=True))
+            # on the base the home vector is known to be zero: path integration restarts
+            mem.ex = mem.ey = 0.0
         else:
             mem.outbound_found = current.found
             if current.kind == "scout" and current.found and mem.direct is None:
@@ -855,6 +893,17 @@ class Controller:
 def wrap_dir(values: np.ndarray) -> np.ndarray:
     """Wrap bearings into [-180, 180)."""
     return (values + 180.0) % 360.0 - 180.0
+
+
+def spiral_corner(k: int, step_cells: float) -> tuple[float, float]:
+    """Corner ``k`` (1, 2, ...) of a square spiral around (0, 0): legs north, east, south,
+    west, ..., of lengths step, step, 2 step, 2 step, 3 step, ..."""
+    x = y = 0.0
+    for leg in range(1, k + 1):
+        length = step_cells * ((leg + 1) // 2)
+        dx, dy = ((0.0, 1.0), (1.0, 0.0), (0.0, -1.0), (-1.0, 0.0))[(leg - 1) % 4]
+        x, y = x + length * dx, y + length * dy
+    return x, y
 
 
 def _route_of(scenes: list[Scene], tick: int) -> Route:

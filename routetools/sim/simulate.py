@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -14,9 +15,11 @@ from routetools.model import RUN_FORMAT, RUN_VERSION, Route, Run
 from routetools.model.outcome import CATEGORY_TEXT, Category, RoundTrip, RunResult, classify
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig, default_scene_config
+from routetools.sim.automata import Automaton
 from routetools.sim.config import CELL_M, TICK_S, SimOptions
 from routetools.sim.controller import Controller, Percept
 from routetools.sim.geometry import Field
+from routetools.sim.odometry import Odometer
 from routetools.sim.world import World, world_document
 
 
@@ -107,9 +110,15 @@ class SimResult:
 
 
 def simulate(
-    world: World, options: SimOptions, scene_config: SceneConfig | None = None
+    world: World,
+    options: SimOptions,
+    scene_config: SceneConfig | None = None,
+    automata: Mapping[str, Automaton] | None = None,
 ) -> SimResult:
     """Run the foraging task in ``world`` until the passes are done or the ticks run out.
+
+    ``automata`` replaces the controller's tables (default :data:`~routetools.sim.tables.
+    AUTOMATA`; the behaviour is the one named ``forage``), e.g. for ablations.
 
     Everything random (compass, locator and odometry noise) comes from one generator
     seeded with ``options.seed``: the same world, seed and options give the same result.
@@ -118,7 +127,9 @@ def simulate(
     animat = world.animat
     field_ = Field(world)
     rng = np.random.default_rng(options.seed)
-    controller = Controller(world, field_, options, config, record_events=options.record)
+    controller = Controller(
+        world, field_, options, config, record_events=options.record, automata=automata
+    )
     x, y, yaw = world.base.x, world.base.y, options.heading_deg
     body = animat.radius_cells
     base, resource = world.base, world.resource
@@ -135,6 +146,7 @@ def simulate(
     f_pass: list[int] = []
     f_state: list[str] = []
     s_rows: list[tuple[Any, ...]] = []
+    odometer = Odometer(animat, rng)
     tick = 0
     for tick in range(options.ticks):
         compass = (yaw + rng.normal(0.0, animat.compass_noise_deg)) % 360.0
@@ -190,8 +202,7 @@ def simulate(
                 blocked = True
             else:
                 x, y, moved = nx, ny, step
-        odometer = moved * (1.0 + rng.normal(0.0, animat.odometry_noise))
-        controller.odometry(odometer, (compass + turn) % 360.0)
+        controller.odometry(*odometer.read(moved, (compass + turn) % 360.0))
     outcome = _outcome(controller, tick + 1)
     frames = sightings = None
     if record:

@@ -137,7 +137,10 @@ REST = Automaton(
 
 # -- level 3 ---------------------------------------------------------------------------
 
-_HOME = ("begin_pass:homing", "set_goal:home", "start:move_on_bearing")
+_HOME = ("begin_pass:homing", "start:turn_to_heading")
+_TO_HOME = ("set_goal:home", "start:move_on_bearing")
+_TO_BASE = ("set_goal:base", "start:move_on_bearing")
+_REACHED_BASE = ("event:reached_base", "end_pass")
 _TO_RESOURCE = ("set_goal:resource", "start:move_on_bearing")
 
 FORAGE = Automaton(
@@ -149,7 +152,7 @@ FORAGE = Automaton(
         T(ANY_STATE, "obstacle_ahead", SAME_STATE, ("push:go_around_obstacle",)),
         # scout: memorise a scene per segment, pass its reference, search for the resource
         T("scout_look", "resource_seen", "scout_to_resource", ("memorise_scene", *_TO_RESOURCE)),
-        T("scout_look", "search_too_long", "homing",
+        T("scout_look", "search_too_long", "homing_orient",
           ("event:search_failed", "end_pass", *_HOME)),
         T("scout_look", "reference_available", "scout_go",
           ("memorise_scene", "start:go_around_landmark")),
@@ -157,28 +160,55 @@ FORAGE = Automaton(
         T("scout_scan", "resource_seen", "scout_look", ()),
         T("scout_scan", "sub_done", "scout_look", ()),
         T("scout_scan", "sub_failed&can_relax", "scout_look", ("relax",)),
-        T("scout_scan", "sub_failed", "homing", ("event:search_failed", "end_pass", *_HOME)),
+        T("scout_scan", "sub_failed", "homing_orient", ("event:search_failed", "end_pass", *_HOME)),
         T("scout_go", "resource_seen", "scout_look", ("close_scene",)),
         T("scout_go", "sub_finished", "scout_look", ("close_scene",)),
-        T("scout_to_resource", "at_resource", "homing",
+        T("scout_to_resource", "at_resource", "homing_orient",
           ("close_scene", "event:reached_resource", "end_pass", *_HOME)),
         T("scout_to_resource", "sub_finished", "scout_look", ("close_scene",)),
-        # homing: the reverse route, falling back to where the base should be
-        T("homing", "at_base", "at_base", ("event:reached_base", "end_pass")),
-        T("homing", "base_seen", "homing_final", ("set_goal:base", "start:move_on_bearing")),
-        T("homing", "back_scene_on_way", "homing_landmark",
+        # homing: the reverse route scene by scene (turn to the scene's compass reading,
+        # match it, go around its reference landmark); the base scene ends it. Lost (a
+        # full scan finds neither the scene nor the next), it heads to where the base
+        # should be by path integration and rejoins the route when a later scene matches.
+        T("homing_orient", "at_base", "at_base", _REACHED_BASE),
+        T("homing_orient", "base_seen", "homing_final", _TO_BASE),
+        T("homing_orient", "sub_finished", "homing_match", ()),
+        T("homing_match", "at_base", "at_base", _REACHED_BASE),
+        T("homing_match", "base_seen", "homing_final", _TO_BASE),
+        T("homing_match", "!back_route_left", "homing_vector",
+          ("event:route_end", *_TO_HOME)),
+        T("homing_match", "back_scene_matched", "homing_go",
           ("note_match", "start:go_around_landmark")),
-        T("homing", "back_scene_matched", SAME_STATE, ("note_match",)),
-        T("homing", "sub_finished", "homing_search", ("set_search:base", "start:search_landmark")),
-        T("homing_landmark", "at_base", "at_base", ("event:reached_base", "end_pass")),
-        T("homing_landmark", "base_seen", "homing_final",
-          ("set_goal:base", "start:move_on_bearing")),
-        T("homing_landmark", "sub_finished", "homing", ("set_goal:home", "start:move_on_bearing")),
-        T("homing_final", "at_base", "at_base", ("event:reached_base", "end_pass")),
-        T("homing_final", "sub_finished", "homing", ("set_goal:home", "start:move_on_bearing")),
-        T("homing_search", "at_base", "at_base", ("event:reached_base", "end_pass")),
-        T("homing_search", "sub_done", "homing_final", ("set_goal:base", "start:move_on_bearing")),
-        T("homing_search", "sub_failed", "homing", ("set_goal:home", "start:move_on_bearing")),
+        T("homing_match", "always", "homing_scan", ("set_search:back", "start:search_landmark")),
+        T("homing_scan", "at_base", "at_base", _REACHED_BASE),
+        T("homing_scan", "base_seen", "homing_final", _TO_BASE),
+        T("homing_scan", "sub_done", "homing_go", ("note_match", "start:go_around_landmark")),
+        T("homing_scan", "sub_failed", "homing_vector", ("event:lost", *_TO_HOME)),
+        T("homing_go", "at_base", "at_base", _REACHED_BASE),
+        T("homing_go", "base_seen", "homing_final", _TO_BASE),
+        T("homing_go", "sub_done", "homing_orient", ("next_back_scene", "start:turn_to_heading")),
+        T("homing_go", "sub_failed", "homing_scan", ("set_search:back", "start:search_landmark")),
+        # the fallback: the home vector, watching for a later scene of the route
+        T("homing_vector", "at_base", "at_base", _REACHED_BASE),
+        T("homing_vector", "base_seen", "homing_final", _TO_BASE),
+        T("homing_vector", "later_back_scene_matched", "homing_go",
+          ("note_match", "start:go_around_landmark")),
+        T("homing_vector", "sub_finished", "homing_search",
+          ("set_search:base", "start:search_landmark")),
+        T("homing_final", "at_base", "at_base", _REACHED_BASE),
+        T("homing_final", "sub_finished", "homing_vector", _TO_HOME),
+        T("homing_search", "at_base", "at_base", _REACHED_BASE),
+        T("homing_search", "sub_done", "homing_final", _TO_BASE),
+        T("homing_search", "sub_failed", "homing_spiral",
+          ("set_goal:spiral", "start:move_on_bearing")),
+        # not in view from where it should be: a square spiral around that place,
+        # scanning for the base at every corner (as a lost ant searches for its nest)
+        T("homing_spiral", "at_base", "at_base", _REACHED_BASE),
+        T("homing_spiral", "base_seen", "homing_final", _TO_BASE),
+        T("homing_spiral", "later_back_scene_matched", "homing_go",
+          ("note_match", "start:go_around_landmark")),
+        T("homing_spiral", "sub_finished", "homing_search",
+          ("set_search:base", "start:search_landmark")),
         # at the base: finish, repeat the route, or rest and search again
         T("at_base", "task_done", "finished", ("finish",)),
         T("at_base", "route_known", "forager_orient",
@@ -199,7 +229,7 @@ FORAGE = Automaton(
           ("event:scene_matched", "start:go_around_landmark")),
         T("forager_search", "sub_failed&lost_budget", "forager_probe",
           ("event:lost", "set_goal:next_place", "start:move_on_bearing")),
-        T("forager_search", "sub_failed", "homing",
+        T("forager_search", "sub_failed", "homing_orient",
           ("event:search_failed", "end_pass", *_HOME)),
         T("forager_probe", "resource_seen", "forager_to_resource", _TO_RESOURCE),
         T("forager_probe", "sub_finished", "forager_orient", ("start:turn_to_heading",)),
@@ -207,7 +237,7 @@ FORAGE = Automaton(
         T("forager_go", "sub_done", "forager_orient", ("next_scene", "start:turn_to_heading")),
         T("forager_go", "sub_failed", "forager_search",
           ("set_search:scene", "start:search_landmark")),
-        T("forager_to_resource", "at_resource", "homing",
+        T("forager_to_resource", "at_resource", "homing_orient",
           ("event:reached_resource", "end_pass", *_HOME)),
         T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),

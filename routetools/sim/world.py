@@ -41,6 +41,12 @@ class AnimatConfig:
     The cell is the robot's characteristic length, so the body radius is 1 cell. The
     locator's 120 degree sector matches the robots' camera; its 60 cell range is 30% of
     the 200 cell field (the paper gives no number; this keeps a few landmarks in view).
+
+    Path integration is imperfect, as an ant's or a wheeled robot's is: the odometer has a
+    scale error drawn once per run (``odometry_bias``) and noise drawn every tick
+    (``odometry_noise``), and the direction it integrates in is off from the compass by a
+    slowly wandering error (an Ornstein-Uhlenbeck process with standard deviation
+    ``odometry_drift_deg`` and correlation time ``odometry_drift_ticks``).
     """
 
     fov_deg: float = 120.0
@@ -52,6 +58,9 @@ class AnimatConfig:
     bearing_noise_deg: float = 0.5
     distance_noise: float = 0.02
     odometry_noise: float = 0.02
+    odometry_bias: float = 0.05
+    odometry_drift_deg: float = 3.0
+    odometry_drift_ticks: float = 500.0
 
 
 ANIMAT_KEYS: dict[str, str] = {
@@ -64,6 +73,9 @@ ANIMAT_KEYS: dict[str, str] = {
     "bearing_noise_deg": "bearing_noise_deg",
     "distance_noise": "distance_noise",
     "odometry_noise": "odometry_noise",
+    "odometry_bias": "odometry_bias",
+    "odometry_drift_deg": "odometry_drift_deg",
+    "odometry_drift_ticks": "odometry_drift_ticks",
 }
 """World-file key -> :class:`AnimatConfig` field."""
 
@@ -144,18 +156,53 @@ ANIMAT_SPEC = Object(
             description=f"Body radius, cells (default {_DEFAULTS.radius_cells:g}).",
         ),
         "compass_noise_deg": Field(
-            _COORD, required=False, description="Standard deviation of the compass, degrees."
+            _COORD, required=False,
+            description=(
+                "Standard deviation of the compass, degrees, drawn every tick "
+                f"(default {_DEFAULTS.compass_noise_deg:g})."
+            ),
         ),
         "bearing_noise_deg": Field(
-            _COORD, required=False, description="Standard deviation of locator bearings."
+            _COORD, required=False,
+            description=(
+                "Standard deviation of locator bearings, degrees "
+                f"(default {_DEFAULTS.bearing_noise_deg:g})."
+            ),
         ),
         "distance_noise": Field(
             Number(minimum=0, maximum=0.5), required=False,
-            description="Relative standard deviation of locator distances.",
+            description=(
+                "Relative standard deviation of locator distances "
+                f"(default {_DEFAULTS.distance_noise:g})."
+            ),
         ),
         "odometry_noise": Field(
             Number(minimum=0, maximum=0.5), required=False,
-            description="Relative standard deviation of the distance travelled per tick.",
+            description=(
+                "Relative standard deviation of the odometer's reading, drawn every tick "
+                f"(default {_DEFAULTS.odometry_noise:g})."
+            ),
+        ),
+        "odometry_bias": Field(
+            Number(minimum=0, maximum=0.5), required=False,
+            description=(
+                "Relative standard deviation of the odometer's scale error, drawn once per "
+                f"run (default {_DEFAULTS.odometry_bias:g})."
+            ),
+        ),
+        "odometry_drift_deg": Field(
+            Number(minimum=0, maximum=90), required=False,
+            description=(
+                "Standard deviation of the slowly wandering direction error of path "
+                f"integration, degrees (default {_DEFAULTS.odometry_drift_deg:g})."
+            ),
+        ),
+        "odometry_drift_ticks": Field(
+            _POSITIVE, required=False,
+            description=(
+                "Correlation time of that direction error, ticks "
+                f"(default {_DEFAULTS.odometry_drift_ticks:g})."
+            ),
         ),
     }
 )

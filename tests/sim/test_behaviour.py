@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
+import pandas as pd
 
 from routetools.model.outcome import Category
+from routetools.sim.automata import Transition, table_problems
 from routetools.sim.config import SimOptions
+from routetools.sim.controller import spiral_corner
 from routetools.sim.simulate import simulate
+from routetools.sim.tables import AUTOMATA, FORAGE
+from routetools.sim.world import AnimatConfig
 
 from .helpers import STRAIGHT, make_world
 
@@ -100,3 +106,91 @@ def test_positions_never_inside_a_disc_or_outside_the_field():
         d = np.hypot(xy[:, 0] - ob.x, xy[:, 1] - ob.y)
         assert d.min() >= ob.radius_cells + 1 - 1e-9
     assert xy.min() >= 1 and xy.max() <= 199
+
+
+def homing_states(result, number):
+    frames = result.frames[result.frames["pass"] == number]
+    states = frames["state"].str.split("/").str[0]
+    return frames[states.str.startswith("homing")], states[states.str.startswith("homing")]
+
+
+def test_homing_follows_the_reverse_route_not_the_home_vector():
+    world = make_world(**STRAIGHT)
+    result = simulate(world, SimOptions(seed=6, ticks=4000))
+    homing = [n for n, k in enumerate(result.outcome.pass_kinds, start=1) if k == "homing"]
+    assert len(homing) == 2 and result.outcome.returned == 2
+    scout = result.frames[result.frames["pass"] == 1]
+    for number in homing:
+        frames, states = homing_states(result, number)
+        # path integration alone (the home vector, the spiral search) is never needed here
+        assert not states.isin(["homing_vector", "homing_spiral"]).any()
+        assert (states == "homing_go").sum() > 0.4 * len(states)
+        start, end = frames["tick"].min(), frames["tick"].max()
+        back = [e["scene"] for e in result.events if e["type"] == "scene_matched"
+                and e["route"] == "back" and start <= e["tick"] <= end]
+        assert back == sorted(back) and len(back) >= 2
+        # every landmark is passed on the same side of the field as on the way out: the
+        # reverse route mirrors the bypass side along with the view
+        for lm in world.landmarks:
+            for path in (scout, frames):
+                level = path[(path["y"] - lm.disc.y).abs() < 1.0]
+                if len(level):
+                    west = bool((level["x"] < lm.disc.x).all())
+                    assert west == (lm.disc.x > 100), (lm, path["pass"].iloc[0])
+
+
+def test_home_by_the_route_when_path_integration_is_badly_off():
+    animat = AnimatConfig(odometry_bias=0.3, odometry_drift_deg=30.0, odometry_noise=0.1)
+    world = make_world(**STRAIGHT, animat=animat)
+    result = simulate(world, SimOptions(seed=6, ticks=4000))
+    assert result.outcome.category is Category.FULL
+    assert result.outcome.returned == 2
+    assert sum(1 for e in result.events if e["type"] == "scene_matched"
+               and e["route"] == "back") >= 4
+
+
+def test_behaviour_changes_with_the_tables_alone():
+    """Without its reverse-route rows the homing automaton goes by the home vector only."""
+    rows = []
+    for row in FORAGE.transitions:
+        if row.state == "homing_orient" and row.condition == "sub_finished":
+            row = Transition(row.state, row.condition, "homing_vector",
+                             ("set_goal:home", "start:move_on_bearing"))
+        if "back_scene" not in row.condition:
+            rows.append(row)
+    automata = {**AUTOMATA, "forage": replace(FORAGE, transitions=tuple(rows))}
+    assert not table_problems(automata, *_names())
+    world = make_world(**STRAIGHT)
+    result = simulate(world, SimOptions(seed=6, ticks=4000), automata=automata)
+    assert result.outcome.returned == 2
+    assert not [e for e in result.events if e["type"] == "scene_matched" and e["route"] == "back"]
+    _, states = homing_states(result, 2)
+    assert (states == "homing_vector").any() and not (states == "homing_go").any()
+
+
+def _names():
+    from routetools.scene import default_scene_config
+    from routetools.sim.controller import Controller
+    from routetools.sim.geometry import Field
+
+    world = make_world(**STRAIGHT)
+    controller = Controller(world, Field(world), SimOptions(), default_scene_config())
+    return controller.conditions, controller.actions
+
+
+def test_runs_are_deterministic_per_seed():
+    world = make_world(**STRAIGHT, obstacles=[(100, 65, 4)])
+    first = simulate(world, SimOptions(seed=11, ticks=1500))
+    again = simulate(world, SimOptions(seed=11, ticks=1500))
+    pd.testing.assert_frame_equal(first.frames, again.frames)
+    pd.testing.assert_frame_equal(first.sightings, again.sightings)
+    assert first.events == again.events and first.outcome == again.outcome
+    other = simulate(world, SimOptions(seed=12, ticks=1500))
+    assert not np.array_equal(first.frames["compass_deg"].to_numpy()[:100],
+                              other.frames["compass_deg"].to_numpy()[:100])
+
+
+def test_spiral_search_corners():
+    # legs N 20, E 20, S 40, W 40, N 60: corners worked out by hand
+    corners = [spiral_corner(k, 20.0) for k in range(1, 6)]
+    assert corners == [(0, 20), (20, 20), (20, -20), (-20, -20), (-20, 40)]

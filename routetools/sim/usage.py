@@ -1,0 +1,159 @@
+"""How much each part of the method carries a run: ticks per part, scene matches, losses.
+
+Every tick of a homing or forager pass is put in one *part* by the behaviour state the
+``state`` trace records:
+
+- ``route``: following the memorised route by scene matching (turning to a scene's
+  compass reading, matching, scanning for the scene, going around its reference landmark);
+- ``goal``: the goal is in view and the animat goes to it (the base scene of the reverse
+  route; the resource at the end of the direct route) or scans for the base near home;
+- ``fallback``: path integration only (homing: the home vector, where the base should be;
+  forager: the place where the scout memorised the next scene).
+
+Obstacle avoidance ticks count for the part whose movement they interrupt.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+from routetools.sim.simulate import SimResult
+
+PARTS: dict[str, dict[str, str]] = {
+    "homing": {
+        "homing_orient": "route",
+        "homing_match": "route",
+        "homing_scan": "route",
+        "homing_go": "route",
+        "homing_final": "goal",
+        "homing_search": "goal",
+        "homing_vector": "fallback",
+        "homing_spiral": "fallback",
+    },
+    "forager": {
+        "forager_orient": "route",
+        "forager_match": "route",
+        "forager_search": "route",
+        "forager_go": "route",
+        "forager_to_resource": "goal",
+        "forager_probe": "fallback",
+    },
+}
+"""Behaviour state -> part, per pass kind."""
+
+
+@dataclass(frozen=True, slots=True)
+class PassUsage:
+    """One homing or forager pass: its ticks per part and its scene matches."""
+
+    number: int
+    kind: str
+    after_found: bool
+    """Homing: the outbound leg before it reached the resource. Forager: always true."""
+    ticks: dict[str, int]
+    route_scenes: int
+    matches: int
+    lost: int
+
+
+def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
+    """The homing and forager passes of a recorded run, with what carried them."""
+    if result.frames is None:
+        raise ValueError("the run was simulated without recording")
+    frames = result.frames
+    behaviour = frames["state"].str.split("/", n=1).str[0].to_numpy()
+    passes = frames["pass"].to_numpy()
+    ticks_of = frames["tick"].to_numpy()
+    starts = {e["pass"]: e for e in result.events if e["type"] == "pass_start"}
+    reached = {e["pass"] for e in result.events if e["type"] == "reached_resource"}
+    out = []
+    for number in sorted(starts):
+        kind = starts[number]["kind"]
+        if kind not in PARTS:
+            continue
+        mine = passes == number
+        first, last = int(ticks_of[mine].min()), int(ticks_of[mine].max())
+        events = [e for e in result.events if first <= e["tick"] <= last]
+        counts = dict.fromkeys(("route", "goal", "fallback"), 0)
+        for state in behaviour[mine]:
+            part = PARTS[kind].get(str(state))
+            if part is not None:
+                counts[part] += 1
+        route = "back" if kind == "homing" else "direct"
+        out.append(
+            PassUsage(
+                number=number,
+                kind=kind,
+                after_found=kind == "forager" or (number - 1) in reached,
+                ticks=counts,
+                route_scenes=int(starts[number].get("route_scenes", 0)),
+                matches=sum(
+                    1 for e in events
+                    if e["type"] == "scene_matched" and e.get("route") == route
+                ),
+                lost=sum(1 for e in events if e["type"] == "lost"),
+            )
+        )
+    return tuple(out)
+
+
+@dataclass(slots=True)
+class UsageSummary:
+    """Totals over many passes (homing passes after a found resource, forager passes)."""
+
+    homing_ticks: dict[str, int] = field(default_factory=lambda: dict.fromkeys(
+        ("route", "goal", "fallback"), 0))
+    forager_ticks: dict[str, int] = field(default_factory=lambda: dict.fromkeys(
+        ("route", "goal", "fallback"), 0))
+    homing_passes: int = 0
+    homing_matches: int = 0
+    homing_scenes: int = 0
+    homing_lost: int = 0
+    homing_no_match: int = 0
+    forager_passes: int = 0
+    forager_matches: int = 0
+    forager_scenes: int = 0
+    forager_lost: int = 0
+
+    def add(self, usages: Iterable[PassUsage]) -> None:
+        """Count passes in: homing passes after a found resource, and forager passes."""
+        for u in usages:
+            if u.kind == "homing" and u.after_found:
+                for k, v in u.ticks.items():
+                    self.homing_ticks[k] += v
+                self.homing_passes += 1
+                self.homing_matches += u.matches
+                self.homing_scenes += u.route_scenes
+                self.homing_lost += u.lost
+                self.homing_no_match += u.matches == 0 and u.route_scenes > 0
+            elif u.kind == "forager":
+                for k, v in u.ticks.items():
+                    self.forager_ticks[k] += v
+                self.forager_passes += 1
+                self.forager_matches += u.matches
+                self.forager_scenes += u.route_scenes
+                self.forager_lost += u.lost
+
+    def document(self) -> dict[str, Any]:
+        """The summary as fractions and per-pass means."""
+
+        def share(ticks: dict[str, int]) -> dict[str, float]:
+            total = sum(ticks.values()) or 1
+            return {k: v / total for k, v in ticks.items()}
+
+        hp, fp = max(1, self.homing_passes), max(1, self.forager_passes)
+        return {
+            "homing_passes": self.homing_passes,
+            "homing_tick_share": share(self.homing_ticks),
+            "homing_matches_per_pass": self.homing_matches / hp,
+            "homing_route_scenes_per_pass": self.homing_scenes / hp,
+            "homing_lost_per_pass": self.homing_lost / hp,
+            "homing_passes_without_a_match": self.homing_no_match,
+            "forager_passes": self.forager_passes,
+            "forager_tick_share": share(self.forager_ticks),
+            "forager_matches_per_pass": self.forager_matches / fp,
+            "forager_route_scenes_per_pass": self.forager_scenes / fp,
+            "forager_lost_per_pass": self.forager_lost / fp,
+        }

@@ -1,0 +1,100 @@
+"""`routetools sim run` and `sim experiment`: the files they write, and bad input."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+from typer.testing import CliRunner
+
+from routetools.cli.main import app
+from routetools.io.rundir import read_run
+from routetools.sim.world import dumps_world
+
+from .helpers import STRAIGHT, make_world
+from .test_world import BAD
+
+runner = CliRunner()
+
+
+def world_file(tmp_path, name="straight", **layout):
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(dumps_world(make_world(name=name, **(layout or STRAIGHT))))
+    return path
+
+
+def test_sim_run_writes_a_run_with_routes_and_outcome(tmp_path):
+    world = world_file(tmp_path)
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["sim", "run", str(world), "-o", str(out), "--seed", "6",
+                                 "--ticks", "4000", "--quiet"])
+    assert result.exit_code == 0, result.output
+    assert {p.name for p in out.iterdir()} >= {
+        "meta.json", "frames.parquet", "sightings.parquet", "events.jsonl",
+        "route.json", "back.json", "outcome.json",
+    }
+    outcome = json.loads((out / "outcome.json").read_text())
+    assert outcome["category"] == "full"
+    assert (outcome["passes"], outcome["round_trips"], outcome["returned"]) == (4, 2, 2)
+    assert outcome["pass_kinds"] == ["scout", "homing", "forager", "homing"]
+    run = read_run(out)
+    # the state trace: behaviour / meta-automaton:state / basic automaton, every tick
+    states = run.frames["state"]
+    assert len(states) == outcome["ticks"]
+    assert states.str.fullmatch(r"[a-z_]+/([a-z_]+:[a-z_]+|-)/[a-z_]+").all()
+    assert run.meta["source"]["seed"] == 6
+    # the same command again: refused without --force, byte-identical with it
+    again = runner.invoke(app, ["sim", "run", str(world), "-o", str(out), "--seed", "6",
+                                "--ticks", "4000", "--quiet"])
+    assert again.exit_code == 1 and "already exists" in again.output
+    assert "Traceback" not in again.output
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    forced = runner.invoke(app, ["sim", "run", str(world), "-o", str(out), "--seed", "6",
+                                 "--ticks", "4000", "--quiet", "--force"])
+    assert forced.exit_code == 0
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_sim_run_rejects_a_broken_world_with_paths(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(BAD)
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["sim", "run", str(bad), "-o", str(out), "--quiet"])
+    assert result.exit_code == 1
+    assert "landmarks[2]: overlaps landmarks[0]" in result.output
+    assert "base.radius" in result.output
+    assert "Traceback" not in result.output
+    assert not out.exists()
+
+
+def test_sim_experiment_writes_results_and_table(tmp_path):
+    worlds = [world_file(tmp_path), world_file(tmp_path, "empty", landmarks=[])]
+    tables = {}
+    for jobs in (1, 2):
+        out = tmp_path / f"exp{jobs}"
+        result = runner.invoke(app, ["sim", "experiment", *map(str, worlds), "-o", str(out),
+                                     "--runs", "2", "--ticks", "3000", "--jobs", str(jobs),
+                                     "--quiet"])
+        assert result.exit_code == 0, result.output
+        tables[jobs] = (out / "results.csv").read_text()
+        assert {p.name for p in out.iterdir()} == {
+            "results.csv", "table1.md", "outcomes.json", "meta.json"
+        }
+    assert tables[1] == tables[2]  # the seeds of the runs do not depend on --jobs
+    rows = list(csv.DictReader(tables[1].splitlines()))
+    assert list(rows[0]) == ["world", "run", "seed", "heading", "category", "passes",
+                             "round_trips", "returned", "not_returned", "ticks"]
+    assert [(r["world"], r["run"], r["heading"]) for r in rows] == [
+        ("straight", "0", "0"), ("straight", "1", "180"), ("empty", "0", "0"),
+        ("empty", "1", "180"),
+    ]
+    assert {r["category"] for r in rows if r["world"] == "empty"} == {"never_found"}
+    for r in rows:
+        assert int(r["returned"]) + int(r["not_returned"]) == int(r["round_trips"])
+    table = (tmp_path / "exp1" / "table1.md").read_text()
+    found = [r for r in rows if r["category"] != "never_found"]
+    returned = sum(int(r["returned"]) for r in found)
+    trips = sum(int(r["round_trips"]) for r in found)
+    assert f"({returned} of {trips} round trips ended at the base" in table
+    full = sum(r["category"] in ("full", "full_late") for r in found)
+    assert f"({full} of {len(found)} runs were full or full_late" in table

@@ -1,9 +1,15 @@
 """The animat's controller: conditions and actions of the tables, and the three-level engine.
 
-The controller knows only what the animat senses: the compass, the locator's sightings, the
-range finder, contact with the base or resource, a bump sensor and its odometer. Positions
-it uses (the place where the base should be, tracked landmarks) are in its own
-path-integration frame (origin = where it started, the base), never the true pose.
+The controller knows only what the animat senses: the compass, the locator's sightings
+(id, kind, bearings and distances of the edges and centre), the range finder, contact with
+the base or resource, a bump sensor and its odometer. Positions it uses (the place where
+the base should be, tracked landmarks, the places of memorised scenes) are in its own
+path-integration frame (origin = the base, reset on every arrival there), built from the
+odometer's imperfect readings; it is never given the true pose or the world's objects.
+
+Homing follows the reverse route scene by scene and uses the home vector only when lost;
+the forager repeats the direct route scene by scene and goes to where the scout memorised
+a scene only when that scene and the next cannot be found by a full scan.
 """
 
 from __future__ import annotations
@@ -149,8 +155,10 @@ class Controller:
         record_events: bool = True,
         automata: Mapping[str, Automaton] | None = None,
     ) -> None:
-        self.world = world
-        self.field = field_
+        # what the locator reports of an object it sees: its id and kind, never its place
+        self.kinds = field_.kinds
+        self.ids = field_.ids
+        self.id_strings = field_.id_strings
         self.options = options
         self.cc = options.control
         self.scene_config = scene_config
@@ -231,7 +239,7 @@ class Controller:
     def _find_kind(self, kind: DiscKind) -> int:
         key = f"kind{int(kind)}"
         if key not in self._cache:
-            kinds = self.field.kinds[self.percept.seen.index.astype(int)]
+            kinds = self.kinds[self.percept.seen.index.astype(int)]
             hits = np.flatnonzero(kinds == kind)
             self._cache[key] = int(hits[0]) if hits.size else -1
         return self._cache[key]
@@ -243,12 +251,12 @@ class Controller:
             objects = []
             for k in range(len(seen)):
                 index = int(seen.index[k])
-                kind = self.field.kinds[index]
+                kind = self.kinds[index]
                 if kind == DiscKind.BASE:
                     continue
                 objects.append(
                     SceneObject(
-                        id=self.field.ids[index],
+                        id=self.ids[index],
                         kind=(
                             ObjectKind.RESOURCE
                             if kind == DiscKind.RESOURCE
@@ -794,7 +802,7 @@ class Controller:
         if track is None or len(seen) == 0:
             return
         px, py, radius = self._seen_positions()
-        ids = [self.field.id_strings[int(i)] for i in seen.index]
+        ids = [self.id_strings[int(i)] for i in seen.index]
         for k, object_id in enumerate(track.ids):
             best, best_d = -1, self.cc.track_gate_cells
             for j, seen_id in enumerate(ids):

@@ -36,4 +36,5 @@ obstacles:
 - {x: 124.7, y: 123.7, radius: 3.4}
 - {x: 111.1, y: 47.9, radius: 5.8}
 animat: {fov_deg: 120.0, range: 60.0, speed: 1.0, turn_deg: 10.0, radius: 1.0, compass_noise_deg: 2.0,
-  bearing_noise_deg: 0.5, distance_noise: 0.02, odometry_noise: 0.02}
+  bearing_noise_deg: 0.5, distance_noise: 0.02, odometry_noise: 0.02, odometry_bias: 0.05,
+  odometry_drift_deg: 3.0, odometry_drift_ticks: 500.0}

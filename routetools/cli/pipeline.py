@@ -16,6 +16,7 @@ The stages are the ordinary commands chained in one process::
 
 from __future__ import annotations
 
+import dataclasses
 import html
 import os
 from collections.abc import Callable
@@ -175,10 +176,12 @@ def register(app: typer.Typer) -> None:
         with atomic_directory(output, force=force) as tmp, progress_bar(quiet, "steps") as bar:
             for leg in legs:
                 task = bar.add_task(f"ingest {leg.source.name}", total=None, rate="-")
-                runs[leg.name] = read_leg(
+                run = read_leg(
                     leg.source, options,
                     lambda done, total, task=task: bar.update(task, completed=done, total=total),
                 )
+                # where the run will be once written: routes and replays name it
+                runs[leg.name] = dataclasses.replace(run, path=output / leg.name)
                 bar.update(task, completed=1, total=1)
             direct = build_route(runs["out"], scene_config)
             back = reverse_route(direct, min_period_ticks=min_period)
@@ -198,7 +201,8 @@ def register(app: typer.Typer) -> None:
                 results[name] = (route, result)
                 document = replay_document(
                     result, route, "route.json" if leg.name == "out" else "back.json",
-                    leg.name, {"scene": config_to_dict(scene_config), "min_period": min_period},
+                    str(output / leg.name),
+                    {"scene": config_to_dict(scene_config), "min_period": min_period},
                 )
                 write_replay_dir(tmp / name, result, route, document)
             parts = [leg.name for leg in legs] + list(results)

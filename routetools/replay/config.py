@@ -40,7 +40,8 @@ class ReplayConfig:
         passed_gap_ticks: see ``passed_dist_cells``.
         goal_dist_cells: the goal counts as reached when an object of the goal's kind
             (resource or base) is seen at most this far away (centre distance), after the
-            animat has been farther away.
+            animat has been farther away. The default, 6 cells, leaves room for a robot
+            that stops with its centre a body radius plus the goal's radius away.
         goal_events: also accept the run's ``reached_resource`` / ``reached_base`` event
             (simulated runs log them; the base has no geometry of its own).
         stop_at_loss: end the replay at the first loss instead of going on (then the goal
@@ -53,7 +54,7 @@ class ReplayConfig:
     period_factor: float = 1.5
     passed_dist_cells: float = 4.0
     passed_gap_ticks: int = 5
-    goal_dist_cells: float = 4.0
+    goal_dist_cells: float = 6.0
     goal_events: bool = True
     stop_at_loss: bool = False
     min_period_ticks: int = DEFAULT_MIN_PERIOD_TICKS

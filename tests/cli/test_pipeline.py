@@ -1,0 +1,133 @@
+"""`routetools pipeline` on the bundled sample recordings: the whole chain, and its edges.
+
+The sample is a simulated foraging run rendered to two bags (see
+routetools/data/samples/recordings/README.md): in ``out.mcap`` the scout reaches the
+resource, in ``back.mcap`` the animat gets home to the base. Those are facts of the
+simulation, so a working chain must report both goals reached.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from routetools.cli.main import app
+
+SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples" / "recordings"
+runner = CliRunner()
+
+
+def _pipeline(out: Path, *args: str) -> object:
+    return runner.invoke(app, ["pipeline", *args, "-o", str(out), "--quiet", "--format", "png"])
+
+
+@pytest.fixture(scope="module")
+def done(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("pipeline") / "out"
+    result = _pipeline(out)
+    assert result.exit_code == 0, result.output
+    return out
+
+
+def test_sample_recordings_are_bundled():
+    for name in ("out.mcap", "back.mcap"):
+        assert (SAMPLES / name).stat().st_size > 0
+
+
+def test_both_goals_reached_on_the_sample(done):
+    summary = json.loads((done / "summary.json").read_text(encoding="utf-8"))
+    assert summary["format"] == "routetools.pipeline"
+    route = summary["replays"]["replay-route"]
+    back = summary["replays"]["replay-back"]
+    assert route["reached_goal"] is True
+    assert back["reached_goal"] is True
+    assert route["scenes"] == summary["route_scenes"] >= 2
+    assert back["scenes"] == summary["back_scenes"]
+    for name in ("replay-route", "replay-back"):
+        outcome = json.loads((done / name / "outcome.json").read_text(encoding="utf-8"))
+        assert outcome["reached_goal"] is True
+
+
+def test_chain_equals_the_stage_commands(done, tmp_path):
+    """route.json is what `scene build` makes of out/, back.json what `reverse` makes of it."""
+    route = tmp_path / "route.json"
+    back = tmp_path / "back.json"
+    built = runner.invoke(app, ["scene", "build", str(done / "out"), "-o", str(route)])
+    assert built.exit_code == 0
+    assert runner.invoke(app, ["reverse", str(route), "-o", str(back)]).exit_code == 0
+    assert route.read_bytes() == (done / "route.json").read_bytes()
+    assert back.read_bytes() == (done / "back.json").read_bytes()
+    direct = json.loads(route.read_text(encoding="utf-8"))
+    assert direct["kind"] == "direct" and direct["goal"] == "resource"
+    assert direct["scenes"][-1]["landmarks"][-1]["objects"][-1]["kind"] in {"resource", "landmark"}
+
+
+def test_report_pages_link_to_files_that_exist(done):
+    index = done / "report" / "index.html"
+    text = index.read_text(encoding="utf-8")
+    links = re.findall(r'href="([^"]+)"', text)
+    assert sorted(links) == sorted(
+        f"{part}/index.html" for part in ("out", "back", "replay-route", "replay-back")
+    )
+    for link in links:
+        page = (index.parent / link).read_text(encoding="utf-8")
+        assert "http://" not in page and "https://" not in page
+        for target in re.findall(r'(?:href|src)="([^"]+)"', page):
+            assert ((index.parent / link).parent / target).stat().st_size > 0, target
+
+
+def test_same_input_same_bytes(tmp_path, monkeypatch):
+    """Two runs into ``result`` (as the user names it) from two places give the same bytes."""
+    outputs = []
+    for place in ("first", "second"):
+        (tmp_path / place).mkdir()
+        monkeypatch.chdir(tmp_path / place)
+        assert _pipeline(Path("result")).exit_code == 0
+        outputs.append(tmp_path / place / "result")
+    done, again = outputs
+    names = ["summary.json", "route.json", "back.json", "out/frames.parquet",
+             "out/sightings.parquet", "back/meta.json", "replay-route/timeline.parquet",
+             "replay-back/outcome.json", "report/index.html"]
+    for name in names:
+        assert (again / name).read_bytes() == (done / name).read_bytes(), name
+
+
+def test_a_run_directory_is_taken_as_it_is(done, tmp_path):
+    out = tmp_path / "from-run"
+    result = _pipeline(out, str(done / "out"))
+    assert result.exit_code == 0, result.output
+    scenes = [json.loads((d / "route.json").read_text(encoding="utf-8"))["scenes"]
+              for d in (out, done)]
+    assert scenes[0] == scenes[1]
+    assert not (out / "replay-back").exists()
+    assert "reverse route was not replayed" in result.stdout
+
+
+def test_truncated_bag_leaves_nothing_behind(tmp_path):
+    broken = tmp_path / "broken.mcap"
+    data = (SAMPLES / "out.mcap").read_bytes()
+    broken.write_bytes(data[: len(data) // 3])
+    out = tmp_path / "result"
+    result = _pipeline(out, str(broken))
+    assert result.exit_code == 1
+    assert result.stderr.startswith("error: ") and result.stderr.count("\n") == 1
+    assert "Traceback" not in result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["broken.mcap"]
+    assert broken.read_bytes() == data[: len(data) // 3]
+
+
+def test_missing_recording_and_existing_output(tmp_path):
+    missing = _pipeline(tmp_path / "x", str(tmp_path / "nothing.mcap"))
+    assert missing.exit_code == 1
+    assert "does not exist" in missing.stderr
+    existing = tmp_path / "exists"
+    existing.mkdir()
+    (existing / "keep.txt").write_text("mine", encoding="utf-8")
+    refused = _pipeline(existing)
+    assert refused.exit_code == 1
+    assert "--force" in refused.stderr
+    assert [p.name for p in existing.iterdir()] == ["keep.txt"]

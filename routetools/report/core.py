@@ -254,6 +254,11 @@ def _run(path: Path, writer: _Writer) -> Page:
     )
     route = _optional_route(path / "route.json", writer, page)
     back = _optional_route(path / "back.json", writer, page)
+    page.heading("What the run holds")
+    page.table(("item", "present", "used for"), _inventory(run, path, route, back))
+    missing = [row[0] for row in _inventory(run, path, route, back) if row[1] == "no"]
+    if missing:
+        writer.note(page, "Not in this run (so not shown): " + ", ".join(missing) + ".")
     outcome_path = path / "outcome.json"
     if outcome_path.is_file():
         outcome = _read_json(outcome_path, "run outcome")
@@ -272,14 +277,16 @@ def _run(path: Path, writer: _Writer) -> Page:
         return page
     page.heading("Map")
     if has_pose(run):
-        caption = "Field, objects and trajectory by pass"
+        caption = ("Field, objects and trajectory by pass" if run.meta.get("world")
+                   else "Trajectory (the run's pose) and objects placed from the sightings")
         if route is not None:
             caption += "; memorised scenes S<i> and their reference landmarks"
         if back is not None:
             caption += "; the reverse route's reference landmarks R<i> (dashed)"
         if run.meta.get("world") is None:
-            writer.note(page, "The run's meta has no world, so the map shows the trajectory "
-                              "only (no field or objects).")
+            writer.note(page, "The run's meta has no world (true field and object places), "
+                              "so the map places each object at the median of where its "
+                              "sightings put it, from the run's pose.")
         writer.figure(page, "map", caption, lambda: plot_run_map(run, route, back))
     else:
         writer.note(page, "No map: the run has no pose (x, y), e.g. a recording without "
@@ -304,6 +311,31 @@ def _run(path: Path, writer: _Writer) -> Page:
         page.table(("scene", "t_start", "t_end", "heading", "compass", "reference"),
                    _route_rows(back))
     return page
+
+
+def _inventory(run: Any, path: Path, route: Any, back: Any) -> list[tuple[str, str, str]]:
+    """Which optional parts a run has: a recording has no world, pass or state."""
+    from routetools.report.runplots import has_pose
+
+    columns = set(run.frames.columns)
+
+    def yes(flag: bool) -> str:
+        return "yes" if flag else "no"
+
+    passes = "pass" in columns and bool(run.frames["pass"].notna().all())
+    states = "state" in columns and bool(run.frames["state"].notna().any())
+    world = isinstance(run.meta.get("world"), dict)
+    return [
+        ("pose (x, y)", yes(has_pose(run)), "the map"),
+        ("yaw_deg", yes("yaw_deg" in columns), "the compass figure; placing objects"),
+        ("pass column", yes(passes), "colours by pass (legs)"),
+        ("state column", yes(states), "the automaton state timeline"),
+        ("events", yes(bool(run.events)), "memorised / matched scenes on the map"),
+        ("world in meta.json", yes(world), "field and true object places on the map"),
+        ("route.json", yes(route is not None), "memorised scenes and references"),
+        ("back.json", yes(back is not None), "the reverse route's references"),
+        ("outcome.json", yes((path / "outcome.json").is_file()), "the outcome table"),
+    ]
 
 
 def _route_rows(route: Any) -> list[tuple[object, ...]]:
@@ -374,8 +406,17 @@ def _replay(path: Path, writer: _Writer) -> Page:
         )
     threshold = ((outcome.get("settings") or {}).get("scene") or {}).get("match_threshold")
     page.heading("Timeline")
-    writer.figure(page, "replay", "Active route scene and match score per tick; the dashed "
-                  "line marks the loss", lambda: plot_replay(timeline, outcome, threshold))
+    labels = None
+    if route is not None and len(route.scenes) == outcome.get("scenes"):
+        from routetools.scene import landmark_label
+
+        labels = [landmark_label(scene.reference) for scene in route.scenes]
+    writer.figure(page, "replay", "Active route scene (with its reference landmark) and "
+                  "match score per tick; the dashed line marks where the route was first "
+                  "lost. A scene matches when its reference landmark is found, the compass "
+                  "and left/right order agree and the score reaches the threshold, so a "
+                  "score above the threshold alone is not a match.",
+                  lambda: plot_replay(timeline, outcome, threshold, scene_labels=labels))
     counts = timeline["verdict"].astype(str).value_counts()
     page.table(("verdict", "ticks"), sorted((str(k), int(v)) for k, v in counts.items()))
     return page

@@ -38,7 +38,7 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
     """
     with figure_style():
         worlds = sorted({r.world for r in results}, key=natural_key)
-        fig, ax = figure_of(ax, max(4.0, 0.45 * len(worlds) + 2.5), 3.2)
+        fig, ax = figure_of(ax, max(5.5, 0.45 * len(worlds) + 3.5), 3.4)
         present = [c for c in Category if any(r.category is c for r in results)]
         bottoms = [0] * len(worlds)
         positions = list(range(len(worlds)))
@@ -71,7 +71,8 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
                 va="bottom",
                 fontsize=7,
             )
-        many = len(worlds) > 6
+        many = len(worlds) > 6 or sum(len(w) for w in worlds) > 8 * max(len(worlds), 1) or (
+            max((len(w) for w in worlds), default=0) > 10)
         ax.set_xticks(
             positions, worlds, rotation=45 if many else 0, ha="right" if many else "center"
         )

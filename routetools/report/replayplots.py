@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -31,9 +31,14 @@ VERDICT_MARKERS: dict[str, str] = {
 
 
 def plot_replay_scenes(
-    timeline: pd.DataFrame, outcome: Mapping[str, Any], ax: Any = None
+    timeline: pd.DataFrame,
+    outcome: Mapping[str, Any],
+    ax: Any = None,
+    scene_labels: Sequence[str] | None = None,
 ) -> Any:
-    """The active route scene over time: recognitions as dots, the loss as a cross."""
+    """The active route scene over time: recognitions as dots, the first loss as a cross
+    (later losses as open crosses), the goal as a star; ``scene_labels`` (e.g. the
+    reference landmarks, ``{4}``) go next to the scene numbers."""
     from matplotlib.lines import Line2D
 
     with figure_style():
@@ -52,25 +57,39 @@ def plot_replay_scenes(
             handles.append(Line2D([], [], linestyle="", marker="o", color=OKABE_ITO["green"],
                                   markeredgecolor="black", label="scene recognised"))
         lost = outcome.get("lost")
+        later = (outcome.get("losses") or [])[1:]
+        if later:
+            ax.plot([x["tick"] for x in later], [x["scene"] for x in later], linestyle="",
+                    marker="X", markersize=6, color="white",
+                    markeredgecolor=OKABE_ITO["vermillion"], zorder=6)
+            handles.append(Line2D([], [], linestyle="", marker="X", markersize=6,
+                                  color="white", markeredgecolor=OKABE_ITO["vermillion"],
+                                  label="lost again"))
         if lost:
             ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--",
                        linewidth=1.0)
             ax.plot([lost["tick"]], [lost["scene"]], linestyle="", marker="X", markersize=9,
-                    color=OKABE_ITO["vermillion"], markeredgecolor="black", zorder=6)
+                    color=OKABE_ITO["vermillion"], markeredgecolor="black", zorder=7)
+            left = len(ticks) and lost["tick"] > (ticks[0] + ticks[-1]) / 2
             ax.annotate(f"lost: scene {lost['scene']}, tick {lost['tick']}",
-                        (lost["tick"], lost["scene"]), xytext=(-6, 8),
-                        textcoords="offset points", ha="right", fontsize=7,
-                        color=OKABE_ITO["vermillion"])
-            handles.append(Line2D([], [], linestyle="", marker="X", markersize=8,
+                        (lost["tick"], lost["scene"]), xytext=(-6 if left else 6, 8),
+                        textcoords="offset points", ha="right" if left else "left",
+                        fontsize=7, color=OKABE_ITO["vermillion"], zorder=8,
+                        bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
+                              "edgecolor": "none", "alpha": 0.8})
+            handles.insert(2 if recognised else 1,
+                           Line2D([], [], linestyle="", marker="X", markersize=8,
                                   color=OKABE_ITO["vermillion"], markeredgecolor="black",
-                                  label="route lost"))
+                                  label="route lost (first)"))
         if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
             ax.plot([outcome["goal_tick"]], [count - 1], linestyle="", marker="*",
                     markersize=12, color=OKABE_ITO["orange"], markeredgecolor="black", zorder=6)
             handles.append(Line2D([], [], linestyle="", marker="*", markersize=10,
                                   color=OKABE_ITO["orange"], markeredgecolor="black",
                                   label="goal reached"))
-        ax.set_yticks(range(count))
+        labels = [f"{i} {scene_labels[i]}" if scene_labels and i < len(scene_labels) else str(i)
+                  for i in range(count)]
+        ax.set_yticks(range(count), labels)
         ax.set_ylim(-0.5, count - 0.5)
         ax.set_ylabel("route scene")
         ax.set_xlabel("tick")
@@ -113,7 +132,7 @@ def plot_replay_scores(
         if threshold is not None:
             ax.axhline(threshold, color=OKABE_ITO["purple"], linestyle="--", linewidth=1.0)
             handles.append(Line2D([], [], color=OKABE_ITO["purple"], linestyle="--",
-                                  label=f"threshold {threshold:g}"))
+                                  label=f"match threshold {threshold:g}"))
         if np.isfinite(next_score).any():
             handles.append(Line2D([], [], color=GREY, linestyle=":", label="next scene"))
         lost = outcome.get("lost")
@@ -133,6 +152,7 @@ def plot_replay(
     outcome: Mapping[str, Any],
     threshold: float | None = None,
     axes: Any = None,
+    scene_labels: Sequence[str] | None = None,
 ) -> Any:
     """Scenes (top) and scores (bottom) on a shared tick axis; ``axes`` = a pair or None."""
     from matplotlib.figure import Figure
@@ -144,7 +164,7 @@ def plot_replay(
         else:
             top, bottom = axes
             fig = top.figure
-        plot_replay_scenes(timeline, outcome, ax=top)
+        plot_replay_scenes(timeline, outcome, ax=top, scene_labels=scene_labels)
         plot_replay_scores(timeline, outcome, threshold, ax=bottom)
         top.set_xlabel("")
     return fig

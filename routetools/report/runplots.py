@@ -15,7 +15,7 @@ import pandas as pd
 
 from routetools.model import Route, Run
 from routetools.report.experiment import natural_key
-from routetools.report.style import GREY, LIGHT_GREY, OKABE_ITO, PALETTE, figure_of, figure_style
+from routetools.report.style import GREY, LIGHT_GREY, OKABE_ITO, figure_of, figure_style
 
 PASS_COLOURS = (
     OKABE_ITO["blue"],
@@ -153,8 +153,13 @@ def plot_run_map(
     obstacles hatched, the trajectory coloured by pass, the memorised scenes (``S<i>``,
     from ``scene_memorised`` events or the direct route's ``t_start`` ticks) as triangles on
     the trajectory with their reference landmarks ringed, and the reverse route's reference
-    landmarks ringed with dashes (``R<i>``). Needs a pose (``x``/``y``); the world
-    (``meta["world"]``) is drawn when present.
+    landmarks ringed with dashes (``R<i>``) and where the homing animat matched a reverse
+    scene (``scene_matched`` events of route ``back``) as purple triangles, start and end of
+    the trajectory as squares.
+    Needs a pose (``x``/``y``); the world (``meta["world"]``) is drawn when present, else
+    the objects are placed from the sightings (:func:`estimated_objects`, needs
+    ``yaw_deg``) and drawn translucent. Without a ``pass`` column the trajectory is one
+    colour.
     """
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, RegularPolygon
@@ -201,21 +206,58 @@ def plot_run_map(
                                   markerfacecolor=OKABE_ITO["sky"],
                                   markeredgecolor=OKABE_ITO["blue"], label="landmark (id)"))
         frames = run.frames
+        has_passes = "pass" in frames.columns and frames["pass"].notna().all()
         passes = (
-            frames["pass"].to_numpy() if "pass" in frames.columns else np.ones(len(frames), int)
+            frames["pass"].to_numpy(dtype=np.int64) if has_passes
+            else np.ones(len(frames), dtype=np.int64)
         )
         x = frames["x"].to_numpy(dtype=float)
         y = frames["y"].to_numpy(dtype=float)
+        estimated: dict[str, tuple[float, float, float]] = {}
+        if world is None:
+            estimated = estimated_objects(run)
+            for object_id, (ex, ey, _) in sorted(estimated.items(),
+                                                 key=lambda item: natural_key(item[0])):
+                kind = _kind_of(run, object_id)
+                colour = KIND_COLOURS.get(kind, GREY)
+                ax.plot(ex, ey, marker="h" if kind == "base" else "o", markersize=11,
+                        markerfacecolor=colour, markeredgecolor="black", markeredgewidth=0.6,
+                        alpha=0.45, linestyle="", zorder=2)
+                if kind == "landmark":
+                    ax.annotate(object_id, (ex, ey), ha="center", va="center", fontsize=7,
+                                zorder=6)
+                else:
+                    ax.annotate(kind, (ex, ey), xytext=(8, 0), textcoords="offset points",
+                                ha="left", va="center", fontsize=7, zorder=6)
+            if estimated:
+                handles.append(Line2D([], [], marker="o", linestyle="", markersize=8,
+                                      markerfacecolor=KIND_COLOURS["landmark"], alpha=0.45,
+                                      markeredgecolor="black",
+                                      label="object (id), placed from sightings"))
         for start, stop in _segments(passes):
             number = int(passes[start])
             colour = PASS_COLOURS[(number - 1) % len(PASS_COLOURS)]
             # Overlap one frame so that consecutive legs join.
             ax.plot(x[start:min(stop + 1, len(x))], y[start:min(stop + 1, len(y))],
                     color=colour, linewidth=1.2, zorder=4)
-        for number in sorted({int(p) for p in passes}):
-            colour = PASS_COLOURS[(number - 1) % len(PASS_COLOURS)]
-            handles.append(Line2D([], [], color=colour, label=f"pass {number}"))
-        landmark_xy = _landmarks_by_id(world)
+        if has_passes:
+            for number in sorted({int(p) for p in passes}):
+                colour = PASS_COLOURS[(number - 1) % len(PASS_COLOURS)]
+                handles.append(Line2D([], [], color=colour, label=f"pass {number}"))
+        else:
+            handles.append(Line2D([], [], color=PASS_COLOURS[0], label="trajectory"))
+        finite = np.flatnonzero(np.isfinite(x) & np.isfinite(y))
+        if len(finite):
+            ax.plot(x[finite[0]], y[finite[0]], marker="s", markersize=5, color="black",
+                    linestyle="", zorder=8)
+            ax.plot(x[finite[-1]], y[finite[-1]], marker="s", markersize=5,
+                    markerfacecolor="white", markeredgecolor="black", linestyle="", zorder=8)
+            handles.append(Line2D([], [], marker="s", linestyle="", markersize=5,
+                                  color="black", label="start"))
+            handles.append(Line2D([], [], marker="s", linestyle="", markersize=5,
+                                  markerfacecolor="white", markeredgecolor="black",
+                                  label="end"))
+        landmark_xy = _landmarks_by_id(world) if world is not None else estimated
         memorised = _memorised_ticks(run, route)
         for index, tick in memorised:
             where = _position_at(frames, tick)
@@ -223,11 +265,27 @@ def plot_run_map(
                 continue
             ax.plot(*where, marker="^", markersize=6, markerfacecolor="white",
                     markeredgecolor=DIRECT_COLOUR, zorder=7, linestyle="")
-            ax.annotate(f"S{index}", where, xytext=(4, 4), textcoords="offset points",
-                        fontsize=7, zorder=7)
+            # Alternate sides so that labels of nearby scenes do not overlap.
+            side = 1 if index % 2 == 0 else -1
+            ax.annotate(f"S{index}", where, xytext=(5 * side, 2), textcoords="offset points",
+                        ha="left" if side > 0 else "right", va="center", fontsize=7,
+                        zorder=9, bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
+                                        "edgecolor": "none", "alpha": 0.8})
         if memorised:
             handles.append(Line2D([], [], marker="^", linestyle="", markerfacecolor="white",
                                   markeredgecolor=DIRECT_COLOUR, label="memorised scene S<i>"))
+        homed = [(int(e["scene"]), int(e["tick"])) for e in run.events
+                 if e.get("type") == "scene_matched" and e.get("route") == "back"
+                 and isinstance(e.get("scene"), int) and isinstance(e.get("tick"), int)]
+        for _, tick in homed:
+            where = _position_at(frames, tick)
+            if where is not None:
+                ax.plot(*where, marker="v", markersize=5, markerfacecolor=REVERSE_COLOUR,
+                        markeredgecolor="black", markeredgewidth=0.4, zorder=7, linestyle="")
+        if homed:
+            handles.append(Line2D([], [], marker="v", linestyle="",
+                                  markerfacecolor=REVERSE_COLOUR, markeredgecolor="black",
+                                  label="reverse scene R<i> matched"))
         for routes, colour, style, prefix, label in (
             (route, DIRECT_COLOUR, "-", "S", "reference (direct)"),
             (back, REVERSE_COLOUR, "--", "R", "reference (reverse route R<i>)"),
@@ -254,12 +312,67 @@ def plot_run_map(
                                       label=label))
         ax.set_aspect("equal", adjustable="box")
         if world is None:
-            ax.autoscale_view()
+            _square_limits(ax, x[finite] if len(finite) else x, y[finite] if len(finite) else y,
+                           estimated)
         ax.set_xlabel("x (cells)")
         ax.set_ylabel("y (cells)")
         ax.set_title("Run map")
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
+
+
+def estimated_objects(run: Run) -> dict[str, tuple[float, float, float]]:
+    """Where each object id was, placed from the pose and its sightings (runs without a world).
+
+    Each sighting puts the object at ``(x + d sin(yaw + dir), y + d cos(yaw + dir))`` (bearings
+    clockwise from the heading, headings clockwise from north, as the simulator and ingest
+    write them); the median over an id's sightings is its place. Ids seen at several places
+    (repeated markers) are merged. Needs ``x``, ``y`` and ``yaw_deg``; returns
+    ``{id: (x, y, 1.0)}``.
+    """
+    frames = run.frames
+    sightings = run.sightings
+    if len(sightings) == 0 or not {"x", "y", "yaw_deg"} <= set(frames.columns):
+        return {}
+    pose = frames.set_index("tick")[["x", "y", "yaw_deg"]]
+    joined = sightings.join(pose, on="tick", how="inner")
+    joined = joined[np.isfinite(joined[["x", "y", "yaw_deg", "center_dir_deg",
+                                        "center_dist"]].to_numpy(dtype=float)).all(axis=1)]
+    if len(joined) == 0:
+        return {}
+    bearing = np.radians(joined["yaw_deg"].to_numpy(dtype=float)
+                         + joined["center_dir_deg"].to_numpy(dtype=float))
+    dist = joined["center_dist"].to_numpy(dtype=float)
+    ox = joined["x"].to_numpy(dtype=float) + dist * np.sin(bearing)
+    oy = joined["y"].to_numpy(dtype=float) + dist * np.cos(bearing)
+    ids = joined["id"].astype(str).to_numpy()
+    out = {}
+    for object_id in sorted(set(ids.tolist()), key=natural_key):
+        chosen = ids == object_id
+        out[object_id] = (float(np.median(ox[chosen])), float(np.median(oy[chosen])), 1.0)
+    return out
+
+
+def _kind_of(run: Run, object_id: str) -> str:
+    rows = run.sightings.loc[run.sightings["id"].astype(str) == object_id, "kind"]
+    return str(rows.iloc[0]) if len(rows) else "landmark"
+
+
+def _square_limits(ax: Any, x: np.ndarray, y: np.ndarray,
+                   objects: dict[str, tuple[float, float, float]]) -> None:
+    """Limits around the trajectory and objects, at least 30% as wide as they are high."""
+    xs = np.concatenate([x, [v[0] for v in objects.values()]]) if objects else x
+    ys = np.concatenate([y, [v[1] for v in objects.values()]]) if objects else y
+    if len(xs) == 0 or not np.isfinite(xs).any():
+        return
+    x0, x1 = float(np.nanmin(xs)), float(np.nanmax(xs))
+    y0, y1 = float(np.nanmin(ys)), float(np.nanmax(ys))
+    span = max(x1 - x0, y1 - y0, 1.0)
+    half_x = max(x1 - x0, 0.3 * span) / 2 + 0.05 * span
+    half_y = max(y1 - y0, 0.3 * span) / 2 + 0.05 * span
+    cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
+    ax.set_xlim(cx - half_x, cx + half_x)
+    ax.set_ylim(cy - half_y, cy + half_y)
 
 
 def _field_patch(width: float, height: float) -> Any:
@@ -281,24 +394,61 @@ def _unwrapped_with_breaks(ticks: np.ndarray, degrees: np.ndarray) -> tuple[np.n
     )
 
 
+def shade_passes(ax: Any, frames: pd.DataFrame) -> bool:
+    """Tint the tick axis by pass (the map's pass colours) and number the passes at the top.
+
+    Does nothing (returns False) when the run has no ``pass`` column.
+    """
+    if "pass" not in frames.columns or not frames["pass"].notna().all() or len(frames) == 0:
+        return False
+    from matplotlib.transforms import blended_transform_factory
+
+    ticks = frames["tick"].to_numpy()
+    passes = frames["pass"].to_numpy(dtype=np.int64)
+    top = blended_transform_factory(ax.transData, ax.transAxes)
+    for start, stop in _segments(passes):
+        number = int(passes[start])
+        t0 = float(ticks[start])
+        t1 = float(ticks[stop]) if stop < len(ticks) else float(ticks[-1]) + 1
+        ax.axvspan(t0, t1, color=PASS_COLOURS[(number - 1) % len(PASS_COLOURS)], alpha=0.10,
+                   linewidth=0, zorder=0)
+        ax.text((t0 + t1) / 2, 1.0, f"pass {number}", transform=top, ha="center",
+                va="bottom", fontsize=7, color="#444444")
+    return True
+
+
 def plot_compass(run: Run, ax: Any = None) -> Any:
-    """The compass reading over time (and the pose's yaw when the run has one)."""
+    """The compass reading over time (dots: a heading wraps at 0/360 without false jumps),
+    the pose's yaw as a line where the run has one, the passes tinted."""
+    from matplotlib.lines import Line2D
+
     with figure_style():
-        fig, ax = figure_of(ax, 6.0, 2.6)
+        fig, ax = figure_of(ax, 6.5, 2.6)
         frames = run.frames
         ticks = frames["tick"].to_numpy()
-        t, c = _unwrapped_with_breaks(ticks, frames["compass_deg"].to_numpy(dtype=float))
-        ax.plot(t, c, color=OKABE_ITO["blue"], label="compass", linewidth=1.1)
-        if "yaw_deg" in frames.columns and np.isfinite(frames["yaw_deg"].to_numpy()).any():
-            t2, y2 = _unwrapped_with_breaks(ticks, frames["yaw_deg"].to_numpy(dtype=float))
-            ax.plot(t2, y2, color=OKABE_ITO["orange"], linestyle="--", linewidth=1.0,
-                    label="yaw (pose)")
+        tinted = shade_passes(ax, frames)
+        handles = []
+        if "yaw_deg" in frames.columns and np.isfinite(frames["yaw_deg"].to_numpy(float)).any():
+            yaw = np.mod(frames["yaw_deg"].to_numpy(dtype=float), 360.0)
+            t2, y2 = _unwrapped_with_breaks(ticks, yaw)
+            ax.plot(t2, y2, color=OKABE_ITO["orange"], linewidth=1.0, zorder=2)
+            handles.append(Line2D([], [], color=OKABE_ITO["orange"], label="yaw (pose)"))
+        compass = frames["compass_deg"].to_numpy(dtype=float)
+        ax.plot(ticks, compass, linestyle="", marker=".", markersize=1.6,
+                color=OKABE_ITO["blue"], zorder=3)
+        handles.insert(0, Line2D([], [], linestyle="", marker=".", markersize=6,
+                                 color=OKABE_ITO["blue"], label="compass"))
+        if not np.isfinite(compass).any():
+            ax.text(0.5, 0.5, "no compass readings in this run", transform=ax.transAxes,
+                    ha="center", va="center")
         ax.set_ylim(0, 360)
-        ax.set_yticks([0, 90, 180, 270, 360])
+        ax.set_yticks([0, 90, 180, 270, 360], ["0 N", "90 E", "180 S", "270 W", "360 N"])
+        if len(ticks):
+            ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
         ax.set_xlabel("tick")
-        ax.set_ylabel("heading (deg, clockwise from north)")
-        ax.set_title("Compass")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        ax.set_ylabel("heading (deg)")
+        ax.set_title("Compass", pad=14 if tinted else 6)
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
 
@@ -337,13 +487,13 @@ def plot_sightings(run: Run, ax: Any = None) -> Any:
             ax.broken_barh(spans, (lane - 0.35, 0.7),
                            facecolors=KIND_COLOURS.get(kind, GREY), linewidth=0)
         ax.set_yticks(range(len(ids)), ids)
-        ax.set_ylim(-0.7, max(len(ids), 1) - 0.3)
+        ax.set_ylim(max(len(ids), 1) - 0.3, -0.7)
         if len(ticks):
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
-        ax.invert_yaxis()
+        tinted = shade_passes(ax, run.frames)
         ax.set_xlabel("tick")
         ax.set_ylabel("object id")
-        ax.set_title("Sightings per marker")
+        ax.set_title("Sightings per marker", pad=14 if tinted else 6)
         if not ids:
             ax.text(0.5, 0.5, "no sightings in this run", transform=ax.transAxes,
                     ha="center", va="center")
@@ -366,39 +516,56 @@ def state_lanes(states: Sequence[str | None]) -> list[list[str]]:
     return lanes
 
 
+LEVEL_COLOURS = (OKABE_ITO["blue"], OKABE_ITO["vermillion"], OKABE_ITO["green"],
+                 OKABE_ITO["purple"])
+
+
+def state_rows(lanes: Sequence[Sequence[str]]) -> list[tuple[int, str]]:
+    """``(level, state)`` rows of the state timeline: each level's states in order of first
+    appearance."""
+    rows = []
+    for level, lane in enumerate(lanes):
+        seen: dict[str, None] = {}
+        for value in lane:
+            if value:
+                seen.setdefault(value, None)
+        rows.extend((level, value) for value in seen)
+    return rows
+
+
 def plot_states(run: Run, ax: Any = None) -> Any:
-    """The automaton state timeline: one lane per level (behaviour / meta / basic)."""
+    """The automaton state timeline: one row per state, grouped by level (behaviour =
+    meta-meta-automaton, meta-automaton, basic automaton), a bar while the state is active,
+    the passes tinted."""
     from matplotlib.patches import Patch
 
     with figure_style():
         frames = run.frames
         raw = [None if pd.isna(v) else str(v) for v in frames["state"].tolist()]
         lanes = state_lanes(raw)
-        fig, ax = figure_of(ax, 6.0, 0.5 * len(lanes) + 1.6)
+        rows = state_rows(lanes)
+        fig, ax = figure_of(ax, 6.5, 0.17 * max(len(rows), 1) + 1.3)
         ticks = frames["tick"].to_numpy()
-        values = sorted({v for lane in lanes for v in lane if v})
-        colours = {v: PALETTE[i % len(PALETTE)] for i, v in enumerate(values)}
-        hatches = {v: ("" if i < len(PALETTE) else "///") for i, v in enumerate(values)}
-        for level, lane in enumerate(lanes):
-            array = np.array(lane, dtype=object)
-            for start, stop in _segments(array):
-                value = array[start]
-                if not value:
-                    continue
-                t0 = float(ticks[start])
-                t1 = float(ticks[stop]) if stop < len(ticks) else float(ticks[-1]) + 1
-                ax.broken_barh([(t0, t1 - t0)], (level - 0.4, 0.8), facecolors=colours[value],
-                               hatch=hatches[value], edgecolor="white", linewidth=0.3)
-        names = [STATE_LEVELS[i] if i < len(STATE_LEVELS) else f"level {i + 1}"
-                 for i in range(len(lanes))]
-        ax.set_yticks(range(len(lanes)), names)
-        ax.set_ylim(len(lanes) - 0.5, -0.5)
+        ends = np.append(ticks[1:], ticks[-1] + 1) if len(ticks) else ticks
+        for index, (level, value) in enumerate(rows):
+            active = np.array([v == value for v in lanes[level]], dtype=bool)
+            spans = [(float(ticks[a]), float(ends[b - 1] - ticks[a]))
+                     for a, b in _segments(active) if active[a]]
+            ax.broken_barh(spans, (index - 0.4, 0.8),
+                           facecolors=LEVEL_COLOURS[level % len(LEVEL_COLOURS)], linewidth=0)
+        for index in range(1, len(rows)):
+            if rows[index][0] != rows[index - 1][0]:
+                ax.axhline(index - 0.5, color=GREY, linewidth=0.6)
+        ax.set_yticks(range(len(rows)), [value for _, value in rows], fontsize=6.5)
+        ax.set_ylim(len(rows) - 0.5, -0.5)
         if len(ticks):
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
+        tinted = shade_passes(ax, frames)
         ax.set_xlabel("tick")
-        ax.set_title("Automaton states")
-        ax.legend(handles=[Patch(facecolor=colours[v], hatch=hatches[v], label=v)
-                           for v in values],
-                  loc="upper left", bbox_to_anchor=(1.01, 1.0), ncol=1 if len(values) <= 12
-                  else 2)
+        ax.set_title("Automaton states", pad=14 if tinted else 6)
+        levels = sorted({level for level, _ in rows})
+        ax.legend(handles=[Patch(color=LEVEL_COLOURS[lv % len(LEVEL_COLOURS)],
+                                 label=STATE_LEVELS[lv] if lv < len(STATE_LEVELS)
+                                 else f"level {lv + 1}") for lv in levels],
+                  loc="upper left", bbox_to_anchor=(1.01, 1.0), title="level")
     return fig

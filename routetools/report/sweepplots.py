@@ -1,4 +1,4 @@
-"""Figure of a sweep: per combination of settings, goals reached and scenes recognised."""
+"""Figure of a sweep: per combination of settings, goals reached, scenes recognised, losses."""
 
 from __future__ import annotations
 
@@ -8,31 +8,62 @@ from typing import Any
 from routetools.report.style import OKABE_ITO, figure_of, figure_style
 
 
+def sweep_summary(
+    rows: Sequence[Mapping[str, str]], keys: Sequence[str]
+) -> list[tuple[tuple[str, ...], float, float, float]]:
+    """Per combination (in the sweep's order): the fraction of runs that reached the goal,
+    the mean fraction of the route's scenes recognised, the fraction of runs lost at least
+    once."""
+    combos: dict[tuple[str, ...], list[Mapping[str, str]]] = {}
+    for row in rows:
+        combos.setdefault(tuple(row[k] for k in keys), []).append(row)
+    out = []
+    for combo, members in combos.items():
+        n = len(members)
+        reached = sum(r["reached_goal"] == "true" for r in members) / n
+        recognised = sum(
+            int(r["recognised"]) / max(int(r.get("scenes") or 1), 1) for r in members
+        ) / n
+        lost = sum(int(r.get("losses") or 0) > 0 or bool(r.get("lost_scene")) for r in members) / n
+        out.append((combo, reached, recognised, lost))
+    return out
+
+
 def plot_sweep(rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Any = None) -> Any:
-    """Bars: fraction of runs that reached the goal per combination; dots: mean recognised
-    scenes as a fraction of the route's scenes. Combinations keep the sweep's order."""
+    """One row per combination of settings (the sweep's order, top to bottom): a bar for the
+    fraction of runs that reached the goal, a diamond for the mean fraction of scenes
+    recognised, a cross for the fraction of runs lost at least once."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
     with figure_style():
-        combos: dict[tuple[str, ...], list[Mapping[str, str]]] = {}
-        for row in rows:
-            combos.setdefault(tuple(row[k] for k in keys), []).append(row)
-        labels = [", ".join(f"{k}={v}" for k, v in zip(keys, combo, strict=True)) or "(base)"
-                  for combo in combos]
-        fig, ax = figure_of(ax, max(4.5, 0.5 * len(combos) + 2.5), 3.4)
-        positions = list(range(len(combos)))
-        reached = [sum(r["reached_goal"] == "true" for r in rs) / len(rs)
-                   for rs in combos.values()]
-        recognised = [
-            sum(int(r["recognised"]) / max(int(r.get("scenes") or 1), 1) for r in rs) / len(rs)
-            for rs in combos.values()
-        ]
-        ax.bar(positions, reached, color=OKABE_ITO["blue"], label="goal reached (fraction)")
-        ax.plot(positions, recognised, linestyle="", marker="D", color=OKABE_ITO["orange"],
-                markeredgecolor="black", markeredgewidth=0.5,
-                label="scenes recognised (mean fraction)")
-        ax.set_xticks(positions, labels, rotation=45 if len(combos) > 3 else 0,
-                      ha="right" if len(combos) > 3 else "center")
-        ax.set_ylim(0, 1.05)
-        ax.set_ylabel("fraction of runs / scenes")
-        ax.set_title("Sweep")
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        summary = sweep_summary(rows, keys)
+        labels = [", ".join(combo) or "(base settings)" for combo, *_ in summary]
+        fig, ax = figure_of(ax, 6.5, 0.26 * len(summary) + 1.4)
+        positions = list(range(len(summary)))
+        ax.barh(positions, [s[1] for s in summary], height=0.6, color=OKABE_ITO["sky"],
+                zorder=2)
+        ax.plot([s[2] for s in summary], positions, linestyle="", marker="D", markersize=5,
+                color=OKABE_ITO["orange"], markeredgecolor="black", markeredgewidth=0.5,
+                zorder=4)
+        ax.plot([s[3] for s in summary], positions, linestyle="", marker="X", markersize=6,
+                color=OKABE_ITO["vermillion"], markeredgecolor="black", markeredgewidth=0.5,
+                zorder=5)
+        ax.set_yticks(positions, labels)
+        ax.set_ylim(len(summary) - 0.5, -0.5)
+        ax.set_xlim(0, 1.02)
+        ax.set_ylabel(", ".join(keys) if keys else "settings")
+        ax.set_xlabel("fraction of runs (bar, cross) / of the route's scenes (diamond)")
+        runs = len(rows) // max(len(summary), 1)
+        ax.set_title(f"Sweep: {len(summary)} combinations x {runs} runs")
+        ax.legend(
+            handles=[
+                Patch(color=OKABE_ITO["sky"], label="goal reached"),
+                Line2D([], [], linestyle="", marker="D", color=OKABE_ITO["orange"],
+                       markeredgecolor="black", label="scenes recognised (mean)"),
+                Line2D([], [], linestyle="", marker="X", color=OKABE_ITO["vermillion"],
+                       markeredgecolor="black", label="lost at least once"),
+            ],
+            loc="upper left", bbox_to_anchor=(1.01, 1.0),
+        )
     return fig

@@ -160,3 +160,11 @@ def experiment_dir(tmp_path: Path) -> Path:
 def sim_like_run(tmp_path: Path) -> Path:
     """A run directory with world, pose, passes, states, events, route.json and back.json."""
     return write_sim_like_run(tmp_path / "run")
+
+
+@pytest.fixture(scope="session")
+def sim(tmp_path_factory: pytest.TempPathFactory):
+    """Simulated run, second run, experiment and ingested leg (see ``tests.replay.simdata``)."""
+    from tests.replay.simdata import sim_data
+
+    return sim_data(tmp_path_factory)

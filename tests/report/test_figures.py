@@ -72,20 +72,17 @@ def test_experiment_report_files(experiment_dir, tmp_path):
         assert (out / name).stat().st_size > 0
 
 
-def test_reports_are_deterministic_and_not_overwritten(experiment_dir, sim_like_run, tmp_path):
-    for source, name in ((experiment_dir, "e"), (sim_like_run, "r")):
-        report(source, tmp_path / f"{name}1")
-        report(source, tmp_path / f"{name}2")
-        names = sorted(p.name for p in (tmp_path / f"{name}1").iterdir())
-        assert names == sorted(p.name for p in (tmp_path / f"{name}2").iterdir())
-        for file in names:
-            a = (tmp_path / f"{name}1" / file).read_bytes()
-            assert a == (tmp_path / f"{name}2" / file).read_bytes(), file
+def test_reports_are_not_overwritten_without_force(experiment_dir, tmp_path):
+    # Byte-identical output is checked across processes in test_determinism.py.
+    report(experiment_dir, tmp_path / "e1", "--format", "png")
+    before = (tmp_path / "e1" / "index.html").read_bytes()
     again = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "e1")])
     assert again.exit_code == 1 and "use --force" in again.output
+    assert (tmp_path / "e1" / "index.html").read_bytes() == before
     forced = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "e1"),
                                  "--force", "-q"])
     assert forced.exit_code == 0
+    assert (tmp_path / "e1" / "success_by_world.pdf").is_file()
 
 
 def test_format_option_limits_the_vector_formats(experiment_dir, tmp_path):

@@ -1,0 +1,77 @@
+"""Same inputs, same bytes: replay outputs, sweep tables and reports, across processes.
+
+Matplotlib puts dates into PDF metadata and random ids into SVG files unless told not to;
+the report style fixes both, so a report written in another Python process is identical.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+from typer.testing import CliRunner
+
+from routetools.cli.main import app
+
+runner = CliRunner()
+
+SCRIPT = """
+import json, sys
+from routetools.cli.main import app
+for args in json.loads(sys.argv[1]):
+    app(args, standalone_mode=False)
+"""
+
+
+def files_of(directory):
+    return {p.relative_to(directory).as_posix(): p.read_bytes()
+            for p in sorted(directory.rglob("*")) if p.is_file()}
+
+
+def commands(sim, out):
+    """Replay a lost leg, report it, sweep two runs, report the experiment (all
+    written under ``out``, so that the paths recorded in the outputs are the same)."""
+    return [
+        ["replay", str(sim.run_dir / "back.json"), str(sim.run_dir), "--pass", "1", "-o",
+         str(out / "replay"), "-q"],
+        ["report", str(out / "replay"), "-o", str(out / "replay-report"), "-q"],
+        ["replay", str(sim.run_dir / "route.json"), str(sim.run_dir), str(sim.other_dir),
+         "--pass", "3", "--sweep", "match_threshold=0.6,1", "-o", str(out / "sweep"), "-q",
+         "-j", "1"],
+        ["report", str(sim.experiment_dir), "-o", str(out / "experiment-report"), "-q",
+         "--format", "pdf,svg"],
+    ]
+
+
+def test_outputs_are_byte_identical_in_another_process(sim, tmp_path):
+    out = tmp_path / "out"
+    for args in commands(sim, out):
+        result = runner.invoke(app, args, catch_exceptions=False)
+        assert result.exit_code == 0, result.output
+    first = files_of(out)
+    expected = {
+        "replay/timeline.parquet", "replay/outcome.json", "replay/route.json",
+        "replay-report/replay.pdf", "replay-report/replay.svg", "replay-report/replay.png",
+        "replay-report/index.html", "sweep/sweep.csv", "sweep/sweep.json",
+        "experiment-report/summary.json", "experiment-report/table1.csv",
+        "experiment-report/table1.tex", "experiment-report/table1.md",
+        "experiment-report/success_by_world.pdf", "experiment-report/success_by_world.svg",
+    }
+    assert expected <= set(first)
+
+    # The same commands, into the same place, in a fresh interpreter.
+    moved = tmp_path / "first"
+    out.rename(moved)
+    done = subprocess.run([sys.executable, "-c", SCRIPT, json.dumps(commands(sim, out))],
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stdout + done.stderr
+    second = files_of(out)
+    assert set(second) == set(first)
+    differ = sorted(name for name in first if first[name] != second[name])
+    assert differ == []
+    # No dates or per-process ids in the vector figures.
+    pdf = first["replay-report/replay.pdf"]
+    assert b"/CreationDate" not in pdf and b"/ModDate" not in pdf
+    svg = first["replay-report/replay.svg"]
+    assert b"<dc:date>" not in svg

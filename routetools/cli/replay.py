@@ -79,25 +79,19 @@ def register(app: typer.Typer) -> None:
         """
         from routetools.io.files import check_output
         from routetools.io.routefile import load_route
-        from routetools.io.rundir import read_run
         from routetools.replay import (
             FrameWindow,
             ReplayConfig,
             parse_assignments,
             parse_sweeps,
-            prepare_route,
-            replay_config_to_dict,
-            replay_document,
-            replay_route,
+            replay_to_dir,
             run_sweep,
-            select_frames,
             split_overrides,
             sweep_csv,
-            write_replay_dir,
             write_sweep_dir,
         )
         from routetools.replay.sweep import check_min_period_use
-        from routetools.scene import config_to_dict, load_scene_config
+        from routetools.scene import load_scene_config
 
         if jobs is not None and jobs < 1:
             raise ReplayError(f"--jobs must be at least 1, got {jobs}.")
@@ -121,29 +115,15 @@ def register(app: typer.Typer) -> None:
         console = stdout_console()
 
         if len(runs) == 1 and not sweeps:
-            followed = prepare_route(route, reverse, config)
-            run = select_frames(read_run(runs[0]), pass_number, from_tick, to_tick)
             with progress_bar(quiet, unit="ticks") as bar:
-                task = bar.add_task("replaying", total=len(run.frames), rate="-")
-                result = replay_route(
-                    followed, run, scene_config, config, explain, progress=_ticker(bar, task)
+                task = bar.add_task("replaying", total=None, rate="-")
+                followed, result = replay_to_dir(
+                    route, runs[0], output, scene_config, config,
+                    reverse=reverse, window=window, overrides=settings,
+                    route_source=str(route_path), explain=explain, force=force,
+                    on_start=lambda total: bar.update(task, total=total),
+                    progress=_ticker(bar, task),
                 )
-            document = replay_document(
-                result,
-                followed,
-                str(route_path),
-                str(runs[0]),
-                {
-                    "reverse": reverse,
-                    "pass": pass_number,
-                    "from_tick": from_tick,
-                    "to_tick": to_tick,
-                    "set": settings,
-                    "replay": replay_config_to_dict(config),
-                    "scene": config_to_dict(scene_config),
-                },
-            )
-            write_replay_dir(output, result, followed, document, force=force)
             _print_summary(console, followed, result, output)
             return
 

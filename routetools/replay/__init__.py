@@ -1,7 +1,9 @@
 """Replay: follow a route over a run's logged observations; parameter sweeps.
 
-Public names: :func:`replay_route` / :func:`replay_observations` (pure), the settings
-:class:`ReplayConfig`, :func:`run_sweep`, and the writers of the output directories.
+Public names: :func:`replay_to_dir` (a route on a run directory -> a replay directory, as
+``routetools replay`` does), :func:`replay_route` / :func:`replay_observations` (pure), the
+settings :class:`ReplayConfig`, :func:`run_sweep`, and the writers of the output
+directories.
 """
 
 from routetools.replay.config import (
@@ -37,6 +39,8 @@ from routetools.replay.files import (
     SWEEP_META_FILE,
     TIMELINE_FILE,
     replay_document,
+    replay_to_dir,
+    settings_document,
     write_replay_dir,
     write_sweep_dir,
 )
@@ -80,8 +84,10 @@ __all__ = [
     "replay_document",
     "replay_observations",
     "replay_route",
+    "replay_to_dir",
     "run_sweep",
     "select_frames",
+    "settings_document",
     "split_overrides",
     "sweep_csv",
     "write_replay_dir",

@@ -1,7 +1,14 @@
-"""Replay outputs on disk: the replay directory and the sweep directory (atomic)."""
+"""Replay outputs on disk: the replay directory and the sweep directory (atomic).
+
+:func:`replay_to_dir` is the one call that does what ``routetools replay ROUTE RUN_DIR -o
+OUT_DIR`` does: read (or take) the run, pick the frames, reverse the route if asked, follow
+it and write ``timeline.parquet``, ``outcome.json`` and ``route.json``.
+"""
 
 from __future__ import annotations
 
+import os
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -9,9 +16,13 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from routetools.io.files import atomic_directory, dump_json
-from routetools.io.routefile import dumps_route
-from routetools.model import Route
-from routetools.replay.core import ReplayResult, outcome_document
+from routetools.io.routefile import dumps_route, load_route
+from routetools.io.rundir import read_run
+from routetools.model import Route, Run
+from routetools.replay.config import ReplayConfig, replay_config_to_dict
+from routetools.replay.core import ReplayResult, outcome_document, replay_route, select_frames
+from routetools.replay.sweep import FrameWindow, prepare_route
+from routetools.scene import SceneConfig, config_to_dict, default_scene_config
 
 REPLAY_FORMAT = "routetools.replay"
 SWEEP_FORMAT = "routetools.sweep"
@@ -80,3 +91,86 @@ def write_sweep_dir(
             dump_json({"format": SWEEP_FORMAT, "version": OUTPUT_VERSION, **meta}),
             encoding="utf-8",
         )
+
+
+def settings_document(
+    scene_config: SceneConfig,
+    config: ReplayConfig,
+    reverse: bool = False,
+    window: FrameWindow = FrameWindow(),
+    overrides: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The ``settings`` of ``outcome.json``: how the replay was asked for and every value."""
+    return {
+        "reverse": reverse,
+        "pass": window.pass_number,
+        "from_tick": window.from_tick,
+        "to_tick": window.to_tick,
+        "set": dict(overrides or {}),
+        "replay": replay_config_to_dict(config),
+        "scene": config_to_dict(scene_config),
+    }
+
+
+def replay_to_dir(
+    route: Route | str | os.PathLike[str],
+    run: Run | str | os.PathLike[str],
+    out_dir: str | os.PathLike[str],
+    scene_config: SceneConfig | None = None,
+    config: ReplayConfig | None = None,
+    *,
+    reverse: bool = False,
+    window: FrameWindow = FrameWindow(),
+    overrides: Mapping[str, Any] | None = None,
+    route_source: str | None = None,
+    run_source: str | None = None,
+    explain: bool = False,
+    force: bool = False,
+    on_start: Callable[[int], None] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[Route, ReplayResult]:
+    """Replay a route on a run and write the replay directory ``out_dir`` (atomically).
+
+    Args:
+        route: a :class:`Route` or the path of a route file.
+        run: a :class:`Run` or the path of a run directory.
+        out_dir: the replay directory to create.
+        scene_config, config: the settings (defaults when ``None``); ``overrides`` are only
+            recorded in ``outcome.json`` (apply them first with
+            :func:`routetools.replay.split_overrides`).
+        reverse: reverse the (direct) route first, with ``config.min_period_ticks``.
+        window: which frames to replay (one pass and/or a tick range).
+        route_source, run_source: how ``outcome.json`` names them (default: their paths).
+        explain: record every relation the matcher checked in ``reasons``.
+        force: replace an existing ``out_dir``.
+        on_start: called with the number of frames to replay, before the replay starts.
+        progress: called with the number of ticks done since the last call.
+
+    Returns:
+        The route followed (reversed when ``reverse``) and the result.
+
+    Raises:
+        ReplayError / FileFormatError / OutputExistsError: bad input or an existing output;
+            nothing is written then.
+    """
+    scene_config = scene_config or default_scene_config()
+    config = config or ReplayConfig()
+    if not isinstance(route, Route):
+        route_source = route_source or os.fspath(route)
+        route = load_route(Path(route))
+    if not isinstance(run, Run):
+        run_source = run_source or os.fspath(run)
+        run = read_run(Path(run))
+    elif run_source is None:
+        run_source = str(run.path) if run.path is not None else "the run"
+    followed = prepare_route(route, reverse, config)
+    chosen = select_frames(run, window.pass_number, window.from_tick, window.to_tick)
+    if on_start is not None:
+        on_start(len(chosen.frames))
+    result = replay_route(followed, chosen, scene_config, config, explain, progress)
+    document = replay_document(
+        result, followed, route_source, run_source,
+        settings_document(scene_config, config, reverse, window, overrides),
+    )
+    write_replay_dir(Path(out_dir), result, followed, document, force=force)
+    return followed, result

@@ -222,3 +222,30 @@ def test_sweep_on_simulated_runs_against_hand_expectations(sim, tmp_path):
     assert main[0]["losses"] == "0"
     meta = json.loads((tmp_path / "s1" / "sweep.json").read_text())
     assert meta["rows"] == 8 and meta["pass"] == 3
+
+
+def test_replay_to_dir_from_python_writes_what_the_cli_writes(sim, tmp_path):
+    from routetools.replay import FrameWindow, replay_to_dir
+
+    min_period = sim.back.meta["reverse"]["min_period_ticks"]
+    route_file = sim.run_dir / "route.json"
+    invoke("replay", route_file, sim.run_dir, "--reverse", "--pass", "2", "--set",
+           f"min_period={min_period}", "-o", tmp_path / "cli", "-q")
+    frames = []
+    followed, result = replay_to_dir(
+        route_file, sim.run_dir, tmp_path / "api",
+        config=ReplayConfig(min_period_ticks=min_period), reverse=True,
+        window=FrameWindow(pass_number=2), overrides={"min_period": str(min_period)},
+        on_start=frames.append,
+    )
+    assert dumps_route(followed) == dumps_route(sim.back) and result.reached_goal
+    first, last = sim.pass_frames(2)
+    assert frames == [last - first + 1]
+    for name in ("outcome.json", "timeline.parquet", "route.json"):
+        assert (tmp_path / "api" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
+    # A Run object works as well; the outcome then names the run by its path.
+    _, again = replay_to_dir(sim.back, sim.run, tmp_path / "obj",
+                             window=FrameWindow(pass_number=2))
+    assert again.timeline == result.timeline
+    assert json.loads((tmp_path / "obj" / "outcome.json").read_text())["run"] == str(
+        sim.run.path)

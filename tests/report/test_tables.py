@@ -134,3 +134,97 @@ def test_bad_results_are_one_sentence_errors(tmp_path, text, message):
     assert result.exit_code == 1
     assert result.output.startswith("error: ") and "Traceback" not in result.output
     assert not (tmp_path / "out").exists()
+
+
+# The paper's 50 simulated experiments (10 layouts x 5 runs), written out by hand so that
+# the paper's Table 1 sums come out: 70 + 12 + 5 + 7 = 94 returned and 0 + 0 + 5 + 2 = 7
+# not returned round trips outside never_found (94 / 101 = 93%), and 35 + 3 = 38 full
+# successes of the 45 runs that are not never_found (84%). Round trips are counted the way
+# method.md decides (a repeat_lost run has 2: one returned, one not).
+PAPER_GROUPS = [
+    # (category, [(passes, round_trips, returned, not_returned), ...])
+    ("full", [(4, 2, 2, 0)] * 35),
+    ("full_late", [(6, 3, 3, 0), (6, 3, 3, 0), (12, 6, 6, 0)]),
+    ("repeat_lost", [(3, 2, 1, 1)] * 5),
+    ("repeat_failed_returned", [(10, 5, 4, 1), (8, 4, 3, 1)]),
+    ("never_found", [(14, 7, 7, 0), (48, 24, 24, 0), (40, 20, 19, 1), (40, 20, 19, 1),
+                     (36, 18, 18, 0)]),
+]
+
+
+def paper_rows():
+    rows = []
+    number = 0
+    for category, runs in PAPER_GROUPS:
+        for passes, trips, returned, lost in runs:
+            world, run = f"cfg{number // 5 + 1:02d}", number % 5
+            rows.append((world, run, number, 72.0 * run, category, passes, trips, returned,
+                         lost, 20000))
+            number += 1
+    return rows
+
+
+def test_the_papers_table_1_and_headline_figures(tmp_path):
+    rows = paper_rows()
+    assert len(rows) == 50
+    exp = tmp_path / "paper"
+    exp.mkdir()
+    (exp / "results.csv").write_text(results_csv(rows))
+    out = make_report(exp, tmp_path)
+    table = [r for r in csv.reader((out / "table1.csv").open())][1:]
+    assert [[r[0], r[1], *r[3:]] for r in table] == [
+        ["35", "full", "4", "4", "2", "2", "0", "70"],
+        ["3", "full_late", "6", "12", "3", "6", "0", "12"],
+        ["5", "repeat_lost", "3", "3", "2", "2", "5", "5"],
+        ["2", "repeat_failed_returned", "8", "10", "4", "5", "2", "7"],
+        ["5", "never_found", "14", "48", "7", "24", "2", "87"],
+    ]
+    summary = json.loads((out / "summary.json").read_text())
+    rr, fs = summary["return_rate"], summary["full_success_rate"]
+    assert (rr["successes"], rr["total"]) == (94, 101)
+    assert round(100 * rr["value"]) == 93  # the paper's "about 93%"
+    assert (fs["successes"], fs["total"]) == (38, 45)
+    assert round(100 * fs["value"]) == 84  # the paper's 84%
+    for got, (k, n) in ((rr, (94, 101)), (fs, (38, 45))):
+        low, high = wilson_by_quadratic(k, n)
+        assert (got["ci95_low"], got["ci95_high"]) == (pytest.approx(low, abs=1e-12),
+                                                       pytest.approx(high, abs=1e-12))
+    assert summary["worlds"] == 10 and summary["experiments"] == 50
+    assert summary["round_trips"] == 35 * 2 + 12 + 10 + 9 + 89
+    tex = (out / "table1.tex").read_text()
+    assert "35 & found resource, returned, went a 2nd time, returned & 4 & 2 & 0 & 70 \\\\" in tex
+    assert "% Return rate: 93.1\\% (94/101; 95\\% CI" in tex
+    assert "Full-success rate: 84.4% (38 of 45 runs" in (out / "table1.md").read_text()
+
+
+def test_summary_intervals_at_the_edges(tmp_path):
+    """All successes / none: Wilson bounds worked out by hand (z = 1.96): for k = n the
+    interval is [n / (n + z^2), 1], for k = 0 it is [0, z^2 / (n + z^2)]."""
+    rows = [("w1", r, r, 0.0, "full", 4, 2, 2, 0, 1) for r in range(3)]
+    rows += [("w2", r, 10 + r, 0.0, "repeat_lost", 3, 2, 0, 2, 1) for r in range(2)]
+    exp = tmp_path / "edge"
+    exp.mkdir()
+    (exp / "results.csv").write_text(results_csv(rows))
+    summary = json.loads((make_report(exp, tmp_path) / "summary.json").read_text())
+    rr, fs = summary["return_rate"], summary["full_success_rate"]
+    # returned 6 of 6 + 4 round trips; full 3 of 5 runs
+    assert (rr["successes"], rr["total"]) == (6, 10)
+    assert (fs["successes"], fs["total"]) == (3, 5)
+    only_lost = tmp_path / "lost"
+    only_lost.mkdir()
+    (only_lost / "results.csv").write_text(results_csv(rows[3:]))
+    out = tmp_path / "lost-report"
+    result = runner.invoke(app, ["report", str(only_lost), "-o", str(out), "-q"])
+    assert result.exit_code == 0, result.output
+    summary = json.loads((out / "summary.json").read_text())
+    rr = summary["return_rate"]
+    assert (rr["successes"], rr["total"], rr["value"]) == (0, 4, 0.0)
+    assert rr["ci95_low"] == 0.0 and rr["ci95_high"] == pytest.approx(Z * Z / (4 + Z * Z))
+    only_full = tmp_path / "full"
+    only_full.mkdir()
+    (only_full / "results.csv").write_text(results_csv(rows[:3]))
+    out = tmp_path / "full-report"
+    assert runner.invoke(app, ["report", str(only_full), "-o", str(out), "-q"]).exit_code == 0
+    fs = json.loads((out / "summary.json").read_text())["full_success_rate"]
+    assert (fs["successes"], fs["total"]) == (3, 3)
+    assert fs["ci95_low"] == pytest.approx(3 / (3 + Z * Z)) and fs["ci95_high"] == 1.0

@@ -34,6 +34,49 @@ KIND_COLOURS = {
 DIRECT_COLOUR = OKABE_ITO["black"]
 REVERSE_COLOUR = OKABE_ITO["purple"]
 
+MANY_PASSES = 6
+"""With more passes than this, passes are coloured by their kind, not one colour each."""
+
+ROLE_COLOURS = {
+    "scout": OKABE_ITO["blue"],
+    "homing": OKABE_ITO["orange"],
+    "forager": OKABE_ITO["green"],
+    "outbound": OKABE_ITO["blue"],
+    "return": OKABE_ITO["orange"],
+}
+
+
+def pass_kinds(run: Run) -> dict[int, str]:
+    """``{pass number: kind}`` from the run's ``pass_start`` events (simulated runs)."""
+    out = {}
+    for event in run.events:
+        if event.get("type") == "pass_start" and isinstance(event.get("pass"), int):
+            out[int(event["pass"])] = str(event.get("kind", ""))
+    return out
+
+
+def pass_colours(run: Run, numbers: Sequence[int]) -> tuple[dict[int, str], list[tuple[str, str]]]:
+    """Colour of each pass and the legend entries ``(label, colour)``.
+
+    Up to :data:`MANY_PASSES` passes get a colour each (labelled with their kind when the
+    events tell it); more are coloured by kind (scout / homing / forager), or by direction
+    (odd passes outbound, even ones return) when the kinds are unknown.
+    """
+    kinds = pass_kinds(run)
+    numbers = sorted(set(numbers))
+    if len(numbers) <= MANY_PASSES:
+        colours = {n: PASS_COLOURS[(n - 1) % len(PASS_COLOURS)] for n in numbers}
+        legend = [(f"pass {n}" + (f" ({kinds[n]})" if kinds.get(n) else ""), colours[n])
+                  for n in numbers]
+        return colours, legend
+    roles = {n: kinds.get(n) or ("outbound" if n % 2 else "return") for n in numbers}
+    colours = {n: ROLE_COLOURS.get(roles[n], GREY) for n in numbers}
+    legend = []
+    for role in dict.fromkeys(roles[n] for n in numbers):
+        count = sum(1 for n in numbers if roles[n] == role)
+        legend.append((f"{role} passes ({count})", ROLE_COLOURS.get(role, GREY)))
+    return colours, legend
+
 
 def has_pose(run: Run) -> bool:
     """Whether the run has positions (``x`` and ``y`` with at least one finite value)."""
@@ -234,16 +277,14 @@ def plot_run_map(
                                       markerfacecolor=KIND_COLOURS["landmark"], alpha=0.45,
                                       markeredgecolor="black",
                                       label="object (id), placed from sightings"))
+        colours, legend = pass_colours(run, [int(p) for p in set(passes.tolist())])
         for start, stop in _segments(passes):
-            number = int(passes[start])
-            colour = PASS_COLOURS[(number - 1) % len(PASS_COLOURS)]
             # Overlap one frame so that consecutive legs join.
             ax.plot(x[start:min(stop + 1, len(x))], y[start:min(stop + 1, len(y))],
-                    color=colour, linewidth=1.2, zorder=4)
+                    color=colours[int(passes[start])], linewidth=1.2, zorder=4)
         if has_passes:
-            for number in sorted({int(p) for p in passes}):
-                colour = PASS_COLOURS[(number - 1) % len(PASS_COLOURS)]
-                handles.append(Line2D([], [], color=colour, label=f"pass {number}"))
+            handles.extend(Line2D([], [], color=colour, label=label)
+                           for label, colour in legend)
         else:
             handles.append(Line2D([], [], color=PASS_COLOURS[0], label="trajectory"))
         finite = np.flatnonzero(np.isfinite(x) & np.isfinite(y))
@@ -394,27 +435,32 @@ def _unwrapped_with_breaks(ticks: np.ndarray, degrees: np.ndarray) -> tuple[np.n
     )
 
 
-def shade_passes(ax: Any, frames: pd.DataFrame) -> bool:
-    """Tint the tick axis by pass (the map's pass colours) and number the passes at the top.
+def shade_passes(ax: Any, run: Run) -> bool:
+    """Tint the tick axis by pass (the map's pass colours, :func:`pass_colours`) and, for
+    a few passes, number them at the top (returns whether it did).
 
-    Does nothing (returns False) when the run has no ``pass`` column.
+    Does nothing when the run has no ``pass`` column.
     """
+    frames = run.frames
     if "pass" not in frames.columns or not frames["pass"].notna().all() or len(frames) == 0:
         return False
     from matplotlib.transforms import blended_transform_factory
 
     ticks = frames["tick"].to_numpy()
     passes = frames["pass"].to_numpy(dtype=np.int64)
+    numbers = sorted(set(passes.tolist()))
+    colours, _ = pass_colours(run, numbers)
     top = blended_transform_factory(ax.transData, ax.transAxes)
+    span = max(float(ticks[-1]) + 1 - float(ticks[0]), 1.0)
     for start, stop in _segments(passes):
         number = int(passes[start])
         t0 = float(ticks[start])
         t1 = float(ticks[stop]) if stop < len(ticks) else float(ticks[-1]) + 1
-        ax.axvspan(t0, t1, color=PASS_COLOURS[(number - 1) % len(PASS_COLOURS)], alpha=0.10,
-                   linewidth=0, zorder=0)
-        ax.text((t0 + t1) / 2, 1.0, f"pass {number}", transform=top, ha="center",
-                va="bottom", fontsize=7, color="#444444")
-    return True
+        ax.axvspan(t0, t1, color=colours[number], alpha=0.10, linewidth=0, zorder=0)
+        if len(numbers) <= MANY_PASSES and (t1 - t0) / span >= 0.06:
+            ax.text((t0 + t1) / 2, 1.0, f"pass {number}", transform=top, ha="center",
+                    va="bottom", fontsize=7, color="#444444")
+    return len(numbers) <= MANY_PASSES
 
 
 def plot_compass(run: Run, ax: Any = None) -> Any:
@@ -426,7 +472,7 @@ def plot_compass(run: Run, ax: Any = None) -> Any:
         fig, ax = figure_of(ax, 6.5, 2.6)
         frames = run.frames
         ticks = frames["tick"].to_numpy()
-        tinted = shade_passes(ax, frames)
+        tinted = shade_passes(ax, run)
         handles = []
         if "yaw_deg" in frames.columns and np.isfinite(frames["yaw_deg"].to_numpy(float)).any():
             yaw = np.mod(frames["yaw_deg"].to_numpy(dtype=float), 360.0)
@@ -490,7 +536,7 @@ def plot_sightings(run: Run, ax: Any = None) -> Any:
         ax.set_ylim(max(len(ids), 1) - 0.3, -0.7)
         if len(ticks):
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
-        tinted = shade_passes(ax, run.frames)
+        tinted = shade_passes(ax, run)
         ax.set_xlabel("tick")
         ax.set_ylabel("object id")
         ax.set_title("Sightings per marker", pad=14 if tinted else 6)
@@ -560,7 +606,7 @@ def plot_states(run: Run, ax: Any = None) -> Any:
         ax.set_ylim(len(rows) - 0.5, -0.5)
         if len(ticks):
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
-        tinted = shade_passes(ax, frames)
+        tinted = shade_passes(ax, run)
         ax.set_xlabel("tick")
         ax.set_title("Automaton states", pad=14 if tinted else 6)
         levels = sorted({level for level, _ in rows})

@@ -199,3 +199,28 @@ def test_write_report_api(experiment_dir, tmp_path):
     assert json.loads((tmp_path / "api" / "summary.json").read_text())["experiments"] == 8
     with pytest.raises(Exception, match="is the input"):
         write_report(experiment_dir, experiment_dir)
+
+
+def test_pass_colours_few_by_number_many_by_kind(tmp_path):
+    from routetools.report.runplots import PASS_COLOURS, ROLE_COLOURS, pass_colours
+
+    run = read_run(write_sim_like_run(tmp_path / "run"))
+    colours, legend = pass_colours(run, [1, 2])
+    assert colours == {1: PASS_COLOURS[0], 2: PASS_COLOURS[1]}
+    assert [label for label, _ in legend] == ["pass 1", "pass 2"]
+    # Eight passes without pass_start events: odd ones outbound, even ones return.
+    colours, legend = pass_colours(run, list(range(1, 9)))
+    assert legend == [("outbound passes (4)", ROLE_COLOURS["outbound"]),
+                      ("return passes (4)", ROLE_COLOURS["return"])]
+    assert colours[3] == ROLE_COLOURS["outbound"] and colours[8] == ROLE_COLOURS["return"]
+    kinds = ["scout", "homing", "scout", "homing", "scout", "homing", "forager", "homing"]
+    events = tuple({"tick": i, "type": "pass_start", "pass": i + 1, "kind": k}
+                   for i, k in enumerate(kinds))
+    from dataclasses import replace
+
+    colours, legend = pass_colours(replace(run, events=events), list(range(1, 9)))
+    assert legend == [("scout passes (3)", ROLE_COLOURS["scout"]),
+                      ("homing passes (4)", ROLE_COLOURS["homing"]),
+                      ("forager passes (1)", ROLE_COLOURS["forager"])]
+    few, legend = pass_colours(replace(run, events=events[:2]), [1, 2])
+    assert [label for label, _ in legend] == ["pass 1 (scout)", "pass 2 (homing)"]

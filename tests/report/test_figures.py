@@ -222,5 +222,5 @@ def test_pass_colours_few_by_number_many_by_kind(tmp_path):
     assert legend == [("scout passes (3)", ROLE_COLOURS["scout"]),
                       ("homing passes (4)", ROLE_COLOURS["homing"]),
                       ("forager passes (1)", ROLE_COLOURS["forager"])]
-    few, legend = pass_colours(replace(run, events=events[:2]), [1, 2])
+    _, legend = pass_colours(replace(run, events=events[:2]), [1, 2])
     assert [label for label, _ in legend] == ["pass 1 (scout)", "pass 2 (homing)"]

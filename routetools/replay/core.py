@@ -47,7 +47,7 @@ import pandas as pd
 from routetools.errors import ReplayError
 from routetools.model import Goal, Route, RouteKind, Run, SceneObject
 from routetools.replay.config import ReplayConfig
-from routetools.scene import SceneConfig, group_landmarks, match_scene, objects_from_sightings
+from routetools.scene import SceneConfig, group_landmarks, match_scene, objects_by_tick
 from routetools.scene.observe import id_key
 
 
@@ -184,13 +184,8 @@ def prepare_observations(run: Run) -> Observations:
         raise ReplayError(f"{run.path or 'the run'} has no frames; there is nothing to replay.")
     ticks = frames["tick"].to_numpy()
     compass = frames["compass_deg"].to_numpy(dtype=float)
-    sightings = run.sightings
-    s_ticks = sightings["tick"].to_numpy()
-    lo = np.searchsorted(s_ticks, ticks, side="left")
-    hi = np.searchsorted(s_ticks, ticks, side="right")
-    objects = []
-    for start, stop in zip(lo.tolist(), hi.tolist(), strict=True):
-        objects.append(objects_from_sightings(sightings.iloc[start:stop]) if stop > start else ())
+    by_tick = objects_by_tick(run.sightings)  # one pass over the table
+    objects = [by_tick.get(int(t), ()) for t in ticks.tolist()]
     events: dict[str, list[int]] = {}
     for event in run.events:
         if event.get("type") in GOAL_EVENTS.values():

@@ -558,10 +558,12 @@ class Controller:
                 cx, cy, _ = mem.track.disc()
                 dist = math.hypot(cx - mem.ex, cy - mem.ey)
                 mem.meta_limit = int(4 * dist / self.speed) + 200
-            elif name == "move_on_bearing" and mem.goal == "spiral":
+            elif name == "move_on_bearing" and mem.goal in ("home", "next_place", "spiral"):
+                # a place known by path integration only may be out of reach (inside a
+                # landmark, say): give up after about twice the way there
                 gx, gy = mem.goal_xy
                 dist = math.hypot(gx - mem.ex, gy - mem.ey)
-                mem.meta_limit = int(2 * dist / self.speed) + 100
+                mem.meta_limit = min(self.cc.move_timeout_ticks, int(2 * dist / self.speed) + 100)
             else:
                 mem.meta_limit = self.cc.move_timeout_ticks
             if name == "search_landmark":

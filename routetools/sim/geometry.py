@@ -124,12 +124,19 @@ class Field:
 
     def _buckets(self, reach: float, mask: np.ndarray) -> list[np.ndarray]:
         out: list[np.ndarray] = []
-        for by in range(self.ny):
-            for bx in range(self.nx):
-                cx = (bx + 0.5) * BUCKET_CELLS
-                cy = (by + 0.5) * BUCKET_CELLS
-                d = np.hypot(self.x - cx, self.y - cy) - self.r
-                out.append(np.flatnonzero((d <= reach) & mask))
+        keep = np.flatnonzero(mask)
+        xs, ys, rs = self.x[keep], self.y[keep], self.r[keep]
+        cx = (np.arange(self.nx) + 0.5) * BUCKET_CELLS
+        rmax = float(rs.max()) if rs.size else 0.0
+        for by in range(self.ny):  # one row of buckets at a time, over the discs near it
+            cy = (by + 0.5) * BUCKET_CELLS
+            band = np.flatnonzero(np.abs(ys - cy) <= reach + rmax)
+            near = (
+                np.hypot(xs[band][None, :] - cx[:, None], ys[band] - cy) - rs[band][None, :]
+                <= reach
+            )
+            rows, cols = np.nonzero(near)
+            out.extend(np.split(keep[band][cols], np.searchsorted(rows, np.arange(1, self.nx))))
         return out
 
     def _bucket(self, x: float, y: float) -> int:

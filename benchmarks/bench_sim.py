@@ -1,0 +1,215 @@
+"""The simulator: the paper's experiment, layouts nobody tuned on, and the cost of a tick.
+
+(a) the 50-run experiment on the ten sample worlds (``--jobs 2``): wall time, return rate and
+    full-success rate against the paper's 93% / 84%, and what carried the passes (share of
+    homing / forager ticks spent following the route by scene matching, going to a goal in
+    view, or on path integration alone; scene matches per pass);
+(b) the same on random 200 x 200 layouts from ``routetools.sim.generate`` (5 runs each);
+(c) the cost of a tick as the number of landmarks grows (40, 160, 640, 2560: one random
+    200 x 200 layout tiled 1, 2 x 2, 4 x 4, 8 x 8 times, the task in the first tile, so the
+    density and what the animat meets stay the same): the locator + range finder + collision
+    check at random poses, and whole simulated runs (2000 ticks), as
+    ratios against a bare baseline measured in this run (one tick's trivial numpy work:
+    distances to ten discs and a test on them) and against the 40-landmark world. A locator
+    without culling (every disc, every tick) is timed too, for comparison.
+
+Run: python benchmarks/bench_sim.py [--random N]   (N random layouts, default 10)
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from routetools.model.outcome import table1
+from routetools.sim.config import SimOptions
+from routetools.sim.experiment import run_experiment, run_specs
+from routetools.sim.generate import generate_world
+from routetools.sim.geometry import Field
+from routetools.sim.simulate import simulate
+from routetools.sim.usage import UsageSummary, pass_usage
+from routetools.sim.world import World, load_world
+
+SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
+PAPER = {"return": 0.93, "full": 0.84}
+
+
+def headline(results) -> str:
+    table = table1(results)
+    rr, fs = table.return_rate, table.full_success_rate
+    return (
+        f"return rate {rr.value:.1%} ({rr.successes}/{rr.total}; paper {PAPER['return']:.0%}), "
+        f"full-success rate {fs.value:.1%} ({fs.successes}/{fs.total}; "
+        f"paper {PAPER['full']:.0%})"
+    )
+
+
+def experiment(name: str, worlds: list[World]) -> None:
+    start = time.perf_counter()
+    result = run_experiment(worlds, SimOptions(record=False), runs=5, jobs=2)
+    wall = time.perf_counter() - start
+    print(f"{name}: {len(result.results)} runs, --jobs 2, {wall:.1f} s wall")
+    print(f"  {headline(result.results)}")
+
+
+_WORLDS: list[World] = []
+
+
+def _usage(spec) -> list:
+    world = _WORLDS[spec.world_index]
+    result = simulate(world, SimOptions(seed=spec.seed, heading_deg=spec.heading_deg))
+    return list(pass_usage(result))
+
+
+def usage(worlds: list[World]) -> None:
+    """The same runs, recorded, counted by what carried each pass."""
+    _WORLDS[:] = worlds
+    summary = UsageSummary()
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        for passes in pool.imap_unordered(_usage, run_specs(len(worlds), 5, 0)):
+            summary.add(passes)
+    d = summary.document()
+    h, f = d["homing_tick_share"], d["forager_tick_share"]
+    print(
+        f"  homing after a find ({d['homing_passes']} passes): route {h['route']:.0%}, "
+        f"goal in view {h['goal']:.0%}, path integration only {h['fallback']:.0%} of ticks; "
+        f"{d['homing_matches_per_pass']:.1f} reverse-route scenes matched per pass "
+        f"(of {d['homing_route_scenes_per_pass']:.1f}), lost {d['homing_lost_per_pass']:.2f}"
+        " times per pass"
+    )
+    print(
+        f"  forager ({d['forager_passes']} passes): route {f['route']:.0%}, "
+        f"resource in view {f['goal']:.0%}, path integration only {f['fallback']:.0%} of "
+        f"ticks; {d['forager_matches_per_pass']:.1f} scenes matched per pass "
+        f"(of {d['forager_route_scenes_per_pass']:.1f}), lost {d['forager_lost_per_pass']:.2f}"
+        " times per pass"
+    )
+
+
+def best_of(func, repeat: int = 5) -> float:
+    """Best of ``repeat`` timings of ``func()`` (seconds)."""
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+def brute_sense(field: Field, x: float, y: float, yaw: float) -> int:
+    """A locator without culling: bearings and the sector test for every disc."""
+    dx, dy = field.x - x, field.y - y
+    dist = np.hypot(dx, dy)
+    bearing = (np.degrees(np.arctan2(dx, dy)) - yaw + 180.0) % 360.0 - 180.0
+    inside = (np.abs(bearing) <= field.fov_half_deg) & (dist <= field.range_cells)
+    half = np.degrees(np.arcsin(np.minimum(1.0, field.r / np.maximum(dist, 1e-9))))
+    targets = np.flatnonzero(inside)
+    diff = np.abs((bearing[targets, None] - bearing[None, :] + 180.0) % 360.0 - 180.0)
+    covers = (diff < half[None, :]) & (dist[None, :] < dist[targets, None])
+    return int((~covers.any(axis=1)).sum())
+
+
+def tiled(tile: World, k: int) -> World:
+    """``tile`` repeated k x k times (its base and resource only in the first copy): the
+    same density and the same surroundings of the task, with k^2 times the landmarks."""
+    size = tile.width_cells
+    landmarks = tuple(
+        replace(lm, disc=replace(lm.disc, x=lm.disc.x + i * size, y=lm.disc.y + j * size))
+        for i in range(k) for j in range(k) for lm in tile.landmarks
+    )
+    obstacles = tuple(
+        replace(ob, x=ob.x + i * size, y=ob.y + j * size)
+        for i in range(k) for j in range(k) for ob in tile.obstacles
+    )
+    return replace(tile, name=f"{tile.name}x{k * k}", width_cells=k * size,
+                   height_cells=k * size, landmarks=landmarks, obstacles=obstacles)
+
+
+def tick_costs() -> None:
+    rng = np.random.default_rng(7)
+    ten_x, ten_y = rng.uniform(0, 200, 10), rng.uniform(0, 200, 10)
+    poses = 1000
+
+    def baseline() -> None:
+        for _ in range(poses):
+            d = np.hypot(ten_x - 100.0, ten_y - 100.0)
+            bool((d < 5.0).any())
+
+    tile = generate_world(5, landmarks=40, obstacles=3)
+    worlds = [tiled(tile, k) for k in (1, 2, 4, 8)]
+    cases = []
+    for world in worlds:
+        field = Field(world)
+        span = min(world.width_cells, 400.0)
+        xs, ys = rng.uniform(5, span - 5, poses), rng.uniform(5, span - 5, poses)
+        yaws = rng.uniform(0, 360, poses)
+
+        def sensors(field=field, xs=xs, ys=ys, yaws=yaws) -> None:
+            for x, y, yaw in zip(xs, ys, yaws, strict=True):
+                field.sense(x, y, yaw)
+                field.clearance_ahead(x, y, yaw, 0.5)
+                field.collides(x, y)
+
+        def brute(field=field, xs=xs, ys=ys, yaws=yaws) -> None:
+            for x, y, yaw in zip(xs, ys, yaws, strict=True):
+                brute_sense(field, x, y, yaw)
+
+        cases.append((world, sensors, brute))
+    # rounds over every world in turn, the least disturbed time of each kept: the machine's
+    # noise falls on all worlds alike instead of on whichever was being timed
+    inf = float("inf")
+    base = inf
+    best = [[inf, inf, inf, inf] for _ in cases]
+    for run in range(5):
+        base = min(base, best_of(baseline, repeat=1) / poses)
+        for index, (world, sensors, brute) in enumerate(cases):
+            row = best[index]
+            row[0] = min(row[0], best_of(sensors, repeat=1) / poses)
+            row[1] = min(row[1], best_of(brute, repeat=1) / poses)
+            row[3] = min(row[3], best_of(lambda world=world: Field(world), repeat=1))
+            # the task repeated until the tick limit: 2000 ticks a run
+            options = SimOptions(seed=run, heading_deg=run * 72.0, ticks=2000,
+                                 passes=1_000_000, record=False)
+            start = time.perf_counter()
+            ticks = simulate(world, options).outcome.ticks
+            row[2] = min(row[2], (time.perf_counter() - start - row[3]) / ticks)
+    print(f"(c) cost of a tick; bare baseline (distances to 10 discs + a test) "
+          f"{base * 1e6:.1f} us; worlds = a random 200 x 200 layout of 40 landmarks tiled "
+          "k x k (the task in the first tile); least disturbed of 5 rounds")
+    print("  landmarks  field     sensors/tick   no culling   whole run/tick   "
+          "(x baseline, x the 40-landmark world)")
+    first = best[0]
+    for (world, _, _), (sense, no_cull, whole, setup) in zip(cases, best, strict=True):
+        print(
+            f"  {len(world.landmarks):>9}  {world.width_cells:>4.0f}^2"
+            f"  {sense / base:>7.1f}x {sense / first[0]:>4.2f}"
+            f"  {no_cull / base:>6.1f}x {no_cull / first[1]:>5.2f}"
+            f"  {whole / base:>7.1f}x {whole / first[2]:>4.2f}"
+            f"   ({sense * 1e6:.0f} / {no_cull * 1e6:.0f} / {whole * 1e6:.0f} us; field set "
+            f"up once in {setup * 1e3:.0f} ms)"
+        )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--random", type=int, default=10, help="random layouts in (b)")
+    args = parser.parse_args()
+    started = time.perf_counter()
+    samples = [load_world(p) for p in sorted(SAMPLES.glob("*.yaml"))]
+    experiment("(a) ten sample worlds x 5 runs", samples)
+    usage(samples)
+    randoms = [generate_world(seed) for seed in range(1, args.random + 1)]
+    experiment(f"(b) {args.random} random 200 x 200 layouts (seeds 1-{args.random}) x 5 runs",
+               randoms)
+    usage(randoms)
+    tick_costs()
+    print(f"total {time.perf_counter() - started:.0f} s")
+
+
+if __name__ == "__main__":
+    main()

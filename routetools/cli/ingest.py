@@ -15,20 +15,20 @@ app = typer.Typer(
 )
 
 OUTPUT = typer.Option("--output", "-o", help="The run directory to create.")
-DICTIONARY = typer.Option(help="OpenCV ArUco dictionary [default: DICT_4X4_50, or the "
+DICTIONARY = typer.Option(help="OpenCV ArUco dictionary \\[default: DICT_4X4_50, or the "
                                "rendered bag's].")
-IDS = typer.Option(help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 [default: all]. "
+IDS = typer.Option(help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 \\[default: all]. "
                         "Goal markers (--resource-ids, --base-ids) are kept whatever this says.")
 RESOURCE_IDS = typer.Option(help="Marker ids of the resource (same syntax as --ids), or none "
-                                 "[default: 48, or the rendered bag's].")
+                                 "\\[default: 48, or the rendered bag's].")
 BASE_IDS = typer.Option(help="Marker ids of the base (same syntax as --ids), or none "
-                             "[default: 49, or the rendered bag's].")
+                             "\\[default: 49, or the rendered bag's].")
 MARKER_SIZE = typer.Option(help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
-                                " [default: 0.5, or the rendered bag's].")
+                                " \\[default: 0.5, or the rendered bag's].")
 CAMERA_INFO = typer.Option(help="Calibration file (ROS camera_info YAML or OpenCV .yml) used "
                                 "instead of the recording's CameraInfo.")
-CELL_SIZE = typer.Option(help="Metres per cell [default: 0.1, or the rendered bag's].")
-TICK = typer.Option(help="Resample to this many seconds per tick [default: one tick per frame].")
+CELL_SIZE = typer.Option(help="Metres per cell \\[default: 0.1, or the rendered bag's].")
+TICK = typer.Option(help="Resample to this many seconds per tick \\[default: one tick per frame].")
 JOBS = typer.Option(help="Worker processes for decoding and detection.")
 START = typer.Option(help="Start, seconds after the recording's first message.")
 END = typer.Option(help="End, seconds after the recording's first message.")
@@ -184,7 +184,7 @@ def log(
     ids: Annotated[str | None, IDS] = None,
     cell_size: Annotated[float | None, CELL_SIZE] = None,
     tick: Annotated[float | None, typer.Option(
-        help="Seconds per tick of the log [default: the log's header, else 0.1].")] = None,
+        help="Seconds per tick of the log \\[default: the log's header, else 0.1].")] = None,
     start: Annotated[float | None, START] = None,
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,

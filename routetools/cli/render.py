@@ -23,7 +23,7 @@ def render(
         "--format", help="ros2-mcap, ros2-sqlite3 or ros1.")] = "ros2-mcap",
     size: Annotated[str, typer.Option(help="Image size WIDTHxHEIGHT in pixels.")] = "640x480",
     fov: Annotated[float | None, typer.Option(
-        help="Horizontal field of view, degrees [default: the world's animat fov_deg].")] = None,
+        help="Horizontal field of view, degrees \\[default: the world's animat fov_deg].")] = None,
     dictionary: Annotated[str, typer.Option(help="ArUco dictionary.")] = "DICT_4X4_50",
     marker_size: Annotated[float, typer.Option(help="Marker side in metres.")] = 0.5,
     image_format: Annotated[str, typer.Option(help="png (lossless) or jpeg.")] = "png",
@@ -31,15 +31,15 @@ def render(
     png_compression: Annotated[int, typer.Option(
         help="PNG compression level, 0..9 (1 is fast, 9 is smallest).")] = 1,
     max_range: Annotated[float | None, typer.Option(
-        help="Draw landmarks up to this many cells away [default: the animat's range; "
+        help="Draw landmarks up to this many cells away \\[default: the animat's range; "
              "inf = all].")] = None,
     pass_number: Annotated[int | None, typer.Option(
         "--pass", help="Render only the frames of this pass (the run's 'pass' column: "
                        "1 = first outbound leg, 2 = first way home...).")] = None,
     resource_id: Annotated[str | None, typer.Option(
-        help="ArUco id drawn on the resource, or none [default: 48].")] = None,
+        help="ArUco id drawn on the resource, or none \\[default: 48].")] = None,
     base_id: Annotated[str | None, typer.Option(
-        help="ArUco id drawn on the base, or none [default: 49].")] = None,
+        help="ArUco id drawn on the base, or none \\[default: 49].")] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:

@@ -8,21 +8,34 @@ Public API::
     inspect_bag(path) -> BagListing
     IngestOptions, parse_ids, parse_marker_size, load_camera_file, CameraModel
 
-Importing this package is light; OpenCV and rosbags are imported when used.
+Importing this package is light: its names are loaded on first use (PEP 562), so a worker
+process that only needs :mod:`routetools.ingest.frames` never imports pandas; OpenCV and
+rosbags are imported when used.
 """
 
-from routetools.ingest.camera import CameraModel, load_camera_file, pinhole_camera
-from routetools.ingest.core import ingest_bag, ingest_images, ingest_path, ingest_reader
-from routetools.ingest.log import ingest_log
-from routetools.ingest.options import (
-    IdFilter,
-    IngestOptions,
-    MarkerSizes,
-    TopicChoice,
-    parse_ids,
-    parse_marker_size,
-)
-from routetools.ingest.readers.bag import BagListing, inspect_bag
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+_EXPORTS = {
+    "BagListing": "routetools.ingest.readers.bag",
+    "CameraModel": "routetools.ingest.camera",
+    "IdFilter": "routetools.ingest.options",
+    "IngestOptions": "routetools.ingest.options",
+    "MarkerSizes": "routetools.ingest.options",
+    "TopicChoice": "routetools.ingest.options",
+    "ingest_bag": "routetools.ingest.core",
+    "ingest_images": "routetools.ingest.core",
+    "ingest_log": "routetools.ingest.log",
+    "ingest_path": "routetools.ingest.core",
+    "ingest_reader": "routetools.ingest.core",
+    "inspect_bag": "routetools.ingest.readers.bag",
+    "load_camera_file": "routetools.ingest.camera",
+    "parse_ids": "routetools.ingest.options",
+    "parse_marker_size": "routetools.ingest.options",
+    "pinhole_camera": "routetools.ingest.camera",
+}
 
 __all__ = [
     "BagListing",
@@ -42,3 +55,30 @@ __all__ = [
     "parse_marker_size",
     "pinhole_camera",
 ]
+
+if TYPE_CHECKING:
+    from routetools.ingest.camera import CameraModel, load_camera_file, pinhole_camera
+    from routetools.ingest.core import ingest_bag, ingest_images, ingest_path, ingest_reader
+    from routetools.ingest.log import ingest_log
+    from routetools.ingest.options import (
+        IdFilter,
+        IngestOptions,
+        MarkerSizes,
+        TopicChoice,
+        parse_ids,
+        parse_marker_size,
+    )
+    from routetools.ingest.readers.bag import BagListing, inspect_bag
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'routetools.ingest' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted([*globals(), *_EXPORTS])

@@ -174,7 +174,7 @@ def ingest_reader(
             progress(done, total)
 
     results = list(detect_frames(reader.frames(), config, options.jobs, options.chunk_frames,
-                                 on_result=tick))
+                                 on_result=tick, expected_frames=total))
     return build_run(results, recording, options, config, cell_m)
 
 

@@ -2,7 +2,8 @@
 
 Frames travel as :class:`FramePayload` (the encoded bytes, never a decoded image) in chunks;
 results come back in submission order, so ``--jobs N`` gives the same output as ``--jobs 1``.
-At most ``2 * jobs`` chunks are in flight, so memory does not grow with the recording.
+At most ``2 * jobs`` chunks are in flight, so memory does not grow with the recording. While
+the worker pool starts (in a background thread), this process detects frames itself.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
@@ -41,6 +43,19 @@ class FrameResult(NamedTuple):
     t_ns: int
     decoded: bool
     sightings: tuple[MarkerSighting, ...]
+
+
+@dataclass(slots=True)
+class DetectStats:
+    """Where the frames of one :func:`detect_frames` call went (filled in as it runs).
+
+    ``startup_s`` is the pool's start-up time, set (from the starting thread) once the workers
+    are up; ``None`` when no pool was started or it is still starting.
+    """
+
+    inline_frames: int = 0
+    pool_frames: int = 0
+    startup_s: float | None = None
 
 
 _CHANNELS = {"mono8": 1, "8uc1": 1, "bgr8": 3, "rgb8": 3, "8uc3": 3, "bgra8": 4, "rgba8": 4,
@@ -114,6 +129,97 @@ def _worker_init() -> None:
     cv2.setNumThreads(1)
 
 
+def _ready() -> int:
+    """A no-op task: its result says a worker process is up."""
+    import os
+
+    return os.getpid()
+
+
+class _BackgroundPool:
+    """A process pool started in a background thread.
+
+    Starting the pool blocks for the forkserver's start-up (a fresh interpreter importing
+    OpenCV and numpy, ~0.2-0.8 s); meanwhile this process keeps detecting frames itself, so
+    the start-up costs no throughput (see :func:`detect_frames`).
+    """
+
+    def __init__(self, jobs: int, stats: DetectStats | None = None) -> None:
+        import threading
+
+        self.jobs = jobs
+        self._stats = stats
+        self.executor: ProcessPoolExecutor | None = None
+        self.error: BaseException | None = None
+        self.started_s = 0.0
+        self._done = threading.Event()
+        self._thread = threading.Thread(target=self._start, name="ingest-pool-start",
+                                        daemon=True)
+        self._thread.start()
+
+    def _start(self) -> None:
+        import multiprocessing
+        import time
+
+        t0 = time.perf_counter()
+        try:
+            # forkserver: workers start clean (no inherited threads or open bags); the server
+            # preloads OpenCV, this module and the main script once, so each worker is a fork
+            # that imports nothing more (routetools.ingest is lazy: no pandas in workers).
+            context = multiprocessing.get_context("forkserver")
+            context.set_forkserver_preload(["__main__", "cv2", "numpy",
+                                            "routetools.ingest.frames"])
+            executor = ProcessPoolExecutor(max_workers=self.jobs, mp_context=context,
+                                           initializer=_worker_init)
+            self.executor = executor
+            for future in [executor.submit(_ready) for _ in range(self.jobs)]:
+                future.result()
+        except BaseException as err:  # reported to the caller's thread
+            self.error = err
+        finally:
+            self.started_s = time.perf_counter() - t0
+            if self._stats is not None:
+                self._stats.startup_s = self.started_s
+            self._done.set()
+
+    def ready(self) -> bool:
+        """Whether the workers are up (or starting them failed)."""
+        return self._done.is_set()
+
+    def wait(self) -> ProcessPoolExecutor:
+        """The started executor (raises what starting it raised)."""
+        self._done.wait()
+        if self.error is not None:
+            raise self.error
+        assert self.executor is not None
+        return self.executor
+
+    def close(self) -> None:
+        """Wait for the start-up to end, then shut the workers down."""
+        self._thread.join()
+        if self.executor is not None:
+            self.executor.shutdown(wait=True, cancel_futures=True)
+
+
+def _inline(chunks: Iterator[list[FramePayload]], config: DetectConfig,
+            until: Callable[[], bool] | None = None) -> Iterator[list[FrameResult]]:
+    """Process chunks in this process with one OpenCV thread; with ``until``, stop (leaving
+    the rest of ``chunks`` unread) as soon as it says so."""
+    import cv2
+
+    # one job = one core: OpenCV's own threads would blur the --jobs comparison
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(1)
+    try:
+        while until is None or not until():
+            chunk = next(chunks, None)
+            if chunk is None:
+                return
+            yield process_chunk(config, chunk)
+    finally:
+        cv2.setNumThreads(threads)
+
+
 def _chunks(frames: Iterable[FramePayload], size: int) -> Iterator[list[FramePayload]]:
     chunk: list[FramePayload] = []
     for frame in frames:
@@ -125,54 +231,64 @@ def _chunks(frames: Iterable[FramePayload], size: int) -> Iterator[list[FramePay
         yield chunk
 
 
+MIN_POOL_FRAMES = 300
+"""Inputs known to have fewer frames are detected in this process whatever ``jobs`` says:
+the pool's start-up (~0.3-0.6 s, a fresh interpreter importing OpenCV) is longer than one
+core takes for them (~450 frames/s at 640x480)."""
+
+
 def detect_frames(
     frames: Iterable[FramePayload],
     config: DetectConfig,
     jobs: int = 1,
     chunk_frames: int = 16,
     on_result: Callable[[FrameResult], None] | None = None,
+    expected_frames: int | None = None,
+    stats: DetectStats | None = None,
 ) -> Iterator[FrameResult]:
     """Decode and detect ``frames`` in order, with ``jobs`` worker processes (1 = inline).
 
-    ``frames`` is consumed lazily; ``on_result`` is called for every result (progress).
+    With ``jobs > 1`` the pool starts in the background while this process detects the first
+    chunks itself; once the workers are up, chunks go to them (at most ``2 * jobs`` in
+    flight) and this process only reads and hands out frames; when ``expected_frames`` says
+    the input is shorter than :data:`MIN_POOL_FRAMES`, no pool is started. ``frames`` is
+    consumed lazily; ``on_result`` is called for every result (progress); ``stats`` records
+    how many frames went where.
     """
-    if jobs <= 1:
-        import cv2
+    chunks = _chunks(frames, chunk_frames)
+    stats = stats if stats is not None else DetectStats()
 
-        # one job = one core: OpenCV's own threads would blur the --jobs comparison
-        threads = cv2.getNumThreads()
-        cv2.setNumThreads(1)
-        try:
-            for chunk in _chunks(frames, chunk_frames):
-                for result in process_chunk(config, chunk):
-                    if on_result:
-                        on_result(result)
-                    yield result
-        finally:
-            cv2.setNumThreads(threads)
+    def emit(results: list[FrameResult], inline: bool = False) -> Iterator[FrameResult]:
+        if inline:
+            stats.inline_frames += len(results)
+        else:
+            stats.pool_frames += len(results)
+        for result in results:
+            if on_result:
+                on_result(result)
+            yield result
+
+    if jobs <= 1 or (expected_frames is not None and expected_frames < MIN_POOL_FRAMES):
+        for results in _inline(chunks, config):
+            yield from emit(results, inline=True)
         return
-    import multiprocessing
-
-    # forkserver: workers start clean (no inherited threads or open bags); the server
-    # preloads OpenCV and this module once, so each worker starts fast.
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload(["cv2", "numpy", "routetools.ingest.frames"])
+    pool = _BackgroundPool(jobs, stats)
     pending: deque[Future[list[FrameResult]]] = deque()
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=context,
-                             initializer=_worker_init) as pool:
-        try:
-            for chunk in _chunks(frames, chunk_frames):
-                pending.append(pool.submit(process_chunk, config, chunk))
-                while len(pending) >= 2 * jobs:
-                    for result in pending.popleft().result():
-                        if on_result:
-                            on_result(result)
-                        yield result
-            while pending:
-                for result in pending.popleft().result():
-                    if on_result:
-                        on_result(result)
-                    yield result
-        finally:
-            for future in pending:
-                future.cancel()
+    try:
+        for results in _inline(chunks, config, until=pool.ready):
+            yield from emit(results, inline=True)
+        if pool.error is not None:  # no worker processes here (e.g. no forkserver): go on
+            for results in _inline(chunks, config):
+                yield from emit(results, inline=True)
+            return
+        executor = pool.wait()
+        for chunk in chunks:
+            pending.append(executor.submit(process_chunk, config, chunk))
+            while len(pending) >= 2 * jobs:
+                yield from emit(pending.popleft().result())
+        while pending:
+            yield from emit(pending.popleft().result())
+    finally:
+        for future in pending:
+            future.cancel()
+        pool.close()

@@ -187,6 +187,112 @@ def _memorised_ticks(run: Run, route: Route | None) -> list[tuple[int, int]]:
     return []
 
 
+def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, float, float]],
+                                            dict[str, Any] | None]:
+    """Draw the run's field and objects: its world when ``meta["world"]`` has one, else the
+    objects placed from the sightings (translucent). Returns the legend handles, the place
+    ``(x, y, radius)`` of each object id, and the world (or None)."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, RegularPolygon
+
+    world = _world(run)
+    handles: list[Any] = []
+    if world is not None:
+        size = world.get("size")
+        if isinstance(size, list) and len(size) == 2:
+            ax.add_patch(_field_patch(float(size[0]), float(size[1])))
+            ax.set_xlim(0, float(size[0]))
+            ax.set_ylim(0, float(size[1]))
+        for obstacle in world.get("obstacles", []) or []:
+            _draw_obstacle(ax, obstacle)
+        for item in world.get("landmarks", []) or []:
+            xy = _xy(item)
+            if xy is None:
+                continue
+            ax.add_patch(Circle(xy, _radius(item), facecolor=OKABE_ITO["sky"],
+                                edgecolor=OKABE_ITO["blue"], linewidth=0.8, zorder=2))
+            ax.annotate(str(item.get("id", "")), xy, xytext=(0, 0),
+                        textcoords="offset points", ha="center", va="center",
+                        fontsize=7, zorder=6, color="black")
+        base = _xy(world.get("base"))
+        if base is not None:
+            ax.add_patch(RegularPolygon(base, numVertices=6,
+                                        radius=max(_radius(world["base"], 2.0), 1.5),
+                                        facecolor=OKABE_ITO["green"], edgecolor="black",
+                                        linewidth=0.8, zorder=3))
+            handles.append(Line2D([], [], marker="h", linestyle="", markersize=8,
+                                  markerfacecolor=OKABE_ITO["green"],
+                                  markeredgecolor="black", label="base"))
+        resource = _xy(world.get("resource"))
+        if resource is not None:
+            ax.add_patch(Circle(resource, max(_radius(world["resource"], 2.0), 1.0),
+                                facecolor=OKABE_ITO["vermillion"], edgecolor="black",
+                                linewidth=0.8, zorder=3))
+            handles.append(Line2D([], [], marker="o", linestyle="", markersize=7,
+                                  markerfacecolor=OKABE_ITO["vermillion"],
+                                  markeredgecolor="black", label="resource"))
+        handles.append(Line2D([], [], marker="o", linestyle="", markersize=7,
+                              markerfacecolor=OKABE_ITO["sky"],
+                              markeredgecolor=OKABE_ITO["blue"], label="landmark (id)"))
+    estimated: dict[str, tuple[float, float, float]] = {}
+    if world is None:
+        estimated = estimated_objects(run)
+        for object_id, (ex, ey, _) in sorted(estimated.items(),
+                                             key=lambda item: natural_key(item[0])):
+            kind = _kind_of(run, object_id)
+            colour = KIND_COLOURS.get(kind, GREY)
+            ax.plot(ex, ey, marker="h" if kind == "base" else "o", markersize=11,
+                    markerfacecolor=colour, markeredgecolor="black", markeredgewidth=0.6,
+                    alpha=0.45, linestyle="", zorder=2)
+            if kind == "landmark":
+                ax.annotate(object_id, (ex, ey), ha="center", va="center", fontsize=7,
+                            zorder=6)
+            else:
+                ax.annotate(kind, (ex, ey), xytext=(8, 0), textcoords="offset points",
+                            ha="left", va="center", fontsize=7, zorder=6)
+        if estimated:
+            handles.append(Line2D([], [], marker="o", linestyle="", markersize=8,
+                                  markerfacecolor=KIND_COLOURS["landmark"], alpha=0.45,
+                                  markeredgecolor="black",
+                                  label="object (id), placed from sightings"))
+    places = _landmarks_by_id(world) if world is not None else estimated
+    return handles, places, world
+
+
+def ring_references(ax: Any, route: Route, places: dict[str, tuple[float, float, float]],
+                    reverse: bool, label_scenes: bool | None = None) -> list[Any]:
+    """Ring each scene's reference landmark (solid black for a direct route, dashed purple
+    for a reverse one) where ``places`` knows it; label them ``R<i>`` (reverse) or, with
+    ``label_scenes``, ``S<i>``. Returns the legend handle (none if nothing was drawn)."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle
+
+    colour, style = (REVERSE_COLOUR, "--") if reverse else (DIRECT_COLOUR, "-")
+    prefix = "R" if reverse else "S"
+    label_scenes = reverse if label_scenes is None else label_scenes
+    drawn = False
+    for index, ids in enumerate(_reference_ids(route)):
+        for offset, object_id in enumerate(ids):
+            if object_id not in places:
+                continue
+            lx, ly, radius = places[object_id]
+            ring = radius + (2.4 if reverse else 1.2)
+            ax.add_patch(Circle((lx, ly), ring, fill=False, edgecolor=colour,
+                                linestyle=style, linewidth=1.1, zorder=5))
+            if offset == 0 and label_scenes:
+                ax.annotate(f"{prefix}{index}", (lx, ly), xytext=(-6, -10),
+                            textcoords="offset points", fontsize=7, color=colour,
+                            zorder=7, ha="right")
+            drawn = True
+    if not drawn:
+        return []
+    label = "reference (reverse route R<i>)" if reverse else "reference (direct)"
+    if label_scenes and not reverse:
+        label = "reference (scene S<i>)"
+    return [Line2D([], [], marker="o", linestyle="", markersize=8, markerfacecolor="none",
+                   markeredgecolor=colour, label=label)]
+
+
 def plot_run_map(
     run: Run, route: Route | None = None, back: Route | None = None, ax: Any = None
 ) -> Any:
@@ -205,49 +311,10 @@ def plot_run_map(
     colour.
     """
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Circle, RegularPolygon
 
     with figure_style():
         fig, ax = figure_of(ax, 5.6, 5.0)
-        world = _world(run)
-        handles: list[Any] = []
-        if world is not None:
-            size = world.get("size")
-            if isinstance(size, list) and len(size) == 2:
-                ax.add_patch(_field_patch(float(size[0]), float(size[1])))
-                ax.set_xlim(0, float(size[0]))
-                ax.set_ylim(0, float(size[1]))
-            for obstacle in world.get("obstacles", []) or []:
-                _draw_obstacle(ax, obstacle)
-            for item in world.get("landmarks", []) or []:
-                xy = _xy(item)
-                if xy is None:
-                    continue
-                ax.add_patch(Circle(xy, _radius(item), facecolor=OKABE_ITO["sky"],
-                                    edgecolor=OKABE_ITO["blue"], linewidth=0.8, zorder=2))
-                ax.annotate(str(item.get("id", "")), xy, xytext=(0, 0),
-                            textcoords="offset points", ha="center", va="center",
-                            fontsize=7, zorder=6, color="black")
-            base = _xy(world.get("base"))
-            if base is not None:
-                ax.add_patch(RegularPolygon(base, numVertices=6,
-                                            radius=max(_radius(world["base"], 2.0), 1.5),
-                                            facecolor=OKABE_ITO["green"], edgecolor="black",
-                                            linewidth=0.8, zorder=3))
-                handles.append(Line2D([], [], marker="h", linestyle="", markersize=8,
-                                      markerfacecolor=OKABE_ITO["green"],
-                                      markeredgecolor="black", label="base"))
-            resource = _xy(world.get("resource"))
-            if resource is not None:
-                ax.add_patch(Circle(resource, max(_radius(world["resource"], 2.0), 1.0),
-                                    facecolor=OKABE_ITO["vermillion"], edgecolor="black",
-                                    linewidth=0.8, zorder=3))
-                handles.append(Line2D([], [], marker="o", linestyle="", markersize=7,
-                                      markerfacecolor=OKABE_ITO["vermillion"],
-                                      markeredgecolor="black", label="resource"))
-            handles.append(Line2D([], [], marker="o", linestyle="", markersize=7,
-                                  markerfacecolor=OKABE_ITO["sky"],
-                                  markeredgecolor=OKABE_ITO["blue"], label="landmark (id)"))
+        handles, landmark_xy, world = draw_objects(ax, run)
         frames = run.frames
         has_passes = "pass" in frames.columns and frames["pass"].notna().all()
         passes = (
@@ -256,27 +323,6 @@ def plot_run_map(
         )
         x = frames["x"].to_numpy(dtype=float)
         y = frames["y"].to_numpy(dtype=float)
-        estimated: dict[str, tuple[float, float, float]] = {}
-        if world is None:
-            estimated = estimated_objects(run)
-            for object_id, (ex, ey, _) in sorted(estimated.items(),
-                                                 key=lambda item: natural_key(item[0])):
-                kind = _kind_of(run, object_id)
-                colour = KIND_COLOURS.get(kind, GREY)
-                ax.plot(ex, ey, marker="h" if kind == "base" else "o", markersize=11,
-                        markerfacecolor=colour, markeredgecolor="black", markeredgewidth=0.6,
-                        alpha=0.45, linestyle="", zorder=2)
-                if kind == "landmark":
-                    ax.annotate(object_id, (ex, ey), ha="center", va="center", fontsize=7,
-                                zorder=6)
-                else:
-                    ax.annotate(kind, (ex, ey), xytext=(8, 0), textcoords="offset points",
-                                ha="left", va="center", fontsize=7, zorder=6)
-            if estimated:
-                handles.append(Line2D([], [], marker="o", linestyle="", markersize=8,
-                                      markerfacecolor=KIND_COLOURS["landmark"], alpha=0.45,
-                                      markeredgecolor="black",
-                                      label="object (id), placed from sightings"))
         colours, legend = pass_colours(run, [int(p) for p in set(passes.tolist())])
         for start, stop in _segments(passes):
             # Overlap one frame so that consecutive legs join.
@@ -298,7 +344,6 @@ def plot_run_map(
             handles.append(Line2D([], [], marker="s", linestyle="", markersize=5,
                                   markerfacecolor="white", markeredgecolor="black",
                                   label="end"))
-        landmark_xy = _landmarks_by_id(world) if world is not None else estimated
         memorised = _memorised_ticks(run, route)
         for index, tick in memorised:
             where = _position_at(frames, tick)
@@ -327,34 +372,13 @@ def plot_run_map(
             handles.append(Line2D([], [], marker="v", linestyle="",
                                   markerfacecolor=REVERSE_COLOUR, markeredgecolor="black",
                                   label="reverse scene R<i> matched"))
-        for routes, colour, style, prefix, label in (
-            (route, DIRECT_COLOUR, "-", "S", "reference (direct)"),
-            (back, REVERSE_COLOUR, "--", "R", "reference (reverse route R<i>)"),
-        ):
-            if routes is None:
-                continue
-            drawn = False
-            for index, ids in enumerate(_reference_ids(routes)):
-                for offset, object_id in enumerate(ids):
-                    if object_id not in landmark_xy:
-                        continue
-                    lx, ly, radius = landmark_xy[object_id]
-                    ring = radius + (1.2 if prefix == "S" else 2.4)
-                    ax.add_patch(Circle((lx, ly), ring, fill=False, edgecolor=colour,
-                                        linestyle=style, linewidth=1.1, zorder=5))
-                    if offset == 0 and prefix == "R":
-                        ax.annotate(f"R{index}", (lx, ly), xytext=(-6, -10),
-                                    textcoords="offset points", fontsize=7, color=colour,
-                                    zorder=7, ha="right")
-                    drawn = True
-            if drawn:
-                handles.append(Line2D([], [], marker="o", linestyle="", markersize=8,
-                                      markerfacecolor="none", markeredgecolor=colour,
-                                      label=label))
+        for routes, reverse in ((route, False), (back, True)):
+            if routes is not None:
+                handles.extend(ring_references(ax, routes, landmark_xy, reverse))
         ax.set_aspect("equal", adjustable="box")
         if world is None:
             _square_limits(ax, x[finite] if len(finite) else x, y[finite] if len(finite) else y,
-                           estimated)
+                           landmark_xy)
         ax.set_xlabel("x (cells)")
         ax.set_ylabel("y (cells)")
         ax.set_title("Run map")

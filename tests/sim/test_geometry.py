@@ -103,3 +103,47 @@ def test_noise_is_drawn_from_the_generator():
     b = field.sense(100.0, 100.0, 0.0, np.random.default_rng(1), 0.5, 0.02)
     clean = field.sense(100.0, 100.0, 0.0)
     assert a.center_dir[0] == b.center_dir[0] != clean.center_dir[0]
+
+
+def test_culling_changes_nothing_on_a_large_dense_field():
+    """Bucket culling gives what a plain loop over every disc gives, anywhere on the field."""
+    from routetools.sim.generate import generate_world
+
+    world = generate_world(3, landmarks=300, obstacles=30, size_cells=400.0)
+    field = Field(world)
+    discs = [(lm.disc.x, lm.disc.y, lm.disc.radius_cells, True, True) for lm in world.landmarks]
+    discs += [(o.x, o.y, o.radius_cells, True, False) for o in world.obstacles]
+    discs += [(d.x, d.y, d.radius_cells, False, True) for d in (world.resource, world.base)]
+    rng = np.random.default_rng(5)
+    total = collisions = 0
+    for _ in range(150):
+        x, y, yaw = (float(v) for v in (rng.uniform(2, 398), rng.uniform(2, 398),
+                                        rng.uniform(0, 360)))
+        want = []
+        for k, (cx, cy, _r, _, reported) in enumerate(discs):
+            d = math.hypot(cx - x, cy - y)
+            bearing = (math.degrees(math.atan2(cx - x, cy - y)) - yaw + 180) % 360 - 180
+            if not reported or d > 60.0 or abs(bearing) > 60.0:
+                continue
+            hidden = False
+            for j, (ox, oy, orad, solid, _) in enumerate(discs):
+                od = math.hypot(ox - x, oy - y)
+                if j == k or not solid or od >= d:
+                    continue
+                ob = (math.degrees(math.atan2(ox - x, oy - y)) - yaw + 180) % 360 - 180
+                half = math.degrees(math.asin(min(1.0, orad / od)))
+                if abs((bearing - ob + 180) % 360 - 180) < half:
+                    hidden = True
+            if not hidden:
+                want.append((round(bearing, 9), round(d, 9)))
+        seen = field.sense(x, y, yaw)
+        got = [(round(float(b), 9), round(float(d), 9))
+               for b, d in zip(seen.center_dir, seen.center_dist, strict=True)]
+        assert sorted(got) == sorted(want)
+        total += len(want)
+        inside = any(math.hypot(cx - x, cy - y) < r + 1.0 for cx, cy, r, solid, _ in discs
+                     if solid)
+        outside = not (1.0 <= x <= 399.0 and 1.0 <= y <= 399.0)
+        assert field.collides(x, y) == (inside or outside)
+        collisions += inside
+    assert total > 300 and collisions > 0  # the poses saw plenty and hit something

@@ -13,7 +13,12 @@ from routetools.report.core import (
     write_report,
 )
 from routetools.report.experiment import CATEGORY_COLOURS, plot_success_by_world
-from routetools.report.replayplots import plot_replay, plot_replay_scenes, plot_replay_scores
+from routetools.report.replayplots import (
+    plot_replay,
+    plot_replay_map,
+    plot_replay_scenes,
+    plot_replay_scores,
+)
 from routetools.report.runplots import (
     has_pose,
     plot_compass,
@@ -47,6 +52,7 @@ __all__ = [
     "parse_results",
     "plot_compass",
     "plot_replay",
+    "plot_replay_map",
     "plot_replay_scenes",
     "plot_replay_scores",
     "plot_run_map",

@@ -419,7 +419,46 @@ def _replay(path: Path, writer: _Writer) -> Page:
                   lambda: plot_replay(timeline, outcome, threshold, scene_labels=labels))
     counts = timeline["verdict"].astype(str).value_counts()
     page.table(("verdict", "ticks"), sorted((str(k), int(v)) for k, v in counts.items()))
+    _replay_map(path, outcome, timeline, route, writer, page)
     return page
+
+
+def _replayed_run(path: Path, outcome: dict[str, Any]) -> Path | None:
+    """The run a replay was made on: the path in ``outcome.json`` as given (absolute or
+    relative to the working directory), else a directory of that name beside the replay."""
+    named = outcome.get("run")
+    if not isinstance(named, str) or not named:
+        return None
+    for candidate in (Path(named), path.parent / Path(named).name):
+        if (candidate / "meta.json").is_file() and (candidate / "frames.parquet").is_file():
+            return candidate
+    return None
+
+
+def _replay_map(path: Path, outcome: dict[str, Any], timeline: Any, route: Any,
+                writer: _Writer, page: Page) -> None:
+    from routetools.io.rundir import read_run
+    from routetools.report.replayplots import plot_replay_map
+    from routetools.report.runplots import has_pose
+
+    page.heading("Map")
+    where = _replayed_run(path, outcome)
+    if where is None:
+        writer.note(page, f"No map: the replayed run {outcome.get('run')!r} named in "
+                          "outcome.json is not found from here (nor beside the replay).")
+        return
+    try:
+        run = read_run(where)
+    except RouteToolsError as err:
+        writer.note(page, f"No map: the replayed run {where} cannot be read: {err}")
+        return
+    if not has_pose(run):
+        writer.note(page, f"No map: the replayed run {where} has no pose (x, y).")
+        return
+    writer.figure(page, "replay_map", f"The replayed ticks of {where} on the map: scenes "
+                  "where they were recognised, where the route was lost, the goal; the "
+                  "route's reference landmarks ringed and numbered by scene",
+                  lambda: plot_replay_map(run, timeline, outcome, route))
 
 
 # -- sweeps ----------------------------------------------------------------------------

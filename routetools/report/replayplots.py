@@ -168,3 +168,99 @@ def plot_replay(
         plot_replay_scores(timeline, outcome, threshold, ax=bottom)
         top.set_xlabel("")
     return fig
+
+
+def plot_replay_map(
+    run: Any,
+    timeline: pd.DataFrame,
+    outcome: Mapping[str, Any],
+    route: Any = None,
+    ax: Any = None,
+) -> Any:
+    """Where the replay happened: the replayed ticks' trajectory on the run's field (or
+    among the objects placed from its sightings), each scene where it was first recognised
+    (numbered dots), the first loss (cross and label), later losses (open crosses), the goal
+    (star), and the route's reference landmarks ringed and labelled with their scene.
+
+    ``run`` is the replayed run (it needs a pose, ``x``/``y``); the ticks of ``timeline``
+    choose its frames. Returns the figure.
+    """
+    from matplotlib.lines import Line2D
+
+    from routetools.model import RouteKind
+    from routetools.report.runplots import (
+        _position_at,
+        _square_limits,
+        draw_objects,
+        ring_references,
+    )
+
+    with figure_style():
+        fig, ax = figure_of(ax, 5.6, 5.0)
+        handles, places, world = draw_objects(ax, run)
+        frames = run.frames
+        ticks = timeline["tick"].to_numpy()
+        chosen = frames[frames["tick"].isin(ticks.tolist())]
+        x = chosen["x"].to_numpy(dtype=float)
+        y = chosen["y"].to_numpy(dtype=float)
+        ax.plot(x, y, color=OKABE_ITO["blue"], linewidth=1.2, zorder=4)
+        handles.append(Line2D([], [], color=OKABE_ITO["blue"], label="replayed ticks"))
+        if route is not None:
+            handles.extend(ring_references(ax, route, places,
+                                           reverse=route.kind is RouteKind.REVERSE,
+                                           label_scenes=True))
+        recognised = outcome.get("recognised") or []
+        for item in recognised:
+            where = _position_at(frames, int(item["tick"]))
+            if where is None:
+                continue
+            ax.plot(*where, linestyle="", marker="o", markersize=9,
+                    color=OKABE_ITO["green"], markeredgecolor="black", markeredgewidth=0.5,
+                    zorder=7)
+            ax.annotate(str(item["scene"]), where, ha="center", va="center", fontsize=6.5,
+                        color="white", zorder=8)
+        if recognised:
+            handles.append(Line2D([], [], linestyle="", marker="o", markersize=8,
+                                  color=OKABE_ITO["green"], markeredgecolor="black",
+                                  label="scene recognised here"))
+        losses = outcome.get("losses") or []
+        for item in losses[1:]:
+            where = _position_at(frames, int(item["tick"]))
+            if where is not None:
+                ax.plot(*where, linestyle="", marker="X", markersize=7, color="white",
+                        markeredgecolor=OKABE_ITO["vermillion"], zorder=8)
+        lost = outcome.get("lost")
+        if lost:
+            where = _position_at(frames, int(lost["tick"]))
+            if where is not None:
+                ax.plot(*where, linestyle="", marker="X", markersize=11,
+                        color=OKABE_ITO["vermillion"], markeredgecolor="black", zorder=9)
+                ax.annotate(f"lost: scene {lost['scene']}, tick {lost['tick']}", where,
+                            xytext=(8, -4), textcoords="offset points", fontsize=7,
+                            color=OKABE_ITO["vermillion"], zorder=9,
+                            bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
+                                  "edgecolor": "none", "alpha": 0.8})
+                handles.append(Line2D([], [], linestyle="", marker="X", markersize=9,
+                                      color=OKABE_ITO["vermillion"], markeredgecolor="black",
+                                      label="route lost (first)"))
+            if len(losses) > 1:
+                handles.append(Line2D([], [], linestyle="", marker="X", markersize=7,
+                                      color="white", markeredgecolor=OKABE_ITO["vermillion"],
+                                      label="lost again"))
+        if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
+            where = _position_at(frames, int(outcome["goal_tick"]))
+            if where is not None:
+                ax.plot(*where, linestyle="", marker="*", markersize=14,
+                        color=OKABE_ITO["orange"], markeredgecolor="black", zorder=9)
+                handles.append(Line2D([], [], linestyle="", marker="*", markersize=11,
+                                      color=OKABE_ITO["orange"], markeredgecolor="black",
+                                      label="goal reached"))
+        ax.set_aspect("equal", adjustable="box")
+        if world is None:
+            finite = np.isfinite(x) & np.isfinite(y)
+            _square_limits(ax, x[finite], y[finite], places)
+        ax.set_xlabel("x (cells)")
+        ax.set_ylabel("y (cells)")
+        ax.set_title("Replay on the map")
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return fig

@@ -161,11 +161,18 @@ def _position_at(frames: pd.DataFrame, tick: int) -> tuple[float, float] | None:
 
 
 def _landmarks_by_id(world: dict[str, Any] | None) -> dict[str, tuple[float, float, float]]:
+    """Places of the world's objects by id (the resource and the base as ``resource`` and
+    ``base``, the ids the simulator gives them)."""
     out: dict[str, tuple[float, float, float]] = {}
     for item in (world or {}).get("landmarks", []) or []:
         xy = _xy(item)
         if xy is not None and "id" in item:
             out[str(item["id"])] = (xy[0], xy[1], _radius(item))
+    for kind in ("resource", "base"):
+        item = (world or {}).get(kind)
+        xy = _xy(item)
+        if xy is not None:
+            out[kind] = (xy[0], xy[1], _radius(item, 2.0))
     return out
 
 

@@ -148,10 +148,10 @@ def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
     outcome = json.loads((replay_dir / "outcome.json").read_text())
     out = tmp_path / "rep"
     invoke("report", replay_dir, "-o", out, "-q")
-    check_figures(out, ["replay"])
+    check_figures(out, ["replay", "replay_map"])
     index, images = check_index(out)
     every_file_linked(out, index)
-    assert images == ["replay.png"]
+    assert images == ["replay.png", "replay_map.png"]
     if lost:
         assert outcome["lost"] is not None
         assert f"Why it was lost: {outcome['lost']['why'][:40]}" in index
@@ -187,3 +187,18 @@ def test_write_report_is_callable_from_python_for_every_kind(sim, tmp_path):
         for file in summary.files:
             assert (tmp_path / name / file).stat().st_size > 0
     assert kinds == {"experiment": "experiment", "ingested": "run"}
+
+
+def test_replay_report_without_its_run_says_there_is_no_map(sim, tmp_path):
+    import shutil
+
+    run = tmp_path / "moved-run"
+    shutil.copytree(sim.run_dir, run)
+    replay_dir = tmp_path / "replay"
+    invoke("replay", run / "back.json", run, "--pass", "2", "-o", replay_dir, "-q")
+    shutil.rmtree(run)
+    out = tmp_path / "rep"
+    result = invoke("report", replay_dir, "-o", out, "-q", "--format", "png")
+    assert not (out / "replay_map.png").exists() and (out / "replay.png").is_file()
+    assert "No map: the replayed run" in (out / "index.html").read_text()
+    assert "note: No map: the replayed run" in result.output

@@ -156,9 +156,14 @@ def register(app: typer.Typer) -> None:
         reached = sum(r.reached_goal for r in rows)
         console.print(
             f"wrote {output}/sweep.csv: {len(rows)} rows "
-            f"({max(1, _product(sweeps))} combinations x {len(runs)} runs); "
+            f"({_plural(max(1, _product(sweeps)), 'combination')} x "
+            f"{_plural(len(runs), 'run')}); "
             f"goal reached in {reached}."
         )
+
+
+def _plural(count: int, noun: str) -> str:
+    return f"{count} {noun}" + ("" if count == 1 else "s")
 
 
 def _product(sweeps: dict[str, tuple[str, ...]]) -> int:

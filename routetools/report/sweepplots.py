@@ -55,7 +55,8 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Any =
         ax.set_ylabel(", ".join(keys) if keys else "settings")
         ax.set_xlabel("fraction of runs (bar, cross) / of the route's scenes (diamond)")
         runs = len(rows) // max(len(summary), 1)
-        ax.set_title(f"Sweep: {len(summary)} combinations x {runs} runs")
+        combos = f"{len(summary)} combination" + ("" if len(summary) == 1 else "s")
+        ax.set_title(f"Sweep: {combos} x {runs} run" + ("" if runs == 1 else "s"))
         ax.legend(
             handles=[
                 Patch(color=OKABE_ITO["sky"], label="goal reached"),

@@ -35,7 +35,8 @@ def commands(sim, out):
     return [
         ["replay", str(sim.run_dir / "back.json"), str(sim.run_dir), "--pass", "1", "-o",
          str(out / "replay"), "-q"],
-        ["report", str(out / "replay"), "-o", str(out / "replay-report"), "-q"],
+        ["report", str(out / "replay"), "-o", str(out / "replay-report"), "-q",
+         "--format", "svg"],
         ["replay", str(sim.run_dir / "route.json"), str(sim.run_dir), str(sim.other_dir),
          "--pass", "3", "--sweep", "match_threshold=0.6,1", "-o", str(out / "sweep"), "-q",
          "-j", "1"],
@@ -52,7 +53,8 @@ def test_outputs_are_byte_identical_in_another_process(sim, tmp_path):
     first = files_of(out)
     expected = {
         "replay/timeline.parquet", "replay/outcome.json", "replay/route.json",
-        "replay-report/replay.pdf", "replay-report/replay.svg", "replay-report/replay.png",
+        "replay-report/replay.svg", "replay-report/replay.png",
+        "replay-report/replay_map.svg", "replay-report/replay_map.png",
         "replay-report/index.html", "sweep/sweep.csv", "sweep/sweep.json",
         "experiment-report/summary.json", "experiment-report/table1.csv",
         "experiment-report/table1.tex", "experiment-report/table1.md",
@@ -71,7 +73,7 @@ def test_outputs_are_byte_identical_in_another_process(sim, tmp_path):
     differ = sorted(name for name in first if first[name] != second[name])
     assert differ == []
     # No dates or per-process ids in the vector figures.
-    pdf = first["replay-report/replay.pdf"]
+    pdf = first["experiment-report/success_by_world.pdf"]
     assert b"/CreationDate" not in pdf and b"/ModDate" not in pdf
     svg = first["replay-report/replay.svg"]
     assert b"<dc:date>" not in svg

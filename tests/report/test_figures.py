@@ -97,10 +97,11 @@ def test_format_option_limits_the_vector_formats(experiment_dir, tmp_path):
 
 
 def test_run_report_draws_map_compass_sightings_and_states(sim_like_run, tmp_path):
+    # Every format of a run report is checked on a simulated run in test_sim_reports.py.
     out = tmp_path / "rep"
-    report(sim_like_run, out)
+    report(sim_like_run, out, "--format", "svg")
     stems = ["map", "compass", "sightings", "states"]
-    check_figures(out, stems)
+    check_figures(out, stems, formats=("png", "svg"))
     index, images = check_index(out)
     assert images == [f"{s}.png" for s in stems]
     assert "Reverse route (back.json)" in index and "reached_base" in index

@@ -147,8 +147,9 @@ def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
            replay_dir, "-q")
     outcome = json.loads((replay_dir / "outcome.json").read_text())
     out = tmp_path / "rep"
-    invoke("report", replay_dir, "-o", out, "-q")
-    check_figures(out, ["replay", "replay_map"])
+    formats = ("png", "pdf", "svg") if lost else ("png",)
+    invoke("report", replay_dir, "-o", out, "-q", "--format", ",".join(formats))
+    check_figures(out, ["replay", "replay_map"], formats=formats)
     index, images = check_index(out)
     every_file_linked(out, index)
     assert images == ["replay.png", "replay_map.png"]

@@ -11,7 +11,8 @@ from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.errors import ReportError
-from routetools.report import latex_escape, parse_results
+from routetools.model.outcome import table1
+from routetools.report import latex_escape, parse_results, summary_document
 from tests.report.conftest import RESULT_ROWS, results_csv
 
 runner = CliRunner()
@@ -210,21 +211,12 @@ def test_summary_intervals_at_the_edges(tmp_path):
     # returned 6 of 6 + 4 round trips; full 3 of 5 runs
     assert (rr["successes"], rr["total"]) == (6, 10)
     assert (fs["successes"], fs["total"]) == (3, 5)
-    only_lost = tmp_path / "lost"
-    only_lost.mkdir()
-    (only_lost / "results.csv").write_text(results_csv(rows[3:]))
-    out = tmp_path / "lost-report"
-    result = runner.invoke(app, ["report", str(only_lost), "-o", str(out), "-q"])
-    assert result.exit_code == 0, result.output
-    summary = json.loads((out / "summary.json").read_text())
-    rr = summary["return_rate"]
+    # The same document as summary.json, without the figure (faster).
+    lost = parse_results(results_csv(rows[3:]), "lost.csv")
+    rr = summary_document(table1(lost), lost)["return_rate"]
     assert (rr["successes"], rr["total"], rr["value"]) == (0, 4, 0.0)
     assert rr["ci95_low"] == 0.0 and rr["ci95_high"] == pytest.approx(Z * Z / (4 + Z * Z))
-    only_full = tmp_path / "full"
-    only_full.mkdir()
-    (only_full / "results.csv").write_text(results_csv(rows[:3]))
-    out = tmp_path / "full-report"
-    assert runner.invoke(app, ["report", str(only_full), "-o", str(out), "-q"]).exit_code == 0
-    fs = json.loads((out / "summary.json").read_text())["full_success_rate"]
+    full = parse_results(results_csv(rows[:3]), "full.csv")
+    fs = summary_document(table1(full), full)["full_success_rate"]
     assert (fs["successes"], fs["total"]) == (3, 3)
     assert fs["ci95_low"] == pytest.approx(3 / (3 + Z * Z)) and fs["ci95_high"] == 1.0

@@ -325,7 +325,9 @@ def _inventory(run: Any, path: Path, route: Any, back: Any) -> list[tuple[str, s
     passes = "pass" in columns and bool(run.frames["pass"].notna().all())
     states = "state" in columns and bool(run.frames["state"].notna().any())
     world = isinstance(run.meta.get("world"), dict)
+    compass = bool(run.frames["compass_deg"].notna().any()) if len(run.frames) else False
     return [
+        ("compass readings", yes(compass), "the compass figure; matching scenes"),
         ("pose (x, y)", yes(has_pose(run)), "the map"),
         ("yaw_deg", yes("yaw_deg" in columns), "the compass figure; placing objects"),
         ("pass column", yes(passes), "colours by pass (legs)"),

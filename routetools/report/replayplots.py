@@ -93,6 +93,7 @@ def plot_replay_scenes(
         ax.set_ylim(-0.5, count - 0.5)
         ax.set_ylabel("route scene")
         ax.set_xlabel("tick")
+        ax.xaxis.get_major_locator().set_params(integer=True)
         ax.set_title("Route scenes along the replay")
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
@@ -142,6 +143,7 @@ def plot_replay_scores(
         ax.set_ylim(-0.03, 1.05)
         ax.set_ylabel("match score")
         ax.set_xlabel("tick")
+        ax.xaxis.get_major_locator().set_params(integer=True)
         ax.set_title("Match scores (active scene)")
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig

@@ -523,6 +523,7 @@ def plot_compass(run: Run, ax: Any = None) -> Any:
         if len(ticks):
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
         ax.set_xlabel("tick")
+        ax.xaxis.get_major_locator().set_params(integer=True)
         ax.set_ylabel("heading (deg)")
         ax.set_title("Compass", pad=14 if tinted else 6)
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
@@ -569,6 +570,7 @@ def plot_sightings(run: Run, ax: Any = None) -> Any:
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
         tinted = shade_passes(ax, run)
         ax.set_xlabel("tick")
+        ax.xaxis.get_major_locator().set_params(integer=True)
         ax.set_ylabel("object id")
         ax.set_title("Sightings per marker", pad=14 if tinted else 6)
         if not ids:
@@ -639,6 +641,7 @@ def plot_states(run: Run, ax: Any = None) -> Any:
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
         tinted = shade_passes(ax, run)
         ax.set_xlabel("tick")
+        ax.xaxis.get_major_locator().set_params(integer=True)
         ax.set_title("Automaton states", pad=14 if tinted else 6)
         levels = sorted({level for level, _ in rows})
         ax.legend(handles=[Patch(color=LEVEL_COLOURS[lv % len(LEVEL_COLOURS)],

@@ -210,8 +210,14 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
             ax.add_patch(_field_patch(float(size[0]), float(size[1])))
             ax.set_xlim(0, float(size[0]))
             ax.set_ylim(0, float(size[1]))
-        for obstacle in world.get("obstacles", []) or []:
+        obstacles = world.get("obstacles", []) or []
+        for obstacle in obstacles:
             _draw_obstacle(ax, obstacle)
+        if obstacles:
+            from matplotlib.patches import Patch
+
+            handles.append(Patch(facecolor=LIGHT_GREY, edgecolor=GREY, hatch="////",
+                                 label="obstacle"))
         for item in world.get("landmarks", []) or []:
             xy = _xy(item)
             if xy is None:
@@ -342,13 +348,14 @@ def plot_run_map(
             handles.append(Line2D([], [], color=PASS_COLOURS[0], label="trajectory"))
         finite = np.flatnonzero(np.isfinite(x) & np.isfinite(y))
         if len(finite):
-            ax.plot(x[finite[0]], y[finite[0]], marker="s", markersize=5, color="black",
+            ax.plot(x[finite[0]], y[finite[0]], marker="s", markersize=3.5, color="black",
                     linestyle="", zorder=8)
-            ax.plot(x[finite[-1]], y[finite[-1]], marker="s", markersize=5,
-                    markerfacecolor="white", markeredgecolor="black", linestyle="", zorder=8)
-            handles.append(Line2D([], [], marker="s", linestyle="", markersize=5,
+            ax.plot(x[finite[-1]], y[finite[-1]], marker="s", markersize=3.5,
+                    markerfacecolor="white", markeredgecolor="black", markeredgewidth=0.8,
+                    linestyle="", zorder=8)
+            handles.append(Line2D([], [], marker="s", linestyle="", markersize=4,
                                   color="black", label="start"))
-            handles.append(Line2D([], [], marker="s", linestyle="", markersize=5,
+            handles.append(Line2D([], [], marker="s", linestyle="", markersize=4,
                                   markerfacecolor="white", markeredgecolor="black",
                                   label="end"))
         memorised = _memorised_ticks(run, route)

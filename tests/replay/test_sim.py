@@ -109,13 +109,11 @@ def test_reverse_route_on_the_outbound_leg_is_lost_at_scene_zero(sim):
 
 
 def test_return_leg_that_went_elsewhere_is_lost_after_the_turn(sim, tmp_path):
-    """The first return leg up to the second reverse scene the homing animat matched; from
-    there the animat 'turns away': compass 90 degrees off and nothing in sight."""
-    first, last = sim.pass_frames(2)
-    matched = [e["tick"] for e in sim.run.events if e["type"] == "scene_matched"
-               and e["route"] == "back" and first <= e["tick"] <= last]
-    cut = matched[1]
+    """The first return leg until just after the replay recognised the second reverse
+    scene; from there the animat 'turns away': compass 90 degrees off and nothing in sight."""
     leg = select_frames(sim.run, pass_number=2)
+    full = replay_route(sim.back, leg, default_scene_config(), ReplayConfig())
+    cut = next(r.tick for r in full.recognised if r.scene == 1) + 1
     frames = leg.frames.copy()
     after = frames["tick"] >= cut
     frames.loc[after, "compass_deg"] = (frames.loc[after, "compass_deg"] + 90.0) % 360.0
@@ -125,7 +123,6 @@ def test_return_leg_that_went_elsewhere_is_lost_after_the_turn(sim, tmp_path):
     write_run(tmp_path / "diverted", diverted)
     diverted = read_run(tmp_path / "diverted")
 
-    full = replay_route(sim.back, leg, default_scene_config(), ReplayConfig())
     result = replay_route(sim.back, diverted, default_scene_config(), ReplayConfig())
     assert full.reached_goal and not result.reached_goal
     assert result.ending is Ending.LOST

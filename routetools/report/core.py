@@ -395,6 +395,12 @@ def _replay(path: Path, writer: _Writer) -> Page:
     )
     if lost:
         page.paragraph(f"Why it was lost: {lost['why']}")
+    losses = outcome.get("losses") or []
+    if len(losses) > 1:
+        page.paragraph(f"The route was lost {len(losses)} times (the replay goes on after a "
+                       "loss, as the animat does):")
+        page.table(("loss", "scene", "tick"),
+                   [(i + 1, x["scene"], x["tick"]) for i, x in enumerate(losses)])
     recognised = {r["scene"]: r["tick"] for r in outcome.get("recognised") or []}
     if route is not None:
         page.heading("Scenes")

@@ -157,6 +157,11 @@ def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
         assert outcome["lost"] is not None
         assert f"Why it was lost: {outcome['lost']['why'][:40]}" in index
         assert f'<td class="num">{outcome["lost"]["tick"]}</td>' in index
+        assert len(outcome["losses"]) > 1  # the outbound leg is lost again and again
+        assert f"The route was lost {len(outcome['losses'])} times" in index
+        for number, loss in enumerate(outcome["losses"], start=1):
+            assert (f'<tr><td class="num">{number}</td><td class="num">{loss["scene"]}</td>'
+                    f'<td class="num">{loss["tick"]}</td></tr>') in index
     else:
         assert outcome["reached_goal"] and "<td>yes</td>" in index
     for scene in outcome["recognised"]:

@@ -13,7 +13,9 @@
     distances to ten discs and a test on them) and against the 40-landmark world. A locator
     without culling (every disc, every tick) is timed too, for comparison.
 
-Run: python benchmarks/bench_sim.py [--random N]   (N random layouts, default 10)
+Run: python benchmarks/bench_sim.py [--random N] [--ablations]
+(N random layouts, default 10; --ablations adds the ablation table of docs/sim.md, which
+takes several minutes more)
 """
 
 from __future__ import annotations
@@ -23,15 +25,18 @@ import multiprocessing
 import time
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from routetools.model.outcome import table1
+from routetools.sim.automata import Automaton, Transition
 from routetools.sim.config import SimOptions
 from routetools.sim.experiment import run_experiment, run_specs
 from routetools.sim.generate import generate_world
 from routetools.sim.geometry import Field
 from routetools.sim.simulate import simulate
+from routetools.sim.tables import AUTOMATA, FORAGE
 from routetools.sim.usage import UsageSummary, pass_usage
 from routetools.sim.world import World, load_world
 
@@ -195,9 +200,66 @@ def tick_costs() -> None:
         )
 
 
+def without_reverse_route() -> dict[str, Automaton]:
+    """The shipped tables with homing's reverse-route rows taken out: after its first turn
+    the animat goes by the home vector (and the base in view, and the spiral) only."""
+    rows = []
+    for row in FORAGE.transitions:
+        if row.state == "homing_orient" and row.condition == "sub_finished":
+            row = Transition(row.state, row.condition, "homing_vector",
+                             ("set_goal:home", "start:move_on_bearing"))
+        if "back_scene" not in row.condition:
+            rows.append(row)
+    return {**AUTOMATA, "forage": replace(FORAGE, transitions=tuple(rows))}
+
+
+_CASE: dict[str, Any] = {}
+
+
+def _ablated(spec) -> tuple[Any, list]:
+    world = _WORLDS[spec.world_index]
+    world = replace(world, animat=replace(world.animat, **_CASE["animat"]))
+    options = SimOptions(seed=spec.seed, heading_deg=spec.heading_deg)
+    result = simulate(world, options, automata=_CASE["automata"])
+    return result.result_row(spec.run), list(pass_usage(result))
+
+
+def ablations(worlds: list[World]) -> None:
+    """The ablation table of docs/sim.md (several minutes)."""
+    poor = {"odometry_bias": 0.3, "odometry_drift_deg": 30.0, "odometry_noise": 0.1}
+    cases = [
+        ("defaults", {}, None),
+        ("perfect path integration", {"odometry_bias": 0.0, "odometry_drift_deg": 0.0,
+                                      "odometry_noise": 0.0}, None),
+        ("compass noise 5 deg", {"compass_noise_deg": 5.0}, None),
+        ("compass noise 10 deg", {"compass_noise_deg": 10.0}, None),
+        ("odometer 3x worse", {"odometry_bias": 0.15, "odometry_drift_deg": 10.0}, None),
+        ("odometer 6-10x worse", poor, None),
+        ("no reverse route", {}, without_reverse_route()),
+        ("no reverse route, odometer 6-10x worse", poor, without_reverse_route()),
+    ]
+    _WORLDS[:] = worlds
+    print("ablations, ten sample worlds x 5 runs (tick shares route / goal / path integration)")
+    for name, animat, automata in cases:
+        _CASE.update(animat=animat, automata=automata)
+        summary = UsageSummary()
+        rows = []
+        with multiprocessing.get_context("fork").Pool(2) as pool:
+            for row, passes in pool.imap_unordered(_ablated, run_specs(len(worlds), 5, 0)):
+                rows.append(row)
+                summary.add(passes)
+        d = summary.document()
+        h, f = d["homing_tick_share"], d["forager_tick_share"]
+        print(f"  {name}: {headline(rows)}; homing {h['route']:.0%} / {h['goal']:.0%} / "
+              f"{h['fallback']:.0%}, forager {f['route']:.0%} / {f['goal']:.0%} / "
+              f"{f['fallback']:.0%}")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=10, help="random layouts in (b)")
+    parser.add_argument("--ablations", action="store_true",
+                        help="also print the ablation table of docs/sim.md (minutes)")
     args = parser.parse_args()
     started = time.perf_counter()
     samples = [load_world(p) for p in sorted(SAMPLES.glob("*.yaml"))]
@@ -208,6 +270,8 @@ def main() -> None:
                randoms)
     usage(randoms)
     tick_costs()
+    if args.ablations:
+        ablations(samples)
     print(f"total {time.perf_counter() - started:.0f} s")
 
 

@@ -32,6 +32,8 @@ from routetools.errors import RouteToolsError
 
 PIPELINE_FORMAT = "routetools.pipeline"
 PIPELINE_VERSION = 1
+REPLAYS = {"out": ("replay-route", "route.json"), "back": ("replay-back", "back.json")}
+"""Per leg: the replay directory, and the route replayed on it."""
 SAMPLE_DIR = Path(__file__).resolve().parent.parent / "data" / "samples" / "recordings"
 
 
@@ -53,12 +55,6 @@ def read_leg(source: Path, options: Any, progress: Callable[[int, int | None], N
     if source.suffix.lower() in {".csv", ".jsonl"}:
         return ingest_log(source, options)
     return ingest_bag(source, options, progress)
-
-
-def _replay(route: Any, run: Any, scene_config: Any, progress: Callable[[int], None]) -> Any:
-    from routetools.replay import ReplayConfig, replay_route
-
-    return replay_route(route, run, scene_config, ReplayConfig(), progress=progress)
 
 
 def _verdict(route: Any, result: Any) -> str:
@@ -140,10 +136,10 @@ def register(app: typer.Typer) -> None:
         from routetools.io.files import atomic_directory, check_output, dump_json
         from routetools.io.routefile import dumps_route
         from routetools.io.rundir import write_run
-        from routetools.replay import replay_document, write_replay_dir
+        from routetools.replay import ReplayConfig, replay_to_dir
         from routetools.report import parse_formats, write_report
         from routetools.reverse import reverse_route
-        from routetools.scene import config_to_dict, load_scene_config
+        from routetools.scene import load_scene_config
         from routetools.scene.build import build_route
 
         if recording is None:
@@ -193,18 +189,15 @@ def register(app: typer.Typer) -> None:
                 write_run(tmp / leg.name, runs[leg.name],
                           extra_files=extra if leg.name == "out" else None)
             for leg in legs:
-                route, run = routes[leg.name], runs[leg.name]
-                name = "replay-route" if leg.name == "out" else "replay-back"
-                task = bar.add_task(f"replay {name}", total=len(run.frames), rate="-")
-                result = _replay(route, run, scene_config,
-                                 lambda n, task=task: bar.update(task, advance=n))
-                results[name] = (route, result)
-                document = replay_document(
-                    result, route, "route.json" if leg.name == "out" else "back.json",
-                    str(output / leg.name),
-                    {"scene": config_to_dict(scene_config), "min_period": min_period},
+                name, route_file = REPLAYS[leg.name]
+                task = bar.add_task(f"replay {route_file}", total=len(runs[leg.name].frames),
+                                    rate="-")
+                results[name] = replay_to_dir(
+                    routes[leg.name], runs[leg.name], tmp / name, scene_config,
+                    ReplayConfig(min_period_ticks=min_period),
+                    route_source=str(output / route_file),
+                    progress=lambda n, task=task: bar.update(task, advance=n),
                 )
-                write_replay_dir(tmp / name, result, route, document)
             parts = [leg.name for leg in legs] + list(results)
             task = bar.add_task("report", total=len(parts), rate="-")
             for part in parts:

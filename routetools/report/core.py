@@ -432,12 +432,14 @@ def _replay(path: Path, writer: _Writer) -> Page:
 
 
 def _replayed_run(path: Path, outcome: dict[str, Any]) -> Path | None:
-    """The run a replay was made on: the path in ``outcome.json`` as given (absolute or
-    relative to the working directory), else a directory of that name beside the replay."""
+    """The run a replay was made on: a directory of the name in ``outcome.json`` beside the
+    replay (the layout of ``routetools pipeline``, found even before its output directory
+    is moved into place), else that path as given (absolute or relative to the working
+    directory)."""
     named = outcome.get("run")
     if not isinstance(named, str) or not named:
         return None
-    for candidate in (Path(named), path.parent / Path(named).name):
+    for candidate in (path.parent / Path(named).name, Path(named)):
         if (candidate / "meta.json").is_file() and (candidate / "frames.parquet").is_file():
             return candidate
     return None

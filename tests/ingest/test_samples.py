@@ -36,3 +36,31 @@ def test_homing_sample_ends_at_the_base():
     assert set(base["id"]) == {"base"} and len(base) > 20
     assert base["center_dist"].min() < 4.5  # within the replay's default goal reach + a bit
     assert (s["kind"] == "landmark").any()
+
+
+def test_samples_are_what_the_simulator_makes_now(tmp_path):
+    """The bundled bags go stale when the simulator changes: their true pose (/odom) must be
+    the pose ``sim run`` gives today for make_recordings.py's world and seed. If this fails,
+    run ``python routetools/data/samples/recordings/make_recordings.py`` and commit."""
+    import importlib.util
+
+    import numpy as np
+    from typer.testing import CliRunner
+
+    from routetools.cli.main import app
+    from routetools.io.rundir import read_run
+
+    with as_file(RECORDINGS / "make_recordings.py") as script:
+        spec = importlib.util.spec_from_file_location("make_recordings", script)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    args = ["sim", "run", str(module.WORLD), "-o", str(tmp_path / "run"), "--seed",
+            str(module.SEED), "--passes", "2", "--quiet"]
+    assert CliRunner().invoke(app, args).exit_code == 0
+    frames = read_run(tmp_path / "run").frames
+    for number, name in module.LEGS.items():
+        leg = frames[frames["pass"] == number]
+        run = _ingest(name)
+        assert len(run.frames) == len(leg), name
+        np.testing.assert_allclose(run.frames["x"], leg["x"], atol=1e-3, err_msg=name)
+        np.testing.assert_allclose(run.frames["y"], leg["y"], atol=1e-3, err_msg=name)

@@ -13,10 +13,13 @@ from rich.progress import (
     BarColumn,
     MofNCompleteColumn,
     Progress,
+    ProgressColumn,
+    Task,
     TextColumn,
     TimeElapsedColumn,
     TimeRemainingColumn,
 )
+from rich.text import Text
 from typer.core import TyperGroup
 
 from routetools.errors import RouteToolsError
@@ -55,17 +58,38 @@ class RouteToolsGroup(TyperGroup):
             raise typer.Exit(1) from None
 
 
+class RateColumn(ProgressColumn):
+    """Items done per second since the task started (its ``unit`` field, or the bar's)."""
+
+    def __init__(self, unit: str) -> None:
+        super().__init__()
+        self.unit = unit
+
+    def render(self, task: Task) -> Text:
+        """``123 frames/s``, or ``-`` before anything is done."""
+        unit = task.fields.get("unit", self.unit)
+        elapsed = (task.finished_time if task.finished else task.elapsed) or 0.0
+        if not task.completed or elapsed <= 0:
+            return Text(f"- {unit}/s")
+        rate = task.completed / elapsed
+        return Text(f"{rate:.0f} {unit}/s" if rate >= 10 else f"{rate:.2g} {unit}/s")
+
+
 @contextmanager
 def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
-    """A rich progress bar on stderr (count, rate, time left); silent when ``quiet``."""
+    """A rich progress bar on stderr (count, rate, time left); silent when ``quiet``.
+
+    A task may name its own unit: ``bar.add_task("report", total=4, unit="reports")``.
+    """
     columns = (
         TextColumn("[progress.description]{task.description}"),
         BarColumn(),
         MofNCompleteColumn(),
-        TextColumn(f"{{task.fields[rate]}} {unit}/s"),
+        RateColumn(unit),
         TimeElapsedColumn(),
         TextColumn("left"),
         TimeRemainingColumn(),
     )
     with Progress(*columns, console=stderr_console(), disable=quiet, transient=False) as bar:
         yield bar
+

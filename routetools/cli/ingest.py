@@ -72,7 +72,6 @@ def _check_output(output: Path, inputs: list[Path], force: bool) -> None:
 
 
 def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
-    import time
 
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
@@ -81,21 +80,16 @@ def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
     with READERS[kind](path, options) as reader:
         recording_checked = reader  # opened: bad input fails before the bar appears
         with progress_bar(quiet, unit="frames") as bar:
-            task = bar.add_task("ingest", total=None, rate="-")
-            started = time.perf_counter()
+            task = bar.add_task("ingest", total=None)
 
             def progress(done: int, total: int | None) -> None:
                 if done % 8 and done != total:
                     return
-                elapsed = time.perf_counter() - started
-                rate = f"{done / elapsed:.0f}" if elapsed > 0 else "-"
-                bar.update(task, completed=done, total=total, rate=rate)
+                bar.update(task, completed=done, total=total)
 
             run = ingest_reader(recording_checked, options, progress)
             done = run.meta["counts"]["frames_read"]
-            elapsed = time.perf_counter() - started
-            bar.update(task, completed=done, total=done,
-                       rate=f"{done / elapsed:.0f}" if elapsed > 0 else "-")
+            bar.update(task, completed=done, total=done)
     return run
 
 

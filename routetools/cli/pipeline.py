@@ -27,7 +27,12 @@ from typing import Annotated, Any
 import typer
 
 from routetools.cli import ingest as ingest_cli
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar, stdout_console
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    progress_bar,
+    stdout_console,
+)
 from routetools.errors import RouteToolsError
 
 PIPELINE_FORMAT = "routetools.pipeline"
@@ -169,16 +174,15 @@ def register(app: typer.Typer) -> None:
         results: dict[str, Any] = {}
         runs: dict[str, Any] = {}
 
-        with atomic_directory(output, force=force) as tmp, progress_bar(quiet, "steps") as bar:
+        with atomic_directory(output, force=force) as tmp, progress_bar(quiet, "frames") as bar:
             for leg in legs:
-                task = bar.add_task(f"ingest {leg.source.name}", total=None, rate="-")
-                run = read_leg(
-                    leg.source, options,
-                    lambda done, total, task=task: bar.update(task, completed=done, total=total),
-                )
+                task = bar.add_task(f"ingest {leg.source.name}", total=None)
+                run = read_leg(leg.source, options,
+                               lambda done, total, task=task: bar.update(
+                                   task, completed=done, total=total))
                 # where the run will be once written: routes and replays name it
                 runs[leg.name] = dataclasses.replace(run, path=output / leg.name)
-                bar.update(task, completed=1, total=1)
+                bar.update(task, completed=len(run.frames), total=len(run.frames))
             direct = build_route(runs["out"], scene_config)
             back = reverse_route(direct, min_period_ticks=min_period)
             (tmp / "route.json").write_text(dumps_route(direct), encoding="utf-8")
@@ -190,16 +194,17 @@ def register(app: typer.Typer) -> None:
                           extra_files=extra if leg.name == "out" else None)
             for leg in legs:
                 name, route_file = REPLAYS[leg.name]
-                task = bar.add_task(f"replay {route_file}", total=len(runs[leg.name].frames),
-                                    rate="-")
+                frames = len(runs[leg.name].frames)
+                task = bar.add_task(f"replay {route_file}", total=frames)
                 results[name] = replay_to_dir(
                     routes[leg.name], runs[leg.name], tmp / name, scene_config,
                     ReplayConfig(min_period_ticks=min_period),
                     route_source=str(output / route_file),
                     progress=lambda n, task=task: bar.update(task, advance=n),
                 )
+                bar.update(task, completed=frames)  # a replay stops at its goal
             parts = [leg.name for leg in legs] + list(results)
-            task = bar.add_task("report", total=len(parts), rate="-")
+            task = bar.add_task("report", total=len(parts), unit="reports")
             for part in parts:
                 write_report(tmp / part, tmp / "report" / part, wanted)
                 bar.update(task, advance=1)

@@ -45,7 +45,6 @@ def render(
 ) -> None:
     """Render a simulated run's camera frames (ArUco markers on landmarks, the resource and
     the base) into a real bag."""
-    import time
 
     from routetools.cli.common import progress_bar
     from routetools.errors import SimError
@@ -95,14 +94,12 @@ def render(
     if pass_number is not None:
         run = select_pass(run, pass_number)
     with progress_bar(quiet, unit="frames") as bar:
-        task = bar.add_task("render", total=len(run.frames), rate="-")
-        started = time.perf_counter()
+        task = bar.add_task("render", total=len(run.frames))
 
         def progress(done: int, total: int) -> None:
             if done % 8 and done != total:
                 return
-            elapsed = time.perf_counter() - started
-            bar.update(task, completed=done, rate=f"{done / elapsed:.0f}" if elapsed else "-")
+            bar.update(task, completed=done)
 
         summary = render_run(run, output, options, force=force, progress=progress)
     typer.echo(f"wrote {output}: {summary.frames} frames ({bag_format.value}), "

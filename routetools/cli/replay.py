@@ -2,26 +2,18 @@
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar, stdout_console
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    progress_bar,
+    stdout_console,
+)
 from routetools.errors import ReplayError
-
-
-def _ticker(bar: Any, task: Any) -> Any:
-    start = time.perf_counter()
-    done = [0]
-
-    def advance(count: int) -> None:
-        done[0] += count
-        elapsed = max(time.perf_counter() - start, 1e-9)
-        bar.update(task, advance=count, rate=f"{done[0] / elapsed:.0f}")
-
-    return advance
 
 
 def register(app: typer.Typer) -> None:
@@ -116,20 +108,20 @@ def register(app: typer.Typer) -> None:
 
         if len(runs) == 1 and not sweeps:
             with progress_bar(quiet, unit="ticks") as bar:
-                task = bar.add_task("replaying", total=None, rate="-")
+                task = bar.add_task("replaying", total=None)
                 followed, result = replay_to_dir(
                     route, runs[0], output, scene_config, config,
                     reverse=reverse, window=window, overrides=settings,
                     route_source=str(route_path), explain=explain, force=force,
                     on_start=lambda total: bar.update(task, total=total),
-                    progress=_ticker(bar, task),
+                    progress=lambda n: bar.update(task, advance=n),
                 )
             _print_summary(console, followed, result, output)
             return
 
         total = len(runs) * max(1, _product(sweeps))
         with progress_bar(quiet, unit="replays") as bar:
-            task = bar.add_task("sweeping", total=total, rate="-")
+            task = bar.add_task("sweeping", total=total)
             rows = run_sweep(
                 route,
                 [str(r) for r in runs],
@@ -139,7 +131,7 @@ def register(app: typer.Typer) -> None:
                 reverse=reverse,
                 window=window,
                 jobs=jobs,
-                progress=_ticker(bar, task),
+                progress=lambda n: bar.update(task, advance=n),
             )
         meta = {
             "route": str(route_path),

@@ -43,10 +43,10 @@ def run_command(
     loaded = load_world(world)
     options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes)
     with progress_bar(quiet, unit="runs") as bar:
-        task = bar.add_task(f"simulating {loaded.name}", total=1, rate="-")
+        task = bar.add_task(f"simulating {loaded.name}", total=1)
         result = simulate(loaded, options)
         write_sim_run(output, result, str(world), force=force)
-        bar.update(task, advance=1, rate="-")
+        bar.update(task, advance=1)
     o = result.outcome
     typer.echo(
         f"wrote {output}: {o.category.value}, {o.passes} passes, {o.round_trips} round trips "
@@ -90,11 +90,10 @@ def experiment_command(
     total = len(loaded) * runs
     start = time.monotonic()
     with progress_bar(quiet, unit="runs") as bar:
-        task = bar.add_task("simulating", total=total, rate="0.0")
+        task = bar.add_task("simulating", total=total)
 
         def done(count: int) -> None:
-            elapsed = max(time.monotonic() - start, 1e-9)
-            bar.update(task, completed=count, rate=f"{count / elapsed:.1f}")
+            bar.update(task, completed=count)
 
         result = write_experiment(
             output, loaded, [str(p) for p in worlds], options, runs=runs,

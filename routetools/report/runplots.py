@@ -250,13 +250,15 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
     estimated: dict[str, tuple[float, float, float]] = {}
     if world is None:
         estimated = estimated_objects(run)
-        for object_id, (ex, ey, _) in sorted(estimated.items(),
+        for object_id, (ex, ey, er) in sorted(estimated.items(),
                                              key=lambda item: natural_key(item[0])):
             kind = _kind_of(run, object_id)
-            colour = KIND_COLOURS.get(kind, GREY)
-            ax.plot(ex, ey, marker="h" if kind == "base" else "o", markersize=11,
-                    markerfacecolor=colour, markeredgecolor="black", markeredgewidth=0.6,
-                    alpha=0.45, linestyle="", zorder=2)
+            style = {"facecolor": KIND_COLOURS.get(kind, GREY), "edgecolor": "black",
+                     "linewidth": 0.6, "alpha": 0.45, "zorder": 2}
+            if kind == "base":
+                ax.add_patch(RegularPolygon((ex, ey), numVertices=6, radius=er, **style))
+            else:
+                ax.add_patch(Circle((ex, ey), er, **style))
             if kind == "landmark":
                 ax.annotate(object_id, (ex, ey), ha="center", va="center", fontsize=7,
                             zorder=6)
@@ -405,9 +407,10 @@ def estimated_objects(run: Run) -> dict[str, tuple[float, float, float]]:
 
     Each sighting puts the object at ``(x + d sin(yaw + dir), y + d cos(yaw + dir))`` (bearings
     clockwise from the heading, headings clockwise from north, as the simulator and ingest
-    write them); the median over an id's sightings is its place. Ids seen at several places
-    (repeated markers) are merged. Needs ``x``, ``y`` and ``yaw_deg``; returns
-    ``{id: (x, y, 1.0)}``.
+    write them); the median over an id's sightings is its place. Its radius is the median of
+    ``d sin(w / 2)`` over the sightings, ``w`` the angle between its left and right edges (at
+    least 1 cell). Ids seen at several places (repeated markers) are merged. Needs ``x``,
+    ``y`` and ``yaw_deg``; returns ``{id: (x, y, radius)}``.
     """
     frames = run.frames
     sightings = run.sightings
@@ -424,11 +427,16 @@ def estimated_objects(run: Run) -> dict[str, tuple[float, float, float]]:
     dist = joined["center_dist"].to_numpy(dtype=float)
     ox = joined["x"].to_numpy(dtype=float) + dist * np.sin(bearing)
     oy = joined["y"].to_numpy(dtype=float) + dist * np.cos(bearing)
+    width = (joined["right_dir_deg"].to_numpy(dtype=float)
+             - joined["left_dir_deg"].to_numpy(dtype=float) + 180.0) % 360.0 - 180.0
+    radius = dist * np.sin(np.radians(np.abs(width)) / 2)
     ids = joined["id"].astype(str).to_numpy()
     out = {}
     for object_id in sorted(set(ids.tolist()), key=natural_key):
         chosen = ids == object_id
-        out[object_id] = (float(np.median(ox[chosen])), float(np.median(oy[chosen])), 1.0)
+        known = radius[chosen][np.isfinite(radius[chosen])]
+        r = max(float(np.median(known)), 1.0) if known.size else 1.0
+        out[object_id] = (float(np.median(ox[chosen])), float(np.median(oy[chosen])), r)
     return out
 
 

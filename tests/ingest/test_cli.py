@@ -110,6 +110,17 @@ def test_truncated_and_corrupt_bags(tmp_path, rendered, world_run):
     _fails(["ingest", "bag", str(cut), "-o", str(tmp_path / "o3")], tmp_path / "o3", "cut.mcap")
 
 
+def test_files_and_folders_that_are_no_bags(tmp_path):
+    text = tmp_path / "notes.txt"
+    text.write_text("not a bag", encoding="utf-8")
+    _fails(["ingest", "bag", str(text), "-o", str(tmp_path / "o1")], tmp_path / "o1",
+           "notes.txt cannot be read as a ROS bag")
+    folder = tmp_path / "folder"
+    folder.mkdir()
+    _fails(["ingest", "bag", str(folder), "-o", str(tmp_path / "o2")], tmp_path / "o2",
+           "folder cannot be read as a ROS bag")
+
+
 @pytest.mark.parametrize(("option", "value", "match"), [
     ("--ids", "1-x", "--ids '1-x'"),
     ("--ids", "9-1", "ends before it starts"),

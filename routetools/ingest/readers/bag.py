@@ -88,8 +88,8 @@ def _open_reader(path: Path) -> Any:
     if not path.exists():
         raise IngestError(f"the recording {path} does not exist; check the path.")
     store = Stores.ROS1_NOETIC if path.suffix.lower() == ".bag" else Stores.ROS2_HUMBLE
-    reader = AnyReader([path], default_typestore=get_typestore(store))
     try:
+        reader = AnyReader([path], default_typestore=get_typestore(store))
         reader.open()
     except Exception as err:
         raise IngestError(

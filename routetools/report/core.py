@@ -255,8 +255,9 @@ def _run(path: Path, writer: _Writer) -> Page:
     route = _optional_route(path / "route.json", writer, page)
     back = _optional_route(path / "back.json", writer, page)
     page.heading("What the run holds")
-    page.table(("item", "present", "used for"), _inventory(run, path, route, back))
-    missing = [row[0] for row in _inventory(run, path, route, back) if row[1] == "no"]
+    inventory = _inventory(run, path, route, back)
+    page.table(("item", "present", "used for"), inventory)
+    missing = [row[0] for row in inventory if row[1] == "no"]
     if missing:
         writer.note(page, "Not in this run (so not shown): " + ", ".join(missing) + ".")
     outcome_path = path / "outcome.json"

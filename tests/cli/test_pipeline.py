@@ -131,3 +131,13 @@ def test_missing_recording_and_existing_output(tmp_path):
     assert refused.exit_code == 1
     assert "--force" in refused.stderr
     assert [p.name for p in existing.iterdir()] == ["keep.txt"]
+
+
+def test_help_shows_the_recordings_defaults():
+    """Rich markup must not swallow the arguments' ``[default: ...]`` (it did, unescaped)."""
+    result = runner.invoke(app, ["pipeline", "--help"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0
+    text = " ".join(result.output.split())
+    assert "[default: the bundled sample out.mcap]" in text
+    assert "[default with the bundled sample: its back.mcap]" in text
+    assert "[OUT_RECORDING] [BACK_RECORDING]" in text

@@ -100,7 +100,7 @@ def validate(
 
 @app.command()
 def schema(
-    name: Annotated[str, typer.Argument(help="Which format: route.")] = "route",
+    name: Annotated[str, typer.Argument(help="Which format: route or world.")] = "route",
 ) -> None:
     """Print the JSON Schema of a file format."""
     from routetools.cli.formats import SCHEMAS

@@ -99,6 +99,16 @@ def test_schema_route_prints_json_schema():
     assert runner.invoke(app, ["schema", "nope"]).exit_code == 1
 
 
+def test_schema_help_names_every_schema():
+    from routetools.cli.formats import SCHEMAS
+
+    text = " ".join(runner.invoke(app, ["schema", "--help"], env={"COLUMNS": "200"}).output.split())
+    assert "Which format: route or world." in text
+    assert sorted(SCHEMAS) == ["route", "world"]
+    world = json.loads(runner.invoke(app, ["schema", "world"]).stdout)
+    assert world["title"] == "routetools.world version 1"
+
+
 def test_output_is_the_input_is_refused(tmp_path):
     copy = tmp_path / "r.json"
     copy.write_bytes(SAMPLE.read_bytes())

@@ -250,9 +250,10 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
     estimated: dict[str, tuple[float, float, float]] = {}
     if world is None:
         estimated = estimated_objects(run)
+        kinds = _kinds_by_id(run)
         for object_id, (ex, ey, er) in sorted(estimated.items(),
                                              key=lambda item: natural_key(item[0])):
-            kind = _kind_of(run, object_id)
+            kind = kinds.get(object_id, "landmark")
             style = {"facecolor": KIND_COLOURS.get(kind, GREY), "edgecolor": "black",
                      "linewidth": 0.6, "alpha": 0.45, "zorder": 2}
             if kind == "base":
@@ -440,9 +441,11 @@ def estimated_objects(run: Run) -> dict[str, tuple[float, float, float]]:
     return out
 
 
-def _kind_of(run: Run, object_id: str) -> str:
-    rows = run.sightings.loc[run.sightings["id"].astype(str) == object_id, "kind"]
-    return str(rows.iloc[0]) if len(rows) else "landmark"
+def _kinds_by_id(run: Run) -> dict[str, str]:
+    """The kind of each object id, from its first sighting (one pass over the table)."""
+    ids = run.sightings["id"].astype(str)
+    first = ~ids.duplicated()
+    return dict(zip(ids[first], run.sightings["kind"][first].astype(str), strict=True))
 
 
 def _square_limits(ax: Any, x: np.ndarray, y: np.ndarray,

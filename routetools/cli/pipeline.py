@@ -185,13 +185,13 @@ def register(app: typer.Typer) -> None:
                 bar.update(task, completed=len(run.frames), total=len(run.frames))
             direct = build_route(runs["out"], scene_config)
             back = reverse_route(direct, min_period_ticks=min_period)
-            (tmp / "route.json").write_text(dumps_route(direct), encoding="utf-8")
-            (tmp / "back.json").write_text(dumps_route(back), encoding="utf-8")
+            documents = {"route.json": dumps_route(direct), "back.json": dumps_route(back)}
+            for name, text in documents.items():
+                (tmp / name).write_text(text, encoding="utf-8")
             routes = {"out": direct, "back": back}
             for leg in legs:
-                extra = {"route.json": dumps_route(direct), "back.json": dumps_route(back)}
                 write_run(tmp / leg.name, runs[leg.name],
-                          extra_files=extra if leg.name == "out" else None)
+                          extra_files=documents if leg.name == "out" else None)
             for leg in legs:
                 name, route_file = REPLAYS[leg.name]
                 frames = len(runs[leg.name].frames)

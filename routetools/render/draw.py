@@ -1,4 +1,4 @@
-"""Drawing camera frames: a two-tone background and one warped ArUco billboard per landmark."""
+"""Drawing camera frames: sky and a checker floor, and one warped ArUco billboard per marker."""
 
 from __future__ import annotations
 
@@ -37,13 +37,6 @@ class MarkerAtlas:
             self._cache[key] = cv2.copyMakeBorder(marker, pad, pad, pad, pad,
                                                   cv2.BORDER_CONSTANT, value=255)
         return self._cache[key]
-
-
-def background(width_px: int, height_px: int, horizon_px: float) -> np.ndarray:
-    """Plain sky above the horizon, plain floor below (grayscale)."""
-    image = np.full((height_px, width_px), FLOOR_GRAY, dtype=np.uint8)
-    image[: max(0, min(height_px, round(horizon_px)))] = SKY_GRAY
-    return image
 
 
 def floor_background(

@@ -316,14 +316,13 @@ def _run(path: Path, writer: _Writer) -> Page:
 
 def _inventory(run: Any, path: Path, route: Any, back: Any) -> list[tuple[str, str, str]]:
     """Which optional parts a run has: a recording has no world, pass or state."""
-    from routetools.report.runplots import has_pose
+    from routetools.report.runplots import has_passes, has_pose
 
     columns = set(run.frames.columns)
 
     def yes(flag: bool) -> str:
         return "yes" if flag else "no"
 
-    passes = "pass" in columns and bool(run.frames["pass"].notna().all())
     states = "state" in columns and bool(run.frames["state"].notna().any())
     world = isinstance(run.meta.get("world"), dict)
     compass = bool(run.frames["compass_deg"].notna().any()) if len(run.frames) else False
@@ -331,7 +330,7 @@ def _inventory(run: Any, path: Path, route: Any, back: Any) -> list[tuple[str, s
         ("compass readings", yes(compass), "the compass figure; matching scenes"),
         ("pose (x, y)", yes(has_pose(run)), "the map"),
         ("yaw_deg", yes("yaw_deg" in columns), "the compass figure; placing objects"),
-        ("pass column", yes(passes), "colours by pass (legs)"),
+        ("pass column", yes(has_passes(run)), "colours by pass (legs)"),
         ("state column", yes(states), "the automaton state timeline"),
         ("events", yes(bool(run.events)), "memorised / matched scenes on the map"),
         ("world in meta.json", yes(world), "field and true object places on the map"),

@@ -87,6 +87,12 @@ def has_pose(run: Run) -> bool:
     return bool(np.isfinite(xy).all(axis=1).any())
 
 
+def has_passes(run: Run) -> bool:
+    """Whether every frame of the run has a pass number (a ``pass`` column without gaps)."""
+    frames = run.frames
+    return "pass" in frames.columns and bool(frames["pass"].notna().all())
+
+
 def _world(run: Run) -> dict[str, Any] | None:
     world = run.meta.get("world")
     return world if isinstance(world, dict) else None
@@ -332,9 +338,9 @@ def plot_run_map(
         fig, ax = figure_of(ax, 5.6, 5.0)
         handles, landmark_xy, world = draw_objects(ax, run)
         frames = run.frames
-        has_passes = "pass" in frames.columns and frames["pass"].notna().all()
+        numbered = has_passes(run)
         passes = (
-            frames["pass"].to_numpy(dtype=np.int64) if has_passes
+            frames["pass"].to_numpy(dtype=np.int64) if numbered
             else np.ones(len(frames), dtype=np.int64)
         )
         x = frames["x"].to_numpy(dtype=float)
@@ -344,7 +350,7 @@ def plot_run_map(
             # Overlap one frame so that consecutive legs join.
             ax.plot(x[start:min(stop + 1, len(x))], y[start:min(stop + 1, len(y))],
                     color=colours[int(passes[start])], linewidth=1.2, zorder=4)
-        if has_passes:
+        if numbered:
             handles.extend(Line2D([], [], color=colour, label=label)
                            for label, colour in legend)
         else:
@@ -491,7 +497,7 @@ def shade_passes(ax: Any, run: Run) -> bool:
     Does nothing when the run has no ``pass`` column.
     """
     frames = run.frames
-    if "pass" not in frames.columns or not frames["pass"].notna().all() or len(frames) == 0:
+    if not has_passes(run) or len(frames) == 0:
         return False
     from matplotlib.transforms import blended_transform_factory
 

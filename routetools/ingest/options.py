@@ -17,6 +17,11 @@ from routetools.ingest.defaults import (
 )
 
 
+def _ranges_text(ranges: tuple[tuple[int, int], ...]) -> str:
+    """Id ranges in ``--ids`` syntax: ``1-4,7``."""
+    return ",".join(str(lo) if lo == hi else f"{lo}-{hi}" for lo, hi in ranges)
+
+
 @dataclass(frozen=True, slots=True)
 class IdFilter:
     """Accepted marker ids as inclusive ranges; no ranges means every id is accepted."""
@@ -29,9 +34,7 @@ class IdFilter:
 
     def describe(self) -> str:
         """The filter in ``--ids`` syntax (``all`` when everything is accepted)."""
-        if not self.ranges:
-            return "all"
-        return ",".join(str(lo) if lo == hi else f"{lo}-{hi}" for lo, hi in self.ranges)
+        return _ranges_text(self.ranges) if self.ranges else "all"
 
 
 _RANGE = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$")
@@ -90,9 +93,7 @@ class MarkerIds:
 
     def describe(self) -> str:
         """The set in ``--ids`` syntax (``none`` when empty)."""
-        if not self.ranges:
-            return "none"
-        return ",".join(str(lo) if lo == hi else f"{lo}-{hi}" for lo, hi in self.ranges)
+        return _ranges_text(self.ranges) if self.ranges else "none"
 
 
 def parse_goal_ids(text: str | None, option: str = "--resource-ids") -> MarkerIds | None:

@@ -151,7 +151,6 @@ class _BackgroundPool:
         self._stats = stats
         self.executor: ProcessPoolExecutor | None = None
         self.error: BaseException | None = None
-        self.started_s = 0.0
         self._done = threading.Event()
         self._thread = threading.Thread(target=self._start, name="ingest-pool-start",
                                         daemon=True)
@@ -177,9 +176,8 @@ class _BackgroundPool:
         except BaseException as err:  # reported to the caller's thread
             self.error = err
         finally:
-            self.started_s = time.perf_counter() - t0
             if self._stats is not None:
-                self._stats.startup_s = self.started_s
+                self._stats.startup_s = time.perf_counter() - t0
             self._done.set()
 
     def ready(self) -> bool:

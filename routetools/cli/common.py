@@ -91,5 +91,11 @@ def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
         TimeRemainingColumn(),
     )
     with Progress(*columns, console=stderr_console(), disable=quiet, transient=False) as bar:
-        yield bar
+        try:
+            yield bar
+        except BaseException:
+            # the error's sentence is then the only line left on the terminal
+            for task in bar.task_ids:
+                bar.update(task, visible=False)
+            raise
 

@@ -176,7 +176,8 @@ def log(
     path: Annotated[Path, typer.Argument(help="A simulation log (.csv or .jsonl).")],
     output: Annotated[Path, OUTPUT],
     ids: Annotated[str | None, IDS] = None,
-    cell_size: Annotated[float | None, CELL_SIZE] = None,
+    cell_size: Annotated[float | None, typer.Option(
+        help="Metres per cell \\[default: the log's header, else 0.1].")] = None,
     tick: Annotated[float | None, typer.Option(
         help="Seconds per tick of the log \\[default: the log's header, else 0.1].")] = None,
     start: Annotated[float | None, START] = None,

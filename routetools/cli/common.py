@@ -24,7 +24,7 @@ from typer.core import TyperGroup
 
 from routetools.errors import RouteToolsError
 
-QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="Show no progress bar.")
+QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="Show no progress bar (or spinner).")
 FORCE_OPTION = typer.Option(False, "--force", "-f", help="Replace an existing output.")
 
 

@@ -77,7 +77,8 @@ class RateColumn(ProgressColumn):
 
 @contextmanager
 def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
-    """A rich progress bar on stderr (count, rate, time left); silent when ``quiet``.
+    """A rich progress bar on stderr (count, rate, time left); silent when ``quiet`` or
+    when stderr is not a terminal.
 
     A task may name its own unit: ``bar.add_task("report", total=4, unit="reports")``.
     """
@@ -90,7 +91,10 @@ def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
         TextColumn("left"),
         TimeRemainingColumn(),
     )
-    with Progress(*columns, console=stderr_console(), disable=quiet, transient=False) as bar:
+    console = stderr_console()
+    # not on a terminal (a log, a pipe): no bar, whose frames would only clutter the file
+    disable = quiet or not console.is_terminal
+    with Progress(*columns, console=console, disable=disable, transient=False) as bar:
         try:
             yield bar
         except BaseException:

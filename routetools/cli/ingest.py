@@ -34,7 +34,9 @@ START = typer.Option(help="Start, seconds after the recording's first message.")
 END = typer.Option(help="End, seconds after the recording's first message.")
 
 
-def _options(**kwargs: Any) -> Any:
+def build_options(**kwargs: Any) -> Any:
+    """The ``IngestOptions`` of the common ingest options, by their parameter names (the
+    range, topic and timestamps options may be left out)."""
     from routetools.ingest import IngestOptions, TopicChoice, parse_ids, parse_marker_size
     from routetools.ingest.options import parse_goal_ids
 
@@ -54,20 +56,21 @@ def _options(**kwargs: Any) -> Any:
         cell_m=kwargs["cell_size"],
         tick_s=kwargs["tick"],
         jobs=kwargs["jobs"],
-        start_s=kwargs["start"],
-        end_s=kwargs["end"],
+        start_s=kwargs.get("start"),
+        end_s=kwargs.get("end"),
         topics=topics,
         timestamps=kwargs.get("timestamps"),
     )
 
 
-def _check_output(output: Path, inputs: list[Path], force: bool) -> None:
+def check_inputs_and_output(output: Path, inputs: list[Path], force: bool) -> None:
+    """Refuse an output that is one of the inputs, or that exists without ``force``."""
     from routetools.errors import IngestError
     from routetools.io.files import check_output
 
     for path in inputs:
         if path is not None and output.resolve() == Path(path).resolve():
-            raise IngestError(f"the output {output} is the input; give another name.")
+            raise IngestError(f"the output {output} is an input; give another name.")
     check_output(output, force)
 
 
@@ -131,8 +134,8 @@ def bag(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
-    options = _options(**locals())
-    _check_output(output, [path], force)
+    options = build_options(**locals())
+    check_inputs_and_output(output, [path], force)
     run = _run_with_progress("bag", path, options, quiet)
     _finish(run, output, force)
 
@@ -165,8 +168,8 @@ def images(
             f"images in {path} need a camera calibration; give it with --camera-info FILE "
             "(a ROS camera_info YAML or an OpenCV calibration file)."
         )
-    options = _options(**locals())
-    _check_output(output, [path], force)
+    options = build_options(**locals())
+    check_inputs_and_output(output, [path], force)
     run = _run_with_progress("images", path, options, quiet)
     _finish(run, output, force)
 
@@ -189,7 +192,7 @@ def log(
 
     options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick, start_s=start,
                             end_s=end)
-    _check_output(output, [path], force)
+    check_inputs_and_output(output, [path], force)
     _finish(ingest_log(path, options), output, force)
 
 

@@ -124,6 +124,8 @@ def register(app: typer.Typer) -> None:
         ] = "pdf,png,svg",
         dictionary: Annotated[str | None, ingest_cli.DICTIONARY] = None,
         ids: Annotated[str | None, ingest_cli.IDS] = None,
+        resource_ids: Annotated[str | None, ingest_cli.RESOURCE_IDS] = None,
+        base_ids: Annotated[str | None, ingest_cli.BASE_IDS] = None,
         marker_size: Annotated[str | None, ingest_cli.MARKER_SIZE] = None,
         camera_info: Annotated[Path | None, ingest_cli.CAMERA_INFO] = None,
         cell_size: Annotated[float | None, ingest_cli.CELL_SIZE] = None,
@@ -137,8 +139,7 @@ def register(app: typer.Typer) -> None:
         With no recording it runs on the bundled sample (a rendered outbound leg and its
         return leg), which is what a newcomer runs first.
         """
-        from routetools.ingest import IngestOptions, parse_ids, parse_marker_size
-        from routetools.io.files import atomic_directory, check_output, dump_json
+        from routetools.io.files import atomic_directory, dump_json
         from routetools.io.routefile import dumps_route
         from routetools.io.rundir import write_run
         from routetools.replay import ReplayConfig, replay_to_dir
@@ -156,18 +157,12 @@ def register(app: typer.Typer) -> None:
         for leg in legs:
             if not leg.source.exists():
                 raise RouteToolsError(f"the recording {leg.source} does not exist.")
-            if output.resolve() == leg.source.resolve():
-                raise RouteToolsError(f"the output {output} is an input; give another name.")
         wanted = parse_formats(formats)
-        check_output(output, force)
+        ingest_cli.check_inputs_and_output(output, [leg.source for leg in legs], force)
         scene_config = load_scene_config(config_path)
-        options = IngestOptions(
-            dictionary=dictionary,
-            ids=parse_ids(ids),
-            marker_sizes=parse_marker_size(marker_size) if marker_size else None,
-            camera_info=camera_info,
-            cell_m=cell_size,
-            tick_s=tick,
+        options = ingest_cli.build_options(
+            dictionary=dictionary, ids=ids, resource_ids=resource_ids, base_ids=base_ids,
+            marker_size=marker_size, camera_info=camera_info, cell_size=cell_size, tick=tick,
             jobs=jobs,
         )
         console = stdout_console()

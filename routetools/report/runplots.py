@@ -383,10 +383,10 @@ def plot_run_map(
         if memorised:
             handles.append(Line2D([], [], marker="^", linestyle="", markerfacecolor="white",
                                   markeredgecolor=DIRECT_COLOUR, label="memorised scene S<i>"))
-        homed = [(int(e["scene"]), int(e["tick"])) for e in run.events
+        homed = [int(e["tick"]) for e in run.events
                  if e.get("type") == "scene_matched" and e.get("route") == "back"
                  and isinstance(e.get("scene"), int) and isinstance(e.get("tick"), int)]
-        for _, tick in homed:
+        for tick in homed:
             where = _position_at(frames, tick)
             if where is not None:
                 ax.plot(*where, marker="v", markersize=5, markerfacecolor=REVERSE_COLOUR,

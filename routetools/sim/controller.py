@@ -109,7 +109,6 @@ class Memory:
     turn_target_deg: float = 0.0
     goal: str = "home"
     goal_xy: tuple[float, float] = (0.0, 0.0)
-    goal_seen: bool = False
     track: Track | None = None
     search_mode: str = "new"
     scan_turned_deg: float = 0.0

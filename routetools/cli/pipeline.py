@@ -201,7 +201,8 @@ def register(app: typer.Typer) -> None:
             parts = [leg.name for leg in legs] + list(results)
             task = bar.add_task("report", total=len(parts), unit="reports")
             for part in parts:
-                write_report(tmp / part, tmp / "report" / part, wanted)
+                write_report(tmp / part, tmp / "report" / part, wanted,
+                             located_at=output / part)
                 bar.update(task, advance=1)
             lines = [(leg.name, leg.name, f"the {'outbound' if leg.name == 'out' else 'return'}"
                       f" run, from {leg.source.name}") for leg in legs]

@@ -74,8 +74,9 @@ def parse_formats(text: str) -> tuple[str, ...]:
 class _Writer:
     """Collects the files of one report inside the temporary directory."""
 
-    def __init__(self, tmp: Path, formats: Sequence[str]) -> None:
+    def __init__(self, tmp: Path, formats: Sequence[str], shown: Path) -> None:
         self.tmp = tmp
+        self.shown = shown  # how the pages name the input (where it will be)
         self.formats = tuple(["png", *[f for f in formats if f != "png"]])
         self.files: list[str] = []
         self.notes: list[str] = []
@@ -100,11 +101,15 @@ def write_report(
     out_dir: Path,
     formats: Sequence[str] = FORMATS,
     force: bool = False,
+    located_at: Path | None = None,
 ) -> ReportSummary:
     """Write the report of an experiment, run, replay or sweep directory into ``out_dir``.
 
     Figures are written in every format of ``formats`` and always as PNG; ``index.html``
-    shows everything. The directory appears only when complete.
+    shows everything. The directory appears only when complete. ``located_at`` is where
+    ``path`` will be once its caller moves it into place (``routetools pipeline`` reports
+    from a temporary directory): the pages name that place, and paths under its parent
+    (a replay's run) are looked up at the same place beside ``path``.
 
     Raises:
         ReportError: the path is no known kind, or its files are broken.
@@ -121,7 +126,7 @@ def write_report(
         ReportKind.SWEEP: _sweep,
     }
     with atomic_directory(Path(out_dir), force=force) as tmp:
-        writer = _Writer(tmp, formats)
+        writer = _Writer(tmp, formats, Path(located_at) if located_at is not None else path)
         page = builders[kind](path, writer)
         page.heading("Files")
         page.files(sorted(writer.files))
@@ -159,8 +164,10 @@ def _experiment(path: Path, writer: _Writer) -> Page:
     summary = summary_document(table, results)
     writer.text("summary.json", dump_json(summary))
 
-    page = Page(f"Experiment report: {path.name}")
-    page.paragraph(f"Source: {path}. {table.experiments} runs in {summary['worlds']} worlds.")
+    page = Page(f"Experiment report: {writer.shown.name}")
+    page.paragraph(
+        f"Source: {writer.shown}. {table.experiments} runs in {summary['worlds']} worlds."
+    )
     page.heading("Headline figures")
     rows = []
     for name, p in (("return rate", table.return_rate),
@@ -242,15 +249,15 @@ def _run(path: Path, writer: _Writer) -> Page:
         run = read_run(path)
     except RouteToolsError as err:
         raise ReportError(str(err)) from err
-    page = Page(f"Run report: {path.name}")
+    page = Page(f"Run report: {writer.shown.name}")
     frames = run.frames
     ticks = frames["tick"]
     page.paragraph(
-        f"Source: {path}. {len(frames)} frames (ticks {int(ticks.iloc[0])}-"
+        f"Source: {writer.shown}. {len(frames)} frames (ticks {int(ticks.iloc[0])}-"
         f"{int(ticks.iloc[-1])}), {len(run.sightings)} sightings of "
         f"{run.sightings['id'].nunique()} objects, {len(run.events)} events; "
         f"tick {run.tick_s:g} s, cell {run.cell_m:g} m."
-        if len(frames) else f"Source: {path}. The run has no frames."
+        if len(frames) else f"Source: {writer.shown}. The run has no frames."
     )
     route = _optional_route(path / "route.json", writer, page)
     back = _optional_route(path / "back.json", writer, page)
@@ -373,11 +380,12 @@ def _replay(path: Path, writer: _Writer) -> Page:
                if c not in timeline.columns]
     if missing:
         raise ReportError(f"{path / 'timeline.parquet'} lacks the column {missing[0]!r}.")
-    page = Page(f"Replay report: {path.name}")
+    page = Page(f"Replay report: {writer.shown.name}")
     route = _optional_route(path / "route.json", writer, page)
     summary = outcome.get("route") or {}
     page.paragraph(
-        f"Source: {path}. A {summary.get('kind', '?')} route to the {summary.get('goal', '?')} "
+        f"Source: {writer.shown}. A {summary.get('kind', '?')} route to the "
+        f"{summary.get('goal', '?')} "
         f"({outcome.get('scenes')} scenes) replayed over {outcome.get('run')}, ticks "
         f"{outcome.get('first_tick')}-{outcome.get('last_tick')}."
     )
@@ -431,15 +439,17 @@ def _replay(path: Path, writer: _Writer) -> Page:
     return page
 
 
-def _replayed_run(path: Path, outcome: dict[str, Any]) -> Path | None:
-    """The run a replay was made on: a directory of the name in ``outcome.json`` beside the
-    replay (the layout of ``routetools pipeline``, found even before its output directory
-    is moved into place), else that path as given (absolute or relative to the working
-    directory)."""
+def _replayed_run(path: Path, shown: Path, outcome: dict[str, Any]) -> Path | None:
+    """The run a replay was made on: the path in ``outcome.json`` (absolute or relative to
+    the working directory; when it lies beside where the replay is ``shown``, the same place
+    beside ``path``), else a directory of its name beside the replay."""
     named = outcome.get("run")
     if not isinstance(named, str) or not named:
         return None
-    for candidate in (path.parent / Path(named).name, Path(named)):
+    candidates = [Path(named), path.parent / Path(named).name]
+    if shown != path and Path(named).is_relative_to(shown.parent):
+        candidates[0] = path.parent / Path(named).relative_to(shown.parent)
+    for candidate in candidates:
         if (candidate / "meta.json").is_file() and (candidate / "frames.parquet").is_file():
             return candidate
     return None
@@ -452,7 +462,7 @@ def _replay_map(path: Path, outcome: dict[str, Any], timeline: Any, route: Any,
     from routetools.report.runplots import has_pose
 
     page.heading("Map")
-    where = _replayed_run(path, outcome)
+    where = _replayed_run(path, writer.shown, outcome)
     if where is None:
         writer.note(page, f"No map: the replayed run {outcome.get('run')!r} named in "
                           "outcome.json is not found from here (nor beside the replay).")
@@ -460,14 +470,14 @@ def _replay_map(path: Path, outcome: dict[str, Any], timeline: Any, route: Any,
     try:
         run = read_run(where)
     except RouteToolsError as err:
-        writer.note(page, f"No map: the replayed run {where} cannot be read: {err}")
+        writer.note(page, f"No map: the replayed run {outcome['run']} cannot be read: {err}")
         return
     if not has_pose(run):
-        writer.note(page, f"No map: the replayed run {where} has no pose (x, y).")
+        writer.note(page, f"No map: the replayed run {outcome['run']} has no pose (x, y).")
         return
-    writer.figure(page, "replay_map", f"The replayed ticks of {where} on the map: scenes "
-                  "where they were recognised, where the route was lost, the goal; the "
-                  "route's reference landmarks ringed and numbered by scene",
+    writer.figure(page, "replay_map", f"The replayed ticks of {outcome['run']} on the map: "
+                  "scenes where they were recognised, where the route was lost, the goal; "
+                  "the route's reference landmarks ringed and numbered by scene",
                   lambda: plot_replay_map(run, timeline, outcome, route))
 
 
@@ -493,8 +503,10 @@ def _sweep(path: Path, writer: _Writer) -> Page:
             "recognised and reached_goal)."
         )
     keys = header[: header.index("run")]
-    page = Page(f"Sweep report: {path.name}")
-    page.paragraph(f"Source: {path}. {len(rows)} replays; swept: {', '.join(keys) or 'nothing'}.")
+    page = Page(f"Sweep report: {writer.shown.name}")
+    page.paragraph(
+        f"Source: {writer.shown}. {len(rows)} replays; swept: {', '.join(keys) or 'nothing'}."
+    )
     writer.figure(page, "sweep", "Goal reached and scenes recognised per combination",
                   lambda: plot_sweep(rows, keys))
     page.heading("Rows")

@@ -89,11 +89,14 @@ def test_same_input_same_bytes(tmp_path, monkeypatch):
         assert _pipeline(Path("result")).exit_code == 0
         outputs.append(tmp_path / place / "result")
     done, again = outputs
-    names = ["summary.json", "route.json", "back.json", "out/frames.parquet",
-             "out/sightings.parquet", "back/meta.json", "replay-route/timeline.parquet",
-             "replay-back/outcome.json", "report/index.html"]
-    for name in names:
-        assert (again / name).read_bytes() == (done / name).read_bytes(), name
+    files = sorted(p.relative_to(done) for p in done.rglob("*") if p.is_file())
+    assert files == sorted(p.relative_to(again) for p in again.rglob("*") if p.is_file())
+    assert len(files) > 30
+    for name in files:
+        data = (done / name).read_bytes()
+        assert (again / name).read_bytes() == data, name
+        # nothing names the temporary directory the output was built in
+        assert b".result." not in data and b".tmp" not in data, name
 
 
 def test_a_run_directory_is_taken_as_it_is(done, tmp_path):

@@ -104,14 +104,14 @@ def bare_loop(bag: Path) -> Clock:
 
     cv2.setNumThreads(1)
     detector = MarkerDetector(DetectConfig("DICT_4X4_50", IdFilter(), MarkerSizes(),
-                                           pinhole_camera(640, 480, 120)))._detector
+                                           pinhole_camera(640, 480, 120)))
     clock = Clock()
     with AnyReader([bag]) as reader:
         conns = [c for c in reader.connections if c.topic == "/camera/image/compressed"]
         for conn, _, raw in reader.messages(connections=conns):
             msg = reader.deserialize(raw, conn.msgtype)
             gray = cv2.imdecode(msg.data, cv2.IMREAD_GRAYSCALE)
-            detector.detectMarkers(gray)
+            detector.detect_markers(gray)  # OpenCV's detection, as ingest pads it
             clock.tick()
     return clock
 

@@ -157,8 +157,28 @@ def marker_geometry(
     )
 
 
+BORDER_PAD_PX = 4
+"""Rows and columns replicated around each image before detection (see :class:`MarkerDetector`)."""
+
+
 class MarkerDetector:
-    """An OpenCV ArUco detector plus the geometry of :func:`marker_geometry`."""
+    """An OpenCV ArUco detector plus the geometry of :func:`marker_geometry`.
+
+    Images are padded by :data:`BORDER_PAD_PX` replicated pixels before detection. OpenCV
+    groups candidate outlines that lie within ``minMarkerDistanceRate`` (0.125 of the
+    perimeter) of each other: a marker's outline and the outline of the white quiet zone
+    around it (0.35 of the side away for a quiet zone of a quarter of the side) form one
+    group, and ``minDistanceToBorder`` (3 px) is checked only on the group's largest member.
+    When a quiet zone ends less than 3 px from the image edge, the whole group was dropped,
+    marker included: large, fully visible markers at the edges of the image were missed
+    (4 of 1430 in the benchmark's walk). In the padded image that outline is at least 3 px
+    from the edge. A whole black square whose corners come closer than 3 px to the edge is
+    now kept too (its corners are in the image, so its pose is right); a marker actually cut
+    by the edge still runs into the replicated edge of the padded image and stays rejected.
+    ``minDistanceToBorder = 0`` would let those cut markers through with wrong corners
+    (measured 2.5-23 px off), and a smaller ``minMarkerDistanceRate`` only helps while the
+    quiet zone is wider than 2.8 times it.
+    """
 
     def __init__(self, config: DetectConfig) -> None:
         import cv2
@@ -172,19 +192,27 @@ class MarkerDetector:
         params.perspectiveRemoveIgnoredMarginPerCell = 0.2
         self._detector = cv2.aruco.ArucoDetector(get_dictionary(config.dictionary), params)
 
+    def detect_markers(self, gray: np.ndarray) -> list[tuple[int, np.ndarray]]:
+        """Every marker OpenCV finds in a grayscale image: ``(id, corners)`` with the corners
+        in image pixels, shape (4, 2), in ArUco order (any id, in OpenCV's order)."""
+        import cv2
+
+        pad = BORDER_PAD_PX
+        padded = cv2.copyMakeBorder(gray, pad, pad, pad, pad, cv2.BORDER_REPLICATE)
+        corners, ids, _ = self._detector.detectMarkers(padded)
+        if ids is None or len(ids) == 0:
+            return []
+        return [(int(marker_id), np.asarray(quad, dtype=np.float64).reshape(4, 2) - pad)
+                for quad, marker_id in zip(corners, np.asarray(ids).ravel(), strict=True)]
+
     def detect(self, gray: np.ndarray) -> list[MarkerSighting]:
         """Detect the accepted landmark markers and the goal markers in a grayscale image,
         sorted by centre bearing."""
-        corners, ids, _ = self._detector.detectMarkers(gray)
-        if ids is None or len(ids) == 0:
-            return []
         out: list[MarkerSighting] = []
-        for quad, marker_id in zip(corners, np.asarray(ids).ravel(), strict=True):
-            mid = int(marker_id)
+        for mid, quad2 in self.detect_markers(gray):
             kind = self.config.goals.kind_of(mid)
             if kind is None and not self.config.ids.accepts(mid):
                 continue
-            quad2 = np.asarray(quad, dtype=np.float64).reshape(4, 2)
             geo = marker_geometry(quad2, self.config.camera, self.config.marker_sizes.size_m(mid))
             if geo is None:
                 continue

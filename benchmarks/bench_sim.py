@@ -13,14 +13,16 @@
     distances to ten discs and a test on them) and against the 40-landmark world. A locator
     without culling (every disc, every tick) is timed too, for comparison.
 
-Run: python benchmarks/bench_sim.py [--random N] [--ablations]
+Run: python benchmarks/bench_sim.py [--random N] [--ablations] [--where-route-matters]
 (N random layouts, default 10; --ablations adds the ablation table of docs/sim.md, which
-takes several minutes more)
+takes several minutes more; --where-route-matters only runs the comparison of homing with
+and without the reverse route on layout families built here, see ``where_route_matters``)
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import multiprocessing
 import time
 from dataclasses import replace
@@ -38,7 +40,7 @@ from routetools.sim.geometry import Field
 from routetools.sim.simulate import simulate
 from routetools.sim.tables import AUTOMATA, FORAGE
 from routetools.sim.usage import UsageSummary, pass_usage
-from routetools.sim.world import World, load_world
+from routetools.sim.world import Disc, World, WorldLandmark, check_world, load_world
 
 SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
 PAPER = {"return": 0.93, "full": 0.84}
@@ -255,13 +257,151 @@ def ablations(worlds: list[World]) -> None:
               f"{f['fallback']:.0%}")
 
 
+# -- where does the reverse route make the difference? ------------------------------------
+
+POOR_ODOMETER = {"odometry_bias": 0.3, "odometry_drift_deg": 30.0, "odometry_noise": 0.1}
+"""The ablations' "odometer 6-10x worse"."""
+
+
+def nest_world(seed: int, ring_cells: float = 12.0, ring_discs: int = 14, gap_discs: int = 2,
+               entrance_cells: float = 30.0, **layout: Any) -> World:
+    """``generate_world(seed, **layout)`` with the base inside a nest: a ring of touching
+    obstacle discs around it, open by one gap (``gap_discs`` discs left out) that faces
+    90-150 degrees away from the resource, and one landmark 30 cells out in front of the
+    gap. Obstacles hide what is behind them, so the base is in view only through the gap
+    (or from inside), and the straight home vector from the resource runs into the ring.
+    Landmarks and obstacles of the layout that would crowd the nest or the way out of it
+    are left out; the base is moved in from the field's edge when the ring needs room.
+    """
+    world = generate_world(seed, **layout)
+    size = world.width_cells
+    rng = np.random.default_rng([seed, 7])
+    radius = ring_cells * math.sin(math.pi / ring_discs) * 0.995  # neighbours just apart
+    room = ring_cells + radius + 3.0
+    bx = min(max(world.base.x, room + 2.0), size - room - 2.0)
+    by = min(max(world.base.y, room + 2.0), size - room - 2.0)
+    to_resource = math.degrees(math.atan2(world.resource.x - bx, world.resource.y - by))
+    for _ in range(50):  # a gap whose way out does not face the field's edge
+        side = 1.0 if rng.random() < 0.5 else -1.0
+        gap = math.radians(to_resource + side * float(rng.uniform(90.0, 150.0)))
+        ex = bx + entrance_cells * math.sin(gap) + 5.0 * math.cos(gap)
+        ey = by + entrance_cells * math.cos(gap) - 5.0 * math.sin(gap)
+        if min(ex, ey, size - ex, size - ey) >= 20.0:
+            break
+    step = 2.0 * math.pi / ring_discs
+    ring = [
+        Disc(bx + ring_cells * math.sin(a), by + ring_cells * math.cos(a), radius)
+        for a in (gap + (k - (gap_discs - 1) / 2.0) * step for k in range(gap_discs, ring_discs))
+    ]
+    entrance = WorldLandmark(int(rng.integers(1, 10)), Disc(round(ex, 1), round(ey, 1), 3.0))
+
+    def clear(disc: Disc) -> bool:
+        if math.hypot(disc.x - bx, disc.y - by) < room + disc.radius_cells:
+            return False
+        if math.hypot(disc.x - ex, disc.y - ey) < 3.0 + disc.radius_cells + 4.0:
+            return False
+        # nothing between the gap and the entrance landmark
+        vx, vy = ex - bx, ey - by
+        t = max(0.0, min(1.0, ((disc.x - bx) * vx + (disc.y - by) * vy) / (vx * vx + vy * vy)))
+        return math.hypot(disc.x - bx - t * vx, disc.y - by - t * vy) >= disc.radius_cells + 5.0
+
+    return check_world(replace(
+        world,
+        name=f"nest{seed}",
+        base=replace(world.base, x=bx, y=by),
+        landmarks=(entrance, *(lm for lm in world.landmarks if clear(lm.disc))),
+        obstacles=(*ring, *(ob for ob in world.obstacles if clear(ob))),
+    ))
+
+
+ROUTE_ARMS = {"with the reverse route": None, "without it": "without"}
+
+
+def _route_arm(job) -> tuple[str, Any, list]:
+    world, arm, spec = job
+    automata = without_reverse_route() if ROUTE_ARMS[arm] == "without" else None
+    options = SimOptions(seed=spec.seed, heading_deg=spec.heading_deg)
+    result = simulate(world, options, automata=automata)
+    return arm, result.result_row(spec.run), list(pass_usage(result))
+
+
+def route_families(worlds: int = 8) -> list[tuple[str, list[World]]]:
+    """The layout families of ``where_route_matters``: ``worlds`` seeded worlds each
+    (layout seeds 301, 302, ...)."""
+
+    def tuned(worlds: list[World], **animat: float) -> list[World]:
+        return [replace(w, animat=replace(w.animat, **animat)) for w in worlds]
+
+    seeds = range(301, 301 + worlds)
+    randoms = [generate_world(s) for s in seeds]
+    nests = [nest_world(s) for s in seeds]
+    far = [generate_world(s, landmarks=45, obstacles=7, size_cells=300.0,
+                          min_resource_cells=190.0, max_resource_cells=260.0,
+                          name=f"far{s}") for s in seeds]
+    return [
+        ("random 200 x 200, defaults", randoms),
+        ("random, odometer 6-10x worse, locator 40 cells",
+         tuned(randoms, range_cells=40.0, **POOR_ODOMETER)),
+        ("far resource (300 x 300, 190-260 cells), odometer 6-10x worse",
+         tuned(far, **POOR_ODOMETER)),
+        ("nest (base in a ring, one gap), defaults", nests),
+        ("nest, odometer 6-10x worse", tuned(nests, **POOR_ODOMETER)),
+        ("nest, odometer 6-10x worse, locator 40 cells",
+         tuned(nests, range_cells=40.0, **POOR_ODOMETER)),
+    ]
+
+
+def where_route_matters(worlds: int = 8, runs: int = 5) -> None:
+    """Homing with the shipped tables vs ``without_reverse_route()``, per layout family:
+    return rate, full-success rate, homing's tick shares (route / goal in view / path
+    integration only) and ticks per homing pass after a find (minutes)."""
+    print(f"where the reverse route matters: {worlds} worlds x {runs} runs per family and arm "
+          "(run seeds from --seed 0), homing after a find")
+    print("  family | arm | return rate | full-success | runs with a trip not returned | "
+          "homing route / goal / PI only | ticks per homing pass | runs by category")
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        for name, family in route_families(worlds):
+            jobs = [(family[s.world_index], arm, s) for arm in ROUTE_ARMS
+                    for s in run_specs(len(family), runs, 0)]
+            rows: dict[str, list] = {arm: [] for arm in ROUTE_ARMS}
+            sums = {arm: UsageSummary() for arm in ROUTE_ARMS}
+            for arm, row, passes in pool.imap_unordered(_route_arm, jobs):
+                rows[arm].append(row)
+                sums[arm].add(passes)
+            for arm in ROUTE_ARMS:
+                table = table1(rows[arm])
+                rr, fs = table.return_rate, table.full_success_rate
+                d = sums[arm].document()
+                h = d["homing_tick_share"]
+                per_pass = sum(sums[arm].homing_ticks.values()) / max(1, d["homing_passes"])
+                counts: dict[str, int] = {}
+                for row in sorted(rows[arm], key=lambda r: r.category.value):
+                    counts[row.category.value] = counts.get(row.category.value, 0) + 1
+                lost = sum(1 for row in rows[arm] if row.not_returned)
+                print(f"  {name} | {arm} | {rr.value:.1%} ({rr.successes}/{rr.total}) | "
+                      f"{fs.value:.1%} ({fs.successes}/{fs.total}) | "
+                      f"{lost}/{len(rows[arm])} | {h['route']:.0%} / "
+                      f"{h['goal']:.0%} / {h['fallback']:.0%} | {per_pass:.0f} "
+                      f"({d['homing_passes']} passes) | "
+                      + ", ".join(f"{k} {v}" for k, v in counts.items()), flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=10, help="random layouts in (b)")
     parser.add_argument("--ablations", action="store_true",
                         help="also print the ablation table of docs/sim.md (minutes)")
+    parser.add_argument("--where-route-matters", action="store_true",
+                        help="only compare homing with and without the reverse route on the "
+                        "layout families of docs/sim.md (minutes)")
+    parser.add_argument("--route-worlds", type=int, default=8,
+                        help="worlds per family for --where-route-matters")
     args = parser.parse_args()
     started = time.perf_counter()
+    if args.where_route_matters:
+        where_route_matters(args.route_worlds)
+        print(f"total {time.perf_counter() - started:.0f} s")
+        return
     samples = [load_world(p) for p in sorted(SAMPLES.glob("*.yaml"))]
     experiment("(a) ten sample worlds x 5 runs", samples)
     usage(samples)

@@ -172,12 +172,12 @@ class MarkerDetector:
     When a quiet zone ends less than 3 px from the image edge, the whole group was dropped,
     marker included: large, fully visible markers at the edges of the image were missed
     (4 of 1430 in the benchmark's walk). In the padded image that outline is at least 3 px
-    from the edge. A whole black square whose corners come closer than 3 px to the edge is
-    now kept too (its corners are in the image, so its pose is right); a marker actually cut
-    by the edge still runs into the replicated edge of the padded image and stays rejected.
-    ``minDistanceToBorder = 0`` would let those cut markers through with wrong corners
-    (measured 2.5-23 px off), and a smaller ``minMarkerDistanceRate`` only helps while the
-    quiet zone is wider than 2.8 times it.
+    from the edge. The rule itself is then applied to the markers found, in the image's own
+    pixels: a marker with a corner less than 3 px from the edge is dropped, as before (so a
+    marker cut by the edge is never reported; a visible one, its quiet zone in the image, is
+    always farther in). ``minDistanceToBorder = 0`` instead would let cut markers through
+    with wrong corners (measured 2.5-23 px off), and a smaller ``minMarkerDistanceRate`` only
+    helps while the quiet zone is wider than 2.8 times it.
     """
 
     def __init__(self, config: DetectConfig) -> None:
@@ -191,6 +191,7 @@ class MarkerDetector:
         params.perspectiveRemovePixelPerCell = 8
         params.perspectiveRemoveIgnoredMarginPerCell = 0.2
         self._detector = cv2.aruco.ArucoDetector(get_dictionary(config.dictionary), params)
+        self._border_px = float(params.minDistanceToBorder)
 
     def detect_markers(self, gray: np.ndarray) -> list[tuple[int, np.ndarray]]:
         """Every marker OpenCV finds in a grayscale image: ``(id, corners)`` with the corners
@@ -202,8 +203,14 @@ class MarkerDetector:
         corners, ids, _ = self._detector.detectMarkers(padded)
         if ids is None or len(ids) == 0:
             return []
-        return [(int(marker_id), np.asarray(quad, dtype=np.float64).reshape(4, 2) - pad)
-                for quad, marker_id in zip(corners, np.asarray(ids).ravel(), strict=True)]
+        low = self._border_px
+        high = np.array([gray.shape[1], gray.shape[0]], dtype=np.float64) - 1 - low
+        out = []
+        for quad, marker_id in zip(corners, np.asarray(ids).ravel(), strict=True):
+            quad2 = np.asarray(quad, dtype=np.float64).reshape(4, 2) - pad
+            if (quad2 >= low).all() and (quad2 <= high).all():
+                out.append((int(marker_id), quad2))
+        return out
 
     def detect(self, gray: np.ndarray) -> list[MarkerSighting]:
         """Detect the accepted landmark markers and the goal markers in a grayscale image,

@@ -335,9 +335,10 @@ def route_families(worlds: int = 8) -> list[tuple[str, list[World]]]:
     seeds = range(301, 301 + worlds)
     randoms = [generate_world(s) for s in seeds]
     nests = [nest_world(s) for s in seeds]
-    far = [generate_world(s, landmarks=45, obstacles=7, size_cells=300.0,
-                          min_resource_cells=190.0, max_resource_cells=260.0,
-                          name=f"far{s}") for s in seeds]
+    far_layout: dict[str, Any] = dict(landmarks=45, obstacles=7, size_cells=300.0,
+                                      min_resource_cells=190.0, max_resource_cells=260.0)
+    far = [generate_world(s, name=f"far{s}", **far_layout) for s in seeds]
+    far_nests = [nest_world(s, **far_layout) for s in seeds]
     return [
         ("random 200 x 200, defaults", randoms),
         ("random, odometer 6-10x worse, locator 40 cells",
@@ -348,6 +349,7 @@ def route_families(worlds: int = 8) -> list[tuple[str, list[World]]]:
         ("nest, odometer 6-10x worse", tuned(nests, **POOR_ODOMETER)),
         ("nest, odometer 6-10x worse, locator 40 cells",
          tuned(nests, range_cells=40.0, **POOR_ODOMETER)),
+        ("far resource and nest, odometer 6-10x worse", tuned(far_nests, **POOR_ODOMETER)),
     ]
 
 

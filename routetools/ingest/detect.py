@@ -157,26 +157,25 @@ def marker_geometry(
     )
 
 
-BORDER_PAD_PX = 4
-"""Rows and columns replicated around each image before detection (see :class:`MarkerDetector`)."""
-
-
 class MarkerDetector:
     """An OpenCV ArUco detector plus the geometry of :func:`marker_geometry`.
 
-    Images are padded by :data:`BORDER_PAD_PX` replicated pixels before detection. OpenCV
-    groups candidate outlines that lie within ``minMarkerDistanceRate`` (0.125 of the
-    perimeter) of each other: a marker's outline and the outline of the white quiet zone
-    around it (0.35 of the side away for a quiet zone of a quarter of the side) form one
-    group, and ``minDistanceToBorder`` (3 px) is checked only on the group's largest member.
-    When a quiet zone ends less than 3 px from the image edge, the whole group was dropped,
-    marker included: large, fully visible markers at the edges of the image were missed
-    (4 of 1430 in the benchmark's walk). In the padded image that outline is at least 3 px
-    from the edge. The rule itself is then applied to the markers found, in the image's own
-    pixels: a marker with a corner less than 3 px from the edge is dropped, as before (so a
-    marker cut by the edge is never reported; a visible one, its quiet zone in the image, is
-    always farther in). ``minDistanceToBorder = 0`` instead would let cut markers through
-    with wrong corners (measured 2.5-23 px off), and a smaller ``minMarkerDistanceRate`` only
+    Images are padded by 3 replicated pixels (OpenCV's ``minDistanceToBorder``) before
+    detection. OpenCV groups candidate outlines that lie within ``minMarkerDistanceRate``
+    (0.125 of the perimeter) of each other: a marker's outline and the outline of the white
+    quiet zone around it (0.35 of the side away for a quiet zone of a quarter of the side)
+    form one group, and ``minDistanceToBorder`` (3 px) is checked only on the group's largest
+    member. When a quiet zone ended less than 3 px from the image edge, the whole group was
+    dropped, marker included: large, fully visible markers at the edges of the image were
+    missed (4 of 1430 in the benchmark's walk). In the padded image every outline traced on
+    the image's own pixels is at least 3 px from the edge, so no group is dropped for it (a
+    marker cut by the edge runs into the replicated edge and still is). The rule itself is
+    then applied to the markers found, in the image's own pixels: a marker with a corner less
+    than 3 px from the edge is dropped, as before (so a marker cut by the edge is never
+    reported; a visible one, its quiet zone in the image, is always farther in).
+    ``minDistanceToBorder = 0`` instead lets cut markers through with wrong corners (measured
+    2.5-23 px off; refined corners of some of them end 2.4-2.9 px from the edge, too close to
+    the 3 px rule to filter them afterwards), and a smaller ``minMarkerDistanceRate`` only
     helps while the quiet zone is wider than 2.8 times it.
     """
 
@@ -191,26 +190,25 @@ class MarkerDetector:
         params.perspectiveRemovePixelPerCell = 8
         params.perspectiveRemoveIgnoredMarginPerCell = 0.2
         self._detector = cv2.aruco.ArucoDetector(get_dictionary(config.dictionary), params)
-        self._border_px = float(params.minDistanceToBorder)
+        self._border_px = int(params.minDistanceToBorder)
 
     def detect_markers(self, gray: np.ndarray) -> list[tuple[int, np.ndarray]]:
         """Every marker OpenCV finds in a grayscale image: ``(id, corners)`` with the corners
         in image pixels, shape (4, 2), in ArUco order (any id, in OpenCV's order)."""
         import cv2
 
-        pad = BORDER_PAD_PX
+        pad = self._border_px
         padded = cv2.copyMakeBorder(gray, pad, pad, pad, pad, cv2.BORDER_REPLICATE)
         corners, ids, _ = self._detector.detectMarkers(padded)
         if ids is None or len(ids) == 0:
             return []
+        quads = np.asarray(corners, dtype=np.float64).reshape(-1, 4, 2) - pad
         low = self._border_px
-        high = np.array([gray.shape[1], gray.shape[0]], dtype=np.float64) - 1 - low
-        out = []
-        for quad, marker_id in zip(corners, np.asarray(ids).ravel(), strict=True):
-            quad2 = np.asarray(quad, dtype=np.float64).reshape(4, 2) - pad
-            if (quad2 >= low).all() and (quad2 <= high).all():
-                out.append((int(marker_id), quad2))
-        return out
+        high = np.array([gray.shape[1] - 1 - low, gray.shape[0] - 1 - low])
+        keep = ((quads >= low) & (quads <= high)).all(axis=(1, 2))
+        return [(int(marker_id), quad)
+                for marker_id, quad, ok in zip(np.asarray(ids).ravel(), quads, keep, strict=True)
+                if ok]
 
     def detect(self, gray: np.ndarray) -> list[MarkerSighting]:
         """Detect the accepted landmark markers and the goal markers in a grayscale image,

@@ -32,13 +32,12 @@ from typing import Any
 import numpy as np
 
 from routetools.model.outcome import table1
-from routetools.sim.automata import Automaton, Transition
 from routetools.sim.config import SimOptions
 from routetools.sim.experiment import run_experiment, run_specs
 from routetools.sim.generate import generate_world
 from routetools.sim.geometry import Field
 from routetools.sim.simulate import simulate
-from routetools.sim.tables import AUTOMATA, FORAGE
+from routetools.sim.tables import without_reverse_route
 from routetools.sim.usage import UsageSummary, pass_usage
 from routetools.sim.world import Disc, World, WorldLandmark, check_world, load_world
 
@@ -200,19 +199,6 @@ def tick_costs() -> None:
             f"   ({sense * 1e6:.0f} / {no_cull * 1e6:.0f} / {whole * 1e6:.0f} us; field set "
             f"up once in {setup * 1e3:.0f} ms)"
         )
-
-
-def without_reverse_route() -> dict[str, Automaton]:
-    """The shipped tables with homing's reverse-route rows taken out: after its first turn
-    the animat goes by the home vector (and the base in view, and the spiral) only."""
-    rows = []
-    for row in FORAGE.transitions:
-        if row.state == "homing_orient" and row.condition == "sub_finished":
-            row = Transition(row.state, row.condition, "homing_vector",
-                             ("set_goal:home", "start:move_on_bearing"))
-        if "back_scene" not in row.condition:
-            rows.append(row)
-    return {**AUTOMATA, "forage": replace(FORAGE, transitions=tuple(rows))}
 
 
 _CASE: dict[str, Any] = {}

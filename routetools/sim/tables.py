@@ -11,6 +11,8 @@ Changing behaviour means editing these rows, not the engine.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from routetools.sim.automata import ANY_STATE, SAME_STATE, Automaton, Level, Transition
 
 T = Transition
@@ -261,3 +263,20 @@ AUTOMATA: dict[str, Automaton] = {
     )
 }
 """Every automaton by name, the behaviour first."""
+
+
+def without_reverse_route() -> dict[str, Automaton]:
+    """An ablation: the shipped tables with homing's reverse-route rows taken out.
+
+    After its first turn the homing animat then goes by the home vector only (and the base
+    in view, and the spiral search), which measures what the reverse route contributes
+    (``benchmarks/bench_sim.py``).
+    """
+    rows = []
+    for row in FORAGE.transitions:
+        if row.state == "homing_orient" and row.condition == "sub_finished":
+            row = Transition(row.state, row.condition, "homing_vector",
+                             ("set_goal:home", "start:move_on_bearing"))
+        if "back_scene" not in row.condition:
+            rows.append(row)
+    return {**AUTOMATA, "forage": replace(FORAGE, transitions=tuple(rows))}

@@ -3,17 +3,16 @@
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pandas as pd
 
 from routetools.model.outcome import Category
-from routetools.sim.automata import Transition, table_problems
+from routetools.sim.automata import table_problems
 from routetools.sim.config import SimOptions
 from routetools.sim.controller import spiral_corner
 from routetools.sim.simulate import simulate
-from routetools.sim.tables import AUTOMATA, FORAGE
+from routetools.sim.tables import FORAGE, without_reverse_route
 from routetools.sim.world import AnimatConfig
 
 from .helpers import STRAIGHT, make_world
@@ -151,14 +150,8 @@ def test_home_by_the_route_when_path_integration_is_badly_off():
 
 def test_behaviour_changes_with_the_tables_alone():
     """Without its reverse-route rows the homing automaton goes by the home vector only."""
-    rows = []
-    for row in FORAGE.transitions:
-        if row.state == "homing_orient" and row.condition == "sub_finished":
-            row = Transition(row.state, row.condition, "homing_vector",
-                             ("set_goal:home", "start:move_on_bearing"))
-        if "back_scene" not in row.condition:
-            rows.append(row)
-    automata = {**AUTOMATA, "forage": replace(FORAGE, transitions=tuple(rows))}
+    automata = without_reverse_route()
+    assert len(automata["forage"].transitions) < len(FORAGE.transitions)
     assert not table_problems(automata, *_names())
     world = make_world(**STRAIGHT)
     result = simulate(world, SimOptions(seed=6, ticks=4000), automata=automata)

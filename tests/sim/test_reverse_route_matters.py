@@ -16,12 +16,10 @@ the narrow cone from which the base can be seen.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
-from routetools.sim.automata import Transition
 from routetools.sim.config import SimOptions
 from routetools.sim.simulate import simulate
-from routetools.sim.tables import AUTOMATA, FORAGE
+from routetools.sim.tables import without_reverse_route
 from routetools.sim.world import AnimatConfig, check_world
 
 from .helpers import make_world
@@ -36,17 +34,6 @@ def _ring(bx: float, by: float, radius: float = 12.0, discs: int = 14) -> list[t
          by + radius * math.cos(math.radians((k - 0.5) * step)), r)
         for k in range(2, discs)
     ]
-
-
-def _without_reverse_route():
-    rows = []
-    for row in FORAGE.transitions:
-        if row.state == "homing_orient" and row.condition == "sub_finished":
-            row = Transition(row.state, row.condition, "homing_vector",
-                             ("set_goal:home", "start:move_on_bearing"))
-        if "back_scene" not in row.condition:
-            rows.append(row)
-    return {**AUTOMATA, "forage": replace(FORAGE, transitions=tuple(rows))}
 
 
 def _nest_world():
@@ -77,7 +64,7 @@ def test_the_ring_hides_the_base_except_through_the_gap():
 
 def test_homing_by_the_reverse_route_returns_where_the_home_vector_does_not():
     world = _nest_world()
-    without = _without_reverse_route()
+    without = without_reverse_route()
     with_route, without_route = [], []
     for seed in range(1, 7):
         options = SimOptions(seed=seed, ticks=4000, passes=2, record=False)

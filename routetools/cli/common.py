@@ -102,4 +102,3 @@ def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
             for task in bar.task_ids:
                 bar.update(task, visible=False)
             raise
-

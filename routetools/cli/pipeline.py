@@ -27,12 +27,7 @@ from typing import Annotated, Any
 import typer
 
 from routetools.cli import ingest as ingest_cli
-from routetools.cli.common import (
-    FORCE_OPTION,
-    QUIET_OPTION,
-    progress_bar,
-    stdout_console,
-)
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar, stdout_console
 from routetools.errors import RouteToolsError
 
 PIPELINE_FORMAT = "routetools.pipeline"

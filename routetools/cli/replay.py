@@ -7,12 +7,7 @@ from typing import Annotated, Any
 
 import typer
 
-from routetools.cli.common import (
-    FORCE_OPTION,
-    QUIET_OPTION,
-    progress_bar,
-    stdout_console,
-)
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar, stdout_console
 from routetools.errors import ReplayError
 
 

@@ -51,13 +51,18 @@ def detect_kind(path: Path) -> ReportKind:
         return ReportKind.REPLAY
     if (path / "sweep.csv").is_file():
         return ReportKind.SWEEP
-    if (path / "meta.json").is_file() and (path / "frames.parquet").is_file():
+    if _is_run(path):
         return ReportKind.RUN
     raise ReportError(
         f"{path} holds none of results.csv (experiment), timeline.parquet + outcome.json "
         "(replay), sweep.csv (sweep) or meta.json + frames.parquet (run); "
         "give one of those directories."
     )
+
+
+def _is_run(path: Path) -> bool:
+    """Whether ``path`` looks like a run directory (meta.json and frames.parquet)."""
+    return (path / "meta.json").is_file() and (path / "frames.parquet").is_file()
 
 
 def parse_formats(text: str) -> tuple[str, ...]:
@@ -450,7 +455,7 @@ def _replayed_run(path: Path, shown: Path, outcome: dict[str, Any]) -> Path | No
     if shown != path and Path(named).is_relative_to(shown.parent):
         candidates[0] = path.parent / Path(named).relative_to(shown.parent)
     for candidate in candidates:
-        if (candidate / "meta.json").is_file() and (candidate / "frames.parquet").is_file():
+        if _is_run(candidate):
             return candidate
     return None
 

@@ -19,6 +19,25 @@ app = typer.Typer(
 TICKS_OPTION = typer.Option(help="Ticks per run (the run ends earlier when its passes are done).")
 PASSES_OPTION = typer.Option(help="Passes of the task: out, back, out by the route, back.")
 SEED_OPTION = typer.Option(help="Seed of everything random (compass, locator, odometry).")
+PROFILE_HELP = (
+    "Which animat: paper (the paper's sensors: locator, compass, timer, range finders; no "
+    "odometer) or odometry (the extension with path integration)."
+)
+
+
+def _choices(option: str, text: str, allowed: tuple[str, ...]) -> list[str]:
+    """A comma-separated option value as a list of allowed names (in order, no repeats)."""
+    from routetools.errors import SimError
+
+    names = [part.strip() for part in text.split(",") if part.strip()]
+    if not names:
+        raise SimError(f"{option} needs at least one of {', '.join(allowed)}.")
+    for name in names:
+        if name not in allowed:
+            raise SimError(
+                f"{option} {name!r} is not one of {', '.join(allowed)}."
+            )
+    return list(dict.fromkeys(names))
 
 
 @app.command("run")
@@ -29,6 +48,10 @@ def run_command(
     heading: Annotated[float, typer.Option(help="Start heading, degrees from north.")] = 0.0,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
+    profile: Annotated[str, typer.Option(help=PROFILE_HELP)] = "paper",
+    ablate: Annotated[
+        str, typer.Option(help="Leave out of homing: none, no-reverse-route or no-fallback.")
+    ] = "none",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -36,12 +59,16 @@ def run_command(
     from routetools.io.files import check_output
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import write_sim_run
+    from routetools.sim.profiles import ABLATIONS, PROFILES
     from routetools.sim.simulate import simulate
     from routetools.sim.world import load_world
 
+    (profile,) = _choices("--profile", profile, PROFILES)[:1]
+    (ablate,) = _choices("--ablate", ablate, ABLATIONS)[:1]
     check_output(output, force)
     loaded = load_world(world)
-    options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes)
+    options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes,
+                         profile=profile, ablation=ablate)
     with progress_bar(quiet, unit="runs") as bar:
         task = bar.add_task(f"simulating {loaded.name}", total=1)
         result = simulate(loaded, options)
@@ -69,25 +96,43 @@ def experiment_command(
     keep_runs: Annotated[
         bool, typer.Option("--keep-runs", help="Also write every run directory under runs/.")
     ] = False,
+    profile: Annotated[
+        str, typer.Option(help=PROFILE_HELP + " A comma-separated list runs each.")
+    ] = "paper",
+    ablate: Annotated[
+        str,
+        typer.Option(help=(
+            "Comma-separated ablations of homing to run for every profile: none, "
+            "no-reverse-route, no-fallback."
+        )),
+    ] = "none",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
-    """Run the paper's experiment: every world --runs times; write results.csv and table1.md."""
+    """Run the paper's experiment: every world --runs times per profile and ablation; write
+    results.csv, table1.md (the first combination) and ablation.md / ablation.csv."""
     from routetools.errors import SimError
     from routetools.io.files import check_output
-    from routetools.model.outcome import table1
+    from routetools.model.outcome import ablation_table
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import write_experiment
+    from routetools.sim.profiles import ABLATIONS, PROFILES
     from routetools.sim.world import load_world
 
+    combinations = [
+        (p, a)
+        for p in _choices("--profile", profile, PROFILES)
+        for a in _choices("--ablate", ablate, ABLATIONS)
+    ]
     if runs < 1:
         raise SimError(f"--runs must be at least 1, got {runs}.")
     if jobs is not None and jobs < 1:
         raise SimError(f"--jobs must be at least 1, got {jobs}.")
     check_output(output, force)
     loaded = [load_world(path) for path in worlds]
-    options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False)
-    total = len(loaded) * runs
+    options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False,
+                         profile=combinations[0][0], ablation=combinations[0][1])
+    total = len(loaded) * runs * len(combinations)
     start = time.monotonic()
     with progress_bar(quiet, unit="runs") as bar:
         task = bar.add_task("simulating", total=total)
@@ -98,15 +143,19 @@ def experiment_command(
         result = write_experiment(
             output, loaded, [str(p) for p in worlds], options, runs=runs,
             jobs=jobs or os.cpu_count() or 1, keep_runs=keep_runs, force=force, on_done=done,
+            combinations=combinations,
         )
-    table = table1(result.results)
-    rr, fs = table.return_rate, table.full_success_rate
     typer.echo(
-        f"wrote {output}: {len(result.results)} runs in {time.monotonic() - start:.1f} s; "
-        f"return rate {rr.value:.1%} ({rr.successes}/{rr.total}), "
-        f"full-success rate {fs.value:.1%} ({fs.successes}/{fs.total})",
-        err=True,
+        f"wrote {output}: {len(result.results)} runs in {time.monotonic() - start:.1f} s", err=True
     )
+    for row in ablation_table(result.results):
+        figures = ", ".join(
+            f"{name} {p.value:.1%} ({p.successes}/{p.total})" if p.total else f"{name} n/a"
+            for name, p in (("return rate", row.return_rate),
+                            ("full-success rate", row.full_success_rate),
+                            ("route share", row.route_share))
+        )
+        typer.echo(f"  {row.profile}, {row.ablation}: {figures}", err=True)
 
 
 @app.command("automata")
@@ -114,11 +163,14 @@ def automata_command(
     format: Annotated[
         str, typer.Option("--format", help="Output: table, dot or mermaid.")
     ] = "table",
+    profile: Annotated[str, typer.Option(help=PROFILE_HELP)] = "paper",
 ) -> None:
     """Print the controller's automata (transition tables) as text, dot or mermaid."""
     from routetools.errors import SimError
     from routetools.sim.automata import to_dot, to_mermaid
-    from routetools.sim.tables import AUTOMATA
+    from routetools.sim.profiles import PROFILES, profile_automata
+
+    AUTOMATA = profile_automata(_choices("--profile", profile, PROFILES)[0])  # noqa: N806
 
     if format == "dot":
         typer.echo(to_dot(AUTOMATA), nl=False)

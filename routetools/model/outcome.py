@@ -60,6 +60,8 @@ class RoundTrip:
 
     found: bool
     returned: bool
+    by_route: bool = False
+    """The return reached the base without a fallback (scene following, then the base seen)."""
 
 
 def classify(trips: Sequence[RoundTrip]) -> Category:
@@ -101,6 +103,10 @@ class RunResult:
     returned: int
     not_returned: int
     ticks: int
+    profile: str = "paper"
+    ablation: str = "none"
+    returned_by_route: int = 0
+    fallback_ticks: int = 0
 
 
 RESULT_COLUMNS = (
@@ -114,6 +120,10 @@ RESULT_COLUMNS = (
     "returned",
     "not_returned",
     "ticks",
+    "profile",
+    "ablation",
+    "returned_by_route",
+    "fallback_ticks",
 )
 """Column names of ``results.csv``, in order (``heading`` holds ``heading_deg``)."""
 
@@ -151,6 +161,8 @@ class Table1:
     experiments: int
     return_rate: Proportion
     full_success_rate: Proportion
+    route_share: Proportion
+    """Returned round trips that came home by the route (no fallback), of those returned."""
 
 
 def wilson_interval(successes: int, total: int, z: float = 1.959963984540054) -> Proportion:
@@ -172,7 +184,7 @@ def table1(results: Sequence[RunResult]) -> Table1:
 
     Return rate = sum(returned) / sum(returned + not_returned) over runs not
     ``never_found``; full-success rate = runs ``full`` or ``full_late`` over runs not
-    ``never_found``.
+    ``never_found``; route share = sum(returned_by_route) / sum(returned) over the same runs.
     """
     seen = {r.category for r in results}
     order = [*PAPER_ROWS, *(c for c in Category if c not in PAPER_ROWS and c in seen)]
@@ -202,6 +214,7 @@ def table1(results: Sequence[RunResult]) -> Table1:
         experiments=len(results),
         return_rate=wilson_interval(returned, attempted),
         full_success_rate=wilson_interval(full, len(solvable)),
+        route_share=wilson_interval(sum(r.returned_by_route for r in solvable), returned),
     )
 
 
@@ -229,6 +242,10 @@ def table1_markdown(table: Table1) -> str:
     lines.append(
         _headline("Full-success rate", table.full_success_rate, "runs", "were full or full_late")
     )
+    lines.append(
+        _headline("Route share", table.route_share, "returned round trips",
+                  "came home by the route, without a fallback")
+    )
     lines.append("(Both leave out the `never_found` runs; intervals are 95% Wilson.)")
     return "\n".join(lines) + "\n"
 
@@ -240,3 +257,84 @@ def _headline(name: str, p: Proportion, of: str, what: str) -> str:
         f"{name}: {p.value:.1%} ({p.successes} of {p.total} {of} {what}; "
         f"95% CI {p.ci_low:.1%}-{p.ci_high:.1%})."
     )
+
+
+@dataclass(frozen=True, slots=True)
+class AblationRow:
+    """The headline figures of one combination of profile and ablation."""
+
+    profile: str
+    ablation: str
+    runs: int
+    return_rate: Proportion
+    full_success_rate: Proportion
+    route_share: Proportion
+
+
+def ablation_table(results: Sequence[RunResult]) -> tuple[AblationRow, ...]:
+    """One row per (profile, ablation) in the order they first occur in ``results``, with
+    return rate, full-success rate and route share counted as in :func:`table1`."""
+    order: list[tuple[str, str]] = []
+    for r in results:
+        if (r.profile, r.ablation) not in order:
+            order.append((r.profile, r.ablation))
+    rows = []
+    for profile, ablation in order:
+        members = [r for r in results if (r.profile, r.ablation) == (profile, ablation)]
+        table = table1(members)
+        rows.append(
+            AblationRow(profile, ablation, len(members), table.return_rate,
+                        table.full_success_rate, table.route_share)
+        )
+    return tuple(rows)
+
+
+def _cell(p: Proportion) -> str:
+    if p.total == 0:
+        return "n/a"
+    return f"{p.value:.1%} ({p.successes}/{p.total}; {p.ci_low:.1%}-{p.ci_high:.1%})"
+
+
+def ablation_markdown(rows: Sequence[AblationRow]) -> str:
+    """The ablation table as Markdown (each figure with its 95% Wilson interval)."""
+    lines = [
+        "| profile | ablation | runs | return rate | full success | route share |",
+        "|---|---|---|---|---|---|",
+    ]
+    for row in rows:
+        lines.append(
+            f"| {row.profile} | {row.ablation} | {row.runs} | {_cell(row.return_rate)} | "
+            f"{_cell(row.full_success_rate)} | {_cell(row.route_share)} |"
+        )
+    lines.append("")
+    lines.append(
+        "Return rate: returned / all round trips; full success: `full` or `full_late` runs; "
+        "route share: returned round trips that came home by the route, without a fallback, "
+        "of those returned. All over the runs not `never_found`; intervals are 95% Wilson."
+    )
+    return "\n".join(lines) + "\n"
+
+
+ABLATION_COLUMNS = (
+    "profile", "ablation", "runs",
+    *(f"{name}_{part}" for name in ("return_rate", "full_success", "route_share")
+      for part in ("successes", "total", "value", "ci95_low", "ci95_high")),
+)
+"""Column names of ``ablation.csv``."""
+
+
+def ablation_csv(rows: Sequence[AblationRow]) -> str:
+    """The ablation table as CSV (columns :data:`ABLATION_COLUMNS`; empty value when n/a)."""
+
+    def cells(p: Proportion) -> list[str]:
+        if p.total == 0:
+            return [str(p.successes), "0", "", "", ""]
+        return [str(p.successes), str(p.total), f"{p.value:.6f}", f"{p.ci_low:.6f}",
+                f"{p.ci_high:.6f}"]
+
+    lines = [",".join(ABLATION_COLUMNS)]
+    for row in rows:
+        lines.append(",".join([row.profile, row.ablation, str(row.runs),
+                               *cells(row.return_rate), *cells(row.full_success_rate),
+                               *cells(row.route_share)]))
+    return "\n".join(lines) + "\n"

@@ -150,8 +150,15 @@ def _read_json(path: Path, what: str) -> Any:
 
 
 def _experiment(path: Path, writer: _Writer) -> Page:
-    from routetools.model.outcome import CATEGORY_TEXT, table1, table1_markdown
-    from routetools.report.experiment import plot_success_by_world
+    from routetools.model.outcome import (
+        CATEGORY_TEXT,
+        ablation_csv,
+        ablation_markdown,
+        ablation_table,
+        table1,
+        table1_markdown,
+    )
+    from routetools.report.experiment import plot_ablation, plot_success_by_world
     from routetools.report.tables import (
         read_results,
         summary_document,
@@ -159,10 +166,17 @@ def _experiment(path: Path, writer: _Writer) -> Page:
         table1_latex,
     )
 
-    results = read_results(path / "results.csv")
-    if not results:
+    every = read_results(path / "results.csv")
+    if not every:
         raise ReportError(f"{path / 'results.csv'} has no runs; there is nothing to report.")
+    ablations = ablation_table(every)
+    # Table 1 and the headline figures are those of the first combination (as written
+    # by sim experiment); the ablation table compares them all
+    first = (ablations[0].profile, ablations[0].ablation)
+    results = [r for r in every if (r.profile, r.ablation) == first]
     table = table1(results)
+    writer.text("ablation.md", ablation_markdown(ablations))
+    writer.text("ablation.csv", ablation_csv(ablations))
     writer.text("table1.md", table1_markdown(table))
     writer.text("table1.csv", table1_csv(table))
     writer.text("table1.tex", table1_latex(table))
@@ -171,19 +185,25 @@ def _experiment(path: Path, writer: _Writer) -> Page:
 
     page = Page(f"Experiment report: {writer.shown.name}")
     page.paragraph(
-        f"Source: {writer.shown}. {table.experiments} runs in {summary['worlds']} worlds."
+        f"Source: {writer.shown}. {table.experiments} runs in {summary['worlds']} worlds, "
+        f"profile {first[0]}, ablation {first[1]}"
+        + (f" (of {len(every)} runs in {len(ablations)} combinations)." if len(ablations) > 1
+           else ".")
     )
     page.heading("Headline figures")
     rows = []
     for name, p in (("return rate", table.return_rate),
-                    ("full-success rate", table.full_success_rate)):
+                    ("full-success rate", table.full_success_rate),
+                    ("route share", table.route_share)):
         value = "n/a" if p.total == 0 else f"{p.value:.1%}"
         interval = "n/a" if p.total == 0 else f"{p.ci_low:.1%} - {p.ci_high:.1%}"
         rows.append((name, value, p.successes, p.total, interval))
     page.table(("figure", "value", "successes", "of", "95% CI (Wilson)"), rows)
     page.paragraph(
-        "Both leave out never_found runs. Return rate: returned round trips over round "
-        "trips that returned or not; full-success rate: runs full or full_late."
+        "All leave out never_found runs. Return rate: returned round trips over round "
+        "trips that returned or not; full-success rate: runs full or full_late; route "
+        "share: returned round trips that came home by the route (no fallback) over "
+        "returned round trips."
     )
     page.heading("Table 1")
     page.table(
@@ -202,6 +222,21 @@ def _experiment(path: Path, writer: _Writer) -> Page:
         ],
     )
     page.paragraph("Also as table1.md, table1.csv and table1.tex (booktabs, ready to \\input).")
+    page.heading("Ablation")
+    page.table(
+        ("profile", "ablation", "runs", "return rate", "full success", "route share"),
+        [
+            (row.profile, row.ablation, row.runs,
+             *(("n/a" if p.total == 0 else
+                f"{p.value:.1%} ({p.successes}/{p.total}; {p.ci_low:.1%}-{p.ci_high:.1%})")
+               for p in (row.return_rate, row.full_success_rate, row.route_share)))
+            for row in ablations
+        ],
+    )
+    page.paragraph("Also as ablation.md and ablation.csv; intervals are 95% Wilson.")
+    writer.figure(page, "ablation", "Return rate, full success and route share per "
+                  "profile and ablation (95% Wilson intervals)",
+                  lambda: plot_ablation(ablations))
     page.heading("Success by world")
     writer.figure(page, "success_by_world", "Outcome categories per world",
                   lambda: plot_success_by_world(results))

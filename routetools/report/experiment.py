@@ -1,4 +1,4 @@
-"""Figures of an experiment (``sim experiment`` output): success by world."""
+"""Figures of an experiment (``sim experiment`` output): success by world, the ablation."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import re
 from collections.abc import Sequence
 from typing import Any
 
-from routetools.model.outcome import Category, RunResult
+from routetools.model.outcome import AblationRow, Category, RunResult
 from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style
 
 CATEGORY_COLOURS: dict[Category, str] = {
@@ -82,4 +82,33 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
         ax.yaxis.get_major_locator().set_params(integer=True)
         ax.set_title("Outcome by world (label: full successes / runs)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), title="outcome")
+    return fig
+
+
+def plot_ablation(rows: Sequence[AblationRow], ax: Any = None) -> Any:
+    """Grouped bars: return rate, full success and route share for each combination of
+    profile and ablation, with 95% Wilson intervals as error bars. Returns the figure."""
+    metrics = (("return rate", "return_rate", OKABE_ITO["blue"]),
+               ("full success", "full_success_rate", OKABE_ITO["green"]),
+               ("route share", "route_share", OKABE_ITO["orange"]))
+    with figure_style():
+        fig, ax = figure_of(ax, max(5.0, 1.4 * len(rows) + 2.5), 3.4)
+        width = 0.8 / len(metrics)
+        for k, (label, attr, colour) in enumerate(metrics):
+            xs, values, low, high = [], [], [], []
+            for i, row in enumerate(rows):
+                p = getattr(row, attr)
+                if p.total == 0:
+                    continue
+                xs.append(i + (k - 1) * width)
+                values.append(p.value)
+                low.append(p.value - p.ci_low)
+                high.append(p.ci_high - p.value)
+            ax.bar(xs, values, width=width, color=colour, label=label,
+                   yerr=[low, high], capsize=2, error_kw={"linewidth": 0.8})
+        ax.set_xticks(range(len(rows)), [f"{r.profile}\n{r.ablation}" for r in rows])
+        ax.set_ylim(0, 1.05)
+        ax.set_ylabel("fraction")
+        ax.set_title("Ablation (runs not never_found)")
+        ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
     return fig

@@ -50,8 +50,14 @@ def _int(value: str, where: str, column: str, minimum: int = 0) -> int:
     return number
 
 
+LEGACY_RESULT_COLUMNS = RESULT_COLUMNS[:10]
+"""The header of ``results.csv`` before profiles existed; such runs were made by the
+controller that is now the ``odometry`` profile, with no ablation."""
+
+
 def parse_results(text: str, source: str) -> list[RunResult]:
-    """Parse the text of a ``results.csv`` (columns exactly ``RESULT_COLUMNS``).
+    """Parse the text of a ``results.csv`` (columns exactly ``RESULT_COLUMNS``, or the
+    older ``LEGACY_RESULT_COLUMNS``, read as profile ``odometry``, ablation ``none``).
 
     Raises:
         ReportError: a wrong header, a short row, or a bad value, naming line and column.
@@ -63,22 +69,21 @@ def parse_results(text: str, source: str) -> list[RunResult]:
         raise ReportError(
             f"{source} is empty; expected a header {','.join(RESULT_COLUMNS)}."
         ) from None
-    if tuple(header) != RESULT_COLUMNS:
+    if tuple(header) not in (RESULT_COLUMNS, LEGACY_RESULT_COLUMNS):
         raise ReportError(
             f"{source} has the header {','.join(header)!r}; expected exactly "
             f"{','.join(RESULT_COLUMNS)!r}."
         )
+    columns = tuple(header)
     known = {c.value for c in Category}
     results = []
     for number, row in enumerate(reader, start=2):
         if not row:
             continue
         where = f"{source} line {number}"
-        if len(row) != len(RESULT_COLUMNS):
-            raise ReportError(
-                f"{where} has {len(row)} fields; expected {len(RESULT_COLUMNS)}."
-            )
-        cell = dict(zip(RESULT_COLUMNS, row, strict=True))
+        if len(row) != len(columns):
+            raise ReportError(f"{where} has {len(row)} fields; expected {len(columns)}.")
+        cell = dict(zip(columns, row, strict=True))
         if cell["category"] not in known:
             raise ReportError(
                 f"{where}: category {cell['category']!r} is not one of "
@@ -92,6 +97,14 @@ def parse_results(text: str, source: str) -> list[RunResult]:
             ) from None
         if not cell["world"]:
             raise ReportError(f"{where}: column 'world' is empty; every run needs a world name.")
+        extra: dict[str, Any] = {"profile": "odometry", "ablation": "none"}
+        if columns == RESULT_COLUMNS:
+            for name in ("profile", "ablation"):
+                if not cell[name]:
+                    raise ReportError(f"{where}: column {name!r} is empty.")
+                extra[name] = cell[name]
+            for name in ("returned_by_route", "fallback_ticks"):
+                extra[name] = _int(cell[name], where, name)
         result = RunResult(
             world=cell["world"],
             run=_int(cell["run"], where, "run"),
@@ -103,11 +116,17 @@ def parse_results(text: str, source: str) -> list[RunResult]:
             returned=_int(cell["returned"], where, "returned"),
             not_returned=_int(cell["not_returned"], where, "not_returned"),
             ticks=_int(cell["ticks"], where, "ticks"),
+            **extra,
         )
         if result.returned + result.not_returned > result.round_trips:
             raise ReportError(
                 f"{where}: returned + not_returned ({result.returned} + "
                 f"{result.not_returned}) exceeds round_trips ({result.round_trips})."
+            )
+        if result.returned_by_route > result.returned:
+            raise ReportError(
+                f"{where}: returned_by_route ({result.returned_by_route}) exceeds returned "
+                f"({result.returned})."
             )
         results.append(result)
     return results
@@ -229,6 +248,7 @@ def summary_document(table: Table1, results: list[RunResult]) -> dict[str, Any]:
         "worlds": len(worlds),
         "return_rate": _proportion_document(table.return_rate),
         "full_success_rate": _proportion_document(table.full_success_rate),
+        "route_share": _proportion_document(table.route_share),
         "categories": by_category,
         "round_trips": sum(r.round_trips for r in results),
         "returned": sum(r.returned for r in results),
@@ -236,5 +256,10 @@ def summary_document(table: Table1, results: list[RunResult]) -> dict[str, Any]:
         "definitions": {
             "return_rate": "sum(returned) / sum(returned + not_returned) over runs not never_found",
             "full_success_rate": "runs full or full_late / runs not never_found",
+            "route_share": (
+                "sum(returned_by_route) / sum(returned) over runs not never_found: returns "
+                "that reached the base without a fallback (scene following, then the base "
+                "seen)"
+            ),
         },
     }

@@ -102,6 +102,51 @@ def compile_condition(
     return lambda ctx: all(fn(ctx) != negate for negate, fn in parts)
 
 
+class Registry:
+    """The conditions and actions a controller class offers the tables, by name.
+
+    Methods are registered explicitly with the :meth:`condition` and :meth:`action`
+    decorators; a subclass's registry starts from its parents' entries (and may replace
+    them). :meth:`bind` gives the functions of one controller object.
+    """
+
+    __slots__ = ("actions", "conditions")
+
+    def __init__(self, *parents: Registry) -> None:
+        self.conditions: dict[str, Callable[..., bool]] = {}
+        self.actions: dict[str, Callable[..., None]] = {}
+        for parent in parents:
+            self.conditions.update(parent.conditions)
+            self.actions.update(parent.actions)
+
+    def condition(self, name: str) -> Callable[[Callable[..., bool]], Callable[..., bool]]:
+        """Register a condition method (``method(self, ctx) -> bool``, no side effects)."""
+
+        def register(fn: Callable[..., bool]) -> Callable[..., bool]:
+            self.conditions[name] = fn
+            return fn
+
+        return register
+
+    def action(self, name: str) -> Callable[[Callable[..., None]], Callable[..., None]]:
+        """Register an action method (``method(self, argument: str) -> None``)."""
+
+        def register(fn: Callable[..., None]) -> Callable[..., None]:
+            self.actions[name] = fn
+            return fn
+
+        return register
+
+    def bind(
+        self, owner: Any
+    ) -> tuple[dict[str, Callable[[Any], bool]], dict[str, Callable[[str], None]]]:
+        """The conditions and actions as functions bound to ``owner``."""
+        return (
+            {name: fn.__get__(owner) for name, fn in self.conditions.items()},
+            {name: fn.__get__(owner) for name, fn in self.actions.items()},
+        )
+
+
 class Machine:
     """A running automaton: its table, compiled, and its current state."""
 

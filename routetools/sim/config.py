@@ -6,6 +6,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from routetools.errors import SimError
+from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS
 
 TICK_S = 0.1
 """Seconds per tick (conventional: the simulation runs in ticks)."""
@@ -26,12 +27,13 @@ class ControlConfig:
     """Free distance ahead at which the animat stops turning away."""
     corridor_margin_cells: float = 0.5
     """Extra half-width of the range finder's corridor beyond the body."""
-    sidestep_ticks: int = 6
-    """Ticks of straight movement after turning away from an obstacle."""
-    depart_ticks: int = 8
-    """Ticks of straight movement after passing a reference landmark."""
-    min_period_ticks: int = 20
-    """The reverse route skips scenes whose assigned period is shorter (ticks)."""
+    sidestep_cells: float = 6.0
+    """Straight movement after turning away from an obstacle (timed: cells / speed ticks)."""
+    depart_cells: float = 8.0
+    """Straight movement after passing a reference landmark (timed: cells / speed ticks)."""
+    min_period_ticks: int = DEFAULT_MIN_PERIOD_TICKS
+    """The reverse route skips scenes whose assigned period is shorter (ticks; 50, as in
+    ``routetools reverse`` and ``replay``)."""
     match_every_ticks: int = 3
     """How often scenes are matched while scanning or homing (ticks)."""
     max_segments: int = 12
@@ -43,16 +45,42 @@ class ControlConfig:
     search_turn_step_deg: float = 137.5
     """Each new search starts this much clockwise of the previous one."""
     max_lost: int = 3
-    """How often the forager goes to where a lost scene should be before giving up."""
+    """How often a pass may lose its route and search for it before giving up (the
+    forager) or falling back on the presumed base direction (homing, ``paper``)."""
     aligned_deg: float = 6.0
     """A turn to a heading is over within this many degrees."""
     track_gate_cells: float = 3.0
-    """A sighting updates a tracked object when it is this near to the prediction."""
+    """``odometry``: a sighting updates a tracked object when it is this near to the
+    prediction."""
+    track_gate_deg: float = 30.0
+    """``paper``: a landmark in view is the one being gone around when it shares an id and
+    its compass direction is within this of where it was last seen."""
+    pass_margin_deg: float = 15.0
+    """``paper``: the reference is gone around when it leaves the view within this of the
+    view's edge on its bypass side."""
+    passed_cone_deg: float = 60.0
+    """``paper``: a landmark is not taken as a new reference when it shares an id with a
+    reference passed in this search and lies within this of the way back to it."""
+    lost_sight_ticks: int = 40
+    """``paper``: a reference or goal out of view this long is lost."""
+    go_around_slack_ticks: int = 200
+    """Going around a landmark may take 4 x its distance / speed + this many ticks."""
+    leg_match_fraction: float = 0.3
+    """``paper``: on a reverse-route leg, the scene is looked for once this share of the
+    leg's period has been walked."""
+    onward_tries: int = 3
+    """``paper``: how often a lost animat walks on past the presumed base and scans again
+    before it heads for the presumed base anew."""
+    probe_cells: float = 15.0
+    """``paper``: how far a lost homing animat moves on the scene's compass bearing
+    before it scans for the scene again (at most ``max_lost`` times a pass)."""
+    onward_cells: float = 40.0
+    """``paper``: how far it walks on each time (at its speed, by the timer)."""
     move_timeout_ticks: int = 3000
     """Longest single movement to a goal."""
     spiral_step_cells: float = 20.0
-    """Growth of the legs of the square spiral searched for the base around where it
-    should be."""
+    """``odometry``: growth of the legs of the square spiral searched for the base around
+    where it should be."""
 
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():
@@ -70,22 +98,35 @@ class SimOptions:
     passes: int = 4
     record: bool = True
     """Keep frames, sightings and events (off in experiments, which need only outcomes)."""
+    profile: str = "paper"
+    """Which animat: ``paper`` (no odometer) or ``odometry`` (the extension)."""
+    ablation: str = "none"
+    """What homing leaves out: ``none``, ``no-reverse-route`` or ``no-fallback``."""
     control: ControlConfig = field(default_factory=ControlConfig)
 
     def __post_init__(self) -> None:
+        from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
+
         if not isinstance(self.seed, int) or self.seed < 0:
-            raise SimError(f"--seed must be an integer >= 0, got {self.seed!r}.")
+            raise SimError(f"the seed must be an integer >= 0, got {self.seed!r}.")
         if not 0 <= self.heading_deg < 360:
-            raise SimError(f"--heading must be in [0, 360) degrees, got {self.heading_deg!r}.")
+            raise SimError(
+                f"the start heading must be in [0, 360) degrees, got {self.heading_deg!r}."
+            )
         if self.ticks < 1:
-            raise SimError(f"--ticks must be at least 1, got {self.ticks}.")
+            raise SimError(f"the ticks per run must be at least 1, got {self.ticks}.")
         if self.passes < 1:
-            raise SimError(f"--passes must be at least 1, got {self.passes}.")
+            raise SimError(f"the passes per run must be at least 1, got {self.passes}.")
+        check_choice("profile", self.profile, PROFILES)
+        check_choice("ablation", self.ablation, ABLATIONS)
 
     def document(self) -> dict[str, Any]:
         """The options as a plain dict (for ``meta.json``)."""
         return {
             "ticks": self.ticks,
             "passes": self.passes,
+            "profile": self.profile,
+            "ablation": self.ablation,
+            "min_period_ticks": self.control.min_period_ticks,
             "control": asdict(self.control),
         }

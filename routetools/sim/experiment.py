@@ -17,7 +17,15 @@ from routetools import __version__
 from routetools.io.files import atomic_directory, dump_json
 from routetools.io.routefile import dumps_route
 from routetools.io.rundir import write_run
-from routetools.model.outcome import RESULT_COLUMNS, RunResult, table1, table1_markdown
+from routetools.model.outcome import (
+    RESULT_COLUMNS,
+    RunResult,
+    ablation_csv,
+    ablation_markdown,
+    ablation_table,
+    table1,
+    table1_markdown,
+)
 from routetools.sim.config import SimOptions
 from routetools.sim.simulate import SimResult, simulate
 from routetools.sim.world import World, world_document
@@ -63,6 +71,8 @@ def outcome_document(result: SimResult, run: int = 0) -> dict[str, Any]:
         "run": run,
         "seed": result.options.seed,
         "heading_deg": result.options.heading_deg,
+        "profile": result.options.profile,
+        "ablation": result.options.ablation,
         **result.outcome.document(),
         "route_scenes": len(result.direct.scenes) if result.direct is not None else 0,
     }
@@ -83,29 +93,41 @@ def write_sim_run(
     write_run(path, result.to_run(world_file), extra_files=extra, force=force)
 
 
+Combination = tuple[str, str]
+"""A (profile, ablation) pair."""
+
 _WORKER: dict[str, Any] = {}
 
 
 def _init(worlds: Sequence[World], files: Sequence[str | None], options: SimOptions,
-          keep_dir: str | None) -> None:
-    _WORKER.update(worlds=worlds, files=files, options=options, keep_dir=keep_dir)
+          keep_dir: str | None, combinations: Sequence[Combination]) -> None:
+    _WORKER.update(worlds=worlds, files=files, options=options, keep_dir=keep_dir,
+                   combinations=combinations)
 
 
-def _one(spec: RunSpec) -> tuple[RunSpec, RunResult, dict[str, Any]]:
+def _one(task: tuple[int, RunSpec]) -> tuple[tuple[int, RunSpec], RunResult, dict[str, Any]]:
+    combo, spec = task
     world = _WORKER["worlds"][spec.world_index]
     keep_dir = _WORKER["keep_dir"]
+    combinations = _WORKER["combinations"]
+    profile, ablation = combinations[combo]
     options = replace(
         _WORKER["options"],
         seed=spec.seed,
         heading_deg=spec.heading_deg,
         record=keep_dir is not None,
+        profile=profile,
+        ablation=ablation,
     )
     result = simulate(world, options)
     if keep_dir is not None:
         name = f"{spec.world_index + 1:02d}-{world.name}-run{spec.run}"
-        write_sim_run(Path(keep_dir) / name, result, _WORKER["files"][spec.world_index],
-                      run=spec.run)
-    return spec, result.result_row(spec.run), outcome_document(result, spec.run)
+        where = Path(keep_dir)
+        if len(combinations) > 1:
+            where = where / f"{profile}-{ablation}"
+            where.mkdir(exist_ok=True)
+        write_sim_run(where / name, result, _WORKER["files"][spec.world_index], run=spec.run)
+    return task, result.result_row(spec.run), outcome_document(result, spec.run)
 
 
 def run_experiment(
@@ -116,32 +138,46 @@ def run_experiment(
     world_files: Sequence[str | None] | None = None,
     keep_runs_dir: Path | None = None,
     on_done: Callable[[int], None] | None = None,
+    combinations: Sequence[Combination] | None = None,
 ) -> ExperimentResult:
     """Simulate every world ``runs`` times (evenly spaced headings) on a pool of processes.
 
-    ``options.seed`` seeds the whole experiment; each run's seed is derived from it, the
-    world's index and the run number, so results do not depend on ``jobs``. ``on_done`` is
-    called with the number of runs finished so far.
+    ``combinations`` lists the (profile, ablation) pairs to run, each over every world and
+    run (default: ``options``' own); every combination uses the same run seeds, so they
+    are compared on the same worlds, headings and noise seeds. ``options.seed`` seeds the
+    whole experiment; each run's seed is derived from it, the world's index and the run
+    number, so results do not depend on ``jobs``. Rows come back in task order
+    (combination, world, run). ``on_done`` is called with the number of runs finished.
     """
     files = list(world_files) if world_files is not None else [None] * len(worlds)
+    combos = list(combinations or [(options.profile, options.ablation)])
     specs = run_specs(len(worlds), runs, options.seed)
+    tasks = [(c, spec) for c in range(len(combos)) for spec in specs]
     jobs = max(1, jobs or os.cpu_count() or 1)
     keep = str(keep_runs_dir) if keep_runs_dir is not None else None
-    rows: list[tuple[RunSpec, RunResult, dict[str, Any]]] = []
-    if jobs == 1 or len(specs) <= 1:
-        _init(worlds, files, options, keep)
-        for spec in specs:
-            rows.append(_one(spec))
+    rows: list[tuple[tuple[int, RunSpec], RunResult, dict[str, Any]]] = []
+    args = (worlds, files, options, keep, combos)
+    if jobs == 1 or len(tasks) <= 1:
+        _init(*args)
+        for task in tasks:
+            rows.append(_one(task))
             if on_done:
                 on_done(len(rows))
     else:
-        context = multiprocessing.get_context("fork")
-        with context.Pool(jobs, initializer=_init, initargs=(worlds, files, options, keep)) as pool:
-            for row in pool.imap_unordered(_one, specs, chunksize=1):
+        pool = multiprocessing.get_context("fork").Pool(jobs, initializer=_init, initargs=args)
+        try:
+            for row in pool.imap_unordered(_one, tasks, chunksize=1):
                 rows.append(row)
                 if on_done:
                     on_done(len(rows))
-    rows.sort(key=lambda item: (item[0].world_index, item[0].run))
+            pool.close()
+        except BaseException:
+            pool.terminate()
+            raise
+        finally:
+            # no worker outlives the experiment, whether it succeeded, failed or was stopped
+            pool.join()
+    rows.sort(key=lambda item: (item[0][0], item[0][1].world_index, item[0][1].run))
     return ExperimentResult(
         results=tuple(r for _, r, _ in rows), outcomes=tuple(o for _, _, o in rows)
     )
@@ -155,7 +191,8 @@ def results_csv(results: Sequence[RunResult]) -> str:
     for r in results:
         writer.writerow(
             [r.world, r.run, r.seed, f"{r.heading_deg:g}", r.category.value, r.passes,
-             r.round_trips, r.returned, r.not_returned, r.ticks]
+             r.round_trips, r.returned, r.not_returned, r.ticks, r.profile, r.ablation,
+             r.returned_by_route, r.fallback_ticks]
         )
     return out.getvalue()
 
@@ -170,34 +207,51 @@ def write_experiment(
     keep_runs: bool = False,
     force: bool = False,
     on_done: Callable[[int], None] | None = None,
+    combinations: Sequence[Combination] | None = None,
 ) -> ExperimentResult:
-    """Run the experiment and write ``results.csv``, ``table1.md``, ``outcomes.json`` and
-    ``meta.json`` (and ``runs/`` with ``keep_runs``) into ``path``, atomically."""
+    """Run the experiment and write ``results.csv``, ``table1.md``, ``ablation.md``,
+    ``ablation.csv``, ``outcomes.json`` and ``meta.json`` (and ``runs/`` with
+    ``keep_runs``) into ``path``, atomically.
+
+    ``table1.md`` is the paper's Table 1 for the first combination (the headline);
+    the ablation files have one row per combination.
+    """
+    combos = list(combinations or [(options.profile, options.ablation)])
     with atomic_directory(Path(path), force=force) as tmp:
         keep_dir = tmp / "runs" if keep_runs else None
         if keep_dir is not None:
             keep_dir.mkdir()
         result = run_experiment(
             worlds, options, runs=runs, jobs=jobs, world_files=world_files,
-            keep_runs_dir=keep_dir, on_done=on_done,
+            keep_runs_dir=keep_dir, on_done=on_done, combinations=combos,
         )
-        (tmp / "results.csv").write_text(results_csv(result.results), encoding="utf-8")
-        (tmp / "table1.md").write_text(table1_markdown(table1(result.results)), encoding="utf-8")
-        (tmp / "outcomes.json").write_text(dump_json(list(result.outcomes)), encoding="utf-8")
+        headline = [r for r in result.results if (r.profile, r.ablation) == combos[0]]
+        ablations = ablation_table(result.results)
+        texts = {
+            "results.csv": results_csv(result.results),
+            "table1.md": f"Profile {combos[0][0]}, ablation {combos[0][1]}.\n\n"
+            + table1_markdown(table1(headline)),
+            "ablation.md": ablation_markdown(ablations),
+            "ablation.csv": ablation_csv(ablations),
+            "outcomes.json": dump_json(list(result.outcomes)),
+        }
+        for name, text in texts.items():
+            (tmp / name).write_text(text, encoding="utf-8")
         meta = {
             "format": "routetools.sim.experiment",
             "version": 1,
             "routetools_version": __version__,
             "seed": options.seed,
             "runs": runs,
+            "min_period_ticks": options.control.min_period_ticks,
+            "combinations": [{"profile": p, "ablation": a} for p, a in combos],
             "options": options.document(),
             "worlds": [
                 {"name": w.name, "file": f, "world": world_document(w)}
                 for w, f in zip(worlds, world_files, strict=True)
             ],
             "headings_deg": [round(r * 360.0 / runs, 6) % 360.0 for r in range(runs)],
-            "files": ["results.csv", "table1.md", "outcomes.json", "meta.json"]
-            + (["runs/"] if keep_runs else []),
+            "files": [*texts, "meta.json"] + (["runs/"] if keep_runs else []),
         }
         (tmp / "meta.json").write_text(dump_json(meta), encoding="utf-8")
     return result

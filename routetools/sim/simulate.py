@@ -12,43 +12,19 @@ import pandas as pd
 
 from routetools import __version__
 from routetools.model import RUN_FORMAT, RUN_VERSION, Route, Run
-from routetools.model.outcome import CATEGORY_TEXT, Category, RoundTrip, RunResult, classify
+from routetools.model.outcome import RunResult
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig, default_scene_config
 from routetools.sim.automata import Automaton
 from routetools.sim.config import CELL_M, TICK_S, SimOptions
-from routetools.sim.controller import Controller, Percept
+from routetools.sim.controller import make_controller
+from routetools.sim.passes import Outcome
+from routetools.sim.pathint import OdometryController
+from routetools.sim.perception import Percept
+from routetools.sim.profiles import profile_automata
 from routetools.sim.geometry import Field
 from routetools.sim.odometry import Odometer
 from routetools.sim.world import World, world_document
-
-
-@dataclass(frozen=True, slots=True)
-class Outcome:
-    """What a run achieved, counted the way ``method.md`` decides."""
-
-    passes: int
-    round_trips: int
-    returned: int
-    not_returned: int
-    ticks: int
-    category: Category
-    trips: tuple[RoundTrip, ...]
-    pass_kinds: tuple[str, ...]
-
-    def document(self) -> dict[str, Any]:
-        """The outcome as ``outcome.json``."""
-        return {
-            "passes": self.passes,
-            "round_trips": self.round_trips,
-            "returned": self.returned,
-            "not_returned": self.not_returned,
-            "ticks": self.ticks,
-            "category": self.category.value,
-            "description": CATEGORY_TEXT[self.category],
-            "trips": [{"found": t.found, "returned": t.returned} for t in self.trips],
-            "pass_kinds": list(self.pass_kinds),
-        }
 
 
 @dataclass(frozen=True, slots=True)
@@ -78,6 +54,10 @@ class SimResult:
             returned=o.returned,
             not_returned=o.not_returned,
             ticks=o.ticks,
+            profile=self.options.profile,
+            ablation=self.options.ablation,
+            returned_by_route=o.returned_by_route,
+            fallback_ticks=o.fallback_ticks,
         )
 
     def to_run(self, world_file: str | None = None) -> Run:
@@ -117,8 +97,10 @@ def simulate(
 ) -> SimResult:
     """Run the foraging task in ``world`` until the passes are done or the ticks run out.
 
-    ``automata`` replaces the controller's tables (default :data:`~routetools.sim.tables.
-    AUTOMATA`; the behaviour is the one named ``forage``), e.g. for ablations.
+    ``options.profile`` picks the controller (``paper``: no odometer is even built;
+    ``odometry``: it gets the odometer's readings every tick) and ``options.ablation`` the
+    tables; ``automata`` replaces the tables outright (the behaviour is the one named
+    ``forage``).
 
     Everything random (compass, locator and odometry noise) comes from one generator
     seeded with ``options.seed``: the same world, seed and options give the same result.
@@ -127,9 +109,13 @@ def simulate(
     animat = world.animat
     field_ = Field(world)
     rng = np.random.default_rng(options.seed)
-    controller = Controller(
-        world, field_, options, config, record_events=options.record, automata=automata
+    if automata is None:
+        automata = profile_automata(options.profile, options.ablation)
+    controller = make_controller(
+        options.profile, world, field_, options, config, automata=automata,
+        record_events=options.record,
     )
+    odometer = Odometer(animat, rng) if isinstance(controller, OdometryController) else None
     x, y, yaw = world.base.x, world.base.y, options.heading_deg
     body = animat.radius_cells
     base, resource = world.base, world.resource
@@ -146,7 +132,6 @@ def simulate(
     f_pass: list[int] = []
     f_state: list[str] = []
     s_rows: list[tuple[Any, ...]] = []
-    odometer = Odometer(animat, rng)
     tick = 0
     for tick in range(options.ticks):
         compass = (yaw + rng.normal(0.0, animat.compass_noise_deg)) % 360.0
@@ -170,7 +155,7 @@ def simulate(
             f_x.append(x)
             f_y.append(y)
             f_yaw.append(yaw)
-            f_pass.append(controller.mem.passes[-1].number)
+            f_pass.append(controller.book.number)
             f_state.append(controller.state_label())
             for k in range(len(seen)):
                 index = int(seen.index[k])
@@ -187,7 +172,7 @@ def simulate(
                         float(seen.right_dist[k]),
                     )
                 )
-        if controller.mem.finished:
+        if controller.finished:
             break
         # physics: turn (limited), then move forward unless blocked
         turn = max(-animat.turn_deg_per_tick, min(animat.turn_deg_per_tick, turn))
@@ -202,8 +187,9 @@ def simulate(
                 blocked = True
             else:
                 x, y, moved = nx, ny, step
-        controller.odometry(*odometer.read(moved, (compass + turn) % 360.0))
-    outcome = _outcome(controller, tick + 1)
+        if odometer is not None:
+            controller.odometry(*odometer.read(moved, (compass + turn) % 360.0))
+    outcome = controller.book.outcome(tick + 1)
     frames = sightings = None
     if record:
         frames = pd.DataFrame(
@@ -244,27 +230,4 @@ def simulate(
         frames=frames,
         sightings=sightings,
         events=tuple(controller.events),
-    )
-
-
-def _outcome(controller: Controller, ticks: int) -> Outcome:
-    mem = controller.mem
-    trips = list(mem.trips)
-    current = mem.passes[-1]
-    if current.end_tick is None:
-        if current.kind == "homing":
-            trips.append(RoundTrip(found=mem.outbound_found, returned=False))
-        elif current.kind == "forager" or current.found:
-            trips.append(RoundTrip(found=current.found, returned=False))
-        # a scout search cut by the tick limit before finding anything is not a trip
-    returned = sum(t.returned for t in trips)
-    return Outcome(
-        passes=len(mem.passes),
-        round_trips=len(trips),
-        returned=returned,
-        not_returned=len(trips) - returned,
-        ticks=ticks,
-        category=classify(trips),
-        trips=tuple(trips),
-        pass_kinds=tuple(p.kind for p in mem.passes),
     )

@@ -6,9 +6,11 @@ Every tick of a homing or forager pass is put in one *part* by the behaviour sta
 - ``route``: following the memorised route by scene matching (turning to a scene's
   compass reading, matching, scanning for the scene, going around its reference landmark);
 - ``goal``: the goal is in view and the animat goes to it (the base scene of the reverse
-  route; the resource at the end of the direct route) or scans for the base near home;
-- ``fallback``: path integration only (homing: the home vector, where the base should be;
-  forager: the place where the scout memorised the next scene).
+  route; the resource at the end of the direct route) or scans for the base at the end of
+  the route;
+- ``fallback``: homing without the route (``paper``: the presumed base direction from the
+  route's compass readings and timers; ``odometry``: the home vector and the spiral) and,
+  in the ``odometry`` profile, the forager's walk to where the scout memorised a scene.
 
 Obstacle avoidance ticks count for the part whose movement they interrupt.
 """
@@ -21,27 +23,38 @@ from typing import Any
 
 from routetools.sim.simulate import SimResult
 
-PARTS: dict[str, dict[str, str]] = {
-    "homing": {
-        "homing_orient": "route",
-        "homing_match": "route",
-        "homing_scan": "route",
-        "homing_go": "route",
-        "homing_final": "goal",
-        "homing_search": "goal",
-        "homing_vector": "fallback",
-        "homing_spiral": "fallback",
+_ROUTE_HOMING = ("homing_orient", "homing_match", "homing_scan", "homing_go")
+_FORAGER = {
+    "forager_orient": "route",
+    "forager_match": "route",
+    "forager_search": "route",
+    "forager_go": "route",
+    "forager_to_resource": "goal",
+}
+
+PARTS: dict[str, dict[str, dict[str, str]]] = {
+    "paper": {
+        "homing": {
+            **dict.fromkeys((*_ROUTE_HOMING, "homing_leg", "homing_probe"), "route"),
+            **dict.fromkeys(("homing_final", "homing_end"), "goal"),
+            **dict.fromkeys(
+                ("homing_fallback", "homing_look", "homing_onward", "homing_stranded"),
+                "fallback",
+            ),
+        },
+        # the lost forager's search on the scene's heading is the paper's own rule
+        "forager": {**_FORAGER, "forager_probe": "route"},
     },
-    "forager": {
-        "forager_orient": "route",
-        "forager_match": "route",
-        "forager_search": "route",
-        "forager_go": "route",
-        "forager_to_resource": "goal",
-        "forager_probe": "fallback",
+    "odometry": {
+        "homing": {
+            **dict.fromkeys(_ROUTE_HOMING, "route"),
+            **dict.fromkeys(("homing_final", "homing_search"), "goal"),
+            **dict.fromkeys(("homing_vector", "homing_spiral", "homing_stranded"), "fallback"),
+        },
+        "forager": {**_FORAGER, "forager_probe": "fallback"},
     },
 }
-"""Behaviour state -> part, per pass kind."""
+"""Profile -> pass kind -> behaviour state -> part."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -66,19 +79,20 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
     behaviour = frames["state"].str.split("/", n=1).str[0].to_numpy()
     passes = frames["pass"].to_numpy()
     ticks_of = frames["tick"].to_numpy()
+    parts = PARTS[result.options.profile]
     starts = {e["pass"]: e for e in result.events if e["type"] == "pass_start"}
     reached = {e["pass"] for e in result.events if e["type"] == "reached_resource"}
     out = []
     for number in sorted(starts):
         kind = starts[number]["kind"]
-        if kind not in PARTS:
+        if kind not in parts:
             continue
         mine = passes == number
         first, last = int(ticks_of[mine].min()), int(ticks_of[mine].max())
         events = [e for e in result.events if first <= e["tick"] <= last]
         counts = dict.fromkeys(("route", "goal", "fallback"), 0)
         for state in behaviour[mine]:
-            part = PARTS[kind].get(str(state))
+            part = parts[kind].get(str(state))
             if part is not None:
                 counts[part] += 1
         route = "back" if kind == "homing" else "direct"

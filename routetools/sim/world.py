@@ -51,8 +51,8 @@ class AnimatConfig:
 
     fov_deg: float = 120.0
     range_cells: float = 60.0
-    speed_cells_per_tick: float = 1.0
-    turn_deg_per_tick: float = 10.0
+    speed_cells_per_tick: float = 0.5
+    turn_deg_per_tick: float = 1.5
     radius_cells: float = 1.0
     compass_noise_deg: float = 2.0
     bearing_noise_deg: float = 0.5

@@ -2,7 +2,25 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+from routetools.sim.config import ControlConfig, SimOptions
 from routetools.sim.world import AnimatConfig, Disc, World, WorldLandmark
+
+LEGACY_ANIMAT = dict(speed_cells_per_tick=1.0, turn_deg_per_tick=10.0)
+"""The animat's speed and turn rate before the calibration of ``docs/sim.md`` (the
+``odometry`` profile's tests were written for them)."""
+
+
+def odometry_options(**kwargs) -> SimOptions:
+    """Options of the ``odometry`` profile as it shipped before the ``paper`` profile (a
+    minimum period of 20 ticks)."""
+    return SimOptions(profile="odometry", control=ControlConfig(min_period_ticks=20), **kwargs)
+
+
+def legacy(world: World) -> World:
+    """The world with the animat's speed and turn rate of before the calibration."""
+    return replace(world, animat=replace(world.animat, **LEGACY_ANIMAT))
 
 
 def make_world(

@@ -4,32 +4,75 @@ from __future__ import annotations
 
 from typer.testing import CliRunner
 
+import pytest
+
 from routetools.cli.main import app
-from routetools.scene import default_scene_config
 from routetools.sim.automata import Automaton, Level, Machine, Transition, table_problems
-from routetools.sim.config import SimOptions
-from routetools.sim.controller import Controller
-from routetools.sim.geometry import Field
-from routetools.sim.tables import AUTOMATA
+from routetools.sim.profiles import (
+    ABLATIONS,
+    PROFILES,
+    controller_class,
+    profile_automata,
+    profile_problems,
+)
+from routetools.sim.tables import ODOMETRY_AUTOMATA, PAPER_AUTOMATA
 
-from .helpers import make_world
-
-
-def registries():
-    world = make_world()
-    controller = Controller(world, Field(world), SimOptions(), default_scene_config())
-    return controller.conditions, controller.actions
+AUTOMATA = PAPER_AUTOMATA
 
 
-def test_every_table_is_well_formed():
-    conditions, actions = registries()
-    assert table_problems(AUTOMATA, conditions, actions) == []
-    levels = {a.level for a in AUTOMATA.values()}
-    assert levels == {Level.BASIC, Level.META, Level.BEHAVIOUR}
-    assert [a.name for a in AUTOMATA.values() if a.level is Level.BEHAVIOUR] == ["forage"]
-    for name in ("move", "turn", "stop", "service", "move_on_bearing", "go_around_landmark",
+def registries(profile="paper"):
+    registry = controller_class(profile).registry
+    return registry.conditions, registry.actions
+
+
+@pytest.mark.parametrize("profile", PROFILES)
+@pytest.mark.parametrize("ablation", ABLATIONS)
+def test_every_table_set_is_well_formed(profile, ablation):
+    assert profile_problems(profile, ablation) == []
+    automata = profile_automata(profile, ablation)
+    assert {a.level for a in automata.values()} == {Level.BASIC, Level.META, Level.BEHAVIOUR}
+    assert [a.name for a in automata.values() if a.level is Level.BEHAVIOUR] == ["forage"]
+    for name in ("move", "turn", "stop", "service", "go_around_landmark",
                  "go_around_obstacle", "search_landmark"):
-        assert name in AUTOMATA
+        assert name in automata
+
+
+def test_each_profile_has_its_own_tables():
+    # the paper's animat moves on headings by the timer; only the extension has
+    # move_on_bearing (to places in its path-integration frame)
+    assert "move_on_heading" in PAPER_AUTOMATA and "move_on_bearing" not in PAPER_AUTOMATA
+    assert "move_on_bearing" in ODOMETRY_AUTOMATA and "move_on_heading" not in ODOMETRY_AUTOMATA
+    paper_states = set(PAPER_AUTOMATA["forage"].states)
+    assert "homing_vector" not in paper_states and "homing_spiral" not in paper_states
+    # each controller registers what its tables name, and not the other's odometry
+    paper, _ = registries("paper")
+    odometry, _ = registries("odometry")
+    assert "goal_reached" in odometry and "goal_reached" not in paper
+    assert "reference_passed" in paper and "abeam" not in paper
+
+
+def test_ablations_take_rows_out():
+    for profile in PROFILES:
+        full = profile_automata(profile)["forage"]
+        no_route = profile_automata(profile, "no-reverse-route")["forage"]
+        assert not [r for r in no_route.transitions if "back_scene" in r.condition]
+        assert any("back_scene" in r.condition for r in full.transitions)
+        fallback = controller_class(profile).fallback_states
+        assert reachable(profile_automata(profile, "no-fallback")["forage"]) & fallback == {
+            "homing_stranded"}
+        assert reachable(full) & fallback == fallback - {"homing_stranded"}
+
+
+def reachable(automaton):
+    """States reachable from the initial one (a breadth-first walk over the rows)."""
+    seen, todo = {automaton.initial}, [automaton.initial]
+    while todo:
+        state = todo.pop()
+        for row in automaton.transitions:
+            if row.state in (state, "*") and row.next_state not in ("=", *seen):
+                seen.add(row.next_state)
+                todo.append(row.next_state)
+    return seen
 
 
 def test_broken_tables_are_reported():
@@ -41,7 +84,7 @@ def test_broken_tables_are_reported():
         finals=("done",),
         transitions=(
             Transition("a", "no_such_condition", "b", ("basic:move",)),
-            Transition("a", "always", "a", ("start:move_on_bearing",)),
+            Transition("a", "always", "a", ("start:move_on_heading",)),
             Transition("b", "always", "done", ("fly",)),
             Transition("done", "always", "a", ()),
         ),
@@ -91,5 +134,8 @@ def test_cli_draws_the_automata():
     assert mermaid.exit_code == 0 and mermaid.output.count("stateDiagram-v2") == len(AUTOMATA)
     table = runner.invoke(app, ["sim", "automata"])
     assert table.exit_code == 0 and "# forage (level 3)" in table.output
+    odometry = runner.invoke(app, ["sim", "automata", "--profile", "odometry"])
+    assert odometry.exit_code == 0 and "homing_vector" in odometry.output
+    assert "homing_vector" not in table.output
     bad = runner.invoke(app, ["sim", "automata", "--format", "svg"])
     assert bad.exit_code == 1 and "error: --format must be" in bad.output

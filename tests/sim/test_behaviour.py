@@ -1,4 +1,5 @@
-"""The behaviours of the issue, checked on small worlds against independent geometry."""
+"""The ``odometry`` profile's behaviours, checked on small worlds against independent geometry
+(at the speed and turn rate it was written for: ``helpers.legacy``)."""
 
 from __future__ import annotations
 
@@ -8,14 +9,13 @@ import numpy as np
 import pandas as pd
 
 from routetools.model.outcome import Category
-from routetools.sim.automata import table_problems
-from routetools.sim.config import SimOptions
-from routetools.sim.controller import spiral_corner
+from routetools.sim.pathint import spiral_corner
+from routetools.sim.profiles import profile_automata, profile_problems
 from routetools.sim.simulate import simulate
-from routetools.sim.tables import FORAGE, without_reverse_route
+from routetools.sim.tables import ODOMETRY_FORAGE
 from routetools.sim.world import AnimatConfig
 
-from .helpers import STRAIGHT, make_world
+from .helpers import STRAIGHT, legacy, make_world, odometry_options
 
 
 def events_of(result, kind):
@@ -31,7 +31,7 @@ def pass_frames(result, kind):
 
 def test_scout_in_an_empty_world_gives_up_and_returns():
     world = make_world(landmarks=[], base=(100, 100), resource=(100, 190))
-    result = simulate(world, SimOptions(seed=1, ticks=1500))
+    result = simulate(legacy(world), odometry_options(seed=1, ticks=1500))
     failed = events_of(result, "search_failed")
     assert failed, "the scout must give its search up"
     assert len(events_of(result, "reached_base")) >= len(failed) - 1
@@ -47,7 +47,7 @@ def test_scout_in_an_empty_world_gives_up_and_returns():
 
 def test_forager_replays_a_straight_route():
     world = make_world(**STRAIGHT)
-    result = simulate(world, SimOptions(seed=3, heading_deg=0.0, ticks=4000))
+    result = simulate(legacy(world), odometry_options(seed=3, heading_deg=0.0, ticks=4000))
     assert result.outcome.category is Category.FULL
     assert result.direct is not None and len(result.direct.scenes) >= 4
     scouts = pass_frames(result, "scout")
@@ -68,7 +68,7 @@ def test_forager_replays_a_straight_route():
 
 def test_homing_by_the_reverse_route_reaches_the_base():
     world = make_world(**STRAIGHT)
-    result = simulate(world, SimOptions(seed=5, heading_deg=0.0, ticks=4000))
+    result = simulate(legacy(world), odometry_options(seed=5, heading_deg=0.0, ticks=4000))
     assert result.back is not None
     assert result.back.scenes[-1].landmarks[0].objects[0].kind.value == "base"
     homing = pass_frames(result, "homing")
@@ -85,7 +85,7 @@ def test_an_obstacle_on_the_bearing_is_gone_around():
     # the resource is in view from the base, an obstacle sits on the straight line to it
     world = make_world(landmarks=[], obstacles=[(95, 45, 5)], base=(100, 20),
                        resource=(101, 75))
-    result = simulate(world, SimOptions(seed=2, ticks=600, passes=2))
+    result = simulate(legacy(world), odometry_options(seed=2, ticks=600, passes=2))
     assert events_of(result, "reached_resource") and events_of(result, "reached_base")
     xy = result.frames[["x", "y"]].to_numpy()
     clearance = np.hypot(xy[:, 0] - 95, xy[:, 1] - 45) - 5
@@ -96,7 +96,7 @@ def test_an_obstacle_on_the_bearing_is_gone_around():
 
 def test_positions_never_inside_a_disc_or_outside_the_field():
     world = make_world(**STRAIGHT, obstacles=[(100, 65, 4), (100, 125, 4)])
-    result = simulate(world, SimOptions(seed=9, ticks=3000))
+    result = simulate(legacy(world), odometry_options(seed=9, ticks=3000))
     xy = result.frames[["x", "y"]].to_numpy()
     for lm in world.landmarks:
         d = np.hypot(xy[:, 0] - lm.disc.x, xy[:, 1] - lm.disc.y)
@@ -115,7 +115,7 @@ def homing_states(result, number):
 
 def test_homing_follows_the_reverse_route_not_the_home_vector():
     world = make_world(**STRAIGHT)
-    result = simulate(world, SimOptions(seed=6, ticks=4000))
+    result = simulate(legacy(world), odometry_options(seed=6, ticks=4000))
     homing = [n for n, k in enumerate(result.outcome.pass_kinds, start=1) if k == "homing"]
     assert len(homing) == 2 and result.outcome.returned == 2
     scout = result.frames[result.frames["pass"] == 1]
@@ -141,7 +141,7 @@ def test_homing_follows_the_reverse_route_not_the_home_vector():
 def test_home_by_the_route_when_path_integration_is_badly_off():
     animat = AnimatConfig(odometry_bias=0.3, odometry_drift_deg=30.0, odometry_noise=0.1)
     world = make_world(**STRAIGHT, animat=animat)
-    result = simulate(world, SimOptions(seed=6, ticks=4000))
+    result = simulate(legacy(world), odometry_options(seed=6, ticks=4000))
     assert result.outcome.category is Category.FULL
     assert result.outcome.returned == 2
     assert sum(1 for e in result.events if e["type"] == "scene_matched"
@@ -150,35 +150,25 @@ def test_home_by_the_route_when_path_integration_is_badly_off():
 
 def test_behaviour_changes_with_the_tables_alone():
     """Without its reverse-route rows the homing automaton goes by the home vector only."""
-    automata = without_reverse_route()
-    assert len(automata["forage"].transitions) < len(FORAGE.transitions)
-    assert not table_problems(automata, *_names())
+    automata = profile_automata("odometry", "no-reverse-route")
+    assert len(automata["forage"].transitions) < len(ODOMETRY_FORAGE.transitions)
+    assert not profile_problems("odometry", "no-reverse-route")
     world = make_world(**STRAIGHT)
-    result = simulate(world, SimOptions(seed=6, ticks=4000), automata=automata)
+    result = simulate(legacy(world), odometry_options(seed=6, ticks=4000), automata=automata)
     assert result.outcome.returned == 2
     assert not [e for e in result.events if e["type"] == "scene_matched" and e["route"] == "back"]
     _, states = homing_states(result, 2)
     assert (states == "homing_vector").any() and not (states == "homing_go").any()
 
 
-def _names():
-    from routetools.scene import default_scene_config
-    from routetools.sim.controller import Controller
-    from routetools.sim.geometry import Field
-
-    world = make_world(**STRAIGHT)
-    controller = Controller(world, Field(world), SimOptions(), default_scene_config())
-    return controller.conditions, controller.actions
-
-
 def test_runs_are_deterministic_per_seed():
     world = make_world(**STRAIGHT, obstacles=[(100, 65, 4)])
-    first = simulate(world, SimOptions(seed=11, ticks=1500))
-    again = simulate(world, SimOptions(seed=11, ticks=1500))
+    first = simulate(legacy(world), odometry_options(seed=11, ticks=1500))
+    again = simulate(legacy(world), odometry_options(seed=11, ticks=1500))
     pd.testing.assert_frame_equal(first.frames, again.frames)
     pd.testing.assert_frame_equal(first.sightings, again.sightings)
     assert first.events == again.events and first.outcome == again.outcome
-    other = simulate(world, SimOptions(seed=12, ticks=1500))
+    other = simulate(legacy(world), odometry_options(seed=12, ticks=1500))
     assert not np.array_equal(first.frames["compass_deg"].to_numpy()[:100],
                               other.frames["compass_deg"].to_numpy()[:100])
 

@@ -1,4 +1,5 @@
-"""A world where homing needs the reverse route: the base in a nest, poor path integration.
+"""``odometry`` profile: a world where homing needs the reverse route: the base in a nest, poor
+path integration.
 
 The base sits inside a ring of touching obstacle discs open by one gap to the north; the
 route leaves through the gap, runs north along two landmarks and turns north-east to the
@@ -17,12 +18,11 @@ from __future__ import annotations
 
 import math
 
-from routetools.sim.config import SimOptions
+from routetools.sim.profiles import profile_automata
 from routetools.sim.simulate import simulate
-from routetools.sim.tables import without_reverse_route
 from routetools.sim.world import AnimatConfig, check_world
 
-from .helpers import make_world
+from .helpers import LEGACY_ANIMAT, make_world, odometry_options
 
 
 def _ring(bx: float, by: float, radius: float = 12.0, discs: int = 14) -> list[tuple]:
@@ -38,7 +38,7 @@ def _ring(bx: float, by: float, radius: float = 12.0, discs: int = 14) -> list[t
 
 def _nest_world():
     animat = AnimatConfig(odometry_bias=0.3, odometry_drift_deg=30.0, odometry_noise=0.1,
-                          range_cells=40.0)
+                          range_cells=40.0, **LEGACY_ANIMAT)
     landmarks = [(1, 66, 60, 3), (2, 54, 90, 3), (3, 80, 115, 3), (4, 110, 135, 3),
                  (5, 140, 150, 3)]
     return check_world(make_world(landmarks=landmarks, obstacles=_ring(60, 30), base=(60, 30),
@@ -64,10 +64,10 @@ def test_the_ring_hides_the_base_except_through_the_gap():
 
 def test_homing_by_the_reverse_route_returns_where_the_home_vector_does_not():
     world = _nest_world()
-    without = without_reverse_route()
+    without = profile_automata("odometry", "no-reverse-route")
     with_route, without_route = [], []
     for seed in range(1, 7):
-        options = SimOptions(seed=seed, ticks=4000, passes=2, record=False)
+        options = odometry_options(seed=seed, ticks=4000, passes=2, record=False)
         with_route.append(simulate(world, options).outcome)
         without_route.append(simulate(world, options, automata=without).outcome)
     # with the reverse route every round trip of every run ends on the base ...

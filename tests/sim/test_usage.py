@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-from routetools.sim.config import SimOptions
 from routetools.sim.simulate import simulate
 from routetools.sim.usage import UsageSummary, pass_usage
 
-from .helpers import STRAIGHT, make_world
+from .helpers import STRAIGHT, legacy, make_world, odometry_options
 
 
 def test_usage_counts_the_trace_and_the_events():
-    result = simulate(make_world(**STRAIGHT), SimOptions(seed=6, ticks=4000))
+    result = simulate(legacy(make_world(**STRAIGHT)), odometry_options(seed=6, ticks=4000))
     usages = pass_usage(result)
     assert [u.kind for u in usages] == ["homing", "forager", "homing"]
     frames = result.frames

@@ -14,6 +14,6 @@ landmarks:
 - {id: 7, x: 150, y: 90, radius: 3}
 - {id: 8, x: 100, y: 150, radius: 3}
 obstacles: []
-animat: {fov_deg: 120.0, range: 60.0, speed: 1.0, turn_deg: 10.0, radius: 1.0, compass_noise_deg: 2.0,
+animat: {fov_deg: 120.0, range: 60.0, speed: 0.5, turn_deg: 1.5, radius: 1.0, compass_noise_deg: 2.0,
   bearing_noise_deg: 0.5, distance_noise: 0.02, odometry_noise: 0.02, odometry_bias: 0.05,
   odometry_drift_deg: 3.0, odometry_drift_ticks: 500.0}

@@ -35,6 +35,6 @@ obstacles:
 - {x: 171.3, y: 101.7, radius: 4.9}
 - {x: 124.7, y: 123.7, radius: 3.4}
 - {x: 111.1, y: 47.9, radius: 5.8}
-animat: {fov_deg: 120.0, range: 60.0, speed: 1.0, turn_deg: 10.0, radius: 1.0, compass_noise_deg: 2.0,
+animat: {fov_deg: 120.0, range: 60.0, speed: 0.5, turn_deg: 1.5, radius: 1.0, compass_noise_deg: 2.0,
   bearing_noise_deg: 0.5, distance_noise: 0.02, odometry_noise: 0.02, odometry_bias: 0.05,
   odometry_drift_deg: 3.0, odometry_drift_ticks: 500.0}

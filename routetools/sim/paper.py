@@ -1,0 +1,564 @@
+"""The ``paper`` profile: the paper's animat, with a locator, a compass, a timer and range finders.
+
+Nothing here reads the animat's position or an odometer; the controller is never given
+either. It perceives through :class:`~routetools.sim.perception.Percept` only (compass,
+sightings, range finder, contact and bump) and counts ticks. What it does with them
+(``docs/sim.md`` has the full rules):
+
+- **Going around a landmark** is steered by its bearing in view: aim past it at the
+  clearance on its bypass side, follow it from tick to tick by its id and bearing, and stop
+  when it leaves the view on that side.
+- **Homing** follows the reverse route as the paper computes it: each scene's leg is walked
+  on the heading the reversal assigns, for its period (timed by the tick counter), watching
+  for the scene; at the leg's end the animat turns to the scene's compass reading, matches
+  it or scans for it and the next, and goes around its reference landmark.
+- **The presumed base direction** comes only from the route: each direct segment k stands
+  for ``speed x period_k`` cells on ``heading_k`` (compass x timer). At the start of homing
+  the presumed position is the sum of the walked segments; when a reverse scene from direct
+  scene i is recognised it becomes the sum of segments 0..i; every leg walked on a heading
+  adds its own ticks x speed. It is used only once the route is lost and scanning finds
+  neither the current nor the next scene: walk towards it for its distance, scan for the
+  base, walk on and scan again.
+- **A lost forager** scans for the current or the next scene, then walks the lost scene's
+  heading for its period and looks again; it walks to no stored position.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from typing import Any, ClassVar
+
+from routetools.model import Bypass, Landmark, ObjectKind, Route, Scene, wrap_dir_deg
+from routetools.model import wrap_heading_deg
+from routetools.scene import choose_reference
+from routetools.scene.observe import id_key
+from routetools.sim.automata import Registry
+from routetools.sim.controller import BaseController, Memory, route_of
+from routetools.sim.geometry import DiscKind, azimuth_deg
+from routetools.sim.perception import Sighting, landmark_extent
+
+
+@dataclass(slots=True)
+class ViewTrack:
+    """The landmark being gone around, as last seen: its ids and where it was in view."""
+
+    ids: frozenset[str]
+    bypass: Bypass
+    dir_deg: float
+    """Bearing relative to the heading when last seen."""
+    abs_deg: float
+    """Compass direction to it when last seen (compass + bearing)."""
+    dist_cells: float
+    radius_cells: float
+    seen_tick: int
+
+
+@dataclass(frozen=True, slots=True)
+class FoundScene:
+    """A memorised scene that matches the view, with its reference landmark as seen."""
+
+    route: str
+    index: int
+    score: float
+    landmark: Landmark
+    bypass: Bypass
+
+
+@dataclass(slots=True)
+class PaperMemory(Memory):
+    """The shared memory plus what the paper's animat keeps: a view track, its legs, and
+    the presumed position of the base worked out from the route (cells, +y north)."""
+
+    track: ViewTrack | None = None
+    found: FoundScene | None = None
+    goal: str = "base"
+    goal_abs_deg: float = 0.0
+    goal_seen_tick: int = 0
+    leg_heading_deg: float = 0.0
+    leg_ticks: int = 0
+    leg_go_tick: int | None = None
+    leg_open: bool = False
+    presumed_x: float = 0.0
+    presumed_y: float = 0.0
+    onward_done: int = 0
+    passed: list[tuple[frozenset[str], float]] = field(default_factory=list)
+    """The references passed in this search: their ids, and the compass direction back
+    towards them when they were left."""
+    homing_source: tuple[Scene, ...] = ()
+    """The direct scenes the reverse route being followed was computed from."""
+    back_sources: tuple[int, ...] = ()
+
+
+def reverse_sources(direct: Route, min_period_ticks: int) -> tuple[int, ...]:
+    """For each non-base scene of ``reverse_route(direct, min_period_ticks)``, the index of
+    the direct scene it mirrors (the reversal's skip rule, replayed on the periods)."""
+    scenes = direct.scenes
+    period2 = scenes[-1].period_ticks
+    sources = []
+    for i in range(len(scenes) - 2, -1, -1):
+        if period2 >= min_period_ticks:
+            sources.append(i)
+        period2 = scenes[i].period_ticks
+    return tuple(sources)
+
+
+class PaperController(BaseController):
+    """Scout, homing and forager of the paper's animat (``--profile paper``)."""
+
+    registry: ClassVar[Registry] = Registry(BaseController.registry)
+    fallback_states: ClassVar[frozenset[str]] = frozenset(
+        {"homing_fallback", "homing_look", "homing_onward", "homing_stranded"}
+    )
+    mem: PaperMemory
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        self.mem = PaperMemory()
+        super().__init__(*args, **kwargs)
+
+    # -- the presumed position (compass x timer) -------------------------------------------
+    def _segments(self, scenes: tuple[Scene, ...] | list[Scene], stop: int
+                  ) -> tuple[float, float]:
+        """Where the segments ``0..stop-1`` lead from the base: speed x period on heading."""
+        x = y = 0.0
+        for scene in scenes[: max(0, stop)]:
+            rad = math.radians(scene.heading_deg)
+            x += self.speed * scene.period_ticks * math.sin(rad)
+            y += self.speed * scene.period_ticks * math.cos(rad)
+        return x, y
+
+    def _presume(self, xy: tuple[float, float]) -> None:
+        self.mem.leg_open = False
+        self.mem.presumed_x, self.mem.presumed_y = xy
+
+    def _close_leg(self) -> None:
+        """Add the leg under way to the presumed position: its ticks x speed on its heading."""
+        mem = self.mem
+        if mem.leg_open and mem.leg_go_tick is not None:
+            walked = (self.tick - mem.leg_go_tick) * self.speed
+            rad = math.radians(mem.leg_heading_deg)
+            mem.presumed_x += walked * math.sin(rad)
+            mem.presumed_y += walked * math.cos(rad)
+        mem.leg_open = False
+
+    # -- perception -------------------------------------------------------------------------
+    def _reference_choice(self) -> int | None:
+        """The reference for a new scene: the scene module's choice among the landmarks in
+        view, leaving out any that shares an id with a reference passed in this search and
+        lies back the way the animat came from it (within ``passed_cone_deg`` of the
+        compass heading it left that reference on, turned by 180 degrees)."""
+
+        def compute() -> int | None:
+            observed = self.view.observed()
+            keep = []
+            for index, landmark in enumerate(observed):
+                where = landmark_extent(landmark)
+                ids = {id_key(o.id) for o in landmark.objects}
+                if where is not None and any(
+                    ids & passed_ids
+                    and abs(wrap_dir_deg(self.percept.compass_deg + where.dir_deg - back_deg))
+                    <= self.cc.passed_cone_deg
+                    for passed_ids, back_deg in self.mem.passed
+                ):
+                    continue
+                keep.append(index)
+            choice = choose_reference([observed[i] for i in keep], self.scene_config)
+            return None if choice is None else keep[choice]
+
+        return self.view.cached("reference", compute)
+
+    def _reference_sighting(self) -> tuple[Landmark, Sighting] | None:
+        """The tracked landmark in view now: sharing an id, nearest the last bearing."""
+
+        def compute() -> tuple[Landmark, Sighting] | None:
+            track = self.mem.track
+            if track is None:
+                return None
+            best: tuple[float, Landmark, Sighting] | None = None
+            for landmark in self.view.observed():
+                if not any(id_key(o.id) in track.ids for o in landmark.objects):
+                    continue
+                where = landmark_extent(landmark)
+                if where is None:
+                    continue
+                gap = abs(wrap_dir_deg(self.percept.compass_deg + where.dir_deg - track.abs_deg))
+                if gap <= self.cc.track_gate_deg and (best is None or gap < best[0]):
+                    best = (gap, landmark, where)
+            return None if best is None else (best[1], best[2])
+
+        return self.view.cached("tracked", compute)
+
+    def _found(self, route: Route, index: int, which: str) -> FoundScene | None:
+        result = self.view.match(route, index)
+        if result is None or result.reference_index is None:
+            return None
+        bypass = route.scenes[index].reference.bypass
+        if bypass not in (Bypass.LEFT, Bypass.RIGHT):
+            return None
+        landmark = self.view.observed()[result.reference_index]
+        return FoundScene(which, index, float(result.score), landmark, bypass)
+
+    def _candidate(self, which: str) -> FoundScene | None:
+        """The scene that matches now: ``near`` (the reverse route's current scene or the
+        next), ``later`` (any reverse scene not passed yet), ``scene`` (the forager's
+        current scene) or ``either`` (its current scene or the next)."""
+
+        def compute() -> FoundScene | None:
+            mem = self.mem
+            if which in ("near", "later"):
+                if mem.back is None:
+                    return None
+                stop = mem.back_index + 2 if which == "near" else len(mem.back.scenes)
+                route, name = mem.back, "back"
+                indices = range(mem.back_index, min(stop, len(mem.back.scenes) - 1))
+            else:
+                if mem.direct is None:
+                    return None
+                stop = mem.scene_index + (2 if which == "either" else 1)
+                route, name = mem.direct, "direct"
+                indices = range(mem.scene_index, min(stop, len(mem.direct.scenes)))
+            for index in indices:
+                found = self._found(route, index, name)
+                if found is not None:
+                    return found
+            return None
+
+        return self.view.cached(("candidate", which), compute)
+
+    def _every(self, ticks: int) -> bool:
+        return self.tick % max(1, ticks) == 0
+
+    # -- conditions --------------------------------------------------------------------------
+    @registry.condition("reference_available")
+    def cond_reference_available(self, _: Any = None) -> bool:
+        """A landmark in view can be the reference (see :meth:`_reference_choice`)."""
+        return self._reference_choice() is not None
+
+    @registry.condition("back_scene_matched")
+    def cond_back_scene_matched(self, _: Any = None) -> bool:
+        """The reverse route's current scene (or the next) matches the view."""
+        return self._candidate("near") is not None
+
+    @registry.condition("back_scene_in_leg")
+    def cond_back_scene_in_leg(self, _: Any = None) -> bool:
+        """On the leg to a reverse scene, far enough along it, the scene (or the next)
+        matches the view (checked every few ticks)."""
+        mem = self.mem
+        if mem.leg_go_tick is None or not self._every(self.cc.match_every_ticks):
+            return False
+        if self.tick - mem.leg_go_tick < self.cc.leg_match_fraction * mem.leg_ticks:
+            return False
+        return self._candidate("near") is not None
+
+    @registry.condition("later_back_scene_matched")
+    def cond_later_back_scene_matched(self, _: Any = None) -> bool:
+        """Some scene of the reverse route not passed yet matches the view (checked every
+        few ticks: the animat is lost and looks for a way back onto the route)."""
+        if not self._every(3 * self.cc.match_every_ticks):
+            return False
+        return self._candidate("later") is not None
+
+    @registry.condition("scene_matched")
+    def cond_scene_matched(self, _: Any = None) -> bool:
+        """The forager's current scene matches the view."""
+        return self._candidate("scene") is not None
+
+    @registry.condition("scene_in_probe")
+    def cond_scene_in_probe(self, _: Any = None) -> bool:
+        """Searching for a lost scene on a heading, that scene or the next matches the view
+        (checked every few ticks)."""
+        if not self._every(self.cc.match_every_ticks):
+            return False
+        which = "near" if self.book.current.kind == "homing" else "either"
+        return self._candidate(which) is not None
+
+    @registry.condition("target_in_view")
+    def cond_target_in_view(self, _: Any = None) -> bool:
+        """What the search looks for is in view."""
+        mode = self.mem.search_mode
+        if mode == "base":
+            return self.cond_base_seen() or self.percept.at_base
+        if mode != "back" and self.cond_resource_seen():
+            return True
+        if mode == "new":
+            return self.cond_reference_available()
+        if not self._every(self.cc.match_every_ticks):
+            return False
+        return self._candidate("near" if mode == "back" else "either") is not None
+
+    @registry.condition("leg_over")
+    def cond_leg_over(self, _: Any = None) -> bool:
+        """The leg's ticks are used up."""
+        go = self.mem.leg_go_tick
+        return go is not None and self.tick - go >= self.mem.leg_ticks
+
+    @registry.condition("onward_left")
+    def cond_onward_left(self, _: Any = None) -> bool:
+        """The base may still be looked for a little farther on the presumed bearing."""
+        return self.mem.onward_done < self.cc.onward_tries
+
+    @registry.condition("reference_passed")
+    def cond_reference_passed(self, _: Any = None) -> bool:
+        """The reference landmark has left the view on its bypass side: it is gone around."""
+        track = self.mem.track
+        if track is None:
+            return True
+        if self._reference_sighting() is not None:
+            return False
+        side = 1.0 if track.bypass is Bypass.LEFT else -1.0
+        return side * track.dir_deg >= self.fov_half_deg - self.cc.pass_margin_deg
+
+    @registry.condition("reference_lost")
+    def cond_reference_lost(self, _: Any = None) -> bool:
+        """The reference landmark has been out of view too long (and was not passed)."""
+        track = self.mem.track
+        return track is not None and self.tick - track.seen_tick > self.cc.lost_sight_ticks
+
+    @registry.condition("goal_contact")
+    def cond_goal_contact(self, _: Any = None) -> bool:
+        """Touching the goal (the base or the resource)."""
+        return self.percept.at_base if self.mem.goal == "base" else self.percept.at_resource
+
+    @registry.condition("goal_out_of_sight")
+    def cond_goal_out_of_sight(self, _: Any = None) -> bool:
+        """The goal has been out of view too long."""
+        return self.tick - self.mem.goal_seen_tick > self.cc.lost_sight_ticks
+
+    # -- pass hooks -------------------------------------------------------------------------
+    def _meta_limit(self, name: str) -> int:
+        track = self.mem.track
+        if name == "go_around_landmark" and track is not None:
+            return int(4 * track.dist_cells / self.speed) + self.cc.go_around_slack_ticks
+        return self.cc.move_timeout_ticks
+
+    def prepare_pass(self, kind: str) -> None:
+        mem = self.mem
+        self._close_leg()
+        mem.track = None
+        mem.found = None
+        if kind == "scout":
+            mem.passed = []
+        elif kind == "forager":
+            self._presume((0.0, 0.0))
+        elif kind == "homing":
+            previous = self.book.passes[-2]
+            if previous.kind == "scout":
+                self._presume(self._segments(mem.scenes, len(mem.scenes)))
+            elif previous.found:
+                direct = self.direct_route()
+                self._presume(self._segments(direct.scenes, len(direct.scenes)))
+            source = mem.direct if previous.kind == "forager" else None
+            if source is None and mem.scenes:
+                source = route_of(mem.scenes, self.tick)
+            mem.homing_source = () if source is None else source.scenes
+            mem.back_sources = (
+                () if source is None else reverse_sources(source, self.cc.min_period_ticks)
+            )
+            mem.onward_done = 0
+            mem.lost = 0
+
+    # -- actions -----------------------------------------------------------------------------
+    def _track(self, landmark: Landmark, bypass: Bypass) -> ViewTrack | None:
+        where = landmark_extent(landmark)
+        if where is None:
+            return None
+        return ViewTrack(
+            ids=frozenset(id_key(o.id) for o in landmark.objects),
+            bypass=bypass,
+            dir_deg=where.dir_deg,
+            abs_deg=wrap_heading_deg(self.percept.compass_deg + where.dir_deg),
+            dist_cells=where.dist_cells,
+            radius_cells=where.radius_cells,
+            seen_tick=self.tick,
+        )
+
+    @registry.action("memorise_scene")
+    def act_memorise_scene(self, _: str = "") -> None:
+        """Memorise the scene in view with its reference landmark and bypass side; the
+        heading passes the reference at the clearance, worked out from the view."""
+        mem = self.mem
+        observed = self.view.observed()
+        choice = self._reference_choice()
+        if choice is None:
+            return
+        reference = observed[choice]
+        where = landmark_extent(reference)
+        assert where is not None
+        if any(obj.kind is ObjectKind.RESOURCE for obj in reference.objects):
+            bypass = Bypass.NONE
+            heading = self.percept.compass_deg + where.dir_deg
+        else:
+            bypass = Bypass.LEFT if where.dir_deg >= 0 else Bypass.RIGHT
+            reach = where.radius_cells + self.cc.clearance_cells
+            offset = math.degrees(math.asin(min(1.0, reach / max(where.dist_cells, 1e-6))))
+            heading = self.percept.compass_deg + where.dir_deg + (
+                -offset if bypass is Bypass.LEFT else offset
+            )
+            mem.track = self._track(reference, bypass)
+        landmarks = tuple(
+            replace(lm, bypass=bypass) if i == choice else lm for i, lm in enumerate(observed)
+        )
+        mem.scenes.append(
+            Scene(
+                t_start_tick=self.tick,
+                t_end_tick=self.tick,
+                heading_deg=wrap_heading_deg(heading),
+                compass_deg=wrap_heading_deg(self.percept.compass_deg),
+                landmarks=landmarks,
+            )
+        )
+        mem.segments += 1
+        self._event("scene_memorised", scene=len(mem.scenes) - 1, **{"pass": self.book.number})
+
+    @registry.action("note_passed")
+    def act_note_passed(self, _: str = "") -> None:
+        """The scout has left its reference: remember its ids and the way back to it."""
+        track = self.mem.track
+        if track is not None:
+            self.mem.passed.append(
+                (track.ids, wrap_heading_deg(self.percept.compass_deg + 180.0))
+            )
+
+    @registry.action("keep_match")
+    def act_keep_match(self, which: str) -> None:
+        """Keep the scene that matches now (see :meth:`_candidate`) for ``follow_match``."""
+        self.mem.found = self._candidate(which)
+
+    @registry.action("keep_target")
+    def act_keep_target(self, _: str = "") -> None:
+        """The search found its target: keep the matching scene, if it looked for one."""
+        mode = self.mem.search_mode
+        if mode == "back":
+            self.mem.found = self._candidate("near")
+        elif mode == "scene":
+            self.mem.found = self._candidate("either")
+
+    @registry.action("follow_match")
+    def act_follow_match(self, _: str = "") -> None:
+        """Take the kept match: track its reference landmark; the presumed position becomes
+        where the route says that scene is."""
+        mem = self.mem
+        found = mem.found
+        if found is None:
+            return
+        mem.track = self._track(found.landmark, found.bypass)
+        if found.route == "back":
+            mem.back_index = found.index + 1
+            source = mem.back_sources[found.index] if found.index < len(mem.back_sources) else -1
+            self._presume(self._segments(mem.homing_source, source + 1))
+        else:
+            mem.scene_index = found.index
+            self._presume(self._segments(self.direct_route().scenes, found.index))
+        self._event("scene_matched", scene=found.index, score=round(found.score, 6),
+                    route=found.route)
+
+    @registry.action("next_scene")
+    def act_next_scene(self, _: str = "") -> None:
+        """The forager moves on to the next scene of the direct route (presumed there)."""
+        mem = self.mem
+        direct = self.direct_route()
+        mem.scene_index = min(mem.scene_index + 1, len(direct.scenes) - 1)
+        mem.turn_target_deg = direct.scenes[mem.scene_index].compass_deg
+        self._presume(self._segments(direct.scenes, mem.scene_index))
+
+    @registry.action("next_back_scene")
+    def act_next_back_scene(self, _: str = "") -> None:
+        """The reverse route's next scene is the one to walk to (``follow_match`` has
+        already moved the index past the scene gone around)."""
+
+    @registry.action("face_back_scene")
+    def act_face_back_scene(self, _: str = "") -> None:
+        """At the end of the leg: turn to the compass reading of the scene to match."""
+        mem = self.mem
+        self._close_leg()
+        if mem.back is not None and mem.back_index < len(mem.back.scenes):
+            mem.turn_target_deg = mem.back.scenes[mem.back_index].compass_deg
+
+    @registry.action("start_leg")
+    def act_start_leg(self, kind: str) -> None:
+        """Set the heading and ticks of the next ``move_on_heading``: ``back`` (the reverse
+        scene's heading and period), ``probe_back`` (a little on the reverse scene's compass
+        bearing), ``fallback`` (towards the presumed base, for its
+        distance), ``onward`` (on along the same bearing) or ``probe`` (the lost direct
+        scene's heading and period)."""
+        mem = self.mem
+        self._close_leg()
+        heading, ticks = self.percept.compass_deg, 0
+        if kind == "back":
+            if mem.back is not None and mem.back_index < len(mem.back.scenes):
+                scene = mem.back.scenes[mem.back_index]
+                heading, ticks = scene.heading_deg, scene.period_ticks
+        elif kind == "fallback":
+            dx, dy = -mem.presumed_x, -mem.presumed_y
+            dist = math.hypot(dx, dy)
+            if dist > 0:
+                heading = azimuth_deg(dx, dy)
+            ticks = min(self.cc.move_timeout_ticks, round(dist / self.speed))
+            mem.onward_done = 0
+        elif kind == "onward":
+            heading = mem.leg_heading_deg
+            ticks = round(self.cc.onward_cells / self.speed)
+            mem.onward_done += 1
+        elif kind == "probe":
+            scene = self.direct_route().scenes[mem.scene_index]
+            heading, ticks = scene.heading_deg, scene.period_ticks
+        elif kind == "probe_back" and mem.back is not None:
+            heading = mem.back.scenes[min(mem.back_index, len(mem.back.scenes) - 1)].compass_deg
+            ticks = round(self.cc.probe_cells / self.speed)
+        mem.leg_heading_deg = wrap_heading_deg(heading)
+        mem.turn_target_deg = mem.leg_heading_deg
+        mem.leg_ticks = int(ticks)
+        mem.leg_go_tick = None
+        mem.leg_open = True
+
+    @registry.action("leg_go")
+    def act_leg_go(self, _: str = "") -> None:
+        """Facing the leg's heading: its timer starts."""
+        self.mem.leg_go_tick = self.tick
+
+    @registry.action("follow_reference")
+    def act_follow_reference(self, _: str = "") -> None:
+        """Update the tracked landmark from where it is in view now (if it is)."""
+        track = self.mem.track
+        seen = self._reference_sighting()
+        if track is None or seen is None:
+            return
+        where = seen[1]
+        track.dir_deg = where.dir_deg
+        track.abs_deg = wrap_heading_deg(self.percept.compass_deg + where.dir_deg)
+        track.dist_cells = where.dist_cells
+        track.radius_cells = where.radius_cells
+        track.seen_tick = self.tick
+
+    @registry.action("aim_bypass")
+    def act_aim_bypass(self, _: str = "") -> None:
+        """Aim past the tracked landmark on its bypass side, at the clearance distance."""
+        track = self.mem.track
+        if track is None:
+            return
+        reach = track.radius_cells + self.cc.clearance_cells
+        if track.dist_cells > reach:
+            offset = math.degrees(math.asin(reach / track.dist_cells))
+        else:
+            offset = 90.0 + min(45.0, 15.0 * (reach - track.dist_cells))
+        sign = -1.0 if track.bypass is Bypass.LEFT else 1.0
+        self.mem.desired_deg = wrap_heading_deg(track.abs_deg + sign * offset)
+
+    @registry.action("set_goal")
+    def act_set_goal(self, kind: str) -> None:
+        """Go to the base or the resource (in view now) by its bearing."""
+        mem = self.mem
+        mem.goal = kind
+        mem.goal_seen_tick = self.tick
+        mem.goal_abs_deg = self.percept.compass_deg
+        self.act_aim_goal()
+
+    @registry.action("aim_goal")
+    def act_aim_goal(self, _: str = "") -> None:
+        """Aim at the goal's bearing in view (its last bearing while it is out of view)."""
+        mem = self.mem
+        where = self.view.sighting_of(DiscKind.BASE if mem.goal == "base" else DiscKind.RESOURCE)
+        if where is not None:
+            mem.goal_abs_deg = wrap_heading_deg(self.percept.compass_deg + where.dir_deg)
+            mem.goal_seen_tick = self.tick
+        mem.desired_deg = mem.goal_abs_deg

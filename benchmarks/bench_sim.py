@@ -1,11 +1,16 @@
-"""The simulator: the paper's experiment, layouts nobody tuned on, and the cost of a tick.
+"""The simulator: the paper's experiment under the ``paper`` profile, layouts nobody tuned
+on, the calibration of a tick, the ablations, and the cost of a tick.
 
-(a) the 50-run experiment on the ten sample worlds (``--jobs 2``): wall time, return rate and
-    full-success rate against the paper's 93% / 84%, and what carried the passes (share of
-    homing / forager ticks spent following the route by scene matching, going to a goal in
-    view, or on path integration alone; scene matches per pass);
-(b) the same on random 200 x 200 layouts from ``routetools.sim.generate`` (5 runs each);
-(c) the cost of a tick as the number of landmarks grows (40, 160, 640, 2560: one random
+(a) the 50-run experiment on the ten sample worlds (``--profile paper``, ``--jobs 2``): wall
+    time (target <= 60 s), return rate, full-success rate and route share against the
+    targets (the paper's 93% / 84%, route share >= 80%; moonshot 97% / 90%), and what
+    carried the passes (share of homing / forager ticks following the route, going to a goal
+    in view, or on the fallback; scene matches per pass);
+(b) the same on 40 random 200 x 200 layouts from ``routetools.sim.generate`` (seeds 1-40,
+    never used for tuning; 5 runs each);
+(c) the calibration: passes of the runs that never found the resource, in (a) and (b),
+    against the paper's 14-48 (Table 1, row 5);
+(d) the cost of a tick as the number of landmarks grows (40, 160, 640, 2560: one random
     200 x 200 layout tiled 1, 2 x 2, 4 x 4, 8 x 8 times, the task in the first tile, so the
     density and what the animat meets stay the same): the locator + range finder + collision
     check at random poses, and whole simulated runs (2000 ticks), as
@@ -13,10 +18,12 @@
     distances to ten discs and a test on them) and against the 40-landmark world. A locator
     without culling (every disc, every tick) is timed too, for comparison.
 
-Run: python benchmarks/bench_sim.py [--random N] [--ablations] [--where-route-matters]
-(N random layouts, default 10; --ablations adds the ablation table of docs/sim.md, which
-takes several minutes more; --where-route-matters only runs the comparison of homing with
-and without the reverse route on layout families built here, see ``where_route_matters``)
+Run: python benchmarks/bench_sim.py [--random N] [--ablations] [--choices]
+[--where-route-matters]. --ablations prints the table of every profile x ablation (paper,
+odometry x none, no-reverse-route, no-fallback) on the sample worlds and the random layouts
+(about 15 minutes on 2 cores); --choices measures what each choice the paper leaves open
+earns under ``paper`` (docs/sim.md); --where-route-matters runs the comparison of homing with
+and without the reverse route on layout families built here (see ``where_route_matters``).
 """
 
 from __future__ import annotations
@@ -24,6 +31,7 @@ from __future__ import annotations
 import argparse
 import math
 import multiprocessing
+import statistics
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -31,36 +39,59 @@ from typing import Any
 
 import numpy as np
 
-from routetools.model.outcome import table1
-from routetools.sim.config import SimOptions
+from routetools.model.outcome import Category, ablation_markdown, ablation_table, table1
+from routetools.sim.config import ControlConfig, SimOptions
 from routetools.sim.experiment import run_experiment, run_specs
 from routetools.sim.generate import generate_world
 from routetools.sim.geometry import Field
+from routetools.sim.profiles import ABLATIONS, PROFILES
 from routetools.sim.simulate import simulate
-from routetools.sim.tables import without_reverse_route
 from routetools.sim.usage import UsageSummary, pass_usage
 from routetools.sim.world import Disc, World, WorldLandmark, check_world, load_world
 
 SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
-PAPER = {"return": 0.93, "full": 0.84}
+TARGETS = {"return": 0.93, "full": 0.84, "route": 0.80}
+MOONSHOT = {"return": 0.97, "full": 0.90}
+PAPER_PASSES = (14, 48)
 
 
 def headline(results) -> str:
     table = table1(results)
-    rr, fs = table.return_rate, table.full_success_rate
+    rr, fs, rs = table.return_rate, table.full_success_rate, table.route_share
+
+    def mark(value: float, target: float) -> str:
+        return "met" if value >= target else "NOT met"
+
     return (
-        f"return rate {rr.value:.1%} ({rr.successes}/{rr.total}; paper {PAPER['return']:.0%}), "
-        f"full-success rate {fs.value:.1%} ({fs.successes}/{fs.total}; "
-        f"paper {PAPER['full']:.0%})"
+        f"return rate {rr.value:.1%} ({rr.successes}/{rr.total}; target >= 93%: "
+        f"{mark(rr.value, TARGETS['return'])}, moonshot 97%: "
+        f"{mark(rr.value, MOONSHOT['return'])}), "
+        f"full-success rate {fs.value:.1%} ({fs.successes}/{fs.total}; target >= 84%: "
+        f"{mark(fs.value, TARGETS['full'])}, moonshot 90%: {mark(fs.value, MOONSHOT['full'])}), "
+        f"route share {rs.value:.1%} ({rs.successes}/{rs.total}; target >= 80%: "
+        f"{mark(rs.value, TARGETS['route'])})"
     )
 
 
-def experiment(name: str, worlds: list[World]) -> None:
+def never_found_passes(name: str, results) -> None:
+    passes = sorted(r.passes for r in results if r.category is Category.NEVER_FOUND)
+    if not passes:
+        print(f"  {name}: no run never found the resource")
+        return
+    inside = sum(PAPER_PASSES[0] <= p <= PAPER_PASSES[1] for p in passes)
+    print(f"  {name}: {len(passes)} runs never found the resource; passes min "
+          f"{passes[0]}, median {statistics.median(passes):g}, max {passes[-1]}; "
+          f"{inside} of {len(passes)} within the paper's 14-48")
+
+
+def experiment(name: str, worlds: list[World], options: SimOptions | None = None):
     start = time.perf_counter()
-    result = run_experiment(worlds, SimOptions(record=False), runs=5, jobs=2)
+    result = run_experiment(worlds, options or SimOptions(record=False), runs=5, jobs=2)
     wall = time.perf_counter() - start
-    print(f"{name}: {len(result.results)} runs, --jobs 2, {wall:.1f} s wall")
+    print(f"{name}: {len(result.results)} runs, --jobs 2, {wall:.1f} s wall (target <= 60 s "
+          "for the 50-run experiment)")
     print(f"  {headline(result.results)}")
+    return result.results
 
 
 _WORLDS: list[World] = []
@@ -83,14 +114,14 @@ def usage(worlds: list[World]) -> None:
     h, f = d["homing_tick_share"], d["forager_tick_share"]
     print(
         f"  homing after a find ({d['homing_passes']} passes): route {h['route']:.0%}, "
-        f"goal in view {h['goal']:.0%}, path integration only {h['fallback']:.0%} of ticks; "
+        f"goal in view {h['goal']:.0%}, fallback {h['fallback']:.0%} of ticks; "
         f"{d['homing_matches_per_pass']:.1f} reverse-route scenes matched per pass "
         f"(of {d['homing_route_scenes_per_pass']:.1f}), lost {d['homing_lost_per_pass']:.2f}"
-        " times per pass"
+        f" times per pass, {d['homing_passes_without_a_match']} passes without a match"
     )
     print(
         f"  forager ({d['forager_passes']} passes): route {f['route']:.0%}, "
-        f"resource in view {f['goal']:.0%}, path integration only {f['fallback']:.0%} of "
+        f"resource in view {f['goal']:.0%}, fallback {f['fallback']:.0%} of "
         f"ticks; {d['forager_matches_per_pass']:.1f} scenes matched per pass "
         f"(of {d['forager_route_scenes_per_pass']:.1f}), lost {d['forager_lost_per_pass']:.2f}"
         " times per pass"
@@ -184,7 +215,7 @@ def tick_costs() -> None:
             start = time.perf_counter()
             ticks = simulate(world, options).outcome.ticks
             row[2] = min(row[2], (time.perf_counter() - start - row[3]) / ticks)
-    print(f"(c) cost of a tick; bare baseline (distances to 10 discs + a test) "
+    print(f"(d) cost of a tick; bare baseline (distances to 10 discs + a test) "
           f"{base * 1e6:.1f} us; worlds = a random 200 x 200 layout of 40 landmarks tiled "
           "k x k (the task in the first tile); least disturbed of 5 rounds")
     print("  landmarks  field     sensors/tick   no culling   whole run/tick   "
@@ -201,46 +232,38 @@ def tick_costs() -> None:
         )
 
 
-_CASE: dict[str, Any] = {}
+def ablations(samples: list[World], randoms: list[World]) -> None:
+    """Every profile x ablation on the sample worlds and the random layouts (the table of
+    docs/sim.md; about 15 minutes on 2 cores)."""
+    combos = [(p, a) for p in PROFILES for a in ABLATIONS]
+    for name, worlds in (("ten sample worlds", samples),
+                         (f"{len(randoms)} random layouts", randoms)):
+        start = time.perf_counter()
+        result = run_experiment(worlds, SimOptions(record=False), runs=5, jobs=2,
+                                combinations=combos)
+        print(f"ablations, {name} x 5 runs ({time.perf_counter() - start:.0f} s):")
+        print(ablation_markdown(ablation_table(result.results)))
 
 
-def _ablated(spec) -> tuple[Any, list]:
-    world = _WORLDS[spec.world_index]
-    world = replace(world, animat=replace(world.animat, **_CASE["animat"]))
-    options = SimOptions(seed=spec.seed, heading_deg=spec.heading_deg)
-    result = simulate(world, options, automata=_CASE["automata"])
-    return result.result_row(spec.run), list(pass_usage(result))
+CHOICES: list[tuple[str, dict[str, Any]]] = [
+    ("as shipped", {}),
+    ("no search before the fallback (homing_probes 0)", {"homing_probes": 0}),
+    ("scene not looked for on the leg (leg_match_fraction 2)", {"leg_match_fraction": 2.0}),
+    ("passed references not excluded (passed_cone_deg 0)", {"passed_cone_deg": 0.0}),
+    ("depart as before the calibration (8 ticks = 4 cells)", {"depart_cells": 4.0}),
+]
+"""What each choice the paper leaves open earns under ``paper`` (one setting changed each)."""
 
 
-def ablations(worlds: list[World]) -> None:
-    """The ablation table of docs/sim.md (several minutes)."""
-    poor = {"odometry_bias": 0.3, "odometry_drift_deg": 30.0, "odometry_noise": 0.1}
-    cases = [
-        ("defaults", {}, None),
-        ("perfect path integration", {"odometry_bias": 0.0, "odometry_drift_deg": 0.0,
-                                      "odometry_noise": 0.0}, None),
-        ("compass noise 5 deg", {"compass_noise_deg": 5.0}, None),
-        ("compass noise 10 deg", {"compass_noise_deg": 10.0}, None),
-        ("odometer 3x worse", {"odometry_bias": 0.15, "odometry_drift_deg": 10.0}, None),
-        ("odometer 6-10x worse", poor, None),
-        ("no reverse route", {}, without_reverse_route()),
-        ("no reverse route, odometer 6-10x worse", poor, without_reverse_route()),
-    ]
-    _WORLDS[:] = worlds
-    print("ablations, ten sample worlds x 5 runs (tick shares route / goal / path integration)")
-    for name, animat, automata in cases:
-        _CASE.update(animat=animat, automata=automata)
-        summary = UsageSummary()
-        rows = []
-        with multiprocessing.get_context("fork").Pool(2) as pool:
-            for row, passes in pool.imap_unordered(_ablated, run_specs(len(worlds), 5, 0)):
-                rows.append(row)
-                summary.add(passes)
-        d = summary.document()
-        h, f = d["homing_tick_share"], d["forager_tick_share"]
-        print(f"  {name}: {headline(rows)}; homing {h['route']:.0%} / {h['goal']:.0%} / "
-              f"{h['fallback']:.0%}, forager {f['route']:.0%} / {f['goal']:.0%} / "
-              f"{f['fallback']:.0%}")
+def choices(samples: list[World], randoms: list[World]) -> None:
+    """Each choice of the ``paper`` profile left out in turn, on both world sets."""
+    for name, worlds in (("ten sample worlds", samples),
+                         (f"{len(randoms)} random layouts", randoms)):
+        print(f"choices of the paper profile, {name} x 5 runs:")
+        for label, settings in CHOICES:
+            options = SimOptions(record=False, control=ControlConfig(**settings))
+            rows = run_experiment(worlds, options, runs=5, jobs=2).results
+            print(f"  {label}: {headline(rows)}", flush=True)
 
 
 # -- where does the reverse route make the difference? ------------------------------------
@@ -300,14 +323,15 @@ def nest_world(seed: int, ring_cells: float = 12.0, ring_discs: int = 14, gap_di
     ))
 
 
-ROUTE_ARMS = {"with the reverse route": None, "without it": "without"}
+ROUTE_ARMS = {"with the reverse route": "none", "without it": "no-reverse-route"}
+_PROFILE: dict[str, str] = {"profile": "paper"}
 
 
 def _route_arm(job) -> tuple[str, Any, list]:
     world, arm, spec = job
-    automata = without_reverse_route() if ROUTE_ARMS[arm] == "without" else None
-    options = SimOptions(seed=spec.seed, heading_deg=spec.heading_deg)
-    result = simulate(world, options, automata=automata)
+    options = SimOptions(seed=spec.seed, heading_deg=spec.heading_deg,
+                         profile=_PROFILE["profile"], ablation=ROUTE_ARMS[arm])
+    result = simulate(world, options)
     return arm, result.result_row(spec.run), list(pass_usage(result))
 
 
@@ -339,14 +363,15 @@ def route_families(worlds: int = 8) -> list[tuple[str, list[World]]]:
     ]
 
 
-def where_route_matters(worlds: int = 8, runs: int = 5) -> None:
-    """Homing with the shipped tables vs ``without_reverse_route()``, per layout family:
-    return rate, full-success rate, homing's tick shares (route / goal in view / path
-    integration only) and ticks per homing pass after a find (minutes)."""
-    print(f"where the reverse route matters: {worlds} worlds x {runs} runs per family and arm "
-          "(run seeds from --seed 0), homing after a find")
+def where_route_matters(worlds: int = 8, runs: int = 5, profile: str = "paper") -> None:
+    """Homing with the profile's tables vs its ``no-reverse-route`` ablation, per layout
+    family: return rate, full-success rate, homing's tick shares (route / goal in view /
+    fallback) and ticks per homing pass after a find (minutes)."""
+    _PROFILE["profile"] = profile
+    print(f"where the reverse route matters ({profile} profile): {worlds} worlds x {runs} runs "
+          "per family and arm (run seeds from --seed 0), homing after a find")
     print("  family | arm | return rate | full-success | runs with a trip not returned | "
-          "homing route / goal / PI only | ticks per homing pass | runs by category")
+          "homing route / goal / fallback | ticks per homing pass | runs by category")
     with multiprocessing.get_context("fork").Pool(2) as pool:
         for name, family in route_families(worlds):
             jobs = [(family[s.world_index], arm, s) for arm in ROUTE_ARMS
@@ -376,30 +401,38 @@ def where_route_matters(worlds: int = 8, runs: int = 5) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--random", type=int, default=10, help="random layouts in (b)")
+    parser.add_argument("--random", type=int, default=40, help="random layouts in (b)")
     parser.add_argument("--ablations", action="store_true",
-                        help="also print the ablation table of docs/sim.md (minutes)")
+                        help="only print every profile x ablation on both world sets")
+    parser.add_argument("--choices", action="store_true",
+                        help="only measure what each choice of the paper profile earns")
     parser.add_argument("--where-route-matters", action="store_true",
                         help="only compare homing with and without the reverse route on the "
                         "layout families of docs/sim.md (minutes)")
     parser.add_argument("--route-worlds", type=int, default=8,
                         help="worlds per family for --where-route-matters")
+    parser.add_argument("--profile", default="paper", choices=PROFILES,
+                        help="the profile of --where-route-matters")
     args = parser.parse_args()
     started = time.perf_counter()
-    if args.where_route_matters:
-        where_route_matters(args.route_worlds)
-        print(f"total {time.perf_counter() - started:.0f} s")
-        return
     samples = [load_world(p) for p in sorted(SAMPLES.glob("*.yaml"))]
-    experiment("(a) ten sample worlds x 5 runs", samples)
-    usage(samples)
     randoms = [generate_world(seed) for seed in range(1, args.random + 1)]
-    experiment(f"(b) {args.random} random 200 x 200 layouts (seeds 1-{args.random}) x 5 runs",
-               randoms)
-    usage(randoms)
-    tick_costs()
-    if args.ablations:
-        ablations(samples)
+    if args.where_route_matters:
+        where_route_matters(args.route_worlds, profile=args.profile)
+    elif args.ablations:
+        ablations(samples, randoms)
+    elif args.choices:
+        choices(samples, randoms)
+    else:
+        rows_a = experiment("(a) ten sample worlds x 5 runs, profile paper", samples)
+        usage(samples)
+        rows_b = experiment(f"(b) {args.random} random 200 x 200 layouts (seeds "
+                            f"1-{args.random}) x 5 runs, profile paper", randoms)
+        print("(c) calibration: passes of the runs that never found the resource (paper: "
+              "14-48 in 20000 ticks)")
+        never_found_passes("sample worlds", rows_a)
+        never_found_passes("random layouts", rows_b)
+        tick_costs()
     print(f"total {time.perf_counter() - started:.0f} s")
 
 

@@ -170,7 +170,7 @@ def automata_command(
     from routetools.sim.automata import to_dot, to_mermaid
     from routetools.sim.profiles import PROFILES, profile_automata
 
-    AUTOMATA = profile_automata(_choices("--profile", profile, PROFILES)[0])  # noqa: N806
+    AUTOMATA = profile_automata(_choices("--profile", profile, PROFILES)[0])
 
     if format == "dot":
         typer.echo(to_dot(AUTOMATA), nl=False)

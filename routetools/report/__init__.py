@@ -12,7 +12,7 @@ from routetools.report.core import (
     parse_formats,
     write_report,
 )
-from routetools.report.experiment import CATEGORY_COLOURS, plot_success_by_world
+from routetools.report.experiment import CATEGORY_COLOURS, plot_ablation, plot_success_by_world
 from routetools.report.replayplots import (
     plot_replay,
     plot_replay_map,
@@ -50,6 +50,7 @@ __all__ = [
     "latex_escape",
     "parse_formats",
     "parse_results",
+    "plot_ablation",
     "plot_compass",
     "plot_replay",
     "plot_replay_map",

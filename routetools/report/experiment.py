@@ -102,8 +102,8 @@ def plot_ablation(rows: Sequence[AblationRow], ax: Any = None) -> Any:
                     continue
                 xs.append(i + (k - 1) * width)
                 values.append(p.value)
-                low.append(p.value - p.ci_low)
-                high.append(p.ci_high - p.value)
+                low.append(max(0.0, p.value - p.ci_low))
+                high.append(max(0.0, p.ci_high - p.value))
             ax.bar(xs, values, width=width, color=colour, label=label,
                    yerr=[low, high], capsize=2, error_kw={"linewidth": 0.8})
         ax.set_xticks(range(len(rows)), [f"{r.profile}\n{r.ablation}" for r in rows])

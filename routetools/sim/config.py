@@ -45,8 +45,7 @@ class ControlConfig:
     search_turn_step_deg: float = 137.5
     """Each new search starts this much clockwise of the previous one."""
     max_lost: int = 3
-    """How often a pass may lose its route and search for it before giving up (the
-    forager) or falling back on the presumed base direction (homing, ``paper``)."""
+    """How often the forager may lose its route and search for it before giving up."""
     aligned_deg: float = 6.0
     """A turn to a heading is over within this many degrees."""
     track_gate_cells: float = 3.0
@@ -71,9 +70,12 @@ class ControlConfig:
     onward_tries: int = 3
     """``paper``: how often a lost animat walks on past the presumed base and scans again
     before it heads for the presumed base anew."""
+    homing_probes: int = 3
+    """``paper``: how often a lost homing animat moves a little on the scene's compass
+    bearing and scans for the scene again before it falls back on the presumed base
+    direction (0: it falls back at once)."""
     probe_cells: float = 15.0
-    """``paper``: how far a lost homing animat moves on the scene's compass bearing
-    before it scans for the scene again (at most ``max_lost`` times a pass)."""
+    """``paper``: how far it moves each time (timed: cells / speed ticks)."""
     onward_cells: float = 40.0
     """``paper``: how far it walks on each time (at its speed, by the timer)."""
     move_timeout_ticks: int = 3000

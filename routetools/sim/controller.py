@@ -320,8 +320,10 @@ class BaseController:
 
     @registry.condition("lost_budget")
     def cond_lost_budget(self, _: Any = None) -> bool:
-        """The route was lost fewer than ``max_lost`` times in this pass: search on."""
-        return self.mem.lost < self.cc.max_lost
+        """The route was lost fewer times in this pass than it may be searched for:
+        ``max_lost`` (forager) or ``homing_probes`` (homing) times."""
+        homing = self.book.current.kind == "homing"
+        return self.mem.lost < (self.cc.homing_probes if homing else self.cc.max_lost)
 
     @registry.condition("obstacle_ahead")
     def cond_obstacle_ahead(self, _: Any = None) -> bool:

@@ -26,11 +26,19 @@ sightings, range finder, contact and bump) and counts ticks. What it does with t
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
-from routetools.model import Bypass, Landmark, ObjectKind, Route, Scene, wrap_dir_deg
-from routetools.model import wrap_heading_deg
+from routetools.model import (
+    Bypass,
+    Landmark,
+    ObjectKind,
+    Route,
+    Scene,
+    wrap_dir_deg,
+    wrap_heading_deg,
+)
 from routetools.scene import choose_reference
 from routetools.scene.observe import id_key
 from routetools.sim.automata import Registry
@@ -90,6 +98,19 @@ class PaperMemory(Memory):
     back_sources: tuple[int, ...] = ()
 
 
+def segments_vector(
+    scenes: Sequence[Scene], stop: int, speed_cells_per_tick: float
+) -> tuple[float, float]:
+    """Where the direct segments ``0..stop-1`` lead from the base, as the route tells it:
+    each is ``speed x period`` cells on its heading (cells east, cells north)."""
+    x = y = 0.0
+    for scene in scenes[: max(0, stop)]:
+        rad = math.radians(scene.heading_deg)
+        x += speed_cells_per_tick * scene.period_ticks * math.sin(rad)
+        y += speed_cells_per_tick * scene.period_ticks * math.cos(rad)
+    return x, y
+
+
 def reverse_sources(direct: Route, min_period_ticks: int) -> tuple[int, ...]:
     """For each non-base scene of ``reverse_route(direct, min_period_ticks)``, the index of
     the direct scene it mirrors (the reversal's skip rule, replayed on the periods)."""
@@ -117,15 +138,8 @@ class PaperController(BaseController):
         super().__init__(*args, **kwargs)
 
     # -- the presumed position (compass x timer) -------------------------------------------
-    def _segments(self, scenes: tuple[Scene, ...] | list[Scene], stop: int
-                  ) -> tuple[float, float]:
-        """Where the segments ``0..stop-1`` lead from the base: speed x period on heading."""
-        x = y = 0.0
-        for scene in scenes[: max(0, stop)]:
-            rad = math.radians(scene.heading_deg)
-            x += self.speed * scene.period_ticks * math.sin(rad)
-            y += self.speed * scene.period_ticks * math.cos(rad)
-        return x, y
+    def _segments(self, scenes: Sequence[Scene], stop: int) -> tuple[float, float]:
+        return segments_vector(scenes, stop, self.speed)
 
     def _presume(self, xy: tuple[float, float]) -> None:
         self.mem.leg_open = False

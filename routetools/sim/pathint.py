@@ -21,9 +21,16 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from routetools.model import Bypass, Landmark, ObjectKind, Route, SceneObject, wrap_dir_deg
+from routetools.model import (
+    Bypass,
+    Landmark,
+    ObjectKind,
+    Route,
+    SceneObject,
+    wrap_dir_deg,
+    wrap_heading_deg,
+)
 from routetools.model import Scene as RouteScene
-from routetools.model import wrap_heading_deg
 from routetools.scene import choose_reference
 from routetools.sim.automata import Registry
 from routetools.sim.controller import BaseController, Memory

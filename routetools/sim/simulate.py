@@ -18,12 +18,12 @@ from routetools.scene import SceneConfig, default_scene_config
 from routetools.sim.automata import Automaton
 from routetools.sim.config import CELL_M, TICK_S, SimOptions
 from routetools.sim.controller import make_controller
+from routetools.sim.geometry import Field
+from routetools.sim.odometry import Odometer
 from routetools.sim.passes import Outcome
 from routetools.sim.pathint import OdometryController
 from routetools.sim.perception import Percept
 from routetools.sim.profiles import profile_automata
-from routetools.sim.geometry import Field
-from routetools.sim.odometry import Odometer
 from routetools.sim.world import World, world_document
 
 

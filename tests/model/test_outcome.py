@@ -90,3 +90,35 @@ def test_wilson_matches_quadratic_form(k, n):
 def test_wilson_empty():
     p = wilson_interval(0, 0)
     assert math.isnan(p.value) and (p.ci_low, p.ci_high) == (0.0, 1.0)
+
+
+def test_ablation_table_by_hand():
+    from routetools.model.outcome import ablation_csv, ablation_markdown, ablation_table
+
+    def run(category, returned, not_returned, by_route, profile="paper", ablation="none"):
+        return RunResult(world="w", run=0, seed=1, heading_deg=0.0, category=Category(category),
+                         passes=4, round_trips=returned + not_returned, returned=returned,
+                         not_returned=not_returned, ticks=100, profile=profile,
+                         ablation=ablation, returned_by_route=by_route)
+
+    results = [
+        run("full", 2, 0, 2), run("full_late", 3, 1, 1), run("never_found", 9, 0, 9),
+        run("repeat_lost", 1, 1, 0, ablation="no-fallback"),
+    ]
+    first, second = ablation_table(results)
+    assert (first.profile, first.ablation, first.runs) == ("paper", "none", 3)
+    # never_found runs left out: 5 of 6 trips returned, 2 of 2 runs full, 3 of 5 by route
+    assert (first.return_rate.successes, first.return_rate.total) == (5, 6)
+    assert (first.full_success_rate.successes, first.full_success_rate.total) == (2, 2)
+    assert (first.route_share.successes, first.route_share.total) == (3, 5)
+    # Wilson 95% for 5/6, worked by hand: centre (5/6 + z^2/12) / (1 + z^2/6) = 0.7032,
+    # half-width 1.96 sqrt(5/216 + z^2/144) / (1 + z^2/6) = 0.2667
+    assert first.return_rate.ci_low == pytest.approx(0.4365, abs=5e-4)
+    assert first.return_rate.ci_high == pytest.approx(0.9699, abs=5e-4)
+    assert (second.ablation, second.return_rate.successes, second.return_rate.total) == (
+        "no-fallback", 1, 2)
+    text = ablation_markdown((first, second))
+    assert "| paper | none | 3 | 83.3% (5/6; 43.6%-97.0%) | 100.0% (2/2;" in text
+    lines = ablation_csv((first, second)).splitlines()
+    assert lines[0].startswith("profile,ablation,runs,return_rate_successes,return_rate_total")
+    assert lines[1].startswith("paper,none,3,5,6,0.833333,0.436")

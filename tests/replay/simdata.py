@@ -1,7 +1,9 @@
 """Simulated inputs for the replay and report tests, made once per test session.
 
 Everything comes from the project's own code with fixed seeds: ``routetools.sim`` runs a
-foraging run in the bundled straight world (a few hundred ticks) and a tiny experiment;
+foraging run in the bundled straight world (a few hundred ticks) and a tiny experiment,
+with the ``odometry`` profile at the speed and turn rate of before the calibration
+(``tests/sim/helpers.py``: the replay's tick settings and these tests were made for them);
 ``routetools.render`` + ``routetools.ingest`` turn the run's first return leg into a
 recording and back into a run with no world, no pass, no state and no events.
 """
@@ -16,10 +18,10 @@ import pytest
 from routetools.io.routefile import load_route
 from routetools.io.rundir import read_run, write_run
 from routetools.model import Route, Run
-from routetools.sim.config import SimOptions
 from routetools.sim.experiment import write_experiment, write_sim_run
 from routetools.sim.simulate import SimResult, simulate
 from routetools.sim.world import World, load_world
+from tests.sim.helpers import legacy, odometry_options
 
 WORLDS = Path(__file__).resolve().parents[2] / "routetools/data/samples/worlds"
 STRAIGHT = WORLDS / "cfg03_straight.yaml"
@@ -79,17 +81,17 @@ def _ingested(run: Run, root: Path) -> tuple[Path, Path]:
 
 def make_sim_data(root: Path) -> SimData:
     """Simulate, write and ingest everything (about 3 s)."""
-    world = load_world(STRAIGHT)
-    result = simulate(world, SimOptions(seed=RUN_SEED, heading_deg=0.0, ticks=RUN_TICKS))
+    world = legacy(load_world(STRAIGHT))
+    result = simulate(world, odometry_options(seed=RUN_SEED, heading_deg=0.0, ticks=RUN_TICKS))
     run_dir = root / "run"
     write_sim_run(run_dir, result, str(STRAIGHT))
-    other = simulate(world, SimOptions(seed=OTHER_SEED, heading_deg=0.0, ticks=RUN_TICKS))
+    other = simulate(world, odometry_options(seed=OTHER_SEED, heading_deg=0.0, ticks=RUN_TICKS))
     other_dir = root / "other"
     write_sim_run(other_dir, other, str(STRAIGHT))
-    worlds = [world, load_world(REPEATED)]
+    worlds = [world, legacy(load_world(REPEATED))]
     experiment_dir = root / "experiment"
     write_experiment(experiment_dir, worlds, [str(STRAIGHT), str(REPEATED)],
-                     SimOptions(seed=5, ticks=2000, record=False), runs=2, jobs=1)
+                     odometry_options(seed=5, ticks=2000, record=False), runs=2, jobs=1)
     run = read_run(run_dir)
     ingested_dir, bare_dir = _ingested(run, root)
     return SimData(

@@ -51,9 +51,11 @@ WORLD = {
 
 
 def results_csv(rows=RESULT_ROWS) -> str:
-    """A results.csv with the given rows."""
+    """A results.csv with the given rows (a row of the first ten columns is run under the
+    paper profile with no ablation, and none of its returns by the route)."""
     lines = [",".join(RESULT_COLUMNS)]
-    lines += [",".join(str(v) for v in row) for row in rows]
+    lines += [",".join(str(v) for v in (*row, "paper", "none", 0, 0)[: len(RESULT_COLUMNS)])
+              for row in rows]
     return "\n".join(lines) + "\n"
 
 

@@ -11,7 +11,9 @@ from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.io.rundir import read_run
+from routetools.model.outcome import ablation_table
 from routetools.report import (
+    plot_ablation,
     plot_compass,
     plot_run_map,
     plot_sightings,
@@ -64,11 +66,12 @@ def test_experiment_report_files(experiment_dir, tmp_path):
     out = tmp_path / "rep"
     result = report(experiment_dir, out)
     assert "experiment report" in result.output
-    check_figures(out, ["success_by_world"])
+    check_figures(out, ["ablation", "success_by_world"])
     index, images = check_index(out)
-    assert images == ["success_by_world.png"]
-    assert "94.1%" in index and "Table 1" in index
-    for name in ("table1.md", "table1.csv", "table1.tex", "summary.json"):
+    assert images == ["ablation.png", "success_by_world.png"]
+    assert "94.1%" in index and "Table 1" in index and "Ablation" in index
+    for name in ("table1.md", "table1.csv", "table1.tex", "summary.json", "ablation.md",
+                 "ablation.csv"):
         assert (out / name).stat().st_size > 0
 
 
@@ -179,6 +182,7 @@ def test_plot_functions_draw_on_a_given_axes_and_leave_rc_alone(experiment_dir,
     results = read_results(experiment_dir / "results.csv")
     for plot, args in (
         (plot_success_by_world, (results,)),
+        (plot_ablation, (ablation_table(results),)),
         (plot_run_map, (run,)),
         (plot_compass, (run,)),
         (plot_sightings, (run,)),

@@ -40,10 +40,10 @@ def every_file_linked(out, index):
 def test_simulated_experiment_report_counts_match_results_csv(sim, tmp_path):
     out = tmp_path / "rep"
     invoke("report", sim.experiment_dir, "-o", out, "-q")
-    check_figures(out, ["success_by_world"])
+    check_figures(out, ["ablation", "success_by_world"])
     index, images = check_index(out)
     every_file_linked(out, index)
-    assert images == ["success_by_world.png"]
+    assert images == ["ablation.png", "success_by_world.png"]
 
     # Count results.csv independently.
     rows = list(csv.DictReader((sim.experiment_dir / "results.csv").open()))
@@ -67,10 +67,12 @@ def test_simulated_experiment_report_counts_match_results_csv(sim, tmp_path):
     returned = sum(int(r["returned"]) for r in solvable)
     attempted = returned + sum(int(r["not_returned"]) for r in solvable)
     full = sum(r["category"] in ("full", "full_late") for r in solvable)
+    by_route = sum(int(r["returned_by_route"]) for r in solvable)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["experiments"] == 4 and summary["worlds"] == 2
     for key, (k, n) in (("return_rate", (returned, attempted)),
-                        ("full_success_rate", (full, len(solvable)))):
+                        ("full_success_rate", (full, len(solvable))),
+                        ("route_share", (by_route, returned))):
         assert (summary[key]["successes"], summary[key]["total"]) == (k, n)
         assert summary[key]["value"] == pytest.approx(k / n)
         low, high = wilson_by_quadratic(k, n)

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from typer.testing import CliRunner
-
 import pytest
+from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.sim.automata import Automaton, Level, Machine, Transition, table_problems

@@ -78,12 +78,17 @@ def test_sim_experiment_writes_results_and_table(tmp_path):
         assert result.exit_code == 0, result.output
         tables[jobs] = (out / "results.csv").read_text()
         assert {p.name for p in out.iterdir()} == {
-            "results.csv", "table1.md", "outcomes.json", "meta.json"
+            "results.csv", "table1.md", "ablation.md", "ablation.csv", "outcomes.json",
+            "meta.json",
         }
     assert tables[1] == tables[2]  # the seeds of the runs do not depend on --jobs
     rows = list(csv.DictReader(tables[1].splitlines()))
     assert list(rows[0]) == ["world", "run", "seed", "heading", "category", "passes",
-                             "round_trips", "returned", "not_returned", "ticks"]
+                             "round_trips", "returned", "not_returned", "ticks", "profile",
+                             "ablation", "returned_by_route", "fallback_ticks"]
+    assert {(r["profile"], r["ablation"]) for r in rows} == {("paper", "none")}
+    meta = json.loads((tmp_path / "exp1" / "meta.json").read_text())
+    assert meta["min_period_ticks"] == 50 and meta["options"]["profile"] == "paper"
     assert [(r["world"], r["run"], r["heading"]) for r in rows] == [
         ("straight", "0", "0"), ("straight", "1", "180"), ("empty", "0", "0"),
         ("empty", "1", "180"),
@@ -98,3 +103,43 @@ def test_sim_experiment_writes_results_and_table(tmp_path):
     assert f"({returned} of {trips} round trips ended at the base" in table
     full = sum(r["category"] in ("full", "full_late") for r in found)
     assert f"({full} of {len(found)} runs were full or full_late" in table
+
+
+def test_sim_experiment_runs_every_profile_and_ablation(tmp_path):
+    worlds = [world_file(tmp_path)]
+    out = tmp_path / "exp"
+    result = runner.invoke(app, ["sim", "experiment", *map(str, worlds), "-o", str(out),
+                                 "--runs", "2", "--ticks", "3000", "--quiet",
+                                 "--profile", "paper,odometry", "--ablate",
+                                 "none,no-fallback"])
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader((out / "results.csv").read_text().splitlines()))
+    combos = [("paper", "none"), ("paper", "no-fallback"), ("odometry", "none"),
+              ("odometry", "no-fallback")]
+    # a row per run and combination, in the order asked for, each on the same seeds
+    assert [(r["profile"], r["ablation"]) for r in rows] == [c for c in combos for _ in (0, 1)]
+    assert len({tuple(r["seed"] for r in rows if (r["profile"], r["ablation"]) == c)
+                for c in combos}) == 1
+    for r in rows:
+        assert 0 <= int(r["returned_by_route"]) <= int(r["returned"])
+    # ablation.csv: the figures counted again here from results.csv
+    table = list(csv.DictReader((out / "ablation.csv").read_text().splitlines()))
+    assert [(t["profile"], t["ablation"]) for t in table] == combos
+    for t in table:
+        mine = [r for r in rows if (r["profile"], r["ablation"]) == (t["profile"], t["ablation"])
+                and r["category"] != "never_found"]
+        returned = sum(int(r["returned"]) for r in mine)
+        trips = returned + sum(int(r["not_returned"]) for r in mine)
+        by_route = sum(int(r["returned_by_route"]) for r in mine)
+        full = sum(r["category"] in ("full", "full_late") for r in mine)
+        assert (int(t["return_rate_successes"]), int(t["return_rate_total"])) == (returned, trips)
+        assert (int(t["full_success_successes"]), int(t["full_success_total"])) == (
+            full, len(mine))
+        assert (int(t["route_share_successes"]), int(t["route_share_total"])) == (
+            by_route, returned)
+        assert int(t["runs"]) == 2
+    assert "| paper | no-fallback | 2 |" in (out / "ablation.md").read_text()
+    bad = runner.invoke(app, ["sim", "experiment", *map(str, worlds), "-o",
+                              str(tmp_path / "bad"), "--profile", "paper,ant"])
+    assert bad.exit_code == 1 and "'ant' is not one of paper, odometry" in bad.output
+    assert not (tmp_path / "bad").exists()

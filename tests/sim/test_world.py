@@ -51,10 +51,10 @@ def test_good_world_loads_with_defaults_filled(tmp_path):
     path.write_text(GOOD)
     world = load_world(path)
     assert world.animat.fov_deg == 90 and world.animat.range_cells == 40
-    assert world.animat.turn_deg_per_tick == 10.0  # default
+    assert world.animat.turn_deg_per_tick == 1.5  # default (the calibration of docs/sim.md)
     doc = world_document(world)
     assert doc["base"] == {"x": 30.0, "y": 30.0, "radius": 3.0}
-    assert doc["animat"]["range"] == 40 and doc["animat"]["speed"] == 1.0
+    assert doc["animat"]["range"] == 40 and doc["animat"]["speed"] == 0.5
     assert parse_world(dumps_world(world), "again") == world
 
 

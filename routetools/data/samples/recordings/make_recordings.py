@@ -1,6 +1,6 @@
 """Regenerate the two sample recordings: ``python make_recordings.py`` (writes them here).
 
-Simulates one run of the sample world ``cfg09_long_diagonal`` with seed 0 and two passes
+Simulates one run of the sample world ``cfg09_long_diagonal`` with seed 3 and two passes
 (``routetools sim run``), checks that the scout's first pass found the resource and the
 homing pass reached the base, and renders each pass as a bare ROS 2 MCAP file with
 ``routetools sim render --pass N``:
@@ -24,7 +24,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 WORLD = HERE.parent / "worlds" / "cfg09_long_diagonal.yaml"
-SEED = 0
+SEED = 3
 LEGS = {1: "out.mcap", 2: "back.mcap"}
 
 

@@ -18,12 +18,14 @@ on, the calibration of a tick, the ablations, and the cost of a tick.
     distances to ten discs and a test on them) and against the 40-landmark world. A locator
     without culling (every disc, every tick) is timed too, for comparison.
 
-Run: python benchmarks/bench_sim.py [--random N] [--ablations] [--choices]
-[--where-route-matters]. --ablations prints the table of every profile x ablation (paper,
-odometry x none, no-reverse-route, no-fallback) on the sample worlds and the random layouts
-(about 15 minutes on 2 cores); --choices measures what each choice the paper leaves open
-earns under ``paper`` (docs/sim.md); --where-route-matters runs the comparison of homing with
-and without the reverse route on layout families built here (see ``where_route_matters``).
+Run: python benchmarks/bench_sim.py [--random N] [--ablations] [--choices] [--calibration]
+[--where-route-matters]. --calibration runs the sample worlds at each speed and turn rate
+tried for the calibration of a tick; --ablations prints the table of every profile x
+ablation (paper, odometry x none, no-reverse-route, no-fallback) on the sample worlds and
+the random layouts (about 15 minutes on 2 cores); --choices measures what each choice the
+paper leaves open earns under ``paper`` (docs/sim.md); --where-route-matters runs the
+comparison of homing with and without the reverse route on layout families built here
+(see ``where_route_matters``).
 """
 
 from __future__ import annotations
@@ -84,13 +86,23 @@ def never_found_passes(name: str, results) -> None:
           f"{inside} of {len(passes)} within the paper's 14-48")
 
 
+def found_share(outcomes) -> str:
+    """The route share of the returns that followed a find (a failed search that never
+    left the base returns by the route trivially)."""
+    trips = [t for o in outcomes if o["category"] != "never_found" for t in o["trips"]
+             if t["found"] and t["returned"]]
+    by_route = sum(t["by_route"] for t in trips)
+    return f"route share of returns after a find {by_route / max(1, len(trips)):.1%} " \
+           f"({by_route}/{len(trips)})"
+
+
 def experiment(name: str, worlds: list[World], options: SimOptions | None = None):
     start = time.perf_counter()
     result = run_experiment(worlds, options or SimOptions(record=False), runs=5, jobs=2)
     wall = time.perf_counter() - start
     print(f"{name}: {len(result.results)} runs, --jobs 2, {wall:.1f} s wall (target <= 60 s "
           "for the 50-run experiment)")
-    print(f"  {headline(result.results)}")
+    print(f"  {headline(result.results)}; {found_share(result.outcomes)}")
     return result.results
 
 
@@ -243,6 +255,9 @@ def ablations(samples: list[World], randoms: list[World]) -> None:
                                 combinations=combos)
         print(f"ablations, {name} x 5 runs ({time.perf_counter() - start:.0f} s):")
         print(ablation_markdown(ablation_table(result.results)))
+        for combo in combos:
+            mine = [o for o in result.outcomes if (o["profile"], o["ablation"]) == combo]
+            print(f"  {combo[0]}, {combo[1]}: {found_share(mine)}")
 
 
 CHOICES: list[tuple[str, dict[str, Any]]] = [
@@ -262,8 +277,9 @@ def choices(samples: list[World], randoms: list[World]) -> None:
         print(f"choices of the paper profile, {name} x 5 runs:")
         for label, settings in CHOICES:
             options = SimOptions(record=False, control=ControlConfig(**settings))
-            rows = run_experiment(worlds, options, runs=5, jobs=2).results
-            print(f"  {label}: {headline(rows)}", flush=True)
+            result = run_experiment(worlds, options, runs=5, jobs=2)
+            print(f"  {label}: {headline(result.results)}; {found_share(result.outcomes)}",
+                  flush=True)
 
 
 # -- where does the reverse route make the difference? ------------------------------------
@@ -399,6 +415,24 @@ def where_route_matters(worlds: int = 8, runs: int = 5, profile: str = "paper") 
                       + ", ".join(f"{k} {v}" for k, v in counts.items()), flush=True)
 
 
+CALIBRATION = [(1.0, 10.0), (0.5, 2.0), (0.5, 1.5), (0.5, 1.25), (0.3, 1.0)]
+"""(speed cells / tick, turn degrees / tick) tried for the calibration of a tick."""
+
+
+def calibration(samples: list[World]) -> None:
+    """The sample worlds' experiment at each speed and turn rate of :data:`CALIBRATION`:
+    passes of the runs that never found the resource (the paper's 14-48) and the figures."""
+    print("calibration of a tick, ten sample worlds x 5 runs, profile paper")
+    for speed, turn in CALIBRATION:
+        worlds = [replace(w, animat=replace(w.animat, speed_cells_per_tick=speed,
+                                            turn_deg_per_tick=turn)) for w in samples]
+        result = run_experiment(worlds, SimOptions(record=False), runs=5, jobs=2)
+        hidden = sorted(r.passes for r in result.results if r.world == "cfg07_hidden_base")
+        never = sum(r.category is Category.NEVER_FOUND for r in result.results)
+        print(f"  speed {speed:g}, turn {turn:g}: cfg07 passes {hidden}; {never} runs "
+              f"never_found; {headline(result.results)}", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=40, help="random layouts in (b)")
@@ -406,6 +440,8 @@ def main() -> None:
                         help="only print every profile x ablation on both world sets")
     parser.add_argument("--choices", action="store_true",
                         help="only measure what each choice of the paper profile earns")
+    parser.add_argument("--calibration", action="store_true",
+                        help="only run the sample worlds at each speed and turn rate tried")
     parser.add_argument("--where-route-matters", action="store_true",
                         help="only compare homing with and without the reverse route on the "
                         "layout families of docs/sim.md (minutes)")
@@ -423,6 +459,8 @@ def main() -> None:
         ablations(samples, randoms)
     elif args.choices:
         choices(samples, randoms)
+    elif args.calibration:
+        calibration(samples)
     else:
         rows_a = experiment("(a) ten sample worlds x 5 runs, profile paper", samples)
         usage(samples)

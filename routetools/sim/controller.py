@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 from routetools.model import Goal, Route, RouteKind, Scene, wrap_dir_deg, wrap_heading_deg
+from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig
 from routetools.sim.automata import Automaton, Machine, Registry
 from routetools.sim.config import SimOptions
@@ -51,6 +52,8 @@ class Memory:
     segments: int = 0
     scenes: list[Scene] = field(default_factory=list)
     direct: Route | None = None
+    homing_source: Route | None = None
+    """The direct route the reverse route of the homing pass under way was computed from."""
     back: Route | None = None
     back_index: int = 0
     scene_index: int = 0
@@ -185,8 +188,12 @@ class BaseController:
             source = mem.direct if came_from == "forager" else None
             if source is None and mem.scenes:
                 source = route_of(mem.scenes, self.tick)
-            mem.back = None if source is None else self.reverse(source)
+            mem.homing_source = source
+            mem.back = None if source is None else reverse_route(
+                source, min_period_ticks=self.cc.min_period_ticks, now_tick=self.tick
+            )
             mem.back_index = 0
+            mem.lost = 0
             scenes = len(mem.back.scenes) - 1 if mem.back is not None else 0
         self.prepare_pass(kind)
         # route_scenes: scenes to follow (the reverse route's without its base scene)
@@ -194,12 +201,6 @@ class BaseController:
 
     def prepare_pass(self, kind: str) -> None:
         """Profile hook: called when a pass of ``kind`` begins, after the shared set-up."""
-
-    def reverse(self, source: Route) -> Route:
-        """The reverse route homing follows (profiles choose how it is computed)."""
-        from routetools.reverse import reverse_route
-
-        return reverse_route(source, min_period_ticks=self.cc.min_period_ticks, now_tick=self.tick)
 
     def direct_route(self) -> Route:
         """The memorised direct route (only called once it exists)."""

@@ -42,7 +42,7 @@ from routetools.model import (
 from routetools.scene import choose_reference
 from routetools.scene.observe import id_key
 from routetools.sim.automata import Registry
-from routetools.sim.controller import BaseController, Memory, route_of
+from routetools.sim.controller import BaseController, Memory
 from routetools.sim.geometry import DiscKind, azimuth_deg
 from routetools.sim.perception import Sighting, landmark_extent
 
@@ -93,8 +93,6 @@ class PaperMemory(Memory):
     passed: list[tuple[frozenset[str], float]] = field(default_factory=list)
     """The references passed in this search: their ids, and the compass direction back
     towards them when they were left."""
-    homing_source: tuple[Scene, ...] = ()
-    """The direct scenes the reverse route being followed was computed from."""
     back_sources: tuple[int, ...] = ()
 
 
@@ -346,6 +344,8 @@ class PaperController(BaseController):
         return self.cc.move_timeout_ticks
 
     def prepare_pass(self, kind: str) -> None:
+        """Forget the last pass's track and match; set the presumed position for the
+        pass: the base for a forager, the walked segments' sum for homing."""
         mem = self.mem
         self._close_leg()
         mem.track = None
@@ -361,15 +361,11 @@ class PaperController(BaseController):
             elif previous.found:
                 direct = self.direct_route()
                 self._presume(self._segments(direct.scenes, len(direct.scenes)))
-            source = mem.direct if previous.kind == "forager" else None
-            if source is None and mem.scenes:
-                source = route_of(mem.scenes, self.tick)
-            mem.homing_source = () if source is None else source.scenes
+            source = mem.homing_source
             mem.back_sources = (
                 () if source is None else reverse_sources(source, self.cc.min_period_ticks)
             )
             mem.onward_done = 0
-            mem.lost = 0
 
     # -- actions -----------------------------------------------------------------------------
     def _track(self, landmark: Landmark, bypass: Bypass) -> ViewTrack | None:
@@ -459,7 +455,8 @@ class PaperController(BaseController):
         if found.route == "back":
             mem.back_index = found.index + 1
             source = mem.back_sources[found.index] if found.index < len(mem.back_sources) else -1
-            self._presume(self._segments(mem.homing_source, source + 1))
+            scenes = mem.homing_source.scenes if mem.homing_source is not None else ()
+            self._presume(self._segments(scenes, source + 1))
         else:
             mem.scene_index = found.index
             self._presume(self._segments(self.direct_route().scenes, found.index))
@@ -474,11 +471,6 @@ class PaperController(BaseController):
         mem.scene_index = min(mem.scene_index + 1, len(direct.scenes) - 1)
         mem.turn_target_deg = direct.scenes[mem.scene_index].compass_deg
         self._presume(self._segments(direct.scenes, mem.scene_index))
-
-    @registry.action("next_back_scene")
-    def act_next_back_scene(self, _: str = "") -> None:
-        """The reverse route's next scene is the one to walk to (``follow_match`` has
-        already moved the index past the scene gone around)."""
 
     @registry.action("face_back_scene")
     def act_face_back_scene(self, _: str = "") -> None:

@@ -26,11 +26,11 @@ from routetools.model import (
     Landmark,
     ObjectKind,
     Route,
+    Scene,
     SceneObject,
     wrap_dir_deg,
     wrap_heading_deg,
 )
-from routetools.model import Scene as RouteScene
 from routetools.scene import choose_reference
 from routetools.sim.automata import Registry
 from routetools.sim.controller import BaseController, Memory
@@ -290,6 +290,7 @@ class OdometryController(BaseController):
         return self.cc.move_timeout_ticks
 
     def prepare_pass(self, kind: str) -> None:
+        """Set the scout's exclusions, or homing's first turn."""
         mem = self.mem
         if kind == "scout":
             mem.tried.extend(mem.used)
@@ -301,6 +302,7 @@ class OdometryController(BaseController):
             self.act_next_back_scene()
 
     def pass_ended(self, kind: str) -> None:
+        """On the base the home vector is zero; keep where the scout memorised its scenes."""
         mem = self.mem
         if kind == "homing":
             # on the base the home vector is known to be zero: path integration restarts
@@ -372,7 +374,7 @@ class OdometryController(BaseController):
             replace(lm, bypass=bypass) if i == choice else lm for i, lm in enumerate(observed)
         )
         mem.scenes.append(
-            RouteScene(
+            Scene(
                 t_start_tick=self.tick,
                 t_end_tick=self.tick,
                 heading_deg=wrap_heading_deg(heading),

@@ -244,12 +244,11 @@ def tick_costs() -> None:
         )
 
 
-def ablations(samples: list[World], randoms: list[World]) -> None:
-    """Every profile x ablation on the sample worlds and the random layouts (the table of
-    docs/sim.md; about 15 minutes on 2 cores)."""
+def ablations(world_sets: list[tuple[str, list[World]]]) -> None:
+    """Every profile x ablation on each world set (the table of docs/sim.md; about 25
+    minutes on 2 cores for the sample worlds and 40 random layouts)."""
     combos = [(p, a) for p in PROFILES for a in ABLATIONS]
-    for name, worlds in (("ten sample worlds", samples),
-                         (f"{len(randoms)} random layouts", randoms)):
+    for name, worlds in world_sets:
         start = time.perf_counter()
         result = run_experiment(worlds, SimOptions(record=False), runs=5, jobs=2,
                                 combinations=combos)
@@ -270,10 +269,9 @@ CHOICES: list[tuple[str, dict[str, Any]]] = [
 """What each choice the paper leaves open earns under ``paper`` (one setting changed each)."""
 
 
-def choices(samples: list[World], randoms: list[World]) -> None:
-    """Each choice of the ``paper`` profile left out in turn, on both world sets."""
-    for name, worlds in (("ten sample worlds", samples),
-                         (f"{len(randoms)} random layouts", randoms)):
+def choices(world_sets: list[tuple[str, list[World]]]) -> None:
+    """Each choice of the ``paper`` profile left out in turn, on each world set."""
+    for name, worlds in world_sets:
         print(f"choices of the paper profile, {name} x 5 runs:")
         for label, settings in CHOICES:
             options = SimOptions(record=False, control=ControlConfig(**settings))
@@ -449,16 +447,19 @@ def main() -> None:
                         help="worlds per family for --where-route-matters")
     parser.add_argument("--profile", default="paper", choices=PROFILES,
                         help="the profile of --where-route-matters")
+    parser.add_argument("--worlds", default="samples,random",
+                        help="world sets of --ablations and --choices: samples, random or both")
     args = parser.parse_args()
     started = time.perf_counter()
     samples = [load_world(p) for p in sorted(SAMPLES.glob("*.yaml"))]
     randoms = [generate_world(seed) for seed in range(1, args.random + 1)]
     if args.where_route_matters:
         where_route_matters(args.route_worlds, profile=args.profile)
-    elif args.ablations:
-        ablations(samples, randoms)
-    elif args.choices:
-        choices(samples, randoms)
+    elif args.ablations or args.choices:
+        sets = {"samples": ("ten sample worlds", samples),
+                "random": (f"{len(randoms)} random layouts", randoms)}
+        chosen = [sets[name.strip()] for name in args.worlds.split(",")]
+        (ablations if args.ablations else choices)(chosen)
     elif args.calibration:
         calibration(samples)
     else:

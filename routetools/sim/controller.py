@@ -58,6 +58,8 @@ class Memory:
     back_index: int = 0
     scene_index: int = 0
     lost: int = 0
+    found: Any = None
+    """The scene match kept by ``keep_match`` / ``keep_target`` for ``follow_match``."""
     finished: bool = False
 
 
@@ -410,6 +412,26 @@ class BaseController:
         mem.turn_target_deg = wrap_heading_deg(
             self.options.heading_deg + (mem.searches - 1) * self.cc.search_turn_step_deg
         )
+
+    def _candidate(self, which: str) -> Any:
+        """The scene that matches now: ``near`` (the reverse route's current scene or the
+        next), ``later`` (any reverse scene not passed yet), ``scene`` (the forager's
+        current scene) or ``either`` (its current scene or the next); ``None`` if none."""
+        raise NotImplementedError
+
+    @registry.action("keep_match")
+    def act_keep_match(self, which: str) -> None:
+        """Keep the scene that matches now (see :meth:`_candidate`) for ``follow_match``."""
+        self.mem.found = self._candidate(which)
+
+    @registry.action("keep_target")
+    def act_keep_target(self, _: str = "") -> None:
+        """The search found its target: keep the matching scene, if it looked for one."""
+        mode = self.mem.search_mode
+        if mode == "back":
+            self.mem.found = self._candidate("near")
+        elif mode == "scene":
+            self.mem.found = self._candidate("either")
 
     @registry.action("next_scene")
     def act_next_scene(self, _: str = "") -> None:

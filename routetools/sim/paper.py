@@ -79,7 +79,6 @@ class PaperMemory(Memory):
     the presumed position of the base worked out from the route (cells, +y north)."""
 
     track: ViewTrack | None = None
-    found: FoundScene | None = None
     goal: str = "base"
     goal_abs_deg: float = 0.0
     goal_seen_tick: int = 0
@@ -429,20 +428,6 @@ class PaperController(BaseController):
                 (track.ids, wrap_heading_deg(self.percept.compass_deg + 180.0))
             )
 
-    @registry.action("keep_match")
-    def act_keep_match(self, which: str) -> None:
-        """Keep the scene that matches now (see :meth:`_candidate`) for ``follow_match``."""
-        self.mem.found = self._candidate(which)
-
-    @registry.action("keep_target")
-    def act_keep_target(self, _: str = "") -> None:
-        """The search found its target: keep the matching scene, if it looked for one."""
-        mode = self.mem.search_mode
-        if mode == "back":
-            self.mem.found = self._candidate("near")
-        elif mode == "scene":
-            self.mem.found = self._candidate("either")
-
     @registry.action("follow_match")
     def act_follow_match(self, _: str = "") -> None:
         """Take the kept match: track its reference landmark; the presumed position becomes
@@ -466,11 +451,8 @@ class PaperController(BaseController):
     @registry.action("next_scene")
     def act_next_scene(self, _: str = "") -> None:
         """The forager moves on to the next scene of the direct route (presumed there)."""
-        mem = self.mem
-        direct = self.direct_route()
-        mem.scene_index = min(mem.scene_index + 1, len(direct.scenes) - 1)
-        mem.turn_target_deg = direct.scenes[mem.scene_index].compass_deg
-        self._presume(self._segments(direct.scenes, mem.scene_index))
+        BaseController.act_next_scene(self)
+        self._presume(self._segments(self.direct_route().scenes, self.mem.scene_index))
 
     @registry.action("face_back_scene")
     def act_face_back_scene(self, _: str = "") -> None:

@@ -83,7 +83,6 @@ class OdometryMemory(Memory):
     relaxed: bool = False
     direct_places: list[tuple[float, float]] = field(default_factory=list)
     spiral: int = 0
-    found: MatchRecord | None = None
 
 
 class OdometryController(BaseController):
@@ -314,20 +313,6 @@ class OdometryController(BaseController):
     def act_relax(self, _: str = "") -> None:
         """Allow the landmarks of earlier, failed searches again."""
         self.mem.relaxed = True
-
-    @registry.action("keep_match")
-    def act_keep_match(self, which: str) -> None:
-        """Keep the scene that matches now (see :meth:`_candidate`) for ``follow_match``."""
-        self.mem.found = self._candidate(which)
-
-    @registry.action("keep_target")
-    def act_keep_target(self, _: str = "") -> None:
-        """The search found its target: keep the matching scene, if it looked for one."""
-        mode = self.mem.search_mode
-        if mode == "back":
-            self.mem.found = self._candidate("near")
-        elif mode == "scene":
-            self.mem.found = self._candidate("either")
 
     @registry.action("follow_match")
     def act_follow_match(self, _: str = "") -> None:

@@ -36,19 +36,28 @@ def build(
     output: Annotated[str, typer.Option("--output", "-o", help="Route file, or - for stdout.")],
     config: Annotated[Path | None, CONFIG_OPTION] = None,
     settings: Annotated[list[str] | None, SET_OPTION] = None,
+    segmentation: Annotated[
+        str,
+        typer.Option(
+            "--segmentation",
+            help="Without scene_memorised events, start segments where the reference was "
+            "gone around (passing), at sustained changes of course (heading), or both.",
+        ),
+    ] = "passing",
     force: bool = FORCE_OPTION,
 ) -> None:
     """Build the direct route a run shows: segments, scenes, references, bypass sides."""
     from routetools.io.files import check_output, write_output
     from routetools.io.routefile import dumps_route
     from routetools.io.rundir import read_run
-    from routetools.scene.build import build_route
+    from routetools.scene.build import build_route, check_segmentation
 
+    check_segmentation(segmentation)
     scene_config = _config(config, settings)
     if output != "-":
         check_output(Path(output), force)
     run = read_run(run_dir)
-    route = build_route(run, scene_config)
+    route = build_route(run, scene_config, segmentation=segmentation)
     write_output(output, dumps_route(route), force=force)
     if output != "-":
         refs = ", ".join(

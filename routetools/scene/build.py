@@ -69,8 +69,19 @@ from routetools.scene.observe import (
     objects_by_tick,
 )
 from routetools.scene.reference import choose_reference
+from routetools.scene.tracks import LandmarkTrack, track_landmarks
 
-__all__ = ["Segment", "build_route", "choose_reference", "route_window", "segment_starts"]
+__all__ = [
+    "DEFAULT_SEGMENTATION",
+    "SEGMENTATIONS",
+    "Segment",
+    "build_route",
+    "check_segmentation",
+    "choose_reference",
+    "passing_starts",
+    "route_window",
+    "segment_starts",
+]
 
 
 @dataclass(frozen=True, slots=True)
@@ -136,6 +147,10 @@ def segment_starts(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig)
     i = 1
     while i < n:
         if abs(smooth[i] - reference) > config.heading_change_deg:
+            back = _returns_within(smooth, ticks, i, reference, config)
+            if back is not None:  # an obstacle swerve: the course is taken up again
+                i = back + 1
+                continue
             j = i
             while j + 1 < n:
                 rate = abs(smooth[j + 1] - smooth[j]) / max(1, int(ticks[j + 1] - ticks[j]))
@@ -147,6 +162,99 @@ def segment_starts(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig)
             i = j + 1
         else:
             i += 1
+    return _merge_short(ticks, starts, config)
+
+
+def _returns_within(
+    smooth: np.ndarray, ticks: np.ndarray, i: int, reference: float, config: SceneConfig
+) -> int | None:
+    """The first frame after ``i``, at most ``swerve_ticks`` later, whose heading is back
+    within ``heading_change_deg`` of ``reference`` (``None`` when the change is sustained)."""
+    if config.swerve_ticks <= 0:
+        return None
+    j = i + 1
+    while j < smooth.size and ticks[j] - ticks[i] <= config.swerve_ticks:
+        if abs(smooth[j] - reference) <= config.heading_change_deg:
+            return j
+        j += 1
+    return None
+
+
+def passing_starts(
+    ticks: np.ndarray, tracks: Sequence[LandmarkTrack], config: SceneConfig
+) -> list[int]:
+    """Frame indices where segments start because a landmark was gone around.
+
+    A segment ends at the first frame after a landmark, having come within
+    ``passed_max_cells`` during the segment, leaves the view at a side (its track ends with
+    a sighting at ``|bearing| >= fov_deg / 4``); the next segment starts at the following
+    frame. The first frame always starts a segment.
+    """
+    n = ticks.size
+    if n == 0:
+        return []
+    side_limit = config.fov_deg / 4
+    exits = sorted(
+        (
+            (t.frames[-1], t)
+            for t in tracks
+            if t.frames[-1] + 1 < n and abs(t.dirs[-1]) >= side_limit
+        ),
+        key=lambda item: item[0],
+    )
+    starts = [0]
+    passed: frozenset[str] = frozenset()
+    for last, track in exits:
+        start = starts[-1]
+        if last < start:
+            continue
+        span = track.span(start, last)
+        nearest = min(track.dists[k] for k in span)
+        if (
+            nearest <= config.passed_max_cells
+            and _approached(track, span)
+            and not _seen_again(track, span, passed, config)
+        ):
+            starts.append(last + 1)
+            passed = track.keys
+    return starts
+
+
+SEGMENTATIONS = ("heading", "passing", "both")
+"""The ways ``scene build`` segments a run without ``scene_memorised`` events."""
+
+DEFAULT_SEGMENTATION = "passing"
+
+
+def check_segmentation(segmentation: str) -> None:
+    """Raise :class:`SceneError` unless ``segmentation`` is one of :data:`SEGMENTATIONS`."""
+    if segmentation not in SEGMENTATIONS:
+        raise SceneError(
+            f"segmentation must be one of {', '.join(SEGMENTATIONS)}, got {segmentation!r}."
+        )
+
+
+def _segment(
+    segmentation: str,
+    ticks: np.ndarray,
+    headings: np.ndarray,
+    tracks: Sequence[LandmarkTrack],
+    config: SceneConfig,
+) -> list[int]:
+    if segmentation == "heading":
+        return segment_starts(ticks, headings, config)
+    passing = passing_starts(ticks, tracks, config)
+    if segmentation == "passing":
+        return _merge_short(ticks, passing, config)
+    return _merge_short(ticks, sorted({*passing, *segment_starts(ticks, headings, config)}),
+                        config)
+
+
+def _merge_short(ticks: np.ndarray, starts: list[int], config: SceneConfig) -> list[int]:
+    """Drop starts that follow the previous one (or precede the end) by less than
+    ``min_segment_ticks``."""
+    if not starts:
+        return starts
     kept = [starts[0]]
     for start in starts[1:]:
         if ticks[start] - ticks[kept[-1]] >= config.min_segment_ticks:
@@ -229,6 +337,7 @@ def _choose_passed(
     frame_ticks: Sequence[int],
     seen: dict[int, tuple[Landmark, ...]],
     config: SceneConfig,
+    closest_first: bool = True,
 ) -> tuple[int | None, Bypass | None, str]:
     """The landmark the run shows being passed, its bypass side, and the rule that chose.
 
@@ -242,31 +351,36 @@ def _choose_passed(
     side_limit = config.fov_deg / 4
     passed: list[tuple[float, int, int, Bypass]] = []
     approached: list[tuple[float, int, Bypass]] = []
+    close: list[tuple[float, int, Bypass]] = []
     for index, landmark in enumerate(landmarks):
         if landmark_kind(landmark) is not ObjectKind.LANDMARK:
             continue
         track = _track(landmark, frame_ticks, seen)
-        if len(track.ticks) < 2:
+        if not track.ticks:
             continue
         start_dist = track.dists[0]
         nearest = start_dist
         nearest_dir = track.dirs[0]
-        exit_found = False
+        exit_dir: float | None = None
         for k, tick in enumerate(track.ticks):
             if track.dists[k] < nearest:
                 nearest, nearest_dir = track.dists[k], track.dirs[k]
-            if start_dist - nearest < config.delta_cells:
-                continue
             following = next_tick.get(tick)
             gone = following is not None and (
                 k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
             )
-            if gone and abs(track.dirs[k]) >= side_limit:
-                passed.append((-(start_dist - nearest), tick, index, _side(track.dirs[k])))
-                exit_found = True
-                break
-        if not exit_found and start_dist - nearest >= config.delta_cells:
+            if gone and exit_dir is None and abs(track.dirs[k]) >= side_limit:
+                exit_dir = track.dirs[k]
+                if start_dist - nearest >= config.delta_cells:
+                    passed.append((-(start_dist - nearest), tick, index, _side(exit_dir)))
+        if nearest <= config.close_max_cells:
+            side = _side(exit_dir if exit_dir is not None else nearest_dir)
+            close.append((nearest, index, side))
+        if exit_dir is None and start_dist - nearest >= config.delta_cells:
             approached.append((nearest, index, _side(nearest_dir)))
+    if close and closest_first:
+        _, index, side = min(close)
+        return index, side, "closest"
     if passed:
         _, _, index, side = min(passed)
         return index, side, "passed"
@@ -274,6 +388,62 @@ def _choose_passed(
         _, index, side = min(approached)
         return index, side, "approached"
     return None, None, "none"
+
+
+APPROACH_CELLS = 2.0
+"""A landmark is approached when its distance falls by at least this much."""
+
+
+def _approached(track: LandmarkTrack, span: list[int]) -> bool:
+    """Whether the landmark came nearer during the span (a landmark that only recedes, such
+    as the one just gone around coming back into view, is not approached)."""
+    nearest = min(track.dists[k] for k in span)
+    return track.dists[span[0]] - nearest >= APPROACH_CELLS
+
+
+def _seen_again(
+    track: LandmarkTrack, span: list[int], passed: frozenset[str], config: SceneConfig
+) -> bool:
+    """Whether the track is the landmark just gone around coming back into view: it shares
+    an id with it and is first seen in the span within ``2 * passed_max_cells``."""
+    return bool(track.keys & passed) and track.dists[span[0]] <= 2 * config.passed_max_cells
+
+
+def _closest_track(
+    tracks: Sequence[LandmarkTrack],
+    first: int,
+    last: int,
+    config: SceneConfig,
+    passed: frozenset[str] = frozenset(),
+) -> tuple[int, int, Bypass] | None:
+    """The landmark that came closest in frames ``first..last``, if it came within "close".
+
+    Returns the frame where it is first seen in that span, its index in that frame's
+    landmarks, and its bypass side: the side where it left the view (when it did so at a
+    side within the span), else its side at the closest approach.
+    """
+    side_limit = config.fov_deg / 4
+    best: tuple[float, int, int, Bypass] | None = None
+    for track in tracks:
+        span = track.span(first, last)
+        if not span:
+            continue
+        nearest = min(span, key=lambda k: track.dists[k])
+        if (
+            track.dists[nearest] > config.close_max_cells
+            or not _approached(track, span)
+            or _seen_again(track, span, passed, config)
+        ):
+            continue
+        end = span[-1]
+        left_view = end == len(track.frames) - 1 and abs(track.dirs[end]) >= side_limit
+        side = _side(track.dirs[end] if left_view else track.dirs[nearest])
+        key = (track.dists[nearest], track.frames[span[0]], track.members[span[0]], side)
+        if best is None or key[:3] < best[:3]:
+            best = key
+    if best is None:
+        return None
+    return best[1], best[2], best[3]
 
 
 def _with_reference(landmarks: tuple[Landmark, ...], index: int, bypass: Bypass) -> tuple[
@@ -292,13 +462,14 @@ def _is_resource_visible(landmarks: tuple[Landmark, ...]) -> int | None:
     return None
 
 
-def build_route(run: Run, config: SceneConfig) -> Route:
+def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGMENTATION) -> Route:
     """Build the direct route a run shows (see the module docstring for every rule).
 
     Raises:
         SceneError: the run is unusable: no frames, no heading or compass to segment it,
             or no landmark seen at all.
     """
+    check_segmentation(segmentation)
     frames = run.frames
     where = f"the run {run.path}" if run.path is not None else "the run"
     if len(frames) == 0:
@@ -333,13 +504,15 @@ def build_route(run: Run, config: SceneConfig) -> Route:
 
     memorised = [e["tick"] for e in run.events if e["type"] == "scene_memorised"]
     memorised = sorted({t for t in memorised if ticks[0] <= t <= ticks[-1]})
+    tracks: list[LandmarkTrack] | None = None
     if memorised:
-        segmentation = "events"
+        used_segmentation = "events"
         starts = sorted({int(np.searchsorted(ticks, t, side="left")) for t in memorised})
         starts = [s for s in starts if s < ticks.size]
     else:
-        segmentation = "heading"
-        starts = segment_starts(ticks, headings, config)
+        used_segmentation = segmentation
+        tracks = track_landmarks(ticks.tolist(), headings, seen)
+        starts = _segment(segmentation, ticks, headings, tracks, config)
 
     # Segment bounds, and the frame at which each scene is memorised (first with sightings).
     bounds = [*starts, ticks.size]
@@ -375,7 +548,7 @@ def build_route(run: Run, config: SceneConfig) -> Route:
         goal_index = _is_resource_visible(landmarks)
         # With events, a later memorised scene that shows the resource is the goal scene;
         # otherwise the segment is cut where the resource first comes into view.
-        wait_for_event = segmentation == "events" and any(goal_at[k + 1 :])
+        wait_for_event = used_segmentation == "events" and any(goal_at[k + 1 :])
         if (
             resource_tick is not None
             and goal_index is None
@@ -385,15 +558,17 @@ def build_route(run: Run, config: SceneConfig) -> Route:
             # The resource comes into view during this segment: close it there and add a
             # last scene memorised where the resource is first seen.
             cut = int(np.searchsorted(ticks, resource_tick, side="left"))
-            if cut > memorise:
+            # (a segment shorter than min_segment_ticks before it becomes the goal scene)
+            if cut > memorise and ticks[cut] - ticks[start] >= config.min_segment_ticks:
                 scenes.append(
                     _scene(ticks, headings, compass, start, cut, memorise, landmarks, config,
                            frame_ticks=[int(t) for t in ticks[memorise : cut + 1]], seen=seen,
-                           references=references)
+                           references=references, tracks=tracks)
                 )
+                start = cut
             landmarks = seen[int(ticks[cut])]
             goal_index = _is_resource_visible(landmarks)
-            start = memorise = cut
+            memorise = cut
         if goal_index is not None:
             scenes.append(
                 _goal_scene(ticks, headings, compass, start, final_index, memorise, landmarks,
@@ -403,7 +578,7 @@ def build_route(run: Run, config: SceneConfig) -> Route:
         scenes.append(
             _scene(ticks, headings, compass, start, end_index, memorise, landmarks, config,
                    frame_ticks=[int(t) for t in ticks[memorise : end_index + 1]], seen=seen,
-                   references=references)
+                   references=references, tracks=tracks)
         )
 
     meta: dict[str, Any] = {
@@ -413,7 +588,7 @@ def build_route(run: Run, config: SceneConfig) -> Route:
         "tick_s": run.meta.get("tick_s"),
         "cell_m": run.meta.get("cell_m"),
         "window_ticks": [int(ticks[0]), int(ticks[-1])],
-        "segmentation": segmentation,
+        "segmentation": used_segmentation,
         "heading_from": heading_source,
         "resource_seen": resource_tick is not None,
         "resource_reached": any(e["type"] == "reached_resource" for e in run.events),
@@ -468,12 +643,32 @@ def _scene(
     frame_ticks: list[int],
     seen: dict[int, tuple[Landmark, ...]],
     references: list[dict[str, Any]],
+    tracks: Sequence[LandmarkTrack] | None = None,
 ) -> Scene:
-    heading = _heading_of(headings, memorise, end_index, config)
-    index, bypass, rule = _choose_passed(landmarks, frame_ticks, seen, config)
+    passed = frozenset(id_key(i) for i in references[-1]["ids"]) if references else frozenset()
+    closest = (
+        None if tracks is None else _closest_track(tracks, memorise, end_index, config, passed)
+    )
+    if closest is not None:
+        # the scene is memorised where its reference is first seen in the segment
+        memorise, index, bypass = closest
+        landmarks = seen[int(ticks[memorise])]
+        rule = "closest"
+    else:
+        index, bypass, rule = _choose_passed(
+            landmarks, frame_ticks, seen, config, closest_first=tracks is None
+        )
     if index is None:
         used = [i for ref in references for i in ref["ids"]]
         index = choose_reference(landmarks, config, exclude=used, goal_kind=None)
+        if index is None and tracks is not None:
+            # the scout memorises when it sees a landmark it has not gone around yet
+            for later in range(memorise + 1, end_index + 1):
+                view = seen.get(int(ticks[later]), ())
+                index = choose_reference(view, config, exclude=used, goal_kind=None)
+                if index is not None:
+                    memorise, landmarks = later, view
+                    break
         if index is None:
             index = choose_reference(landmarks, config, goal_kind=None)
         rule = "choose_reference"
@@ -482,6 +677,7 @@ def _scene(
         where = landmark_bearing(landmarks[index])
         bypass = _side(where.dir_deg) if where is not None else Bypass.LEFT
     assert bypass is not None
+    heading = _heading_of(headings, memorise, end_index, config)
     references.append(
         {
             "scene": len(references),

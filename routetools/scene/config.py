@@ -85,6 +85,10 @@ class SceneConfig:
         settle_rate_deg_per_tick: a turn is over when the smoothed heading changes by less
             than this per tick.
         min_segment_ticks: shorter segments are merged into the previous one.
+        swerve_ticks: a change of course that comes back within this many ticks is an
+            obstacle swerve, not a new segment (0: every change counts).
+        passed_max_cells: a landmark that came this near and then left the view at a side
+            has been gone around (segmentation by passing).
         fov_deg: the camera's or locator's field of view (for the reference choice).
         reference_max_dir_deg: the scout prefers reference candidates within this bearing.
     """
@@ -110,6 +114,8 @@ class SceneConfig:
     heading_smooth_ticks: int = 5
     settle_rate_deg_per_tick: float = 1.0
     min_segment_ticks: int = 10
+    swerve_ticks: int = 20
+    passed_max_cells: float = 10.0
     fov_deg: float = 120.0
     reference_max_dir_deg: float = 45.0
 
@@ -154,8 +160,9 @@ class SceneConfig:
         return _DIRECTION_BY_INDEX[self.direction_index(dir_deg)]
 
 
-_INT_FIELDS = ("heading_smooth_ticks", "min_segment_ticks", "max_order_violations")
-_INT_MINIMUM = {"max_order_violations": 0}
+_INT_FIELDS = ("heading_smooth_ticks", "min_segment_ticks", "max_order_violations",
+               "swerve_ticks")
+_INT_MINIMUM = {"max_order_violations": 0, "swerve_ticks": 0}
 _WEIGHTS = (
     "weight_presence",
     "weight_order",
@@ -194,7 +201,7 @@ def config_problems(config: SceneConfig) -> list[str]:
             if values[name] <= 0:
                 problems.append(f"{name}: expected a number > 0, got {values[name]!r}")
 
-    positive("delta_cells", "settle_rate_deg_per_tick", "heading_change_deg")
+    positive("delta_cells", "settle_rate_deg_per_tick", "heading_change_deg", "passed_max_cells")
     chains = (
         ("delta_cells", "close_max_cells", "medium_max_cells"),
         ("ahead_max_deg", "slight_max_deg", "side_max_deg", "far_side_max_deg"),

@@ -28,7 +28,7 @@ def summary(route) -> list[tuple[str, str | None]]:
 
 def test_heading_segmentation_reference_and_bypass(write_lshape, lshape: LShape) -> None:
     path = write_lshape()
-    route = build_route(read_run(path), CONFIG)
+    route = build_route(read_run(path), CONFIG, segmentation="heading")
     assert route.goal is Goal.RESOURCE
     assert route.scenes[0].t_start_tick == 0
     # The turn ends at tick 69; the running median (5 frames) may shift it by 2 ticks.
@@ -49,11 +49,11 @@ def test_heading_segmentation_reference_and_bypass(write_lshape, lshape: LShape)
     assert meta["run"] == str(path)
     assert meta["scene_config"]["delta_cells"] == CONFIG.delta_cells
     assert meta["resource_seen"] is True
-    assert [r["rule"] for r in meta["references"]] == ["passed", "passed", "goal"]
+    assert [r["rule"] for r in meta["references"]] == ["closest", "closest", "goal"]
     # A valid route file that reads back to the same route, byte-identical when rebuilt.
     text = dumps_route(route)
     assert parse_route(text, "built") == route
-    assert dumps_route(build_route(read_run(path), CONFIG)) == text
+    assert dumps_route(build_route(read_run(path), CONFIG, segmentation="heading")) == text
 
 
 def test_segments_from_events(write_lshape, lshape: LShape) -> None:
@@ -88,12 +88,13 @@ def test_mirrored_layout_swaps_the_bypass_sides(lshape: LShape) -> None:
 
 def test_compass_only_and_noisy_compass(lshape: LShape, rng: np.random.Generator) -> None:
     run = make_run(lshape.poses, lshape.discs, with_yaw=False)
-    route = build_route(run, CONFIG)
+    route = build_route(run, CONFIG, segmentation="heading")
     assert route.meta["heading_from"] == "compass_deg"
     assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{resource}", "none")]
     noise = rng.uniform(-4.0, 4.0, size=len(run.frames))
     noisy_frames = run.frames.assign(compass_deg=(run.frames["compass_deg"] + noise) % 360)
-    noisy = build_route(dataclasses.replace(run, frames=noisy_frames), CONFIG)
+    noisy = build_route(dataclasses.replace(run, frames=noisy_frames), CONFIG,
+                        segmentation="heading")
     assert summary(noisy) == summary(route)
     assert abs(noisy.scenes[1].t_start_tick - lshape.turn_end_tick) <= 3
     assert abs(noisy.scenes[1].heading_deg - 90.0) < 3.0

@@ -1,0 +1,222 @@
+"""Routes built from recordings against what the scout memorised, and reverse scenes replayed.
+
+(a) **Route building.** Simulated runs (the ten sample worlds x 5 runs, and random 200 x 200
+    layouts from ``routetools.sim.generate``, one run each) are cut to the scout's leg that
+    found the resource, their events are hidden (as in a recording), and ``scene build`` is
+    run on them with each ``--segmentation``. Each built route is compared with the scout's
+    own ``route.json``: the *ordered agreement* of the reference landmarks (the longest
+    common subsequence of the two sequences of reference ids, over the longer length) and
+    whether the scene count is within 1 of the scout's.
+(b) **Reverse scenes.** The scout's direct route of each run is reversed with ``--method
+    mirror`` and ``--method predicted`` and replayed on the run's first return leg (pass 2,
+    homing after the find); the share of reverse scenes (base scene left out) recognised,
+    summed over the runs.
+
+The random layouts' seeds (1001-1040 by default) were never used for tuning; tuning used
+seeds 2001-2060 and the sample worlds with experiment seed 7. Everything is deterministic.
+
+Run: python benchmarks/bench_route_building.py [--random 40] [--first-seed 1001]
+     [--sample-seed 0] [--jobs 2]
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from routetools.model import Route, Run
+from routetools.replay import ReplayConfig, replay_route, select_frames
+from routetools.reverse import reverse_route
+from routetools.scene import default_scene_config, landmark_label
+from routetools.scene.build import SEGMENTATIONS, build_route
+from routetools.sim.config import SimOptions
+from routetools.sim.experiment import run_seed, run_specs
+from routetools.sim.generate import generate_world
+from routetools.sim.simulate import simulate
+from routetools.sim.world import World, load_world
+
+SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
+TARGET_AGREEMENT = 0.90
+TARGET_WITHIN_ONE = 0.90
+
+
+@dataclass(frozen=True)
+class Case:
+    """One simulated run, ready for comparison."""
+
+    label: str
+    outbound: Run | None  # the scout leg that found the resource, events hidden
+    scout: Route | None  # what the scout memorised
+    homing: Run | None  # the return leg right after it
+    speed_cells_per_tick: float
+
+
+def references(route: Route) -> list[str]:
+    """The route's reference landmarks, in order, as id labels."""
+    return [landmark_label(scene.reference) for scene in route.scenes]
+
+
+def ordered_agreement(a: Sequence[str], b: Sequence[str]) -> float:
+    """Longest common subsequence of two sequences over the longer length (1 when both are
+    empty)."""
+    if not a and not b:
+        return 1.0
+    previous = [0] * (len(b) + 1)
+    for x in a:
+        current = [0]
+        for j, y in enumerate(b):
+            current.append(previous[j] + 1 if x == y else max(previous[j + 1], current[j]))
+        previous = current
+    return previous[-1] / max(len(a), len(b))
+
+
+def _pass_of(result, kind: str, found: bool) -> int | None:
+    starts = {e["pass"]: e["kind"] for e in result.events if e["type"] == "pass_start"}
+    reached = {e["pass"] for e in result.events if e["type"] == "reached_resource"}
+    for number, pass_kind in sorted(starts.items()):
+        if pass_kind == kind and (number in reached) == found:
+            return number
+    return None
+
+
+def simulate_case(spec: tuple[str, World, int, float]) -> Case:
+    """Simulate one run and cut out the scout's successful leg and the return after it."""
+    label, world, seed, heading = spec
+    result = simulate(world, SimOptions(seed=seed, heading_deg=heading))
+    speed = world.animat.speed_cells_per_tick
+    scout_pass = _pass_of(result, "scout", found=True)
+    if result.direct is None or scout_pass is None:
+        return Case(label, None, None, None, speed)
+    run = result.to_run()
+    outbound = replace(select_frames(run, pass_number=scout_pass), events=())
+    homing = None
+    if scout_pass + 1 in set(run.frames["pass"].tolist()):
+        homing = select_frames(run, pass_number=scout_pass + 1)
+    return Case(label, outbound, result.direct, homing, speed)
+
+
+def sample_specs(seed: int) -> list[tuple[str, World, int, float]]:
+    """The ten sample worlds x 5 runs in evenly spaced headings (as ``sim experiment``)."""
+    worlds = [load_world(path) for path in sorted(SAMPLES.glob("cfg*.yaml"))]
+    return [
+        (f"{worlds[s.world_index].name}-run{s.run}", worlds[s.world_index], s.seed, s.heading_deg)
+        for s in run_specs(len(worlds), 5, seed)
+    ]
+
+
+def random_specs(first: int, count: int) -> list[tuple[str, World, int, float]]:
+    """``count`` random layouts from seed ``first`` on, one run each."""
+    out = []
+    for layout in range(first, first + count):
+        world = generate_world(layout)
+        out.append((world.name, world, run_seed(layout, 0, 0), (layout * 73.0) % 360.0))
+    return out
+
+
+def simulate_cases(specs: list[tuple[str, World, int, float]], jobs: int) -> list[Case]:
+    """Every case, in the order of ``specs``."""
+    if jobs <= 1:
+        return [simulate_case(s) for s in specs]
+    with multiprocessing.get_context("spawn").Pool(jobs) as pool:
+        return pool.map(simulate_case, specs, chunksize=1)
+
+
+@dataclass(frozen=True)
+class Agreement:
+    """Route building against the scout, over a set of cases."""
+
+    runs: int
+    mean_agreement: float
+    within_one: int
+    rows: tuple[tuple[str, int, int, float], ...]  # label, built, scout scenes, agreement
+
+
+def compare_building(cases: Sequence[Case], segmentation: str) -> Agreement:
+    """Build every case's route with ``segmentation`` and compare it with the scout's."""
+    config = default_scene_config()
+    rows = []
+    for case in cases:
+        if case.outbound is None or case.scout is None:
+            continue
+        built = build_route(case.outbound, config, segmentation=segmentation)
+        score = ordered_agreement(references(built), references(case.scout))
+        rows.append((case.label, len(built.scenes), len(case.scout.scenes), score))
+    within = sum(abs(b - s) <= 1 for _, b, s, _ in rows)
+    mean = sum(r[3] for r in rows) / len(rows) if rows else float("nan")
+    return Agreement(len(rows), mean, within, tuple(rows))
+
+
+def compare_reverse(cases: Sequence[Case], method: str) -> tuple[int, int, int]:
+    """(reverse scenes recognised, reverse scenes, runs) replaying the scout's route reversed
+    with ``method`` on the return leg right after the find."""
+    config, replay_config = default_scene_config(), ReplayConfig()
+    recognised = total = runs = 0
+    for case in cases:
+        if case.scout is None or case.homing is None:
+            continue
+        back = reverse_route(case.scout, min_period_ticks=SimOptions().control.min_period_ticks,
+                             now_tick=int(case.homing.frames["tick"].iloc[0]), method=method,
+                             speed_cells_per_tick=case.speed_cells_per_tick)
+        result = replay_route(back, case.homing, config, replay_config)
+        scenes = len(back.scenes) - 1
+        recognised += sum(r.scene < scenes for r in result.recognised)
+        total += scenes
+        runs += 1
+    return recognised, total, runs
+
+
+def report_building(name: str, cases: Sequence[Case], verbose: bool) -> None:
+    print(f"\n{name}: route building vs the scout (events hidden)")
+    print("| --segmentation | runs | mean ordered agreement | scene count within 1 |")
+    print("|---|---|---|---|")
+    for segmentation in SEGMENTATIONS:
+        result = compare_building(cases, segmentation)
+        print(f"| {segmentation} | {result.runs} | {result.mean_agreement:.3f} "
+              f"| {result.within_one}/{result.runs} ({result.within_one / result.runs:.0%}) |")
+        if verbose:
+            for label, built, scout, score in result.rows:
+                if score < 1 or abs(built - scout) > 1:
+                    print(f"    {label}: built {built}, scout {scout}, agreement {score:.2f}")
+
+
+def report_reverse(name: str, cases: Sequence[Case]) -> None:
+    print(f"\n{name}: reverse scenes recognised on the return leg after the find")
+    print("| --method | runs | reverse scenes recognised |")
+    print("|---|---|---|")
+    for method in ("mirror", "predicted"):
+        recognised, total, runs = compare_reverse(cases, method)
+        print(f"| {method} | {runs} | {recognised}/{total} ({recognised / max(total, 1):.0%}) |")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--random", type=int, default=40, help="random layouts")
+    parser.add_argument("--first-seed", type=int, default=1001, help="first layout seed")
+    parser.add_argument("--sample-seed", type=int, default=0, help="experiment seed of the "
+                        "sample-world runs")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--verbose", action="store_true", help="list every disagreeing run")
+    args = parser.parse_args()
+
+    start = time.perf_counter()
+    samples = simulate_cases(sample_specs(args.sample_seed), args.jobs)
+    randoms = simulate_cases(random_specs(args.first_seed, args.random), args.jobs)
+    print(f"simulated {len(samples) + len(randoms)} runs in {time.perf_counter() - start:.0f} s; "
+          f"targets: mean agreement >= {TARGET_AGREEMENT}, within 1 in >= {TARGET_WITHIN_ONE:.0%}")
+    sample_name = f"sample worlds x 5 runs (experiment seed {args.sample_seed})"
+    random_name = (f"{args.random} random layouts (seeds {args.first_seed}-"
+                   f"{args.first_seed + args.random - 1})")
+    for name, cases in ((sample_name, samples), (random_name, randoms),
+                        ("all", [*samples, *randoms])):
+        report_building(name, cases, args.verbose)
+    for name, cases in ((sample_name, samples), (random_name, randoms),
+                        ("all", [*samples, *randoms])):
+        report_reverse(name, cases)
+
+
+if __name__ == "__main__":
+    main()

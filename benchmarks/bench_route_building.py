@@ -22,23 +22,30 @@ Run: python benchmarks/bench_route_building.py [--random 40] [--first-seed 1001]
 from __future__ import annotations
 
 import argparse
+import contextlib
+import functools
+import importlib
 import multiprocessing
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 from routetools.model import Route, Run
+from routetools.model.outcome import RunResult, table1
 from routetools.replay import ReplayConfig, replay_route, select_frames
-from routetools.reverse import reverse_route
+from routetools.reverse import REVERSE_METHODS, reverse_route
 from routetools.scene import default_scene_config, landmark_label
 from routetools.scene.build import SEGMENTATIONS, build_route
 from routetools.sim.config import SimOptions
 from routetools.sim.experiment import run_seed, run_specs
 from routetools.sim.generate import generate_world
 from routetools.sim.simulate import simulate
+from routetools.sim.usage import PassUsage, UsageSummary, pass_usage
 from routetools.sim.world import World, load_world
 
+controller = importlib.import_module("routetools.sim.controller")
+simulate_module = importlib.import_module("routetools.sim.simulate")
 SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
 TARGET_AGREEMENT = 0.90
 TARGET_WITHIN_ONE = 0.90
@@ -53,6 +60,9 @@ class Case:
     scout: Route | None  # what the scout memorised
     homing: Run | None  # the return leg right after it
     speed_cells_per_tick: float
+    method: str = "mirror"  # how the animat's reverse routes were made
+    result: RunResult | None = None
+    usage: tuple[PassUsage, ...] = ()
 
 
 def references(route: Route) -> list[str]:
@@ -83,20 +93,43 @@ def _pass_of(result, kind: str, found: bool) -> int | None:
     return None
 
 
-def simulate_case(spec: tuple[str, World, int, float]) -> Case:
+@contextlib.contextmanager
+def homing_by(method: str, speed_cells_per_tick: float) -> Iterator[None]:
+    """Let the simulated animat home by reverse routes made with ``method``.
+
+    The simulator on this branch always mirrors; until ``sim run --reverse-method`` exists,
+    its two calls of :func:`reverse_route` are pointed at ``method`` for the duration.
+    """
+    if method == "mirror":
+        yield
+        return
+    chosen = functools.partial(reverse_route, method=method,
+                               speed_cells_per_tick=speed_cells_per_tick)
+    saved = controller.reverse_route, simulate_module.reverse_route
+    controller.reverse_route = simulate_module.reverse_route = chosen
+    try:
+        yield
+    finally:
+        controller.reverse_route, simulate_module.reverse_route = saved
+
+
+def simulate_case(spec: tuple[str, World, int, float], method: str = "mirror") -> Case:
     """Simulate one run and cut out the scout's successful leg and the return after it."""
     label, world, seed, heading = spec
-    result = simulate(world, SimOptions(seed=seed, heading_deg=heading))
     speed = world.animat.speed_cells_per_tick
+    with homing_by(method, speed):
+        result = simulate(world, SimOptions(seed=seed, heading_deg=heading))
     scout_pass = _pass_of(result, "scout", found=True)
     if result.direct is None or scout_pass is None:
-        return Case(label, None, None, None, speed)
+        return Case(label, None, None, None, speed, method, result.result_row(),
+                    tuple(pass_usage(result)))
     run = result.to_run()
     outbound = replace(select_frames(run, pass_number=scout_pass), events=())
     homing = None
     if scout_pass + 1 in set(run.frames["pass"].tolist()):
         homing = select_frames(run, pass_number=scout_pass + 1)
-    return Case(label, outbound, result.direct, homing, speed)
+    return Case(label, outbound, result.direct, homing, speed, method, result.result_row(),
+                tuple(pass_usage(result)))
 
 
 def sample_specs(seed: int) -> list[tuple[str, World, int, float]]:
@@ -117,12 +150,14 @@ def random_specs(first: int, count: int) -> list[tuple[str, World, int, float]]:
     return out
 
 
-def simulate_cases(specs: list[tuple[str, World, int, float]], jobs: int) -> list[Case]:
-    """Every case, in the order of ``specs``."""
+def simulate_cases(specs: list[tuple[str, World, int, float]], jobs: int,
+                   method: str = "mirror") -> list[Case]:
+    """Every case, in the order of ``specs``, the animat homing by ``method``."""
+    one = functools.partial(simulate_case, method=method)
     if jobs <= 1:
-        return [simulate_case(s) for s in specs]
+        return [one(s) for s in specs]
     with multiprocessing.get_context("spawn").Pool(jobs) as pool:
-        return pool.map(simulate_case, specs, chunksize=1)
+        return pool.map(one, specs, chunksize=1)
 
 
 @dataclass(frozen=True)
@@ -151,14 +186,16 @@ def compare_building(cases: Sequence[Case], segmentation: str) -> Agreement:
 
 
 def compare_reverse(cases: Sequence[Case], method: str) -> tuple[int, int, int]:
-    """(reverse scenes recognised, reverse scenes, runs) replaying the scout's route reversed
-    with ``method`` on the return leg right after the find."""
+    """(reverse scenes recognised, reverse scenes, runs): the scout's route reversed with
+    ``method`` as the animat did at the start of its return (same minimum period and start
+    tick), replayed on that return leg; the base scene is not counted."""
     config, replay_config = default_scene_config(), ReplayConfig()
+    min_period = SimOptions().control.min_period_ticks
     recognised = total = runs = 0
     for case in cases:
         if case.scout is None or case.homing is None:
             continue
-        back = reverse_route(case.scout, min_period_ticks=SimOptions().control.min_period_ticks,
+        back = reverse_route(case.scout, min_period_ticks=min_period,
                              now_tick=int(case.homing.frames["tick"].iloc[0]), method=method,
                              speed_cells_per_tick=case.speed_cells_per_tick)
         result = replay_route(back, case.homing, config, replay_config)
@@ -183,13 +220,31 @@ def report_building(name: str, cases: Sequence[Case], verbose: bool) -> None:
                     print(f"    {label}: built {built}, scout {scout}, agreement {score:.2f}")
 
 
-def report_reverse(name: str, cases: Sequence[Case]) -> None:
-    print(f"\n{name}: reverse scenes recognised on the return leg after the find")
-    print("| --method | runs | reverse scenes recognised |")
-    print("|---|---|---|")
-    for method in ("mirror", "predicted"):
-        recognised, total, runs = compare_reverse(cases, method)
-        print(f"| {method} | {runs} | {recognised}/{total} ({recognised / max(total, 1):.0%}) |")
+def report_reverse(by_method: dict[str, list[Case]]) -> None:
+    print("\nreverse scenes recognised, replayed on the return leg after the find "
+          "(base scene not counted)")
+    print("| animat homed by | route replayed | runs | reverse scenes recognised |")
+    print("|---|---|---|---|")
+    for homed, cases in by_method.items():
+        for method in REVERSE_METHODS:
+            recognised, total, runs = compare_reverse(cases, method)
+            print(f"| {homed} | {method} | {runs} | {recognised}/{total} "
+                  f"({recognised / max(total, 1):.0%}) |")
+    print("\nthe simulator homing by each method (all runs)")
+    print("| homed by | runs | return rate | full success | homing ticks on the route "
+          "| reverse scenes matched per homing pass |")
+    print("|---|---|---|---|---|---|")
+    for homed, cases in by_method.items():
+        table = table1([c.result for c in cases if c.result is not None])
+        summary = UsageSummary()
+        for case in cases:
+            summary.add(case.usage)
+        d = summary.document()
+        rr, fs = table.return_rate, table.full_success_rate
+        print(f"| {homed} | {len(cases)} | {rr.value:.1%} ({rr.successes}/{rr.total}) "
+              f"| {fs.value:.1%} ({fs.successes}/{fs.total}) "
+              f"| {d['homing_tick_share']['route']:.0%} "
+              f"| {d['homing_matches_per_pass']:.1f} of {d['homing_route_scenes_per_pass']:.1f} |")
 
 
 def main() -> None:
@@ -213,9 +268,13 @@ def main() -> None:
     for name, cases in ((sample_name, samples), (random_name, randoms),
                         ("all", [*samples, *randoms])):
         report_building(name, cases, args.verbose)
-    for name, cases in ((sample_name, samples), (random_name, randoms),
-                        ("all", [*samples, *randoms])):
-        report_reverse(name, cases)
+    start = time.perf_counter()
+    predicted = [*simulate_cases(sample_specs(args.sample_seed), args.jobs, "predicted"),
+                 *simulate_cases(random_specs(args.first_seed, args.random), args.jobs,
+                                 "predicted")]
+    print(f"\nsimulated the same {len(predicted)} runs homing by predicted reverse routes in "
+          f"{time.perf_counter() - start:.0f} s")
+    report_reverse({"mirror": [*samples, *randoms], "predicted": predicted})
 
 
 if __name__ == "__main__":

@@ -57,6 +57,14 @@ def reverse(
     now: Annotated[
         int | None, typer.Option(help="Model time the return starts (default: last t_end).")
     ] = None,
+    method: Annotated[
+        str,
+        typer.Option(help="mirror: the paper's mirrored views; predicted: the views expected "
+                     "where each reverse segment starts."),
+    ] = "mirror",
+    speed: Annotated[
+        float, typer.Option(help="With --method predicted: the animat's speed, cells per tick.")
+    ] = 1.0,
     force: bool = FORCE_OPTION,
 ) -> None:
     """Compute the reverse route (back to base) of a direct route."""
@@ -67,7 +75,8 @@ def reverse(
     direct = load_route(route)
     if output != "-" and Path(output).resolve() == route.resolve():
         raise RouteToolsError(f"the output {output} is the input file; give another name.")
-    back = reverse_route(direct, min_period_ticks=min_period, now_tick=now)
+    back = reverse_route(direct, min_period_ticks=min_period, now_tick=now, method=method,
+                         speed_cells_per_tick=speed)
     write_output(output, dumps_route(back), force=force)
     if output != "-":
         typer.echo(

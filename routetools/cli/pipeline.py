@@ -58,11 +58,15 @@ def read_leg(source: Path, options: Any, progress: Callable[[int, int | None], N
 
 
 def _verdict(route: Any, result: Any) -> str:
+    followed = "followed" if result.followed else "not followed"
     if result.reached_goal:
-        return f"reached the {route.goal.value} at tick {result.goal_tick}"
+        text = f"{followed}; the log reached the {route.goal.value} at tick {result.goal_tick}"
+        if result.lost is not None:
+            text += f", lost on the way at scene {result.lost.scene}, tick {result.lost.tick}"
+        return text
     if result.lost is not None:
-        return f"lost at scene {result.lost.scene}, tick {result.lost.tick}"
-    return "ended before the goal"
+        return f"{followed}; lost at scene {result.lost.scene}, tick {result.lost.tick}"
+    return f"{followed}; the log ended before the goal"
 
 
 def _index_page(title: str, rows: list[tuple[str, str, str]]) -> str:
@@ -213,7 +217,8 @@ def register(app: typer.Typer) -> None:
                 "back_scenes": len(back.scenes),
                 "min_period": min_period,
                 "replays": {
-                    name: {"reached_goal": r.reached_goal, "scenes": r.scene_count,
+                    name: {"followed": r.followed, "log_reached_goal": r.reached_goal,
+                           "scenes": r.scene_count,
                            "scenes_recognised": r.scenes_recognised,
                            "lost": None if r.lost is None else
                            {"scene": r.lost.scene, "tick": r.lost.tick, "why": r.lost.why}}

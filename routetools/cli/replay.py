@@ -140,12 +140,13 @@ def register(app: typer.Typer) -> None:
             "rows": len(rows),
         }
         write_sweep_dir(output, sweep_csv(list(sweeps), rows), meta, force=force)
+        followed = sum(r.followed for r in rows)
         reached = sum(r.reached_goal for r in rows)
         console.print(
             f"wrote {output}/sweep.csv: {len(rows)} rows "
             f"({_plural(max(1, _product(sweeps)), 'combination')} x "
             f"{_plural(len(runs), 'run')}); "
-            f"goal reached in {reached}."
+            f"route followed to the goal in {followed}; the log reached the goal in {reached}."
         )
 
 
@@ -177,11 +178,17 @@ def _print_summary(console: Any, route: Any, result: Any, output: Path) -> None:
             mark += f"  lost at {result.lost.tick}"
         table.add_row(str(index), landmark_label(scene.reference), str(scene.period_ticks), mark)
     console.print(table)
+    console.print(f"followed: {'yes' if result.followed else 'no'} (the route "
+                  f"{'led' if result.followed else 'did not lead'} to the {route.goal.value}).")
     if result.reached_goal:
         console.print(
-            f"goal reached at tick {result.goal_tick} ({result.goal_how}); "
+            f"log reached the goal at tick {result.goal_tick} ({result.goal_how}); "
             f"{result.scenes_recognised} of {result.scene_count} scenes recognised."
         )
+        if result.lost is not None:
+            console.print(
+                f"lost at scene {result.lost.scene}, tick {result.lost.tick}: {result.lost.why}"
+            )
     elif result.lost is not None:
         console.print(
             f"lost at scene {result.lost.scene}, tick {result.lost.tick}: {result.lost.why}"

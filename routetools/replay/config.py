@@ -16,7 +16,11 @@ from dataclasses import dataclass
 from typing import Any
 
 from routetools.errors import ReplayError, ValidationError
-from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS
+from routetools.reverse import (
+    DEFAULT_MIN_PERIOD_TICKS,
+    DEFAULT_SPEED_CELLS_PER_TICK,
+    REVERSE_METHODS,
+)
 from routetools.scene import SceneConfig, config_with_overrides
 from routetools.scene.config import field_names as scene_field_names
 
@@ -48,6 +52,10 @@ class ReplayConfig:
             can only be reached by following the route without a loss).
         min_period_ticks: with ``--reverse``, the reversal's minimum period (key alias
             ``min_period``); scenes whose assigned period is shorter are skipped.
+        reverse_method: with ``--reverse``, how reverse scenes are made: ``mirror`` (the
+            paper's) or ``predicted`` (see :func:`routetools.reverse.reverse_route`).
+        speed_cells_per_tick: with ``--reverse`` and ``reverse_method=predicted``, the
+            animat's speed in cells per tick.
     """
 
     lost_after_ticks: int = 60
@@ -58,6 +66,8 @@ class ReplayConfig:
     goal_events: bool = True
     stop_at_loss: bool = False
     min_period_ticks: int = DEFAULT_MIN_PERIOD_TICKS
+    reverse_method: str = "mirror"
+    speed_cells_per_tick: float = DEFAULT_SPEED_CELLS_PER_TICK
 
     def __post_init__(self) -> None:
         problems = replay_config_problems(self)
@@ -67,6 +77,9 @@ class ReplayConfig:
 
 _INT_FIELDS = ("lost_after_ticks", "passed_gap_ticks", "min_period_ticks")
 _BOOL_FIELDS = ("goal_events", "stop_at_loss")
+_CHOICE_FIELDS: dict[str, tuple[str, ...]] = {"reverse_method": REVERSE_METHODS}
+REVERSE_KEYS = ("min_period_ticks", "reverse_method", "speed_cells_per_tick")
+"""Settings that apply only when the replay reverses the route itself (``--reverse``)."""
 KEY_ALIASES: dict[str, str] = {"min_period": "min_period_ticks"}
 """Short keys accepted by ``--set``/``--sweep`` for :class:`ReplayConfig` fields."""
 
@@ -84,6 +97,11 @@ def replay_config_problems(config: ReplayConfig) -> list[str]:
         if name in _BOOL_FIELDS:
             if not isinstance(value, bool):
                 problems.append(f"{name}: expected true or false, got {value!r}")
+        elif name in _CHOICE_FIELDS:
+            if value not in _CHOICE_FIELDS[name]:
+                problems.append(
+                    f"{name}: expected one of {', '.join(_CHOICE_FIELDS[name])}, got {value!r}"
+                )
         elif name in _INT_FIELDS:
             if not isinstance(value, int) or isinstance(value, bool) or value < 0:
                 problems.append(f"{name}: expected an integer >= 0, got {value!r}")
@@ -103,6 +121,8 @@ def replay_config_to_dict(config: ReplayConfig) -> dict[str, Any]:
 
 
 def _coerce(name: str, value: Any, source: str) -> Any:
+    if name in _CHOICE_FIELDS:
+        return str(value).strip()
     if name in _BOOL_FIELDS:
         if isinstance(value, bool):
             return value

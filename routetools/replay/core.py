@@ -31,13 +31,17 @@ The verdict of a tick is one of :class:`Verdict`:
 
 The replay ends as ``reached_goal``, ``lost`` (the run ended, or ``stop_at_loss`` stopped
 it, while the route was lost) or ``run_ended`` (the frames ran out while on track).
+
+Reaching the goal says only that the log got there. The route was *followed* when the goal
+was reached after the route's last non-goal scene was recognised, with no loss after that
+recognition (a run that went elsewhere and came to the goal by itself was not following it).
 """
 
 from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -45,7 +49,7 @@ import numpy as np
 import pandas as pd
 
 from routetools.errors import ReplayError
-from routetools.model import Goal, Route, RouteKind, Run, SceneObject
+from routetools.model import Bypass, Goal, Route, RouteKind, Run, SceneObject
 from routetools.replay.config import ReplayConfig
 from routetools.scene import SceneConfig, group_landmarks, match_scene, objects_by_tick
 from routetools.scene.observe import id_key
@@ -146,6 +150,9 @@ class ReplayResult:
     goal_tick: int | None
     goal_how: str | None
     losses: tuple[Loss, ...] = ()
+    followed: bool = False
+    """The goal was reached after the route's last non-goal scene was recognised, with no
+    loss after that (see :func:`route_followed`)."""
 
     @property
     def lost(self) -> Loss | None:
@@ -154,7 +161,8 @@ class ReplayResult:
 
     @property
     def reached_goal(self) -> bool:
-        """Whether the route's goal was reached."""
+        """Whether the log reached the route's goal (however it got there: the route may
+        have been lost on the way; :attr:`followed` says whether the route led there)."""
         return self.ending is Ending.REACHED_GOAL
 
     @property
@@ -450,6 +458,7 @@ def replay_observations(
 
     if progress is not None:
         progress(len(timeline) % PROGRESS_EVERY)
+    followed = route_followed(route, recognised, losses, goal_tick)
     if goal_tick is not None:
         ending = Ending.REACHED_GOAL
     elif not on_track:
@@ -464,7 +473,34 @@ def replay_observations(
         goal_tick=goal_tick,
         goal_how=goal_how,
         losses=tuple(losses),
+        followed=followed,
     )
+
+
+def last_route_scene(route: Route) -> int | None:
+    """Index of the route's last scene whose reference is a landmark (not the goal object
+    itself: the resource of a direct route's goal scene, the base of a reverse route's base
+    scene); ``None`` when every scene is a goal scene."""
+    for index in range(len(route.scenes) - 1, -1, -1):
+        if route.scenes[index].reference.bypass is not Bypass.NONE:
+            return index
+    return None
+
+
+def route_followed(
+    route: Route, recognised: Mapping[int, int], losses: Sequence[Loss], goal_tick: int | None
+) -> bool:
+    """Whether the route was followed to its goal: the goal was reached (``goal_tick``), the
+    route's last non-goal scene was recognised before it (``recognised``: scene -> first
+    tick), and no loss came after that recognition. A route of goal scenes only is followed
+    when the goal was reached without any loss."""
+    if goal_tick is None:
+        return False
+    last = last_route_scene(route)
+    if last is None:
+        return not losses
+    tick = recognised.get(last)
+    return tick is not None and tick <= goal_tick and all(loss.tick <= tick for loss in losses)
 
 
 def replay_route(
@@ -484,6 +520,7 @@ def outcome_document(result: ReplayResult) -> dict[str, Any]:
     """The result part of ``outcome.json`` (the caller adds route, run and settings)."""
     ticks = [r.tick for r in result.timeline]
     return {
+        "followed": result.followed,
         "reached_goal": result.reached_goal,
         "ending": result.ending.value,
         "goal_tick": result.goal_tick,

@@ -21,6 +21,7 @@ from routetools.errors import ReplayError, RouteToolsError
 from routetools.io.rundir import read_run
 from routetools.model import Route, RouteKind
 from routetools.replay.config import (
+    REVERSE_KEYS,
     ReplayConfig,
     canonical_key,
     combinations,
@@ -53,6 +54,7 @@ class SweepRow:
     run: str
     scenes: int
     recognised: int
+    followed: bool
     reached_goal: bool
     ending: str
     lost_scene: int | None
@@ -63,9 +65,10 @@ class SweepRow:
 
 SWEEP_RESULT_COLUMNS = (
     "run",
+    "followed",
     "scenes",
     "recognised",
-    "reached_goal",
+    "log_reached_goal",
     "ending",
     "lost_scene",
     "lost_tick",
@@ -94,15 +97,19 @@ def prepare_route(route: Route, reverse: bool, config: ReplayConfig) -> Route:
             "--reverse needs a direct route, but this route is already a reverse route; "
             "drop --reverse to replay it as it is."
         )
-    return reverse_route(route, min_period_ticks=config.min_period_ticks)
+    return reverse_route(route, min_period_ticks=config.min_period_ticks,
+                         method=config.reverse_method,
+                         speed_cells_per_tick=config.speed_cells_per_tick)
 
 
 def check_min_period_use(keys: Sequence[str], reverse: bool) -> None:
-    """``min_period`` only means something when the route is reversed here."""
-    if not reverse and any(canonical_key(k) == "min_period_ticks" for k in keys):
+    """``min_period``, ``reverse_method`` and ``speed_cells_per_tick`` only mean something
+    when the route is reversed here."""
+    used = [k for k in keys if canonical_key(k) in REVERSE_KEYS]
+    if not reverse and used:
         raise ReplayError(
-            "min_period applies only with --reverse (when the direct route is reversed "
-            "before the replay); add --reverse or drop the min_period setting."
+            f"{used[0]} applies only with --reverse (when the direct route is reversed "
+            f"before the replay); add --reverse or drop the {used[0]} setting."
         )
 
 
@@ -125,6 +132,7 @@ def _run_task(task: _Task) -> SweepRow:
         run=task.run,
         scenes=result.scene_count,
         recognised=result.scenes_recognised,
+        followed=result.followed,
         reached_goal=result.reached_goal,
         ending=result.ending.value,
         lost_scene=None if result.lost is None else result.lost.scene,
@@ -207,6 +215,7 @@ def sweep_csv(keys: Sequence[str], rows: Sequence[SweepRow]) -> str:
             [
                 *row.values,
                 row.run,
+                _cell(row.followed),
                 row.scenes,
                 row.recognised,
                 _cell(row.reached_goal),

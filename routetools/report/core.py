@@ -397,8 +397,10 @@ def _replay(path: Path, writer: _Writer) -> Page:
     page.heading("Outcome")
     lost = outcome.get("lost")
     page.table(
-        ("reached goal", "scenes recognised", "goal tick", "lost at scene", "lost at tick"),
+        ("followed", "log reached the goal", "scenes recognised", "goal tick", "lost at scene",
+         "lost at tick"),
         [(
+            "yes" if outcome.get("followed") else "no",
             "yes" if outcome.get("reached_goal") else "no",
             f"{outcome.get('scenes_recognised')} of {outcome.get('scenes')}",
             "-" if outcome.get("goal_tick") is None else outcome["goal_tick"],
@@ -502,17 +504,17 @@ def _sweep(path: Path, writer: _Writer) -> Page:
     if not rows:
         raise ReportError(f"{path / 'sweep.csv'} has no rows; there is nothing to report.")
     header = list(rows[0])
-    if "run" not in header or "reached_goal" not in header or "recognised" not in header:
+    if any(c not in header for c in ("run", "followed", "recognised", "log_reached_goal")):
         raise ReportError(
             f"{path / 'sweep.csv'} is not a sweep table (it needs the columns run, "
-            "recognised and reached_goal)."
+            "followed, recognised and log_reached_goal)."
         )
     keys = header[: header.index("run")]
     page = Page(f"Sweep report: {writer.shown.name}")
     page.paragraph(
         f"Source: {writer.shown}. {len(rows)} replays; swept: {', '.join(keys) or 'nothing'}."
     )
-    writer.figure(page, "sweep", "Goal reached and scenes recognised per combination",
+    writer.figure(page, "sweep", "Route followed and scenes recognised per combination",
                   lambda: plot_sweep(rows, keys))
     page.heading("Rows")
     page.table(header, [[r[h] for h in header] for r in rows])

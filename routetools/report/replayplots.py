@@ -86,7 +86,7 @@ def plot_replay_scenes(
                     markersize=12, color=OKABE_ITO["orange"], markeredgecolor="black", zorder=6)
             handles.append(Line2D([], [], linestyle="", marker="*", markersize=10,
                                   color=OKABE_ITO["orange"], markeredgecolor="black",
-                                  label="goal reached"))
+                                  label="log reached the goal"))
         labels = [f"{i} {scene_labels[i]}" if scene_labels and i < len(scene_labels) else str(i)
                   for i in range(count)]
         ax.set_yticks(range(count), labels)
@@ -256,7 +256,7 @@ def plot_replay_map(
                         color=OKABE_ITO["orange"], markeredgecolor="black", zorder=9)
                 handles.append(Line2D([], [], linestyle="", marker="*", markersize=11,
                                       color=OKABE_ITO["orange"], markeredgecolor="black",
-                                      label="goal reached"))
+                                      label="log reached the goal"))
         ax.set_aspect("equal", adjustable="box")
         if world is None:
             finite = np.isfinite(x) & np.isfinite(y)

@@ -1,4 +1,4 @@
-"""Figure of a sweep: per combination of settings, goals reached, scenes recognised, losses."""
+"""Figure of a sweep: per combination of settings, routes followed, scenes recognised, losses."""
 
 from __future__ import annotations
 
@@ -11,16 +11,16 @@ from routetools.report.style import OKABE_ITO, figure_of, figure_style
 def sweep_summary(
     rows: Sequence[Mapping[str, str]], keys: Sequence[str]
 ) -> list[tuple[tuple[str, ...], float, float, float]]:
-    """Per combination (in the sweep's order): the fraction of runs that reached the goal,
-    the mean fraction of the route's scenes recognised, the fraction of runs lost at least
-    once."""
+    """Per combination (in the sweep's order): the fraction of runs whose route was followed
+    to the goal, the mean fraction of the route's scenes recognised, the fraction of runs
+    lost at least once."""
     combos: dict[tuple[str, ...], list[Mapping[str, str]]] = {}
     for row in rows:
         combos.setdefault(tuple(row[k] for k in keys), []).append(row)
     out = []
     for combo, members in combos.items():
         n = len(members)
-        reached = sum(r["reached_goal"] == "true" for r in members) / n
+        reached = sum(r["followed"] == "true" for r in members) / n
         recognised = sum(
             int(r["recognised"]) / max(int(r.get("scenes") or 1), 1) for r in members
         ) / n
@@ -31,7 +31,7 @@ def sweep_summary(
 
 def plot_sweep(rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Any = None) -> Any:
     """One row per combination of settings (the sweep's order, top to bottom): a bar for the
-    fraction of runs that reached the goal, a diamond for the mean fraction of scenes
+    fraction of runs whose route was followed to the goal, a diamond for the mean fraction of scenes
     recognised, a cross for the fraction of runs lost at least once."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
@@ -59,7 +59,7 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Any =
         ax.set_title(f"Sweep: {combos} x {runs} run" + ("" if runs == 1 else "s"))
         ax.legend(
             handles=[
-                Patch(color=OKABE_ITO["sky"], label="goal reached"),
+                Patch(color=OKABE_ITO["sky"], label="route followed"),
                 Line2D([], [], linestyle="", marker="D", color=OKABE_ITO["orange"],
                        markeredgecolor="black", label="scenes recognised (mean)"),
                 Line2D([], [], linestyle="", marker="X", color=OKABE_ITO["vermillion"],

@@ -3,15 +3,23 @@
 from routetools.reverse.core import (
     BASE_OBJECT,
     DEFAULT_MIN_PERIOD_TICKS,
+    DEFAULT_SPEED_CELLS_PER_TICK,
+    REVERSE_METHODS,
     mirror_landmark,
     mirror_landmarks,
+    predicted_landmarks,
     reverse_route,
+    route_positions,
 )
 
 __all__ = [
     "BASE_OBJECT",
     "DEFAULT_MIN_PERIOD_TICKS",
+    "DEFAULT_SPEED_CELLS_PER_TICK",
+    "REVERSE_METHODS",
     "mirror_landmark",
     "mirror_landmarks",
+    "predicted_landmarks",
     "reverse_route",
+    "route_positions",
 ]

@@ -1,10 +1,33 @@
-"""The reverse-route algorithm of ``method.md`` as a pure function."""
+"""The reverse-route algorithm of ``method.md`` as a pure function.
+
+Two ways to make a reverse scene from a direct one (``method``):
+
+- ``mirror`` (the paper's): the direct scene's landmarks mirrored left to right, bypass
+  sides swapped, compass turned by 180 degrees;
+- ``predicted`` (beyond the paper): the view expected where the reverse segment *starts*.
+  The direct route is laid out by dead reckoning from its own data (scene ``j`` memorised
+  at ``P_j``; ``P_{j+1} = P_j + speed * period_j`` along ``heading_j``; the route ends at
+  ``P_L``). The reverse scene made of direct scene ``i`` is followed from ``P_{i+2}`` facing
+  ``heading_{i+1} + 180`` (the heading the algorithm assigns). Every edge point of scene
+  ``i``'s objects (bearing relative to the compass reading ``compass_i``, distance) is placed
+  in that layout and seen again from there; objects whose centre falls outside the field of
+  view or beyond the locator's range are dropped, landmarks with no object left are dropped,
+  and the rest are ordered left to right. When the reference is beyond the range there, the
+  view is predicted from the first point of the reverse segment (in steps of 2 cells) where
+  it is in range. The reference keeps its landmark; its bypass side comes from where it is then
+  seen (on the right -> kept on the right -> ``left``). The scene's compass reading is the
+  facing. When the reference itself falls outside the view, that scene is mirrored instead
+  (``meta.reverse.mirrored_scenes`` counts them).
+"""
 
 from __future__ import annotations
+
+import math
 
 from routetools.errors import ReverseError
 from routetools.model import (
     Bypass,
+    Edge,
     Goal,
     Landmark,
     ObjectKind,
@@ -12,10 +35,17 @@ from routetools.model import (
     RouteKind,
     Scene,
     SceneObject,
+    wrap_dir_deg,
     wrap_heading_deg,
 )
 
 DEFAULT_MIN_PERIOD_TICKS = 50
+
+REVERSE_METHODS = ("mirror", "predicted")
+"""How reverse scenes are made: the paper's mirrored view, or the predicted one."""
+
+DEFAULT_SPEED_CELLS_PER_TICK = 1.0
+"""The simulator's animat speed: the default of ``predicted``'s dead reckoning."""
 
 BASE_OBJECT = SceneObject(id="base", kind=ObjectKind.BASE, left=None, center=None, right=None)
 
@@ -33,10 +63,89 @@ def mirror_landmarks(landmarks: tuple[Landmark, ...]) -> tuple[Landmark, ...]:
     return tuple(mirror_landmark(lm) for lm in reversed(landmarks))
 
 
+Point = tuple[float, float]
+
+
+def _ahead(origin: Point, heading_deg: float, dist: float) -> Point:
+    rad = math.radians(heading_deg)
+    return origin[0] + dist * math.sin(rad), origin[1] + dist * math.cos(rad)
+
+
+def route_positions(route: Route, speed_cells_per_tick: float) -> list[Point]:
+    """Where each scene of a direct route was memorised, and where the route ends, by dead
+    reckoning: ``P_0 = (0, 0)``, ``P_{j+1} = P_j + speed * period_j`` along ``heading_j``
+    (x east, y north, in cells)."""
+    points = [(0.0, 0.0)]
+    for scene in route.scenes:
+        points.append(_ahead(points[-1], scene.heading_deg, speed_cells_per_tick
+                             * scene.period_ticks))
+    return points
+
+
+def _reproject(edge: Edge | None, origin: Point, compass_deg: float, viewer: Point,
+               facing_deg: float) -> Edge | None:
+    if edge is None:
+        return None
+    x, y = _ahead(origin, compass_deg + edge.dir_deg, edge.dist_cells)
+    dx, dy = x - viewer[0], y - viewer[1]
+    bearing = wrap_dir_deg(math.degrees(math.atan2(dx, dy)) - facing_deg)
+    return Edge(bearing, math.hypot(dx, dy))
+
+
+def predicted_landmarks(
+    scene: Scene,
+    origin: Point,
+    viewer: Point,
+    facing_deg: float,
+    fov_deg: float = 120.0,
+    range_cells: float = math.inf,
+) -> tuple[Landmark, ...] | None:
+    """The landmarks of ``scene`` (memorised at ``origin``) as expected from ``viewer``
+    facing ``facing_deg``, left to right; ``None`` when its reference would not be in view.
+
+    Objects whose centre is more than ``fov_deg / 2`` off the facing or farther than
+    ``range_cells`` are dropped; the reference's bypass side is where it is seen (right of
+    the facing -> ``left``).
+    """
+    half = fov_deg / 2
+    out: list[tuple[float, Landmark]] = []
+    reference_kept = False
+    for landmark in scene.landmarks:
+        objects = []
+        for obj in landmark.objects:
+            edges = [_reproject(e, origin, scene.compass_deg, viewer, facing_deg)
+                     for e in (obj.left, obj.center, obj.right)]
+            left, center, right = edges
+            if center is None or abs(center.dir_deg) > half or center.dist_cells > range_cells:
+                continue
+            if left is not None and right is not None and left.dir_deg > right.dir_deg:
+                left, right = right, left
+            objects.append(SceneObject(obj.id, obj.kind, left, center, right))
+        if not objects:
+            continue
+        objects.sort(key=lambda o: o.center.dir_deg)  # type: ignore[union-attr]
+        bearing = sum(o.center.dir_deg for o in objects) / len(objects)  # type: ignore[union-attr]
+        bypass = landmark.bypass
+        if bypass is not None:
+            reference_kept = True
+            if bypass is not Bypass.NONE:
+                bypass = Bypass.LEFT if bearing >= 0 else Bypass.RIGHT
+        out.append((bearing, Landmark(objects=tuple(objects), bypass=bypass)))
+    if not reference_kept:
+        return None
+    out.sort(key=lambda item: item[0])
+    return tuple(lm for _, lm in out)
+
+
 def reverse_route(
     route: Route,
     min_period_ticks: int = DEFAULT_MIN_PERIOD_TICKS,
     now_tick: int | None = None,
+    *,
+    method: str = "mirror",
+    speed_cells_per_tick: float = DEFAULT_SPEED_CELLS_PER_TICK,
+    fov_deg: float = 120.0,
+    range_cells: float = 60.0,
 ) -> Route:
     """Compute the reverse route (home to base) of a direct route.
 
@@ -50,10 +159,29 @@ def reverse_route(
         route: a direct route with at least one scene.
         min_period_ticks: scenes whose assigned period is shorter than this are skipped.
         now_tick: the model time the return starts at; default ``t_end`` of the last scene.
+        method: ``mirror`` (the paper's) or ``predicted`` (the view expected where each
+            reverse segment starts, see the module docstring).
+        speed_cells_per_tick: with ``predicted``, the animat's speed (cells per tick) that
+            turns the segments' periods into distances.
+        fov_deg: with ``predicted``, the field of view; landmarks expected outside it are
+            dropped.
+        range_cells: with ``predicted``, the locator's range; landmarks expected farther are
+            dropped, and when the reference is, the view is predicted from where, along the
+            reverse segment, it first comes within range.
 
     Raises:
         ReverseError: the route is empty, already a reverse route, or a parameter is bad.
     """
+    if method not in REVERSE_METHODS:
+        raise ReverseError(
+            f"method must be one of {', '.join(REVERSE_METHODS)}, got {method!r}."
+        )
+    if not (speed_cells_per_tick > 0 and math.isfinite(speed_cells_per_tick)):
+        raise ReverseError(
+            f"speed must be a number of cells per tick > 0, got {speed_cells_per_tick!r}."
+        )
+    if not 0 < fov_deg <= 360:
+        raise ReverseError(f"fov must be in (0, 360] degrees, got {fov_deg!r}.")
     if route.kind is not RouteKind.DIRECT:
         raise ReverseError(
             "this route is already a reverse route; reverse the direct route it came from."
@@ -69,19 +197,37 @@ def reverse_route(
 
     period2 = last.period_ticks
     heading2 = last.heading_deg
+    points = route_positions(route, speed_cells_per_tick) if method == "predicted" else []
+    mirrored = 0
     back: list[Scene] = []
-    for line in reversed(route.scenes[:-1]):
+    for i in range(len(route.scenes) - 2, -1, -1):
+        line = route.scenes[i]
         heading2 = wrap_heading_deg(heading2 + 180.0)
         heading1, period1 = line.heading_deg, line.period_ticks
         t = now + period2
         if period2 >= min_period_ticks:
+            compass = wrap_heading_deg(line.compass_deg + 180.0)
+            landmarks = None
+            if method == "predicted":
+                # where the segment starts, or as soon after as the reference is in range
+                length = speed_cells_per_tick * period2
+                for step in range(0, max(1, math.ceil(length)) + 1, 2):
+                    viewer = _ahead(points[i + 2], heading2, min(step, length))
+                    landmarks = predicted_landmarks(line, points[i], viewer, heading2,
+                                                    fov_deg, range_cells)
+                    if landmarks is not None:
+                        break
+                if landmarks is None:
+                    mirrored += 1
+                else:
+                    compass = heading2
             back.append(
                 Scene(
                     t_start_tick=t - period2,
                     t_end_tick=t,
                     heading_deg=heading2,
-                    compass_deg=wrap_heading_deg(line.compass_deg + 180.0),
-                    landmarks=mirror_landmarks(line.landmarks),
+                    compass_deg=compass,
+                    landmarks=landmarks or mirror_landmarks(line.landmarks),
                 )
             )
         heading2, period2, now = heading1, period1, t
@@ -96,13 +242,15 @@ def reverse_route(
             landmarks=(Landmark(objects=(BASE_OBJECT,), bypass=Bypass.NONE),),
         )
     )
-    meta = {
-        **route.meta,
-        "reverse": {
-            "min_period_ticks": min_period_ticks,
-            "now_tick": last.t_end_tick if now_tick is None else now_tick,
-            "direct_scenes": len(route.scenes),
-            "kept_scenes": len(back) - 1,
-        },
+    record: dict[str, object] = {
+        "method": method,
+        "min_period_ticks": min_period_ticks,
+        "now_tick": last.t_end_tick if now_tick is None else now_tick,
+        "direct_scenes": len(route.scenes),
+        "kept_scenes": len(back) - 1,
     }
+    if method == "predicted":
+        record.update(speed_cells_per_tick=speed_cells_per_tick, fov_deg=fov_deg,
+                      range_cells=range_cells, mirrored_scenes=mirrored)
+    meta = {**route.meta, "reverse": record}
     return Route(kind=RouteKind.REVERSE, goal=Goal.BASE, scenes=tuple(back), meta=meta)

@@ -26,7 +26,8 @@ def test_single_replay_writes_timeline_outcome_and_route(tmp_path, sample_route,
     out = tmp_path / "replay"
     result = invoke("replay", SAMPLE_ROUTE, run, "-o", out, "--quiet")
     assert result.exit_code == 0, result.output
-    assert "goal reached at tick 325" in result.output
+    assert "followed: yes" in result.output
+    assert "log reached the goal at tick 325" in result.output
     assert sorted(p.name for p in out.iterdir()) == ["outcome.json", "route.json",
                                                     "timeline.parquet"]
     table = pq.read_table(out / "timeline.parquet")
@@ -34,7 +35,8 @@ def test_single_replay_writes_timeline_outcome_and_route(tmp_path, sample_route,
     assert table.num_rows == 326
     outcome = json.loads((out / "outcome.json").read_text())
     assert outcome["format"] == "routetools.replay"
-    assert outcome["reached_goal"] is True
+    assert list(outcome)[2:4] == ["followed", "reached_goal"]
+    assert outcome["followed"] is True and outcome["reached_goal"] is True
     assert outcome["scenes_recognised"] == 4
     assert outcome["recognised"] == [
         {"scene": 0, "tick": 0}, {"scene": 1, "tick": 120},
@@ -101,9 +103,9 @@ def test_sweep_writes_one_row_per_combination_and_run(tmp_path, sample_route,
     assert (out1 / "sweep.csv").read_bytes() == (out2 / "sweep.csv").read_bytes()
     rows = list(csv.DictReader((out1 / "sweep.csv").open()))
     assert len(rows) == 3 * 2 * 2
-    assert list(rows[0]) == ["lost_after_ticks", "match_threshold", "run", "scenes",
-                             "recognised", "reached_goal", "ending", "lost_scene", "lost_tick",
-                             "losses", "goal_tick"]
+    assert list(rows[0]) == ["lost_after_ticks", "match_threshold", "run", "followed",
+                             "scenes", "recognised", "log_reached_goal", "ending", "lost_scene",
+                             "lost_tick", "losses", "goal_tick"]
     order = [(r["lost_after_ticks"], r["match_threshold"], r["run"]) for r in rows]
     expected = [(a, m, str(p)) for a in ("10", "60", "200") for m in ("0.5", "0.9")
                 for p in (good, lost)]
@@ -113,10 +115,14 @@ def test_sweep_writes_one_row_per_combination_and_run(tmp_path, sample_route,
     # lost_after 10: scene 0 seen at 0..9, scene 1 only from 120 -> lost at scene 0, tick 20.
     # The replay goes on after a loss, so the good run still reaches the goal.
     assert by[("10", "0.5", str(good))]["lost_tick"] == "20"
-    assert by[("10", "0.5", str(good))]["reached_goal"] == "true"
+    assert by[("10", "0.5", str(good))]["log_reached_goal"] == "true"
+    # It is lost again in the gap 160 -> 260, after its last landmark scene (2, recognised
+    # at 150): not followed. With lost_after 200 it never is.
+    assert by[("10", "0.5", str(good))]["followed"] == "false"
+    assert by[("200", "0.9", str(good))]["followed"] == "true"
     assert by[("200", "0.9", str(good))]["losses"] == "0"
     # lost_after 200 covers every gap of the good run (largest: 160 -> 260, 100 ticks).
-    assert by[("200", "0.9", str(good))]["reached_goal"] == "true"
+    assert by[("200", "0.9", str(good))]["log_reached_goal"] == "true"
     assert by[("200", "0.9", str(good))]["recognised"] == "4"
     assert by[("200", "0.9", str(good))]["goal_tick"] == "325"
     # lost_after 60 without period allowance: scene 0 seen at 0..9 -> lost at tick 70.

@@ -199,11 +199,12 @@ def test_sweep_on_simulated_runs_against_hand_expectations(sim, tmp_path):
         first, last = int(ticks.iloc[0]), int(ticks.iloc[-1])
         assert row["scenes"] == scenes
         # Every leg ends with the simulator's reached_resource event (at the last tick).
-        assert row["reached_goal"] == "true" and row["ending"] == "reached_goal"
+        assert row["log_reached_goal"] == "true" and row["ending"] == "reached_goal"
         goal = int(row["goal_tick"])
         assert first <= goal <= last
         if row["match_threshold"] == "1":
-            assert row["recognised"] == "0"
+            # nothing recognised: the log reached the goal, but not by following the route
+            assert row["recognised"] == "0" and row["followed"] == "false"
             if row["lost_after_ticks"] == "60":
                 # Direct route: no time before its first scene, so the allowance is 60.
                 assert (row["lost_scene"], row["lost_tick"]) == ("0", str(first + 61))

@@ -168,3 +168,35 @@ def test_reverse_flag_reverses_the_direct_route_and_sweeps_min_period(
 
     again = invoke("replay", out / "route.json", run, "-o", tmp_path / "y", "--reverse")
     assert again.exit_code == 1 and "already a reverse route" in again.output
+
+
+def test_a_foreign_run_says_not_followed_though_the_log_reached_the_goal(
+    tmp_path, sample_route, build_following
+):
+    run = build_following(tmp_path / "run", sample_route, until_scene=-1, elsewhere=True)
+    result = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "out", "-q")
+    assert result.exit_code == 0, result.output
+    assert "followed: no" in result.output
+    assert "log reached the goal at tick 325" in result.output
+    outcome = json.loads((tmp_path / "out" / "outcome.json").read_text())
+    assert outcome["followed"] is False and outcome["reached_goal"] is True
+
+
+def test_reverse_method_is_a_replay_setting_used_with_reverse(tmp_path, sample_route,
+                                                              build_following):
+    run = build_following(tmp_path / "run", sample_route)
+    for method in ("mirror", "predicted"):
+        out = tmp_path / method
+        result = invoke("replay", SAMPLE_ROUTE, run, "--reverse", "--set",
+                        f"reverse_method={method}", "-o", out, "-q")
+        assert result.exit_code == 0, result.output
+        followed = json.loads((out / "route.json").read_text())
+        assert followed["meta"]["reverse"]["method"] == method
+        expected = reverse_route(sample_route, method=method)
+        assert (out / "route.json").read_text() == dumps_route(expected)
+    refused = invoke("replay", SAMPLE_ROUTE, run, "--set", "reverse_method=predicted",
+                     "-o", tmp_path / "no", "-q")
+    assert refused.exit_code == 1 and "applies only with --reverse" in refused.output
+    bad = invoke("replay", SAMPLE_ROUTE, run, "--reverse", "--set", "reverse_method=flip",
+                 "-o", tmp_path / "bad", "-q")
+    assert bad.exit_code == 1 and "reverse_method: expected one of mirror, predicted" in bad.output

@@ -19,6 +19,7 @@ from routetools.replay import (
     replay_route,
     select_frames,
 )
+from routetools.replay.core import Loss, last_route_scene, outcome_document, route_followed
 from routetools.reverse import BASE_OBJECT
 from routetools.scene import default_scene_config
 
@@ -183,3 +184,42 @@ def test_select_frames_by_pass_and_ticks(tmp_path, build_run, one_sighting):
     assert select_frames(run, from_tick=5, to_tick=7).frames["tick"].tolist() == [5, 6, 7]
     with pytest.raises(Exception, match="no frames"):
         select_frames(run, pass_number=3)
+
+
+def test_a_foreign_run_that_reaches_the_goal_did_not_follow_the_route(
+    tmp_path, sample_route, build_following
+):
+    # Nothing of the route is ever seen (landmarks 7 and 8 instead), yet the resource is
+    # seen 2 cells away at tick 325: the log reached the goal, the route was not followed.
+    # No scene ever matches, so the allowance is 60 ticks (a direct route has no time
+    # before its first scene): lost at 61, 122, ..., 305.
+    path = build_following(tmp_path / "run", sample_route, until_scene=-1, elsewhere=True)
+    result = replay_route(sample_route, read_run(path), default_scene_config(), ReplayConfig())
+    assert result.recognised == ()
+    assert [x.tick for x in result.losses] == [61, 122, 183, 244, 305]
+    assert result.reached_goal is True and result.goal_tick == 325
+    assert result.followed is False
+    outcome = outcome_document(result)
+    assert list(outcome)[:2] == ["followed", "reached_goal"]
+    assert outcome["followed"] is False and outcome["reached_goal"] is True
+
+
+def test_followed_needs_the_last_landmark_scene_and_no_loss_after_it(
+    tmp_path, sample_route, build_following
+):
+    # Scenes 0 and 1 seen, then landmarks 7 and 8: lost at 235 (see above); the resource
+    # at 325 is reached, but scene 2 (the last landmark scene) was never recognised.
+    path = build_following(tmp_path / "run", sample_route, until_scene=1, elsewhere=True)
+    result = replay_route(sample_route, read_run(path), default_scene_config(), ReplayConfig())
+    assert result.reached_goal and not result.followed
+    # The whole route seen: followed.
+    good = read_run(build_following(tmp_path / "good", sample_route))
+    assert replay_route(sample_route, good, default_scene_config(), ReplayConfig()).followed
+    # The rule itself: the last landmark scene of the sample route is scene 2.
+    assert last_route_scene(sample_route) == 2
+    seen = {0: 0, 1: 120, 2: 150}
+    assert route_followed(sample_route, seen, [], goal_tick=325)
+    assert route_followed(sample_route, seen, [Loss(1, 140, "")], goal_tick=325)
+    assert not route_followed(sample_route, seen, [Loss(2, 200, "")], goal_tick=325)
+    assert not route_followed(sample_route, seen, [], goal_tick=None)
+    assert not route_followed(sample_route, {0: 0, 1: 120}, [], goal_tick=325)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 from pathlib import Path
 
 import numpy as np
@@ -201,3 +202,92 @@ def test_output_paths_in_meta_are_as_given(tmp_path: Path, write_lshape) -> None
     route = build_route(read_run(write_lshape()), CONFIG)
     assert route.meta["run"].endswith("run")
     assert route.meta["tick_s"] == 0.1 and route.meta["cell_m"] == 0.1
+
+
+def test_a_landmark_approached_within_close_beats_a_far_passed_one() -> None:
+    # North from (0, 0) to (0, 72). Landmark 1 at (25, 40) is approached from 47 cells and
+    # leaves the view on the right at 60 degrees about 29 cells away (never within "close",
+    # 20); landmark 2 at (-2, 78) comes into view at 60 cells and is 6.3 cells ahead-left at
+    # the end. The old rule took the passed landmark 1; the new one takes 2, which came
+    # within close (and within Delta), kept on the left: bypass "right".
+    start = Pose(0, 0.0, 0.0, 0.0)
+    poses = [start, *straight(start, 72)]
+    discs = [Disc("1", "landmark", 25, 40), Disc("2", "landmark", -2, 78)]
+    route = build_route(make_run(poses, discs), CONFIG)
+    assert summary(route) == [("{2}", "right")]
+    assert route.meta["references"][0]["rule"] == "closest"
+    # The scene is memorised where its reference is first seen: 60 cells away at y = 18.
+    first_seen = next(p.tick for p in poses if math.hypot(2, 78 - p.y) <= 60)
+    reference = route.scenes[0].reference.objects[0]
+    assert reference.center.dist_cells == pytest.approx(math.hypot(2, 78 - first_seen))
+    assert route.scenes[0].t_start_tick == 0
+
+
+def three_landmarks_run(with_swerves: bool) -> tuple[list[Pose], list[Disc]]:
+    """North past landmarks 1 (right), 2 (left), 3 (right), each 4 cells off the path.
+
+    With swerves, two obstacle swerves (45 degrees right at 15 degrees a tick, 6 ticks on,
+    back at the same rate: the course is taken up again 12 ticks later) and clutter:
+    landmarks 4, 5, 6 passed 18-22 cells off the path, beyond ``passed_max_cells``.
+    """
+    poses = [Pose(0, 0.0, 0.0, 0.0)]
+
+    def go(ticks: int) -> None:
+        poses.extend(straight(poses[-1], ticks))
+
+    def swerve() -> None:
+        poses.extend(turn(poses[-1], 45, 15))
+        go(6)
+        poses.extend(turn(poses[-1], -45, 15))
+
+    go(25)
+    if with_swerves:
+        swerve()
+    go(50)
+    if with_swerves:
+        swerve()
+    go(50)
+
+    def off_path(object_id: str, side: float, y: float) -> Disc:
+        x = min(poses, key=lambda p: abs(p.y - y)).x  # the path's x where it passes y
+        return Disc(object_id, "landmark", x + side, y)
+
+    discs = [off_path("1", 4, 32), off_path("2", -4, 72), off_path("3", 4, 112)]
+    if with_swerves:
+        discs += [off_path("4", 22, 45), off_path("5", -18, 60), off_path("6", 20, 95)]
+    # end a few ticks after landmark 3 has left the view (a tail shorter than
+    # min_segment_ticks is no segment of its own)
+    end = max(i for i, p in enumerate(poses) if p.y <= 115)
+    return poses[: end + 1], discs
+
+
+def test_a_straight_run_past_three_landmarks_builds_three_scenes() -> None:
+    poses, discs = three_landmarks_run(with_swerves=False)
+    route = build_route(make_run(poses, discs), CONFIG)
+    assert route.meta["segmentation"] == "passing"
+    assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{3}", "left")]
+    # Each segment ends at the frame after its landmark was last seen, at 60 degrees: the
+    # landmark 4 cells off the path is then 4 / tan(60) = 2.31 cells ahead.
+    exits = [math.floor(y - 4 / math.tan(math.radians(60))) + 1 for y in (32, 72)]
+    assert [s.t_start_tick for s in route.scenes] == [0, *exits]
+    # Heading segmentation sees one straight segment.
+    assert len(build_route(make_run(poses, discs), CONFIG, segmentation="heading").scenes) == 1
+
+
+def test_obstacle_swerves_in_clutter_build_no_extra_scenes() -> None:
+    poses, discs = three_landmarks_run(with_swerves=True)
+    run = make_run(poses, discs)
+    for segmentation in ("passing", "both"):
+        route = build_route(run, CONFIG, segmentation=segmentation)
+        assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{3}", "left")]
+    assert len(build_route(run, CONFIG, segmentation="heading").scenes) == 1
+    # Without the swerve rule each swerve starts segments of its own.
+    no_swerves = dataclasses.replace(CONFIG, swerve_ticks=0)
+    assert len(build_route(run, no_swerves, segmentation="heading").scenes) > 1
+
+
+def test_an_unknown_segmentation_is_refused() -> None:
+    start = Pose(0, 0.0, 0.0, 0.0)
+    run = make_run([start, *straight(start, 20)], [Disc("5", "landmark", -6, 40)])
+    with pytest.raises(SceneError, match="segmentation must be one of heading, passing, both"):
+        build_route(run, CONFIG, segmentation="turns")

@@ -1,0 +1,168 @@
+"""``reverse_route(..., method="predicted")`` against geometry worked out by hand.
+
+Direct route, speed 1 cell per tick, laid out from P0 = (0, 0) (x east, y north):
+  S0 [0,10]  heading 0 (north), compass 0, from P0 = (0, 0):
+       A{1} ref left at (10, 12):  bearing atan2(10, 12) = 39.806, distance sqrt(244) = 15.620
+       B{2}         at (-10, 17.3205): bearing -30.0, distance 20.0
+       C{3}         at (30, 0):    bearing 90, distance 30
+  S1 [10,30] heading 90 (east), compass 90, from P1 = (0, 10):
+       D{4} ref right at (25, 14): bearing atan2(25, 4) - 90 = -9.090, distance sqrt(641) = 25.318
+  S2 [30,40] heading 90, compass 90, from P2 = (20, 10): the resource ahead; ends at P3 = (30, 10)
+
+Reverse (min period 0): the scene of S1 is followed from P3 facing 90 + 180 = 270 (west),
+the scene of S0 from P2 facing 270 (S1's heading turned round); the base scene gets S0's
+heading turned round, 180.
+  from P3 facing west: D is 5 west, 4 north: bearing +atan(4/5) = 38.660, distance sqrt(41)
+      = 6.403; right of the facing -> kept on the right -> bypass "left"
+  from P2 facing west: A is 10 west, 2 north: +atan(2/10) = 11.310, distance sqrt(104)
+      = 10.198, bypass "left"; B is 30 west, 7.3205 north: +13.713, distance 30.880;
+      C is 10 east, 10 south: -135 degrees, behind: dropped. Left to right: A, B.
+The mirror method gives instead, for S0: B at +30, A at -39.8 (order A, B), A's bypass
+"right", compass 180.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from routetools.errors import ReverseError
+from routetools.model import (
+    Bypass,
+    Edge,
+    Goal,
+    Landmark,
+    ObjectKind,
+    Route,
+    RouteKind,
+    Scene,
+    SceneObject,
+)
+from routetools.reverse import reverse_route, route_positions
+from routetools.scene import landmark_label
+
+
+def thing(object_id, dir_deg: float, dist: float, kind=ObjectKind.LANDMARK) -> SceneObject:
+    return SceneObject(object_id, kind, Edge(dir_deg - 2, dist), Edge(dir_deg, dist),
+                       Edge(dir_deg + 2, dist))
+
+
+DIRECT = Route(
+    kind=RouteKind.DIRECT,
+    goal=Goal.RESOURCE,
+    meta={"source": "hand"},
+    scenes=(
+        Scene(0, 10, 0.0, 0.0, (
+            Landmark((thing(2, -30.0, 20.0),)),
+            Landmark((thing(1, math.degrees(math.atan2(10, 12)), math.hypot(10, 12)),),
+                     Bypass.LEFT),
+            Landmark((thing(3, 90.0, 30.0),)),
+        )),
+        Scene(10, 30, 90.0, 90.0, (
+            Landmark((thing(4, math.degrees(math.atan2(25, 4)) - 90, math.hypot(25, 4)),),
+                     Bypass.RIGHT),
+        )),
+        Scene(30, 40, 90.0, 90.0, (
+            Landmark((thing("resource", 0.0, 10.0, ObjectKind.RESOURCE),), Bypass.NONE),
+        )),
+    ),
+)
+
+
+def centres(scene: Scene) -> list[tuple[str, float, float]]:
+    return [(landmark_label(lm), lm.objects[0].center.dir_deg, lm.objects[0].center.dist_cells)
+            for lm in scene.landmarks]
+
+
+def test_the_layout_by_dead_reckoning() -> None:
+    points = route_positions(DIRECT, 1.0)
+    flat = [value for point in points for value in point]
+    assert flat == pytest.approx([0, 0, 0, 10, 20, 10, 30, 10])
+
+
+def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
+    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted")
+    # the base scene: S0's heading turned round
+    assert [s.heading_deg for s in back.scenes] == [270.0, 270.0, 180.0]
+    first, second, base = back.scenes
+    assert first.compass_deg == second.compass_deg == 270.0
+    [(label, bearing, dist)] = centres(first)
+    assert label == "{4}"
+    assert bearing == pytest.approx(math.degrees(math.atan(4 / 5)), abs=1e-9)  # 38.660
+    assert dist == pytest.approx(math.sqrt(41))
+    assert first.reference.bypass is Bypass.LEFT
+    (a_label, a_dir, a_dist), (b_label, b_dir, b_dist) = centres(second)
+    assert (a_label, b_label) == ("{1}", "{2}")
+    assert a_dir == pytest.approx(math.degrees(math.atan(2 / 10)), abs=1e-9)  # 11.310
+    assert a_dist == pytest.approx(math.sqrt(104))
+    north = 20 * math.cos(math.radians(30)) - 10
+    assert b_dir == pytest.approx(math.degrees(math.atan(north / 30)))  # 13.713
+    assert b_dist == pytest.approx(math.hypot(30, north))  # 30.880
+    assert second.reference.objects[0].id == 1 and second.reference.bypass is Bypass.LEFT
+    for landmark in second.landmarks:  # edges stay left of the centre, right of it
+        obj = landmark.objects[0]
+        assert obj.left.dir_deg < obj.center.dir_deg < obj.right.dir_deg
+    assert base.landmarks[0].objects[0].kind is ObjectKind.BASE
+    assert back.meta["reverse"]["method"] == "predicted"
+    assert back.meta["reverse"]["speed_cells_per_tick"] == 1.0
+    assert back.meta["reverse"]["mirrored_scenes"] == 0
+    # Ticks and periods are those of the paper's algorithm, whatever the method.
+    mirror = reverse_route(DIRECT, min_period_ticks=0)
+    assert [(s.t_start_tick, s.t_end_tick) for s in back.scenes] == [
+        (s.t_start_tick, s.t_end_tick) for s in mirror.scenes]
+
+
+def test_mirror_is_the_default_and_differs() -> None:
+    mirror = reverse_route(DIRECT, min_period_ticks=0)
+    assert mirror.meta["reverse"]["method"] == "mirror"
+    second = mirror.scenes[1]
+    assert [landmark_label(lm) for lm in second.landmarks] == ["{3}", "{1}", "{2}"]
+    assert second.reference.bypass is Bypass.RIGHT and second.compass_deg == 180.0
+
+
+def test_speed_scales_the_layout() -> None:
+    # At 2 cells per tick P3 = (60, 10): D is 35 west and 4 north, at +6.52 degrees.
+    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted",
+                         speed_cells_per_tick=2.0)
+    [(_, bearing, dist)] = centres(back.scenes[0])
+    assert bearing == pytest.approx(math.degrees(math.atan(4 / 35)))
+    assert dist == pytest.approx(math.hypot(35, 4))
+
+
+def test_a_reference_outside_the_view_falls_back_to_the_mirror() -> None:
+    # With a 20 degree view, D (38.7 degrees) is out of view where the return starts and
+    # stays so along the segment (it is passed on the right): that scene is mirrored.
+    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", fov_deg=20.0)
+    mirror = reverse_route(DIRECT, min_period_ticks=0)
+    assert back.scenes[0] == mirror.scenes[0]
+    assert back.meta["reverse"]["mirrored_scenes"] >= 1
+
+
+def test_bad_method_and_speed_are_refused() -> None:
+    with pytest.raises(ReverseError, match="method must be one of mirror, predicted"):
+        reverse_route(DIRECT, method="flip")
+    with pytest.raises(ReverseError, match="speed must be a number of cells per tick > 0"):
+        reverse_route(DIRECT, method="predicted", speed_cells_per_tick=0.0)
+
+
+def test_the_reverse_command_takes_the_method(tmp_path) -> None:
+    from typer.testing import CliRunner
+
+    from routetools.cli.main import app
+    from routetools.io.routefile import dumps_route, load_route
+
+    direct = tmp_path / "direct.json"
+    direct.write_text(dumps_route(DIRECT), encoding="utf-8")
+    runner = CliRunner()
+    for method in ("mirror", "predicted"):
+        out = tmp_path / f"{method}.json"
+        result = runner.invoke(app, ["reverse", str(direct), "-o", str(out), "--min-period",
+                                     "0", "--method", method, "--speed", "1"])
+        assert result.exit_code == 0, result.output
+        expected = reverse_route(load_route(direct), min_period_ticks=0, method=method)
+        assert out.read_text(encoding="utf-8") == dumps_route(expected)
+    bad = runner.invoke(app, ["reverse", str(direct), "-o", str(tmp_path / "x.json"),
+                              "--method", "flip"])
+    assert bad.exit_code == 1 and "method must be one of mirror, predicted" in bad.output
+    assert not (tmp_path / "x.json").exists()

@@ -7,17 +7,18 @@ Two ways to make a reverse scene from a direct one (``method``):
 - ``predicted`` (beyond the paper): the view expected where the reverse segment *starts*.
   The direct route is laid out by dead reckoning from its own data (scene ``j`` memorised
   at ``P_j``; ``P_{j+1} = P_j + speed * period_j`` along ``heading_j``; the route ends at
-  ``P_L``). The reverse scene made of direct scene ``i`` is followed from ``P_{i+2}`` facing
-  ``heading_{i+1} + 180`` (the heading the algorithm assigns). Every edge point of scene
-  ``i``'s objects (bearing relative to the compass reading ``compass_i``, distance) is placed
-  in that layout and seen again from there; objects whose centre falls outside the field of
+  ``P_L``). The reverse scene made of direct scene ``i`` is followed from ``P_{i+2}`` on
+  ``heading_{i+1} + 180`` (the heading the algorithm assigns); there the animat is expected
+  to face that scene's reference landmark. Every edge point of scene ``i``'s objects (bearing
+  relative to the compass reading ``compass_i``, distance) is placed in that layout and seen
+  again from there, facing the reference; objects whose centre falls outside the field of
   view or beyond the locator's range are dropped, landmarks with no object left are dropped,
   and the rest are ordered left to right. When the reference is beyond the range there, the
   view is predicted from the first point of the reverse segment (in steps of 2 cells) where
-  it is in range. The reference keeps its landmark; its bypass side comes from where it is then
-  seen (on the right -> kept on the right -> ``left``). The scene's compass reading is the
-  facing. When the reference itself falls outside the view, that scene is mirrored instead
-  (``meta.reverse.mirrored_scenes`` counts them).
+  it is in range. The reference keeps its landmark; its bypass side is the side of the
+  movement direction where it lies (on the right -> kept on the right -> ``left``). The
+  scene's compass reading is the facing. When the reference falls outside the view all
+  along the segment, that scene is mirrored instead (``meta.reverse.mirrored_scenes``).
 """
 
 from __future__ import annotations
@@ -99,13 +100,15 @@ def predicted_landmarks(
     facing_deg: float,
     fov_deg: float = 120.0,
     range_cells: float = math.inf,
+    heading_deg: float | None = None,
 ) -> tuple[Landmark, ...] | None:
     """The landmarks of ``scene`` (memorised at ``origin``) as expected from ``viewer``
     facing ``facing_deg``, left to right; ``None`` when its reference would not be in view.
 
     Objects whose centre is more than ``fov_deg / 2`` off the facing or farther than
-    ``range_cells`` are dropped; the reference's bypass side is where it is seen (right of
-    the facing -> ``left``).
+    ``range_cells`` are dropped. The reference's bypass side is the side of the movement
+    direction ``heading_deg`` (default: the facing) where it is seen: on the right -> kept
+    on the right -> ``left``.
     """
     half = fov_deg / 2
     out: list[tuple[float, Landmark]] = []
@@ -129,12 +132,22 @@ def predicted_landmarks(
         if bypass is not None:
             reference_kept = True
             if bypass is not Bypass.NONE:
-                bypass = Bypass.LEFT if bearing >= 0 else Bypass.RIGHT
+                moving = facing_deg if heading_deg is None else heading_deg
+                side = wrap_dir_deg(bearing + facing_deg - moving)
+                bypass = Bypass.LEFT if side >= 0 else Bypass.RIGHT
         out.append((bearing, Landmark(objects=tuple(objects), bypass=bypass)))
     if not reference_kept:
         return None
     out.sort(key=lambda item: item[0])
     return tuple(lm for _, lm in out)
+
+
+def _reference_point(scene: Scene, origin: Point) -> Point:
+    """Where the reference landmark of ``scene`` (memorised at ``origin``) is: the mean of
+    its objects' centres."""
+    places = [_ahead(origin, scene.compass_deg + o.center.dir_deg, o.center.dist_cells)
+              for o in scene.reference.objects if o.center is not None]
+    return sum(p[0] for p in places) / len(places), sum(p[1] for p in places) / len(places)
 
 
 def reverse_route(
@@ -211,16 +224,19 @@ def reverse_route(
             if method == "predicted":
                 # where the segment starts, or as soon after as the reference is in range
                 length = speed_cells_per_tick * period2
+                target = _reference_point(line, points[i])
                 for step in range(0, max(1, math.ceil(length)) + 1, 2):
                     viewer = _ahead(points[i + 2], heading2, min(step, length))
-                    landmarks = predicted_landmarks(line, points[i], viewer, heading2,
-                                                    fov_deg, range_cells)
+                    facing = math.degrees(math.atan2(target[0] - viewer[0],
+                                                     target[1] - viewer[1]))
+                    landmarks = predicted_landmarks(line, points[i], viewer, facing, fov_deg,
+                                                    range_cells, heading2)
                     if landmarks is not None:
                         break
                 if landmarks is None:
                     mirrored += 1
                 else:
-                    compass = heading2
+                    compass = wrap_heading_deg(facing)
             back.append(
                 Scene(
                     t_start_tick=t - period2,

@@ -9,14 +9,17 @@ Direct route, speed 1 cell per tick, laid out from P0 = (0, 0) (x east, y north)
        D{4} ref right at (25, 14): bearing atan2(25, 4) - 90 = -9.090, distance sqrt(641) = 25.318
   S2 [30,40] heading 90, compass 90, from P2 = (20, 10): the resource ahead; ends at P3 = (30, 10)
 
-Reverse (min period 0): the scene of S1 is followed from P3 facing 90 + 180 = 270 (west),
-the scene of S0 from P2 facing 270 (S1's heading turned round); the base scene gets S0's
-heading turned round, 180.
-  from P3 facing west: D is 5 west, 4 north: bearing +atan(4/5) = 38.660, distance sqrt(41)
-      = 6.403; right of the facing -> kept on the right -> bypass "left"
-  from P2 facing west: A is 10 west, 2 north: +atan(2/10) = 11.310, distance sqrt(104)
-      = 10.198, bypass "left"; B is 30 west, 7.3205 north: +13.713, distance 30.880;
-      C is 10 east, 10 south: -135 degrees, behind: dropped. Left to right: A, B.
+Reverse (min period 0): the scene of S1 is followed from P3 on 90 + 180 = 270 (west), the
+scene of S0 from P2 on 270 (S1's heading turned round); the base scene gets S0's heading
+turned round, 180. At the start of each, the animat faces the scene's reference:
+  from P3 = (30, 10): D is 5 west and 4 north, at azimuth 360 - atan2(5, 4) = 308.660,
+      distance sqrt(41) = 6.403: compass 308.660, D at bearing 0; relative to the
+      movement (270) D lies +38.660 to the right -> kept on the right -> bypass "left"
+  from P2 = (20, 10): A is 10 west, 2 north: azimuth 360 - atan2(10, 2) = 281.310,
+      distance sqrt(104) = 10.198, +11.310 right of 270 -> bypass "left";
+      B is 30 west, 7.3205 north: azimuth 283.713, so +2.403 right of the facing,
+      distance 30.880; C is 10 east, 10 south: azimuth 135, -146.3 off the facing,
+      behind: dropped. Left to right: A, B.
 The mirror method gives instead, for S0: B at +30, A at -39.8 (order A, B), A's bypass
 "right", compass 180.
 """
@@ -86,18 +89,20 @@ def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
     # the base scene: S0's heading turned round
     assert [s.heading_deg for s in back.scenes] == [270.0, 270.0, 180.0]
     first, second, base = back.scenes
-    assert first.compass_deg == second.compass_deg == 270.0
+    assert first.compass_deg == pytest.approx(360 - math.degrees(math.atan2(5, 4)))  # 308.66
     [(label, bearing, dist)] = centres(first)
     assert label == "{4}"
-    assert bearing == pytest.approx(math.degrees(math.atan(4 / 5)), abs=1e-9)  # 38.660
+    assert bearing == pytest.approx(0.0, abs=1e-9)
     assert dist == pytest.approx(math.sqrt(41))
     assert first.reference.bypass is Bypass.LEFT
+    facing = 360 - math.degrees(math.atan2(10, 2))  # 281.31
+    assert second.compass_deg == pytest.approx(facing)
     (a_label, a_dir, a_dist), (b_label, b_dir, b_dist) = centres(second)
     assert (a_label, b_label) == ("{1}", "{2}")
-    assert a_dir == pytest.approx(math.degrees(math.atan(2 / 10)), abs=1e-9)  # 11.310
+    assert a_dir == pytest.approx(0.0, abs=1e-9)
     assert a_dist == pytest.approx(math.sqrt(104))
     north = 20 * math.cos(math.radians(30)) - 10
-    assert b_dir == pytest.approx(math.degrees(math.atan(north / 30)))  # 13.713
+    assert b_dir == pytest.approx(360 - math.degrees(math.atan2(30, north)) - facing)  # 2.403
     assert b_dist == pytest.approx(math.hypot(30, north))  # 30.880
     assert second.reference.objects[0].id == 1 and second.reference.bypass is Bypass.LEFT
     for landmark in second.landmarks:  # edges stay left of the centre, right of it
@@ -122,21 +127,29 @@ def test_mirror_is_the_default_and_differs() -> None:
 
 
 def test_speed_scales_the_layout() -> None:
-    # At 2 cells per tick P3 = (60, 10): D is 35 west and 4 north, at +6.52 degrees.
+    # At 2 cells per tick P3 = (60, 10): D is 35 west and 4 north.
     back = reverse_route(DIRECT, min_period_ticks=0, method="predicted",
                          speed_cells_per_tick=2.0)
-    [(_, bearing, dist)] = centres(back.scenes[0])
-    assert bearing == pytest.approx(math.degrees(math.atan(4 / 35)))
+    [(_, _, dist)] = centres(back.scenes[0])
     assert dist == pytest.approx(math.hypot(35, 4))
+    assert back.scenes[0].compass_deg == pytest.approx(360 - math.degrees(math.atan2(35, 4)))
 
 
-def test_a_reference_outside_the_view_falls_back_to_the_mirror() -> None:
-    # With a 20 degree view, D (38.7 degrees) is out of view where the return starts and
-    # stays so along the segment (it is passed on the right): that scene is mirrored.
-    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", fov_deg=20.0)
+def test_a_reference_beyond_range_is_predicted_from_where_it_comes_into_range() -> None:
+    # With a 5-cell range, A (10.2 cells from P2) is out of range where the S0 scene starts;
+    # 6 cells on (steps of 2), at (14, 10), it is sqrt(20) = 4.47 away, and B (25.1 away)
+    # is dropped. D, 6.4 cells from P3, is 5 cells away 2 cells on, at (28, 10).
+    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", range_cells=5.0)
+    first, second, _ = back.scenes
+    assert [lm.objects[0].id for lm in second.landmarks] == [1]
+    assert centres(second)[0][2] == pytest.approx(math.sqrt(20))
+    assert centres(first)[0][2] == pytest.approx(5.0)
+    assert back.meta["reverse"]["mirrored_scenes"] == 0
+    # With a 1-cell range nothing is ever in range: both scenes are mirrored.
+    never = reverse_route(DIRECT, min_period_ticks=0, method="predicted", range_cells=1.0)
     mirror = reverse_route(DIRECT, min_period_ticks=0)
-    assert back.scenes[0] == mirror.scenes[0]
-    assert back.meta["reverse"]["mirrored_scenes"] >= 1
+    assert never.scenes[:2] == mirror.scenes[:2]
+    assert never.meta["reverse"]["mirrored_scenes"] == 2
 
 
 def test_bad_method_and_speed_are_refused() -> None:

@@ -7,16 +7,21 @@
     own ``route.json``: the *ordered agreement* of the reference landmarks (the longest
     common subsequence of the two sequences of reference ids, over the longer length) and
     whether the scene count is within 1 of the scout's.
-(b) **Reverse scenes.** The scout's direct route of each run is reversed with ``--method
-    mirror`` and ``--method predicted`` and replayed on the run's first return leg (pass 2,
-    homing after the find); the share of reverse scenes (base scene left out) recognised,
-    summed over the runs.
+(b) **Reverse scenes.** The same runs are simulated again with the animat homing by
+    ``predicted`` reverse routes (see :func:`homing_by`). In both sets the scout's direct
+    route is reversed with each ``--method`` as the animat did when its return started
+    (the simulator's minimum period, the start tick of the return, the animat's speed,
+    view and range) and replayed on that return leg (the pass after the find): the share of
+    reverse scenes recognised (base scene not counted). Then the simulator's outcomes per
+    homing method: return rate, full-success rate, share of homing ticks spent following
+    the route, reverse scenes matched per homing pass.
 
 The random layouts' seeds (1001-1040 by default) were never used for tuning; tuning used
-seeds 2001-2060 and the sample worlds with experiment seed 7. Everything is deterministic.
+seeds 2001-2060 and the sample worlds with experiment seed 7. The simulator is taken as it
+is (profile and settings at their defaults). Everything is deterministic.
 
 Run: python benchmarks/bench_route_building.py [--random 40] [--first-seed 1001]
-     [--sample-seed 0] [--jobs 2]
+     [--sample-seed 0] [--jobs 2] [--verbose]
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ import contextlib
 import functools
 import importlib
 import multiprocessing
+import sys
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, replace
@@ -44,8 +50,6 @@ from routetools.sim.simulate import simulate
 from routetools.sim.usage import PassUsage, UsageSummary, pass_usage
 from routetools.sim.world import World, load_world
 
-controller = importlib.import_module("routetools.sim.controller")
-simulate_module = importlib.import_module("routetools.sim.simulate")
 SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
 TARGET_AGREEMENT = 0.90
 TARGET_WITHIN_ONE = 0.90
@@ -59,7 +63,7 @@ class Case:
     outbound: Run | None  # the scout leg that found the resource, events hidden
     scout: Route | None  # what the scout memorised
     homing: Run | None  # the return leg right after it
-    speed_cells_per_tick: float
+    animat: dict[str, float]  # what ``predicted`` needs of the animat (see predicted_options)
     method: str = "mirror"  # how the animat's reverse routes were made
     result: RunResult | None = None
     usage: tuple[PassUsage, ...] = ()
@@ -93,42 +97,58 @@ def _pass_of(result, kind: str, found: bool) -> int | None:
     return None
 
 
+def predicted_options(world: World) -> dict[str, float]:
+    """The animat's speed (cells per tick), field of view and locator range, as
+    ``reverse_route(..., method="predicted")`` takes them."""
+    animat = world.animat
+    return {"speed_cells_per_tick": animat.speed_cells_per_tick, "fov_deg": animat.fov_deg,
+            "range_cells": animat.range_cells}
+
+
 @contextlib.contextmanager
-def homing_by(method: str, speed_cells_per_tick: float) -> Iterator[None]:
+def homing_by(method: str, animat: dict[str, float]) -> Iterator[None]:
     """Let the simulated animat home by reverse routes made with ``method``.
 
-    The simulator on this branch always mirrors; until ``sim run --reverse-method`` exists,
-    its two calls of :func:`reverse_route` are pointed at ``method`` for the duration.
+    Until ``sim run --reverse-method`` exists, every ``reverse_route`` the simulator can
+    reach (``routetools.reverse.reverse_route``, read at call time by a local import, and
+    the names bound at import time in the ``routetools.sim`` modules) is pointed at
+    ``method`` for the duration.
     """
     if method == "mirror":
         yield
         return
-    chosen = functools.partial(reverse_route, method=method,
-                               speed_cells_per_tick=speed_cells_per_tick)
-    saved = controller.reverse_route, simulate_module.reverse_route
-    controller.reverse_route = simulate_module.reverse_route = chosen
+    chosen = functools.partial(reverse_route, method=method, **animat)
+    reverse_package = importlib.import_module("routetools.reverse")
+    owners = [reverse_package, *(
+        module for name, module in sorted(sys.modules.items())
+        if name.startswith("routetools.sim") and getattr(module, "reverse_route", None)
+        is reverse_route
+    )]
+    for owner in owners:
+        owner.reverse_route = chosen  # type: ignore[attr-defined]
     try:
         yield
     finally:
-        controller.reverse_route, simulate_module.reverse_route = saved
+        for owner in owners:
+            owner.reverse_route = reverse_route  # type: ignore[attr-defined]
 
 
 def simulate_case(spec: tuple[str, World, int, float], method: str = "mirror") -> Case:
     """Simulate one run and cut out the scout's successful leg and the return after it."""
     label, world, seed, heading = spec
-    speed = world.animat.speed_cells_per_tick
-    with homing_by(method, speed):
+    animat = predicted_options(world)
+    with homing_by(method, animat):
         result = simulate(world, SimOptions(seed=seed, heading_deg=heading))
     scout_pass = _pass_of(result, "scout", found=True)
     if result.direct is None or scout_pass is None:
-        return Case(label, None, None, None, speed, method, result.result_row(),
+        return Case(label, None, None, None, animat, method, result.result_row(),
                     tuple(pass_usage(result)))
     run = result.to_run()
     outbound = replace(select_frames(run, pass_number=scout_pass), events=())
     homing = None
     if scout_pass + 1 in set(run.frames["pass"].tolist()):
         homing = select_frames(run, pass_number=scout_pass + 1)
-    return Case(label, outbound, result.direct, homing, speed, method, result.result_row(),
+    return Case(label, outbound, result.direct, homing, animat, method, result.result_row(),
                 tuple(pass_usage(result)))
 
 
@@ -197,7 +217,7 @@ def compare_reverse(cases: Sequence[Case], method: str) -> tuple[int, int, int]:
             continue
         back = reverse_route(case.scout, min_period_ticks=min_period,
                              now_tick=int(case.homing.frames["tick"].iloc[0]), method=method,
-                             speed_cells_per_tick=case.speed_cells_per_tick)
+                             **case.animat)
         result = replay_route(back, case.homing, config, replay_config)
         scenes = len(back.scenes) - 1
         recognised += sum(r.scene < scenes for r in result.recognised)

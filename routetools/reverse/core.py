@@ -142,12 +142,40 @@ def predicted_landmarks(
     return tuple(lm for _, lm in out)
 
 
-def _reference_point(scene: Scene, origin: Point) -> Point:
+def _reference_point(scene: Scene, origin: Point) -> Point | None:
     """Where the reference landmark of ``scene`` (memorised at ``origin``) is: the mean of
-    its objects' centres."""
+    its objects' centres (``None`` when it has no geometry)."""
     places = [_ahead(origin, scene.compass_deg + o.center.dir_deg, o.center.dist_cells)
               for o in scene.reference.objects if o.center is not None]
+    if not places:
+        return None
     return sum(p[0] for p in places) / len(places), sum(p[1] for p in places) / len(places)
+
+
+def _predict(
+    line: Scene,
+    origin: Point,
+    start: Point,
+    heading_deg: float,
+    length_cells: float,
+    fov_deg: float,
+    range_cells: float,
+) -> tuple[tuple[Landmark, ...] | None, float]:
+    """The predicted view of ``line`` (memorised at ``origin``) for a reverse segment from
+    ``start`` on ``heading_deg``, facing the reference: where the segment starts, or as soon
+    after (every 2 cells) as the reference is in range; and the facing. ``None`` when the
+    reference is never in view."""
+    target = _reference_point(line, origin)
+    if target is None:
+        return None, heading_deg
+    for step in range(0, max(1, math.ceil(length_cells)) + 1, 2):
+        viewer = _ahead(start, heading_deg, min(step, length_cells))
+        facing = math.degrees(math.atan2(target[0] - viewer[0], target[1] - viewer[1]))
+        landmarks = predicted_landmarks(line, origin, viewer, facing, fov_deg, range_cells,
+                                        heading_deg)
+        if landmarks is not None:
+            return landmarks, facing
+    return None, heading_deg
 
 
 def reverse_route(
@@ -195,6 +223,8 @@ def reverse_route(
         )
     if not 0 < fov_deg <= 360:
         raise ReverseError(f"fov must be in (0, 360] degrees, got {fov_deg!r}.")
+    if not range_cells > 0:
+        raise ReverseError(f"range must be a number of cells > 0, got {range_cells!r}.")
     if route.kind is not RouteKind.DIRECT:
         raise ReverseError(
             "this route is already a reverse route; reverse the direct route it came from."
@@ -222,17 +252,9 @@ def reverse_route(
             compass = wrap_heading_deg(line.compass_deg + 180.0)
             landmarks = None
             if method == "predicted":
-                # where the segment starts, or as soon after as the reference is in range
-                length = speed_cells_per_tick * period2
-                target = _reference_point(line, points[i])
-                for step in range(0, max(1, math.ceil(length)) + 1, 2):
-                    viewer = _ahead(points[i + 2], heading2, min(step, length))
-                    facing = math.degrees(math.atan2(target[0] - viewer[0],
-                                                     target[1] - viewer[1]))
-                    landmarks = predicted_landmarks(line, points[i], viewer, facing, fov_deg,
-                                                    range_cells, heading2)
-                    if landmarks is not None:
-                        break
+                landmarks, facing = _predict(line, points[i], points[i + 2], heading2,
+                                             speed_cells_per_tick * period2, fov_deg,
+                                             range_cells)
                 if landmarks is None:
                     mirrored += 1
                 else:

@@ -7,28 +7,42 @@ The steps (documented in ``docs/scene.md``):
    to that ``reached_resource``; otherwise up to the first ``reached_base`` after the start,
    if any; otherwise the whole run.
 2. **Segments.** From the ``scene_memorised`` events in the window when there are any, else
-   from heading changes: the heading (``yaw_deg`` where known, else ``compass_deg``) is
-   smoothed by a running median of ``heading_smooth_ticks`` frames; a turn of more than
-   ``heading_change_deg`` from the segment's heading ends the segment, and the next one
-   starts where the turn settles (the heading changes by less than
-   ``settle_rate_deg_per_tick``). Segments shorter than ``min_segment_ticks`` are merged.
+   by ``segmentation`` (:data:`SEGMENTATIONS`):
+
+   - ``passing`` (default): landmarks are tracked from frame to frame
+     (:mod:`routetools.scene.tracks`); a segment ends when a landmark approached during it
+     (distance fallen by ``APPROACH_CELLS``) to within ``passed_max_cells`` leaves the view
+     at a side (its track ends at ``|bearing| >= fov_deg / 4``): it has been gone around
+     (:func:`passing_starts`). The landmark just gone around, seen again with the same ids
+     within ``2 * passed_max_cells``, does not count again.
+   - ``heading``: the heading (``yaw_deg`` where known, else ``compass_deg``) is smoothed
+     by a running median of ``heading_smooth_ticks`` frames; a change of course of more
+     than ``heading_change_deg`` from the segment's heading ends the segment, and the next
+     one starts where the turn settles (the heading changes by less than
+     ``settle_rate_deg_per_tick``), unless the course comes back within ``swerve_ticks``
+     (an obstacle swerve) (:func:`segment_starts`).
+   - ``both``: the starts of both.
+
+   Starts closer than ``min_segment_ticks`` to the previous one or to the end are dropped.
 3. **Scenes.** Each segment's scene is what was seen at its first frame with sightings
    (:func:`routetools.scene.observe.observe`; base objects are left out: the base is where
-   a direct route starts, not one of its landmarks); a segment in which nothing is seen is
-   merged into the previous one. The heading is the segment's dominant heading (the median
-   of the frames around the heading held by most frames, within ``ahead_max_deg``); the
-   compass is the reading at the memorised frame (or the first known one, or the heading
-   when the run has no compass).
-4. **Reference and bypass side.** Every memorised landmark is tracked through the segment
-   (same ids, nearest bearing to its previous one). It is *approached* when its distance
-   falls by at least Delta, and *passed* when, approached, it then leaves the view at a side
-   (last seen at ``|bearing| >= fov_deg / 4``, gone in the next frame); only its first
-   exit counts. The reference is the passed landmark that came closest; failing that, the
-   approached one that came closest; failing that,
-   :func:`routetools.scene.reference.choose_reference`, excluding the ids of the earlier
-   references. The side it left the view on gives the bypass: lost on the right -> the
-   animat kept it on its right -> ``left``; lost on the left -> ``right`` (for an approached
-   landmark: its side at the closest approach; for a chosen one: its side when memorised).
+   a direct route starts, not one of its landmarks) or, without events, at the first frame
+   where its reference is seen; a segment in which nothing is seen is merged into the
+   previous one. The heading is the segment's dominant heading (the median of the frames
+   around the heading held by most frames, within ``ahead_max_deg``); the compass is the
+   reading at the memorised frame (or the first known one, or the heading when the run has
+   no compass).
+4. **Reference and bypass side.** The reference is the landmark gone around: among the
+   landmarks approached to within "close" (``close_max_cells``) during the segment, the one
+   that came closest (without events: every track in the segment; with events: the
+   memorised landmarks, each tracked by ids and nearest bearing). Only when none comes
+   within "close": the *passed* landmark (distance fallen by Delta, then out of view at a
+   side) that came closest; failing that, the approached one that came closest; failing
+   that, :func:`routetools.scene.reference.choose_reference`, excluding the ids of the
+   earlier references. The side it left the view on gives the bypass: lost on the right ->
+   the animat kept it on its right -> ``left``; lost on the left -> ``right`` (when it did
+   not leave at a side: its side at the closest approach; for a chosen one: its side when
+   memorised).
 5. **Goal.** When a resource is seen in the window, the scene that first shows it leads to
    it: if it is visible when a scene is memorised, that scene's reference is the resource
    (``bypass: none``); if it comes into view mid-segment (and, with events, no later
@@ -339,13 +353,16 @@ def _choose_passed(
     config: SceneConfig,
     closest_first: bool = True,
 ) -> tuple[int | None, Bypass | None, str]:
-    """The landmark the run shows being passed, its bypass side, and the rule that chose.
+    """The landmark the run shows being gone around, its bypass side, and the rule that chose.
 
-    A landmark is *approached* when its distance falls by at least Delta; it is *passed*
-    when, approached, it then leaves the view at a side (the frame after it was last seen
-    at ``|dir| >= fov_deg / 4`` does not show it). Only the first exit counts: a landmark
-    that sweeps back through the view while the animat turns is still passed on the side
-    where it first left.
+    With ``closest_first``: of the landmarks approached (distance fallen by
+    ``APPROACH_CELLS``) to within "close", the one that came closest (rule ``closest``).
+    Otherwise, or when there is none: a landmark is *approached* when its distance falls by
+    at least Delta; it is *passed* when, approached, it then leaves the view at a side (the
+    frame after it was last seen at ``|dir| >= fov_deg / 4`` does not show it); the passed
+    one that came closest wins, then the approached one. Only the first exit counts: a
+    landmark that sweeps back through the view while the animat turns is still passed on
+    the side where it first left.
     """
     next_tick = {tick: frame_ticks[i + 1] for i, tick in enumerate(frame_ticks[:-1])}
     side_limit = config.fov_deg / 4
@@ -356,27 +373,29 @@ def _choose_passed(
         if landmark_kind(landmark) is not ObjectKind.LANDMARK:
             continue
         track = _track(landmark, frame_ticks, seen)
-        if not track.ticks:
+        if len(track.ticks) < 2:
             continue
         start_dist = track.dists[0]
+        nearest = min(track.dists)
+        if nearest <= config.close_max_cells and start_dist - nearest >= APPROACH_CELLS:
+            close.append((nearest, index, _exit_side(track, next_tick, config)))
         nearest = start_dist
         nearest_dir = track.dirs[0]
-        exit_dir: float | None = None
+        exit_found = False
         for k, tick in enumerate(track.ticks):
             if track.dists[k] < nearest:
                 nearest, nearest_dir = track.dists[k], track.dirs[k]
+            if start_dist - nearest < config.delta_cells:
+                continue
             following = next_tick.get(tick)
             gone = following is not None and (
                 k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
             )
-            if gone and exit_dir is None and abs(track.dirs[k]) >= side_limit:
-                exit_dir = track.dirs[k]
-                if start_dist - nearest >= config.delta_cells:
-                    passed.append((-(start_dist - nearest), tick, index, _side(exit_dir)))
-        if nearest <= config.close_max_cells:
-            side = _side(exit_dir if exit_dir is not None else nearest_dir)
-            close.append((nearest, index, side))
-        if exit_dir is None and start_dist - nearest >= config.delta_cells:
+            if gone and abs(track.dirs[k]) >= side_limit:
+                passed.append((-(start_dist - nearest), tick, index, _side(track.dirs[k])))
+                exit_found = True
+                break
+        if not exit_found and start_dist - nearest >= config.delta_cells:
             approached.append((nearest, index, _side(nearest_dir)))
     if close and closest_first:
         _, index, side = min(close)
@@ -444,6 +463,19 @@ def _closest_track(
     if best is None:
         return None
     return best[1], best[2], best[3]
+
+
+def _exit_side(track: _Track, next_tick: dict[int, int], config: SceneConfig) -> Bypass:
+    """The bypass side of a tracked landmark: where it first left the view at a side, else
+    its side at its closest approach."""
+    for k, tick in enumerate(track.ticks):
+        following = next_tick.get(tick)
+        gone = following is not None and (
+            k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
+        )
+        if gone and abs(track.dirs[k]) >= config.fov_deg / 4:
+            return _side(track.dirs[k])
+    return _side(track.dirs[int(np.argmin(track.dists))])
 
 
 def _with_reference(landmarks: tuple[Landmark, ...], index: int, bypass: Bypass) -> tuple[

@@ -7,28 +7,42 @@ The steps (documented in ``docs/scene.md``):
    to that ``reached_resource``; otherwise up to the first ``reached_base`` after the start,
    if any; otherwise the whole run.
 2. **Segments.** From the ``scene_memorised`` events in the window when there are any, else
-   from heading changes: the heading (``yaw_deg`` where known, else ``compass_deg``) is
-   smoothed by a running median of ``heading_smooth_ticks`` frames; a turn of more than
-   ``heading_change_deg`` from the segment's heading ends the segment, and the next one
-   starts where the turn settles (the heading changes by less than
-   ``settle_rate_deg_per_tick``). Segments shorter than ``min_segment_ticks`` are merged.
+   by ``segmentation`` (:data:`SEGMENTATIONS`):
+
+   - ``passing`` (default): landmarks are tracked from frame to frame
+     (:mod:`routetools.scene.tracks`); a segment ends when a landmark approached during it
+     (distance fallen by ``APPROACH_CELLS``) to within ``passed_max_cells`` leaves the view
+     at a side (its track ends at ``|bearing| >= fov_deg / 4``): it has been gone around
+     (:func:`passing_starts`). The landmark just gone around, seen again with the same ids
+     within ``2 * passed_max_cells``, does not count again.
+   - ``heading``: the heading (``yaw_deg`` where known, else ``compass_deg``) is smoothed
+     by a running median of ``heading_smooth_ticks`` frames; a change of course of more
+     than ``heading_change_deg`` from the segment's heading ends the segment, and the next
+     one starts where the turn settles (the heading changes by less than
+     ``settle_rate_deg_per_tick``), unless the course comes back within ``swerve_ticks``
+     (an obstacle swerve) (:func:`segment_starts`).
+   - ``both``: the starts of both.
+
+   Starts closer than ``min_segment_ticks`` to the previous one or to the end are dropped.
 3. **Scenes.** Each segment's scene is what was seen at its first frame with sightings
    (:func:`routetools.scene.observe.observe`; base objects are left out: the base is where
-   a direct route starts, not one of its landmarks); a segment in which nothing is seen is
-   merged into the previous one. The heading is the segment's dominant heading (the median
-   of the frames around the heading held by most frames, within ``ahead_max_deg``); the
-   compass is the reading at the memorised frame (or the first known one, or the heading
-   when the run has no compass).
-4. **Reference and bypass side.** Every memorised landmark is tracked through the segment
-   (same ids, nearest bearing to its previous one). It is *approached* when its distance
-   falls by at least Delta, and *passed* when, approached, it then leaves the view at a side
-   (last seen at ``|bearing| >= fov_deg / 4``, gone in the next frame); only its first
-   exit counts. The reference is the passed landmark that came closest; failing that, the
-   approached one that came closest; failing that,
-   :func:`routetools.scene.reference.choose_reference`, excluding the ids of the earlier
-   references. The side it left the view on gives the bypass: lost on the right -> the
-   animat kept it on its right -> ``left``; lost on the left -> ``right`` (for an approached
-   landmark: its side at the closest approach; for a chosen one: its side when memorised).
+   a direct route starts, not one of its landmarks) or, without events, at the first frame
+   where its reference is seen; a segment in which nothing is seen is merged into the
+   previous one. The heading is the segment's dominant heading (the median of the frames
+   around the heading held by most frames, within ``ahead_max_deg``); the compass is the
+   reading at the memorised frame (or the first known one, or the heading when the run has
+   no compass).
+4. **Reference and bypass side.** The reference is the landmark gone around: among the
+   landmarks approached to within "close" (``close_max_cells``) during the segment, the one
+   that came closest (without events: every track in the segment; with events: the
+   memorised landmarks, each tracked by ids and nearest bearing). Only when none comes
+   within "close": the *passed* landmark (distance fallen by Delta, then out of view at a
+   side) that came closest; failing that, the approached one that came closest; failing
+   that, :func:`routetools.scene.reference.choose_reference`, excluding the ids of the
+   earlier references. The side it left the view on gives the bypass: lost on the right ->
+   the animat kept it on its right -> ``left``; lost on the left -> ``right`` (when it did
+   not leave at a side: its side at the closest approach; for a chosen one: its side when
+   memorised).
 5. **Goal.** When a resource is seen in the window, the scene that first shows it leads to
    it: if it is visible when a scene is memorised, that scene's reference is the resource
    (``bypass: none``); if it comes into view mid-segment (and, with events, no later
@@ -69,8 +83,19 @@ from routetools.scene.observe import (
     objects_by_tick,
 )
 from routetools.scene.reference import choose_reference
+from routetools.scene.tracks import LandmarkTrack, track_landmarks
 
-__all__ = ["Segment", "build_route", "choose_reference", "route_window", "segment_starts"]
+__all__ = [
+    "DEFAULT_SEGMENTATION",
+    "SEGMENTATIONS",
+    "Segment",
+    "build_route",
+    "check_segmentation",
+    "choose_reference",
+    "passing_starts",
+    "route_window",
+    "segment_starts",
+]
 
 
 @dataclass(frozen=True, slots=True)
@@ -136,6 +161,10 @@ def segment_starts(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig)
     i = 1
     while i < n:
         if abs(smooth[i] - reference) > config.heading_change_deg:
+            back = _returns_within(smooth, ticks, i, reference, config)
+            if back is not None:  # an obstacle swerve: the course is taken up again
+                i = back + 1
+                continue
             j = i
             while j + 1 < n:
                 rate = abs(smooth[j + 1] - smooth[j]) / max(1, int(ticks[j + 1] - ticks[j]))
@@ -147,6 +176,99 @@ def segment_starts(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig)
             i = j + 1
         else:
             i += 1
+    return _merge_short(ticks, starts, config)
+
+
+def _returns_within(
+    smooth: np.ndarray, ticks: np.ndarray, i: int, reference: float, config: SceneConfig
+) -> int | None:
+    """The first frame after ``i``, at most ``swerve_ticks`` later, whose heading is back
+    within ``heading_change_deg`` of ``reference`` (``None`` when the change is sustained)."""
+    if config.swerve_ticks <= 0:
+        return None
+    j = i + 1
+    while j < smooth.size and ticks[j] - ticks[i] <= config.swerve_ticks:
+        if abs(smooth[j] - reference) <= config.heading_change_deg:
+            return j
+        j += 1
+    return None
+
+
+def passing_starts(
+    ticks: np.ndarray, tracks: Sequence[LandmarkTrack], config: SceneConfig
+) -> list[int]:
+    """Frame indices where segments start because a landmark was gone around.
+
+    A segment ends at the first frame after a landmark, having come within
+    ``passed_max_cells`` during the segment, leaves the view at a side (its track ends with
+    a sighting at ``|bearing| >= fov_deg / 4``); the next segment starts at the following
+    frame. The first frame always starts a segment.
+    """
+    n = ticks.size
+    if n == 0:
+        return []
+    side_limit = config.fov_deg / 4
+    exits = sorted(
+        (
+            (t.frames[-1], t)
+            for t in tracks
+            if t.frames[-1] + 1 < n and abs(t.dirs[-1]) >= side_limit
+        ),
+        key=lambda item: item[0],
+    )
+    starts = [0]
+    passed: frozenset[str] = frozenset()
+    for last, track in exits:
+        start = starts[-1]
+        if last < start:
+            continue
+        span = track.span(start, last)
+        nearest = min(track.dists[k] for k in span)
+        if (
+            nearest <= config.passed_max_cells
+            and _approached(track, span)
+            and not _seen_again(track, span, passed, config)
+        ):
+            starts.append(last + 1)
+            passed = track.keys
+    return starts
+
+
+SEGMENTATIONS = ("heading", "passing", "both")
+"""The ways ``scene build`` segments a run without ``scene_memorised`` events."""
+
+DEFAULT_SEGMENTATION = "passing"
+
+
+def check_segmentation(segmentation: str) -> None:
+    """Raise :class:`SceneError` unless ``segmentation`` is one of :data:`SEGMENTATIONS`."""
+    if segmentation not in SEGMENTATIONS:
+        raise SceneError(
+            f"segmentation must be one of {', '.join(SEGMENTATIONS)}, got {segmentation!r}."
+        )
+
+
+def _segment(
+    segmentation: str,
+    ticks: np.ndarray,
+    headings: np.ndarray,
+    tracks: Sequence[LandmarkTrack],
+    config: SceneConfig,
+) -> list[int]:
+    if segmentation == "heading":
+        return segment_starts(ticks, headings, config)
+    passing = passing_starts(ticks, tracks, config)
+    if segmentation == "passing":
+        return _merge_short(ticks, passing, config)
+    return _merge_short(ticks, sorted({*passing, *segment_starts(ticks, headings, config)}),
+                        config)
+
+
+def _merge_short(ticks: np.ndarray, starts: list[int], config: SceneConfig) -> list[int]:
+    """Drop starts that follow the previous one (or precede the end) by less than
+    ``min_segment_ticks``."""
+    if not starts:
+        return starts
     kept = [starts[0]]
     for start in starts[1:]:
         if ticks[start] - ticks[kept[-1]] >= config.min_segment_ticks:
@@ -229,19 +351,24 @@ def _choose_passed(
     frame_ticks: Sequence[int],
     seen: dict[int, tuple[Landmark, ...]],
     config: SceneConfig,
+    closest_first: bool = True,
 ) -> tuple[int | None, Bypass | None, str]:
-    """The landmark the run shows being passed, its bypass side, and the rule that chose.
+    """The landmark the run shows being gone around, its bypass side, and the rule that chose.
 
-    A landmark is *approached* when its distance falls by at least Delta; it is *passed*
-    when, approached, it then leaves the view at a side (the frame after it was last seen
-    at ``|dir| >= fov_deg / 4`` does not show it). Only the first exit counts: a landmark
-    that sweeps back through the view while the animat turns is still passed on the side
-    where it first left.
+    With ``closest_first``: of the landmarks approached (distance fallen by
+    ``APPROACH_CELLS``) to within "close", the one that came closest (rule ``closest``).
+    Otherwise, or when there is none: a landmark is *approached* when its distance falls by
+    at least Delta; it is *passed* when, approached, it then leaves the view at a side (the
+    frame after it was last seen at ``|dir| >= fov_deg / 4`` does not show it); the passed
+    one that came closest wins, then the approached one. Only the first exit counts: a
+    landmark that sweeps back through the view while the animat turns is still passed on
+    the side where it first left.
     """
     next_tick = {tick: frame_ticks[i + 1] for i, tick in enumerate(frame_ticks[:-1])}
     side_limit = config.fov_deg / 4
     passed: list[tuple[float, int, int, Bypass]] = []
     approached: list[tuple[float, int, Bypass]] = []
+    close: list[tuple[float, int, Bypass]] = []
     for index, landmark in enumerate(landmarks):
         if landmark_kind(landmark) is not ObjectKind.LANDMARK:
             continue
@@ -249,6 +376,9 @@ def _choose_passed(
         if len(track.ticks) < 2:
             continue
         start_dist = track.dists[0]
+        nearest = min(track.dists)
+        if nearest <= config.close_max_cells and start_dist - nearest >= APPROACH_CELLS:
+            close.append((nearest, index, _exit_side(track, next_tick, config)))
         nearest = start_dist
         nearest_dir = track.dirs[0]
         exit_found = False
@@ -267,6 +397,9 @@ def _choose_passed(
                 break
         if not exit_found and start_dist - nearest >= config.delta_cells:
             approached.append((nearest, index, _side(nearest_dir)))
+    if close and closest_first:
+        _, index, side = min(close)
+        return index, side, "closest"
     if passed:
         _, _, index, side = min(passed)
         return index, side, "passed"
@@ -274,6 +407,75 @@ def _choose_passed(
         _, index, side = min(approached)
         return index, side, "approached"
     return None, None, "none"
+
+
+APPROACH_CELLS = 2.0
+"""A landmark is approached when its distance falls by at least this much."""
+
+
+def _approached(track: LandmarkTrack, span: list[int]) -> bool:
+    """Whether the landmark came nearer during the span (a landmark that only recedes, such
+    as the one just gone around coming back into view, is not approached)."""
+    nearest = min(track.dists[k] for k in span)
+    return track.dists[span[0]] - nearest >= APPROACH_CELLS
+
+
+def _seen_again(
+    track: LandmarkTrack, span: list[int], passed: frozenset[str], config: SceneConfig
+) -> bool:
+    """Whether the track is the landmark just gone around coming back into view: it shares
+    an id with it and is first seen in the span within ``2 * passed_max_cells``."""
+    return bool(track.keys & passed) and track.dists[span[0]] <= 2 * config.passed_max_cells
+
+
+def _closest_track(
+    tracks: Sequence[LandmarkTrack],
+    first: int,
+    last: int,
+    config: SceneConfig,
+    passed: frozenset[str] = frozenset(),
+) -> tuple[int, int, Bypass] | None:
+    """The landmark that came closest in frames ``first..last``, if it came within "close".
+
+    Returns the frame where it is first seen in that span, its index in that frame's
+    landmarks, and its bypass side: the side where it left the view (when it did so at a
+    side within the span), else its side at the closest approach.
+    """
+    side_limit = config.fov_deg / 4
+    best: tuple[float, int, int, Bypass] | None = None
+    for track in tracks:
+        span = track.span(first, last)
+        if not span:
+            continue
+        nearest = min(span, key=lambda k: track.dists[k])
+        if (
+            track.dists[nearest] > config.close_max_cells
+            or not _approached(track, span)
+            or _seen_again(track, span, passed, config)
+        ):
+            continue
+        end = span[-1]
+        left_view = end == len(track.frames) - 1 and abs(track.dirs[end]) >= side_limit
+        side = _side(track.dirs[end] if left_view else track.dirs[nearest])
+        key = (track.dists[nearest], track.frames[span[0]], track.members[span[0]], side)
+        if best is None or key[:3] < best[:3]:
+            best = key
+    if best is None:
+        return None
+    return best[1], best[2], best[3]
+
+
+def _exit_side(track: _Track, next_tick: dict[int, int], config: SceneConfig) -> Bypass:
+    """The bypass side of a tracked landmark: where it first left the view at a side, else
+    its side at its closest approach."""
+    for k, tick in enumerate(track.ticks):
+        following = next_tick.get(tick)
+        gone = following is not None and (
+            k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
+        )
+        if gone and abs(track.dirs[k]) >= config.fov_deg / 4:
+            return _side(track.dirs[k])
+    return _side(track.dirs[int(np.argmin(track.dists))])
 
 
 def _with_reference(landmarks: tuple[Landmark, ...], index: int, bypass: Bypass) -> tuple[
@@ -292,13 +494,14 @@ def _is_resource_visible(landmarks: tuple[Landmark, ...]) -> int | None:
     return None
 
 
-def build_route(run: Run, config: SceneConfig) -> Route:
+def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGMENTATION) -> Route:
     """Build the direct route a run shows (see the module docstring for every rule).
 
     Raises:
         SceneError: the run is unusable: no frames, no heading or compass to segment it,
             or no landmark seen at all.
     """
+    check_segmentation(segmentation)
     frames = run.frames
     where = f"the run {run.path}" if run.path is not None else "the run"
     if len(frames) == 0:
@@ -333,13 +536,15 @@ def build_route(run: Run, config: SceneConfig) -> Route:
 
     memorised = [e["tick"] for e in run.events if e["type"] == "scene_memorised"]
     memorised = sorted({t for t in memorised if ticks[0] <= t <= ticks[-1]})
+    tracks: list[LandmarkTrack] | None = None
     if memorised:
-        segmentation = "events"
+        used_segmentation = "events"
         starts = sorted({int(np.searchsorted(ticks, t, side="left")) for t in memorised})
         starts = [s for s in starts if s < ticks.size]
     else:
-        segmentation = "heading"
-        starts = segment_starts(ticks, headings, config)
+        used_segmentation = segmentation
+        tracks = track_landmarks(ticks.tolist(), headings, seen)
+        starts = _segment(segmentation, ticks, headings, tracks, config)
 
     # Segment bounds, and the frame at which each scene is memorised (first with sightings).
     bounds = [*starts, ticks.size]
@@ -375,7 +580,7 @@ def build_route(run: Run, config: SceneConfig) -> Route:
         goal_index = _is_resource_visible(landmarks)
         # With events, a later memorised scene that shows the resource is the goal scene;
         # otherwise the segment is cut where the resource first comes into view.
-        wait_for_event = segmentation == "events" and any(goal_at[k + 1 :])
+        wait_for_event = used_segmentation == "events" and any(goal_at[k + 1 :])
         if (
             resource_tick is not None
             and goal_index is None
@@ -385,15 +590,17 @@ def build_route(run: Run, config: SceneConfig) -> Route:
             # The resource comes into view during this segment: close it there and add a
             # last scene memorised where the resource is first seen.
             cut = int(np.searchsorted(ticks, resource_tick, side="left"))
-            if cut > memorise:
+            # (a segment shorter than min_segment_ticks before it becomes the goal scene)
+            if cut > memorise and ticks[cut] - ticks[start] >= config.min_segment_ticks:
                 scenes.append(
                     _scene(ticks, headings, compass, start, cut, memorise, landmarks, config,
                            frame_ticks=[int(t) for t in ticks[memorise : cut + 1]], seen=seen,
-                           references=references)
+                           references=references, tracks=tracks)
                 )
+                start = cut
             landmarks = seen[int(ticks[cut])]
             goal_index = _is_resource_visible(landmarks)
-            start = memorise = cut
+            memorise = cut
         if goal_index is not None:
             scenes.append(
                 _goal_scene(ticks, headings, compass, start, final_index, memorise, landmarks,
@@ -403,7 +610,7 @@ def build_route(run: Run, config: SceneConfig) -> Route:
         scenes.append(
             _scene(ticks, headings, compass, start, end_index, memorise, landmarks, config,
                    frame_ticks=[int(t) for t in ticks[memorise : end_index + 1]], seen=seen,
-                   references=references)
+                   references=references, tracks=tracks)
         )
 
     meta: dict[str, Any] = {
@@ -413,7 +620,7 @@ def build_route(run: Run, config: SceneConfig) -> Route:
         "tick_s": run.meta.get("tick_s"),
         "cell_m": run.meta.get("cell_m"),
         "window_ticks": [int(ticks[0]), int(ticks[-1])],
-        "segmentation": segmentation,
+        "segmentation": used_segmentation,
         "heading_from": heading_source,
         "resource_seen": resource_tick is not None,
         "resource_reached": any(e["type"] == "reached_resource" for e in run.events),
@@ -468,12 +675,32 @@ def _scene(
     frame_ticks: list[int],
     seen: dict[int, tuple[Landmark, ...]],
     references: list[dict[str, Any]],
+    tracks: Sequence[LandmarkTrack] | None = None,
 ) -> Scene:
-    heading = _heading_of(headings, memorise, end_index, config)
-    index, bypass, rule = _choose_passed(landmarks, frame_ticks, seen, config)
+    passed = frozenset(id_key(i) for i in references[-1]["ids"]) if references else frozenset()
+    closest = (
+        None if tracks is None else _closest_track(tracks, memorise, end_index, config, passed)
+    )
+    if closest is not None:
+        # the scene is memorised where its reference is first seen in the segment
+        memorise, index, bypass = closest
+        landmarks = seen[int(ticks[memorise])]
+        rule = "closest"
+    else:
+        index, bypass, rule = _choose_passed(
+            landmarks, frame_ticks, seen, config, closest_first=tracks is None
+        )
     if index is None:
         used = [i for ref in references for i in ref["ids"]]
         index = choose_reference(landmarks, config, exclude=used, goal_kind=None)
+        if index is None and tracks is not None:
+            # the scout memorises when it sees a landmark it has not gone around yet
+            for later in range(memorise + 1, end_index + 1):
+                view = seen.get(int(ticks[later]), ())
+                index = choose_reference(view, config, exclude=used, goal_kind=None)
+                if index is not None:
+                    memorise, landmarks = later, view
+                    break
         if index is None:
             index = choose_reference(landmarks, config, goal_kind=None)
         rule = "choose_reference"
@@ -482,6 +709,7 @@ def _scene(
         where = landmark_bearing(landmarks[index])
         bypass = _side(where.dir_deg) if where is not None else Bypass.LEFT
     assert bypass is not None
+    heading = _heading_of(headings, memorise, end_index, config)
     references.append(
         {
             "scene": len(references),

@@ -1,0 +1,301 @@
+"""Routes built from recordings against what the scout memorised, and reverse scenes replayed.
+
+(a) **Route building.** Simulated runs (the ten sample worlds x 5 runs, and random 200 x 200
+    layouts from ``routetools.sim.generate``, one run each) are cut to the scout's leg that
+    found the resource, their events are hidden (as in a recording), and ``scene build`` is
+    run on them with each ``--segmentation``. Each built route is compared with the scout's
+    own ``route.json``: the *ordered agreement* of the reference landmarks (the longest
+    common subsequence of the two sequences of reference ids, over the longer length) and
+    whether the scene count is within 1 of the scout's.
+(b) **Reverse scenes.** The same runs are simulated again with the animat homing by
+    ``predicted`` reverse routes (see :func:`homing_by`). In both sets the scout's direct
+    route is reversed with each ``--method`` as the animat did when its return started
+    (the simulator's minimum period, the start tick of the return, the animat's speed,
+    view and range) and replayed on that return leg (the pass after the find): the share of
+    reverse scenes recognised (base scene not counted). Then the simulator's outcomes per
+    homing method: return rate, full-success rate, share of homing ticks spent following
+    the route, reverse scenes matched per homing pass.
+
+The random layouts' seeds (1001-1040 by default) were never used for tuning; tuning used
+seeds 2001-2060 and the sample worlds with experiment seed 7. The simulator is taken as it
+is (profile and settings at their defaults). Everything is deterministic.
+
+Run: python benchmarks/bench_route_building.py [--random 40] [--first-seed 1001]
+     [--sample-seed 0] [--jobs 2] [--verbose]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import functools
+import importlib
+import multiprocessing
+import sys
+import time
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from routetools.model import Route, Run
+from routetools.model.outcome import RunResult, table1
+from routetools.replay import ReplayConfig, replay_route, select_frames
+from routetools.reverse import REVERSE_METHODS, reverse_route
+from routetools.scene import default_scene_config, landmark_label
+from routetools.scene.build import SEGMENTATIONS, build_route
+from routetools.sim.config import SimOptions
+from routetools.sim.experiment import run_seed, run_specs
+from routetools.sim.generate import generate_world
+from routetools.sim.simulate import simulate
+from routetools.sim.usage import PassUsage, UsageSummary, pass_usage
+from routetools.sim.world import World, load_world
+
+SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
+TARGET_AGREEMENT = 0.90
+TARGET_WITHIN_ONE = 0.90
+
+
+@dataclass(frozen=True)
+class Case:
+    """One simulated run, ready for comparison."""
+
+    label: str
+    outbound: Run | None  # the scout leg that found the resource, events hidden
+    scout: Route | None  # what the scout memorised
+    homing: Run | None  # the return leg right after it
+    animat: dict[str, float]  # what ``predicted`` needs of the animat (see predicted_options)
+    method: str = "mirror"  # how the animat's reverse routes were made
+    result: RunResult | None = None
+    usage: tuple[PassUsage, ...] = ()
+
+
+def references(route: Route) -> list[str]:
+    """The route's reference landmarks, in order, as id labels."""
+    return [landmark_label(scene.reference) for scene in route.scenes]
+
+
+def ordered_agreement(a: Sequence[str], b: Sequence[str]) -> float:
+    """Longest common subsequence of two sequences over the longer length (1 when both are
+    empty)."""
+    if not a and not b:
+        return 1.0
+    previous = [0] * (len(b) + 1)
+    for x in a:
+        current = [0]
+        for j, y in enumerate(b):
+            current.append(previous[j] + 1 if x == y else max(previous[j + 1], current[j]))
+        previous = current
+    return previous[-1] / max(len(a), len(b))
+
+
+def _pass_of(result, kind: str, found: bool) -> int | None:
+    starts = {e["pass"]: e["kind"] for e in result.events if e["type"] == "pass_start"}
+    reached = {e["pass"] for e in result.events if e["type"] == "reached_resource"}
+    for number, pass_kind in sorted(starts.items()):
+        if pass_kind == kind and (number in reached) == found:
+            return number
+    return None
+
+
+def predicted_options(world: World) -> dict[str, float]:
+    """The animat's speed (cells per tick), field of view and locator range, as
+    ``reverse_route(..., method="predicted")`` takes them."""
+    animat = world.animat
+    return {"speed_cells_per_tick": animat.speed_cells_per_tick, "fov_deg": animat.fov_deg,
+            "range_cells": animat.range_cells}
+
+
+@contextlib.contextmanager
+def homing_by(method: str, animat: dict[str, float]) -> Iterator[None]:
+    """Let the simulated animat home by reverse routes made with ``method``.
+
+    Until ``sim run --reverse-method`` exists, every ``reverse_route`` the simulator can
+    reach (``routetools.reverse.reverse_route``, read at call time by a local import, and
+    the names bound at import time in the ``routetools.sim`` modules) is pointed at
+    ``method`` for the duration.
+    """
+    if method == "mirror":
+        yield
+        return
+    chosen = functools.partial(reverse_route, method=method, **animat)
+    reverse_package = importlib.import_module("routetools.reverse")
+    owners = [reverse_package, *(
+        module for name, module in sorted(sys.modules.items())
+        if name.startswith("routetools.sim") and getattr(module, "reverse_route", None)
+        is reverse_route
+    )]
+    for owner in owners:
+        owner.reverse_route = chosen  # type: ignore[attr-defined]
+    try:
+        yield
+    finally:
+        for owner in owners:
+            owner.reverse_route = reverse_route  # type: ignore[attr-defined]
+
+
+def simulate_case(spec: tuple[str, World, int, float], method: str = "mirror") -> Case:
+    """Simulate one run and cut out the scout's successful leg and the return after it."""
+    label, world, seed, heading = spec
+    animat = predicted_options(world)
+    with homing_by(method, animat):
+        result = simulate(world, SimOptions(seed=seed, heading_deg=heading))
+    scout_pass = _pass_of(result, "scout", found=True)
+    if result.direct is None or scout_pass is None:
+        return Case(label, None, None, None, animat, method, result.result_row(),
+                    tuple(pass_usage(result)))
+    run = result.to_run()
+    outbound = replace(select_frames(run, pass_number=scout_pass), events=())
+    homing = None
+    if scout_pass + 1 in set(run.frames["pass"].tolist()):
+        homing = select_frames(run, pass_number=scout_pass + 1)
+    return Case(label, outbound, result.direct, homing, animat, method, result.result_row(),
+                tuple(pass_usage(result)))
+
+
+def sample_specs(seed: int) -> list[tuple[str, World, int, float]]:
+    """The ten sample worlds x 5 runs in evenly spaced headings (as ``sim experiment``)."""
+    worlds = [load_world(path) for path in sorted(SAMPLES.glob("cfg*.yaml"))]
+    return [
+        (f"{worlds[s.world_index].name}-run{s.run}", worlds[s.world_index], s.seed, s.heading_deg)
+        for s in run_specs(len(worlds), 5, seed)
+    ]
+
+
+def random_specs(first: int, count: int) -> list[tuple[str, World, int, float]]:
+    """``count`` random layouts from seed ``first`` on, one run each."""
+    out = []
+    for layout in range(first, first + count):
+        world = generate_world(layout)
+        out.append((world.name, world, run_seed(layout, 0, 0), (layout * 73.0) % 360.0))
+    return out
+
+
+def simulate_cases(specs: list[tuple[str, World, int, float]], jobs: int,
+                   method: str = "mirror") -> list[Case]:
+    """Every case, in the order of ``specs``, the animat homing by ``method``."""
+    one = functools.partial(simulate_case, method=method)
+    if jobs <= 1:
+        return [one(s) for s in specs]
+    with multiprocessing.get_context("spawn").Pool(jobs) as pool:
+        return pool.map(one, specs, chunksize=1)
+
+
+@dataclass(frozen=True)
+class Agreement:
+    """Route building against the scout, over a set of cases."""
+
+    runs: int
+    mean_agreement: float
+    within_one: int
+    rows: tuple[tuple[str, int, int, float], ...]  # label, built, scout scenes, agreement
+
+
+def compare_building(cases: Sequence[Case], segmentation: str) -> Agreement:
+    """Build every case's route with ``segmentation`` and compare it with the scout's."""
+    config = default_scene_config()
+    rows = []
+    for case in cases:
+        if case.outbound is None or case.scout is None:
+            continue
+        built = build_route(case.outbound, config, segmentation=segmentation)
+        score = ordered_agreement(references(built), references(case.scout))
+        rows.append((case.label, len(built.scenes), len(case.scout.scenes), score))
+    within = sum(abs(b - s) <= 1 for _, b, s, _ in rows)
+    mean = sum(r[3] for r in rows) / len(rows) if rows else float("nan")
+    return Agreement(len(rows), mean, within, tuple(rows))
+
+
+def compare_reverse(cases: Sequence[Case], method: str) -> tuple[int, int, int]:
+    """(reverse scenes recognised, reverse scenes, runs): the scout's route reversed with
+    ``method`` as the animat did at the start of its return (same minimum period and start
+    tick), replayed on that return leg; the base scene is not counted."""
+    config, replay_config = default_scene_config(), ReplayConfig()
+    min_period = SimOptions().control.min_period_ticks
+    recognised = total = runs = 0
+    for case in cases:
+        if case.scout is None or case.homing is None:
+            continue
+        back = reverse_route(case.scout, min_period_ticks=min_period,
+                             now_tick=int(case.homing.frames["tick"].iloc[0]), method=method,
+                             **case.animat)
+        result = replay_route(back, case.homing, config, replay_config)
+        scenes = len(back.scenes) - 1
+        recognised += sum(r.scene < scenes for r in result.recognised)
+        total += scenes
+        runs += 1
+    return recognised, total, runs
+
+
+def report_building(name: str, cases: Sequence[Case], verbose: bool) -> None:
+    print(f"\n{name}: route building vs the scout (events hidden)")
+    print("| --segmentation | runs | mean ordered agreement | scene count within 1 |")
+    print("|---|---|---|---|")
+    for segmentation in SEGMENTATIONS:
+        result = compare_building(cases, segmentation)
+        print(f"| {segmentation} | {result.runs} | {result.mean_agreement:.3f} "
+              f"| {result.within_one}/{result.runs} ({result.within_one / result.runs:.0%}) |")
+        if verbose:
+            for label, built, scout, score in result.rows:
+                if score < 1 or abs(built - scout) > 1:
+                    print(f"    {label}: built {built}, scout {scout}, agreement {score:.2f}")
+
+
+def report_reverse(by_method: dict[str, list[Case]]) -> None:
+    print("\nreverse scenes recognised, replayed on the return leg after the find "
+          "(base scene not counted)")
+    print("| animat homed by | route replayed | runs | reverse scenes recognised |")
+    print("|---|---|---|---|")
+    for homed, cases in by_method.items():
+        for method in REVERSE_METHODS:
+            recognised, total, runs = compare_reverse(cases, method)
+            print(f"| {homed} | {method} | {runs} | {recognised}/{total} "
+                  f"({recognised / max(total, 1):.0%}) |")
+    print("\nthe simulator homing by each method (all runs)")
+    print("| homed by | runs | return rate | full success | homing ticks on the route "
+          "| reverse scenes matched per homing pass |")
+    print("|---|---|---|---|---|---|")
+    for homed, cases in by_method.items():
+        table = table1([c.result for c in cases if c.result is not None])
+        summary = UsageSummary()
+        for case in cases:
+            summary.add(case.usage)
+        d = summary.document()
+        rr, fs = table.return_rate, table.full_success_rate
+        print(f"| {homed} | {len(cases)} | {rr.value:.1%} ({rr.successes}/{rr.total}) "
+              f"| {fs.value:.1%} ({fs.successes}/{fs.total}) "
+              f"| {d['homing_tick_share']['route']:.0%} "
+              f"| {d['homing_matches_per_pass']:.1f} of {d['homing_route_scenes_per_pass']:.1f} |")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--random", type=int, default=40, help="random layouts")
+    parser.add_argument("--first-seed", type=int, default=1001, help="first layout seed")
+    parser.add_argument("--sample-seed", type=int, default=0, help="experiment seed of the "
+                        "sample-world runs")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--verbose", action="store_true", help="list every disagreeing run")
+    args = parser.parse_args()
+
+    start = time.perf_counter()
+    samples = simulate_cases(sample_specs(args.sample_seed), args.jobs)
+    randoms = simulate_cases(random_specs(args.first_seed, args.random), args.jobs)
+    print(f"simulated {len(samples) + len(randoms)} runs in {time.perf_counter() - start:.0f} s; "
+          f"targets: mean agreement >= {TARGET_AGREEMENT}, within 1 in >= {TARGET_WITHIN_ONE:.0%}")
+    sample_name = f"sample worlds x 5 runs (experiment seed {args.sample_seed})"
+    random_name = (f"{args.random} random layouts (seeds {args.first_seed}-"
+                   f"{args.first_seed + args.random - 1})")
+    for name, cases in ((sample_name, samples), (random_name, randoms),
+                        ("all", [*samples, *randoms])):
+        report_building(name, cases, args.verbose)
+    start = time.perf_counter()
+    predicted = [*simulate_cases(sample_specs(args.sample_seed), args.jobs, "predicted"),
+                 *simulate_cases(random_specs(args.first_seed, args.random), args.jobs,
+                                 "predicted")]
+    print(f"\nsimulated the same {len(predicted)} runs homing by predicted reverse routes in "
+          f"{time.perf_counter() - start:.0f} s")
+    report_reverse({"mirror": [*samples, *randoms], "predicted": predicted})
+
+
+if __name__ == "__main__":
+    main()

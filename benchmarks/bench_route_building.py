@@ -8,13 +8,13 @@
     common subsequence of the two sequences of reference ids, over the longer length) and
     whether the scene count is within 1 of the scout's.
 (b) **Reverse scenes.** The same runs are simulated again with the animat homing by
-    ``predicted`` reverse routes (see :func:`homing_by`). In both sets the scout's direct
-    route is reversed with each ``--method`` as the animat did when its return started
-    (the simulator's minimum period, the start tick of the return, the animat's speed,
-    view and range) and replayed on that return leg (the pass after the find): the share of
-    reverse scenes recognised (base scene not counted). Then the simulator's outcomes per
-    homing method: return rate, full-success rate, share of homing ticks spent following
-    the route, reverse scenes matched per homing pass.
+    ``predicted`` reverse routes (``SimOptions(reverse_method="predicted")``). In both sets
+    the scout's direct route is reversed with each ``--method`` as the animat did when its
+    return started (the simulator's minimum period, the start tick of the return, the
+    animat's speed, view and range) and replayed on that return leg (the pass after the
+    find): the share of reverse scenes recognised (base scene not counted). Then the
+    simulator's outcomes per homing method: return rate, full-success rate, share of
+    homing ticks spent following the route, reverse scenes matched per homing pass.
 
 The random layouts' seeds (1001-1040 by default) were never used for tuning; tuning used
 seeds 2001-2060 and the sample worlds with experiment seed 7. The simulator is taken as it
@@ -27,13 +27,10 @@ Run: python benchmarks/bench_route_building.py [--random 40] [--first-seed 1001]
 from __future__ import annotations
 
 import argparse
-import contextlib
 import functools
-import importlib
 import multiprocessing
-import sys
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -105,40 +102,11 @@ def predicted_options(world: World) -> dict[str, float]:
             "range_cells": animat.range_cells}
 
 
-@contextlib.contextmanager
-def homing_by(method: str, animat: dict[str, float]) -> Iterator[None]:
-    """Let the simulated animat home by reverse routes made with ``method``.
-
-    Until ``sim run --reverse-method`` exists, every ``reverse_route`` the simulator can
-    reach (``routetools.reverse.reverse_route``, read at call time by a local import, and
-    the names bound at import time in the ``routetools.sim`` modules) is pointed at
-    ``method`` for the duration.
-    """
-    if method == "mirror":
-        yield
-        return
-    chosen = functools.partial(reverse_route, method=method, **animat)
-    reverse_package = importlib.import_module("routetools.reverse")
-    owners = [reverse_package, *(
-        module for name, module in sorted(sys.modules.items())
-        if name.startswith("routetools.sim") and getattr(module, "reverse_route", None)
-        is reverse_route
-    )]
-    for owner in owners:
-        owner.reverse_route = chosen  # type: ignore[attr-defined]
-    try:
-        yield
-    finally:
-        for owner in owners:
-            owner.reverse_route = reverse_route  # type: ignore[attr-defined]
-
-
 def simulate_case(spec: tuple[str, World, int, float], method: str = "mirror") -> Case:
     """Simulate one run and cut out the scout's successful leg and the return after it."""
     label, world, seed, heading = spec
     animat = predicted_options(world)
-    with homing_by(method, animat):
-        result = simulate(world, SimOptions(seed=seed, heading_deg=heading))
+    result = simulate(world, SimOptions(seed=seed, heading_deg=heading, reverse_method=method))
     scout_pass = _pass_of(result, "scout", found=True)
     if result.direct is None or scout_pass is None:
         return Case(label, None, None, None, animat, method, result.result_row(),

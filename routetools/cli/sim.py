@@ -19,6 +19,11 @@ app = typer.Typer(
 TICKS_OPTION = typer.Option(help="Ticks per run (the run ends earlier when its passes are done).")
 PASSES_OPTION = typer.Option(help="Passes of the task: out, back, out by the route, back.")
 SEED_OPTION = typer.Option(help="Seed of everything random (compass, locator, odometry).")
+REVERSE_METHOD_OPTION = typer.Option(
+    "--reverse-method",
+    help="Homing's reverse route: mirror (the paper's) or predicted (beyond the paper: the "
+    "views expected where each reverse segment starts).",
+)
 PROFILE_HELP = (
     "Which animat: paper (the paper's sensors: locator, compass, timer, range finders; no "
     "odometer) or odometry (the extension with path integration)."
@@ -52,6 +57,7 @@ def run_command(
     ablate: Annotated[
         str, typer.Option(help="Leave out of homing: none, no-reverse-route or no-fallback.")
     ] = "none",
+    reverse_method: Annotated[str, REVERSE_METHOD_OPTION] = "mirror",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -68,7 +74,7 @@ def run_command(
     check_output(output, force)
     loaded = load_world(world)
     options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes,
-                         profile=profile, ablation=ablate)
+                         profile=profile, ablation=ablate, reverse_method=reverse_method)
     with progress_bar(quiet, unit="runs") as bar:
         task = bar.add_task(f"simulating {loaded.name}", total=1)
         result = simulate(loaded, options)
@@ -106,6 +112,7 @@ def experiment_command(
             "no-reverse-route, no-fallback."
         )),
     ] = "none",
+    reverse_method: Annotated[str, REVERSE_METHOD_OPTION] = "mirror",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -131,7 +138,8 @@ def experiment_command(
     check_output(output, force)
     loaded = [load_world(path) for path in worlds]
     options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False,
-                         profile=combinations[0][0], ablation=combinations[0][1])
+                         profile=combinations[0][0], ablation=combinations[0][1],
+                         reverse_method=reverse_method)
     total = len(loaded) * runs * len(combinations)
     start = time.monotonic()
     with progress_bar(quiet, unit="runs") as bar:

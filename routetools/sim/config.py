@@ -104,9 +104,14 @@ class SimOptions:
     """Which animat: ``paper`` (no odometer) or ``odometry`` (the extension)."""
     ablation: str = "none"
     """What homing leaves out: ``none``, ``no-reverse-route`` or ``no-fallback``."""
+    reverse_method: str = "mirror"
+    """How homing's reverse route is computed: ``mirror`` (the paper's) or ``predicted``
+    (the views expected where each reverse segment starts, from the animat's speed, view
+    and range; beyond the paper, see ``docs/method.md``)."""
     control: ControlConfig = field(default_factory=ControlConfig)
 
     def __post_init__(self) -> None:
+        from routetools.reverse import REVERSE_METHODS
         from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
 
         if not isinstance(self.seed, int) or self.seed < 0:
@@ -121,6 +126,18 @@ class SimOptions:
             raise SimError(f"the passes per run must be at least 1, got {self.passes}.")
         check_choice("profile", self.profile, PROFILES)
         check_choice("ablation", self.ablation, ABLATIONS)
+        check_choice("reverse method", self.reverse_method, REVERSE_METHODS)
+
+    def reverse_options(self, animat: Any) -> dict[str, Any]:
+        """The keyword arguments of ``reverse_route`` for these options and ``animat``
+        (an :class:`~routetools.sim.world.AnimatConfig`)."""
+        return {
+            "min_period_ticks": self.control.min_period_ticks,
+            "method": self.reverse_method,
+            "speed_cells_per_tick": animat.speed_cells_per_tick,
+            "fov_deg": animat.fov_deg,
+            "range_cells": animat.range_cells,
+        }
 
     def document(self) -> dict[str, Any]:
         """The options as a plain dict (for ``meta.json``)."""
@@ -129,6 +146,7 @@ class SimOptions:
             "passes": self.passes,
             "profile": self.profile,
             "ablation": self.ablation,
+            "reverse_method": self.reverse_method,
             "min_period_ticks": self.control.min_period_ticks,
             "control": asdict(self.control),
         }

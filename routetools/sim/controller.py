@@ -86,6 +86,7 @@ class BaseController:
         self.turn_rate = world.animat.turn_deg_per_tick
         self.speed = world.animat.speed_cells_per_tick
         self.fov_half_deg = world.animat.fov_deg / 2.0
+        self.reverse_options = options.reverse_options(world.animat)
         self.view = View(field_, scene_config)
         self.id_strings = field_.id_strings
         self.record_events = record_events
@@ -192,7 +193,7 @@ class BaseController:
                 source = route_of(mem.scenes, self.tick)
             mem.homing_source = source
             mem.back = None if source is None else reverse_route(
-                source, min_period_ticks=self.cc.min_period_ticks, now_tick=self.tick
+                source, now_tick=self.tick, **self.reverse_options
             )
             mem.back_index = 0
             mem.lost = 0

@@ -217,7 +217,7 @@ def simulate(
     mem = controller.mem
     direct = mem.direct
     back = (
-        reverse_route(direct, min_period_ticks=options.control.min_period_ticks)
+        reverse_route(direct, **options.reverse_options(world.animat))
         if direct is not None
         else None
     )

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import json
 
+import pytest
 from typer.testing import CliRunner
 
 from routetools.cli.main import app
@@ -143,3 +144,20 @@ def test_sim_experiment_runs_every_profile_and_ablation(tmp_path):
                               str(tmp_path / "bad"), "--profile", "paper,ant"])
     assert bad.exit_code == 1 and "'ant' is not one of paper, odometry" in bad.output
     assert not (tmp_path / "bad").exists()
+
+
+def test_sim_run_homes_by_a_predicted_reverse_route(tmp_path):
+    from routetools.errors import SimError
+    from routetools.sim.config import SimOptions
+
+    world = world_file(tmp_path)
+    out = tmp_path / "run"
+    result = runner.invoke(app, ["sim", "run", str(world), "-o", str(out), "--seed", "6",
+                                 "--ticks", "4000", "--quiet", "--reverse-method", "predicted"])
+    assert result.exit_code == 0, result.output
+    back = json.loads((out / "back.json").read_text())
+    assert back["meta"]["reverse"]["method"] == "predicted"
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["source"]["options"]["reverse_method"] == "predicted"
+    with pytest.raises(SimError, match="unknown reverse method 'guessed'"):
+        SimOptions(reverse_method="guessed")

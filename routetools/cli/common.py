@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
+import os
 import sys
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
@@ -41,9 +43,25 @@ def stdout_console() -> Console:
 class RouteToolsGroup(TyperGroup):
     """The one place where our errors become ``error: <sentence>`` and exit status 1.
 
-    Unknown exceptions are bugs and keep their traceback; ``--debug`` shows the traceback
-    of our own errors too.
+    Unknown exceptions are bugs and keep their traceback; ``--debug`` (anywhere on the
+    command line) shows the traceback of our own errors too. SIGINT and SIGTERM unwind the
+    command (temporary outputs removed, workers stopped) and end it with one line and exit
+    status 130 or 143.
     """
+
+    def main(self, args: Sequence[str] | None = None, *rest: Any, **extra: Any) -> Any:
+        """Parse and run the command line, with ``--debug`` moved to the front and the
+        signals caught (see :mod:`routetools.io.signals`)."""
+        from routetools.io.signals import INTERRUPTED_MESSAGE, Interrupted, catch_signals
+
+        argv = debug_first(list(sys.argv[1:] if args is None else args))
+        with catch_signals():
+            try:
+                return super().main(argv, *rest, **extra)
+            except Interrupted as err:
+                _interrupted(err, INTERRUPTED_MESSAGE)
+            finally:
+                _flush_stdout()
 
     def invoke(self, ctx: Any) -> Any:
         """Run the command, turning :class:`RouteToolsError` into a one-line message."""
@@ -56,6 +74,35 @@ class RouteToolsGroup(TyperGroup):
             sys.stderr.write(f"error: {message}\n")
             sys.stderr.flush()
             raise typer.Exit(1) from None
+
+
+def debug_first(args: list[str]) -> list[str]:
+    """``args`` with every ``--debug`` before ``--`` moved to the front (the root option)."""
+    end = args.index("--") if "--" in args else len(args)
+    if "--debug" not in args[:end]:
+        return args
+    return ["--debug", *[a for a in args[:end] if a != "--debug"], *args[end:]]
+
+
+def _interrupted(err: BaseException, message: str) -> None:
+    from routetools.io.signals import ignore_signals
+
+    ignore_signals()  # a second Ctrl-C must not cut the goodbye short
+    with contextlib.suppress(OSError, ValueError):
+        sys.stderr.write(message + "\n")
+        sys.stderr.flush()
+    raise SystemExit(getattr(err, "exit_status", 130))
+
+
+def _flush_stdout() -> None:
+    """Flush standard output; when its reader has gone (``| head``), end quietly."""
+    try:
+        sys.stdout.flush()
+    except (BrokenPipeError, ValueError):
+        # point stdout at /dev/null so the interpreter's last flush has nowhere to fail
+        with contextlib.suppress(OSError, ValueError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
 
 
 class RateColumn(ProgressColumn):

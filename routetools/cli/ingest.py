@@ -63,15 +63,12 @@ def build_options(**kwargs: Any) -> Any:
     )
 
 
-def check_inputs_and_output(output: Path, inputs: list[Path], force: bool) -> None:
-    """Refuse an output that is one of the inputs, or that exists without ``force``."""
-    from routetools.errors import IngestError
+def check_inputs_and_output(output: Path, inputs: list[Path | None], force: bool) -> None:
+    """Refuse an output that is (or holds) one of the inputs, or that exists without
+    ``force`` (see :func:`routetools.io.files.check_output`)."""
     from routetools.io.files import check_output
 
-    for path in inputs:
-        if path is not None and output.resolve() == Path(path).resolve():
-            raise IngestError(f"the output {output} is an input; give another name.")
-    check_output(output, force)
+    check_output(output, force, inputs)
 
 
 def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
@@ -135,7 +132,7 @@ def bag(
 ) -> None:
     """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
     options = build_options(**locals())
-    check_inputs_and_output(output, [path], force)
+    check_inputs_and_output(output, [path, camera_info], force)
     run = _run_with_progress("bag", path, options, quiet)
     _finish(run, output, force)
 
@@ -169,7 +166,7 @@ def images(
             "(a ROS camera_info YAML or an OpenCV calibration file)."
         )
     options = build_options(**locals())
-    check_inputs_and_output(output, [path], force)
+    check_inputs_and_output(output, [path, camera_info, timestamps], force)
     run = _run_with_progress("images", path, options, quiet)
     _finish(run, output, force)
 

@@ -60,13 +60,13 @@ def reverse(
     force: bool = FORCE_OPTION,
 ) -> None:
     """Compute the reverse route (back to base) of a direct route."""
-    from routetools.io.files import write_output
+    from routetools.io.files import check_output, write_output
     from routetools.io.routefile import dumps_route, load_route
     from routetools.reverse import reverse_route
 
+    if output != "-":
+        check_output(Path(output), force, [route])
     direct = load_route(route)
-    if output != "-" and Path(output).resolve() == route.resolve():
-        raise RouteToolsError(f"the output {output} is the input file; give another name.")
     back = reverse_route(direct, min_period_ticks=min_period, now_tick=now)
     write_output(output, dumps_route(back), force=force)
     if output != "-":

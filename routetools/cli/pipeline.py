@@ -153,7 +153,8 @@ def register(app: typer.Typer) -> None:
             if not leg.source.exists():
                 raise RouteToolsError(f"the recording {leg.source} does not exist.")
         wanted = parse_formats(formats)
-        ingest_cli.check_inputs_and_output(output, [leg.source for leg in legs], force)
+        ingest_cli.check_inputs_and_output(
+            output, [*(leg.source for leg in legs), config_path, camera_info], force)
         scene_config = load_scene_config(config_path)
         options = ingest_cli.build_options(
             dictionary=dictionary, ids=ids, resource_ids=resource_ids, base_ids=base_ids,

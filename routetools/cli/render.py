@@ -89,7 +89,7 @@ def render(
                             max_range_cells=max_range,
                             resource_marker_id=goal_id(resource_id, "resource"),
                             base_marker_id=goal_id(base_id, "base"))
-    check_output(output, force)
+    check_output(output, force, [run_dir])
     run = read_run(run_dir)
     if pass_number is not None:
         run = select_pass(run, pass_number)

@@ -82,10 +82,7 @@ def register(app: typer.Typer) -> None:
 
         if jobs is not None and jobs < 1:
             raise ReplayError(f"--jobs must be at least 1, got {jobs}.")
-        check_output(output, force)
-        for run in runs:
-            if output.resolve() == run.resolve():
-                raise ReplayError(f"the output {output} is an input run; give another directory.")
+        check_output(output, force, [route_path, *runs, config_path])
         route = load_route(route_path)
         settings = parse_assignments(set_items or [], "--set")
         sweeps = parse_sweeps(sweep_items or [])

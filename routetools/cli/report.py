@@ -33,7 +33,7 @@ def register(app: typer.Typer) -> None:
         from routetools.report import parse_formats, write_report
 
         wanted = parse_formats(formats)
-        check_output(output, force)
+        check_output(output, force, [path])
         console = stderr_console()
         status = console.status("writing the report", spinner="dots")
         with contextlib.nullcontext() if quiet else status:

@@ -46,7 +46,7 @@ def build(
 
     scene_config = _config(config, settings)
     if output != "-":
-        check_output(Path(output), force)
+        check_output(Path(output), force, [run_dir, config])
     run = read_run(run_dir)
     route = build_route(run, scene_config)
     write_output(output, dumps_route(route), force=force)

@@ -39,7 +39,7 @@ def run_command(
     from routetools.sim.simulate import simulate
     from routetools.sim.world import load_world
 
-    check_output(output, force)
+    check_output(output, force, [world])
     loaded = load_world(world)
     options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes)
     with progress_bar(quiet, unit="runs") as bar:
@@ -84,7 +84,7 @@ def experiment_command(
         raise SimError(f"--runs must be at least 1, got {runs}.")
     if jobs is not None and jobs < 1:
         raise SimError(f"--jobs must be at least 1, got {jobs}.")
-    check_output(output, force)
+    check_output(output, force, worlds)
     loaded = [load_world(path) for path in worlds]
     options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False)
     total = len(loaded) * runs

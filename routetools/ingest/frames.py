@@ -126,6 +126,9 @@ def process_chunk(config: DetectConfig, chunk: list[FramePayload]) -> list[Frame
 def _worker_init() -> None:
     import cv2
 
+    from routetools.io.signals import worker_init
+
+    worker_init()  # Ctrl-C and SIGTERM are the parent's to handle
     cv2.setNumThreads(1)
 
 
@@ -192,11 +195,17 @@ class _BackgroundPool:
         assert self.executor is not None
         return self.executor
 
-    def close(self) -> None:
-        """Wait for the start-up to end, then shut the workers down."""
+    def close(self, stop: bool = False) -> None:
+        """Wait for the start-up to end, then shut the workers down (with ``stop``, after
+        an error or an interrupt: terminate and join them at once)."""
+        from routetools.io.signals import stop_workers
+
         self._thread.join()
         if self.executor is not None:
-            self.executor.shutdown(wait=True, cancel_futures=True)
+            if stop:
+                stop_workers(self.executor)
+            else:
+                self.executor.shutdown(wait=True, cancel_futures=True)
 
 
 def _inline(chunks: Iterator[list[FramePayload]], config: DetectConfig,
@@ -278,15 +287,15 @@ def detect_frames(
         if pool.error is not None:  # no worker processes here (e.g. no forkserver): go on
             for results in _inline(chunks, config):
                 yield from emit(results, inline=True)
-            return
-        executor = pool.wait()
-        for chunk in chunks:
-            pending.append(executor.submit(process_chunk, config, chunk))
-            while len(pending) >= 2 * jobs:
+        else:
+            executor = pool.wait()
+            for chunk in chunks:
+                pending.append(executor.submit(process_chunk, config, chunk))
+                while len(pending) >= 2 * jobs:
+                    yield from emit(pending.popleft().result())
+            while pending:
                 yield from emit(pending.popleft().result())
-        while pending:
-            yield from emit(pending.popleft().result())
-    finally:
-        for future in pending:
-            future.cancel()
-        pool.close()
+    except BaseException:  # an error, an interrupt, or the consumer closing us early
+        pool.close(stop=True)
+        raise
+    pool.close()

@@ -8,16 +8,18 @@ refuse to replace an existing output unless ``force`` is set.
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import shutil
 import sys
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
 from routetools.errors import FileFormatError, OutputExistsError
+from routetools.io.signals import signals_deferred
 
 MAX_DOCUMENT_BYTES = 64 * 1024 * 1024
 """Largest route/world/config document accepted (64 MiB)."""
@@ -88,10 +90,154 @@ def dump_json(document: Any) -> str:
     return json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
 
 
-def check_output(path: Path, force: bool) -> None:
-    """Refuse to replace an existing output without ``force``."""
-    if path.exists() and not force:
+OUTPUT_MARKERS = ("meta.json", "outcome.json", "summary.json", "sweep.json")
+"""Files whose ``format`` tag (``routetools.*``) marks a directory as a routetools output."""
+
+_REPLACE_RACE = {errno.EEXIST, errno.ENOTEMPTY, errno.ENOTDIR, errno.EISDIR}
+
+
+def output_format(path: Path) -> str | None:
+    """The ``routetools.*`` format tag of the output held by directory ``path``, or ``None``
+    when it holds none (only its marker files are read, never more than 1 MiB of each)."""
+    for name in OUTPUT_MARKERS:
+        marker = path / name
+        try:
+            if not marker.is_file() or marker.stat().st_size > 1024 * 1024:
+                continue
+            document = json.loads(marker.read_bytes())
+        except (OSError, ValueError):
+            continue
+        tag = document.get("format") if isinstance(document, dict) else None
+        if isinstance(tag, str) and tag.startswith("routetools."):
+            return tag
+    return _rendered_bag_format(path)
+
+
+def _rendered_bag_format(path: Path) -> str | None:
+    """``routetools.render`` when ``path`` is a rosbag2 directory that routetools rendered."""
+    import yaml
+
+    metadata = path / "metadata.yaml"
+    try:
+        if not metadata.is_file() or metadata.stat().st_size > 1024 * 1024:
+            return None
+        document = yaml.safe_load(metadata.read_text(encoding="utf-8"))
+        custom = document["rosbag2_bagfile_information"]["custom_data"]
+        tag = custom.get("routetools") if isinstance(custom, dict) else None
+    except (OSError, ValueError, TypeError, KeyError, yaml.YAMLError):
+        return None
+    return tag if isinstance(tag, str) and tag.startswith("routetools.") else None
+
+
+def _resolved(path: Path) -> Path:
+    try:
+        return Path(os.path.realpath(path))
+    except OSError:  # a symlink loop: compare the name as given
+        return Path(os.path.abspath(path))
+
+
+def check_output(
+    path: Path, force: bool = False, inputs: Iterable[Path | str | None] = ()
+) -> None:
+    """Refuse an output that must not be (re)placed, in one sentence.
+
+    Always refused: the working directory or one of its parents, an input or a directory
+    holding one. An existing output is replaced only with ``force``: a file always, a
+    directory only when empty or when it holds a routetools output (:func:`output_format`).
+    """
+    path = Path(path)
+    target = _resolved(path)
+    try:
+        cwd = Path.cwd().resolve()
+    except OSError:
+        cwd = None
+    if cwd is not None and (target == cwd or target in cwd.parents):
+        raise OutputExistsError(
+            f"the output {path} is the working directory or one of its parents; "
+            "give the name of a new directory."
+        )
+    for source in inputs:
+        if source is None or str(source) == "-":
+            continue
+        resolved = _resolved(Path(source))
+        if resolved == target:
+            raise OutputExistsError(f"the output {path} is an input; give another name.")
+        if target in resolved.parents:
+            raise OutputExistsError(
+                f"the output {path} holds the input {source}; give another name."
+            )
+    if not path.exists() and not path.is_symlink():
+        return
+    if not force:
         raise OutputExistsError(f"{path} already exists; use --force to replace it.")
+    foreign = path.is_dir() and not path.is_symlink() and any(path.iterdir())
+    if foreign and output_format(path) is None:
+        raise OutputExistsError(
+            f"{path} is a directory that routetools did not write (no routetools "
+            "meta.json, outcome.json or summary.json in it); --force replaces only "
+            "routetools outputs, so move it away or give another name."
+        )
+
+
+def commit_output(produced: Path, path: Path, force: bool = False) -> None:
+    """Move the finished ``produced`` (a file or directory) to ``path`` in one rename.
+
+    Without ``force`` the rename never replaces anything: when another process wrote
+    ``path`` meanwhile, this one fails in a sentence and ``path`` stays whole. With
+    ``force`` the replaced output is first moved aside, and put back if the move fails.
+    A signal arriving meanwhile is raised only once ``path`` is one whole output.
+    """
+    parent = path.parent if str(path.parent) else Path(".")
+    with signals_deferred():
+        if not path.exists() and not path.is_symlink():
+            try:
+                _rename_new(produced, path)
+                return
+            except OSError as err:
+                if err.errno not in _REPLACE_RACE:
+                    raise FileFormatError(f"cannot write {path}: {err.strerror}.") from err
+                if not force:
+                    raise OutputExistsError(
+                        f"{path} was written by another process meanwhile; it was not "
+                        "replaced (use --force to replace it)."
+                    ) from err
+        check_output(path, force)
+        old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=parent))
+        try:
+            try:
+                os.rename(path, old / "previous")
+            except FileNotFoundError:
+                pass  # another process moved it away meanwhile
+            except OSError as err:
+                raise FileFormatError(f"cannot replace {path}: {err.strerror}.") from err
+            try:
+                _rename_new(produced, path)
+            except OSError as err:
+                if (old / "previous").exists() and not path.exists():
+                    os.rename(old / "previous", path)
+                if err.errno in _REPLACE_RACE:
+                    raise OutputExistsError(
+                        f"{path} was written by another process meanwhile; it was not "
+                        "replaced."
+                    ) from err
+                raise FileFormatError(f"cannot write {path}: {err.strerror}.") from err
+        finally:
+            shutil.rmtree(old, ignore_errors=True)
+
+
+def _rename_new(produced: Path, path: Path) -> None:
+    """Rename that never replaces an existing ``path`` (a file by a hard link)."""
+    if produced.is_dir():
+        os.rename(produced, path)  # fails on an existing non-empty directory or a file
+        return
+    try:
+        os.link(produced, path)  # fails on any existing path, atomically
+    except OSError as err:
+        if err.errno in _REPLACE_RACE:
+            raise
+        os.rename(produced, path)  # a file system without hard links
+        return
+    produced.unlink()
 
 
 def write_file_atomic(path: Path, data: bytes | str, force: bool = False) -> None:
@@ -111,10 +257,9 @@ def write_file_atomic(path: Path, data: bytes | str, force: bool = False) -> Non
         with os.fdopen(fd, "wb") as handle:
             handle.write(payload)
         os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
+        commit_output(tmp, path, force)
+    finally:
         tmp.unlink(missing_ok=True)
-        raise
 
 
 def write_output(target: str, data: str, force: bool = False) -> None:
@@ -130,9 +275,11 @@ def write_output(target: str, data: str, force: bool = False) -> None:
 def atomic_directory(path: Path, force: bool = False) -> Iterator[Path]:
     """Yield a temporary directory that becomes ``path`` only if the block succeeds.
 
-    On failure the temporary directory is removed and ``path`` is left as it was. With
-    ``force`` an existing ``path`` is replaced, but only after the new one is complete.
+    On failure or interrupt the temporary directory is removed and ``path`` is left as it
+    was. With ``force`` an existing ``path`` is replaced (when :func:`check_output` allows
+    it), but only after the new one is complete.
     """
+    path = Path(path)
     check_output(path, force)
     parent = path.parent if str(path.parent) else Path(".")
     try:
@@ -143,16 +290,9 @@ def atomic_directory(path: Path, force: bool = False) -> Iterator[Path]:
     try:
         yield tmp
         os.chmod(tmp, 0o755)
-        if path.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=parent))
-            os.replace(path, old / "previous") if path.is_dir() else os.replace(path, old / "f")
-            os.replace(tmp, path)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(tmp, path)
-    except BaseException:
+        commit_output(tmp, path, force)
+    finally:
         shutil.rmtree(tmp, ignore_errors=True)
-        raise
 
 
 def write_path_atomic(path: Path, write: Callable[[Path], None], force: bool = False) -> None:
@@ -166,7 +306,6 @@ def write_path_atomic(path: Path, write: Callable[[Path], None], force: bool = F
     try:
         write(tmp)
         os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
+        commit_output(tmp, path, force)
+    finally:
         tmp.unlink(missing_ok=True)
-        raise

@@ -7,7 +7,6 @@ name a rosbag2 directory; ``ros2-sqlite3`` to ``X.db3`` a bare sqlite3 file, els
 
 from __future__ import annotations
 
-import os
 import shutil
 import tempfile
 from collections.abc import Iterator
@@ -16,7 +15,10 @@ from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
-from routetools.io.files import check_output
+from routetools.io.files import check_output, commit_output
+
+RENDER_FORMAT = "routetools.render"
+"""The tag a rendered rosbag2 directory carries in its metadata's custom data."""
 
 
 class BagFormat(StrEnum):
@@ -90,6 +92,8 @@ def open_bag(path: Path, fmt: BagFormat, force: bool = False) -> Iterator[BagSin
             plugin = StoragePlugin.MCAP if fmt is BagFormat.ROS2_MCAP else StoragePlugin.SQLITE3
             target = tmp / "bag"
             writer = Writer2(target, version=9, storage_plugin=plugin)
+            # marks a bag directory as a routetools output (--force may replace it)
+            writer.set_custom_data("routetools", RENDER_FORMAT)
             store = get_typestore(Stores.ROS2_HUMBLE)
         with writer:
             yield BagSink(writer, store, fmt is BagFormat.ROS1)
@@ -99,12 +103,6 @@ def open_bag(path: Path, fmt: BagFormat, force: bool = False) -> Iterator[BagSin
             inner = sorted(p for p in target.iterdir() if p.suffix in {".mcap", ".db3"})
             bare = {BagFormat.ROS2_MCAP: ".mcap", BagFormat.ROS2_SQLITE3: ".db3"}[fmt]
             produced = inner[0] if path.suffix.lower() == bare and len(inner) == 1 else target
-        if path.exists():
-            old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=parent))
-            os.replace(path, old / "previous")
-            os.replace(produced, path)
-            shutil.rmtree(old, ignore_errors=True)
-        else:
-            os.replace(produced, path)
+        commit_output(produced, path, force)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -19,6 +19,7 @@ from pathlib import Path
 
 from routetools.errors import ReplayError, RouteToolsError
 from routetools.io.rundir import read_run
+from routetools.io.signals import worker_init, worker_pool
 from routetools.model import Route, RouteKind
 from routetools.replay.config import (
     ReplayConfig,
@@ -181,7 +182,8 @@ def run_sweep(
                 progress(1)
         return rows
     chunk = max(1, len(tasks) // (workers * 4))
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    executor = ProcessPoolExecutor(max_workers=workers, initializer=worker_init)
+    with worker_pool(executor) as pool:
         for row in pool.map(_run_task, tasks, chunksize=chunk):
             rows.append(row)
             if progress:

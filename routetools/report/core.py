@@ -14,6 +14,9 @@ from routetools.io.files import atomic_directory, dump_json, parse_json, read_te
 from routetools.report.html import Page
 from routetools.report.style import FORMATS, save_figure
 
+REPORT_FORMAT = "routetools.report"
+"""The format tag of a report's ``meta.json``."""
+
 
 class ReportKind(enum.StrEnum):
     """What a report is made from."""
@@ -133,6 +136,9 @@ def write_report(
     with atomic_directory(Path(out_dir), force=force) as tmp:
         writer = _Writer(tmp, formats, Path(located_at) if located_at is not None else path)
         page = builders[kind](path, writer)
+        # the marker that lets --force replace this directory later
+        writer.text("meta.json", dump_json({"format": REPORT_FORMAT, "version": 1,
+                                            "kind": kind.value, "source": str(writer.shown)}))
         page.heading("Files")
         page.files(sorted(writer.files))
         writer.text("index.html", page.render())

@@ -20,12 +20,13 @@ def test_directory_replaced_only_with_force_and_only_when_complete(tmp_path):
     target = tmp_path / "run"
     target.mkdir()
     (target / "old.txt").write_text("old", encoding="utf-8")
+    (target / "meta.json").write_text('{"format": "routetools.run"}', encoding="utf-8")
     with pytest.raises(OutputExistsError), atomic_directory(target):
         pass
     with pytest.raises(ValueError), atomic_directory(target, force=True) as tmp:
         (tmp / "new.txt").write_text("new", encoding="utf-8")
         raise ValueError("interrupted")
-    assert [p.name for p in target.iterdir()] == ["old.txt"]
+    assert sorted(p.name for p in target.iterdir()) == ["meta.json", "old.txt"]
     with atomic_directory(target, force=True) as tmp:
         (tmp / "new.txt").write_text("new", encoding="utf-8")
     assert [p.name for p in target.iterdir()] == ["new.txt"]

@@ -1,0 +1,131 @@
+"""Clean interrupts: SIGINT and SIGTERM unwind like an exception, and pools stop with them.
+
+Inside :func:`catch_signals` both signals raise :class:`Interrupted` in the main thread.
+It is a ``BaseException`` (``except Exception`` does not swallow it), so every atomic writer
+removes its temporary output on the way out, as it does for any error. Worker pools take
+part in two ways:
+
+- their processes start with :func:`worker_init` (directly, or wrapping the pool's own
+  initializer): a worker ignores SIGINT (the terminal sends Ctrl-C to the whole process
+  group; the parent decides) and dies quietly on SIGTERM, so no worker prints a traceback;
+- the parent holds a ``ProcessPoolExecutor`` in :func:`worker_pool`, which terminates and
+  joins the workers when the block is left by an error or an interrupt (a
+  ``multiprocessing.Pool`` used as a context manager does this itself).
+
+A block that must not be cut in two (renaming an output into place) runs in
+:func:`signals_deferred`: a signal arriving inside it is raised when the block ends.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any, TypeVar
+
+CAUGHT = (signal.SIGINT, signal.SIGTERM)
+INTERRUPTED_MESSAGE = "interrupted; nothing was written"
+
+_deferring = 0
+_pending: list[int] = []
+
+Executor = TypeVar("Executor")
+
+
+class Interrupted(BaseException):
+    """SIGINT or SIGTERM arrived; :attr:`exit_status` is ``128 + signum`` (130, 143)."""
+
+    def __init__(self, signum: int) -> None:
+        self.signum = int(signum)
+        super().__init__(f"interrupted by {signal.Signals(signum).name}")
+
+    @property
+    def exit_status(self) -> int:
+        """The shell's exit status of a process ended by this signal."""
+        return 128 + self.signum
+
+
+def _raise(signum: int, frame: Any) -> None:
+    if _deferring:
+        _pending.append(signum)
+        return
+    raise Interrupted(signum)
+
+
+@contextmanager
+def catch_signals() -> Iterator[None]:
+    """Within the block, SIGINT and SIGTERM raise :class:`Interrupted`; the previous
+    handlers come back afterwards. Outside the main thread this does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {signum: signal.signal(signum, _raise) for signum in CAUGHT}
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def ignore_signals() -> None:
+    """Ignore SIGINT and SIGTERM from now on (while an interrupted process winds up)."""
+    if threading.current_thread() is threading.main_thread():
+        for signum in CAUGHT:
+            signal.signal(signum, signal.SIG_IGN)
+
+
+@contextmanager
+def signals_deferred() -> Iterator[None]:
+    """Run the block whole: a signal arriving inside it is raised once it has ended."""
+    global _deferring
+    _deferring += 1
+    try:
+        yield
+    finally:
+        _deferring -= 1
+        if not _deferring and _pending:
+            signum = _pending[0]
+            _pending.clear()
+            raise Interrupted(signum)
+
+
+def worker_init(initializer: Callable[..., object] | None = None, *initargs: Any) -> None:
+    """The initializer of a pool's worker processes: SIGINT ignored, SIGTERM ends the
+    worker quietly; then ``initializer(*initargs)``, the pool's own set-up, if given.
+
+    ``Pool(jobs, initializer=worker_init, initargs=(own_init, *own_args))``.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if initializer is not None:
+        initializer(*initargs)
+
+
+def stop_workers(executor: Any) -> None:
+    """Cancel what a ``ProcessPoolExecutor`` has not started, terminate its workers and
+    join them (they are never left running)."""
+    # the executor has no public way to stop running tasks before Python 3.14
+    processes = list((getattr(executor, "_processes", None) or {}).values())
+    executor.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
+        if process.is_alive():
+            process.kill()
+            process.join()
+
+
+@contextmanager
+def worker_pool(executor: Executor) -> Iterator[Executor]:
+    """Use a ``ProcessPoolExecutor`` (made with ``initializer=worker_init``): shut down
+    normally when the block succeeds; after an error or an interrupt, its workers are
+    terminated and joined before the exception goes on."""
+    try:
+        yield executor
+    except BaseException:
+        stop_workers(executor)
+        raise
+    executor.shutdown(wait=True)  # type: ignore[attr-defined]

@@ -155,9 +155,30 @@ class _BackgroundPool:
         self.executor: ProcessPoolExecutor | None = None
         self.error: BaseException | None = None
         self._done = threading.Event()
+        self._spawn_forkserver()
         self._thread = threading.Thread(target=self._start, name="ingest-pool-start",
                                         daemon=True)
         self._thread.start()
+
+    @staticmethod
+    def _spawn_forkserver() -> None:
+        """Spawn the forkserver now (it preloads in the background) with SIGINT ignored, so
+        that a Ctrl-C while it imports OpenCV makes it print no traceback.
+
+        The server preloads OpenCV, this module and the main script once, so each worker is
+        a fork that imports nothing more (routetools.ingest is lazy: no pandas in workers).
+        """
+        from multiprocessing import forkserver
+
+        from routetools.io.signals import sigint_ignored
+
+        try:
+            forkserver.set_forkserver_preload(["__main__", "cv2", "numpy",
+                                               "routetools.ingest.frames"])
+            with sigint_ignored():
+                forkserver.ensure_running()
+        except (OSError, ValueError):
+            pass  # _start reports what goes wrong
 
     def _start(self) -> None:
         import multiprocessing
@@ -165,12 +186,8 @@ class _BackgroundPool:
 
         t0 = time.perf_counter()
         try:
-            # forkserver: workers start clean (no inherited threads or open bags); the server
-            # preloads OpenCV, this module and the main script once, so each worker is a fork
-            # that imports nothing more (routetools.ingest is lazy: no pandas in workers).
+            # forkserver: workers start clean (no inherited threads or open bags)
             context = multiprocessing.get_context("forkserver")
-            context.set_forkserver_preload(["__main__", "cv2", "numpy",
-                                            "routetools.ingest.frames"])
             executor = ProcessPoolExecutor(max_workers=self.jobs, mp_context=context,
                                            initializer=_worker_init)
             self.executor = executor

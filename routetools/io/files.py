@@ -141,9 +141,10 @@ def check_output(
 ) -> None:
     """Refuse an output that must not be (re)placed, in one sentence.
 
-    Always refused: the working directory or one of its parents, an input or a directory
-    holding one. An existing output is replaced only with ``force``: a file always, a
-    directory only when empty or when it holds a routetools output (:func:`output_format`).
+    Always refused: the working directory or one of its parents, an input, a directory
+    holding one, or a path inside an input directory (inputs are never modified). An
+    existing output is replaced only with ``force``: a file always, a directory only when
+    empty or when it holds a routetools output (:func:`output_format`).
     """
     path = Path(path)
     target = _resolved(path)
@@ -165,6 +166,11 @@ def check_output(
         if target in resolved.parents:
             raise OutputExistsError(
                 f"the output {path} holds the input {source}; give another name."
+            )
+        if resolved in target.parents and resolved.is_dir():
+            raise OutputExistsError(
+                f"the output {path} is inside the input {source}, which is never modified; "
+                "give a name outside it."
             )
     if not path.exists() and not path.is_symlink():
         return
@@ -189,7 +195,7 @@ def commit_output(produced: Path, path: Path, force: bool = False) -> None:
     """
     parent = path.parent if str(path.parent) else Path(".")
     with signals_deferred():
-        if not path.exists() and not path.is_symlink():
+        if not force or (not path.exists() and not path.is_symlink()):
             try:
                 _rename_new(produced, path)
                 return

@@ -90,6 +90,21 @@ def signals_deferred() -> Iterator[None]:
             raise Interrupted(signum)
 
 
+@contextmanager
+def sigint_ignored() -> Iterator[None]:
+    """Processes spawned in the block start with SIGINT ignored (a fresh interpreter keeps
+    that), e.g. a ``forkserver`` that would otherwise print a ``KeyboardInterrupt`` while it
+    imports. Outside the main thread this does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def worker_init(initializer: Callable[..., object] | None = None, *initargs: Any) -> None:
     """The initializer of a pool's worker processes: SIGINT ignored, SIGTERM ends the
     worker quietly; then ``initializer(*initargs)``, the pool's own set-up, if given.

@@ -1,0 +1,159 @@
+"""SIGINT and SIGTERM: temporary outputs removed, workers stopped, one line, 130 / 143.
+
+The commands run as real processes in their own process group, and the signal goes to the
+whole group, as a terminal's Ctrl-C and ``timeout`` send it.
+"""
+
+from __future__ import annotations
+
+import os
+import pty
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+WORLD = SAMPLES / "worlds" / "cfg01_sparse.yaml"
+MESSAGE = "interrupted; nothing was written"
+
+pytestmark = pytest.mark.skipif(sys.platform != "linux", reason="reads /proc for processes")
+
+
+def routetools(*args: object) -> list[str]:
+    return [sys.executable, "-m", "routetools.cli.main", *(str(a) for a in args)]
+
+
+def living(pgid: int) -> list[int]:
+    """Processes of the group that are alive (zombies waiting for init do not count)."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = (entry / "stat").read_text()
+        except OSError:
+            continue
+        fields = stat[stat.rindex(")") + 2:].split()
+        if int(fields[2]) == pgid and fields[0] != "Z":
+            pids.append(int(entry.name))
+    return pids
+
+
+@pytest.fixture(scope="module")
+def inputs(tmp_path_factory) -> dict[str, Path]:
+    """A simulated run (1120 ticks) and its rendering as an MCAP bag."""
+    base = tmp_path_factory.mktemp("signals")
+    run = base / "run"
+    subprocess.run(routetools("sim", "run", WORLD, "-o", run, "-q"), check=True,
+                   capture_output=True)
+    bag = base / "run.mcap"
+    subprocess.run(routetools("sim", "render", run, "-o", bag, "-q", "--image-format", "jpeg",
+                              "--size", "320x240"), check=True, capture_output=True)
+    return {"run": run, "bag": bag}
+
+
+def interrupt(args: list[str], out_dir: Path, signum: int, terminal: bool = False,
+              workers: int = 0) -> tuple[int, str]:
+    """Start ``args`` in ``out_dir``; once it has ``workers`` more processes (or, with none,
+    once it writes a temporary output), send ``signum`` to its process group; return its
+    exit status and stderr."""
+    if terminal:
+        leader, follower = pty.openpty()
+        stderr: int = follower
+    else:
+        stderr = subprocess.PIPE
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=stderr,
+                            start_new_session=True, cwd=out_dir)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and proc.poll() is None:
+            if workers and len(living(proc.pid)) > workers:
+                break
+            if not workers and any(p.name.startswith(".") for p in out_dir.iterdir()):
+                break
+            time.sleep(0.05)
+        time.sleep(0.2)
+        assert proc.poll() is None, "the command ended before it could be interrupted"
+        os.killpg(proc.pid, signum)
+        if terminal:
+            os.close(follower)
+            code = proc.wait(timeout=60)
+            chunks = []
+            while True:
+                try:
+                    chunk = os.read(leader, 4096)
+                except OSError:  # EIO: the other side is closed
+                    break
+                if not chunk:
+                    break
+                chunks.append(chunk)
+            os.close(leader)
+            err = b"".join(chunks).decode().replace("\r\n", "\n")
+        else:
+            _, err_bytes = proc.communicate(timeout=60)
+            code = proc.returncode
+            err = err_bytes.decode()
+        deadline = time.monotonic() + 10
+        while living(proc.pid) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert living(proc.pid) == [], "worker processes outlived the command"
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    return code, err
+
+
+def check(code: int, err: str, signum: int, out_dir: Path) -> None:
+    assert code == 128 + signum
+    assert err == MESSAGE + "\n", err
+    assert list(out_dir.iterdir()) == []  # no output, no .tmp left
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_render_interrupted(inputs, tmp_path, signum):
+    args = routetools("sim", "render", inputs["run"], "-o", "r.mcap", "-q")
+    check(*interrupt(args, tmp_path, signum), signum, tmp_path)
+
+
+@pytest.mark.parametrize(("signum", "terminal"), [(signal.SIGINT, True), (signal.SIGINT, False),
+                                                  (signal.SIGTERM, False)])
+def test_ingest_with_workers_interrupted(inputs, tmp_path, signum, terminal):
+    args = routetools("ingest", "bag", inputs["bag"], "-o", "ingested", "--jobs", "2", "-q")
+    check(*interrupt(args, tmp_path, signum, terminal=terminal, workers=2), signum, tmp_path)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_replay_sweep_interrupted(inputs, tmp_path, signum):
+    run = inputs["run"]
+    args = routetools("replay", run / "route.json", *[run] * 40, "-o", "sweep", "--jobs", "2",
+                      "--sweep", "match_threshold=0.5,0.6,0.7,0.8", "-q")
+    check(*interrupt(args, tmp_path, signum, workers=2), signum, tmp_path)
+
+
+def test_stdout_into_head_ends_quietly(tmp_path):
+    """``-o -`` into a reader that stops early: no traceback, no message."""
+    import json
+
+    route = json.loads((SAMPLES / "route.json").read_text(encoding="utf-8"))
+    scenes, t = [], 0
+    for _ in range(2000):  # far more than a pipe buffer holds
+        for scene in route["scenes"]:
+            period = scene["t_end"] - scene["t_start"]
+            scenes.append({**scene, "t_start": t, "t_end": t + period})
+            t += period
+    big = tmp_path / "big.json"
+    big.write_text(json.dumps({**route, "scenes": scenes}), encoding="utf-8")
+    for args in (("reverse", big, "-o", "-"), ("scene", "show", big, "--plain")):
+        proc = subprocess.Popen(routetools(*args), stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE)
+        assert proc.stdout.read(10)
+        proc.stdout.close()  # what head does after its lines
+        err = proc.stderr.read().decode()
+        proc.stderr.close()
+        assert proc.wait(timeout=60) in (0, 1, 141)
+        assert err == "", err

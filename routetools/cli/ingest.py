@@ -71,8 +71,7 @@ def check_inputs_and_output(output: Path, inputs: list[Path | None], force: bool
     check_output(output, force, inputs)
 
 
-def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
-
+def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> tuple[Any, str | None]:
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
     from routetools.ingest.readers import READERS
@@ -90,10 +89,23 @@ def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
             run = ingest_reader(recording_checked, options, progress)
             done = run.meta["counts"]["frames_read"]
             bar.update(task, completed=done, total=done)
-    return run
+        hint = dictionary_hint(reader, run)
+    return run, hint
 
 
-def _finish(run: Any, output: Path, force: bool) -> None:
+def dictionary_hint(reader: Any, run: Any) -> str | None:
+    """When the run has frames but no sighting: the survey's one-line hint (which
+    predefined dictionary finds markers in a sample of the frames)."""
+    from routetools.ingest.survey import survey_dictionaries
+
+    counts = run.meta["counts"]
+    if counts["sightings"] or not counts["frames_decoded"]:
+        return None
+    survey = survey_dictionaries(reader.frames(), counts["frames_read"])
+    return survey.hint(run.meta["source"]["dictionary"])
+
+
+def _finish(run: Any, output: Path, force: bool, hint: str | None = None) -> None:
     from routetools.io.rundir import write_run
 
     write_run(output, run, force=force)
@@ -105,6 +117,8 @@ def _finish(run: Any, output: Path, force: bool) -> None:
         f"{run.meta['cell_m']:g} m",
         err=True,
     )
+    if hint:
+        typer.echo(f"note: {hint}", err=True)
 
 
 @app.command()
@@ -133,8 +147,8 @@ def bag(
     """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
     options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info], force)
-    run = _run_with_progress("bag", path, options, quiet)
-    _finish(run, output, force)
+    run, hint = _run_with_progress("bag", path, options, quiet)
+    _finish(run, output, force, hint)
 
 
 @app.command()
@@ -167,8 +181,8 @@ def images(
         )
     options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info, timestamps], force)
-    run = _run_with_progress("images", path, options, quiet)
-    _finish(run, output, force)
+    run, hint = _run_with_progress("images", path, options, quiet)
+    _finish(run, output, force, hint)
 
 
 @app.command()
@@ -196,6 +210,9 @@ def log(
 @app.command()
 def inspect(
     path: Annotated[Path, typer.Argument(help="ROS 1 .bag, ROS 2 bag directory, .db3 or .mcap.")],
+    detect: Annotated[bool, typer.Option(
+        "--detect", help="Also try every predefined ArUco dictionary on up to 30 frames "
+                         "spread over the recording.")] = False,
 ) -> None:
     """List a bag's topics, types, counts and duration, and what ingest would use."""
     from rich.table import Table
@@ -221,3 +238,34 @@ def inspect(
     for role, value in (("camera", listing.camera), ("camera info", listing.camera_info),
                         ("compass", listing.compass), ("odometry", listing.odom)):
         console.print(f"{role}: {value or 'none found'}")
+    if detect:
+        _print_survey(console, path, listing)
+
+
+def _print_survey(console: Any, path: Path, listing: Any) -> None:
+    from rich.table import Table
+
+    from routetools.errors import IngestError
+    from routetools.ingest import IngestOptions
+    from routetools.ingest.readers import READERS
+    from routetools.ingest.survey import survey_dictionaries
+
+    if listing.camera is None:
+        raise IngestError(f"{path} has no camera topic, so there is nothing to detect.")
+    with READERS["bag"](path, IngestOptions()) as reader:
+        total = next(i.count for i in listing.topics if i.topic == listing.camera)
+        survey = survey_dictionaries(reader.frames(), total)
+    table = Table("dictionary", "frames with markers", "ids seen")
+    for count in survey.counts:
+        ids = ", ".join(str(i) for i in count.ids[:12]) + (" ..." if len(count.ids) > 12 else "")
+        table.add_row(count.dictionary, f"{count.frames_with_markers} of {survey.sampled_frames}",
+                      ids or "-")
+    console.print(table)
+    best = survey.best
+    if best is None:
+        console.print(f"no predefined ArUco dictionary finds a marker in the "
+                      f"{survey.sampled_frames} sampled frames.")
+    else:
+        console.print(f"{best.dictionary} finds markers in {best.frames_with_markers} of "
+                      f"{survey.sampled_frames} sampled frames: ingest with --dictionary "
+                      f"{best.dictionary}")

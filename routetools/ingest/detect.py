@@ -55,10 +55,13 @@ class DetectConfig:
 
 
 def dictionary_names() -> list[str]:
-    """The predefined ArUco dictionary names that this OpenCV knows."""
+    """The predefined ArUco dictionary names that this OpenCV knows, each once, in capitals
+    (OpenCV also has ``DICT_APRILTAG_16h5`` beside ``DICT_APRILTAG_16H5``; names are read
+    case-insensitively)."""
     import cv2
 
-    return sorted(n for n in dir(cv2.aruco) if n.startswith("DICT_"))
+    names = {n.upper() for n in dir(cv2.aruco) if n.startswith("DICT_")}
+    return sorted(n for n in names if isinstance(getattr(cv2.aruco, n, None), int))
 
 
 def get_dictionary(name: str) -> Any:

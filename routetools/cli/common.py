@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import sys
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
@@ -27,6 +28,49 @@ from typer.core import TyperGroup
 from routetools.errors import RouteToolsError
 
 QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="Show no progress bar (or spinner).")
+
+
+def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]:
+    """An option callback: the library's ``parse`` must accept the option's value (it is
+    passed on unchanged); a :class:`RouteToolsError` becomes a usage error: exit 2, with
+    the usage line, before any input is read."""
+
+    def callback(ctx: Any, param: Any, value: Any) -> Any:
+        if value is None or value == [] or getattr(ctx, "resilient_parsing", False):
+            return value
+        try:
+            parse(value)
+        except RouteToolsError as err:
+            raise typer.BadParameter(str(err)) from None
+        return value
+
+    return callback
+
+
+@contextmanager
+def usage_errors() -> Iterator[None]:
+    """Within the block (options checked together), a :class:`RouteToolsError` is a usage
+    error: exit 2 with the usage line."""
+    from typer._click.exceptions import UsageError  # typer bundles its own click
+
+    try:
+        yield
+    except RouteToolsError as err:
+        raise UsageError(str(err)) from None
+
+
+def positive(ctx: Any, param: Any, value: float | None) -> float | None:
+    """Option callback: a number > 0 (``inf`` allowed, ``nan`` not), or not given."""
+    if value is not None and not value > 0:
+        raise typer.BadParameter(f"{value:g} is not a positive number.")
+    return value
+
+
+def finite_positive(ctx: Any, param: Any, value: float | None) -> float | None:
+    """Option callback: a finite number > 0, or not given."""
+    if value is not None and not (value > 0 and math.isfinite(value)):
+        raise typer.BadParameter(f"{value:g} is not a finite positive number.")
+    return value
 FORCE_OPTION = typer.Option(False, "--force", "-f", help="Replace an existing output.")
 
 
@@ -52,16 +96,27 @@ class RouteToolsGroup(TyperGroup):
     def main(self, args: Sequence[str] | None = None, *rest: Any, **extra: Any) -> Any:
         """Parse and run the command line, with ``--debug`` moved to the front and the
         signals caught (see :mod:`routetools.io.signals`)."""
+        from typer._click.exceptions import ClickException
+        from typer.exceptions import Abort
+
         from routetools.io.signals import INTERRUPTED_MESSAGE, Interrupted, catch_signals
 
         argv = debug_first(list(sys.argv[1:] if args is None else args))
+        extra["standalone_mode"] = False  # exits happen here, so usage errors stay plain
         with catch_signals():
             try:
-                return super().main(argv, *rest, **extra)
+                status = super().main(argv, *rest, **extra)
+            except ClickException as err:  # usage errors: the usage line and one sentence
+                err.show()
+                status = err.exit_code
+            except Abort:
+                sys.stderr.write("Aborted!\n")
+                status = 1
             except Interrupted as err:
                 _interrupted(err, INTERRUPTED_MESSAGE)
             finally:
                 _flush_stdout()
+        sys.exit(status if isinstance(status, int) else 0)
 
     def invoke(self, ctx: Any) -> Any:
         """Run the command, turning :class:`RouteToolsError` into a one-line message."""

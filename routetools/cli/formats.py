@@ -7,9 +7,10 @@ from pathlib import Path
 from typing import Any
 
 from routetools.errors import RouteToolsError
-from routetools.io.files import parse_json, read_text
+from routetools.io.files import output_format, parse_json, read_text
 from routetools.io.routefile import ROUTE_FORMAT, load_route, route_schema
 from routetools.io.rundir import read_run
+from routetools.model.run import RUN_FORMAT
 from routetools.sim.world import WORLD_FORMAT, load_world, world_schema
 
 SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"route": route_schema, "world": world_schema}
@@ -33,17 +34,57 @@ def _format_tag(path: Path) -> str:
     else:
         document = parse_json(text, str(path))
     tag = document.get("format") if isinstance(document, dict) else None
+    known = ", ".join(sorted(FILE_VALIDATORS))
+    if tag is None:
+        raise RouteToolsError(
+            f"{path} has no \"format\" key at its top level, so it is no routetools file; "
+            f"validate checks {known} files and run and replay directories."
+        )
     if tag not in FILE_VALIDATORS:
-        known = ", ".join(sorted(FILE_VALIDATORS))
-        raise RouteToolsError(f"{path}: format {tag!r} is not one of {known}.")
+        raise RouteToolsError(
+            f"{path} is a {tag!r} file, which validate does not check; it checks {known} "
+            "files and run and replay directories."
+        )
     return str(tag)
 
 
+def _validate_replay(path: Path) -> None:
+    """A replay output: its outcome.json, the replayed route.json, timeline.parquet."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    from routetools.io.rundir import parquet_damage
+
+    parse_json(read_text(path / "outcome.json", "replay outcome"), str(path / "outcome.json"))
+    load_route(path / "route.json")
+    timeline = path / "timeline.parquet"
+    if not timeline.is_file():
+        raise RouteToolsError(f"{path}: the replay has no timeline.parquet.")
+    try:
+        pq.read_table(timeline)
+    except (pa.ArrowException, OSError, ValueError) as err:
+        raise RouteToolsError(
+            f"{timeline} is not a readable Parquet table: {parquet_damage(timeline)}."
+        ) from err
+
+
 def validate_path(path: Path) -> str:
-    """Validate one file or run directory; return what it is, or raise with its problems."""
+    """Validate one file, run or replay directory; return what it is, or raise with its
+    problems (another routetools output is named, not checked)."""
     if path.is_dir():
+        from routetools.replay.files import REPLAY_FORMAT
+
+        tag = output_format(path)
+        if tag == REPLAY_FORMAT:
+            _validate_replay(path)
+            return f"{REPLAY_FORMAT} directory"
+        if tag is not None and tag != RUN_FORMAT:
+            raise RouteToolsError(
+                f"{path} is a {tag} directory, which validate does not check; it checks "
+                "route and world files and run and replay directories."
+            )
         read_run(path)
-        return "routetools.run directory"
+        return f"{RUN_FORMAT} directory"
     tag = _format_tag(path)
     FILE_VALIDATORS[tag](path)
     return tag

@@ -7,31 +7,72 @@ from typing import Annotated, Any
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    checked_by,
+    finite_positive,
+    usage_errors,
+)
 
 app = typer.Typer(
     no_args_is_help=True,
     help="Turn ROS bags, MCAP files, image folders and simulation logs into runs.",
 )
 
+
+
+def _dictionary(name: str) -> None:
+    from routetools.ingest.detect import check_dictionary
+
+    check_dictionary(name)
+
+
+def _ids(text: str) -> None:
+    from routetools.ingest import parse_ids
+
+    parse_ids(text)
+
+
+def _goal_ids(option: str) -> Any:
+    def parse(text: str) -> None:
+        from routetools.ingest.options import parse_goal_ids
+
+        parse_goal_ids(text, option)
+
+    return parse
+
+
+def _marker_size(text: str) -> None:
+    from routetools.ingest import parse_marker_size
+
+    parse_marker_size(text)
+
+
 OUTPUT = typer.Option("--output", "-o", help="The run directory to create.")
 DICTIONARY = typer.Option(help="OpenCV ArUco dictionary \\[default: DICT_4X4_50, or the "
-                               "rendered bag's].")
+                               "rendered bag's].", callback=checked_by(_dictionary))
 IDS = typer.Option(help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 \\[default: all]. "
-                        "Goal markers (--resource-ids, --base-ids) are kept whatever this says.")
+                        "Goal markers (--resource-ids, --base-ids) are kept whatever this says.",
+                   callback=checked_by(_ids))
 RESOURCE_IDS = typer.Option(help="Marker ids of the resource (same syntax as --ids), or none "
-                                 "\\[default: 48, or the rendered bag's].")
+                                 "\\[default: 48, or the rendered bag's].",
+                            callback=checked_by(_goal_ids("--resource-ids")))
 BASE_IDS = typer.Option(help="Marker ids of the base (same syntax as --ids), or none "
-                             "\\[default: 49, or the rendered bag's].")
+                             "\\[default: 49, or the rendered bag's].",
+                        callback=checked_by(_goal_ids("--base-ids")))
 MARKER_SIZE = typer.Option(help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
-                                " \\[default: 0.5, or the rendered bag's].")
+                                " \\[default: 0.5, or the rendered bag's].",
+                           callback=checked_by(_marker_size))
 CAMERA_INFO = typer.Option(help="Calibration file (ROS camera_info YAML or OpenCV .yml) used "
                                 "instead of the recording's CameraInfo.")
-CELL_SIZE = typer.Option(help="Metres per cell \\[default: 0.1, or the rendered bag's].")
-TICK = typer.Option(help="Resample to this many seconds per tick \\[default: one tick per frame].")
-JOBS = typer.Option(help="Worker processes for decoding and detection.")
-START = typer.Option(help="Start, seconds after the recording's first message.")
-END = typer.Option(help="End, seconds after the recording's first message.")
+CELL_SIZE = typer.Option(help="Metres per cell \\[default: 0.1, or the rendered bag's].",
+                         callback=finite_positive)
+TICK = typer.Option(help="Resample to this many seconds per tick \\[default: one tick per frame].",
+                    callback=finite_positive)
+JOBS = typer.Option(min=1, help="Worker processes for decoding and detection.")
+START = typer.Option(min=0, help="Start, seconds after the recording's first message.")
+END = typer.Option(min=0, help="End, seconds after the recording's first message.")
 
 
 def build_options(**kwargs: Any) -> Any:
@@ -46,7 +87,7 @@ def build_options(**kwargs: Any) -> Any:
         compass=kwargs.pop("compass_topic", None),
         odom=kwargs.pop("odom_topic", None),
     )
-    return IngestOptions(
+    options = IngestOptions(
         dictionary=kwargs["dictionary"],
         ids=parse_ids(kwargs["ids"]),
         resource_ids=parse_goal_ids(kwargs["resource_ids"], "--resource-ids"),
@@ -61,6 +102,9 @@ def build_options(**kwargs: Any) -> Any:
         topics=topics,
         timestamps=kwargs.get("timestamps"),
     )
+    if options.resource_ids is not None and options.base_ids is not None:
+        options.goals()  # the two lists must not share an id
+    return options
 
 
 def check_inputs_and_output(output: Path, inputs: list[Path | None], force: bool) -> None:
@@ -145,7 +189,8 @@ def bag(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
-    options = build_options(**locals())
+    with usage_errors():  # options checked together (e.g. --start after --end)
+        options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info], force)
     run, hint = _run_with_progress("bag", path, options, quiet)
     _finish(run, output, force, hint)
@@ -179,7 +224,8 @@ def images(
             f"images in {path} need a camera calibration; give it with --camera-info FILE "
             "(a ROS camera_info YAML or an OpenCV calibration file)."
         )
-    options = build_options(**locals())
+    with usage_errors():  # options checked together (e.g. --start after --end)
+        options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info, timestamps], force)
     run, hint = _run_with_progress("images", path, options, quiet)
     _finish(run, output, force, hint)
@@ -191,9 +237,11 @@ def log(
     output: Annotated[Path, OUTPUT],
     ids: Annotated[str | None, IDS] = None,
     cell_size: Annotated[float | None, typer.Option(
-        help="Metres per cell \\[default: the log's header, else 0.1].")] = None,
+        help="Metres per cell \\[default: the log's header, else 0.1].",
+        callback=finite_positive)] = None,
     tick: Annotated[float | None, typer.Option(
-        help="Seconds per tick of the log \\[default: the log's header, else 0.1].")] = None,
+        help="Seconds per tick of the log \\[default: the log's header, else 0.1].",
+        callback=finite_positive)] = None,
     start: Annotated[float | None, START] = None,
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
@@ -201,8 +249,9 @@ def log(
     """Ingest another simulator's log (per tick: pose, heading, visible objects)."""
     from routetools.ingest import IngestOptions, ingest_log, parse_ids
 
-    options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick, start_s=start,
-                            end_s=end)
+    with usage_errors():
+        options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick,
+                                start_s=start, end_s=end)
     check_inputs_and_output(output, [path], force)
     _finish(ingest_log(path, options), output, force)
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import typer
 
@@ -52,10 +52,11 @@ def reverse(
     route: Annotated[Path, typer.Argument(help="A direct route (routetools.route JSON).")],
     output: Annotated[str, typer.Option("--output", "-o", help="Output file, or - for stdout.")],
     min_period: Annotated[
-        int, typer.Option(help="Skip scenes whose assigned period is shorter (ticks).")
+        int, typer.Option(min=0, help="Skip scenes whose assigned period is shorter (ticks).")
     ] = 50,
     now: Annotated[
-        int | None, typer.Option(help="Model time the return starts (default: last t_end).")
+        int | None,
+        typer.Option(min=0, help="Model time the return starts (default: last t_end)."),
     ] = None,
     force: bool = FORCE_OPTION,
 ) -> None:
@@ -100,13 +101,13 @@ def validate(
 
 @app.command()
 def schema(
-    name: Annotated[str, typer.Argument(help="Which format: route or world.")] = "route",
+    name: Annotated[
+        Literal["route", "world"], typer.Argument(help="Which format: route or world.")
+    ] = "route",
 ) -> None:
     """Print the JSON Schema of a file format."""
     from routetools.cli.formats import SCHEMAS
 
-    if name not in SCHEMAS:
-        raise RouteToolsError(f"unknown schema {name!r}; choose one of {', '.join(SCHEMAS)}.")
     sys.stdout.write(json.dumps(SCHEMAS[name](), indent=2) + "\n")
 
 

@@ -27,7 +27,14 @@ from typing import Annotated, Any
 import typer
 
 from routetools.cli import ingest as ingest_cli
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar, stdout_console
+from routetools.cli import report as report_cli
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    progress_bar,
+    stdout_console,
+    usage_errors,
+)
 from routetools.errors import RouteToolsError
 
 PIPELINE_FORMAT = "routetools.pipeline"
@@ -112,11 +119,9 @@ def register(app: typer.Typer) -> None:
             typer.Option("--config", "-c", help="Scene configuration file (.toml or .yaml)."),
         ] = None,
         min_period: Annotated[
-            int, typer.Option(help="Reverse route: skip scenes shorter than this (ticks).")
+            int, typer.Option(min=0, help="Reverse route: skip scenes shorter than this (ticks).")
         ] = 50,
-        formats: Annotated[
-            str, typer.Option("--format", help="Figure formats, comma-separated (PNG always).")
-        ] = "pdf,png,svg",
+        formats: Annotated[str, report_cli.FORMATS_OPTION] = "pdf,png,svg",
         dictionary: Annotated[str | None, ingest_cli.DICTIONARY] = None,
         ids: Annotated[str | None, ingest_cli.IDS] = None,
         resource_ids: Annotated[str | None, ingest_cli.RESOURCE_IDS] = None,
@@ -156,11 +161,12 @@ def register(app: typer.Typer) -> None:
         ingest_cli.check_inputs_and_output(
             output, [*(leg.source for leg in legs), config_path, camera_info], force)
         scene_config = load_scene_config(config_path)
-        options = ingest_cli.build_options(
-            dictionary=dictionary, ids=ids, resource_ids=resource_ids, base_ids=base_ids,
-            marker_size=marker_size, camera_info=camera_info, cell_size=cell_size, tick=tick,
-            jobs=jobs,
-        )
+        with usage_errors():
+            options = ingest_cli.build_options(
+                dictionary=dictionary, ids=ids, resource_ids=resource_ids, base_ids=base_ids,
+                marker_size=marker_size, camera_info=camera_info, cell_size=cell_size,
+                tick=tick, jobs=jobs,
+            )
         console = stdout_console()
         results: dict[str, Any] = {}
         runs: dict[str, Any] = {}

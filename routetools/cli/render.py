@@ -3,11 +3,46 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    checked_by,
+    finite_positive,
+    positive,
+    usage_errors,
+)
+
+
+def _size(text: str) -> None:
+    from routetools.render import RenderOptions, parse_size
+
+    width, height = parse_size(text)
+    RenderOptions(width_px=width, height_px=height)  # at least 16x16
+
+
+def _dictionary(name: str) -> None:
+    from routetools.ingest.detect import check_dictionary
+
+    check_dictionary(name)
+
+
+def _goal_id(text: str | None, name: str) -> int | None:
+    """``--resource-id`` / ``--base-id``: a marker id, ``none``, or the default."""
+    from routetools.errors import SimError
+    from routetools.render import RenderOptions
+
+    if text is None:
+        return getattr(RenderOptions(), f"{name}_marker_id")  # type: ignore[no-any-return]
+    if text.strip().lower() == "none":
+        return None
+    if not text.strip().isdigit():
+        raise SimError(f"--{name}-id {text!r} is not a marker id (a non-negative integer) "
+                       "or none.")
+    return int(text)
 
 
 def register(app: typer.Typer) -> None:
@@ -19,27 +54,34 @@ def render(
     run_dir: Annotated[Path, typer.Argument(help="A simulated run directory (meta.world).")],
     output: Annotated[Path, typer.Option("--output", "-o", help=(
         "The bag: X.mcap (ros2-mcap), X.db3 or a directory (ros2-sqlite3), X.bag (ros1)."))],
-    format: Annotated[str, typer.Option(
+    format: Annotated[Literal["ros2-mcap", "ros2-sqlite3", "ros1"], typer.Option(
         "--format", help="ros2-mcap, ros2-sqlite3 or ros1.")] = "ros2-mcap",
-    size: Annotated[str, typer.Option(help="Image size WIDTHxHEIGHT in pixels.")] = "640x480",
+    size: Annotated[str, typer.Option(help="Image size WIDTHxHEIGHT in pixels.",
+                                      callback=checked_by(_size))] = "640x480",
     fov: Annotated[float | None, typer.Option(
+        min=1, max=170,
         help="Horizontal field of view, degrees \\[default: the world's animat fov_deg].")] = None,
-    dictionary: Annotated[str, typer.Option(help="ArUco dictionary.")] = "DICT_4X4_50",
-    marker_size: Annotated[float, typer.Option(help="Marker side in metres.")] = 0.5,
-    image_format: Annotated[str, typer.Option(help="png (lossless) or jpeg.")] = "png",
-    jpeg_quality: Annotated[int, typer.Option(help="JPEG quality, 1..100.")] = 95,
+    dictionary: Annotated[str, typer.Option(help="ArUco dictionary.",
+                                            callback=checked_by(_dictionary))] = "DICT_4X4_50",
+    marker_size: Annotated[float, typer.Option(help="Marker side in metres.",
+                                               callback=finite_positive)] = 0.5,
+    image_format: Annotated[Literal["png", "jpeg", "jpg"], typer.Option(
+        help="png (lossless) or jpeg.", case_sensitive=False)] = "png",
+    jpeg_quality: Annotated[int, typer.Option(min=1, max=100, help="JPEG quality, 1..100.")] = 95,
     png_compression: Annotated[int, typer.Option(
-        help="PNG compression level, 0..9 (1 is fast, 9 is smallest).")] = 1,
+        min=0, max=9, help="PNG compression level, 0..9 (1 is fast, 9 is smallest).")] = 1,
     max_range: Annotated[float | None, typer.Option(
         help="Draw landmarks up to this many cells away \\[default: the animat's range; "
-             "inf = all].")] = None,
+             "inf = all].", callback=positive)] = None,
     pass_number: Annotated[int | None, typer.Option(
-        "--pass", help="Render only the frames of this pass (the run's 'pass' column: "
-                       "1 = first outbound leg, 2 = first way home...).")] = None,
+        "--pass", min=1, help="Render only the frames of this pass (the run's 'pass' column: "
+                              "1 = first outbound leg, 2 = first way home...).")] = None,
     resource_id: Annotated[str | None, typer.Option(
-        help="ArUco id drawn on the resource, or none \\[default: 48].")] = None,
+        help="ArUco id drawn on the resource, or none \\[default: 48].",
+        callback=checked_by(lambda text: _goal_id(text, "resource")))] = None,
     base_id: Annotated[str | None, typer.Option(
-        help="ArUco id drawn on the base, or none \\[default: 49].")] = None,
+        help="ArUco id drawn on the base, or none \\[default: 49].",
+        callback=checked_by(lambda text: _goal_id(text, "base")))] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -47,7 +89,6 @@ def render(
     the base) into a real bag."""
 
     from routetools.cli.common import progress_bar
-    from routetools.errors import SimError
     from routetools.ingest.detect import check_dictionary
     from routetools.io.files import check_output
     from routetools.io.rundir import read_run
@@ -60,35 +101,17 @@ def render(
         select_pass,
     )
 
-    defaults = RenderOptions()
-
-    def goal_id(text: str | None, name: str) -> int | None:
-        if text is None:
-            return getattr(defaults, f"{name}_marker_id")  # type: ignore[no-any-return]
-        if text.strip().lower() == "none":
-            return None
-        if not text.strip().isdigit():
-            raise SimError(f"--{name}-id {text!r} is not a marker id (a non-negative integer) "
-                           "or none.")
-        return int(text)
-
-    try:
-        bag_format = BagFormat(format)
-    except ValueError:
-        raise SimError(f"--format {format!r} is not one of "
-                       f"{', '.join(f.value for f in BagFormat)}.") from None
-    try:
-        img_format = ImageFormat(image_format.lower().replace("jpg", "jpeg"))
-    except ValueError:
-        raise SimError(f"--image-format {image_format!r} is not png or jpeg.") from None
+    bag_format = BagFormat(format)
+    img_format = ImageFormat(image_format.lower().replace("jpg", "jpeg"))
     width, height = parse_size(size)
-    options = RenderOptions(width_px=width, height_px=height, fov_deg=fov,
-                            dictionary=check_dictionary(dictionary), marker_size_m=marker_size,
-                            image_format=img_format, jpeg_quality=jpeg_quality,
-                            png_compression=png_compression, bag_format=bag_format,
-                            max_range_cells=max_range,
-                            resource_marker_id=goal_id(resource_id, "resource"),
-                            base_marker_id=goal_id(base_id, "base"))
+    with usage_errors():  # a combination of options, e.g. one id for resource and base
+        options = RenderOptions(width_px=width, height_px=height, fov_deg=fov,
+                                dictionary=check_dictionary(dictionary), marker_size_m=marker_size,
+                                image_format=img_format, jpeg_quality=jpeg_quality,
+                                png_compression=png_compression, bag_format=bag_format,
+                                max_range_cells=max_range,
+                                resource_marker_id=_goal_id(resource_id, "resource"),
+                                base_marker_id=_goal_id(base_id, "base"))
     check_output(output, force, [run_dir])
     run = read_run(run_dir)
     if pass_number is not None:

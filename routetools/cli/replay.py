@@ -7,7 +7,13 @@ from typing import Annotated, Any
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar, stdout_console
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    progress_bar,
+    stdout_console,
+    usage_errors,
+)
 from routetools.errors import ReplayError
 
 
@@ -31,10 +37,11 @@ def register(app: typer.Typer) -> None:
         ] = False,
         pass_number: Annotated[
             int | None,
-            typer.Option("--pass", help="Replay only this pass (leg, 1-based) of each run."),
+            typer.Option("--pass", min=1,
+                         help="Replay only this pass (leg, 1-based) of each run."),
         ] = None,
-        from_tick: Annotated[int | None, typer.Option(help="First tick to replay.")] = None,
-        to_tick: Annotated[int | None, typer.Option(help="Last tick to replay.")] = None,
+        from_tick: Annotated[int | None, typer.Option(min=0, help="First tick to replay.")] = None,
+        to_tick: Annotated[int | None, typer.Option(min=0, help="Last tick to replay.")] = None,
         config_path: Annotated[
             Path | None,
             typer.Option("--config", help="Scene configuration file (.toml or .yaml)."),
@@ -50,7 +57,8 @@ def register(app: typer.Typer) -> None:
             ),
         ] = None,
         jobs: Annotated[
-            int | None, typer.Option("--jobs", "-j", help="Worker processes (default: all cores).")
+            int | None,
+            typer.Option("--jobs", "-j", min=1, help="Worker processes (default: all cores)."),
         ] = None,
         explain: Annotated[
             bool, typer.Option("--explain", help="Record every relation checked in reasons.")
@@ -80,21 +88,24 @@ def register(app: typer.Typer) -> None:
         from routetools.replay.sweep import check_min_period_use
         from routetools.scene import load_scene_config
 
-        if jobs is not None and jobs < 1:
-            raise ReplayError(f"--jobs must be at least 1, got {jobs}.")
+        base_config = load_scene_config(config_path)
+        with usage_errors():  # every --set / --sweep key and value, before any input is read
+            settings = parse_assignments(set_items or [], "--set")
+            sweeps = parse_sweeps(sweep_items or [])
+            clash = sorted(set(settings) & set(sweeps))
+            if clash:
+                raise ReplayError(
+                    f"{clash[0]!r} is given with both --set and --sweep; use only one of them."
+                )
+            check_min_period_use([*settings, *sweeps], reverse)
+            scene_config, config = split_overrides(
+                base_config, ReplayConfig(), settings, source="--set"
+            )
+            for key, values in sweeps.items():
+                for value in values:
+                    split_overrides(scene_config, config, {key: value}, source="--sweep")
         check_output(output, force, [route_path, *runs, config_path])
         route = load_route(route_path)
-        settings = parse_assignments(set_items or [], "--set")
-        sweeps = parse_sweeps(sweep_items or [])
-        clash = sorted(set(settings) & set(sweeps))
-        if clash:
-            raise ReplayError(
-                f"{clash[0]!r} is given with both --set and --sweep; use only one of them."
-            )
-        check_min_period_use([*settings, *sweeps], reverse)
-        scene_config, config = split_overrides(
-            load_scene_config(config_path), ReplayConfig(), settings, source="--set"
-        )
         window = FrameWindow(pass_number, from_tick, to_tick)
         console = stdout_console()
 

@@ -8,7 +8,19 @@ from typing import Annotated
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, stderr_console
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, checked_by, stderr_console
+
+
+def _formats(text: str) -> None:
+    from routetools.report import parse_formats
+
+    parse_formats(text)
+
+
+FORMATS_OPTION = typer.Option(
+    "--format", help="Figure formats, comma-separated (PNG always): pdf, png, svg.",
+    callback=checked_by(_formats),
+)
 
 
 def register(app: typer.Typer) -> None:
@@ -21,10 +33,7 @@ def register(app: typer.Typer) -> None:
             typer.Argument(help="An experiment, run, replay or sweep directory."),
         ],
         output: Annotated[Path, typer.Option("--output", "-o", help="Report directory.")],
-        formats: Annotated[
-            str,
-            typer.Option("--format", help="Figure formats, comma-separated (PNG always)."),
-        ] = "pdf,png,svg",
+        formats: Annotated[str, FORMATS_OPTION] = "pdf,png,svg",
         quiet: bool = QUIET_OPTION,
         force: bool = FORCE_OPTION,
     ) -> None:

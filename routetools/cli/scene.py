@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 from pathlib import Path
 from typing import Annotated
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, stderr_console, usage_errors
 
 app = typer.Typer(
     no_args_is_help=True, help="Scenes: build a direct route from a run, show a route."
@@ -26,7 +27,8 @@ def _config(config: Path | None, settings: list[str] | None):  # -> SceneConfig
 
     loaded = load_scene_config(config)
     if settings:
-        loaded = config_with_overrides(loaded, parse_set_options(settings))
+        with usage_errors():
+            loaded = config_with_overrides(loaded, parse_set_options(settings))
     return loaded
 
 
@@ -37,6 +39,7 @@ def build(
     config: Annotated[Path | None, CONFIG_OPTION] = None,
     settings: Annotated[list[str] | None, SET_OPTION] = None,
     force: bool = FORCE_OPTION,
+    quiet: bool = QUIET_OPTION,
 ) -> None:
     """Build the direct route a run shows: segments, scenes, references, bypass sides."""
     from routetools.io.files import check_output, write_output
@@ -48,7 +51,9 @@ def build(
     if output != "-":
         check_output(Path(output), force, [run_dir, config])
     run = read_run(run_dir)
-    route = build_route(run, scene_config)
+    status = stderr_console().status("building the route", spinner="dots")
+    with contextlib.nullcontext() if quiet or output == "-" else status:
+        route = build_route(run, scene_config)
     write_output(output, dumps_route(route), force=force)
     if output != "-":
         refs = ", ".join(

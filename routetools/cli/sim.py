@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 import time
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import typer
 
@@ -16,9 +16,10 @@ app = typer.Typer(
     help="The animat simulator: runs, experiments, automata, rendered recordings.",
 )
 
-TICKS_OPTION = typer.Option(help="Ticks per run (the run ends earlier when its passes are done).")
-PASSES_OPTION = typer.Option(help="Passes of the task: out, back, out by the route, back.")
-SEED_OPTION = typer.Option(help="Seed of everything random (compass, locator, odometry).")
+TICKS_OPTION = typer.Option(
+    min=1, help="Ticks per run (the run ends earlier when its passes are done).")
+PASSES_OPTION = typer.Option(min=1, help="Passes of the task: out, back, out by the route, back.")
+SEED_OPTION = typer.Option(min=0, help="Seed of everything random (compass, locator, odometry).")
 
 
 @app.command("run")
@@ -59,12 +60,12 @@ def run_command(
 def experiment_command(
     worlds: Annotated[list[Path], typer.Argument(help="World files.")],
     output: Annotated[Path, typer.Option("--output", "-o", help="Experiment directory.")],
-    runs: Annotated[int, typer.Option(help="Runs per world, in evenly spaced headings.")] = 5,
+    runs: Annotated[int, typer.Option(min=1, help="Runs per world, evenly spaced headings.")] = 5,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
     seed: Annotated[int, SEED_OPTION] = 0,
     jobs: Annotated[
-        int | None, typer.Option(help="Worker processes (default: the number of CPUs).")
+        int | None, typer.Option(min=1, help="Worker processes (default: the number of CPUs).")
     ] = None,
     keep_runs: Annotated[
         bool, typer.Option("--keep-runs", help="Also write every run directory under runs/.")
@@ -73,17 +74,12 @@ def experiment_command(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Run the paper's experiment: every world --runs times; write results.csv and table1.md."""
-    from routetools.errors import SimError
     from routetools.io.files import check_output
     from routetools.model.outcome import table1
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import write_experiment
     from routetools.sim.world import load_world
 
-    if runs < 1:
-        raise SimError(f"--runs must be at least 1, got {runs}.")
-    if jobs is not None and jobs < 1:
-        raise SimError(f"--jobs must be at least 1, got {jobs}.")
     check_output(output, force, worlds)
     loaded = [load_world(path) for path in worlds]
     options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False)
@@ -112,11 +108,11 @@ def experiment_command(
 @app.command("automata")
 def automata_command(
     format: Annotated[
-        str, typer.Option("--format", help="Output: table, dot or mermaid.")
+        Literal["table", "dot", "mermaid"],
+        typer.Option("--format", help="Output: table, dot or mermaid."),
     ] = "table",
 ) -> None:
     """Print the controller's automata (transition tables) as text, dot or mermaid."""
-    from routetools.errors import SimError
     from routetools.sim.automata import to_dot, to_mermaid
     from routetools.sim.tables import AUTOMATA
 
@@ -124,7 +120,7 @@ def automata_command(
         typer.echo(to_dot(AUTOMATA), nl=False)
     elif format == "mermaid":
         typer.echo(to_mermaid(AUTOMATA), nl=False)
-    elif format == "table":
+    else:
         for automaton in AUTOMATA.values():
             typer.echo(
                 f"# {automaton.name} (level {int(automaton.level)}): {automaton.description}"
@@ -136,8 +132,6 @@ def automata_command(
                     f"  {row.state:<18} {row.condition:<28} -> {row.next_state:<18} / {actions}"
                 )
             typer.echo("")
-    else:
-        raise SimError(f"--format must be table, dot or mermaid, got {format!r}.")
 
 
 from routetools.cli import render as render_cli  # noqa: E402

@@ -140,6 +140,8 @@ def ingest_log(path: Path, options: IngestOptions | None = None) -> Run:
     """Read a CSV or JSONL simulation log (layout in the module docs) into a run."""
     options = options or IngestOptions()
     path = Path(path)
+    if path.is_dir():
+        raise IngestError(f"log {path} is a directory; give a .csv, .tsv or .jsonl log file.")
     if not path.is_file():
         raise IngestError(f"log {path} does not exist; check the path.")
     try:

@@ -71,18 +71,59 @@ def _no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
 
 def parse_json(text: str, source: str) -> Any:
     """Parse strict JSON: no NaN/Infinity, no duplicate keys; errors name line and column."""
+    if not text.strip():
+        raise FileFormatError(f"{source} is empty; a JSON document was expected.")
     try:
         return json.loads(
             text, parse_constant=_reject_constant, object_pairs_hook=_no_duplicates
         )
     except json.JSONDecodeError as err:
         hint = " (the file looks truncated)" if err.pos >= len(text.rstrip()) else ""
+        # "Unterminated string starting at" already ends in "at"
+        what = err.msg.removesuffix(" at")
         raise FileFormatError(
-            f"{source} is not valid JSON: {err.msg} at line {err.lineno} column {err.colno}"
+            f"{source} is not valid JSON: {what} at line {err.lineno} column {err.colno}"
             f"{hint}."
         ) from err
     except ValueError as err:
         raise FileFormatError(f"{source} is not valid JSON: {err}.") from err
+
+
+KNOWN_FORMATS = {
+    "routetools.route": "route",
+    "routetools.world": "world",
+    "routetools.run": "run",
+    "routetools.log": "simulation log",
+}
+"""Format tags of the documents a user may hand to the wrong command, and what they are."""
+
+
+def document_format(text: str) -> str | None:
+    """The ``format`` tag of a JSON or YAML document's top level, or ``None`` (never
+    raises: used to say what a file is when it is not what a command wanted)."""
+    try:
+        document = json.loads(text)
+    except ValueError:
+        try:
+            import yaml
+
+            document = yaml.safe_load(text)
+        except Exception:  # any unreadable text simply has no tag
+            return None
+    tag = document.get("format") if isinstance(document, dict) else None
+    return tag if isinstance(tag, str) else None
+
+
+def wrong_document(path: Path | str, text: str, wanted: str) -> FileFormatError | None:
+    """An error saying that ``path`` is another routetools format than ``wanted`` (a
+    format tag), or ``None`` when its text names no other known format."""
+    tag = document_format(text)
+    if tag is None or tag == wanted or tag not in KNOWN_FORMATS:
+        return None
+    return FileFormatError(
+        f"{path} is a {KNOWN_FORMATS[tag]} file ({tag}), not a {KNOWN_FORMATS[wanted]}; "
+        f"give a {wanted} file."
+    )
 
 
 def dump_json(document: Any) -> str:

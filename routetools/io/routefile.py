@@ -11,8 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from routetools.errors import ValidationError
-from routetools.io.files import dump_json, parse_json, read_text
+from routetools.errors import RouteToolsError, ValidationError
+from routetools.io.files import dump_json, parse_json, read_text, wrong_document
 from routetools.io.spec import (
     AnyOf,
     Array,
@@ -272,7 +272,14 @@ def parse_route(text: str, source: str) -> Route:
 
 def load_route(path: Path) -> Route:
     """Read, validate and return the route stored at ``path``."""
-    return parse_route(read_text(path, "route file"), str(path))
+    text = read_text(path, "route file")
+    try:
+        return parse_route(text, str(path))
+    except RouteToolsError:
+        wrong = wrong_document(path, text, ROUTE_FORMAT)
+        if wrong is not None:
+            raise wrong from None
+        raise
 
 
 def dumps_route(route: Route) -> str:

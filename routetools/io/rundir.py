@@ -161,8 +161,30 @@ def _read_parquet(path: Path) -> pd.DataFrame:
         raise RunFormatError(f"{path.parent}: the run has no {path.name}.")
     try:
         return pq.read_table(path).to_pandas()
-    except (pa.ArrowException, OSError) as err:
-        raise RunFormatError(f"{path} is not a readable Parquet file: {err}.") from err
+    except (pa.ArrowException, OSError, ValueError) as err:
+        raise RunFormatError(
+            f"{path} is not a readable Parquet table: {parquet_damage(path)}; write the run "
+            "again."
+        ) from err
+
+
+def parquet_damage(path: Path) -> str:
+    """What is wrong with a Parquet file that does not read, in words (not pyarrow's)."""
+    try:
+        size = path.stat().st_size
+        with path.open("rb") as handle:
+            head = handle.read(4)
+            handle.seek(max(0, size - 4))
+            tail = handle.read(4)
+    except OSError as err:
+        return f"it cannot be read ({err.strerror})"
+    if size == 0:
+        return "it is empty"
+    if head != b"PAR1":
+        return "it is not a Parquet file"
+    if tail != b"PAR1":
+        return "it is truncated"
+    return "it is damaged or holds no table"
 
 
 def read_run(path: Path) -> Run:

@@ -14,8 +14,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from routetools.errors import SimError, ValidationError
-from routetools.io.files import read_text
+from routetools.errors import FileFormatError, RouteToolsError, SimError, ValidationError
+from routetools.io.files import read_text, wrong_document
 from routetools.io.spec import (
     AnyOf,
     Array,
@@ -340,7 +340,17 @@ def parse_world(text: str, source: str) -> World:
 
 def load_world(path: Path) -> World:
     """Read, validate and return the world stored at ``path``."""
-    return parse_world(read_text(Path(path), "world file"), str(path))
+    text = read_text(Path(path), "world file")
+    if not text.strip():
+        raise FileFormatError(f"world file {path} is empty; a routetools.world YAML document "
+                              "was expected.")
+    try:
+        return parse_world(text, str(path))
+    except RouteToolsError:
+        wrong = wrong_document(path, text, WORLD_FORMAT)
+        if wrong is not None:
+            raise wrong from None
+        raise
 
 
 def _disc_document(d: Disc) -> dict[str, float]:

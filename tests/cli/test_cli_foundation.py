@@ -96,7 +96,7 @@ def test_schema_route_prints_json_schema():
     assert result.exit_code == 0
     schema = json.loads(result.stdout)
     assert schema["properties"]["format"] == {"const": "routetools.route"}
-    assert runner.invoke(app, ["schema", "nope"]).exit_code == 1
+    assert runner.invoke(app, ["schema", "nope"]).exit_code == 2
 
 
 def test_schema_help_names_every_schema():

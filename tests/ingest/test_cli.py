@@ -126,11 +126,15 @@ def test_files_and_folders_that_are_no_bags(tmp_path):
     ("--ids", "9-1", "ends before it starts"),
     ("--marker-size", "1=big", "--marker-size '1=big'"),
     ("--dictionary", "DICT_9X9_7", "not an OpenCV predefined ArUco dictionary"),
-    ("--jobs", "0", "--jobs 0"),
+    ("--jobs", "0", "'--jobs': Input should be greater than or equal to 1"),
 ])
 def test_bad_options(tmp_path, rendered, option, value, match):
+    """Usage errors: exit 2, the usage line and the reason, before the bag is read."""
     out = tmp_path / "run"
-    _fails(["ingest", "bag", str(rendered), "-o", str(out), option, value], out, match)
+    result = runner.invoke(app, ["ingest", "bag", str(rendered), "-o", str(out), option, value])
+    assert result.exit_code == 2, result.output
+    assert "Usage: " in result.stderr and match in result.stderr
+    assert "Traceback" not in result.output and not out.exists()
 
 
 def test_missing_calibration_and_undecodable_frames(tmp_path):

@@ -182,7 +182,7 @@ def test_cli_goal_options(tmp_path, goal_bag):
                         (["--resource-ids", "5", "--base-ids", "5"], "share an id")):
         bad = tmp_path / "bad"
         res = runner.invoke(app, ["ingest", "bag", str(bag), "-o", str(bad), "-q", *args])
-        assert res.exit_code == 1 and "error: " in res.output and match in res.output
+        assert res.exit_code == 2 and "Usage: " in res.output and match in res.output
         assert "Traceback" not in res.output and not bad.exists()
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 from typer.testing import CliRunner
 
 from routetools.cli.main import app
@@ -15,7 +17,7 @@ def test_sample_indices_spread_evenly():
     assert sample_indices(3) == [0, 1, 2]
     picked = sample_indices(1000)
     assert len(picked) == 30 and picked[0] == 0 and picked[-1] == 999
-    gaps = {b - a for a, b in zip(picked, picked[1:], strict=False)}
+    gaps = {b - a for a, b in itertools.pairwise(picked)}
     assert gaps <= {34, 35}  # 999 / 29 = 34.4
 
 

@@ -115,12 +115,12 @@ def test_sim_render_cli(tmp_path, walk_run):
     assert (info.width, info.height) == (320, 240)
     again = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(out)])
     assert again.exit_code == 1 and "--force" in again.output
-    for args, match in ((["--format", "ros3"], "--format 'ros3'"),
+    for args, match in ((["--format", "ros3"], "'ros3' is not one of"),
                         (["--size", "big"], "--size 'big'"),
                         (["--dictionary", "nope"], "not an OpenCV predefined")):
         bad = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(tmp_path / "n.mcap"),
                                   *args])
-        assert bad.exit_code == 1 and "error: " in bad.output and match in bad.output
+        assert bad.exit_code == 2 and "Usage: " in bad.output and match in bad.output
         assert not (tmp_path / "n.mcap").exists()
     ingest = runner.invoke(app, ["ingest", "bag", str(out), "-o", str(tmp_path / "run"), "-q"])
     assert ingest.exit_code == 0, ingest.output

@@ -73,16 +73,16 @@ def test_set_changes_the_outcome_and_bad_keys_are_refused(tmp_path, sample_route
     assert json.loads((out / "outcome.json").read_text())["lost"]["tick"] == 20
 
     bad = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "x", "--set", "nonsense=1")
-    assert bad.exit_code == 1
+    assert bad.exit_code == 2
     assert "nonsense: unknown setting" in bad.output and "delta_cells" in bad.output
     assert not (tmp_path / "x").exists()
     worse = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "x", "--set", "delta_cells")
-    assert worse.exit_code == 1 and "is not KEY=VALUE" in worse.output
+    assert worse.exit_code == 2 and "is not KEY=VALUE" in worse.output
     value = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "x", "--set",
                    "lost_after_ticks=-3")
-    assert value.exit_code == 1 and "lost_after_ticks" in value.output
+    assert value.exit_code == 2 and "lost_after_ticks" in value.output
     mp = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "x", "--set", "min_period=10")
-    assert mp.exit_code == 1 and "only with --reverse" in mp.output
+    assert mp.exit_code == 2 and "only with --reverse" in mp.output
     assert "Traceback" not in bad.output + worse.output + value.output + mp.output
 
 

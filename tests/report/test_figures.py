@@ -92,7 +92,7 @@ def test_format_option_limits_the_vector_formats(experiment_dir, tmp_path):
     assert not (out / "success_by_world.pdf").exists()
     bad = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "x"),
                               "--format", "jpg"])
-    assert bad.exit_code == 1 and "--format 'jpg'" in bad.output
+    assert bad.exit_code == 2 and "--format 'jpg'" in bad.output
     assert not (tmp_path / "x").exists()
 
 

@@ -64,7 +64,7 @@ def test_build_errors_are_one_sentence(tmp_path: Path, write_lshape) -> None:
     bad_set = runner.invoke(
         app, ["scene", "build", str(run_dir), "-o", "o.json", "--set", "delta=2"]
     )
-    assert bad_set.exit_code == 1 and "delta: unknown setting (valid: delta_cells" in bad_set.stderr
+    assert bad_set.exit_code == 2 and "delta: unknown setting (valid: delta_cells" in bad_set.stderr
 
 
 def test_show_prints_the_route(tmp_path: Path) -> None:

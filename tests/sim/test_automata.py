@@ -92,4 +92,4 @@ def test_cli_draws_the_automata():
     table = runner.invoke(app, ["sim", "automata"])
     assert table.exit_code == 0 and "# forage (level 3)" in table.output
     bad = runner.invoke(app, ["sim", "automata", "--format", "svg"])
-    assert bad.exit_code == 1 and "error: --format must be" in bad.output
+    assert bad.exit_code == 2 and "'svg' is not one of" in bad.output

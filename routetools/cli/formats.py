@@ -40,7 +40,7 @@ def _format_tag(path: Path) -> str:
             f"{path} has no \"format\" key at its top level, so it is no routetools file; "
             f"validate checks {known} files and run and replay directories."
         )
-    if tag not in FILE_VALIDATORS:
+    if not isinstance(tag, str) or tag not in FILE_VALIDATORS:
         raise RouteToolsError(
             f"{path} is a {tag!r} file, which validate does not check; it checks {known} "
             "files and run and replay directories."

@@ -117,20 +117,39 @@ def _yaml_matrix(value: Any, name: str, source: str) -> list[float]:
         raise IngestError(f"{source}: {name} holds values that are not numbers.") from err
 
 
+def _pixels(value: Any, name: str, path: Path) -> int:
+    """An image size in pixels: a whole number >= 0 (0 or absent = unknown)."""
+    if value is None or value == "":
+        return 0
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        number = math.nan
+    if isinstance(value, bool) or not math.isfinite(number) or number < 0 or number % 1:
+        raise IngestError(f"calibration file {path}: {name} {value!r} is not a whole number "
+                          "of pixels.")
+    return int(number)
+
+
 def _load_opencv_storage(path: Path) -> CameraModel:
     import cv2
 
+    # OpenCV's parser reports damage as cv2.error, or as SystemError from its binding
     try:
         storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
-    except cv2.error as err:
-        raise IngestError(f"calibration file {path} cannot be read by OpenCV: {err}.") from err
+    except (cv2.error, SystemError) as err:
+        raise IngestError(f"calibration file {path} cannot be read by OpenCV: it is not a "
+                          "well-formed FileStorage YAML or XML file.") from err
     try:
         matrix = storage.getNode("camera_matrix").mat()
         dist = storage.getNode("distortion_coefficients").mat()
         width = storage.getNode("image_width")
         height = storage.getNode("image_height")
-        w = int(width.real()) if not width.empty() else 0
-        h = int(height.real()) if not height.empty() else 0
+        w = _pixels(width.real() if not width.empty() else 0, "image_width", path)
+        h = _pixels(height.real() if not height.empty() else 0, "image_height", path)
+    except (cv2.error, SystemError) as err:
+        raise IngestError(f"calibration file {path} cannot be read by OpenCV: its nodes are "
+                          "not camera_matrix / distortion_coefficients matrices.") from err
     finally:
         storage.release()
     if matrix is None:
@@ -176,7 +195,7 @@ def load_camera_file(path: Path) -> CameraModel:
     k = _yaml_matrix(k_value, "camera_matrix", source)
     d = _yaml_matrix(d_value, "distortion_coefficients", source) if d_value else []
     _check(k, d, source)
-    width = int(doc.get("image_width", doc.get("width", 0)) or 0)
-    height = int(doc.get("image_height", doc.get("height", 0)) or 0)
+    width = _pixels(doc.get("image_width", doc.get("width", 0)), "image_width", path)
+    height = _pixels(doc.get("image_height", doc.get("height", 0)), "image_height", path)
     model = str(doc.get("distortion_model", "plumb_bob"))
     return CameraModel(width, height, tuple(k), tuple(d), model)

@@ -58,9 +58,19 @@ def _number(value: Any, where: str, name: str, required: bool) -> float:
     return number
 
 
+def _unit(units: dict[str, Any], name: str, path: Path) -> float | None:
+    """``tick_s`` / ``cell_m`` of the log's header line: a positive number, or absent."""
+    value = _number(units.get(name), f"log {path} header", name, False)
+    if math.isnan(value):
+        return None
+    if value <= 0:
+        raise IngestError(f"log {path} header: {name} {value:g} must be a positive number.")
+    return value
+
+
 def _tick(value: Any, where: str) -> int:
     number = _number(value, where, "tick", True)
-    if number != int(number) or number < 0:
+    if math.isnan(number) or number != int(number) or number < 0:
         raise IngestError(f"{where}: tick {value!r} is not a non-negative integer.")
     return int(number)
 
@@ -85,8 +95,8 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
                  units: dict[str, Any]) -> Run:
     if not ticks:
         raise IngestError(f"log {path} has no ticks; nothing to ingest.")
-    tick_s = float(options.tick_s or units.get("tick_s") or DEFAULT_TICK_S)
-    cell_m = float(options.cell_m or units.get("cell_m") or DEFAULT_CELL_M)
+    tick_s = float(options.tick_s or _unit(units, "tick_s", path) or DEFAULT_TICK_S)
+    cell_m = float(options.cell_m or _unit(units, "cell_m", path) or DEFAULT_CELL_M)
     frames = []
     rows = []
     seen: set[int] = set()
@@ -96,7 +106,11 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
             raise IngestError(f"log {path}: tick {tick} appears twice; give one entry per tick.")
         seen.add(tick)
         t_s = entry["t_s"]
-        t_ns = round((tick * tick_s if math.isnan(t_s) else t_s) * 1e9)
+        t = (tick * tick_s if math.isnan(t_s) else t_s) * 1e9
+        if not math.isfinite(t) or abs(t) >= 2**63:
+            raise IngestError(f"log {path}: tick {tick} is at {t / 1e9:g} s, which is out of "
+                              "range; check its t_s and the tick_s unit.")
+        t_ns = round(t)
         if options.start_s is not None and t_ns < options.start_s * 1e9:
             continue
         if options.end_s is not None and t_ns > options.end_s * 1e9:

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from routetools.errors import RouteToolsError
-from routetools.io.files import output_format, parse_json, read_text
+from routetools.io.files import output_format, parse_json, parse_yaml, read_text
 from routetools.io.routefile import ROUTE_FORMAT, load_route, route_schema
 from routetools.io.rundir import read_run
 from routetools.model.run import RUN_FORMAT
@@ -25,12 +25,7 @@ FILE_VALIDATORS: dict[str, Callable[[Path], Any]] = {
 def _format_tag(path: Path) -> str:
     text = read_text(path, "file")
     if path.suffix.lower() in {".yaml", ".yml"}:
-        import yaml
-
-        try:
-            document = yaml.safe_load(text)
-        except yaml.YAMLError as err:
-            raise RouteToolsError(f"{path} is not valid YAML: {err}.") from err
+        document = parse_yaml(text, str(path))
     else:
         document = parse_json(text, str(path))
     tag = document.get("format") if isinstance(document, dict) else None

@@ -14,7 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from routetools.errors import IngestError
+from routetools.errors import FileFormatError, IngestError
+from routetools.io.files import parse_yaml
 
 
 @dataclass(frozen=True, slots=True)
@@ -131,36 +132,41 @@ def _pixels(value: Any, name: str, path: Path) -> int:
     return int(number)
 
 
-def _load_opencv_storage(path: Path) -> CameraModel:
-    import cv2
+def _opencv_document(text: str, source: str) -> Any:
+    """An OpenCV FileStorage calibration (YAML or XML) as a plain document, read in Python:
+    OpenCV's own parser aborts the whole process on some damaged files."""
+    import yaml
 
-    # OpenCV's parser reports damage as cv2.error, or as SystemError from its binding
+    if text.lstrip().startswith("<?xml"):
+        import xml.etree.ElementTree as ElementTree
+
+        try:
+            root = ElementTree.fromstring(text)
+        except ElementTree.ParseError as err:
+            raise IngestError(f"{source} is not well-formed XML: {err}.") from err
+        document: dict[str, Any] = {}
+        for node in root:
+            if node.get("type_id") == "opencv-matrix":
+                fields = {child.tag: child.text or "" for child in node}
+                document[node.tag] = {"data": fields.get("data", "").split()}
+            else:
+                document[node.tag] = (node.text or "").strip()
+        return document
+
+    class Loader(yaml.SafeLoader):
+        """YAML 1.0 of OpenCV: ``!!opencv-matrix`` nodes are mappings."""
+
+    Loader.add_multi_constructor(
+        "tag:yaml.org,2002:opencv-",
+        lambda loader, suffix, node: loader.construct_mapping(node, deep=True),
+    )
+    body = text.lstrip()
+    if body.startswith("%YAML"):  # "%YAML:1.0" is no directive PyYAML knows
+        body = body.partition("\n")[2]
     try:
-        storage = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
-    except (cv2.error, SystemError) as err:
-        raise IngestError(f"calibration file {path} cannot be read by OpenCV: it is not a "
-                          "well-formed FileStorage YAML or XML file.") from err
-    try:
-        matrix = storage.getNode("camera_matrix").mat()
-        dist = storage.getNode("distortion_coefficients").mat()
-        width = storage.getNode("image_width")
-        height = storage.getNode("image_height")
-        w = _pixels(width.real() if not width.empty() else 0, "image_width", path)
-        h = _pixels(height.real() if not height.empty() else 0, "image_height", path)
-    except (cv2.error, SystemError) as err:
-        raise IngestError(f"calibration file {path} cannot be read by OpenCV: its nodes are "
-                          "not camera_matrix / distortion_coefficients matrices.") from err
-    finally:
-        storage.release()
-    if matrix is None:
-        raise IngestError(
-            f"calibration file {path} has no camera_matrix; give a ROS camera_info YAML or "
-            "an OpenCV calibration file with camera_matrix and distortion_coefficients."
-        )
-    k = [float(v) for v in np.asarray(matrix, dtype=np.float64).ravel()]
-    d = [] if dist is None else [float(v) for v in np.asarray(dist, dtype=np.float64).ravel()]
-    _check(k, d, f"calibration file {path}")
-    return CameraModel(w, h, tuple(k), tuple(d))
+        return parse_yaml(body, source, Loader)
+    except FileFormatError as err:
+        raise IngestError(str(err)) from err
 
 
 def load_camera_file(path: Path) -> CameraModel:
@@ -172,19 +178,21 @@ def load_camera_file(path: Path) -> CameraModel:
     path = Path(path)
     if not path.is_file():
         raise IngestError(f"calibration file {path} does not exist; check the --camera-info path.")
-    try:
-        head = path.read_bytes()[:64]
-    except OSError as err:
-        raise IngestError(f"calibration file {path} cannot be read: {err.strerror}.") from err
-    if head.lstrip().startswith(b"%YAML:1.0") or head.lstrip().startswith(b"<?xml"):
-        return _load_opencv_storage(path)
-    import yaml
-
-    try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except (yaml.YAMLError, UnicodeDecodeError) as err:
-        raise IngestError(f"calibration file {path} is not valid YAML: {err}.") from err
     source = f"calibration file {path}"
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise IngestError(f"{source} cannot be read: {err.strerror}.") from err
+    except UnicodeDecodeError as err:
+        raise IngestError(f"{source} is not UTF-8 text (invalid byte at offset "
+                          f"{err.start}).") from err
+    if text.lstrip().startswith(("%YAML:1.0", "<?xml")):
+        doc = _opencv_document(text, source)
+    else:
+        try:
+            doc = parse_yaml(text, source)
+        except FileFormatError as err:
+            raise IngestError(str(err)) from err
     if not isinstance(doc, dict) or not ({"camera_matrix", "K", "k"} & set(doc)):
         raise IngestError(
             f"{source} has no camera_matrix; give a ROS camera_info YAML or an OpenCV "

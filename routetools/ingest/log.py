@@ -173,6 +173,8 @@ def ingest_log(path: Path, options: IngestOptions | None = None) -> Run:
                 doc = json.loads(line)
             except json.JSONDecodeError as err:
                 raise IngestError(f"{where} is not valid JSON: {err.msg}.") from err
+            except RecursionError as err:
+                raise IngestError(f"{where} is not valid JSON: it is nested too deeply.") from err
             if not isinstance(doc, dict):
                 raise IngestError(f"{where} is not a JSON object.")
             if doc.get("format") == LOG_FORMAT:

@@ -87,6 +87,28 @@ def parse_json(text: str, source: str) -> Any:
         ) from err
     except ValueError as err:
         raise FileFormatError(f"{source} is not valid JSON: {err}.") from err
+    except RecursionError as err:
+        raise FileFormatError(f"{source} is not valid JSON: it is nested too deeply.") from err
+
+
+def parse_yaml(text: str, source: str, loader: Any = None) -> Any:
+    """Parse YAML with PyYAML's safe loader (or ``loader``, a subclass of it). Every failure
+    is one :class:`FileFormatError` sentence: a syntax error with its line and column, a
+    scalar that does not convert (``2021-13-45``, ``!!int x``), nesting too deep."""
+    import yaml
+
+    try:
+        return yaml.load(text, Loader=loader or yaml.SafeLoader)  # safe loaders only
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1} column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+        raise FileFormatError(f"{source} is not valid YAML{where}: {problem}.") from err
+    except (ValueError, TypeError, OverflowError) as err:
+        raise FileFormatError(f"{source} is not valid YAML: a value does not convert "
+                              f"({err}).") from err
+    except RecursionError as err:
+        raise FileFormatError(f"{source} is not valid YAML: it is nested too deeply.") from err
 
 
 KNOWN_FORMATS = {
@@ -103,7 +125,7 @@ def document_format(text: str) -> str | None:
     raises: used to say what a file is when it is not what a command wanted)."""
     try:
         document = json.loads(text)
-    except ValueError:
+    except (ValueError, RecursionError):
         try:
             import yaml
 

@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from routetools.errors import FileFormatError, SceneError, ValidationError
-from routetools.io.files import read_text
+from routetools.io.files import parse_yaml, read_text
 from routetools.model import wrap_dir_deg
 
 DISTANCE_CATEGORIES: tuple[str, ...] = ("very close", "close", "medium", "far")
@@ -338,13 +338,13 @@ def load_scene_config(path: Path | None) -> SceneConfig:
             document = tomllib.loads(text)
         except tomllib.TOMLDecodeError as err:
             raise SceneError(f"{path} is not valid TOML: {err}.") from err
+        except RecursionError as err:
+            raise SceneError(f"{path} is not valid TOML: it is nested too deeply.") from err
     else:
-        import yaml
-
         try:
-            document = yaml.safe_load(text)
-        except yaml.YAMLError as err:
-            raise SceneError(f"{path} is not valid YAML: {err}.") from err
+            document = parse_yaml(text, str(path))
+        except FileFormatError as err:
+            raise SceneError(str(err)) from err
         if document is None:
             document = {}
     if not isinstance(document, dict):

@@ -332,6 +332,9 @@ def parse_world(text: str, source: str) -> World:
         problem = getattr(err, "problem", None) or str(err).splitlines()[0]
         message = f"(document): not valid YAML at {where}: {problem}"
         raise ValidationError(source, [message]) from err
+    except (ValueError, TypeError, OverflowError, RecursionError) as err:
+        # a scalar that does not convert (2021-13-45, !!int x), or nesting too deep
+        raise ValidationError(source, [f"(document): not valid YAML: {err}"]) from err
     problems = validate_world_document(document)
     if problems:
         raise ValidationError(source, problems)

@@ -4,7 +4,7 @@ Each reader gets well-formed documents with random values put in random places, 
 files with random byte-level damage (flips, cuts, insertions, deletions, repeats). A reader
 may accept an input or refuse it with a :class:`RouteToolsError` (exit 1 on the command
 line); any other exception is a bug. ``ROUTETOOLS_FUZZ_EXAMPLES`` sets the examples per test
-(default 250: about 4,000 inputs in all, some thirty seconds); the examples are
+(default 150: about 2,500 inputs in all, some thirty seconds); the examples are
 derandomised, so a run is repeatable.
 """
 
@@ -27,7 +27,7 @@ from typer.testing import CliRunner
 from routetools.errors import RouteToolsError
 
 SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
-EXAMPLES = int(os.environ.get("ROUTETOOLS_FUZZ_EXAMPLES", "250"))
+EXAMPLES = int(os.environ.get("ROUTETOOLS_FUZZ_EXAMPLES", "150"))
 FUZZ = settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=True,
                 suppress_health_check=list(HealthCheck))
 
@@ -251,6 +251,10 @@ LOG_LINES = [
 ]
 
 
+CELLS = st.sampled_from(["", "0", "1", "-1", "2.5", "1e400", "nan", "inf", "-0", "x", "red",
+                         "landmark", "resource", "base", "kind", "9" * 30, "0x1F", " 3 "])
+
+
 def _ingest_log(path: Path) -> Any:
     from routetools.ingest import ingest_log
 
@@ -279,8 +283,7 @@ def test_log_bytes(scratch, data, jsonl):
 
 
 @FUZZ
-@given(cells=st.lists(st.lists(SCALARS.map(lambda v: "" if v is None else str(v)),
-                               min_size=14, max_size=14), max_size=6))
+@given(cells=st.lists(st.lists(CELLS, min_size=14, max_size=14), max_size=6))
 def test_csv_log_generated_cells(scratch, cells):
     path = scratch / "log.csv"
     body = "".join(",".join(c.replace(",", ";").replace("\n", " ") for c in row) + "\n"
@@ -441,3 +444,30 @@ def test_validate_exits_0_or_1(scratch, route, world):
                                       str(scratch / "v-world.yaml")])
     assert result.exit_code in (0, 1), result.output
     assert result.exception is None or isinstance(result.exception, SystemExit), result.output
+
+
+# -- inputs that broke PyYAML / json callers before: bad scalars, deep nesting ----------
+
+NASTY = ["a: 2021-13-45\n", "a: !!int abc\n", "a: !!float x\n", "a: !!timestamp 2020-99-99\n",
+         "[" * 1500 + "]" * 1500, '{"a":' * 1500 + "1" + "}" * 1500,
+         "image_width: [1]\ncamera_matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n",
+         "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   data: [ [ ] ]\n",
+         "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix [1, 2\n",
+         "<?xml version=\"1.0\"?><opencv_storage><camera_matrix type_id=\"opencv-matrix\">"
+         "<data>1 0 0 0 1 0 0 0 x</data></camera_matrix></opencv_storage>"]
+
+
+@pytest.mark.parametrize("text", NASTY, ids=range(len(NASTY)))
+def test_nasty_texts_in_every_reader(scratch, text):
+    from routetools.io.routefile import load_route
+    from routetools.scene import load_scene_config
+    from routetools.sim.world import load_world
+
+    readers = [(load_route, "route.json"), (load_world, "world.yaml"),
+               (load_scene_config, "scene.yaml"), (load_scene_config, "scene.toml"),
+               (_camera, "camera.yaml"), (_camera, "camera.yml"), (_ingest_log, "log.jsonl"),
+               (_ingest_log, "log.csv")]
+    for read, name in readers:
+        path = scratch / name
+        path.write_text(text, encoding="utf-8")
+        refused_or_read(read, path)

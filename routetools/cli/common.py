@@ -28,6 +28,10 @@ from typer.core import TyperGroup
 from routetools.errors import RouteToolsError
 
 QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="Show no progress bar (or spinner).")
+FORCE_OPTION = typer.Option(
+    False, "--force", "-f",
+    help="Replace an existing output: a file, or a directory that is empty or that routetools "
+         "wrote.")
 
 
 def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]:
@@ -71,7 +75,6 @@ def finite_positive(ctx: Any, param: Any, value: float | None) -> float | None:
     if value is not None and not (value > 0 and math.isfinite(value)):
         raise typer.BadParameter(f"{value:g} is not a finite positive number.")
     return value
-FORCE_OPTION = typer.Option(False, "--force", "-f", help="Replace an existing output.")
 
 
 def stderr_console() -> Console:

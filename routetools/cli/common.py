@@ -96,20 +96,25 @@ class RouteToolsGroup(TyperGroup):
     status 130 or 143.
     """
 
-    def main(self, args: Sequence[str] | None = None, *rest: Any, **extra: Any) -> Any:
+    def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
+             complete_var: str | None = None, standalone_mode: bool = True,
+             **extra: Any) -> Any:
         """Parse and run the command line, with ``--debug`` moved to the front and the
-        signals caught (see :mod:`routetools.io.signals`)."""
+        signals caught (see :mod:`routetools.io.signals`); with ``standalone_mode=False``
+        the exit status is returned (usage errors raised) instead of exiting."""
         from typer._click.exceptions import ClickException
         from typer.exceptions import Abort
 
         from routetools.io.signals import INTERRUPTED_MESSAGE, Interrupted, catch_signals
 
         argv = debug_first(list(sys.argv[1:] if args is None else args))
-        extra["standalone_mode"] = False  # exits happen here, so usage errors stay plain
         with catch_signals():
             try:
-                status = super().main(argv, *rest, **extra)
+                # exits happen here, so that usage errors are plain text, not a rich box
+                status = super().main(argv, prog_name, complete_var, False, **extra)
             except ClickException as err:  # usage errors: the usage line and one sentence
+                if not standalone_mode:
+                    raise
                 err.show()
                 status = err.exit_code
             except Abort:
@@ -119,6 +124,8 @@ class RouteToolsGroup(TyperGroup):
                 _interrupted(err, INTERRUPTED_MESSAGE)
             finally:
                 _flush_stdout()
+        if not standalone_mode:
+            return status
         sys.exit(status if isinstance(status, int) else 0)
 
     def invoke(self, ctx: Any) -> Any:

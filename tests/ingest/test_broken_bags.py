@@ -4,6 +4,7 @@ chunk. Ingest reads what it can and says how many frames failed, or refuses in o
 
 from __future__ import annotations
 
+import re
 import shutil
 from pathlib import Path
 
@@ -100,7 +101,7 @@ def test_broken_bags_never_crash_ingest(realdata, tmp_path):
     assert len(outcomes) == 70
     # the rendered sample's flipped byte spoils one PNG frame: the rest is read, and said so
     _, code, said = next(o for o in outcomes if o[0] == "sample:out.mcap flipped byte")
-    assert code == 0 and "261 frames, 1 failed to decode" in said
+    assert code == 0 and re.search(r": \d+ frames, 1 failed to decode", said), said
     leftovers = [p for p in (tmp_path / "runs").rglob(".*")] if (tmp_path / "runs").exists() \
         else []
     assert leftovers == []

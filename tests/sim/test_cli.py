@@ -141,5 +141,5 @@ def test_sim_experiment_runs_every_profile_and_ablation(tmp_path):
     assert "| paper | no-fallback | 2 |" in (out / "ablation.md").read_text()
     bad = runner.invoke(app, ["sim", "experiment", *map(str, worlds), "-o",
                               str(tmp_path / "bad"), "--profile", "paper,ant"])
-    assert bad.exit_code == 1 and "'ant' is not one of paper, odometry" in bad.output
+    assert bad.exit_code == 2 and "'ant' is not one of paper, odometry" in bad.output
     assert not (tmp_path / "bad").exists()

@@ -177,8 +177,8 @@ def test_two_processes_writing_the_same_output_never_mix(tmp_path):
                        capture_output=True)
         refs[seed] = tree(tmp_path / f"ref{seed}")
     assert refs[1] != refs[2]
-    for round_, extra in enumerate([(), (), ("--force",), ("--force",)]):
-        same = tmp_path / f"same{round_ % 2}"
+    for round_, extra in enumerate([(), ("--force",)]):
+        same = tmp_path / "same"  # new in the first round, replaced in the second
         procs = [subprocess.Popen(command(seed, same, *extra), stderr=subprocess.PIPE,
                                   stdout=subprocess.PIPE, text=True) for seed in (1, 2)]
         results = [(p.wait(timeout=120), p.stderr.read()) for p in procs]

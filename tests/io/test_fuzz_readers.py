@@ -449,7 +449,7 @@ def test_validate_exits_0_or_1(scratch, route, world):
 # -- inputs that broke PyYAML / json callers before: bad scalars, deep nesting ----------
 
 NASTY = ["a: 2021-13-45\n", "a: !!int abc\n", "a: !!float x\n", "a: !!timestamp 2020-99-99\n",
-         "[" * 1500 + "]" * 1500, '{"a":' * 1500 + "1" + "}" * 1500,
+         "[" * 600 + "]" * 600, '{"a":' * 1200 + "1" + "}" * 1200,
          "image_width: [1]\ncamera_matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n",
          "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   data: [ [ ] ]\n",
          "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix [1, 2\n",

@@ -4,7 +4,7 @@ Each reader gets well-formed documents with random values put in random places, 
 files with random byte-level damage (flips, cuts, insertions, deletions, repeats). A reader
 may accept an input or refuse it with a :class:`RouteToolsError` (exit 1 on the command
 line); any other exception is a bug. ``ROUTETOOLS_FUZZ_EXAMPLES`` sets the examples per test
-(default 150: about 2,500 inputs in all, some thirty seconds); the examples are
+(default 150: about 2,500 inputs in all, some 25 s of CPU time); the examples are
 derandomised, so a run is repeatable.
 """
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
 from routetools.model import Goal, Route, RouteKind, Scene, wrap_dir_deg, wrap_heading_deg
+from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig
 from routetools.sim.automata import Automaton, Machine, Registry
 from routetools.sim.config import SimOptions
@@ -51,10 +52,14 @@ class Memory:
     segments: int = 0
     scenes: list[Scene] = field(default_factory=list)
     direct: Route | None = None
+    homing_source: Route | None = None
+    """The direct route the reverse route of the homing pass under way was computed from."""
     back: Route | None = None
     back_index: int = 0
     scene_index: int = 0
     lost: int = 0
+    found: Any = None
+    """The scene match kept by ``keep_match`` / ``keep_target`` for ``follow_match``."""
     finished: bool = False
 
 
@@ -185,8 +190,12 @@ class BaseController:
             source = mem.direct if came_from == "forager" else None
             if source is None and mem.scenes:
                 source = route_of(mem.scenes, self.tick)
-            mem.back = None if source is None else self.reverse(source)
+            mem.homing_source = source
+            mem.back = None if source is None else reverse_route(
+                source, min_period_ticks=self.cc.min_period_ticks, now_tick=self.tick
+            )
             mem.back_index = 0
+            mem.lost = 0
             scenes = len(mem.back.scenes) - 1 if mem.back is not None else 0
         self.prepare_pass(kind)
         # route_scenes: scenes to follow (the reverse route's without its base scene)
@@ -194,12 +203,6 @@ class BaseController:
 
     def prepare_pass(self, kind: str) -> None:
         """Profile hook: called when a pass of ``kind`` begins, after the shared set-up."""
-
-    def reverse(self, source: Route) -> Route:
-        """The reverse route homing follows (profiles choose how it is computed)."""
-        from routetools.reverse import reverse_route
-
-        return reverse_route(source, min_period_ticks=self.cc.min_period_ticks, now_tick=self.tick)
 
     def direct_route(self) -> Route:
         """The memorised direct route (only called once it exists)."""
@@ -409,6 +412,26 @@ class BaseController:
         mem.turn_target_deg = wrap_heading_deg(
             self.options.heading_deg + (mem.searches - 1) * self.cc.search_turn_step_deg
         )
+
+    def _candidate(self, which: str) -> Any:
+        """The scene that matches now: ``near`` (the reverse route's current scene or the
+        next), ``later`` (any reverse scene not passed yet), ``scene`` (the forager's
+        current scene) or ``either`` (its current scene or the next); ``None`` if none."""
+        raise NotImplementedError
+
+    @registry.action("keep_match")
+    def act_keep_match(self, which: str) -> None:
+        """Keep the scene that matches now (see :meth:`_candidate`) for ``follow_match``."""
+        self.mem.found = self._candidate(which)
+
+    @registry.action("keep_target")
+    def act_keep_target(self, _: str = "") -> None:
+        """The search found its target: keep the matching scene, if it looked for one."""
+        mode = self.mem.search_mode
+        if mode == "back":
+            self.mem.found = self._candidate("near")
+        elif mode == "scene":
+            self.mem.found = self._candidate("either")
 
     @registry.action("next_scene")
     def act_next_scene(self, _: str = "") -> None:

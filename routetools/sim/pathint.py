@@ -26,11 +26,11 @@ from routetools.model import (
     Landmark,
     ObjectKind,
     Route,
+    Scene,
     SceneObject,
     wrap_dir_deg,
     wrap_heading_deg,
 )
-from routetools.model import Scene as RouteScene
 from routetools.scene import choose_reference
 from routetools.sim.automata import Registry
 from routetools.sim.controller import BaseController, Memory
@@ -83,7 +83,6 @@ class OdometryMemory(Memory):
     relaxed: bool = False
     direct_places: list[tuple[float, float]] = field(default_factory=list)
     spiral: int = 0
-    found: MatchRecord | None = None
 
 
 class OdometryController(BaseController):
@@ -290,6 +289,7 @@ class OdometryController(BaseController):
         return self.cc.move_timeout_ticks
 
     def prepare_pass(self, kind: str) -> None:
+        """Set the scout's exclusions, or homing's first turn."""
         mem = self.mem
         if kind == "scout":
             mem.tried.extend(mem.used)
@@ -301,6 +301,7 @@ class OdometryController(BaseController):
             self.act_next_back_scene()
 
     def pass_ended(self, kind: str) -> None:
+        """On the base the home vector is zero; keep where the scout memorised its scenes."""
         mem = self.mem
         if kind == "homing":
             # on the base the home vector is known to be zero: path integration restarts
@@ -312,20 +313,6 @@ class OdometryController(BaseController):
     def act_relax(self, _: str = "") -> None:
         """Allow the landmarks of earlier, failed searches again."""
         self.mem.relaxed = True
-
-    @registry.action("keep_match")
-    def act_keep_match(self, which: str) -> None:
-        """Keep the scene that matches now (see :meth:`_candidate`) for ``follow_match``."""
-        self.mem.found = self._candidate(which)
-
-    @registry.action("keep_target")
-    def act_keep_target(self, _: str = "") -> None:
-        """The search found its target: keep the matching scene, if it looked for one."""
-        mode = self.mem.search_mode
-        if mode == "back":
-            self.mem.found = self._candidate("near")
-        elif mode == "scene":
-            self.mem.found = self._candidate("either")
 
     @registry.action("follow_match")
     def act_follow_match(self, _: str = "") -> None:
@@ -372,7 +359,7 @@ class OdometryController(BaseController):
             replace(lm, bypass=bypass) if i == choice else lm for i, lm in enumerate(observed)
         )
         mem.scenes.append(
-            RouteScene(
+            Scene(
                 t_start_tick=self.tick,
                 t_end_tick=self.tick,
                 heading_deg=wrap_heading_deg(heading),

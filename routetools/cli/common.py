@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
+import math
+import os
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
@@ -25,7 +28,53 @@ from typer.core import TyperGroup
 from routetools.errors import RouteToolsError
 
 QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="Show no progress bar (or spinner).")
-FORCE_OPTION = typer.Option(False, "--force", "-f", help="Replace an existing output.")
+FORCE_OPTION = typer.Option(
+    False, "--force", "-f",
+    help="Replace an existing output: a file, or a directory that is empty or that routetools "
+         "wrote.")
+
+
+def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]:
+    """An option callback: the library's ``parse`` must accept the option's value (it is
+    passed on unchanged); a :class:`RouteToolsError` becomes a usage error: exit 2, with
+    the usage line, before any input is read."""
+
+    def callback(ctx: Any, param: Any, value: Any) -> Any:
+        if value is None or value == [] or getattr(ctx, "resilient_parsing", False):
+            return value
+        try:
+            parse(value)
+        except RouteToolsError as err:
+            raise typer.BadParameter(str(err)) from None
+        return value
+
+    return callback
+
+
+@contextmanager
+def usage_errors() -> Iterator[None]:
+    """Within the block (options checked together), a :class:`RouteToolsError` is a usage
+    error: exit 2 with the usage line."""
+    from typer._click.exceptions import UsageError  # typer bundles its own click
+
+    try:
+        yield
+    except RouteToolsError as err:
+        raise UsageError(str(err)) from None
+
+
+def positive(ctx: Any, param: Any, value: float | None) -> float | None:
+    """Option callback: a number > 0 (``inf`` allowed, ``nan`` not), or not given."""
+    if value is not None and not value > 0:
+        raise typer.BadParameter(f"{value:g} is not a positive number.")
+    return value
+
+
+def finite_positive(ctx: Any, param: Any, value: float | None) -> float | None:
+    """Option callback: a finite number > 0, or not given."""
+    if value is not None and not (value > 0 and math.isfinite(value)):
+        raise typer.BadParameter(f"{value:g} is not a finite positive number.")
+    return value
 
 
 def stderr_console() -> Console:
@@ -41,9 +90,43 @@ def stdout_console() -> Console:
 class RouteToolsGroup(TyperGroup):
     """The one place where our errors become ``error: <sentence>`` and exit status 1.
 
-    Unknown exceptions are bugs and keep their traceback; ``--debug`` shows the traceback
-    of our own errors too.
+    Unknown exceptions are bugs and keep their traceback; ``--debug`` (anywhere on the
+    command line) shows the traceback of our own errors too. SIGINT and SIGTERM unwind the
+    command (temporary outputs removed, workers stopped) and end it with one line and exit
+    status 130 or 143.
     """
+
+    def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
+             complete_var: str | None = None, standalone_mode: bool = True,
+             **extra: Any) -> Any:
+        """Parse and run the command line, with ``--debug`` moved to the front and the
+        signals caught (see :mod:`routetools.io.signals`); with ``standalone_mode=False``
+        the exit status is returned (usage errors raised) instead of exiting."""
+        from typer._click.exceptions import ClickException
+        from typer.exceptions import Abort
+
+        from routetools.io.signals import INTERRUPTED_MESSAGE, Interrupted, catch_signals
+
+        argv = debug_first(list(sys.argv[1:] if args is None else args))
+        with catch_signals():
+            try:
+                # exits happen here, so that usage errors are plain text, not a rich box
+                status = super().main(argv, prog_name, complete_var, False, **extra)
+            except ClickException as err:  # usage errors: the usage line and one sentence
+                if not standalone_mode:
+                    raise
+                err.show()
+                status = err.exit_code
+            except Abort:
+                sys.stderr.write("Aborted!\n")
+                status = 1
+            except Interrupted as err:
+                _interrupted(err, INTERRUPTED_MESSAGE)
+            finally:
+                _flush_stdout()
+        if not standalone_mode:
+            return status
+        sys.exit(status if isinstance(status, int) else 0)
 
     def invoke(self, ctx: Any) -> Any:
         """Run the command, turning :class:`RouteToolsError` into a one-line message."""
@@ -56,6 +139,35 @@ class RouteToolsGroup(TyperGroup):
             sys.stderr.write(f"error: {message}\n")
             sys.stderr.flush()
             raise typer.Exit(1) from None
+
+
+def debug_first(args: list[str]) -> list[str]:
+    """``args`` with every ``--debug`` before ``--`` moved to the front (the root option)."""
+    end = args.index("--") if "--" in args else len(args)
+    if "--debug" not in args[:end]:
+        return args
+    return ["--debug", *[a for a in args[:end] if a != "--debug"], *args[end:]]
+
+
+def _interrupted(err: BaseException, message: str) -> None:
+    from routetools.io.signals import ignore_signals
+
+    ignore_signals()  # a second Ctrl-C must not cut the goodbye short
+    with contextlib.suppress(OSError, ValueError):
+        sys.stderr.write(message + "\n")
+        sys.stderr.flush()
+    raise SystemExit(getattr(err, "exit_status", 130))
+
+
+def _flush_stdout() -> None:
+    """Flush standard output; when its reader has gone (``| head``), end quietly."""
+    try:
+        sys.stdout.flush()
+    except (BrokenPipeError, ValueError):
+        # point stdout at /dev/null so the interpreter's last flush has nowhere to fail
+        with contextlib.suppress(OSError, ValueError):
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
 
 
 class RateColumn(ProgressColumn):

@@ -7,31 +7,72 @@ from typing import Annotated, Any
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    checked_by,
+    finite_positive,
+    usage_errors,
+)
 
 app = typer.Typer(
     no_args_is_help=True,
     help="Turn ROS bags, MCAP files, image folders and simulation logs into runs.",
 )
 
+
+
+def _dictionary(name: str) -> None:
+    from routetools.ingest.detect import check_dictionary
+
+    check_dictionary(name)
+
+
+def _ids(text: str) -> None:
+    from routetools.ingest import parse_ids
+
+    parse_ids(text)
+
+
+def _goal_ids(option: str) -> Any:
+    def parse(text: str) -> None:
+        from routetools.ingest.options import parse_goal_ids
+
+        parse_goal_ids(text, option)
+
+    return parse
+
+
+def _marker_size(text: str) -> None:
+    from routetools.ingest import parse_marker_size
+
+    parse_marker_size(text)
+
+
 OUTPUT = typer.Option("--output", "-o", help="The run directory to create.")
 DICTIONARY = typer.Option(help="OpenCV ArUco dictionary \\[default: DICT_4X4_50, or the "
-                               "rendered bag's].")
+                               "rendered bag's].", callback=checked_by(_dictionary))
 IDS = typer.Option(help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 \\[default: all]. "
-                        "Goal markers (--resource-ids, --base-ids) are kept whatever this says.")
+                        "Goal markers (--resource-ids, --base-ids) are kept whatever this says.",
+                   callback=checked_by(_ids))
 RESOURCE_IDS = typer.Option(help="Marker ids of the resource (same syntax as --ids), or none "
-                                 "\\[default: 48, or the rendered bag's].")
+                                 "\\[default: 48, or the rendered bag's].",
+                            callback=checked_by(_goal_ids("--resource-ids")))
 BASE_IDS = typer.Option(help="Marker ids of the base (same syntax as --ids), or none "
-                             "\\[default: 49, or the rendered bag's].")
+                             "\\[default: 49, or the rendered bag's].",
+                        callback=checked_by(_goal_ids("--base-ids")))
 MARKER_SIZE = typer.Option(help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
-                                " \\[default: 0.5, or the rendered bag's].")
+                                " \\[default: 0.5, or the rendered bag's].",
+                           callback=checked_by(_marker_size))
 CAMERA_INFO = typer.Option(help="Calibration file (ROS camera_info YAML or OpenCV .yml) used "
                                 "instead of the recording's CameraInfo.")
-CELL_SIZE = typer.Option(help="Metres per cell \\[default: 0.1, or the rendered bag's].")
-TICK = typer.Option(help="Resample to this many seconds per tick \\[default: one tick per frame].")
-JOBS = typer.Option(help="Worker processes for decoding and detection.")
-START = typer.Option(help="Start, seconds after the recording's first message.")
-END = typer.Option(help="End, seconds after the recording's first message.")
+CELL_SIZE = typer.Option(help="Metres per cell \\[default: 0.1, or the rendered bag's].",
+                         callback=finite_positive)
+TICK = typer.Option(help="Resample to this many seconds per tick \\[default: one tick per frame].",
+                    callback=finite_positive)
+JOBS = typer.Option(min=1, help="Worker processes for decoding and detection.")
+START = typer.Option(min=0, help="Start, seconds after the recording's first message.")
+END = typer.Option(min=0, help="End, seconds after the recording's first message.")
 
 
 def build_options(**kwargs: Any) -> Any:
@@ -46,7 +87,7 @@ def build_options(**kwargs: Any) -> Any:
         compass=kwargs.pop("compass_topic", None),
         odom=kwargs.pop("odom_topic", None),
     )
-    return IngestOptions(
+    options = IngestOptions(
         dictionary=kwargs["dictionary"],
         ids=parse_ids(kwargs["ids"]),
         resource_ids=parse_goal_ids(kwargs["resource_ids"], "--resource-ids"),
@@ -61,21 +102,20 @@ def build_options(**kwargs: Any) -> Any:
         topics=topics,
         timestamps=kwargs.get("timestamps"),
     )
+    if options.resource_ids is not None and options.base_ids is not None:
+        options.goals()  # the two lists must not share an id
+    return options
 
 
-def check_inputs_and_output(output: Path, inputs: list[Path], force: bool) -> None:
-    """Refuse an output that is one of the inputs, or that exists without ``force``."""
-    from routetools.errors import IngestError
+def check_inputs_and_output(output: Path, inputs: list[Path | None], force: bool) -> None:
+    """Refuse an output that is (or holds) one of the inputs, or that exists without
+    ``force`` (see :func:`routetools.io.files.check_output`)."""
     from routetools.io.files import check_output
 
-    for path in inputs:
-        if path is not None and output.resolve() == Path(path).resolve():
-            raise IngestError(f"the output {output} is an input; give another name.")
-    check_output(output, force)
+    check_output(output, force, inputs)
 
 
-def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
-
+def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> tuple[Any, str | None]:
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
     from routetools.ingest.readers import READERS
@@ -93,10 +133,23 @@ def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
             run = ingest_reader(recording_checked, options, progress)
             done = run.meta["counts"]["frames_read"]
             bar.update(task, completed=done, total=done)
-    return run
+        hint = dictionary_hint(reader, run)
+    return run, hint
 
 
-def _finish(run: Any, output: Path, force: bool) -> None:
+def dictionary_hint(reader: Any, run: Any) -> str | None:
+    """When the run has frames but no sighting: the survey's one-line hint (which
+    predefined dictionary finds markers in a sample of the frames)."""
+    from routetools.ingest.survey import survey_dictionaries
+
+    counts = run.meta["counts"]
+    if counts["sightings"] or not counts["frames_decoded"]:
+        return None
+    survey = survey_dictionaries(reader.frames(), counts["frames_read"])
+    return survey.hint(run.meta["source"]["dictionary"])
+
+
+def _finish(run: Any, output: Path, force: bool, hint: str | None = None) -> None:
     from routetools.io.rundir import write_run
 
     write_run(output, run, force=force)
@@ -108,6 +161,8 @@ def _finish(run: Any, output: Path, force: bool) -> None:
         f"{run.meta['cell_m']:g} m",
         err=True,
     )
+    if hint:
+        typer.echo(f"note: {hint}", err=True)
 
 
 @app.command()
@@ -134,10 +189,11 @@ def bag(
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
-    options = build_options(**locals())
-    check_inputs_and_output(output, [path], force)
-    run = _run_with_progress("bag", path, options, quiet)
-    _finish(run, output, force)
+    with usage_errors():  # options checked together (e.g. --start after --end)
+        options = build_options(**locals())
+    check_inputs_and_output(output, [path, camera_info], force)
+    run, hint = _run_with_progress("bag", path, options, quiet)
+    _finish(run, output, force, hint)
 
 
 @app.command()
@@ -168,10 +224,11 @@ def images(
             f"images in {path} need a camera calibration; give it with --camera-info FILE "
             "(a ROS camera_info YAML or an OpenCV calibration file)."
         )
-    options = build_options(**locals())
-    check_inputs_and_output(output, [path], force)
-    run = _run_with_progress("images", path, options, quiet)
-    _finish(run, output, force)
+    with usage_errors():  # options checked together (e.g. --start after --end)
+        options = build_options(**locals())
+    check_inputs_and_output(output, [path, camera_info, timestamps], force)
+    run, hint = _run_with_progress("images", path, options, quiet)
+    _finish(run, output, force, hint)
 
 
 @app.command()
@@ -180,9 +237,11 @@ def log(
     output: Annotated[Path, OUTPUT],
     ids: Annotated[str | None, IDS] = None,
     cell_size: Annotated[float | None, typer.Option(
-        help="Metres per cell \\[default: the log's header, else 0.1].")] = None,
+        help="Metres per cell \\[default: the log's header, else 0.1].",
+        callback=finite_positive)] = None,
     tick: Annotated[float | None, typer.Option(
-        help="Seconds per tick of the log \\[default: the log's header, else 0.1].")] = None,
+        help="Seconds per tick of the log \\[default: the log's header, else 0.1].",
+        callback=finite_positive)] = None,
     start: Annotated[float | None, START] = None,
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
@@ -190,8 +249,9 @@ def log(
     """Ingest another simulator's log (per tick: pose, heading, visible objects)."""
     from routetools.ingest import IngestOptions, ingest_log, parse_ids
 
-    options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick, start_s=start,
-                            end_s=end)
+    with usage_errors():
+        options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick,
+                                start_s=start, end_s=end)
     check_inputs_and_output(output, [path], force)
     _finish(ingest_log(path, options), output, force)
 
@@ -199,6 +259,9 @@ def log(
 @app.command()
 def inspect(
     path: Annotated[Path, typer.Argument(help="ROS 1 .bag, ROS 2 bag directory, .db3 or .mcap.")],
+    detect: Annotated[bool, typer.Option(
+        "--detect", help="Also try every predefined ArUco dictionary on up to 30 frames "
+                         "spread over the recording.")] = False,
 ) -> None:
     """List a bag's topics, types, counts and duration, and what ingest would use."""
     from rich.table import Table
@@ -224,3 +287,34 @@ def inspect(
     for role, value in (("camera", listing.camera), ("camera info", listing.camera_info),
                         ("compass", listing.compass), ("odometry", listing.odom)):
         console.print(f"{role}: {value or 'none found'}")
+    if detect:
+        _print_survey(console, path, listing)
+
+
+def _print_survey(console: Any, path: Path, listing: Any) -> None:
+    from rich.table import Table
+
+    from routetools.errors import IngestError
+    from routetools.ingest import IngestOptions
+    from routetools.ingest.readers import READERS
+    from routetools.ingest.survey import survey_dictionaries
+
+    if listing.camera is None:
+        raise IngestError(f"{path} has no camera topic, so there is nothing to detect.")
+    with READERS["bag"](path, IngestOptions()) as reader:
+        total = next(i.count for i in listing.topics if i.topic == listing.camera)
+        survey = survey_dictionaries(reader.frames(), total)
+    table = Table("dictionary", "frames with markers", "ids seen")
+    for count in survey.counts:
+        ids = ", ".join(str(i) for i in count.ids[:12]) + (" ..." if len(count.ids) > 12 else "")
+        table.add_row(count.dictionary, f"{count.frames_with_markers} of {survey.sampled_frames}",
+                      ids or "-")
+    console.print(table)
+    best = survey.best
+    if best is None:
+        console.print(f"no predefined ArUco dictionary finds a marker in the "
+                      f"{survey.sampled_frames} sampled frames.")
+    else:
+        console.print(f"{best.dictionary} finds markers in {best.frames_with_markers} of "
+                      f"{survey.sampled_frames} sampled frames: ingest with --dictionary "
+                      f"{best.dictionary}")

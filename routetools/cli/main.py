@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import typer
 
@@ -52,13 +52,14 @@ def reverse(
     route: Annotated[Path, typer.Argument(help="A direct route (routetools.route JSON).")],
     output: Annotated[str, typer.Option("--output", "-o", help="Output file, or - for stdout.")],
     min_period: Annotated[
-        int, typer.Option(help="Skip scenes whose assigned period is shorter (ticks).")
+        int, typer.Option(min=0, help="Skip scenes whose assigned period is shorter (ticks).")
     ] = 50,
     now: Annotated[
-        int | None, typer.Option(help="Model time the return starts (default: last t_end).")
+        int | None,
+        typer.Option(min=0, help="Model time the return starts (default: last t_end)."),
     ] = None,
     method: Annotated[
-        str,
+        Literal["mirror", "predicted"],
         typer.Option(help="mirror: the paper's mirrored views; predicted: the views expected "
                      "where each reverse segment starts."),
     ] = "mirror",
@@ -68,13 +69,13 @@ def reverse(
     force: bool = FORCE_OPTION,
 ) -> None:
     """Compute the reverse route (back to base) of a direct route."""
-    from routetools.io.files import write_output
+    from routetools.io.files import check_output, write_output
     from routetools.io.routefile import dumps_route, load_route
     from routetools.reverse import reverse_route
 
+    if output != "-":
+        check_output(Path(output), force, [route])
     direct = load_route(route)
-    if output != "-" and Path(output).resolve() == route.resolve():
-        raise RouteToolsError(f"the output {output} is the input file; give another name.")
     back = reverse_route(direct, min_period_ticks=min_period, now_tick=now, method=method,
                          speed_cells_per_tick=speed)
     write_output(output, dumps_route(back), force=force)
@@ -109,13 +110,13 @@ def validate(
 
 @app.command()
 def schema(
-    name: Annotated[str, typer.Argument(help="Which format: route or world.")] = "route",
+    name: Annotated[
+        Literal["route", "world"], typer.Argument(help="Which format: route or world.")
+    ] = "route",
 ) -> None:
     """Print the JSON Schema of a file format."""
     from routetools.cli.formats import SCHEMAS
 
-    if name not in SCHEMAS:
-        raise RouteToolsError(f"unknown schema {name!r}; choose one of {', '.join(SCHEMAS)}.")
     sys.stdout.write(json.dumps(SCHEMAS[name](), indent=2) + "\n")
 
 

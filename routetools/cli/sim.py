@@ -5,20 +5,21 @@ from __future__ import annotations
 import os
 import time
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, progress_bar
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, checked_by, progress_bar
 
 app = typer.Typer(
     no_args_is_help=True,
     help="The animat simulator: runs, experiments, automata, rendered recordings.",
 )
 
-TICKS_OPTION = typer.Option(help="Ticks per run (the run ends earlier when its passes are done).")
-PASSES_OPTION = typer.Option(help="Passes of the task: out, back, out by the route, back.")
-SEED_OPTION = typer.Option(help="Seed of everything random (compass, locator, odometry).")
+TICKS_OPTION = typer.Option(
+    min=1, help="Ticks per run (the run ends earlier when its passes are done).")
+PASSES_OPTION = typer.Option(min=1, help="Passes of the task: out, back, out by the route, back.")
+SEED_OPTION = typer.Option(min=0, help="Seed of everything random (compass, locator, odometry).")
 REVERSE_METHOD_OPTION = typer.Option(
     "--reverse-method",
     help="Homing's reverse route: mirror (the paper's) or predicted (beyond the paper: the "
@@ -45,6 +46,18 @@ def _choices(option: str, text: str, allowed: tuple[str, ...]) -> list[str]:
     return list(dict.fromkeys(names))
 
 
+def _profiles(text: str) -> None:
+    from routetools.sim.profiles import PROFILES
+
+    _choices("--profile", text, PROFILES)
+
+
+def _ablations(text: str) -> None:
+    from routetools.sim.profiles import ABLATIONS
+
+    _choices("--ablate", text, ABLATIONS)
+
+
 @app.command("run")
 def run_command(
     world: Annotated[Path, typer.Argument(help="A world file (routetools.world YAML).")],
@@ -53,11 +66,14 @@ def run_command(
     heading: Annotated[float, typer.Option(help="Start heading, degrees from north.")] = 0.0,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
-    profile: Annotated[str, typer.Option(help=PROFILE_HELP)] = "paper",
+    profile: Annotated[
+        str, typer.Option(help=PROFILE_HELP, callback=checked_by(_profiles))
+    ] = "paper",
     ablate: Annotated[
-        str, typer.Option(help="Leave out of homing: none, no-reverse-route or no-fallback.")
+        str, typer.Option(help="Leave out of homing: none, no-reverse-route or no-fallback.",
+                          callback=checked_by(_ablations))
     ] = "none",
-    reverse_method: Annotated[str, REVERSE_METHOD_OPTION] = "mirror",
+    reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -71,7 +87,7 @@ def run_command(
 
     (profile,) = _choices("--profile", profile, PROFILES)[:1]
     (ablate,) = _choices("--ablate", ablate, ABLATIONS)[:1]
-    check_output(output, force)
+    check_output(output, force, [world])
     loaded = load_world(world)
     options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes,
                          profile=profile, ablation=ablate, reverse_method=reverse_method)
@@ -92,33 +108,33 @@ def run_command(
 def experiment_command(
     worlds: Annotated[list[Path], typer.Argument(help="World files.")],
     output: Annotated[Path, typer.Option("--output", "-o", help="Experiment directory.")],
-    runs: Annotated[int, typer.Option(help="Runs per world, in evenly spaced headings.")] = 5,
+    runs: Annotated[int, typer.Option(min=1, help="Runs per world, evenly spaced headings.")] = 5,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
     seed: Annotated[int, SEED_OPTION] = 0,
     jobs: Annotated[
-        int | None, typer.Option(help="Worker processes (default: the number of CPUs).")
+        int | None, typer.Option(min=1, help="Worker processes (default: the number of CPUs).")
     ] = None,
     keep_runs: Annotated[
         bool, typer.Option("--keep-runs", help="Also write every run directory under runs/.")
     ] = False,
     profile: Annotated[
-        str, typer.Option(help=PROFILE_HELP + " A comma-separated list runs each.")
+        str, typer.Option(help=PROFILE_HELP + " A comma-separated list runs each.",
+                          callback=checked_by(_profiles))
     ] = "paper",
     ablate: Annotated[
         str,
         typer.Option(help=(
             "Comma-separated ablations of homing to run for every profile: none, "
             "no-reverse-route, no-fallback."
-        )),
+        ), callback=checked_by(_ablations)),
     ] = "none",
-    reverse_method: Annotated[str, REVERSE_METHOD_OPTION] = "mirror",
+    reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Run the paper's experiment: every world --runs times per profile and ablation; write
     results.csv, table1.md (the first combination) and ablation.md / ablation.csv."""
-    from routetools.errors import SimError
     from routetools.io.files import check_output
     from routetools.model.outcome import ablation_table
     from routetools.sim.config import SimOptions
@@ -131,11 +147,7 @@ def experiment_command(
         for p in _choices("--profile", profile, PROFILES)
         for a in _choices("--ablate", ablate, ABLATIONS)
     ]
-    if runs < 1:
-        raise SimError(f"--runs must be at least 1, got {runs}.")
-    if jobs is not None and jobs < 1:
-        raise SimError(f"--jobs must be at least 1, got {jobs}.")
-    check_output(output, force)
+    check_output(output, force, worlds)
     loaded = [load_world(path) for path in worlds]
     options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False,
                          profile=combinations[0][0], ablation=combinations[0][1],
@@ -169,12 +181,14 @@ def experiment_command(
 @app.command("automata")
 def automata_command(
     format: Annotated[
-        str, typer.Option("--format", help="Output: table, dot or mermaid.")
+        Literal["table", "dot", "mermaid"],
+        typer.Option("--format", help="Output: table, dot or mermaid."),
     ] = "table",
-    profile: Annotated[str, typer.Option(help=PROFILE_HELP)] = "paper",
+    profile: Annotated[
+        str, typer.Option(help=PROFILE_HELP, callback=checked_by(_profiles))
+    ] = "paper",
 ) -> None:
     """Print the controller's automata (transition tables) as text, dot or mermaid."""
-    from routetools.errors import SimError
     from routetools.sim.automata import to_dot, to_mermaid
     from routetools.sim.profiles import PROFILES, profile_automata
 
@@ -184,7 +198,7 @@ def automata_command(
         typer.echo(to_dot(AUTOMATA), nl=False)
     elif format == "mermaid":
         typer.echo(to_mermaid(AUTOMATA), nl=False)
-    elif format == "table":
+    else:
         for automaton in AUTOMATA.values():
             typer.echo(
                 f"# {automaton.name} (level {int(automaton.level)}): {automaton.description}"
@@ -196,8 +210,6 @@ def automata_command(
                     f"  {row.state:<18} {row.condition:<28} -> {row.next_state:<18} / {actions}"
                 )
             typer.echo("")
-    else:
-        raise SimError(f"--format must be table, dot or mermaid, got {format!r}.")
 
 
 from routetools.cli import render as render_cli  # noqa: E402

@@ -126,6 +126,9 @@ def process_chunk(config: DetectConfig, chunk: list[FramePayload]) -> list[Frame
 def _worker_init() -> None:
     import cv2
 
+    from routetools.io.signals import worker_init
+
+    worker_init()  # Ctrl-C and SIGTERM are the parent's to handle
     cv2.setNumThreads(1)
 
 
@@ -152,9 +155,30 @@ class _BackgroundPool:
         self.executor: ProcessPoolExecutor | None = None
         self.error: BaseException | None = None
         self._done = threading.Event()
+        self._spawn_forkserver()
         self._thread = threading.Thread(target=self._start, name="ingest-pool-start",
                                         daemon=True)
         self._thread.start()
+
+    @staticmethod
+    def _spawn_forkserver() -> None:
+        """Spawn the forkserver now (it preloads in the background) with SIGINT ignored, so
+        that a Ctrl-C while it imports OpenCV makes it print no traceback.
+
+        The server preloads OpenCV, this module and the main script once, so each worker is
+        a fork that imports nothing more (routetools.ingest is lazy: no pandas in workers).
+        """
+        from multiprocessing import forkserver
+
+        from routetools.io.signals import sigint_ignored
+
+        try:
+            forkserver.set_forkserver_preload(["__main__", "cv2", "numpy",
+                                               "routetools.ingest.frames"])
+            with sigint_ignored():
+                forkserver.ensure_running()
+        except (OSError, ValueError):
+            pass  # _start reports what goes wrong
 
     def _start(self) -> None:
         import multiprocessing
@@ -162,12 +186,8 @@ class _BackgroundPool:
 
         t0 = time.perf_counter()
         try:
-            # forkserver: workers start clean (no inherited threads or open bags); the server
-            # preloads OpenCV, this module and the main script once, so each worker is a fork
-            # that imports nothing more (routetools.ingest is lazy: no pandas in workers).
+            # forkserver: workers start clean (no inherited threads or open bags)
             context = multiprocessing.get_context("forkserver")
-            context.set_forkserver_preload(["__main__", "cv2", "numpy",
-                                            "routetools.ingest.frames"])
             executor = ProcessPoolExecutor(max_workers=self.jobs, mp_context=context,
                                            initializer=_worker_init)
             self.executor = executor
@@ -192,11 +212,17 @@ class _BackgroundPool:
         assert self.executor is not None
         return self.executor
 
-    def close(self) -> None:
-        """Wait for the start-up to end, then shut the workers down."""
+    def close(self, stop: bool = False) -> None:
+        """Wait for the start-up to end, then shut the workers down (with ``stop``, after
+        an error or an interrupt: terminate and join them at once)."""
+        from routetools.io.signals import stop_workers
+
         self._thread.join()
         if self.executor is not None:
-            self.executor.shutdown(wait=True, cancel_futures=True)
+            if stop:
+                stop_workers(self.executor)
+            else:
+                self.executor.shutdown(wait=True, cancel_futures=True)
 
 
 def _inline(chunks: Iterator[list[FramePayload]], config: DetectConfig,
@@ -278,15 +304,15 @@ def detect_frames(
         if pool.error is not None:  # no worker processes here (e.g. no forkserver): go on
             for results in _inline(chunks, config):
                 yield from emit(results, inline=True)
-            return
-        executor = pool.wait()
-        for chunk in chunks:
-            pending.append(executor.submit(process_chunk, config, chunk))
-            while len(pending) >= 2 * jobs:
+        else:
+            executor = pool.wait()
+            for chunk in chunks:
+                pending.append(executor.submit(process_chunk, config, chunk))
+                while len(pending) >= 2 * jobs:
+                    yield from emit(pending.popleft().result())
+            while pending:
                 yield from emit(pending.popleft().result())
-        while pending:
-            yield from emit(pending.popleft().result())
-    finally:
-        for future in pending:
-            future.cancel()
-        pool.close()
+    except BaseException:  # an error, an interrupt, or the consumer closing us early
+        pool.close(stop=True)
+        raise
+    pool.close()

@@ -14,8 +14,8 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from routetools.errors import SimError, ValidationError
-from routetools.io.files import read_text
+from routetools.errors import FileFormatError, RouteToolsError, SimError, ValidationError
+from routetools.io.files import read_text, wrong_document
 from routetools.io.spec import (
     AnyOf,
     Array,
@@ -332,6 +332,9 @@ def parse_world(text: str, source: str) -> World:
         problem = getattr(err, "problem", None) or str(err).splitlines()[0]
         message = f"(document): not valid YAML at {where}: {problem}"
         raise ValidationError(source, [message]) from err
+    except (ValueError, TypeError, OverflowError, RecursionError) as err:
+        # a scalar that does not convert (2021-13-45, !!int x), or nesting too deep
+        raise ValidationError(source, [f"(document): not valid YAML: {err}"]) from err
     problems = validate_world_document(document)
     if problems:
         raise ValidationError(source, problems)
@@ -340,7 +343,17 @@ def parse_world(text: str, source: str) -> World:
 
 def load_world(path: Path) -> World:
     """Read, validate and return the world stored at ``path``."""
-    return parse_world(read_text(Path(path), "world file"), str(path))
+    text = read_text(Path(path), "world file")
+    if not text.strip():
+        raise FileFormatError(f"world file {path} is empty; a routetools.world YAML document "
+                              "was expected.")
+    try:
+        return parse_world(text, str(path))
+    except RouteToolsError:
+        wrong = wrong_document(path, text, WORLD_FORMAT)
+        if wrong is not None:
+            raise wrong from None
+        raise
 
 
 def _disc_document(d: Disc) -> dict[str, float]:

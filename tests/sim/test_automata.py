@@ -137,4 +137,4 @@ def test_cli_draws_the_automata():
     assert odometry.exit_code == 0 and "homing_vector" in odometry.output
     assert "homing_vector" not in table.output
     bad = runner.invoke(app, ["sim", "automata", "--format", "svg"])
-    assert bad.exit_code == 1 and "error: --format must be" in bad.output
+    assert bad.exit_code == 2 and "'svg' is not one of" in bad.output

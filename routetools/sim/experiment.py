@@ -17,6 +17,7 @@ from routetools import __version__
 from routetools.io.files import atomic_directory, dump_json
 from routetools.io.routefile import dumps_route
 from routetools.io.rundir import write_run
+from routetools.io.signals import worker_init
 from routetools.model.outcome import (
     RESULT_COLUMNS,
     RunResult,
@@ -164,7 +165,10 @@ def run_experiment(
             if on_done:
                 on_done(len(rows))
     else:
-        pool = multiprocessing.get_context("fork").Pool(jobs, initializer=_init, initargs=args)
+        # workers ignore Ctrl-C and end quietly on SIGTERM; the command unwinds and cleans up
+        pool = multiprocessing.get_context("fork").Pool(
+            jobs, initializer=worker_init, initargs=(_init, *args)
+        )
         try:
             for row in pool.imap_unordered(_one, tasks, chunksize=1):
                 rows.append(row)

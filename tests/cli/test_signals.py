@@ -6,6 +6,7 @@ whole group, as a terminal's Ctrl-C and ``timeout`` send it.
 
 from __future__ import annotations
 
+import importlib.resources
 import os
 import pty
 import signal
@@ -132,6 +133,14 @@ def test_replay_sweep_interrupted(inputs, tmp_path, signum):
     run = inputs["run"]
     args = routetools("replay", run / "route.json", *[run] * 40, "-o", "sweep", "--jobs", "2",
                       "--sweep", "match_threshold=0.5,0.6,0.7,0.8", "-q")
+    check(*interrupt(args, tmp_path, signum, workers=2), signum, tmp_path)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
+def test_sim_experiment_interrupted(tmp_path, signum):
+    worlds = Path(str(importlib.resources.files("routetools") / "data" / "samples" / "worlds"))
+    args = routetools("sim", "experiment", *sorted(worlds.glob("*.yaml")), "-o", "exp",
+                      "--jobs", "2", "-q")
     check(*interrupt(args, tmp_path, signum, workers=2), signum, tmp_path)
 
 

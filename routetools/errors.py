@@ -62,3 +62,8 @@ class ReplayError(RouteToolsError):
 
 class ReportError(RouteToolsError):
     """A report cannot be made from the given path."""
+
+
+class IngestWarning(UserWarning):
+    """Part of a recording is left out (e.g. a topic whose schema cannot be parsed) while the
+    rest is read; the message is one full sentence."""

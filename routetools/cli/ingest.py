@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import sys
+import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -74,13 +78,24 @@ def check_inputs_and_output(output: Path, inputs: list[Path], force: bool) -> No
     check_output(output, force)
 
 
-def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
+@contextmanager
+def one_line_warnings() -> Iterator[None]:
+    """Show the library's warnings (a skipped topic...) as ``warning: <sentence>`` on stderr."""
 
+    def show(message: Any, *_: Any, **__: Any) -> None:
+        sys.stderr.write(f"warning: {message}\n")
+
+    with warnings.catch_warnings():
+        warnings.showwarning = show
+        yield
+
+
+def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
     from routetools.ingest.readers import READERS
 
-    with READERS[kind](path, options) as reader:
+    with one_line_warnings(), READERS[kind](path, options) as reader:
         recording_checked = reader  # opened: bad input fails before the bar appears
         with progress_bar(quiet, unit="frames") as bar:
             task = bar.add_task("ingest", total=None)
@@ -206,7 +221,8 @@ def inspect(
     from routetools.cli.common import stdout_console
     from routetools.ingest import inspect_bag
 
-    listing = inspect_bag(path)
+    with one_line_warnings():
+        listing = inspect_bag(path)
     console = stdout_console()
     console.print(f"{listing.path}: {listing.storage}, {listing.messages} messages, "
                   f"{listing.duration_s:.2f} s")

@@ -25,6 +25,7 @@ from routetools.ingest.heading import (
     quaternion_yaw_enu_deg,
 )
 from routetools.ingest.readers.base import FrameReader, Recording, Samples, register
+from routetools.ingest.readers.mcapfile import McapSource, is_mcap, normalize_msgtype
 
 IMAGE_TYPES = ("sensor_msgs/msg/CompressedImage", "sensor_msgs/msg/Image")
 CAMERA_INFO_TYPE = "sensor_msgs/msg/CameraInfo"
@@ -33,6 +34,8 @@ MAG_TYPE = "sensor_msgs/msg/MagneticField"
 ODOM_TYPE = "nav_msgs/msg/Odometry"
 FLOAT_TYPES = ("std_msgs/msg/Float32", "std_msgs/msg/Float64")
 HEADING_TYPES = (IMU_TYPE, MAG_TYPE, *FLOAT_TYPES, ODOM_TYPE)
+ZSTD_MAGIC = b"\x28\xb5\x2f\xfd"
+"""First bytes of a zstd frame (a CDR payload starts with its encapsulation header instead)."""
 RENDER_INFO_TOPIC = "/routetools/render_info"
 """A std_msgs/String topic (JSON) in which the renderer records its dictionary, marker size
 and cell size."""
@@ -82,6 +85,9 @@ def _storage(path: Path) -> str:
 
 
 def _open_reader(path: Path) -> Any:
+    """rosbags' AnyReader on ``path``; a bare MCAP file that rosbags refuses (one of its
+    schemas does not parse) is read with :class:`~routetools.ingest.readers.mcapfile.McapSource`
+    instead, which leaves only the unparseable topics out."""
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
@@ -92,6 +98,8 @@ def _open_reader(path: Path) -> Any:
         reader = AnyReader([path], default_typestore=get_typestore(store))
         reader.open()
     except Exception as err:
+        if path.is_file() and is_mcap(path):
+            return McapSource(path)
         raise IngestError(
             f"{path} cannot be read as a ROS bag or MCAP file ({_why(err)}); it may be truncated "
             "or corrupt, or not a bag at all."
@@ -174,7 +182,7 @@ def _listing(topics: list[TopicInfo]) -> str:
 def _topics(reader: Any) -> list[TopicInfo]:
     counts: dict[tuple[str, str], int] = {}
     for conn in reader.connections:
-        key = (conn.topic, conn.msgtype)
+        key = (conn.topic, normalize_msgtype(conn.msgtype))
         counts[key] = counts.get(key, 0) + int(conn.msgcount)
     return [TopicInfo(topic, msgtype, n) for (topic, msgtype), n in sorted(counts.items())]
 
@@ -252,6 +260,7 @@ class BagReader(FrameReader):
     def open(self) -> None:
         """Open the bag and choose its topics (errors list the topics when nothing fits)."""
         self._reader = _open_reader(self.path)
+        self._typenames: dict[str, str] = {}
         topics = _topics(self._reader)
         if not topics or sum(t.count for t in topics) == 0:
             self.close()
@@ -286,7 +295,7 @@ class BagReader(FrameReader):
 
     def _connections(self, info: Any) -> list[Any]:
         return [c for c in self._reader.connections
-                if c.topic == info.topic and c.msgtype == info.msgtype]
+                if c.topic == info.topic and normalize_msgtype(c.msgtype) == info.msgtype]
 
     def _messages(
         self, infos: list[Any], start: int | None = None, stop: int | None = None
@@ -307,13 +316,30 @@ class BagReader(FrameReader):
                     f"({_why(err)})."
                 ) from err
             try:
-                msg = self._reader.deserialize(raw, conn.msgtype)
+                msg = self._deserialize(raw, conn.msgtype)
             except Exception as err:
                 raise IngestError(
                     f"a {conn.msgtype} message on {conn.topic} of {self.path} cannot be decoded "
                     f"({_why(err)}); the bag is corrupt or uses an unknown message definition."
                 ) from err
             yield conn, int(log_ns), msg
+
+    def _deserialize(self, raw: Any, msgtype: str) -> Any:
+        """One message; zstd-compressed payloads (rosbag2's per-message compression) are
+        decompressed first, and a ``pkg/Type`` name is tried as ``pkg/msg/Type`` too."""
+        data = bytes(raw[:4])
+        if data == ZSTD_MAGIC:
+            import zstandard
+
+            raw = zstandard.ZstdDecompressor().decompress(bytes(raw), max_output_size=1 << 30)
+        name = self._typenames.get(msgtype)
+        if name is None:
+            # rosbags registers a schema named ``pkg/Type`` as ``pkg/msg/Type``
+            known = self._reader.typestore.fielddefs
+            normal = normalize_msgtype(msgtype)
+            name = self._typenames[msgtype] = (
+                normal if msgtype not in known and normal in known else msgtype)
+        return self._reader.deserialize(raw, name)
 
     def recording(self) -> Recording:
         """Read CameraInfo, heading and odometry samples (a pass that skips the images)."""
@@ -347,7 +373,7 @@ class BagReader(FrameReader):
                 continue
             stamp = _stamp_ns(msg, log_ns)
             if t.compass is not None and conn.topic == t.compass.topic:
-                heading = heading_of(msg, conn.msgtype)
+                heading = heading_of(msg, normalize_msgtype(conn.msgtype))
                 if heading is not None:
                     head_t.append(stamp)
                     head_v.append(heading)

@@ -23,3 +23,63 @@ def realdata() -> Path:
 def rng() -> np.random.Generator:
     """A seeded random generator."""
     return np.random.default_rng(20261213)
+
+
+def _group_members(pgid: int) -> list[int]:
+    """Live (not zombie) processes of the process group ``pgid`` (Linux /proc)."""
+    members = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            stat = (entry / "stat").read_text()
+        except OSError:
+            continue
+        fields = stat[stat.rindex(")") + 2:].split()
+        if fields[0] != "Z" and int(fields[2]) == pgid:
+            members.append(int(entry.name))
+    return members
+
+
+@pytest.fixture
+def run_in_own_group():
+    """``run(args) -> (returncode, most_processes_seen, processes_left)``: run a command as
+    the leader of a new process group, count the group's processes while it runs (every
+    10 ms) and list those still alive the moment it has exited. With ``interrupt_at=N`` the
+    group gets SIGINT once N of its processes are seen."""
+    import contextlib
+    import os
+    import signal
+    import subprocess
+    import sys
+    import tempfile
+    import time
+
+    if not Path("/proc/self/stat").exists():
+        pytest.skip("needs Linux /proc to list a process group")
+
+    def run(args: list[str], timeout_s: float = 300,
+            interrupt_at: int | None = None) -> tuple[int, int, list[int]]:
+        with tempfile.TemporaryFile() as err:
+            # not a pipe: reading a pipe to its end would wait for the processes that
+            # inherited it, i.e. for the very processes looked for
+            proc = subprocess.Popen([sys.executable, "-m", "routetools.cli.main", *args],
+                                    start_new_session=True, stdout=subprocess.DEVNULL,
+                                    stderr=err)
+            most = 1
+            deadline = time.monotonic() + timeout_s
+            while proc.poll() is None:
+                if time.monotonic() > deadline:
+                    proc.kill()
+                most = max(most, len(_group_members(proc.pid)))
+                if interrupt_at is not None and most >= interrupt_at:
+                    os.killpg(proc.pid, signal.SIGINT)  # as Ctrl-C in a terminal does
+                    interrupt_at = None
+                time.sleep(0.01)
+            left = _group_members(proc.pid)
+            for pid in left:  # do not leave them to other tests
+                with contextlib.suppress(OSError):
+                    os.kill(pid, signal.SIGKILL)
+        return proc.returncode, most, left
+
+    return run

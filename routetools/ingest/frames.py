@@ -193,10 +193,31 @@ class _BackgroundPool:
         return self.executor
 
     def close(self) -> None:
-        """Wait for the start-up to end, then shut the workers down."""
+        """Wait for the start-up to end, shut the workers down and join them, then stop the
+        forkserver and the resource tracker, so that no process outlives the ingest."""
         self._thread.join()
-        if self.executor is not None:
-            self.executor.shutdown(wait=True, cancel_futures=True)
+        executor, self.executor = self.executor, None
+        if executor is not None:
+            executor.shutdown(wait=True, cancel_futures=True)
+            del executor
+            stop_helper_processes()
+
+
+def stop_helper_processes() -> None:
+    """Stop (and wait for) the forkserver and resource-tracker processes that
+    :mod:`multiprocessing` starts on first use and would otherwise keep until this process
+    exits, and then for a moment after it. They start again when next needed."""
+    import contextlib
+    import gc
+    from multiprocessing import forkserver, resource_tracker
+
+    gc.collect()  # the pool's queues and semaphores: unregistered before the tracker stops
+    for helper in (getattr(forkserver, "_forkserver", None),
+                   getattr(resource_tracker, "_resource_tracker", None)):
+        stop = getattr(helper, "_stop", None)
+        if stop is not None:
+            with contextlib.suppress(OSError):
+                stop()
 
 
 def _inline(chunks: Iterator[list[FramePayload]], config: DetectConfig,

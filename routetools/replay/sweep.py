@@ -181,11 +181,15 @@ def run_sweep(
                 progress(1)
         return rows
     chunk = max(1, len(tasks) // (workers * 4))
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    pool = ProcessPoolExecutor(max_workers=workers)
+    try:
         for row in pool.map(_run_task, tasks, chunksize=chunk):
             rows.append(row)
             if progress:
                 progress(1)
+    finally:
+        # on an error or an interrupt too: drop the tasks not started, join the workers
+        pool.shutdown(wait=True, cancel_futures=True)
     return rows
 
 

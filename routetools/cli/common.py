@@ -5,24 +5,16 @@ from __future__ import annotations
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import typer
-from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    MofNCompleteColumn,
-    Progress,
-    ProgressColumn,
-    Task,
-    TextColumn,
-    TimeElapsedColumn,
-    TimeRemainingColumn,
-)
-from rich.text import Text
 from typer.core import TyperGroup
 
 from routetools.errors import RouteToolsError
+
+if TYPE_CHECKING:  # rich is imported by the commands that print with it (start-up time)
+    from rich.console import Console
+    from rich.progress import Progress
 
 QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="Show no progress bar (or spinner).")
 FORCE_OPTION = typer.Option(False, "--force", "-f", help="Replace an existing output.")
@@ -30,11 +22,15 @@ FORCE_OPTION = typer.Option(False, "--force", "-f", help="Replace an existing ou
 
 def stderr_console() -> Console:
     """A console on standard error (wide enough not to wrap sentences mid-word)."""
+    from rich.console import Console
+
     return Console(stderr=True, width=None if sys.stderr.isatty() else 120, highlight=False)
 
 
 def stdout_console() -> Console:
     """A console on standard output for tables and summaries."""
+    from rich.console import Console
+
     return Console(width=None if sys.stdout.isatty() else 120, highlight=False)
 
 
@@ -58,23 +54,6 @@ class RouteToolsGroup(TyperGroup):
             raise typer.Exit(1) from None
 
 
-class RateColumn(ProgressColumn):
-    """Items done per second since the task started (its ``unit`` field, or the bar's)."""
-
-    def __init__(self, unit: str) -> None:
-        super().__init__()
-        self.unit = unit
-
-    def render(self, task: Task) -> Text:
-        """``123 frames/s``, or ``-`` before anything is done."""
-        unit = task.fields.get("unit", self.unit)
-        elapsed = (task.finished_time if task.finished else task.elapsed) or 0.0
-        if not task.completed or elapsed <= 0:
-            return Text(f"- {unit}/s")
-        rate = task.completed / elapsed
-        return Text(f"{rate:.0f} {unit}/s" if rate >= 10 else f"{rate:.2g} {unit}/s")
-
-
 @contextmanager
 def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
     """A rich progress bar on stderr (count, rate, time left); silent when ``quiet`` or
@@ -82,6 +61,17 @@ def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
 
     A task may name its own unit: ``bar.add_task("report", total=4, unit="reports")``.
     """
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from routetools.cli.progress import RateColumn
+
     columns = (
         TextColumn("[progress.description]{task.description}"),
         BarColumn(),

@@ -9,7 +9,6 @@ from typing import Any
 from routetools.errors import RouteToolsError
 from routetools.io.files import parse_json, read_text
 from routetools.io.routefile import ROUTE_FORMAT, load_route, route_schema
-from routetools.io.rundir import read_run
 from routetools.sim.world import WORLD_FORMAT, load_world, world_schema
 
 SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"route": route_schema, "world": world_schema}
@@ -42,6 +41,8 @@ def _format_tag(path: Path) -> str:
 def validate_path(path: Path) -> str:
     """Validate one file or run directory; return what it is, or raise with its problems."""
     if path.is_dir():
+        from routetools.io.rundir import read_run  # pandas and pyarrow: only for runs
+
         read_run(path)
         return "routetools.run directory"
     tag = _format_tag(path)

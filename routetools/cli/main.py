@@ -2,25 +2,53 @@
 
 from __future__ import annotations
 
+import importlib
 import json
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
-from routetools import __version__
-from routetools.cli import ingest as ingest_cli
-from routetools.cli import pipeline as pipeline_cli
-from routetools.cli import replay as replay_cli
-from routetools.cli import report as report_cli
-from routetools.cli import scene as scene_cli
-from routetools.cli import sim as sim_cli
 from routetools.cli.common import FORCE_OPTION, RouteToolsGroup
 from routetools.errors import RouteToolsError
 
+LAZY_COMMANDS = {
+    "replay": "routetools.cli.replay",
+    "report": "routetools.cli.report",
+    "pipeline": "routetools.cli.pipeline",
+    "scene": "routetools.cli.scene",
+    "sim": "routetools.cli.sim",
+    "ingest": "routetools.cli.ingest",
+}
+"""Commands and command groups kept in their own modules, imported only when named (or for
+``--help``): ``routetools reverse`` then never builds, or imports, the ingest commands. A
+group's module has an ``app``; a command's module a ``register(app)``."""
+
+
+class LazyCommandsGroup(RouteToolsGroup):
+    """The root group: the commands of :data:`LAZY_COMMANDS` are loaded on first use."""
+
+    def list_commands(self, ctx: Any) -> list[str]:
+        """This module's commands, then the lazy ones (in the order of the table)."""
+        return [*super().list_commands(ctx), *(n for n in LAZY_COMMANDS if n not in self.commands)]
+
+    def get_command(self, ctx: Any, name: str) -> Any:
+        """The command ``name``, importing its module the first time."""
+        if name in LAZY_COMMANDS and name not in self.commands:
+            module = importlib.import_module(LAZY_COMMANDS[name])
+            # built as a member of a throw-away group, as add_typer would build it
+            holder = typer.Typer(add_completion=False, callback=lambda: None)
+            if hasattr(module, "register"):
+                module.register(holder)
+            else:
+                holder.add_typer(module.app, name=name)
+            self.add_command(typer.main.get_command(holder).commands[name], name)
+        return super().get_command(ctx, name)
+
+
 app = typer.Typer(
-    cls=RouteToolsGroup,
+    cls=LazyCommandsGroup,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -30,6 +58,8 @@ app = typer.Typer(
 
 def _version(value: bool) -> None:
     if value:
+        from routetools import __version__
+
         typer.echo(f"routetools {__version__}")
         raise typer.Exit(0)
 
@@ -109,13 +139,6 @@ def schema(
         raise RouteToolsError(f"unknown schema {name!r}; choose one of {', '.join(SCHEMAS)}.")
     sys.stdout.write(json.dumps(SCHEMAS[name](), indent=2) + "\n")
 
-
-app.add_typer(scene_cli.app, name="scene")
-app.add_typer(sim_cli.app, name="sim")
-app.add_typer(ingest_cli.app, name="ingest")
-replay_cli.register(app)
-report_cli.register(app)
-pipeline_cli.register(app)
 
 
 def main() -> None:

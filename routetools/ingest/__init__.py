@@ -15,8 +15,9 @@ rosbags are imported when used.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from routetools._lazy import lazy_module
 
 _EXPORTS = {
     "BagListing": "routetools.ingest.readers.bag",
@@ -71,14 +72,4 @@ if TYPE_CHECKING:
     from routetools.ingest.readers.bag import BagListing, inspect_bag
 
 
-def __getattr__(name: str) -> Any:
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'routetools.ingest' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_EXPORTS])
+__getattr__, __dir__ = lazy_module(__name__, _EXPORTS)

@@ -1,6 +1,17 @@
-"""The pure data model every stage builds on (no I/O here)."""
+"""The pure data model every stage builds on (no I/O here).
 
-from routetools.model.route import (
+Names are imported on first use: ``Route`` and the scene records do not import pandas;
+``Run`` and the run columns do.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from routetools._lazy import exports, lazy_module
+
+if TYPE_CHECKING:
+    from routetools.model.route import (
     Bypass,
     Edge,
     Goal,
@@ -14,7 +25,7 @@ from routetools.model.route import (
     wrap_dir_deg,
     wrap_heading_deg,
 )
-from routetools.model.run import (
+    from routetools.model.run import (
     EVENT_TYPES,
     FRAME_COLUMNS,
     FRAME_OPTIONAL_COLUMNS,
@@ -24,6 +35,33 @@ from routetools.model.run import (
     Run,
     empty_sightings,
 )
+
+_EXPORTS = exports({
+    "routetools.model.route": (
+        "Bypass",
+        "Edge",
+        "Goal",
+        "Landmark",
+        "ObjectId",
+        "ObjectKind",
+        "Route",
+        "RouteKind",
+        "Scene",
+        "SceneObject",
+        "wrap_dir_deg",
+        "wrap_heading_deg",
+    ),
+    "routetools.model.run": (
+        "EVENT_TYPES",
+        "FRAME_COLUMNS",
+        "FRAME_OPTIONAL_COLUMNS",
+        "RUN_FORMAT",
+        "RUN_VERSION",
+        "SIGHTING_COLUMNS",
+        "Run",
+        "empty_sightings",
+    ),
+})
 
 __all__ = [
     "EVENT_TYPES",
@@ -47,3 +85,5 @@ __all__ = [
     "wrap_dir_deg",
     "wrap_heading_deg",
 ]
+
+__getattr__, __dir__ = lazy_module(__name__, _EXPORTS)

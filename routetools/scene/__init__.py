@@ -4,7 +4,9 @@ The names below are the stable API that the simulator, ingest and replay call;
 :func:`routetools.scene.build.build_route` builds a direct route from a run.
 """
 
-from routetools.scene.build import build_route
+from typing import TYPE_CHECKING
+
+from routetools._lazy import lazy_module
 from routetools.scene.config import (
     DIRECTION_CATEGORIES,
     DISTANCE_CATEGORIES,
@@ -32,6 +34,9 @@ from routetools.scene.observe import (
 )
 from routetools.scene.reference import choose_reference
 
+if TYPE_CHECKING:
+    from routetools.scene.build import build_route
+
 __all__ = [
     "DIRECTION_CATEGORIES",
     "DISTANCE_CATEGORIES",
@@ -58,3 +63,6 @@ __all__ = [
     "seconds_to_ticks",
     "ticks_to_seconds",
 ]
+
+# build_route is imported on first use: it needs numpy, and `scene show` does not
+__getattr__, __dir__ = lazy_module(__name__, {"build_route": "routetools.scene.build"})

@@ -14,20 +14,23 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-
-import numpy as np
-import pandas as pd
+from numbers import Integral
+from typing import TYPE_CHECKING
 
 from routetools.errors import SceneError
 from routetools.model import Edge, Landmark, ObjectId, ObjectKind, SceneObject
 from routetools.scene.config import SceneConfig
+
+if TYPE_CHECKING:  # numpy and pandas are imported where used: `scene show` needs neither
+    import numpy as np
+    import pandas as pd
 
 _KINDS = {kind.value: kind for kind in ObjectKind}
 
 
 def parse_object_id(raw: object) -> ObjectId:
     """An id as stored in a route: a decimal string such as ``"7"`` becomes ``7``."""
-    if isinstance(raw, int | np.integer) and not isinstance(raw, bool):
+    if isinstance(raw, Integral) and not isinstance(raw, bool):  # numpy integers too
         return int(raw)
     text = str(raw)
     stripped = text.strip()
@@ -60,6 +63,8 @@ _SIGHTING_FIELDS = (
 
 
 def _columns(rows: pd.DataFrame) -> list[np.ndarray]:
+    import numpy as np
+
     out = []
     for name in _SIGHTING_FIELDS:
         if name in ("id", "kind"):
@@ -219,6 +224,8 @@ def landmark_kind(landmark: Landmark) -> ObjectKind:
 
 def objects_by_tick(sightings: pd.DataFrame) -> dict[int, tuple[SceneObject, ...]]:
     """The objects of every tick of a sightings table (one pass over the table)."""
+    import numpy as np
+
     if len(sightings) == 0:
         return {}
     ticks = sightings["tick"].to_numpy()

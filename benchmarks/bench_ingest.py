@@ -1,28 +1,25 @@
-"""Ingest throughput, memory and accuracy on rendered recordings.
+"""Ingest throughput against the bare loop a user writes by hand, accuracy, memory, start-up.
 
 Renders a seeded walk through a hand-placed world (or a simulated run given with --run) to a
-ROS 2 MCAP bag, then measures, in this one run:
+ROS 2 MCAP bag of 640x480 JPEG frames, then measures, in this one run:
 
-- ingest --jobs 1 frame rate vs a bare loop that only reads, decodes and detects the same
-  frames with the same detector (target >= 0.90);
-- ingest --jobs 2 vs --jobs 1 (target >= 1.7 on 2 cores);
-- the pool start-up cost on its own (a fresh process: forkserver, preloads, workers up) and
-  whole ingests in fresh processes, as a user's command sees them;
-- the machine's own 2-process ceiling now: two bare loops side by side vs one (on a shared
-  machine other work takes cores, and no --jobs 2 can beat this ceiling);
-- peak RSS of a fresh process ingesting a bag of N/4 and of N frames (flat = streaming);
-- quality against the truth: detected fraction of markers >= 15 px wide, fully in the image
-  and not hidden by a nearer one; median centre-bearing error; median distance error.
+- **throughput**: whole processes, timed from start to exit (start-up, imports, writing the
+  run included), in alternating rounds: the bare loop (rosbags ``AnyReader`` -> deserialise
+  -> ``cv2.imdecode(GRAYSCALE)`` -> ``ArucoDetector(DetectorParameters())``, every default
+  left as it is), ``routetools ingest bag --jobs 1`` and ``--jobs 2``. The ratios are
+  bare wall time / ingest wall time (= ingest throughput / bare throughput), medians of the
+  per-round ratios (targets: >= 0.9 with one job, >= 1.7 with two). CPU seconds (user +
+  system, workers included) are printed beside them: they show the work done, which the
+  machine's other load does not change;
+- **accuracy** against the truth (plain trigonometry on the true pose): recall of the markers
+  >= 15 px wide whose quiet zone is wholly in the image and not hidden by a nearer one
+  (target >= 99.5 %); centre-bearing error (target median <= 0.1 deg); distance error;
+- **peak memory** (max RSS) of ``ingest bag --jobs 1`` on a bag of N/4 and of N frames
+  (target: within 15 %);
+- **start-up** wall time of ``--help``, ``reverse``, ``validate``, ``schema`` and ``scene show``
+  beside ``python -c pass`` (best of --startup-runs, alternating; target <= 0.2 s).
 
-Rates are steady-state rates: frames after the first quarter divided by the time they took
-(so pool start-up, measured separately, is not in them). A round measures bare, --jobs 1,
---jobs 2 and the ceiling one after the other; --rounds rounds are run and the quietest one
-(highest ceiling) is reported, with the medians of the per-round ratios beside it and every
-round in the JSON line on stderr. On a machine whose kernel groups CPU time by session
-(``/proc/sys/kernel/sched_autogroup_enabled``), a busy other session leaves this one about
-one core however many processes it runs: the ceiling shows that.
-
-Usage: python benchmarks/bench_ingest.py [--frames 1200] [--rounds 5] [--run SIM_RUN_DIR]
+Usage: python benchmarks/bench_ingest.py [--frames 2000] [--rounds 5] [--run SIM_RUN_DIR]
 """
 
 from __future__ import annotations
@@ -30,8 +27,8 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import multiprocessing
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -42,6 +39,39 @@ import numpy as np
 import pandas as pd
 
 from routetools.model.run import Run
+
+SAMPLE_ROUTE = Path(__file__).resolve().parents[1] / "routetools/data/samples/route.json"
+
+BARE_LOOP = """
+import sys
+from pathlib import Path
+
+import cv2
+from rosbags.highlevel import AnyReader
+
+detector = cv2.aruco.ArucoDetector(cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_4X4_50),
+                                   cv2.aruco.DetectorParameters())
+found = 0
+with AnyReader([Path(sys.argv[1])]) as reader:
+    images = [c for c in reader.connections if c.msgtype == "sensor_msgs/msg/CompressedImage"]
+    for connection, _, raw in reader.messages(connections=images):
+        msg = reader.deserialize(raw, connection.msgtype)
+        gray = cv2.imdecode(msg.data, cv2.IMREAD_GRAYSCALE)
+        corners, ids, _ = detector.detectMarkers(gray)
+        found += len(ids)
+print(found)
+"""
+"""The baseline, verbatim: what a user writes by hand with the libraries' defaults."""
+
+PEAK_RSS = """
+import resource, sys
+from routetools.cli.main import app
+try:
+    app(sys.argv[1:])
+except SystemExit as end:
+    assert not end.code, end.code
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+"""
 
 
 def hand_placed_run(n: int, seed: int = 7) -> Run:
@@ -73,103 +103,46 @@ def hand_placed_run(n: int, seed: int = 7) -> Run:
     return Run(meta=meta, frames=frames, sightings=sightings)
 
 
-class Clock:
-    """Time stamps of every result, for steady-state rates and the time to the first one."""
-
-    def __init__(self) -> None:
-        self.started = time.perf_counter()
-        self.stamps: list[float] = []
-
-    def tick(self, *_: object) -> None:
-        self.stamps.append(time.perf_counter())
-
-    def steady(self) -> float:
-        """Frames per second after the first quarter of the frames."""
-        k = len(self.stamps)
-        q = k // 4
-        return (k - 1 - q) / (self.stamps[-1] - self.stamps[q])
-
-    def first_s(self) -> float:
-        return self.stamps[0] - self.started
+def timed(args: list[str]) -> tuple[float, float]:
+    """Wall and CPU seconds (user + system, its children included) of one command."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
 
 
-def bare_loop(bag: Path) -> Clock:
-    """Read + deserialise + decode + detect, nothing else (one OpenCV thread)."""
-    import cv2
-    from rosbags.highlevel import AnyReader
-
-    from routetools.ingest import pinhole_camera
-    from routetools.ingest.detect import DetectConfig, MarkerDetector
-    from routetools.ingest.options import IdFilter, MarkerSizes
-
-    cv2.setNumThreads(1)
-    detector = MarkerDetector(DetectConfig("DICT_4X4_50", IdFilter(), MarkerSizes(),
-                                           pinhole_camera(640, 480, 120)))
-    clock = Clock()
-    with AnyReader([bag]) as reader:
-        conns = [c for c in reader.connections if c.topic == "/camera/image/compressed"]
-        for conn, _, raw in reader.messages(connections=conns):
-            msg = reader.deserialize(raw, conn.msgtype)
-            gray = cv2.imdecode(msg.data, cv2.IMREAD_GRAYSCALE)
-            detector.detect_markers(gray)  # OpenCV's detection, as ingest pads it
-            clock.tick()
-    return clock
+def ingest_args(bag: Path, out: Path, jobs: int) -> list[str]:
+    return [sys.executable, "-m", "routetools.cli.main", "ingest", "bag", str(bag), "-o",
+            str(out), "--jobs", str(jobs), "--force", "--quiet"]
 
 
-def _bare_worker(bag: str, out: object) -> None:
-    out.put(bare_loop(Path(bag)).steady())  # type: ignore[attr-defined]
+def peak_rss_mb(bag: Path, out: Path) -> float:
+    """Max RSS of a fresh process running ``ingest bag --jobs 1``."""
+    args = ["ingest", "bag", str(bag), "-o", str(out), "--force", "--quiet"]
+    done = subprocess.run([sys.executable, "-c", PEAK_RSS, *args], check=True,
+                          capture_output=True, text=True)
+    return float(done.stdout.strip().splitlines()[-1])
 
 
-def ceiling(bag: Path) -> float:
-    """Frames per second of two bare loops running side by side (separate processes)."""
-    context = multiprocessing.get_context("fork")
-    out = context.Queue()
-    procs = [context.Process(target=_bare_worker, args=(str(bag), out)) for _ in range(2)]
-    for p in procs:
-        p.start()
-    rates = [out.get() for _ in procs]
-    for p in procs:
-        p.join()
-    return float(sum(rates))
-
-
-def ingest_clock(bag: Path, jobs: int) -> tuple[Clock, Run]:
-    from routetools.ingest import IngestOptions, ingest_bag
-
-    clock = Clock()
-    run = ingest_bag(bag, IngestOptions(jobs=jobs), progress=clock.tick)
-    return clock, run
-
-
-def fresh(code: str, *args: str) -> str:
-    """Run ``code`` in a fresh interpreter; its last line of output."""
-    out = subprocess.run([sys.executable, "-c", code, *args], check=True,
-                         capture_output=True, text=True)
-    return out.stdout.strip().splitlines()[-1]
-
-
-def pool_startup_s() -> float:
-    """Seconds until two workers are up, in a fresh process (forkserver start included)."""
-    code = ("import time; t = time.perf_counter(); "
-            "from routetools.ingest.frames import _BackgroundPool; p = _BackgroundPool(2); "
-            "p.wait(); print(time.perf_counter() - t); p.close()")
-    return float(fresh(code))
-
-
-def fresh_ingest_s(bag: Path, jobs: int) -> float:
-    """Wall seconds of a whole ingest in a fresh process, as a user's command runs it."""
-    code = ("import sys, time; from pathlib import Path; "
-            "from routetools.ingest import IngestOptions, ingest_bag; t = time.perf_counter(); "
-            "ingest_bag(Path(sys.argv[1]), IngestOptions(jobs=int(sys.argv[2]))); "
-            "print(time.perf_counter() - t)")
-    return float(fresh(code, str(bag), str(jobs)))
-
-
-def peak_rss_mb(bag: Path) -> float:
-    code = ("import resource, sys; from pathlib import Path; "
-            "from routetools.ingest import ingest_bag; ingest_bag(Path(sys.argv[1])); "
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)")
-    return float(fresh(code, str(bag)))
+def startup(runs: int) -> dict[str, float]:
+    """Best wall seconds of each light command and of ``python -c pass``, alternating."""
+    cli = [sys.executable, "-m", "routetools.cli.main"]
+    commands = {
+        "python -c pass": [sys.executable, "-c", "pass"],
+        "--help": [*cli, "--help"],
+        "reverse": [*cli, "reverse", str(SAMPLE_ROUTE), "-o", "-"],
+        "validate": [*cli, "validate", str(SAMPLE_ROUTE)],
+        "schema": [*cli, "schema", "route"],
+        "scene show": [*cli, "scene", "show", str(SAMPLE_ROUTE)],
+    }
+    best = dict.fromkeys(commands, math.inf)
+    for _ in range(runs):
+        for name, args in commands.items():
+            best[name] = min(best[name], timed(args)[0])
+    return best
 
 
 def quality(truth_run: Run, run: Run) -> dict[str, float]:
@@ -208,7 +181,7 @@ def quality(truth_run: Run, run: Run) -> dict[str, float]:
             k = int(np.argmin(np.abs(rows["center_dir_deg"].to_numpy() - bearing)))
             dir_err.append(abs(rows["center_dir_deg"].iloc[k] - bearing))
             dist_err.append(abs(rows["center_dist"].iloc[k] / dist - 1))
-    return {"markers": want, "detected": found / want if want else math.nan,
+    return {"markers": want, "recall": found / want if want else math.nan,
             "dir_med": float(np.median(dir_err)), "dir_p95": float(np.percentile(dir_err, 95)),
             "dist_med": float(np.median(dist_err)),
             "dist_p95": float(np.percentile(dist_err, 95))}
@@ -216,96 +189,89 @@ def quality(truth_run: Run, run: Run) -> dict[str, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--frames", type=int, default=1200)
+    parser.add_argument("--frames", type=int, default=2000)
     parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument("--startup-runs", type=int, default=7)
     parser.add_argument("--run", type=Path, help="a simulated run directory to render instead")
     args = parser.parse_args()
-    from routetools.render import render_run
+    from routetools.io.rundir import read_run
+    from routetools.render import ImageFormat, RenderOptions, render_run
 
-    if args.run:
-        from routetools.io.rundir import read_run
-
-        source = read_run(args.run)
-    else:
-        source = hand_placed_run(args.frames)
-    load = os.getloadavg()[0]
+    source = read_run(args.run) if args.run else hand_placed_run(args.frames)
+    options = RenderOptions(image_format=ImageFormat.JPEG)
+    load_start = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
-        bag = Path(tmp) / "rec.mcap"
-        t0 = time.perf_counter()
-        render_run(source, bag)
-        render_s = time.perf_counter() - t0
+        bag, short_bag = Path(tmp) / "rec.mcap", Path(tmp) / "short.mcap"
         n = len(source.frames)
-        short_bag = Path(tmp) / "short.mcap"
         short_n = max(1, n // 4)
+        render_run(source, bag, options)
         render_run(Run(meta=source.meta, frames=source.frames.iloc[:short_n],
-                       sightings=source.sightings), short_bag)
-        ingest_clock(short_bag, 2)  # warm the page cache and this process's forkserver
+                       sightings=source.sightings), short_bag, options)
+        out1, out2 = Path(tmp) / "run1", Path(tmp) / "run2"
+        bare = [sys.executable, "-c", BARE_LOOP, str(bag)]
+        commands = {"bare": bare, "jobs1": ingest_args(bag, out1, 1),
+                    "jobs2": ingest_args(bag, out2, 2)}
+        timed(bare)  # warm the page cache
         rounds: list[dict[str, float]] = []
-        run = run2 = None
-        for _ in range(args.rounds):
-            one: dict[str, float] = {"bare": bare_loop(bag).steady()}
-            clock1, run = ingest_clock(bag, 1)
-            one["jobs1"] = clock1.steady()
-            clock2, run2 = ingest_clock(bag, 2)
-            one["jobs2"] = clock2.steady()
-            one["ceiling"] = ceiling(bag)
+        for r in range(args.rounds):
+            names = list(commands) if r % 2 == 0 else list(reversed(commands))
+            one: dict[str, float] = {}
+            for name in names:
+                one[name], one[name + "_cpu"] = timed(commands[name])
             one["load"] = os.getloadavg()[0]
             rounds.append(one)
-        assert run is not None and run2 is not None
-        assert run.sightings.equals(run2.sightings)
-        startup = min(pool_startup_s() for _ in range(3))
-        whole = {(name, jobs): min(fresh_ingest_s(b, jobs) for _ in range(2))
-                 for name, b in (("short", short_bag), ("long", bag)) for jobs in (1, 2)}
-        rss_short = peak_rss_mb(short_bag)
-        rss_long = peak_rss_mb(bag)
-        q = quality(source, run)
-    # the quietest round: the one where two processes side by side got the most done
-    best = max(rounds, key=lambda r: r["ceiling"] / r["bare"])
+        run1, run2 = read_run(out1), read_run(out2)
+        assert run1.sightings.equals(run2.sightings), "--jobs 2 differs from --jobs 1"
+        q = quality(source, run1)
+        rss_short = peak_rss_mb(short_bag, Path(tmp) / "rss_short")
+        rss_long = peak_rss_mb(bag, Path(tmp) / "rss_long")
+        start = startup(args.startup_runs)
     ratios = {
-        "jobs1_vs_bare": [r["jobs1"] / r["bare"] for r in rounds],
-        "jobs2_vs_jobs1": [r["jobs2"] / r["jobs1"] for r in rounds],
-        "ceiling_vs_bare": [r["ceiling"] / r["bare"] for r in rounds],
-        "jobs2_vs_ceiling": [r["jobs2"] / r["ceiling"] for r in rounds],
+        "jobs1_vs_bare": [r["bare"] / r["jobs1"] for r in rounds],
+        "jobs2_vs_bare": [r["bare"] / r["jobs2"] for r in rounds],
+        "jobs2_vs_jobs1": [r["jobs1"] / r["jobs2"] for r in rounds],
+        "cpu_jobs1_vs_bare": [r["bare_cpu"] / r["jobs1_cpu"] for r in rounds],
     }
     med = {k: float(np.median(v)) for k, v in ratios.items()}
-    bare_rate, rate1, rate2, cap = best["bare"], best["jobs1"], best["jobs2"], best["ceiling"]
+    wall = {k: float(np.median([r[k] for r in rounds])) for k in commands}
+    cpu = {k: float(np.median([r[k + "_cpu"] for r in rounds])) for k in commands}
+    spread = {k: f"{min(v):.2f}-{max(v):.2f}" for k, v in ratios.items()}
+    markers = len(run1.sightings) / max(1, len(run1.frames))
+    base = start["python -c pass"]
     rows = [
-        ("frames", f"{n} (640x480 PNG, rendered in {render_s:.1f} s); quietest of "
-                   f"{args.rounds} rounds shown (load average {best['load']:.1f} on "
-                   f"{os.cpu_count()} cores; {load:.1f} at start)"),
-        ("bare read+decode+detect", f"{bare_rate:.0f} frames/s"),
-        ("ingest --jobs 1", f"{rate1:.0f} frames/s = {rate1 / bare_rate:.2f} x bare "
-                            f"(target >= 0.90; median of rounds {med['jobs1_vs_bare']:.2f})"),
-        ("ingest --jobs 2", f"{rate2:.0f} frames/s = {rate2 / rate1:.2f} x jobs 1 "
-                            f"(target >= 1.7; median {med['jobs2_vs_jobs1']:.2f})"),
-        ("2-process ceiling", f"{cap:.0f} frames/s = {cap / bare_rate:.2f} x bare "
-                              f"(two bare loops side by side; median "
-                              f"{med['ceiling_vs_bare']:.2f})"),
-        ("--jobs 2 against the ceiling", f"{rate2 / cap:.2f} (median "
-                                         f"{med['jobs2_vs_ceiling']:.2f})"),
-        ("pool start-up (fresh process)", f"{startup:.2f} s until 2 workers are up (frames "
-                                          "are detected in-process meanwhile)"),
-        ("whole ingest, fresh process", f"{short_n} frames: {whole['short', 1]:.2f} s "
-                                        f"(jobs 1) / {whole['short', 2]:.2f} s (jobs 2); {n} "
-                                        f"frames: {whole['long', 1]:.2f} s / "
-                                        f"{whole['long', 2]:.2f} s"),
-        ("peak RSS", f"{rss_short:.0f} MB at {short_n} frames, {rss_long:.0f} MB at {n} "
-                     "frames"),
-        ("markers >= 15 px detected", f"{q['detected']:.1%} of {q['markers']} "
-                                      "(target: all)"),
+        ("recording", f"{n} frames, 640x480 JPEG, {markers:.1f} markers detected a frame; "
+                      f"{args.rounds} alternating rounds; load average {load_start:.1f} at "
+                      f"start, {min(r['load'] for r in rounds):.1f}-"
+                      f"{max(r['load'] for r in rounds):.1f} during, {os.cpu_count()} cores"),
+        ("bare loop (baseline)", f"{wall['bare']:.2f} s wall, {cpu['bare']:.2f} s CPU "
+                                 f"(median of rounds)"),
+        ("ingest --jobs 1", f"{wall['jobs1']:.2f} s wall, {cpu['jobs1']:.2f} s CPU: "
+                            f"**{med['jobs1_vs_bare']:.2f} x bare** (target >= 0.9; rounds "
+                            f"{spread['jobs1_vs_bare']}; by CPU time "
+                            f"{med['cpu_jobs1_vs_bare']:.2f} x)"),
+        ("ingest --jobs 2", f"{wall['jobs2']:.2f} s wall, {cpu['jobs2']:.2f} s CPU: "
+                            f"**{med['jobs2_vs_bare']:.2f} x bare** (target >= 1.7; rounds "
+                            f"{spread['jobs2_vs_bare']}), {med['jobs2_vs_jobs1']:.2f} x "
+                            f"--jobs 1"),
+        ("markers >= 15 px wholly in view detected", f"{q['recall']:.2%} of {q['markers']} "
+                                                     "(target >= 99.5 %)"),
         ("centre bearing error", f"median {q['dir_med']:.3f} deg, p95 {q['dir_p95']:.3f} deg "
-                                 "(target median <= 0.5)"),
-        ("distance error", f"median {q['dist_med']:.2%}, p95 {q['dist_p95']:.2%} "
-                           "(target median <= 5%)"),
+                                 "(target median <= 0.1)"),
+        ("distance error", f"median {q['dist_med']:.2%}, p95 {q['dist_p95']:.2%}"),
+        ("peak RSS, ingest --jobs 1", f"{rss_short:.0f} MB at {short_n} frames, {rss_long:.0f} "
+                                      f"MB at {n} frames ({rss_long / rss_short - 1:+.1%}; "
+                                      "target within 15 %)"),
     ]
+    rows += [(f"start-up `{name}`", f"{value:.3f} s wall ({value - base:+.3f} s over `python "
+                                    "-c pass`; target <= 0.2 s)")
+             for name, value in start.items() if name != "python -c pass"]
+    rows.append(("start-up `python -c pass`", f"{base:.3f} s wall"))
     print("| measure | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")
-    print(json.dumps({"quietest": best, "median_ratios": med, "ratios": ratios,
-                      "rounds": rounds, "startup_s": startup,
-                      "whole_s": {f"{k[0]}_jobs{k[1]}": v for k, v in whole.items()},
-                      "rss_short": rss_short, "rss_long": rss_long, "load": load, **q}),
-          file=sys.stderr)
+    print(json.dumps({"rounds": rounds, "median_ratios": med, "ratios": ratios,
+                      "quality": q, "rss_mb": [rss_short, rss_long], "startup_s": start,
+                      "load_start": load_start}), file=sys.stderr)
 
 
 if __name__ == "__main__":

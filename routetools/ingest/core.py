@@ -163,7 +163,8 @@ def ingest_reader(
             f"{reader.path} has no camera calibration (no CameraInfo message); give one with "
             "--camera-info FILE (a ROS camera_info YAML or an OpenCV calibration file)."
         )
-    config = DetectConfig(dictionary, options.ids, sizes, camera, options.goals(recording.hints))
+    config = DetectConfig(dictionary, options.ids, sizes, camera, options.goals(recording.hints),
+                          options.full_pass_every if reader.video else 1)
     total = recording.frame_count
     done = 0
 

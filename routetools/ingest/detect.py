@@ -52,6 +52,9 @@ class DetectConfig:
     marker_sizes: MarkerSizes
     camera: CameraModel
     goals: GoalMarkers = field(default_factory=GoalMarkers)
+    full_pass_every: int = 1
+    """Frames of a video whose index is a multiple of this get the full detection; the others
+    are tracked (see :meth:`MarkerDetector.detect_markers`); 1 = the full one on every frame."""
 
 
 def dictionary_names() -> list[str]:
@@ -104,9 +107,11 @@ def _diagonal_intersection(p: np.ndarray) -> np.ndarray:
     return p[0] + s * d1
 
 
-def marker_geometry(
-    corners_px: np.ndarray, camera: CameraModel, size_m: float
-) -> tuple[float, float, float, float, float, float] | None:
+Geometry = tuple[float, float, float, float, float, float]
+"""``(left_dir_deg, left_dist_m, center_dir_deg, center_dist_m, right_dir_deg, right_dist_m)``."""
+
+
+def marker_geometry(corners_px: np.ndarray, camera: CameraModel, size_m: float) -> Geometry | None:
     """Left/centre/right bearings (deg) and horizontal ranges (m) of one marker.
 
     Args:
@@ -118,14 +123,32 @@ def marker_geometry(
         ``(left_dir, left_dist, center_dir, center_dist, right_dir, right_dist)`` or ``None``
         when no pose can be estimated.
     """
+    return markers_geometry(np.asarray(corners_px, dtype=np.float64).reshape(1, 4, 2), camera,
+                            [size_m])[0]
+
+
+def markers_geometry(
+    quads_px: np.ndarray, camera: CameraModel, sizes_m: list[float]
+) -> list[Geometry | None]:
+    """:func:`marker_geometry` of every marker of a frame (corners shape (N, 4, 2)): the
+    corners of all markers are undistorted in one call."""
     import cv2
 
-    pts = np.asarray(corners_px, dtype=np.float64).reshape(4, 1, 2)
+    if len(quads_px) == 0:
+        return []
+    pts = np.asarray(quads_px, dtype=np.float64).reshape(-1, 1, 2)
     # By default undistortPoints runs 5 iterations, too few for strong distortion at wide
     # angles; iterate to convergence (COUNT + EPS, as its documentation recommends).
     criteria = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 40, 1e-10)
-    norm = cv2.undistortPoints(pts, camera.matrix, camera.dist, None, None, None,
-                               criteria).reshape(4, 2)
+    norms = cv2.undistortPoints(pts, camera.matrix, camera.dist, None, None, None,
+                                criteria).reshape(-1, 4, 2)
+    return [_pose_geometry(norm, size_m) for norm, size_m in zip(norms, sizes_m, strict=True)]
+
+
+def _pose_geometry(norm: np.ndarray, size_m: float) -> Geometry | None:
+    """The geometry of one marker from its undistorted normalised corners (4, 2)."""
+    import cv2
+
     # IPPE_SQUARE returns NaN for an exactly fronto-parallel square; general IPPE and the
     # iterative solver are the fallbacks.
     for flags in (cv2.SOLVEPNP_IPPE_SQUARE, cv2.SOLVEPNP_IPPE, cv2.SOLVEPNP_ITERATIVE):
@@ -139,12 +162,12 @@ def marker_geometry(
             break
     else:
         return None
-    rot, _ = cv2.Rodrigues(rvec)
-    corners3d = (rot @ _object_points(size_m).T).T + tvec.reshape(1, 3)
-    centre = _diagonal_intersection(norm)
     t = tvec.ravel()
     if t[2] <= 0:
         return None
+    rot, _ = cv2.Rodrigues(rvec)
+    corners3d = (rot @ _object_points(size_m).T).T + tvec.reshape(1, 3)
+    centre = _diagonal_intersection(norm)
     left = int(np.argmin(norm[:, 0]))
     right = int(np.argmax(norm[:, 0]))
     return (
@@ -177,54 +200,133 @@ class MarkerDetector:
     2.5-23 px off; refined corners of some of them end 2.4-2.9 px from the edge, too close to
     the 3 px rule to filter them afterwards), and a smaller ``minMarkerDistanceRate`` only
     helps while the quiet zone is wider than 2.8 times it.
+
+    Frames of a video can be **tracked** (``previous`` given to :meth:`detect_markers`): a
+    fast pass over the whole image thresholds it once (one adaptive-threshold window of
+    :data:`FAST_WINDOW_PX` instead of OpenCV's three), and every marker of the previous frame
+    that it does not find again is looked for with the full detection in its neighbourhood
+    (the previous outline grown by :data:`TRACK_MARGIN`). A marker that only the full
+    detection finds is thus kept once seen, and one that appears is found by the fast pass
+    or at the next full pass (ingest runs one every ``config.full_pass_every`` frames).
     """
 
     def __init__(self, config: DetectConfig) -> None:
         import cv2
 
         self.config = config
-        params = cv2.aruco.DetectorParameters()
-        params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
-        # 8 samples per module (default 4) and a 0.2 margin read the bits of small (15-20 px)
-        # markers reliably: measured 93-98% -> 99-100% detected at 17-24 px.
-        params.perspectiveRemovePixelPerCell = 8
-        params.perspectiveRemoveIgnoredMarginPerCell = 0.2
-        self._detector = cv2.aruco.ArucoDetector(get_dictionary(config.dictionary), params)
-        self._border_px = int(params.minDistanceToBorder)
+        dictionary = get_dictionary(config.dictionary)
+        self._detector = cv2.aruco.ArucoDetector(dictionary, _detector_parameters())
+        fast = _detector_parameters()
+        fast.adaptiveThreshWinSizeMin = fast.adaptiveThreshWinSizeMax = FAST_WINDOW_PX
+        self._fast = cv2.aruco.ArucoDetector(dictionary, fast)
+        self._border_px = int(fast.minDistanceToBorder)
 
-    def detect_markers(self, gray: np.ndarray) -> list[tuple[int, np.ndarray]]:
-        """Every marker OpenCV finds in a grayscale image: ``(id, corners)`` with the corners
-        in image pixels, shape (4, 2), in ArUco order (any id, in OpenCV's order)."""
-        import cv2
-
+    def _find(self, detector: Any, padded: np.ndarray,
+              box: tuple[int, int, int, int] | None = None) -> list[tuple[int, np.ndarray]]:
+        """Markers in ``padded`` (or in its ``box`` = x0, y0, x1, y1), corners in the
+        unpadded image's pixels; markers closer than the border rule to the image's edge or
+        to an edge of the box that is inside the image are dropped."""
         pad = self._border_px
-        padded = cv2.copyMakeBorder(gray, pad, pad, pad, pad, cv2.BORDER_REPLICATE)
-        corners, ids, _ = self._detector.detectMarkers(padded)
+        height, width = padded.shape[:2]
+        x0, y0, x1, y1 = box or (0, 0, width, height)
+        corners, ids, _ = detector.detectMarkers(padded[y0:y1, x0:x1])
         if ids is None or len(ids) == 0:
             return []
-        quads = np.asarray(corners, dtype=np.float64).reshape(-1, 4, 2) - pad
-        low = self._border_px
-        high = np.array([gray.shape[1] - 1 - low, gray.shape[0] - 1 - low])
+        offset = np.array([x0 - pad, y0 - pad], dtype=np.float64)
+        quads = np.asarray(corners, dtype=np.float64).reshape(-1, 4, 2) + offset
+        # in image pixels: at least `pad` from the image's edges, and from the box's edges
+        # (a box edge at the padded image's edge is the image's edge)
+        low = np.array([max(pad, x0), max(pad, y0)])
+        high = np.array([min(width - 1 - 3 * pad, x1 - 1 - 2 * pad),
+                         min(height - 1 - 3 * pad, y1 - 1 - 2 * pad)])
         keep = ((quads >= low) & (quads <= high)).all(axis=(1, 2))
         return [(int(marker_id), quad)
                 for marker_id, quad, ok in zip(np.asarray(ids).ravel(), quads, keep, strict=True)
                 if ok]
 
-    def detect(self, gray: np.ndarray) -> list[MarkerSighting]:
-        """Detect the accepted landmark markers and the goal markers in a grayscale image,
-        sorted by centre bearing."""
-        out: list[MarkerSighting] = []
-        for mid, quad2 in self.detect_markers(gray):
-            kind = self.config.goals.kind_of(mid)
-            if kind is None and not self.config.ids.accepts(mid):
+    def detect_markers(
+        self, gray: np.ndarray, previous: list[tuple[int, np.ndarray]] | None = None
+    ) -> list[tuple[int, np.ndarray]]:
+        """Every marker OpenCV finds in a grayscale image: ``(id, corners)`` with the corners
+        in image pixels, shape (4, 2), in ArUco order (any id, in OpenCV's order).
+
+        Without ``previous`` this is the full detection; with the markers of the previous
+        frame of a video it tracks them (see the class docs)."""
+        import cv2
+
+        pad = self._border_px
+        padded = cv2.copyMakeBorder(gray, pad, pad, pad, pad, cv2.BORDER_REPLICATE)
+        if previous is None:
+            return self._find(self._detector, padded)
+        found = self._find(self._fast, padded)
+        height, width = padded.shape[:2]
+        for marker_id, quad in previous:
+            if _near(found, marker_id, quad):
                 continue
-            geo = marker_geometry(quad2, self.config.camera, self.config.marker_sizes.size_m(mid))
-            if geo is None:
+            size = float(np.ptp(quad, axis=0).max())
+            margin = int(TRACK_MARGIN * size + TRACK_MARGIN_PX)
+            lo = np.floor(quad.min(axis=0)).astype(int) + pad - margin
+            hi = np.ceil(quad.max(axis=0)).astype(int) + pad + margin + 1
+            box = (max(0, int(lo[0])), max(0, int(lo[1])), min(width, int(hi[0])),
+                   min(height, int(hi[1])))
+            for again_id, again in self._find(self._detector, padded, box):
+                if again_id == marker_id and not _near(found, again_id, again):
+                    found.append((again_id, again))
+        return found
+
+    def sightings(self, markers: list[tuple[int, np.ndarray]]) -> list[MarkerSighting]:
+        """The accepted landmark markers and the goal markers among ``markers`` (from
+        :meth:`detect_markers`) with their geometry, sorted by centre bearing."""
+        config = self.config
+        chosen = []
+        for mid, quad in markers:
+            kind = config.goals.kind_of(mid)
+            if kind is None and not config.ids.accepts(mid):
                 continue
-            width = float(quad2[:, 0].max() - quad2[:, 0].min())
-            out.append(MarkerSighting(mid, *geo, width_px=width, kind=kind or "landmark"))
+            chosen.append((mid, quad, kind or "landmark"))
+        geometry = markers_geometry(np.asarray([q for _, q, _ in chosen]), config.camera,
+                                    [config.marker_sizes.size_m(m) for m, _, _ in chosen])
+        out = [MarkerSighting(mid, *geo, width_px=float(np.ptp(quad[:, 0])), kind=kind)
+               for (mid, quad, kind), geo in zip(chosen, geometry, strict=True)
+               if geo is not None]
         out.sort(key=lambda s: (s.center_dir_deg, s.marker_id))
         return out
+
+    def detect(self, gray: np.ndarray) -> list[MarkerSighting]:
+        """Detect the accepted landmark markers and the goal markers in a grayscale image,
+        sorted by centre bearing (the full detection)."""
+        return self.sightings(self.detect_markers(gray))
+
+
+FAST_WINDOW_PX = 13
+"""Adaptive-threshold window of the fast pass of tracked frames (OpenCV's full detection
+uses 3, 13 and 23 px)."""
+
+TRACK_MARGIN = 0.6
+TRACK_MARGIN_PX = 12
+"""A tracked marker is looked for within its previous outline grown by ``TRACK_MARGIN`` times
+its size plus ``TRACK_MARGIN_PX`` pixels on every side."""
+
+
+def _near(found: list[tuple[int, np.ndarray]], marker_id: int, quad: np.ndarray) -> bool:
+    """Whether ``found`` has a marker ``marker_id`` whose centre is within half its size
+    (plus 8 px) of ``quad``'s centre."""
+    centre = quad.mean(axis=0)
+    return any(other_id == marker_id and float(np.hypot(*(other.mean(axis=0) - centre)))
+               < 0.5 * float(np.ptp(other, axis=0).max()) + 8 for other_id, other in found)
+
+
+def _detector_parameters() -> Any:
+    """OpenCV's default detector parameters with the refinements ingest relies on."""
+    import cv2
+
+    params = cv2.aruco.DetectorParameters()
+    params.cornerRefinementMethod = cv2.aruco.CORNER_REFINE_SUBPIX
+    # 8 samples per module (default 4) and a 0.2 margin read the bits of small (15-20 px)
+    # markers reliably: measured 93-98% -> 99-100% detected at 17-24 px.
+    params.perspectiveRemovePixelPerCell = 8
+    params.perspectiveRemoveIgnoredMarginPerCell = 0.2
+    return params
 
 
 def check_dictionary(name: str) -> str:

@@ -111,15 +111,24 @@ def _detector(config: DetectConfig) -> MarkerDetector:
 
 
 def process_chunk(config: DetectConfig, chunk: list[FramePayload]) -> list[FrameResult]:
-    """Decode and detect a chunk of frames (runs in a worker or in this process)."""
+    """Decode and detect a chunk of frames (runs in a worker or in this process); frames of a
+    video whose index is not a multiple of ``config.full_pass_every`` are tracked from the
+    frame before (:meth:`MarkerDetector.detect_markers`), the first of a chunk never is."""
     detector = _detector(config)
     out = []
+    every = max(1, config.full_pass_every)
+    # tracking state never crosses a chunk: results do not depend on which process ran it
+    previous: list[tuple[int, np.ndarray]] | None = None
     for frame in chunk:
         gray = decode_gray(frame)
         if gray is None or gray.size == 0:
             out.append(FrameResult(frame.index, frame.t_ns, False, ()))
+            previous = None
             continue
-        out.append(FrameResult(frame.index, frame.t_ns, True, tuple(detector.detect(gray))))
+        markers = detector.detect_markers(gray, None if frame.index % every == 0 else previous)
+        previous = markers
+        out.append(FrameResult(frame.index, frame.t_ns, True,
+                               tuple(detector.sightings(markers))))
     return out
 
 

@@ -251,6 +251,10 @@ class IngestOptions:
         topics: topics named explicitly.
         timestamps: timestamps CSV of an image folder.
         chunk_frames: frames per work unit handed to a worker.
+        full_pass_every: in a video (a bag), every this many frames get OpenCV's full
+            detection and the frames between are tracked (a fast pass plus the full
+            detection around the markers of the frame before); 1 = the full detection on
+            every frame. Image folders always get the full detection.
     """
 
     dictionary: str | None = None
@@ -267,6 +271,7 @@ class IngestOptions:
     topics: TopicChoice = field(default_factory=TopicChoice)
     timestamps: Path | None = None
     chunk_frames: int = 16
+    full_pass_every: int = 4
 
     def __post_init__(self) -> None:
         if self.cell_m is not None and not (math.isfinite(self.cell_m) and self.cell_m > 0):
@@ -275,6 +280,8 @@ class IngestOptions:
             raise IngestError(f"--tick {self.tick_s} must be a positive number of seconds.")
         if self.jobs < 1:
             raise IngestError(f"--jobs {self.jobs} must be at least 1.")
+        if self.full_pass_every < 1:
+            raise IngestError(f"full_pass_every {self.full_pass_every} must be at least 1.")
         if (
             self.start_s is not None
             and self.end_s is not None

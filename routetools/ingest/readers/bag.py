@@ -256,6 +256,7 @@ class BagReader(FrameReader):
     """Camera frames, CameraInfo, heading and odometry from a ROS bag or MCAP file."""
 
     kind = "bag"
+    video = True
 
     def open(self) -> None:
         """Open the bag and choose its topics (errors list the topics when nothing fits)."""

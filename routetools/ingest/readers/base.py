@@ -59,6 +59,8 @@ class FrameReader(ABC):
     """One input format that holds camera frames."""
 
     kind: ClassVar[str]
+    video: ClassVar[bool] = False
+    """Whether the frames are a video (consecutive views, so markers can be tracked)."""
 
     def __init__(self, path: Path, options: IngestOptions) -> None:
         self.path = Path(path)

@@ -93,9 +93,12 @@ def one_line_warnings() -> Iterator[None]:
 def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
+    from routetools.ingest.frames import worker_pool
     from routetools.ingest.readers import READERS
 
-    with one_line_warnings(), READERS[kind](path, options) as reader:
+    # the workers start while the recording is opened and its samples are read
+    with one_line_warnings(), worker_pool(options.jobs) as pool, \
+            READERS[kind](path, options) as reader:
         recording_checked = reader  # opened: bad input fails before the bar appears
         with progress_bar(quiet, unit="frames") as bar:
             task = bar.add_task("ingest", total=None)
@@ -105,7 +108,7 @@ def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
                     return
                 bar.update(task, completed=done, total=total)
 
-            run = ingest_reader(recording_checked, options, progress)
+            run = ingest_reader(recording_checked, options, progress, pool)
             done = run.meta["counts"]["frames_read"]
             bar.update(task, completed=done, total=done)
     return run

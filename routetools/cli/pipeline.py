@@ -54,7 +54,8 @@ def read_leg(source: Path, options: Any, progress: Callable[[int, int | None], N
         return read_run(source)
     if source.suffix.lower() in {".csv", ".jsonl"}:
         return ingest_log(source, options)
-    return ingest_bag(source, options, progress)
+    with ingest_cli.one_line_warnings():
+        return ingest_bag(source, options, progress)
 
 
 def _verdict(route: Any, result: Any) -> str:

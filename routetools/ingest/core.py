@@ -13,20 +13,22 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from routetools.errors import IngestError
 from routetools.ingest.camera import load_camera_file
 from routetools.ingest.defaults import HEADING_HOLD_NS
 from routetools.ingest.detect import DetectConfig, check_dictionary
-from routetools.ingest.frames import FrameResult, detect_frames
+from routetools.ingest.frames import FrameResult, WorkerPool, detect_frames, worker_pool
 from routetools.ingest.heading import interpolate_angles_deg, interpolate_values
 from routetools.ingest.options import IngestOptions, MarkerSizes
 from routetools.ingest.readers.base import READERS, FrameReader, Recording
 from routetools.model.run import RUN_FORMAT, RUN_VERSION, SIGHTING_COLUMNS, Run
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 ProgressFn = Callable[[int, int | None], None]
 """Called as ``progress(frames_done, frames_total_or_None)`` after every frame."""
@@ -65,6 +67,8 @@ def sightings_table(rows: list[tuple[Any, ...]]) -> pd.DataFrame:
     An empty table keeps ``object`` columns for the strings: the run validator cannot reduce
     an empty pandas ``string`` column (pandas 3).
     """
+    import pandas as pd
+
     table = pd.DataFrame(rows, columns=list(SIGHTING_COLUMNS))
     for name, dtype in SIGHTING_COLUMNS.items():
         table[name] = table[name].astype(object if dtype == "string" and not rows else dtype)
@@ -79,6 +83,8 @@ def build_run(
     cell_m: float,
 ) -> Run:
     """Assemble the run from the per-frame detections and the recording's samples."""
+    import pandas as pd
+
     if not results:
         where = " in the selected --start/--end range" if (
             options.start_s is not None or options.end_s is not None) else ""
@@ -148,9 +154,13 @@ def build_run(
 
 
 def ingest_reader(
-    reader: FrameReader, options: IngestOptions, progress: ProgressFn | None = None
+    reader: FrameReader, options: IngestOptions, progress: ProgressFn | None = None,
+    pool: WorkerPool | None = None,
 ) -> Run:
-    """Run the pipeline on an opened reader: samples, camera, streamed detection, the run."""
+    """Run the pipeline on an opened reader: samples, camera, streamed detection, the run.
+
+    ``pool``: workers started before the reader was opened (:func:`worker_pool`), so that
+    they start meanwhile; without it, ``options.jobs > 1`` starts them here."""
     recording = reader.recording()
     dictionary, sizes, cell_m = options.resolved(
         recording.hints.get("dictionary"), _hint_sizes(recording.hints),
@@ -174,9 +184,25 @@ def ingest_reader(
         if progress:
             progress(done, total)
 
+    # what assembling and writing the run needs, imported meanwhile on the other core
+    # (detection and decoding release the GIL): ~0.3-0.5 s off the serial path
+    _import_in_background("pandas", "routetools.io.rundir")
     results = list(detect_frames(reader.frames(), config, options.jobs, options.chunk_frames,
-                                 on_result=tick, expected_frames=total))
+                                 on_result=tick, expected_frames=total, pool=pool))
     return build_run(results, recording, options, config, cell_m)
+
+
+def _import_in_background(*modules: str) -> None:
+    """Import ``modules`` in a thread (a later import of them waits for it; not a daemon, so
+    that the interpreter never exits in the middle of an import)."""
+    import importlib
+    import sys
+    import threading
+
+    missing = [m for m in modules if m not in sys.modules]
+    if missing:
+        threading.Thread(target=lambda: [importlib.import_module(m) for m in missing],
+                         name="ingest-imports").start()
 
 
 def ingest_path(
@@ -185,8 +211,8 @@ def ingest_path(
     """Ingest ``path`` with the registered reader of ``kind`` (``bag``, ``images``)."""
     if kind not in READERS:
         raise IngestError(f"unknown input kind {kind!r}; choose one of {', '.join(READERS)}.")
-    with READERS[kind](Path(path), options) as reader:
-        return ingest_reader(reader, options, progress)
+    with worker_pool(options.jobs) as pool, READERS[kind](Path(path), options) as reader:
+        return ingest_reader(reader, options, progress, pool)
 
 
 def ingest_bag(path: Path, options: IngestOptions | None = None,

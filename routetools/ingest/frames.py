@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -145,7 +146,7 @@ def _ready() -> int:
     return os.getpid()
 
 
-class _BackgroundPool:
+class WorkerPool:
     """A process pool started in a background thread.
 
     Starting the pool blocks for the forkserver's start-up (a fresh interpreter importing
@@ -157,7 +158,8 @@ class _BackgroundPool:
         import threading
 
         self.jobs = jobs
-        self._stats = stats
+        self.stats = stats
+        self.startup_s: float | None = None
         self.executor: ProcessPoolExecutor | None = None
         self.error: BaseException | None = None
         self._done = threading.Event()
@@ -185,8 +187,9 @@ class _BackgroundPool:
         except BaseException as err:  # reported to the caller's thread
             self.error = err
         finally:
-            if self._stats is not None:
-                self._stats.startup_s = time.perf_counter() - t0
+            self.startup_s = time.perf_counter() - t0
+            if self.stats is not None:
+                self.stats.startup_s = self.startup_s
             self._done.set()
 
     def ready(self) -> bool:
@@ -273,15 +276,17 @@ def detect_frames(
     on_result: Callable[[FrameResult], None] | None = None,
     expected_frames: int | None = None,
     stats: DetectStats | None = None,
+    pool: WorkerPool | None = None,
 ) -> Iterator[FrameResult]:
     """Decode and detect ``frames`` in order, with ``jobs`` worker processes (1 = inline).
 
-    With ``jobs > 1`` the pool starts in the background while this process detects the first
-    chunks itself; once the workers are up, chunks go to them (at most ``2 * jobs`` in
-    flight) and this process only reads and hands out frames; when ``expected_frames`` says
-    the input is shorter than :data:`MIN_POOL_FRAMES`, no pool is started. ``frames`` is
-    consumed lazily; ``on_result`` is called for every result (progress); ``stats`` records
-    how many frames went where.
+    With ``jobs > 1`` the pool starts in the background (or ``pool``, started earlier by the
+    caller with :func:`worker_pool`, is used) while this process detects the first chunks
+    itself; once the workers are up, chunks go to them (at most ``2 * jobs`` in flight) and
+    this process only reads and hands out frames; when ``expected_frames`` says the input is
+    shorter than :data:`MIN_POOL_FRAMES`, no pool is used. ``frames`` is consumed lazily;
+    ``on_result`` is called for every result (progress); ``stats`` records how many frames
+    went where. A pool started here is shut down here; a given one is left to its owner.
     """
     chunks = _chunks(frames, chunk_frames)
     stats = stats if stats is not None else DetectStats()
@@ -300,7 +305,15 @@ def detect_frames(
         for results in _inline(chunks, config):
             yield from emit(results, inline=True)
         return
-    pool = _BackgroundPool(jobs, stats)
+    own = pool is None
+    if pool is None:
+        pool = WorkerPool(jobs, stats)
+    elif pool.jobs != jobs:
+        raise ValueError(f"the pool has {pool.jobs} workers, not jobs={jobs}")
+    else:
+        pool.stats = stats
+        if pool.startup_s is not None:
+            stats.startup_s = pool.startup_s
     pending: deque[Future[list[FrameResult]]] = deque()
     try:
         for results in _inline(chunks, config, until=pool.ready):
@@ -319,4 +332,19 @@ def detect_frames(
     finally:
         for future in pending:
             future.cancel()
+        if own:
+            pool.close()
+
+
+@contextmanager
+def worker_pool(jobs: int) -> Iterator[WorkerPool | None]:
+    """A :class:`WorkerPool` of ``jobs`` workers, started now (so that they start while the
+    caller opens its input) and closed on leaving; ``None`` for ``jobs <= 1``."""
+    if jobs <= 1:
+        yield None
+        return
+    pool = WorkerPool(jobs)
+    try:
+        yield pool
+    finally:
         pool.close()

@@ -13,9 +13,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import pandas as pd
+if TYPE_CHECKING:  # imported where used: `from routetools.model import Run` is light
+    import pandas as pd
 
 RUN_FORMAT = "routetools.run"
 RUN_VERSION = 1
@@ -80,4 +81,6 @@ class Run:
 
 def empty_sightings() -> pd.DataFrame:
     """A sightings table with no rows and the right dtypes."""
+    import pandas as pd
+
     return pd.DataFrame({name: pd.Series(dtype=dtype) for name, dtype in SIGHTING_COLUMNS.items()})

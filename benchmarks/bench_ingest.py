@@ -10,7 +10,9 @@ ROS 2 MCAP bag of 640x480 JPEG frames, then measures, in this one run:
   bare wall time / ingest wall time (= ingest throughput / bare throughput), medians of the
   per-round ratios (targets: >= 0.9 with one job, >= 1.7 with two). CPU seconds (user +
   system, workers included) are printed beside them: they show the work done, which the
-  machine's other load does not change;
+  machine's other load changes much less than the wall time. Each round also runs two bare
+  loops side by side: their throughput over one loop's is what the machine gave two
+  processes at that moment (2.0 on two free cores), the ceiling of ``--jobs 2``;
 - **accuracy** against the truth (plain trigonometry on the true pose): recall of the markers
   >= 15 px wide whose quiet zone is wholly in the image and not hidden by a nearer one
   (target >= 99.5 %); centre-bearing error (target median <= 0.1 deg); distance error;
@@ -114,6 +116,19 @@ def timed(args: list[str]) -> tuple[float, float]:
     return wall, cpu
 
 
+def timed_pair(args: list[str]) -> tuple[float, float]:
+    """Wall and CPU seconds of two copies of one command running side by side."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    procs = [subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+             for _ in range(2)]
+    if any(p.wait() for p in procs):
+        raise RuntimeError(f"{args} failed")
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
 def ingest_args(bag: Path, out: Path, jobs: int) -> list[str]:
     return [sys.executable, "-m", "routetools.cli.main", "ingest", "bag", str(bag), "-o",
             str(out), "--jobs", str(jobs), "--force", "--quiet"]
@@ -127,8 +142,9 @@ def peak_rss_mb(bag: Path, out: Path) -> float:
     return float(done.stdout.strip().splitlines()[-1])
 
 
-def startup(runs: int) -> dict[str, float]:
-    """Best wall seconds of each light command and of ``python -c pass``, alternating."""
+def startup(runs: int) -> dict[str, tuple[float, float]]:
+    """Best wall and best CPU seconds of each light command and of ``python -c pass``,
+    alternating."""
     cli = [sys.executable, "-m", "routetools.cli.main"]
     commands = {
         "python -c pass": [sys.executable, "-c", "pass"],
@@ -138,10 +154,11 @@ def startup(runs: int) -> dict[str, float]:
         "schema": [*cli, "schema", "route"],
         "scene show": [*cli, "scene", "show", str(SAMPLE_ROUTE)],
     }
-    best = dict.fromkeys(commands, math.inf)
+    best = dict.fromkeys(commands, (math.inf, math.inf))
     for _ in range(runs):
         for name, args in commands.items():
-            best[name] = min(best[name], timed(args)[0])
+            wall, cpu = timed(args)
+            best[name] = (min(best[name][0], wall), min(best[name][1], cpu))
     return best
 
 
@@ -218,6 +235,7 @@ def main() -> None:
             one: dict[str, float] = {}
             for name in names:
                 one[name], one[name + "_cpu"] = timed(commands[name])
+            one["pair"], one["pair_cpu"] = timed_pair(bare)
             one["load"] = os.getloadavg()[0]
             rounds.append(one)
         run1, run2 = read_run(out1), read_run(out2)
@@ -231,13 +249,15 @@ def main() -> None:
         "jobs2_vs_bare": [r["bare"] / r["jobs2"] for r in rounds],
         "jobs2_vs_jobs1": [r["jobs1"] / r["jobs2"] for r in rounds],
         "cpu_jobs1_vs_bare": [r["bare_cpu"] / r["jobs1_cpu"] for r in rounds],
+        "ceiling_vs_bare": [2 * r["bare"] / r["pair"] for r in rounds],
+        "jobs2_vs_ceiling": [r["pair"] / (2 * r["jobs2"]) for r in rounds],
     }
     med = {k: float(np.median(v)) for k, v in ratios.items()}
     wall = {k: float(np.median([r[k] for r in rounds])) for k in commands}
     cpu = {k: float(np.median([r[k + "_cpu"] for r in rounds])) for k in commands}
     spread = {k: f"{min(v):.2f}-{max(v):.2f}" for k, v in ratios.items()}
     markers = len(run1.sightings) / max(1, len(run1.frames))
-    base = start["python -c pass"]
+    base = start["python -c pass"][0]
     rows = [
         ("recording", f"{n} frames, 640x480 JPEG, {markers:.1f} markers detected a frame; "
                       f"{args.rounds} alternating rounds; load average {load_start:.1f} at "
@@ -253,6 +273,10 @@ def main() -> None:
                             f"**{med['jobs2_vs_bare']:.2f} x bare** (target >= 1.7; rounds "
                             f"{spread['jobs2_vs_bare']}), {med['jobs2_vs_jobs1']:.2f} x "
                             f"--jobs 1"),
+        ("2-process ceiling", f"two bare loops side by side: {med['ceiling_vs_bare']:.2f} x "
+                              f"bare (rounds {spread['ceiling_vs_bare']}): what the machine "
+                              f"gave two processes; --jobs 2 reached "
+                              f"{med['jobs2_vs_ceiling']:.2f} of it"),
         ("markers >= 15 px wholly in view detected", f"{q['recall']:.2%} of {q['markers']} "
                                                      "(target >= 99.5 %)"),
         ("centre bearing error", f"median {q['dir_med']:.3f} deg, p95 {q['dir_p95']:.3f} deg "
@@ -262,10 +286,11 @@ def main() -> None:
                                       f"MB at {n} frames ({rss_long / rss_short - 1:+.1%}; "
                                       "target within 15 %)"),
     ]
-    rows += [(f"start-up `{name}`", f"{value:.3f} s wall ({value - base:+.3f} s over `python "
-                                    "-c pass`; target <= 0.2 s)")
-             for name, value in start.items() if name != "python -c pass"]
-    rows.append(("start-up `python -c pass`", f"{base:.3f} s wall"))
+    rows += [(f"start-up `{name}`", f"{wall_s:.3f} s wall, {cpu_s:.2f} s CPU ({wall_s - base:+.3f} "
+                                    "s over `python -c pass`; target <= 0.2 s wall)")
+             for name, (wall_s, cpu_s) in start.items() if name != "python -c pass"]
+    rows.append(("start-up `python -c pass`", f"{base:.3f} s wall, "
+                                              f"{start['python -c pass'][1]:.2f} s CPU"))
     print("| measure | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")

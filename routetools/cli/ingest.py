@@ -100,6 +100,8 @@ def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> Any:
     with one_line_warnings(), worker_pool(options.jobs) as pool, \
             READERS[kind](path, options) as reader:
         recording_checked = reader  # opened: bad input fails before the bar appears
+        if quiet:  # no bar: rich is not even imported
+            return ingest_reader(recording_checked, options, None, pool)
         with progress_bar(quiet, unit="frames") as bar:
             task = bar.add_task("ingest", total=None)
 

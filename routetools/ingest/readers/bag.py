@@ -89,14 +89,23 @@ def _open_reader(path: Path) -> Any:
     schemas does not parse) is read with :class:`~routetools.ingest.readers.mcapfile.McapSource`
     instead, which leaves only the unparseable topics out."""
     from rosbags.highlevel import AnyReader
-    from rosbags.typesys import Stores, get_typestore
 
     if not path.exists():
         raise IngestError(f"the recording {path} does not exist; check the path.")
-    store = Stores.ROS1_NOETIC if path.suffix.lower() == ".bag" else Stores.ROS2_HUMBLE
     try:
-        reader = AnyReader([path], default_typestore=get_typestore(store))
-        reader.open()
+        try:
+            reader = AnyReader([path])
+            reader.open()
+        except Exception as err:
+            if "no type definitions" not in str(err):
+                raise
+            # an old bag without embedded definitions: ROS's standard ones (building the
+            # store costs ~0.1 s, so only then)
+            from rosbags.typesys import Stores, get_typestore
+
+            store = Stores.ROS1_NOETIC if path.suffix.lower() == ".bag" else Stores.ROS2_HUMBLE
+            reader = AnyReader([path], default_typestore=get_typestore(store))
+            reader.open()
     except Exception as err:
         if path.is_file() and is_mcap(path):
             return McapSource(path)

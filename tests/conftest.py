@@ -58,7 +58,7 @@ def run_in_own_group():
     if not Path("/proc/self/stat").exists():
         pytest.skip("needs Linux /proc to list a process group")
 
-    def run(args: list[str], timeout_s: float = 300,
+    def run(args: list[str], timeout_s: float = 120,
             interrupt_at: int | None = None) -> tuple[int, int, list[int]]:
         with tempfile.TemporaryFile() as err:
             # not a pipe: reading a pipe to its end would wait for the processes that

@@ -17,6 +17,7 @@ from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
+from routetools._pools import ignore_interrupts, shutdown_and_join
 from routetools.errors import ReplayError, RouteToolsError
 from routetools.io.rundir import read_run
 from routetools.model import Route, RouteKind
@@ -181,7 +182,7 @@ def run_sweep(
                 progress(1)
         return rows
     chunk = max(1, len(tasks) // (workers * 4))
-    pool = ProcessPoolExecutor(max_workers=workers)
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=ignore_interrupts)
     try:
         for row in pool.map(_run_task, tasks, chunksize=chunk):
             rows.append(row)
@@ -189,7 +190,7 @@ def run_sweep(
                 progress(1)
     finally:
         # on an error or an interrupt too: drop the tasks not started, join the workers
-        pool.shutdown(wait=True, cancel_futures=True)
+        shutdown_and_join(pool)
     return rows
 
 

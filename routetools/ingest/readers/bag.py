@@ -35,7 +35,7 @@ ODOM_TYPE = "nav_msgs/msg/Odometry"
 FLOAT_TYPES = ("std_msgs/msg/Float32", "std_msgs/msg/Float64")
 HEADING_TYPES = (IMU_TYPE, MAG_TYPE, *FLOAT_TYPES, ODOM_TYPE)
 ZSTD_MAGIC = b"\x28\xb5\x2f\xfd"
-"""First bytes of a zstd frame (a CDR payload starts with its encapsulation header instead)."""
+"""First bytes of a zstd frame."""
 RENDER_INFO_TOPIC = "/routetools/render_info"
 """A std_msgs/String topic (JSON) in which the renderer records its dictionary, marker size
 and cell size."""
@@ -337,8 +337,9 @@ class BagReader(FrameReader):
     def _deserialize(self, raw: Any, msgtype: str) -> Any:
         """One message; zstd-compressed payloads (rosbag2's per-message compression) are
         decompressed first, and a ``pkg/Type`` name is tried as ``pkg/msg/Type`` too."""
-        data = bytes(raw[:4])
-        if data == ZSTD_MAGIC:
+        # (a CDR payload starts with its encapsulation header, never with this; ROS 1 has no
+        # per-message compression, and a ROS 1 message might start with any 4 bytes)
+        if getattr(self._reader, "is2", True) and bytes(raw[:4]) == ZSTD_MAGIC:
             import zstandard
 
             raw = zstandard.ZstdDecompressor().decompress(bytes(raw), max_output_size=1 << 30)

@@ -9,8 +9,6 @@ from typing import Any
 from routetools.errors import RouteToolsError
 from routetools.io.files import output_format, parse_json, parse_yaml, read_text
 from routetools.io.routefile import ROUTE_FORMAT, load_route, route_schema
-from routetools.io.rundir import read_run
-from routetools.model.run import RUN_FORMAT
 from routetools.sim.world import WORLD_FORMAT, load_world, world_schema
 
 SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"route": route_schema, "world": world_schema}
@@ -67,6 +65,8 @@ def validate_path(path: Path) -> str:
     """Validate one file, run or replay directory; return what it is, or raise with its
     problems (another routetools output is named, not checked)."""
     if path.is_dir():
+        from routetools.io.rundir import read_run  # pandas and pyarrow: only for runs
+        from routetools.model.run import RUN_FORMAT
         from routetools.replay.files import REPLAY_FORMAT
 
         tag = output_format(path)

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import sys
+import warnings
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -115,24 +119,42 @@ def check_inputs_and_output(output: Path, inputs: list[Path | None], force: bool
     check_output(output, force, inputs)
 
 
+@contextmanager
+def one_line_warnings() -> Iterator[None]:
+    """Show the library's warnings (a skipped topic...) as ``warning: <sentence>`` on stderr."""
+
+    def show(message: Any, *_: Any, **__: Any) -> None:
+        sys.stderr.write(f"warning: {message}\n")
+
+    with warnings.catch_warnings():
+        warnings.showwarning = show
+        yield
+
+
 def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> tuple[Any, str | None]:
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
+    from routetools.ingest.frames import worker_pool
     from routetools.ingest.readers import READERS
 
-    with READERS[kind](path, options) as reader:
+    # the workers start while the recording is opened and its samples are read
+    with one_line_warnings(), worker_pool(options.jobs) as pool, \
+            READERS[kind](path, options) as reader:
         recording_checked = reader  # opened: bad input fails before the bar appears
-        with progress_bar(quiet, unit="frames") as bar:
-            task = bar.add_task("ingest", total=None)
+        if quiet:  # no bar: rich is not even imported
+            run = ingest_reader(recording_checked, options, None, pool)
+        else:
+            with progress_bar(quiet, unit="frames") as bar:
+                task = bar.add_task("ingest", total=None)
 
-            def progress(done: int, total: int | None) -> None:
-                if done % 8 and done != total:
-                    return
-                bar.update(task, completed=done, total=total)
+                def progress(done: int, total: int | None) -> None:
+                    if done % 8 and done != total:
+                        return
+                    bar.update(task, completed=done, total=total)
 
-            run = ingest_reader(recording_checked, options, progress)
-            done = run.meta["counts"]["frames_read"]
-            bar.update(task, completed=done, total=done)
+                run = ingest_reader(recording_checked, options, progress, pool)
+                done = run.meta["counts"]["frames_read"]
+                bar.update(task, completed=done, total=done)
         hint = dictionary_hint(reader, run)
     return run, hint
 
@@ -269,7 +291,8 @@ def inspect(
     from routetools.cli.common import stdout_console
     from routetools.ingest import inspect_bag
 
-    listing = inspect_bag(path)
+    with one_line_warnings():
+        listing = inspect_bag(path)
     console = stdout_console()
     console.print(f"{listing.path}: {listing.storage}, {listing.messages} messages, "
                   f"{listing.duration_s:.2f} s")

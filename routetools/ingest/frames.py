@@ -11,11 +11,13 @@ from __future__ import annotations
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
+from routetools._pools import shutdown_and_join
 from routetools.ingest.detect import DetectConfig, MarkerDetector, MarkerSighting
 
 
@@ -111,15 +113,24 @@ def _detector(config: DetectConfig) -> MarkerDetector:
 
 
 def process_chunk(config: DetectConfig, chunk: list[FramePayload]) -> list[FrameResult]:
-    """Decode and detect a chunk of frames (runs in a worker or in this process)."""
+    """Decode and detect a chunk of frames (runs in a worker or in this process); frames of a
+    video whose index is not a multiple of ``config.full_pass_every`` are tracked from the
+    frame before (:meth:`MarkerDetector.detect_markers`), the first of a chunk never is."""
     detector = _detector(config)
     out = []
+    every = max(1, config.full_pass_every)
+    # tracking state never crosses a chunk: results do not depend on which process ran it
+    previous: list[tuple[int, np.ndarray]] | None = None
     for frame in chunk:
         gray = decode_gray(frame)
         if gray is None or gray.size == 0:
             out.append(FrameResult(frame.index, frame.t_ns, False, ()))
+            previous = None
             continue
-        out.append(FrameResult(frame.index, frame.t_ns, True, tuple(detector.detect(gray))))
+        markers = detector.detect_markers(gray, None if frame.index % every == 0 else previous)
+        previous = markers
+        out.append(FrameResult(frame.index, frame.t_ns, True,
+                               tuple(detector.sightings(markers))))
     return out
 
 
@@ -139,7 +150,7 @@ def _ready() -> int:
     return os.getpid()
 
 
-class _BackgroundPool:
+class WorkerPool:
     """A process pool started in a background thread.
 
     Starting the pool blocks for the forkserver's start-up (a fresh interpreter importing
@@ -151,7 +162,9 @@ class _BackgroundPool:
         import threading
 
         self.jobs = jobs
-        self._stats = stats
+        self.stats = stats
+        self.startup_s: float | None = None
+        self._helpers_running = _helpers_running()
         self.executor: ProcessPoolExecutor | None = None
         self.error: BaseException | None = None
         self._done = threading.Event()
@@ -196,8 +209,9 @@ class _BackgroundPool:
         except BaseException as err:  # reported to the caller's thread
             self.error = err
         finally:
-            if self._stats is not None:
-                self._stats.startup_s = time.perf_counter() - t0
+            self.startup_s = time.perf_counter() - t0
+            if self.stats is not None:
+                self.stats.startup_s = self.startup_s
             self._done.set()
 
     def ready(self) -> bool:
@@ -213,16 +227,51 @@ class _BackgroundPool:
         return self.executor
 
     def close(self, stop: bool = False) -> None:
-        """Wait for the start-up to end, then shut the workers down (with ``stop``, after
-        an error or an interrupt: terminate and join them at once)."""
+        """Wait for the start-up to end, shut the workers down and join them (with
+        ``stop``, after an error or an interrupt: terminate them at once), then stop the
+        forkserver and the resource tracker, so that no process outlives the ingest."""
         from routetools.io.signals import stop_workers
 
         self._thread.join()
-        if self.executor is not None:
+        executor, self.executor = self.executor, None
+        if executor is not None:
             if stop:
-                stop_workers(self.executor)
+                stop_workers(executor)
             else:
-                self.executor.shutdown(wait=True, cancel_futures=True)
+                shutdown_and_join(executor)
+            del executor
+            stop_helper_processes(keep=self._helpers_running)
+
+
+def _helpers() -> dict[str, object]:
+    """multiprocessing's forkserver and resource tracker (private singletons)."""
+    from multiprocessing import forkserver, resource_tracker
+
+    return {"forkserver": getattr(forkserver, "_forkserver", None),
+            "resource_tracker": getattr(resource_tracker, "_resource_tracker", None)}
+
+
+def _helpers_running() -> set[str]:
+    """Which of them run now (their process id is known)."""
+    return {name for name, helper in _helpers().items()
+            if getattr(helper, "_forkserver_pid", None) or getattr(helper, "_pid", None)}
+
+
+def stop_helper_processes(keep: set[str] | frozenset[str] = frozenset()) -> None:
+    """Stop (and wait for) the forkserver and resource-tracker processes that
+    :mod:`multiprocessing` starts on first use and would otherwise keep until this process
+    exits, and then for a moment after it; they start again when next needed. Those named
+    in ``keep`` (running before the pool was started: someone else's) are left alone, since
+    a stopped resource tracker removes the resources that it tracks."""
+    import contextlib
+    import gc
+
+    gc.collect()  # the pool's queues and semaphores: unregistered before the tracker stops
+    for name, helper in _helpers().items():
+        stop = getattr(helper, "_stop", None)
+        if stop is not None and name not in keep:
+            with contextlib.suppress(OSError):
+                stop()
 
 
 def _inline(chunks: Iterator[list[FramePayload]], config: DetectConfig,
@@ -269,15 +318,17 @@ def detect_frames(
     on_result: Callable[[FrameResult], None] | None = None,
     expected_frames: int | None = None,
     stats: DetectStats | None = None,
+    pool: WorkerPool | None = None,
 ) -> Iterator[FrameResult]:
     """Decode and detect ``frames`` in order, with ``jobs`` worker processes (1 = inline).
 
-    With ``jobs > 1`` the pool starts in the background while this process detects the first
-    chunks itself; once the workers are up, chunks go to them (at most ``2 * jobs`` in
-    flight) and this process only reads and hands out frames; when ``expected_frames`` says
-    the input is shorter than :data:`MIN_POOL_FRAMES`, no pool is started. ``frames`` is
-    consumed lazily; ``on_result`` is called for every result (progress); ``stats`` records
-    how many frames went where.
+    With ``jobs > 1`` the pool starts in the background (or ``pool``, started earlier by the
+    caller with :func:`worker_pool`, is used) while this process detects the first chunks
+    itself; once the workers are up, chunks go to them (at most ``2 * jobs`` in flight) and
+    this process only reads and hands out frames; when ``expected_frames`` says the input is
+    shorter than :data:`MIN_POOL_FRAMES`, no pool is used. ``frames`` is consumed lazily;
+    ``on_result`` is called for every result (progress); ``stats`` records how many frames
+    went where. A pool started here is shut down here; a given one is left to its owner.
     """
     chunks = _chunks(frames, chunk_frames)
     stats = stats if stats is not None else DetectStats()
@@ -296,7 +347,15 @@ def detect_frames(
         for results in _inline(chunks, config):
             yield from emit(results, inline=True)
         return
-    pool = _BackgroundPool(jobs, stats)
+    own = pool is None
+    if pool is None:
+        pool = WorkerPool(jobs, stats)
+    elif pool.jobs != jobs:
+        raise ValueError(f"the pool has {pool.jobs} workers, not jobs={jobs}")
+    else:
+        pool.stats = stats
+        if pool.startup_s is not None:
+            stats.startup_s = pool.startup_s
     pending: deque[Future[list[FrameResult]]] = deque()
     try:
         for results in _inline(chunks, config, until=pool.ready):
@@ -313,6 +372,27 @@ def detect_frames(
             while pending:
                 yield from emit(pending.popleft().result())
     except BaseException:  # an error, an interrupt, or the consumer closing us early
+        for future in pending:
+            future.cancel()
+        if own:
+            pool.close(stop=True)
+        raise
+    if own:
+        pool.close()
+
+
+@contextmanager
+def worker_pool(jobs: int) -> Iterator[WorkerPool | None]:
+    """A :class:`WorkerPool` of ``jobs`` workers, started now (so that they start while the
+    caller opens its input) and closed on leaving (stopped at once after an error or an
+    interrupt); ``None`` for ``jobs <= 1``."""
+    if jobs <= 1:
+        yield None
+        return
+    pool = WorkerPool(jobs)
+    try:
+        yield pool
+    except BaseException:
         pool.close(stop=True)
         raise
     pool.close()

@@ -138,9 +138,11 @@ def worker_pool(executor: Executor) -> Iterator[Executor]:
     """Use a ``ProcessPoolExecutor`` (made with ``initializer=worker_init``): shut down
     normally when the block succeeds; after an error or an interrupt, its workers are
     terminated and joined before the exception goes on."""
+    from routetools._pools import shutdown_and_join
+
     try:
         yield executor
     except BaseException:
         stop_workers(executor)
         raise
-    executor.shutdown(wait=True)  # type: ignore[attr-defined]
+    shutdown_and_join(executor)  # type: ignore[arg-type]

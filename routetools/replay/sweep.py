@@ -191,6 +191,7 @@ def run_sweep(
         return rows
     chunk = max(1, len(tasks) // (workers * 4))
     executor = ProcessPoolExecutor(max_workers=workers, initializer=worker_init)
+    # on an error or an interrupt too: the tasks not started are dropped, the workers joined
     with worker_pool(executor) as pool:
         for row in pool.map(_run_task, tasks, chunksize=chunk):
             rows.append(row)

@@ -236,9 +236,16 @@ class WorkerPool:
         executor, self.executor = self.executor, None
         if executor is not None:
             if stop:
+                # interrupted or failed: the unwinding still holds the pool's semaphores, and
+                # a resource tracker stopped now would report them leaked; stop it (and the
+                # forkserver) at exit, once they are freed
+                import atexit
+
                 stop_workers(executor)
-            else:
-                shutdown_and_join(executor)
+                del executor
+                atexit.register(stop_helper_processes, self._helpers_running)
+                return
+            shutdown_and_join(executor)
             del executor
             stop_helper_processes(keep=self._helpers_running)
 

@@ -199,4 +199,4 @@ def test_reverse_method_is_a_replay_setting_used_with_reverse(tmp_path, sample_r
     assert refused.exit_code == 2 and "applies only with --reverse" in refused.output
     bad = invoke("replay", SAMPLE_ROUTE, run, "--reverse", "--set", "reverse_method=flip",
                  "-o", tmp_path / "bad", "-q")
-    assert bad.exit_code == 1 and "reverse_method: expected one of mirror, predicted" in bad.output
+    assert bad.exit_code == 2 and "reverse_method: expected one of mirror, predicted" in bad.output

@@ -177,5 +177,6 @@ def test_the_reverse_command_takes_the_method(tmp_path) -> None:
         assert out.read_text(encoding="utf-8") == dumps_route(expected)
     bad = runner.invoke(app, ["reverse", str(direct), "-o", str(tmp_path / "x.json"),
                               "--method", "flip"])
-    assert bad.exit_code == 1 and "method must be one of mirror, predicted" in bad.output
+    # a bad option value is a usage error, refused by the parser
+    assert bad.exit_code == 2 and "'flip' is not one of 'mirror', 'predicted'" in bad.output
     assert not (tmp_path / "x.json").exists()

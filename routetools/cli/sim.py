@@ -25,6 +25,8 @@ REVERSE_METHOD_OPTION = typer.Option(
     help="Homing's reverse route: mirror (the paper's) or predicted (beyond the paper: the "
     "views expected where each reverse segment starts).",
 )
+Profile = Literal["paper", "odometry"]
+Ablation = Literal["none", "no-reverse-route", "no-fallback"]
 PROFILE_HELP = (
     "Which animat: paper (the paper's sensors: locator, compass, timer, range finders; no "
     "odometer) or odometry (the extension with path integration)."
@@ -66,12 +68,9 @@ def run_command(
     heading: Annotated[float, typer.Option(help="Start heading, degrees from north.")] = 0.0,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
-    profile: Annotated[
-        str, typer.Option(help=PROFILE_HELP, callback=checked_by(_profiles))
-    ] = "paper",
+    profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = "paper",
     ablate: Annotated[
-        str, typer.Option(help="Leave out of homing: none, no-reverse-route or no-fallback.",
-                          callback=checked_by(_ablations))
+        Ablation, typer.Option(help="Leave out of homing: none, no-reverse-route or no-fallback.")
     ] = "none",
     reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
     force: bool = FORCE_OPTION,
@@ -81,12 +80,9 @@ def run_command(
     from routetools.io.files import check_output
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import write_sim_run
-    from routetools.sim.profiles import ABLATIONS, PROFILES
     from routetools.sim.simulate import simulate
     from routetools.sim.world import load_world
 
-    (profile,) = _choices("--profile", profile, PROFILES)[:1]
-    (ablate,) = _choices("--ablate", ablate, ABLATIONS)[:1]
     check_output(output, force, [world])
     loaded = load_world(world)
     options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes,
@@ -184,15 +180,13 @@ def automata_command(
         Literal["table", "dot", "mermaid"],
         typer.Option("--format", help="Output: table, dot or mermaid."),
     ] = "table",
-    profile: Annotated[
-        str, typer.Option(help=PROFILE_HELP, callback=checked_by(_profiles))
-    ] = "paper",
+    profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = "paper",
 ) -> None:
     """Print the controller's automata (transition tables) as text, dot or mermaid."""
     from routetools.sim.automata import to_dot, to_mermaid
-    from routetools.sim.profiles import PROFILES, profile_automata
+    from routetools.sim.profiles import profile_automata
 
-    AUTOMATA = profile_automata(_choices("--profile", profile, PROFILES)[0])
+    AUTOMATA = profile_automata(profile)
 
     if format == "dot":
         typer.echo(to_dot(AUTOMATA), nl=False)

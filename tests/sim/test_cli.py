@@ -161,3 +161,19 @@ def test_sim_run_homes_by_a_predicted_reverse_route(tmp_path):
     assert meta["source"]["options"]["reverse_method"] == "predicted"
     with pytest.raises(SimError, match="unknown reverse method 'guessed'"):
         SimOptions(reverse_method="guessed")
+
+
+def test_sim_run_takes_one_profile_and_the_parser_knows_them_all(tmp_path):
+    import typing
+
+    from routetools.cli import sim as sim_cli
+    from routetools.sim.profiles import ABLATIONS, PROFILES
+
+    assert typing.get_args(sim_cli.Profile) == PROFILES
+    assert typing.get_args(sim_cli.Ablation) == ABLATIONS
+    world = world_file(tmp_path)
+    out = tmp_path / "run"
+    both = runner.invoke(app, ["sim", "run", str(world), "-o", str(out), "--profile",
+                               "paper,odometry"])
+    assert both.exit_code == 2 and "'paper,odometry' is not one of" in both.output
+    assert not out.exists()

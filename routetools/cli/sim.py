@@ -186,14 +186,14 @@ def automata_command(
     from routetools.sim.automata import to_dot, to_mermaid
     from routetools.sim.profiles import profile_automata
 
-    AUTOMATA = profile_automata(profile)
+    automata = profile_automata(profile)
 
     if format == "dot":
-        typer.echo(to_dot(AUTOMATA), nl=False)
+        typer.echo(to_dot(automata), nl=False)
     elif format == "mermaid":
-        typer.echo(to_mermaid(AUTOMATA), nl=False)
+        typer.echo(to_mermaid(automata), nl=False)
     else:
-        for automaton in AUTOMATA.values():
+        for automaton in automata.values():
             typer.echo(
                 f"# {automaton.name} (level {int(automaton.level)}): {automaton.description}"
             )

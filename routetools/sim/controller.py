@@ -306,6 +306,53 @@ class BaseController:
             or self.tick - mem.search_start >= self.cc.max_search_ticks
         )
 
+    def _reference_choice(self) -> int | None:
+        """Index of the landmark in view the scout would take as its next reference."""
+        raise NotImplementedError
+
+    def _every(self, ticks: int) -> bool:
+        """This tick is one of every ``ticks`` (every tick for ``ticks`` <= 1)."""
+        return self.tick % max(1, ticks) == 0
+
+    @registry.condition("reference_available")
+    def cond_reference_available(self, _: Any = None) -> bool:
+        """A landmark in view can be the reference (see ``_reference_choice``)."""
+        return self._reference_choice() is not None
+
+    @registry.condition("back_scene_matched")
+    def cond_back_scene_matched(self, _: Any = None) -> bool:
+        """The reverse route's current scene (or the next) matches the view."""
+        return self._candidate("near") is not None
+
+    @registry.condition("later_back_scene_matched")
+    def cond_later_back_scene_matched(self, _: Any = None) -> bool:
+        """Some scene of the reverse route not passed yet matches the view (checked every
+        3 x ``match_every_ticks``: the animat is lost and looks for a way back onto the
+        route)."""
+        if not self._every(3 * max(1, self.cc.match_every_ticks)):
+            return False
+        return self._candidate("later") is not None
+
+    @registry.condition("scene_matched")
+    def cond_scene_matched(self, _: Any = None) -> bool:
+        """The forager's current scene matches the view."""
+        return self._candidate("scene") is not None
+
+    @registry.condition("target_in_view")
+    def cond_target_in_view(self, _: Any = None) -> bool:
+        """What the search looks for is in view (a scene is matched every
+        ``match_every_ticks``)."""
+        mode = self.mem.search_mode
+        if mode == "base":
+            return self.cond_base_seen() or self.percept.at_base
+        if mode != "back" and self.cond_resource_seen():
+            return True
+        if mode == "new":
+            return self.cond_reference_available()
+        if not self._every(self.cc.match_every_ticks):
+            return False
+        return self._candidate("near" if mode == "back" else "either") is not None
+
     @registry.condition("back_route_left")
     def cond_back_route_left(self, _: Any = None) -> bool:
         """Scenes of the reverse route are left before its base scene."""

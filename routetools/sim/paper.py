@@ -236,20 +236,7 @@ class PaperController(BaseController):
 
         return self.view.cached(("candidate", which), compute)
 
-    def _every(self, ticks: int) -> bool:
-        return self.tick % max(1, ticks) == 0
-
     # -- conditions --------------------------------------------------------------------------
-    @registry.condition("reference_available")
-    def cond_reference_available(self, _: Any = None) -> bool:
-        """A landmark in view can be the reference (see :meth:`_reference_choice`)."""
-        return self._reference_choice() is not None
-
-    @registry.condition("back_scene_matched")
-    def cond_back_scene_matched(self, _: Any = None) -> bool:
-        """The reverse route's current scene (or the next) matches the view."""
-        return self._candidate("near") is not None
-
     @registry.condition("back_scene_in_leg")
     def cond_back_scene_in_leg(self, _: Any = None) -> bool:
         """On the leg to a reverse scene, far enough along it, the scene (or the next)
@@ -261,19 +248,6 @@ class PaperController(BaseController):
             return False
         return self._candidate("near") is not None
 
-    @registry.condition("later_back_scene_matched")
-    def cond_later_back_scene_matched(self, _: Any = None) -> bool:
-        """Some scene of the reverse route not passed yet matches the view (checked every
-        few ticks: the animat is lost and looks for a way back onto the route)."""
-        if not self._every(3 * self.cc.match_every_ticks):
-            return False
-        return self._candidate("later") is not None
-
-    @registry.condition("scene_matched")
-    def cond_scene_matched(self, _: Any = None) -> bool:
-        """The forager's current scene matches the view."""
-        return self._candidate("scene") is not None
-
     @registry.condition("scene_in_probe")
     def cond_scene_in_probe(self, _: Any = None) -> bool:
         """Searching for a lost scene on a heading, that scene or the next matches the view
@@ -282,20 +256,6 @@ class PaperController(BaseController):
             return False
         which = "near" if self.book.current.kind == "homing" else "either"
         return self._candidate(which) is not None
-
-    @registry.condition("target_in_view")
-    def cond_target_in_view(self, _: Any = None) -> bool:
-        """What the search looks for is in view."""
-        mode = self.mem.search_mode
-        if mode == "base":
-            return self.cond_base_seen() or self.percept.at_base
-        if mode != "back" and self.cond_resource_seen():
-            return True
-        if mode == "new":
-            return self.cond_reference_available()
-        if not self._every(self.cc.match_every_ticks):
-            return False
-        return self._candidate("near" if mode == "back" else "either") is not None
 
     @registry.condition("leg_over")
     def cond_leg_over(self, _: Any = None) -> bool:

@@ -209,29 +209,6 @@ class OdometryController(BaseController):
         return self._forager_candidate(include_next=which == "either")
 
     # -- conditions ------------------------------------------------------------------------
-    @registry.condition("reference_available")
-    def cond_reference_available(self, _: Any = None) -> bool:
-        """A landmark not gone around yet in this search can be the reference."""
-        return self._reference_choice() is not None
-
-    @registry.condition("back_scene_matched")
-    def cond_back_scene_matched(self, _: Any = None) -> bool:
-        """The reverse route's current scene (or the next) matches the view."""
-        return self._candidate("near") is not None
-
-    @registry.condition("later_back_scene_matched")
-    def cond_later_back_scene_matched(self, _: Any = None) -> bool:
-        """Some scene of the reverse route not passed yet matches the view (checked every
-        few ticks: the animat is lost and looks for a way back onto the route)."""
-        if self.tick % (3 * max(1, self.cc.match_every_ticks)):
-            return False
-        return self._candidate("later") is not None
-
-    @registry.condition("scene_matched")
-    def cond_scene_matched(self, _: Any = None) -> bool:
-        """The forager's current scene matches the view."""
-        return self._candidate("scene") is not None
-
     @registry.condition("can_relax")
     def cond_can_relax(self, _: Any = None) -> bool:
         """Landmarks tried in earlier searches are still excluded (they may be used again)."""
@@ -259,20 +236,6 @@ class OdometryController(BaseController):
         bearing = math.degrees(math.atan2(cx - self.mem.ex, cy - self.mem.ey))
         rel = abs(wrap_dir_deg(bearing - self.percept.compass_deg))
         return rel >= 80.0
-
-    @registry.condition("target_in_view")
-    def cond_target_in_view(self, _: Any = None) -> bool:
-        """What the search looks for is in view."""
-        mode = self.mem.search_mode
-        if mode == "base":
-            return self.cond_base_seen() or self.percept.at_base
-        if mode != "back" and self.cond_resource_seen():
-            return True
-        if mode == "new":
-            return self.cond_reference_available()
-        if self.tick % max(1, self.cc.match_every_ticks):
-            return False
-        return self._candidate("near" if mode == "back" else "either") is not None
 
     # -- actions ---------------------------------------------------------------------------
     def _meta_limit(self, name: str) -> int:

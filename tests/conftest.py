@@ -25,7 +25,7 @@ def rng() -> np.random.Generator:
     return np.random.default_rng(20261213)
 
 
-def _group_members(pgid: int) -> list[int]:
+def group_members(pgid: int) -> list[int]:
     """Live (not zombie) processes of the process group ``pgid`` (Linux /proc)."""
     members = []
     for entry in Path("/proc").iterdir():
@@ -71,12 +71,12 @@ def run_in_own_group():
             while proc.poll() is None:
                 if time.monotonic() > deadline:
                     proc.kill()
-                most = max(most, len(_group_members(proc.pid)))
+                most = max(most, len(group_members(proc.pid)))
                 if interrupt_at is not None and most >= interrupt_at:
                     os.killpg(proc.pid, signal.SIGINT)  # as Ctrl-C in a terminal does
                     interrupt_at = None
                 time.sleep(0.01)
-            left = _group_members(proc.pid)
+            left = group_members(proc.pid)
             for pid in left:  # do not leave them to other tests
                 with contextlib.suppress(OSError):
                     os.kill(pid, signal.SIGKILL)

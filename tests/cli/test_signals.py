@@ -17,6 +17,8 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import group_members
+
 SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
 WORLD = SAMPLES / "worlds" / "cfg01_sparse.yaml"
 MESSAGE = "interrupted; nothing was written"
@@ -26,22 +28,6 @@ pytestmark = pytest.mark.skipif(sys.platform != "linux", reason="reads /proc for
 
 def routetools(*args: object) -> list[str]:
     return [sys.executable, "-m", "routetools.cli.main", *(str(a) for a in args)]
-
-
-def living(pgid: int) -> list[int]:
-    """Processes of the group that are alive (zombies waiting for init do not count)."""
-    pids = []
-    for entry in Path("/proc").iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            stat = (entry / "stat").read_text()
-        except OSError:
-            continue
-        fields = stat[stat.rindex(")") + 2:].split()
-        if int(fields[2]) == pgid and fields[0] != "Z":
-            pids.append(int(entry.name))
-    return pids
 
 
 @pytest.fixture(scope="module")
@@ -72,7 +58,7 @@ def interrupt(args: list[str], out_dir: Path, signum: int, terminal: bool = Fals
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and proc.poll() is None:
-            if workers and len(living(proc.pid)) > workers:
+            if workers and len(group_members(proc.pid)) > workers:
                 break
             if not workers and any(p.name.startswith(".") for p in out_dir.iterdir()):
                 break
@@ -99,9 +85,9 @@ def interrupt(args: list[str], out_dir: Path, signum: int, terminal: bool = Fals
             code = proc.returncode
             err = err_bytes.decode()
         deadline = time.monotonic() + 10
-        while living(proc.pid) and time.monotonic() < deadline:
+        while group_members(proc.pid) and time.monotonic() < deadline:
             time.sleep(0.1)
-        assert living(proc.pid) == [], "worker processes outlived the command"
+        assert group_members(proc.pid) == [], "worker processes outlived the command"
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)

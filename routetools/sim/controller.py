@@ -20,7 +20,16 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
-from routetools.model import Goal, Route, RouteKind, Scene, wrap_dir_deg, wrap_heading_deg
+from routetools.model import (
+    Bypass,
+    Goal,
+    Landmark,
+    Route,
+    RouteKind,
+    Scene,
+    wrap_dir_deg,
+    wrap_heading_deg,
+)
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig
 from routetools.sim.automata import Automaton, Machine, Registry
@@ -233,6 +242,26 @@ class BaseController:
     def act_finish(self, _: str = "") -> None:
         """The task is done."""
         self.mem.finished = True
+
+    def add_scene(self, observed: tuple[Landmark, ...], choice: int, bypass: Bypass,
+                  heading_deg: float) -> None:
+        """Memorise the scene in view: landmark ``choice`` is the reference, gone around on
+        ``bypass``, the segment's heading is ``heading_deg``; a new segment begins."""
+        mem = self.mem
+        landmarks = tuple(
+            replace(lm, bypass=bypass) if i == choice else lm for i, lm in enumerate(observed)
+        )
+        mem.scenes.append(
+            Scene(
+                t_start_tick=self.tick,
+                t_end_tick=self.tick,
+                heading_deg=wrap_heading_deg(heading_deg),
+                compass_deg=wrap_heading_deg(self.percept.compass_deg),
+                landmarks=landmarks,
+            )
+        )
+        mem.segments += 1
+        self._event("scene_memorised", scene=len(mem.scenes) - 1, **{"pass": self.book.number})
 
     @registry.action("close_scene")
     def act_close_scene(self, _: str = "") -> None:

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 from routetools.model import (
@@ -364,20 +364,7 @@ class PaperController(BaseController):
                 -offset if bypass is Bypass.LEFT else offset
             )
             mem.track = self._track(reference, bypass)
-        landmarks = tuple(
-            replace(lm, bypass=bypass) if i == choice else lm for i, lm in enumerate(observed)
-        )
-        mem.scenes.append(
-            Scene(
-                t_start_tick=self.tick,
-                t_end_tick=self.tick,
-                heading_deg=wrap_heading_deg(heading),
-                compass_deg=wrap_heading_deg(self.percept.compass_deg),
-                landmarks=landmarks,
-            )
-        )
-        mem.segments += 1
-        self._event("scene_memorised", scene=len(mem.scenes) - 1, **{"pass": self.book.number})
+        self.add_scene(observed, choice, bypass, heading)
 
     @registry.action("note_passed")
     def act_note_passed(self, _: str = "") -> None:

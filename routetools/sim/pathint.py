@@ -16,7 +16,7 @@ paper,odometry`` with the ablations in ``docs/sim.md``).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
 import numpy as np
@@ -26,10 +26,8 @@ from routetools.model import (
     Landmark,
     ObjectKind,
     Route,
-    Scene,
     SceneObject,
     wrap_dir_deg,
-    wrap_heading_deg,
 )
 from routetools.scene import choose_reference
 from routetools.sim.automata import Registry
@@ -318,22 +316,9 @@ class OdometryController(BaseController):
             )
             mem.track = track
             mem.used.append((cx, cy, radius))
-        landmarks = tuple(
-            replace(lm, bypass=bypass) if i == choice else lm for i, lm in enumerate(observed)
-        )
-        mem.scenes.append(
-            Scene(
-                t_start_tick=self.tick,
-                t_end_tick=self.tick,
-                heading_deg=wrap_heading_deg(heading),
-                compass_deg=wrap_heading_deg(self.percept.compass_deg),
-                landmarks=landmarks,
-            )
-        )
         mem.relaxed = False
         mem.places.append((mem.ex, mem.ey))
-        mem.segments += 1
-        self._event("scene_memorised", scene=len(mem.scenes) - 1, **{"pass": self.book.number})
+        self.add_scene(observed, choice, bypass, heading)
 
     @registry.action("set_goal")
     def act_set_goal(self, kind: str) -> None:

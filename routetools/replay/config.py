@@ -33,8 +33,9 @@ class ReplayConfig:
         lost_after_ticks: slack, in ticks, after the last tick on which the active or the
             next scene matched (or after the start) before the route counts as lost.
         period_factor: the allowance grows by this times the route's own time from the
-            last recognised scene to the next (``t_start`` difference; for a reverse route
-            it includes the periods of skipped scenes): after recognising a scene the animat
+            last recognised scene to the next (between the ticks each is expected in
+            view: ``t_start``, or ``t_end`` for a ``mirror`` reverse route; for a reverse
+            route it includes the periods of skipped scenes): after recognising a scene the animat
             may travel its whole segment before the next scene comes into view. The route
             is lost when neither the active nor the next scene matched for more than
             ``lost_after_ticks + period_factor * gap`` ticks.

@@ -14,10 +14,11 @@ The verdict of a tick is one of :class:`Verdict`:
 - ``searching``: neither matched, and the allowance has not run out;
 - ``lost``: neither the active nor the next scene matched (nor was a reference passed) for
   more than ``lost_after_ticks + period_factor * gap`` ticks, where ``gap`` is the route's
-  own time from the last recognised scene to the next one (``t_start`` difference, which
-  for a reverse route includes skipped scenes; the period for the last scene; before any
-  recognition, the time from the route's start to its first scene: 0 for a direct route,
-  ``t_start - now_tick`` of the reversal for a reverse one). The loss is recorded (scene,
+  own time from the last recognised scene to the next one (between the ticks at which each
+  is expected in view, see :func:`_expected_gaps`: ``t_start`` for direct and ``predicted``
+  reverse routes, ``t_end`` for ``mirror`` ones; it includes skipped scenes; the period for
+  the last scene; before any recognition, from the route's start, or the reversal's
+  ``now_tick``, to the first scene). The loss is recorded (scene,
   tick, why) and, unless ``stop_at_loss``, the replay goes on like the animat does (the
   forager searches for the current or next scene, the homing animat heads for the base):
   a later match puts it back on track, and each further allowance without one is another
@@ -265,24 +266,30 @@ def _nan_to_none(value: float) -> float | None:
 def _expected_gaps(route: Route) -> dict[int, int]:
     """Ticks the animat may travel after recognising scene ``j`` until scene ``j + 1``.
 
-    ``t_start`` of the next scene minus ``t_start`` of scene ``j`` (for a reverse route this
-    includes the periods of skipped scenes), the period for the last scene; key ``-1`` is
-    the time from the start to the first scene (``t_start`` of the first scene minus the
-    reversal's ``now_tick`` for a reverse route, else 0).
+    Measured between the ticks where each scene is expected in view: its ``t_start`` for a
+    direct route and a ``predicted`` reverse one (the view expected where the segment
+    starts), its ``t_end`` (``t_start + period``) for a ``mirror`` reverse route, whose
+    mirrored view was memorised at the far end of the segment and comes into view once the
+    animat has walked its period (the paper's animat does just that). These differences
+    include the periods of skipped scenes; the gap after the last scene is its period. Key
+    ``-1`` is the time from the start to the first scene: from the reversal's ``now_tick``
+    for a reverse route, else 0.
     """
     scenes = route.scenes
-    gaps = {
-        j: max(0, scenes[j + 1].t_start_tick - scenes[j].t_start_tick)
-        for j in range(len(scenes) - 1)
-    }
+    reverse_meta = route.meta.get("reverse") if isinstance(route.meta, dict) else None
+    reverse_meta = reverse_meta if isinstance(reverse_meta, dict) else {}
+    mirrored = route.kind is RouteKind.REVERSE and reverse_meta.get("method", "mirror") == (
+        "mirror"
+    )
+    seen_at = [s.t_start_tick + (max(0, s.period_ticks) if mirrored else 0) for s in scenes]
+    gaps = {j: max(0, seen_at[j + 1] - seen_at[j]) for j in range(len(scenes) - 1)}
     gaps[len(scenes) - 1] = max(0, scenes[-1].period_ticks)
     origin = scenes[0].t_start_tick
-    reverse_meta = route.meta.get("reverse") if isinstance(route.meta, dict) else None
-    if route.kind is RouteKind.REVERSE and isinstance(reverse_meta, dict):
+    if route.kind is RouteKind.REVERSE:
         now = reverse_meta.get("now_tick")
         if isinstance(now, int) and not isinstance(now, bool):
             origin = now
-    gaps[-1] = max(0, scenes[0].t_start_tick - origin)
+    gaps[-1] = max(0, seen_at[0] - origin)
     return gaps
 
 

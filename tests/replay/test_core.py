@@ -6,6 +6,7 @@ The sample route's scenes start at ticks 0, 120, 150 and 260 with periods 120, 3
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -20,7 +21,7 @@ from routetools.replay import (
     select_frames,
 )
 from routetools.replay.core import Loss, last_route_scene, outcome_document, route_followed
-from routetools.reverse import BASE_OBJECT
+from routetools.reverse import BASE_OBJECT, reverse_route
 from routetools.scene import default_scene_config
 
 
@@ -103,6 +104,26 @@ def test_first_scene_never_seen_is_lost_at_scene_zero(tmp_path, sample_route, bu
     assert (result.lost.scene, result.lost.tick) == (0, 61)  # allowance 60 from tick 0
     assert "scene 0 was never recognised" in result.lost.why
     assert result.recognised == ()
+
+
+def test_mirror_reverse_scene_is_awaited_for_its_period(tmp_path, sample_route, build_run,
+                                                       one_sighting):
+    # The sample route reversed at its end (tick 330, min period 50): scene 2 mirrored on
+    # [330, 400], scene 1 on [400, 510], scene 0 skipped (30 < 50), the base from 540. The
+    # mirrored view is memorised at the far end of its segment: before anything is
+    # recognised the allowance is 60 + 1.5 * (400 - 330) = 165 ticks. A ``predicted``
+    # first scene is expected where the return starts: 60 + 1.5 * 0.
+    back = reverse_route(sample_route)
+    assert [(s.t_start_tick, s.period_ticks) for s in back.scenes[:2]] == [(330, 70), (400, 110)]
+    ticks = range(330, 600)
+    rows = [one_sighting(t, 9, "landmark", 0.0, 20.0) for t in ticks]
+    run = read_run(build_run(tmp_path / "run", ticks, [40.0] * len(ticks), rows))
+    mirror = replay_route(back, run, default_scene_config(), ReplayConfig())
+    assert (mirror.lost.scene, mirror.lost.tick) == (0, 330 + 166)
+    meta = {**back.meta, "reverse": {**back.meta["reverse"], "method": "predicted"}}
+    predicted = replay_route(dataclasses.replace(back, meta=meta), run, default_scene_config(),
+                             ReplayConfig())
+    assert (predicted.lost.scene, predicted.lost.tick) == (0, 330 + 61)
 
 
 def test_run_that_ends_early_reports_neither_goal_nor_loss(tmp_path, sample_route,

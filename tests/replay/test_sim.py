@@ -96,9 +96,11 @@ def test_reverse_route_on_the_outbound_leg_is_lost_at_scene_zero(sim):
     for scene in sim.back.scenes:
         assert min(angle_gap(c, scene.compass_deg) for c in compass) > tolerance
     # No scene can match, so the allowance runs from the first tick: 60 ticks plus 1.5 x
-    # the time from the reversal's start ("now") to the first reverse scene.
+    # the time from the reversal's start ("now") to where the first (mirrored) reverse
+    # scene is expected: the end of its segment.
     now = sim.back.meta["reverse"]["now_tick"]
-    allowance = 60 + 1.5 * (sim.back.scenes[0].t_start_tick - now)
+    first_scene = sim.back.scenes[0]
+    allowance = 60 + 1.5 * (first_scene.t_start_tick + first_scene.period_ticks - now)
     step = math.floor(allowance) + 1
     result = replay_route(sim.back, leg, default_scene_config(), ReplayConfig())
     assert (result.lost.scene, result.lost.tick) == (0, first + step)

@@ -1,19 +1,82 @@
-"""routetools: offline analysis and replay of landmark-and-compass robot routes."""
+"""routetools: offline analysis and replay of landmark-and-compass robot routes.
+
+``import routetools as rt`` gives the stages as functions (:mod:`routetools.api`):
+``rt.ingest_bag``, ``rt.build_route``, ``rt.reverse_route``, ``rt.replay``,
+``rt.simulate``, ``rt.run_experiment``, ``rt.run_pipeline``, ``rt.write_report``... Each
+name is imported when first used, so ``import routetools`` itself costs nothing.
+"""
 
 from __future__ import annotations
 
-__all__ = ["__version__"]
+TYPE_CHECKING = False  # (not typing's: importing typing alone costs more than this module)
+
+__all__ = [
+    "Experiment",
+    "Replay",
+    "__version__",
+    "build_route",
+    "ingest_bag",
+    "ingest_images",
+    "ingest_log",
+    "load_route",
+    "load_world",
+    "read_run",
+    "replay",
+    "reverse_route",
+    "run_experiment",
+    "run_pipeline",
+    "sample_path",
+    "simulate",
+    "write_report",
+]
+
+API_NAMES = frozenset(__all__) - {"__version__", "replay"}
+"""The functions and records of :mod:`routetools.api` offered here. ``replay`` is
+offered too: it is the package :mod:`routetools.replay`, which calls
+:func:`routetools.api.replay` when called."""
+
+if TYPE_CHECKING:
+    from routetools.api import (
+        Experiment,
+        Replay,
+        build_route,
+        ingest_bag,
+        ingest_images,
+        ingest_log,
+        load_route,
+        load_world,
+        read_run,
+        reverse_route,
+        run_experiment,
+        run_pipeline,
+        sample_path,
+        simulate,
+        write_report,
+    )
 
 
-def __getattr__(name: str) -> str:
-    # the installed version is looked up when asked for: importlib.metadata costs ~40 ms
-    if name != "__version__":
+def __getattr__(name: str) -> object:
+    # imported when asked for: importlib.metadata costs ~40 ms, the API its stages
+    if name in API_NAMES:
+        from routetools import api
+
+        value: object = getattr(api, name)
+    elif name == "replay":
+        import importlib
+
+        value = importlib.import_module("routetools.replay")
+    elif name == "__version__":
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            value = version("routetools")
+        except PackageNotFoundError:  # running from a source tree that is not installed
+            value = "0.0.0+unknown"
+    else:
         raise AttributeError(f"module 'routetools' has no attribute {name!r}")
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        value = version("routetools")
-    except PackageNotFoundError:  # running from a source tree that is not installed
-        value = "0.0.0+unknown"
-    globals()["__version__"] = value
+    globals()[name] = value
     return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

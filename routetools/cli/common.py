@@ -204,3 +204,7 @@ def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
             for task in bar.task_ids:
                 bar.update(task, visible=False)
             raise
+
+
+JSON_OPTION = typer.Option(
+    False, "--json", help="Print the summary as one JSON object on stdout (nothing else there).")

@@ -80,35 +80,11 @@ END = typer.Option(min=0, help="End, seconds after the recording's first message
 
 
 def build_options(**kwargs: Any) -> Any:
-    """The ``IngestOptions`` of the common ingest options, by their parameter names (the
-    range, topic and timestamps options may be left out)."""
-    from routetools.ingest import IngestOptions, TopicChoice, parse_ids, parse_marker_size
-    from routetools.ingest.options import parse_goal_ids
+    """The ``IngestOptions`` of a command's parameters (``**locals()``: the ones that are no
+    ingest option, such as ``path`` or ``force``, are left out)."""
+    from routetools.ingest.options import OPTION_KEYWORDS, options_from_keywords
 
-    topics = TopicChoice(
-        camera=kwargs.pop("camera_topic", None),
-        camera_info=kwargs.pop("camera_info_topic", None),
-        compass=kwargs.pop("compass_topic", None),
-        odom=kwargs.pop("odom_topic", None),
-    )
-    options = IngestOptions(
-        dictionary=kwargs["dictionary"],
-        ids=parse_ids(kwargs["ids"]),
-        resource_ids=parse_goal_ids(kwargs["resource_ids"], "--resource-ids"),
-        base_ids=parse_goal_ids(kwargs["base_ids"], "--base-ids"),
-        marker_sizes=parse_marker_size(kwargs["marker_size"]) if kwargs["marker_size"] else None,
-        camera_info=kwargs["camera_info"],
-        cell_m=kwargs["cell_size"],
-        tick_s=kwargs["tick"],
-        jobs=kwargs["jobs"],
-        start_s=kwargs.get("start"),
-        end_s=kwargs.get("end"),
-        topics=topics,
-        timestamps=kwargs.get("timestamps"),
-    )
-    if options.resource_ids is not None and options.base_ids is not None:
-        options.goals()  # the two lists must not share an id
-    return options
+    return options_from_keywords(**{k: v for k, v in kwargs.items() if k in OPTION_KEYWORDS})
 
 
 def check_inputs_and_output(output: Path, inputs: list[Path | None], force: bool) -> None:

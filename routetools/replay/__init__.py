@@ -4,7 +4,14 @@ Public names: :func:`replay_to_dir` (a route on a run directory -> a replay dire
 ``routetools replay`` does), :func:`replay_route` / :func:`replay_observations` (pure), the
 settings :class:`ReplayConfig`, :func:`run_sweep`, and the writers of the output
 directories.
+
+Calling the package, ``routetools.replay(route, run, ...)`` (that is, ``rt.replay``), calls
+:func:`routetools.api.replay`.
 """
+
+import sys
+import types
+from typing import Any
 
 from routetools.replay.config import (
     ReplayConfig,
@@ -93,3 +100,16 @@ __all__ = [
     "write_replay_dir",
     "write_sweep_dir",
 ]
+
+
+class _ReplayPackage(types.ModuleType):
+    """``routetools.replay`` is also the API's ``rt.replay``: the package's name is the
+    function's, so calling the package calls :func:`routetools.api.replay`."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        from routetools.api import replay
+
+        return replay(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _ReplayPackage

@@ -112,6 +112,33 @@ def settings_document(
     }
 
 
+def replay_run(
+    route: Route,
+    run: Run,
+    scene_config: SceneConfig | None = None,
+    config: ReplayConfig | None = None,
+    *,
+    reverse: bool = False,
+    window: FrameWindow = FrameWindow(),
+    explain: bool = False,
+    on_start: Callable[[int], None] | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> tuple[Route, ReplayResult]:
+    """Replay a route on a run, writing nothing: the frames of ``window``, the route
+    reversed first when ``reverse`` (arguments as :func:`replay_to_dir`'s).
+
+    Returns:
+        The route followed (reversed when ``reverse``) and the result.
+    """
+    scene_config = scene_config or default_scene_config()
+    config = config or ReplayConfig()
+    followed = prepare_route(route, reverse, config)
+    chosen = select_frames(run, window.pass_number, window.from_tick, window.to_tick)
+    if on_start is not None:
+        on_start(len(chosen.frames))
+    return followed, replay_route(followed, chosen, scene_config, config, explain, progress)
+
+
 def replay_to_dir(
     route: Route | str | os.PathLike[str],
     run: Run | str | os.PathLike[str],
@@ -163,11 +190,9 @@ def replay_to_dir(
         run = read_run(Path(run))
     elif run_source is None:
         run_source = str(run.path) if run.path is not None else "the run"
-    followed = prepare_route(route, reverse, config)
-    chosen = select_frames(run, window.pass_number, window.from_tick, window.to_tick)
-    if on_start is not None:
-        on_start(len(chosen.frames))
-    result = replay_route(followed, chosen, scene_config, config, explain, progress)
+    followed, result = replay_run(route, run, scene_config, config, reverse=reverse,
+                                  window=window, explain=explain, on_start=on_start,
+                                  progress=progress)
     document = replay_document(
         result, followed, route_source, run_source,
         settings_document(scene_config, config, reverse, window, overrides),

@@ -1,0 +1,451 @@
+"""The stages as functions: ``import routetools as rt`` and call them (the CLI calls these).
+
+Each function takes model objects or paths and returns model objects; those that can write
+their output do so only when given ``out_dir`` (atomically, and never over an existing
+output without ``force=True``, as the commands do)::
+
+    import routetools as rt
+
+    run = rt.ingest_bag(rt.sample_path("recordings/out.mcap"))
+    route = rt.build_route(run)
+    back = rt.reverse_route(route)
+    result = rt.replay(route, run)
+    result.followed, result.reached_goal, result.timeline
+
+Heavy libraries (pandas, OpenCV, matplotlib) are imported by the functions that need them,
+so importing this module is light. See ``docs/api.md``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from routetools.errors import RouteToolsError, SimError
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from routetools.model import Route, Run
+    from routetools.model.outcome import RunResult, Table1
+    from routetools.replay import Loss, ReplayResult
+    from routetools.report import ReportSummary
+    from routetools.scene import SceneConfig
+    from routetools.sim.simulate import SimResult
+    from routetools.sim.world import World
+
+PathLike = str | os.PathLike[str]
+
+__all__ = [
+    "Experiment",
+    "Replay",
+    "build_route",
+    "ingest_bag",
+    "ingest_images",
+    "ingest_log",
+    "load_route",
+    "load_world",
+    "read_run",
+    "replay",
+    "reverse_route",
+    "run_experiment",
+    "run_pipeline",
+    "sample_path",
+    "simulate",
+    "write_report",
+]
+
+
+def sample_path(name: str = "") -> Path:
+    """The path of a file or folder bundled under ``routetools/data/samples``, e.g.
+    ``sample_path("recordings/out.mcap")`` or ``sample_path("worlds/cfg01_sparse.yaml")``
+    (found through :mod:`importlib.resources`).
+
+    Raises:
+        RouteToolsError: there is no such sample (the message lists those there are).
+    """
+    from importlib.resources import files
+
+    root = files("routetools").joinpath("data", "samples")
+    target = root.joinpath(*Path(name).parts) if name else root
+    if not target.is_file() and not target.is_dir():
+        known = sorted(f"{d.name}/{f.name}" if d.is_dir() else d.name
+                       for d in root.iterdir() if not d.name.startswith(("_", "."))
+                       for f in (d.iterdir() if d.is_dir() else [d])
+                       if not f.name.startswith(("_", ".")) and not f.name.endswith(".py"))
+        raise RouteToolsError(f"there is no sample {name!r}; the samples are "
+                              f"{', '.join(known)}.")
+    return Path(str(target))
+
+
+def _write_ingested(run: Run, out_dir: PathLike | None, force: bool) -> Run:
+    if out_dir is None:
+        return run
+    from routetools.io.rundir import write_run
+
+    write_run(Path(out_dir), run, force=force)
+    return dataclasses.replace(run, path=Path(out_dir))
+
+
+def _check_output(out_dir: PathLike | None, force: bool, inputs: Sequence[Any]) -> None:
+    if out_dir is not None:
+        from routetools.io.files import check_output
+
+        check_output(Path(out_dir), force, [i for i in inputs if isinstance(i, str | os.PathLike)])
+
+
+def ingest_bag(path: PathLike, out_dir: PathLike | None = None, *, force: bool = False,
+               progress: Callable[[int, int | None], None] | None = None,
+               **options: Any) -> Run:
+    """Ingest a ROS 1 / ROS 2 bag or an MCAP file into a run, as ``routetools ingest bag``.
+
+    ``options`` are the command's, by their parameter names (``ids="1-9"``,
+    ``marker_size=0.1``, ``camera_info=path``, ``jobs=2``, ``start=1.5``...: see
+    :data:`routetools.ingest.options.OPTION_KEYWORDS`). With ``out_dir`` the run is also
+    written there (the returned run then has that ``path``). ``progress(done, total)`` is
+    called as frames are detected.
+    """
+    from routetools.ingest import ingest_bag as ingest
+    from routetools.ingest.options import options_from_keywords
+
+    settings = options_from_keywords(**options)
+    _check_output(out_dir, force, [path, settings.camera_info])
+    return _write_ingested(ingest(Path(path), settings, progress), out_dir, force)
+
+
+def ingest_images(path: PathLike, camera_info: PathLike, out_dir: PathLike | None = None, *,
+                  force: bool = False, progress: Callable[[int, int | None], None] | None = None,
+                  **options: Any) -> Run:
+    """Ingest a folder of camera frames (in name order) with its calibration file, as
+    ``routetools ingest images``; ``options`` as :func:`ingest_bag`'s (``timestamps=`` a
+    CSV of ``file,t_s,compass_deg``)."""
+    from routetools.ingest import ingest_images as ingest
+    from routetools.ingest.options import options_from_keywords
+
+    settings = options_from_keywords(camera_info=camera_info, **options)
+    _check_output(out_dir, force, [path, camera_info, settings.timestamps])
+    return _write_ingested(ingest(Path(path), settings, progress), out_dir, force)
+
+
+def ingest_log(path: PathLike, out_dir: PathLike | None = None, *, force: bool = False,
+               ids: Any = None, cell_size: float | None = None, tick: float | None = None,
+               start: float | None = None, end: float | None = None) -> Run:
+    """Ingest another simulator's CSV / JSONL log, as ``routetools ingest log``."""
+    from routetools.ingest import ingest_log as ingest
+    from routetools.ingest.options import options_from_keywords
+
+    settings = options_from_keywords(ids=ids, cell_size=cell_size, tick=tick, start=start,
+                                     end=end)
+    _check_output(out_dir, force, [path])
+    return _write_ingested(ingest(Path(path), settings), out_dir, force)
+
+
+def read_run(path: PathLike) -> Run:
+    """Read a run directory (``routetools.run``)."""
+    from routetools.io.rundir import read_run as read
+
+    return read(Path(path))
+
+
+def load_route(path: PathLike) -> Route:
+    """Read a route file (``routetools.route`` JSON)."""
+    from routetools.io.routefile import load_route as load
+
+    return load(Path(path))
+
+
+def load_world(path: PathLike) -> World:
+    """Read a world file (``routetools.world`` YAML) of the simulator."""
+    from routetools.sim.world import load_world as load
+
+    return load(Path(path))
+
+
+def _scene_config(config: SceneConfig | PathLike | None) -> SceneConfig:
+    from routetools.scene import SceneConfig, load_scene_config
+
+    if isinstance(config, SceneConfig):
+        return config
+    return load_scene_config(None if config is None else Path(config))
+
+
+def _run(run: Run | PathLike) -> Run:
+    return read_run(run) if isinstance(run, str | os.PathLike) else run
+
+
+def _route(route: Route | PathLike) -> Route:
+    return load_route(route) if isinstance(route, str | os.PathLike) else route
+
+
+def build_route(run: Run | PathLike, config: SceneConfig | PathLike | None = None,
+                segmentation: str = "passing") -> Route:
+    """The direct route a run shows, as ``routetools scene build``.
+
+    ``config``: a :class:`~routetools.scene.SceneConfig`, the path of a TOML / YAML
+    override file, or ``None`` for the defaults.
+    """
+    from routetools.scene.build import build_route as build
+    from routetools.scene.build import check_segmentation
+
+    check_segmentation(segmentation)
+    return build(_run(run), _scene_config(config), segmentation=segmentation)
+
+
+def reverse_route(route: Route | PathLike, min_period_ticks: int = 50, method: str = "mirror",
+                  now_tick: int | None = None, speed_cells_per_tick: float = 1.0) -> Route:
+    """The reverse route (back to base) of a direct route, as ``routetools reverse``."""
+    from routetools.reverse import reverse_route as reverse
+
+    return reverse(_route(route), min_period_ticks=min_period_ticks, now_tick=now_tick,
+                   method=method, speed_cells_per_tick=speed_cells_per_tick)
+
+
+@dataclass(frozen=True, slots=True)
+class Replay:
+    """A route followed over a run: the verdicts, and where the replay was written (if it
+    was)."""
+
+    route: Route
+    """The route followed (reversed first when the replay was asked to)."""
+    result: ReplayResult
+    out_dir: Path | None = None
+
+    @property
+    def followed(self) -> bool:
+        """The route led to its goal (its last scene recognised, no loss after it)."""
+        return self.result.followed
+
+    @property
+    def reached_goal(self) -> bool:
+        """The log reached the route's goal, however it got there."""
+        return self.result.reached_goal
+
+    @property
+    def lost(self) -> Loss | None:
+        """Where the route was first lost (``scene``, ``tick``, ``why``), or ``None``."""
+        return self.result.lost
+
+    @property
+    def goal_tick(self) -> int | None:
+        """The tick the goal was reached at, or ``None``."""
+        return self.result.goal_tick
+
+    @property
+    def scenes_recognised(self) -> int:
+        """How many of the route's scenes were recognised."""
+        return self.result.scenes_recognised
+
+    @property
+    def timeline(self) -> pd.DataFrame:
+        """One row per tick replayed: ``tick``, ``scene``, ``score``, ``next_score``,
+        ``verdict``, ``reasons`` (as ``timeline.parquet``)."""
+        return self.result.timeline_frame()
+
+    def document(self) -> dict[str, Any]:
+        """The result as ``outcome.json`` holds it (without the route and settings)."""
+        from routetools.replay import outcome_document
+
+        return outcome_document(self.result)
+
+
+def replay(route: Route | PathLike, run: Run | PathLike, *,
+           config: SceneConfig | PathLike | None = None, reverse: bool = False,
+           pass_number: int | None = None, from_tick: int | None = None,
+           to_tick: int | None = None, explain: bool = False,
+           out_dir: PathLike | None = None, force: bool = False,
+           progress: Callable[[int], None] | None = None, **settings: Any) -> Replay:
+    """Follow a route over a run's logged observations, as ``routetools replay``.
+
+    ``settings`` are the replay's and matcher's settings, as ``--set KEY=VALUE`` takes them
+    (``lost_after_ticks=300``, ``min_period=30``, ``match_threshold=0.5``...); ``config``
+    is the scene configuration (object or file). ``pass_number``, ``from_tick`` and
+    ``to_tick`` pick the frames; ``reverse`` reverses the (direct) route first. With
+    ``out_dir`` the replay directory (timeline.parquet, outcome.json, route.json) is
+    written. ``progress(n)`` is called with the ticks done since its last call.
+    """
+    from routetools.replay import FrameWindow, ReplayConfig, replay_to_dir, split_overrides
+    from routetools.replay.files import replay_run
+    from routetools.replay.sweep import check_min_period_use
+
+    check_min_period_use(list(settings), reverse)
+    scene_config, replay_config = split_overrides(_scene_config(config), ReplayConfig(),
+                                                  settings, source="the replay settings")
+    window = FrameWindow(pass_number, from_tick, to_tick)
+    if out_dir is None:
+        followed, result = replay_run(_route(route), _run(run), scene_config, replay_config,
+                                      reverse=reverse, window=window, explain=explain,
+                                      progress=progress)
+    else:
+        _check_output(out_dir, force, [route, run, config])
+        followed, result = replay_to_dir(route, run, out_dir, scene_config, replay_config,
+                                         reverse=reverse, window=window, overrides=settings,
+                                         explain=explain, force=force, progress=progress)
+    return Replay(followed, result, None if out_dir is None else Path(out_dir))
+
+
+def simulate(world: World | PathLike, seed: int = 0, profile: str = "paper", *,
+             heading_deg: float = 0.0, ticks: int = 20000, passes: int = 4,
+             ablation: str = "none", reverse_method: str = "mirror", record: bool = True,
+             out_dir: PathLike | None = None, force: bool = False) -> SimResult:
+    """Simulate one foraging run, as ``routetools sim run``.
+
+    The result has the ``outcome`` (category, passes, round trips...), the scout's
+    ``direct`` route and homing's ``back`` route, and (with ``record``) the tables:
+    ``result.to_run()`` is the run. With ``out_dir`` the run directory is written.
+    """
+    from routetools.sim.config import SimOptions
+    from routetools.sim.experiment import write_sim_run
+    from routetools.sim.simulate import simulate as run_simulation
+
+    options = SimOptions(seed=seed, heading_deg=heading_deg % 360.0, ticks=ticks,
+                         passes=passes, record=record or out_dir is not None,
+                         profile=profile, ablation=ablation, reverse_method=reverse_method)
+    _check_output(out_dir, force, [world])
+    loaded = load_world(world) if isinstance(world, str | os.PathLike) else world
+    result = run_simulation(loaded, options)
+    if out_dir is not None:
+        source = os.fspath(world) if isinstance(world, str | os.PathLike) else None
+        write_sim_run(Path(out_dir), result, source, force=force)
+    return result
+
+
+@dataclass(frozen=True, slots=True)
+class Experiment:
+    """The runs of an experiment (every world, ``runs`` headings each, per combination of
+    profile and ablation) and the paper's Table 1 of them."""
+
+    rows: tuple[RunResult, ...]
+    """One result per run, by combination, world and run."""
+    combinations: tuple[tuple[str, str], ...]
+    """The (profile, ablation) pairs run; the first is the headline."""
+    out_dir: Path | None = None
+
+    @property
+    def results(self) -> pd.DataFrame:
+        """``results.csv`` as a table: one row per run, its columns
+        (:data:`routetools.model.outcome.RESULT_COLUMNS`)."""
+        import pandas as pd
+
+        from routetools.model.outcome import RESULT_COLUMNS, RunResult
+
+        names = [f.name for f in dataclasses.fields(RunResult)]
+        return pd.DataFrame(
+            [[getattr(r, n) for n in names] for r in self.rows], columns=list(RESULT_COLUMNS)
+        ).assign(category=[r.category.value for r in self.rows])
+
+    def _members(self, profile: str | None, ablation: str | None) -> list[RunResult]:
+        head_profile, head_ablation = self.combinations[0]
+        wanted = (profile or head_profile, ablation or head_ablation)
+        if wanted not in self.combinations:
+            raise SimError(f"the experiment ran no profile {wanted[0]!r} with ablation "
+                           f"{wanted[1]!r}; it ran "
+                           f"{', '.join(f'{p}/{a}' for p, a in self.combinations)}.")
+        return [r for r in self.rows if (r.profile, r.ablation) == wanted]
+
+    def table1(self, profile: str | None = None, ablation: str | None = None) -> Table1:
+        """The paper's Table 1 (rows, return rate, full-success rate, route share) of one
+        combination: by default the first (the headline, as ``table1.md``)."""
+        from routetools.model.outcome import table1
+
+        return table1(self._members(profile, ablation))
+
+    def summary(self, profile: str | None = None, ablation: str | None = None) -> dict[str, Any]:
+        """The headline figures of one combination (default: the first) as ``report``'s
+        ``summary.json`` has them, plus ``profile``, ``ablation`` and, per combination,
+        its return rate, full-success rate and route share (``combinations``)."""
+        from routetools.model.outcome import table1
+        from routetools.report.tables import summary_document
+
+        members = self._members(profile, ablation)
+        first = members[0] if members else None
+        document = {
+            "profile": first.profile if first else (profile or self.combinations[0][0]),
+            "ablation": first.ablation if first else (ablation or self.combinations[0][1]),
+            **summary_document(table1(members), members),
+        }
+        document["combinations"] = []
+        for p, a in self.combinations:
+            rows = [r for r in self.rows if (r.profile, r.ablation) == (p, a)]
+            figures = summary_document(table1(rows), rows)
+            document["combinations"].append({
+                "profile": p, "ablation": a, "runs": len(rows),
+                **{k: figures[k] for k in ("return_rate", "full_success_rate", "route_share")},
+            })
+        return document
+
+
+def _names(value: str | Sequence[str]) -> list[str]:
+    parts = value.split(",") if isinstance(value, str) else list(value)
+    return list(dict.fromkeys(p.strip() for p in parts if p.strip()))
+
+
+def run_experiment(worlds: Sequence[World | PathLike] | World | PathLike, runs: int = 5,
+                   profile: str | Sequence[str] = "paper", jobs: int | None = None, *,
+                   ablation: str | Sequence[str] = "none", seed: int = 0, ticks: int = 20000,
+                   passes: int = 4, reverse_method: str = "mirror",
+                   out_dir: PathLike | None = None, keep_runs: bool = False,
+                   force: bool = False,
+                   on_done: Callable[[int], None] | None = None) -> Experiment:
+    """Run the paper's experiment, as ``routetools sim experiment``: every world ``runs``
+    times (evenly spaced start headings) per profile and ablation (each a name, a
+    comma-separated list or a list), on ``jobs`` processes (default: every CPU).
+
+    With ``out_dir`` the experiment directory (results.csv, table1.md, ablation.md...) is
+    written. ``on_done(count)`` is called as runs finish.
+    """
+    from routetools.sim.config import SimOptions
+    from routetools.sim.experiment import run_experiment as run
+    from routetools.sim.experiment import write_experiment
+    from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
+
+    if isinstance(worlds, str | os.PathLike) or not isinstance(worlds, Sequence):
+        worlds = [worlds]
+    profiles = [check_choice("profile", p, PROFILES) for p in _names(profile)]
+    ablations = [check_choice("ablation", a, ABLATIONS) for a in _names(ablation)]
+    if not profiles or not ablations:
+        raise SimError("an experiment needs at least one profile and one ablation.")
+    if not worlds:
+        raise SimError("an experiment needs at least one world.")
+    combinations = [(p, a) for p in profiles for a in ablations]
+    _check_output(out_dir, force, list(worlds))
+    loaded = [load_world(w) if isinstance(w, str | os.PathLike) else w for w in worlds]
+    files = [os.fspath(w) if isinstance(w, str | os.PathLike) else None for w in worlds]
+    options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False,
+                         profile=profiles[0], ablation=ablations[0],
+                         reverse_method=reverse_method)
+    if out_dir is None:
+        result = run(loaded, options, runs=runs, jobs=jobs, world_files=files,
+                     on_done=on_done, combinations=combinations)
+    else:
+        result = write_experiment(Path(out_dir), loaded, files, options, runs=runs, jobs=jobs,
+                                  keep_runs=keep_runs, force=force, on_done=on_done,
+                                  combinations=combinations)
+    return Experiment(result.results, tuple(combinations),
+                      None if out_dir is None else Path(out_dir))
+
+
+def write_report(path: PathLike, out_dir: PathLike, formats: str | Sequence[str] = "pdf,png,svg",
+                 force: bool = False) -> ReportSummary:
+    """Write the report (tables, figures, ``index.html``) of an experiment, run, replay or
+    sweep directory, as ``routetools report``; figures in each of ``formats`` (PNG
+    always)."""
+    from routetools.io.files import check_output
+    from routetools.report import parse_formats
+    from routetools.report import write_report as write
+
+    wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
+    check_output(Path(out_dir), force, [path])
+    return write(Path(path), Path(out_dir), wanted, force=force)
+
+
+def run_pipeline(out_recording: PathLike | None = None, back_recording: PathLike | None = None,
+                 out_dir: PathLike = "pipeline-out", **keywords: Any) -> Any:
+    """Ingest, build the route, reverse it, replay both and write the report, as
+    ``routetools pipeline`` (see :func:`routetools.pipeline.run_pipeline`)."""
+    from routetools.pipeline import run_pipeline as run
+
+    return run(out_recording, back_recording, out_dir, **keywords)

@@ -1,0 +1,257 @@
+"""The pipeline: a recording in, a route, its reverse, their replays and a report out.
+
+The stages are the library's, chained in one process (``routetools pipeline`` calls
+:func:`run_pipeline`)::
+
+    ingest OUT_RECORDING        -> OUT_DIR/out/        (routetools.run, + route.json, back.json)
+    scene build out/            -> OUT_DIR/route.json  (the direct route)
+    reverse route.json          -> OUT_DIR/back.json   (the route home)
+    replay route.json on out/   -> OUT_DIR/replay-route/
+    ingest BACK_RECORDING       -> OUT_DIR/back/       (only when given)
+    replay back.json on back/   -> OUT_DIR/replay-back/
+    report each of them         -> OUT_DIR/report/<name>/, OUT_DIR/report/index.html
+    OUT_DIR/summary.json        what was done and how it came out
+
+``OUT_DIR`` appears only when everything is written (nothing half-done is left behind).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import html
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from routetools.errors import RouteToolsError
+
+if TYPE_CHECKING:
+    from routetools.api import Replay
+    from routetools.ingest import IngestOptions
+    from routetools.model import Route, Run
+    from routetools.replay import ReplayResult
+    from routetools.scene import SceneConfig
+
+PIPELINE_FORMAT = "routetools.pipeline"
+PIPELINE_VERSION = 1
+REPLAYS = {"out": ("replay-route", "route.json"), "back": ("replay-back", "back.json")}
+"""Per leg: the replay directory, and the route replayed on it."""
+SAMPLE_DIR = Path(__file__).resolve().parent / "data" / "samples" / "recordings"
+"""The bundled sample recordings: ``out.mcap`` and ``back.mcap``."""
+
+Progress = Callable[[str, int, int | None], None]
+"""``progress(task, done, total)``: ``task`` names a stage (``ingest out.mcap``, ``replay
+route.json``, ``report``), ``done`` counts its frames or reports, ``total`` may be unknown."""
+
+
+@dataclass(frozen=True, slots=True)
+class Leg:
+    """One recording of the pipeline: its name in ``OUT_DIR`` and where it came from."""
+
+    name: str
+    source: Path
+
+
+@dataclass(frozen=True, slots=True)
+class PipelineResult:
+    """What the pipeline made: the runs, the two routes, the replays and ``summary.json``."""
+
+    out_dir: Path
+    legs: tuple[Leg, ...]
+    runs: dict[str, Run]
+    """By leg (``out``, ``back``), each with its ``path`` in ``out_dir``."""
+    route: Route
+    back: Route
+    replays: dict[str, Replay]
+    """By replay directory (``replay-route``, ``replay-back``)."""
+    summary: dict[str, Any]
+    """The document written as ``summary.json``."""
+
+
+def read_leg(source: Path, options: IngestOptions,
+             progress: Callable[[int, int | None], None] | None = None) -> Run:
+    """A run from ``source``: a run directory as it is, a ``.csv``/``.jsonl`` log, or a bag."""
+    from routetools.ingest import ingest_bag, ingest_log
+    from routetools.io.rundir import read_run
+
+    if source.is_dir() and (source / "meta.json").is_file():
+        return read_run(source)
+    if source.suffix.lower() in {".csv", ".jsonl"}:
+        return ingest_log(source, options)
+    return ingest_bag(source, options, progress)
+
+
+def verdict(route: Route, result: ReplayResult) -> str:
+    """One line on a replay: followed or not, where the log reached the goal or was lost."""
+    followed = "followed" if result.followed else "not followed"
+    if result.reached_goal:
+        text = f"{followed}; the log reached the {route.goal.value} at tick {result.goal_tick}"
+        if result.lost is not None:
+            text += f", lost on the way at scene {result.lost.scene}, tick {result.lost.tick}"
+        return text
+    if result.lost is not None:
+        return f"{followed}; lost at scene {result.lost.scene}, tick {result.lost.tick}"
+    return f"{followed}; the log ended before the goal"
+
+
+def _index_page(title: str, rows: list[tuple[str, str, str]]) -> str:
+    """``report/index.html``: one line per part, linking to its own report page."""
+    from routetools.report.html import Page
+
+    page = Page(title)
+    page.paragraph("Each part has its own report; open it from the list below.")
+    page.parts.append(
+        "<ul>"
+        + "".join(
+            f'<li><a href="{html.escape(link)}/index.html">{html.escape(name)}</a>: '
+            f"{html.escape(text)}</li>"
+            for name, link, text in rows
+        )
+        + "</ul>"
+    )
+    return page.render()
+
+
+def run_pipeline(
+    out_recording: str | os.PathLike[str] | None = None,
+    back_recording: str | os.PathLike[str] | None = None,
+    out_dir: str | os.PathLike[str] = "pipeline-out",
+    *,
+    config: SceneConfig | str | os.PathLike[str] | None = None,
+    min_period_ticks: int = 50,
+    formats: str | Sequence[str] = "pdf,png,svg",
+    force: bool = False,
+    options: IngestOptions | None = None,
+    progress: Progress | None = None,
+    **ingest_options: Any,
+) -> PipelineResult:
+    """Ingest the recordings, build the direct route, reverse it, replay each route on its
+    leg and write the reports and ``summary.json`` into ``out_dir`` (atomically).
+
+    Args:
+        out_recording: the outbound recording (a bag, ``.mcap``, ``.csv``/``.jsonl`` log or
+            run directory); ``None`` = the bundled sample ``out.mcap`` (and, then,
+            ``back.mcap`` as the return leg).
+        back_recording: the return leg, on which the reverse route is replayed.
+        out_dir: the directory to create.
+        config: scene settings (a :class:`~routetools.scene.SceneConfig` or a file).
+        min_period_ticks: the reverse route skips scenes shorter than this.
+        formats: figure formats of the reports (PNG always).
+        force: replace an existing ``out_dir`` that routetools wrote.
+        options: the ingest options; or give them as ``ingest_options``, by the ingest
+            commands' parameter names (``ids="1-9"``, ``jobs=2``...).
+        progress: see :data:`Progress`.
+
+    Raises:
+        RouteToolsError: a missing recording, an existing output, bad settings or input;
+            nothing is written then.
+    """
+    from routetools.api import Replay
+    from routetools.io.files import atomic_directory, check_output, dump_json
+    from routetools.io.routefile import dumps_route
+    from routetools.io.rundir import write_run
+    from routetools.replay import ReplayConfig, replay_to_dir
+    from routetools.report import parse_formats, write_report
+    from routetools.reverse import reverse_route
+    from routetools.scene import SceneConfig, load_scene_config
+    from routetools.scene.build import build_route
+
+    if options is None:
+        from routetools.ingest.options import options_from_keywords
+
+        options = options_from_keywords(**ingest_options)
+    elif ingest_options:
+        raise RouteToolsError("give the ingest options either as options= or by keyword, "
+                              "not both.")
+    if out_recording is None:
+        out_recording = SAMPLE_DIR / "out.mcap"
+        back_recording = SAMPLE_DIR / "back.mcap"
+    legs = [Leg("out", Path(out_recording))]
+    if back_recording is not None:
+        legs.append(Leg("back", Path(back_recording)))
+    for leg in legs:
+        if not leg.source.exists():
+            raise RouteToolsError(f"the recording {leg.source} does not exist.")
+    wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
+    output = Path(out_dir)
+    config_path = None if config is None or isinstance(config, SceneConfig) else Path(config)
+    check_output(output, force, [*(leg.source for leg in legs), config_path,
+                                 options.camera_info])
+    scene_config = config if isinstance(config, SceneConfig) else load_scene_config(config_path)
+    report = progress or (lambda task, done, total: None)
+    results: dict[str, tuple[Route, ReplayResult]] = {}
+    runs: dict[str, Run] = {}
+
+    with atomic_directory(output, force=force) as tmp:
+        for leg in legs:
+            task = f"ingest {leg.source.name}"
+            report(task, 0, None)
+            run = read_leg(leg.source, options,
+                           lambda done, total, task=task: report(task, done, total))
+            # where the run will be once written: routes and replays name it
+            runs[leg.name] = dataclasses.replace(run, path=output / leg.name)
+            report(task, len(run.frames), len(run.frames))
+        direct = build_route(runs["out"], scene_config)
+        back = reverse_route(direct, min_period_ticks=min_period_ticks)
+        documents = {"route.json": dumps_route(direct), "back.json": dumps_route(back)}
+        for name, text in documents.items():
+            (tmp / name).write_text(text, encoding="utf-8")
+        routes = {"out": direct, "back": back}
+        for leg in legs:
+            write_run(tmp / leg.name, runs[leg.name],
+                      extra_files=documents if leg.name == "out" else None)
+        for leg in legs:
+            name, route_file = REPLAYS[leg.name]
+            frames = len(runs[leg.name].frames)
+            task = f"replay {route_file}"
+            done = [0]
+            report(task, 0, frames)
+
+            def advance(n: int, task: str = task, done: list[int] = done,
+                        frames: int = frames) -> None:
+                done[0] += n
+                report(task, done[0], frames)
+
+            results[name] = replay_to_dir(
+                routes[leg.name], runs[leg.name], tmp / name, scene_config,
+                ReplayConfig(min_period_ticks=min_period_ticks),
+                route_source=str(output / route_file), progress=advance,
+            )
+            report(task, frames, frames)  # a replay stops at its goal
+        parts = [leg.name for leg in legs] + list(results)
+        report("report", 0, len(parts))
+        for number, part in enumerate(parts, start=1):
+            write_report(tmp / part, tmp / "report" / part, wanted, located_at=output / part)
+            report("report", number, len(parts))
+        lines = [(leg.name, leg.name, f"the {'outbound' if leg.name == 'out' else 'return'}"
+                  f" run, from {leg.source.name}") for leg in legs]
+        lines += [(name, name, f"{'direct' if name == 'replay-route' else 'reverse'} route "
+                   f"replayed: {verdict(*r)}") for name, r in results.items()]
+        (tmp / "report" / "index.html").write_text(
+            _index_page(f"routetools pipeline: {legs[0].source.name}", lines), encoding="utf-8")
+        summary = {
+            "format": PIPELINE_FORMAT,
+            "version": PIPELINE_VERSION,
+            "recordings": {leg.name: os.fspath(leg.source) for leg in legs},
+            "route_scenes": len(direct.scenes),
+            "back_scenes": len(back.scenes),
+            "min_period": min_period_ticks,
+            "replays": {
+                name: {"followed": r.followed, "log_reached_goal": r.reached_goal,
+                       "scenes": r.scene_count,
+                       "scenes_recognised": r.scenes_recognised,
+                       "lost": None if r.lost is None else
+                       {"scene": r.lost.scene, "tick": r.lost.tick, "why": r.lost.why}}
+                for name, (_, r) in results.items()
+            },
+        }
+        (tmp / "summary.json").write_text(dump_json(summary), encoding="utf-8")
+
+    return PipelineResult(
+        out_dir=output, legs=tuple(legs), runs=runs, route=direct, back=back,
+        replays={name: Replay(route, result, output / name)
+                 for name, (route, result) in results.items()},
+        summary=summary,
+    )

@@ -208,3 +208,10 @@ def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
 
 JSON_OPTION = typer.Option(
     False, "--json", help="Print the summary as one JSON object on stdout (nothing else there).")
+
+
+def print_json(document: Any) -> None:
+    """``--json``: the document as one JSON object, one line, on standard output."""
+    import json
+
+    sys.stdout.write(json.dumps(document, ensure_ascii=False, allow_nan=False) + "\n")

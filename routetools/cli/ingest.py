@@ -13,9 +13,11 @@ import typer
 
 from routetools.cli.common import (
     FORCE_OPTION,
+    JSON_OPTION,
     QUIET_OPTION,
     checked_by,
     finite_positive,
+    print_json,
     usage_errors,
 )
 
@@ -147,7 +149,8 @@ def dictionary_hint(reader: Any, run: Any) -> str | None:
     return survey.hint(run.meta["source"]["dictionary"])
 
 
-def _finish(run: Any, output: Path, force: bool, hint: str | None = None) -> None:
+def _finish(run: Any, output: Path, force: bool, hint: str | None = None,
+            json_output: bool = False) -> None:
     from routetools.io.rundir import write_run
 
     write_run(output, run, force=force)
@@ -161,6 +164,10 @@ def _finish(run: Any, output: Path, force: bool, hint: str | None = None) -> Non
     )
     if hint:
         typer.echo(f"note: {hint}", err=True)
+    if json_output:
+        print_json({"output": str(output), "ticks": len(run.frames),
+                    "tick_s": run.meta["tick_s"], "cell_m": run.meta["cell_m"],
+                    "counts": counts, "source": run.meta["source"], "note": hint})
 
 
 @app.command()
@@ -185,13 +192,14 @@ def bag(
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
+    json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
     with usage_errors():  # options checked together (e.g. --start after --end)
         options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info], force)
     run, hint = _run_with_progress("bag", path, options, quiet)
-    _finish(run, output, force, hint)
+    _finish(run, output, force, hint, json_output)
 
 
 @app.command()
@@ -213,6 +221,7 @@ def images(
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
+    json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest a folder of camera frames (a calibration is required: --camera-info)."""
     from routetools.errors import IngestError
@@ -226,7 +235,7 @@ def images(
         options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info, timestamps], force)
     run, hint = _run_with_progress("images", path, options, quiet)
-    _finish(run, output, force, hint)
+    _finish(run, output, force, hint, json_output)
 
 
 @app.command()
@@ -243,6 +252,7 @@ def log(
     start: Annotated[float | None, START] = None,
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
+    json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest another simulator's log (per tick: pose, heading, visible objects)."""
     from routetools.ingest import IngestOptions, ingest_log, parse_ids
@@ -251,7 +261,7 @@ def log(
         options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick,
                                 start_s=start, end_s=end)
     check_inputs_and_output(output, [path], force)
-    _finish(ingest_log(path, options), output, force)
+    _finish(ingest_log(path, options), output, force, json_output=json_output)
 
 
 @app.command()

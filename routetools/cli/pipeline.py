@@ -6,8 +6,6 @@ and prints what it made.
 
 from __future__ import annotations
 
-import json
-import sys
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -19,6 +17,7 @@ from routetools.cli.common import (
     FORCE_OPTION,
     JSON_OPTION,
     QUIET_OPTION,
+    print_json,
     progress_bar,
     stdout_console,
     usage_errors,
@@ -96,7 +95,7 @@ def register(app: typer.Typer) -> None:
                                 min_period_ticks=min_period, formats=formats, force=force,
                                 options=options, progress=progress)
         if json_output:
-            sys.stdout.write(json.dumps({"output": str(output), **made.summary}) + "\n")
+            print_json({"output": str(output), **made.summary})
             return
         console = stdout_console()
         console.print(f"route: {len(made.route.scenes)} scenes; reverse route: "

@@ -9,7 +9,9 @@ import typer
 
 from routetools.cli.common import (
     FORCE_OPTION,
+    JSON_OPTION,
     QUIET_OPTION,
+    print_json,
     progress_bar,
     stdout_console,
     usage_errors,
@@ -65,6 +67,7 @@ def register(app: typer.Typer) -> None:
         ] = False,
         quiet: bool = QUIET_OPTION,
         force: bool = FORCE_OPTION,
+        json_output: bool = JSON_OPTION,
     ) -> None:
         """Follow a route over runs' logged observations; with --sweep, tune settings.
 
@@ -119,7 +122,15 @@ def register(app: typer.Typer) -> None:
                     on_start=lambda total: bar.update(task, total=total),
                     progress=lambda n: bar.update(task, advance=n),
                 )
-            _print_summary(console, followed, result, output)
+            if json_output:
+                from routetools.replay import outcome_document
+                from routetools.replay.files import route_summary
+
+                print_json({"output": str(output), **outcome_document(result),
+                            "route": route_summary(followed, str(route_path)),
+                            "run": str(runs[0])})
+            else:
+                _print_summary(console, followed, result, output)
             return
 
         total = len(runs) * max(1, _product(sweeps))
@@ -150,6 +161,11 @@ def register(app: typer.Typer) -> None:
         write_sweep_dir(output, sweep_csv(list(sweeps), rows), meta, force=force)
         followed = sum(r.followed for r in rows)
         reached = sum(r.reached_goal for r in rows)
+        if json_output:
+            print_json({"output": str(output), "rows": len(rows),
+                        "combinations": max(1, _product(sweeps)), "runs": len(runs),
+                        "followed": followed, "log_reached_goal": reached})
+            return
         console.print(
             f"wrote {output}/sweep.csv: {len(rows)} rows "
             f"({_plural(max(1, _product(sweeps)), 'combination')} x "

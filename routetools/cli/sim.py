@@ -9,7 +9,14 @@ from typing import Annotated, Literal
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, checked_by, progress_bar
+from routetools.cli.common import (
+    FORCE_OPTION,
+    JSON_OPTION,
+    QUIET_OPTION,
+    checked_by,
+    print_json,
+    progress_bar,
+)
 
 app = typer.Typer(
     no_args_is_help=True,
@@ -75,6 +82,7 @@ def run_command(
     reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
+    json_output: bool = JSON_OPTION,
 ) -> None:
     """Simulate one foraging run and write it as a routetools.run directory."""
     from routetools.io.files import check_output
@@ -98,6 +106,10 @@ def run_command(
         f"({o.returned} returned), {o.ticks} ticks",
         err=True,
     )
+    if json_output:
+        from routetools.sim.experiment import outcome_document
+
+        print_json({"output": str(output), **outcome_document(result)})
 
 
 @app.command("experiment")
@@ -128,6 +140,7 @@ def experiment_command(
     reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
+    json_output: bool = JSON_OPTION,
 ) -> None:
     """Run the paper's experiment: every world --runs times per profile and ablation; write
     results.csv, table1.md (the first combination) and ablation.md / ablation.csv."""
@@ -172,6 +185,11 @@ def experiment_command(
                             ("route share", row.route_share))
         )
         typer.echo(f"  {row.profile}, {row.ablation}: {figures}", err=True)
+    if json_output:
+        from routetools.api import Experiment
+
+        print_json({"output": str(output), "runs": len(result.results),
+                    **Experiment(result.results, tuple(combinations), output).summary()})
 
 
 @app.command("automata")

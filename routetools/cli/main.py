@@ -50,7 +50,7 @@ class LazyCommandsGroup(RouteToolsGroup):
 app = typer.Typer(
     cls=LazyCommandsGroup,
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
     pretty_exceptions_enable=False,
     help="Offline analysis and replay of landmark-and-compass robot routes.",
 )

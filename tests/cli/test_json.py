@@ -1,0 +1,105 @@
+"""``--json``: the command's summary as one JSON object on stdout, and nothing else there;
+what it says is what the command wrote."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from routetools.cli.main import app
+
+SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+RECORDINGS = SAMPLES / "recordings"
+WORLD = SAMPLES / "worlds" / "cfg03_straight.yaml"
+runner = CliRunner()
+
+
+def _json(*args: str) -> dict:
+    result = runner.invoke(app, [*args, "--json"])
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()
+    assert len(lines) == 1, result.stdout  # one object, nothing else on stdout
+    document = json.loads(lines[0])
+    assert isinstance(document, dict)
+    return document
+
+
+def _read(path: Path) -> dict:
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+@pytest.fixture(scope="module")
+def log_run(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("json") / "run"
+    document = _json("ingest", "log", str(RECORDINGS / "out.csv"), "-o", str(out))
+    meta = _read(out / "meta.json")
+    assert document["output"] == str(out)
+    assert document["counts"] == meta["counts"] and document["tick_s"] == meta["tick_s"]
+    with (RECORDINGS / "out.csv").open(newline="", encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    assert document["ticks"] == len({r["tick"] for r in rows})
+    assert document["counts"]["sightings"] == sum(1 for r in rows if r["id"])
+    return out
+
+
+@pytest.fixture(scope="module")
+def route(log_run) -> Path:
+    path = log_run.parent / "route.json"
+    assert runner.invoke(app, ["scene", "build", str(log_run), "-o", str(path)]).exit_code == 0
+    return path
+
+
+def test_ingest_bag_and_images(tmp_path):
+    bag = _json("ingest", "bag", str(RECORDINGS / "out.mcap"), "-o", str(tmp_path / "bag"),
+                "--end", "1.0", "--quiet")
+    assert bag["ticks"] == 11  # 0.0 ... 1.0 s, a frame each 0.1 s
+    assert bag["counts"] == _read(tmp_path / "bag" / "meta.json")["counts"]
+    folder = RECORDINGS / "out-images"
+    images = _json("ingest", "images", str(folder), "-o", str(tmp_path / "images"),
+                   "--camera-info", str(folder / "camera.yaml"),
+                   "--timestamps", str(folder / "timestamps.csv"), "--quiet")
+    assert images["ticks"] == len(list(folder.glob("*.png")))
+    assert images["counts"] == _read(tmp_path / "images" / "meta.json")["counts"]
+
+
+def test_replay(log_run, route, tmp_path):
+    document = _json("replay", str(route), str(log_run), "-o", str(tmp_path / "replay"))
+    outcome = _read(tmp_path / "replay" / "outcome.json")
+    for key in ("followed", "reached_goal", "goal_tick", "scenes", "scenes_recognised", "lost"):
+        assert document[key] == outcome[key], key
+    assert document["followed"] is True and document["route"]["path"] == str(route)
+    sweep = _json("replay", str(route), str(log_run), "-o", str(tmp_path / "sweep"),
+                  "--sweep", "goal_dist_cells=1,6", "--jobs", "1")
+    with (tmp_path / "sweep" / "sweep.csv").open(newline="", encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    assert sweep["rows"] == len(rows) == 2 and sweep["combinations"] == 2
+    assert sweep["followed"] == sum(r["followed"].lower() == "true" for r in rows)
+
+
+def test_sim_run_and_experiment(tmp_path):
+    run = _json("sim", "run", str(WORLD), "-o", str(tmp_path / "run"), "--ticks", "3000",
+                "--quiet")
+    outcome = _read(tmp_path / "run" / "outcome.json")
+    assert {k: run[k] for k in outcome} == outcome
+    experiment = _json("sim", "experiment", str(WORLD), "-o", str(tmp_path / "exp"),
+                       "--runs", "2", "--ticks", "3000", "--jobs", "1", "--quiet")
+    with (tmp_path / "exp" / "results.csv").open(newline="", encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    assert experiment["runs"] == len(rows) == 2
+    counted = [r for r in rows if r["category"] != "never_found"]
+    returned = sum(int(r["returned"]) for r in counted)
+    assert experiment["return_rate"]["successes"] == returned
+    assert experiment["return_rate"]["total"] == returned + sum(
+        int(r["not_returned"]) for r in counted)
+    assert experiment["profile"] == "paper" and len(experiment["combinations"]) == 1
+
+
+def test_pipeline(log_run, tmp_path):
+    document = _json("pipeline", str(log_run), "-o", str(tmp_path / "out"), "--format", "png",
+                     "--quiet")
+    assert document == {"output": str(tmp_path / "out"),
+                        **_read(tmp_path / "out" / "summary.json")}

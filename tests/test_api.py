@@ -50,6 +50,9 @@ def test_import_is_light_and_names_load_on_use():
                          check=True).stdout.split()
     assert out == ["[]", "True", "False"]
     assert set(rt.__all__) <= set(dir(rt))
+    from routetools import api
+
+    assert set(rt.__all__) - {"__version__"} == set(api.__all__)
     with pytest.raises(AttributeError):
         rt.no_such_name  # noqa: B018
 

@@ -18,8 +18,9 @@ ROS 2 MCAP bag of 640x480 JPEG frames, then measures, in this one run:
   (target >= 99.5 %); centre-bearing error (target median <= 0.1 deg); distance error;
 - **peak memory** (max RSS) of ``ingest bag --jobs 1`` on a bag of N/4 and of N frames
   (target: within 15 %);
-- **start-up** wall time of ``--help``, ``reverse``, ``validate``, ``schema`` and ``scene show``
-  beside ``python -c pass`` (best of --startup-runs, alternating; target <= 0.2 s).
+- **start-up** wall time of ``import routetools``, ``--help``, ``reverse``, ``validate``,
+  ``schema`` and ``scene show`` beside ``python -c pass`` (best of --startup-runs,
+  alternating; target <= 0.2 s).
 
 Usage: python benchmarks/bench_ingest.py [--frames 2000] [--rounds 5] [--run SIM_RUN_DIR]
 """
@@ -148,6 +149,7 @@ def startup(runs: int) -> dict[str, tuple[float, float]]:
     cli = [sys.executable, "-m", "routetools.cli.main"]
     commands = {
         "python -c pass": [sys.executable, "-c", "pass"],
+        "import routetools": [sys.executable, "-c", "import routetools"],
         "--help": [*cli, "--help"],
         "reverse": [*cli, "reverse", str(SAMPLE_ROUTE), "-o", "-"],
         "validate": [*cli, "validate", str(SAMPLE_ROUTE)],

@@ -20,12 +20,13 @@ from __future__ import annotations
 
 import dataclasses
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from routetools.errors import RouteToolsError, SimError
+from routetools.pipeline import run_pipeline
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -383,7 +384,7 @@ def _names(value: str | Sequence[str]) -> list[str]:
     return list(dict.fromkeys(p.strip() for p in parts if p.strip()))
 
 
-def run_experiment(worlds: Sequence[World | PathLike] | World | PathLike, runs: int = 5,
+def run_experiment(worlds: Iterable[World | PathLike] | World | PathLike, runs: int = 5,
                    profile: str | Sequence[str] = "paper", jobs: int | None = None, *,
                    ablation: str | Sequence[str] = "none", seed: int = 0, ticks: int = 20000,
                    passes: int = 4, reverse_method: str = "mirror",
@@ -401,9 +402,9 @@ def run_experiment(worlds: Sequence[World | PathLike] | World | PathLike, runs: 
     from routetools.sim.experiment import run_experiment as run
     from routetools.sim.experiment import write_experiment
     from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
+    from routetools.sim.world import World
 
-    if isinstance(worlds, str | os.PathLike) or not isinstance(worlds, Sequence):
-        worlds = [worlds]
+    worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
     profiles = [check_choice("profile", p, PROFILES) for p in _names(profile)]
     ablations = [check_choice("ablation", a, ABLATIONS) for a in _names(ablation)]
     if not profiles or not ablations:
@@ -440,12 +441,3 @@ def write_report(path: PathLike, out_dir: PathLike, formats: str | Sequence[str]
     wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
     check_output(Path(out_dir), force, [path])
     return write(Path(path), Path(out_dir), wanted, force=force)
-
-
-def run_pipeline(out_recording: PathLike | None = None, back_recording: PathLike | None = None,
-                 out_dir: PathLike = "pipeline-out", **keywords: Any) -> Any:
-    """Ingest, build the route, reverse it, replay both and write the report, as
-    ``routetools pipeline`` (see :func:`routetools.pipeline.run_pipeline`)."""
-    from routetools.pipeline import run_pipeline as run
-
-    return run(out_recording, back_recording, out_dir, **keywords)

@@ -145,8 +145,10 @@ def test_objects_placed_from_sightings_are_where_the_world_has_them(sim):
 @pytest.mark.parametrize(("number", "lost"), [(2, False), (1, True)])
 def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
     replay_dir = tmp_path / "replay"
+    # (on the outbound leg, without the period allowance the route is lost every 61 ticks)
+    tighter = ("--set", "period_factor=0") if lost else ()
     invoke("replay", sim.run_dir / "back.json", sim.run_dir, "--pass", number, "-o",
-           replay_dir, "-q")
+           replay_dir, "-q", *tighter)
     outcome = json.loads((replay_dir / "outcome.json").read_text())
     out = tmp_path / "rep"
     formats = ("png", "pdf", "svg") if lost else ("png",)

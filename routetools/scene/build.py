@@ -47,7 +47,9 @@ The steps (documented in ``docs/scene.md``):
    it: if it is visible when a scene is memorised, that scene's reference is the resource
    (``bypass: none``); if it comes into view mid-segment (and, with events, no later
    ``scene_memorised`` shows it), a last scene is memorised where it is first seen. Later
-   scenes are dropped.
+   scenes are dropped. Without events, the resource counts only from where it comes into
+   view for the last time (gaps of at most ``swerve_ticks`` kept): a resource seen earlier
+   and lost from view again was not reached from there (:func:`_before_final_approach`).
 """
 
 from __future__ import annotations
@@ -494,6 +496,32 @@ def _is_resource_visible(landmarks: tuple[Landmark, ...]) -> int | None:
     return None
 
 
+def _before_final_approach(
+    seen: dict[int, tuple[Landmark, ...]], config: SceneConfig
+) -> dict[int, tuple[Landmark, ...]]:
+    """``seen`` without the resource before it comes into view for the last time.
+
+    The last stretch of frames showing the resource, with gaps of at most
+    ``swerve_ticks`` (an obstacle swerve), is the approach the route leads to; a resource
+    seen before that and lost from view again (the animat went on elsewhere) was not
+    reached from there, so those sightings do not end the route.
+    """
+    shown = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
+    if not shown:
+        return seen
+    begin = shown[-1]
+    for tick in reversed(shown[:-1]):
+        if begin - tick > config.swerve_ticks:
+            break
+        begin = tick
+    return {
+        tick: landmarks if tick >= begin else tuple(
+            lm for lm in landmarks if landmark_kind(lm) is not ObjectKind.RESOURCE
+        )
+        for tick, landmarks in seen.items()
+    }
+
+
 def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGMENTATION) -> Route:
     """Build the direct route a run shows (see the module docstring for every rule).
 
@@ -543,6 +571,7 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
         starts = [s for s in starts if s < ticks.size]
     else:
         used_segmentation = segmentation
+        seen = _before_final_approach(seen, config)
         tracks = track_landmarks(ticks.tolist(), headings, seen)
         starts = _segment(segmentation, ticks, headings, tracks, config)
 

@@ -274,6 +274,26 @@ def test_a_straight_run_past_three_landmarks_builds_three_scenes() -> None:
     assert len(build_route(make_run(poses, discs), CONFIG, segmentation="heading").scenes) == 1
 
 
+def test_a_resource_glimpsed_and_lost_again_does_not_end_the_route() -> None:
+    # The resource at (-30, 20) is in view from (0, y) while atan2(30, 20 - y) <= 60
+    # degrees, i.e. y <= 20 - 30 / tan(60) = 2.68: ticks 0-2; the animat goes on north past
+    # the three landmarks, and the resource at (0, 170) comes into view 60 cells away, at
+    # y = 110 (tick 110). Only that last approach ends the route.
+    poses, discs = three_landmarks_run(with_swerves=False)
+    resources = [Disc("resource", "resource", -30, 20), Disc("resource", "resource", 0, 170)]
+    run = make_run(poses, [*discs, *resources])
+    shown = sorted(set(run.sightings.loc[run.sightings["kind"] == "resource", "tick"]))
+    assert shown == [0, 1, 2, *range(110, poses[-1].tick + 1)]
+    route = build_route(run, CONFIG)
+    assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{3}", "left"),
+                              ("{resource}", "none")]
+    assert route.scenes[-1].t_start_tick == 110
+    # With the scout's events the memorised scenes decide: one at tick 0, which shows it.
+    events = [{"tick": 0, "type": "scene_memorised"}]
+    assert summary(build_route(make_run(poses, [*discs, *resources], events), CONFIG)) == [
+        ("{resource}", "none")]
+
+
 def test_obstacle_swerves_in_clutter_build_no_extra_scenes() -> None:
     poses, discs = three_landmarks_run(with_swerves=True)
     run = make_run(poses, discs)

@@ -43,7 +43,7 @@ from __future__ import annotations
 import enum
 import math
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -293,6 +293,122 @@ def _expected_gaps(route: Route) -> dict[int, int]:
     return gaps
 
 
+@dataclass(slots=True)
+class _Follower:
+    """The state of a replay as it goes tick by tick (see :func:`replay_observations`)."""
+
+    route: Route
+    scene_config: SceneConfig
+    config: ReplayConfig
+    explain: bool
+    expected: dict[int, int]
+    reference_ids: list[set[str]]
+    progress_tick: int
+    k: int = 0
+    recognised: dict[int, int] = field(default_factory=dict)
+    last_recognised: int | None = None
+    ref_close_tick: int | None = None
+    ref_last_seen: int | None = None
+    losses: list[Loss] = field(default_factory=list)
+    on_track: bool = True
+    stopped: bool = False
+
+    def step(
+        self, tick: int, compass: float | None, objects: Sequence[SceneObject]
+    ) -> tuple[Verdict, float, float, list[str]]:
+        """Match the active and the next scene at ``tick`` and move along the route: the
+        verdict, the two scores and the reasons."""
+        scenes, k = self.route.scenes, self.k
+        count = len(scenes)
+        landmarks = group_landmarks(objects, self.scene_config) if objects else ()
+        current = match_scene(scenes[k], landmarks, compass, self.scene_config,
+                              explain=self.explain)
+        following = (
+            match_scene(scenes[k + 1], landmarks, compass, self.scene_config,
+                        explain=self.explain)
+            if k + 1 < count
+            else None
+        )
+        reasons = [_verdict_text(f"scene {k}", current.reasons)]
+        if following is not None:
+            reasons.append(_verdict_text(f"scene {k + 1}", following.reasons))
+        seen_now = self._watch_reference(tick, objects)
+
+        score, next_score = current.score, following.score if following else math.nan
+        if following is not None and following.matched and (
+            not current.matched or following.score >= current.score
+        ):
+            self.k += 1
+            self._recognise(tick)
+            self.ref_close_tick = self.ref_last_seen = None
+            return Verdict.ADVANCED, following.score, math.nan, reasons
+        if current.matched:
+            self._recognise(tick)
+            return Verdict.MATCHED, score, next_score, reasons
+        if self._reference_passed(tick, seen_now):
+            reasons.append(
+                f"reference landmark of scene {k} passed: seen within "
+                f"{self.config.passed_dist_cells:g} cells at tick {self.ref_close_tick}, out "
+                f"of sight since tick {self.ref_last_seen}"
+            )
+            self.k += 1
+            self.progress_tick = tick
+            self.on_track = True
+            self.ref_close_tick = self.ref_last_seen = None
+            return Verdict.PASSED, math.nan, math.nan, reasons
+        allowance = self.config.lost_after_ticks + self.config.period_factor * self.expected[
+            -1 if self.last_recognised is None else self.last_recognised
+        ]
+        gap = tick - self.progress_tick
+        if gap <= allowance:
+            return Verdict.SEARCHING, score, next_score, reasons
+        never = "" if k in self.recognised else f"; scene {k} was never recognised"
+        nxt = f" nor scene {k + 1}" if k + 1 < count else ""
+        why = (
+            f"neither scene {k}{nxt} matched for {gap} ticks (allowed "
+            f"{allowance:g}){never}; last verdict: {current.reasons[-1]}"
+        )
+        self.losses.append(Loss(scene=k, tick=tick, why=why))
+        reasons.append(why)
+        self.on_track = False
+        self.progress_tick = tick  # a further loss needs another allowance
+        self.stopped = self.config.stop_at_loss
+        return Verdict.LOST, score, next_score, reasons
+
+    def _recognise(self, tick: int) -> None:
+        self.recognised.setdefault(self.k, tick)
+        self.last_recognised = self.k
+        self.progress_tick = tick
+        self.on_track = True
+
+    def _watch_reference(self, tick: int, objects: Sequence[SceneObject]) -> bool:
+        """Note where the active scene's reference landmark is; whether it is seen now."""
+        seen_now = [
+            obj.center.dist_cells
+            for obj in objects
+            if id_key(obj.id) in self.reference_ids[self.k] and obj.center is not None
+        ]
+        if seen_now:
+            self.ref_last_seen = tick
+            if min(seen_now) <= self.config.passed_dist_cells:
+                self.ref_close_tick = tick
+        return bool(seen_now)
+
+    def _reference_passed(self, tick: int, seen_now: bool) -> bool:
+        """The active scene was recognised and its reference, seen close, has been out of
+        sight for ``passed_gap_ticks``."""
+        config = self.config
+        return (
+            self.k + 1 < len(self.route.scenes)
+            and self.k in self.recognised
+            and config.passed_dist_cells > 0
+            and self.ref_close_tick is not None
+            and not seen_now
+            and self.ref_last_seen is not None
+            and tick - self.ref_last_seen >= config.passed_gap_ticks
+        )
+
+
 def replay_observations(
     route: Route,
     observations: Observations,
@@ -317,171 +433,102 @@ def replay_observations(
     count = len(scenes)
     if count == 0:
         raise ReplayError("the route has no scenes; there is nothing to replay.")
-    reference_ids = [
-        {id_key(obj.id) for obj in scene.reference.objects} for scene in scenes
-    ]
-    goal_kind = route.goal.value
-    goal_event = GOAL_EVENTS[route.goal]
-    event_ticks = observations.goal_event_ticks.get(goal_event, ()) if config.goal_events else ()
-
-    expected = _expected_gaps(route)
-    k = 0
-    recognised: dict[int, int] = {}
-    last_recognised: int | None = None
-    progress_tick = observations.ticks[0]
-    ref_close_tick: int | None = None
-    ref_last_seen: int | None = None
-    previous_tick: int | None = None
-    last_tick = observations.ticks[-1]
+    follower = _Follower(
+        route=route,
+        scene_config=scene_config,
+        config=config,
+        explain=explain,
+        expected=_expected_gaps(route),
+        reference_ids=[{id_key(obj.id) for obj in scene.reference.objects} for scene in scenes],
+        progress_tick=observations.ticks[0],
+    )
+    goal = _GoalWatch(route, config, observations)
     timeline: list[TickRecord] = []
-    losses: list[Loss] = []
-    on_track = True
-    been_away = False
-    goal_tick: int | None = None
-    goal_how: str | None = None
-    stopped = False
-
     for tick, compass, objects in zip(
         observations.ticks, observations.compass_deg, observations.objects, strict=True
     ):
-        landmarks = group_landmarks(objects, scene_config) if objects else ()
-        compass_now = _nan_to_none(compass)
-        current = match_scene(scenes[k], landmarks, compass_now, scene_config, explain=explain)
-        following = (
-            match_scene(scenes[k + 1], landmarks, compass_now, scene_config, explain=explain)
-            if k + 1 < count
-            else None
-        )
-        reasons = [_verdict_text(f"scene {k}", current.reasons)]
-        if following is not None:
-            reasons.append(_verdict_text(f"scene {k + 1}", following.reasons))
-
-        # Where is the active scene's reference landmark?
-        seen_now = [
-            obj
-            for obj in objects
-            if id_key(obj.id) in reference_ids[k] and obj.center is not None
-        ]
-        if seen_now:
-            ref_last_seen = tick
-            nearest = min(obj.center.dist_cells for obj in seen_now)  # type: ignore[union-attr]
-            if nearest <= config.passed_dist_cells:
-                ref_close_tick = tick
-
-        score, next_score = current.score, following.score if following else math.nan
-        if following is not None and following.matched and (
-            not current.matched or following.score >= current.score
-        ):
-            k += 1
-            verdict = Verdict.ADVANCED
-            score, next_score = following.score, math.nan
-            recognised.setdefault(k, tick)
-            last_recognised = k
-            progress_tick = tick
-            on_track = True
-            ref_close_tick = ref_last_seen = None
-        elif current.matched:
-            verdict = Verdict.MATCHED
-            recognised.setdefault(k, tick)
-            last_recognised = k
-            progress_tick = tick
-            on_track = True
-        elif (
-            k + 1 < count
-            and k in recognised
-            and config.passed_dist_cells > 0
-            and ref_close_tick is not None
-            and not seen_now
-            and ref_last_seen is not None
-            and tick - ref_last_seen >= config.passed_gap_ticks
-        ):
-            reasons.append(
-                f"reference landmark of scene {k} passed: seen within "
-                f"{config.passed_dist_cells:g} cells at tick {ref_close_tick}, out of sight "
-                f"since tick {ref_last_seen}"
-            )
-            k += 1
-            verdict = Verdict.PASSED
-            score, next_score = math.nan, math.nan
-            progress_tick = tick
-            on_track = True
-            ref_close_tick = ref_last_seen = None
-        else:
-            allowance = config.lost_after_ticks + config.period_factor * expected[
-                -1 if last_recognised is None else last_recognised
-            ]
-            gap = tick - progress_tick
-            if gap > allowance:
-                verdict = Verdict.LOST
-                never = "" if k in recognised else f"; scene {k} was never recognised"
-                nxt = f" nor scene {k + 1}" if k + 1 < count else ""
-                why = (
-                    f"neither scene {k}{nxt} matched for {gap} ticks (allowed "
-                    f"{allowance:g}){never}; last verdict: {current.reasons[-1]}"
-                )
-                losses.append(Loss(scene=k, tick=tick, why=why))
-                reasons.append(why)
-                on_track = False
-                progress_tick = tick  # a further loss needs another allowance
-                stopped = config.stop_at_loss
-            else:
-                verdict = Verdict.SEARCHING
-
-        # The goal: an object of its kind within reach, or the run's goal event, once the
-        # animat has been away from it (a route home does not end at the start on the base).
-        close = [
-            obj
-            for obj in objects
-            if obj.kind.value == goal_kind
-            and obj.center is not None
-            and obj.center.dist_cells <= config.goal_dist_cells
-        ]
-        lower = -math.inf if previous_tick is None else previous_tick
-        upper = math.inf if tick == last_tick else tick
-        event_hit = any(lower < t <= upper for t in event_ticks)
-        if not stopped and ((close and been_away) or event_hit):
-            goal_tick = tick
-            if close and been_away:
-                nearest_goal = min(obj.center.dist_cells for obj in close)  # type: ignore[union-attr]
-                goal_how = "sighting"
-                reasons.append(
-                    f"goal ({goal_kind}) seen {nearest_goal:.1f} cells away "
-                    f"(<= {config.goal_dist_cells:g})"
-                )
-            else:
-                goal_how = "event"
-                reasons.append(f"goal ({goal_kind}) reached: the run logged {goal_event}")
+        verdict, score, next_score, reasons = follower.step(tick, _nan_to_none(compass),
+                                                            objects)
+        if goal.reached(tick, objects, reasons, stopped=follower.stopped):
             verdict = Verdict.REACHED_GOAL
-            stopped = True
-        if not close:
-            been_away = True
-
-        timeline.append(TickRecord(tick, k, score, next_score, verdict, " | ".join(reasons)))
-        previous_tick = tick
+            follower.stopped = True
+        timeline.append(
+            TickRecord(tick, follower.k, score, next_score, verdict, " | ".join(reasons))
+        )
         if progress is not None and len(timeline) % PROGRESS_EVERY == 0:
             progress(PROGRESS_EVERY)
-        if stopped:
+        if follower.stopped:
             break
 
     if progress is not None:
         progress(len(timeline) % PROGRESS_EVERY)
-    followed = route_followed(route, recognised, losses, goal_tick)
-    if goal_tick is not None:
+    followed = route_followed(route, follower.recognised, follower.losses, goal.tick)
+    if goal.tick is not None:
         ending = Ending.REACHED_GOAL
-    elif not on_track:
+    elif not follower.on_track:
         ending = Ending.LOST
     else:
         ending = Ending.RUN_ENDED
     return ReplayResult(
         scene_count=count,
         timeline=tuple(timeline),
-        recognised=tuple(Recognition(s, t) for s, t in sorted(recognised.items())),
+        recognised=tuple(Recognition(s, t) for s, t in sorted(follower.recognised.items())),
         ending=ending,
-        goal_tick=goal_tick,
-        goal_how=goal_how,
-        losses=tuple(losses),
+        goal_tick=goal.tick,
+        goal_how=goal.how,
+        losses=tuple(follower.losses),
         followed=followed,
     )
+
+
+class _GoalWatch:
+    """Whether the goal is reached: an object of its kind within ``goal_dist_cells``, or
+    the run's goal event, once the animat has been away from it (a route home does not end
+    at the start on the base)."""
+
+    def __init__(self, route: Route, config: ReplayConfig, observations: Observations) -> None:
+        self.kind = route.goal.value
+        self.event = GOAL_EVENTS[route.goal]
+        self.event_ticks = (
+            observations.goal_event_ticks.get(self.event, ()) if config.goal_events else ()
+        )
+        self.dist_cells = config.goal_dist_cells
+        self.last_tick = observations.ticks[-1]
+        self.previous_tick: int | None = None
+        self.been_away = False
+        self.tick: int | None = None
+        self.how: str | None = None
+
+    def reached(
+        self, tick: int, objects: Sequence[SceneObject], reasons: list[str], stopped: bool
+    ) -> bool:
+        """Check ``tick`` (adding the reason when reached); not once the replay stopped."""
+        close = [
+            obj.center.dist_cells
+            for obj in objects
+            if obj.kind.value == self.kind
+            and obj.center is not None
+            and obj.center.dist_cells <= self.dist_cells
+        ]
+        lower = -math.inf if self.previous_tick is None else self.previous_tick
+        upper = math.inf if tick == self.last_tick else tick
+        event_hit = any(lower < t <= upper for t in self.event_ticks)
+        reached = not stopped and ((bool(close) and self.been_away) or event_hit)
+        if reached:
+            self.tick = tick
+            if close and self.been_away:
+                self.how = "sighting"
+                reasons.append(
+                    f"goal ({self.kind}) seen {min(close):.1f} cells away "
+                    f"(<= {self.dist_cells:g})"
+                )
+            else:
+                self.how = "event"
+                reasons.append(f"goal ({self.kind}) reached: the run logged {self.event}")
+        if not close:
+            self.been_away = True
+        self.previous_tick = tick
+        return reached
 
 
 def last_route_scene(route: Route) -> int | None:

@@ -39,6 +39,11 @@ class ReplayConfig:
             may travel its whole segment before the next scene comes into view. The route
             is lost when neither the active nor the next scene matched for more than
             ``lost_after_ticks + period_factor * gap`` ticks.
+        skip_fraction: before the active scene was recognised, the next one may take its
+            place only once this fraction of the route's time from the active scene to the
+            next has passed since the last progress (0: at once). With 0.5 the predicted
+            reverse scenes recognised on the simulator's return legs rose from 77% to 81%
+            (tuning runs; see docs/replay.md).
         passed_dist_cells: the active scene's reference landmark counts as *passed* when it
             was seen at most this far away (centre distance) and is then out of sight for
             ``passed_gap_ticks``; the next scene becomes active. 0 disables the rule.
@@ -61,6 +66,7 @@ class ReplayConfig:
 
     lost_after_ticks: int = 60
     period_factor: float = 1.5
+    skip_fraction: float = 0.5
     passed_dist_cells: float = 4.0
     passed_gap_ticks: int = 5
     goal_dist_cells: float = 6.0

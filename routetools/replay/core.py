@@ -6,7 +6,11 @@ simulator's forager uses) compares the *active* route scene ``k`` and the next s
 The verdict of a tick is one of :class:`Verdict`:
 
 - ``advanced``: the next scene matched (and scored at least as well as the active one, or
-  the active one did not match): it becomes active and is recognised;
+  the active one did not match): it becomes active and is recognised. Before the active
+  scene was recognised, only once ``skip_fraction`` of the route's time from it to the next
+  (``gap`` below) has passed since the last progress: the animat must have walked part of
+  the active scene's segment to be where the next is seen, and a glimpse of the next
+  scene's landmarks (while turning round at the start, say) is not progress;
 - ``matched``: the active scene matched (the first time, it is recognised);
 - ``passed``: the active scene was recognised and its reference landmark, seen at most
   ``passed_dist_cells`` away, has been out of sight for ``passed_gap_ticks``: the animat has
@@ -337,7 +341,7 @@ class _Follower:
         score, next_score = current.score, following.score if following else math.nan
         if following is not None and following.matched and (
             not current.matched or following.score >= current.score
-        ):
+        ) and self._may_skip(tick):
             self.k += 1
             self._recognise(tick)
             self.ref_close_tick = self.ref_last_seen = None
@@ -374,6 +378,14 @@ class _Follower:
         self.progress_tick = tick  # a further loss needs another allowance
         self.stopped = self.config.stop_at_loss
         return Verdict.LOST, score, next_score, reasons
+
+    def _may_skip(self, tick: int) -> bool:
+        """Whether the next scene may become active now: at once when the active one was
+        recognised, else once ``skip_fraction`` of the route's time from the active scene
+        to the next has passed since the last progress."""
+        if self.k in self.recognised:
+            return True
+        return tick - self.progress_tick >= self.config.skip_fraction * self.expected[self.k]
 
     def _recognise(self, tick: int) -> None:
         self.recognised.setdefault(self.k, tick)

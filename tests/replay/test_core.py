@@ -126,6 +126,29 @@ def test_mirror_reverse_scene_is_awaited_for_its_period(tmp_path, sample_route, 
     assert (predicted.lost.scene, predicted.lost.tick) == (0, 330 + 61)
 
 
+def test_a_glimpse_of_the_next_scene_does_not_skip_the_active_one(
+    tmp_path, sample_route, build_run, scene_sightings
+):
+    # Scene 1's view at ticks 10-19 (before scene 0 was recognised), scene 0's at 30-39,
+    # scene 1's again at 120-129; the compass reads each scene's own compass while it is
+    # shown. The route's gap from scene 0 to scene 1 is 120 ticks (t_start 0 -> 120): with
+    # skip_fraction 0.5 the next scene may replace an unrecognised active one from tick 60.
+    scenes = sample_route.scenes
+    shown = {**dict.fromkeys(range(10, 20), 1), **dict.fromkeys(range(30, 40), 0),
+             **dict.fromkeys(range(120, 130), 1)}
+    ticks = range(0, 140)
+    compass = [scenes[shown.get(t, 0)].compass_deg for t in ticks]
+    rows = [row for t, k in shown.items() for row in scene_sightings(scenes[k], t)]
+    run = read_run(build_run(tmp_path / "run", ticks, compass, rows))
+    result = replay_route(sample_route, run, default_scene_config(), ReplayConfig())
+    assert [(r.scene, r.tick) for r in result.recognised] == [(0, 30), (1, 120)]
+    eager = replay_route(sample_route, run, default_scene_config(),
+                         ReplayConfig(skip_fraction=0.0))
+    assert [(r.scene, r.tick) for r in eager.recognised] == [(1, 10)]
+    frame = result.timeline_frame().set_index("tick")
+    assert frame.loc[10, "verdict"] == "searching" and frame.loc[10, "scene"] == 0
+
+
 def test_run_that_ends_early_reports_neither_goal_nor_loss(tmp_path, sample_route,
                                                            build_following):
     path = build_following(tmp_path / "run", sample_route, end_tick=200, goal_tick=None)

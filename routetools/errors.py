@@ -64,6 +64,10 @@ class ReportError(RouteToolsError):
     """A report cannot be made from the given path."""
 
 
+class ExportError(RouteToolsError):
+    """An export (Foxglove, frames, TUM) or a comparison cannot be made from its inputs."""
+
+
 class IngestWarning(UserWarning):
     """Part of a recording is left out (e.g. a topic whose schema cannot be parsed) while the
     rest is read; the message is one full sentence."""

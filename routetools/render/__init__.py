@@ -5,6 +5,8 @@ Public API::
     render_run(run, out_path, options=None, force=False, progress=None) -> RenderSummary
     frame_views(run, options=None) -> list[list[MarkerView]]   # per-frame truth
     select_pass(run, number) -> Run   # the frames of one pass (leg)
+    rendered_frames(run, options=None) -> Iterator[(image, views)]   # in memory
+    render_camera(run, options=None) -> CameraModel
     RenderOptions, BagFormat, ImageFormat, parse_size
 """
 
@@ -15,7 +17,9 @@ from routetools.render.core import (
     RenderSummary,
     frame_views,
     parse_size,
+    render_camera,
     render_run,
+    rendered_frames,
     select_pass,
 )
 from routetools.render.scene import MarkerView, marker_views
@@ -29,6 +33,8 @@ __all__ = [
     "frame_views",
     "marker_views",
     "parse_size",
+    "render_camera",
     "render_run",
+    "rendered_frames",
     "select_pass",
 ]

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
@@ -205,20 +205,22 @@ def _setup(run: Run, options: RenderOptions) -> _Setup:
                   max_range, size, billboards(world, size, options.goal_marker_ids))
 
 
+def _views(setup: _Setup, options: RenderOptions, x: float, y: float,
+           yaw: float) -> list[MarkerView]:
+    return marker_views(
+        setup.world, x, y, yaw, cell_m=setup.cell_m, k=setup.camera.matrix,
+        width_px=options.width_px, height_px=options.height_px,
+        marker_size_m=options.marker_size_m, quiet_zone=options.quiet_zone,
+        camera_height_m=options.camera_height_m, dictionary_size=setup.dictionary_size,
+        max_range_cells=setup.max_range, carriers=setup.carriers)
+
+
 def frame_views(run: Run, options: RenderOptions | None = None) -> list[list[MarkerView]]:
     """The billboards of every frame (for truth tables in tests and benchmarks)."""
     options = options or RenderOptions()
     setup = _setup(run, options)
-    k = setup.camera.matrix
-    out = []
-    for x, y, yaw in run.frames[["x", "y", "yaw_deg"]].itertuples(index=False):
-        out.append(marker_views(
-            setup.world, float(x), float(y), float(yaw), cell_m=setup.cell_m, k=k,
-            width_px=options.width_px, height_px=options.height_px,
-            marker_size_m=options.marker_size_m, quiet_zone=options.quiet_zone,
-            camera_height_m=options.camera_height_m, dictionary_size=setup.dictionary_size,
-            max_range_cells=setup.max_range, carriers=setup.carriers))
-    return out
+    return [_views(setup, options, float(x), float(y), float(yaw))
+            for x, y, yaw in run.frames[["x", "y", "yaw_deg"]].itertuples(index=False)]
 
 
 def _encode(image: np.ndarray, options: RenderOptions) -> tuple[bytes, str]:
@@ -274,6 +276,30 @@ def _quat(types: Any, yaw_enu_deg: float) -> Any:
     return types["geometry_msgs/msg/Quaternion"](x=qx, y=qy, z=qz, w=qw)
 
 
+def render_camera(run: Run, options: RenderOptions | None = None) -> CameraModel:
+    """The pinhole camera that :func:`rendered_frames` renders ``run`` with."""
+    return _setup(run, options or RenderOptions()).camera
+
+
+def rendered_frames(
+    run: Run, options: RenderOptions | None = None
+) -> Iterator[tuple[np.ndarray, list[MarkerView]]]:
+    """Every frame of ``run`` rendered in memory, in frame order: the mono8 image and the
+    billboards drawn on it."""
+    options = options or RenderOptions()
+    setup = _setup(run, options)
+    from routetools.ingest.detect import get_dictionary
+
+    atlas = MarkerAtlas(get_dictionary(options.dictionary), options.quiet_zone)
+    k = setup.camera.matrix
+    for x, y, yaw in run.frames[["x", "y", "yaw_deg"]].itertuples(index=False):
+        views = _views(setup, options, float(x), float(y), float(yaw))
+        eye = (float(x) * setup.cell_m, float(y) * setup.cell_m, options.camera_height_m)
+        image = draw_frame(views, atlas, floor_background(
+            options.width_px, options.height_px, k, eye, float(yaw)))
+        yield image, views
+
+
 def render_run(
     run: Run,
     out_path: Path,
@@ -284,11 +310,7 @@ def render_run(
     """Render every frame of ``run`` and write the bag to ``out_path`` (atomically)."""
     options = options or RenderOptions()
     setup = _setup(run, options)
-    from routetools.ingest.detect import get_dictionary
-
-    atlas = MarkerAtlas(get_dictionary(options.dictionary), options.quiet_zone)
     camera = setup.camera
-    k = camera.matrix
     frames = run.frames
     t_ns = frames["t_ns"].to_numpy(dtype=np.int64)
     xs = frames["x"].to_numpy(dtype=float)
@@ -302,21 +324,11 @@ def render_run(
     total = len(frames)
     with open_bag(Path(out_path), options.bag_format, force=force) as sink:
         types = sink.types
-        for i in range(total):
+        for i, (image, views) in enumerate(rendered_frames(run, options)):
             t = int(t_ns[i])
             if i == 0:
                 _write_static(sink, t, camera, options, setup.cell_m)
-            views = marker_views(
-                setup.world, xs[i], ys[i], yaws[i], cell_m=setup.cell_m, k=k,
-                width_px=options.width_px, height_px=options.height_px,
-                marker_size_m=options.marker_size_m, quiet_zone=options.quiet_zone,
-                camera_height_m=options.camera_height_m,
-                dictionary_size=setup.dictionary_size, max_range_cells=setup.max_range,
-                carriers=setup.carriers)
             drawn += len(views)
-            eye = (xs[i] * setup.cell_m, ys[i] * setup.cell_m, options.camera_height_m)
-            image = draw_frame(views, atlas, floor_background(
-                options.width_px, options.height_px, k, eye, yaws[i]))
             data, fmt = _encode(image, options)
             sink.write(IMAGE_TOPIC, "sensor_msgs/msg/CompressedImage", t,
                        types["sensor_msgs/msg/CompressedImage"](

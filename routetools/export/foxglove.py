@@ -1,0 +1,448 @@
+"""``export foxglove``: a run as an MCAP file for Foxglove, with Foxglove's protobuf schemas.
+
+Topics (every message stamped with the run's own time, ``t_ns`` of the tick it belongs to;
+nothing in the file depends on the clock of the export):
+
+========================  ==========================  ====================================
+topic                     schema                      messages
+========================  ==========================  ====================================
+``/camera/image``         ``foxglove.CompressedImage``  one per frame (the bag's PNG/JPEG,
+                                                        or the rendered frame as PNG)
+``/camera/annotations``   ``foxglove.ImageAnnotations`` one per frame: each sighting's
+                                                        outline, id and distance, left edge /
+                                                        centre / right edge ticks, bearings
+``/animat/pose``          ``foxglove.PoseInFrame``      one per frame with a pose
+``/animat/trajectory``    ``foxglove.PosesInFrame``     one, at the first frame: the path
+``/world``                ``foxglove.SceneUpdate``      one, at the first frame: landmarks,
+                                                        base and resource as entities
+``/route/scenes``         ``foxglove.SceneUpdate``      one per memorised scene, at its start
+``/route/back_scenes``    ``foxglove.SceneUpdate``      one per reverse-route scene
+``/replay/verdicts``      ``foxglove.Log``              one per replayed tick (``--replay``)
+========================  ==========================  ====================================
+
+Positions are in metres (cells times ``cell_m``) in frame ``world``: x east, y north, z up;
+orientations are the yaw (ENU, counter-clockwise from east) as a quaternion. Scenes are
+placed at the pose of the run's frame at their start tick; a scene whose start tick is not
+a frame of the run is left out (and counted in the summary).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from routetools.errors import ExportError
+from routetools.export.annotate import MarkerMark
+from routetools.export.frames import kind_colour
+from routetools.model.route import Route
+from routetools.model.run import Run
+
+WORLD_FRAME = "world"
+CAMERA_FRAME = "camera"
+
+TOPICS: dict[str, str] = {
+    "/camera/image": "foxglove.CompressedImage",
+    "/camera/annotations": "foxglove.ImageAnnotations",
+    "/animat/pose": "foxglove.PoseInFrame",
+    "/animat/trajectory": "foxglove.PosesInFrame",
+    "/world": "foxglove.SceneUpdate",
+    "/route/scenes": "foxglove.SceneUpdate",
+    "/route/back_scenes": "foxglove.SceneUpdate",
+    "/replay/verdicts": "foxglove.Log",
+}
+"""Every topic the export can write and its schema, in channel order."""
+
+LOG_LEVELS = {"lost": "WARNING", "reached_goal": "INFO", "matched": "INFO",
+              "advanced": "INFO", "passed": "INFO", "searching": "DEBUG"}
+"""``foxglove.Log`` level of each replay verdict (unknown verdicts: INFO)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Replayed:
+    """A replay's verdicts: the ``timeline.parquet`` rows (tick, scene, score, verdict,
+    reasons) of a replay directory."""
+
+    timeline: Any
+    outcome: dict[str, Any]
+
+
+@dataclass(frozen=True, slots=True)
+class FoxgloveSummary:
+    """What :func:`write_foxglove` wrote: messages per topic, and what was left out."""
+
+    path: Path
+    messages: dict[str, int]
+    scenes_left_out: int
+
+
+# -- protobuf helpers ----------------------------------------------------------------
+
+
+def _schemas() -> dict[str, Any]:
+    """The Foxglove protobuf message classes by schema name."""
+    from foxglove_schemas_protobuf.CompressedImage_pb2 import CompressedImage
+    from foxglove_schemas_protobuf.ImageAnnotations_pb2 import ImageAnnotations
+    from foxglove_schemas_protobuf.Log_pb2 import Log
+    from foxglove_schemas_protobuf.PoseInFrame_pb2 import PoseInFrame
+    from foxglove_schemas_protobuf.PosesInFrame_pb2 import PosesInFrame
+    from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
+
+    return {cls.DESCRIPTOR.full_name: cls for cls in (
+        CompressedImage, ImageAnnotations, Log, PoseInFrame, PosesInFrame, SceneUpdate)}
+
+
+def file_descriptor_set(message_class: Any) -> bytes:
+    """The serialised ``FileDescriptorSet`` of a protobuf message class and everything it
+    imports (the MCAP schema data of the ``protobuf`` encoding), dependencies first."""
+    from google.protobuf.descriptor_pb2 import FileDescriptorSet
+
+    ordered: list[Any] = []
+    seen: set[str] = set()
+
+    def visit(descriptor: Any) -> None:
+        if descriptor.name in seen:
+            return
+        seen.add(descriptor.name)
+        for dependency in descriptor.dependencies:
+            visit(dependency)
+        ordered.append(descriptor)
+
+    visit(message_class.DESCRIPTOR.file)
+    out = FileDescriptorSet()
+    for descriptor in ordered:
+        descriptor.CopyToProto(out.file.add())
+    return bytes(out.SerializeToString(deterministic=True))
+
+
+def _stamp(message: Any, t_ns: int) -> None:
+    message.seconds, message.nanos = divmod(int(t_ns), 1_000_000_000)
+
+
+def _colour(message: Any, rgb: tuple[int, int, int], alpha: float = 1.0) -> None:
+    message.r, message.g, message.b = (c / 255.0 for c in rgb)
+    message.a = alpha
+
+
+def _pose(message: Any, x_m: float, y_m: float, yaw_compass_deg: float, z_m: float = 0.0) -> None:
+    from routetools.ingest.heading import compass_to_enu_yaw_deg, yaw_quaternion
+
+    message.position.x, message.position.y, message.position.z = x_m, y_m, z_m
+    qx, qy, qz, qw = yaw_quaternion(compass_to_enu_yaw_deg(yaw_compass_deg))
+    message.orientation.x, message.orientation.y = qx, qy
+    message.orientation.z, message.orientation.w = qz, qw
+
+
+# -- what goes into the file (pure: run -> messages) ------------------------------------
+
+
+def image_annotations(t_ns: int, marks: Sequence[MarkerMark], cls: Any,
+                      tick_half_px: float = 14.0) -> Any:
+    """One ``foxglove.ImageAnnotations``: per mark its outline (a line loop), the left edge,
+    centre and right edge ticks (a line list), and two texts (id and distance above,
+    bearings below)."""
+    message = cls()
+    _stamp(message.timestamp, t_ns)
+    for mark in marks:
+        rgb = kind_colour(mark.kind)
+        top = mark.row_px - tick_half_px
+        if mark.outline_px is not None:
+            outline = message.points.add()
+            _stamp(outline.timestamp, t_ns)
+            outline.type = outline.LINE_LOOP
+            outline.thickness = 2.0
+            _colour(outline.outline_color, rgb)
+            for x, y in mark.outline_px:
+                point = outline.points.add()
+                point.x, point.y = x, y
+            top = min(top, min(y for _, y in mark.outline_px))
+        ticks = message.points.add()
+        _stamp(ticks.timestamp, t_ns)
+        ticks.type = ticks.LINE_LIST
+        ticks.thickness = 2.0
+        _colour(ticks.outline_color, rgb)
+        for edge in mark.edges:
+            if edge.x_px is None:
+                continue
+            for y in (mark.row_px - tick_half_px, mark.row_px + tick_half_px):
+                point = ticks.points.add()
+                point.x, point.y = edge.x_px, y
+        xs = [e.x_px for e in mark.edges if e.x_px is not None]
+        left = min(xs) if xs else 0.0
+        for text, y in ((f"{mark.name}  {mark.center_dist_cells:.1f} cells", top - 6.0),
+                        (mark.bearings, mark.row_px + tick_half_px + 16.0)):
+            label = message.texts.add()
+            _stamp(label.timestamp, t_ns)
+            label.position.x, label.position.y = left, y
+            label.text = text
+            label.font_size = 12.0
+            _colour(label.text_color, rgb)
+            _colour(label.background_color, (255, 255, 255), 0.8)
+    return message
+
+
+def world_objects(run: Run) -> list[tuple[str, str, float, float, float]]:
+    """``(id, kind, x, y, radius)`` in cells of the landmarks, the base and the resource:
+    from ``meta.world`` for a simulated run, else placed from the sightings and the pose
+    (:func:`routetools.report.runplots.estimated_objects`)."""
+    world = run.meta.get("world")
+    out: list[tuple[str, str, float, float, float]] = []
+    if isinstance(world, dict):
+        for landmark in world.get("landmarks") or []:
+            out.append((str(landmark.get("id")), "landmark", float(landmark["x"]),
+                        float(landmark["y"]), float(landmark.get("radius", 1.0))))
+        for kind in ("base", "resource"):
+            disc = world.get(kind)
+            if isinstance(disc, dict) and "x" in disc and "y" in disc:
+                out.append((kind, kind, float(disc["x"]), float(disc["y"]),
+                            float(disc.get("radius", 1.0))))
+        return out
+    from routetools.report.runplots import estimated_objects
+
+    kinds = dict(zip(run.sightings["id"].astype(str), run.sightings["kind"].astype(str),
+                     strict=True))
+    return [(ident, kinds.get(ident, "landmark"), x, y, r)
+            for ident, (x, y, r) in estimated_objects(run).items()]
+
+
+def _entity(update: Any, t_ns: int, ident: str, label: str) -> Any:
+    entity = update.entities.add()
+    _stamp(entity.timestamp, t_ns)
+    entity.frame_id = WORLD_FRAME
+    entity.id = ident
+    text = entity.texts.add()
+    text.billboard = True
+    text.scale_invariant = True
+    text.font_size = 14.0
+    text.text = label
+    _colour(text.color, (0, 0, 0))
+    return entity
+
+
+def world_update(t_ns: int, objects: Sequence[tuple[str, str, float, float, float]],
+                 cell_m: float, estimated: bool, cls: Any) -> Any:
+    """One ``foxglove.SceneUpdate`` with a cylinder and a label per object."""
+    update = cls()
+    for ident, kind, x, y, radius in objects:
+        name = kind if ident == kind else f"{kind} {ident}"
+        entity = _entity(update, t_ns, f"{kind}:{ident}",
+                         name + (" (placed from sightings)" if estimated else ""))
+        entity.texts[0].pose.position.x = x * cell_m
+        entity.texts[0].pose.position.y = y * cell_m
+        entity.texts[0].pose.position.z = 0.6
+        entity.texts[0].pose.orientation.w = 1.0
+        cylinder = entity.cylinders.add()
+        cylinder.pose.position.x, cylinder.pose.position.y = x * cell_m, y * cell_m
+        cylinder.pose.position.z = 0.25
+        cylinder.pose.orientation.w = 1.0
+        cylinder.size.x = cylinder.size.y = 2 * radius * cell_m
+        cylinder.size.z = 0.5
+        cylinder.bottom_scale = cylinder.top_scale = 1.0
+        _colour(cylinder.color, kind_colour(kind), 0.8)
+    return update
+
+
+def scene_updates(route: Route, prefix: str, poses: dict[int, tuple[float, float, float]],
+                  tick_time: Callable[[int], int], cell_m: float, cls: Any,
+                  rgb: tuple[int, int, int]) -> tuple[list[tuple[int, Any]], int]:
+    """One ``foxglove.SceneUpdate`` per scene placed at the pose of its start tick (a sphere,
+    an arrow along the scene's heading, and a label ``S1: ref {3} left, 68 ticks``); returns
+    ``[(t_ns, message)]`` and how many scenes had no frame of the run at their start."""
+    from routetools.scene import landmark_label
+
+    out = []
+    left_out = 0
+    for number, scene in enumerate(route.scenes, start=1):
+        pose = poses.get(scene.t_start_tick)
+        if pose is None:
+            left_out += 1
+            continue
+        x, y, _yaw = pose
+        t_ns = tick_time(scene.t_start_tick)
+        reference = scene.reference
+        bypass = reference.bypass.value if reference.bypass is not None else "none"
+        update = cls()
+        entity = _entity(update, t_ns, f"{prefix}{number}",
+                         f"{prefix}{number}: ref {landmark_label(reference)} {bypass}, "
+                         f"{scene.period_ticks} ticks")
+        label = entity.texts[0].pose
+        label.position.x, label.position.y, label.position.z = x * cell_m, y * cell_m, 0.9
+        label.orientation.w = 1.0
+        sphere = entity.spheres.add()
+        sphere.pose.position.x, sphere.pose.position.y = x * cell_m, y * cell_m
+        sphere.pose.orientation.w = 1.0
+        sphere.size.x = sphere.size.y = sphere.size.z = 0.3
+        _colour(sphere.color, rgb)
+        arrow = entity.arrows.add()
+        _pose(arrow.pose, x * cell_m, y * cell_m, scene.heading_deg)
+        arrow.shaft_length, arrow.shaft_diameter = 0.6, 0.05
+        arrow.head_length, arrow.head_diameter = 0.2, 0.15
+        _colour(arrow.color, rgb)
+        out.append((t_ns, update))
+    return out, left_out
+
+
+def _tick_clock(run: Run) -> Callable[[int], int]:
+    """tick -> t_ns: the frame's ``t_ns``, else extrapolated with ``tick_s`` from the first."""
+    frames = run.frames
+    known = dict(zip(frames["tick"].tolist(), frames["t_ns"].tolist(), strict=True))
+    tick0 = int(frames["tick"].iloc[0]) if len(frames) else 0
+    t0 = int(frames["t_ns"].iloc[0]) if len(frames) else 0
+    tick_ns = run.tick_s * 1e9
+
+    def clock(tick: int) -> int:
+        value = known.get(tick)
+        return int(value) if value is not None else max(0, t0 + round((tick - tick0) * tick_ns))
+
+    return clock
+
+
+def _poses(run: Run) -> dict[int, tuple[float, float, float]]:
+    frames = run.frames
+    if not {"x", "y", "yaw_deg"} <= set(frames.columns):
+        return {}
+    table = frames[["tick", "x", "y", "yaw_deg"]].to_numpy(dtype=float)
+    return {int(t): (x, y, yaw) for t, x, y, yaw in table if np.isfinite([x, y, yaw]).all()}
+
+
+def _small_messages(run: Run, route: Route | None, back: Route | None,
+                    replay: Replayed | None, schemas: dict[str, Any]
+                    ) -> tuple[list[tuple[int, str, Any]], int]:
+    """Every message but the camera's, as ``(t_ns, topic, message)``."""
+    from routetools.report.style import OKABE_ITO
+
+    clock = _tick_clock(run)
+    poses = _poses(run)
+    cell_m = run.cell_m
+    t_first = clock(int(run.frames["tick"].iloc[0]))
+    out: list[tuple[int, str, Any]] = []
+    if poses:
+        trajectory = schemas["foxglove.PosesInFrame"]()
+        _stamp(trajectory.timestamp, t_first)
+        trajectory.frame_id = WORLD_FRAME
+        for tick, (x, y, yaw) in poses.items():
+            _pose(trajectory.poses.add(), x * cell_m, y * cell_m, yaw)
+            pose = schemas["foxglove.PoseInFrame"]()
+            t_ns = clock(tick)
+            _stamp(pose.timestamp, t_ns)
+            pose.frame_id = WORLD_FRAME
+            _pose(pose.pose, x * cell_m, y * cell_m, yaw)
+            out.append((t_ns, "/animat/pose", pose))
+        out.append((t_first, "/animat/trajectory", trajectory))
+    objects = world_objects(run)
+    if objects:
+        out.append((t_first, "/world", world_update(
+            t_first, objects, cell_m, not isinstance(run.meta.get("world"), dict),
+            schemas["foxglove.SceneUpdate"])))
+    left_out = 0
+    for topic, prefix, given, colour in (("/route/scenes", "S", route, OKABE_ITO["black"]),
+                                         ("/route/back_scenes", "R", back,
+                                          OKABE_ITO["purple"])):
+        if given is None:
+            continue
+        rgb = tuple(int(colour[i:i + 2], 16) for i in (1, 3, 5))
+        updates, missed = scene_updates(given, prefix, poses, clock, cell_m,
+                                        schemas["foxglove.SceneUpdate"], rgb)  # type: ignore[arg-type]
+        left_out += missed
+        out.extend((t_ns, topic, update) for t_ns, update in updates)
+    if replay is not None:
+        cls = schemas["foxglove.Log"]
+        for row in replay.timeline.to_dict("records"):
+            log = cls()
+            t_ns = clock(int(row["tick"]))
+            _stamp(log.timestamp, t_ns)
+            verdict = str(row["verdict"])
+            log.level = cls.Level.Value(LOG_LEVELS.get(verdict, "INFO"))
+            score = float(row["score"])
+            log.message = (f"tick {int(row['tick'])}: scene {int(row['scene'])} {verdict}"
+                           + (f", score {score:.2f}" if math.isfinite(score) else "")
+                           + (f" - {row['reasons']}" if row.get("reasons") else ""))
+            log.name = "routetools.replay"
+            out.append((t_ns, "/replay/verdicts", log))
+    return out, left_out
+
+
+def _camera_messages(frames: Iterator[Any], schemas: dict[str, Any]
+                     ) -> Iterator[tuple[int, str, Any]]:
+    image_cls = schemas["foxglove.CompressedImage"]
+    annotations_cls = schemas["foxglove.ImageAnnotations"]
+    for frame in frames:
+        image = image_cls()
+        _stamp(image.timestamp, frame.t_ns)
+        image.frame_id = CAMERA_FRAME
+        image.data = frame.data
+        image.format = frame.format
+        yield frame.t_ns, "/camera/image", image
+        yield frame.t_ns, "/camera/annotations", image_annotations(frame.t_ns, frame.marks,
+                                                                   annotations_cls)
+
+
+def write_foxglove(
+    run: Run,
+    out_path: Path,
+    bag: Path | None = None,
+    route: Route | None = None,
+    back: Route | None = None,
+    replay: Replayed | None = None,
+    force: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> FoxgloveSummary:
+    """Write ``run`` (camera frames from ``bag``, or rendered for a simulated run) with its
+    memorised ``route``, the reverse route ``back`` and a ``replay``'s verdicts as one MCAP
+    file for Foxglove, atomically (see the module's table of topics).
+
+    Raises:
+        ExportError: the frames cannot be had (see
+            :class:`~routetools.export.source.FrameSource`), or the run has no frames.
+    """
+    from routetools.export.source import FrameSource
+    from routetools.io.files import write_path_atomic
+
+    if len(run.frames) == 0:
+        raise ExportError(f"the run {run.path} has no frames; there is nothing to export.")
+    schemas = _schemas()
+    source = FrameSource(run, bag)
+    small, left_out = _small_messages(run, route, back, replay, schemas)
+    order = {topic: i for i, topic in enumerate(TOPICS)}
+    small.sort(key=lambda item: (item[0], order[item[1]]))
+    counts = dict.fromkeys(TOPICS, 0)
+    done = [0]
+
+    def camera() -> Iterator[tuple[int, str, Any]]:
+        for item in _camera_messages(iter(source), schemas):
+            if item[1] == "/camera/image":
+                done[0] += 1
+                if progress:
+                    progress(done[0], source.total)
+            yield item
+
+    def write(path: Path) -> None:
+        from mcap.writer import CompressionType, Writer
+
+        with path.open("wb") as stream:
+            writer = Writer(stream, compression=CompressionType.ZSTD)
+            writer.start(profile="", library="routetools")
+            schema_ids = {name: writer.register_schema(
+                name=name, encoding="protobuf", data=file_descriptor_set(cls))
+                for name, cls in schemas.items()}
+            channels: dict[str, int] = {}
+            merged = heapq.merge(camera(), small, key=lambda item: (item[0], order[item[1]]))
+            for t_ns, topic, message in merged:
+                if topic not in channels:
+                    channels[topic] = writer.register_channel(
+                        topic=topic, message_encoding="protobuf",
+                        schema_id=schema_ids[TOPICS[topic]])
+                writer.add_message(channel_id=channels[topic], log_time=t_ns, publish_time=t_ns,
+                                   sequence=counts[topic],
+                                   data=message.SerializeToString(deterministic=True))
+                counts[topic] += 1
+            writer.finish()
+
+    write_path_atomic(Path(out_path), write, force=force)
+    return FoxgloveSummary(Path(out_path), {t: n for t, n in counts.items() if n},
+                           left_out)

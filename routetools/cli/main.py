@@ -20,6 +20,8 @@ LAZY_COMMANDS = {
     "scene": "routetools.cli.scene",
     "sim": "routetools.cli.sim",
     "ingest": "routetools.cli.ingest",
+    "export": "routetools.cli.export",
+    "compare": "routetools.cli.compare",
 }
 """Commands and command groups kept in their own modules, imported only when named (or for
 ``--help``): ``routetools reverse`` then never builds, or imports, the ingest commands. A

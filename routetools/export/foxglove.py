@@ -33,7 +33,7 @@ import math
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -42,6 +42,9 @@ from routetools.export.annotate import MarkerMark
 from routetools.export.frames import kind_colour
 from routetools.model.route import Route
 from routetools.model.run import Run
+
+if TYPE_CHECKING:
+    from routetools.replay.files import ReplayDir
 
 WORLD_FRAME = "world"
 CAMERA_FRAME = "camera"
@@ -61,15 +64,6 @@ TOPICS: dict[str, str] = {
 LOG_LEVELS = {"lost": "WARNING", "reached_goal": "INFO", "matched": "INFO",
               "advanced": "INFO", "passed": "INFO", "searching": "DEBUG"}
 """``foxglove.Log`` level of each replay verdict (unknown verdicts: INFO)."""
-
-
-@dataclass(frozen=True, slots=True)
-class Replayed:
-    """A replay's verdicts: the ``timeline.parquet`` rows (tick, scene, score, verdict,
-    reasons) of a replay directory."""
-
-    timeline: Any
-    outcome: dict[str, Any]
 
 
 @dataclass(frozen=True, slots=True)
@@ -311,7 +305,7 @@ def _poses(run: Run) -> dict[int, tuple[float, float, float]]:
 
 
 def _small_messages(run: Run, route: Route | None, back: Route | None,
-                    replay: Replayed | None, schemas: dict[str, Any]
+                    replay: ReplayDir | None, schemas: dict[str, Any]
                     ) -> tuple[list[tuple[int, str, Any]], int]:
     """Every message but the camera's, as ``(t_ns, topic, message)``."""
     from routetools.report.style import OKABE_ITO
@@ -388,7 +382,7 @@ def write_foxglove(
     bag: Path | None = None,
     route: Route | None = None,
     back: Route | None = None,
-    replay: Replayed | None = None,
+    replay: ReplayDir | None = None,
     force: bool = False,
     progress: Callable[[int, int], None] | None = None,
 ) -> FoxgloveSummary:

@@ -80,7 +80,8 @@ def _goal_ids(source: dict[str, Any]) -> dict[int, str]:
 
 class FrameSource:
     """The frames of ``run`` (from ``bag``, or rendered when ``bag`` is ``None``), every
-    ``every``-th one; iterate to get :class:`CameraFrame` objects in tick order.
+    ``every``-th one (of the run's frames; of the bag's frames that are the run's);
+    iterate to get :class:`CameraFrame` objects in tick order.
 
     Raises:
         ExportError: no bag for a run that is not simulated, a bag whose frames are not
@@ -158,9 +159,7 @@ class FrameSource:
         detector = MarkerDetector(DetectConfig(self.dictionary, IdFilter(), MarkerSizes(),
                                                self.camera))
         frames = self._rendered() if self.bag is None else self._from_bag()
-        for index, (tick, t_ns, image, data, fmt) in enumerate(frames):
-            if index % self.every:
-                continue
+        for tick, t_ns, image, data, fmt in frames:
             marks = frame_marks(self._by_tick.get(tick, []), detector.detect_markers(image),
                                 self.camera, self.goal_ids)
             yield CameraFrame(tick, t_ns, image, data, fmt, marks)
@@ -168,8 +167,10 @@ class FrameSource:
     def _rendered(self) -> Iterator[tuple[int, int, np.ndarray, bytes, str]]:
         from routetools.render import RenderOptions, rendered_frames
 
-        frames = self.run.frames
-        images = self._rendering(lambda: rendered_frames(self.run, RenderOptions()))
+        frames = self.run.frames.iloc[::self.every].reset_index(drop=True)
+        chosen = Run(meta=self.run.meta, frames=frames, sightings=self.run.sightings,
+                     path=self.run.path)
+        images = self._rendering(lambda: rendered_frames(chosen, RenderOptions()))
         ticks = frames["tick"].to_numpy(dtype=np.int64)
         stamps = frames["t_ns"].to_numpy(dtype=np.int64)
         for i, (image, _views) in enumerate(images):
@@ -197,10 +198,12 @@ class FrameSource:
                 tick = int(ticks[j])
                 if abs(int(stamps[j]) - payload.t_ns) > half_tick_ns or tick in used:
                     continue
+                used.add(tick)
+                if (len(used) - 1) % self.every:
+                    continue
                 gray = decode_gray(payload)
                 if gray is None:
                     continue
-                used.add(tick)
                 fmt = _image_format(payload.data) if payload.encoding == "compressed" else None
                 if fmt is None:
                     yield tick, int(stamps[j]), gray, _png(gray), "png"

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import pyarrow as pa
 import pyarrow.parquet as pq
@@ -77,6 +77,45 @@ def write_replay_dir(
         (tmp / OUTCOME_FILE).write_text(dump_json(document), encoding="utf-8")
         (tmp / ROUTE_FILE).write_text(dumps_route(route), encoding="utf-8")
 
+
+
+class ReplayDir(NamedTuple):
+    """A replay directory read back: its ``outcome.json`` and ``timeline.parquet``."""
+
+    outcome: dict[str, Any]
+    timeline: Any
+
+
+def read_replay_dir(path: Path) -> ReplayDir:
+    """Read a directory written by ``routetools replay``.
+
+    Raises:
+        ReplayError: no such directory, or its outcome or timeline is missing or broken.
+    """
+    from routetools.errors import ReplayError, RouteToolsError
+    from routetools.io.files import parse_json, read_text
+
+    path = Path(path)
+    if not (path / OUTCOME_FILE).is_file() or not (path / TIMELINE_FILE).is_file():
+        raise ReplayError(f"{path} is not a replay directory (it needs {OUTCOME_FILE} and "
+                          f"{TIMELINE_FILE}); give a directory written by `routetools replay`.")
+    try:
+        outcome = parse_json(read_text(path / OUTCOME_FILE, "replay outcome"),
+                             str(path / OUTCOME_FILE))
+    except RouteToolsError as err:
+        raise ReplayError(str(err)) from err
+    if not isinstance(outcome, dict) or outcome.get("format") != REPLAY_FORMAT:
+        raise ReplayError(f"{path / OUTCOME_FILE} is not a {REPLAY_FORMAT} outcome; give the "
+                          "directory written by `routetools replay`.")
+    try:
+        timeline = pq.read_table(path / TIMELINE_FILE).to_pandas()
+    except (pa.ArrowException, OSError) as err:
+        raise ReplayError(f"{path / TIMELINE_FILE} cannot be read as a Parquet table; write "
+                          "the replay again.") from err
+    missing = [c for c in ("tick", "scene", "score", "verdict") if c not in timeline.columns]
+    if missing:
+        raise ReplayError(f"{path / TIMELINE_FILE} lacks the column {missing[0]!r}.")
+    return ReplayDir(outcome, timeline)
 
 def write_sweep_dir(
     out_dir: Path,

@@ -1,0 +1,113 @@
+"""`routetools export` commands: Foxglove MCAP, annotated PNG frames, TUM trajectory."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
+
+app = typer.Typer(no_args_is_help=True, add_completion=False,
+                  help="Export a run for other tools: Foxglove, PNG frames, evo (TUM).")
+
+RUN_ARGUMENT = typer.Argument(help="A run directory (routetools.run).")
+BAG_OPTION = typer.Option(
+    "--bag", help="The bag the run was ingested from (its camera frames); leave out for a "
+                  "simulated run, whose frames are rendered.")
+
+
+def _route_beside(run_dir: Path, given: Path | None, name: str) -> Path | None:
+    """``given``, else ``RUN_DIR/name`` when it exists (ingest and sim write them there)."""
+    if given is not None:
+        return given
+    beside = run_dir / name
+    return beside if beside.is_file() else None
+
+
+@app.command()
+def foxglove(
+    run_dir: Annotated[Path, RUN_ARGUMENT],
+    output: Annotated[Path, typer.Option("--output", "-o", help="The MCAP file to write.")],
+    bag: Annotated[Path | None, BAG_OPTION] = None,
+    route: Annotated[Path | None, typer.Option(
+        help="The memorised (direct) route \\[default: RUN_DIR/route.json when there].")] = None,
+    back: Annotated[Path | None, typer.Option(
+        help="The reverse route \\[default: RUN_DIR/back.json when there].")] = None,
+    replay: Annotated[Path | None, typer.Option(
+        help="A replay directory whose verdicts become a foxglove.Log topic.")] = None,
+    force: bool = FORCE_OPTION,
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Write a run as an MCAP file for Foxglove: camera frames with the sightings drawn,
+    the trajectory, landmarks, the route's scenes and a replay's verdicts."""
+    from routetools.cli.common import progress_bar
+    from routetools.export import write_foxglove
+    from routetools.io.files import check_output
+    from routetools.io.routefile import load_route
+    from routetools.io.rundir import read_run
+    from routetools.replay.files import read_replay_dir
+
+    route = _route_beside(run_dir, route, "route.json")
+    back = _route_beside(run_dir, back, "back.json")
+    check_output(output, force, [run_dir, bag, route, back, replay])
+    run = read_run(run_dir)
+    direct = load_route(route) if route is not None else None
+    reverse = load_route(back) if back is not None else None
+    replayed = read_replay_dir(replay) if replay is not None else None
+    with progress_bar(quiet, unit="frames") as bar:
+        task = bar.add_task("export", total=len(run.frames))
+        summary = write_foxglove(run, output, bag=bag, route=direct, back=reverse,
+                                 replay=replayed, force=force,
+                                 progress=lambda done, total: bar.update(
+                                     task, completed=done, total=total))
+    counts = ", ".join(f"{topic} {n}" for topic, n in summary.messages.items())
+    typer.echo(f"wrote {output}: {counts}", err=True)
+    if summary.scenes_left_out:
+        typer.echo(f"note: {summary.scenes_left_out} route scenes start at a tick that is no "
+                   "frame of the run and were left out.", err=True)
+
+
+@app.command()
+def frames(
+    run_dir: Annotated[Path, RUN_ARGUMENT],
+    output: Annotated[Path, typer.Option("--output", "-o", help="The directory to write.")],
+    bag: Annotated[Path | None, BAG_OPTION] = None,
+    every: Annotated[int, typer.Option(min=1, help="Write every N-th frame.")] = 1,
+    force: bool = FORCE_OPTION,
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Write a run's camera frames as PNG files with the detected markers drawn: outline,
+    id and distance, and the left edge, centre and right edge bearings."""
+    from routetools.cli.common import progress_bar
+    from routetools.export import write_frames
+    from routetools.io.files import check_output
+    from routetools.io.rundir import read_run
+
+    check_output(output, force, [run_dir, bag])
+    run = read_run(run_dir)
+    with progress_bar(quiet, unit="frames") as bar:
+        task = bar.add_task("export", total=None)
+        summary = write_frames(run, output, bag=bag, every=every, force=force,
+                               progress=lambda done, total: bar.update(
+                                   task, completed=done, total=total))
+    typer.echo(f"wrote {output}: {summary.frames} frames, {summary.marks} sightings drawn "
+               f"({summary.outlines} with a detected outline)", err=True)
+
+
+@app.command()
+def tum(
+    run_dir: Annotated[Path, RUN_ARGUMENT],
+    output: Annotated[Path, typer.Option("--output", "-o", help="The trajectory file.")],
+    force: bool = FORCE_OPTION,
+) -> None:
+    """Write a run's trajectory in the TUM format (t x y z qx qy qz qw; seconds, metres,
+    yaw as a quaternion) for evo: `evo_traj tum traj.txt --plot`."""
+    from routetools.export import write_tum
+    from routetools.io.files import check_output
+    from routetools.io.rundir import read_run
+
+    check_output(output, force, [run_dir])
+    poses = write_tum(read_run(run_dir), output, force=force)
+    typer.echo(f"wrote {output}: {poses} poses", err=True)

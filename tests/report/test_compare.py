@@ -1,0 +1,162 @@
+"""`routetools compare`: rates counted by hand, Wilson and Fisher checked against hand and
+textbook values."""
+
+from __future__ import annotations
+
+import csv
+import math
+from fractions import Fraction
+
+import pytest
+from typer.testing import CliRunner
+
+from routetools.cli.main import app
+from routetools.errors import ReportError
+from routetools.io.files import dump_json
+from routetools.report.compare import fisher_exact, write_compare
+from tests.report.conftest import RESULT_ROWS, results_csv
+
+
+def _wilson(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """The Wilson score interval, written out again here."""
+    p = k / n
+    centre = p + z * z / (2 * n)
+    spread = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return (centre - spread) / (1 + z * z / n), (centre + spread) / (1 + z * z / n)
+
+
+def test_fisher_exact_tea_tasting():
+    # margins 4/4 of 8: table probabilities 1, 16, 36, 16, 1 (/70); observed 3 -> 16;
+    # tables no more probable: 1 + 16 + 16 + 1 = 34
+    assert fisher_exact(3, 1, 1, 3) == pytest.approx(34 / 70)
+    assert fisher_exact(4, 0, 0, 4) == pytest.approx(2 / 70)
+    assert fisher_exact(2, 2, 2, 2) == 1.0
+
+
+def test_fisher_exact_textbook_values():
+    # the worked example of Fisher's test (1, 9 / 11, 3): two-sided p = 0.002759
+    assert fisher_exact(1, 9, 11, 3) == pytest.approx(0.0027594, abs=1e-7)
+    # 20/20 against 18/19: tables k = 18, 19 weigh 19 and 20 (of C(39, 38) = 39)
+    assert fisher_exact(18, 1, 20, 0) == pytest.approx(19 / 39)
+    assert fisher_exact(0, 0, 3, 4) == 1.0
+
+
+def _hypergeometric_p(a: int, b: int, c: int, d: int) -> float:
+    """Brute force over every table with the same margins, in exact fractions."""
+    row1, col1, n = a + b, a + c, a + b + c + d
+    probability = {k: Fraction(math.comb(row1, k) * math.comb(n - row1, col1 - k),
+                               math.comb(n, col1))
+                   for k in range(0, min(row1, col1) + 1) if col1 - k <= n - row1}
+    return float(sum(p for p in probability.values() if p <= probability[a]))
+
+
+@pytest.mark.parametrize("table", [(5, 2, 1, 6), (0, 7, 3, 3), (10, 0, 4, 9), (2, 3, 2, 3)])
+def test_fisher_exact_matches_brute_force(table):
+    assert fisher_exact(*table) == pytest.approx(_hypergeometric_p(*table), rel=1e-12)
+
+
+@pytest.fixture
+def inputs(tmp_path):
+    first = tmp_path / "all"
+    first.mkdir()
+    (first / "results.csv").write_text(results_csv(), encoding="utf-8")
+    second = tmp_path / "four"
+    second.mkdir()
+    (second / "results.csv").write_text(results_csv(RESULT_ROWS[:4]), encoding="utf-8")
+    sweep = tmp_path / "sweep"
+    sweep.mkdir()
+    (sweep / "sweep.csv").write_text(
+        "match_threshold,run,followed,scenes,recognised,log_reached_goal,ending,lost_scene,"
+        "lost_tick,losses,goal_tick\n"
+        "0.5,r,true,6,6,true,reached_goal,,,0,513\n"
+        "0.7,r,false,6,4,true,lost,4,300,1,513\n"
+        "0.9,r,false,6,2,false,lost,2,100,1,\n", encoding="utf-8")
+    return first, second, sweep
+
+
+def test_rates_counted_by_hand(inputs, tmp_path):
+    """RESULT_ROWS, by hand: without never_found (w2/1) the returned round trips are
+    2+2+1+3+4+2+2 = 16 and not returned 1, so 16/17; full or full_late: 5 of 7 runs; no
+    return by the route: 0/16. The first four rows: 8/9, 3 of 4, 0/8. The sweep: 1 of 3
+    followed, 2 of 3 reached the goal."""
+    out = tmp_path / "cmp"
+    write_compare(list(inputs), out)
+    rows = list(csv.DictReader((out / "compare.csv").read_text(encoding="utf-8").splitlines()))
+    assert [r["input"] for r in rows] == ["all", "four", "sweep"]
+    assert [r["kind"] for r in rows] == ["experiment", "experiment", "sweep"]
+    counts = [(r["return_rate_successes"], r["return_rate_total"], r["full_success_successes"],
+               r["full_success_total"], r["route_share_successes"], r["route_share_total"],
+               r["followed_successes"], r["followed_total"], r["reached_goal_successes"])
+              for r in rows]
+    assert counts == [("16", "17", "5", "7", "0", "16", "", "", ""),
+                      ("8", "9", "3", "4", "0", "8", "", "", ""),
+                      ("", "", "", "", "", "", "1", "3", "2")]
+    assert float(rows[0]["return_rate"]) == pytest.approx(16 / 17, abs=5e-5)
+    low, high = _wilson(16, 17)
+    assert float(rows[0]["return_rate_ci_low"]) == pytest.approx(low, abs=5e-5)
+    assert float(rows[0]["return_rate_ci_high"]) == pytest.approx(high, abs=5e-5)
+    low, high = _wilson(1, 3)
+    assert float(rows[2]["followed_ci_low"]) == pytest.approx(low, abs=5e-5)
+    assert rows[0]["return_rate_p_vs_first"] == ""  # the reference itself
+    # 3 of 4 against 5 of 7: weights C(4,k) C(7,8-k) for k = 1..4 are 4, 42, 84, 35 (of
+    # C(11, 8) = 165); observed k = 3 weighs 84, the most probable: p = 1. Route share
+    # 0/8 against 0/16: one table only, p = 1
+    assert float(rows[1]["full_success_p_vs_first"]) == pytest.approx(1.0)
+    assert float(rows[1]["route_share_p_vs_first"]) == pytest.approx(1.0)
+    assert rows[2]["return_rate_p_vs_first"] == ""  # a sweep has no return rate
+    markdown = (out / "compare.md").read_text(encoding="utf-8")
+    assert "| all | experiment | 8 | 94.1% (16/17;" in markdown
+    assert "| sweep | sweep | 3 | n/a |" in markdown
+    html = (out / "index.html").read_text(encoding="utf-8")
+    assert 'src="compare.png"' in html and "Fisher exact" in html
+    assert {p.name for p in out.iterdir()} >= {"compare.md", "compare.csv", "compare.png",
+                                               "compare.pdf", "compare.svg", "index.html"}
+
+
+def test_replay_inputs(tmp_path):
+    import pandas as pd
+
+    replay = tmp_path / "replay"
+    replay.mkdir()
+    pd.DataFrame({"tick": [0], "scene": [0], "score": [1.0], "next_score": [float("nan")],
+                  "verdict": ["matched"], "reasons": [""]}).to_parquet(
+        replay / "timeline.parquet")
+    (replay / "outcome.json").write_text(dump_json(
+        {"format": "routetools.replay", "version": 1, "followed": False,
+         "reached_goal": True}), encoding="utf-8")
+    summary = write_compare([replay, replay], tmp_path / "c")
+    assert summary.inputs[0].name == summary.inputs[1].name == str(replay)  # names repeat
+    followed = summary.inputs[0].proportions["followed"]
+    assert (followed.successes, followed.total) == (0, 1)
+
+
+def test_same_inputs_same_bytes(inputs, tmp_path):
+    write_compare(list(inputs), tmp_path / "a", ("png", "svg", "pdf"))
+    write_compare(list(inputs), tmp_path / "b", ("png", "svg", "pdf"))
+    for name in ("compare.csv", "compare.md", "compare.png", "compare.svg", "compare.pdf",
+                 "index.html"):
+        assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
+
+
+def test_bad_inputs_are_one_sentence(inputs, tmp_path):
+    run_like = tmp_path / "run"
+    run_like.mkdir()
+    (run_like / "meta.json").write_text("{}", encoding="utf-8")
+    (run_like / "frames.parquet").write_bytes(b"")
+    with pytest.raises(ReportError, match="is a run directory; compare takes"):
+        write_compare([inputs[0], run_like], tmp_path / "x")
+    assert not (tmp_path / "x").exists()
+    runner = CliRunner()
+    result = runner.invoke(app, ["compare", str(inputs[0]), str(tmp_path / "nothing"), "-o",
+                                 str(tmp_path / "y")])
+    assert result.exit_code == 1 and result.stderr.startswith("error: ")
+    assert result.stderr.count("\n") == 1 and not (tmp_path / "y").exists()
+    assert runner.invoke(app, ["compare", "-o", str(tmp_path / "z")]).exit_code == 2
+    ok = runner.invoke(app, ["compare", *map(str, inputs), "-o", str(tmp_path / "z"),
+                             "--format", "png"])
+    assert ok.exit_code == 0 and "3 inputs compared" in ok.stdout
+    again = runner.invoke(app, ["compare", str(inputs[0]), "-o", str(tmp_path / "z")])
+    assert again.exit_code == 1 and "already exists" in again.stderr
+    forced = runner.invoke(app, ["compare", str(inputs[0]), "-o", str(tmp_path / "z"),
+                                 "--force"])
+    assert forced.exit_code == 0

@@ -480,11 +480,22 @@ def _replay(path: Path, writer: _Writer) -> Page:
                   "lost. A scene matches when its reference landmark is found, the compass "
                   "and left/right order agree and the score reaches the threshold, so a "
                   "score above the threshold alone is not a match.",
-                  lambda: plot_replay(timeline, outcome, threshold, scene_labels=labels))
+                  lambda: plot_replay(timeline, outcome, threshold, scene_labels=labels,
+                                      tick_s=_tick_s(route, path, writer.shown, outcome)))
     counts = timeline["verdict"].astype(str).value_counts()
     page.table(("verdict", "ticks"), sorted((str(k), int(v)) for k, v in counts.items()))
     _replay_map(path, outcome, timeline, route, writer, page)
     return page
+
+
+def _tick_s(route: Any, path: Path, shown: Path, outcome: dict[str, Any]) -> float | None:
+    """Seconds per tick of a replay: its route's ``meta.tick_s``, else its run's."""
+    value = (route.meta.get("tick_s") if route is not None else None)
+    if not isinstance(value, int | float):
+        where = _replayed_run(path, shown, outcome)
+        meta = _read_json(where / "meta.json", "run meta") if where is not None else {}
+        value = meta.get("tick_s") if isinstance(meta, dict) else None
+    return float(value) if isinstance(value, int | float) and value > 0 else None
 
 
 def _replayed_run(path: Path, shown: Path, outcome: dict[str, Any]) -> Path | None:

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Sequence
 from typing import Any
 
 from routetools.model.outcome import AblationRow, Category, RunResult
-from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style
+from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style, readable
 
 CATEGORY_COLOURS: dict[Category, str] = {
     Category.FULL: OKABE_ITO["green"],
@@ -22,11 +23,31 @@ CATEGORY_COLOURS: dict[Category, str] = {
 }
 """One fixed colour per outcome category, used by every report figure."""
 
+CATEGORY_LABELS: dict[Category, str] = {
+    Category.FULL: "full",
+    Category.FULL_LATE: "full, found late",
+    Category.REPEAT_FAILED_RETURNED: "2nd search failed, returned",
+    Category.REPEAT_LOST: "2nd search failed, lost",
+    Category.NEVER_FOUND: "never found",
+    Category.NOT_RETURNED: "not returned",
+    Category.REPEAT_FOUND_NOT_RETURNED: "found again, not returned",
+    Category.FOUND_ONCE: "found once",
+    Category.LOST_SEARCHING: "lost searching",
+}
+"""Legend labels of the outcome categories (the slugs stay in tables and files)."""
+
 
 def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
     """Sort key that orders ``w2`` before ``w10``."""
     parts = re.split(r"(\d+)", name)
     return tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts if p)
+
+
+def _count_ticks(most: int) -> list[int]:
+    """Integer ticks from 0 to ``most`` (included), at most about 6 of them."""
+    step = max(1, math.ceil(most / 6))
+    ticks = list(range(0, most + 1, step))
+    return ticks if ticks[-1] == most else [*ticks, most]
 
 
 def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
@@ -53,7 +74,7 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
                 color=CATEGORY_COLOURS[category],
                 edgecolor="white",
                 linewidth=0.5,
-                label=category.value,
+                label=CATEGORY_LABELS.get(category, readable(category.value)),
             )
             bottoms = [b + c for b, c in zip(bottoms, counts, strict=True)]
         for x, world, total in zip(positions, worlds, bottoms, strict=True):
@@ -78,8 +99,11 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
         )
         ax.set_xlabel("world (landmark configuration)")
         ax.set_ylabel("runs")
-        ax.set_ylim(0, max(bottoms, default=1) * 1.18 + 0.5)
-        ax.yaxis.get_major_locator().set_params(integer=True)
+        # room for the labels above the bars, but no tick above the largest count
+        most = max(bottoms, default=1)
+        ax.set_ylim(0, most * 1.12 + 0.25)
+        ax.set_yticks(_count_ticks(most))
+        ax.spines["left"].set_bounds(0, most)
         ax.set_title("Outcome by world (label: full successes / runs)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), title="outcome")
     return fig

@@ -8,7 +8,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style
+from routetools.report.style import (
+    GREY,
+    OKABE_ITO,
+    figure_of,
+    figure_style,
+    readable,
+    seconds_axis,
+)
 
 VERDICT_COLOURS: dict[str, str] = {
     "matched": OKABE_ITO["green"],
@@ -104,8 +111,10 @@ def plot_replay_scores(
     outcome: Mapping[str, Any],
     threshold: float | None = None,
     ax: Any = None,
+    tick_s: float | None = None,
 ) -> Any:
-    """The active scene's match score per tick, coloured by verdict, with the threshold."""
+    """The active scene's match score per tick, coloured by verdict, with the threshold;
+    with ``tick_s``, a seconds axis on top."""
     from matplotlib.lines import Line2D
 
     with figure_style():
@@ -129,7 +138,7 @@ def plot_replay_scores(
                     color=colour, markeredgecolor="black" if big else colour,
                     markeredgewidth=0.5, zorder=5 if big else 3)
             handles.append(Line2D([], [], linestyle="", marker=VERDICT_MARKERS[verdict],
-                                  color=colour, label=verdict))
+                                  color=colour, label=readable(verdict)))
         if threshold is not None:
             ax.axhline(threshold, color=OKABE_ITO["purple"], linestyle="--", linewidth=1.0)
             handles.append(Line2D([], [], color=OKABE_ITO["purple"], linestyle="--",
@@ -145,6 +154,7 @@ def plot_replay_scores(
         ax.set_xlabel("tick")
         ax.xaxis.get_major_locator().set_params(integer=True)
         ax.set_title("Match scores (active scene)")
+        seconds_axis(ax, tick_s)
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
@@ -155,8 +165,10 @@ def plot_replay(
     threshold: float | None = None,
     axes: Any = None,
     scene_labels: Sequence[str] | None = None,
+    tick_s: float | None = None,
 ) -> Any:
-    """Scenes (top) and scores (bottom) on a shared tick axis; ``axes`` = a pair or None."""
+    """Scenes (top) and scores (bottom) on a shared tick axis; ``axes`` = a pair or None;
+    with ``tick_s`` (seconds per tick), the same axis in seconds above the scenes."""
     from matplotlib.figure import Figure
 
     with figure_style():
@@ -169,6 +181,7 @@ def plot_replay(
         plot_replay_scenes(timeline, outcome, ax=top, scene_labels=scene_labels)
         plot_replay_scores(timeline, outcome, threshold, ax=bottom)
         top.set_xlabel("")
+        seconds_axis(top, tick_s)
     return fig
 
 

@@ -15,7 +15,15 @@ import pandas as pd
 
 from routetools.model import Route, Run
 from routetools.report.experiment import natural_key
-from routetools.report.style import GREY, LIGHT_GREY, OKABE_ITO, figure_of, figure_style
+from routetools.report.style import (
+    GREY,
+    LIGHT_GREY,
+    OKABE_ITO,
+    figure_of,
+    figure_style,
+    readable,
+    seconds_axis,
+)
 
 PASS_COLOURS = (
     OKABE_ITO["blue"],
@@ -76,6 +84,16 @@ def pass_colours(run: Run, numbers: Sequence[int]) -> tuple[dict[int, str], list
         count = sum(1 for n in numbers if roles[n] == role)
         legend.append((f"{role} passes ({count})", ROLE_COLOURS.get(role, GREY)))
     return colours, legend
+
+
+def pass_widths(numbers: Sequence[int]) -> dict[int, float]:
+    """Line width of each pass on a map: the first widest (2.6 pt), each later one 0.4 pt
+    thinner down to 0.8 pt, so that a later pass drawn over an earlier one leaves it seen;
+    a single pass 1.4 pt."""
+    ordered = sorted(set(numbers))
+    if len(ordered) == 1:
+        return {ordered[0]: 1.4}
+    return {n: max(0.8, 2.6 - 0.4 * i) for i, n in enumerate(ordered)}
 
 
 def has_pose(run: Run) -> bool:
@@ -182,6 +200,13 @@ def _landmarks_by_id(world: dict[str, Any] | None) -> dict[str, tuple[float, flo
     return out
 
 
+def scene_range(prefix: str, numbers: Sequence[int]) -> str:
+    """How the legend names the scene labels on a map: ``S0-S5`` for scenes 0 to 5
+    (``S0`` for one scene)."""
+    low, high = min(numbers, default=0), max(numbers, default=0)
+    return f"{prefix}{low}" if low == high else f"{prefix}{low}-{prefix}{high}"
+
+
 def _reference_ids(route: Route) -> list[list[str]]:
     return [[str(obj.id) for obj in scene.reference.objects] for scene in route.scenes]
 
@@ -235,10 +260,14 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
                         fontsize=7, zorder=6, color="black")
         base = _xy(world.get("base"))
         if base is not None:
+            # above the trajectory, S0 and the rings that meet there (zorder 7.5), below the
+            # start and end squares (8) and large enough to show around them
+            span = max((float(v) for v in size), default=100.0) if isinstance(
+                size, list) and len(size) == 2 else 100.0
             ax.add_patch(RegularPolygon(base, numVertices=6,
-                                        radius=max(_radius(world["base"], 2.0), 1.5),
+                                        radius=max(_radius(world["base"], 2.0), 0.025 * span),
                                         facecolor=OKABE_ITO["green"], edgecolor="black",
-                                        linewidth=0.8, zorder=3))
+                                        linewidth=0.8, zorder=7.5))
             handles.append(Line2D([], [], marker="h", linestyle="", markersize=8,
                                   markerfacecolor=OKABE_ITO["green"],
                                   markeredgecolor="black", label="base"))
@@ -269,9 +298,10 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
             if kind == "landmark":
                 ax.annotate(object_id, (ex, ey), ha="center", va="center", fontsize=7,
                             zorder=6)
-            else:
-                ax.annotate(kind, (ex, ey), xytext=(8, 0), textcoords="offset points",
-                            ha="left", va="center", fontsize=7, zorder=6)
+            else:  # to the upper left: to its right it ran into the legend, and the
+                # scene labels of the references sit to the lower left
+                ax.annotate(kind, (ex, ey), xytext=(-6, 6), textcoords="offset points",
+                            ha="right", va="bottom", fontsize=7, zorder=6)
         if estimated:
             handles.append(Line2D([], [], marker="o", linestyle="", markersize=8,
                                   markerfacecolor=KIND_COLOURS["landmark"], alpha=0.45,
@@ -308,9 +338,11 @@ def ring_references(ax: Any, route: Route, places: dict[str, tuple[float, float,
             drawn = True
     if not drawn:
         return []
-    label = "reference (reverse route R<i>)" if reverse else "reference (direct)"
+    numbers = range(len(route.scenes))
+    label = (f"reference (reverse route, {scene_range('R', numbers)})" if reverse
+             else "reference (direct)")
     if label_scenes and not reverse:
-        label = "reference (scene S<i>)"
+        label = f"reference (scenes {scene_range('S', numbers)})"
     return [Line2D([], [], marker="o", linestyle="", markersize=8, markerfacecolor="none",
                    markeredgecolor=colour, label=label)]
 
@@ -345,14 +377,22 @@ def plot_run_map(
         )
         x = frames["x"].to_numpy(dtype=float)
         y = frames["y"].to_numpy(dtype=float)
-        colours, legend = pass_colours(run, [int(p) for p in set(passes.tolist())])
+        numbers = sorted({int(p) for p in passes.tolist()})
+        colours, legend = pass_colours(run, numbers)
+        widths = pass_widths(numbers)
         for start, stop in _segments(passes):
-            # Overlap one frame so that consecutive legs join.
+            number = int(passes[start])
+            # Overlap one frame so that consecutive legs join; a later pass is drawn over
+            # an earlier one, thinner, so that where a route is repeated both show.
             ax.plot(x[start:min(stop + 1, len(x))], y[start:min(stop + 1, len(y))],
-                    color=colours[int(passes[start])], linewidth=1.2, zorder=4)
+                    color=colours[number], linewidth=widths[number],
+                    zorder=4 + 0.001 * numbers.index(number), solid_capstyle="butt")
         if numbered:
-            handles.extend(Line2D([], [], color=colour, label=label)
-                           for label, colour in legend)
+            by_label = dict(legend)
+            label_width = {lab: max(w for n, w in widths.items() if colours[n] == colour)
+                           for lab, colour in by_label.items()}
+            handles.extend(Line2D([], [], color=colour, linewidth=label_width[label],
+                                  label=label) for label, colour in legend)
         else:
             handles.append(Line2D([], [], color=PASS_COLOURS[0], label="trajectory"))
         finite = np.flatnonzero(np.isfinite(x) & np.isfinite(y))
@@ -382,7 +422,9 @@ def plot_run_map(
                                         "edgecolor": "none", "alpha": 0.8})
         if memorised:
             handles.append(Line2D([], [], marker="^", linestyle="", markerfacecolor="white",
-                                  markeredgecolor=DIRECT_COLOUR, label="memorised scene S<i>"))
+                                  markeredgecolor=DIRECT_COLOUR,
+                                  label="memorised scene "
+                                        f"({scene_range('S', [i for i, _ in memorised])})"))
         homed = [int(e["tick"]) for e in run.events
                  if e.get("type") == "scene_matched" and e.get("route") == "back"
                  and isinstance(e.get("scene"), int) and isinstance(e.get("tick"), int)]
@@ -394,7 +436,7 @@ def plot_run_map(
         if homed:
             handles.append(Line2D([], [], marker="v", linestyle="",
                                   markerfacecolor=REVERSE_COLOUR, markeredgecolor="black",
-                                  label="reverse scene R<i> matched"))
+                                  label="reverse route scene matched"))
         for routes, reverse in ((route, False), (back, True)):
             if routes is not None:
                 handles.extend(ring_references(ax, routes, landmark_xy, reverse))
@@ -405,7 +447,7 @@ def plot_run_map(
         ax.set_xlabel("x (cells)")
         ax.set_ylabel("y (cells)")
         ax.set_title("Run map")
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.03, 1.0))
     return fig
 
 
@@ -513,8 +555,10 @@ def shade_passes(ax: Any, run: Run) -> bool:
         t1 = float(ticks[stop]) if stop < len(ticks) else float(ticks[-1]) + 1
         ax.axvspan(t0, t1, color=colours[number], alpha=0.10, linewidth=0, zorder=0)
         if len(numbers) <= MANY_PASSES and (t1 - t0) / span >= 0.06:
-            ax.text((t0 + t1) / 2, 1.0, f"pass {number}", transform=top, ha="center",
-                    va="bottom", fontsize=7, color="#444444")
+            ax.text((t0 + t1) / 2, 0.99, f"pass {number}", transform=top, ha="center",
+                    va="top", fontsize=7, color="#444444", zorder=6,
+                    bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
+                          "edgecolor": "none", "alpha": 0.7})
     return len(numbers) <= MANY_PASSES
 
 
@@ -527,7 +571,7 @@ def plot_compass(run: Run, ax: Any = None) -> Any:
         fig, ax = figure_of(ax, 6.5, 2.6)
         frames = run.frames
         ticks = frames["tick"].to_numpy()
-        tinted = shade_passes(ax, run)
+        shade_passes(ax, run)
         handles = []
         if "yaw_deg" in frames.columns and np.isfinite(frames["yaw_deg"].to_numpy(float)).any():
             yaw = np.mod(frames["yaw_deg"].to_numpy(dtype=float), 360.0)
@@ -549,7 +593,8 @@ def plot_compass(run: Run, ax: Any = None) -> Any:
         ax.set_xlabel("tick")
         ax.xaxis.get_major_locator().set_params(integer=True)
         ax.set_ylabel("heading (deg)")
-        ax.set_title("Compass", pad=14 if tinted else 6)
+        ax.set_title("Compass")
+        seconds_axis(ax, run.tick_s)
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
@@ -592,11 +637,12 @@ def plot_sightings(run: Run, ax: Any = None) -> Any:
         ax.set_ylim(max(len(ids), 1) - 0.3, -0.7)
         if len(ticks):
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
-        tinted = shade_passes(ax, run)
+        shade_passes(ax, run)
         ax.set_xlabel("tick")
         ax.xaxis.get_major_locator().set_params(integer=True)
         ax.set_ylabel("object id")
-        ax.set_title("Sightings per marker", pad=14 if tinted else 6)
+        ax.set_title("Sightings per marker")
+        seconds_axis(ax, run.tick_s)
         if not ids:
             ax.text(0.5, 0.5, "no sightings in this run", transform=ax.transAxes,
                     ha="center", va="center")
@@ -659,14 +705,15 @@ def plot_states(run: Run, ax: Any = None) -> Any:
         for index in range(1, len(rows)):
             if rows[index][0] != rows[index - 1][0]:
                 ax.axhline(index - 0.5, color=GREY, linewidth=0.6)
-        ax.set_yticks(range(len(rows)), [value for _, value in rows], fontsize=6.5)
+        ax.set_yticks(range(len(rows)), [readable(value) for _, value in rows], fontsize=6.5)
         ax.set_ylim(len(rows) - 0.5, -0.5)
         if len(ticks):
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
-        tinted = shade_passes(ax, run)
+        shade_passes(ax, run)
         ax.set_xlabel("tick")
         ax.xaxis.get_major_locator().set_params(integer=True)
-        ax.set_title("Automaton states", pad=14 if tinted else 6)
+        ax.set_title("Automaton states")
+        seconds_axis(ax, run.tick_s)
         levels = sorted({level for level, _ in rows})
         ax.legend(handles=[Patch(color=LEVEL_COLOURS[lv % len(LEVEL_COLOURS)],
                                  label=STATE_LEVELS[lv] if lv < len(STATE_LEVELS)

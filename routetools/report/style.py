@@ -97,6 +97,21 @@ def figure_of(ax: Any, width_in: float = 6.0, height_in: float = 3.5) -> tuple[A
     return ax.figure, ax
 
 
+def readable(slug: str) -> str:
+    """A label for a slug: ``reached_goal`` -> ``reached goal``."""
+    return slug.replace("_", " ")
+
+
+def seconds_axis(ax: Any, tick_s: float | None) -> Any:
+    """A second x axis on top of ``ax`` in seconds (``tick * tick_s``) for an axis in ticks;
+    nothing when ``tick_s`` is unknown. Returns the new axis (or None)."""
+    if tick_s is None or not tick_s > 0:
+        return None
+    top = ax.secondary_xaxis("top", functions=(lambda t: t * tick_s, lambda s: s / tick_s))
+    top.set_xlabel(f"time (s; {tick_s:g} s per tick)")
+    return top
+
+
 def save_figure(fig: Any, out_dir: Path, stem: str, formats: Sequence[str]) -> list[Path]:
     """Write ``fig`` as ``stem.<fmt>`` for every format (PNG always), deterministically.
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from routetools.report.style import OKABE_ITO, figure_of, figure_style
+from routetools.report.style import OKABE_ITO, figure_of, figure_style, readable
 
 
 def sweep_summary(
@@ -32,7 +32,8 @@ def sweep_summary(
 def plot_sweep(rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Any = None) -> Any:
     """One row per combination of settings (the sweep's order, top to bottom): a bar for the
     fraction of runs whose route was followed to the goal, a diamond for the mean fraction of scenes
-    recognised, a cross for the fraction of runs lost at least once."""
+    recognised, a cross for the fraction of runs lost at least once (none where no run was
+    lost)."""
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
@@ -46,13 +47,15 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Any =
         ax.plot([s[2] for s in summary], positions, linestyle="", marker="D", markersize=5,
                 color=OKABE_ITO["orange"], markeredgecolor="black", markeredgewidth=0.5,
                 zorder=4)
-        ax.plot([s[3] for s in summary], positions, linestyle="", marker="X", markersize=6,
-                color=OKABE_ITO["vermillion"], markeredgecolor="black", markeredgewidth=0.5,
-                zorder=5)
+        # a combination never lost gets no cross: a cross at 0 read like a measured point
+        lost = [(s[3], y) for s, y in zip(summary, positions, strict=True) if s[3] > 0]
+        ax.plot([x for x, _ in lost], [y for _, y in lost], linestyle="", marker="X",
+                markersize=6, color=OKABE_ITO["vermillion"], markeredgecolor="black",
+                markeredgewidth=0.5, zorder=5)
         ax.set_yticks(positions, labels)
         ax.set_ylim(len(summary) - 0.5, -0.5)
         ax.set_xlim(0, 1.02)
-        ax.set_ylabel(", ".join(keys) if keys else "settings")
+        ax.set_ylabel(", ".join(readable(k) for k in keys) if keys else "settings")
         ax.set_xlabel("fraction of runs (bar, cross) / of the route's scenes (diamond)")
         runs = len(rows) // max(len(summary), 1)
         combos = f"{len(summary)} combination" + ("" if len(summary) == 1 else "s")
@@ -63,7 +66,7 @@ def plot_sweep(rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Any =
                 Line2D([], [], linestyle="", marker="D", color=OKABE_ITO["orange"],
                        markeredgecolor="black", label="scenes recognised (mean)"),
                 Line2D([], [], linestyle="", marker="X", color=OKABE_ITO["vermillion"],
-                       markeredgecolor="black", label="lost at least once"),
+                       markeredgecolor="black", label="lost at least once (none: no cross)"),
             ],
             loc="upper left", bbox_to_anchor=(1.01, 1.0),
         )

@@ -181,15 +181,28 @@ def automata_command(
         typer.Option("--format", help="Output: table, dot or mermaid."),
     ] = "table",
     profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = "paper",
+    automaton: Annotated[str | None, typer.Option(
+        help="Only this automaton (e.g. forage); with --format mermaid one bare diagram, "
+             "as a .mmd file holds it.")] = None,
 ) -> None:
-    """Print the controller's automata (transition tables) as text, dot or mermaid."""
-    from routetools.sim.automata import to_dot, to_mermaid
+    """Print the controller's automata (transition tables) as text, dot or mermaid
+    (Markdown: one fenced diagram per automaton)."""
+    from routetools.sim.automata import to_dot, to_mermaid, to_mermaid_diagram
     from routetools.sim.profiles import profile_automata
 
     automata = profile_automata(profile)
+    if automaton is not None:
+        if automaton not in automata:
+            from typer._click.exceptions import UsageError
+
+            raise UsageError(f"--automaton {automaton!r} is not an automaton of the {profile} "
+                             f"profile; choose one of {', '.join(automata)}.")
+        automata = {automaton: automata[automaton]}
 
     if format == "dot":
         typer.echo(to_dot(automata), nl=False)
+    elif format == "mermaid" and automaton is not None:
+        typer.echo(to_mermaid_diagram(automata[automaton]), nl=False)
     elif format == "mermaid":
         typer.echo(to_mermaid(automata), nl=False)
     else:

@@ -196,13 +196,16 @@ def _percent_tex(p: Proportion) -> str:
 
 
 def table1_latex(table: Table1) -> str:
-    """Table 1 as a booktabs ``tabular`` ready to ``\\input`` (needs ``\\usepackage{booktabs}``).
+    """Table 1 as a booktabs ``tabular`` ready to ``\\input`` (needs
+    ``\\usepackage{booktabs}`` and ``\\usepackage{array}``).
 
-    The headline rates follow as LaTeX comments, so the file holds only the table.
+    The outcome column is a ragged-right paragraph column (``p{}``, 38% of the line) so that
+    its long sentences wrap instead of running off the page; the headline rates follow as
+    LaTeX comments, so the file holds only the table.
     """
     lines = [
-        "% Table 1 (routetools); requires \\usepackage{booktabs}",
-        "\\begin{tabular}{rlcccr}",
+        "% Table 1 (routetools); requires \\usepackage{booktabs} and \\usepackage{array}",
+        "\\begin{tabular}{r>{\\raggedright\\arraybackslash}p{0.38\\linewidth}cccr}",
         "\\toprule",
         "Experiments & Outcome & Passes & Round trips & Not returned & Returned round trips \\\\",
         "\\midrule",

@@ -13,6 +13,7 @@ next state ``=`` keeps the current state. Actions are ``name`` or ``name:argumen
 from __future__ import annotations
 
 import enum
+import itertools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -244,49 +245,90 @@ def _label(row: Transition) -> str:
     return out
 
 
+def _edges(automaton: Automaton) -> list[tuple[str, str, str]]:
+    """``(source, target, label)`` of every row; a row for any state starts at the pseudo
+    state :data:`ANY_STATE` (drawn once, not repeated from every state)."""
+    out = []
+    for row in automaton.transitions:
+        target = row.state if row.next_state == SAME_STATE else row.next_state
+        out.append((row.state, target, _label(row)))
+    return out
+
+
+ANY_LABEL = "any state"
+"""How the diagrams name the pseudo state of rows that apply in every state."""
+
+
 def to_dot(automata: Mapping[str, Automaton]) -> str:
-    """The tables as one Graphviz ``dot`` document, one cluster per automaton."""
-    lines = ["digraph automata {", "  rankdir=LR;", '  node [shape=ellipse, fontsize=10];']
+    """The tables as one Graphviz ``dot`` document: one cluster per automaton, laid out top
+    to bottom, a row of clusters per level (the behaviour on top); edge labels break after
+    each action, and the rows that apply in every state leave one dashed ``any state`` box
+    (instead of an edge from every state)."""
+    lines = ["digraph automata {", "  rankdir=TB;", "  nodesep=0.25;", "  ranksep=0.35;",
+             "  node [shape=ellipse, fontsize=10];", "  edge [fontsize=8];"]
     for name, automaton in automata.items():
         lines.append(f'  subgraph "cluster_{name}" {{')
         lines.append(f'    label="{name} (level {int(automaton.level)})";')
         for state in automaton.states:
             shape = "doublecircle" if state in automaton.finals else "ellipse"
             lines.append(f'    "{name}.{state}" [label="{state}", shape={shape}];')
+        if any(row.state == ANY_STATE for row in automaton.transitions):
+            lines.append(f'    "{name}.{ANY_STATE}" [label="{ANY_LABEL}", shape=box, '
+                         "style=dashed];")
         lines.append(f'    "{name}.__start" [shape=point, label=""];')
         lines.append(f'    "{name}.__start" -> "{name}.{automaton.initial}";')
-        for row in automaton.transitions:
-            sources = (
-                [s for s in automaton.states if s not in automaton.finals]
-                if row.state == ANY_STATE
-                else [row.state]
-            )
-            for source in sources:
-                target = source if row.next_state == SAME_STATE else row.next_state
-                label = _label(row).replace('"', '\\"')
-                lines.append(f'    "{name}.{source}" -> "{name}.{target}" [label="{label}"];')
+        for source, target, label in _edges(automaton):
+            # one action a line: the long action lists made the edges (and the graph) wide
+            text = label.replace('"', '\\"').replace(" / ", "\\n/ ").replace(", ", ",\\n")
+            lines.append(f'    "{name}.{source}" -> "{name}.{target}" [label="{text}"];')
         lines.append("  }")
+    lines += _level_rows(automata)
     lines.append("}")
     return "\n".join(lines) + "\n"
 
 
+def _level_rows(automata: Mapping[str, Automaton]) -> list[str]:
+    """Invisible edges that put each level's clusters in a row below the level above (from
+    every state above to a hidden point, from it to every start below): without them all
+    clusters stood in one row."""
+    levels = sorted({a.level for a in automata.values()}, reverse=True)
+    lines = []
+    for number, (upper, lower) in enumerate(itertools.pairwise(levels)):
+        row = f"__row{number}"
+        lines.append(f'  "{row}" [shape=point, style=invis, label=""];')
+        for name, automaton in automata.items():
+            if automaton.level == upper:
+                nodes = [*automaton.states, "__start"]
+                if any(r.state == ANY_STATE for r in automaton.transitions):
+                    nodes.append(ANY_STATE)
+                lines += [f'  "{name}.{node}" -> "{row}" [style=invis];' for node in nodes]
+            elif automaton.level == lower:
+                lines.append(f'  "{row}" -> "{name}.__start" [style=invis];')
+    return lines
+
+
+def to_mermaid_diagram(automaton: Automaton) -> str:
+    """One automaton as a Mermaid ``stateDiagram-v2`` (one diagram: what a ``.mmd`` file or
+    the Mermaid CLI takes); rows that apply in every state leave one ``any state``."""
+    lines = [f"%% {automaton.name} (level {int(automaton.level)})", "stateDiagram-v2"]
+    if any(row.state == ANY_STATE for row in automaton.transitions):
+        lines.append(f'    state "{ANY_LABEL}" as any_state')
+    lines.append(f"    [*] --> {automaton.initial}")
+    for source, target, label in _edges(automaton):
+        source = "any_state" if source == ANY_STATE else source
+        target = "any_state" if target == ANY_STATE else target
+        lines.append(f"    {source} --> {target}: {label.replace(':', '#58;')}")
+    for final in automaton.finals:
+        lines.append(f"    {final} --> [*]")
+    return "\n".join(lines) + "\n"
+
+
 def to_mermaid(automata: Mapping[str, Automaton]) -> str:
-    """The tables as Mermaid state diagrams (one ``stateDiagram-v2`` block each)."""
-    blocks = []
+    """The tables as one Markdown document: a heading and a fenced ``mermaid`` block per
+    automaton, so that each diagram stands alone (GitHub and ``mmdc -i automata.md`` render
+    every block; a bare stream of several diagrams is no valid Mermaid input)."""
+    parts = ["# Automata", ""]
     for name, automaton in automata.items():
-        lines = [f"%% {name} (level {int(automaton.level)})", "stateDiagram-v2"]
-        lines.append(f"    [*] --> {automaton.initial}")
-        for row in automaton.transitions:
-            sources = (
-                [s for s in automaton.states if s not in automaton.finals]
-                if row.state == ANY_STATE
-                else [row.state]
-            )
-            for source in sources:
-                target = source if row.next_state == SAME_STATE else row.next_state
-                label = _label(row).replace(":", "#58;")
-                lines.append(f"    {source} --> {target}: {label}")
-        for final in automaton.finals:
-            lines.append(f"    {final} --> [*]")
-        blocks.append("\n".join(lines))
-    return "\n\n".join(blocks) + "\n"
+        parts += [f"## {name} (level {int(automaton.level)})", "", automaton.description, "",
+                  "```mermaid", to_mermaid_diagram(automaton).rstrip("\n"), "```", ""]
+    return "\n".join(parts)

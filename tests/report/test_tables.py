@@ -84,7 +84,7 @@ def test_summary_json_has_fractions_and_wilson_intervals(experiment_dir, tmp_pat
 def test_table1_tex_is_booktabs_with_the_hand_counted_cells(experiment_dir, tmp_path):
     tex = (make_report(experiment_dir, tmp_path) / "table1.tex").read_text()
     lines = tex.splitlines()
-    assert "\\begin{tabular}{rlcccr}" in lines
+    assert "\\begin{tabular}{r>{\\raggedright\\arraybackslash}p{0.38\\linewidth}cccr}" in lines
     for rule in ("\\toprule", "\\midrule", "\\bottomrule", "\\end{tabular}"):
         assert rule in lines
     assert lines.index("\\toprule") < lines.index("\\midrule") < lines.index("\\bottomrule")

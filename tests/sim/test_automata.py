@@ -131,6 +131,17 @@ def test_cli_draws_the_automata():
         assert f'cluster_{name}"' in dot.output
     mermaid = runner.invoke(app, ["sim", "automata", "--format", "mermaid"])
     assert mermaid.exit_code == 0 and mermaid.output.count("stateDiagram-v2") == len(AUTOMATA)
+    # Markdown: each diagram alone in its fenced block, after its heading
+    blocks = mermaid.output.split("```mermaid\n")[1:]
+    assert len(blocks) == len(AUTOMATA)
+    assert all(b.count("stateDiagram-v2") == 1 and "\n```\n" in b for b in blocks)
+    assert [line[3:].split(" (")[0] for line in mermaid.output.splitlines()
+            if line.startswith("## ")] == list(AUTOMATA)
+    one = runner.invoke(app, ["sim", "automata", "--format", "mermaid", "--automaton", "move"])
+    assert one.exit_code == 0 and one.output.startswith("%% move (level 1)\nstateDiagram-v2\n")
+    assert one.output.count("stateDiagram-v2") == 1 and "```" not in one.output
+    unknown = runner.invoke(app, ["sim", "automata", "--automaton", "fly"])
+    assert unknown.exit_code == 2 and "'fly' is not an automaton" in unknown.output
     table = runner.invoke(app, ["sim", "automata"])
     assert table.exit_code == 0 and "# forage (level 3)" in table.output
     odometry = runner.invoke(app, ["sim", "automata", "--profile", "odometry"])
@@ -138,3 +149,29 @@ def test_cli_draws_the_automata():
     assert "homing_vector" not in table.output
     bad = runner.invoke(app, ["sim", "automata", "--format", "svg"])
     assert bad.exit_code == 2 and "'svg' is not one of" in bad.output
+
+
+def test_dot_has_one_edge_per_row_and_levels_in_rows():
+    """A row for any state is one edge from one 'any state' box (not one edge per state),
+    and Graphviz lays the twelve automata out a level a row (measured 2,691 pt wide, where
+    one row of left-to-right clusters was 16,800)."""
+    import re
+    import shutil
+    import subprocess
+
+    from routetools.sim.automata import to_dot
+    from routetools.sim.profiles import profile_automata
+
+    automata = profile_automata("paper")
+    dot = to_dot(automata)
+    edges = [line for line in dot.splitlines() if "->" in line and "invis" not in line]
+    assert len(edges) == sum(len(a.transitions) + 1 for a in automata.values())
+    assert dot.count('label="any state"') == sum(
+        any(r.state == "*" for r in a.transitions) for a in automata.values())
+    if shutil.which("dot") is None:
+        pytest.skip("Graphviz dot is not installed; the layout width is not measured")
+    svg = subprocess.run(["dot", "-Tsvg"], input=dot.encode(), capture_output=True,
+                         check=True, timeout=60).stdout.decode()
+    width, height = (int(v) for v in re.search(r'width="(\d+)pt" height="(\d+)pt"',
+                                                svg).groups())
+    assert width < 4000 and height < 4000

@@ -196,18 +196,20 @@ def _percent_tex(p: Proportion) -> str:
 
 
 def table1_latex(table: Table1) -> str:
-    """Table 1 as a booktabs ``tabular`` ready to ``\\input`` (needs
-    ``\\usepackage{booktabs}`` and ``\\usepackage{array}``).
+    """Table 1 as a booktabs ``tabularx`` as wide as the line, ready to ``\\input`` (needs
+    ``\\usepackage{booktabs}`` and ``\\usepackage{tabularx}``).
 
-    The outcome column is a ragged-right paragraph column (``p{}``, 38% of the line) so that
-    its long sentences wrap instead of running off the page; the headline rates follow as
-    LaTeX comments, so the file holds only the table.
+    The outcome column is the ragged-right ``X`` column, so its long sentences wrap in the
+    width the other columns leave (an ``l`` column ran off the page); the headers of the
+    count columns stand on two lines. The headline rates follow as LaTeX comments, so the
+    file holds only the table.
     """
     lines = [
-        "% Table 1 (routetools); requires \\usepackage{booktabs} and \\usepackage{array}",
-        "\\begin{tabular}{r>{\\raggedright\\arraybackslash}p{0.38\\linewidth}cccr}",
+        "% Table 1 (routetools); requires \\usepackage{booktabs} and \\usepackage{tabularx}",
+        "\\begin{tabularx}{\\linewidth}{r>{\\raggedright\\arraybackslash}Xcccr}",
         "\\toprule",
-        "Experiments & Outcome & Passes & Round trips & Not returned & Returned round trips \\\\",
+        "Experiments & Outcome & Passes & \\shortstack{Round\\\\trips} & "
+        "\\shortstack{Not\\\\returned} & \\shortstack[r]{Returned\\\\round trips} \\\\",
         "\\midrule",
     ]
     for row in table.rows:
@@ -220,7 +222,7 @@ def table1_latex(table: Table1) -> str:
         )
     lines += [
         "\\bottomrule",
-        "\\end{tabular}",
+        "\\end{tabularx}",
         f"% Experiments: {table.experiments}.",
         f"% Return rate: {_percent_tex(table.return_rate)}.",
         f"% Full-success rate: {_percent_tex(table.full_success_rate)}.",

@@ -84,8 +84,8 @@ def test_summary_json_has_fractions_and_wilson_intervals(experiment_dir, tmp_pat
 def test_table1_tex_is_booktabs_with_the_hand_counted_cells(experiment_dir, tmp_path):
     tex = (make_report(experiment_dir, tmp_path) / "table1.tex").read_text()
     lines = tex.splitlines()
-    assert "\\begin{tabular}{r>{\\raggedright\\arraybackslash}p{0.38\\linewidth}cccr}" in lines
-    for rule in ("\\toprule", "\\midrule", "\\bottomrule", "\\end{tabular}"):
+    assert "\\begin{tabularx}{\\linewidth}{r>{\\raggedright\\arraybackslash}Xcccr}" in lines
+    for rule in ("\\toprule", "\\midrule", "\\bottomrule", "\\end{tabularx}"):
         assert rule in lines
     assert lines.index("\\toprule") < lines.index("\\midrule") < lines.index("\\bottomrule")
     assert "3 & found resource, returned, went a 2nd time, returned & 4 & 2 & 0 & 6 \\\\" in lines
@@ -220,3 +220,21 @@ def test_summary_intervals_at_the_edges(tmp_path):
     fs = summary_document(table1(full), full)["full_success_rate"]
     assert (fs["successes"], fs["total"]) == (3, 3)
     assert fs["ci95_low"] == pytest.approx(3 / (3 + Z * Z)) and fs["ci95_high"] == 1.0
+
+
+def test_table1_tex_fits_the_line_when_typeset(experiment_dir, tmp_path):
+    """LaTeX (when installed) typesets the table in an article's line width, with no box
+    too wide: the long outcome text wraps."""
+    import shutil
+    import subprocess
+
+    if shutil.which("pdflatex") is None:
+        pytest.skip("pdflatex is not installed; the table is not typeset")
+    report = make_report(experiment_dir, tmp_path)
+    (report / "doc.tex").write_text(
+        "\\documentclass{article}\\usepackage{booktabs}\\usepackage{tabularx}"
+        "\\begin{document}\\noindent\\input{table1.tex}\\end{document}\n", encoding="utf-8")
+    subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
+                   cwd=report, capture_output=True, check=True, timeout=120)
+    log = (report / "doc.log").read_text(encoding="utf-8", errors="replace")
+    assert "Overfull \\hbox" not in log

@@ -133,6 +133,6 @@ def plot_ablation(rows: Sequence[AblationRow], ax: Any = None) -> Any:
         ax.set_xticks(range(len(rows)), [f"{r.profile}\n{r.ablation}" for r in rows])
         ax.set_ylim(0, 1.05)
         ax.set_ylabel("fraction")
-        ax.set_title("Ablation (runs not never_found)")
+        ax.set_title("Ablation (runs that found the resource at least once)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
     return fig

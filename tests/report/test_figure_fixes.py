@@ -1,0 +1,119 @@
+"""The figure fixes of issue 13 (a new user's review), checked on the figures' artists."""
+
+from __future__ import annotations
+
+import pytest
+
+from routetools.io.routefile import load_route
+from routetools.io.rundir import read_run
+from routetools.model.outcome import Category, RunResult
+from routetools.report import plot_compass, plot_run_map, plot_sightings, plot_states
+from routetools.report.experiment import plot_success_by_world
+from routetools.report.sweepplots import plot_sweep
+from tests.report.conftest import write_sim_like_run
+
+
+@pytest.fixture
+def run_and_routes(tmp_path):
+    path = write_sim_like_run(tmp_path / "run")
+    return read_run(path), load_route(path / "route.json"), load_route(path / "back.json")
+
+
+def _legend_texts(fig):
+    return [t.get_text() for ax in fig.axes if ax.get_legend() is not None
+            for t in ax.get_legend().get_texts()]
+
+
+def test_map_legend_names_the_labels_and_no_placeholder(run_and_routes):
+    run, route, back = run_and_routes
+    texts = _legend_texts(plot_run_map(run, route, back))
+    assert not [t for t in texts if "<i>" in t or "_" in t]
+    # three memorised scenes (events 0, 1, 2) and the reverse route's scenes from R0 on
+    assert "memorised scene (S0-S2)" in texts
+    assert any(t.startswith("reference (reverse route, R0-R") for t in texts)
+
+
+def test_map_base_above_the_trajectory_and_pass_1_wider(run_and_routes):
+    from matplotlib.patches import RegularPolygon
+
+    run, route, back = run_and_routes
+    ax = plot_run_map(run, route, back).axes[0]
+    (base,) = [p for p in ax.patches if isinstance(p, RegularPolygon)]
+    lines = [line for line in ax.get_lines() if len(line.get_xdata()) > 10]
+    assert len(lines) == 2  # pass 1 out, pass 2 back
+    assert base.get_zorder() > max(line.get_zorder() for line in lines)
+    starts = [line for line in ax.get_lines() if line.get_marker() == "s"]
+    assert starts and all(s.get_zorder() > base.get_zorder() for s in starts)
+    first, second = lines
+    assert first.get_linewidth() > second.get_linewidth()  # a later pass leaves pass 1 seen
+    assert second.get_zorder() > first.get_zorder()
+
+
+def test_goal_label_is_not_to_the_right(tmp_path):
+    """Without a world the resource is labelled to its upper left (to its right the label
+    ran into the legend)."""
+    run = read_run(write_sim_like_run(tmp_path / "run", with_world=False))
+    ax = plot_run_map(run).axes[0]
+    (label,) = [t for t in ax.texts if t.get_text() == "resource"]
+    assert label.get_ha() == "right" and tuple(label.xyann) == (-6, 6)
+
+
+@pytest.mark.parametrize("plot", [plot_compass, plot_sightings, plot_states])
+def test_timelines_have_a_seconds_axis(run_and_routes, plot):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    run, _, _ = run_and_routes
+    fig = plot(run)
+    ax = fig.axes[0]
+    (top,) = ax.child_axes
+    assert top.get_xlabel() == "time (s; 0.1 s per tick)"
+    FigureCanvasAgg(fig).draw()  # a secondary axis takes its limits when drawn
+    # 320 ticks of 0.1 s: the top axis spans 32 s
+    assert top.get_xlim() == pytest.approx((0.0, 32.0))
+
+
+def test_states_labels_are_readable(run_and_routes):
+    run, _, _ = run_and_routes
+    labels = [t.get_text() for t in plot_states(run).axes[0].get_yticklabels()]
+    assert "move on bearing" in labels and not [t for t in labels if "_" in t]
+
+
+def _result(world: str, run: int, category: Category) -> RunResult:
+    return RunResult(world=world, run=run, seed=run, heading_deg=0.0, category=category,
+                     passes=4, round_trips=2, returned=2, not_returned=0, ticks=20000)
+
+
+def test_success_axis_ends_at_the_number_of_runs():
+    results = [_result("w1", i, Category.FULL if i < 3 else Category.FULL_LATE)
+               for i in range(5)]
+    fig = plot_success_by_world(results)
+    ax = fig.axes[0]
+    assert list(ax.get_yticks()) == [0, 1, 2, 3, 4, 5]
+    assert ax.get_ylim()[1] < 6
+    assert _legend_texts(fig) == ["full", "full, found late"]
+
+
+def test_sweep_draws_no_lost_cross_at_zero():
+    rows = [{"k": "a", "run": "r", "followed": "true", "scenes": "4", "recognised": "4",
+             "losses": "0", "lost_scene": ""},
+            {"k": "b", "run": "r", "followed": "false", "scenes": "4", "recognised": "2",
+             "losses": "1", "lost_scene": "2"}]
+    ax = plot_sweep(rows, ["k"]).axes[0]
+    (crosses,) = [line for line in ax.get_lines() if line.get_marker() == "X"]
+    assert list(crosses.get_xdata()) == [1.0] and list(crosses.get_ydata()) == [1]
+    assert ax.get_ylabel() == "k"
+
+
+def test_replay_scores_legend_is_readable():
+    import pandas as pd
+
+    from routetools.report.replayplots import plot_replay
+
+    timeline = pd.DataFrame({"tick": [0, 1, 2], "scene": [0, 0, 0], "score": [0.9, 0.8, 0.7],
+                             "next_score": [float("nan")] * 3,
+                             "verdict": ["matched", "matched", "reached_goal"]})
+    fig = plot_replay(timeline, {"goal_tick": 2, "lost": None}, 0.6, tick_s=0.5)
+    texts = _legend_texts(fig)
+    assert "reached goal" in texts and not [t for t in texts if "_" in t]
+    (top,) = fig.axes[0].child_axes
+    assert top.get_xlabel().startswith("time (s")

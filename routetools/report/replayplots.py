@@ -250,8 +250,12 @@ def plot_replay_map(
             if where is not None:
                 ax.plot(*where, linestyle="", marker="X", markersize=11,
                         color=OKABE_ITO["vermillion"], markeredgecolor="black", zorder=9)
+                # towards the middle of the map: to the right of a loss on the right it
+                # ran into the legend
+                left = where[0] > float(np.nanmean(frames["x"].to_numpy(dtype=float)))
                 ax.annotate(f"lost: scene {lost['scene']}, tick {lost['tick']}", where,
-                            xytext=(8, -4), textcoords="offset points", fontsize=7,
+                            xytext=(-8 if left else 8, -10), textcoords="offset points",
+                            ha="right" if left else "left", fontsize=7,
                             color=OKABE_ITO["vermillion"], zorder=9,
                             bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
                                   "edgecolor": "none", "alpha": 0.8})

@@ -286,6 +286,10 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
     if world is None:
         estimated = estimated_objects(run)
         kinds = _kinds_by_id(run)
+        xs = [v[0] for v in estimated.values()]
+        if "x" in run.frames.columns:
+            xs += run.frames["x"].dropna().tolist()
+        middle = (min(xs) + max(xs)) / 2 if xs else 0.0
         for object_id, (ex, ey, er) in sorted(estimated.items(),
                                              key=lambda item: natural_key(item[0])):
             kind = kinds.get(object_id, "landmark")
@@ -298,10 +302,12 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
             if kind == "landmark":
                 ax.annotate(object_id, (ex, ey), ha="center", va="center", fontsize=7,
                             zorder=6)
-            else:  # to the upper left: to its right it ran into the legend, and the
-                # scene labels of the references sit to the lower left
-                ax.annotate(kind, (ex, ey), xytext=(-6, 6), textcoords="offset points",
-                            ha="right", va="bottom", fontsize=7, zorder=6)
+            else:  # above, towards the middle: to the right of a goal on the right it
+                # ran into the legend (and the references' labels sit below them)
+                inward = -1 if ex > middle else 1
+                ax.annotate(kind, (ex, ey), xytext=(6 * inward, 6), textcoords="offset points",
+                            ha="right" if inward < 0 else "left", va="bottom", fontsize=7,
+                            zorder=6)
         if estimated:
             handles.append(Line2D([], [], marker="o", linestyle="", markersize=8,
                                   markerfacecolor=KIND_COLOURS["landmark"], alpha=0.45,

@@ -50,12 +50,15 @@ def test_map_base_above_the_trajectory_and_pass_1_wider(run_and_routes):
 
 
 def test_goal_label_is_not_to_the_right(tmp_path):
-    """Without a world the resource is labelled to its upper left (to its right the label
-    ran into the legend)."""
+    """Without a world a goal is labelled above it, towards the middle of the map: the
+    resource (on the right, at x 150 of 100-150) to its upper left (to its right the label
+    ran into the legend), the base (on the left) to its upper right."""
     run = read_run(write_sim_like_run(tmp_path / "run", with_world=False))
     ax = plot_run_map(run).axes[0]
     (label,) = [t for t in ax.texts if t.get_text() == "resource"]
     assert label.get_ha() == "right" and tuple(label.xyann) == (-6, 6)
+    (label,) = [t for t in ax.texts if t.get_text() == "base"]
+    assert label.get_ha() == "left" and tuple(label.xyann) == (6, 6)
 
 
 @pytest.mark.parametrize("plot", [plot_compass, plot_sightings, plot_states])

@@ -61,6 +61,10 @@ TOPICS: dict[str, str] = {
 }
 """Every topic the export can write and its schema, in channel order."""
 
+SCENE_COLOURS: dict[str, tuple[int, int, int]] = {"S": (0, 0, 0), "R": (204, 121, 167)}
+"""RGB of the memorised scenes (black) and the reverse route's (Okabe-Ito purple), as on
+the report's maps."""
+
 LOG_LEVELS = {"lost": "WARNING", "reached_goal": "INFO", "matched": "INFO",
               "advanced": "INFO", "passed": "INFO", "searching": "DEBUG"}
 """``foxglove.Log`` level of each replay verdict (unknown verdicts: INFO)."""
@@ -245,13 +249,14 @@ def scene_updates(route: Route, prefix: str, poses: dict[int, tuple[float, float
                   tick_time: Callable[[int], int], cell_m: float, cls: Any,
                   rgb: tuple[int, int, int]) -> tuple[list[tuple[int, Any]], int]:
     """One ``foxglove.SceneUpdate`` per scene placed at the pose of its start tick (a sphere,
-    an arrow along the scene's heading, and a label ``S1: ref {3} left, 68 ticks``); returns
-    ``[(t_ns, message)]`` and how many scenes had no frame of the run at their start."""
+    an arrow along the scene's heading, and a label ``S0: ref {3} left, 68 ticks``, numbered
+    from 0 as on the report's maps and in replays); returns ``[(t_ns, message)]`` and how
+    many scenes had no frame of the run at their start."""
     from routetools.scene import landmark_label
 
     out = []
     left_out = 0
-    for number, scene in enumerate(route.scenes, start=1):
+    for number, scene in enumerate(route.scenes):
         pose = poses.get(scene.t_start_tick)
         if pose is None:
             left_out += 1
@@ -308,8 +313,6 @@ def _small_messages(run: Run, route: Route | None, back: Route | None,
                     replay: ReplayDir | None, schemas: dict[str, Any]
                     ) -> tuple[list[tuple[int, str, Any]], int]:
     """Every message but the camera's, as ``(t_ns, topic, message)``."""
-    from routetools.report.style import OKABE_ITO
-
     clock = _tick_clock(run)
     poses = _poses(run)
     cell_m = run.cell_m
@@ -334,14 +337,12 @@ def _small_messages(run: Run, route: Route | None, back: Route | None,
             t_first, objects, cell_m, not isinstance(run.meta.get("world"), dict),
             schemas["foxglove.SceneUpdate"])))
     left_out = 0
-    for topic, prefix, given, colour in (("/route/scenes", "S", route, OKABE_ITO["black"]),
-                                         ("/route/back_scenes", "R", back,
-                                          OKABE_ITO["purple"])):
+    for topic, prefix, given in (("/route/scenes", "S", route),
+                                 ("/route/back_scenes", "R", back)):
         if given is None:
             continue
-        rgb = tuple(int(colour[i:i + 2], 16) for i in (1, 3, 5))
         updates, missed = scene_updates(given, prefix, poses, clock, cell_m,
-                                        schemas["foxglove.SceneUpdate"], rgb)  # type: ignore[arg-type]
+                                        schemas["foxglove.SceneUpdate"], SCENE_COLOURS[prefix])
         left_out += missed
         out.extend((t_ns, topic, update) for t_ns, update in updates)
     if replay is not None:

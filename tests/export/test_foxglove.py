@@ -123,7 +123,7 @@ def test_scenes_sit_at_the_pose_of_their_start_tick(walk, exported):
         assert sphere.x == pytest.approx(frames.loc[scene.t_start_tick, "x"] * 0.1)
         assert sphere.y == pytest.approx(frames.loc[scene.t_start_tick, "y"] * 0.1)
     first = messages["/route/scenes"][0].entities[0]
-    assert first.id == "S1" and first.texts[0].text.startswith("S1: ref {3} left")
+    assert first.id == "S0" and first.texts[0].text.startswith("S0: ref {3} left, 5 ticks")
 
 
 def test_pose_quaternion_is_the_enu_yaw(walk, exported):

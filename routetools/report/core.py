@@ -407,25 +407,15 @@ def _route_rows(route: Any) -> list[tuple[object, ...]]:
 
 
 def _replay(path: Path, writer: _Writer) -> Page:
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
+    from routetools.replay.files import read_replay_dir
     from routetools.report.replayplots import plot_replay
 
-    outcome = _read_json(path / "outcome.json", "replay outcome")
-    if not isinstance(outcome, dict) or outcome.get("format") != "routetools.replay":
-        raise ReportError(
-            f"{path / 'outcome.json'} is not a routetools.replay outcome; give the directory "
-            "written by `routetools replay`."
-        )
     try:
-        timeline = pq.read_table(path / "timeline.parquet").to_pandas()
-    except (pa.ArrowException, OSError) as err:
-        raise ReportError(f"{path / 'timeline.parquet'} cannot be read: {err}.") from err
-    missing = [c for c in ("tick", "scene", "score", "next_score", "verdict")
-               if c not in timeline.columns]
-    if missing:
-        raise ReportError(f"{path / 'timeline.parquet'} lacks the column {missing[0]!r}.")
+        outcome, timeline = read_replay_dir(path)
+    except RouteToolsError as err:
+        raise ReportError(str(err)) from err
+    if "next_score" not in timeline.columns:
+        raise ReportError(f"{path / 'timeline.parquet'} lacks the column 'next_score'.")
     page = Page(f"Replay report: {writer.shown.name}")
     route = _optional_route(path / "route.json", writer, page)
     summary = outcome.get("route") or {}

@@ -98,20 +98,15 @@ def write_frames(
     """Write every ``every``-th camera frame of ``run`` (from ``bag``, or rendered for a
     simulated run) as ``frame_<tick>.png`` with the sightings drawn, plus a ``meta.json``;
     the directory appears only when complete."""
-    import cv2
-
-    from routetools.export.source import FrameSource
+    from routetools.export.source import FrameSource, encode_png
     from routetools.io.files import atomic_directory, dump_json
 
     source = FrameSource(run, bag, every)
     count = marks = outlines = 0
     with atomic_directory(Path(out_dir), force=force) as tmp:
         for frame in source:
-            drawn = draw_marks(frame.image, frame.marks)
-            ok, buffer = cv2.imencode(".png", drawn, [cv2.IMWRITE_PNG_COMPRESSION, 3])
-            if not ok:  # pragma: no cover - OpenCV encodes any uint8 image
-                raise RuntimeError("OpenCV could not encode a PNG frame.")
-            (tmp / frame_name(frame.tick)).write_bytes(buffer.tobytes())
+            png = encode_png(draw_marks(frame.image, frame.marks))
+            (tmp / frame_name(frame.tick)).write_bytes(png)
             count += 1
             marks += len(frame.marks)
             outlines += sum(m.outline_px is not None for m in frame.marks)

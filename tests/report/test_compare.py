@@ -160,3 +160,13 @@ def test_bad_inputs_are_one_sentence(inputs, tmp_path):
     forced = runner.invoke(app, ["compare", str(inputs[0]), "-o", str(tmp_path / "z"),
                                  "--force"])
     assert forced.exit_code == 0
+
+
+@pytest.mark.parametrize("table", [(5, 2, 1, 6), (1, 9, 11, 3), (0, 12, 7, 5), (20, 0, 18, 1),
+                                   (13, 40, 2, 61)])
+def test_fisher_exact_matches_scipy(table):
+    """SciPy (when installed: evo brings it with the test extra) computes the same p."""
+    stats = pytest.importorskip("scipy.stats", reason="scipy is not installed")
+    a, b, c, d = table
+    assert fisher_exact(a, b, c, d) == pytest.approx(
+        stats.fisher_exact([[a, b], [c, d]], alternative="two-sided").pvalue, rel=1e-9)

@@ -13,9 +13,11 @@ import typer
 
 from routetools.cli.common import (
     FORCE_OPTION,
+    JSON_OPTION,
     QUIET_OPTION,
     checked_by,
     finite_positive,
+    print_json,
     usage_errors,
 )
 
@@ -80,35 +82,11 @@ END = typer.Option(min=0, help="End, seconds after the recording's first message
 
 
 def build_options(**kwargs: Any) -> Any:
-    """The ``IngestOptions`` of the common ingest options, by their parameter names (the
-    range, topic and timestamps options may be left out)."""
-    from routetools.ingest import IngestOptions, TopicChoice, parse_ids, parse_marker_size
-    from routetools.ingest.options import parse_goal_ids
+    """The ``IngestOptions`` of a command's parameters (``**locals()``: the ones that are no
+    ingest option, such as ``path`` or ``force``, are left out)."""
+    from routetools.ingest.options import OPTION_KEYWORDS, options_from_keywords
 
-    topics = TopicChoice(
-        camera=kwargs.pop("camera_topic", None),
-        camera_info=kwargs.pop("camera_info_topic", None),
-        compass=kwargs.pop("compass_topic", None),
-        odom=kwargs.pop("odom_topic", None),
-    )
-    options = IngestOptions(
-        dictionary=kwargs["dictionary"],
-        ids=parse_ids(kwargs["ids"]),
-        resource_ids=parse_goal_ids(kwargs["resource_ids"], "--resource-ids"),
-        base_ids=parse_goal_ids(kwargs["base_ids"], "--base-ids"),
-        marker_sizes=parse_marker_size(kwargs["marker_size"]) if kwargs["marker_size"] else None,
-        camera_info=kwargs["camera_info"],
-        cell_m=kwargs["cell_size"],
-        tick_s=kwargs["tick"],
-        jobs=kwargs["jobs"],
-        start_s=kwargs.get("start"),
-        end_s=kwargs.get("end"),
-        topics=topics,
-        timestamps=kwargs.get("timestamps"),
-    )
-    if options.resource_ids is not None and options.base_ids is not None:
-        options.goals()  # the two lists must not share an id
-    return options
+    return options_from_keywords(**{k: v for k, v in kwargs.items() if k in OPTION_KEYWORDS})
 
 
 def check_inputs_and_output(output: Path, inputs: list[Path | None], force: bool) -> None:
@@ -171,7 +149,8 @@ def dictionary_hint(reader: Any, run: Any) -> str | None:
     return survey.hint(run.meta["source"]["dictionary"])
 
 
-def _finish(run: Any, output: Path, force: bool, hint: str | None = None) -> None:
+def _finish(run: Any, output: Path, force: bool, hint: str | None = None,
+            json_output: bool = False) -> None:
     from routetools.io.rundir import write_run
 
     write_run(output, run, force=force)
@@ -185,6 +164,10 @@ def _finish(run: Any, output: Path, force: bool, hint: str | None = None) -> Non
     )
     if hint:
         typer.echo(f"note: {hint}", err=True)
+    if json_output:
+        print_json({"output": str(output), "ticks": len(run.frames),
+                    "tick_s": run.meta["tick_s"], "cell_m": run.meta["cell_m"],
+                    "counts": counts, "source": run.meta["source"], "note": hint})
 
 
 @app.command()
@@ -209,13 +192,14 @@ def bag(
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
+    json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
     with usage_errors():  # options checked together (e.g. --start after --end)
         options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info], force)
     run, hint = _run_with_progress("bag", path, options, quiet)
-    _finish(run, output, force, hint)
+    _finish(run, output, force, hint, json_output)
 
 
 @app.command()
@@ -237,6 +221,7 @@ def images(
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
+    json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest a folder of camera frames (a calibration is required: --camera-info)."""
     from routetools.errors import IngestError
@@ -250,7 +235,7 @@ def images(
         options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info, timestamps], force)
     run, hint = _run_with_progress("images", path, options, quiet)
-    _finish(run, output, force, hint)
+    _finish(run, output, force, hint, json_output)
 
 
 @app.command()
@@ -267,6 +252,7 @@ def log(
     start: Annotated[float | None, START] = None,
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
+    json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest another simulator's log (per tick: pose, heading, visible objects)."""
     from routetools.ingest import IngestOptions, ingest_log, parse_ids
@@ -275,7 +261,7 @@ def log(
         options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick,
                                 start_s=start, end_s=end)
     check_inputs_and_output(output, [path], force)
-    _finish(ingest_log(path, options), output, force)
+    _finish(ingest_log(path, options), output, force, json_output=json_output)
 
 
 @app.command()

@@ -197,7 +197,7 @@ def build_route(run: Run | PathLike, config: SceneConfig | PathLike | None = Non
 
 
 def reverse_route(route: Route | PathLike, min_period_ticks: int = 50, method: str = "mirror",
-                  now_tick: int | None = None, speed_cells_per_tick: float = 1.0) -> Route:
+                  now_tick: int | None = None, speed_cells_per_tick: float = 0.5) -> Route:
     """The reverse route (back to base) of a direct route, as ``routetools reverse``."""
     from routetools.reverse import reverse_route as reverse
 

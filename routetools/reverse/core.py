@@ -45,8 +45,9 @@ DEFAULT_MIN_PERIOD_TICKS = 50
 REVERSE_METHODS = ("mirror", "predicted")
 """How reverse scenes are made: the paper's mirrored view, or the predicted one."""
 
-DEFAULT_SPEED_CELLS_PER_TICK = 1.0
-"""The simulator's animat speed: the default of ``predicted``'s dead reckoning."""
+DEFAULT_SPEED_CELLS_PER_TICK = 0.5
+"""The simulator's calibrated animat speed (the world format's default): the default of
+``predicted``'s dead reckoning."""
 
 BASE_OBJECT = SceneObject(id="base", kind=ObjectKind.BASE, left=None, center=None, right=None)
 

@@ -85,7 +85,8 @@ def test_the_layout_by_dead_reckoning() -> None:
 
 
 def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
-    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted")
+    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted",
+                         speed_cells_per_tick=1.0)
     # the base scene: S0's heading turned round
     assert [s.heading_deg for s in back.scenes] == [270.0, 270.0, 180.0]
     first, second, base = back.scenes
@@ -139,14 +140,16 @@ def test_a_reference_beyond_range_is_predicted_from_where_it_comes_into_range() 
     # With a 5-cell range, A (10.2 cells from P2) is out of range where the S0 scene starts;
     # 6 cells on (steps of 2), at (14, 10), it is sqrt(20) = 4.47 away, and B (25.1 away)
     # is dropped. D, 6.4 cells from P3, is 5 cells away 2 cells on, at (28, 10).
-    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", range_cells=5.0)
+    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", range_cells=5.0,
+                         speed_cells_per_tick=1.0)
     first, second, _ = back.scenes
     assert [lm.objects[0].id for lm in second.landmarks] == [1]
     assert centres(second)[0][2] == pytest.approx(math.sqrt(20))
     assert centres(first)[0][2] == pytest.approx(5.0)
     assert back.meta["reverse"]["mirrored_scenes"] == 0
     # With a 1-cell range nothing is ever in range: both scenes are mirrored.
-    never = reverse_route(DIRECT, min_period_ticks=0, method="predicted", range_cells=1.0)
+    never = reverse_route(DIRECT, min_period_ticks=0, method="predicted", range_cells=1.0,
+                          speed_cells_per_tick=1.0)
     mirror = reverse_route(DIRECT, min_period_ticks=0)
     assert never.scenes[:2] == mirror.scenes[:2]
     assert never.meta["reverse"]["mirrored_scenes"] == 2
@@ -173,7 +176,8 @@ def test_the_reverse_command_takes_the_method(tmp_path) -> None:
         result = runner.invoke(app, ["reverse", str(direct), "-o", str(out), "--min-period",
                                      "0", "--method", method, "--speed", "1"])
         assert result.exit_code == 0, result.output
-        expected = reverse_route(load_route(direct), min_period_ticks=0, method=method)
+        expected = reverse_route(load_route(direct), min_period_ticks=0, method=method,
+                                 speed_cells_per_tick=1.0)
         assert out.read_text(encoding="utf-8") == dumps_route(expected)
     bad = runner.invoke(app, ["reverse", str(direct), "-o", str(tmp_path / "x.json"),
                               "--method", "flip"])

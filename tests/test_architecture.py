@@ -1,0 +1,75 @@
+"""The package map of docs/architecture.md, kept: what each part imports when it is loaded.
+
+Only imports that run when a module is loaded count (the module's top level, outside
+``if TYPE_CHECKING:``); imports inside functions are how a command loads only what it
+needs, and are not layering. The allowed sets are written here by hand from the map.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import routetools
+
+PACKAGE = Path(routetools.__file__).resolve().parent
+
+BASE = {"errors", "_lazy", "_pools"}
+ALLOWED: dict[str, set[str]] = {
+    "model": {"errors", "_lazy"},
+    "io": BASE | {"model"},
+    "reverse": BASE | {"model"},
+    "scene": BASE | {"model", "io"},
+    "ingest": BASE | {"model", "io"},
+    "render": BASE | {"model", "io", "ingest"},
+    "replay": BASE | {"model", "io", "scene", "reverse"},
+    "sim": BASE | {"model", "io", "scene", "reverse"},
+    "report": BASE | {"model", "io", "scene"},
+    "export": BASE | {"model", "io", "scene", "ingest", "render", "replay", "report"},
+    "pipeline": BASE | {"model", "io", "scene", "reverse", "ingest", "replay", "report"},
+    "api": BASE | {"model", "io", "scene", "reverse", "ingest", "replay", "report", "sim",
+                   "pipeline"},
+    "cli": BASE | {"model", "io", "scene", "reverse", "ingest", "replay", "report", "sim",
+                   "render", "export", "pipeline", "api"},
+}
+
+
+def loaded_imports(tree: ast.Module) -> set[str]:
+    """The ``routetools.<part>`` names imported when the module is loaded."""
+    names: set[str] = set()
+    for node in tree.body:
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            continue
+        for sub in ast.walk(node) if isinstance(node, ast.If | ast.Try) else [node]:
+            if isinstance(sub, ast.ImportFrom) and sub.module and sub.level == 0:
+                modules = [sub.module]
+            elif isinstance(sub, ast.Import):
+                modules = [alias.name for alias in sub.names]
+            else:
+                continue
+            names.update(m.split(".")[1] for m in modules if m.startswith("routetools."))
+    return names
+
+
+def part_of(path: Path) -> str:
+    return path.relative_to(PACKAGE).with_suffix("").parts[0]
+
+
+def test_each_part_loads_only_the_parts_beneath_it() -> None:
+    found: dict[str, set[str]] = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        top_init = path == PACKAGE / "__init__.py"
+        if top_init or path.relative_to(PACKAGE).parts[0] == "data":
+            continue  # the package (next test); the samples' generator scripts
+        part = part_of(path)
+        imported = loaded_imports(ast.parse(path.read_text(encoding="utf-8"))) - {part}
+        found.setdefault(part, set()).update(imported)
+        allowed = ALLOWED.get(part, BASE)
+        assert imported <= allowed, f"{path.relative_to(PACKAGE)} loads {imported - allowed}"
+    assert set(ALLOWED) <= set(found), "the map names a part that is gone"
+    assert set(found) - set(ALLOWED) <= BASE, "a new part needs its place in the map"
+
+
+def test_the_package_itself_loads_nothing() -> None:
+    tree = ast.parse((PACKAGE / "__init__.py").read_text(encoding="utf-8"))
+    assert loaded_imports(tree) == set()

@@ -20,7 +20,9 @@ import tempfile
 import time
 from pathlib import Path
 
-SAMPLE = Path(__file__).resolve().parents[1] / "routetools/data/samples/recordings/out.mcap"
+from routetools.api import sample_path
+
+SAMPLE = sample_path("recordings/out.mcap")
 
 
 def bare(bag: Path) -> int:

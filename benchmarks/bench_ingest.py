@@ -41,9 +41,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from routetools.api import sample_path
 from routetools.model.run import Run
 
-SAMPLE_ROUTE = Path(__file__).resolve().parents[1] / "routetools/data/samples/route.json"
+SAMPLE_ROUTE = sample_path("route.json")
 
 BARE_LOOP = """
 import sys
@@ -69,6 +70,7 @@ print(found)
 PEAK_RSS = """
 import resource, sys
 from routetools.cli.main import app
+from routetools.api import sample_path
 try:
     app(sys.argv[1:])
 except SystemExit as end:

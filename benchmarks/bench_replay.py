@@ -20,13 +20,14 @@ from pathlib import Path
 
 from typer.testing import CliRunner
 
+from routetools.api import sample_path
 from routetools.cli.main import app
 from routetools.io.routefile import load_route
 from routetools.io.rundir import read_run
 from routetools.replay import ReplayConfig, prepare_observations, replay_observations
 from routetools.scene import default_scene_config, group_landmarks, match_scene
 
-WORLDS = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
+WORLDS = sample_path("worlds")
 
 
 def best(func, rounds: int) -> float:

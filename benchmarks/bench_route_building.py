@@ -32,8 +32,8 @@ import multiprocessing
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from pathlib import Path
 
+from routetools.api import sample_path
 from routetools.model import Route, Run
 from routetools.model.outcome import RunResult, table1
 from routetools.replay import ReplayConfig, replay_route, select_frames
@@ -47,7 +47,7 @@ from routetools.sim.simulate import simulate
 from routetools.sim.usage import PassUsage, UsageSummary, pass_usage
 from routetools.sim.world import World, load_world
 
-SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
+SAMPLES = sample_path("worlds")
 TARGET_AGREEMENT = 0.90
 TARGET_WITHIN_ONE = 0.90
 

@@ -36,11 +36,11 @@ import multiprocessing
 import statistics
 import time
 from dataclasses import replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from routetools.api import sample_path
 from routetools.model.outcome import Category, ablation_markdown, ablation_table, table1
 from routetools.sim.config import ControlConfig, SimOptions
 from routetools.sim.experiment import run_experiment, run_specs
@@ -51,7 +51,7 @@ from routetools.sim.simulate import simulate
 from routetools.sim.usage import UsageSummary, pass_usage
 from routetools.sim.world import Disc, World, WorldLandmark, check_world, load_world
 
-SAMPLES = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
+SAMPLES = sample_path("worlds")
 TARGETS = {"return": 0.93, "full": 0.84, "route": 0.80}
 MOONSHOT = {"return": 0.97, "full": 0.90}
 PAPER_PASSES = (14, 48)

@@ -25,7 +25,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from routetools.errors import RouteToolsError, SimError
+from routetools.errors import SimError
+from routetools.io.samples import sample_path
 from routetools.pipeline import run_pipeline
 
 if TYPE_CHECKING:
@@ -59,28 +60,6 @@ __all__ = [
     "simulate",
     "write_report",
 ]
-
-
-def sample_path(name: str = "") -> Path:
-    """The path of a file or folder bundled under ``routetools/data/samples``, e.g.
-    ``sample_path("recordings/out.mcap")`` or ``sample_path("worlds/cfg01_sparse.yaml")``
-    (found through :mod:`importlib.resources`).
-
-    Raises:
-        RouteToolsError: there is no such sample (the message lists those there are).
-    """
-    from importlib.resources import files
-
-    root = files("routetools").joinpath("data", "samples")
-    target = root.joinpath(*Path(name).parts) if name else root
-    if not target.is_file() and not target.is_dir():
-        known = sorted(f"{d.name}/{f.name}" if d.is_dir() else d.name
-                       for d in root.iterdir() if not d.name.startswith(("_", "."))
-                       for f in (d.iterdir() if d.is_dir() else [d])
-                       if not f.name.startswith(("_", ".")) and not f.name.endswith(".py"))
-        raise RouteToolsError(f"there is no sample {name!r}; the samples are "
-                              f"{', '.join(known)}.")
-    return Path(str(target))
 
 
 def _write_ingested(run: Run, out_dir: PathLike | None, force: bool) -> Run:

@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from routetools.errors import RouteToolsError
+from routetools.io.samples import sample_path
 
 if TYPE_CHECKING:
     from routetools.api import Replay
@@ -38,8 +39,6 @@ PIPELINE_FORMAT = "routetools.pipeline"
 PIPELINE_VERSION = 1
 REPLAYS = {"out": ("replay-route", "route.json"), "back": ("replay-back", "back.json")}
 """Per leg: the replay directory, and the route replayed on it."""
-SAMPLE_DIR = Path(__file__).resolve().parent / "data" / "samples" / "recordings"
-"""The bundled sample recordings: ``out.mcap`` and ``back.mcap``."""
 
 Progress = Callable[[str, int, int | None], None]
 """``progress(task, done, total)``: ``task`` names a stage (``ingest out.mcap``, ``replay
@@ -165,9 +164,9 @@ def run_pipeline(
     elif ingest_options:
         raise RouteToolsError("give the ingest options either as options= or by keyword, "
                               "not both.")
-    if out_recording is None:
-        out_recording = SAMPLE_DIR / "out.mcap"
-        back_recording = SAMPLE_DIR / "back.mcap"
+    if out_recording is None:  # the bundled sample recordings
+        out_recording = sample_path("recordings/out.mcap")
+        back_recording = sample_path("recordings/back.mcap")
     legs = [Leg("out", Path(out_recording))]
     if back_recording is not None:
         legs.append(Leg("back", Path(back_recording)))

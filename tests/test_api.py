@@ -8,7 +8,6 @@ import csv
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
@@ -22,7 +21,7 @@ from routetools.errors import (
     ValidationError,
 )
 
-SAMPLES = Path(rt.__file__).resolve().parent / "data" / "samples"
+SAMPLES = rt.sample_path()
 LOG = SAMPLES / "recordings" / "out.csv"
 
 

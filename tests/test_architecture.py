@@ -58,9 +58,8 @@ def part_of(path: Path) -> str:
 def test_each_part_loads_only_the_parts_beneath_it() -> None:
     found: dict[str, set[str]] = {}
     for path in sorted(PACKAGE.rglob("*.py")):
-        top_init = path == PACKAGE / "__init__.py"
-        if top_init or path.relative_to(PACKAGE).parts[0] == "data":
-            continue  # the package (next test); the samples' generator scripts
+        if path == PACKAGE / "__init__.py":
+            continue  # the package itself (next test)
         part = part_of(path)
         imported = loaded_imports(ast.parse(path.read_text(encoding="utf-8"))) - {part}
         found.setdefault(part, set()).update(imported)

@@ -3,7 +3,7 @@ Image panel (the frame with its annotations) and 3D panel seen from above (traje
 pose, landmarks and scenes) would show it; the picture of docs/export.md is made with::
 
     routetools pipeline -o demo --force
-    routetools export foxglove demo/out --bag routetools/data/samples/recordings/out.mcap \\
+    routetools export foxglove demo/out --bag data/samples/recordings/out.mcap \\
         --replay demo/replay-route -o view.mcap
     python docs/images/foxglove_preview.py view.mcap --at 30.0 -o docs/images/foxglove-frame.png
 

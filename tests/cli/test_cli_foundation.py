@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 from typer.testing import CliRunner
 
 from routetools import __version__
+from routetools.api import sample_path
 from routetools.cli.main import app
 
-SAMPLE = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples" / "route.json"
+SAMPLE = sample_path("route.json")
 runner = CliRunner()
 
 

@@ -10,9 +10,10 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from routetools.api import sample_path
 from routetools.cli.main import app
 
-SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+SAMPLES = sample_path()
 RECORDINGS = SAMPLES / "recordings"
 WORLD = SAMPLES / "worlds" / "cfg03_straight.yaml"
 runner = CliRunner()

@@ -1,7 +1,7 @@
 """`routetools pipeline` on the bundled sample recordings: the whole chain, and its edges.
 
 The sample is a simulated foraging run rendered to two bags (see
-routetools/data/samples/recordings/README.md): in ``out.mcap`` the scout reaches the
+data/samples/recordings/README.md): in ``out.mcap`` the scout reaches the
 resource, in ``back.mcap`` the animat gets home to the base. Those are facts of the
 simulation, so a working chain must report both goals reached.
 """
@@ -15,9 +15,10 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from routetools.api import sample_path
 from routetools.cli.main import app
 
-SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples" / "recordings"
+SAMPLES = sample_path("recordings")
 runner = CliRunner()
 
 

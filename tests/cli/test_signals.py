@@ -6,7 +6,6 @@ whole group, as a terminal's Ctrl-C and ``timeout`` send it.
 
 from __future__ import annotations
 
-import importlib.resources
 import os
 import pty
 import signal
@@ -17,9 +16,10 @@ from pathlib import Path
 
 import pytest
 
+from routetools.api import sample_path
 from tests.conftest import group_members
 
-SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+SAMPLES = sample_path()
 WORLD = SAMPLES / "worlds" / "cfg01_sparse.yaml"
 MESSAGE = "interrupted; nothing was written"
 
@@ -124,7 +124,7 @@ def test_replay_sweep_interrupted(inputs, tmp_path, signum):
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_sim_experiment_interrupted(tmp_path, signum):
-    worlds = Path(str(importlib.resources.files("routetools") / "data" / "samples" / "worlds"))
+    worlds = sample_path("worlds")
     args = routetools("sim", "experiment", *sorted(worlds.glob("*.yaml")), "-o", "exp",
                       "--jobs", "2", "-q")
     check(*interrupt(args, tmp_path, signum, workers=2), signum, tmp_path)

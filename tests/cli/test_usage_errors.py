@@ -3,15 +3,14 @@ bad input files exit 1; ``--debug`` anywhere on the command line."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 from typer.testing import CliRunner
 
+from routetools.api import sample_path
 from routetools.cli.main import app
 from routetools.errors import RouteToolsError
 
-SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+SAMPLES = sample_path()
 ROUTE = str(SAMPLES / "route.json")
 RUN = "no-such-run"  # never read: the option is refused first
 X = "no-such-input"

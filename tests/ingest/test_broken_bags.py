@@ -11,9 +11,10 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from routetools.api import sample_path
 from routetools.cli.main import app
 
-SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+SAMPLES = sample_path()
 BAGS = [  # (path under ../shared/realdata, or the bundled sample; the file inside a directory)
     ("fiducials/aruco_marker.bag", None),
     ("fiducials/fiducial_board_611.bag", None),

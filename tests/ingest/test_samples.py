@@ -5,13 +5,15 @@ from __future__ import annotations
 
 import csv
 import functools
-from importlib.resources import as_file, files
+from importlib.resources import as_file
+from pathlib import Path
 
 import numpy as np
 
+from routetools.api import sample_path
 from routetools.ingest import IngestOptions, ingest_bag, ingest_images, ingest_log
 
-RECORDINGS = files("routetools") / "data" / "samples" / "recordings"
+RECORDINGS = sample_path("recordings")
 
 
 @functools.cache
@@ -96,7 +98,7 @@ def test_image_sample_detects_what_the_bag_detects():
 def test_samples_are_what_the_simulator_makes_now(tmp_path):
     """The bundled bags go stale when the simulator changes: their true pose (/odom) must be
     the pose ``sim run`` gives today for make_recordings.py's world and seed. If this fails,
-    run ``python routetools/data/samples/recordings/make_recordings.py`` and commit."""
+    run ``python scripts/make_recordings.py`` and commit."""
     import importlib.util
 
     from typer.testing import CliRunner
@@ -104,10 +106,10 @@ def test_samples_are_what_the_simulator_makes_now(tmp_path):
     from routetools.cli.main import app
     from routetools.io.rundir import read_run
 
-    with as_file(RECORDINGS / "make_recordings.py") as script:
-        spec = importlib.util.spec_from_file_location("make_recordings", script)
-        module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
+    script = Path(__file__).resolve().parents[2] / "scripts" / "make_recordings.py"
+    spec = importlib.util.spec_from_file_location("make_recordings", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
     args = ["sim", "run", str(module.WORLD), "-o", str(tmp_path / "run"), "--seed",
             str(module.SEED), "--passes", "2", "--quiet"]
     assert CliRunner().invoke(app, args).exit_code == 0

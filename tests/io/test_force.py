@@ -8,11 +8,12 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from routetools.api import sample_path
 from routetools.cli.main import app
 from routetools.errors import OutputExistsError
 from routetools.io.files import atomic_directory, check_output, output_format, write_file_atomic
 
-SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+SAMPLES = sample_path()
 WORLD = SAMPLES / "worlds" / "cfg01_sparse.yaml"
 ROUTE = SAMPLES / "route.json"
 runner = CliRunner()

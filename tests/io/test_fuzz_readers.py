@@ -24,9 +24,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
+from routetools.api import sample_path
 from routetools.errors import RouteToolsError
 
-SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+SAMPLES = sample_path()
 EXAMPLES = int(os.environ.get("ROUTETOOLS_FUZZ_EXAMPLES", "150"))
 FUZZ = settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=True,
                 suppress_health_check=list(HealthCheck))

@@ -8,11 +8,12 @@ from pathlib import Path
 
 import pytest
 
+from routetools.api import sample_path
 from routetools.errors import FileFormatError, RouteToolsError, ValidationError
 from routetools.io.files import MAX_DOCUMENT_BYTES
 from routetools.io.routefile import dumps_route, load_route, parse_route, route_schema
 
-SAMPLE = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples" / "route.json"
+SAMPLE = sample_path("route.json")
 GOOD = json.loads(SAMPLE.read_text(encoding="utf-8"))
 
 

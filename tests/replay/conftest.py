@@ -9,11 +9,12 @@ from typing import Any
 import pandas as pd
 import pytest
 
+from routetools.api import sample_path
 from routetools.io.routefile import load_route
 from routetools.io.rundir import write_run
 from routetools.model import Route, Run, Scene, empty_sightings
 
-SAMPLE_ROUTE = Path(__file__).resolve().parents[2] / "routetools/data/samples/route.json"
+SAMPLE_ROUTE = sample_path("route.json")
 
 
 def sighting(tick: int, object_id: Any, kind: str, dir_deg: float, dist: float) -> dict:

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import pytest
 
+from routetools.api import sample_path
 from routetools.io.routefile import load_route
 from routetools.io.rundir import read_run, write_run
 from routetools.model import Route, Run
@@ -23,7 +24,7 @@ from routetools.sim.simulate import SimResult, simulate
 from routetools.sim.world import World, load_world
 from tests.sim.helpers import legacy, odometry_options
 
-WORLDS = Path(__file__).resolve().parents[2] / "routetools/data/samples/worlds"
+WORLDS = sample_path("worlds")
 STRAIGHT = WORLDS / "cfg03_straight.yaml"
 REPEATED = WORLDS / "cfg05_repeated_ids.yaml"
 

@@ -10,10 +10,10 @@ all runs but at most one.
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 
 import pytest
 
+from routetools.api import sample_path
 from routetools.replay import select_frames
 from routetools.scene import default_scene_config, landmark_label
 from routetools.scene.build import build_route
@@ -23,7 +23,7 @@ from routetools.sim.generate import generate_world
 from routetools.sim.simulate import simulate
 from routetools.sim.world import load_world
 
-WORLDS = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples" / "worlds"
+WORLDS = sample_path("worlds")
 SAMPLE_RUNS = ("cfg02_dense", "cfg03_straight", "cfg08_groups", "cfg10_mixed")
 
 

@@ -7,12 +7,13 @@ from pathlib import Path
 
 from typer.testing import CliRunner
 
+from routetools.api import sample_path
 from routetools.cli.main import app
 from routetools.io.routefile import load_route
 from routetools.scene import default_scene_config
 from routetools.scene.show import format_route_table, format_route_text
 
-SAMPLES = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+SAMPLES = sample_path()
 runner = CliRunner()
 
 

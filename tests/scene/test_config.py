@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from routetools.api import sample_path
 from routetools.errors import SceneError, ValidationError
 from routetools.scene import (
     DISTANCE_CATEGORIES,
@@ -21,7 +22,7 @@ from routetools.scene import (
     ticks_to_seconds,
 )
 
-SAMPLE = Path(__file__).resolve().parents[2] / "routetools" / "data" / "samples"
+SAMPLE = sample_path()
 
 
 @pytest.mark.parametrize(

@@ -3,7 +3,6 @@ from the route's compass readings and timers, and the calibration of a tick."""
 
 from __future__ import annotations
 
-import importlib.resources
 import math
 from dataclasses import replace
 from pathlib import Path
@@ -12,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from routetools.api import sample_path
 from routetools.model import (
     Bypass,
     Edge,
@@ -147,7 +147,7 @@ def test_reverse_sources_and_the_presumed_position_by_hand():
 def test_calibration_a_hidden_base_run_makes_14_to_48_passes():
     # Table 1, row 5 of the paper: runs that never find the resource make 14-48 passes in
     # 20000 ticks; cfg07's base sees no landmark, so the scout gives up at once each time
-    worlds = importlib.resources.files("routetools") / "data" / "samples" / "worlds"
+    worlds = sample_path("worlds")
     world = load_world(Path(str(worlds / "cfg07_hidden_base.yaml")))
     assert world.animat == AnimatConfig()  # the sample worlds use the calibrated defaults
     outcome = simulate(world, SimOptions(seed=3, record=False)).outcome

@@ -1,4 +1,5 @@
-"""Regenerate the ten sample worlds: ``python make_worlds.py`` (writes cfg*.yaml here).
+"""Regenerate the ten sample worlds: ``python scripts/make_worlds.py`` (writes cfg*.yaml to
+``data/samples/worlds/``).
 
 The layouts are in the spirit of the paper's ten configurations: sparse and dense fields,
 straight routes and sharp turns, identical landmarks, obstacles, compact groups, and one
@@ -15,7 +16,7 @@ import numpy as np
 from routetools.sim.generate import generate_world
 from routetools.sim.world import AnimatConfig, Disc, World, WorldLandmark, check_world, dumps_world
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1] / "data" / "samples" / "worlds"
 
 
 def world(name, base, resource, landmarks, obstacles=()):

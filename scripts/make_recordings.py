@@ -1,4 +1,5 @@
-"""Regenerate the two sample recordings: ``python make_recordings.py`` (writes them here).
+"""Regenerate the sample recordings: ``python scripts/make_recordings.py`` (writes them to
+``data/samples/recordings/``).
 
 Simulates one run of the sample world ``cfg09_long_diagonal`` with seed 3 and two passes
 (``routetools sim run``), checks that the scout's first pass found the resource and the
@@ -35,7 +36,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
+HERE = Path(__file__).resolve().parents[1] / "data" / "samples" / "recordings"
 WORLD = HERE.parent / "worlds" / "cfg09_long_diagonal.yaml"
 SEED = 3
 LEGS = {1: "out.mcap", 2: "back.mcap"}

@@ -64,6 +64,11 @@ class ReportError(RouteToolsError):
     """A report cannot be made from the given path."""
 
 
+class ClusterError(RouteToolsError):
+    """A Dask cluster cannot be used: Dask not installed, a scheduler that does not answer,
+    no worker, workers without this version of routetools."""
+
+
 class IngestWarning(UserWarning):
     """Part of a recording is left out (e.g. a topic whose schema cannot be parsed) while the
     rest is read; the message is one full sentence."""

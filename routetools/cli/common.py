@@ -25,6 +25,24 @@ FORCE_OPTION = typer.Option(
     help="Replace an existing output: a file, or a directory that is empty or that routetools "
          "wrote.")
 
+SCHEDULER_OPTION = typer.Option(
+    "--scheduler", metavar="ADDRESS",
+    help="Run on a Dask cluster: the address of a running `dask scheduler` "
+         "(tcp://HOST:8786), or local for a LocalCluster of --jobs workers on this machine "
+         "(needs pip install 'routetools[dask]'). Default: a local process pool.")
+
+
+def check_scheduler_jobs(scheduler: str | None, jobs: int | None) -> None:
+    """``--jobs`` sizes the local pool or ``--scheduler local``; a running scheduler's
+    workers are its own (a usage error: exit 2)."""
+    from typer._click.exceptions import UsageError
+
+    if scheduler not in (None, "local") and jobs is not None:
+        raise UsageError(
+            f"--jobs sets the local pool or --scheduler local, not the workers of {scheduler}; "
+            "drop --jobs (start as many `dask worker` processes as you want instead)."
+        )
+
 
 def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]:
     """An option callback: the library's ``parse`` must accept the option's value (it is

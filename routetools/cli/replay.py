@@ -11,6 +11,8 @@ from routetools.cli.common import (
     FORCE_OPTION,
     JSON_OPTION,
     QUIET_OPTION,
+    SCHEDULER_OPTION,
+    check_scheduler_jobs,
     print_json,
     progress_bar,
     stdout_console,
@@ -65,6 +67,7 @@ def register(app: typer.Typer) -> None:
         explain: Annotated[
             bool, typer.Option("--explain", help="Record every relation checked in reasons.")
         ] = False,
+        scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
         quiet: bool = QUIET_OPTION,
         force: bool = FORCE_OPTION,
         json_output: bool = JSON_OPTION,
@@ -91,6 +94,7 @@ def register(app: typer.Typer) -> None:
         from routetools.replay.sweep import check_min_period_use
         from routetools.scene import load_scene_config
 
+        check_scheduler_jobs(scheduler, jobs)
         base_config = load_scene_config(config_path)
         with usage_errors():  # every --set / --sweep key and value, before any input is read
             settings = parse_assignments(set_items or [], "--set")
@@ -133,8 +137,11 @@ def register(app: typer.Typer) -> None:
                 _print_summary(console, followed, result, output)
             return
 
+        from routetools.executor import open_executor
+
         total = len(runs) * max(1, _product(sweeps))
-        with progress_bar(quiet, unit="replays") as bar:
+        with open_executor(scheduler, jobs) as executor, \
+                progress_bar(quiet, unit="replays") as bar:
             task = bar.add_task("sweeping", total=total)
             rows = run_sweep(
                 route,
@@ -144,8 +151,8 @@ def register(app: typer.Typer) -> None:
                 sweeps,
                 reverse=reverse,
                 window=window,
-                jobs=jobs,
                 progress=lambda n: bar.update(task, advance=n),
+                executor=executor,
             )
         meta = {
             "route": str(route_path),

@@ -13,6 +13,8 @@ from routetools.cli.common import (
     FORCE_OPTION,
     JSON_OPTION,
     QUIET_OPTION,
+    SCHEDULER_OPTION,
+    check_scheduler_jobs,
     checked_by,
     print_json,
     progress_bar,
@@ -138,12 +140,14 @@ def experiment_command(
         ), callback=checked_by(_ablations)),
     ] = "none",
     reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
+    scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
     json_output: bool = JSON_OPTION,
 ) -> None:
     """Run the paper's experiment: every world --runs times per profile and ablation; write
     results.csv, table1.md (the first combination) and ablation.md / ablation.csv."""
+    from routetools.executor import count_where, open_executor
     from routetools.io.files import check_output
     from routetools.model.outcome import ablation_table
     from routetools.sim.config import SimOptions
@@ -156,6 +160,7 @@ def experiment_command(
         for p in _choices("--profile", profile, PROFILES)
         for a in _choices("--ablate", ablate, ABLATIONS)
     ]
+    check_scheduler_jobs(scheduler, jobs)
     check_output(output, force, worlds)
     loaded = [load_world(path) for path in worlds]
     options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False,
@@ -163,7 +168,8 @@ def experiment_command(
                          reverse_method=reverse_method)
     total = len(loaded) * runs * len(combinations)
     start = time.monotonic()
-    with progress_bar(quiet, unit="runs") as bar:
+    with open_executor(scheduler, jobs or os.cpu_count() or 1) as executor, \
+            progress_bar(quiet, unit="runs") as bar:
         task = bar.add_task("simulating", total=total)
 
         def done(count: int) -> None:
@@ -171,12 +177,14 @@ def experiment_command(
 
         result = write_experiment(
             output, loaded, [str(p) for p in worlds], options, runs=runs,
-            jobs=jobs or os.cpu_count() or 1, keep_runs=keep_runs, force=force, on_done=done,
-            combinations=combinations,
+            keep_runs=keep_runs, force=force, on_done=done, combinations=combinations,
+            executor=executor,
         )
+        ran_on = executor.describe()
     typer.echo(
         f"wrote {output}: {len(result.results)} runs in {time.monotonic() - start:.1f} s", err=True
     )
+    typer.echo(f"  ran on {ran_on}: {count_where(result.where)}", err=True)
     for row in ablation_table(result.results):
         figures = ", ".join(
             f"{name} {p.value:.1%} ({p.successes}/{p.total})" if p.total else f"{name} n/a"

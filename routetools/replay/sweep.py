@@ -1,9 +1,10 @@
-"""Replaying one route with many settings over many runs, on a process pool.
+"""Replaying one route with many settings over many runs, on a process pool or a Dask
+cluster (:mod:`routetools.executor`).
 
 Rows come out in a fixed order: combinations in the order of
 :func:`routetools.replay.config.combinations` (the last swept key varying fastest), and
-within a combination the runs in the order given; the number of worker processes does not
-change the result.
+within a combination the runs in the order given; neither the number of worker processes
+nor the executor changes the result.
 """
 
 from __future__ import annotations
@@ -13,13 +14,12 @@ import functools
 import io
 import os
 from collections.abc import Callable, Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
 from routetools.errors import ReplayError, RouteToolsError
+from routetools.executor import Executor, executor_or_local, run_ordered
 from routetools.io.rundir import read_run
-from routetools.io.signals import worker_init, worker_pool
 from routetools.model import Route, RouteKind
 from routetools.replay.config import (
     REVERSE_KEYS,
@@ -79,10 +79,16 @@ SWEEP_RESULT_COLUMNS = (
 """Columns of ``sweep.csv`` after the swept keys."""
 
 
+MIN_REPLAYS_PER_BATCH = 8
+"""Replays sent to a worker together, at least: one replay of a few thousand ticks costs
+tens of milliseconds, a batch a few milliseconds on a Dask cluster (docs/scale.md)."""
+
+
 @dataclass(frozen=True, slots=True)
 class _Task:
     route: Route
     run: str
+    path: str
     window: FrameWindow
     scene_config: SceneConfig
     config: ReplayConfig
@@ -121,9 +127,9 @@ def _observations(run: str, window: FrameWindow) -> Observations:
     return prepare_observations(chosen)
 
 
-def _run_task(task: _Task) -> SweepRow:
+def _run_task(context: None, task: _Task) -> SweepRow:
     try:
-        observations = _observations(task.run, task.window)
+        observations = _observations(task.path, task.window)
         result = replay_observations(task.route, observations, task.scene_config, task.config)
     except RouteToolsError as err:
         # Re-raised as a plain ReplayError so it crosses the process boundary intact.
@@ -153,6 +159,7 @@ def run_sweep(
     window: FrameWindow = FrameWindow(),
     jobs: int | None = None,
     progress: Callable[[int], None] | None = None,
+    executor: Executor | None = None,
 ) -> list[SweepRow]:
     """Replay ``route`` for every combination of ``sweeps`` on every run.
 
@@ -166,6 +173,8 @@ def run_sweep(
         window: which frames of each run to replay.
         jobs: worker processes (default: all cores); 1 runs in this process.
         progress: called with 1 after each finished row.
+        executor: where the replays run (default: a local pool of ``jobs`` processes);
+            on a cluster, the workers read the runs at their absolute paths.
 
     Raises:
         ReplayError / ValidationError: a bad key or value (checked before any work starts),
@@ -180,23 +189,15 @@ def run_sweep(
         followed = prepare_route(route, reverse, replay_c)
         values = tuple(combo[k] for k in sweeps)
         for run in runs:
-            tasks.append(_Task(followed, str(run), window, scene_c, replay_c, values))
-    workers = min(jobs or os.cpu_count() or 1, len(tasks)) if tasks else 1
-    rows: list[SweepRow] = []
-    if workers <= 1:
-        for task in tasks:
-            rows.append(_run_task(task))
-            if progress:
-                progress(1)
-        return rows
-    chunk = max(1, len(tasks) // (workers * 4))
-    executor = ProcessPoolExecutor(max_workers=workers, initializer=worker_init)
-    # on an error or an interrupt too: the tasks not started are dropped, the workers joined
-    with worker_pool(executor) as pool:
-        for row in pool.map(_run_task, tasks, chunksize=chunk):
-            rows.append(row)
-            if progress:
-                progress(1)
+            tasks.append(_Task(followed, str(run), os.path.abspath(run), window, scene_c,
+                               replay_c, values))
+    with executor_or_local(executor, jobs) as running:
+        rows, _ = run_ordered(
+            running, _run_task, None, tasks, min_batch=MIN_REPLAYS_PER_BATCH,
+            # a batch holds replays of one run where it can: a worker reads it once
+            key=lambda task: task.path,
+            on_done=None if progress is None else lambda _: progress(1),
+        )
     return rows
 
 

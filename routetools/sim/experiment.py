@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import csv
 import io
-import multiprocessing
-import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -14,10 +12,11 @@ from typing import Any
 import numpy as np
 
 from routetools import __version__
+from routetools.executor import Executor, executor_or_local, run_ordered
 from routetools.io.files import atomic_directory, dump_json
 from routetools.io.routefile import dumps_route
 from routetools.io.rundir import write_run
-from routetools.io.signals import worker_init
+from routetools.model import Run
 from routetools.model.outcome import (
     RESULT_COLUMNS,
     RunResult,
@@ -44,10 +43,13 @@ class RunSpec:
 
 @dataclass(frozen=True, slots=True)
 class ExperimentResult:
-    """Every run's result row (sorted by world, then run) and its outcome document."""
+    """Every run's result row (sorted by combination, world, then run), its outcome document
+    and where it ran."""
 
     results: tuple[RunResult, ...]
     outcomes: tuple[dict[str, Any], ...]
+    where: tuple[str, ...] = ()
+    """Which worker ran each run (see :meth:`routetools.executor.Executor.run`)."""
 
 
 def run_seed(seed: int, world_index: int, run: int) -> int:
@@ -79,56 +81,63 @@ def outcome_document(result: SimResult, run: int = 0) -> dict[str, Any]:
     }
 
 
-def write_sim_run(
-    path: Path, result: SimResult, world_file: str | None, force: bool = False, run: int = 0
-) -> None:
-    """Write a recorded run as a ``routetools.run`` directory with route, back and outcome.
-
-    ``route.json`` and ``back.json`` are written only when the scout found the resource
-    (there is no direct route otherwise).
-    """
+def sim_run_files(
+    result: SimResult, world_file: str | None, run: int = 0
+) -> tuple[Run, dict[str, str | bytes]]:
+    """A recorded run as a ``routetools.run`` and the files beside it: ``outcome.json``,
+    and ``route.json`` and ``back.json`` when the scout found the resource (there is no
+    direct route otherwise)."""
     extra: dict[str, str | bytes] = {"outcome.json": dump_json(outcome_document(result, run))}
     if result.direct is not None and result.back is not None:
         extra["route.json"] = dumps_route(result.direct)
         extra["back.json"] = dumps_route(result.back)
-    write_run(path, result.to_run(world_file), extra_files=extra, force=force)
+    return result.to_run(world_file), extra
+
+
+def write_sim_run(
+    path: Path, result: SimResult, world_file: str | None, force: bool = False, run: int = 0
+) -> None:
+    """Write a recorded run as a ``routetools.run`` directory with route, back and outcome
+    (:func:`sim_run_files`)."""
+    recorded, extra = sim_run_files(result, world_file, run)
+    write_run(path, recorded, extra_files=extra, force=force)
 
 
 Combination = tuple[str, str]
 """A (profile, ablation) pair."""
 
-_WORKER: dict[str, Any] = {}
+
+@dataclass(frozen=True, slots=True)
+class _Context:
+    """What every run of an experiment shares (sent once to each worker)."""
+
+    worlds: tuple[World, ...]
+    files: tuple[str | None, ...]
+    options: SimOptions
+    record: bool
+    combinations: tuple[Combination, ...]
 
 
-def _init(worlds: Sequence[World], files: Sequence[str | None], options: SimOptions,
-          keep_dir: str | None, combinations: Sequence[Combination]) -> None:
-    _WORKER.update(worlds=worlds, files=files, options=options, keep_dir=keep_dir,
-                   combinations=combinations)
+_Outcome = tuple[RunResult, dict[str, Any], "tuple[Run, dict[str, str | bytes]] | None"]
 
 
-def _one(task: tuple[int, RunSpec]) -> tuple[tuple[int, RunSpec], RunResult, dict[str, Any]]:
+def _simulate_task(context: _Context, task: tuple[int, RunSpec]) -> _Outcome:
+    """One run: its result row, its outcome document, and with ``record`` its files (the
+    caller writes them: workers write nothing)."""
     combo, spec = task
-    world = _WORKER["worlds"][spec.world_index]
-    keep_dir = _WORKER["keep_dir"]
-    combinations = _WORKER["combinations"]
-    profile, ablation = combinations[combo]
+    profile, ablation = context.combinations[combo]
     options = replace(
-        _WORKER["options"],
+        context.options,
         seed=spec.seed,
         heading_deg=spec.heading_deg,
-        record=keep_dir is not None,
+        record=context.record,
         profile=profile,
         ablation=ablation,
     )
-    result = simulate(world, options)
-    if keep_dir is not None:
-        name = f"{spec.world_index + 1:02d}-{world.name}-run{spec.run}"
-        where = Path(keep_dir)
-        if len(combinations) > 1:
-            where = where / f"{profile}-{ablation}"
-            where.mkdir(exist_ok=True)
-        write_sim_run(where / name, result, _WORKER["files"][spec.world_index], run=spec.run)
-    return task, result.result_row(spec.run), outcome_document(result, spec.run)
+    result = simulate(context.worlds[spec.world_index], options)
+    files = (sim_run_files(result, context.files[spec.world_index], spec.run)
+             if context.record else None)
+    return result.result_row(spec.run), outcome_document(result, spec.run), files
 
 
 def run_experiment(
@@ -140,51 +149,42 @@ def run_experiment(
     keep_runs_dir: Path | None = None,
     on_done: Callable[[int], None] | None = None,
     combinations: Sequence[Combination] | None = None,
+    executor: Executor | None = None,
 ) -> ExperimentResult:
-    """Simulate every world ``runs`` times (evenly spaced headings) on a pool of processes.
+    """Simulate every world ``runs`` times (evenly spaced headings) on ``executor`` (default:
+    a local pool of ``jobs`` processes, all cores when ``None``).
 
     ``combinations`` lists the (profile, ablation) pairs to run, each over every world and
     run (default: ``options``' own); every combination uses the same run seeds, so they
     are compared on the same worlds, headings and noise seeds. ``options.seed`` seeds the
     whole experiment; each run's seed is derived from it, the world's index and the run
-    number, so results do not depend on ``jobs``. Rows come back in task order
-    (combination, world, run). ``on_done`` is called with the number of runs finished.
+    number, so results depend neither on ``jobs`` nor on the executor. Rows come back in
+    task order (combination, world, run). ``on_done`` is called with the number of runs
+    finished. With ``keep_runs_dir`` every run directory is written there (by this
+    process, as the runs arrive).
     """
-    files = list(world_files) if world_files is not None else [None] * len(worlds)
-    combos = list(combinations or [(options.profile, options.ablation)])
+    files = tuple(world_files) if world_files is not None else (None,) * len(worlds)
+    combos = tuple(combinations or [(options.profile, options.ablation)])
     specs = run_specs(len(worlds), runs, options.seed)
     tasks = [(c, spec) for c in range(len(combos)) for spec in specs]
-    jobs = max(1, jobs or os.cpu_count() or 1)
-    keep = str(keep_runs_dir) if keep_runs_dir is not None else None
-    rows: list[tuple[tuple[int, RunSpec], RunResult, dict[str, Any]]] = []
-    args = (worlds, files, options, keep, combos)
-    if jobs == 1 or len(tasks) <= 1:
-        _init(*args)
-        for task in tasks:
-            rows.append(_one(task))
-            if on_done:
-                on_done(len(rows))
-    else:
-        # workers ignore Ctrl-C and end quietly on SIGTERM; the command unwinds and cleans up
-        pool = multiprocessing.get_context("fork").Pool(
-            jobs, initializer=worker_init, initargs=(_init, *args)
-        )
-        try:
-            for row in pool.imap_unordered(_one, tasks, chunksize=1):
-                rows.append(row)
-                if on_done:
-                    on_done(len(rows))
-            pool.close()
-        except BaseException:
-            pool.terminate()
-            raise
-        finally:
-            # no worker outlives the experiment, whether it succeeded, failed or was stopped
-            pool.join()
-    rows.sort(key=lambda item: (item[0][0], item[0][1].world_index, item[0][1].run))
-    return ExperimentResult(
-        results=tuple(r for _, r, _ in rows), outcomes=tuple(o for _, _, o in rows)
-    )
+    context = _Context(tuple(worlds), files, options, keep_runs_dir is not None, combos)
+
+    def store(index: int, outcome: _Outcome) -> tuple[RunResult, dict[str, Any]]:
+        row, document, recorded = outcome
+        if recorded is not None and keep_runs_dir is not None:
+            combo, spec = tasks[index]
+            where = Path(keep_runs_dir)
+            if len(combos) > 1:
+                where = where / f"{combos[combo][0]}-{combos[combo][1]}"
+            name = f"{spec.world_index + 1:02d}-{worlds[spec.world_index].name}-run{spec.run}"
+            write_run(where / name, recorded[0], extra_files=recorded[1])
+        return row, document
+
+    with executor_or_local(executor, jobs) as running:
+        rows, where = run_ordered(running, _simulate_task, context, tasks,
+                                  on_done=on_done, store=store)
+    return ExperimentResult(results=tuple(r for r, _ in rows),
+                            outcomes=tuple(o for _, o in rows), where=tuple(where))
 
 
 def results_csv(results: Sequence[RunResult]) -> str:
@@ -212,10 +212,11 @@ def write_experiment(
     force: bool = False,
     on_done: Callable[[int], None] | None = None,
     combinations: Sequence[Combination] | None = None,
+    executor: Executor | None = None,
 ) -> ExperimentResult:
-    """Run the experiment and write ``results.csv``, ``table1.md``, ``ablation.md``,
-    ``ablation.csv``, ``outcomes.json`` and ``meta.json`` (and ``runs/`` with
-    ``keep_runs``) into ``path``, atomically.
+    """Run the experiment (on ``executor``, default a local pool of ``jobs``) and write
+    ``results.csv``, ``table1.md``, ``ablation.md``, ``ablation.csv``, ``outcomes.json``
+    and ``meta.json`` (and ``runs/`` with ``keep_runs``) into ``path``, atomically.
 
     ``table1.md`` is the paper's Table 1 for the first combination (the headline);
     the ablation files have one row per combination.
@@ -227,7 +228,7 @@ def write_experiment(
             keep_dir.mkdir()
         result = run_experiment(
             worlds, options, runs=runs, jobs=jobs, world_files=world_files,
-            keep_runs_dir=keep_dir, on_done=on_done, combinations=combos,
+            keep_runs_dir=keep_dir, on_done=on_done, combinations=combos, executor=executor,
         )
         headline = [r for r in result.results if (r.profile, r.ablation) == combos[0]]
         ablations = ablation_table(result.results)

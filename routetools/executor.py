@@ -237,10 +237,11 @@ class DaskExecutor(Executor):
                                                  set_as_default=False)
         except Exception as err:  # refused, timed out, a malformed address
             self.close()
-            reason = " ".join(str(err).split()) or type(err).__name__
+            reason = "" if isinstance(err, OSError | TimeoutError) else \
+                f" ({' '.join(str(err).split()).rstrip('.') or type(err).__name__})"
             raise ClusterError(
-                f"cannot reach the Dask scheduler at {address} within {timeout_s:g} s "
-                f"({reason.rstrip('.')}); start one with `dask scheduler` or check the address."
+                f"cannot reach the Dask scheduler at {address} within {timeout_s:g} s{reason}; "
+                "start one with `dask scheduler` or check the address."
             ) from err
         try:
             self._check_workers()

@@ -1,4 +1,4 @@
-"""`routetools ingest ...` commands: bag, inspect, images, log."""
+"""`routetools ingest ...` commands: bag, batch, inspect, images, log."""
 
 from __future__ import annotations
 
@@ -15,6 +15,8 @@ from routetools.cli.common import (
     FORCE_OPTION,
     JSON_OPTION,
     QUIET_OPTION,
+    SCHEDULER_OPTION,
+    check_scheduler_jobs,
     checked_by,
     finite_positive,
     print_json,
@@ -200,6 +202,70 @@ def bag(
     check_inputs_and_output(output, [path, camera_info], force)
     run, hint = _run_with_progress("bag", path, options, quiet)
     _finish(run, output, force, hint, json_output)
+
+
+@app.command()
+def batch(
+    paths: Annotated[list[str], typer.Argument(
+        metavar="BAG_OR_GLOB",
+        help="Bags (as for `ingest bag`) or glob patterns of them ('bags/*.mcap').")],
+    output: Annotated[Path, typer.Option(
+        "--output", "-o", help="The batch directory: DIR/<name>/ runs and DIR/manifest.csv.")],
+    camera_topic: Annotated[str | None, typer.Option(help="Image topic.")] = None,
+    camera_info_topic: Annotated[str | None, typer.Option(help="CameraInfo topic.")] = None,
+    compass_topic: Annotated[str | None, typer.Option(
+        help="Heading topic (Imu, MagneticField, Odometry, Float32/64 degrees).")] = None,
+    odom_topic: Annotated[str | None, typer.Option(help="Odometry topic (pose).")] = None,
+    dictionary: Annotated[str | None, DICTIONARY] = None,
+    ids: Annotated[str | None, IDS] = None,
+    resource_ids: Annotated[str | None, RESOURCE_IDS] = None,
+    base_ids: Annotated[str | None, BASE_IDS] = None,
+    marker_size: Annotated[str | None, MARKER_SIZE] = None,
+    camera_info: Annotated[Path | None, CAMERA_INFO] = None,
+    cell_size: Annotated[float | None, CELL_SIZE] = None,
+    tick: Annotated[float | None, TICK] = None,
+    jobs: Annotated[int | None, typer.Option(
+        min=1, help="Recordings ingested at once (default: the number of CPUs).")] = None,
+    start: Annotated[float | None, START] = None,
+    end: Annotated[float | None, END] = None,
+    scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
+    force: bool = typer.Option(False, "--force", "-f",
+                               help="Ingest again the inputs whose run is already complete."),
+    quiet: bool = QUIET_OPTION,
+) -> None:
+    """Ingest many bags into DIR/<name>/ runs and DIR/manifest.csv (status, frames,
+    sightings, seconds, error per input). Inputs already complete are skipped; a bad bag is
+    reported and the others go on; the exit status is 1 if any failed."""
+    import os
+
+    from routetools.cli.common import progress_bar
+    from routetools.executor import open_executor
+    from routetools.ingest.batch import expand_inputs, ingest_batch
+
+    check_scheduler_jobs(scheduler, jobs)
+    with usage_errors():
+        options = build_options(**{**locals(), "jobs": 1})
+    inputs = expand_inputs(paths)
+    with open_executor(scheduler, jobs or os.cpu_count() or 1) as executor, \
+            progress_bar(quiet, unit="bags") as bar:
+        task = bar.add_task("ingesting", total=len(inputs))
+        items = ingest_batch(inputs, output, options, force=force, executor=executor,
+                             on_done=lambda _: bar.update(task, advance=1))
+    counts = {status: sum(item.status == status for item in items)
+              for status in ("ingested", "skipped", "failed")}
+    for item in items:
+        for message in item.warnings:
+            typer.echo(f"warning: {item.input}: {message}", err=True)
+        if item.status == "failed":
+            typer.echo(f"failed: {item.input}: {item.error}", err=True)
+    typer.echo(
+        f"wrote {output / 'manifest.csv'}: {len(items)} input{'s' * (len(items) != 1)}, "
+        f"{counts['ingested']} "
+        f"ingested, {counts['skipped']} skipped (complete), {counts['failed']} failed",
+        err=True,
+    )
+    if counts["failed"]:
+        raise typer.Exit(1)
 
 
 @app.command()

@@ -307,7 +307,7 @@ class DaskExecutor(Executor):
         }
         self._futures = [shared, *futures]
         try:
-            for future in as_completed(futures):
+            for future in as_completed(futures, loop=self.client.loop):
                 try:
                     worker, results = future.result()
                 except KilledWorker as err:

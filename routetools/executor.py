@@ -219,26 +219,22 @@ class DaskExecutor(Executor):
                 "--scheduler needs Dask, which is not installed; install it with "
                 "pip install 'routetools[dask]'."
             ) from err
-        import logging
-
         self.address = address
         self._cluster: Any = None
+        self._helpers: set[str] | None = None
         self._futures: list[Any] = []
+        self.client: Any = None
         timeout_s = _connect_timeout_s()
         try:
-            if address == "local":
-                self._cluster = distributed.LocalCluster(
-                    n_workers=max(1, jobs or os.cpu_count() or 1), threads_per_worker=1,
-                    processes=True, dashboard_address=None, silence_logs=logging.ERROR,
-                )
-                self.client = distributed.Client(self._cluster, timeout=timeout_s)
-            else:
-                self.client = distributed.Client(address, timeout=timeout_s,
-                                                 set_as_default=False)
-        except Exception as err:  # refused, timed out, a malformed address
+            self._connect(distributed, jobs, timeout_s)
+        except BaseException as err:  # refused, timed out, a malformed address; interrupted
             self.close()
+            if not isinstance(err, Exception):
+                raise
             reason = "" if isinstance(err, OSError | TimeoutError) else \
                 f" ({' '.join(str(err).split()).rstrip('.') or type(err).__name__})"
+            if address == "local":
+                raise ClusterError(f"cannot start a local Dask cluster{reason}.") from err
             raise ClusterError(
                 f"cannot reach the Dask scheduler at {address} within {timeout_s:g} s{reason}; "
                 "start one with `dask scheduler` or check the address."
@@ -248,6 +244,27 @@ class DaskExecutor(Executor):
         except BaseException:
             self.close()
             raise
+
+    def _connect(self, distributed: Any, jobs: int | None, timeout_s: float) -> None:
+        if self.address != "local":
+            self.client = distributed.Client(self.address, timeout=timeout_s,
+                                             set_as_default=False)
+            return
+        import logging
+
+        from routetools._pools import helpers_running
+        from routetools.io.signals import signals_deferred
+
+        # a signal arriving while the workers start is raised once they can be stopped;
+        # the workers leave Ctrl-C (sent to the whole process group) to this process
+        self._helpers = helpers_running()
+        with signals_deferred():
+            self._cluster = distributed.LocalCluster(
+                n_workers=max(1, jobs or os.cpu_count() or 1), threads_per_worker=1,
+                processes=True, dashboard_address=None, silence_logs=logging.CRITICAL,
+                preload=["routetools._dask_worker"],
+            )
+        self.client = distributed.Client(self._cluster, timeout=timeout_s)
 
     def _check_workers(self) -> None:
         from routetools import __version__
@@ -342,6 +359,13 @@ class DaskExecutor(Executor):
             with contextlib.suppress(Exception):
                 self._cluster.close()
             self._cluster = None
+        if self._helpers is not None:
+            from routetools._pools import stop_helper_processes
+
+            # the resource tracker that spawning the workers started ends with them (also
+            # when starting them failed)
+            stop_helper_processes(keep=self._helpers)
+            self._helpers = None
 
 
 def _connect_timeout_s() -> float:

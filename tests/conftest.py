@@ -46,7 +46,7 @@ def run_in_own_group():
     """``run(args) -> (returncode, most_processes_seen, processes_left)``: run a command as
     the leader of a new process group, count the group's processes while it runs (every
     10 ms) and list those still alive the moment it has exited. With ``interrupt_at=N`` the
-    group gets SIGINT once N of its processes are seen."""
+    group gets ``signum`` (SIGINT) once N of its processes are seen."""
     import contextlib
     import os
     import signal
@@ -58,8 +58,8 @@ def run_in_own_group():
     if not Path("/proc/self/stat").exists():
         pytest.skip("needs Linux /proc to list a process group")
 
-    def run(args: list[str], timeout_s: float = 120,
-            interrupt_at: int | None = None) -> tuple[int, int, list[int]]:
+    def run(args: list[str], timeout_s: float = 120, interrupt_at: int | None = None,
+            signum: int = signal.SIGINT) -> tuple[int, int, list[int]]:
         with tempfile.TemporaryFile() as err:
             # not a pipe: reading a pipe to its end would wait for the processes that
             # inherited it, i.e. for the very processes looked for
@@ -73,7 +73,7 @@ def run_in_own_group():
                     proc.kill()
                 most = max(most, len(group_members(proc.pid)))
                 if interrupt_at is not None and most >= interrupt_at:
-                    os.killpg(proc.pid, signal.SIGINT)  # as Ctrl-C in a terminal does
+                    os.killpg(proc.pid, signum)  # as Ctrl-C in a terminal does (SIGINT)
                     interrupt_at = None
                 time.sleep(0.01)
             left = group_members(proc.pid)

@@ -17,7 +17,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from routetools._pools import shutdown_and_join
+from routetools._pools import helpers_running, shutdown_and_join, stop_helper_processes
 from routetools.ingest.detect import DetectConfig, MarkerDetector, MarkerSighting
 
 
@@ -164,7 +164,7 @@ class WorkerPool:
         self.jobs = jobs
         self.stats = stats
         self.startup_s: float | None = None
-        self._helpers_running = _helpers_running()
+        self._helpers_running = helpers_running()
         self.executor: ProcessPoolExecutor | None = None
         self.error: BaseException | None = None
         self._done = threading.Event()
@@ -248,37 +248,6 @@ class WorkerPool:
             shutdown_and_join(executor)
             del executor
             stop_helper_processes(keep=self._helpers_running)
-
-
-def _helpers() -> dict[str, object]:
-    """multiprocessing's forkserver and resource tracker (private singletons)."""
-    from multiprocessing import forkserver, resource_tracker
-
-    return {"forkserver": getattr(forkserver, "_forkserver", None),
-            "resource_tracker": getattr(resource_tracker, "_resource_tracker", None)}
-
-
-def _helpers_running() -> set[str]:
-    """Which of them run now (their process id is known)."""
-    return {name for name, helper in _helpers().items()
-            if getattr(helper, "_forkserver_pid", None) or getattr(helper, "_pid", None)}
-
-
-def stop_helper_processes(keep: set[str] | frozenset[str] = frozenset()) -> None:
-    """Stop (and wait for) the forkserver and resource-tracker processes that
-    :mod:`multiprocessing` starts on first use and would otherwise keep until this process
-    exits, and then for a moment after it; they start again when next needed. Those named
-    in ``keep`` (running before the pool was started: someone else's) are left alone, since
-    a stopped resource tracker removes the resources that it tracks."""
-    import contextlib
-    import gc
-
-    gc.collect()  # the pool's queues and semaphores: unregistered before the tracker stops
-    for name, helper in _helpers().items():
-        stop = getattr(helper, "_stop", None)
-        if stop is not None and name not in keep:
-            with contextlib.suppress(OSError):
-                stop()
 
 
 def _inline(chunks: Iterator[list[FramePayload]], config: DetectConfig,

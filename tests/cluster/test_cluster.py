@@ -170,3 +170,19 @@ def test_an_unreachable_scheduler_is_one_sentence_before_any_work(command, tmp_p
     assert lines == [f"error: cannot reach the Dask scheduler at {address} within 1 s; "
                      "start one with `dask scheduler` or check the address."]
     assert not out.exists()
+
+
+@pytest.mark.parametrize("signum", ["SIGINT", "SIGTERM"])
+def test_an_interrupt_stops_a_local_cluster_and_writes_nothing(signum, run_in_own_group,
+                                                              tmp_path):
+    pytest.importorskip("distributed", reason="needs Dask: pip install 'routetools[dask]'")
+    out = tmp_path / "exp"
+    # the command, its resource tracker and two worker processes: the cluster is up
+    code, most, left = run_in_own_group(
+        ["sim", "experiment", str(EXPERIMENT_WORLDS[0]), "-o", str(out), "--runs", "20",
+         "--ticks", "3000", "--scheduler", "local", "--jobs", "2", "-q"],
+        interrupt_at=4, signum=getattr(signal, signum))
+    assert most >= 4
+    assert code == 128 + getattr(signal, signum)
+    assert left == []
+    assert not out.exists() and not list(tmp_path.glob(".exp.*"))

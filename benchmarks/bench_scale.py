@@ -1,8 +1,9 @@
 """Scaling out: the cost of a run, a replay and a bag, the local pool against a Dask cluster
 on this machine, the overhead of a task, and what the issue's grids would take on N workers.
 
-Everything is timed in one run of this script, in rounds that interleave the executors (the
-machine is shared, so absolute times drift; the ratios within a round are what to read):
+Everything is timed in one run of this script, in rounds that interleave the executors; the
+machine is shared, so absolute times drift: each figure is the least of its rounds (the
+least disturbed one), and the load average is printed:
 
 (a) the bare baseline: the tasks called one after the other in this process, with no
     executor (``simulate`` per run, ``replay_observations`` per replay, ``ingest_bag`` per
@@ -24,7 +25,7 @@ from __future__ import annotations
 
 import argparse
 import math
-import statistics
+import os
 import tempfile
 import time
 from collections.abc import Callable
@@ -37,6 +38,7 @@ from routetools.cli.main import app
 from routetools.executor import DaskExecutor, Executor, LocalExecutor, run_ordered
 
 WORLDS = Path(__file__).resolve().parents[1] / "routetools" / "data" / "samples" / "worlds"
+LOAD = [f"{os.getloadavg()[0]:.1f}"]
 
 
 def _noop(context: None, task: int) -> int:
@@ -76,7 +78,19 @@ class Workload:
         self.min_batch, self.same = min_batch, same
         self.reference: list[Any] | None = None
 
+    @staticmethod
+    def cold() -> None:
+        """Empty this process's caches (runs read, detectors built): the pool's forks would
+        inherit them warm, while a new cluster's workers start cold."""
+        from routetools.ingest.frames import _DETECTORS
+        from routetools.replay.sweep import _observations
+
+        _observations.cache_clear()
+        _DETECTORS.clear()
+
     def bare(self) -> float:
+        self.cold()
+
         def loop() -> None:
             self.reference = [self.same(self.fn(self.context, t)) for t in self.tasks]
         return timed(loop)
@@ -95,6 +109,8 @@ class Workload:
         return time.perf_counter() - start
 
     def on(self, executor: Executor) -> float:
+        self.cold()
+
         def run() -> None:
             results, _ = run_ordered(executor, self.fn, self.context, self.tasks,
                                      self.min_batch)
@@ -215,15 +231,15 @@ def main() -> None:
 def report(args: Any, loads: list[Workload], times: dict[tuple[str, str], list[float]],
            startup: dict[str, list[float]], overhead: dict[str, list[float]]) -> None:
     """Print the tables of docs/scale.md."""
-    med = statistics.median
+    med = min  # the least disturbed of the rounds: the machine is shared
 
     def ratio(name: str, top: str, bottom: str) -> float:
-        """Median over the rounds of time(top) / time(bottom), within each round."""
-        return med([t / b for t, b in zip(times[(name, top)], times[(name, bottom)],
-                                          strict=True)])
+        """time(top) / time(bottom), each the least of its rounds."""
+        return med(times[(name, top)]) / med(times[(name, bottom)])
 
-    print(f"{args.rounds} rounds, medians; speed-ups are bare-loop time / time, "
-          "within one round (the ceiling: twice the work of the bare loop in two processes)\n")
+    print(f"best of {args.rounds} rounds; speed-ups are bare-loop time / time (the ceiling: "
+          "twice the work of the bare loop in two processes at once); load average "
+          f"{LOAD[0]} before, {os.getloadavg()[0]:.1f} after\n")
     print("| tasks | bare loop | per task | 2-process ceiling | pool 1 | pool 2 | dask 1 "
           "| dask 2 | dask 1 -> 2 workers | overhead per task, dask 1 - pool 1 |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -235,8 +251,7 @@ def report(args: Any, loads: list[Workload], times: dict[tuple[str, str], list[f
         efficiency[load.name] = ratio(load.name, "dask 1", "dask 2") / 2
         speed = {k: 1 / ratio(load.name, k, "bare") for k in ("ceiling", "pool 1", "pool 2",
                                                               "dask 1", "dask 2")}
-        extra = med([(d - p) / n for d, p in zip(times[(load.name, "dask 1")],
-                                                 times[(load.name, "pool 1")], strict=True)])
+        extra = (med(times[(load.name, "dask 1")]) - med(times[(load.name, "pool 1")])) / n
         print(f"| {n} x {load.name} | {bare:.2f} s | {bare / n * 1e3:.0f} ms "
               + " ".join(f"| {speed[k]:.2f} x" for k in speed)
               + f" | {2 * efficiency[load.name]:.2f} x | {extra * 1e3:+.0f} ms "

@@ -143,7 +143,6 @@ class LocalExecutor(Executor):
 
     def __init__(self, jobs: int | None = None) -> None:
         self.slots = max(1, jobs or os.cpu_count() or 1)
-        self._pools: list[Any] = []
 
     def describe(self) -> str:
         """``this process`` or ``N local processes``."""
@@ -350,11 +349,10 @@ class DaskExecutor(Executor):
         """Cancel what is still running, disconnect, and stop a ``LocalCluster``."""
         import contextlib
 
-        client = getattr(self, "client", None)
-        if client is not None:
+        if self.client is not None:
             self._release()
             with contextlib.suppress(Exception):
-                client.close()
+                self.client.close()
         if self._cluster is not None:
             with contextlib.suppress(Exception):
                 self._cluster.close()

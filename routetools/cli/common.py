@@ -135,7 +135,8 @@ class RouteToolsGroup(TyperGroup):
                 sys.stderr.write("Aborted!\n")
                 status = 1
             except Interrupted as err:
-                _interrupted(err, INTERRUPTED_MESSAGE)
+                # a command that keeps finished parts (ingest batch) says so in err.message
+                _interrupted(err, getattr(err, "message", None) or INTERRUPTED_MESSAGE)
             finally:
                 _flush_stdout()
         if not standalone_mode:

@@ -241,16 +241,30 @@ def batch(
     from routetools.cli.common import progress_bar
     from routetools.executor import open_executor
     from routetools.ingest.batch import expand_inputs, ingest_batch
+    from routetools.io.signals import Interrupted
 
     check_scheduler_jobs(scheduler, jobs)
     with usage_errors():
         options = build_options(**{**locals(), "jobs": 1})
     inputs = expand_inputs(paths)
-    with open_executor(scheduler, jobs or os.cpu_count() or 1) as executor, \
-            progress_bar(quiet, unit="bags") as bar:
-        task = bar.add_task("ingesting", total=len(inputs))
-        items = ingest_batch(inputs, output, options, force=force, executor=executor,
-                             on_done=lambda _: bar.update(task, advance=1))
+    written: list[str] = []
+
+    def done(item: Any) -> None:
+        if item.status == "ingested":
+            written.append(item.run)
+        bar.update(task, advance=1)
+
+    try:
+        with open_executor(scheduler, jobs or os.cpu_count() or 1) as executor, \
+                progress_bar(quiet, unit="bags") as bar:
+            task = bar.add_task("ingesting", total=len(inputs))
+            items = ingest_batch(inputs, output, options, force=force, executor=executor,
+                                 on_done=done)
+    except Interrupted as err:
+        if written:  # each run is whole, and the same command resumes the batch
+            err.message = (f"interrupted; {len(written)} runs were written to {output}, the "
+                           "others were not; the same command resumes the batch")
+        raise
     counts = {status: sum(item.status == status for item in items)
               for status in ("ingested", "skipped", "failed")}
     for item in items:

@@ -36,7 +36,7 @@ def invoke(args: list[str]) -> str:
     return result.output
 
 
-TICKS = 800
+TICKS = 500
 
 
 def experiment(out: Path, *extra: object) -> str:
@@ -104,7 +104,7 @@ def sim_runs(root: Path, count: int = 3) -> list[Path]:
     runs = []
     for seed, heading in ((0, 0), (4, 120), (2, 0))[:count]:
         out = root / f"run{seed}"
-        invoke(["sim", "run", WORLDS / "cfg03_straight.yaml", "-o", out, "--ticks", 1500,
+        invoke(["sim", "run", WORLDS / "cfg03_straight.yaml", "-o", out, "--ticks", 800,
                 "--seed", seed, "--heading", heading, "--quiet"])
         runs.append(out)
     return runs

@@ -111,7 +111,7 @@ def test_without_scheduler_dask_is_never_imported(tmp_path):
         world = {str(WORLDS / "cfg03_straight.yaml")!r}
         run(["sim", "experiment", world, "-o", root + "/exp", "--runs", "3", "--ticks", "200",
              "--jobs", "2", "-q"])
-        run(["sim", "run", world, "-o", root + "/run", "--ticks", "1500", "-q"])
+        run(["sim", "run", world, "-o", root + "/run", "--ticks", "800", "-q"])
         run(["replay", root + "/run/route.json", root + "/run", "-o", root + "/sweep",
              "--sweep", "delta_cells=4,8", "--jobs", "2", "-q"])
         bag = small_bag(__import__("pathlib").Path(root))

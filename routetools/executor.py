@@ -138,11 +138,17 @@ def _local_batch(fn: Callable[[Any, Any], Any], tasks: Sequence[Any]) -> tuple[s
 
 
 class LocalExecutor(Executor):
-    """A pool of ``jobs`` forked worker processes on this machine (``jobs=1``, or a single
-    task: this process)."""
+    """A pool of ``jobs`` worker processes on this machine (``jobs=1``, or a single task:
+    this process).
 
-    def __init__(self, jobs: int | None = None) -> None:
+    The workers are forked from this process (they inherit the context), or with
+    ``clean=True`` from a fresh forkserver (the context is sent to each): needed when this
+    process may have started threads whose locks a fork would copy, such as OpenCV's.
+    """
+
+    def __init__(self, jobs: int | None = None, clean: bool = False) -> None:
         self.slots = max(1, jobs or os.cpu_count() or 1)
+        self.clean = clean
 
     def describe(self) -> str:
         """``this process`` or ``N local processes``."""
@@ -152,7 +158,7 @@ class LocalExecutor(Executor):
             tasks: Sequence[Task], min_batch: int = 1,
             key: Callable[[Task], Hashable] | None = None,
             ) -> Iterator[tuple[int, Result, str]]:
-        """See :meth:`Executor.run`; the context reaches the workers by the fork itself."""
+        """See :meth:`Executor.run`."""
         batches = _batches(tasks, self.slots, min_batch, key)
         if self.slots == 1 or len(tasks) <= 1:
             for batch in batches:
@@ -162,24 +168,41 @@ class LocalExecutor(Executor):
         import multiprocessing
         from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-        from routetools.io.signals import worker_init, worker_pool
+        from routetools._pools import helpers_running, stop_helper_processes
+        from routetools.io.signals import sigint_ignored, worker_init, worker_pool
 
+        helpers = helpers_running()
+        if self.clean:
+            from multiprocessing import forkserver
+
+            with sigint_ignored():  # no KeyboardInterrupt from the server while it starts
+                forkserver.ensure_running()
         pool = ProcessPoolExecutor(
             max_workers=min(self.slots, len(batches)),
-            mp_context=multiprocessing.get_context("fork"),
+            mp_context=multiprocessing.get_context("forkserver" if self.clean else "fork"),
             initializer=worker_init, initargs=(_set_context, context),
         )
-        # an error or an interrupt: the batches not started are dropped, the workers joined
-        with worker_pool(pool):
-            pending = {pool.submit(_local_batch, fn, [tasks[i] for i in batch]): batch
-                       for batch in batches}
-            while pending:
-                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for future in finished:
-                    batch = pending.pop(future)
-                    worker, results = future.result()
-                    for index, result in zip(batch, results, strict=True):
-                        yield index, result, worker
+        try:
+            # an error or an interrupt: the batches not started are dropped, workers joined
+            with worker_pool(pool):
+                pending = {pool.submit(_local_batch, fn, [tasks[i] for i in batch]): batch
+                           for batch in batches}
+                while pending:
+                    finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+                    for future in finished:
+                        batch = pending.pop(future)
+                        worker, results = future.result()
+                        for index, result in zip(batch, results, strict=True):
+                            yield index, result, worker
+        except BaseException:
+            # the unwinding still holds the pool's semaphores: stop the helpers at exit
+            import atexit
+
+            atexit.register(stop_helper_processes, helpers)
+            raise
+        del pool
+        # the forkserver and resource tracker that the pool started end with it
+        stop_helper_processes(keep=helpers)
 
 
 def _dask_batch(fn: Callable[[Any, Any], Any], context: Any,
@@ -376,11 +399,13 @@ def _connect_timeout_s() -> float:
 
 
 @contextmanager
-def open_executor(scheduler: str | None = None, jobs: int | None = None) -> Iterator[Executor]:
+def open_executor(scheduler: str | None = None, jobs: int | None = None,
+                  clean: bool = False) -> Iterator[Executor]:
     """The executor of ``--scheduler`` and ``--jobs``: the local pool (``scheduler=None``;
-    Dask is not imported), a ``LocalCluster`` of ``jobs`` workers (``"local"``), or the
-    cluster of a running scheduler (an address). Closed on leaving the block."""
-    executor: Executor = (LocalExecutor(jobs) if scheduler is None
+    Dask is not imported; ``clean``: see :class:`LocalExecutor`), a ``LocalCluster`` of
+    ``jobs`` workers (``"local"``), or the cluster of a running scheduler (an address).
+    Closed on leaving the block."""
+    executor: Executor = (LocalExecutor(jobs, clean) if scheduler is None
                           else DaskExecutor(scheduler, jobs))
     try:
         yield executor
@@ -389,13 +414,14 @@ def open_executor(scheduler: str | None = None, jobs: int | None = None) -> Iter
 
 
 @contextmanager
-def executor_or_local(executor: Executor | None, jobs: int | None) -> Iterator[Executor]:
-    """``executor`` as given (its owner closes it), or a local pool of ``jobs`` processes,
-    closed on leaving the block."""
+def executor_or_local(executor: Executor | None, jobs: int | None,
+                      clean: bool = False) -> Iterator[Executor]:
+    """``executor`` as given (its owner closes it), or a local pool of ``jobs`` processes
+    (``clean``: see :class:`LocalExecutor`), closed on leaving the block."""
     if executor is not None:
         yield executor
         return
-    with LocalExecutor(jobs) as local:
+    with LocalExecutor(jobs, clean) as local:
         yield local
 
 

@@ -79,6 +79,11 @@ CELL_SIZE = typer.Option(help="Metres per cell \\[default: 0.1, or the rendered 
 TICK = typer.Option(help="Resample to this many seconds per tick \\[default: one tick per frame].",
                     callback=finite_positive)
 JOBS = typer.Option(min=1, help="Worker processes for decoding and detection.")
+CAMERA_TOPIC = typer.Option(help="Image topic.")
+CAMERA_INFO_TOPIC = typer.Option(help="CameraInfo topic.")
+COMPASS_TOPIC = typer.Option(help="Heading topic (Imu, MagneticField, Odometry, Float32/64 "
+                                  "degrees).")
+ODOM_TOPIC = typer.Option(help="Odometry topic (pose).")
 START = typer.Option(min=0, help="Start, seconds after the recording's first message.")
 END = typer.Option(min=0, help="End, seconds after the recording's first message.")
 
@@ -176,11 +181,10 @@ def _finish(run: Any, output: Path, force: bool, hint: str | None = None,
 def bag(
     path: Annotated[Path, typer.Argument(help="ROS 1 .bag, ROS 2 bag directory, .db3 or .mcap.")],
     output: Annotated[Path, OUTPUT],
-    camera_topic: Annotated[str | None, typer.Option(help="Image topic.")] = None,
-    camera_info_topic: Annotated[str | None, typer.Option(help="CameraInfo topic.")] = None,
-    compass_topic: Annotated[str | None, typer.Option(
-        help="Heading topic (Imu, MagneticField, Odometry, Float32/64 degrees).")] = None,
-    odom_topic: Annotated[str | None, typer.Option(help="Odometry topic (pose).")] = None,
+    camera_topic: Annotated[str | None, CAMERA_TOPIC] = None,
+    camera_info_topic: Annotated[str | None, CAMERA_INFO_TOPIC] = None,
+    compass_topic: Annotated[str | None, COMPASS_TOPIC] = None,
+    odom_topic: Annotated[str | None, ODOM_TOPIC] = None,
     dictionary: Annotated[str | None, DICTIONARY] = None,
     ids: Annotated[str | None, IDS] = None,
     resource_ids: Annotated[str | None, RESOURCE_IDS] = None,
@@ -211,11 +215,10 @@ def batch(
         help="Bags (as for `ingest bag`) or glob patterns of them ('bags/*.mcap').")],
     output: Annotated[Path, typer.Option(
         "--output", "-o", help="The batch directory: DIR/<name>/ runs and DIR/manifest.csv.")],
-    camera_topic: Annotated[str | None, typer.Option(help="Image topic.")] = None,
-    camera_info_topic: Annotated[str | None, typer.Option(help="CameraInfo topic.")] = None,
-    compass_topic: Annotated[str | None, typer.Option(
-        help="Heading topic (Imu, MagneticField, Odometry, Float32/64 degrees).")] = None,
-    odom_topic: Annotated[str | None, typer.Option(help="Odometry topic (pose).")] = None,
+    camera_topic: Annotated[str | None, CAMERA_TOPIC] = None,
+    camera_info_topic: Annotated[str | None, CAMERA_INFO_TOPIC] = None,
+    compass_topic: Annotated[str | None, COMPASS_TOPIC] = None,
+    odom_topic: Annotated[str | None, ODOM_TOPIC] = None,
     dictionary: Annotated[str | None, DICTIONARY] = None,
     ids: Annotated[str | None, IDS] = None,
     resource_ids: Annotated[str | None, RESOURCE_IDS] = None,
@@ -255,7 +258,7 @@ def batch(
         bar.update(task, advance=1)
 
     try:
-        with open_executor(scheduler, jobs or os.cpu_count() or 1) as executor, \
+        with open_executor(scheduler, jobs or os.cpu_count() or 1, clean=True) as executor, \
                 progress_bar(quiet, unit="bags") as bar:
             task = bar.add_task("ingesting", total=len(inputs))
             items = ingest_batch(inputs, output, options, force=force, executor=executor,

@@ -254,7 +254,8 @@ def ingest_batch(
                 on_done(item)
     written = time.monotonic()
     paths = [os.path.abspath(inputs[i]) for i in todo]
-    with executor_or_local(executor, jobs) as running:
+    # OpenCV's threads in this process would hang a forked worker: clean workers
+    with executor_or_local(executor, jobs, clean=True) as running:
         for task, (run, seconds, error, caught), _ in running.run(_ingest_task, worker_options,
                                                                   paths):
             index = todo[task]

@@ -265,8 +265,9 @@ def batch(
                                  on_done=done)
     except Interrupted as err:
         if written:  # each run is whole, and the same command resumes the batch
-            err.message = (f"interrupted; {len(written)} runs were written to {output}, the "
-                           "others were not; the same command resumes the batch")
+            runs = "1 run was" if len(written) == 1 else f"{len(written)} runs were"
+            err.message = (f"interrupted; {runs} written to {output}, the others were not; "
+                           "the same command resumes the batch")
         raise
     counts = {status: sum(item.status == status for item in items)
               for status in ("ingested", "skipped", "failed")}

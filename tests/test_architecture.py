@@ -14,7 +14,7 @@ import routetools
 
 PACKAGE = Path(routetools.__file__).resolve().parent
 
-BASE = {"errors", "_lazy", "_pools"}
+BASE = {"errors", "_lazy", "_pools", "executor", "_dask_worker"}
 ALLOWED: dict[str, set[str]] = {
     "model": {"errors", "_lazy"},
     "io": BASE | {"model"},

@@ -94,7 +94,7 @@ class RouteToolsGroup(TyperGroup):
 
     def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
              complete_var: str | None = None, standalone_mode: bool = True,
-             **extra: Any) -> Any:
+             windows_expand_args: bool = True, **extra: Any) -> Any:
         """Parse and run the command line, with ``--debug`` moved to the front and the
         signals caught (see :mod:`routetools.io.signals`); with ``standalone_mode=False``
         the exit status is returned (usage errors raised) instead of exiting."""
@@ -107,7 +107,8 @@ class RouteToolsGroup(TyperGroup):
         with catch_signals():
             try:
                 # exits happen here, so that usage errors are plain text, not a rich box
-                status = super().main(argv, prog_name, complete_var, False, **extra)
+                status = super().main(argv, prog_name, complete_var, False, windows_expand_args,
+                                     **extra)
             except ClickException as err:  # usage errors: the usage line and one sentence
                 if not standalone_mode:
                     raise

@@ -36,7 +36,7 @@ def _goal_id(text: str | None, name: str) -> int | None:
     from routetools.render import RenderOptions
 
     if text is None:
-        return getattr(RenderOptions(), f"{name}_marker_id")  # type: ignore[no-any-return]
+        return getattr(RenderOptions(), f"{name}_marker_id")
     if text.strip().lower() == "none":
         return None
     if not text.strip().isdigit():

@@ -29,7 +29,7 @@ class FramePayload(NamedTuple):
     ``mono16``) with ``width``, ``height`` and ``step``.
     """
 
-    index: int
+    index: int  # type: ignore[assignment]  # the frame's number: shadows tuple.index, which no caller uses
     t_ns: int
     data: bytes
     encoding: str = "compressed"
@@ -41,7 +41,7 @@ class FramePayload(NamedTuple):
 class FrameResult(NamedTuple):
     """What became of one frame: decoded or not, and the markers found."""
 
-    index: int
+    index: int  # type: ignore[assignment]  # the frame's number: shadows tuple.index, which no caller uses
     t_ns: int
     decoded: bool
     sightings: tuple[MarkerSighting, ...]

@@ -359,7 +359,7 @@ def options_from_keywords(**keywords: Any) -> IngestOptions:
         value = get(name)
         return None if value is None else Path(str(value))
 
-    ids = get("ids")
+    ids, jobs = get("ids"), get("jobs")
     marker_size = get("marker_size")
     resource_ids, base_ids = get("resource_ids"), get("base_ids")
     options = IngestOptions(
@@ -374,7 +374,7 @@ def options_from_keywords(**keywords: Any) -> IngestOptions:
         camera_info=path("camera_info"),
         cell_m=get("cell_size"),
         tick_s=get("tick"),
-        jobs=1 if get("jobs") is None else get("jobs"),
+        jobs=1 if jobs is None else jobs,
         start_s=get("start"),
         end_s=get("end"),
         topics=TopicChoice(camera=_text(get("camera_topic")),

@@ -9,7 +9,7 @@ back, edges only missing on the base object) are checked in :func:`validate_rout
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeGuard
 
 from routetools.errors import RouteToolsError, ValidationError
 from routetools.io.files import dump_json, parse_json, read_text, wrong_document
@@ -174,7 +174,7 @@ def validate_route_document(document: Any) -> list[str]:
     return problems
 
 
-def _is_int(value: Any) -> bool:
+def _is_int(value: object) -> TypeGuard[int]:
     return isinstance(value, int) and not isinstance(value, bool)
 
 

@@ -301,6 +301,5 @@ class Object(Spec):
 
 def items_of(value: Any, key: str) -> Sequence[Any]:
     """``value[key]`` when it is a list, else an empty list (for cross-field checks)."""
-    if isinstance(value, Mapping) and isinstance(value.get(key), list):
-        return value[key]
-    return []
+    items = value.get(key) if isinstance(value, Mapping) else None
+    return items if isinstance(items, list) else []

@@ -3,10 +3,14 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from routetools.render.scene import MarkerView
+
+if TYPE_CHECKING:
+    import cv2
 
 SKY_GRAY = 190
 FLOOR_GRAY = 110
@@ -16,10 +20,10 @@ class MarkerAtlas:
     """ArUco marker images with their white quiet zone, at power-of-two module sizes
     (a mip-map: the level nearest above the drawn size is warped, which avoids aliasing)."""
 
-    def __init__(self, dictionary: object, quiet_zone: float) -> None:
+    def __init__(self, dictionary: cv2.aruco.Dictionary, quiet_zone: float) -> None:
         self._dictionary = dictionary
         self._quiet = quiet_zone
-        self._bits = int(dictionary.markerSize) + 2  # type: ignore[attr-defined]
+        self._bits = int(dictionary.markerSize) + 2
         self._cache: dict[tuple[int, int], np.ndarray] = {}
 
     def image(self, marker_id: int, side_px: float) -> np.ndarray:

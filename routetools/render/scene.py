@@ -74,9 +74,9 @@ def billboards(
     """
     out = []
     goals = goal_marker_ids or {}
-    for kind, marker_id in goals.items():
-        if not 0 <= marker_id < dictionary_size:
-            raise SimError(f"the {kind} marker id {marker_id} is not in the dictionary "
+    for kind, goal_id in goals.items():
+        if not 0 <= goal_id < dictionary_size:
+            raise SimError(f"the {kind} marker id {goal_id} is not in the dictionary "
                            f"(ids 0..{dictionary_size - 1}); choose another --{kind}-id.")
     for index, landmark in enumerate(world.get("landmarks") or []):
         marker_id = landmark_marker_id(landmark, dictionary_size)
@@ -153,7 +153,7 @@ def marker_views(
             continue
         sight = rel / dist_m
         across = np.array([sight[1], -sight[0], 0.0])
-        corners = {}
+        corners: dict[str, np.ndarray] = {}
         for name, side in (("quad", marker_size_m * (1 + 2 * quiet_zone)),
                            ("marker", marker_size_m)):
             pts = _square(centre, across, side) - eye

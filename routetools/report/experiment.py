@@ -4,10 +4,14 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 from routetools.model.outcome import AblationRow, Category, RunResult
-from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style
+from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style, integer_ticks
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 CATEGORY_COLOURS: dict[Category, str] = {
     Category.FULL: OKABE_ITO["green"],
@@ -29,7 +33,7 @@ def natural_key(name: str) -> tuple[tuple[int, int | str], ...]:
     return tuple((0, int(p)) if p.isdigit() else (1, p) for p in parts if p)
 
 
-def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
+def plot_success_by_world(results: Sequence[RunResult], ax: Axes | None = None) -> Figure:
     """Stacked bars: per world, how many runs ended in each outcome category.
 
     Worlds are ordered by name (numeric suffixes numerically); the label above each bar is
@@ -79,13 +83,13 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
         ax.set_xlabel("world (landmark configuration)")
         ax.set_ylabel("runs")
         ax.set_ylim(0, max(bottoms, default=1) * 1.18 + 0.5)
-        ax.yaxis.get_major_locator().set_params(integer=True)
+        integer_ticks(ax.yaxis)
         ax.set_title("Outcome by world (label: full successes / runs)")
         ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0), title="outcome")
     return fig
 
 
-def plot_ablation(rows: Sequence[AblationRow], ax: Any = None) -> Any:
+def plot_ablation(rows: Sequence[AblationRow], ax: Axes | None = None) -> Figure:
     """Grouped bars: return rate, full success and route share for each combination of
     profile and ablation, with 95% Wilson intervals as error bars. Returns the figure."""
     metrics = (("return rate", "return_rate", OKABE_ITO["blue"]),

@@ -3,12 +3,25 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
-from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style
+from routetools.report.style import (
+    GREY,
+    OKABE_ITO,
+    figure_of,
+    figure_style,
+    integer_ticks,
+    root_figure,
+)
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+    from routetools.model import Route, Run
 
 VERDICT_COLOURS: dict[str, str] = {
     "matched": OKABE_ITO["green"],
@@ -33,9 +46,9 @@ VERDICT_MARKERS: dict[str, str] = {
 def plot_replay_scenes(
     timeline: pd.DataFrame,
     outcome: Mapping[str, Any],
-    ax: Any = None,
+    ax: Axes | None = None,
     scene_labels: Sequence[str] | None = None,
-) -> Any:
+) -> Figure:
     """The active route scene over time: recognitions as dots, the first loss as a cross
     (later losses as open crosses), the goal as a star; ``scene_labels`` (e.g. the
     reference landmarks, ``{4}``) go next to the scene numbers."""
@@ -93,7 +106,7 @@ def plot_replay_scenes(
         ax.set_ylim(-0.5, count - 0.5)
         ax.set_ylabel("route scene")
         ax.set_xlabel("tick")
-        ax.xaxis.get_major_locator().set_params(integer=True)
+        integer_ticks(ax.xaxis)
         ax.set_title("Route scenes along the replay")
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
@@ -103,8 +116,8 @@ def plot_replay_scores(
     timeline: pd.DataFrame,
     outcome: Mapping[str, Any],
     threshold: float | None = None,
-    ax: Any = None,
-) -> Any:
+    ax: Axes | None = None,
+) -> Figure:
     """The active scene's match score per tick, coloured by verdict, with the threshold."""
     from matplotlib.lines import Line2D
 
@@ -143,7 +156,7 @@ def plot_replay_scores(
         ax.set_ylim(-0.03, 1.05)
         ax.set_ylabel("match score")
         ax.set_xlabel("tick")
-        ax.xaxis.get_major_locator().set_params(integer=True)
+        integer_ticks(ax.xaxis)
         ax.set_title("Match scores (active scene)")
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
@@ -153,9 +166,9 @@ def plot_replay(
     timeline: pd.DataFrame,
     outcome: Mapping[str, Any],
     threshold: float | None = None,
-    axes: Any = None,
+    axes: tuple[Axes, Axes] | None = None,
     scene_labels: Sequence[str] | None = None,
-) -> Any:
+) -> Figure:
     """Scenes (top) and scores (bottom) on a shared tick axis; ``axes`` = a pair or None."""
     from matplotlib.figure import Figure
 
@@ -165,7 +178,7 @@ def plot_replay(
             top, bottom = fig.subplots(2, 1, sharex=True)
         else:
             top, bottom = axes
-            fig = top.figure
+            fig = root_figure(top)
         plot_replay_scenes(timeline, outcome, ax=top, scene_labels=scene_labels)
         plot_replay_scores(timeline, outcome, threshold, ax=bottom)
         top.set_xlabel("")
@@ -173,12 +186,12 @@ def plot_replay(
 
 
 def plot_replay_map(
-    run: Any,
+    run: Run,
     timeline: pd.DataFrame,
     outcome: Mapping[str, Any],
-    route: Any = None,
-    ax: Any = None,
-) -> Any:
+    route: Route | None = None,
+    ax: Axes | None = None,
+) -> Figure:
     """Where the replay happened: the replayed ticks' trajectory on the run's field (or
     among the objects placed from its sightings), each scene where it was first recognised
     (numbered dots), the first loss (cross and label), later losses (open crosses), the goal

@@ -8,14 +8,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pandas as pd
 
 from routetools.model import Route, Run
 from routetools.report.experiment import natural_key
-from routetools.report.style import GREY, LIGHT_GREY, OKABE_ITO, figure_of, figure_style
+from routetools.report.style import (
+    GREY,
+    LIGHT_GREY,
+    OKABE_ITO,
+    figure_of,
+    figure_style,
+    integer_ticks,
+)
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 PASS_COLOURS = (
     OKABE_ITO["blue"],
@@ -113,11 +124,11 @@ def _radius(item: dict[str, Any], default: float = 1.0) -> float:
     return float(value) if _is_number(value) else default
 
 
-def _draw_obstacle(ax: Any, obstacle: Any) -> None:
+def _draw_obstacle(ax: Axes, obstacle: Any) -> None:
     from matplotlib.patches import Circle, Polygon, Rectangle
 
-    style = {"facecolor": LIGHT_GREY, "edgecolor": GREY, "linewidth": 0.8, "zorder": 1,
-             "hatch": "////"}
+    style: dict[str, Any] = {"facecolor": LIGHT_GREY, "edgecolor": GREY, "linewidth": 0.8,
+                             "zorder": 1, "hatch": "////"}
     if not isinstance(obstacle, dict):
         return
     points = obstacle.get("points", obstacle.get("polygon", obstacle.get("vertices")))
@@ -177,7 +188,7 @@ def _landmarks_by_id(world: dict[str, Any] | None) -> dict[str, tuple[float, flo
     for kind in ("resource", "base"):
         item = (world or {}).get(kind)
         xy = _xy(item)
-        if xy is not None:
+        if xy is not None and isinstance(item, dict):
             out[kind] = (xy[0], xy[1], _radius(item, 2.0))
     return out
 
@@ -200,7 +211,7 @@ def _memorised_ticks(run: Run, route: Route | None) -> list[tuple[int, int]]:
     return []
 
 
-def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, float, float]],
+def draw_objects(ax: Axes, run: Run) -> tuple[list[Any], dict[str, tuple[float, float, float]],
                                             dict[str, Any] | None]:
     """Draw the run's field and objects: its world when ``meta["world"]`` has one, else the
     objects placed from the sightings (translucent). Returns the legend handles, the place
@@ -260,8 +271,9 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
         for object_id, (ex, ey, er) in sorted(estimated.items(),
                                              key=lambda item: natural_key(item[0])):
             kind = kinds.get(object_id, "landmark")
-            style = {"facecolor": KIND_COLOURS.get(kind, GREY), "edgecolor": "black",
-                     "linewidth": 0.6, "alpha": 0.45, "zorder": 2}
+            style: dict[str, Any] = {"facecolor": KIND_COLOURS.get(kind, GREY),
+                                     "edgecolor": "black", "linewidth": 0.6, "alpha": 0.45,
+                                     "zorder": 2}
             if kind == "base":
                 ax.add_patch(RegularPolygon((ex, ey), numVertices=6, radius=er, **style))
             else:
@@ -281,7 +293,7 @@ def draw_objects(ax: Any, run: Run) -> tuple[list[Any], dict[str, tuple[float, f
     return handles, places, world
 
 
-def ring_references(ax: Any, route: Route, places: dict[str, tuple[float, float, float]],
+def ring_references(ax: Axes, route: Route, places: dict[str, tuple[float, float, float]],
                     reverse: bool, label_scenes: bool | None = None) -> list[Any]:
     """Ring each scene's reference landmark (solid black for a direct route, dashed purple
     for a reverse one) where ``places`` knows it; label them ``R<i>`` (reverse) or, with
@@ -316,8 +328,8 @@ def ring_references(ax: Any, route: Route, places: dict[str, tuple[float, float,
 
 
 def plot_run_map(
-    run: Run, route: Route | None = None, back: Route | None = None, ax: Any = None
-) -> Any:
+    run: Run, route: Route | None = None, back: Route | None = None, ax: Axes | None = None
+) -> Figure:
     """The run on its field, in the style of the paper's Fig. 4.
 
     Base as a hexagon, resource as a circle, landmarks as discs labelled with their ids,
@@ -454,7 +466,7 @@ def _kinds_by_id(run: Run) -> dict[str, str]:
     return dict(zip(ids[first], run.sightings["kind"][first].astype(str), strict=True))
 
 
-def _square_limits(ax: Any, x: np.ndarray, y: np.ndarray,
+def _square_limits(ax: Axes, x: np.ndarray, y: np.ndarray,
                    objects: dict[str, tuple[float, float, float]]) -> None:
     """Limits around the trajectory and objects, at least 30% as wide as they are high."""
     xs = np.concatenate([x, [v[0] for v in objects.values()]]) if objects else x
@@ -490,7 +502,7 @@ def _unwrapped_with_breaks(ticks: np.ndarray, degrees: np.ndarray) -> tuple[np.n
     )
 
 
-def shade_passes(ax: Any, run: Run) -> bool:
+def shade_passes(ax: Axes, run: Run) -> bool:
     """Tint the tick axis by pass (the map's pass colours, :func:`pass_colours`) and, for
     a few passes, number them at the top (returns whether it did).
 
@@ -518,7 +530,7 @@ def shade_passes(ax: Any, run: Run) -> bool:
     return len(numbers) <= MANY_PASSES
 
 
-def plot_compass(run: Run, ax: Any = None) -> Any:
+def plot_compass(run: Run, ax: Axes | None = None) -> Figure:
     """The compass reading over time (dots: a heading wraps at 0/360 without false jumps),
     the pose's yaw as a line where the run has one, the passes tinted."""
     from matplotlib.lines import Line2D
@@ -547,7 +559,7 @@ def plot_compass(run: Run, ax: Any = None) -> Any:
         if len(ticks):
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
         ax.set_xlabel("tick")
-        ax.xaxis.get_major_locator().set_params(integer=True)
+        integer_ticks(ax.xaxis)
         ax.set_ylabel("heading (deg)")
         ax.set_title("Compass", pad=14 if tinted else 6)
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
@@ -565,7 +577,7 @@ def _frame_runs(frame_index: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(starts.tolist(), ends.tolist(), strict=True))
 
 
-def plot_sightings(run: Run, ax: Any = None) -> Any:
+def plot_sightings(run: Run, ax: Axes | None = None) -> Figure:
     """When each object was seen: one lane per marker id, a bar per run of frames seen."""
     from matplotlib.patches import Patch
 
@@ -594,7 +606,7 @@ def plot_sightings(run: Run, ax: Any = None) -> Any:
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
         tinted = shade_passes(ax, run)
         ax.set_xlabel("tick")
-        ax.xaxis.get_major_locator().set_params(integer=True)
+        integer_ticks(ax.xaxis)
         ax.set_ylabel("object id")
         ax.set_title("Sightings per marker", pad=14 if tinted else 6)
         if not ids:
@@ -626,7 +638,7 @@ LEVEL_COLOURS = (OKABE_ITO["blue"], OKABE_ITO["vermillion"], OKABE_ITO["green"],
 def state_rows(lanes: Sequence[Sequence[str]]) -> list[tuple[int, str]]:
     """``(level, state)`` rows of the state timeline: each level's states in order of first
     appearance."""
-    rows = []
+    rows: list[tuple[int, str]] = []
     for level, lane in enumerate(lanes):
         seen: dict[str, None] = {}
         for value in lane:
@@ -636,7 +648,7 @@ def state_rows(lanes: Sequence[Sequence[str]]) -> list[tuple[int, str]]:
     return rows
 
 
-def plot_states(run: Run, ax: Any = None) -> Any:
+def plot_states(run: Run, ax: Axes | None = None) -> Figure:
     """The automaton state timeline: one row per state, grouped by level (behaviour =
     meta-meta-automaton, meta-automaton, basic automaton), a bar while the state is active,
     the passes tinted."""
@@ -665,7 +677,7 @@ def plot_states(run: Run, ax: Any = None) -> Any:
             ax.set_xlim(float(ticks[0]), float(ticks[-1]) + 1)
         tinted = shade_passes(ax, run)
         ax.set_xlabel("tick")
-        ax.xaxis.get_major_locator().set_params(integer=True)
+        integer_ticks(ax.xaxis)
         ax.set_title("Automaton states", pad=14 if tinted else 6)
         levels = sorted({level for level, _ in rows})
         ax.legend(handles=[Patch(color=LEVEL_COLOURS[lv % len(LEVEL_COLOURS)],

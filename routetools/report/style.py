@@ -10,7 +10,13 @@ from __future__ import annotations
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.axis import Axis
+    from matplotlib.figure import Figure
+    from matplotlib.typing import RcKeyType
 
 OKABE_ITO: dict[str, str] = {
     "blue": "#0072B2",
@@ -35,7 +41,7 @@ FORMATS: tuple[str, ...] = ("pdf", "png", "svg")
 
 SVG_HASHSALT = "routetools"
 
-_RC: dict[str, Any] = {
+_RC: dict[RcKeyType, Any] = {
     "font.family": "DejaVu Sans",
     "font.size": 9.0,
     "axes.titlesize": 10.0,
@@ -82,7 +88,7 @@ def figure_style() -> Iterator[None]:
         yield
 
 
-def new_figure(width_in: float = 6.0, height_in: float = 3.5) -> tuple[Any, Any]:
+def new_figure(width_in: float = 6.0, height_in: float = 3.5) -> tuple[Figure, Axes]:
     """A new figure with one axes, not registered with pyplot (no global figure state)."""
     from matplotlib.figure import Figure
 
@@ -90,14 +96,34 @@ def new_figure(width_in: float = 6.0, height_in: float = 3.5) -> tuple[Any, Any]
     return fig, fig.add_subplot()
 
 
-def figure_of(ax: Any, width_in: float = 6.0, height_in: float = 3.5) -> tuple[Any, Any]:
-    """``(figure, axes)``: the given axes and its figure, or a new figure when ``ax`` is None."""
+def figure_of(
+    ax: Axes | None, width_in: float = 6.0, height_in: float = 3.5
+) -> tuple[Figure, Axes]:
+    """``(figure, axes)``: the given axes and its figure (the whole figure when ``ax`` is in
+    a subfigure), or a new figure when ``ax`` is None."""
     if ax is None:
         return new_figure(width_in, height_in)
-    return ax.figure, ax
+    return root_figure(ax), ax
 
 
-def save_figure(fig: Any, out_dir: Path, stem: str, formats: Sequence[str]) -> list[Path]:
+def root_figure(ax: Axes) -> Figure:
+    """The figure an axes is drawn in (the whole figure, also for an axes in a subfigure)."""
+    from matplotlib.figure import Figure
+
+    fig = ax.figure
+    return fig if isinstance(fig, Figure) else fig.figure
+
+
+def integer_ticks(axis: Axis) -> None:
+    """Ticks of ``axis`` at whole numbers only (its automatic locator, told so)."""
+    from matplotlib.ticker import MaxNLocator
+
+    locator = axis.get_major_locator()
+    if isinstance(locator, MaxNLocator):
+        locator.set_params(integer=True)
+
+
+def save_figure(fig: Figure, out_dir: Path, stem: str, formats: Sequence[str]) -> list[Path]:
     """Write ``fig`` as ``stem.<fmt>`` for every format (PNG always), deterministically.
 
     Dates are left out of the metadata and SVG ids come from a fixed salt, so the same

@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 from routetools.report.style import OKABE_ITO, figure_of, figure_style
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 
 def sweep_summary(
@@ -29,7 +33,9 @@ def sweep_summary(
     return out
 
 
-def plot_sweep(rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Any = None) -> Any:
+def plot_sweep(
+    rows: Sequence[Mapping[str, str]], keys: Sequence[str], ax: Axes | None = None
+) -> Figure:
     """One row per combination of settings (the sweep's order, top to bottom): a bar for the
     fraction of runs whose route was followed to the goal, a diamond for the mean fraction of scenes
     recognised, a cross for the fraction of runs lost at least once."""

@@ -18,6 +18,7 @@ The stages are the library's, chained in one process (``routetools pipeline`` ca
 from __future__ import annotations
 
 import dataclasses
+import functools
 import html
 import os
 from collections.abc import Callable, Sequence
@@ -188,8 +189,7 @@ def run_pipeline(
         for leg in legs:
             task = f"ingest {leg.source.name}"
             report(task, 0, None)
-            run = read_leg(leg.source, options,
-                           lambda done, total, task=task: report(task, done, total))
+            run = read_leg(leg.source, options, functools.partial(report, task))
             # where the run will be once written: routes and replays name it
             runs[leg.name] = dataclasses.replace(run, path=output / leg.name)
             report(task, len(run.frames), len(run.frames))

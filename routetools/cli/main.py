@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import typer
+from typer.core import TyperGroup
 
 from routetools.cli.common import FORCE_OPTION, RouteToolsGroup
 from routetools.errors import RouteToolsError
@@ -43,7 +44,10 @@ class LazyCommandsGroup(RouteToolsGroup):
                 module.register(holder)
             else:
                 holder.add_typer(module.app, name=name)
-            self.add_command(typer.main.get_command(holder).commands[name], name)
+            built = typer.main.get_command(holder)
+            if not isinstance(built, TyperGroup):  # a Typer with a callback builds a group
+                raise TypeError(f"the commands of {LAZY_COMMANDS[name]} did not build a group")
+            self.add_command(built.commands[name], name)
         return super().get_command(ctx, name)
 
 

@@ -87,7 +87,7 @@ def register(app: typer.Typer) -> None:
 
             def progress(task: str, done: int, total: int | None) -> None:
                 if task not in tasks:
-                    unit = {"unit": "reports"} if task == "report" else {}
+                    unit: dict[str, Any] = {"unit": "reports"} if task == "report" else {}
                     tasks[task] = bar.add_task(task, total=total, **unit)
                 bar.update(tasks[task], completed=done, total=total)
 

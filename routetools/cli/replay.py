@@ -159,18 +159,18 @@ def register(app: typer.Typer) -> None:
             "rows": len(rows),
         }
         write_sweep_dir(output, sweep_csv(list(sweeps), rows), meta, force=force)
-        followed = sum(r.followed for r in rows)
+        n_followed = sum(r.followed for r in rows)
         reached = sum(r.reached_goal for r in rows)
         if json_output:
             print_json({"output": str(output), "rows": len(rows),
                         "combinations": max(1, _product(sweeps)), "runs": len(runs),
-                        "followed": followed, "log_reached_goal": reached})
+                        "followed": n_followed, "log_reached_goal": reached})
             return
         console.print(
             f"wrote {output}/sweep.csv: {len(rows)} rows "
             f"({_plural(max(1, _product(sweeps)), 'combination')} x "
             f"{_plural(len(runs), 'run')}); "
-            f"route followed to the goal in {followed}; the log reached the goal in {reached}."
+            f"route followed to the goal in {n_followed}; the log reached the goal in {reached}."
         )
 
 

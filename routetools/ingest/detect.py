@@ -242,7 +242,7 @@ class MarkerDetector:
         low = np.array([max(pad, x0), max(pad, y0)])
         high = np.array([min(width - 1 - 3 * pad, x1 - 1 - 2 * pad),
                          min(height - 1 - 3 * pad, y1 - 1 - 2 * pad)])
-        keep = ((quads >= low) & (quads <= high)).all(axis=(1, 2))
+        keep = np.all((quads >= low) & (quads <= high), axis=(1, 2))
         return [(int(marker_id), quad)
                 for marker_id, quad, ok in zip(np.asarray(ids).ravel(), quads, keep, strict=True)
                 if ok]

@@ -98,7 +98,7 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
     tick_s = float(options.tick_s or _unit(units, "tick_s", path) or DEFAULT_TICK_S)
     cell_m = float(options.cell_m or _unit(units, "cell_m", path) or DEFAULT_CELL_M)
     frames = []
-    rows = []
+    rows: list[tuple[Any, ...]] = []
     seen: set[int] = set()
     for entry in ticks:
         tick = entry["tick"]
@@ -138,7 +138,7 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
 
 
 def _entry(tick: int, where: str, raw: dict[str, Any]) -> dict[str, Any]:
-    out = {"tick": tick, "t_s": _number(raw.get("t_s"), where, "t_s", False),
+    out: dict[str, Any] = {"tick": tick, "t_s": _number(raw.get("t_s"), where, "t_s", False),
            "compass_deg": _number(raw.get("compass_deg"), where, "compass_deg", False),
            "objects": []}
     if "compass_deg" not in raw:
@@ -197,9 +197,9 @@ def ingest_log(path: Path, options: IngestOptions | None = None) -> Run:
         for number, row in enumerate(reader, start=2):
             where = f"log {path} line {number}"
             tick = _tick(row.get("tick"), where)
-            entry = by_tick.get(tick)
-            if entry is None:
-                entry = by_tick[tick] = _entry(tick, where, row)
+            if tick not in by_tick:
+                by_tick[tick] = _entry(tick, where, row)
+            entry = by_tick[tick]
             if (row.get("id") or "").strip():
                 obj = _object(row, where, options.ids)
                 if obj:

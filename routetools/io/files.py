@@ -200,7 +200,7 @@ def _resolved(path: Path) -> Path:
 
 
 def check_output(
-    path: Path, force: bool = False, inputs: Iterable[Path | str | None] = ()
+    path: Path, force: bool = False, inputs: Iterable[str | os.PathLike[str] | None] = ()
 ) -> None:
     """Refuse an output that must not be (re)placed, in one sentence.
 

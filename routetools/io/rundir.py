@@ -27,6 +27,7 @@ from routetools.model.run import (
     RUN_FORMAT,
     RUN_VERSION,
     SIGHTING_COLUMNS,
+    ColumnDtype,
     Run,
 )
 
@@ -71,8 +72,8 @@ _DTYPE_WORDS = {"int64": "integers", "float64": "numbers", "string": "strings"}
 
 def normalise_table(
     table: pd.DataFrame,
-    required: Mapping[str, str],
-    optional: Mapping[str, str],
+    required: Mapping[str, ColumnDtype],
+    optional: Mapping[str, ColumnDtype],
     where: str,
 ) -> pd.DataFrame:
     """Check columns and dtypes, cast them to the canonical ones, sort by tick.
@@ -160,7 +161,8 @@ def _read_parquet(path: Path) -> pd.DataFrame:
     if not path.is_file():
         raise RunFormatError(f"{path.parent}: the run has no {path.name}.")
     try:
-        return pq.read_table(path).to_pandas()
+        table: pd.DataFrame = pq.read_table(path).to_pandas()  # pyarrow has no types
+        return table
     except (pa.ArrowException, OSError, ValueError) as err:
         raise RunFormatError(
             f"{path} is not a readable Parquet table: {parquet_damage(path)}; write the run "

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 if TYPE_CHECKING:  # imported where used: `from routetools.model import Run` is light
     import pandas as pd
@@ -21,10 +21,13 @@ if TYPE_CHECKING:  # imported where used: `from routetools.model import Run` is 
 RUN_FORMAT = "routetools.run"
 RUN_VERSION = 1
 
-FRAME_COLUMNS: dict[str, str] = {"tick": "int64", "t_ns": "int64", "compass_deg": "float64"}
+ColumnDtype = Literal["int64", "float64", "string"]
+"""The dtypes of a run's columns (pandas names)."""
+
+FRAME_COLUMNS: dict[str, ColumnDtype] = {"tick": "int64", "t_ns": "int64", "compass_deg": "float64"}
 """Required columns of ``frames.parquet`` and their dtypes."""
 
-FRAME_OPTIONAL_COLUMNS: dict[str, str] = {
+FRAME_OPTIONAL_COLUMNS: dict[str, ColumnDtype] = {
     "x": "float64",
     "y": "float64",
     "yaw_deg": "float64",
@@ -34,7 +37,7 @@ FRAME_OPTIONAL_COLUMNS: dict[str, str] = {
 """Optional columns of ``frames.parquet`` with a fixed dtype (pose in cells, compass-style
 ``yaw_deg`` clockwise from north, the simulator's pass number and automaton states)."""
 
-SIGHTING_COLUMNS: dict[str, str] = {
+SIGHTING_COLUMNS: dict[str, ColumnDtype] = {
     "tick": "int64",
     "id": "string",
     "kind": "string",

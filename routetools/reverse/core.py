@@ -114,7 +114,7 @@ def predicted_landmarks(
     out: list[tuple[float, Landmark]] = []
     reference_kept = False
     for landmark in scene.landmarks:
-        objects = []
+        placed: list[tuple[float, SceneObject]] = []  # (centre bearing, object)
         for obj in landmark.objects:
             edges = [_reproject(e, origin, scene.compass_deg, viewer, facing_deg)
                      for e in (obj.left, obj.center, obj.right)]
@@ -123,11 +123,12 @@ def predicted_landmarks(
                 continue
             if left is not None and right is not None and left.dir_deg > right.dir_deg:
                 left, right = right, left
-            objects.append(SceneObject(obj.id, obj.kind, left, center, right))
-        if not objects:
+            placed.append((center.dir_deg, SceneObject(obj.id, obj.kind, left, center, right)))
+        if not placed:
             continue
-        objects.sort(key=lambda o: o.center.dir_deg)  # type: ignore[union-attr]
-        bearing = sum(o.center.dir_deg for o in objects) / len(objects)  # type: ignore[union-attr]
+        placed.sort(key=lambda p: p[0])
+        objects = [o for _, o in placed]
+        bearing = sum(d for d, _ in placed) / len(placed)
         bypass = landmark.bypass
         if bypass is not None:
             reference_kept = True

@@ -128,7 +128,8 @@ def _running_median(values: np.ndarray, window: int) -> np.ndarray:
     half = window // 2
     padded = np.pad(values, (half, window - 1 - half), mode="edge")
     windows = np.lib.stride_tricks.sliding_window_view(padded, window)
-    return np.median(windows, axis=1)
+    medians: np.ndarray = np.median(windows, axis=1)
+    return medians
 
 
 def run_headings(run: Run) -> tuple[np.ndarray, str]:
@@ -681,6 +682,8 @@ def _scene(
     closest = (
         None if tracks is None else _closest_track(tracks, memorise, end_index, config, passed)
     )
+    index: int | None
+    bypass: Bypass | None
     if closest is not None:
         # the scene is memorised where its reference is first seen in the segment
         memorise, index, bypass = closest

@@ -184,9 +184,9 @@ def config_problems(config: SceneConfig) -> list[str]:
     values = {name: getattr(config, name) for name in field_names()}
     for name, value in values.items():
         if name in _INT_FIELDS:
-            low = _INT_MINIMUM.get(name, 1)
-            if not isinstance(value, int) or isinstance(value, bool) or value < low:
-                problems.append(f"{name}: expected an integer >= {low}, got {value!r}")
+            minimum = _INT_MINIMUM.get(name, 1)
+            if not isinstance(value, int) or isinstance(value, bool) or value < minimum:
+                problems.append(f"{name}: expected an integer >= {minimum}, got {value!r}")
         elif (
             not isinstance(value, int | float)
             or isinstance(value, bool)

@@ -252,7 +252,9 @@ def match_scene(
             row.append(s * (1.0 + _GEOMETRY_TIEBREAK * geo) + (_REFERENCE_BONUS if i == ref else 0))
         weights.append(row)
 
-    candidates = [_assign_ordered(weights)] if mem and obs else [[None] * len(mem)]
+    candidates: list[list[int | None]] = (
+        [_assign_ordered(weights)] if mem and obs else [[None] * len(mem)]
+    )
     if mem and obs:
         greedy = _assign_greedy(weights)
         if greedy != candidates[0]:

@@ -24,6 +24,10 @@ GAP_FRAMES = 1
 """Frames a landmark may go unseen without ending its track."""
 
 
+_Sighting = tuple[int, frozenset[str], float, float, float]
+"""A landmark seen in a frame: its index there, its keys, bearing, distance, compass direction."""
+
+
 @dataclass(slots=True)
 class LandmarkTrack:
     """One landmark followed through consecutive frames.
@@ -65,7 +69,7 @@ def track_landmarks(
     open_tracks: list[LandmarkTrack] = []
     for index, tick in enumerate(ticks):
         open_tracks = [t for t in open_tracks if index - t.frames[-1] <= gap_frames + 1]
-        sightings = []
+        sightings: list[_Sighting] = []
         for member, landmark in enumerate(seen.get(int(tick), ())):
             if landmark_kind(landmark) is not ObjectKind.LANDMARK:
                 continue
@@ -99,7 +103,7 @@ def track_landmarks(
     return tracks
 
 
-def _extend(track: LandmarkTrack, index: int, sighting: tuple) -> None:
+def _extend(track: LandmarkTrack, index: int, sighting: _Sighting) -> None:
     member, _, dir_deg, dist, azimuth = sighting
     track.frames.append(index)
     track.members.append(member)

@@ -332,7 +332,7 @@ class OdometryController(BaseController):
                 DiscKind.RESOURCE if kind == "resource" else DiscKind.BASE
             )
             if index >= 0:
-                px, py, _ = self._seen_positions()
+                px, py, _radius = self._seen_positions()
                 mem.goal_xy = (float(px[index]), float(py[index]))
             elif kind == "base":
                 mem.goal_xy = (0.0, 0.0)
@@ -365,7 +365,7 @@ class OdometryController(BaseController):
                 DiscKind.RESOURCE if mem.goal == "resource" else DiscKind.BASE
             )
             if index >= 0:
-                px, py, _ = self._seen_positions()
+                px, py, _radius = self._seen_positions()
                 mem.goal_xy = (float(px[index]), float(py[index]))
         gx, gy = mem.goal_xy
         mem.desired_deg = math.degrees(math.atan2(gx - mem.ex, gy - mem.ey)) % 360.0

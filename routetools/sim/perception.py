@@ -61,10 +61,11 @@ def landmark_extent(landmark: Landmark) -> Sighting | None:
     at that distance: ``dist * sin(width / 2)``. ``None`` for a landmark without geometry.
     """
     objects = [o for o in landmark.objects if o.center is not None]
-    if not objects:
+    centres = [o.center for o in objects if o.center is not None]
+    if not centres:
         return None
-    centre = sum(o.center.dir_deg for o in objects) / len(objects)  # type: ignore[union-attr]
-    dist = min(o.center.dist_cells for o in objects)  # type: ignore[union-attr]
+    centre = sum(c.dir_deg for c in centres) / len(centres)
+    dist = min(c.dist_cells for c in centres)
     left = min((o.left.dir_deg for o in objects if o.left is not None), default=centre)
     right = max((o.right.dir_deg for o in objects if o.right is not None), default=centre)
     radius = dist * math.sin(math.radians(min(179.0, abs(right - left)) / 2.0))

@@ -8,9 +8,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from routetools.errors import SimError
 from routetools.sim.automata import Automaton
 from routetools.sim.tables import ABLATIONS, ODOMETRY_AUTOMATA, PAPER_AUTOMATA, ablated
+
+if TYPE_CHECKING:
+    from routetools.sim.controller import BaseController
 
 PROFILES = ("paper", "odometry")
 """The profiles, the default first."""
@@ -32,7 +37,7 @@ def check_choice(kind: str, value: str, choices: tuple[str, ...]) -> str:
     return value
 
 
-def controller_class(profile: str) -> type:
+def controller_class(profile: str) -> type[BaseController]:
     """The controller class of ``profile``."""
     check_choice("profile", profile, PROFILES)
     if profile == "paper":

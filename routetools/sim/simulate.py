@@ -115,7 +115,8 @@ def simulate(
         options.profile, world, field_, options, config, automata=automata,
         record_events=options.record,
     )
-    odometer = Odometer(animat, rng) if isinstance(controller, OdometryController) else None
+    odometric = controller if isinstance(controller, OdometryController) else None
+    odometer = Odometer(animat, rng) if odometric is not None else None
     x, y, yaw = world.base.x, world.base.y, options.heading_deg
     body = animat.radius_cells
     base, resource = world.base, world.resource
@@ -187,8 +188,8 @@ def simulate(
                 blocked = True
             else:
                 x, y, moved = nx, ny, step
-        if odometer is not None:
-            controller.odometry(*odometer.read(moved, (compass + turn) % 360.0))
+        if odometric is not None and odometer is not None:
+            odometric.odometry(*odometer.read(moved, (compass + turn) % 360.0))
     outcome = controller.book.outcome(tick + 1)
     frames = sightings = None
     if record:

@@ -226,7 +226,7 @@ def _stamp_ns(msg: Any, log_ns: int) -> int:
     stamp = getattr(header, "stamp", None)
     if stamp is None:
         return int(log_ns)
-    sec = getattr(stamp, "sec", None)
+    sec: Any = getattr(stamp, "sec", None)
     nsec = getattr(stamp, "nanosec", None)
     if sec is None:
         sec, nsec = getattr(stamp, "secs", 0), getattr(stamp, "nsecs", 0)
@@ -282,12 +282,14 @@ class BagReader(FrameReader):
         except IngestError:
             self.close()
             raise
-        if self.topics.camera is None:
+        camera = self.topics.camera
+        if camera is None:
             self.close()
             raise IngestError(
                 f"{self.path} has no camera topic (sensor_msgs Image or CompressedImage); its "
                 f"topics are: {_listing(topics)}. Name one with --camera-topic if it is there."
             )
+        self._camera: TopicInfo = camera
         start = int(self._reader.start_time)
         self._start_ns = start + (
             int(self.options.start_s * 1e9) if self.options.start_s is not None else 0
@@ -395,15 +397,15 @@ class BagReader(FrameReader):
                 py.append(float(pos.y))
                 q = msg.pose.pose.orientation
                 pyaw.append(enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(q.x, q.y, q.z, q.w)))
-        count = t.camera.count if self.options.start_s is None and self.options.end_s is None \
+        count = self._camera.count if self.options.start_s is None and self.options.end_s is None \
             else None
         source = {
             "kind": "bag",
             "path": str(self.path),
             "storage": _storage(self.path),
             "topics": {
-                "camera": t.camera.topic,
-                "camera_type": t.camera.msgtype,
+                "camera": self._camera.topic,
+                "camera_type": self._camera.msgtype,
                 "camera_info": t.camera_info.topic if t.camera_info else None,
                 "compass": t.compass.topic if t.compass else None,
                 "compass_type": t.compass.msgtype if t.compass else None,
@@ -426,9 +428,9 @@ class BagReader(FrameReader):
 
     def frames(self) -> Iterator[FramePayload]:
         """Stream the camera frames of the selected range."""
-        compressed = self.topics.camera.msgtype == IMAGE_TYPES[0]
+        compressed = self._camera.msgtype == IMAGE_TYPES[0]
         stop = self._end_ns + 1 if self._end_ns is not None else None
-        messages = self._messages([self.topics.camera], self._start_ns, stop)
+        messages = self._messages([self._camera], self._start_ns, stop)
         for index, (_conn, _log_ns, msg) in enumerate(messages):
             stamp = _stamp_ns(msg, _log_ns)
             data = np.asarray(msg.data, dtype=np.uint8).tobytes()

@@ -68,6 +68,24 @@ def test_table1_hand_counted():
     assert "Return rate: 84.6% (11 of 13 round trips" in text
 
 
+def test_return_rate_counts_the_trips_with_a_known_outcome_not_all_round_trips():
+    # results rows read from a table may record an outcome for fewer trips than were made:
+    # the return rate's denominator is returned + not_returned, not round_trips
+    results = [
+        row(Category.FULL, 4, 3, 2, 0),  # 3 round trips, 2 with a known outcome
+        row(Category.NOT_RETURNED, 6, 3, 1, 1, run=1),  # 3 round trips, 2 known
+        row(Category.NEVER_FOUND, 10, 5, 4, 0, run=2),  # left out of the rate
+    ]
+    table = table1(results)
+    # by hand: returned 2 + 1 = 3 of 2 + (1 + 1) = 4 known outcomes (not of 3 + 3 = 6 trips)
+    assert (table.return_rate.successes, table.return_rate.total) == (3, 4)
+    assert table.return_rate.value == 0.75
+    low, high = wilson_by_quadratic(3, 4)
+    assert (table.return_rate.ci_low, table.return_rate.ci_high) == (
+        pytest.approx(low, abs=1e-12), pytest.approx(high, abs=1e-12))
+    assert "Return rate: 75.0% (3 of 4 round trips" in table1_markdown(table)
+
+
 def wilson_by_quadratic(k, n, z=1.959963984540054):
     """Independent form: the roots p of (p - k/n)^2 = z^2 p (1 - p) / n."""
     phat = k / n

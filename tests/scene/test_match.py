@@ -19,6 +19,7 @@ from routetools.model import (
     RouteKind,
     Scene,
     SceneObject,
+    wrap_dir_deg,
 )
 from routetools.reverse import reverse_route
 from routetools.scene import default_scene_config, group_landmarks, match_scene
@@ -126,6 +127,25 @@ def test_compass_tolerance(compass, matched: bool, reason: str) -> None:
     result = match_scene(MEMORISED, MEMORISED.landmarks, compass, CONFIG)
     assert result.matched is matched
     assert any(reason in r for r in result.reasons)
+
+
+@pytest.mark.parametrize(
+    ("memorised_deg", "compass"),
+    [(40.0, 70.0), (40.0, 10.0), (350.0, 20.0), (20.0, 350.0)],
+    ids=["30-right", "30-left", "30-across-north", "30-across-north-left"],
+)
+def test_compass_exactly_at_the_tolerance_matches(memorised_deg: float, compass: float) -> None:
+    # the tolerance (30) is the largest difference that still matches: readings exactly 30
+    # degrees apart (exact in binary floating point) are within it
+    memorised = dataclasses.replace(MEMORISED, compass_deg=memorised_deg)
+    assert CONFIG.compass_tolerance_deg == 30.0
+    result = match_scene(memorised, memorised.landmarks, compass, CONFIG)
+    assert result.matched
+    assert any(f"compass {compass:.1f} vs {memorised_deg:.1f} within tolerance 30" in r
+               for r in result.reasons)
+    # one hundredth of a degree more is beyond it
+    beyond = compass + (0.01 if wrap_dir_deg(compass - memorised_deg) > 0 else -0.01)
+    assert not match_scene(memorised, memorised.landmarks, beyond % 360.0, CONFIG).matched
 
 
 def test_compass_wraps_around_north() -> None:

@@ -8,6 +8,8 @@ name is imported when first used, so ``import routetools`` itself costs nothing.
 
 from __future__ import annotations
 
+import logging
+
 TYPE_CHECKING = False  # (not typing's: importing typing alone costs more than this module)
 
 __all__ = [
@@ -29,6 +31,10 @@ __all__ = [
     "simulate",
     "write_report",
 ]
+
+# the library logs (what ingest skips, for one) but shows nothing until the application
+# configures logging; ``routetools -v`` does
+logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 API_NAMES = frozenset(__all__) - {"__version__", "replay"}
 """The functions and records of :mod:`routetools.api` offered here. ``replay`` is

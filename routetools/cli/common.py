@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import logging
 import math
 import os
 import sys
@@ -138,12 +139,46 @@ class RouteToolsGroup(TyperGroup):
             raise typer.Exit(1) from None
 
 
+ROOT_FLAGS = ("--debug", "--verbose", "-v", "-vv")
+"""The root options that may stand anywhere on the command line (before ``--``)."""
+
+
 def debug_first(args: list[str]) -> list[str]:
-    """``args`` with every ``--debug`` before ``--`` moved to the front (the root option)."""
+    """``args`` with every root flag (:data:`ROOT_FLAGS`) before ``--`` moved to the front."""
     end = args.index("--") if "--" in args else len(args)
-    if "--debug" not in args[:end]:
+    flags = [a for a in args[:end] if a in ROOT_FLAGS]
+    if not flags:
         return args
-    return ["--debug", *[a for a in args[:end] if a != "--debug"], *args[end:]]
+    return [*flags, *[a for a in args[:end] if a not in ROOT_FLAGS], *args[end:]]
+
+
+class _StderrHandler(logging.Handler):
+    """Log records as ``level name: message`` lines on the current ``sys.stderr``."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        try:
+            sys.stderr.write(self.format(record) + "\n")
+        except Exception:
+            self.handleError(record)
+
+
+def show_log(verbosity: int) -> Callable[[], None]:
+    """Show the library's log records on stderr: INFO and above for ``verbosity`` 1
+    (``-v``), DEBUG for 2 (``-vv``); nothing for 0. Returns the function that stops it."""
+    logger = logging.getLogger("routetools")
+    if verbosity <= 0:
+        return lambda: None
+    handler = _StderrHandler()
+    handler.setFormatter(logging.Formatter("%(levelname)s %(name)s: %(message)s"))
+    level = logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.DEBUG if verbosity > 1 else logging.INFO)
+
+    def stop() -> None:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+
+    return stop
 
 
 def _interrupted(err: BaseException, message: str) -> None:

@@ -11,7 +11,7 @@ from typing import Annotated, Any, Literal
 import typer
 from typer.core import TyperGroup
 
-from routetools.cli.common import FORCE_OPTION, RouteToolsGroup
+from routetools.cli.common import FORCE_OPTION, RouteToolsGroup, show_log
 from routetools.errors import RouteToolsError
 
 LAZY_COMMANDS = {
@@ -72,6 +72,12 @@ def _version(value: bool) -> None:
 def root(
     ctx: typer.Context,
     debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of errors.")] = False,
+    verbose: Annotated[
+        int,
+        typer.Option("--verbose", "-v", count=True,
+                     help="Show what the stages log on stderr (what ingest skipped, for one); "
+                     "-vv for more detail."),
+    ] = 0,
     version: Annotated[
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
@@ -79,6 +85,7 @@ def root(
 ) -> None:
     """Offline analysis and replay of landmark-and-compass robot routes."""
     ctx.obj = {"debug": debug}
+    ctx.call_on_close(show_log(verbose))
 
 
 @app.command()

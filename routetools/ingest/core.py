@@ -10,6 +10,7 @@ NaN when unknown.
 
 from __future__ import annotations
 
+import logging
 import math
 from collections.abc import Callable
 from pathlib import Path
@@ -29,6 +30,8 @@ from routetools.model.run import RUN_FORMAT, RUN_VERSION, SIGHTING_COLUMNS, Run
 
 if TYPE_CHECKING:
     import pandas as pd
+
+logger = logging.getLogger(__name__)
 
 ProgressFn = Callable[[int, int | None], None]
 """Called as ``progress(frames_done, frames_total_or_None)`` after every frame."""
@@ -127,6 +130,7 @@ def build_run(
                          s.center_dir_deg, s.center_dist_m / cell_m,
                          s.right_dir_deg, s.right_dist_m / cell_m))
     sightings = sightings_table(rows)
+    _log_what_was_left_out(str(recording.source.get("path")), results, kept, compass)
     source = dict(recording.source)
     source.update({
         "camera": config.camera.describe(),
@@ -151,6 +155,26 @@ def build_run(
         },
     }
     return Run(meta=meta, frames=frames, sightings=sightings)
+
+
+def _log_what_was_left_out(
+    path: str, results: list[FrameResult], kept: list[FrameResult], compass: np.ndarray
+) -> None:
+    """Log the frames that did not become ticks, and the ticks without a compass reading."""
+    failed = [r.index for r in results if not r.decoded]
+    if failed:
+        shown = ", ".join(map(str, failed[:10])) + (", ..." if len(failed) > 10 else "")
+        logger.warning("%s: %d of %d camera frames could not be decoded and were left out "
+                       "(their ticks are gaps): frames %s", path, len(failed), len(results),
+                       shown)
+    merged = len(results) - len(failed) - len(kept)
+    if merged:
+        logger.debug("%s: %d decoded frames were dropped by resampling (a later frame of the "
+                     "same tick was kept)", path, merged)
+    unknown = int(np.isnan(compass).sum())
+    if unknown:
+        logger.info("%s: %d of %d ticks have no compass reading (no heading sample near "
+                    "them): their compass_deg is NaN", path, unknown, len(compass))
 
 
 def ingest_reader(

@@ -24,6 +24,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import logging
 import math
 from pathlib import Path
 from typing import Any
@@ -35,6 +36,8 @@ from routetools.ingest.core import sightings_table
 from routetools.ingest.defaults import DEFAULT_CELL_M, DEFAULT_TICK_S
 from routetools.ingest.options import IngestOptions
 from routetools.model.run import RUN_FORMAT, RUN_VERSION, Run
+
+logger = logging.getLogger(__name__)
 
 LOG_FORMAT = "routetools.log"
 KINDS = ("landmark", "resource", "base")
@@ -83,6 +86,7 @@ def _object(obj: Any, where: str, ids: Any) -> tuple[Any, ...] | None:
         raise IngestError(f"{where}: an object has no id.")
     ident = str(ident).strip()
     if ident.isdigit() and not ids.accepts(int(ident)):
+        logger.debug("%s: object %s is not among the accepted ids; left out", where, ident)
         return None
     kind = str(obj.get("kind") or "landmark")
     if kind not in KINDS:
@@ -120,6 +124,13 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
             frame[name] = entry[name]
         frames.append(frame)
         rows.extend((tick, *obj) for obj in sorted(entry["objects"], key=lambda o: o[4]))
+    if len(frames) < len(ticks):
+        logger.debug("log %s: %d ticks outside the start/end range were left out", path,
+                     len(ticks) - len(frames))
+    unknown = sum(math.isnan(f["compass_deg"]) for f in frames)
+    if unknown:
+        logger.info("log %s: %d of %d ticks have no compass reading (compass_deg is NaN)",
+                    path, unknown, len(frames))
     frames_df = pd.DataFrame(frames)
     for name in ("x", "y", "yaw_deg"):
         if frames_df[name].isna().all():

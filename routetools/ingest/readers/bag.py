@@ -8,6 +8,7 @@ or yaw, Odometry orientation. The pose comes from Odometry (metres, ENU).
 from __future__ import annotations
 
 import json
+import logging
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -26,6 +27,8 @@ from routetools.ingest.heading import (
 )
 from routetools.ingest.readers.base import FrameReader, Recording, Samples, register
 from routetools.ingest.readers.mcapfile import McapSource, is_mcap, normalize_msgtype
+
+logger = logging.getLogger(__name__)
 
 IMAGE_TYPES = ("sensor_msgs/msg/CompressedImage", "sensor_msgs/msg/Image")
 CAMERA_INFO_TYPE = "sensor_msgs/msg/CameraInfo"
@@ -290,6 +293,10 @@ class BagReader(FrameReader):
                 f"topics are: {_listing(topics)}. Name one with --camera-topic if it is there."
             )
         self._camera: TopicInfo = camera
+        chosen = self.topics
+        logger.debug("%s: camera %s, camera info %s, compass %s, odometry %s", self.path,
+                     camera.topic, *(t.topic if t else "none" for t in (
+                         chosen.camera_info, chosen.compass, chosen.odom)))
         start = int(self._reader.start_time)
         self._start_ns = start + (
             int(self.options.start_s * 1e9) if self.options.start_s is not None else 0
@@ -369,6 +376,7 @@ class BagReader(FrameReader):
         py: list[float] = []
         pyaw: list[float] = []
         hints: dict[str, Any] = {}
+        no_heading = 0
         # only the first CameraInfo is used: read it on its own and stop
         if t.camera_info is not None:
             for conn, _, msg in self._messages([t.camera_info]):
@@ -380,9 +388,13 @@ class BagReader(FrameReader):
             if conn.topic == RENDER_INFO_TOPIC:
                 try:
                     doc = json.loads(msg.data)
-                    hints = doc if isinstance(doc, dict) else {}
                 except ValueError:
-                    hints = {}
+                    doc = None
+                hints = doc if isinstance(doc, dict) else {}
+                if not isinstance(doc, dict):
+                    logger.warning("%s: the message on %s is not a JSON object; its hints "
+                                   "(dictionary, marker and cell size) are not used",
+                                   self.path, RENDER_INFO_TOPIC)
                 continue
             stamp = _stamp_ns(msg, log_ns)
             if t.compass is not None and conn.topic == t.compass.topic:
@@ -390,6 +402,8 @@ class BagReader(FrameReader):
                 if heading is not None:
                     head_t.append(stamp)
                     head_v.append(heading)
+                else:
+                    no_heading += 1
             if t.odom is not None and conn.topic == t.odom.topic:
                 pos = msg.pose.pose.position
                 pose_t.append(stamp)
@@ -397,6 +411,10 @@ class BagReader(FrameReader):
                 py.append(float(pos.y))
                 q = msg.pose.pose.orientation
                 pyaw.append(enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(q.x, q.y, q.z, q.w)))
+        if no_heading:
+            logger.info("%s: %d of %d messages on the compass topic %s carry no heading (an "
+                        "unset orientation or field) and were skipped", self.path, no_heading,
+                        no_heading + len(head_v), t.compass.topic if t.compass else "?")
         count = self._camera.count if self.options.start_s is None and self.options.end_s is None \
             else None
         source = {

@@ -9,6 +9,7 @@ optional) and ``compass_deg`` (clockwise from north, optional). Without ``t_s`` 
 from __future__ import annotations
 
 import csv
+import logging
 import math
 from collections.abc import Iterator
 from pathlib import Path
@@ -19,6 +20,8 @@ from routetools.errors import IngestError
 from routetools.ingest.defaults import DEFAULT_TICK_S
 from routetools.ingest.frames import FramePayload
 from routetools.ingest.readers.base import FrameReader, Recording, Samples, register
+
+logger = logging.getLogger(__name__)
 
 IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp")
 
@@ -33,8 +36,11 @@ class ImageFolderReader(FrameReader):
         """List the images and read the timestamps file."""
         if not self.path.is_dir():
             raise IngestError(f"{self.path} is not a directory of images; check the path.")
-        self.files = sorted(p for p in self.path.iterdir()
-                            if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES)
+        entries = sorted(self.path.iterdir())
+        self.files = [p for p in entries if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES]
+        if len(self.files) < len(entries):
+            logger.debug("%s: %d entries are not images (%s) and were skipped", self.path,
+                         len(entries) - len(self.files), ", ".join(IMAGE_SUFFIXES))
         if not self.files:
             raise IngestError(
                 f"{self.path} holds no images ({', '.join(IMAGE_SUFFIXES)}); nothing to ingest."

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import sys
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -20,6 +20,14 @@ from routetools.cli.common import (
     print_json,
     usage_errors,
 )
+
+if TYPE_CHECKING:  # the library is imported by the commands that run (start-up time)
+    from rich.console import Console
+
+    from routetools.ingest import IngestOptions
+    from routetools.ingest.readers.bag import BagListing
+    from routetools.ingest.readers.base import FrameReader
+    from routetools.model import Run
 
 app = typer.Typer(
     no_args_is_help=True,
@@ -40,7 +48,7 @@ def _ids(text: str) -> None:
     parse_ids(text)
 
 
-def _goal_ids(option: str) -> Any:
+def _goal_ids(option: str) -> Callable[[str], None]:
     def parse(text: str) -> None:
         from routetools.ingest.options import parse_goal_ids
 
@@ -81,7 +89,7 @@ START = typer.Option(min=0, help="Start, seconds after the recording's first mes
 END = typer.Option(min=0, help="End, seconds after the recording's first message.")
 
 
-def build_options(**kwargs: Any) -> Any:
+def build_options(**kwargs: Any) -> IngestOptions:
     """The ``IngestOptions`` of a command's parameters (``**locals()``: the ones that are no
     ingest option, such as ``path`` or ``force``, are left out)."""
     from routetools.ingest.options import OPTION_KEYWORDS, options_from_keywords
@@ -109,7 +117,9 @@ def one_line_warnings() -> Iterator[None]:
         yield
 
 
-def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> tuple[Any, str | None]:
+def _run_with_progress(
+    kind: str, path: Path, options: IngestOptions, quiet: bool
+) -> tuple[Run, str | None]:
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
     from routetools.ingest.frames import worker_pool
@@ -137,7 +147,7 @@ def _run_with_progress(kind: str, path: Path, options: Any, quiet: bool) -> tupl
     return run, hint
 
 
-def dictionary_hint(reader: Any, run: Any) -> str | None:
+def dictionary_hint(reader: FrameReader, run: Run) -> str | None:
     """When the run has frames but no sighting: the survey's one-line hint (which
     predefined dictionary finds markers in a sample of the frames)."""
     from routetools.ingest.survey import survey_dictionaries
@@ -149,7 +159,7 @@ def dictionary_hint(reader: Any, run: Any) -> str | None:
     return survey.hint(run.meta["source"]["dictionary"])
 
 
-def _finish(run: Any, output: Path, force: bool, hint: str | None = None,
+def _finish(run: Run, output: Path, force: bool, hint: str | None = None,
             json_output: bool = False) -> None:
     from routetools.io.rundir import write_run
 
@@ -300,7 +310,7 @@ def inspect(
         _print_survey(console, path, listing)
 
 
-def _print_survey(console: Any, path: Path, listing: Any) -> None:
+def _print_survey(console: Console, path: Path, listing: BagListing) -> None:
     from rich.table import Table
 
     from routetools.errors import IngestError

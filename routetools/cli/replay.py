@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -17,6 +17,12 @@ from routetools.cli.common import (
     usage_errors,
 )
 from routetools.errors import ReplayError
+
+if TYPE_CHECKING:  # imported by the command when it runs (start-up time)
+    from rich.console import Console
+
+    from routetools.model import Route
+    from routetools.replay import ReplayResult
 
 
 def register(app: typer.Typer) -> None:
@@ -185,7 +191,7 @@ def _product(sweeps: dict[str, tuple[str, ...]]) -> int:
     return count if sweeps else 0
 
 
-def _print_summary(console: Any, route: Any, result: Any, output: Path) -> None:
+def _print_summary(console: Console, route: Route, result: ReplayResult, output: Path) -> None:
     from rich.table import Table
 
     from routetools.scene import landmark_label

@@ -15,13 +15,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from routetools.errors import IngestError
 from routetools.ingest.camera import CameraModel
 from routetools.ingest.options import GoalMarkers, IdFilter, MarkerSizes
+
+if TYPE_CHECKING:  # OpenCV is imported where used
+    import cv2
 
 
 class MarkerSighting(NamedTuple):
@@ -67,7 +70,7 @@ def dictionary_names() -> list[str]:
     return sorted(n for n in names if isinstance(getattr(cv2.aruco, n, None), int))
 
 
-def get_dictionary(name: str) -> Any:
+def get_dictionary(name: str) -> cv2.aruco.Dictionary:
     """The OpenCV predefined dictionary called ``name`` (e.g. ``DICT_4X4_50``).
 
     Raises:
@@ -224,7 +227,7 @@ class MarkerDetector:
         self._fast = cv2.aruco.ArucoDetector(dictionary, fast)
         self._border_px = int(fast.minDistanceToBorder)
 
-    def _find(self, detector: Any, padded: np.ndarray,
+    def _find(self, detector: cv2.aruco.ArucoDetector, padded: np.ndarray,
               box: tuple[int, int, int, int] | None = None) -> list[tuple[int, np.ndarray]]:
         """Markers in ``padded`` (or in its ``box`` = x0, y0, x1, y1), corners in the
         unpadded image's pixels; markers closer than the border rule to the image's edge or
@@ -319,7 +322,7 @@ def _near(found: list[tuple[int, np.ndarray]], marker_id: int, quad: np.ndarray)
                < 0.5 * float(np.ptp(other, axis=0).max()) + 8 for other_id, other in found)
 
 
-def _detector_parameters() -> Any:
+def _detector_parameters() -> cv2.aruco.DetectorParameters:
     """OpenCV's default detector parameters with the refinements ingest relies on."""
     import cv2
 

@@ -7,12 +7,17 @@ import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from routetools.errors import ReportError, RouteToolsError
 from routetools.io.files import atomic_directory, dump_json, parse_json, read_text
 from routetools.report.html import Page
 from routetools.report.style import FORMATS, save_figure
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from routetools.model import Route, Run, Scene
 
 REPORT_FORMAT = "routetools.report"
 """The format tag of a report's ``meta.json``."""
@@ -93,7 +98,7 @@ class _Writer:
         (self.tmp / name).write_text(data, encoding="utf-8")
         self.files.append(name)
 
-    def figure(self, page: Page, stem: str, caption: str, make: Callable[[], Any]) -> None:
+    def figure(self, page: Page, stem: str, caption: str, make: Callable[[], Figure]) -> None:
         fig = make()
         written = save_figure(fig, self.tmp, stem, self.formats)
         self.files.extend(p.name for p in written)
@@ -269,7 +274,7 @@ def _escape(text: str) -> str:
 # -- runs ------------------------------------------------------------------------------
 
 
-def _optional_route(path: Path, writer: _Writer, page: Page) -> Any:
+def _optional_route(path: Path, writer: _Writer, page: Page) -> Route | None:
     from routetools.io.routefile import load_route
 
     if not path.is_file():
@@ -367,7 +372,9 @@ def _run(path: Path, writer: _Writer) -> Page:
     return page
 
 
-def _inventory(run: Any, path: Path, route: Any, back: Any) -> list[tuple[str, str, str]]:
+def _inventory(
+    run: Run, path: Path, route: Route | None, back: Route | None
+) -> list[tuple[str, str, str]]:
     """Which optional parts a run has: a recording has no world, pass or state."""
     from routetools.report.runplots import has_passes, has_pose
 
@@ -393,12 +400,16 @@ def _inventory(run: Any, path: Path, route: Any, back: Any) -> list[tuple[str, s
     ]
 
 
-def _route_rows(route: Any) -> list[tuple[object, ...]]:
+def _route_rows(route: Route) -> list[tuple[object, ...]]:
     from routetools.scene import landmark_label
+
+    def reference(scene: Scene) -> str:
+        bypass = scene.reference.bypass  # never None: the reference is the one with a bypass
+        return f"{landmark_label(scene.reference)} ({bypass.value if bypass else '-'})"
 
     return [
         (i, s.t_start_tick, s.t_end_tick, round(s.heading_deg, 1), round(s.compass_deg, 1),
-         f"{landmark_label(s.reference)} ({s.reference.bypass.value})")
+         reference(s))
         for i, s in enumerate(route.scenes)
     ]
 

@@ -25,8 +25,10 @@ from routetools.report.style import (
 )
 
 if TYPE_CHECKING:
+    from matplotlib.artist import Artist
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
 
 PASS_COLOURS = (
     OKABE_ITO["blue"],
@@ -211,7 +213,7 @@ def _memorised_ticks(run: Run, route: Route | None) -> list[tuple[int, int]]:
     return []
 
 
-def draw_objects(ax: Axes, run: Run) -> tuple[list[Any], dict[str, tuple[float, float, float]],
+def draw_objects(ax: Axes, run: Run) -> tuple[list[Artist], dict[str, tuple[float, float, float]],
                                             dict[str, Any] | None]:
     """Draw the run's field and objects: its world when ``meta["world"]`` has one, else the
     objects placed from the sightings (translucent). Returns the legend handles, the place
@@ -220,7 +222,7 @@ def draw_objects(ax: Axes, run: Run) -> tuple[list[Any], dict[str, tuple[float, 
     from matplotlib.patches import Circle, RegularPolygon
 
     world = _world(run)
-    handles: list[Any] = []
+    handles: list[Artist] = []
     if world is not None:
         size = world.get("size")
         if isinstance(size, list) and len(size) == 2:
@@ -294,7 +296,7 @@ def draw_objects(ax: Axes, run: Run) -> tuple[list[Any], dict[str, tuple[float, 
 
 
 def ring_references(ax: Axes, route: Route, places: dict[str, tuple[float, float, float]],
-                    reverse: bool, label_scenes: bool | None = None) -> list[Any]:
+                    reverse: bool, label_scenes: bool | None = None) -> list[Artist]:
     """Ring each scene's reference landmark (solid black for a direct route, dashed purple
     for a reverse one) where ``places`` knows it; label them ``R<i>`` (reverse) or, with
     ``label_scenes``, ``S<i>``. Returns the legend handle (none if nothing was drawn)."""
@@ -483,7 +485,7 @@ def _square_limits(ax: Axes, x: np.ndarray, y: np.ndarray,
     ax.set_ylim(cy - half_y, cy + half_y)
 
 
-def _field_patch(width: float, height: float) -> Any:
+def _field_patch(width: float, height: float) -> Rectangle:
     from matplotlib.patches import Rectangle
 
     return Rectangle((0.0, 0.0), width, height, facecolor="#F7F7F7", edgecolor="black",

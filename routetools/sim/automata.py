@@ -15,7 +15,6 @@ from __future__ import annotations
 import enum
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
 
 ANY_STATE = "*"
 SAME_STATE = "="
@@ -85,8 +84,8 @@ def action_name(action: str) -> str:
 
 
 def compile_condition(
-    condition: str, conditions: Mapping[str, Callable[[Any], bool]]
-) -> Callable[[Any], bool]:
+    condition: str, conditions: Mapping[str, Callable[[object], bool]]
+) -> Callable[[object], bool]:
     """Turn a condition expression into one function of the context."""
     if condition == ALWAYS:
         return lambda ctx: True
@@ -138,8 +137,8 @@ class Registry:
         return register
 
     def bind(
-        self, owner: Any
-    ) -> tuple[dict[str, Callable[[Any], bool]], dict[str, Callable[[str], None]]]:
+        self, owner: object
+    ) -> tuple[dict[str, Callable[[object], bool]], dict[str, Callable[[str], None]]]:
         """The conditions and actions as functions bound to ``owner``."""
         return (
             {name: fn.__get__(owner) for name, fn in self.conditions.items()},
@@ -155,11 +154,11 @@ class Machine:
     def __init__(
         self,
         automaton: Automaton,
-        conditions: Mapping[str, Callable[[Any], bool]],
+        conditions: Mapping[str, Callable[[object], bool]],
     ) -> None:
         self.automaton = automaton
         self.state = automaton.initial
-        self._rows: dict[str, list[tuple[Callable[[Any], bool], Transition]]] = {}
+        self._rows: dict[str, list[tuple[Callable[[object], bool], Transition]]] = {}
         for state in automaton.states:
             self._rows[state] = [
                 (compile_condition(r.condition, conditions), r) for r in automaton.rows_for(state)
@@ -170,7 +169,7 @@ class Machine:
         """Whether the machine is in a final state."""
         return self.state in self.automaton.finals
 
-    def step(self, ctx: Any, run_action: Callable[[str], None]) -> Transition | None:
+    def step(self, ctx: object, run_action: Callable[[str], None]) -> Transition | None:
         """Fire the first row of the current state whose condition holds."""
         for test, row in self._rows[self.state]:
             if test(ctx):
@@ -184,8 +183,8 @@ class Machine:
 
 def table_problems(
     automata: Mapping[str, Automaton],
-    conditions: Mapping[str, Any],
-    actions: Mapping[str, Any],
+    conditions: Mapping[str, object],
+    actions: Mapping[str, object],
     starts: Mapping[str, Level] | None = None,
 ) -> list[str]:
     """Every problem of a set of tables: unknown conditions or actions, missing states,

@@ -67,8 +67,9 @@ class Memory:
     back_index: int = 0
     scene_index: int = 0
     lost: int = 0
-    found: Any = None
-    """The scene match kept by ``keep_match`` / ``keep_target`` for ``follow_match``."""
+    found: object = None
+    """The scene match kept by ``keep_match`` / ``keep_target`` for ``follow_match`` (each
+    profile's memory says of which type)."""
     finished: bool = False
 
 
@@ -289,22 +290,22 @@ class BaseController:
 
     # -- conditions: behaviour -----------------------------------------------------------
     @registry.condition("resource_seen")
-    def cond_resource_seen(self, _: Any = None) -> bool:
+    def cond_resource_seen(self, _: object = None) -> bool:
         """The resource is in view."""
         return self.view.kind_index(DiscKind.RESOURCE) >= 0
 
     @registry.condition("base_seen")
-    def cond_base_seen(self, _: Any = None) -> bool:
+    def cond_base_seen(self, _: object = None) -> bool:
         """The base is in view (and the animat is not on it)."""
         return not self.percept.at_base and self.view.kind_index(DiscKind.BASE) >= 0
 
     @registry.condition("at_resource")
-    def cond_at_resource(self, _: Any = None) -> bool:
+    def cond_at_resource(self, _: object = None) -> bool:
         """Contact with the resource."""
         return self.percept.at_resource
 
     @registry.condition("at_base")
-    def cond_at_base(self, _: Any = None) -> bool:
+    def cond_at_base(self, _: object = None) -> bool:
         """Standing on the base."""
         return self.percept.at_base
 
@@ -312,22 +313,22 @@ class BaseController:
         return len(self.meta) == 1 and self.meta[0].state == state
 
     @registry.condition("sub_done")
-    def cond_sub_done(self, _: Any = None) -> bool:
+    def cond_sub_done(self, _: object = None) -> bool:
         """The meta-automaton started by the behaviour has finished successfully."""
         return self._sub("done")
 
     @registry.condition("sub_failed")
-    def cond_sub_failed(self, _: Any = None) -> bool:
+    def cond_sub_failed(self, _: object = None) -> bool:
         """The meta-automaton started by the behaviour has failed."""
         return self._sub("failed")
 
     @registry.condition("sub_finished")
-    def cond_sub_finished(self, _: Any = None) -> bool:
+    def cond_sub_finished(self, _: object = None) -> bool:
         """The meta-automaton has finished, either way."""
         return self._sub("done") or self._sub("failed")
 
     @registry.condition("search_too_long")
-    def cond_search_too_long(self, _: Any = None) -> bool:
+    def cond_search_too_long(self, _: object = None) -> bool:
         """The scout has walked too many segments or searched too long."""
         mem = self.mem
         return (
@@ -344,17 +345,17 @@ class BaseController:
         return self.tick % max(1, ticks) == 0
 
     @registry.condition("reference_available")
-    def cond_reference_available(self, _: Any = None) -> bool:
+    def cond_reference_available(self, _: object = None) -> bool:
         """A landmark in view can be the reference (see ``_reference_choice``)."""
         return self._reference_choice() is not None
 
     @registry.condition("back_scene_matched")
-    def cond_back_scene_matched(self, _: Any = None) -> bool:
+    def cond_back_scene_matched(self, _: object = None) -> bool:
         """The reverse route's current scene (or the next) matches the view."""
         return self._candidate("near") is not None
 
     @registry.condition("later_back_scene_matched")
-    def cond_later_back_scene_matched(self, _: Any = None) -> bool:
+    def cond_later_back_scene_matched(self, _: object = None) -> bool:
         """Some scene of the reverse route not passed yet matches the view (checked every
         3 x ``match_every_ticks``: the animat is lost and looks for a way back onto the
         route)."""
@@ -363,12 +364,12 @@ class BaseController:
         return self._candidate("later") is not None
 
     @registry.condition("scene_matched")
-    def cond_scene_matched(self, _: Any = None) -> bool:
+    def cond_scene_matched(self, _: object = None) -> bool:
         """The forager's current scene matches the view."""
         return self._candidate("scene") is not None
 
     @registry.condition("target_in_view")
-    def cond_target_in_view(self, _: Any = None) -> bool:
+    def cond_target_in_view(self, _: object = None) -> bool:
         """What the search looks for is in view (a scene is matched every
         ``match_every_ticks``)."""
         mode = self.mem.search_mode
@@ -383,30 +384,30 @@ class BaseController:
         return self._candidate("near" if mode == "back" else "either") is not None
 
     @registry.condition("back_route_left")
-    def cond_back_route_left(self, _: Any = None) -> bool:
+    def cond_back_route_left(self, _: object = None) -> bool:
         """Scenes of the reverse route are left before its base scene."""
         back = self.mem.back
         return back is not None and self.mem.back_index < len(back.scenes) - 1
 
     @registry.condition("task_done")
-    def cond_task_done(self, _: Any = None) -> bool:
+    def cond_task_done(self, _: object = None) -> bool:
         """The passes asked for are done."""
         return self.book.task_passes >= self.options.passes
 
     @registry.condition("route_known")
-    def cond_route_known(self, _: Any = None) -> bool:
+    def cond_route_known(self, _: object = None) -> bool:
         """A direct route to the resource is memorised."""
         return self.mem.direct is not None
 
     @registry.condition("lost_budget")
-    def cond_lost_budget(self, _: Any = None) -> bool:
+    def cond_lost_budget(self, _: object = None) -> bool:
         """The route was lost fewer times in this pass than it may be searched for:
         ``max_lost`` (forager) or ``homing_probes`` (homing) times."""
         homing = self.book.current.kind == "homing"
         return self.mem.lost < (self.cc.homing_probes if homing else self.cc.max_lost)
 
     @registry.condition("obstacle_ahead")
-    def cond_obstacle_ahead(self, _: Any = None) -> bool:
+    def cond_obstacle_ahead(self, _: object = None) -> bool:
         """Moving, and something solid is close ahead (range finder)."""
         if self.basic.automaton.name != "move":
             return False
@@ -416,53 +417,53 @@ class BaseController:
 
     # -- conditions: meta ----------------------------------------------------------------
     @registry.condition("timeout")
-    def cond_timeout(self, _: Any = None) -> bool:
+    def cond_timeout(self, _: object = None) -> bool:
         """The running meta-automaton has taken too long."""
         return self.tick - self.mem.meta_start > self.mem.meta_limit
 
     @registry.condition("path_clear")
-    def cond_path_clear(self, _: Any = None) -> bool:
+    def cond_path_clear(self, _: object = None) -> bool:
         """The range finder sees free space ahead."""
         return self.percept.free_ahead_cells >= self.cc.obstacle_clear_cells
 
     @registry.condition("obstacle_close")
-    def cond_obstacle_close(self, _: Any = None) -> bool:
+    def cond_obstacle_close(self, _: object = None) -> bool:
         """Something solid is close ahead."""
         return self.percept.free_ahead_cells < self.cc.obstacle_trigger_cells
 
     @registry.condition("sidestep_done")
-    def cond_sidestep_done(self, _: Any = None) -> bool:
+    def cond_sidestep_done(self, _: object = None) -> bool:
         """The side-step after turning away is long enough."""
         return self.tick - self.mem.sidestep_start >= self.cc.sidestep_cells / self.speed
 
     @registry.condition("departed")
-    def cond_departed(self, _: Any = None) -> bool:
+    def cond_departed(self, _: object = None) -> bool:
         """The animat has moved on clear of the landmark it passed."""
         return self.tick - self.mem.sidestep_start >= self.cc.depart_cells / self.speed
 
     @registry.condition("turned_too_far")
-    def cond_turned_too_far(self, _: Any = None) -> bool:
+    def cond_turned_too_far(self, _: object = None) -> bool:
         """Turning away has gone almost all the way round (boxed in)."""
         return self.mem.avoid_turned_deg >= 300.0
 
     @registry.condition("full_turn")
-    def cond_full_turn(self, _: Any = None) -> bool:
+    def cond_full_turn(self, _: object = None) -> bool:
         """The scan has turned a full circle."""
         return self.mem.scan_turned_deg >= 360.0
 
     @registry.condition("aligned")
-    def cond_aligned(self, _: Any = None) -> bool:
+    def cond_aligned(self, _: object = None) -> bool:
         """The compass shows the heading turned to."""
         error = wrap_dir_deg(self.mem.turn_target_deg - self.percept.compass_deg)
         return abs(error) <= self.cc.aligned_deg
 
     @registry.condition("rest_over")
-    def cond_rest_over(self, _: Any = None) -> bool:
+    def cond_rest_over(self, _: object = None) -> bool:
         """The rest at the base is over."""
         return self.mem.rest_done >= self.cc.rest_ticks
 
     @registry.condition("blocked")
-    def cond_blocked(self, _: Any = None) -> bool:
+    def cond_blocked(self, _: object = None) -> bool:
         """The bump sensor: the last move was blocked."""
         return self.percept.blocked
 
@@ -490,7 +491,7 @@ class BaseController:
             self.options.heading_deg + (mem.searches - 1) * self.cc.search_turn_step_deg
         )
 
-    def _candidate(self, which: str) -> Any:
+    def _candidate(self, which: str) -> object:
         """The scene that matches now: ``near`` (the reverse route's current scene or the
         next), ``later`` (any reverse scene not passed yet), ``scene`` (the forager's
         current scene) or ``either`` (its current scene or the next); ``None`` if none."""

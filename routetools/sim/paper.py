@@ -79,6 +79,7 @@ class PaperMemory(Memory):
     the presumed position of the base worked out from the route (cells, +y north)."""
 
     track: ViewTrack | None = None
+    found: FoundScene | None = None
     goal: str = "base"
     goal_abs_deg: float = 0.0
     goal_seen_tick: int = 0
@@ -238,7 +239,7 @@ class PaperController(BaseController):
 
     # -- conditions --------------------------------------------------------------------------
     @registry.condition("back_scene_in_leg")
-    def cond_back_scene_in_leg(self, _: Any = None) -> bool:
+    def cond_back_scene_in_leg(self, _: object = None) -> bool:
         """On the leg to a reverse scene, far enough along it, the scene (or the next)
         matches the view (checked every few ticks)."""
         mem = self.mem
@@ -249,7 +250,7 @@ class PaperController(BaseController):
         return self._candidate("near") is not None
 
     @registry.condition("scene_in_probe")
-    def cond_scene_in_probe(self, _: Any = None) -> bool:
+    def cond_scene_in_probe(self, _: object = None) -> bool:
         """Searching for a lost scene on a heading, that scene or the next matches the view
         (checked every few ticks)."""
         if not self._every(self.cc.match_every_ticks):
@@ -258,18 +259,18 @@ class PaperController(BaseController):
         return self._candidate(which) is not None
 
     @registry.condition("leg_over")
-    def cond_leg_over(self, _: Any = None) -> bool:
+    def cond_leg_over(self, _: object = None) -> bool:
         """The leg's ticks are used up."""
         go = self.mem.leg_go_tick
         return go is not None and self.tick - go >= self.mem.leg_ticks
 
     @registry.condition("onward_left")
-    def cond_onward_left(self, _: Any = None) -> bool:
+    def cond_onward_left(self, _: object = None) -> bool:
         """The base may still be looked for a little farther on the presumed bearing."""
         return self.mem.onward_done < self.cc.onward_tries
 
     @registry.condition("reference_passed")
-    def cond_reference_passed(self, _: Any = None) -> bool:
+    def cond_reference_passed(self, _: object = None) -> bool:
         """The reference landmark has left the view on its bypass side: it is gone around."""
         track = self.mem.track
         if track is None:
@@ -280,18 +281,18 @@ class PaperController(BaseController):
         return side * track.dir_deg >= self.fov_half_deg - self.cc.pass_margin_deg
 
     @registry.condition("reference_lost")
-    def cond_reference_lost(self, _: Any = None) -> bool:
+    def cond_reference_lost(self, _: object = None) -> bool:
         """The reference landmark has been out of view too long (and was not passed)."""
         track = self.mem.track
         return track is not None and self.tick - track.seen_tick > self.cc.lost_sight_ticks
 
     @registry.condition("goal_contact")
-    def cond_goal_contact(self, _: Any = None) -> bool:
+    def cond_goal_contact(self, _: object = None) -> bool:
         """Touching the goal (the base or the resource)."""
         return self.percept.at_base if self.mem.goal == "base" else self.percept.at_resource
 
     @registry.condition("goal_out_of_sight")
-    def cond_goal_out_of_sight(self, _: Any = None) -> bool:
+    def cond_goal_out_of_sight(self, _: object = None) -> bool:
         """The goal has been out of view too long."""
         return self.tick - self.mem.goal_seen_tick > self.cc.lost_sight_ticks
 

@@ -72,6 +72,7 @@ class OdometryMemory(Memory):
 
     ex: float = 0.0
     ey: float = 0.0
+    found: MatchRecord | None = None
     goal: str = "home"
     goal_xy: tuple[float, float] = (0.0, 0.0)
     track: Track | None = None
@@ -208,12 +209,12 @@ class OdometryController(BaseController):
 
     # -- conditions ------------------------------------------------------------------------
     @registry.condition("can_relax")
-    def cond_can_relax(self, _: Any = None) -> bool:
+    def cond_can_relax(self, _: object = None) -> bool:
         """Landmarks tried in earlier searches are still excluded (they may be used again)."""
         return not self.mem.relaxed and bool(self.mem.tried)
 
     @registry.condition("goal_reached")
-    def cond_goal_reached(self, _: Any = None) -> bool:
+    def cond_goal_reached(self, _: object = None) -> bool:
         """The goal of move_on_bearing is reached."""
         mem = self.mem
         if mem.goal == "resource" and self.percept.at_resource:
@@ -225,7 +226,7 @@ class OdometryController(BaseController):
         return math.hypot(gx - mem.ex, gy - mem.ey) < reach
 
     @registry.condition("abeam")
-    def cond_abeam(self, _: Any = None) -> bool:
+    def cond_abeam(self, _: object = None) -> bool:
         """The reference landmark is beside the animat: it has been gone around."""
         track = self.mem.track
         if track is None:

@@ -22,7 +22,10 @@ import signal
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
+
+if TYPE_CHECKING:
+    from concurrent.futures import ProcessPoolExecutor
 
 CAUGHT = (signal.SIGINT, signal.SIGTERM)
 INTERRUPTED_MESSAGE = "interrupted; nothing was written"
@@ -30,7 +33,7 @@ INTERRUPTED_MESSAGE = "interrupted; nothing was written"
 _deferring = 0
 _pending: list[int] = []
 
-Executor = TypeVar("Executor")
+Executor = TypeVar("Executor", bound="ProcessPoolExecutor")
 
 
 class Interrupted(BaseException):
@@ -117,7 +120,7 @@ def worker_init(initializer: Callable[..., object] | None = None, *initargs: Any
         initializer(*initargs)
 
 
-def stop_workers(executor: Any) -> None:
+def stop_workers(executor: ProcessPoolExecutor) -> None:
     """Cancel what a ``ProcessPoolExecutor`` has not started, terminate its workers and
     join them (they are never left running)."""
     # the executor has no public way to stop running tasks before Python 3.14
@@ -145,4 +148,4 @@ def worker_pool(executor: Executor) -> Iterator[Executor]:
     except BaseException:
         stop_workers(executor)
         raise
-    shutdown_and_join(executor)  # type: ignore[arg-type]
+    shutdown_and_join(executor)

@@ -36,7 +36,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from routetools.model import Landmark, ObjectKind, Scene, wrap_dir_deg
+from routetools.model import Edge, Landmark, ObjectKind, Scene, wrap_dir_deg
 from routetools.scene.config import SceneConfig
 from routetools.scene.observe import id_key, landmark_bearing, landmark_kind, landmark_label
 
@@ -68,19 +68,31 @@ class MatchResult:
 
 
 @dataclass(frozen=True, slots=True)
+class _Place:
+    """Where a landmark is seen: bearing, distance and their category indices."""
+
+    dir_deg: float
+    dist_cells: float
+    dir_index: int
+    dist_index: int
+
+
+@dataclass(frozen=True, slots=True)
 class _View:
     landmark: Landmark
     kind: ObjectKind
     ids: dict[str, int]
     size: int
-    dir_deg: float | None
-    dist_cells: float | None
-    dir_index: int | None
-    dist_index: int | None
+    place: _Place | None  # None for a landmark without geometry
 
     @property
     def label(self) -> str:
         return landmark_label(self.landmark)
+
+
+def _place(where: Edge, config: SceneConfig) -> _Place:
+    return _Place(where.dir_deg, where.dist_cells, config.direction_index(where.dir_deg),
+                  config.distance_index(where.dist_cells))
 
 
 def _view(landmark: Landmark, config: SceneConfig) -> _View:
@@ -89,17 +101,8 @@ def _view(landmark: Landmark, config: SceneConfig) -> _View:
         only = objects[0]
         center = only.center
         if center is None:
-            return _View(landmark, only.kind, {id_key(only.id): 1}, 1, None, None, None, None)
-        return _View(
-            landmark,
-            only.kind,
-            {id_key(only.id): 1},
-            1,
-            center.dir_deg,
-            center.dist_cells,
-            config.direction_index(center.dir_deg),
-            config.distance_index(center.dist_cells),
-        )
+            return _View(landmark, only.kind, {id_key(only.id): 1}, 1, None)
+        return _View(landmark, only.kind, {id_key(only.id): 1}, 1, _place(center, config))
     where = landmark_bearing(landmark)
     ids: dict[str, int] = {}
     for obj in landmark.objects:
@@ -110,10 +113,7 @@ def _view(landmark: Landmark, config: SceneConfig) -> _View:
         kind=landmark_kind(landmark),
         ids=ids,
         size=len(landmark.objects),
-        dir_deg=None if where is None else where.dir_deg,
-        dist_cells=None if where is None else where.dist_cells,
-        dir_index=None if where is None else config.direction_index(where.dir_deg),
-        dist_index=None if where is None else config.distance_index(where.dist_cells),
+        place=None if where is None else _place(where, config),
     )
 
 
@@ -245,8 +245,8 @@ def match_scene(
             if s <= 0:
                 row.append(None)
                 continue
-            if a.dir_deg is not None and b.dir_deg is not None:
-                geo = 1.0 - abs(wrap_dir_deg(a.dir_deg - b.dir_deg)) / 180.0
+            if a.place is not None and b.place is not None:
+                geo = 1.0 - abs(wrap_dir_deg(a.place.dir_deg - b.place.dir_deg)) / 180.0
             else:
                 geo = 0.5
             row.append(s * (1.0 + _GEOMETRY_TIEBREAK * geo) + (_REFERENCE_BONUS if i == ref else 0))
@@ -323,10 +323,11 @@ def _evaluate(
         for y in range(x + 1, len(matched_pairs)):
             k, h = matched_pairs[y]
             a_i, a_k, o_j, o_h = mem[i], mem[k], obs[j], obs[h]
-            if None in (a_i.dir_deg, a_k.dir_deg, o_j.dir_deg, o_h.dir_deg):
+            p_i, p_k, q_j, q_h = a_i.place, a_k.place, o_j.place, o_h.place
+            if p_i is None or p_k is None or q_j is None or q_h is None:
                 continue
-            mem_diff = wrap_dir_deg(a_k.dir_deg - a_i.dir_deg)  # type: ignore[operator]
-            obs_diff = wrap_dir_deg(o_h.dir_deg - o_j.dir_deg)  # type: ignore[operator]
+            mem_diff = wrap_dir_deg(p_k.dir_deg - p_i.dir_deg)
+            obs_diff = wrap_dir_deg(q_h.dir_deg - q_j.dir_deg)
             order_pairs += 1
             ok = (mem_diff >= 0) == (obs_diff >= 0) or abs(mem_diff) < tol or abs(obs_diff) < tol
             mem_side = "left" if mem_diff >= 0 else "right"
@@ -341,8 +342,8 @@ def _evaluate(
                     f"{obs_side} of #{h} (swapped left-right)"
                 )
             rel_pairs += 1
-            mem_rel = _sign(a_i.dist_index - a_k.dist_index)  # type: ignore[operator]
-            obs_rel = _sign(o_j.dist_index - o_h.dist_index)  # type: ignore[operator]
+            mem_rel = _sign(p_i.dist_index - p_k.dist_index)
+            obs_rel = _sign(q_j.dist_index - q_h.dist_index)
             if mem_rel * obs_rel >= 0:
                 rel_held += 1
             elif explain:
@@ -365,17 +366,17 @@ def _evaluate(
     # Categories of each matched landmark.
     steps: list[float] = []
     for i, j in matched_pairs:
-        a, b = mem[i], obs[j]
-        if a.dir_index is None or b.dir_index is None:
-            steps.append(1.0 if a.dir_index is None and b.dir_index is None else 0.5)
+        a, b = mem[i].place, obs[j].place
+        if a is None or b is None:
+            steps.append(1.0 if a is None and b is None else 0.5)
             continue
-        moved = _direction_steps(a.dir_index, b.dir_index) + abs(a.dist_index - b.dist_index)  # type: ignore[operator]
+        moved = _direction_steps(a.dir_index, b.dir_index) + abs(a.dist_index - b.dist_index)
         steps.append(max(0.0, 1.0 - moved / 4.0))
         if explain and moved:
             reasons.append(
-                f"landmark {a.label}: memorised {config.direction_category(a.dir_deg)}, "  # type: ignore[arg-type]
-                f"{config.distance_category(a.dist_cells)}; observed "  # type: ignore[arg-type]
-                f"{config.direction_category(b.dir_deg)}, {config.distance_category(b.dist_cells)}"  # type: ignore[arg-type]
+                f"landmark {mem[i].label}: memorised {config.direction_category(a.dir_deg)}, "
+                f"{config.distance_category(a.dist_cells)}; observed "
+                f"{config.direction_category(b.dir_deg)}, {config.distance_category(b.dist_cells)}"
             )
     categories = sum(steps) / len(steps) if steps else 0.0
 
@@ -387,14 +388,15 @@ def _evaluate(
         ("relations", relations, config.weight_relations),
         ("categories", categories, config.weight_categories),
     ]
-    if _is_unknown(compass_deg) or _is_unknown(memorised.compass_deg):
-        side = "observed" if _is_unknown(compass_deg) else "memorised"
+    now, then = compass_deg, memorised.compass_deg
+    if now is None or then is None or _is_unknown(now) or _is_unknown(then):
+        side = "observed" if _is_unknown(now) else "memorised"
         reasons.append(f"compass unknown ({side} reading missing), not checked")
     else:
-        diff = abs(wrap_dir_deg(compass_deg - memorised.compass_deg))  # type: ignore[operator]
+        diff = abs(wrap_dir_deg(now - then))
         within = diff <= config.compass_tolerance_deg
         text = (
-            f"compass {compass_deg:.1f} vs {memorised.compass_deg:.1f} "
+            f"compass {now:.1f} vs {then:.1f} "
             f"{'within' if within else 'beyond'} tolerance {config.compass_tolerance_deg:g}"
         )
         if within:

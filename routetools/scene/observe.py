@@ -158,29 +158,32 @@ def group_landmarks(objects: Sequence[SceneObject], config: SceneConfig) -> tupl
             i = parent[i]
         return i
 
-    groupable = [obj.kind is ObjectKind.LANDMARK and obj.has_geometry for obj in ordered]
+    # the centres of the objects that are grouped (landmarks with geometry), else None
+    centres = [obj.center if obj.kind is ObjectKind.LANDMARK else None for obj in ordered]
     # Each object's centre and the largest distance from it to one of its edges: by the
     # triangle inequality, centre distance - both spreads is a lower bound of the object
     # distance, which skips the nine point distances of pairs that are clearly apart.
     spread = [
         max(
-            (point_distance_cells(obj.center, e) for e in (obj.left, obj.right) if e is not None),
+            (point_distance_cells(centre, e) for e in (obj.left, obj.right) if e is not None),
             default=0.0,
         )
-        if groupable[index] and obj.center is not None
+        if centre is not None
         else 0.0
-        for index, obj in enumerate(ordered)
+        for centre, obj in zip(centres, ordered, strict=True)
     ]
     delta = config.delta_cells
     for i in range(count):
-        if not groupable[i]:
+        centre_i = centres[i]
+        if centre_i is None:
             continue
         a = ordered[i]
         for j in range(i + 1, count):
-            if not groupable[j]:
+            centre_j = centres[j]
+            if centre_j is None:
                 continue
             b = ordered[j]
-            bound = point_distance_cells(a.center, b.center) - spread[i] - spread[j]  # type: ignore[arg-type]
+            bound = point_distance_cells(centre_i, centre_j) - spread[i] - spread[j]
             if bound <= delta and object_distance_cells(a, b) <= delta:
                 root_i, root_j = find(i), find(j)
                 if root_i != root_j:

@@ -92,17 +92,17 @@ class View:
         """``compute()`` once per tick for ``key``; later calls in the tick get its answer."""
         if key not in self._cache:
             self._cache[key] = compute()
-        return self._cache[key]  # type: ignore[return-value]
+        return self._cache[key]  # type: ignore[return-value]  # each key holds its compute's type
 
     def kind_index(self, kind: DiscKind) -> int:
         """Index (into the sightings) of the first seen object of ``kind``, or -1."""
-        key = ("kind", int(kind))
-        if key not in self._cache:
-            seen = self.percept.seen
-            kinds = self.field.kinds[seen.index.astype(int)]
+
+        def compute() -> int:
+            kinds = self.field.kinds[self.percept.seen.index.astype(int)]
             hits = np.flatnonzero(kinds == kind)
-            self._cache[key] = int(hits[0]) if hits.size else -1
-        return self._cache[key]  # type: ignore[return-value]
+            return int(hits[0]) if hits.size else -1
+
+        return self.cached(("kind", int(kind)), compute)
 
     def sighting_of(self, kind: DiscKind) -> Sighting | None:
         """Where the first seen object of ``kind`` is, or ``None`` when none is in view."""
@@ -116,7 +116,8 @@ class View:
 
     def observed(self) -> tuple[Landmark, ...]:
         """The landmarks (and the resource) seen now, grouped by the scene module."""
-        if "observed" not in self._cache:
+
+        def compute() -> tuple[Landmark, ...]:
             seen = self.percept.seen
             objects = []
             for k in range(len(seen)):
@@ -137,22 +138,20 @@ class View:
                         right=Edge(float(seen.right_dir[k]), float(seen.right_dist[k])),
                     )
                 )
-            self._cache["observed"] = group_landmarks(objects, self.config)
-        return self._cache["observed"]  # type: ignore[return-value]
+            return group_landmarks(objects, self.config)
+
+        return self.cached("observed", compute)
 
     def match(self, route: Route, index: int) -> MatchResult | None:
         """The matcher's verdict on scene ``index`` of ``route`` against the view, when it
         matched; ``None`` when it did not, nothing is in view or there is no such scene."""
-        key = ("match", id(route), index)
-        if key not in self._cache:
-            result = None
+
+        def compute() -> MatchResult | None:
             observed = self.observed()
-            if observed and 0 <= index < len(route.scenes):
-                verdict = match_scene(
-                    route.scenes[index], observed, self.percept.compass_deg, self.config,
-                    explain=False,
-                )
-                if verdict.matched:
-                    result = verdict
-            self._cache[key] = result
-        return self._cache[key]  # type: ignore[return-value]
+            if not observed or not 0 <= index < len(route.scenes):
+                return None
+            verdict = match_scene(route.scenes[index], observed, self.percept.compass_deg,
+                                  self.config, explain=False)
+            return verdict if verdict.matched else None
+
+        return self.cached(("match", id(route), index), compute)

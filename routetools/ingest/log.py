@@ -34,7 +34,7 @@ import pandas as pd
 from routetools.errors import IngestError
 from routetools.ingest.core import sightings_table
 from routetools.ingest.defaults import DEFAULT_CELL_M, DEFAULT_TICK_S
-from routetools.ingest.options import IngestOptions
+from routetools.ingest.options import IdFilter, IngestOptions
 from routetools.model.run import RUN_FORMAT, RUN_VERSION, Run
 
 logger = logging.getLogger(__name__)
@@ -78,7 +78,7 @@ def _tick(value: Any, where: str) -> int:
     return int(number)
 
 
-def _object(obj: Any, where: str, ids: Any) -> tuple[Any, ...] | None:
+def _object(obj: Any, where: str, ids: IdFilter) -> tuple[Any, ...] | None:
     if not isinstance(obj, dict):
         raise IngestError(f"{where}: an object must be a JSON object with id and bearings.")
     ident = obj.get("id")

@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 if TYPE_CHECKING:
     from concurrent.futures import ProcessPoolExecutor
+    from types import FrameType
 
 CAUGHT = (signal.SIGINT, signal.SIGTERM)
 INTERRUPTED_MESSAGE = "interrupted; nothing was written"
@@ -49,7 +50,7 @@ class Interrupted(BaseException):
         return 128 + self.signum
 
 
-def _raise(signum: int, frame: Any) -> None:
+def _raise(signum: int, frame: FrameType | None) -> None:
     if _deferring:
         _pending.append(signum)
         return

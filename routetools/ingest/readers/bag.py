@@ -13,7 +13,7 @@ import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -27,6 +27,9 @@ from routetools.ingest.heading import (
 )
 from routetools.ingest.readers.base import FrameReader, Recording, Samples, register
 from routetools.ingest.readers.mcapfile import McapSource, is_mcap, normalize_msgtype
+
+if TYPE_CHECKING:
+    from routetools.ingest.options import TopicChoice
 
 logger = logging.getLogger(__name__)
 
@@ -137,7 +140,7 @@ def _namespace(topic: str) -> str:
 class BagTopics:
     """Topic selection by message type, honouring topics named in the options."""
 
-    def __init__(self, topics: list[TopicInfo], path: Path, named: Any) -> None:
+    def __init__(self, topics: list[TopicInfo], path: Path, named: TopicChoice) -> None:
         self.topics = topics
         self.path = path
         by_topic = {t.topic: t for t in topics}
@@ -199,7 +202,7 @@ def _topics(reader: Any) -> list[TopicInfo]:
     return [TopicInfo(topic, msgtype, n) for (topic, msgtype), n in sorted(counts.items())]
 
 
-def inspect_bag(path: Path, named: Any = None) -> BagListing:
+def inspect_bag(path: Path, named: TopicChoice | None = None) -> BagListing:
     """List a bag's topics, types, counts and duration, and which topics ingest would use."""
     from routetools.ingest.options import TopicChoice
 

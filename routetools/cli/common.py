@@ -96,9 +96,10 @@ class RouteToolsGroup(TyperGroup):
     def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
              complete_var: str | None = None, standalone_mode: bool = True,
              windows_expand_args: bool = True, **extra: Any) -> Any:
-        """Parse and run the command line, with ``--debug`` moved to the front and the
-        signals caught (see :mod:`routetools.io.signals`); with ``standalone_mode=False``
-        the exit status is returned (usage errors raised) instead of exiting."""
+        """Parse and run the command line, with the root flags (``--debug``, ``-v``) moved to
+        the front and the signals caught (see :mod:`routetools.io.signals`); with
+        ``standalone_mode=False`` the exit status is returned (usage errors raised) instead
+        of exiting."""
         from typer._click.exceptions import ClickException
         from typer.exceptions import Abort
 

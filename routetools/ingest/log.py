@@ -149,9 +149,10 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
 
 
 def _entry(tick: int, where: str, raw: dict[str, Any]) -> dict[str, Any]:
-    out: dict[str, Any] = {"tick": tick, "t_s": _number(raw.get("t_s"), where, "t_s", False),
-           "compass_deg": _number(raw.get("compass_deg"), where, "compass_deg", False),
-           "objects": []}
+    out: dict[str, Any] = {
+        "tick": tick, "t_s": _number(raw.get("t_s"), where, "t_s", False),
+        "compass_deg": _number(raw.get("compass_deg"), where, "compass_deg", False),
+        "objects": []}
     if "compass_deg" not in raw:
         raise IngestError(f"{where}: compass_deg is missing; give it (null when unknown).")
     if not math.isnan(out["compass_deg"]):

@@ -12,7 +12,7 @@ from routetools.report.experiment import plot_success_by_world
 def test_a_plot_on_an_axes_in_a_subfigure_returns_the_whole_figure(tmp_path):
     # the axes' .figure is the subfigure, which cannot be saved: the plot returns the figure
     fig = Figure(figsize=(8, 3))
-    left, right = fig.subfigures(1, 2)
+    _left, right = fig.subfigures(1, 2)
     ax = right.add_subplot()
     results = [RunResult("w1", 0, 0, 0.0, Category.FULL, 4, 2, 2, 0, 10),
                RunResult("w2", 1, 1, 0.0, Category.NOT_RETURNED, 2, 1, 0, 1, 10)]

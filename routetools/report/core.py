@@ -418,25 +418,15 @@ def _route_rows(route: Route) -> list[tuple[object, ...]]:
 
 
 def _replay(path: Path, writer: _Writer) -> Page:
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
+    from routetools.replay.files import read_replay_dir
     from routetools.report.replayplots import plot_replay
 
-    outcome = _read_json(path / "outcome.json", "replay outcome")
-    if not isinstance(outcome, dict) or outcome.get("format") != "routetools.replay":
-        raise ReportError(
-            f"{path / 'outcome.json'} is not a routetools.replay outcome; give the directory "
-            "written by `routetools replay`."
-        )
     try:
-        timeline = pq.read_table(path / "timeline.parquet").to_pandas()
-    except (pa.ArrowException, OSError) as err:
-        raise ReportError(f"{path / 'timeline.parquet'} cannot be read: {err}.") from err
-    missing = [c for c in ("tick", "scene", "score", "next_score", "verdict")
-               if c not in timeline.columns]
-    if missing:
-        raise ReportError(f"{path / 'timeline.parquet'} lacks the column {missing[0]!r}.")
+        outcome, timeline = read_replay_dir(path)
+    except RouteToolsError as err:
+        raise ReportError(str(err)) from err
+    if "next_score" not in timeline.columns:
+        raise ReportError(f"{path / 'timeline.parquet'} lacks the column 'next_score'.")
     page = Page(f"Replay report: {writer.shown.name}")
     route = _optional_route(path / "route.json", writer, page)
     summary = outcome.get("route") or {}
@@ -491,11 +481,22 @@ def _replay(path: Path, writer: _Writer) -> Page:
                   "lost. A scene matches when its reference landmark is found, the compass "
                   "and left/right order agree and the score reaches the threshold, so a "
                   "score above the threshold alone is not a match.",
-                  lambda: plot_replay(timeline, outcome, threshold, scene_labels=labels))
+                  lambda: plot_replay(timeline, outcome, threshold, scene_labels=labels,
+                                      tick_s=_tick_s(route, path, writer.shown, outcome)))
     counts = timeline["verdict"].astype(str).value_counts()
     page.table(("verdict", "ticks"), sorted((str(k), int(v)) for k, v in counts.items()))
     _replay_map(path, outcome, timeline, route, writer, page)
     return page
+
+
+def _tick_s(route: Any, path: Path, shown: Path, outcome: dict[str, Any]) -> float | None:
+    """Seconds per tick of a replay: its route's ``meta.tick_s``, else its run's."""
+    value = (route.meta.get("tick_s") if route is not None else None)
+    if not isinstance(value, int | float):
+        where = _replayed_run(path, shown, outcome)
+        meta = _read_json(where / "meta.json", "run meta") if where is not None else {}
+        value = meta.get("tick_s") if isinstance(meta, dict) else None
+    return float(value) if isinstance(value, int | float) and value > 0 else None
 
 
 def _replayed_run(path: Path, shown: Path, outcome: dict[str, Any]) -> Path | None:

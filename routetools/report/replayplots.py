@@ -14,7 +14,9 @@ from routetools.report.style import (
     figure_of,
     figure_style,
     integer_ticks,
+    readable,
     root_figure,
+    seconds_axis,
 )
 
 if TYPE_CHECKING:
@@ -117,8 +119,10 @@ def plot_replay_scores(
     outcome: Mapping[str, Any],
     threshold: float | None = None,
     ax: Axes | None = None,
+    tick_s: float | None = None,
 ) -> Figure:
-    """The active scene's match score per tick, coloured by verdict, with the threshold."""
+    """The active scene's match score per tick, coloured by verdict, with the threshold;
+    with ``tick_s``, a seconds axis on top."""
     from matplotlib.lines import Line2D
 
     with figure_style():
@@ -142,7 +146,7 @@ def plot_replay_scores(
                     color=colour, markeredgecolor="black" if big else colour,
                     markeredgewidth=0.5, zorder=5 if big else 3)
             handles.append(Line2D([], [], linestyle="", marker=VERDICT_MARKERS[verdict],
-                                  color=colour, label=verdict))
+                                  color=colour, label=readable(verdict)))
         if threshold is not None:
             ax.axhline(threshold, color=OKABE_ITO["purple"], linestyle="--", linewidth=1.0)
             handles.append(Line2D([], [], color=OKABE_ITO["purple"], linestyle="--",
@@ -158,6 +162,7 @@ def plot_replay_scores(
         ax.set_xlabel("tick")
         integer_ticks(ax.xaxis)
         ax.set_title("Match scores (active scene)")
+        seconds_axis(ax, tick_s)
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
 
@@ -168,8 +173,10 @@ def plot_replay(
     threshold: float | None = None,
     axes: tuple[Axes, Axes] | None = None,
     scene_labels: Sequence[str] | None = None,
+    tick_s: float | None = None,
 ) -> Figure:
-    """Scenes (top) and scores (bottom) on a shared tick axis; ``axes`` = a pair or None."""
+    """Scenes (top) and scores (bottom) on a shared tick axis; ``axes`` = a pair or None;
+    with ``tick_s`` (seconds per tick), the same axis in seconds above the scenes."""
     from matplotlib.figure import Figure
 
     with figure_style():
@@ -182,6 +189,7 @@ def plot_replay(
         plot_replay_scenes(timeline, outcome, ax=top, scene_labels=scene_labels)
         plot_replay_scores(timeline, outcome, threshold, ax=bottom)
         top.set_xlabel("")
+        seconds_axis(top, tick_s)
     return fig
 
 
@@ -250,8 +258,12 @@ def plot_replay_map(
             if where is not None:
                 ax.plot(*where, linestyle="", marker="X", markersize=11,
                         color=OKABE_ITO["vermillion"], markeredgecolor="black", zorder=9)
+                # towards the middle of the map: to the right of a loss on the right it
+                # ran into the legend
+                left = where[0] > float(np.nanmean(frames["x"].to_numpy(dtype=float)))
                 ax.annotate(f"lost: scene {lost['scene']}, tick {lost['tick']}", where,
-                            xytext=(8, -4), textcoords="offset points", fontsize=7,
+                            xytext=(-8 if left else 8, -10), textcoords="offset points",
+                            ha="right" if left else "left", fontsize=7,
                             color=OKABE_ITO["vermillion"], zorder=9,
                             bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
                                   "edgecolor": "none", "alpha": 0.8})

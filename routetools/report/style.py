@@ -14,9 +14,11 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
+    from matplotlib.axes._secondary_axes import SecondaryAxis
     from matplotlib.axis import Axis
     from matplotlib.figure import Figure
     from matplotlib.typing import RcKeyType
+    from numpy.typing import ArrayLike
 
 OKABE_ITO: dict[str, str] = {
     "blue": "#0072B2",
@@ -121,6 +123,29 @@ def integer_ticks(axis: Axis) -> None:
     locator = axis.get_major_locator()
     if isinstance(locator, MaxNLocator):
         locator.set_params(integer=True)
+
+
+def readable(slug: str) -> str:
+    """A label for a slug: ``reached_goal`` -> ``reached goal``."""
+    return slug.replace("_", " ")
+
+
+def seconds_axis(ax: Axes, tick_s: float | None) -> SecondaryAxis | None:
+    """A second x axis on top of ``ax`` in seconds (``tick * tick_s``) for an axis in ticks;
+    nothing when ``tick_s`` is unknown. Returns the new axis (or None)."""
+    if tick_s is None or not tick_s > 0:
+        return None
+    import numpy as np
+
+    def to_seconds(ticks: ArrayLike) -> ArrayLike:
+        return np.multiply(ticks, tick_s)
+
+    def to_ticks(seconds: ArrayLike) -> ArrayLike:
+        return np.divide(seconds, tick_s)
+
+    top = ax.secondary_xaxis("top", functions=(to_seconds, to_ticks))
+    top.set_xlabel(f"time (s; {tick_s:g} s per tick)")
+    return top
 
 
 def save_figure(fig: Figure, out_dir: Path, stem: str, formats: Sequence[str]) -> list[Path]:

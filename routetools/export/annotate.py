@@ -125,8 +125,8 @@ def frame_marks(
             outline = tuple((float(x), float(y)) for x, y in quad)
         row_px = (float(np.mean([y for _, y in outline])) if outline is not None
                   else float(camera.k[5]))
-        edges = tuple(EdgeMark(edge, d, x) for edge, d, x in zip(EDGES, dirs, columns,
-                                                                 strict=True))
+        left, centre, right = (EdgeMark(edge, d, x)
+                               for edge, d, x in zip(EDGES, dirs, columns, strict=True))
         out.append(MarkerMark(str(row["id"]), str(row["kind"]), outline, row_px,
-                              edges, float(row["center_dist"])))  # type: ignore[arg-type]
+                              (left, centre, right), float(row["center_dist"])))
     return tuple(out)

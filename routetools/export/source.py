@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, cast
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -22,6 +22,9 @@ from routetools.errors import ExportError, RouteToolsError
 from routetools.export.annotate import MarkerMark, frame_marks
 from routetools.ingest.camera import CameraModel
 from routetools.model.run import Run
+
+if TYPE_CHECKING:
+    from routetools.ingest.readers.bag import BagReader
 
 
 @dataclass(frozen=True, slots=True)
@@ -150,14 +153,15 @@ class FrameSource:
             )
         return recorded
 
-    def _open_bag(self) -> Any:
+    def _open_bag(self) -> BagReader:
         from routetools.ingest.options import IngestOptions, TopicChoice
         from routetools.ingest.readers.bag import BagReader
 
+        if self.bag is None:  # only a run with a bag reads its frames from one
+            raise ExportError("the run's frames are rendered, not read from a bag.")
         topics = (self.run.meta.get("source") or {}).get("topics") or {}
         camera_topic = topics.get("camera") if isinstance(topics.get("camera"), str) else None
-        return BagReader(Path(self.bag),  # type: ignore[arg-type]
-                         IngestOptions(topics=TopicChoice(camera=camera_topic)))
+        return BagReader(Path(self.bag), IngestOptions(topics=TopicChoice(camera=camera_topic)))
 
     def __iter__(self) -> Iterator[CameraFrame]:
         from routetools.ingest.detect import DetectConfig, MarkerDetector

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import logging
 import math
 import os
 import sys
@@ -112,10 +113,11 @@ class RouteToolsGroup(TyperGroup):
 
     def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
              complete_var: str | None = None, standalone_mode: bool = True,
-             **extra: Any) -> Any:
-        """Parse and run the command line, with ``--debug`` moved to the front and the
-        signals caught (see :mod:`routetools.io.signals`); with ``standalone_mode=False``
-        the exit status is returned (usage errors raised) instead of exiting."""
+             windows_expand_args: bool = True, **extra: Any) -> Any:
+        """Parse and run the command line, with the root flags (``--debug``, ``-v``) moved to
+        the front and the signals caught (see :mod:`routetools.io.signals`); with
+        ``standalone_mode=False`` the exit status is returned (usage errors raised) instead
+        of exiting."""
         from typer._click.exceptions import ClickException
         from typer.exceptions import Abort
 
@@ -125,7 +127,8 @@ class RouteToolsGroup(TyperGroup):
         with catch_signals():
             try:
                 # exits happen here, so that usage errors are plain text, not a rich box
-                status = super().main(argv, prog_name, complete_var, False, **extra)
+                status = super().main(argv, prog_name, complete_var, False, windows_expand_args,
+                                     **extra)
             except ClickException as err:  # usage errors: the usage line and one sentence
                 if not standalone_mode:
                     raise
@@ -156,12 +159,46 @@ class RouteToolsGroup(TyperGroup):
             raise typer.Exit(1) from None
 
 
+ROOT_FLAGS = ("--debug", "--verbose", "-v", "-vv")
+"""The root options that may stand anywhere on the command line (before ``--``)."""
+
+
 def debug_first(args: list[str]) -> list[str]:
-    """``args`` with every ``--debug`` before ``--`` moved to the front (the root option)."""
+    """``args`` with every root flag (:data:`ROOT_FLAGS`) before ``--`` moved to the front."""
     end = args.index("--") if "--" in args else len(args)
-    if "--debug" not in args[:end]:
+    flags = [a for a in args[:end] if a in ROOT_FLAGS]
+    if not flags:
         return args
-    return ["--debug", *[a for a in args[:end] if a != "--debug"], *args[end:]]
+    return [*flags, *[a for a in args[:end] if a not in ROOT_FLAGS], *args[end:]]
+
+
+class _StderrHandler(logging.Handler):
+    """Log records as ``level name: message`` lines on the current ``sys.stderr``."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        try:
+            sys.stderr.write(self.format(record) + "\n")
+        except Exception:
+            self.handleError(record)
+
+
+def show_log(verbosity: int) -> Callable[[], None]:
+    """Show the library's log records on stderr: INFO and above for ``verbosity`` 1
+    (``-v``), DEBUG for 2 (``-vv``); nothing for 0. Returns the function that stops it."""
+    logger = logging.getLogger("routetools")
+    if verbosity <= 0:
+        return lambda: None
+    handler = _StderrHandler()
+    handler.setFormatter(logging.Formatter("%(levelname)s %(name)s: %(message)s"))
+    level = logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.DEBUG if verbosity > 1 else logging.INFO)
+
+    def stop() -> None:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+
+    return stop
 
 
 def _interrupted(err: BaseException, message: str) -> None:

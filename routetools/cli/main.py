@@ -9,8 +9,9 @@ from pathlib import Path
 from typing import Annotated, Any, Literal
 
 import typer
+from typer.core import TyperGroup
 
-from routetools.cli.common import FORCE_OPTION, RouteToolsGroup
+from routetools.cli.common import FORCE_OPTION, RouteToolsGroup, show_log
 from routetools.errors import RouteToolsError
 
 LAZY_COMMANDS = {
@@ -45,7 +46,10 @@ class LazyCommandsGroup(RouteToolsGroup):
                 module.register(holder)
             else:
                 holder.add_typer(module.app, name=name)
-            self.add_command(typer.main.get_command(holder).commands[name], name)
+            built = typer.main.get_command(holder)
+            if not isinstance(built, TyperGroup):  # a Typer with a callback builds a group
+                raise TypeError(f"the commands of {LAZY_COMMANDS[name]} did not build a group")
+            self.add_command(built.commands[name], name)
         return super().get_command(ctx, name)
 
 
@@ -70,6 +74,12 @@ def _version(value: bool) -> None:
 def root(
     ctx: typer.Context,
     debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of errors.")] = False,
+    verbose: Annotated[
+        int,
+        typer.Option("--verbose", "-v", count=True,
+                     help="Show what the stages log on stderr (what ingest skipped, for one); "
+                     "-vv for more detail."),
+    ] = 0,
     version: Annotated[
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Print the version."),
@@ -77,6 +87,7 @@ def root(
 ) -> None:
     """Offline analysis and replay of landmark-and-compass robot routes."""
     ctx.obj = {"debug": debug}
+    ctx.call_on_close(show_log(verbose))
 
 
 @app.command()

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -19,6 +19,12 @@ from routetools.cli.common import (
     usage_errors,
 )
 from routetools.errors import ReplayError
+
+if TYPE_CHECKING:  # imported by the command when it runs (start-up time)
+    from rich.console import Console
+
+    from routetools.model import Route
+    from routetools.replay import ReplayResult
 
 
 def register(app: typer.Typer) -> None:
@@ -166,18 +172,18 @@ def register(app: typer.Typer) -> None:
             "rows": len(rows),
         }
         write_sweep_dir(output, sweep_csv(list(sweeps), rows), meta, force=force)
-        followed = sum(r.followed for r in rows)
+        n_followed = sum(r.followed for r in rows)
         reached = sum(r.reached_goal for r in rows)
         if json_output:
             print_json({"output": str(output), "rows": len(rows),
                         "combinations": max(1, _product(sweeps)), "runs": len(runs),
-                        "followed": followed, "log_reached_goal": reached})
+                        "followed": n_followed, "log_reached_goal": reached})
             return
         console.print(
             f"wrote {output}/sweep.csv: {len(rows)} rows "
             f"({_plural(max(1, _product(sweeps)), 'combination')} x "
             f"{_plural(len(runs), 'run')}); "
-            f"route followed to the goal in {followed}; the log reached the goal in {reached}."
+            f"route followed to the goal in {n_followed}; the log reached the goal in {reached}."
         )
 
 
@@ -192,7 +198,7 @@ def _product(sweeps: dict[str, tuple[str, ...]]) -> int:
     return count if sweeps else 0
 
 
-def _print_summary(console: Any, route: Any, result: Any, output: Path) -> None:
+def _print_summary(console: Console, route: Route, result: ReplayResult, output: Path) -> None:
     from rich.table import Table
 
     from routetools.scene import landmark_label

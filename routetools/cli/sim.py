@@ -232,12 +232,10 @@ def automata_command(
     elif format == "mermaid":
         typer.echo(to_mermaid(automata), nl=False)
     else:
-        for automaton in automata.values():
-            typer.echo(
-                f"# {automaton.name} (level {int(automaton.level)}): {automaton.description}"
-            )
-            typer.echo(f"initial: {automaton.initial}; final: {', '.join(automaton.finals) or '-'}")
-            for row in automaton.transitions:
+        for table in automata.values():
+            typer.echo(f"# {table.name} (level {int(table.level)}): {table.description}")
+            typer.echo(f"initial: {table.initial}; final: {', '.join(table.finals) or '-'}")
+            for row in table.transitions:
                 actions = ", ".join(row.actions) or "-"
                 typer.echo(
                     f"  {row.state:<18} {row.condition:<28} -> {row.next_state:<18} / {actions}"

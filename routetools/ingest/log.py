@@ -24,6 +24,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import logging
 import math
 from pathlib import Path
 from typing import Any
@@ -33,8 +34,10 @@ import pandas as pd
 from routetools.errors import IngestError
 from routetools.ingest.core import sightings_table
 from routetools.ingest.defaults import DEFAULT_CELL_M, DEFAULT_TICK_S
-from routetools.ingest.options import IngestOptions
+from routetools.ingest.options import IdFilter, IngestOptions
 from routetools.model.run import RUN_FORMAT, RUN_VERSION, Run
+
+logger = logging.getLogger(__name__)
 
 LOG_FORMAT = "routetools.log"
 KINDS = ("landmark", "resource", "base")
@@ -75,7 +78,7 @@ def _tick(value: Any, where: str) -> int:
     return int(number)
 
 
-def _object(obj: Any, where: str, ids: Any) -> tuple[Any, ...] | None:
+def _object(obj: Any, where: str, ids: IdFilter) -> tuple[Any, ...] | None:
     if not isinstance(obj, dict):
         raise IngestError(f"{where}: an object must be a JSON object with id and bearings.")
     ident = obj.get("id")
@@ -83,6 +86,7 @@ def _object(obj: Any, where: str, ids: Any) -> tuple[Any, ...] | None:
         raise IngestError(f"{where}: an object has no id.")
     ident = str(ident).strip()
     if ident.isdigit() and not ids.accepts(int(ident)):
+        logger.debug("%s: object %s is not among the accepted ids; left out", where, ident)
         return None
     kind = str(obj.get("kind") or "landmark")
     if kind not in KINDS:
@@ -98,7 +102,7 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
     tick_s = float(options.tick_s or _unit(units, "tick_s", path) or DEFAULT_TICK_S)
     cell_m = float(options.cell_m or _unit(units, "cell_m", path) or DEFAULT_CELL_M)
     frames = []
-    rows = []
+    rows: list[tuple[Any, ...]] = []
     seen: set[int] = set()
     for entry in ticks:
         tick = entry["tick"]
@@ -120,6 +124,13 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
             frame[name] = entry[name]
         frames.append(frame)
         rows.extend((tick, *obj) for obj in sorted(entry["objects"], key=lambda o: o[4]))
+    if len(frames) < len(ticks):
+        logger.debug("log %s: %d ticks outside the start/end range were left out", path,
+                     len(ticks) - len(frames))
+    unknown = sum(math.isnan(f["compass_deg"]) for f in frames)
+    if unknown:
+        logger.info("log %s: %d of %d ticks have no compass reading (compass_deg is NaN)",
+                    path, unknown, len(frames))
     frames_df = pd.DataFrame(frames)
     for name in ("x", "y", "yaw_deg"):
         if frames_df[name].isna().all():
@@ -138,9 +149,10 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
 
 
 def _entry(tick: int, where: str, raw: dict[str, Any]) -> dict[str, Any]:
-    out = {"tick": tick, "t_s": _number(raw.get("t_s"), where, "t_s", False),
-           "compass_deg": _number(raw.get("compass_deg"), where, "compass_deg", False),
-           "objects": []}
+    out: dict[str, Any] = {
+        "tick": tick, "t_s": _number(raw.get("t_s"), where, "t_s", False),
+        "compass_deg": _number(raw.get("compass_deg"), where, "compass_deg", False),
+        "objects": []}
     if "compass_deg" not in raw:
         raise IngestError(f"{where}: compass_deg is missing; give it (null when unknown).")
     if not math.isnan(out["compass_deg"]):
@@ -197,9 +209,9 @@ def ingest_log(path: Path, options: IngestOptions | None = None) -> Run:
         for number, row in enumerate(reader, start=2):
             where = f"log {path} line {number}"
             tick = _tick(row.get("tick"), where)
-            entry = by_tick.get(tick)
-            if entry is None:
-                entry = by_tick[tick] = _entry(tick, where, row)
+            if tick not in by_tick:
+                by_tick[tick] = _entry(tick, where, row)
+            entry = by_tick[tick]
             if (row.get("id") or "").strip():
                 obj = _object(row, where, options.ids)
                 if obj:

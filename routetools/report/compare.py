@@ -23,11 +23,15 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from routetools.errors import ReportError, RouteToolsError
 from routetools.model.outcome import Proportion, wilson_interval
 from routetools.report.core import ReportKind, detect_kind
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 COMPARE_FORMAT = "routetools.compare"
 
@@ -250,7 +254,7 @@ def compare_markdown(inputs: Sequence[CompareInput]) -> str:
 # -- figure ----------------------------------------------------------------------------
 
 
-def plot_compare(inputs: Sequence[CompareInput], ax: Any = None) -> Any:
+def plot_compare(inputs: Sequence[CompareInput], ax: Axes | None = None) -> Figure:
     """Each input's proportions as dots with their 95% Wilson intervals: inputs top to
     bottom in the order given, one colour and marker per proportion (an input's dots are
     centred on its row). Returns the figure."""

@@ -5,10 +5,14 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING
 
 from routetools.model.outcome import AblationRow, Category, RunResult
 from routetools.report.style import GREY, OKABE_ITO, figure_of, figure_style, readable
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 CATEGORY_COLOURS: dict[Category, str] = {
     Category.FULL: OKABE_ITO["green"],
@@ -50,7 +54,7 @@ def _count_ticks(most: int) -> list[int]:
     return ticks if ticks[-1] == most else [*ticks, most]
 
 
-def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
+def plot_success_by_world(results: Sequence[RunResult], ax: Axes | None = None) -> Figure:
     """Stacked bars: per world, how many runs ended in each outcome category.
 
     Worlds are ordered by name (numeric suffixes numerically); the label above each bar is
@@ -109,7 +113,7 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Any = None) -> Any:
     return fig
 
 
-def plot_ablation(rows: Sequence[AblationRow], ax: Any = None) -> Any:
+def plot_ablation(rows: Sequence[AblationRow], ax: Axes | None = None) -> Figure:
     """Grouped bars: return rate, full success and route share for each combination of
     profile and ablation, with 95% Wilson intervals as error bars. Returns the figure."""
     metrics = (("return rate", "return_rate", OKABE_ITO["blue"]),

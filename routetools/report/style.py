@@ -10,7 +10,15 @@ from __future__ import annotations
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.axes._secondary_axes import SecondaryAxis
+    from matplotlib.axis import Axis
+    from matplotlib.figure import Figure
+    from matplotlib.typing import RcKeyType
+    from numpy.typing import ArrayLike
 
 OKABE_ITO: dict[str, str] = {
     "blue": "#0072B2",
@@ -35,7 +43,7 @@ FORMATS: tuple[str, ...] = ("pdf", "png", "svg")
 
 SVG_HASHSALT = "routetools"
 
-_RC: dict[str, Any] = {
+_RC: dict[RcKeyType, Any] = {
     "font.family": "DejaVu Sans",
     "font.size": 9.0,
     "axes.titlesize": 10.0,
@@ -82,7 +90,7 @@ def figure_style() -> Iterator[None]:
         yield
 
 
-def new_figure(width_in: float = 6.0, height_in: float = 3.5) -> tuple[Any, Any]:
+def new_figure(width_in: float = 6.0, height_in: float = 3.5) -> tuple[Figure, Axes]:
     """A new figure with one axes, not registered with pyplot (no global figure state)."""
     from matplotlib.figure import Figure
 
@@ -90,11 +98,31 @@ def new_figure(width_in: float = 6.0, height_in: float = 3.5) -> tuple[Any, Any]
     return fig, fig.add_subplot()
 
 
-def figure_of(ax: Any, width_in: float = 6.0, height_in: float = 3.5) -> tuple[Any, Any]:
-    """``(figure, axes)``: the given axes and its figure, or a new figure when ``ax`` is None."""
+def figure_of(
+    ax: Axes | None, width_in: float = 6.0, height_in: float = 3.5
+) -> tuple[Figure, Axes]:
+    """``(figure, axes)``: the given axes and its figure (the whole figure when ``ax`` is in
+    a subfigure), or a new figure when ``ax`` is None."""
     if ax is None:
         return new_figure(width_in, height_in)
-    return ax.figure, ax
+    return root_figure(ax), ax
+
+
+def root_figure(ax: Axes) -> Figure:
+    """The figure an axes is drawn in (the whole figure, also for an axes in a subfigure)."""
+    from matplotlib.figure import Figure
+
+    fig = ax.figure
+    return fig if isinstance(fig, Figure) else fig.figure
+
+
+def integer_ticks(axis: Axis) -> None:
+    """Ticks of ``axis`` at whole numbers only (its automatic locator, told so)."""
+    from matplotlib.ticker import MaxNLocator
+
+    locator = axis.get_major_locator()
+    if isinstance(locator, MaxNLocator):
+        locator.set_params(integer=True)
 
 
 def readable(slug: str) -> str:
@@ -102,17 +130,25 @@ def readable(slug: str) -> str:
     return slug.replace("_", " ")
 
 
-def seconds_axis(ax: Any, tick_s: float | None) -> Any:
+def seconds_axis(ax: Axes, tick_s: float | None) -> SecondaryAxis | None:
     """A second x axis on top of ``ax`` in seconds (``tick * tick_s``) for an axis in ticks;
     nothing when ``tick_s`` is unknown. Returns the new axis (or None)."""
     if tick_s is None or not tick_s > 0:
         return None
-    top = ax.secondary_xaxis("top", functions=(lambda t: t * tick_s, lambda s: s / tick_s))
+    import numpy as np
+
+    def to_seconds(ticks: ArrayLike) -> ArrayLike:
+        return np.multiply(ticks, tick_s)
+
+    def to_ticks(seconds: ArrayLike) -> ArrayLike:
+        return np.divide(seconds, tick_s)
+
+    top = ax.secondary_xaxis("top", functions=(to_seconds, to_ticks))
     top.set_xlabel(f"time (s; {tick_s:g} s per tick)")
     return top
 
 
-def save_figure(fig: Any, out_dir: Path, stem: str, formats: Sequence[str]) -> list[Path]:
+def save_figure(fig: Figure, out_dir: Path, stem: str, formats: Sequence[str]) -> list[Path]:
     """Write ``fig`` as ``stem.<fmt>`` for every format (PNG always), deterministically.
 
     Dates are left out of the metadata and SVG ids come from a fixed salt, so the same

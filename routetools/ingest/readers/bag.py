@@ -8,11 +8,12 @@ or yaw, Odometry orientation. The pose comes from Odometry (metres, ENU).
 from __future__ import annotations
 
 import json
+import logging
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -26,6 +27,11 @@ from routetools.ingest.heading import (
 )
 from routetools.ingest.readers.base import FrameReader, Recording, Samples, register
 from routetools.ingest.readers.mcapfile import McapSource, is_mcap, normalize_msgtype
+
+if TYPE_CHECKING:
+    from routetools.ingest.options import TopicChoice
+
+logger = logging.getLogger(__name__)
 
 IMAGE_TYPES = ("sensor_msgs/msg/CompressedImage", "sensor_msgs/msg/Image")
 CAMERA_INFO_TYPE = "sensor_msgs/msg/CameraInfo"
@@ -134,7 +140,7 @@ def _namespace(topic: str) -> str:
 class BagTopics:
     """Topic selection by message type, honouring topics named in the options."""
 
-    def __init__(self, topics: list[TopicInfo], path: Path, named: Any) -> None:
+    def __init__(self, topics: list[TopicInfo], path: Path, named: TopicChoice) -> None:
         self.topics = topics
         self.path = path
         by_topic = {t.topic: t for t in topics}
@@ -196,7 +202,7 @@ def _topics(reader: Any) -> list[TopicInfo]:
     return [TopicInfo(topic, msgtype, n) for (topic, msgtype), n in sorted(counts.items())]
 
 
-def inspect_bag(path: Path, named: Any = None) -> BagListing:
+def inspect_bag(path: Path, named: TopicChoice | None = None) -> BagListing:
     """List a bag's topics, types, counts and duration, and which topics ingest would use."""
     from routetools.ingest.options import TopicChoice
 
@@ -226,7 +232,7 @@ def _stamp_ns(msg: Any, log_ns: int) -> int:
     stamp = getattr(header, "stamp", None)
     if stamp is None:
         return int(log_ns)
-    sec = getattr(stamp, "sec", None)
+    sec: Any = getattr(stamp, "sec", None)
     nsec = getattr(stamp, "nanosec", None)
     if sec is None:
         sec, nsec = getattr(stamp, "secs", 0), getattr(stamp, "nsecs", 0)
@@ -282,12 +288,18 @@ class BagReader(FrameReader):
         except IngestError:
             self.close()
             raise
-        if self.topics.camera is None:
+        camera = self.topics.camera
+        if camera is None:
             self.close()
             raise IngestError(
                 f"{self.path} has no camera topic (sensor_msgs Image or CompressedImage); its "
                 f"topics are: {_listing(topics)}. Name one with --camera-topic if it is there."
             )
+        self._camera: TopicInfo = camera
+        chosen = self.topics
+        logger.debug("%s: camera %s, camera info %s, compass %s, odometry %s", self.path,
+                     camera.topic, *(t.topic if t else "none" for t in (
+                         chosen.camera_info, chosen.compass, chosen.odom)))
         start = int(self._reader.start_time)
         self._start_ns = start + (
             int(self.options.start_s * 1e9) if self.options.start_s is not None else 0
@@ -367,6 +379,7 @@ class BagReader(FrameReader):
         py: list[float] = []
         pyaw: list[float] = []
         hints: dict[str, Any] = {}
+        no_heading = 0
         # only the first CameraInfo is used: read it on its own and stop
         if t.camera_info is not None:
             for conn, _, msg in self._messages([t.camera_info]):
@@ -378,9 +391,13 @@ class BagReader(FrameReader):
             if conn.topic == RENDER_INFO_TOPIC:
                 try:
                     doc = json.loads(msg.data)
-                    hints = doc if isinstance(doc, dict) else {}
                 except ValueError:
-                    hints = {}
+                    doc = None
+                hints = doc if isinstance(doc, dict) else {}
+                if not isinstance(doc, dict):
+                    logger.warning("%s: the message on %s is not a JSON object; its hints "
+                                   "(dictionary, marker and cell size) are not used",
+                                   self.path, RENDER_INFO_TOPIC)
                 continue
             stamp = _stamp_ns(msg, log_ns)
             if t.compass is not None and conn.topic == t.compass.topic:
@@ -388,6 +405,8 @@ class BagReader(FrameReader):
                 if heading is not None:
                     head_t.append(stamp)
                     head_v.append(heading)
+                else:
+                    no_heading += 1
             if t.odom is not None and conn.topic == t.odom.topic:
                 pos = msg.pose.pose.position
                 pose_t.append(stamp)
@@ -395,15 +414,19 @@ class BagReader(FrameReader):
                 py.append(float(pos.y))
                 q = msg.pose.pose.orientation
                 pyaw.append(enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(q.x, q.y, q.z, q.w)))
-        count = t.camera.count if self.options.start_s is None and self.options.end_s is None \
+        if no_heading:
+            logger.info("%s: %d of %d messages on the compass topic %s carry no heading (an "
+                        "unset orientation or field) and were skipped", self.path, no_heading,
+                        no_heading + len(head_v), t.compass.topic if t.compass else "?")
+        count = self._camera.count if self.options.start_s is None and self.options.end_s is None \
             else None
         source = {
             "kind": "bag",
             "path": str(self.path),
             "storage": _storage(self.path),
             "topics": {
-                "camera": t.camera.topic,
-                "camera_type": t.camera.msgtype,
+                "camera": self._camera.topic,
+                "camera_type": self._camera.msgtype,
                 "camera_info": t.camera_info.topic if t.camera_info else None,
                 "compass": t.compass.topic if t.compass else None,
                 "compass_type": t.compass.msgtype if t.compass else None,
@@ -426,9 +449,9 @@ class BagReader(FrameReader):
 
     def frames(self) -> Iterator[FramePayload]:
         """Stream the camera frames of the selected range."""
-        compressed = self.topics.camera.msgtype == IMAGE_TYPES[0]
+        compressed = self._camera.msgtype == IMAGE_TYPES[0]
         stop = self._end_ns + 1 if self._end_ns is not None else None
-        messages = self._messages([self.topics.camera], self._start_ns, stop)
+        messages = self._messages([self._camera], self._start_ns, stop)
         for index, (_conn, _log_ns, msg) in enumerate(messages):
             stamp = _stamp_ns(msg, _log_ns)
             data = np.asarray(msg.data, dtype=np.uint8).tobytes()

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Callable, Hashable, Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, TypeVar
 
@@ -52,7 +52,7 @@ def batch_sizes(count: int, slots: int, min_batch: int = 1) -> list[int]:
 
 
 def _batches(tasks: Sequence[Any], slots: int, min_batch: int,
-             key: Callable[[Any], Hashable] | None) -> list[list[int]]:
+             key: Callable[[Any], str] | None) -> list[list[int]]:
     """Task indices cut into batches; with ``key``, tasks of equal key stay together as
     far as the sizes allow (e.g. the replays of one run, so a worker reads it once)."""
     order = list(range(len(tasks)))
@@ -84,7 +84,7 @@ class Executor:
 
     def run(self, fn: Callable[[Context, Task], Result], context: Context,
             tasks: Sequence[Task], min_batch: int = 1,
-            key: Callable[[Task], Hashable] | None = None,
+            key: Callable[[Task], str] | None = None,
             ) -> Iterator[tuple[int, Result, str]]:
         """Run ``fn(context, task)`` for every task; yield ``(index, result, where)`` in
         the order batches finish. ``fn`` is a module-level function (it is pickled by
@@ -107,7 +107,7 @@ class Executor:
 
 def run_ordered(executor: Executor, fn: Callable[[Context, Task], Result], context: Context,
                 tasks: Sequence[Task], min_batch: int = 1,
-                key: Callable[[Task], Hashable] | None = None,
+                key: Callable[[Task], str] | None = None,
                 on_done: Callable[[int], None] | None = None,
                 store: Callable[[int, Result], Any] | None = None,
                 ) -> tuple[list[Any], list[str]]:
@@ -156,7 +156,7 @@ class LocalExecutor(Executor):
 
     def run(self, fn: Callable[[Context, Task], Result], context: Context,
             tasks: Sequence[Task], min_batch: int = 1,
-            key: Callable[[Task], Hashable] | None = None,
+            key: Callable[[Task], str] | None = None,
             ) -> Iterator[tuple[int, Result, str]]:
         """See :meth:`Executor.run`."""
         batches = _batches(tasks, self.slots, min_batch, key)
@@ -328,7 +328,7 @@ class DaskExecutor(Executor):
 
     def run(self, fn: Callable[[Context, Task], Result], context: Context,
             tasks: Sequence[Task], min_batch: int = 1,
-            key: Callable[[Task], Hashable] | None = None,
+            key: Callable[[Task], str] | None = None,
             ) -> Iterator[tuple[int, Result, str]]:
         """See :meth:`Executor.run`. The context is the result of one task of its own, so
         the scheduler can make it again when every worker holding it has died; a batch

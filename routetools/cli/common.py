@@ -139,7 +139,7 @@ class RouteToolsGroup(TyperGroup):
                 status = 1
             except Interrupted as err:
                 # a command that keeps finished parts (ingest batch) says so in err.message
-                _interrupted(err, getattr(err, "message", None) or INTERRUPTED_MESSAGE)
+                _interrupted(err, err.message or INTERRUPTED_MESSAGE)
             finally:
                 _flush_stdout()
         if not standalone_mode:

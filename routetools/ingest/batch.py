@@ -227,9 +227,10 @@ def ingest_batch(
     inputs = [Path(p) for p in inputs]
     names = _names(inputs)
     camera = options.camera_info
-    _check_dir(out_dir, options, [*inputs, camera], force)
+    protected = [*inputs, *([camera] if camera else [])]
+    _check_dir(out_dir, options, protected, force)
     for name in names:
-        check_output(out_dir / name, True, [*inputs, camera])
+        check_output(out_dir / name, True, protected)
     worker_options = replace(options, jobs=1,
                              camera_info=Path(os.path.abspath(camera)) if camera else None)
     items: list[BatchItem] = []

@@ -42,6 +42,9 @@ class Interrupted(BaseException):
 
     def __init__(self, signum: int) -> None:
         self.signum = int(signum)
+        self.message: str | None = None
+        """What the command says on stderr instead of the default sentence (e.g. which
+        parts it kept)."""
         super().__init__(f"interrupted by {signal.Signals(signum).name}")
 
     @property

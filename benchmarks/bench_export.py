@@ -32,12 +32,13 @@ def bare(bag: Path) -> int:
     from rosbags.highlevel import AnyReader
 
     detector = cv2.aruco.ArucoDetector(
-        cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_4X4_50),
-        cv2.aruco.DetectorParameters())
+        cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_4X4_50), cv2.aruco.DetectorParameters()
+    )
     found = 0
     with AnyReader([bag]) as reader:
-        connections = [c for c in reader.connections
-                       if c.msgtype == "sensor_msgs/msg/CompressedImage"]
+        connections = [
+            c for c in reader.connections if c.msgtype == "sensor_msgs/msg/CompressedImage"
+        ]
         for connection, _, raw in reader.messages(connections=connections):
             msg = reader.deserialize(raw, connection.msgtype)
             gray = cv2.imdecode(np.asarray(msg.data, dtype=np.uint8), cv2.IMREAD_GRAYSCALE)
@@ -75,8 +76,10 @@ def main() -> None:
     print(f"{len(run.frames)} frames, {args.rounds} rounds, medians:")
     for name, values in times.items():
         median = statistics.median(values)
-        print(f"  {name:9s} {median:6.2f} s  {len(run.frames) / median:6.1f} frames/s  "
-              f"bare/{name} = {base / median:.2f}")
+        print(
+            f"  {name:9s} {median:6.2f} s  {len(run.frames) / median:6.1f} frames/s  "
+            f"bare/{name} = {base / median:.2f}"
+        )
 
 
 if __name__ == "__main__":

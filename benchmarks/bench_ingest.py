@@ -82,12 +82,30 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
 def hand_placed_run(n: int, seed: int = 7) -> Run:
     """A seeded random walk (1 cell per tick, smooth turns) among 9 markers."""
     rng = np.random.default_rng(seed)
-    landmarks = [{"id": i + 1, "x": float(x), "y": float(y), "radius": 2.0}
-                 for i, (x, y) in enumerate([(30, 30), (60, 25), (95, 35), (25, 65), (60, 60),
-                                             (95, 70), (35, 100), (65, 95), (100, 105)])]
-    world = {"size": [130, 130], "base": {"x": 5, "y": 5, "radius": 2},
-             "resource": {"x": 125, "y": 125, "radius": 2}, "landmarks": landmarks,
-             "obstacles": [], "animat": {"fov_deg": 120, "range": 60}}
+    landmarks = [
+        {"id": i + 1, "x": float(x), "y": float(y), "radius": 2.0}
+        for i, (x, y) in enumerate(
+            [
+                (30, 30),
+                (60, 25),
+                (95, 35),
+                (25, 65),
+                (60, 60),
+                (95, 70),
+                (35, 100),
+                (65, 95),
+                (100, 105),
+            ]
+        )
+    ]
+    world = {
+        "size": [130, 130],
+        "base": {"x": 5, "y": 5, "radius": 2},
+        "resource": {"x": 125, "y": 125, "radius": 2},
+        "landmarks": landmarks,
+        "obstacles": [],
+        "animat": {"fov_deg": 120, "range": 60},
+    }
     x, y, yaw = 65.0, 10.0, 0.0
     rows = []
     for tick in range(n):
@@ -99,12 +117,30 @@ def hand_placed_run(n: int, seed: int = 7) -> Run:
             nx, ny = x, y
         x, y = nx, ny
     frames = pd.DataFrame(rows, columns=["tick", "t_ns", "compass_deg", "x", "y", "yaw_deg"])
-    meta = {"format": "routetools.run", "version": 1, "source": {"kind": "bench"},
-            "tick_s": 0.1, "cell_m": 0.1, "world": world}
-    sightings = pd.DataFrame({c: pd.Series(dtype=object if c in ("id", "kind") else float)
-                              for c in ("tick", "id", "kind", "left_dir_deg", "left_dist",
-                                        "center_dir_deg", "center_dist", "right_dir_deg",
-                                        "right_dist")}).astype({"tick": "int64"})
+    meta = {
+        "format": "routetools.run",
+        "version": 1,
+        "source": {"kind": "bench"},
+        "tick_s": 0.1,
+        "cell_m": 0.1,
+        "world": world,
+    }
+    sightings = pd.DataFrame(
+        {
+            c: pd.Series(dtype=object if c in ("id", "kind") else float)
+            for c in (
+                "tick",
+                "id",
+                "kind",
+                "left_dir_deg",
+                "left_dist",
+                "center_dir_deg",
+                "center_dist",
+                "right_dir_deg",
+                "right_dist",
+            )
+        }
+    ).astype({"tick": "int64"})
     return Run(meta=meta, frames=frames, sightings=sightings)
 
 
@@ -123,8 +159,10 @@ def timed_pair(args: list[str]) -> tuple[float, float]:
     """Wall and CPU seconds of two copies of one command running side by side."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    procs = [subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-             for _ in range(2)]
+    procs = [
+        subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        for _ in range(2)
+    ]
     if any(p.wait() for p in procs):
         raise RuntimeError(f"{args} failed")
     wall = time.perf_counter() - t0
@@ -133,15 +171,28 @@ def timed_pair(args: list[str]) -> tuple[float, float]:
 
 
 def ingest_args(bag: Path, out: Path, jobs: int) -> list[str]:
-    return [sys.executable, "-m", "routetools.cli.main", "ingest", "bag", str(bag), "-o",
-            str(out), "--jobs", str(jobs), "--force", "--quiet"]
+    return [
+        sys.executable,
+        "-m",
+        "routetools.cli.main",
+        "ingest",
+        "bag",
+        str(bag),
+        "-o",
+        str(out),
+        "--jobs",
+        str(jobs),
+        "--force",
+        "--quiet",
+    ]
 
 
 def peak_rss_mb(bag: Path, out: Path) -> float:
     """Max RSS of a fresh process running ``ingest bag --jobs 1``."""
     args = ["ingest", "bag", str(bag), "-o", str(out), "--force", "--quiet"]
-    done = subprocess.run([sys.executable, "-c", PEAK_RSS, *args], check=True,
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", PEAK_RSS, *args], check=True, capture_output=True, text=True
+    )
     return float(done.stdout.strip().splitlines()[-1])
 
 
@@ -185,27 +236,36 @@ def quality(truth_run: Run, run: Run) -> dict[str, float]:
             if j in hidden or not view.inside or view.width_px < 15:
                 continue
             want += 1
-            lm = (world["landmarks"][view.landmark_index] if view.kind == "landmark"
-                  else world[view.kind])
+            lm = (
+                world["landmarks"][view.landmark_index]
+                if view.kind == "landmark"
+                else world[view.kind]
+            )
             dx, dy = (lm["x"] - x) * cell_m, (lm["y"] - y) * cell_m
             h = math.radians(yaw)
-            bearing = math.degrees(math.atan2(dx * math.cos(h) - dy * math.sin(h),
-                                              dx * math.sin(h) + dy * math.cos(h)))
+            bearing = math.degrees(
+                math.atan2(dx * math.cos(h) - dy * math.sin(h), dx * math.sin(h) + dy * math.cos(h))
+            )
             dist = math.hypot(lm["x"] - x, lm["y"] - y)
             if seen is None:
                 continue
-            rows = seen[seen["id"] == (str(view.marker_id) if view.kind == "landmark"
-                                       else view.kind)]
+            rows = seen[
+                seen["id"] == (str(view.marker_id) if view.kind == "landmark" else view.kind)
+            ]
             if len(rows) == 0:
                 continue
             found += 1
             k = int(np.argmin(np.abs(rows["center_dir_deg"].to_numpy() - bearing)))
             dir_err.append(abs(rows["center_dir_deg"].iloc[k] - bearing))
             dist_err.append(abs(rows["center_dist"].iloc[k] / dist - 1))
-    return {"markers": want, "recall": found / want if want else math.nan,
-            "dir_med": float(np.median(dir_err)), "dir_p95": float(np.percentile(dir_err, 95)),
-            "dist_med": float(np.median(dist_err)),
-            "dist_p95": float(np.percentile(dist_err, 95))}
+    return {
+        "markers": want,
+        "recall": found / want if want else math.nan,
+        "dir_med": float(np.median(dir_err)),
+        "dir_p95": float(np.percentile(dir_err, 95)),
+        "dist_med": float(np.median(dist_err)),
+        "dist_p95": float(np.percentile(dist_err, 95)),
+    }
 
 
 def main() -> None:
@@ -226,12 +286,18 @@ def main() -> None:
         n = len(source.frames)
         short_n = max(1, n // 4)
         render_run(source, bag, options)
-        render_run(Run(meta=source.meta, frames=source.frames.iloc[:short_n],
-                       sightings=source.sightings), short_bag, options)
+        render_run(
+            Run(meta=source.meta, frames=source.frames.iloc[:short_n], sightings=source.sightings),
+            short_bag,
+            options,
+        )
         out1, out2 = Path(tmp) / "run1", Path(tmp) / "run2"
         bare = [sys.executable, "-c", BARE_LOOP, str(bag)]
-        commands = {"bare": bare, "jobs1": ingest_args(bag, out1, 1),
-                    "jobs2": ingest_args(bag, out2, 2)}
+        commands = {
+            "bare": bare,
+            "jobs1": ingest_args(bag, out1, 1),
+            "jobs2": ingest_args(bag, out2, 2),
+        }
         timed(bare)  # warm the page cache
         rounds: list[dict[str, float]] = []
         for r in range(args.rounds):
@@ -263,44 +329,83 @@ def main() -> None:
     markers = len(run1.sightings) / max(1, len(run1.frames))
     base = start["python -c pass"][0]
     rows = [
-        ("recording", f"{n} frames, 640x480 JPEG, {markers:.1f} markers detected a frame; "
-                      f"{args.rounds} alternating rounds; load average {load_start:.1f} at "
-                      f"start, {min(r['load'] for r in rounds):.1f}-"
-                      f"{max(r['load'] for r in rounds):.1f} during, {os.cpu_count()} cores"),
-        ("bare loop (baseline)", f"{wall['bare']:.2f} s wall, {cpu['bare']:.2f} s CPU "
-                                 f"(median of rounds)"),
-        ("ingest --jobs 1", f"{wall['jobs1']:.2f} s wall, {cpu['jobs1']:.2f} s CPU: "
-                            f"**{med['jobs1_vs_bare']:.2f} x bare** (target >= 0.9; rounds "
-                            f"{spread['jobs1_vs_bare']}; by CPU time "
-                            f"{med['cpu_jobs1_vs_bare']:.2f} x)"),
-        ("ingest --jobs 2", f"{wall['jobs2']:.2f} s wall, {cpu['jobs2']:.2f} s CPU: "
-                            f"**{med['jobs2_vs_bare']:.2f} x bare** (target >= 1.7; rounds "
-                            f"{spread['jobs2_vs_bare']}), {med['jobs2_vs_jobs1']:.2f} x "
-                            f"--jobs 1"),
-        ("2-process ceiling", f"two bare loops side by side: {med['ceiling_vs_bare']:.2f} x "
-                              f"bare (rounds {spread['ceiling_vs_bare']}): what the machine "
-                              f"gave two processes; --jobs 2 reached "
-                              f"{med['jobs2_vs_ceiling']:.2f} of it"),
-        ("markers >= 15 px wholly in view detected", f"{q['recall']:.2%} of {q['markers']} "
-                                                     "(target >= 99.5 %)"),
-        ("centre bearing error", f"median {q['dir_med']:.3f} deg, p95 {q['dir_p95']:.3f} deg "
-                                 "(target median <= 0.1)"),
+        (
+            "recording",
+            f"{n} frames, 640x480 JPEG, {markers:.1f} markers detected a frame; "
+            f"{args.rounds} alternating rounds; load average {load_start:.1f} at "
+            f"start, {min(r['load'] for r in rounds):.1f}-"
+            f"{max(r['load'] for r in rounds):.1f} during, {os.cpu_count()} cores",
+        ),
+        (
+            "bare loop (baseline)",
+            f"{wall['bare']:.2f} s wall, {cpu['bare']:.2f} s CPU (median of rounds)",
+        ),
+        (
+            "ingest --jobs 1",
+            f"{wall['jobs1']:.2f} s wall, {cpu['jobs1']:.2f} s CPU: "
+            f"**{med['jobs1_vs_bare']:.2f} x bare** (target >= 0.9; rounds "
+            f"{spread['jobs1_vs_bare']}; by CPU time "
+            f"{med['cpu_jobs1_vs_bare']:.2f} x)",
+        ),
+        (
+            "ingest --jobs 2",
+            f"{wall['jobs2']:.2f} s wall, {cpu['jobs2']:.2f} s CPU: "
+            f"**{med['jobs2_vs_bare']:.2f} x bare** (target >= 1.7; rounds "
+            f"{spread['jobs2_vs_bare']}), {med['jobs2_vs_jobs1']:.2f} x "
+            f"--jobs 1",
+        ),
+        (
+            "2-process ceiling",
+            f"two bare loops side by side: {med['ceiling_vs_bare']:.2f} x "
+            f"bare (rounds {spread['ceiling_vs_bare']}): what the machine "
+            f"gave two processes; --jobs 2 reached "
+            f"{med['jobs2_vs_ceiling']:.2f} of it",
+        ),
+        (
+            "markers >= 15 px wholly in view detected",
+            f"{q['recall']:.2%} of {q['markers']} (target >= 99.5 %)",
+        ),
+        (
+            "centre bearing error",
+            f"median {q['dir_med']:.3f} deg, p95 {q['dir_p95']:.3f} deg (target median <= 0.1)",
+        ),
         ("distance error", f"median {q['dist_med']:.2%}, p95 {q['dist_p95']:.2%}"),
-        ("peak RSS, ingest --jobs 1", f"{rss_short:.0f} MB at {short_n} frames, {rss_long:.0f} "
-                                      f"MB at {n} frames ({rss_long / rss_short - 1:+.1%}; "
-                                      "target within 15 %)"),
+        (
+            "peak RSS, ingest --jobs 1",
+            f"{rss_short:.0f} MB at {short_n} frames, {rss_long:.0f} "
+            f"MB at {n} frames ({rss_long / rss_short - 1:+.1%}; "
+            "target within 15 %)",
+        ),
     ]
-    rows += [(f"start-up `{name}`", f"{wall_s:.3f} s wall, {cpu_s:.2f} s CPU ({wall_s - base:+.3f} "
-                                    "s over `python -c pass`; target <= 0.2 s wall)")
-             for name, (wall_s, cpu_s) in start.items() if name != "python -c pass"]
-    rows.append(("start-up `python -c pass`", f"{base:.3f} s wall, "
-                                              f"{start['python -c pass'][1]:.2f} s CPU"))
+    rows += [
+        (
+            f"start-up `{name}`",
+            f"{wall_s:.3f} s wall, {cpu_s:.2f} s CPU ({wall_s - base:+.3f} "
+            "s over `python -c pass`; target <= 0.2 s wall)",
+        )
+        for name, (wall_s, cpu_s) in start.items()
+        if name != "python -c pass"
+    ]
+    rows.append(
+        ("start-up `python -c pass`", f"{base:.3f} s wall, {start['python -c pass'][1]:.2f} s CPU")
+    )
     print("| measure | result |\n|---|---|")
     for name, value in rows:
         print(f"| {name} | {value} |")
-    print(json.dumps({"rounds": rounds, "median_ratios": med, "ratios": ratios,
-                      "quality": q, "rss_mb": [rss_short, rss_long], "startup_s": start,
-                      "load_start": load_start}), file=sys.stderr)
+    print(
+        json.dumps(
+            {
+                "rounds": rounds,
+                "median_ratios": med,
+                "ratios": ratios,
+                "quality": q,
+                "rss_mb": [rss_short, rss_long],
+                "startup_s": start,
+                "load_start": load_start,
+            }
+        ),
+        file=sys.stderr,
+    )
 
 
 if __name__ == "__main__":

@@ -49,9 +49,19 @@ def main() -> None:
 
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
-        result = CliRunner().invoke(app, ["sim", "run", str(WORLDS / f"{args.world}.yaml"),
-                                          "-o", str(run_dir), "--seed", str(args.seed),
-                                          "--quiet"])
+        result = CliRunner().invoke(
+            app,
+            [
+                "sim",
+                "run",
+                str(WORLDS / f"{args.world}.yaml"),
+                "-o",
+                str(run_dir),
+                "--seed",
+                str(args.seed),
+                "--quiet",
+            ],
+        )
         if result.exit_code != 0:
             raise SystemExit(result.output)
         run = read_run(run_dir)
@@ -65,31 +75,47 @@ def main() -> None:
 
     def baseline(route, count: int) -> None:
         scene = route.scenes[0]
-        for objects, compass in zip(observations.objects[:count],
-                                    observations.compass_deg[:count], strict=True):
-            match_scene(scene, group_landmarks(objects, scene_config), compass, scene_config,
-                        explain=False)
+        for objects, compass in zip(
+            observations.objects[:count], observations.compass_deg[:count], strict=True
+        ):
+            match_scene(
+                scene, group_landmarks(objects, scene_config), compass, scene_config, explain=False
+            )
 
     def groupby() -> None:
         run.sightings.groupby("tick").size()
 
-    print(f"{args.world} seed {args.seed}: {ticks} ticks, {len(run.sightings)} sightings; "
-          f"best of {args.rounds} rounds")
+    print(
+        f"{args.world} seed {args.seed}: {ticks} ticks, {len(run.sightings)} sightings; "
+        f"best of {args.rounds} rounds"
+    )
     print("| measure | time | x baseline | ticks/s |")
     print("|---|---|---|---|")
     for name, route in (("direct route", direct), ("reverse route", back)):
         # a replay ends at its goal: the baseline covers the same ticks
         count = len(replay_observations(route, observations, scene_config, config).timeline)
         bare = best(lambda route=route, count=count: baseline(route, count), args.rounds)
-        full = best(lambda route=route: replay_observations(
-            route, observations, scene_config, config, explain=False), args.rounds)
-        explained = best(lambda route=route: replay_observations(
-            route, observations, scene_config, config, explain=True), args.rounds)
-        print(f"| bare group + match, {name} ({count} ticks) | {bare * 1e3:.0f} ms | 1.00 "
-              f"| {count / bare:,.0f} |")
+        full = best(
+            lambda route=route: replay_observations(
+                route, observations, scene_config, config, explain=False
+            ),
+            args.rounds,
+        )
+        explained = best(
+            lambda route=route: replay_observations(
+                route, observations, scene_config, config, explain=True
+            ),
+            args.rounds,
+        )
+        print(
+            f"| bare group + match, {name} ({count} ticks) | {bare * 1e3:.0f} ms | 1.00 "
+            f"| {count / bare:,.0f} |"
+        )
         print(f"| replay, {name} | {full * 1e3:.0f} ms | {full / bare:.2f} | {count / full:,.0f} |")
-        print(f"| replay --explain, {name} | {explained * 1e3:.0f} ms | {explained / bare:.2f} "
-              f"| {count / explained:,.0f} |")
+        print(
+            f"| replay --explain, {name} | {explained * 1e3:.0f} ms | {explained / bare:.2f} "
+            f"| {count / explained:,.0f} |"
+        )
     bare = best(groupby, args.rounds)
     prep = best(lambda: prepare_observations(run), args.rounds)
     print(f"| pandas groupby count | {bare * 1e3:.1f} ms | 1.00 | |")

@@ -98,8 +98,11 @@ def predicted_options(world: World) -> dict[str, float]:
     """The animat's speed (cells per tick), field of view and locator range, as
     ``reverse_route(..., method="predicted")`` takes them."""
     animat = world.animat
-    return {"speed_cells_per_tick": animat.speed_cells_per_tick, "fov_deg": animat.fov_deg,
-            "range_cells": animat.range_cells}
+    return {
+        "speed_cells_per_tick": animat.speed_cells_per_tick,
+        "fov_deg": animat.fov_deg,
+        "range_cells": animat.range_cells,
+    }
 
 
 def simulate_case(spec: tuple[str, World, int, float], method: str = "mirror") -> Case:
@@ -109,15 +112,24 @@ def simulate_case(spec: tuple[str, World, int, float], method: str = "mirror") -
     result = simulate(world, SimOptions(seed=seed, heading_deg=heading, reverse_method=method))
     scout_pass = _pass_of(result, "scout", found=True)
     if result.direct is None or scout_pass is None:
-        return Case(label, None, None, None, animat, method, result.result_row(),
-                    tuple(pass_usage(result)))
+        return Case(
+            label, None, None, None, animat, method, result.result_row(), tuple(pass_usage(result))
+        )
     run = result.to_run()
     outbound = replace(select_frames(run, pass_number=scout_pass), events=())
     homing = None
     if scout_pass + 1 in set(run.frames["pass"].tolist()):
         homing = select_frames(run, pass_number=scout_pass + 1)
-    return Case(label, outbound, result.direct, homing, animat, method, result.result_row(),
-                tuple(pass_usage(result)))
+    return Case(
+        label,
+        outbound,
+        result.direct,
+        homing,
+        animat,
+        method,
+        result.result_row(),
+        tuple(pass_usage(result)),
+    )
 
 
 def sample_specs(seed: int) -> list[tuple[str, World, int, float]]:
@@ -138,8 +150,9 @@ def random_specs(first: int, count: int) -> list[tuple[str, World, int, float]]:
     return out
 
 
-def simulate_cases(specs: list[tuple[str, World, int, float]], jobs: int,
-                   method: str = "mirror") -> list[Case]:
+def simulate_cases(
+    specs: list[tuple[str, World, int, float]], jobs: int, method: str = "mirror"
+) -> list[Case]:
     """Every case, in the order of ``specs``, the animat homing by ``method``."""
     one = functools.partial(simulate_case, method=method)
     if jobs <= 1:
@@ -183,9 +196,13 @@ def compare_reverse(cases: Sequence[Case], method: str) -> tuple[int, int, int]:
     for case in cases:
         if case.scout is None or case.homing is None:
             continue
-        back = reverse_route(case.scout, min_period_ticks=min_period,
-                             now_tick=int(case.homing.frames["tick"].iloc[0]), method=method,
-                             **case.animat)
+        back = reverse_route(
+            case.scout,
+            min_period_ticks=min_period,
+            now_tick=int(case.homing.frames["tick"].iloc[0]),
+            method=method,
+            **case.animat,
+        )
         result = replay_route(back, case.homing, config, replay_config)
         scenes = len(back.scenes) - 1
         recognised += sum(r.scene < scenes for r in result.recognised)
@@ -200,8 +217,10 @@ def report_building(name: str, cases: Sequence[Case], verbose: bool) -> None:
     print("|---|---|---|---|")
     for segmentation in SEGMENTATIONS:
         result = compare_building(cases, segmentation)
-        print(f"| {segmentation} | {result.runs} | {result.mean_agreement:.3f} "
-              f"| {result.within_one}/{result.runs} ({result.within_one / result.runs:.0%}) |")
+        print(
+            f"| {segmentation} | {result.runs} | {result.mean_agreement:.3f} "
+            f"| {result.within_one}/{result.runs} ({result.within_one / result.runs:.0%}) |"
+        )
         if verbose:
             for label, built, scout, score in result.rows:
                 if score < 1 or abs(built - scout) > 1:
@@ -209,18 +228,24 @@ def report_building(name: str, cases: Sequence[Case], verbose: bool) -> None:
 
 
 def report_reverse(by_method: dict[str, list[Case]]) -> None:
-    print("\nreverse scenes recognised, replayed on the return leg after the find "
-          "(base scene not counted)")
+    print(
+        "\nreverse scenes recognised, replayed on the return leg after the find "
+        "(base scene not counted)"
+    )
     print("| animat homed by | route replayed | runs | reverse scenes recognised |")
     print("|---|---|---|---|")
     for homed, cases in by_method.items():
         for method in REVERSE_METHODS:
             recognised, total, runs = compare_reverse(cases, method)
-            print(f"| {homed} | {method} | {runs} | {recognised}/{total} "
-                  f"({recognised / max(total, 1):.0%}) |")
+            print(
+                f"| {homed} | {method} | {runs} | {recognised}/{total} "
+                f"({recognised / max(total, 1):.0%}) |"
+            )
     print("\nthe simulator homing by each method (all runs)")
-    print("| homed by | runs | return rate | full success | homing ticks on the route "
-          "| reverse scenes matched per homing pass |")
+    print(
+        "| homed by | runs | return rate | full success | homing ticks on the route "
+        "| reverse scenes matched per homing pass |"
+    )
     print("|---|---|---|---|---|---|")
     for homed, cases in by_method.items():
         table = table1([c.result for c in cases if c.result is not None])
@@ -229,18 +254,21 @@ def report_reverse(by_method: dict[str, list[Case]]) -> None:
             summary.add(case.usage)
         d = summary.document()
         rr, fs = table.return_rate, table.full_success_rate
-        print(f"| {homed} | {len(cases)} | {rr.value:.1%} ({rr.successes}/{rr.total}) "
-              f"| {fs.value:.1%} ({fs.successes}/{fs.total}) "
-              f"| {d['homing_tick_share']['route']:.0%} "
-              f"| {d['homing_matches_per_pass']:.1f} of {d['homing_route_scenes_per_pass']:.1f} |")
+        print(
+            f"| {homed} | {len(cases)} | {rr.value:.1%} ({rr.successes}/{rr.total}) "
+            f"| {fs.value:.1%} ({fs.successes}/{fs.total}) "
+            f"| {d['homing_tick_share']['route']:.0%} "
+            f"| {d['homing_matches_per_pass']:.1f} of {d['homing_route_scenes_per_pass']:.1f} |"
+        )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=40, help="random layouts")
     parser.add_argument("--first-seed", type=int, default=1001, help="first layout seed")
-    parser.add_argument("--sample-seed", type=int, default=0, help="experiment seed of the "
-                        "sample-world runs")
+    parser.add_argument(
+        "--sample-seed", type=int, default=0, help="experiment seed of the sample-world runs"
+    )
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--verbose", action="store_true", help="list every disagreeing run")
     args = parser.parse_args()
@@ -248,20 +276,30 @@ def main() -> None:
     start = time.perf_counter()
     samples = simulate_cases(sample_specs(args.sample_seed), args.jobs)
     randoms = simulate_cases(random_specs(args.first_seed, args.random), args.jobs)
-    print(f"simulated {len(samples) + len(randoms)} runs in {time.perf_counter() - start:.0f} s; "
-          f"targets: mean agreement >= {TARGET_AGREEMENT}, within 1 in >= {TARGET_WITHIN_ONE:.0%}")
+    print(
+        f"simulated {len(samples) + len(randoms)} runs in {time.perf_counter() - start:.0f} s; "
+        f"targets: mean agreement >= {TARGET_AGREEMENT}, within 1 in >= {TARGET_WITHIN_ONE:.0%}"
+    )
     sample_name = f"sample worlds x 5 runs (experiment seed {args.sample_seed})"
-    random_name = (f"{args.random} random layouts (seeds {args.first_seed}-"
-                   f"{args.first_seed + args.random - 1})")
-    for name, cases in ((sample_name, samples), (random_name, randoms),
-                        ("all", [*samples, *randoms])):
+    random_name = (
+        f"{args.random} random layouts (seeds {args.first_seed}-"
+        f"{args.first_seed + args.random - 1})"
+    )
+    for name, cases in (
+        (sample_name, samples),
+        (random_name, randoms),
+        ("all", [*samples, *randoms]),
+    ):
         report_building(name, cases, args.verbose)
     start = time.perf_counter()
-    predicted = [*simulate_cases(sample_specs(args.sample_seed), args.jobs, "predicted"),
-                 *simulate_cases(random_specs(args.first_seed, args.random), args.jobs,
-                                 "predicted")]
-    print(f"\nsimulated the same {len(predicted)} runs homing by predicted reverse routes in "
-          f"{time.perf_counter() - start:.0f} s")
+    predicted = [
+        *simulate_cases(sample_specs(args.sample_seed), args.jobs, "predicted"),
+        *simulate_cases(random_specs(args.first_seed, args.random), args.jobs, "predicted"),
+    ]
+    print(
+        f"\nsimulated the same {len(predicted)} runs homing by predicted reverse routes in "
+        f"{time.perf_counter() - start:.0f} s"
+    )
     report_reverse({"mirror": [*samples, *randoms], "predicted": predicted})
 
 

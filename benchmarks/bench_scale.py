@@ -72,9 +72,15 @@ def timed(func: Callable[[], Any]) -> float:
 class Workload:
     """One kind of task: its list, its function, and the bare loop over it."""
 
-    def __init__(self, name: str, fn: Callable[[Any, Any], Any], context: Any,
-                 tasks: list[Any], min_batch: int,
-                 same: Callable[[Any], Any] = lambda result: result) -> None:
+    def __init__(
+        self,
+        name: str,
+        fn: Callable[[Any, Any], Any],
+        context: Any,
+        tasks: list[Any],
+        min_batch: int,
+        same: Callable[[Any], Any] = lambda result: result,
+    ) -> None:
         self.name, self.fn, self.context, self.tasks = name, fn, context, tasks
         self.min_batch, self.same = min_batch, same
         self.reference: list[Any] | None = None
@@ -94,6 +100,7 @@ class Workload:
 
         def loop() -> None:
             self.reference = [self.same(self.fn(self.context, t)) for t in self.tasks]
+
         return timed(loop)
 
     def side_by_side(self) -> float:
@@ -113,9 +120,9 @@ class Workload:
         self.cold()
 
         def run() -> None:
-            results, _ = run_ordered(executor, self.fn, self.context, self.tasks,
-                                     self.min_batch)
+            results, _ = run_ordered(executor, self.fn, self.context, self.tasks, self.min_batch)
             assert [self.same(r) for r in results] == self.reference, self.name
+
         return timed(run)
 
 
@@ -131,15 +138,34 @@ def workloads(root: Path, ticks: int, frames: int) -> list[Workload]:
 
     # runs: the ten sample worlds, one run each, the paper's 20000 ticks
     worlds = tuple(load_world(p) for p in sorted(WORLDS.glob("cfg*.yaml")))
-    context = _Context(worlds, (None,) * len(worlds), SimOptions(ticks=ticks, record=False),
-                       False, (("paper", "none"),))
+    context = _Context(
+        worlds,
+        (None,) * len(worlds),
+        SimOptions(ticks=ticks, record=False),
+        False,
+        (("paper", "none"),),
+    )
     sims = [(0, spec) for spec in run_specs(len(worlds), 1, 0)]
     # replays: a route over three recorded runs of its world (3000 ticks each), 8 settings
     runs = []
     for seed, heading in ((0, 0), (4, 120), (2, 0)):
         out = root / f"run{seed}"
-        invoke(["sim", "run", WORLDS / "cfg03_straight.yaml", "-o", out, "--ticks", 3000,
-                "--seed", seed, "--heading", heading, "-q"])
+        invoke(
+            [
+                "sim",
+                "run",
+                WORLDS / "cfg03_straight.yaml",
+                "-o",
+                out,
+                "--ticks",
+                3000,
+                "--seed",
+                seed,
+                "--heading",
+                heading,
+                "-q",
+            ]
+        )
         runs.append(out)
     from dataclasses import replace
 
@@ -147,12 +173,23 @@ def workloads(root: Path, ticks: int, frames: int) -> list[Workload]:
 
     route = load_route(runs[0] / "route.json")
     scene = default_scene_config()
-    replays = [_Task(route, str(r), str(r), FrameWindow(), replace(scene, match_threshold=t),
-                     ReplayConfig(), (str(t),))
-               for t in (0.4, 0.5, 0.6, 0.65, 0.7, 0.8, 0.9, 0.95) for r in runs]
+    replays = [
+        _Task(
+            route,
+            str(r),
+            str(r),
+            FrameWindow(),
+            replace(scene, match_threshold=t),
+            ReplayConfig(),
+            (str(t),),
+        )
+        for t in (0.4, 0.5, 0.6, 0.65, 0.7, 0.8, 0.9, 0.95)
+        for r in runs
+    ]
     # bags: one rendered recording of `frames` 640 x 480 frames, ingested as four inputs
-    invoke(["sim", "run", WORLDS / "cfg03_straight.yaml", "-o", root / "walk",
-            "--ticks", frames, "-q"])
+    invoke(
+        ["sim", "run", WORLDS / "cfg03_straight.yaml", "-o", root / "walk", "--ticks", frames, "-q"]
+    )
     invoke(["sim", "render", root / "walk", "-o", root / "walk.mcap", "-q"])
     bags = []
     for n in range(4):
@@ -162,8 +199,9 @@ def workloads(root: Path, ticks: int, frames: int) -> list[Workload]:
         Workload("sim run", _simulate_task, context, sims, 1),
         Workload("replay", _run_task, None, replays, MIN_REPLAYS_PER_BATCH),
         # the run's meta (with its counts), not the seconds it took
-        Workload("ingest bag", _ingest_task, IngestOptions(), bags, 1,
-                 same=lambda result: result[0].meta),
+        Workload(
+            "ingest bag", _ingest_task, IngestOptions(), bags, 1, same=lambda result: result[0].meta
+        ),
     ]
 
 
@@ -175,8 +213,7 @@ def batch_overhead(executor: Executor, count: int = 200) -> float:
         client = executor.client
         shared = client.submit(lambda: None, pure=False)
         start = time.perf_counter()
-        futures = [client.submit(_dask_batch, _noop, shared, [i], pure=False)
-                   for i in range(count)]
+        futures = [client.submit(_dask_batch, _noop, shared, [i], pure=False) for i in range(count)]
         client.gather(futures)
         return (time.perf_counter() - start) / count
     import multiprocessing
@@ -184,8 +221,12 @@ def batch_overhead(executor: Executor, count: int = 200) -> float:
 
     from routetools.executor import _local_batch, _set_context
 
-    with ProcessPoolExecutor(executor.slots, mp_context=multiprocessing.get_context("fork"),
-                             initializer=_set_context, initargs=(None,)) as pool:
+    with ProcessPoolExecutor(
+        executor.slots,
+        mp_context=multiprocessing.get_context("fork"),
+        initializer=_set_context,
+        initargs=(None,),
+    ) as pool:
         list(pool.map(_noop, [None] * executor.slots, range(executor.slots)))  # started
         start = time.perf_counter()
         futures = [pool.submit(_local_batch, _noop, [i]) for i in range(count)]
@@ -220,17 +261,22 @@ def main() -> None:
                 with DaskExecutor("local", jobs) as cluster:
                     startup.setdefault(f"start {jobs}", []).append(time.perf_counter() - start)
                     startup.setdefault(f"imports {jobs}", []).append(
-                        timed(lambda c=cluster: c.client.run(_warm)))
+                        timed(lambda c=cluster: c.client.run(_warm))
+                    )
                     for load in loads:
-                        times.setdefault((load.name, f"dask {jobs}"), []).append(
-                            load.on(cluster))
+                        times.setdefault((load.name, f"dask {jobs}"), []).append(load.on(cluster))
                     if jobs == 2:
                         overhead.setdefault("dask 2", []).append(batch_overhead(cluster))
     report(args, loads, times, startup, overhead)
 
 
-def report(args: Any, loads: list[Workload], times: dict[tuple[str, str], list[float]],
-           startup: dict[str, list[float]], overhead: dict[str, list[float]]) -> None:
+def report(
+    args: Any,
+    loads: list[Workload],
+    times: dict[tuple[str, str], list[float]],
+    startup: dict[str, list[float]],
+    overhead: dict[str, list[float]],
+) -> None:
     """Print the tables of docs/scale.md."""
     med = min  # the least disturbed of the rounds: the machine is shared
 
@@ -238,11 +284,15 @@ def report(args: Any, loads: list[Workload], times: dict[tuple[str, str], list[f
         """time(top) / time(bottom), each the least of its rounds."""
         return med(times[(name, top)]) / med(times[(name, bottom)])
 
-    print(f"best of {args.rounds} rounds; speed-ups are bare-loop time / time (the ceiling: "
-          "twice the work of the bare loop in two processes at once); load average "
-          f"{LOAD[0]} before, {os.getloadavg()[0]:.1f} after\n")
-    print("| tasks | bare loop | per task | 2-process ceiling | pool 1 | pool 2 | dask 1 "
-          "| dask 2 | dask 1 -> 2 workers | overhead per task, dask 1 - pool 1 |")
+    print(
+        f"best of {args.rounds} rounds; speed-ups are bare-loop time / time (the ceiling: "
+        "twice the work of the bare loop in two processes at once); load average "
+        f"{LOAD[0]} before, {os.getloadavg()[0]:.1f} after\n"
+    )
+    print(
+        "| tasks | bare loop | per task | 2-process ceiling | pool 1 | pool 2 | dask 1 "
+        "| dask 2 | dask 1 -> 2 workers | overhead per task, dask 1 - pool 1 |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|")
     costs, efficiency = {}, {}
     for load in loads:
@@ -250,32 +300,43 @@ def report(args: Any, loads: list[Workload], times: dict[tuple[str, str], list[f
         bare = med(times[(load.name, "bare")])
         costs[load.name] = bare / n
         efficiency[load.name] = ratio(load.name, "dask 1", "dask 2") / 2
-        speed = {k: 1 / ratio(load.name, k, "bare") for k in ("ceiling", "pool 1", "pool 2",
-                                                              "dask 1", "dask 2")}
+        speed = {
+            k: 1 / ratio(load.name, k, "bare")
+            for k in ("ceiling", "pool 1", "pool 2", "dask 1", "dask 2")
+        }
         extra = (med(times[(load.name, "dask 1")]) - med(times[(load.name, "pool 1")])) / n
-        print(f"| {n} x {load.name} | {bare:.2f} s | {bare / n * 1e3:.0f} ms "
-              + " ".join(f"| {speed[k]:.2f} x" for k in speed)
-              + f" | {2 * efficiency[load.name]:.2f} x | {extra * 1e3:+.0f} ms "
-              f"({extra / (bare / n):+.1%}) |")
-    print(f"\nLocalCluster start-up and connect: {med(startup['start 1']):.1f} s (1 worker), "
-          f"{med(startup['start 2']):.1f} s (2 workers); first imports on the workers "
-          f"{med(startup['imports 2']):.1f} s")
+        print(
+            f"| {n} x {load.name} | {bare:.2f} s | {bare / n * 1e3:.0f} ms "
+            + " ".join(f"| {speed[k]:.2f} x" for k in speed)
+            + f" | {2 * efficiency[load.name]:.2f} x | {extra * 1e3:+.0f} ms "
+            f"({extra / (bare / n):+.1%}) |"
+        )
+    print(
+        f"\nLocalCluster start-up and connect: {med(startup['start 1']):.1f} s (1 worker), "
+        f"{med(startup['start 2']):.1f} s (2 workers); first imports on the workers "
+        f"{med(startup['imports 2']):.1f} s"
+    )
     print("\n| batch of one no-op task, 200 in flight | seconds per batch |")
     print("|---|---|")
     for name, values in overhead.items():
         print(f"| {name} | {med(values) * 1e3:.2f} ms |")
     per_batch = med(overhead["dask 2"])
-    print("\nsmallest batch for < 10 % overhead on the cluster, per-batch overhead / "
-          "(0.1 x task):")
+    print("\nsmallest batch for < 10 % overhead on the cluster, per-batch overhead / (0.1 x task):")
     for name, per in costs.items():
-        print(f"  {name}: {per * 1e3:.1f} ms a task -> "
-              f"{max(1, math.ceil(per_batch / (0.1 * per)))} a batch")
-    print("\nprojected wall time on N one-core workers: tasks x bare cost per task "
-          "/ (N x the 2-worker efficiency), plus the per-batch overhead at batch sizes of "
-          "batch_sizes()")
-    grids = (("ablation grid, 4,800 runs", 4800, "sim run", 1),
-             ("sweep, 156,250 replays", 156_250, "replay", 8),
-             ("500 bags", 500, "ingest bag", 1))
+        print(
+            f"  {name}: {per * 1e3:.1f} ms a task -> "
+            f"{max(1, math.ceil(per_batch / (0.1 * per)))} a batch"
+        )
+    print(
+        "\nprojected wall time on N one-core workers: tasks x bare cost per task "
+        "/ (N x the 2-worker efficiency), plus the per-batch overhead at batch sizes of "
+        "batch_sizes()"
+    )
+    grids = (
+        ("ablation grid, 4,800 runs", 4800, "sim run", 1),
+        ("sweep, 156,250 replays", 156_250, "replay", 8),
+        ("500 bags", 500, "ingest bag", 1),
+    )
     print("| grid | core-hours (bare) | 2-worker efficiency | 1 worker | 8 | 32 | 128 |")
     print("|---|---|---|---|---|---|---|")
     from routetools.executor import batch_sizes
@@ -286,9 +347,11 @@ def report(args: Any, loads: list[Workload], times: dict[tuple[str, str], list[f
         for workers in (1, 8, 32, 128):
             batches = len(batch_sizes(count, workers, min_batch))
             seconds = (count * costs[kind] + batches * per_batch) / (
-                workers * (eff if workers > 1 else 1.0))
+                workers * (eff if workers > 1 else 1.0)
+            )
             cells.append(f"{seconds / 3600:.2f} h")
         print(f"| {name} | {count * costs[kind] / 3600:.2f} | {eff:.2f} | {' | '.join(cells)} |")
+
 
 if __name__ == "__main__":
     main()

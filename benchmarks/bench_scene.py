@@ -52,9 +52,7 @@ def baseline_pairs(points: list[tuple[float, float]]) -> float:
 def bench_size(n: int, config, rng: np.random.Generator) -> str:
     """One line of timings for scenes of ``n`` landmarks."""
     dirs = np.sort(rng.uniform(-55, 55, n))
-    landmarks = [
-        make_landmark(i, float(d), float(rng.uniform(5, 60))) for i, d in enumerate(dirs)
-    ]
+    landmarks = [make_landmark(i, float(d), float(rng.uniform(5, 60))) for i, d in enumerate(dirs)]
     landmarks[n // 2] = Landmark(landmarks[n // 2].objects, Bypass.LEFT)
     scene = Scene(0, 100, 10.0, 10.0, tuple(landmarks))
     extra = [make_landmark(100 + i, float(rng.uniform(-55, 55)), 30.0) for i in range(n // 2)]
@@ -87,8 +85,14 @@ def main() -> None:
             "kind": pd.Series(["landmark"] * 5 * ticks, dtype="string"),
             **{
                 name: rng.uniform(1, 50, 5 * ticks)
-                for name in ("left_dir_deg", "left_dist", "center_dir_deg", "center_dist",
-                             "right_dir_deg", "right_dist")
+                for name in (
+                    "left_dir_deg",
+                    "left_dist",
+                    "center_dir_deg",
+                    "center_dist",
+                    "right_dir_deg",
+                    "right_dist",
+                )
             },
         }
     )

@@ -81,27 +81,38 @@ def never_found_passes(name: str, results) -> None:
         print(f"  {name}: no run never found the resource")
         return
     inside = sum(PAPER_PASSES[0] <= p <= PAPER_PASSES[1] for p in passes)
-    print(f"  {name}: {len(passes)} runs never found the resource; passes min "
-          f"{passes[0]}, median {statistics.median(passes):g}, max {passes[-1]}; "
-          f"{inside} of {len(passes)} within the paper's 14-48")
+    print(
+        f"  {name}: {len(passes)} runs never found the resource; passes min "
+        f"{passes[0]}, median {statistics.median(passes):g}, max {passes[-1]}; "
+        f"{inside} of {len(passes)} within the paper's 14-48"
+    )
 
 
 def found_share(outcomes) -> str:
     """The route share of the returns that followed a find (a failed search that never
     left the base returns by the route trivially)."""
-    trips = [t for o in outcomes if o["category"] != "never_found" for t in o["trips"]
-             if t["found"] and t["returned"]]
+    trips = [
+        t
+        for o in outcomes
+        if o["category"] != "never_found"
+        for t in o["trips"]
+        if t["found"] and t["returned"]
+    ]
     by_route = sum(t["by_route"] for t in trips)
-    return f"route share of returns after a find {by_route / max(1, len(trips)):.1%} " \
-           f"({by_route}/{len(trips)})"
+    return (
+        f"route share of returns after a find {by_route / max(1, len(trips)):.1%} "
+        f"({by_route}/{len(trips)})"
+    )
 
 
 def experiment(name: str, worlds: list[World], options: SimOptions | None = None):
     start = time.perf_counter()
     result = run_experiment(worlds, options or SimOptions(record=False), runs=5, jobs=2)
     wall = time.perf_counter() - start
-    print(f"{name}: {len(result.results)} runs, --jobs 2, {wall:.1f} s wall (target <= 60 s "
-          "for the 50-run experiment)")
+    print(
+        f"{name}: {len(result.results)} runs, --jobs 2, {wall:.1f} s wall (target <= 60 s "
+        "for the 50-run experiment)"
+    )
     print(f"  {headline(result.results)}; {found_share(result.outcomes)}")
     return result.results
 
@@ -169,14 +180,24 @@ def tiled(tile: World, k: int) -> World:
     size = tile.width_cells
     landmarks = tuple(
         replace(lm, disc=replace(lm.disc, x=lm.disc.x + i * size, y=lm.disc.y + j * size))
-        for i in range(k) for j in range(k) for lm in tile.landmarks
+        for i in range(k)
+        for j in range(k)
+        for lm in tile.landmarks
     )
     obstacles = tuple(
         replace(ob, x=ob.x + i * size, y=ob.y + j * size)
-        for i in range(k) for j in range(k) for ob in tile.obstacles
+        for i in range(k)
+        for j in range(k)
+        for ob in tile.obstacles
     )
-    return replace(tile, name=f"{tile.name}x{k * k}", width_cells=k * size,
-                   height_cells=k * size, landmarks=landmarks, obstacles=obstacles)
+    return replace(
+        tile,
+        name=f"{tile.name}x{k * k}",
+        width_cells=k * size,
+        height_cells=k * size,
+        landmarks=landmarks,
+        obstacles=obstacles,
+    )
 
 
 def tick_costs() -> None:
@@ -222,16 +243,21 @@ def tick_costs() -> None:
             row[1] = min(row[1], best_of(brute, repeat=1) / poses)
             row[3] = min(row[3], best_of(lambda world=world: Field(world), repeat=1))
             # the task repeated until the tick limit: 2000 ticks a run
-            options = SimOptions(seed=run, heading_deg=run * 72.0, ticks=2000,
-                                 passes=1_000_000, record=False)
+            options = SimOptions(
+                seed=run, heading_deg=run * 72.0, ticks=2000, passes=1_000_000, record=False
+            )
             start = time.perf_counter()
             ticks = simulate(world, options).outcome.ticks
             row[2] = min(row[2], (time.perf_counter() - start - row[3]) / ticks)
-    print(f"(d) cost of a tick; bare baseline (distances to 10 discs + a test) "
-          f"{base * 1e6:.1f} us; worlds = a random 200 x 200 layout of 40 landmarks tiled "
-          "k x k (the task in the first tile); least disturbed of 5 rounds")
-    print("  landmarks  field     sensors/tick   no culling   whole run/tick   "
-          "(x baseline, x the 40-landmark world)")
+    print(
+        f"(d) cost of a tick; bare baseline (distances to 10 discs + a test) "
+        f"{base * 1e6:.1f} us; worlds = a random 200 x 200 layout of 40 landmarks tiled "
+        "k x k (the task in the first tile); least disturbed of 5 rounds"
+    )
+    print(
+        "  landmarks  field     sensors/tick   no culling   whole run/tick   "
+        "(x baseline, x the 40-landmark world)"
+    )
     first = best[0]
     for (world, _, _), (sense, no_cull, whole, setup) in zip(cases, best, strict=True):
         print(
@@ -250,8 +276,9 @@ def ablations(world_sets: list[tuple[str, list[World]]]) -> None:
     combos = [(p, a) for p in PROFILES for a in ABLATIONS]
     for name, worlds in world_sets:
         start = time.perf_counter()
-        result = run_experiment(worlds, SimOptions(record=False), runs=5, jobs=2,
-                                combinations=combos)
+        result = run_experiment(
+            worlds, SimOptions(record=False), runs=5, jobs=2, combinations=combos
+        )
         print(f"ablations, {name} x 5 runs ({time.perf_counter() - start:.0f} s):")
         print(ablation_markdown(ablation_table(result.results)))
         for combo in combos:
@@ -276,8 +303,9 @@ def choices(world_sets: list[tuple[str, list[World]]]) -> None:
         for label, settings in CHOICES:
             options = SimOptions(record=False, control=ControlConfig(**settings))
             result = run_experiment(worlds, options, runs=5, jobs=2)
-            print(f"  {label}: {headline(result.results)}; {found_share(result.outcomes)}",
-                  flush=True)
+            print(
+                f"  {label}: {headline(result.results)}; {found_share(result.outcomes)}", flush=True
+            )
 
 
 # -- where does the reverse route make the difference? ------------------------------------
@@ -286,8 +314,14 @@ POOR_ODOMETER = {"odometry_bias": 0.3, "odometry_drift_deg": 30.0, "odometry_noi
 """The ablations' "odometer 6-10x worse"."""
 
 
-def nest_world(seed: int, ring_cells: float = 12.0, ring_discs: int = 14, gap_discs: int = 2,
-               entrance_cells: float = 30.0, **layout: Any) -> World:
+def nest_world(
+    seed: int,
+    ring_cells: float = 12.0,
+    ring_discs: int = 14,
+    gap_discs: int = 2,
+    entrance_cells: float = 30.0,
+    **layout: Any,
+) -> World:
     """``generate_world(seed, **layout)`` with the base inside a nest: a ring of touching
     obstacle discs around it, open by one gap (``gap_discs`` discs left out) that faces
     90-150 degrees away from the resource, and one landmark 30 cells out in front of the
@@ -328,13 +362,15 @@ def nest_world(seed: int, ring_cells: float = 12.0, ring_discs: int = 14, gap_di
         t = max(0.0, min(1.0, ((disc.x - bx) * vx + (disc.y - by) * vy) / (vx * vx + vy * vy)))
         return math.hypot(disc.x - bx - t * vx, disc.y - by - t * vy) >= disc.radius_cells + 5.0
 
-    return check_world(replace(
-        world,
-        name=f"nest{seed}",
-        base=replace(world.base, x=bx, y=by),
-        landmarks=(entrance, *(lm for lm in world.landmarks if clear(lm.disc))),
-        obstacles=(*ring, *(ob for ob in world.obstacles if clear(ob))),
-    ))
+    return check_world(
+        replace(
+            world,
+            name=f"nest{seed}",
+            base=replace(world.base, x=bx, y=by),
+            landmarks=(entrance, *(lm for lm in world.landmarks if clear(lm.disc))),
+            obstacles=(*ring, *(ob for ob in world.obstacles if clear(ob))),
+        )
+    )
 
 
 ROUTE_ARMS = {"with the reverse route": "none", "without it": "no-reverse-route"}
@@ -343,8 +379,12 @@ _PROFILE: dict[str, str] = {"profile": "paper"}
 
 def _route_arm(job) -> tuple[str, Any, list]:
     world, arm, spec = job
-    options = SimOptions(seed=spec.seed, heading_deg=spec.heading_deg,
-                         profile=_PROFILE["profile"], ablation=ROUTE_ARMS[arm])
+    options = SimOptions(
+        seed=spec.seed,
+        heading_deg=spec.heading_deg,
+        profile=_PROFILE["profile"],
+        ablation=ROUTE_ARMS[arm],
+    )
     result = simulate(world, options)
     return arm, result.result_row(spec.run), list(pass_usage(result))
 
@@ -359,20 +399,31 @@ def route_families(worlds: int = 8) -> list[tuple[str, list[World]]]:
     seeds = range(301, 301 + worlds)
     randoms = [generate_world(s) for s in seeds]
     nests = [nest_world(s) for s in seeds]
-    far_layout: dict[str, Any] = dict(landmarks=45, obstacles=7, size_cells=300.0,
-                                      min_resource_cells=190.0, max_resource_cells=260.0)
+    far_layout: dict[str, Any] = dict(
+        landmarks=45,
+        obstacles=7,
+        size_cells=300.0,
+        min_resource_cells=190.0,
+        max_resource_cells=260.0,
+    )
     far = [generate_world(s, name=f"far{s}", **far_layout) for s in seeds]
     far_nests = [nest_world(s, **far_layout) for s in seeds]
     return [
         ("random 200 x 200, defaults", randoms),
-        ("random, odometer 6-10x worse, locator 40 cells",
-         tuned(randoms, range_cells=40.0, **POOR_ODOMETER)),
-        ("far resource (300 x 300, 190-260 cells), odometer 6-10x worse",
-         tuned(far, **POOR_ODOMETER)),
+        (
+            "random, odometer 6-10x worse, locator 40 cells",
+            tuned(randoms, range_cells=40.0, **POOR_ODOMETER),
+        ),
+        (
+            "far resource (300 x 300, 190-260 cells), odometer 6-10x worse",
+            tuned(far, **POOR_ODOMETER),
+        ),
         ("nest (base in a ring, one gap), defaults", nests),
         ("nest, odometer 6-10x worse", tuned(nests, **POOR_ODOMETER)),
-        ("nest, odometer 6-10x worse, locator 40 cells",
-         tuned(nests, range_cells=40.0, **POOR_ODOMETER)),
+        (
+            "nest, odometer 6-10x worse, locator 40 cells",
+            tuned(nests, range_cells=40.0, **POOR_ODOMETER),
+        ),
         ("far resource and nest, odometer 6-10x worse", tuned(far_nests, **POOR_ODOMETER)),
     ]
 
@@ -382,14 +433,21 @@ def where_route_matters(worlds: int = 8, runs: int = 5, profile: str = "paper") 
     family: return rate, full-success rate, homing's tick shares (route / goal in view /
     fallback) and ticks per homing pass after a find (minutes)."""
     _PROFILE["profile"] = profile
-    print(f"where the reverse route matters ({profile} profile): {worlds} worlds x {runs} runs "
-          "per family and arm (run seeds from --seed 0), homing after a find")
-    print("  family | arm | return rate | full-success | runs with a trip not returned | "
-          "homing route / goal / fallback | ticks per homing pass | runs by category")
+    print(
+        f"where the reverse route matters ({profile} profile): {worlds} worlds x {runs} runs "
+        "per family and arm (run seeds from --seed 0), homing after a find"
+    )
+    print(
+        "  family | arm | return rate | full-success | runs with a trip not returned | "
+        "homing route / goal / fallback | ticks per homing pass | runs by category"
+    )
     with multiprocessing.get_context("fork").Pool(2) as pool:
         for name, family in route_families(worlds):
-            jobs = [(family[s.world_index], arm, s) for arm in ROUTE_ARMS
-                    for s in run_specs(len(family), runs, 0)]
+            jobs = [
+                (family[s.world_index], arm, s)
+                for arm in ROUTE_ARMS
+                for s in run_specs(len(family), runs, 0)
+            ]
             rows: dict[str, list] = {arm: [] for arm in ROUTE_ARMS}
             sums = {arm: UsageSummary() for arm in ROUTE_ARMS}
             for arm, row, passes in pool.imap_unordered(_route_arm, jobs):
@@ -405,12 +463,15 @@ def where_route_matters(worlds: int = 8, runs: int = 5, profile: str = "paper") 
                 for row in sorted(rows[arm], key=lambda r: r.category.value):
                     counts[row.category.value] = counts.get(row.category.value, 0) + 1
                 lost = sum(1 for row in rows[arm] if row.not_returned)
-                print(f"  {name} | {arm} | {rr.value:.1%} ({rr.successes}/{rr.total}) | "
-                      f"{fs.value:.1%} ({fs.successes}/{fs.total}) | "
-                      f"{lost}/{len(rows[arm])} | {h['route']:.0%} / "
-                      f"{h['goal']:.0%} / {h['fallback']:.0%} | {per_pass:.0f} "
-                      f"({d['homing_passes']} passes) | "
-                      + ", ".join(f"{k} {v}" for k, v in counts.items()), flush=True)
+                print(
+                    f"  {name} | {arm} | {rr.value:.1%} ({rr.successes}/{rr.total}) | "
+                    f"{fs.value:.1%} ({fs.successes}/{fs.total}) | "
+                    f"{lost}/{len(rows[arm])} | {h['route']:.0%} / "
+                    f"{h['goal']:.0%} / {h['fallback']:.0%} | {per_pass:.0f} "
+                    f"({d['homing_passes']} passes) | "
+                    + ", ".join(f"{k} {v}" for k, v in counts.items()),
+                    flush=True,
+                )
 
 
 CALIBRATION = [(1.0, 10.0), (0.5, 2.0), (0.5, 1.5), (0.5, 1.25), (0.3, 1.0)]
@@ -422,33 +483,55 @@ def calibration(samples: list[World]) -> None:
     passes of the runs that never found the resource (the paper's 14-48) and the figures."""
     print("calibration of a tick, ten sample worlds x 5 runs, profile paper")
     for speed, turn in CALIBRATION:
-        worlds = [replace(w, animat=replace(w.animat, speed_cells_per_tick=speed,
-                                            turn_deg_per_tick=turn)) for w in samples]
+        worlds = [
+            replace(w, animat=replace(w.animat, speed_cells_per_tick=speed, turn_deg_per_tick=turn))
+            for w in samples
+        ]
         result = run_experiment(worlds, SimOptions(record=False), runs=5, jobs=2)
         hidden = sorted(r.passes for r in result.results if r.world == "cfg07_hidden_base")
         never = sum(r.category is Category.NEVER_FOUND for r in result.results)
-        print(f"  speed {speed:g}, turn {turn:g}: cfg07 passes {hidden}; {never} runs "
-              f"never_found; {headline(result.results)}", flush=True)
+        print(
+            f"  speed {speed:g}, turn {turn:g}: cfg07 passes {hidden}; {never} runs "
+            f"never_found; {headline(result.results)}",
+            flush=True,
+        )
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=40, help="random layouts in (b)")
-    parser.add_argument("--ablations", action="store_true",
-                        help="only print every profile x ablation on both world sets")
-    parser.add_argument("--choices", action="store_true",
-                        help="only measure what each choice of the paper profile earns")
-    parser.add_argument("--calibration", action="store_true",
-                        help="only run the sample worlds at each speed and turn rate tried")
-    parser.add_argument("--where-route-matters", action="store_true",
-                        help="only compare homing with and without the reverse route on the "
-                        "layout families of docs/sim.md (minutes)")
-    parser.add_argument("--route-worlds", type=int, default=8,
-                        help="worlds per family for --where-route-matters")
-    parser.add_argument("--profile", default="paper", choices=PROFILES,
-                        help="the profile of --where-route-matters")
-    parser.add_argument("--worlds", default="samples,random",
-                        help="world sets of --ablations and --choices: samples, random or both")
+    parser.add_argument(
+        "--ablations",
+        action="store_true",
+        help="only print every profile x ablation on both world sets",
+    )
+    parser.add_argument(
+        "--choices",
+        action="store_true",
+        help="only measure what each choice of the paper profile earns",
+    )
+    parser.add_argument(
+        "--calibration",
+        action="store_true",
+        help="only run the sample worlds at each speed and turn rate tried",
+    )
+    parser.add_argument(
+        "--where-route-matters",
+        action="store_true",
+        help="only compare homing with and without the reverse route on the "
+        "layout families of docs/sim.md (minutes)",
+    )
+    parser.add_argument(
+        "--route-worlds", type=int, default=8, help="worlds per family for --where-route-matters"
+    )
+    parser.add_argument(
+        "--profile", default="paper", choices=PROFILES, help="the profile of --where-route-matters"
+    )
+    parser.add_argument(
+        "--worlds",
+        default="samples,random",
+        help="world sets of --ablations and --choices: samples, random or both",
+    )
     args = parser.parse_args()
     started = time.perf_counter()
     samples = [load_world(p) for p in sorted(SAMPLES.glob("*.yaml"))]
@@ -456,8 +539,10 @@ def main() -> None:
     if args.where_route_matters:
         where_route_matters(args.route_worlds, profile=args.profile)
     elif args.ablations or args.choices:
-        sets = {"samples": ("ten sample worlds", samples),
-                "random": (f"{len(randoms)} random layouts", randoms)}
+        sets = {
+            "samples": ("ten sample worlds", samples),
+            "random": (f"{len(randoms)} random layouts", randoms),
+        }
         chosen = [sets[name.strip()] for name in args.worlds.split(",")]
         (ablations if args.ablations else choices)(chosen)
     elif args.calibration:
@@ -465,10 +550,15 @@ def main() -> None:
     else:
         rows_a = experiment("(a) ten sample worlds x 5 runs, profile paper", samples)
         usage(samples)
-        rows_b = experiment(f"(b) {args.random} random 200 x 200 layouts (seeds "
-                            f"1-{args.random}) x 5 runs, profile paper", randoms)
-        print("(c) calibration: passes of the runs that never found the resource (paper: "
-              "14-48 in 20000 ticks)")
+        rows_b = experiment(
+            f"(b) {args.random} random 200 x 200 layouts (seeds "
+            f"1-{args.random}) x 5 runs, profile paper",
+            randoms,
+        )
+        print(
+            "(c) calibration: passes of the runs that never found the resource (paper: "
+            "14-48 in 20000 ticks)"
+        )
         never_found_passes("sample worlds", rows_a)
         never_found_passes("random layouts", rows_b)
         tick_costs()

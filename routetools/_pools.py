@@ -33,14 +33,19 @@ def _helpers() -> dict[str, object]:
     """multiprocessing's forkserver and resource tracker (private singletons)."""
     from multiprocessing import forkserver, resource_tracker
 
-    return {"forkserver": getattr(forkserver, "_forkserver", None),
-            "resource_tracker": getattr(resource_tracker, "_resource_tracker", None)}
+    return {
+        "forkserver": getattr(forkserver, "_forkserver", None),
+        "resource_tracker": getattr(resource_tracker, "_resource_tracker", None),
+    }
 
 
 def helpers_running() -> set[str]:
     """Which of them run now (their process id is known)."""
-    return {name for name, helper in _helpers().items()
-            if getattr(helper, "_forkserver_pid", None) or getattr(helper, "_pid", None)}
+    return {
+        name
+        for name, helper in _helpers().items()
+        if getattr(helper, "_forkserver_pid", None) or getattr(helper, "_pid", None)
+    }
 
 
 def stop_helper_processes(keep: set[str] | frozenset[str] = frozenset()) -> None:

@@ -78,9 +78,14 @@ def _check_output(out_dir: PathLike | None, force: bool, inputs: Sequence[Any]) 
         check_output(Path(out_dir), force, [i for i in inputs if isinstance(i, str | os.PathLike)])
 
 
-def ingest_bag(path: PathLike, out_dir: PathLike | None = None, *, force: bool = False,
-               progress: Callable[[int, int | None], None] | None = None,
-               **options: Any) -> Run:
+def ingest_bag(
+    path: PathLike,
+    out_dir: PathLike | None = None,
+    *,
+    force: bool = False,
+    progress: Callable[[int, int | None], None] | None = None,
+    **options: Any,
+) -> Run:
     """Ingest a ROS 1 / ROS 2 bag or an MCAP file into a run, as ``routetools ingest bag``.
 
     ``options`` are the command's, by their parameter names (``ids="1-9"``,
@@ -97,9 +102,15 @@ def ingest_bag(path: PathLike, out_dir: PathLike | None = None, *, force: bool =
     return _write_ingested(ingest(Path(path), settings, progress), out_dir, force)
 
 
-def ingest_images(path: PathLike, camera_info: PathLike, out_dir: PathLike | None = None, *,
-                  force: bool = False, progress: Callable[[int, int | None], None] | None = None,
-                  **options: Any) -> Run:
+def ingest_images(
+    path: PathLike,
+    camera_info: PathLike,
+    out_dir: PathLike | None = None,
+    *,
+    force: bool = False,
+    progress: Callable[[int, int | None], None] | None = None,
+    **options: Any,
+) -> Run:
     """Ingest a folder of camera frames (in name order) with its calibration file, as
     ``routetools ingest images``; ``options`` as :func:`ingest_bag`'s (``timestamps=`` a
     CSV of ``file,t_s,compass_deg``)."""
@@ -111,15 +122,22 @@ def ingest_images(path: PathLike, camera_info: PathLike, out_dir: PathLike | Non
     return _write_ingested(ingest(Path(path), settings, progress), out_dir, force)
 
 
-def ingest_log(path: PathLike, out_dir: PathLike | None = None, *, force: bool = False,
-               ids: Any = None, cell_size: float | None = None, tick: float | None = None,
-               start: float | None = None, end: float | None = None) -> Run:
+def ingest_log(
+    path: PathLike,
+    out_dir: PathLike | None = None,
+    *,
+    force: bool = False,
+    ids: Any = None,
+    cell_size: float | None = None,
+    tick: float | None = None,
+    start: float | None = None,
+    end: float | None = None,
+) -> Run:
     """Ingest another simulator's CSV / JSONL log, as ``routetools ingest log``."""
     from routetools.ingest import ingest_log as ingest
     from routetools.ingest.options import options_from_keywords
 
-    settings = options_from_keywords(ids=ids, cell_size=cell_size, tick=tick, start=start,
-                                     end=end)
+    settings = options_from_keywords(ids=ids, cell_size=cell_size, tick=tick, start=start, end=end)
     _check_output(out_dir, force, [path])
     return _write_ingested(ingest(Path(path), settings), out_dir, force)
 
@@ -161,8 +179,9 @@ def _route(route: Route | PathLike) -> Route:
     return load_route(route) if isinstance(route, str | os.PathLike) else route
 
 
-def build_route(run: Run | PathLike, config: SceneConfig | PathLike | None = None,
-                segmentation: str = "passing") -> Route:
+def build_route(
+    run: Run | PathLike, config: SceneConfig | PathLike | None = None, segmentation: str = "passing"
+) -> Route:
     """The direct route a run shows, as ``routetools scene build``.
 
     ``config``: a :class:`~routetools.scene.SceneConfig`, the path of a TOML / YAML
@@ -175,13 +194,23 @@ def build_route(run: Run | PathLike, config: SceneConfig | PathLike | None = Non
     return build(_run(run), _scene_config(config), segmentation=segmentation)
 
 
-def reverse_route(route: Route | PathLike, min_period_ticks: int = 50, method: str = "mirror",
-                  now_tick: int | None = None, speed_cells_per_tick: float = 0.5) -> Route:
+def reverse_route(
+    route: Route | PathLike,
+    min_period_ticks: int = 50,
+    method: str = "mirror",
+    now_tick: int | None = None,
+    speed_cells_per_tick: float = 0.5,
+) -> Route:
     """The reverse route (back to base) of a direct route, as ``routetools reverse``."""
     from routetools.reverse import reverse_route as reverse
 
-    return reverse(_route(route), min_period_ticks=min_period_ticks, now_tick=now_tick,
-                   method=method, speed_cells_per_tick=speed_cells_per_tick)
+    return reverse(
+        _route(route),
+        min_period_ticks=min_period_ticks,
+        now_tick=now_tick,
+        method=method,
+        speed_cells_per_tick=speed_cells_per_tick,
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -232,12 +261,21 @@ class Replay:
         return outcome_document(self.result)
 
 
-def replay(route: Route | PathLike, run: Run | PathLike, *,
-           config: SceneConfig | PathLike | None = None, reverse: bool = False,
-           pass_number: int | None = None, from_tick: int | None = None,
-           to_tick: int | None = None, explain: bool = False,
-           out_dir: PathLike | None = None, force: bool = False,
-           progress: Callable[[int], None] | None = None, **settings: Any) -> Replay:
+def replay(
+    route: Route | PathLike,
+    run: Run | PathLike,
+    *,
+    config: SceneConfig | PathLike | None = None,
+    reverse: bool = False,
+    pass_number: int | None = None,
+    from_tick: int | None = None,
+    to_tick: int | None = None,
+    explain: bool = False,
+    out_dir: PathLike | None = None,
+    force: bool = False,
+    progress: Callable[[int], None] | None = None,
+    **settings: Any,
+) -> Replay:
     """Follow a route over a run's logged observations, as ``routetools replay``.
 
     ``settings`` are the replay's and matcher's settings, as ``--set KEY=VALUE`` takes them
@@ -252,25 +290,53 @@ def replay(route: Route | PathLike, run: Run | PathLike, *,
     from routetools.replay.sweep import check_min_period_use
 
     check_min_period_use(list(settings), reverse)
-    scene_config, replay_config = split_overrides(_scene_config(config), ReplayConfig(),
-                                                  settings, source="the replay settings")
+    scene_config, replay_config = split_overrides(
+        _scene_config(config), ReplayConfig(), settings, source="the replay settings"
+    )
     window = FrameWindow(pass_number, from_tick, to_tick)
     if out_dir is None:
-        followed, result = replay_run(_route(route), _run(run), scene_config, replay_config,
-                                      reverse=reverse, window=window, explain=explain,
-                                      progress=progress)
+        followed, result = replay_run(
+            _route(route),
+            _run(run),
+            scene_config,
+            replay_config,
+            reverse=reverse,
+            window=window,
+            explain=explain,
+            progress=progress,
+        )
     else:
         _check_output(out_dir, force, [route, run, config])
-        followed, result = replay_to_dir(route, run, out_dir, scene_config, replay_config,
-                                         reverse=reverse, window=window, overrides=settings,
-                                         explain=explain, force=force, progress=progress)
+        followed, result = replay_to_dir(
+            route,
+            run,
+            out_dir,
+            scene_config,
+            replay_config,
+            reverse=reverse,
+            window=window,
+            overrides=settings,
+            explain=explain,
+            force=force,
+            progress=progress,
+        )
     return Replay(followed, result, None if out_dir is None else Path(out_dir))
 
 
-def simulate(world: World | PathLike, seed: int = 0, profile: str = "paper", *,
-             heading_deg: float = 0.0, ticks: int = 20000, passes: int = 4,
-             ablation: str = "none", reverse_method: str = "mirror", record: bool = True,
-             out_dir: PathLike | None = None, force: bool = False) -> SimResult:
+def simulate(
+    world: World | PathLike,
+    seed: int = 0,
+    profile: str = "paper",
+    *,
+    heading_deg: float = 0.0,
+    ticks: int = 20000,
+    passes: int = 4,
+    ablation: str = "none",
+    reverse_method: str = "mirror",
+    record: bool = True,
+    out_dir: PathLike | None = None,
+    force: bool = False,
+) -> SimResult:
     """Simulate one foraging run, as ``routetools sim run``.
 
     The result has the ``outcome`` (category, passes, round trips...), the scout's
@@ -281,9 +347,16 @@ def simulate(world: World | PathLike, seed: int = 0, profile: str = "paper", *,
     from routetools.sim.experiment import write_sim_run
     from routetools.sim.simulate import simulate as run_simulation
 
-    options = SimOptions(seed=seed, heading_deg=heading_deg % 360.0, ticks=ticks,
-                         passes=passes, record=record or out_dir is not None,
-                         profile=profile, ablation=ablation, reverse_method=reverse_method)
+    options = SimOptions(
+        seed=seed,
+        heading_deg=heading_deg % 360.0,
+        ticks=ticks,
+        passes=passes,
+        record=record or out_dir is not None,
+        profile=profile,
+        ablation=ablation,
+        reverse_method=reverse_method,
+    )
     _check_output(out_dir, force, [world])
     loaded = load_world(world) if isinstance(world, str | os.PathLike) else world
     result = run_simulation(loaded, options)
@@ -321,9 +394,11 @@ class Experiment:
         head_profile, head_ablation = self.combinations[0]
         wanted = (profile or head_profile, ablation or head_ablation)
         if wanted not in self.combinations:
-            raise SimError(f"the experiment ran no profile {wanted[0]!r} with ablation "
-                           f"{wanted[1]!r}; it ran "
-                           f"{', '.join(f'{p}/{a}' for p, a in self.combinations)}.")
+            raise SimError(
+                f"the experiment ran no profile {wanted[0]!r} with ablation "
+                f"{wanted[1]!r}; it ran "
+                f"{', '.join(f'{p}/{a}' for p, a in self.combinations)}."
+            )
         return [r for r in self.rows if (r.profile, r.ablation) == wanted]
 
     def table1(self, profile: str | None = None, ablation: str | None = None) -> Table1:
@@ -351,10 +426,14 @@ class Experiment:
         for p, a in self.combinations:
             rows = [r for r in self.rows if (r.profile, r.ablation) == (p, a)]
             figures = summary_document(table1(rows), rows)
-            document["combinations"].append({
-                "profile": p, "ablation": a, "runs": len(rows),
-                **{k: figures[k] for k in ("return_rate", "full_success_rate", "route_share")},
-            })
+            document["combinations"].append(
+                {
+                    "profile": p,
+                    "ablation": a,
+                    "runs": len(rows),
+                    **{k: figures[k] for k in ("return_rate", "full_success_rate", "route_share")},
+                }
+            )
         return document
 
 
@@ -363,13 +442,22 @@ def _names(value: str | Sequence[str]) -> list[str]:
     return list(dict.fromkeys(p.strip() for p in parts if p.strip()))
 
 
-def run_experiment(worlds: Iterable[World | PathLike] | World | PathLike, runs: int = 5,
-                   profile: str | Sequence[str] = "paper", jobs: int | None = None, *,
-                   ablation: str | Sequence[str] = "none", seed: int = 0, ticks: int = 20000,
-                   passes: int = 4, reverse_method: str = "mirror",
-                   out_dir: PathLike | None = None, keep_runs: bool = False,
-                   force: bool = False,
-                   on_done: Callable[[int], None] | None = None) -> Experiment:
+def run_experiment(
+    worlds: Iterable[World | PathLike] | World | PathLike,
+    runs: int = 5,
+    profile: str | Sequence[str] = "paper",
+    jobs: int | None = None,
+    *,
+    ablation: str | Sequence[str] = "none",
+    seed: int = 0,
+    ticks: int = 20000,
+    passes: int = 4,
+    reverse_method: str = "mirror",
+    out_dir: PathLike | None = None,
+    keep_runs: bool = False,
+    force: bool = False,
+    on_done: Callable[[int], None] | None = None,
+) -> Experiment:
     """Run the paper's experiment, as ``routetools sim experiment``: every world ``runs``
     times (evenly spaced start headings) per profile and ablation (each a name, a
     comma-separated list or a list), on ``jobs`` processes (default: every CPU).
@@ -394,22 +482,49 @@ def run_experiment(worlds: Iterable[World | PathLike] | World | PathLike, runs: 
     _check_output(out_dir, force, list(worlds))
     loaded = [load_world(w) if isinstance(w, str | os.PathLike) else w for w in worlds]
     files = [os.fspath(w) if isinstance(w, str | os.PathLike) else None for w in worlds]
-    options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False,
-                         profile=profiles[0], ablation=ablations[0],
-                         reverse_method=reverse_method)
+    options = SimOptions(
+        seed=seed,
+        ticks=ticks,
+        passes=passes,
+        record=False,
+        profile=profiles[0],
+        ablation=ablations[0],
+        reverse_method=reverse_method,
+    )
     if out_dir is None:
-        result = run(loaded, options, runs=runs, jobs=jobs, world_files=files,
-                     on_done=on_done, combinations=combinations)
+        result = run(
+            loaded,
+            options,
+            runs=runs,
+            jobs=jobs,
+            world_files=files,
+            on_done=on_done,
+            combinations=combinations,
+        )
     else:
-        result = write_experiment(Path(out_dir), loaded, files, options, runs=runs, jobs=jobs,
-                                  keep_runs=keep_runs, force=force, on_done=on_done,
-                                  combinations=combinations)
-    return Experiment(result.results, tuple(combinations),
-                      None if out_dir is None else Path(out_dir))
+        result = write_experiment(
+            Path(out_dir),
+            loaded,
+            files,
+            options,
+            runs=runs,
+            jobs=jobs,
+            keep_runs=keep_runs,
+            force=force,
+            on_done=on_done,
+            combinations=combinations,
+        )
+    return Experiment(
+        result.results, tuple(combinations), None if out_dir is None else Path(out_dir)
+    )
 
 
-def write_report(path: PathLike, out_dir: PathLike, formats: str | Sequence[str] = "pdf,png,svg",
-                 force: bool = False) -> ReportSummary:
+def write_report(
+    path: PathLike,
+    out_dir: PathLike,
+    formats: str | Sequence[str] = "pdf,png,svg",
+    force: bool = False,
+) -> ReportSummary:
     """Write the report (tables, figures, ``index.html``) of an experiment, run, replay or
     sweep directory, as ``routetools report``; figures in each of ``formats`` (PNG
     always)."""

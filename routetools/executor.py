@@ -51,8 +51,9 @@ def batch_sizes(count: int, slots: int, min_batch: int = 1) -> list[int]:
     return [base + 1] * extra + [base] * (batches - extra)
 
 
-def _batches(tasks: Sequence[Any], slots: int, min_batch: int,
-             key: Callable[[Any], str] | None) -> list[list[int]]:
+def _batches(
+    tasks: Sequence[Any], slots: int, min_batch: int, key: Callable[[Any], str] | None
+) -> list[list[int]]:
     """Task indices cut into batches; with ``key``, tasks of equal key stay together as
     far as the sizes allow (e.g. the replays of one run, so a worker reads it once)."""
     order = list(range(len(tasks)))
@@ -60,13 +61,12 @@ def _batches(tasks: Sequence[Any], slots: int, min_batch: int,
         order.sort(key=lambda i: key(tasks[i]))  # stable: task order within a key
     out, start = [], 0
     for size in batch_sizes(len(tasks), slots, min_batch):
-        out.append(order[start:start + size])
+        out.append(order[start : start + size])
         start += size
     return out
 
 
-def run_batch(fn: Callable[[Any, Any], Any], context: Any,
-              tasks: Sequence[Any]) -> list[Any]:
+def run_batch(fn: Callable[[Any, Any], Any], context: Any, tasks: Sequence[Any]) -> list[Any]:
     """Run one batch: ``[fn(context, task) for task in tasks]``."""
     return [fn(context, task) for task in tasks]
 
@@ -82,10 +82,14 @@ class Executor:
     slots: int = 1
     """How many tasks run at the same time."""
 
-    def run(self, fn: Callable[[Context, Task], Result], context: Context,
-            tasks: Sequence[Task], min_batch: int = 1,
-            key: Callable[[Task], str] | None = None,
-            ) -> Iterator[tuple[int, Result, str]]:
+    def run(
+        self,
+        fn: Callable[[Context, Task], Result],
+        context: Context,
+        tasks: Sequence[Task],
+        min_batch: int = 1,
+        key: Callable[[Task], str] | None = None,
+    ) -> Iterator[tuple[int, Result, str]]:
         """Run ``fn(context, task)`` for every task; yield ``(index, result, where)`` in
         the order batches finish. ``fn`` is a module-level function (it is pickled by
         name); ``context`` travels once per worker, each task once."""
@@ -105,12 +109,16 @@ class Executor:
         self.close()
 
 
-def run_ordered(executor: Executor, fn: Callable[[Context, Task], Result], context: Context,
-                tasks: Sequence[Task], min_batch: int = 1,
-                key: Callable[[Task], str] | None = None,
-                on_done: Callable[[int], None] | None = None,
-                store: Callable[[int, Result], Any] | None = None,
-                ) -> tuple[list[Any], list[str]]:
+def run_ordered(
+    executor: Executor,
+    fn: Callable[[Context, Task], Result],
+    context: Context,
+    tasks: Sequence[Task],
+    min_batch: int = 1,
+    key: Callable[[Task], str] | None = None,
+    on_done: Callable[[int], None] | None = None,
+    store: Callable[[int, Result], Any] | None = None,
+) -> tuple[list[Any], list[str]]:
     """Every task's result (or what ``store(index, result)`` makes of it, as results
     arrive: e.g. write a large part and keep the rest) and where it ran, in task order;
     ``on_done`` is called with the number of tasks finished so far."""
@@ -154,10 +162,14 @@ class LocalExecutor(Executor):
         """``this process`` or ``N local processes``."""
         return "this process" if self.slots == 1 else f"{self.slots} local processes"
 
-    def run(self, fn: Callable[[Context, Task], Result], context: Context,
-            tasks: Sequence[Task], min_batch: int = 1,
-            key: Callable[[Task], str] | None = None,
-            ) -> Iterator[tuple[int, Result, str]]:
+    def run(
+        self,
+        fn: Callable[[Context, Task], Result],
+        context: Context,
+        tasks: Sequence[Task],
+        min_batch: int = 1,
+        key: Callable[[Task], str] | None = None,
+    ) -> Iterator[tuple[int, Result, str]]:
         """See :meth:`Executor.run`."""
         batches = _batches(tasks, self.slots, min_batch, key)
         if self.slots == 1 or len(tasks) <= 1:
@@ -180,13 +192,16 @@ class LocalExecutor(Executor):
         pool = ProcessPoolExecutor(
             max_workers=min(self.slots, len(batches)),
             mp_context=multiprocessing.get_context("forkserver" if self.clean else "fork"),
-            initializer=worker_init, initargs=(_set_context, context),
+            initializer=worker_init,
+            initargs=(_set_context, context),
         )
         try:
             # an error or an interrupt: the batches not started are dropped, workers joined
             with worker_pool(pool):
-                pending = {pool.submit(_local_batch, fn, [tasks[i] for i in batch]): batch
-                           for batch in batches}
+                pending = {
+                    pool.submit(_local_batch, fn, [tasks[i] for i in batch]): batch
+                    for batch in batches
+                }
                 while pending:
                     finished, _ = wait(pending, return_when=FIRST_COMPLETED)
                     for future in finished:
@@ -205,8 +220,9 @@ class LocalExecutor(Executor):
         stop_helper_processes(keep=helpers)
 
 
-def _dask_batch(fn: Callable[[Any, Any], Any], context: Any,
-                tasks: Sequence[Any]) -> tuple[str, list[Any]]:
+def _dask_batch(
+    fn: Callable[[Any, Any], Any], context: Any, tasks: Sequence[Any]
+) -> tuple[str, list[Any]]:
     from distributed import get_worker
 
     return get_worker().address, run_batch(fn, context, tasks)
@@ -253,8 +269,11 @@ class DaskExecutor(Executor):
             self.close()
             if not isinstance(err, Exception):
                 raise
-            reason = "" if isinstance(err, OSError | TimeoutError) else \
-                f" ({' '.join(str(err).split()).rstrip('.') or type(err).__name__})"
+            reason = (
+                ""
+                if isinstance(err, OSError | TimeoutError)
+                else f" ({' '.join(str(err).split()).rstrip('.') or type(err).__name__})"
+            )
             if address == "local":
                 raise ClusterError(f"cannot start a local Dask cluster{reason}.") from err
             raise ClusterError(
@@ -269,8 +288,7 @@ class DaskExecutor(Executor):
 
     def _connect(self, distributed: Any, jobs: int | None, timeout_s: float) -> None:
         if self.address != "local":
-            self.client = distributed.Client(self.address, timeout=timeout_s,
-                                             set_as_default=False)
+            self.client = distributed.Client(self.address, timeout=timeout_s, set_as_default=False)
             return
         import logging
 
@@ -282,8 +300,11 @@ class DaskExecutor(Executor):
         self._helpers = helpers_running()
         with signals_deferred():
             self._cluster = distributed.LocalCluster(
-                n_workers=max(1, jobs or os.cpu_count() or 1), threads_per_worker=1,
-                processes=True, dashboard_address=None, silence_logs=logging.CRITICAL,
+                n_workers=max(1, jobs or os.cpu_count() or 1),
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.CRITICAL,
                 preload=["routetools._dask_worker"],
             )
         self.client = distributed.Client(self._cluster, timeout=timeout_s)
@@ -322,14 +343,21 @@ class DaskExecutor(Executor):
     def describe(self) -> str:
         """The scheduler's address and its workers."""
         workers = len(self.client.nthreads())
-        where = "a local Dask cluster" if self._cluster is not None else \
-            f"the Dask scheduler at {self.address}"
+        where = (
+            "a local Dask cluster"
+            if self._cluster is not None
+            else f"the Dask scheduler at {self.address}"
+        )
         return f"{where} ({workers} worker{'s' if workers != 1 else ''}, {self.slots} threads)"
 
-    def run(self, fn: Callable[[Context, Task], Result], context: Context,
-            tasks: Sequence[Task], min_batch: int = 1,
-            key: Callable[[Task], str] | None = None,
-            ) -> Iterator[tuple[int, Result, str]]:
+    def run(
+        self,
+        fn: Callable[[Context, Task], Result],
+        context: Context,
+        tasks: Sequence[Task],
+        min_batch: int = 1,
+        key: Callable[[Task], str] | None = None,
+    ) -> Iterator[tuple[int, Result, str]]:
         """See :meth:`Executor.run`. The context is the result of one task of its own, so
         the scheduler can make it again when every worker holding it has died; a batch
         whose worker died is re-run on another worker."""
@@ -340,8 +368,9 @@ class DaskExecutor(Executor):
         batches = _batches(tasks, self.slots, min_batch, key)
         shared = self.client.submit(_identity, context, pure=False)
         futures = {
-            self.client.submit(_dask_batch, fn, shared, [tasks[i] for i in batch],
-                               pure=False): batch
+            self.client.submit(
+                _dask_batch, fn, shared, [tasks[i] for i in batch], pure=False
+            ): batch
             for batch in batches
         }
         self._futures = [shared, *futures]
@@ -399,14 +428,16 @@ def _connect_timeout_s() -> float:
 
 
 @contextmanager
-def open_executor(scheduler: str | None = None, jobs: int | None = None,
-                  clean: bool = False) -> Iterator[Executor]:
+def open_executor(
+    scheduler: str | None = None, jobs: int | None = None, clean: bool = False
+) -> Iterator[Executor]:
     """The executor of ``--scheduler`` and ``--jobs``: the local pool (``scheduler=None``;
     Dask is not imported; ``clean``: see :class:`LocalExecutor`), a ``LocalCluster`` of
     ``jobs`` workers (``"local"``), or the cluster of a running scheduler (an address).
     Closed on leaving the block."""
-    executor: Executor = (LocalExecutor(jobs, clean) if scheduler is None
-                          else DaskExecutor(scheduler, jobs))
+    executor: Executor = (
+        LocalExecutor(jobs, clean) if scheduler is None else DaskExecutor(scheduler, jobs)
+    )
     try:
         yield executor
     finally:
@@ -414,8 +445,9 @@ def open_executor(scheduler: str | None = None, jobs: int | None = None,
 
 
 @contextmanager
-def executor_or_local(executor: Executor | None, jobs: int | None,
-                      clean: bool = False) -> Iterator[Executor]:
+def executor_or_local(
+    executor: Executor | None, jobs: int | None, clean: bool = False
+) -> Iterator[Executor]:
     """``executor`` as given (its owner closes it), or a local pool of ``jobs`` processes
     (``clean``: see :class:`LocalExecutor`), closed on leaving the block."""
     if executor is not None:

@@ -70,8 +70,9 @@ class PipelineResult:
     """The document written as ``summary.json``."""
 
 
-def read_leg(source: Path, options: IngestOptions,
-             progress: Callable[[int, int | None], None] | None = None) -> Run:
+def read_leg(
+    source: Path, options: IngestOptions, progress: Callable[[int, int | None], None] | None = None
+) -> Run:
     """A run from ``source``: a run directory as it is, a ``.csv``/``.jsonl`` log, or a bag."""
     from routetools.ingest import ingest_bag, ingest_log
     from routetools.io.rundir import read_run
@@ -163,8 +164,7 @@ def run_pipeline(
 
         options = options_from_keywords(**ingest_options)
     elif ingest_options:
-        raise RouteToolsError("give the ingest options either as options= or by keyword, "
-                              "not both.")
+        raise RouteToolsError("give the ingest options either as options= or by keyword, not both.")
     if out_recording is None:  # the bundled sample recordings
         out_recording = sample_path("recordings/out.mcap")
         back_recording = sample_path("recordings/back.mcap")
@@ -177,8 +177,7 @@ def run_pipeline(
     wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
     output = Path(out_dir)
     config_path = None if config is None or isinstance(config, SceneConfig) else Path(config)
-    check_output(output, force, [*(leg.source for leg in legs), config_path,
-                                 options.camera_info])
+    check_output(output, force, [*(leg.source for leg in legs), config_path, options.camera_info])
     scene_config = config if isinstance(config, SceneConfig) else load_scene_config(config_path)
     report = progress or (lambda task, done, total: None)
     results: dict[str, tuple[Route, ReplayResult]] = {}
@@ -199,8 +198,9 @@ def run_pipeline(
             (tmp / name).write_text(text, encoding="utf-8")
         routes = {"out": direct, "back": back}
         for leg in legs:
-            write_run(tmp / leg.name, runs[leg.name],
-                      extra_files=documents if leg.name == "out" else None)
+            write_run(
+                tmp / leg.name, runs[leg.name], extra_files=documents if leg.name == "out" else None
+            )
         for leg in legs:
             name, route_file = REPLAYS[leg.name]
             frames = len(runs[leg.name].frames)
@@ -208,15 +208,20 @@ def run_pipeline(
             done = [0]
             report(task, 0, frames)
 
-            def advance(n: int, task: str = task, done: list[int] = done,
-                        frames: int = frames) -> None:
+            def advance(
+                n: int, task: str = task, done: list[int] = done, frames: int = frames
+            ) -> None:
                 done[0] += n
                 report(task, done[0], frames)
 
             results[name] = replay_to_dir(
-                routes[leg.name], runs[leg.name], tmp / name, scene_config,
+                routes[leg.name],
+                runs[leg.name],
+                tmp / name,
+                scene_config,
                 ReplayConfig(min_period_ticks=min_period_ticks),
-                route_source=str(output / route_file), progress=advance,
+                route_source=str(output / route_file),
+                progress=advance,
             )
             report(task, frames, frames)  # a replay stops at its goal
         parts = [leg.name for leg in legs] + list(results)
@@ -224,12 +229,26 @@ def run_pipeline(
         for number, part in enumerate(parts, start=1):
             write_report(tmp / part, tmp / "report" / part, wanted, located_at=output / part)
             report("report", number, len(parts))
-        lines = [(leg.name, leg.name, f"the {'outbound' if leg.name == 'out' else 'return'}"
-                  f" run, from {leg.source.name}") for leg in legs]
-        lines += [(name, name, f"{'direct' if name == 'replay-route' else 'reverse'} route "
-                   f"replayed: {verdict(*r)}") for name, r in results.items()]
+        lines = [
+            (
+                leg.name,
+                leg.name,
+                f"the {'outbound' if leg.name == 'out' else 'return'} run, from {leg.source.name}",
+            )
+            for leg in legs
+        ]
+        lines += [
+            (
+                name,
+                name,
+                f"{'direct' if name == 'replay-route' else 'reverse'} route "
+                f"replayed: {verdict(*r)}",
+            )
+            for name, r in results.items()
+        ]
         (tmp / "report" / "index.html").write_text(
-            _index_page(f"routetools pipeline: {legs[0].source.name}", lines), encoding="utf-8")
+            _index_page(f"routetools pipeline: {legs[0].source.name}", lines), encoding="utf-8"
+        )
         summary = {
             "format": PIPELINE_FORMAT,
             "version": PIPELINE_VERSION,
@@ -238,19 +257,28 @@ def run_pipeline(
             "back_scenes": len(back.scenes),
             "min_period": min_period_ticks,
             "replays": {
-                name: {"followed": r.followed, "log_reached_goal": r.reached_goal,
-                       "scenes": r.scene_count,
-                       "scenes_recognised": r.scenes_recognised,
-                       "lost": None if r.lost is None else
-                       {"scene": r.lost.scene, "tick": r.lost.tick, "why": r.lost.why}}
+                name: {
+                    "followed": r.followed,
+                    "log_reached_goal": r.reached_goal,
+                    "scenes": r.scene_count,
+                    "scenes_recognised": r.scenes_recognised,
+                    "lost": None
+                    if r.lost is None
+                    else {"scene": r.lost.scene, "tick": r.lost.tick, "why": r.lost.why},
+                }
                 for name, (_, r) in results.items()
             },
         }
         (tmp / "summary.json").write_text(dump_json(summary), encoding="utf-8")
 
     return PipelineResult(
-        out_dir=output, legs=tuple(legs), runs=runs, route=direct, back=back,
-        replays={name: Replay(route, result, output / name)
-                 for name, (route, result) in results.items()},
+        out_dir=output,
+        legs=tuple(legs),
+        runs=runs,
+        route=direct,
+        back=back,
+        replays={
+            name: Replay(route, result, output / name) for name, (route, result) in results.items()
+        },
         summary=summary,
     )

@@ -44,9 +44,22 @@ LOG = "out.csv"
 IMAGES = "out-images"
 IMAGE_EVERY = 10
 """``out-images/`` holds frames 0, 10, 20... of ``out.mcap``."""
-LOG_COLUMNS = ("tick", "t_s", "x", "y", "yaw_deg", "compass_deg", "id", "kind",
-               "left_dir_deg", "left_dist", "center_dir_deg", "center_dist", "right_dir_deg",
-               "right_dist")
+LOG_COLUMNS = (
+    "tick",
+    "t_s",
+    "x",
+    "y",
+    "yaw_deg",
+    "compass_deg",
+    "id",
+    "kind",
+    "left_dir_deg",
+    "left_dist",
+    "center_dir_deg",
+    "center_dist",
+    "right_dir_deg",
+    "right_dist",
+)
 
 
 def routetools(*args: str) -> None:
@@ -70,14 +83,23 @@ def write_log(run_dir: Path, path: Path) -> None:
     seen = run.sightings.groupby("tick")
     lines = [",".join(LOG_COLUMNS)]
     for frame in frames.itertuples(index=False):
-        pose = [str(frame.tick), f"{frame.t_ns / 1e9:.1f}", _number(frame.x), _number(frame.y),
-                _number(frame.yaw_deg), _number(frame.compass_deg)]
+        pose = [
+            str(frame.tick),
+            f"{frame.t_ns / 1e9:.1f}",
+            _number(frame.x),
+            _number(frame.y),
+            _number(frame.yaw_deg),
+            _number(frame.compass_deg),
+        ]
         if frame.tick not in seen.groups:
             lines.append(",".join(pose + [""] * 8))
             continue
         for obj in seen.get_group(frame.tick).itertuples(index=False):
-            lines.append(",".join(pose + [obj.id, obj.kind] + [_number(getattr(obj, c))
-                                                             for c in LOG_COLUMNS[8:]]))
+            lines.append(
+                ",".join(
+                    pose + [obj.id, obj.kind] + [_number(getattr(obj, c)) for c in LOG_COLUMNS[8:]]
+                )
+            )
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
 
 
@@ -119,23 +141,48 @@ def write_images(run_dir: Path, bag: Path, folder: Path) -> None:
         f"distortion_model: {camera.model}\n"
         f"distortion_coefficients:\n  rows: 1\n  cols: 5\n"
         f"  data: [{', '.join(map(repr, (*camera.d, 0.0, 0.0, 0.0, 0.0, 0.0)[:5]))}]\n",
-        encoding="utf-8")
+        encoding="utf-8",
+    )
 
 
 def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
-        routetools("sim", "run", str(WORLD), "-o", str(run_dir), "--seed", str(SEED),
-                   "--passes", "2", "--quiet")
+        routetools(
+            "sim",
+            "run",
+            str(WORLD),
+            "-o",
+            str(run_dir),
+            "--seed",
+            str(SEED),
+            "--passes",
+            "2",
+            "--quiet",
+        )
         outcome = json.loads((run_dir / "outcome.json").read_text(encoding="utf-8"))
         first = outcome["trips"][0] if outcome.get("trips") else {}
         if not (first.get("found") and first.get("returned")):
-            sys.exit(f"{WORLD.name} seed {SEED}: the first trip did not find the resource and "
-                     f"return ({outcome.get('category')}); pick another world or seed.")
+            sys.exit(
+                f"{WORLD.name} seed {SEED}: the first trip did not find the resource and "
+                f"return ({outcome.get('category')}); pick another world or seed."
+            )
         for number, name in LEGS.items():
-            routetools("sim", "render", str(run_dir), "-o", str(HERE / name), "--pass",
-                       str(number), "--image-format", "png", "--png-compression", "9",
-                       "--force", "--quiet")
+            routetools(
+                "sim",
+                "render",
+                str(run_dir),
+                "-o",
+                str(HERE / name),
+                "--pass",
+                str(number),
+                "--image-format",
+                "png",
+                "--png-compression",
+                "9",
+                "--force",
+                "--quiet",
+            )
         write_log(run_dir, HERE / LOG)
         write_images(run_dir, HERE / LEGS[1], HERE / IMAGES)
     print(f"{WORLD.name}, seed {SEED}: {outcome['category']} ({outcome['ticks']} ticks)")

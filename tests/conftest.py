@@ -35,7 +35,7 @@ def group_members(pgid: int) -> list[int]:
             stat = (entry / "stat").read_text()
         except OSError:
             continue
-        fields = stat[stat.rindex(")") + 2:].split()
+        fields = stat[stat.rindex(")") + 2 :].split()
         if fields[0] != "Z" and int(fields[2]) == pgid:
             members.append(int(entry.name))
     return members
@@ -58,14 +58,21 @@ def run_in_own_group():
     if not Path("/proc/self/stat").exists():
         pytest.skip("needs Linux /proc to list a process group")
 
-    def run(args: list[str], timeout_s: float = 120, interrupt_at: int | None = None,
-            signum: int = signal.SIGINT) -> tuple[int, int, list[int]]:
+    def run(
+        args: list[str],
+        timeout_s: float = 120,
+        interrupt_at: int | None = None,
+        signum: int = signal.SIGINT,
+    ) -> tuple[int, int, list[int]]:
         with tempfile.TemporaryFile() as err:
             # not a pipe: reading a pipe to its end would wait for the processes that
             # inherited it, i.e. for the very processes looked for
-            proc = subprocess.Popen([sys.executable, "-m", "routetools.cli.main", *args],
-                                    start_new_session=True, stdout=subprocess.DEVNULL,
-                                    stderr=err)
+            proc = subprocess.Popen(
+                [sys.executable, "-m", "routetools.cli.main", *args],
+                start_new_session=True,
+                stdout=subprocess.DEVNULL,
+                stderr=err,
+            )
             most = 1
             deadline = time.monotonic() + timeout_s
             while proc.poll() is None:

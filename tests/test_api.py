@@ -41,12 +41,15 @@ def route(log_run):
 
 
 def test_import_is_light_and_names_load_on_use():
-    code = ("import sys, routetools as rt\n"
-            "before = [m for m in ('routetools.api', 'pandas', 'numpy') if m in sys.modules]\n"
-            "rt.load_route\n"
-            "print(before, 'routetools.api' in sys.modules, 'pandas' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True).stdout.split()
+    code = (
+        "import sys, routetools as rt\n"
+        "before = [m for m in ('routetools.api', 'pandas', 'numpy') if m in sys.modules]\n"
+        "rt.load_route\n"
+        "print(before, 'routetools.api' in sys.modules, 'pandas' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.split()
     assert out == ["[]", "True", "False"]
     assert set(rt.__all__) <= set(dir(rt))
     from routetools import api
@@ -116,19 +119,31 @@ def test_build_route_is_what_scene_build_writes(route, tmp_path):
     from routetools.io.routefile import dumps_route
 
     rt.ingest_log(LOG, tmp_path / "run")
-    result = CliRunner().invoke(app, ["scene", "build", str(tmp_path / "run"), "-o",
-                                      str(tmp_path / "route.json")])
+    result = CliRunner().invoke(
+        app, ["scene", "build", str(tmp_path / "run"), "-o", str(tmp_path / "route.json")]
+    )
     assert result.exit_code == 0, result.output
     built_here = rt.build_route(tmp_path / "run")
     assert (tmp_path / "route.json").read_text(encoding="utf-8") == dumps_route(built_here)
     assert built_here.scenes == route.scenes  # the run in memory: the same scenes
     # a scene configuration file (the sample) is read as `scene build --config` reads it
     config = SAMPLES / "scene-config.toml"
-    built = CliRunner().invoke(app, ["scene", "build", str(tmp_path / "run"), "-o",
-                                     str(tmp_path / "configured.json"), "-c", str(config)])
+    built = CliRunner().invoke(
+        app,
+        [
+            "scene",
+            "build",
+            str(tmp_path / "run"),
+            "-o",
+            str(tmp_path / "configured.json"),
+            "-c",
+            str(config),
+        ],
+    )
     assert built.exit_code == 0, built.output
     assert dumps_route(rt.build_route(tmp_path / "run", config)) == (
-        tmp_path / "configured.json").read_text(encoding="utf-8")
+        tmp_path / "configured.json"
+    ).read_text(encoding="utf-8")
 
 
 def _edge(dir_deg: float, dist: float) -> dict[str, float]:
@@ -142,16 +157,41 @@ def test_reverse_route_hand_worked(tmp_path):
     and period 100. With a minimum period of 150 scene 0 is skipped: the base scene alone."""
 
     def scene(t0: int, heading: float, ident: int) -> dict[str, object]:
-        return {"t_start": t0, "t_end": t0 + 100, "heading_deg": heading,
-                "compass_deg": heading, "landmarks": [{"bypass": "left", "objects": [
-                    {"id": ident, "kind": "landmark", "left": _edge(-12.0, 20.0),
-                     "center": _edge(-9.0, 19.5), "right": _edge(-6.0, 20.0)}]}]}
+        return {
+            "t_start": t0,
+            "t_end": t0 + 100,
+            "heading_deg": heading,
+            "compass_deg": heading,
+            "landmarks": [
+                {
+                    "bypass": "left",
+                    "objects": [
+                        {
+                            "id": ident,
+                            "kind": "landmark",
+                            "left": _edge(-12.0, 20.0),
+                            "center": _edge(-9.0, 19.5),
+                            "right": _edge(-6.0, 20.0),
+                        }
+                    ],
+                }
+            ],
+        }
 
     path = tmp_path / "direct.json"
-    path.write_text(json.dumps({"format": "routetools.route", "version": 1, "kind": "direct",
-                                "goal": "resource", "meta": {},
-                                "scenes": [scene(0, 10.0, 1), scene(100, 50.0, 2)]}),
-                    encoding="utf-8")
+    path.write_text(
+        json.dumps(
+            {
+                "format": "routetools.route",
+                "version": 1,
+                "kind": "direct",
+                "goal": "resource",
+                "meta": {},
+                "scenes": [scene(0, 10.0, 1), scene(100, 50.0, 2)],
+            }
+        ),
+        encoding="utf-8",
+    )
     back = rt.reverse_route(path)
     assert back.kind.value == "reverse" and back.goal.value == "base"
     first, base = back.scenes
@@ -172,12 +212,14 @@ def test_replay_on_the_log(log_run, route, tmp_path):
     result = rt.replay(route, log_run)
     assert result.followed and result.reached_goal and result.lost is None
     # the goal is the first tick the resource is seen within 6 cells (the default reach)
-    close = [int(r["tick"]) for r in _log_rows()
-             if r["kind"] == "resource" and float(r["center_dist"]) <= 6.0]
+    close = [
+        int(r["tick"])
+        for r in _log_rows()
+        if r["kind"] == "resource" and float(r["center_dist"]) <= 6.0
+    ]
     assert result.goal_tick == min(close)
     timeline = result.timeline
-    assert list(timeline.columns) == ["tick", "scene", "score", "next_score", "verdict",
-                                      "reasons"]
+    assert list(timeline.columns) == ["tick", "scene", "score", "next_score", "verdict", "reasons"]
     assert timeline["tick"].tolist() == list(range(result.goal_tick + 1))
     assert timeline["verdict"].iloc[-1] == "reached_goal"
     assert result.scenes_recognised == len(route.scenes)
@@ -220,18 +262,24 @@ def test_simulate_is_the_run_the_samples_come_from(tmp_path):
 @pytest.fixture(scope="module")
 def experiment(tmp_path_factory):
     out = tmp_path_factory.mktemp("experiment") / "exp"
-    worlds = [rt.sample_path("worlds/cfg01_sparse.yaml"),
-              rt.sample_path("worlds/cfg03_straight.yaml")]
-    return rt.run_experiment(worlds, runs=1, profile="paper,odometry", jobs=1, ticks=3000,
-                             out_dir=out)
+    worlds = [
+        rt.sample_path("worlds/cfg01_sparse.yaml"),
+        rt.sample_path("worlds/cfg03_straight.yaml"),
+    ]
+    return rt.run_experiment(
+        worlds, runs=1, profile="paper,odometry", jobs=1, ticks=3000, out_dir=out
+    )
 
 
 def test_experiment_results_and_table(experiment):
     results = experiment.results
     assert len(results) == 4
     assert results[["profile", "world"]].values.tolist() == [
-        ["paper", "cfg01_sparse"], ["paper", "cfg03_straight"],
-        ["odometry", "cfg01_sparse"], ["odometry", "cfg03_straight"]]
+        ["paper", "cfg01_sparse"],
+        ["paper", "cfg03_straight"],
+        ["odometry", "cfg01_sparse"],
+        ["odometry", "cfg03_straight"],
+    ]
     with (experiment.out_dir / "results.csv").open(newline="", encoding="utf-8") as handle:
         written = list(csv.DictReader(handle))
     assert [r["category"] for r in written] == results["category"].tolist()
@@ -244,7 +292,9 @@ def test_experiment_results_and_table(experiment):
         table = experiment.table1(profile)
         assert (table.return_rate.successes, table.return_rate.total) == (returned, trips)
         assert (table.full_success_rate.successes, table.full_success_rate.total) == (
-            full, len(rows))
+            full,
+            len(rows),
+        )
         summary = experiment.summary(profile)
         assert summary["profile"] == profile and summary["experiments"] == 2
         assert summary["return_rate"]["successes"] == returned

@@ -27,10 +27,23 @@ ALLOWED: dict[str, set[str]] = {
     "report": BASE | {"model", "io", "scene"},
     "export": BASE | {"model", "io", "scene", "ingest", "render", "replay", "report"},
     "pipeline": BASE | {"model", "io", "scene", "reverse", "ingest", "replay", "report"},
-    "api": BASE | {"model", "io", "scene", "reverse", "ingest", "replay", "report", "sim",
-                   "pipeline"},
-    "cli": BASE | {"model", "io", "scene", "reverse", "ingest", "replay", "report", "sim",
-                   "render", "export", "pipeline", "api"},
+    "api": BASE
+    | {"model", "io", "scene", "reverse", "ingest", "replay", "report", "sim", "pipeline"},
+    "cli": BASE
+    | {
+        "model",
+        "io",
+        "scene",
+        "reverse",
+        "ingest",
+        "replay",
+        "report",
+        "sim",
+        "render",
+        "export",
+        "pipeline",
+        "api",
+    },
 }
 
 

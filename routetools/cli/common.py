@@ -22,15 +22,20 @@ if TYPE_CHECKING:  # rich is imported by the commands that print with it (start-
 
 QUIET_OPTION = typer.Option(False, "--quiet", "-q", help="Show no progress bar (or spinner).")
 FORCE_OPTION = typer.Option(
-    False, "--force", "-f",
+    False,
+    "--force",
+    "-f",
     help="Replace an existing output: a file, or a directory that is empty or that routetools "
-         "wrote.")
+    "wrote.",
+)
 
 SCHEDULER_OPTION = typer.Option(
-    "--scheduler", metavar="ADDRESS",
+    "--scheduler",
+    metavar="ADDRESS",
     help="Run on a Dask cluster: the address of a running `dask scheduler` "
-         "(tcp://HOST:8786), or local for a LocalCluster of --jobs workers on this machine "
-         "(needs pip install 'routetools[dask]'). Default: a local process pool.")
+    "(tcp://HOST:8786), or local for a LocalCluster of --jobs workers on this machine "
+    "(needs pip install 'routetools[dask]'). Default: a local process pool.",
+)
 
 
 def check_scheduler_jobs(scheduler: str | None, jobs: int | None) -> None:
@@ -111,9 +116,15 @@ class RouteToolsGroup(TyperGroup):
     status 130 or 143.
     """
 
-    def main(self, args: Sequence[str] | None = None, prog_name: str | None = None,
-             complete_var: str | None = None, standalone_mode: bool = True,
-             windows_expand_args: bool = True, **extra: Any) -> Any:
+    def main(
+        self,
+        args: Sequence[str] | None = None,
+        prog_name: str | None = None,
+        complete_var: str | None = None,
+        standalone_mode: bool = True,
+        windows_expand_args: bool = True,
+        **extra: Any,
+    ) -> Any:
         """Parse and run the command line, with the root flags (``--debug``, ``-v``) moved to
         the front and the signals caught (see :mod:`routetools.io.signals`); with
         ``standalone_mode=False`` the exit status is returned (usage errors raised) instead
@@ -127,8 +138,9 @@ class RouteToolsGroup(TyperGroup):
         with catch_signals():
             try:
                 # exits happen here, so that usage errors are plain text, not a rich box
-                status = super().main(argv, prog_name, complete_var, False, windows_expand_args,
-                                     **extra)
+                status = super().main(
+                    argv, prog_name, complete_var, False, windows_expand_args, **extra
+                )
             except ClickException as err:  # usage errors: the usage line and one sentence
                 if not standalone_mode:
                     raise
@@ -263,7 +275,8 @@ def progress_bar(quiet: bool, unit: str = "items") -> Iterator[Progress]:
 
 
 JSON_OPTION = typer.Option(
-    False, "--json", help="Print the summary as one JSON object on stdout (nothing else there).")
+    False, "--json", help="Print the summary as one JSON object on stdout (nothing else there)."
+)
 
 
 def print_json(document: Any) -> None:

@@ -17,8 +17,10 @@ def register(app: typer.Typer) -> None:
 
 
 def compare(
-    inputs: Annotated[list[Path], typer.Argument(
-        help="Experiment, sweep or replay directories; the first is the reference.")],
+    inputs: Annotated[
+        list[Path],
+        typer.Argument(help="Experiment, sweep or replay directories; the first is the reference."),
+    ],
     output: Annotated[Path, typer.Option("--output", "-o", help="Comparison directory.")],
     formats: Annotated[str, FORMATS_OPTION] = "pdf,png,svg",
     force: bool = FORCE_OPTION,
@@ -32,5 +34,7 @@ def compare(
     wanted = parse_formats(formats)
     check_output(output, force, inputs)
     summary = write_compare(inputs, output, wanted, force=force)
-    typer.echo(f"wrote {output}/index.html: {len(summary.inputs)} inputs compared, "
-               f"{len(summary.files)} files")
+    typer.echo(
+        f"wrote {output}/index.html: {len(summary.inputs)} inputs compared, "
+        f"{len(summary.files)} files"
+    )

@@ -9,13 +9,18 @@ import typer
 
 from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
 
-app = typer.Typer(no_args_is_help=True, add_completion=False,
-                  help="Export a run for other tools: Foxglove, PNG frames, evo (TUM).")
+app = typer.Typer(
+    no_args_is_help=True,
+    add_completion=False,
+    help="Export a run for other tools: Foxglove, PNG frames, evo (TUM).",
+)
 
 RUN_ARGUMENT = typer.Argument(help="A run directory (routetools.run).")
 BAG_OPTION = typer.Option(
-    "--bag", help="The bag the run was ingested from (its camera frames); leave out for a "
-                  "simulated run, whose frames are rendered.")
+    "--bag",
+    help="The bag the run was ingested from (its camera frames); leave out for a "
+    "simulated run, whose frames are rendered.",
+)
 
 
 def _route_beside(run_dir: Path, given: Path | None, name: str) -> Path | None:
@@ -31,12 +36,20 @@ def foxglove(
     run_dir: Annotated[Path, RUN_ARGUMENT],
     output: Annotated[Path, typer.Option("--output", "-o", help="The MCAP file to write.")],
     bag: Annotated[Path | None, BAG_OPTION] = None,
-    route: Annotated[Path | None, typer.Option(
-        help="The memorised (direct) route \\[default: RUN_DIR/route.json when there].")] = None,
-    back: Annotated[Path | None, typer.Option(
-        help="The reverse route \\[default: RUN_DIR/back.json when there].")] = None,
-    replay: Annotated[Path | None, typer.Option(
-        help="A replay directory whose verdicts become a foxglove.Log topic.")] = None,
+    route: Annotated[
+        Path | None,
+        typer.Option(
+            help="The memorised (direct) route \\[default: RUN_DIR/route.json when there]."
+        ),
+    ] = None,
+    back: Annotated[
+        Path | None,
+        typer.Option(help="The reverse route \\[default: RUN_DIR/back.json when there]."),
+    ] = None,
+    replay: Annotated[
+        Path | None,
+        typer.Option(help="A replay directory whose verdicts become a foxglove.Log topic."),
+    ] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -58,15 +71,24 @@ def foxglove(
     replayed = read_replay_dir(replay) if replay is not None else None
     with progress_bar(quiet, unit="frames") as bar:
         task = bar.add_task("export", total=len(run.frames))
-        summary = write_foxglove(run, output, bag=bag, route=direct, back=reverse,
-                                 replay=replayed, force=force,
-                                 progress=lambda done, total: bar.update(
-                                     task, completed=done, total=total))
+        summary = write_foxglove(
+            run,
+            output,
+            bag=bag,
+            route=direct,
+            back=reverse,
+            replay=replayed,
+            force=force,
+            progress=lambda done, total: bar.update(task, completed=done, total=total),
+        )
     counts = ", ".join(f"{topic} {n}" for topic, n in summary.messages.items())
     typer.echo(f"wrote {output}: {counts}", err=True)
     if summary.scenes_left_out:
-        typer.echo(f"note: {summary.scenes_left_out} route scenes start at a tick that is no "
-                   "frame of the run and were left out.", err=True)
+        typer.echo(
+            f"note: {summary.scenes_left_out} route scenes start at a tick that is no "
+            "frame of the run and were left out.",
+            err=True,
+        )
 
 
 @app.command()
@@ -89,11 +111,19 @@ def frames(
     run = read_run(run_dir)
     with progress_bar(quiet, unit="frames") as bar:
         task = bar.add_task("export", total=None)
-        summary = write_frames(run, output, bag=bag, every=every, force=force,
-                               progress=lambda done, total: bar.update(
-                                   task, completed=done, total=total))
-    typer.echo(f"wrote {output}: {summary.frames} frames, {summary.marks} sightings drawn "
-               f"({summary.outlines} with a detected outline)", err=True)
+        summary = write_frames(
+            run,
+            output,
+            bag=bag,
+            every=every,
+            force=force,
+            progress=lambda done, total: bar.update(task, completed=done, total=total),
+        )
+    typer.echo(
+        f"wrote {output}: {summary.frames} frames, {summary.marks} sightings drawn "
+        f"({summary.outlines} with a detected outline)",
+        err=True,
+    )
 
 
 @app.command()

@@ -30,7 +30,7 @@ def _format_tag(path: Path) -> str:
     known = ", ".join(sorted(FILE_VALIDATORS))
     if tag is None:
         raise RouteToolsError(
-            f"{path} has no \"format\" key at its top level, so it is no routetools file; "
+            f'{path} has no "format" key at its top level, so it is no routetools file; '
             f"validate checks {known} files and run and replay directories."
         )
     if not isinstance(tag, str) or tag not in FILE_VALIDATORS:

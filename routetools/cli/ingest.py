@@ -37,7 +37,6 @@ app = typer.Typer(
 )
 
 
-
 def _dictionary(name: str) -> None:
     from routetools.ingest.detect import check_dictionary
 
@@ -66,31 +65,47 @@ def _marker_size(text: str) -> None:
 
 
 OUTPUT = typer.Option("--output", "-o", help="The run directory to create.")
-DICTIONARY = typer.Option(help="OpenCV ArUco dictionary \\[default: DICT_4X4_50, or the "
-                               "rendered bag's].", callback=checked_by(_dictionary))
-IDS = typer.Option(help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 \\[default: all]. "
-                        "Goal markers (--resource-ids, --base-ids) are kept whatever this says.",
-                   callback=checked_by(_ids))
-RESOURCE_IDS = typer.Option(help="Marker ids of the resource (same syntax as --ids), or none "
-                                 "\\[default: 48, or the rendered bag's].",
-                            callback=checked_by(_goal_ids("--resource-ids")))
-BASE_IDS = typer.Option(help="Marker ids of the base (same syntax as --ids), or none "
-                             "\\[default: 49, or the rendered bag's].",
-                        callback=checked_by(_goal_ids("--base-ids")))
-MARKER_SIZE = typer.Option(help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
-                                " \\[default: 0.5, or the rendered bag's].",
-                           callback=checked_by(_marker_size))
-CAMERA_INFO = typer.Option(help="Calibration file (ROS camera_info YAML or OpenCV .yml) used "
-                                "instead of the recording's CameraInfo.")
-CELL_SIZE = typer.Option(help="Metres per cell \\[default: 0.1, or the rendered bag's].",
-                         callback=finite_positive)
-TICK = typer.Option(help="Resample to this many seconds per tick \\[default: one tick per frame].",
-                    callback=finite_positive)
+DICTIONARY = typer.Option(
+    help="OpenCV ArUco dictionary \\[default: DICT_4X4_50, or the rendered bag's].",
+    callback=checked_by(_dictionary),
+)
+IDS = typer.Option(
+    help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 \\[default: all]. "
+    "Goal markers (--resource-ids, --base-ids) are kept whatever this says.",
+    callback=checked_by(_ids),
+)
+RESOURCE_IDS = typer.Option(
+    help="Marker ids of the resource (same syntax as --ids), or none "
+    "\\[default: 48, or the rendered bag's].",
+    callback=checked_by(_goal_ids("--resource-ids")),
+)
+BASE_IDS = typer.Option(
+    help="Marker ids of the base (same syntax as --ids), or none "
+    "\\[default: 49, or the rendered bag's].",
+    callback=checked_by(_goal_ids("--base-ids")),
+)
+MARKER_SIZE = typer.Option(
+    help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
+    " \\[default: 0.5, or the rendered bag's].",
+    callback=checked_by(_marker_size),
+)
+CAMERA_INFO = typer.Option(
+    help="Calibration file (ROS camera_info YAML or OpenCV .yml) used "
+    "instead of the recording's CameraInfo."
+)
+CELL_SIZE = typer.Option(
+    help="Metres per cell \\[default: 0.1, or the rendered bag's].", callback=finite_positive
+)
+TICK = typer.Option(
+    help="Resample to this many seconds per tick \\[default: one tick per frame].",
+    callback=finite_positive,
+)
 JOBS = typer.Option(min=1, help="Worker processes for decoding and detection.")
 CAMERA_TOPIC = typer.Option(help="Image topic.")
 CAMERA_INFO_TOPIC = typer.Option(help="CameraInfo topic.")
-COMPASS_TOPIC = typer.Option(help="Heading topic (Imu, MagneticField, Odometry, Float32/64 "
-                                  "degrees).")
+COMPASS_TOPIC = typer.Option(
+    help="Heading topic (Imu, MagneticField, Odometry, Float32/64 degrees)."
+)
 ODOM_TOPIC = typer.Option(help="Odometry topic (pose).")
 START = typer.Option(min=0, help="Start, seconds after the recording's first message.")
 END = typer.Option(min=0, help="End, seconds after the recording's first message.")
@@ -133,8 +148,11 @@ def _run_with_progress(
     from routetools.ingest.readers import READERS
 
     # the workers start while the recording is opened and its samples are read
-    with one_line_warnings(), worker_pool(options.jobs) as pool, \
-            READERS[kind](path, options) as reader:
+    with (
+        one_line_warnings(),
+        worker_pool(options.jobs) as pool,
+        READERS[kind](path, options) as reader,
+    ):
         recording_checked = reader  # opened: bad input fails before the bar appears
         if quiet:  # no bar: rich is not even imported
             run = ingest_reader(recording_checked, options, None, pool)
@@ -166,8 +184,9 @@ def dictionary_hint(reader: FrameReader, run: Run) -> str | None:
     return survey.hint(run.meta["source"]["dictionary"])
 
 
-def _finish(run: Run, output: Path, force: bool, hint: str | None = None,
-            json_output: bool = False) -> None:
+def _finish(
+    run: Run, output: Path, force: bool, hint: str | None = None, json_output: bool = False
+) -> None:
     from routetools.io.rundir import write_run
 
     write_run(output, run, force=force)
@@ -182,9 +201,17 @@ def _finish(run: Run, output: Path, force: bool, hint: str | None = None,
     if hint:
         typer.echo(f"note: {hint}", err=True)
     if json_output:
-        print_json({"output": str(output), "ticks": len(run.frames),
-                    "tick_s": run.meta["tick_s"], "cell_m": run.meta["cell_m"],
-                    "counts": counts, "source": run.meta["source"], "note": hint})
+        print_json(
+            {
+                "output": str(output),
+                "ticks": len(run.frames),
+                "tick_s": run.meta["tick_s"],
+                "cell_m": run.meta["cell_m"],
+                "counts": counts,
+                "source": run.meta["source"],
+                "note": hint,
+            }
+        )
 
 
 @app.command()
@@ -220,11 +247,19 @@ def bag(
 
 @app.command()
 def batch(
-    paths: Annotated[list[str], typer.Argument(
-        metavar="BAG_OR_GLOB",
-        help="Bags (as for `ingest bag`) or glob patterns of them ('bags/*.mcap').")],
-    output: Annotated[Path, typer.Option(
-        "--output", "-o", help="The batch directory: DIR/<name>/ runs and DIR/manifest.csv.")],
+    paths: Annotated[
+        list[str],
+        typer.Argument(
+            metavar="BAG_OR_GLOB",
+            help="Bags (as for `ingest bag`) or glob patterns of them ('bags/*.mcap').",
+        ),
+    ],
+    output: Annotated[
+        Path,
+        typer.Option(
+            "--output", "-o", help="The batch directory: DIR/<name>/ runs and DIR/manifest.csv."
+        ),
+    ],
     camera_topic: Annotated[str | None, CAMERA_TOPIC] = None,
     camera_info_topic: Annotated[str | None, CAMERA_INFO_TOPIC] = None,
     compass_topic: Annotated[str | None, COMPASS_TOPIC] = None,
@@ -237,13 +272,16 @@ def batch(
     camera_info: Annotated[Path | None, CAMERA_INFO] = None,
     cell_size: Annotated[float | None, CELL_SIZE] = None,
     tick: Annotated[float | None, TICK] = None,
-    jobs: Annotated[int | None, typer.Option(
-        min=1, help="Recordings ingested at once (default: the number of CPUs).")] = None,
+    jobs: Annotated[
+        int | None,
+        typer.Option(min=1, help="Recordings ingested at once (default: the number of CPUs)."),
+    ] = None,
     start: Annotated[float | None, START] = None,
     end: Annotated[float | None, END] = None,
     scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
-    force: bool = typer.Option(False, "--force", "-f",
-                               help="Ingest again the inputs whose run is already complete."),
+    force: bool = typer.Option(
+        False, "--force", "-f", help="Ingest again the inputs whose run is already complete."
+    ),
     quiet: bool = QUIET_OPTION,
 ) -> None:
     """Ingest many bags into DIR/<name>/ runs and DIR/manifest.csv (status, frames,
@@ -268,19 +306,26 @@ def batch(
         bar.update(task, advance=1)
 
     try:
-        with open_executor(scheduler, jobs or os.cpu_count() or 1, clean=True) as executor, \
-                progress_bar(quiet, unit="bags") as bar:
+        with (
+            open_executor(scheduler, jobs or os.cpu_count() or 1, clean=True) as executor,
+            progress_bar(quiet, unit="bags") as bar,
+        ):
             task = bar.add_task("ingesting", total=len(inputs))
-            items = ingest_batch(inputs, output, options, force=force, executor=executor,
-                                 on_done=done)
+            items = ingest_batch(
+                inputs, output, options, force=force, executor=executor, on_done=done
+            )
     except Interrupted as err:
         if written:  # each run is whole, and the same command resumes the batch
             runs = "1 run was" if len(written) == 1 else f"{len(written)} runs were"
-            err.message = (f"interrupted; {runs} written to {output}, the others were not; "
-                           "the same command resumes the batch")
+            err.message = (
+                f"interrupted; {runs} written to {output}, the others were not; "
+                "the same command resumes the batch"
+            )
         raise
-    counts = {status: sum(item.status == status for item in items)
-              for status in ("ingested", "skipped", "failed")}
+    counts = {
+        status: sum(item.status == status for item in items)
+        for status in ("ingested", "skipped", "failed")
+    }
     for item in items:
         for message in item.warnings:
             typer.echo(f"warning: {item.input}: {message}", err=True)
@@ -301,8 +346,9 @@ def images(
     path: Annotated[Path, typer.Argument(help="A folder of images, taken in name order.")],
     output: Annotated[Path, OUTPUT],
     camera_info: Annotated[Path | None, CAMERA_INFO] = None,
-    timestamps: Annotated[Path | None, typer.Option(
-        help="CSV with a header: file[,t_s][,compass_deg].")] = None,
+    timestamps: Annotated[
+        Path | None, typer.Option(help="CSV with a header: file[,t_s][,compass_deg].")
+    ] = None,
     dictionary: Annotated[str | None, DICTIONARY] = None,
     ids: Annotated[str | None, IDS] = None,
     resource_ids: Annotated[str | None, RESOURCE_IDS] = None,
@@ -337,12 +383,20 @@ def log(
     path: Annotated[Path, typer.Argument(help="A simulation log (.csv or .jsonl).")],
     output: Annotated[Path, OUTPUT],
     ids: Annotated[str | None, IDS] = None,
-    cell_size: Annotated[float | None, typer.Option(
-        help="Metres per cell \\[default: the log's header, else 0.1].",
-        callback=finite_positive)] = None,
-    tick: Annotated[float | None, typer.Option(
-        help="Seconds per tick of the log \\[default: the log's header, else 0.1].",
-        callback=finite_positive)] = None,
+    cell_size: Annotated[
+        float | None,
+        typer.Option(
+            help="Metres per cell \\[default: the log's header, else 0.1].",
+            callback=finite_positive,
+        ),
+    ] = None,
+    tick: Annotated[
+        float | None,
+        typer.Option(
+            help="Seconds per tick of the log \\[default: the log's header, else 0.1].",
+            callback=finite_positive,
+        ),
+    ] = None,
     start: Annotated[float | None, START] = None,
     end: Annotated[float | None, END] = None,
     force: bool = FORCE_OPTION,
@@ -352,8 +406,9 @@ def log(
     from routetools.ingest import IngestOptions, ingest_log, parse_ids
 
     with usage_errors():
-        options = IngestOptions(ids=parse_ids(ids), cell_m=cell_size, tick_s=tick,
-                                start_s=start, end_s=end)
+        options = IngestOptions(
+            ids=parse_ids(ids), cell_m=cell_size, tick_s=tick, start_s=start, end_s=end
+        )
     check_inputs_and_output(output, [path], force)
     _finish(ingest_log(path, options), output, force, json_output=json_output)
 
@@ -361,9 +416,14 @@ def log(
 @app.command()
 def inspect(
     path: Annotated[Path, typer.Argument(help="ROS 1 .bag, ROS 2 bag directory, .db3 or .mcap.")],
-    detect: Annotated[bool, typer.Option(
-        "--detect", help="Also try every predefined ArUco dictionary on up to 30 frames "
-                         "spread over the recording.")] = False,
+    detect: Annotated[
+        bool,
+        typer.Option(
+            "--detect",
+            help="Also try every predefined ArUco dictionary on up to 30 frames "
+            "spread over the recording.",
+        ),
+    ] = False,
 ) -> None:
     """List a bag's topics, types, counts and duration, and what ingest would use."""
     from rich.table import Table
@@ -374,11 +434,16 @@ def inspect(
     with one_line_warnings():
         listing = inspect_bag(path)
     console = stdout_console()
-    console.print(f"{listing.path}: {listing.storage}, {listing.messages} messages, "
-                  f"{listing.duration_s:.2f} s")
+    console.print(
+        f"{listing.path}: {listing.storage}, {listing.messages} messages, "
+        f"{listing.duration_s:.2f} s"
+    )
     table = Table("topic", "type", "messages", "used as")
-    roles = {listing.camera: "camera", listing.camera_info: "camera info",
-             listing.odom: "odometry (pose)"}
+    roles = {
+        listing.camera: "camera",
+        listing.camera_info: "camera info",
+        listing.odom: "odometry (pose)",
+    }
     for info in listing.topics:
         used = []
         if roles.get(info.topic):
@@ -387,8 +452,12 @@ def inspect(
             used.append("compass (heading)")
         table.add_row(info.topic, info.msgtype, str(info.count), ", ".join(used))
     console.print(table)
-    for role, value in (("camera", listing.camera), ("camera info", listing.camera_info),
-                        ("compass", listing.compass), ("odometry", listing.odom)):
+    for role, value in (
+        ("camera", listing.camera),
+        ("camera info", listing.camera_info),
+        ("compass", listing.compass),
+        ("odometry", listing.odom),
+    ):
         console.print(f"{role}: {value or 'none found'}")
     if detect:
         _print_survey(console, path, listing)
@@ -410,14 +479,19 @@ def _print_survey(console: Console, path: Path, listing: BagListing) -> None:
     table = Table("dictionary", "frames with markers", "ids seen")
     for count in survey.counts:
         ids = ", ".join(str(i) for i in count.ids[:12]) + (" ..." if len(count.ids) > 12 else "")
-        table.add_row(count.dictionary, f"{count.frames_with_markers} of {survey.sampled_frames}",
-                      ids or "-")
+        table.add_row(
+            count.dictionary, f"{count.frames_with_markers} of {survey.sampled_frames}", ids or "-"
+        )
     console.print(table)
     best = survey.best
     if best is None:
-        console.print(f"no predefined ArUco dictionary finds a marker in the "
-                      f"{survey.sampled_frames} sampled frames.")
+        console.print(
+            f"no predefined ArUco dictionary finds a marker in the "
+            f"{survey.sampled_frames} sampled frames."
+        )
     else:
-        console.print(f"{best.dictionary} finds markers in {best.frames_with_markers} of "
-                      f"{survey.sampled_frames} sampled frames: ingest with --dictionary "
-                      f"{best.dictionary}")
+        console.print(
+            f"{best.dictionary} finds markers in {best.frames_with_markers} of "
+            f"{survey.sampled_frames} sampled frames: ingest with --dictionary "
+            f"{best.dictionary}"
+        )

@@ -76,9 +76,13 @@ def root(
     debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of errors.")] = False,
     verbose: Annotated[
         int,
-        typer.Option("--verbose", "-v", count=True,
-                     help="Show what the stages log on stderr (what ingest skipped, for one); "
-                     "-vv for more detail."),
+        typer.Option(
+            "--verbose",
+            "-v",
+            count=True,
+            help="Show what the stages log on stderr (what ingest skipped, for one); "
+            "-vv for more detail.",
+        ),
     ] = 0,
     version: Annotated[
         bool,
@@ -103,8 +107,10 @@ def reverse(
     ] = None,
     method: Annotated[
         Literal["mirror", "predicted"],
-        typer.Option(help="mirror: the paper's mirrored views; predicted: the views expected "
-                     "where each reverse segment starts."),
+        typer.Option(
+            help="mirror: the paper's mirrored views; predicted: the views expected "
+            "where each reverse segment starts."
+        ),
     ] = "mirror",
     speed: Annotated[
         float, typer.Option(help="With --method predicted: the animat's speed, cells per tick.")
@@ -119,8 +125,9 @@ def reverse(
     if output != "-":
         check_output(Path(output), force, [route])
     direct = load_route(route)
-    back = reverse_route(direct, min_period_ticks=min_period, now_tick=now, method=method,
-                         speed_cells_per_tick=speed)
+    back = reverse_route(
+        direct, min_period_ticks=min_period, now_tick=now, method=method, speed_cells_per_tick=speed
+    )
     write_output(output, dumps_route(back), force=force)
     if output != "-":
         typer.echo(
@@ -161,7 +168,6 @@ def schema(
     from routetools.cli.formats import SCHEMAS
 
     sys.stdout.write(json.dumps(SCHEMAS[name](), indent=2) + "\n")
-
 
 
 def main() -> None:

@@ -78,9 +78,15 @@ def register(app: typer.Typer) -> None:
 
         with usage_errors():
             options = ingest_cli.build_options(
-                dictionary=dictionary, ids=ids, resource_ids=resource_ids, base_ids=base_ids,
-                marker_size=marker_size, camera_info=camera_info, cell_size=cell_size,
-                tick=tick, jobs=jobs,
+                dictionary=dictionary,
+                ids=ids,
+                resource_ids=resource_ids,
+                base_ids=base_ids,
+                marker_size=marker_size,
+                camera_info=camera_info,
+                cell_size=cell_size,
+                tick=tick,
+                jobs=jobs,
             )
         tasks: dict[str, Any] = {}
         with ingest_cli.one_line_warnings(), progress_bar(quiet, "frames") as bar:
@@ -91,19 +97,31 @@ def register(app: typer.Typer) -> None:
                     tasks[task] = bar.add_task(task, total=total, **unit)
                 bar.update(tasks[task], completed=done, total=total)
 
-            made = run_pipeline(recording, back_recording, output, config=config_path,
-                                min_period_ticks=min_period, formats=formats, force=force,
-                                options=options, progress=progress)
+            made = run_pipeline(
+                recording,
+                back_recording,
+                output,
+                config=config_path,
+                min_period_ticks=min_period,
+                formats=formats,
+                force=force,
+                options=options,
+                progress=progress,
+            )
         if json_output:
             print_json({"output": str(output), **made.summary})
             return
         console = stdout_console()
-        console.print(f"route: {len(made.route.scenes)} scenes; reverse route: "
-                      f"{len(made.back.scenes)} scenes (min period {min_period} ticks)")
+        console.print(
+            f"route: {len(made.route.scenes)} scenes; reverse route: "
+            f"{len(made.back.scenes)} scenes (min period {min_period} ticks)"
+        )
         for name, replayed in made.replays.items():
-            console.print(f"{name}: {replayed.scenes_recognised} of "
-                          f"{replayed.result.scene_count} scenes recognised, "
-                          f"{verdict(replayed.route, replayed.result)}")
+            console.print(
+                f"{name}: {replayed.scenes_recognised} of "
+                f"{replayed.result.scene_count} scenes recognised, "
+                f"{verdict(replayed.route, replayed.result)}"
+            )
         if "back" not in made.runs:
             console.print("no return recording given, so the reverse route was not replayed.")
         console.print(f"wrote {output} (open {output}/report/index.html)")

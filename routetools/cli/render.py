@@ -40,8 +40,7 @@ def _goal_id(text: str | None, name: str) -> int | None:
     if text.strip().lower() == "none":
         return None
     if not text.strip().isdigit():
-        raise SimError(f"--{name}-id {text!r} is not a marker id (a non-negative integer) "
-                       "or none.")
+        raise SimError(f"--{name}-id {text!r} is not a marker id (a non-negative integer) or none.")
     return int(text)
 
 
@@ -52,36 +51,77 @@ def register(app: typer.Typer) -> None:
 
 def render(
     run_dir: Annotated[Path, typer.Argument(help="A simulated run directory (meta.world).")],
-    output: Annotated[Path, typer.Option("--output", "-o", help=(
-        "The bag: X.mcap (ros2-mcap), X.db3 or a directory (ros2-sqlite3), X.bag (ros1)."))],
-    format: Annotated[Literal["ros2-mcap", "ros2-sqlite3", "ros1"], typer.Option(
-        "--format", help="ros2-mcap, ros2-sqlite3 or ros1.")] = "ros2-mcap",
-    size: Annotated[str, typer.Option(help="Image size WIDTHxHEIGHT in pixels.",
-                                      callback=checked_by(_size))] = "640x480",
-    fov: Annotated[float | None, typer.Option(
-        min=1, max=170,
-        help="Horizontal field of view, degrees \\[default: the world's animat fov_deg].")] = None,
-    dictionary: Annotated[str, typer.Option(help="ArUco dictionary.",
-                                            callback=checked_by(_dictionary))] = "DICT_4X4_50",
-    marker_size: Annotated[float, typer.Option(help="Marker side in metres.",
-                                               callback=finite_positive)] = 0.5,
-    image_format: Annotated[Literal["png", "jpeg", "jpg"], typer.Option(
-        help="png (lossless) or jpeg.", case_sensitive=False)] = "png",
+    output: Annotated[
+        Path,
+        typer.Option(
+            "--output",
+            "-o",
+            help=(
+                "The bag: X.mcap (ros2-mcap), X.db3 or a directory (ros2-sqlite3), X.bag (ros1)."
+            ),
+        ),
+    ],
+    format: Annotated[
+        Literal["ros2-mcap", "ros2-sqlite3", "ros1"],
+        typer.Option("--format", help="ros2-mcap, ros2-sqlite3 or ros1."),
+    ] = "ros2-mcap",
+    size: Annotated[
+        str, typer.Option(help="Image size WIDTHxHEIGHT in pixels.", callback=checked_by(_size))
+    ] = "640x480",
+    fov: Annotated[
+        float | None,
+        typer.Option(
+            min=1,
+            max=170,
+            help="Horizontal field of view, degrees \\[default: the world's animat fov_deg].",
+        ),
+    ] = None,
+    dictionary: Annotated[
+        str, typer.Option(help="ArUco dictionary.", callback=checked_by(_dictionary))
+    ] = "DICT_4X4_50",
+    marker_size: Annotated[
+        float, typer.Option(help="Marker side in metres.", callback=finite_positive)
+    ] = 0.5,
+    image_format: Annotated[
+        Literal["png", "jpeg", "jpg"],
+        typer.Option(help="png (lossless) or jpeg.", case_sensitive=False),
+    ] = "png",
     jpeg_quality: Annotated[int, typer.Option(min=1, max=100, help="JPEG quality, 1..100.")] = 95,
-    png_compression: Annotated[int, typer.Option(
-        min=0, max=9, help="PNG compression level, 0..9 (1 is fast, 9 is smallest).")] = 1,
-    max_range: Annotated[float | None, typer.Option(
-        help="Draw landmarks up to this many cells away \\[default: the animat's range; "
-             "inf = all].", callback=positive)] = None,
-    pass_number: Annotated[int | None, typer.Option(
-        "--pass", min=1, help="Render only the frames of this pass (the run's 'pass' column: "
-                              "1 = first outbound leg, 2 = first way home...).")] = None,
-    resource_id: Annotated[str | None, typer.Option(
-        help="ArUco id drawn on the resource, or none \\[default: 48].",
-        callback=checked_by(lambda text: _goal_id(text, "resource")))] = None,
-    base_id: Annotated[str | None, typer.Option(
-        help="ArUco id drawn on the base, or none \\[default: 49].",
-        callback=checked_by(lambda text: _goal_id(text, "base")))] = None,
+    png_compression: Annotated[
+        int,
+        typer.Option(min=0, max=9, help="PNG compression level, 0..9 (1 is fast, 9 is smallest)."),
+    ] = 1,
+    max_range: Annotated[
+        float | None,
+        typer.Option(
+            help="Draw landmarks up to this many cells away \\[default: the animat's range; "
+            "inf = all].",
+            callback=positive,
+        ),
+    ] = None,
+    pass_number: Annotated[
+        int | None,
+        typer.Option(
+            "--pass",
+            min=1,
+            help="Render only the frames of this pass (the run's 'pass' column: "
+            "1 = first outbound leg, 2 = first way home...).",
+        ),
+    ] = None,
+    resource_id: Annotated[
+        str | None,
+        typer.Option(
+            help="ArUco id drawn on the resource, or none \\[default: 48].",
+            callback=checked_by(lambda text: _goal_id(text, "resource")),
+        ),
+    ] = None,
+    base_id: Annotated[
+        str | None,
+        typer.Option(
+            help="ArUco id drawn on the base, or none \\[default: 49].",
+            callback=checked_by(lambda text: _goal_id(text, "base")),
+        ),
+    ] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:
@@ -105,13 +145,20 @@ def render(
     img_format = ImageFormat(image_format.lower().replace("jpg", "jpeg"))
     width, height = parse_size(size)
     with usage_errors():  # a combination of options, e.g. one id for resource and base
-        options = RenderOptions(width_px=width, height_px=height, fov_deg=fov,
-                                dictionary=check_dictionary(dictionary), marker_size_m=marker_size,
-                                image_format=img_format, jpeg_quality=jpeg_quality,
-                                png_compression=png_compression, bag_format=bag_format,
-                                max_range_cells=max_range,
-                                resource_marker_id=_goal_id(resource_id, "resource"),
-                                base_marker_id=_goal_id(base_id, "base"))
+        options = RenderOptions(
+            width_px=width,
+            height_px=height,
+            fov_deg=fov,
+            dictionary=check_dictionary(dictionary),
+            marker_size_m=marker_size,
+            image_format=img_format,
+            jpeg_quality=jpeg_quality,
+            png_compression=png_compression,
+            bag_format=bag_format,
+            max_range_cells=max_range,
+            resource_marker_id=_goal_id(resource_id, "resource"),
+            base_marker_id=_goal_id(base_id, "base"),
+        )
     check_output(output, force, [run_dir])
     run = read_run(run_dir)
     if pass_number is not None:
@@ -125,5 +172,8 @@ def render(
             bar.update(task, completed=done)
 
         summary = render_run(run, output, options, force=force, progress=progress)
-    typer.echo(f"wrote {output}: {summary.frames} frames ({bag_format.value}), "
-               f"{summary.markers_drawn} markers drawn", err=True)
+    typer.echo(
+        f"wrote {output}: {summary.frames} frames ({bag_format.value}), "
+        f"{summary.markers_drawn} markers drawn",
+        err=True,
+    )

@@ -47,8 +47,7 @@ def register(app: typer.Typer) -> None:
         ] = False,
         pass_number: Annotated[
             int | None,
-            typer.Option("--pass", min=1,
-                         help="Replay only this pass (leg, 1-based) of each run."),
+            typer.Option("--pass", min=1, help="Replay only this pass (leg, 1-based) of each run."),
         ] = None,
         from_tick: Annotated[int | None, typer.Option(min=0, help="First tick to replay.")] = None,
         to_tick: Annotated[int | None, typer.Option(min=0, help="Last tick to replay.")] = None,
@@ -62,9 +61,7 @@ def register(app: typer.Typer) -> None:
         ] = None,
         sweep_items: Annotated[
             list[str] | None,
-            typer.Option(
-                "--sweep", metavar="KEY=V1,V2,...", help="Sweep a setting (repeatable)."
-            ),
+            typer.Option("--sweep", metavar="KEY=V1,V2,...", help="Sweep a setting (repeatable)."),
         ] = None,
         jobs: Annotated[
             int | None,
@@ -126,9 +123,17 @@ def register(app: typer.Typer) -> None:
             with progress_bar(quiet, unit="ticks") as bar:
                 task = bar.add_task("replaying", total=None)
                 followed, result = replay_to_dir(
-                    route, runs[0], output, scene_config, config,
-                    reverse=reverse, window=window, overrides=settings,
-                    route_source=str(route_path), explain=explain, force=force,
+                    route,
+                    runs[0],
+                    output,
+                    scene_config,
+                    config,
+                    reverse=reverse,
+                    window=window,
+                    overrides=settings,
+                    route_source=str(route_path),
+                    explain=explain,
+                    force=force,
                     on_start=lambda total: bar.update(task, total=total),
                     progress=lambda n: bar.update(task, advance=n),
                 )
@@ -136,9 +141,14 @@ def register(app: typer.Typer) -> None:
                 from routetools.replay import outcome_document
                 from routetools.replay.files import route_summary
 
-                print_json({"output": str(output), **outcome_document(result),
-                            "route": route_summary(followed, str(route_path)),
-                            "run": str(runs[0])})
+                print_json(
+                    {
+                        "output": str(output),
+                        **outcome_document(result),
+                        "route": route_summary(followed, str(route_path)),
+                        "run": str(runs[0]),
+                    }
+                )
             else:
                 _print_summary(console, followed, result, output)
             return
@@ -146,8 +156,7 @@ def register(app: typer.Typer) -> None:
         from routetools.executor import open_executor
 
         total = len(runs) * max(1, _product(sweeps))
-        with open_executor(scheduler, jobs) as executor, \
-                progress_bar(quiet, unit="replays") as bar:
+        with open_executor(scheduler, jobs) as executor, progress_bar(quiet, unit="replays") as bar:
             task = bar.add_task("sweeping", total=total)
             rows = run_sweep(
                 route,
@@ -175,9 +184,16 @@ def register(app: typer.Typer) -> None:
         n_followed = sum(r.followed for r in rows)
         reached = sum(r.reached_goal for r in rows)
         if json_output:
-            print_json({"output": str(output), "rows": len(rows),
-                        "combinations": max(1, _product(sweeps)), "runs": len(runs),
-                        "followed": n_followed, "log_reached_goal": reached})
+            print_json(
+                {
+                    "output": str(output),
+                    "rows": len(rows),
+                    "combinations": max(1, _product(sweeps)),
+                    "runs": len(runs),
+                    "followed": n_followed,
+                    "log_reached_goal": reached,
+                }
+            )
             return
         console.print(
             f"wrote {output}/sweep.csv: {len(rows)} rows "
@@ -215,8 +231,10 @@ def _print_summary(console: Console, route: Route, result: ReplayResult, output:
             mark += f"  lost at {result.lost.tick}"
         table.add_row(str(index), landmark_label(scene.reference), str(scene.period_ticks), mark)
     console.print(table)
-    console.print(f"followed: {'yes' if result.followed else 'no'} (the route "
-                  f"{'led' if result.followed else 'did not lead'} to the {route.goal.value}).")
+    console.print(
+        f"followed: {'yes' if result.followed else 'no'} (the route "
+        f"{'led' if result.followed else 'did not lead'} to the {route.goal.value})."
+    )
     if result.reached_goal:
         console.print(
             f"log reached the goal at tick {result.goal_tick} ({result.goal_how}); "

@@ -18,7 +18,8 @@ def _formats(text: str) -> None:
 
 
 FORMATS_OPTION = typer.Option(
-    "--format", help="Figure formats, comma-separated (PNG always): pdf, png, svg.",
+    "--format",
+    help="Figure formats, comma-separated (PNG always): pdf, png, svg.",
     callback=checked_by(_formats),
 )
 

@@ -26,7 +26,8 @@ app = typer.Typer(
 )
 
 TICKS_OPTION = typer.Option(
-    min=1, help="Ticks per run (the run ends earlier when its passes are done).")
+    min=1, help="Ticks per run (the run ends earlier when its passes are done)."
+)
 PASSES_OPTION = typer.Option(min=1, help="Passes of the task: out, back, out by the route, back.")
 SEED_OPTION = typer.Option(min=0, help="Seed of everything random (compass, locator, odometry).")
 REVERSE_METHOD_OPTION = typer.Option(
@@ -51,9 +52,7 @@ def _choices(option: str, text: str, allowed: tuple[str, ...]) -> list[str]:
         raise SimError(f"{option} needs at least one of {', '.join(allowed)}.")
     for name in names:
         if name not in allowed:
-            raise SimError(
-                f"{option} {name!r} is not one of {', '.join(allowed)}."
-            )
+            raise SimError(f"{option} {name!r} is not one of {', '.join(allowed)}.")
     return list(dict.fromkeys(names))
 
 
@@ -95,8 +94,15 @@ def run_command(
 
     check_output(output, force, [world])
     loaded = load_world(world)
-    options = SimOptions(seed=seed, heading_deg=heading % 360.0, ticks=ticks, passes=passes,
-                         profile=profile, ablation=ablate, reverse_method=reverse_method)
+    options = SimOptions(
+        seed=seed,
+        heading_deg=heading % 360.0,
+        ticks=ticks,
+        passes=passes,
+        profile=profile,
+        ablation=ablate,
+        reverse_method=reverse_method,
+    )
     with progress_bar(quiet, unit="runs") as bar:
         task = bar.add_task(f"simulating {loaded.name}", total=1)
         result = simulate(loaded, options)
@@ -129,15 +135,20 @@ def experiment_command(
         bool, typer.Option("--keep-runs", help="Also write every run directory under runs/.")
     ] = False,
     profile: Annotated[
-        str, typer.Option(help=PROFILE_HELP + " A comma-separated list runs each.",
-                          callback=checked_by(_profiles))
+        str,
+        typer.Option(
+            help=PROFILE_HELP + " A comma-separated list runs each.", callback=checked_by(_profiles)
+        ),
     ] = "paper",
     ablate: Annotated[
         str,
-        typer.Option(help=(
-            "Comma-separated ablations of homing to run for every profile: none, "
-            "no-reverse-route, no-fallback."
-        ), callback=checked_by(_ablations)),
+        typer.Option(
+            help=(
+                "Comma-separated ablations of homing to run for every profile: none, "
+                "no-reverse-route, no-fallback."
+            ),
+            callback=checked_by(_ablations),
+        ),
     ] = "none",
     reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
     scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
@@ -163,21 +174,36 @@ def experiment_command(
     check_scheduler_jobs(scheduler, jobs)
     check_output(output, force, worlds)
     loaded = [load_world(path) for path in worlds]
-    options = SimOptions(seed=seed, ticks=ticks, passes=passes, record=False,
-                         profile=combinations[0][0], ablation=combinations[0][1],
-                         reverse_method=reverse_method)
+    options = SimOptions(
+        seed=seed,
+        ticks=ticks,
+        passes=passes,
+        record=False,
+        profile=combinations[0][0],
+        ablation=combinations[0][1],
+        reverse_method=reverse_method,
+    )
     total = len(loaded) * runs * len(combinations)
     start = time.monotonic()
-    with open_executor(scheduler, jobs or os.cpu_count() or 1) as executor, \
-            progress_bar(quiet, unit="runs") as bar:
+    with (
+        open_executor(scheduler, jobs or os.cpu_count() or 1) as executor,
+        progress_bar(quiet, unit="runs") as bar,
+    ):
         task = bar.add_task("simulating", total=total)
 
         def done(count: int) -> None:
             bar.update(task, completed=count)
 
         result = write_experiment(
-            output, loaded, [str(p) for p in worlds], options, runs=runs,
-            keep_runs=keep_runs, force=force, on_done=done, combinations=combinations,
+            output,
+            loaded,
+            [str(p) for p in worlds],
+            options,
+            runs=runs,
+            keep_runs=keep_runs,
+            force=force,
+            on_done=done,
+            combinations=combinations,
             executor=executor,
         )
         ran_on = executor.describe()
@@ -188,16 +214,23 @@ def experiment_command(
     for row in ablation_table(result.results):
         figures = ", ".join(
             f"{name} {p.value:.1%} ({p.successes}/{p.total})" if p.total else f"{name} n/a"
-            for name, p in (("return rate", row.return_rate),
-                            ("full-success rate", row.full_success_rate),
-                            ("route share", row.route_share))
+            for name, p in (
+                ("return rate", row.return_rate),
+                ("full-success rate", row.full_success_rate),
+                ("route share", row.route_share),
+            )
         )
         typer.echo(f"  {row.profile}, {row.ablation}: {figures}", err=True)
     if json_output:
         from routetools.api import Experiment
 
-        print_json({"output": str(output), "runs": len(result.results),
-                    **Experiment(result.results, tuple(combinations), output).summary()})
+        print_json(
+            {
+                "output": str(output),
+                "runs": len(result.results),
+                **Experiment(result.results, tuple(combinations), output).summary(),
+            }
+        )
 
 
 @app.command("automata")
@@ -207,9 +240,13 @@ def automata_command(
         typer.Option("--format", help="Output: table, dot or mermaid."),
     ] = "table",
     profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = "paper",
-    automaton: Annotated[str | None, typer.Option(
-        help="Only this automaton (e.g. forage); with --format mermaid one bare diagram, "
-             "as a .mmd file holds it.")] = None,
+    automaton: Annotated[
+        str | None,
+        typer.Option(
+            help="Only this automaton (e.g. forage); with --format mermaid one bare diagram, "
+            "as a .mmd file holds it."
+        ),
+    ] = None,
 ) -> None:
     """Print the controller's automata (transition tables) as text, dot or mermaid
     (Markdown: one fenced diagram per automaton)."""
@@ -221,8 +258,10 @@ def automata_command(
         if automaton not in automata:
             from typer._click.exceptions import UsageError
 
-            raise UsageError(f"--automaton {automaton!r} is not an automaton of the {profile} "
-                             f"profile; choose one of {', '.join(automata)}.")
+            raise UsageError(
+                f"--automaton {automaton!r} is not an automaton of the {profile} "
+                f"profile; choose one of {', '.join(automata)}."
+            )
         automata = {automaton: automata[automaton]}
 
     if format == "dot":

@@ -75,8 +75,11 @@ def bearing_columns(dirs_deg: Sequence[float], camera: CameraModel) -> list[floa
     import cv2
 
     out: list[float | None] = [None] * len(dirs_deg)
-    rays = [(i, math.tan(math.radians(d))) for i, d in enumerate(dirs_deg)
-            if math.isfinite(d) and abs(d) < 90.0]
+    rays = [
+        (i, math.tan(math.radians(d)))
+        for i, d in enumerate(dirs_deg)
+        if math.isfinite(d) and abs(d) < 90.0
+    ]
     if not rays:
         return out
     points = np.array([[t, 0.0, 1.0] for _, t in rays], dtype=np.float64).reshape(-1, 1, 3)
@@ -109,8 +112,10 @@ def frame_marks(
     Each sighting takes the unused detection of the same id whose centre column is nearest
     to the sighting's centre bearing (ids may repeat in a world).
     """
-    free = [(detected_name(mid, goal_ids), np.asarray(quad, dtype=np.float64))
-            for mid, quad in detections]
+    free = [
+        (detected_name(mid, goal_ids), np.asarray(quad, dtype=np.float64))
+        for mid, quad in detections
+    ]
     out = []
     for row in sightings:
         dirs = [float(row[f"{edge}_dir_deg"]) for edge in EDGES]
@@ -123,10 +128,20 @@ def frame_marks(
             best = min(same, key=lambda i: abs(float(free[i][1][:, 0].mean()) - target))
             quad = free.pop(best)[1]
             outline = tuple((float(x), float(y)) for x, y in quad)
-        row_px = (float(np.mean([y for _, y in outline])) if outline is not None
-                  else float(camera.k[5]))
-        left, centre, right = (EdgeMark(edge, d, x)
-                               for edge, d, x in zip(EDGES, dirs, columns, strict=True))
-        out.append(MarkerMark(str(row["id"]), str(row["kind"]), outline, row_px,
-                              (left, centre, right), float(row["center_dist"])))
+        row_px = (
+            float(np.mean([y for _, y in outline])) if outline is not None else float(camera.k[5])
+        )
+        left, centre, right = (
+            EdgeMark(edge, d, x) for edge, d, x in zip(EDGES, dirs, columns, strict=True)
+        )
+        out.append(
+            MarkerMark(
+                str(row["id"]),
+                str(row["kind"]),
+                outline,
+                row_px,
+                (left, centre, right),
+                float(row["center_dist"]),
+            )
+        )
     return tuple(out)

@@ -65,8 +65,14 @@ SCENE_COLOURS: dict[str, tuple[int, int, int]] = {"S": (0, 0, 0), "R": (204, 121
 """RGB of the memorised scenes (black) and the reverse route's (Okabe-Ito purple), as on
 the report's maps."""
 
-LOG_LEVELS = {"lost": "WARNING", "reached_goal": "INFO", "matched": "INFO",
-              "advanced": "INFO", "passed": "INFO", "searching": "DEBUG"}
+LOG_LEVELS = {
+    "lost": "WARNING",
+    "reached_goal": "INFO",
+    "matched": "INFO",
+    "advanced": "INFO",
+    "passed": "INFO",
+    "searching": "DEBUG",
+}
 """``foxglove.Log`` level of each replay verdict (unknown verdicts: INFO)."""
 
 
@@ -91,8 +97,10 @@ def _schemas() -> dict[str, Any]:
     from foxglove_schemas_protobuf.PosesInFrame_pb2 import PosesInFrame
     from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 
-    return {cls.DESCRIPTOR.full_name: cls for cls in (
-        CompressedImage, ImageAnnotations, Log, PoseInFrame, PosesInFrame, SceneUpdate)}
+    return {
+        cls.DESCRIPTOR.full_name: cls
+        for cls in (CompressedImage, ImageAnnotations, Log, PoseInFrame, PosesInFrame, SceneUpdate)
+    }
 
 
 def file_descriptor_set(message_class: Any) -> bytes:
@@ -139,8 +147,9 @@ def _pose(message: Any, x_m: float, y_m: float, yaw_compass_deg: float, z_m: flo
 # -- what goes into the file (pure: run -> messages) ------------------------------------
 
 
-def image_annotations(t_ns: int, marks: Sequence[MarkerMark], cls: Any,
-                      tick_half_px: float = 14.0) -> Any:
+def image_annotations(
+    t_ns: int, marks: Sequence[MarkerMark], cls: Any, tick_half_px: float = 14.0
+) -> Any:
     """One ``foxglove.ImageAnnotations``: per mark its outline (a line loop), the left edge,
     centre and right edge ticks (a line list), and two texts (id and distance above,
     bearings below)."""
@@ -172,8 +181,10 @@ def image_annotations(t_ns: int, marks: Sequence[MarkerMark], cls: Any,
                 point.x, point.y = edge.x_px, y
         xs = [e.x_px for e in mark.edges if e.x_px is not None]
         left = min(xs) if xs else 0.0
-        for text, y in ((f"{mark.name}  {mark.center_dist_cells:.1f} cells", top - 6.0),
-                        (mark.bearings, mark.row_px + tick_half_px + 16.0)):
+        for text, y in (
+            (f"{mark.name}  {mark.center_dist_cells:.1f} cells", top - 6.0),
+            (mark.bearings, mark.row_px + tick_half_px + 16.0),
+        ):
             label = message.texts.add()
             _stamp(label.timestamp, t_ns)
             label.position.x, label.position.y = left, y
@@ -192,20 +203,31 @@ def world_objects(run: Run) -> list[tuple[str, str, float, float, float]]:
     out: list[tuple[str, str, float, float, float]] = []
     if isinstance(world, dict):
         for landmark in world.get("landmarks") or []:
-            out.append((str(landmark.get("id")), "landmark", float(landmark["x"]),
-                        float(landmark["y"]), float(landmark.get("radius", 1.0))))
+            out.append(
+                (
+                    str(landmark.get("id")),
+                    "landmark",
+                    float(landmark["x"]),
+                    float(landmark["y"]),
+                    float(landmark.get("radius", 1.0)),
+                )
+            )
         for kind in ("base", "resource"):
             disc = world.get(kind)
             if isinstance(disc, dict) and "x" in disc and "y" in disc:
-                out.append((kind, kind, float(disc["x"]), float(disc["y"]),
-                            float(disc.get("radius", 1.0))))
+                out.append(
+                    (kind, kind, float(disc["x"]), float(disc["y"]), float(disc.get("radius", 1.0)))
+                )
         return out
     from routetools.report.runplots import estimated_objects
 
-    kinds = dict(zip(run.sightings["id"].astype(str), run.sightings["kind"].astype(str),
-                     strict=True))
-    return [(ident, kinds.get(ident, "landmark"), x, y, r)
-            for ident, (x, y, r) in estimated_objects(run).items()]
+    kinds = dict(
+        zip(run.sightings["id"].astype(str), run.sightings["kind"].astype(str), strict=True)
+    )
+    return [
+        (ident, kinds.get(ident, "landmark"), x, y, r)
+        for ident, (x, y, r) in estimated_objects(run).items()
+    ]
 
 
 def _entity(update: Any, t_ns: int, ident: str, label: str) -> Any:
@@ -222,14 +244,23 @@ def _entity(update: Any, t_ns: int, ident: str, label: str) -> Any:
     return entity
 
 
-def world_update(t_ns: int, objects: Sequence[tuple[str, str, float, float, float]],
-                 cell_m: float, estimated: bool, cls: Any) -> Any:
+def world_update(
+    t_ns: int,
+    objects: Sequence[tuple[str, str, float, float, float]],
+    cell_m: float,
+    estimated: bool,
+    cls: Any,
+) -> Any:
     """One ``foxglove.SceneUpdate`` with a cylinder and a label per object."""
     update = cls()
     for ident, kind, x, y, radius in objects:
         name = kind if ident == kind else f"{kind} {ident}"
-        entity = _entity(update, t_ns, f"{kind}:{ident}",
-                         name + (" (placed from sightings)" if estimated else ""))
+        entity = _entity(
+            update,
+            t_ns,
+            f"{kind}:{ident}",
+            name + (" (placed from sightings)" if estimated else ""),
+        )
         entity.texts[0].pose.position.x = x * cell_m
         entity.texts[0].pose.position.y = y * cell_m
         entity.texts[0].pose.position.z = 0.6
@@ -245,9 +276,15 @@ def world_update(t_ns: int, objects: Sequence[tuple[str, str, float, float, floa
     return update
 
 
-def scene_updates(route: Route, prefix: str, poses: dict[int, tuple[float, float, float]],
-                  tick_time: Callable[[int], int], cell_m: float, cls: Any,
-                  rgb: tuple[int, int, int]) -> tuple[list[tuple[int, Any]], int]:
+def scene_updates(
+    route: Route,
+    prefix: str,
+    poses: dict[int, tuple[float, float, float]],
+    tick_time: Callable[[int], int],
+    cell_m: float,
+    cls: Any,
+    rgb: tuple[int, int, int],
+) -> tuple[list[tuple[int, Any]], int]:
     """One ``foxglove.SceneUpdate`` per scene placed at the pose of its start tick (a sphere,
     an arrow along the scene's heading, and a label ``S0: ref {3} left, 68 ticks``, numbered
     from 0 as on the report's maps and in replays); returns ``[(t_ns, message)]`` and how
@@ -266,9 +303,13 @@ def scene_updates(route: Route, prefix: str, poses: dict[int, tuple[float, float
         reference = scene.reference
         bypass = reference.bypass.value if reference.bypass is not None else "none"
         update = cls()
-        entity = _entity(update, t_ns, f"{prefix}{number}",
-                         f"{prefix}{number}: ref {landmark_label(reference)} {bypass}, "
-                         f"{scene.period_ticks} ticks")
+        entity = _entity(
+            update,
+            t_ns,
+            f"{prefix}{number}",
+            f"{prefix}{number}: ref {landmark_label(reference)} {bypass}, "
+            f"{scene.period_ticks} ticks",
+        )
         label = entity.texts[0].pose
         label.position.x, label.position.y, label.position.z = x * cell_m, y * cell_m, 0.9
         label.orientation.w = 1.0
@@ -309,9 +350,13 @@ def _poses(run: Run) -> dict[int, tuple[float, float, float]]:
     return {int(t): (x, y, yaw) for t, x, y, yaw in table if np.isfinite([x, y, yaw]).all()}
 
 
-def _small_messages(run: Run, route: Route | None, back: Route | None,
-                    replay: ReplayDir | None, schemas: dict[str, Any]
-                    ) -> tuple[list[tuple[int, str, Any]], int]:
+def _small_messages(
+    run: Run,
+    route: Route | None,
+    back: Route | None,
+    replay: ReplayDir | None,
+    schemas: dict[str, Any],
+) -> tuple[list[tuple[int, str, Any]], int]:
     """Every message but the camera's, as ``(t_ns, topic, message)``."""
     clock = _tick_clock(run)
     poses = _poses(run)
@@ -333,16 +378,32 @@ def _small_messages(run: Run, route: Route | None, back: Route | None,
         out.append((t_first, "/animat/trajectory", trajectory))
     objects = world_objects(run)
     if objects:
-        out.append((t_first, "/world", world_update(
-            t_first, objects, cell_m, not isinstance(run.meta.get("world"), dict),
-            schemas["foxglove.SceneUpdate"])))
+        out.append(
+            (
+                t_first,
+                "/world",
+                world_update(
+                    t_first,
+                    objects,
+                    cell_m,
+                    not isinstance(run.meta.get("world"), dict),
+                    schemas["foxglove.SceneUpdate"],
+                ),
+            )
+        )
     left_out = 0
-    for topic, prefix, given in (("/route/scenes", "S", route),
-                                 ("/route/back_scenes", "R", back)):
+    for topic, prefix, given in (("/route/scenes", "S", route), ("/route/back_scenes", "R", back)):
         if given is None:
             continue
-        updates, missed = scene_updates(given, prefix, poses, clock, cell_m,
-                                        schemas["foxglove.SceneUpdate"], SCENE_COLOURS[prefix])
+        updates, missed = scene_updates(
+            given,
+            prefix,
+            poses,
+            clock,
+            cell_m,
+            schemas["foxglove.SceneUpdate"],
+            SCENE_COLOURS[prefix],
+        )
         left_out += missed
         out.extend((t_ns, topic, update) for t_ns, update in updates)
     if replay is not None:
@@ -354,16 +415,19 @@ def _small_messages(run: Run, route: Route | None, back: Route | None,
             verdict = str(row["verdict"])
             log.level = cls.Level.Value(LOG_LEVELS.get(verdict, "INFO"))
             score = float(row["score"])
-            log.message = (f"tick {int(row['tick'])}: scene {int(row['scene'])} {verdict}"
-                           + (f", score {score:.2f}" if math.isfinite(score) else "")
-                           + (f" - {row['reasons']}" if row.get("reasons") else ""))
+            log.message = (
+                f"tick {int(row['tick'])}: scene {int(row['scene'])} {verdict}"
+                + (f", score {score:.2f}" if math.isfinite(score) else "")
+                + (f" - {row['reasons']}" if row.get("reasons") else "")
+            )
             log.name = "routetools.replay"
             out.append((t_ns, "/replay/verdicts", log))
     return out, left_out
 
 
-def _camera_messages(frames: Iterator[Any], schemas: dict[str, Any]
-                     ) -> Iterator[tuple[int, str, Any]]:
+def _camera_messages(
+    frames: Iterator[Any], schemas: dict[str, Any]
+) -> Iterator[tuple[int, str, Any]]:
     image_cls = schemas["foxglove.CompressedImage"]
     annotations_cls = schemas["foxglove.ImageAnnotations"]
     for frame in frames:
@@ -373,8 +437,11 @@ def _camera_messages(frames: Iterator[Any], schemas: dict[str, Any]
         image.data = frame.data
         image.format = frame.format
         yield frame.t_ns, "/camera/image", image
-        yield frame.t_ns, "/camera/annotations", image_annotations(frame.t_ns, frame.marks,
-                                                                   annotations_cls)
+        yield (
+            frame.t_ns,
+            "/camera/annotations",
+            image_annotations(frame.t_ns, frame.marks, annotations_cls),
+        )
 
 
 def write_foxglove(
@@ -422,22 +489,30 @@ def write_foxglove(
         with path.open("wb") as stream:
             writer = Writer(stream, compression=CompressionType.ZSTD)
             writer.start(profile="", library="routetools")
-            schema_ids = {name: writer.register_schema(
-                name=name, encoding="protobuf", data=file_descriptor_set(cls))
-                for name, cls in schemas.items()}
+            schema_ids = {
+                name: writer.register_schema(
+                    name=name, encoding="protobuf", data=file_descriptor_set(cls)
+                )
+                for name, cls in schemas.items()
+            }
             channels: dict[str, int] = {}
             merged = heapq.merge(camera(), small, key=lambda item: (item[0], order[item[1]]))
             for t_ns, topic, message in merged:
                 if topic not in channels:
                     channels[topic] = writer.register_channel(
-                        topic=topic, message_encoding="protobuf",
-                        schema_id=schema_ids[TOPICS[topic]])
-                writer.add_message(channel_id=channels[topic], log_time=t_ns, publish_time=t_ns,
-                                   sequence=counts[topic],
-                                   data=message.SerializeToString(deterministic=True))
+                        topic=topic,
+                        message_encoding="protobuf",
+                        schema_id=schema_ids[TOPICS[topic]],
+                    )
+                writer.add_message(
+                    channel_id=channels[topic],
+                    log_time=t_ns,
+                    publish_time=t_ns,
+                    sequence=counts[topic],
+                    data=message.SerializeToString(deterministic=True),
+                )
                 counts[topic] += 1
             writer.finish()
 
     write_path_atomic(Path(out_path), write, force=force)
-    return FoxgloveSummary(Path(out_path), {t: n for t, n in counts.items() if n},
-                           left_out)
+    return FoxgloveSummary(Path(out_path), {t: n for t, n in counts.items() if n}, left_out)

@@ -23,6 +23,7 @@ KIND_COLOURS_RGB: dict[str, tuple[int, int, int]] = {
 TICK_HALF_PX = 14
 """Half the height of an edge tick."""
 
+
 def kind_colour(kind: str) -> tuple[int, int, int]:
     """The RGB colour of an object kind (landmark colour for an unknown kind)."""
     return KIND_COLOURS_RGB.get(kind, KIND_COLOURS_RGB["landmark"])
@@ -42,24 +43,29 @@ def draw_marks(image: np.ndarray, marks: Sequence[MarkerMark]) -> np.ndarray:
         xs = [round(e.x_px) for e in mark.edges if e.x_px is not None]
         if mark.outline_px is not None:
             quad = np.round(np.asarray(mark.outline_px)).astype(np.int32).reshape(-1, 1, 2)
-            cv2.polylines(out, [quad], isClosed=True, color=colour, thickness=2,
-                          lineType=cv2.LINE_AA)
+            cv2.polylines(
+                out, [quad], isClosed=True, color=colour, thickness=2, lineType=cv2.LINE_AA
+            )
             top = min(int(quad[:, 0, 1].min()), row - TICK_HALF_PX)
             middle = int(quad[:, 0, 0].mean())
         else:
             top = row - TICK_HALF_PX
             middle = xs[len(xs) // 2] if xs else out.shape[1] // 2
         for x in xs:
-            cv2.line(out, (x, row - TICK_HALF_PX), (x, row + TICK_HALF_PX), colour, 2,
-                     cv2.LINE_AA)
-        _label(out, f"{mark.name}  {mark.center_dist_cells:.1f} cells", middle, top - 6,
-               colour)
+            cv2.line(out, (x, row - TICK_HALF_PX), (x, row + TICK_HALF_PX), colour, 2, cv2.LINE_AA)
+        _label(out, f"{mark.name}  {mark.center_dist_cells:.1f} cells", middle, top - 6, colour)
         _label(out, mark.bearings, middle, row + TICK_HALF_PX + 16, colour)
     return out
 
 
-def _label(image: np.ndarray, text: str, centre_x: int, baseline: int,
-           colour: tuple[int, int, int], scale: float = 0.42) -> None:
+def _label(
+    image: np.ndarray,
+    text: str,
+    centre_x: int,
+    baseline: int,
+    colour: tuple[int, int, int],
+    scale: float = 0.42,
+) -> None:
     """``text`` centred on ``centre_x`` on a white box, kept inside the image."""
     import cv2
 
@@ -67,8 +73,9 @@ def _label(image: np.ndarray, text: str, centre_x: int, baseline: int,
     (width, height), below = cv2.getTextSize(text, font, scale, 1)
     x = int(np.clip(centre_x - width // 2, 2, max(2, image.shape[1] - width - 2)))
     y = int(np.clip(baseline, height + 3, max(height + 3, image.shape[0] - below - 2)))
-    cv2.rectangle(image, (x - 2, y - height - 2), (x + width + 2, y + below), (255, 255, 255),
-                  cv2.FILLED)
+    cv2.rectangle(
+        image, (x - 2, y - height - 2), (x + width + 2, y + below), (255, 255, 255), cv2.FILLED
+    )
     cv2.putText(image, text, (x, y), font, scale, colour, 1, cv2.LINE_AA)
 
 
@@ -112,9 +119,15 @@ def write_frames(
             outlines += sum(m.outline_px is not None for m in frame.marks)
             if progress:
                 progress(count, source.total)
-        meta = {"format": FRAMES_FORMAT, "version": 1,
-                "run": str(run.path) if run.path else None,
-                "bag": str(bag) if bag is not None else None, "every": every,
-                "frames": count, "sightings_drawn": marks, "outlines": outlines}
+        meta = {
+            "format": FRAMES_FORMAT,
+            "version": 1,
+            "run": str(run.path) if run.path else None,
+            "bag": str(bag) if bag is not None else None,
+            "every": every,
+            "frames": count,
+            "sightings_drawn": marks,
+            "outlines": outlines,
+        }
         (tmp / "meta.json").write_text(dump_json(meta), encoding="utf-8")
     return FramesSummary(Path(out_dir), count, marks, outlines)

@@ -113,8 +113,7 @@ class FrameSource:
             options = RenderOptions()
             self.camera = self._rendering(lambda: render_camera(run, options))
             self.dictionary = options.dictionary
-            self.goal_ids = {marker_id: kind
-                             for kind, marker_id in options.goal_marker_ids.items()}
+            self.goal_ids = {marker_id: kind for kind, marker_id in options.goal_marker_ids.items()}
         else:
             self.camera = self._bag_camera(source)
             self.dictionary = str(source.get("dictionary") or DEFAULT_DICTIONARY)
@@ -140,10 +139,13 @@ class FrameSource:
     def _bag_camera(self, source: dict[str, Any]) -> CameraModel:
         camera = source.get("camera")
         if isinstance(camera, dict) and isinstance(camera.get("k"), list):
-            return CameraModel(int(camera.get("width") or 0), int(camera.get("height") or 0),
-                               tuple(float(v) for v in camera["k"]),
-                               tuple(float(v) for v in camera.get("d") or ()),
-                               str(camera.get("distortion_model") or "plumb_bob"))
+            return CameraModel(
+                int(camera.get("width") or 0),
+                int(camera.get("height") or 0),
+                tuple(float(v) for v in camera["k"]),
+                tuple(float(v) for v in camera.get("d") or ()),
+                str(camera.get("distortion_model") or "plumb_bob"),
+            )
         with self._open_bag() as reader:
             recorded = reader.recording().camera
         if recorded is None:
@@ -167,20 +169,26 @@ class FrameSource:
         from routetools.ingest.detect import DetectConfig, MarkerDetector
         from routetools.ingest.options import IdFilter, MarkerSizes
 
-        detector = MarkerDetector(DetectConfig(self.dictionary, IdFilter(), MarkerSizes(),
-                                               self.camera))
+        detector = MarkerDetector(
+            DetectConfig(self.dictionary, IdFilter(), MarkerSizes(), self.camera)
+        )
         frames = self._rendered() if self.bag is None else self._from_bag()
         for tick, t_ns, image, data, fmt in frames:
-            marks = frame_marks(self._by_tick.get(tick, []), detector.detect_markers(image),
-                                self.camera, self.goal_ids)
+            marks = frame_marks(
+                self._by_tick.get(tick, []),
+                detector.detect_markers(image),
+                self.camera,
+                self.goal_ids,
+            )
             yield CameraFrame(tick, t_ns, image, data, fmt, marks)
 
     def _rendered(self) -> Iterator[tuple[int, int, np.ndarray, bytes, str]]:
         from routetools.render import RenderOptions, rendered_frames
 
-        frames = self.run.frames.iloc[::self.every].reset_index(drop=True)
-        chosen = Run(meta=self.run.meta, frames=frames, sightings=self.run.sightings,
-                     path=self.run.path)
+        frames = self.run.frames.iloc[:: self.every].reset_index(drop=True)
+        chosen = Run(
+            meta=self.run.meta, frames=frames, sightings=self.run.sightings, path=self.run.path
+        )
         images = self._rendering(lambda: rendered_frames(chosen, RenderOptions()))
         ticks = frames["tick"].to_numpy(dtype=np.int64)
         stamps = frames["t_ns"].to_numpy(dtype=np.int64)

@@ -38,21 +38,26 @@ def tum_text(run: Run) -> str:
     frames = run.frames
     where = run.path or "the run"
     if not {"x", "y", "yaw_deg"} <= set(frames.columns):
-        raise ExportError(f"{where} has no pose (frames.parquet lacks x, y or yaw_deg), so it "
-                          "has no trajectory; ingest a recording with odometry.")
+        raise ExportError(
+            f"{where} has no pose (frames.parquet lacks x, y or yaw_deg), so it "
+            "has no trajectory; ingest a recording with odometry."
+        )
     stamps = frames["t_ns"].to_numpy(dtype=np.int64)
     pose = frames[["x", "y", "yaw_deg"]].to_numpy(dtype=float)
     known = np.isfinite(pose).all(axis=1)
     if not known.any():
-        raise ExportError(f"{where} has no frame with a known pose (x, y, yaw_deg); there "
-                          "is no trajectory to write.")
+        raise ExportError(
+            f"{where} has no frame with a known pose (x, y, yaw_deg); there "
+            "is no trajectory to write."
+        )
     cell_m = run.cell_m
-    lines = [f"# {TUM_COLUMNS} (routetools export tum of {run.path or 'a run'}; metres, "
-             "ENU yaw)"]
+    lines = [f"# {TUM_COLUMNS} (routetools export tum of {run.path or 'a run'}; metres, ENU yaw)"]
     for t_ns, (x, y, yaw) in zip(stamps[known], pose[known], strict=True):
         qx, qy, qz, qw = yaw_quaternion(compass_to_enu_yaw_deg(float(yaw)))
-        lines.append(f"{_seconds(int(t_ns))} {x * cell_m:.6f} {y * cell_m:.6f} 0.000000 "
-                     f"{qx:.9f} {qy:.9f} {qz:.9f} {qw:.9f}")
+        lines.append(
+            f"{_seconds(int(t_ns))} {x * cell_m:.6f} {y * cell_m:.6f} 0.000000 "
+            f"{qx:.9f} {qy:.9f} {qz:.9f} {qw:.9f}"
+        )
     return "\n".join(lines) + "\n"
 
 

@@ -133,8 +133,12 @@ def _ingest_task(options: IngestOptions, path: str) -> tuple[Any, float, str, tu
             run, error = None, str(err)
         except Exception as err:  # a recording that breaks a reader in an unforeseen way
             run, error = None, f"{path} could not be ingested ({type(err).__name__}: {err})."
-    return run, time.perf_counter() - start, " ".join(error.split()), tuple(
-        str(w.message) for w in caught)
+    return (
+        run,
+        time.perf_counter() - start,
+        " ".join(error.split()),
+        tuple(str(w.message) for w in caught),
+    )
 
 
 def _complete(run_dir: Path) -> dict[str, Any] | None:
@@ -151,8 +155,7 @@ def _complete(run_dir: Path) -> dict[str, Any] | None:
     return counts if isinstance(counts, dict) else {}
 
 
-def _check_dir(out_dir: Path, options: IngestOptions, inputs: Sequence[Path],
-               force: bool) -> None:
+def _check_dir(out_dir: Path, options: IngestOptions, inputs: Sequence[Path], force: bool) -> None:
     """``out_dir`` is new, empty, or an earlier batch with the same options (any options
     with ``force``); it is no input and not inside one."""
     import json
@@ -186,13 +189,17 @@ def manifest_csv(items: Sequence[BatchItem]) -> str:
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow(MANIFEST_COLUMNS)
     for item in items:
-        writer.writerow([
-            item.input, item.run, item.status,
-            "" if item.frames is None else item.frames,
-            "" if item.sightings is None else item.sightings,
-            "" if item.seconds is None else f"{item.seconds:.3f}",
-            item.error,
-        ])
+        writer.writerow(
+            [
+                item.input,
+                item.run,
+                item.status,
+                "" if item.frames is None else item.frames,
+                "" if item.sightings is None else item.sightings,
+                "" if item.seconds is None else f"{item.seconds:.3f}",
+                item.error,
+            ]
+        )
     return out.getvalue()
 
 
@@ -231,8 +238,9 @@ def ingest_batch(
     _check_dir(out_dir, options, protected, force)
     for name in names:
         check_output(out_dir / name, True, protected)
-    worker_options = replace(options, jobs=1,
-                             camera_info=Path(os.path.abspath(camera)) if camera else None)
+    worker_options = replace(
+        options, jobs=1, camera_info=Path(os.path.abspath(camera)) if camera else None
+    )
     items: list[BatchItem] = []
     todo: list[int] = []
     for index, (path, name) in enumerate(zip(inputs, names, strict=True)):
@@ -241,11 +249,19 @@ def ingest_batch(
             items.append(BatchItem(str(path), name, "pending"))
             todo.append(index)
         else:
-            items.append(BatchItem(str(path), name, "skipped", counts.get("frames_read"),
-                                   counts.get("sightings")))
+            items.append(
+                BatchItem(
+                    str(path), name, "skipped", counts.get("frames_read"), counts.get("sightings")
+                )
+            )
     out_dir.mkdir(parents=True, exist_ok=True)
-    meta = {"format": BATCH_FORMAT, "version": 1, "routetools_version": __version__,
-            "options": options_document(options), "files": [MANIFEST_FILE, "meta.json"]}
+    meta = {
+        "format": BATCH_FORMAT,
+        "version": 1,
+        "routetools_version": __version__,
+        "options": options_document(options),
+        "files": [MANIFEST_FILE, "meta.json"],
+    }
     write_file_atomic(out_dir / "meta.json", dump_json(meta), force=True)
     manifest = out_dir / MANIFEST_FILE
     write_file_atomic(manifest, manifest_csv(items), force=True)
@@ -257,8 +273,9 @@ def ingest_batch(
     paths = [os.path.abspath(inputs[i]) for i in todo]
     # OpenCV's threads in this process would hang a forked worker: clean workers
     with executor_or_local(executor, jobs, clean=True) as running:
-        for task, (run, seconds, error, caught), _ in running.run(_ingest_task, worker_options,
-                                                                  paths):
+        for task, (run, seconds, error, caught), _ in running.run(
+            _ingest_task, worker_options, paths
+        ):
             index = todo[task]
             item = _finish(items[index], out_dir, run, seconds, error, caught, force)
             items[index] = item
@@ -271,8 +288,15 @@ def ingest_batch(
     return items
 
 
-def _finish(item: BatchItem, out_dir: Path, run: Any, seconds: float, error: str,
-            caught: tuple[str, ...], force: bool) -> BatchItem:
+def _finish(
+    item: BatchItem,
+    out_dir: Path,
+    run: Any,
+    seconds: float,
+    error: str,
+    caught: tuple[str, ...],
+    force: bool,
+) -> BatchItem:
     """Write an input's run (in this process) and make its manifest row."""
     from routetools.io.rundir import write_run
 
@@ -284,5 +308,11 @@ def _finish(item: BatchItem, out_dir: Path, run: Any, seconds: float, error: str
     if run is None:
         return replace(item, status="failed", seconds=seconds, error=error, warnings=caught)
     counts = run.meta["counts"]
-    return replace(item, status="ingested", frames=counts["frames_read"],
-                   sightings=counts["sightings"], seconds=seconds, warnings=caught)
+    return replace(
+        item,
+        status="ingested",
+        frames=counts["frames_read"],
+        sightings=counts["sightings"],
+        seconds=seconds,
+        warnings=caught,
+    )

@@ -67,8 +67,9 @@ class CameraModel:
 def pinhole_camera(width_px: int, height_px: int, hfov_deg: float) -> CameraModel:
     """A distortion-free camera with square pixels, centred, with the given horizontal FOV."""
     if not 0 < hfov_deg < 180:
-        raise IngestError(f"a pinhole camera needs a field of view in (0, 180) degrees, "
-                          f"got {hfov_deg}.")
+        raise IngestError(
+            f"a pinhole camera needs a field of view in (0, 180) degrees, got {hfov_deg}."
+        )
     f = (width_px / 2) / math.tan(math.radians(hfov_deg) / 2)
     k = (f, 0.0, width_px / 2, 0.0, f, height_px / 2, 0.0, 0.0, 1.0)
     return CameraModel(width_px, height_px, k, (0.0, 0.0, 0.0, 0.0, 0.0))
@@ -127,8 +128,9 @@ def _pixels(value: Any, name: str, path: Path) -> int:
     except (TypeError, ValueError):
         number = math.nan
     if isinstance(value, bool) or not math.isfinite(number) or number < 0 or number % 1:
-        raise IngestError(f"calibration file {path}: {name} {value!r} is not a whole number "
-                          "of pixels.")
+        raise IngestError(
+            f"calibration file {path}: {name} {value!r} is not a whole number of pixels."
+        )
     return int(number)
 
 
@@ -184,8 +186,9 @@ def load_camera_file(path: Path) -> CameraModel:
     except OSError as err:
         raise IngestError(f"{source} cannot be read: {err.strerror}.") from err
     except UnicodeDecodeError as err:
-        raise IngestError(f"{source} is not UTF-8 text (invalid byte at offset "
-                          f"{err.start}).") from err
+        raise IngestError(
+            f"{source} is not UTF-8 text (invalid byte at offset {err.start})."
+        ) from err
     if text.lstrip().startswith(("%YAML:1.0", "<?xml")):
         doc = _opencv_document(text, source)
     else:

@@ -89,8 +89,11 @@ def build_run(
     import pandas as pd
 
     if not results:
-        where = " in the selected --start/--end range" if (
-            options.start_s is not None or options.end_s is not None) else ""
+        where = (
+            " in the selected --start/--end range"
+            if (options.start_s is not None or options.end_s is not None)
+            else ""
+        )
         raise IngestError(
             f"{recording.source.get('path')} has no camera frames{where}; nothing to ingest."
         )
@@ -109,36 +112,51 @@ def build_run(
         diffs = diffs[diffs > 0]
         tick_s = float(np.median(diffs)) / 1e9 if len(diffs) else 0.1
     heads = recording.headings
-    compass = interpolate_angles_deg(heads.t_ns, heads.values.get("compass_deg", np.zeros(0)),
-                                     times, HEADING_HOLD_NS)
+    compass = interpolate_angles_deg(
+        heads.t_ns, heads.values.get("compass_deg", np.zeros(0)), times, HEADING_HOLD_NS
+    )
     frames = pd.DataFrame({"tick": ticks, "t_ns": times, "compass_deg": compass})
     poses = recording.poses
     if len(poses):
-        frames["x"] = interpolate_values(poses.t_ns, poses.values["x_m"], times,
-                                         HEADING_HOLD_NS) / cell_m
-        frames["y"] = interpolate_values(poses.t_ns, poses.values["y_m"], times,
-                                         HEADING_HOLD_NS) / cell_m
-        frames["yaw_deg"] = interpolate_angles_deg(poses.t_ns, poses.values["yaw_deg"], times,
-                                                   HEADING_HOLD_NS)
+        frames["x"] = (
+            interpolate_values(poses.t_ns, poses.values["x_m"], times, HEADING_HOLD_NS) / cell_m
+        )
+        frames["y"] = (
+            interpolate_values(poses.t_ns, poses.values["y_m"], times, HEADING_HOLD_NS) / cell_m
+        )
+        frames["yaw_deg"] = interpolate_angles_deg(
+            poses.t_ns, poses.values["yaw_deg"], times, HEADING_HOLD_NS
+        )
     rows: list[tuple[Any, ...]] = []
     for tick, result in zip(ticks.tolist(), kept, strict=True):
         for s in result.sightings:
             # a goal marker is the goal object itself: id = kind, as in the simulator's runs
             ident = str(s.marker_id) if s.kind == "landmark" else s.kind
-            rows.append((tick, ident, s.kind,
-                         s.left_dir_deg, s.left_dist_m / cell_m,
-                         s.center_dir_deg, s.center_dist_m / cell_m,
-                         s.right_dir_deg, s.right_dist_m / cell_m))
+            rows.append(
+                (
+                    tick,
+                    ident,
+                    s.kind,
+                    s.left_dir_deg,
+                    s.left_dist_m / cell_m,
+                    s.center_dir_deg,
+                    s.center_dist_m / cell_m,
+                    s.right_dir_deg,
+                    s.right_dist_m / cell_m,
+                )
+            )
     sightings = sightings_table(rows)
     _log_what_was_left_out(str(recording.source.get("path")), results, kept, compass)
     source = dict(recording.source)
-    source.update({
-        "camera": config.camera.describe(),
-        "dictionary": config.dictionary,
-        "marker_size_m": config.marker_sizes.describe(),
-        "ids": config.ids.describe(),
-        "goal_marker_ids": config.goals.describe(),
-    })
+    source.update(
+        {
+            "camera": config.camera.describe(),
+            "dictionary": config.dictionary,
+            "marker_size_m": config.marker_sizes.describe(),
+            "ids": config.ids.describe(),
+            "goal_marker_ids": config.goals.describe(),
+        }
+    )
     meta = {
         "format": RUN_FORMAT,
         "version": RUN_VERSION,
@@ -150,8 +168,9 @@ def build_run(
             "frames_decoded": len(results) - failed,
             "frames_failed": failed,
             "sightings": len(sightings),
-            "goal_sightings": {kind: int((sightings["kind"] == kind).sum())
-                               for kind in ("resource", "base")},
+            "goal_sightings": {
+                kind: int((sightings["kind"] == kind).sum()) for kind in ("resource", "base")
+            },
         },
     }
     return Run(meta=meta, frames=frames, sightings=sightings)
@@ -164,21 +183,37 @@ def _log_what_was_left_out(
     failed = [r.index for r in results if not r.decoded]
     if failed:
         shown = ", ".join(map(str, failed[:10])) + (", ..." if len(failed) > 10 else "")
-        logger.warning("%s: %d of %d camera frames could not be decoded and were left out "
-                       "(their ticks are gaps): frames %s", path, len(failed), len(results),
-                       shown)
+        logger.warning(
+            "%s: %d of %d camera frames could not be decoded and were left out "
+            "(their ticks are gaps): frames %s",
+            path,
+            len(failed),
+            len(results),
+            shown,
+        )
     merged = len(results) - len(failed) - len(kept)
     if merged:
-        logger.debug("%s: %d decoded frames were dropped by resampling (a later frame of the "
-                     "same tick was kept)", path, merged)
+        logger.debug(
+            "%s: %d decoded frames were dropped by resampling (a later frame of the "
+            "same tick was kept)",
+            path,
+            merged,
+        )
     unknown = int(np.isnan(compass).sum())
     if unknown:
-        logger.info("%s: %d of %d ticks have no compass reading (no heading sample near "
-                    "them): their compass_deg is NaN", path, unknown, len(compass))
+        logger.info(
+            "%s: %d of %d ticks have no compass reading (no heading sample near "
+            "them): their compass_deg is NaN",
+            path,
+            unknown,
+            len(compass),
+        )
 
 
 def ingest_reader(
-    reader: FrameReader, options: IngestOptions, progress: ProgressFn | None = None,
+    reader: FrameReader,
+    options: IngestOptions,
+    progress: ProgressFn | None = None,
     pool: WorkerPool | None = None,
 ) -> Run:
     """Run the pipeline on an opened reader: samples, camera, streamed detection, the run.
@@ -187,7 +222,8 @@ def ingest_reader(
     they start meanwhile; without it, ``options.jobs > 1`` starts them here."""
     recording = reader.recording()
     dictionary, sizes, cell_m = options.resolved(
-        recording.hints.get("dictionary"), _hint_sizes(recording.hints),
+        recording.hints.get("dictionary"),
+        _hint_sizes(recording.hints),
         recording.hints.get("cell_m"),
     )
     dictionary = check_dictionary(dictionary)
@@ -197,8 +233,14 @@ def ingest_reader(
             f"{reader.path} has no camera calibration (no CameraInfo message); give one with "
             "--camera-info FILE (a ROS camera_info YAML or an OpenCV calibration file)."
         )
-    config = DetectConfig(dictionary, options.ids, sizes, camera, options.goals(recording.hints),
-                          options.full_pass_every if reader.video else 1)
+    config = DetectConfig(
+        dictionary,
+        options.ids,
+        sizes,
+        camera,
+        options.goals(recording.hints),
+        options.full_pass_every if reader.video else 1,
+    )
     total = recording.frame_count
     done = 0
 
@@ -211,8 +253,17 @@ def ingest_reader(
     # what assembling and writing the run needs, imported meanwhile on the other core
     # (detection and decoding release the GIL): ~0.3-0.5 s off the serial path
     _import_in_background("pandas", "routetools.io.rundir")
-    results = list(detect_frames(reader.frames(), config, options.jobs, options.chunk_frames,
-                                 on_result=tick, expected_frames=total, pool=pool))
+    results = list(
+        detect_frames(
+            reader.frames(),
+            config,
+            options.jobs,
+            options.chunk_frames,
+            on_result=tick,
+            expected_frames=total,
+            pool=pool,
+        )
+    )
     return build_run(results, recording, options, config, cell_m)
 
 
@@ -225,8 +276,9 @@ def _import_in_background(*modules: str) -> None:
 
     missing = [m for m in modules if m not in sys.modules]
     if missing:
-        threading.Thread(target=lambda: [importlib.import_module(m) for m in missing],
-                         name="ingest-imports").start()
+        threading.Thread(
+            target=lambda: [importlib.import_module(m) for m in missing], name="ingest-imports"
+        ).start()
 
 
 def ingest_path(
@@ -239,13 +291,15 @@ def ingest_path(
         return ingest_reader(reader, options, progress, pool)
 
 
-def ingest_bag(path: Path, options: IngestOptions | None = None,
-               progress: ProgressFn | None = None) -> Run:
+def ingest_bag(
+    path: Path, options: IngestOptions | None = None, progress: ProgressFn | None = None
+) -> Run:
     """Ingest a ROS 1/ROS 2 bag or MCAP file into a run (see the module docs)."""
     return ingest_path("bag", path, options or IngestOptions(), progress)
 
 
-def ingest_images(path: Path, options: IngestOptions | None = None,
-                  progress: ProgressFn | None = None) -> Run:
+def ingest_images(
+    path: Path, options: IngestOptions | None = None, progress: ProgressFn | None = None
+) -> Run:
     """Ingest a folder of images (needs ``options.camera_info``) into a run."""
     return ingest_path("images", path, options or IngestOptions(), progress)

@@ -129,8 +129,9 @@ def marker_geometry(corners_px: np.ndarray, camera: CameraModel, size_m: float) 
         ``(left_dir, left_dist, center_dir, center_dist, right_dir, right_dist)`` or ``None``
         when no pose can be estimated.
     """
-    return markers_geometry(np.asarray(corners_px, dtype=np.float64).reshape(1, 4, 2), camera,
-                            [size_m])[0]
+    return markers_geometry(
+        np.asarray(corners_px, dtype=np.float64).reshape(1, 4, 2), camera, [size_m]
+    )[0]
 
 
 def markers_geometry(
@@ -146,8 +147,9 @@ def markers_geometry(
     # By default undistortPoints runs 5 iterations, too few for strong distortion at wide
     # angles; iterate to convergence (COUNT + EPS, as its documentation recommends).
     criteria = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 40, 1e-10)
-    norms = cv2.undistortPoints(pts, camera.matrix, camera.dist, None, None, None,
-                                criteria).reshape(-1, 4, 2)
+    norms = cv2.undistortPoints(
+        pts, camera.matrix, camera.dist, None, None, None, criteria
+    ).reshape(-1, 4, 2)
     return [_pose_geometry(norm, size_m) for norm, size_m in zip(norms, sizes_m, strict=True)]
 
 
@@ -227,8 +229,12 @@ class MarkerDetector:
         self._fast = cv2.aruco.ArucoDetector(dictionary, fast)
         self._border_px = int(fast.minDistanceToBorder)
 
-    def _find(self, detector: cv2.aruco.ArucoDetector, padded: np.ndarray,
-              box: tuple[int, int, int, int] | None = None) -> list[tuple[int, np.ndarray]]:
+    def _find(
+        self,
+        detector: cv2.aruco.ArucoDetector,
+        padded: np.ndarray,
+        box: tuple[int, int, int, int] | None = None,
+    ) -> list[tuple[int, np.ndarray]]:
         """Markers in ``padded`` (or in its ``box`` = x0, y0, x1, y1), corners in the
         unpadded image's pixels; markers closer than the border rule to the image's edge or
         to an edge of the box that is inside the image are dropped."""
@@ -243,12 +249,18 @@ class MarkerDetector:
         # in image pixels: at least `pad` from the image's edges, and from the box's edges
         # (a box edge at the padded image's edge is the image's edge)
         low = np.array([max(pad, x0), max(pad, y0)])
-        high = np.array([min(width - 1 - 3 * pad, x1 - 1 - 2 * pad),
-                         min(height - 1 - 3 * pad, y1 - 1 - 2 * pad)])
+        high = np.array(
+            [
+                min(width - 1 - 3 * pad, x1 - 1 - 2 * pad),
+                min(height - 1 - 3 * pad, y1 - 1 - 2 * pad),
+            ]
+        )
         keep = np.all((quads >= low) & (quads <= high), axis=(1, 2))
-        return [(int(marker_id), quad)
-                for marker_id, quad, ok in zip(np.asarray(ids).ravel(), quads, keep, strict=True)
-                if ok]
+        return [
+            (int(marker_id), quad)
+            for marker_id, quad, ok in zip(np.asarray(ids).ravel(), quads, keep, strict=True)
+            if ok
+        ]
 
     def detect_markers(
         self, gray: np.ndarray, previous: list[tuple[int, np.ndarray]] | None = None
@@ -273,8 +285,12 @@ class MarkerDetector:
             margin = int(TRACK_MARGIN * size + TRACK_MARGIN_PX)
             lo = np.floor(quad.min(axis=0)).astype(int) + pad - margin
             hi = np.ceil(quad.max(axis=0)).astype(int) + pad + margin + 1
-            box = (max(0, int(lo[0])), max(0, int(lo[1])), min(width, int(hi[0])),
-                   min(height, int(hi[1])))
+            box = (
+                max(0, int(lo[0])),
+                max(0, int(lo[1])),
+                min(width, int(hi[0])),
+                min(height, int(hi[1])),
+            )
             for again_id, again in self._find(self._detector, padded, box):
                 if again_id == marker_id and not _near(found, again_id, again):
                     found.append((again_id, again))
@@ -290,11 +306,16 @@ class MarkerDetector:
             if kind is None and not config.ids.accepts(mid):
                 continue
             chosen.append((mid, quad, kind or "landmark"))
-        geometry = markers_geometry(np.asarray([q for _, q, _ in chosen]), config.camera,
-                                    [config.marker_sizes.size_m(m) for m, _, _ in chosen])
-        out = [MarkerSighting(mid, *geo, width_px=float(np.ptp(quad[:, 0])), kind=kind)
-               for (mid, quad, kind), geo in zip(chosen, geometry, strict=True)
-               if geo is not None]
+        geometry = markers_geometry(
+            np.asarray([q for _, q, _ in chosen]),
+            config.camera,
+            [config.marker_sizes.size_m(m) for m, _, _ in chosen],
+        )
+        out = [
+            MarkerSighting(mid, *geo, width_px=float(np.ptp(quad[:, 0])), kind=kind)
+            for (mid, quad, kind), geo in zip(chosen, geometry, strict=True)
+            if geo is not None
+        ]
         out.sort(key=lambda s: (s.center_dir_deg, s.marker_id))
         return out
 
@@ -318,8 +339,12 @@ def _near(found: list[tuple[int, np.ndarray]], marker_id: int, quad: np.ndarray)
     """Whether ``found`` has a marker ``marker_id`` whose centre is within half its size
     (plus 8 px) of ``quad``'s centre."""
     centre = quad.mean(axis=0)
-    return any(other_id == marker_id and float(np.hypot(*(other.mean(axis=0) - centre)))
-               < 0.5 * float(np.ptp(other, axis=0).max()) + 8 for other_id, other in found)
+    return any(
+        other_id == marker_id
+        and float(np.hypot(*(other.mean(axis=0) - centre)))
+        < 0.5 * float(np.ptp(other, axis=0).max()) + 8
+        for other_id, other in found
+    )
 
 
 def _detector_parameters() -> cv2.aruco.DetectorParameters:

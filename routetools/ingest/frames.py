@@ -60,8 +60,16 @@ class DetectStats:
     startup_s: float | None = None
 
 
-_CHANNELS = {"mono8": 1, "8uc1": 1, "bgr8": 3, "rgb8": 3, "8uc3": 3, "bgra8": 4, "rgba8": 4,
-             "8uc4": 4}
+_CHANNELS = {
+    "mono8": 1,
+    "8uc1": 1,
+    "bgr8": 3,
+    "rgb8": 3,
+    "8uc3": 3,
+    "bgra8": 4,
+    "rgba8": 4,
+    "8uc4": 4,
+}
 
 
 def decode_gray(frame: FramePayload) -> np.ndarray | None:
@@ -93,9 +101,12 @@ def decode_gray(frame: FramePayload) -> np.ndarray | None:
     if channels == 1:
         return image[:, :, 0]
     code = {
-        ("bgr8", 3): cv2.COLOR_BGR2GRAY, ("8uc3", 3): cv2.COLOR_BGR2GRAY,
-        ("rgb8", 3): cv2.COLOR_RGB2GRAY, ("bgra8", 4): cv2.COLOR_BGRA2GRAY,
-        ("8uc4", 4): cv2.COLOR_BGRA2GRAY, ("rgba8", 4): cv2.COLOR_RGBA2GRAY,
+        ("bgr8", 3): cv2.COLOR_BGR2GRAY,
+        ("8uc3", 3): cv2.COLOR_BGR2GRAY,
+        ("rgb8", 3): cv2.COLOR_RGB2GRAY,
+        ("bgra8", 4): cv2.COLOR_BGRA2GRAY,
+        ("8uc4", 4): cv2.COLOR_BGRA2GRAY,
+        ("rgba8", 4): cv2.COLOR_RGBA2GRAY,
     }[(enc, channels)]
     return cv2.cvtColor(image, code)
 
@@ -129,8 +140,7 @@ def process_chunk(config: DetectConfig, chunk: list[FramePayload]) -> list[Frame
             continue
         markers = detector.detect_markers(gray, None if frame.index % every == 0 else previous)
         previous = markers
-        out.append(FrameResult(frame.index, frame.t_ns, True,
-                               tuple(detector.sightings(markers))))
+        out.append(FrameResult(frame.index, frame.t_ns, True, tuple(detector.sightings(markers))))
     return out
 
 
@@ -169,8 +179,7 @@ class WorkerPool:
         self.error: BaseException | None = None
         self._done = threading.Event()
         self._spawn_forkserver()
-        self._thread = threading.Thread(target=self._start, name="ingest-pool-start",
-                                        daemon=True)
+        self._thread = threading.Thread(target=self._start, name="ingest-pool-start", daemon=True)
         self._thread.start()
 
     @staticmethod
@@ -186,8 +195,9 @@ class WorkerPool:
         from routetools.io.signals import sigint_ignored
 
         try:
-            forkserver.set_forkserver_preload(["__main__", "cv2", "numpy",
-                                               "routetools.ingest.frames"])
+            forkserver.set_forkserver_preload(
+                ["__main__", "cv2", "numpy", "routetools.ingest.frames"]
+            )
             with sigint_ignored():
                 forkserver.ensure_running()
         except (OSError, ValueError):
@@ -201,8 +211,9 @@ class WorkerPool:
         try:
             # forkserver: workers start clean (no inherited threads or open bags)
             context = multiprocessing.get_context("forkserver")
-            executor = ProcessPoolExecutor(max_workers=self.jobs, mp_context=context,
-                                           initializer=_worker_init)
+            executor = ProcessPoolExecutor(
+                max_workers=self.jobs, mp_context=context, initializer=_worker_init
+            )
             self.executor = executor
             for future in [executor.submit(_ready) for _ in range(self.jobs)]:
                 future.result()
@@ -250,8 +261,11 @@ class WorkerPool:
             stop_helper_processes(keep=self._helpers_running)
 
 
-def _inline(chunks: Iterator[list[FramePayload]], config: DetectConfig,
-            until: Callable[[], bool] | None = None) -> Iterator[list[FrameResult]]:
+def _inline(
+    chunks: Iterator[list[FramePayload]],
+    config: DetectConfig,
+    until: Callable[[], bool] | None = None,
+) -> Iterator[list[FrameResult]]:
     """Process chunks in this process with one OpenCV thread; with ``until``, stop (leaving
     the rest of ``chunks`` unread) as soon as it says so."""
     import cv2

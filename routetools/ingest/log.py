@@ -41,8 +41,14 @@ logger = logging.getLogger(__name__)
 
 LOG_FORMAT = "routetools.log"
 KINDS = ("landmark", "resource", "base")
-_GEOMETRY = ("left_dir_deg", "left_dist", "center_dir_deg", "center_dist", "right_dir_deg",
-             "right_dist")
+_GEOMETRY = (
+    "left_dir_deg",
+    "left_dist",
+    "center_dir_deg",
+    "center_dist",
+    "right_dir_deg",
+    "right_dist",
+)
 
 
 def _number(value: Any, where: str, name: str, required: bool) -> float:
@@ -95,8 +101,9 @@ def _object(obj: Any, where: str, ids: IdFilter) -> tuple[Any, ...] | None:
     return (ident, kind, *values)
 
 
-def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions,
-                 units: dict[str, Any]) -> Run:
+def _ingest_rows(
+    ticks: list[dict[str, Any]], path: Path, options: IngestOptions, units: dict[str, Any]
+) -> Run:
     if not ticks:
         raise IngestError(f"log {path} has no ticks; nothing to ingest.")
     tick_s = float(options.tick_s or _unit(units, "tick_s", path) or DEFAULT_TICK_S)
@@ -112,8 +119,10 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
         t_s = entry["t_s"]
         t = (tick * tick_s if math.isnan(t_s) else t_s) * 1e9
         if not math.isfinite(t) or abs(t) >= 2**63:
-            raise IngestError(f"log {path}: tick {tick} is at {t / 1e9:g} s, which is out of "
-                              "range; check its t_s and the tick_s unit.")
+            raise IngestError(
+                f"log {path}: tick {tick} is at {t / 1e9:g} s, which is out of "
+                "range; check its t_s and the tick_s unit."
+            )
         t_ns = round(t)
         if options.start_s is not None and t_ns < options.start_s * 1e9:
             continue
@@ -125,12 +134,19 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
         frames.append(frame)
         rows.extend((tick, *obj) for obj in sorted(entry["objects"], key=lambda o: o[4]))
     if len(frames) < len(ticks):
-        logger.debug("log %s: %d ticks outside the start/end range were left out", path,
-                     len(ticks) - len(frames))
+        logger.debug(
+            "log %s: %d ticks outside the start/end range were left out",
+            path,
+            len(ticks) - len(frames),
+        )
     unknown = sum(math.isnan(f["compass_deg"]) for f in frames)
     if unknown:
-        logger.info("log %s: %d of %d ticks have no compass reading (compass_deg is NaN)",
-                    path, unknown, len(frames))
+        logger.info(
+            "log %s: %d of %d ticks have no compass reading (compass_deg is NaN)",
+            path,
+            unknown,
+            len(frames),
+        )
     frames_df = pd.DataFrame(frames)
     for name in ("x", "y", "yaw_deg"):
         if frames_df[name].isna().all():
@@ -142,17 +158,23 @@ def _ingest_rows(ticks: list[dict[str, Any]], path: Path, options: IngestOptions
         "source": {"kind": "log", "path": str(path), "ids": options.ids.describe()},
         "tick_s": tick_s,
         "cell_m": cell_m,
-        "counts": {"frames_read": len(frames), "frames_decoded": len(frames),
-                   "frames_failed": 0, "sightings": len(sightings)},
+        "counts": {
+            "frames_read": len(frames),
+            "frames_decoded": len(frames),
+            "frames_failed": 0,
+            "sightings": len(sightings),
+        },
     }
     return Run(meta=meta, frames=frames_df, sightings=sightings)
 
 
 def _entry(tick: int, where: str, raw: dict[str, Any]) -> dict[str, Any]:
     out: dict[str, Any] = {
-        "tick": tick, "t_s": _number(raw.get("t_s"), where, "t_s", False),
+        "tick": tick,
+        "t_s": _number(raw.get("t_s"), where, "t_s", False),
         "compass_deg": _number(raw.get("compass_deg"), where, "compass_deg", False),
-        "objects": []}
+        "objects": [],
+    }
     if "compass_deg" not in raw:
         raise IngestError(f"{where}: compass_deg is missing; give it (null when unknown).")
     if not math.isnan(out["compass_deg"]):
@@ -199,12 +221,15 @@ def ingest_log(path: Path, options: IngestOptions | None = None) -> Run:
             entry["objects"] = [o for o in (_object(x, where, options.ids) for x in objects) if o]
             entries.append(entry)
     elif path.suffix.lower() in {".csv", ".tsv"}:
-        reader = csv.DictReader(io.StringIO(text),
-                                delimiter="\t" if path.suffix.lower() == ".tsv" else ",")
+        reader = csv.DictReader(
+            io.StringIO(text), delimiter="\t" if path.suffix.lower() == ".tsv" else ","
+        )
         missing = {"tick", "compass_deg"} - set(reader.fieldnames or [])
         if missing:
-            raise IngestError(f"log {path} has no {' or '.join(sorted(missing))} column; see "
-                              "the layout in docs/ingest.md.")
+            raise IngestError(
+                f"log {path} has no {' or '.join(sorted(missing))} column; see "
+                "the layout in docs/ingest.md."
+            )
         by_tick: dict[int, dict[str, Any]] = {}
         for number, row in enumerate(reader, start=2):
             where = f"log {path} line {number}"

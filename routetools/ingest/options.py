@@ -85,8 +85,7 @@ class MarkerIds:
 
     def overlaps(self, other: MarkerIds) -> bool:
         """Whether the two sets share an id."""
-        return any(lo <= ohi and olo <= hi for lo, hi in self.ranges
-                   for olo, ohi in other.ranges)
+        return any(lo <= ohi and olo <= hi for lo, hi in self.ranges for olo, ohi in other.ranges)
 
     def ids(self) -> list[int]:
         """The ids in ascending order (for meta.json)."""
@@ -125,8 +124,7 @@ def parse_goal_ids(text: str | None, option: str = "--resource-ids") -> MarkerId
 class GoalMarkers:
     """Which marker ids mark the resource and the base (empty sets = no goal markers)."""
 
-    resource: MarkerIds = field(
-        default_factory=lambda: MarkerIds.of(DEFAULT_RESOURCE_MARKER_IDS))
+    resource: MarkerIds = field(default_factory=lambda: MarkerIds.of(DEFAULT_RESOURCE_MARKER_IDS))
     base: MarkerIds = field(default_factory=lambda: MarkerIds.of(DEFAULT_BASE_MARKER_IDS))
 
     def __post_init__(self) -> None:
@@ -150,8 +148,9 @@ class GoalMarkers:
 
 
 def _hint_ids(value: object) -> MarkerIds | None:
-    if isinstance(value, list) and all(isinstance(i, int) and not isinstance(i, bool)
-                                       and i >= 0 for i in value):
+    if isinstance(value, list) and all(
+        isinstance(i, int) and not isinstance(i, bool) and i >= 0 for i in value
+    ):
         return MarkerIds.of(value)
     return None
 
@@ -283,11 +282,7 @@ class IngestOptions:
             raise IngestError(f"--jobs {self.jobs} must be at least 1.")
         if self.full_pass_every < 1:
             raise IngestError(f"full_pass_every {self.full_pass_every} must be at least 1.")
-        if (
-            self.start_s is not None
-            and self.end_s is not None
-            and self.end_s <= self.start_s
-        ):
+        if self.start_s is not None and self.end_s is not None and self.end_s <= self.start_s:
             raise IngestError(
                 f"--end {self.end_s} must be after --start {self.start_s} (seconds from the "
                 "recording's start)."
@@ -316,15 +311,29 @@ class IngestOptions:
                 return given
             return _hint_ids(hints.get(key)) or MarkerIds.of(default)
 
-        return GoalMarkers(pick(self.resource_ids, "resource_marker_ids",
-                                DEFAULT_RESOURCE_MARKER_IDS),
-                           pick(self.base_ids, "base_marker_ids", DEFAULT_BASE_MARKER_IDS))
+        return GoalMarkers(
+            pick(self.resource_ids, "resource_marker_ids", DEFAULT_RESOURCE_MARKER_IDS),
+            pick(self.base_ids, "base_marker_ids", DEFAULT_BASE_MARKER_IDS),
+        )
 
 
 OPTION_KEYWORDS = (
-    "dictionary", "ids", "resource_ids", "base_ids", "marker_size", "camera_info",
-    "cell_size", "tick", "jobs", "start", "end", "camera_topic", "camera_info_topic",
-    "compass_topic", "odom_topic", "timestamps",
+    "dictionary",
+    "ids",
+    "resource_ids",
+    "base_ids",
+    "marker_size",
+    "camera_info",
+    "cell_size",
+    "tick",
+    "jobs",
+    "start",
+    "end",
+    "camera_topic",
+    "camera_info_topic",
+    "compass_topic",
+    "odom_topic",
+    "timestamps",
 )
 """The keywords of :func:`options_from_keywords`: the ingest commands' options, by their
 parameter names."""
@@ -351,8 +360,9 @@ def options_from_keywords(**keywords: Any) -> IngestOptions:
     """
     unknown = sorted(set(keywords) - set(OPTION_KEYWORDS))
     if unknown:
-        raise IngestError(f"unknown ingest option {unknown[0]!r}; the options are "
-                          f"{', '.join(OPTION_KEYWORDS)}.")
+        raise IngestError(
+            f"unknown ingest option {unknown[0]!r}; the options are {', '.join(OPTION_KEYWORDS)}."
+        )
     get = keywords.get
 
     def path(name: str) -> Path | None:
@@ -365,21 +375,29 @@ def options_from_keywords(**keywords: Any) -> IngestOptions:
     options = IngestOptions(
         dictionary=_text(get("dictionary")),
         ids=ids if isinstance(ids, IdFilter) else parse_ids(_text(ids)),
-        resource_ids=resource_ids if isinstance(resource_ids, MarkerIds)
+        resource_ids=resource_ids
+        if isinstance(resource_ids, MarkerIds)
         else parse_goal_ids(_text(resource_ids), "--resource-ids"),
-        base_ids=base_ids if isinstance(base_ids, MarkerIds)
+        base_ids=base_ids
+        if isinstance(base_ids, MarkerIds)
         else parse_goal_ids(_text(base_ids), "--base-ids"),
-        marker_sizes=marker_size if isinstance(marker_size, MarkerSizes)
-        else parse_marker_size(_text(marker_size)) if marker_size else None,
+        marker_sizes=marker_size
+        if isinstance(marker_size, MarkerSizes)
+        else parse_marker_size(_text(marker_size))
+        if marker_size
+        else None,
         camera_info=path("camera_info"),
         cell_m=get("cell_size"),
         tick_s=get("tick"),
         jobs=1 if jobs is None else jobs,
         start_s=get("start"),
         end_s=get("end"),
-        topics=TopicChoice(camera=_text(get("camera_topic")),
-                           camera_info=_text(get("camera_info_topic")),
-                           compass=_text(get("compass_topic")), odom=_text(get("odom_topic"))),
+        topics=TopicChoice(
+            camera=_text(get("camera_topic")),
+            camera_info=_text(get("camera_info_topic")),
+            compass=_text(get("compass_topic")),
+            odom=_text(get("odom_topic")),
+        ),
         timestamps=path("timestamps"),
     )
     if options.resource_ids is not None and options.base_ids is not None:

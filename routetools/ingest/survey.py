@@ -16,9 +16,16 @@ from dataclasses import dataclass
 from routetools.ingest.frames import FramePayload, decode_gray
 
 SURVEY_DICTIONARIES = (
-    "DICT_4X4_1000", "DICT_5X5_1000", "DICT_6X6_1000", "DICT_7X7_1000",
-    "DICT_APRILTAG_16H5", "DICT_APRILTAG_25H9", "DICT_APRILTAG_36H10", "DICT_APRILTAG_36H11",
-    "DICT_ARUCO_MIP_36H12", "DICT_ARUCO_ORIGINAL",
+    "DICT_4X4_1000",
+    "DICT_5X5_1000",
+    "DICT_6X6_1000",
+    "DICT_7X7_1000",
+    "DICT_APRILTAG_16H5",
+    "DICT_APRILTAG_25H9",
+    "DICT_APRILTAG_36H10",
+    "DICT_APRILTAG_36H11",
+    "DICT_ARUCO_MIP_36H12",
+    "DICT_ARUCO_ORIGINAL",
 )
 """The largest predefined dictionary of each family."""
 
@@ -55,11 +62,15 @@ class DictionarySurvey:
         best = self.best
         if best is None:
             plural = "" if self.sampled_frames == 1 else "s"
-            return (f"{what} with {chosen}; no predefined ArUco dictionary finds a marker in "
-                    f"the {self.sampled_frames} sampled frame{plural} either.")
-        return (f"{what} with {chosen}; {best.dictionary} finds markers in "
-                f"{best.frames_with_markers} of {self.sampled_frames} sampled frames: rerun "
-                f"with --dictionary {best.dictionary}")
+            return (
+                f"{what} with {chosen}; no predefined ArUco dictionary finds a marker in "
+                f"the {self.sampled_frames} sampled frame{plural} either."
+            )
+        return (
+            f"{what} with {chosen}; {best.dictionary} finds markers in "
+            f"{best.frames_with_markers} of {self.sampled_frames} sampled frames: rerun "
+            f"with --dictionary {best.dictionary}"
+        )
 
 
 def sample_indices(total: int, count: int = MAX_SURVEY_FRAMES) -> list[int]:

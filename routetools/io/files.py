@@ -74,16 +74,13 @@ def parse_json(text: str, source: str) -> Any:
     if not text.strip():
         raise FileFormatError(f"{source} is empty; a JSON document was expected.")
     try:
-        return json.loads(
-            text, parse_constant=_reject_constant, object_pairs_hook=_no_duplicates
-        )
+        return json.loads(text, parse_constant=_reject_constant, object_pairs_hook=_no_duplicates)
     except json.JSONDecodeError as err:
         hint = " (the file looks truncated)" if err.pos >= len(text.rstrip()) else ""
         # "Unterminated string starting at" already ends in "at"
         what = err.msg.removesuffix(" at")
         raise FileFormatError(
-            f"{source} is not valid JSON: {what} at line {err.lineno} column {err.colno}"
-            f"{hint}."
+            f"{source} is not valid JSON: {what} at line {err.lineno} column {err.colno}{hint}."
         ) from err
     except ValueError as err:
         raise FileFormatError(f"{source} is not valid JSON: {err}.") from err
@@ -105,8 +102,9 @@ def parse_yaml(text: str, source: str, loader: Any = None) -> Any:
         problem = getattr(err, "problem", None) or str(err).splitlines()[0]
         raise FileFormatError(f"{source} is not valid YAML{where}: {problem}.") from err
     except (ValueError, TypeError, OverflowError) as err:
-        raise FileFormatError(f"{source} is not valid YAML: a value does not convert "
-                              f"({err}).") from err
+        raise FileFormatError(
+            f"{source} is not valid YAML: a value does not convert ({err})."
+        ) from err
     except RecursionError as err:
         raise FileFormatError(f"{source} is not valid YAML: it is nested too deeply.") from err
 
@@ -286,8 +284,7 @@ def commit_output(produced: Path, path: Path, force: bool = False) -> None:
                     os.rename(old / "previous", path)
                 if err.errno in _REPLACE_RACE:
                     raise OutputExistsError(
-                        f"{path} was written by another process meanwhile; it was not "
-                        "replaced."
+                        f"{path} was written by another process meanwhile; it was not replaced."
                     ) from err
                 raise FileFormatError(f"cannot write {path}: {err.strerror}.") from err
         finally:

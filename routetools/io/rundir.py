@@ -165,8 +165,7 @@ def _read_parquet(path: Path) -> pd.DataFrame:
         return table
     except (pa.ArrowException, OSError, ValueError) as err:
         raise RunFormatError(
-            f"{path} is not a readable Parquet table: {parquet_damage(path)}; write the run "
-            "again."
+            f"{path} is not a readable Parquet table: {parquet_damage(path)}; write the run again."
         ) from err
 
 
@@ -203,8 +202,9 @@ def read_run(path: Path) -> Run:
     if not meta_path.is_file():
         raise RunFormatError(f"{path}: the run has no {META_FILE}.")
     try:
-        meta = validate_meta(parse_json(read_text(meta_path, "run meta"), str(meta_path)),
-                             str(meta_path))
+        meta = validate_meta(
+            parse_json(read_text(meta_path, "run meta"), str(meta_path)), str(meta_path)
+        )
     except FileFormatError as err:
         raise RunFormatError(str(err)) from err
     frames = validate_frames(_read_parquet(path / FRAMES_FILE), str(path / FRAMES_FILE))

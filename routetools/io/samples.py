@@ -22,10 +22,12 @@ def sample_path(name: str = "") -> Path:
     root = files("routetools").joinpath("samples")
     target = root.joinpath(*Path(name).parts) if name else root
     if not target.is_file() and not target.is_dir():
-        known = sorted(f"{d.name}/{f.name}" if d.is_dir() else d.name
-                       for d in root.iterdir() if not d.name.startswith(("_", "."))
-                       for f in (d.iterdir() if d.is_dir() else [d])
-                       if not f.name.startswith(("_", ".")) and not f.name.endswith(".py"))
-        raise RouteToolsError(f"there is no sample {name!r}; the samples are "
-                              f"{', '.join(known)}.")
+        known = sorted(
+            f"{d.name}/{f.name}" if d.is_dir() else d.name
+            for d in root.iterdir()
+            if not d.name.startswith(("_", "."))
+            for f in (d.iterdir() if d.is_dir() else [d])
+            if not f.name.startswith(("_", ".")) and not f.name.endswith(".py")
+        )
+        raise RouteToolsError(f"there is no sample {name!r}; the samples are {', '.join(known)}.")
     return Path(str(target))

@@ -12,56 +12,58 @@ from routetools._lazy import exports, lazy_module
 
 if TYPE_CHECKING:
     from routetools.model.route import (
-    Bypass,
-    Edge,
-    Goal,
-    Landmark,
-    ObjectId,
-    ObjectKind,
-    Route,
-    RouteKind,
-    Scene,
-    SceneObject,
-    wrap_dir_deg,
-    wrap_heading_deg,
-)
+        Bypass,
+        Edge,
+        Goal,
+        Landmark,
+        ObjectId,
+        ObjectKind,
+        Route,
+        RouteKind,
+        Scene,
+        SceneObject,
+        wrap_dir_deg,
+        wrap_heading_deg,
+    )
     from routetools.model.run import (
-    EVENT_TYPES,
-    FRAME_COLUMNS,
-    FRAME_OPTIONAL_COLUMNS,
-    RUN_FORMAT,
-    RUN_VERSION,
-    SIGHTING_COLUMNS,
-    Run,
-    empty_sightings,
-)
+        EVENT_TYPES,
+        FRAME_COLUMNS,
+        FRAME_OPTIONAL_COLUMNS,
+        RUN_FORMAT,
+        RUN_VERSION,
+        SIGHTING_COLUMNS,
+        Run,
+        empty_sightings,
+    )
 
-_EXPORTS = exports({
-    "routetools.model.route": (
-        "Bypass",
-        "Edge",
-        "Goal",
-        "Landmark",
-        "ObjectId",
-        "ObjectKind",
-        "Route",
-        "RouteKind",
-        "Scene",
-        "SceneObject",
-        "wrap_dir_deg",
-        "wrap_heading_deg",
-    ),
-    "routetools.model.run": (
-        "EVENT_TYPES",
-        "FRAME_COLUMNS",
-        "FRAME_OPTIONAL_COLUMNS",
-        "RUN_FORMAT",
-        "RUN_VERSION",
-        "SIGHTING_COLUMNS",
-        "Run",
-        "empty_sightings",
-    ),
-})
+_EXPORTS = exports(
+    {
+        "routetools.model.route": (
+            "Bypass",
+            "Edge",
+            "Goal",
+            "Landmark",
+            "ObjectId",
+            "ObjectKind",
+            "Route",
+            "RouteKind",
+            "Scene",
+            "SceneObject",
+            "wrap_dir_deg",
+            "wrap_heading_deg",
+        ),
+        "routetools.model.run": (
+            "EVENT_TYPES",
+            "FRAME_COLUMNS",
+            "FRAME_OPTIONAL_COLUMNS",
+            "RUN_FORMAT",
+            "RUN_VERSION",
+            "SIGHTING_COLUMNS",
+            "Run",
+            "empty_sightings",
+        ),
+    }
+)
 
 __all__ = [
     "EVENT_TYPES",

@@ -243,8 +243,12 @@ def table1_markdown(table: Table1) -> str:
         _headline("Full-success rate", table.full_success_rate, "runs", "were full or full_late")
     )
     lines.append(
-        _headline("Route share", table.route_share, "returned round trips",
-                  "came home by the route, without a fallback")
+        _headline(
+            "Route share",
+            table.route_share,
+            "returned round trips",
+            "came home by the route, without a fallback",
+        )
     )
     lines.append("(Both leave out the `never_found` runs; intervals are 95% Wilson.)")
     return "\n".join(lines) + "\n"
@@ -283,13 +287,21 @@ def ablation_table(results: Sequence[RunResult]) -> tuple[AblationRow, ...]:
         members = [r for r in results if (r.profile, r.ablation) == (profile, ablation)]
         table = table1(members)
         rows.append(
-            AblationRow(profile, ablation, len(members), table.return_rate,
-                        table.full_success_rate, table.route_share)
+            AblationRow(
+                profile,
+                ablation,
+                len(members),
+                table.return_rate,
+                table.full_success_rate,
+                table.route_share,
+            )
         )
     return tuple(rows)
 
 
-def _cell(p: Proportion) -> str:
+def proportion_text(p: Proportion) -> str:
+    """``value (successes/total; low-high)`` with the 95% Wilson interval, ``n/a`` when
+    there is nothing to count."""
     if p.total == 0:
         return "n/a"
     return f"{p.value:.1%} ({p.successes}/{p.total}; {p.ci_low:.1%}-{p.ci_high:.1%})"
@@ -303,8 +315,8 @@ def ablation_markdown(rows: Sequence[AblationRow]) -> str:
     ]
     for row in rows:
         lines.append(
-            f"| {row.profile} | {row.ablation} | {row.runs} | {_cell(row.return_rate)} | "
-            f"{_cell(row.full_success_rate)} | {_cell(row.route_share)} |"
+            f"| {row.profile} | {row.ablation} | {row.runs} | {proportion_text(row.return_rate)} | "
+            f"{proportion_text(row.full_success_rate)} | {proportion_text(row.route_share)} |"
         )
     lines.append("")
     lines.append(
@@ -316,9 +328,14 @@ def ablation_markdown(rows: Sequence[AblationRow]) -> str:
 
 
 ABLATION_COLUMNS = (
-    "profile", "ablation", "runs",
-    *(f"{name}_{part}" for name in ("return_rate", "full_success", "route_share")
-      for part in ("successes", "total", "value", "ci95_low", "ci95_high")),
+    "profile",
+    "ablation",
+    "runs",
+    *(
+        f"{name}_{part}"
+        for name in ("return_rate", "full_success", "route_share")
+        for part in ("successes", "total", "value", "ci95_low", "ci95_high")
+    ),
 )
 """Column names of ``ablation.csv``."""
 
@@ -329,12 +346,26 @@ def ablation_csv(rows: Sequence[AblationRow]) -> str:
     def cells(p: Proportion) -> list[str]:
         if p.total == 0:
             return [str(p.successes), "0", "", "", ""]
-        return [str(p.successes), str(p.total), f"{p.value:.6f}", f"{p.ci_low:.6f}",
-                f"{p.ci_high:.6f}"]
+        return [
+            str(p.successes),
+            str(p.total),
+            f"{p.value:.6f}",
+            f"{p.ci_low:.6f}",
+            f"{p.ci_high:.6f}",
+        ]
 
     lines = [",".join(ABLATION_COLUMNS)]
     for row in rows:
-        lines.append(",".join([row.profile, row.ablation, str(row.runs),
-                               *cells(row.return_rate), *cells(row.full_success_rate),
-                               *cells(row.route_share)]))
+        lines.append(
+            ",".join(
+                [
+                    row.profile,
+                    row.ablation,
+                    str(row.runs),
+                    *cells(row.return_rate),
+                    *cells(row.full_success_rate),
+                    *cells(row.route_share),
+                ]
+            )
+        )
     return "\n".join(lines) + "\n"

@@ -43,7 +43,8 @@ class BagSink:
     def header(self, topic: str, t_ns: int, frame_id: str) -> Any:
         """A std_msgs/Header stamped ``t_ns`` (with a ``seq`` in ROS 1)."""
         stamp = self.types["builtin_interfaces/msg/Time"](
-            sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000)
+            sec=t_ns // 1_000_000_000, nanosec=t_ns % 1_000_000_000
+        )
         if self._ros1:
             seq = self._seq.get(topic, 0)
             self._seq[topic] = seq + 1
@@ -55,7 +56,8 @@ class BagSink:
         conn = self._conns.get(topic)
         if conn is None:
             conn = self._conns[topic] = self._writer.add_connection(
-                topic, msgtype, typestore=self._ts)
+                topic, msgtype, typestore=self._ts
+            )
         if self._ros1:
             data = self._ts.serialize_ros1(msg, msgtype)
         else:

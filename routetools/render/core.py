@@ -111,21 +111,24 @@ class RenderOptions:
 
     def __post_init__(self) -> None:
         if self.width_px < 16 or self.height_px < 16:
-            raise SimError(f"--size {self.width_px}x{self.height_px} is too small; give at "
-                           "least 16x16 pixels.")
+            raise SimError(
+                f"--size {self.width_px}x{self.height_px} is too small; give at least 16x16 pixels."
+            )
         if self.marker_size_m <= 0 or not math.isfinite(self.marker_size_m):
-            raise SimError(f"--marker-size {self.marker_size_m} must be a positive number "
-                           "of metres.")
+            raise SimError(
+                f"--marker-size {self.marker_size_m} must be a positive number of metres."
+            )
         if self.fov_deg is not None and not 1 <= self.fov_deg <= 170:
             raise SimError(f"--fov {self.fov_deg} must be between 1 and 170 degrees.")
         if not 1 <= self.jpeg_quality <= 100:
             raise SimError(f"--jpeg-quality {self.jpeg_quality} must be between 1 and 100.")
         if not 0 <= self.png_compression <= 9:
             raise SimError(f"--png-compression {self.png_compression} must be between 0 and 9.")
-        if (self.resource_marker_id is not None
-                and self.resource_marker_id == self.base_marker_id):
-            raise SimError(f"the resource and the base both have marker id "
-                           f"{self.base_marker_id}; give them different ids.")
+        if self.resource_marker_id is not None and self.resource_marker_id == self.base_marker_id:
+            raise SimError(
+                f"the resource and the base both have marker id "
+                f"{self.base_marker_id}; give them different ids."
+            )
 
 
 @dataclass(frozen=True, slots=True)
@@ -154,8 +157,10 @@ def select_pass(run: Run, number: int) -> Run:
     """
     frames = run.frames
     if "pass" not in frames.columns:
-        raise SimError("the run's frames have no 'pass' column, so --pass cannot pick a leg; "
-                       "render the whole run (leave out --pass).")
+        raise SimError(
+            "the run's frames have no 'pass' column, so --pass cannot pick a leg; "
+            "render the whole run (leave out --pass)."
+        )
     passes = frames["pass"].dropna()
     keep = frames["pass"] == number
     if not keep.any():
@@ -164,8 +169,13 @@ def select_pass(run: Run, number: int) -> Run:
     chosen = frames[keep.fillna(False).to_numpy(dtype=bool)].reset_index(drop=True)
     ticks = set(chosen["tick"].tolist())
     sightings = run.sightings[run.sightings["tick"].isin(ticks)].reset_index(drop=True)
-    return Run(meta=run.meta, frames=chosen, sightings=sightings,
-               events=tuple(e for e in run.events if e.get("tick") in ticks), path=run.path)
+    return Run(
+        meta=run.meta,
+        frames=chosen,
+        sightings=sightings,
+        events=tuple(e for e in run.events if e.get("tick") in ticks),
+        path=run.path,
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -187,11 +197,15 @@ def _setup(run: Run, options: RenderOptions) -> _Setup:
         )
     for column in ("t_ns", "x", "y", "yaw_deg"):
         if column not in run.frames.columns:
-            raise SimError(f"the run's frames have no {column!r} column; render needs the "
-                           "pose (x, y, yaw_deg) and t_ns of every frame.")
+            raise SimError(
+                f"the run's frames have no {column!r} column; render needs the "
+                "pose (x, y, yaw_deg) and t_ns of every frame."
+            )
     if run.frames[["x", "y", "yaw_deg"]].isna().any().any():
-        raise SimError("the run's frames have missing x, y or yaw_deg values; render needs "
-                       "the true pose of every frame.")
+        raise SimError(
+            "the run's frames have missing x, y or yaw_deg values; render needs "
+            "the true pose of every frame."
+        )
     animat = world.get("animat") or {}
     fov = options.fov_deg or float(animat.get("fov_deg", DEFAULT_FOV_DEG))
     if options.max_range_cells is not None:
@@ -201,26 +215,45 @@ def _setup(run: Run, options: RenderOptions) -> _Setup:
     from routetools.ingest.detect import dictionary_size
 
     size = dictionary_size(options.dictionary)
-    return _Setup(world, run.cell_m, pinhole_camera(options.width_px, options.height_px, fov),
-                  max_range, size, billboards(world, size, options.goal_marker_ids))
+    return _Setup(
+        world,
+        run.cell_m,
+        pinhole_camera(options.width_px, options.height_px, fov),
+        max_range,
+        size,
+        billboards(world, size, options.goal_marker_ids),
+    )
 
 
-def _views(setup: _Setup, options: RenderOptions, x: float, y: float,
-           yaw: float) -> list[MarkerView]:
+def _views(
+    setup: _Setup, options: RenderOptions, x: float, y: float, yaw: float
+) -> list[MarkerView]:
     return marker_views(
-        setup.world, x, y, yaw, cell_m=setup.cell_m, k=setup.camera.matrix,
-        width_px=options.width_px, height_px=options.height_px,
-        marker_size_m=options.marker_size_m, quiet_zone=options.quiet_zone,
-        camera_height_m=options.camera_height_m, dictionary_size=setup.dictionary_size,
-        max_range_cells=setup.max_range, carriers=setup.carriers)
+        setup.world,
+        x,
+        y,
+        yaw,
+        cell_m=setup.cell_m,
+        k=setup.camera.matrix,
+        width_px=options.width_px,
+        height_px=options.height_px,
+        marker_size_m=options.marker_size_m,
+        quiet_zone=options.quiet_zone,
+        camera_height_m=options.camera_height_m,
+        dictionary_size=setup.dictionary_size,
+        max_range_cells=setup.max_range,
+        carriers=setup.carriers,
+    )
 
 
 def frame_views(run: Run, options: RenderOptions | None = None) -> list[list[MarkerView]]:
     """The billboards of every frame (for truth tables in tests and benchmarks)."""
     options = options or RenderOptions()
     setup = _setup(run, options)
-    return [_views(setup, options, float(x), float(y), float(yaw))
-            for x, y, yaw in run.frames[["x", "y", "yaw_deg"]].itertuples(index=False)]
+    return [
+        _views(setup, options, float(x), float(y), float(yaw))
+        for x, y, yaw in run.frames[["x", "y", "yaw_deg"]].itertuples(index=False)
+    ]
 
 
 def _encode(image: np.ndarray, options: RenderOptions) -> tuple[bytes, str]:
@@ -230,26 +263,36 @@ def _encode(image: np.ndarray, options: RenderOptions) -> tuple[bytes, str]:
         ok, buf = cv2.imencode(".jpg", image, [cv2.IMWRITE_JPEG_QUALITY, options.jpeg_quality])
         fmt = "mono8; jpeg compressed mono8"
     else:
-        ok, buf = cv2.imencode(".png", image,
-                               [cv2.IMWRITE_PNG_COMPRESSION, options.png_compression])
+        ok, buf = cv2.imencode(
+            ".png", image, [cv2.IMWRITE_PNG_COMPRESSION, options.png_compression]
+        )
         fmt = "mono8; png compressed mono8"
     if not ok:
         raise SimError("OpenCV could not encode a rendered frame.")
     return buf.tobytes(), fmt
 
 
-def _write_static(sink: BagSink, t_ns: int, camera: CameraModel, options: RenderOptions,
-                  cell_m: float) -> None:
+def _write_static(
+    sink: BagSink, t_ns: int, camera: CameraModel, options: RenderOptions, cell_m: float
+) -> None:
     types = sink.types
-    info = {"dictionary": options.dictionary, "marker_size_m": options.marker_size_m,
-            "cell_m": cell_m, "quiet_zone": options.quiet_zone,
-            "camera_height_m": options.camera_height_m,
-            "resource_marker_ids": [options.resource_marker_id]
-            if options.resource_marker_id is not None else [],
-            "base_marker_ids": [options.base_marker_id]
-            if options.base_marker_id is not None else []}
-    sink.write(RENDER_INFO_TOPIC, "std_msgs/msg/String", t_ns,
-               types["std_msgs/msg/String"](data=json.dumps(info, sort_keys=True)))
+    info = {
+        "dictionary": options.dictionary,
+        "marker_size_m": options.marker_size_m,
+        "cell_m": cell_m,
+        "quiet_zone": options.quiet_zone,
+        "camera_height_m": options.camera_height_m,
+        "resource_marker_ids": [options.resource_marker_id]
+        if options.resource_marker_id is not None
+        else [],
+        "base_marker_ids": [options.base_marker_id] if options.base_marker_id is not None else [],
+    }
+    sink.write(
+        RENDER_INFO_TOPIC,
+        "std_msgs/msg/String",
+        t_ns,
+        types["std_msgs/msg/String"](data=json.dumps(info, sort_keys=True)),
+    )
 
 
 def _camera_info(sink: BagSink, t_ns: int, camera: CameraModel) -> Any:
@@ -258,13 +301,20 @@ def _camera_info(sink: BagSink, t_ns: int, camera: CameraModel) -> Any:
     d = np.asarray(camera.d, dtype=np.float64)
     r = np.eye(3).ravel()
     p = np.array([k[0], 0, k[2], 0, 0, k[4], k[5], 0, 0, 0, 1, 0], dtype=np.float64)
-    roi = types["sensor_msgs/msg/RegionOfInterest"](x_offset=0, y_offset=0, height=0, width=0,
-                                                   do_rectify=False)
+    roi = types["sensor_msgs/msg/RegionOfInterest"](
+        x_offset=0, y_offset=0, height=0, width=0, do_rectify=False
+    )
     fields = {"D": d, "K": k, "R": r, "P": p} if sink.ros1 else {"d": d, "k": k, "r": r, "p": p}
     return types["sensor_msgs/msg/CameraInfo"](
         header=sink.header(CAMERA_INFO_TOPIC, t_ns, "camera_optical"),
-        height=camera.height_px, width=camera.width_px, distortion_model="plumb_bob",
-        binning_x=0, binning_y=0, roi=roi, **fields)
+        height=camera.height_px,
+        width=camera.width_px,
+        distortion_model="plumb_bob",
+        binning_x=0,
+        binning_y=0,
+        roi=roi,
+        **fields,
+    )
 
 
 def _vec3(types: Any, x: float = 0.0, y: float = 0.0, z: float = 0.0) -> Any:
@@ -295,8 +345,9 @@ def rendered_frames(
     for x, y, yaw in run.frames[["x", "y", "yaw_deg"]].itertuples(index=False):
         views = _views(setup, options, float(x), float(y), float(yaw))
         eye = (float(x) * setup.cell_m, float(y) * setup.cell_m, options.camera_height_m)
-        image = draw_frame(views, atlas, floor_background(
-            options.width_px, options.height_px, k, eye, float(yaw)))
+        image = draw_frame(
+            views, atlas, floor_background(options.width_px, options.height_px, k, eye, float(yaw))
+        )
         yield image, views
 
 
@@ -316,8 +367,11 @@ def render_run(
     xs = frames["x"].to_numpy(dtype=float)
     ys = frames["y"].to_numpy(dtype=float)
     yaws = frames["yaw_deg"].to_numpy(dtype=float)
-    compass = (frames["compass_deg"].to_numpy(dtype=float) if "compass_deg" in frames
-               else np.full(len(frames), np.nan))
+    compass = (
+        frames["compass_deg"].to_numpy(dtype=float)
+        if "compass_deg" in frames
+        else np.full(len(frames), np.nan)
+    )
     cov9 = np.zeros(9)
     cov36 = np.zeros(36)
     drawn = 0
@@ -330,12 +384,19 @@ def render_run(
                 _write_static(sink, t, camera, options, setup.cell_m)
             drawn += len(views)
             data, fmt = _encode(image, options)
-            sink.write(IMAGE_TOPIC, "sensor_msgs/msg/CompressedImage", t,
-                       types["sensor_msgs/msg/CompressedImage"](
-                           header=sink.header(IMAGE_TOPIC, t, "camera_optical"), format=fmt,
-                           data=np.frombuffer(data, dtype=np.uint8)))
-            sink.write(CAMERA_INFO_TOPIC, "sensor_msgs/msg/CameraInfo", t,
-                       _camera_info(sink, t, camera))
+            sink.write(
+                IMAGE_TOPIC,
+                "sensor_msgs/msg/CompressedImage",
+                t,
+                types["sensor_msgs/msg/CompressedImage"](
+                    header=sink.header(IMAGE_TOPIC, t, "camera_optical"),
+                    format=fmt,
+                    data=np.frombuffer(data, dtype=np.uint8),
+                ),
+            )
+            sink.write(
+                CAMERA_INFO_TOPIC, "sensor_msgs/msg/CameraInfo", t, _camera_info(sink, t, camera)
+            )
             heading = compass[i] if math.isfinite(compass[i]) else yaws[i]
             j = i + 1 if i + 1 < total else i
             h = i if i + 1 < total else i - 1
@@ -345,23 +406,42 @@ def render_run(
                 speed = math.hypot(xs[j] - xs[h], ys[j] - ys[h]) * setup.cell_m / dt
                 turn = (yaws[j] - yaws[h] + 180.0) % 360.0 - 180.0
                 omega = -math.radians(turn) / dt
-            sink.write(IMU_TOPIC, "sensor_msgs/msg/Imu", t, types["sensor_msgs/msg/Imu"](
-                header=sink.header(IMU_TOPIC, t, "base_link"),
-                orientation=_quat(types, compass_to_enu_yaw_deg(heading)),
-                orientation_covariance=cov9 + np.eye(3).ravel() * 1e-3,
-                angular_velocity=_vec3(types, z=omega), angular_velocity_covariance=cov9,
-                linear_acceleration=_vec3(types), linear_acceleration_covariance=cov9))
+            sink.write(
+                IMU_TOPIC,
+                "sensor_msgs/msg/Imu",
+                t,
+                types["sensor_msgs/msg/Imu"](
+                    header=sink.header(IMU_TOPIC, t, "base_link"),
+                    orientation=_quat(types, compass_to_enu_yaw_deg(heading)),
+                    orientation_covariance=cov9 + np.eye(3).ravel() * 1e-3,
+                    angular_velocity=_vec3(types, z=omega),
+                    angular_velocity_covariance=cov9,
+                    linear_acceleration=_vec3(types),
+                    linear_acceleration_covariance=cov9,
+                ),
+            )
             pose = types["geometry_msgs/msg/Pose"](
                 position=types["geometry_msgs/msg/Point"](
-                    x=xs[i] * setup.cell_m, y=ys[i] * setup.cell_m, z=0.0),
-                orientation=_quat(types, compass_to_enu_yaw_deg(yaws[i])))
-            twist = types["geometry_msgs/msg/Twist"](linear=_vec3(types, x=speed),
-                                                     angular=_vec3(types, z=omega))
-            sink.write(ODOM_TOPIC, "nav_msgs/msg/Odometry", t, types["nav_msgs/msg/Odometry"](
-                header=sink.header(ODOM_TOPIC, t, "odom"), child_frame_id="base_link",
-                pose=types["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=cov36),
-                twist=types["geometry_msgs/msg/TwistWithCovariance"](twist=twist,
-                                                                     covariance=cov36)))
+                    x=xs[i] * setup.cell_m, y=ys[i] * setup.cell_m, z=0.0
+                ),
+                orientation=_quat(types, compass_to_enu_yaw_deg(yaws[i])),
+            )
+            twist = types["geometry_msgs/msg/Twist"](
+                linear=_vec3(types, x=speed), angular=_vec3(types, z=omega)
+            )
+            sink.write(
+                ODOM_TOPIC,
+                "nav_msgs/msg/Odometry",
+                t,
+                types["nav_msgs/msg/Odometry"](
+                    header=sink.header(ODOM_TOPIC, t, "odom"),
+                    child_frame_id="base_link",
+                    pose=types["geometry_msgs/msg/PoseWithCovariance"](pose=pose, covariance=cov36),
+                    twist=types["geometry_msgs/msg/TwistWithCovariance"](
+                        twist=twist, covariance=cov36
+                    ),
+                ),
+            )
             sink.write(CMD_VEL_TOPIC, "geometry_msgs/msg/Twist", t, twist)
             if progress:
                 progress(i + 1, total)

@@ -38,8 +38,9 @@ class MarkerAtlas:
             side = module * self._bits
             marker = cv2.aruco.generateImageMarker(self._dictionary, marker_id, side, borderBits=1)
             pad = max(1, round(side * self._quiet))
-            self._cache[key] = cv2.copyMakeBorder(marker, pad, pad, pad, pad,
-                                                  cv2.BORDER_CONSTANT, value=255)
+            self._cache[key] = cv2.copyMakeBorder(
+                marker, pad, pad, pad, pad, cv2.BORDER_CONSTANT, value=255
+            )
         return self._cache[key]
 
 
@@ -95,11 +96,22 @@ def draw_frame(views: list[MarkerView], atlas: MarkerAtlas, frame: np.ndarray) -
         dst = quad - np.array([x0, y0], dtype=np.float32)
         homography = cv2.getPerspectiveTransform(src, dst)
         size = (x1 - x0, y1 - y0)
-        warped = cv2.warpPerspective(source, homography, size, flags=cv2.INTER_LINEAR,
-                                     borderMode=cv2.BORDER_CONSTANT, borderValue=0)
-        mask = cv2.warpPerspective(np.full_like(source, 255), homography, size,
-                                   flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                                   borderValue=0)
+        warped = cv2.warpPerspective(
+            source,
+            homography,
+            size,
+            flags=cv2.INTER_LINEAR,
+            borderMode=cv2.BORDER_CONSTANT,
+            borderValue=0,
+        )
+        mask = cv2.warpPerspective(
+            np.full_like(source, 255),
+            homography,
+            size,
+            flags=cv2.INTER_LINEAR,
+            borderMode=cv2.BORDER_CONSTANT,
+            borderValue=0,
+        )
         roi = frame[y0:y1, x0:x1]
         alpha = mask.astype(np.float32) / 255.0
         roi[:] = (warped * alpha + roi * (1.0 - alpha) + 0.5).astype(np.uint8)

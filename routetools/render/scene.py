@@ -76,8 +76,10 @@ def billboards(
     goals = goal_marker_ids or {}
     for kind, goal_id in goals.items():
         if not 0 <= goal_id < dictionary_size:
-            raise SimError(f"the {kind} marker id {goal_id} is not in the dictionary "
-                           f"(ids 0..{dictionary_size - 1}); choose another --{kind}-id.")
+            raise SimError(
+                f"the {kind} marker id {goal_id} is not in the dictionary "
+                f"(ids 0..{dictionary_size - 1}); choose another --{kind}-id."
+            )
     for index, landmark in enumerate(world.get("landmarks") or []):
         marker_id = landmark_marker_id(landmark, dictionary_size)
         if marker_id is None:
@@ -101,12 +103,14 @@ def _square(centre: np.ndarray, right: np.ndarray, side: float) -> np.ndarray:
     """3D corners (TL, TR, BR, BL) of a vertical square; ``right`` horizontal unit vector."""
     up = np.array([0.0, 0.0, 1.0])
     h = side / 2
-    return np.array([
-        centre - right * h + up * h,
-        centre + right * h + up * h,
-        centre + right * h - up * h,
-        centre - right * h - up * h,
-    ])
+    return np.array(
+        [
+            centre - right * h + up * h,
+            centre + right * h + up * h,
+            centre + right * h - up * h,
+            centre - right * h - up * h,
+        ]
+    )
 
 
 def marker_views(
@@ -154,8 +158,10 @@ def marker_views(
         sight = rel / dist_m
         across = np.array([sight[1], -sight[0], 0.0])
         corners: dict[str, np.ndarray] = {}
-        for name, side in (("quad", marker_size_m * (1 + 2 * quiet_zone)),
-                           ("marker", marker_size_m)):
+        for name, side in (
+            ("quad", marker_size_m * (1 + 2 * quiet_zone)),
+            ("marker", marker_size_m),
+        ):
             pts = _square(centre, across, side) - eye
             cam_x = pts[:, :2] @ right
             cam_z = pts[:, :2] @ forward
@@ -169,12 +175,27 @@ def marker_views(
         depth = float(rel @ forward)
         bearing = math.degrees(math.atan2(float(rel @ right), depth))
         quad = corners["quad"]
-        inside = bool((quad[:, 0] >= 0).all() and (quad[:, 0] <= width_px - 1).all()
-                      and (quad[:, 1] >= 0).all() and (quad[:, 1] <= height_px - 1).all())
+        inside = bool(
+            (quad[:, 0] >= 0).all()
+            and (quad[:, 0] <= width_px - 1).all()
+            and (quad[:, 1] >= 0).all()
+            and (quad[:, 1] <= height_px - 1).all()
+        )
         marker = corners["marker"]
-        views.append(MarkerView(index, marker_id, depth, bearing, dist_m / cell_m, quad,
-                                marker, float(marker[:, 0].max() - marker[:, 0].min()), inside,
-                                kind))
+        views.append(
+            MarkerView(
+                index,
+                marker_id,
+                depth,
+                bearing,
+                dist_m / cell_m,
+                quad,
+                marker,
+                float(marker[:, 0].max() - marker[:, 0].min()),
+                inside,
+                kind,
+            )
+        )
     views.sort(key=lambda v: -v.depth_m)
     return views
 
@@ -186,7 +207,7 @@ def occluded(views: list[MarkerView]) -> set[int]:
     for i, far in enumerate(views):
         fx0, fx1 = far.marker_px[:, 0].min(), far.marker_px[:, 0].max()
         fy0, fy1 = far.marker_px[:, 1].min(), far.marker_px[:, 1].max()
-        for near in views[i + 1:]:
+        for near in views[i + 1 :]:
             nx0, nx1 = near.quad_px[:, 0].min(), near.quad_px[:, 0].max()
             ny0, ny1 = near.quad_px[:, 1].min(), near.quad_px[:, 1].max()
             if nx0 < fx1 and fx0 < nx1 and ny0 < fy1 and fy0 < ny1:

@@ -325,11 +325,11 @@ class _Follower:
         scenes, k = self.route.scenes, self.k
         count = len(scenes)
         landmarks = group_landmarks(objects, self.scene_config) if objects else ()
-        current = match_scene(scenes[k], landmarks, compass, self.scene_config,
-                              explain=self.explain)
+        current = match_scene(
+            scenes[k], landmarks, compass, self.scene_config, explain=self.explain
+        )
         following = (
-            match_scene(scenes[k + 1], landmarks, compass, self.scene_config,
-                        explain=self.explain)
+            match_scene(scenes[k + 1], landmarks, compass, self.scene_config, explain=self.explain)
             if k + 1 < count
             else None
         )
@@ -339,9 +339,12 @@ class _Follower:
         seen_now = self._watch_reference(tick, objects)
 
         score, next_score = current.score, following.score if following else math.nan
-        if following is not None and following.matched and (
-            not current.matched or following.score >= current.score
-        ) and self._may_skip(tick):
+        if (
+            following is not None
+            and following.matched
+            and (not current.matched or following.score >= current.score)
+            and self._may_skip(tick)
+        ):
             self.k += 1
             self._recognise(tick)
             self.ref_close_tick = self.ref_last_seen = None
@@ -360,9 +363,11 @@ class _Follower:
             self.on_track = True
             self.ref_close_tick = self.ref_last_seen = None
             return Verdict.PASSED, math.nan, math.nan, reasons
-        allowance = self.config.lost_after_ticks + self.config.period_factor * self.expected[
-            -1 if self.last_recognised is None else self.last_recognised
-        ]
+        allowance = (
+            self.config.lost_after_ticks
+            + self.config.period_factor
+            * self.expected[-1 if self.last_recognised is None else self.last_recognised]
+        )
         gap = tick - self.progress_tick
         if gap <= allowance:
             return Verdict.SEARCHING, score, next_score, reasons
@@ -459,8 +464,7 @@ def replay_observations(
     for tick, compass, objects in zip(
         observations.ticks, observations.compass_deg, observations.objects, strict=True
     ):
-        verdict, score, next_score, reasons = follower.step(tick, _nan_to_none(compass),
-                                                            objects)
+        verdict, score, next_score, reasons = follower.step(tick, _nan_to_none(compass), objects)
         if goal.reached(tick, objects, reasons, stopped=follower.stopped):
             verdict = Verdict.REACHED_GOAL
             follower.stopped = True
@@ -531,8 +535,7 @@ class _GoalWatch:
             if close and self.been_away:
                 self.how = "sighting"
                 reasons.append(
-                    f"goal ({self.kind}) seen {min(close):.1f} cells away "
-                    f"(<= {self.dist_cells:g})"
+                    f"goal ({self.kind}) seen {min(close):.1f} cells away (<= {self.dist_cells:g})"
                 )
             else:
                 self.how = "event"

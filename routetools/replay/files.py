@@ -78,7 +78,6 @@ def write_replay_dir(
         (tmp / ROUTE_FILE).write_text(dumps_route(route), encoding="utf-8")
 
 
-
 class ReplayDir(NamedTuple):
     """A replay directory read back: its ``outcome.json`` and ``timeline.parquet``."""
 
@@ -97,25 +96,32 @@ def read_replay_dir(path: Path) -> ReplayDir:
 
     path = Path(path)
     if not (path / OUTCOME_FILE).is_file() or not (path / TIMELINE_FILE).is_file():
-        raise ReplayError(f"{path} is not a replay directory (it needs {OUTCOME_FILE} and "
-                          f"{TIMELINE_FILE}); give a directory written by `routetools replay`.")
+        raise ReplayError(
+            f"{path} is not a replay directory (it needs {OUTCOME_FILE} and "
+            f"{TIMELINE_FILE}); give a directory written by `routetools replay`."
+        )
     try:
-        outcome = parse_json(read_text(path / OUTCOME_FILE, "replay outcome"),
-                             str(path / OUTCOME_FILE))
+        outcome = parse_json(
+            read_text(path / OUTCOME_FILE, "replay outcome"), str(path / OUTCOME_FILE)
+        )
     except RouteToolsError as err:
         raise ReplayError(str(err)) from err
     if not isinstance(outcome, dict) or outcome.get("format") != REPLAY_FORMAT:
-        raise ReplayError(f"{path / OUTCOME_FILE} is not a {REPLAY_FORMAT} outcome; give the "
-                          "directory written by `routetools replay`.")
+        raise ReplayError(
+            f"{path / OUTCOME_FILE} is not a {REPLAY_FORMAT} outcome; give the "
+            "directory written by `routetools replay`."
+        )
     try:
         timeline = pq.read_table(path / TIMELINE_FILE).to_pandas()
     except (pa.ArrowException, OSError) as err:
-        raise ReplayError(f"{path / TIMELINE_FILE} cannot be read as a Parquet table; write "
-                          "the replay again.") from err
+        raise ReplayError(
+            f"{path / TIMELINE_FILE} cannot be read as a Parquet table; write the replay again."
+        ) from err
     missing = [c for c in ("tick", "scene", "score", "verdict") if c not in timeline.columns]
     if missing:
         raise ReplayError(f"{path / TIMELINE_FILE} lacks the column {missing[0]!r}.")
     return ReplayDir(outcome, timeline)
+
 
 def write_sweep_dir(
     out_dir: Path,
@@ -229,11 +235,22 @@ def replay_to_dir(
         run = read_run(Path(run))
     elif run_source is None:
         run_source = str(run.path) if run.path is not None else "the run"
-    followed, result = replay_run(route, run, scene_config, config, reverse=reverse,
-                                  window=window, explain=explain, on_start=on_start,
-                                  progress=progress)
+    followed, result = replay_run(
+        route,
+        run,
+        scene_config,
+        config,
+        reverse=reverse,
+        window=window,
+        explain=explain,
+        on_start=on_start,
+        progress=progress,
+    )
     document = replay_document(
-        result, followed, route_source, run_source,
+        result,
+        followed,
+        route_source,
+        run_source,
         settings_document(scene_config, config, reverse, window, overrides),
     )
     write_replay_dir(Path(out_dir), result, followed, document, force=force)

@@ -104,9 +104,12 @@ def prepare_route(route: Route, reverse: bool, config: ReplayConfig) -> Route:
             "--reverse needs a direct route, but this route is already a reverse route; "
             "drop --reverse to replay it as it is."
         )
-    return reverse_route(route, min_period_ticks=config.min_period_ticks,
-                         method=config.reverse_method,
-                         speed_cells_per_tick=config.speed_cells_per_tick)
+    return reverse_route(
+        route,
+        min_period_ticks=config.min_period_ticks,
+        method=config.reverse_method,
+        speed_cells_per_tick=config.speed_cells_per_tick,
+    )
 
 
 def check_min_period_use(keys: Sequence[str], reverse: bool) -> None:
@@ -189,11 +192,16 @@ def run_sweep(
         followed = prepare_route(route, reverse, replay_c)
         values = tuple(combo[k] for k in sweeps)
         for run in runs:
-            tasks.append(_Task(followed, str(run), os.path.abspath(run), window, scene_c,
-                               replay_c, values))
+            tasks.append(
+                _Task(followed, str(run), os.path.abspath(run), window, scene_c, replay_c, values)
+            )
     with executor_or_local(executor, jobs) as running:
         rows, _ = run_ordered(
-            running, _run_task, None, tasks, min_batch=MIN_REPLAYS_PER_BATCH,
+            running,
+            _run_task,
+            None,
+            tasks,
+            min_batch=MIN_REPLAYS_PER_BATCH,
             # a batch holds replays of one run where it can: a worker reads it once
             key=lambda task: task.path,
             on_done=None if progress is None else lambda _: progress(1),

@@ -90,8 +90,9 @@ def p_value(p: Proportion | None, first: Proportion | None) -> float | None:
     """Fisher's p of ``p`` against ``first`` (``None`` when either has no trials)."""
     if p is None or first is None or p.total == 0 or first.total == 0:
         return None
-    return fisher_exact(p.successes, p.total - p.successes, first.successes,
-                        first.total - first.successes)
+    return fisher_exact(
+        p.successes, p.total - p.successes, first.successes, first.total - first.successes
+    )
 
 
 # -- readers ---------------------------------------------------------------------------
@@ -106,9 +107,11 @@ def _experiment(path: Path) -> tuple[int, dict[str, Proportion]]:
         raise ReportError(f"{path / 'results.csv'} has no runs; there is nothing to compare.")
     first = (every[0].profile, every[0].ablation)
     table = table1([r for r in every if (r.profile, r.ablation) == first])
-    return table.experiments, {"return_rate": table.return_rate,
-                               "full_success": table.full_success_rate,
-                               "route_share": table.route_share}
+    return table.experiments, {
+        "return_rate": table.return_rate,
+        "full_success": table.full_success_rate,
+        "route_share": table.route_share,
+    }
 
 
 def _flag(value: object) -> bool:
@@ -123,13 +126,15 @@ def _sweep(path: Path) -> tuple[int, dict[str, Proportion]]:
     except RouteToolsError as err:
         raise ReportError(str(err)) from err
     if not rows or "followed" not in rows[0] or "log_reached_goal" not in rows[0]:
-        raise ReportError(f"{path / 'sweep.csv'} has no rows with the columns followed and "
-                          "log_reached_goal; give a directory written by `routetools replay "
-                          "--sweep`.")
+        raise ReportError(
+            f"{path / 'sweep.csv'} has no rows with the columns followed and "
+            "log_reached_goal; give a directory written by `routetools replay "
+            "--sweep`."
+        )
     return len(rows), {
         "followed": wilson_interval(sum(_flag(r["followed"]) for r in rows), len(rows)),
-        "reached_goal": wilson_interval(sum(_flag(r["log_reached_goal"]) for r in rows),
-                                        len(rows))}
+        "reached_goal": wilson_interval(sum(_flag(r["log_reached_goal"]) for r in rows), len(rows)),
+    }
 
 
 def _replay(path: Path) -> tuple[int, dict[str, Proportion]]:
@@ -139,8 +144,10 @@ def _replay(path: Path) -> tuple[int, dict[str, Proportion]]:
         outcome = read_replay_dir(path).outcome
     except RouteToolsError as err:
         raise ReportError(str(err)) from err
-    return 1, {"followed": wilson_interval(int(bool(outcome.get("followed"))), 1),
-               "reached_goal": wilson_interval(int(bool(outcome.get("reached_goal"))), 1)}
+    return 1, {
+        "followed": wilson_interval(int(bool(outcome.get("followed"))), 1),
+        "reached_goal": wilson_interval(int(bool(outcome.get("reached_goal"))), 1),
+    }
 
 
 def read_input(path: Path, name: str | None = None) -> CompareInput:
@@ -151,11 +158,16 @@ def read_input(path: Path, name: str | None = None) -> CompareInput:
     """
     path = Path(path)
     kind = detect_kind(path)
-    readers = {ReportKind.EXPERIMENT: _experiment, ReportKind.SWEEP: _sweep,
-               ReportKind.REPLAY: _replay}
+    readers = {
+        ReportKind.EXPERIMENT: _experiment,
+        ReportKind.SWEEP: _sweep,
+        ReportKind.REPLAY: _replay,
+    }
     if kind not in readers:
-        raise ReportError(f"{path} is a {kind.value} directory; compare takes experiment, "
-                          "sweep or replay outputs.")
+        raise ReportError(
+            f"{path} is a {kind.value} directory; compare takes experiment, "
+            "sweep or replay outputs."
+        )
     runs, proportions = readers[kind](path)
     return CompareInput(name or path.name or str(path), path, kind, runs, proportions)
 
@@ -170,8 +182,7 @@ def input_names(paths: Sequence[Path]) -> list[str]:
 
 
 def _used_metrics(inputs: Sequence[CompareInput]) -> list[tuple[str, str]]:
-    return [(stem, label) for stem, label in METRICS
-            if any(stem in i.proportions for i in inputs)]
+    return [(stem, label) for stem, label in METRICS if any(stem in i.proportions for i in inputs)]
 
 
 def _number(value: float | None, digits: int = 4) -> str:
@@ -187,8 +198,14 @@ def compare_csv(inputs: Sequence[CompareInput]) -> str:
     writer = csv.writer(out, lineterminator="\n")
     header = ["input", "kind", "runs"]
     for stem, _ in metrics:
-        header += [f"{stem}_successes", f"{stem}_total", stem, f"{stem}_ci_low",
-                   f"{stem}_ci_high", f"{stem}_p_vs_first"]
+        header += [
+            f"{stem}_successes",
+            f"{stem}_total",
+            stem,
+            f"{stem}_ci_low",
+            f"{stem}_ci_high",
+            f"{stem}_p_vs_first",
+        ]
     writer.writerow(header)
     first = inputs[0].proportions
     for index, item in enumerate(inputs):
@@ -199,8 +216,14 @@ def compare_csv(inputs: Sequence[CompareInput]) -> str:
                 row += [""] * 6
                 continue
             against = None if index == 0 else p_value(p, first.get(stem))
-            row += [p.successes, p.total, _number(p.value), _number(p.ci_low),
-                    _number(p.ci_high), _number(against)]
+            row += [
+                p.successes,
+                p.total,
+                _number(p.value),
+                _number(p.ci_low),
+                _number(p.ci_high),
+                _number(against),
+            ]
         writer.writerow(row)
     return out.getvalue()
 
@@ -239,15 +262,17 @@ def table_rows(inputs: Sequence[CompareInput]) -> tuple[list[str], list[list[str
 def compare_markdown(inputs: Sequence[CompareInput]) -> str:
     """``compare.md``: the table and how to read it."""
     header, rows = table_rows(inputs)
-    lines = ["# Comparison", "",
-             "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines = ["# Comparison", "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(row) + " |" for row in rows]
-    lines += ["", "Values are `rate (successes/trials; 95% Wilson interval)`; p is the "
-              f"two-sided Fisher exact test against the first input ({inputs[0].name}). "
-              "Experiments: Table 1's return rate, full success and route share (runs not "
-              "never_found, first profile and ablation). Sweeps and replays: the share of "
-              "replays whose route was followed to its goal, and whose log reached the goal.",
-              ""]
+    lines += [
+        "",
+        "Values are `rate (successes/trials; 95% Wilson interval)`; p is the "
+        f"two-sided Fisher exact test against the first input ({inputs[0].name}). "
+        "Experiments: Table 1's return rate, full success and route share (runs not "
+        "never_found, first profile and ablation). Sweeps and replays: the share of "
+        "replays whose route was followed to its goal, and whose log reached the goal.",
+        "",
+    ]
     return "\n".join(lines)
 
 
@@ -263,8 +288,14 @@ def plot_compare(inputs: Sequence[CompareInput], ax: Axes | None = None) -> Figu
     metrics = _used_metrics(inputs)
     markers = "osD^v"
     step = 0.24
-    shown = [[stem for stem, _ in metrics if item.proportions.get(stem) is not None
-              and item.proportions[stem].total > 0] for item in inputs]
+    shown = [
+        [
+            stem
+            for stem, _ in metrics
+            if item.proportions.get(stem) is not None and item.proportions[stem].total > 0
+        ]
+        for item in inputs
+    ]
     dots = sum(len(row) for row in shown)
     with figure_style():
         fig, ax = figure_of(ax, 6.4, max(2.0, 0.22 * dots + 0.35 * len(inputs) + 0.9))
@@ -278,9 +309,17 @@ def plot_compare(inputs: Sequence[CompareInput], ax: Axes | None = None) -> Figu
                 ys.append(y + (present.index(stem) - (len(present) - 1) / 2) * step)
                 low.append(p.value - p.ci_low)
                 high.append(p.ci_high - p.value)
-            ax.errorbar(xs, ys, xerr=[low, high], fmt=markers[k % len(markers)],
-                        color=PALETTE[k % len(PALETTE)], capsize=2.5, markersize=5,
-                        linewidth=1.0, label=label)
+            ax.errorbar(
+                xs,
+                ys,
+                xerr=[low, high],
+                fmt=markers[k % len(markers)],
+                color=PALETTE[k % len(PALETTE)],
+                capsize=2.5,
+                markersize=5,
+                linewidth=1.0,
+                label=label,
+            )
         ax.set_xlim(-0.02, 1.02)
         ax.set_xticks([0, 0.25, 0.5, 0.75, 1], ["0%", "25%", "50%", "75%", "100%"])
         ax.set_xlabel("share (95% Wilson interval)")
@@ -319,6 +358,7 @@ def write_compare(
     wanted = ["png", *[f for f in formats if f != "png"]]
     files: list[str] = []
     with atomic_directory(Path(out_dir), force=force) as tmp:
+
         def text(name: str, data: str) -> None:
             (tmp / name).write_text(data, encoding="utf-8")
             files.append(name)
@@ -327,17 +367,21 @@ def write_compare(
         text("compare.csv", compare_csv(inputs))
         files += [p.name for p in save_figure(plot_compare(inputs), tmp, "compare", wanted)]
         page = Page("Comparison")
-        page.paragraph(f"{len(inputs)} inputs; p-values are two-sided Fisher exact tests "
-                       f"against the first, {inputs[0].name}.")
+        page.paragraph(
+            f"{len(inputs)} inputs; p-values are two-sided Fisher exact tests "
+            f"against the first, {inputs[0].name}."
+        )
         header, rows = table_rows(inputs)
         page.table(header, rows)
-        page.figure("compare", "Each proportion with its 95% Wilson interval, per input",
-                    wanted)
+        page.figure("compare", "Each proportion with its 95% Wilson interval, per input", wanted)
         page.heading("Inputs")
-        page.table(("input", "kind", "path"),
-                   [(i.name, i.kind.value, str(i.path)) for i in inputs])
-        text("meta.json", dump_json({"format": COMPARE_FORMAT, "version": 1,
-                                     "inputs": [str(i.path) for i in inputs]}))
+        page.table(("input", "kind", "path"), [(i.name, i.kind.value, str(i.path)) for i in inputs])
+        text(
+            "meta.json",
+            dump_json(
+                {"format": COMPARE_FORMAT, "version": 1, "inputs": [str(i.path) for i in inputs]}
+            ),
+        )
         page.heading("Files")
         page.files(sorted([*files, "index.html"]))
         text("index.html", page.render())

@@ -142,8 +142,17 @@ def write_report(
         writer = _Writer(tmp, formats, Path(located_at) if located_at is not None else path)
         page = builders[kind](path, writer)
         # the marker that lets --force replace this directory later
-        writer.text("meta.json", dump_json({"format": REPORT_FORMAT, "version": 1,
-                                            "kind": kind.value, "source": str(writer.shown)}))
+        writer.text(
+            "meta.json",
+            dump_json(
+                {
+                    "format": REPORT_FORMAT,
+                    "version": 1,
+                    "kind": kind.value,
+                    "source": str(writer.shown),
+                }
+            ),
+        )
         page.heading("Files")
         page.files(sorted(writer.files))
         writer.text("index.html", page.render())
@@ -166,6 +175,7 @@ def _experiment(path: Path, writer: _Writer) -> Page:
         ablation_csv,
         ablation_markdown,
         ablation_table,
+        proportion_text,
         table1,
         table1_markdown,
     )
@@ -198,14 +208,19 @@ def _experiment(path: Path, writer: _Writer) -> Page:
     page.paragraph(
         f"Source: {writer.shown}. {table.experiments} runs in {summary['worlds']} worlds, "
         f"profile {first[0]}, ablation {first[1]}"
-        + (f" (of {len(every)} runs in {len(ablations)} combinations)." if len(ablations) > 1
-           else ".")
+        + (
+            f" (of {len(every)} runs in {len(ablations)} combinations)."
+            if len(ablations) > 1
+            else "."
+        )
     )
     page.heading("Headline figures")
     rows = []
-    for name, p in (("return rate", table.return_rate),
-                    ("full-success rate", table.full_success_rate),
-                    ("route share", table.route_share)):
+    for name, p in (
+        ("return rate", table.return_rate),
+        ("full-success rate", table.full_success_rate),
+        ("route share", table.route_share),
+    ):
         value = "n/a" if p.total == 0 else f"{p.value:.1%}"
         interval = "n/a" if p.total == 0 else f"{p.ci_low:.1%} - {p.ci_high:.1%}"
         rows.append((name, value, p.successes, p.total, interval))
@@ -218,8 +233,7 @@ def _experiment(path: Path, writer: _Writer) -> Page:
     )
     page.heading("Table 1")
     page.table(
-        ("experiments", "outcome", "passes", "round trips", "not returned",
-         "returned round trips"),
+        ("experiments", "outcome", "passes", "round trips", "not returned", "returned round trips"),
         [
             (
                 row.experiments,
@@ -237,20 +251,32 @@ def _experiment(path: Path, writer: _Writer) -> Page:
     page.table(
         ("profile", "ablation", "runs", "return rate", "full success", "route share"),
         [
-            (row.profile, row.ablation, row.runs,
-             *(("n/a" if p.total == 0 else
-                f"{p.value:.1%} ({p.successes}/{p.total}; {p.ci_low:.1%}-{p.ci_high:.1%})")
-               for p in (row.return_rate, row.full_success_rate, row.route_share)))
+            (
+                row.profile,
+                row.ablation,
+                row.runs,
+                *(
+                    proportion_text(p)
+                    for p in (row.return_rate, row.full_success_rate, row.route_share)
+                ),
+            )
             for row in ablations
         ],
     )
     page.paragraph("Also as ablation.md and ablation.csv; intervals are 95% Wilson.")
-    writer.figure(page, "ablation", "Return rate, full success and route share per "
-                  "profile and ablation (95% Wilson intervals)",
-                  lambda: plot_ablation(ablations))
+    writer.figure(
+        page,
+        "ablation",
+        "Return rate, full success and route share per profile and ablation (95% Wilson intervals)",
+        lambda: plot_ablation(ablations),
+    )
     page.heading("Success by world")
-    writer.figure(page, "success_by_world", "Outcome categories per world",
-                  lambda: plot_success_by_world(results))
+    writer.figure(
+        page,
+        "success_by_world",
+        "Outcome categories per world",
+        lambda: plot_success_by_world(results),
+    )
     meta_path = path / "meta.json"
     if meta_path.is_file():
         meta = _read_json(meta_path, "experiment meta")
@@ -308,7 +334,8 @@ def _run(path: Path, writer: _Writer) -> Page:
         f"{int(ticks.iloc[-1])}), {len(run.sightings)} sightings of "
         f"{run.sightings['id'].nunique()} objects, {len(run.events)} events; "
         f"tick {run.tick_s:g} s, cell {run.cell_m:g} m."
-        if len(frames) else f"Source: {writer.shown}. The run has no frames."
+        if len(frames)
+        else f"Source: {writer.shown}. The run has no frames."
     )
     route = _optional_route(path / "route.json", writer, page)
     back = _optional_route(path / "back.json", writer, page)
@@ -323,8 +350,10 @@ def _run(path: Path, writer: _Writer) -> Page:
         outcome = _read_json(outcome_path, "run outcome")
         if isinstance(outcome, dict):
             page.heading("Outcome")
-            page.table(("key", "value"),
-                       [(k, json.dumps(v, ensure_ascii=False)) for k, v in outcome.items()])
+            page.table(
+                ("key", "value"),
+                [(k, json.dumps(v, ensure_ascii=False)) for k, v in outcome.items()],
+            )
     counts: dict[str, int] = {}
     for event in run.events:
         counts[str(event.get("type"))] = counts.get(str(event.get("type")), 0) + 1
@@ -336,39 +365,55 @@ def _run(path: Path, writer: _Writer) -> Page:
         return page
     page.heading("Map")
     if has_pose(run):
-        caption = ("Field, objects and trajectory by pass" if run.meta.get("world")
-                   else "Trajectory (the run's pose) and objects placed from the sightings")
+        caption = (
+            "Field, objects and trajectory by pass"
+            if run.meta.get("world")
+            else "Trajectory (the run's pose) and objects placed from the sightings"
+        )
         if route is not None:
             caption += "; memorised scenes S<i> and their reference landmarks"
         if back is not None:
             caption += "; the reverse route's reference landmarks R<i> (dashed)"
         if run.meta.get("world") is None:
-            writer.note(page, "The run's meta has no world (true field and object places), "
-                              "so the map places each object at the median of where its "
-                              "sightings put it, from the run's pose.")
+            writer.note(
+                page,
+                "The run's meta has no world (true field and object places), "
+                "so the map places each object at the median of where its "
+                "sightings put it, from the run's pose.",
+            )
         writer.figure(page, "map", caption, lambda: plot_run_map(run, route, back))
     else:
-        writer.note(page, "No map: the run has no pose (x, y), e.g. a recording without "
-                          "localisation; the other figures follow.")
+        writer.note(
+            page,
+            "No map: the run has no pose (x, y), e.g. a recording without "
+            "localisation; the other figures follow.",
+        )
     page.heading("Compass")
     writer.figure(page, "compass", "Compass reading over time", lambda: plot_compass(run))
     page.heading("Sightings")
-    writer.figure(page, "sightings", "When each marker was seen (colour: kind)",
-                  lambda: plot_sightings(run))
+    writer.figure(
+        page, "sightings", "When each marker was seen (colour: kind)", lambda: plot_sightings(run)
+    )
     if "state" in frames.columns and frames["state"].notna().any():
         page.heading("Automaton states")
-        writer.figure(page, "states", "Behaviour, meta-automaton and basic automaton over "
-                      "time", lambda: plot_states(run))
+        writer.figure(
+            page,
+            "states",
+            "Behaviour, meta-automaton and basic automaton over time",
+            lambda: plot_states(run),
+        )
     else:
         writer.note(page, "No automaton state timeline: the run has no state column.")
     if route is not None:
         page.heading("Route (route.json)")
-        page.table(("scene", "t_start", "t_end", "heading", "compass", "reference"),
-                   _route_rows(route))
+        page.table(
+            ("scene", "t_start", "t_end", "heading", "compass", "reference"), _route_rows(route)
+        )
     if back is not None:
         page.heading("Reverse route (back.json)")
-        page.table(("scene", "t_start", "t_end", "heading", "compass", "reference"),
-                   _route_rows(back))
+        page.table(
+            ("scene", "t_start", "t_end", "heading", "compass", "reference"), _route_rows(back)
+        )
     return page
 
 
@@ -408,8 +453,14 @@ def _route_rows(route: Route) -> list[tuple[object, ...]]:
         return f"{landmark_label(scene.reference)} ({bypass.value if bypass else '-'})"
 
     return [
-        (i, s.t_start_tick, s.t_end_tick, round(s.heading_deg, 1), round(s.compass_deg, 1),
-         reference(s))
+        (
+            i,
+            s.t_start_tick,
+            s.t_end_tick,
+            round(s.heading_deg, 1),
+            round(s.compass_deg, 1),
+            reference(s),
+        )
         for i, s in enumerate(route.scenes)
     ]
 
@@ -439,25 +490,37 @@ def _replay(path: Path, writer: _Writer) -> Page:
     page.heading("Outcome")
     lost = outcome.get("lost")
     page.table(
-        ("followed", "log reached the goal", "scenes recognised", "goal tick", "lost at scene",
-         "lost at tick"),
-        [(
-            "yes" if outcome.get("followed") else "no",
-            "yes" if outcome.get("reached_goal") else "no",
-            f"{outcome.get('scenes_recognised')} of {outcome.get('scenes')}",
-            "-" if outcome.get("goal_tick") is None else outcome["goal_tick"],
-            "-" if not lost else lost["scene"],
-            "-" if not lost else lost["tick"],
-        )],
+        (
+            "followed",
+            "log reached the goal",
+            "scenes recognised",
+            "goal tick",
+            "lost at scene",
+            "lost at tick",
+        ),
+        [
+            (
+                "yes" if outcome.get("followed") else "no",
+                "yes" if outcome.get("reached_goal") else "no",
+                f"{outcome.get('scenes_recognised')} of {outcome.get('scenes')}",
+                "-" if outcome.get("goal_tick") is None else outcome["goal_tick"],
+                "-" if not lost else lost["scene"],
+                "-" if not lost else lost["tick"],
+            )
+        ],
     )
     if lost:
         page.paragraph(f"Why it was lost: {lost['why']}")
     losses = outcome.get("losses") or []
     if len(losses) > 1:
-        page.paragraph(f"The route was lost {len(losses)} times (the replay goes on after a "
-                       "loss, as the animat does):")
-        page.table(("loss", "scene", "tick"),
-                   [(i + 1, x["scene"], x["tick"]) for i, x in enumerate(losses)])
+        page.paragraph(
+            f"The route was lost {len(losses)} times (the replay goes on after a "
+            "loss, as the animat does):"
+        )
+        page.table(
+            ("loss", "scene", "tick"),
+            [(i + 1, x["scene"], x["tick"]) for i, x in enumerate(losses)],
+        )
     recognised = {r["scene"]: r["tick"] for r in outcome.get("recognised") or []}
     if route is not None:
         page.heading("Scenes")
@@ -465,8 +528,7 @@ def _replay(path: Path, writer: _Writer) -> Page:
             ("scene", "reference", "period", "recognised at tick"),
             [
                 (i, row[5], s.period_ticks, recognised.get(i, "-"))
-                for (i, s), row in zip(enumerate(route.scenes), _route_rows(route),
-                                       strict=True)
+                for (i, s), row in zip(enumerate(route.scenes), _route_rows(route), strict=True)
             ],
         )
     threshold = ((outcome.get("settings") or {}).get("scene") or {}).get("match_threshold")
@@ -476,13 +538,22 @@ def _replay(path: Path, writer: _Writer) -> Page:
         from routetools.scene import landmark_label
 
         labels = [landmark_label(scene.reference) for scene in route.scenes]
-    writer.figure(page, "replay", "Active route scene (with its reference landmark) and "
-                  "match score per tick; the dashed line marks where the route was first "
-                  "lost. A scene matches when its reference landmark is found, the compass "
-                  "and left/right order agree and the score reaches the threshold, so a "
-                  "score above the threshold alone is not a match.",
-                  lambda: plot_replay(timeline, outcome, threshold, scene_labels=labels,
-                                      tick_s=_tick_s(route, path, writer.shown, outcome)))
+    writer.figure(
+        page,
+        "replay",
+        "Active route scene (with its reference landmark) and "
+        "match score per tick; the dashed line marks where the route was first "
+        "lost. A scene matches when its reference landmark is found, the compass "
+        "and left/right order agree and the score reaches the threshold, so a "
+        "score above the threshold alone is not a match.",
+        lambda: plot_replay(
+            timeline,
+            outcome,
+            threshold,
+            scene_labels=labels,
+            tick_s=_tick_s(route, path, writer.shown, outcome),
+        ),
+    )
     counts = timeline["verdict"].astype(str).value_counts()
     page.table(("verdict", "ticks"), sorted((str(k), int(v)) for k, v in counts.items()))
     _replay_map(path, outcome, timeline, route, writer, page)
@@ -491,7 +562,7 @@ def _replay(path: Path, writer: _Writer) -> Page:
 
 def _tick_s(route: Any, path: Path, shown: Path, outcome: dict[str, Any]) -> float | None:
     """Seconds per tick of a replay: its route's ``meta.tick_s``, else its run's."""
-    value = (route.meta.get("tick_s") if route is not None else None)
+    value = route.meta.get("tick_s") if route is not None else None
     if not isinstance(value, int | float):
         where = _replayed_run(path, shown, outcome)
         meta = _read_json(where / "meta.json", "run meta") if where is not None else {}
@@ -515,8 +586,9 @@ def _replayed_run(path: Path, shown: Path, outcome: dict[str, Any]) -> Path | No
     return None
 
 
-def _replay_map(path: Path, outcome: dict[str, Any], timeline: Any, route: Any,
-                writer: _Writer, page: Page) -> None:
+def _replay_map(
+    path: Path, outcome: dict[str, Any], timeline: Any, route: Any, writer: _Writer, page: Page
+) -> None:
     from routetools.io.rundir import read_run
     from routetools.report.replayplots import plot_replay_map
     from routetools.report.runplots import has_pose
@@ -524,8 +596,11 @@ def _replay_map(path: Path, outcome: dict[str, Any], timeline: Any, route: Any,
     page.heading("Map")
     where = _replayed_run(path, writer.shown, outcome)
     if where is None:
-        writer.note(page, f"No map: the replayed run {outcome.get('run')!r} named in "
-                          "outcome.json is not found from here (nor beside the replay).")
+        writer.note(
+            page,
+            f"No map: the replayed run {outcome.get('run')!r} named in "
+            "outcome.json is not found from here (nor beside the replay).",
+        )
         return
     try:
         run = read_run(where)
@@ -535,10 +610,14 @@ def _replay_map(path: Path, outcome: dict[str, Any], timeline: Any, route: Any,
     if not has_pose(run):
         writer.note(page, f"No map: the replayed run {outcome['run']} has no pose (x, y).")
         return
-    writer.figure(page, "replay_map", f"The replayed ticks of {outcome['run']} on the map: "
-                  "scenes where they were recognised, where the route was lost, the goal; "
-                  "the route's reference landmarks ringed and numbered by scene",
-                  lambda: plot_replay_map(run, timeline, outcome, route))
+    writer.figure(
+        page,
+        "replay_map",
+        f"The replayed ticks of {outcome['run']} on the map: "
+        "scenes where they were recognised, where the route was lost, the goal; "
+        "the route's reference landmarks ringed and numbered by scene",
+        lambda: plot_replay_map(run, timeline, outcome, route),
+    )
 
 
 # -- sweeps ----------------------------------------------------------------------------
@@ -567,8 +646,12 @@ def _sweep(path: Path, writer: _Writer) -> Page:
     page.paragraph(
         f"Source: {writer.shown}. {len(rows)} replays; swept: {', '.join(keys) or 'nothing'}."
     )
-    writer.figure(page, "sweep", "Route followed and scenes recognised per combination",
-                  lambda: plot_sweep(rows, keys))
+    writer.figure(
+        page,
+        "sweep",
+        "Route followed and scenes recognised per combination",
+        lambda: plot_sweep(rows, keys),
+    )
     page.heading("Rows")
     page.table(header, [[r[h] for h in header] for r in rows])
     return page

@@ -96,8 +96,11 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Axes | None = None) 
                 va="bottom",
                 fontsize=7,
             )
-        many = len(worlds) > 6 or sum(len(w) for w in worlds) > 8 * max(len(worlds), 1) or (
-            max((len(w) for w in worlds), default=0) > 10)
+        many = (
+            len(worlds) > 6
+            or sum(len(w) for w in worlds) > 8 * max(len(worlds), 1)
+            or (max((len(w) for w in worlds), default=0) > 10)
+        )
         ax.set_xticks(
             positions, worlds, rotation=45 if many else 0, ha="right" if many else "center"
         )
@@ -116,9 +119,11 @@ def plot_success_by_world(results: Sequence[RunResult], ax: Axes | None = None) 
 def plot_ablation(rows: Sequence[AblationRow], ax: Axes | None = None) -> Figure:
     """Grouped bars: return rate, full success and route share for each combination of
     profile and ablation, with 95% Wilson intervals as error bars. Returns the figure."""
-    metrics = (("return rate", "return_rate", OKABE_ITO["blue"]),
-               ("full success", "full_success_rate", OKABE_ITO["green"]),
-               ("route share", "route_share", OKABE_ITO["orange"]))
+    metrics = (
+        ("return rate", "return_rate", OKABE_ITO["blue"]),
+        ("full success", "full_success_rate", OKABE_ITO["green"]),
+        ("route share", "route_share", OKABE_ITO["orange"]),
+    )
     with figure_style():
         fig, ax = figure_of(ax, max(5.0, 1.4 * len(rows) + 2.5), 3.4)
         width = 0.8 / len(metrics)
@@ -132,8 +137,16 @@ def plot_ablation(rows: Sequence[AblationRow], ax: Axes | None = None) -> Figure
                 values.append(p.value)
                 low.append(max(0.0, p.value - p.ci_low))
                 high.append(max(0.0, p.ci_high - p.value))
-            ax.bar(xs, values, width=width, color=colour, label=label,
-                   yerr=[low, high], capsize=2, error_kw={"linewidth": 0.8})
+            ax.bar(
+                xs,
+                values,
+                width=width,
+                color=colour,
+                label=label,
+                yerr=[low, high],
+                capsize=2,
+                error_kw={"linewidth": 0.8},
+            )
         ax.set_xticks(range(len(rows)), [f"{r.profile}\n{r.ablation}" for r in rows])
         ax.set_ylim(0, 1.05)
         ax.set_ylabel("fraction")

@@ -71,15 +71,14 @@ class Page:
     def files(self, names: Sequence[str]) -> None:
         """A list of links to files of the report."""
         items = "".join(
-            f'<li><a href="{html.escape(n)}"><code>{html.escape(n)}</code></a></li>'
-            for n in names
+            f'<li><a href="{html.escape(n)}"><code>{html.escape(n)}</code></a></li>' for n in names
         )
         self.parts.append(f"<ul>{items}</ul>")
 
     def render(self) -> str:
         """The whole page."""
         return (
-            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+            '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
             f"<title>{html.escape(self.title)}</title>\n<style>{_CSS}</style>\n</head>\n"
             f"<body>\n<h1>{html.escape(self.title)}</h1>\n"
             + "\n".join(self.parts)

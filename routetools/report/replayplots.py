@@ -61,49 +61,133 @@ def plot_replay_scenes(
         ticks = timeline["tick"].to_numpy(dtype=float)
         scenes = timeline["scene"].to_numpy(dtype=float)
         count = int(outcome.get("scenes") or (scenes.max() + 1 if len(scenes) else 1))
-        ax.step(ticks, scenes, where="post", color=OKABE_ITO["blue"], linewidth=1.3,
-                label="active scene")
+        ax.step(
+            ticks,
+            scenes,
+            where="post",
+            color=OKABE_ITO["blue"],
+            linewidth=1.3,
+            label="active scene",
+        )
         handles = [Line2D([], [], color=OKABE_ITO["blue"], label="active scene")]
         recognised = outcome.get("recognised") or []
         if recognised:
-            ax.plot([r["tick"] for r in recognised], [r["scene"] for r in recognised],
-                    linestyle="", marker="o", markersize=5, color=OKABE_ITO["green"],
-                    markeredgecolor="black", markeredgewidth=0.5, zorder=5)
-            handles.append(Line2D([], [], linestyle="", marker="o", color=OKABE_ITO["green"],
-                                  markeredgecolor="black", label="scene recognised"))
+            ax.plot(
+                [r["tick"] for r in recognised],
+                [r["scene"] for r in recognised],
+                linestyle="",
+                marker="o",
+                markersize=5,
+                color=OKABE_ITO["green"],
+                markeredgecolor="black",
+                markeredgewidth=0.5,
+                zorder=5,
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker="o",
+                    color=OKABE_ITO["green"],
+                    markeredgecolor="black",
+                    label="scene recognised",
+                )
+            )
         lost = outcome.get("lost")
         later = (outcome.get("losses") or [])[1:]
         if later:
-            ax.plot([x["tick"] for x in later], [x["scene"] for x in later], linestyle="",
-                    marker="X", markersize=6, color="white",
-                    markeredgecolor=OKABE_ITO["vermillion"], zorder=6)
-            handles.append(Line2D([], [], linestyle="", marker="X", markersize=6,
-                                  color="white", markeredgecolor=OKABE_ITO["vermillion"],
-                                  label="lost again"))
+            ax.plot(
+                [x["tick"] for x in later],
+                [x["scene"] for x in later],
+                linestyle="",
+                marker="X",
+                markersize=6,
+                color="white",
+                markeredgecolor=OKABE_ITO["vermillion"],
+                zorder=6,
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker="X",
+                    markersize=6,
+                    color="white",
+                    markeredgecolor=OKABE_ITO["vermillion"],
+                    label="lost again",
+                )
+            )
         if lost:
-            ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--",
-                       linewidth=1.0)
-            ax.plot([lost["tick"]], [lost["scene"]], linestyle="", marker="X", markersize=9,
-                    color=OKABE_ITO["vermillion"], markeredgecolor="black", zorder=7)
+            ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--", linewidth=1.0)
+            ax.plot(
+                [lost["tick"]],
+                [lost["scene"]],
+                linestyle="",
+                marker="X",
+                markersize=9,
+                color=OKABE_ITO["vermillion"],
+                markeredgecolor="black",
+                zorder=7,
+            )
             left = len(ticks) and lost["tick"] > (ticks[0] + ticks[-1]) / 2
-            ax.annotate(f"lost: scene {lost['scene']}, tick {lost['tick']}",
-                        (lost["tick"], lost["scene"]), xytext=(-6 if left else 6, 8),
-                        textcoords="offset points", ha="right" if left else "left",
-                        fontsize=7, color=OKABE_ITO["vermillion"], zorder=8,
-                        bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
-                              "edgecolor": "none", "alpha": 0.8})
-            handles.insert(2 if recognised else 1,
-                           Line2D([], [], linestyle="", marker="X", markersize=8,
-                                  color=OKABE_ITO["vermillion"], markeredgecolor="black",
-                                  label="route lost (first)"))
+            ax.annotate(
+                f"lost: scene {lost['scene']}, tick {lost['tick']}",
+                (lost["tick"], lost["scene"]),
+                xytext=(-6 if left else 6, 8),
+                textcoords="offset points",
+                ha="right" if left else "left",
+                fontsize=7,
+                color=OKABE_ITO["vermillion"],
+                zorder=8,
+                bbox={
+                    "boxstyle": "square,pad=0.1",
+                    "facecolor": "white",
+                    "edgecolor": "none",
+                    "alpha": 0.8,
+                },
+            )
+            handles.insert(
+                2 if recognised else 1,
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker="X",
+                    markersize=8,
+                    color=OKABE_ITO["vermillion"],
+                    markeredgecolor="black",
+                    label="route lost (first)",
+                ),
+            )
         if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
-            ax.plot([outcome["goal_tick"]], [count - 1], linestyle="", marker="*",
-                    markersize=12, color=OKABE_ITO["orange"], markeredgecolor="black", zorder=6)
-            handles.append(Line2D([], [], linestyle="", marker="*", markersize=10,
-                                  color=OKABE_ITO["orange"], markeredgecolor="black",
-                                  label="log reached the goal"))
-        labels = [f"{i} {scene_labels[i]}" if scene_labels and i < len(scene_labels) else str(i)
-                  for i in range(count)]
+            ax.plot(
+                [outcome["goal_tick"]],
+                [count - 1],
+                linestyle="",
+                marker="*",
+                markersize=12,
+                color=OKABE_ITO["orange"],
+                markeredgecolor="black",
+                zorder=6,
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker="*",
+                    markersize=10,
+                    color=OKABE_ITO["orange"],
+                    markeredgecolor="black",
+                    label="log reached the goal",
+                )
+            )
+        labels = [
+            f"{i} {scene_labels[i]}" if scene_labels and i < len(scene_labels) else str(i)
+            for i in range(count)
+        ]
         ax.set_yticks(range(count), labels)
         ax.set_ylim(-0.5, count - 0.5)
         ax.set_ylabel("route scene")
@@ -132,8 +216,14 @@ def plot_replay_scores(
         next_score = timeline["next_score"].to_numpy(dtype=float)
         verdicts = timeline["verdict"].astype(str).to_numpy()
         if np.isfinite(next_score).any():
-            ax.plot(ticks, next_score, color=GREY, linewidth=0.8, linestyle=":",
-                    label="next scene's score")
+            ax.plot(
+                ticks,
+                next_score,
+                color=GREY,
+                linewidth=0.8,
+                linestyle=":",
+                label="next scene's score",
+            )
         ax.plot(ticks, score, color=OKABE_ITO["black"], linewidth=0.6, alpha=0.5)
         handles = []
         for verdict, colour in VERDICT_COLOURS.items():
@@ -141,22 +231,43 @@ def plot_replay_scores(
             if not chosen.any():
                 continue
             big = verdict in ("lost", "reached_goal")
-            ax.plot(ticks[chosen], np.nan_to_num(score[chosen], nan=0.0), linestyle="",
-                    marker=VERDICT_MARKERS[verdict], markersize=8 if big else 3.5,
-                    color=colour, markeredgecolor="black" if big else colour,
-                    markeredgewidth=0.5, zorder=5 if big else 3)
-            handles.append(Line2D([], [], linestyle="", marker=VERDICT_MARKERS[verdict],
-                                  color=colour, label=readable(verdict)))
+            ax.plot(
+                ticks[chosen],
+                np.nan_to_num(score[chosen], nan=0.0),
+                linestyle="",
+                marker=VERDICT_MARKERS[verdict],
+                markersize=8 if big else 3.5,
+                color=colour,
+                markeredgecolor="black" if big else colour,
+                markeredgewidth=0.5,
+                zorder=5 if big else 3,
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker=VERDICT_MARKERS[verdict],
+                    color=colour,
+                    label=readable(verdict),
+                )
+            )
         if threshold is not None:
             ax.axhline(threshold, color=OKABE_ITO["purple"], linestyle="--", linewidth=1.0)
-            handles.append(Line2D([], [], color=OKABE_ITO["purple"], linestyle="--",
-                                  label=f"match threshold {threshold:g}"))
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    color=OKABE_ITO["purple"],
+                    linestyle="--",
+                    label=f"match threshold {threshold:g}",
+                )
+            )
         if np.isfinite(next_score).any():
             handles.append(Line2D([], [], color=GREY, linestyle=":", label="next scene"))
         lost = outcome.get("lost")
         if lost:
-            ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--",
-                       linewidth=1.0)
+            ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--", linewidth=1.0)
         ax.set_ylim(-0.03, 1.05)
         ax.set_ylabel("match score")
         ax.set_xlabel("tick")
@@ -229,59 +340,142 @@ def plot_replay_map(
         ax.plot(x, y, color=OKABE_ITO["blue"], linewidth=1.2, zorder=4)
         handles.append(Line2D([], [], color=OKABE_ITO["blue"], label="replayed ticks"))
         if route is not None:
-            handles.extend(ring_references(ax, route, places,
-                                           reverse=route.kind is RouteKind.REVERSE,
-                                           label_scenes=True))
+            handles.extend(
+                ring_references(
+                    ax, route, places, reverse=route.kind is RouteKind.REVERSE, label_scenes=True
+                )
+            )
         recognised = outcome.get("recognised") or []
         for item in recognised:
             where = _position_at(frames, int(item["tick"]))
             if where is None:
                 continue
-            ax.plot(*where, linestyle="", marker="o", markersize=9,
-                    color=OKABE_ITO["green"], markeredgecolor="black", markeredgewidth=0.5,
-                    zorder=7)
-            ax.annotate(str(item["scene"]), where, ha="center", va="center", fontsize=6.5,
-                        color="white", zorder=8)
+            ax.plot(
+                *where,
+                linestyle="",
+                marker="o",
+                markersize=9,
+                color=OKABE_ITO["green"],
+                markeredgecolor="black",
+                markeredgewidth=0.5,
+                zorder=7,
+            )
+            ax.annotate(
+                str(item["scene"]),
+                where,
+                ha="center",
+                va="center",
+                fontsize=6.5,
+                color="white",
+                zorder=8,
+            )
         if recognised:
-            handles.append(Line2D([], [], linestyle="", marker="o", markersize=8,
-                                  color=OKABE_ITO["green"], markeredgecolor="black",
-                                  label="scene recognised here"))
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker="o",
+                    markersize=8,
+                    color=OKABE_ITO["green"],
+                    markeredgecolor="black",
+                    label="scene recognised here",
+                )
+            )
         losses = outcome.get("losses") or []
         for item in losses[1:]:
             where = _position_at(frames, int(item["tick"]))
             if where is not None:
-                ax.plot(*where, linestyle="", marker="X", markersize=7, color="white",
-                        markeredgecolor=OKABE_ITO["vermillion"], zorder=8)
+                ax.plot(
+                    *where,
+                    linestyle="",
+                    marker="X",
+                    markersize=7,
+                    color="white",
+                    markeredgecolor=OKABE_ITO["vermillion"],
+                    zorder=8,
+                )
         lost = outcome.get("lost")
         if lost:
             where = _position_at(frames, int(lost["tick"]))
             if where is not None:
-                ax.plot(*where, linestyle="", marker="X", markersize=11,
-                        color=OKABE_ITO["vermillion"], markeredgecolor="black", zorder=9)
+                ax.plot(
+                    *where,
+                    linestyle="",
+                    marker="X",
+                    markersize=11,
+                    color=OKABE_ITO["vermillion"],
+                    markeredgecolor="black",
+                    zorder=9,
+                )
                 # towards the middle of the map: to the right of a loss on the right it
                 # ran into the legend
                 left = where[0] > float(np.nanmean(frames["x"].to_numpy(dtype=float)))
-                ax.annotate(f"lost: scene {lost['scene']}, tick {lost['tick']}", where,
-                            xytext=(-8 if left else 8, -10), textcoords="offset points",
-                            ha="right" if left else "left", fontsize=7,
-                            color=OKABE_ITO["vermillion"], zorder=9,
-                            bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
-                                  "edgecolor": "none", "alpha": 0.8})
-                handles.append(Line2D([], [], linestyle="", marker="X", markersize=9,
-                                      color=OKABE_ITO["vermillion"], markeredgecolor="black",
-                                      label="route lost (first)"))
+                ax.annotate(
+                    f"lost: scene {lost['scene']}, tick {lost['tick']}",
+                    where,
+                    xytext=(-8 if left else 8, -10),
+                    textcoords="offset points",
+                    ha="right" if left else "left",
+                    fontsize=7,
+                    color=OKABE_ITO["vermillion"],
+                    zorder=9,
+                    bbox={
+                        "boxstyle": "square,pad=0.1",
+                        "facecolor": "white",
+                        "edgecolor": "none",
+                        "alpha": 0.8,
+                    },
+                )
+                handles.append(
+                    Line2D(
+                        [],
+                        [],
+                        linestyle="",
+                        marker="X",
+                        markersize=9,
+                        color=OKABE_ITO["vermillion"],
+                        markeredgecolor="black",
+                        label="route lost (first)",
+                    )
+                )
             if len(losses) > 1:
-                handles.append(Line2D([], [], linestyle="", marker="X", markersize=7,
-                                      color="white", markeredgecolor=OKABE_ITO["vermillion"],
-                                      label="lost again"))
+                handles.append(
+                    Line2D(
+                        [],
+                        [],
+                        linestyle="",
+                        marker="X",
+                        markersize=7,
+                        color="white",
+                        markeredgecolor=OKABE_ITO["vermillion"],
+                        label="lost again",
+                    )
+                )
         if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
             where = _position_at(frames, int(outcome["goal_tick"]))
             if where is not None:
-                ax.plot(*where, linestyle="", marker="*", markersize=14,
-                        color=OKABE_ITO["orange"], markeredgecolor="black", zorder=9)
-                handles.append(Line2D([], [], linestyle="", marker="*", markersize=11,
-                                      color=OKABE_ITO["orange"], markeredgecolor="black",
-                                      label="log reached the goal"))
+                ax.plot(
+                    *where,
+                    linestyle="",
+                    marker="*",
+                    markersize=14,
+                    color=OKABE_ITO["orange"],
+                    markeredgecolor="black",
+                    zorder=9,
+                )
+                handles.append(
+                    Line2D(
+                        [],
+                        [],
+                        linestyle="",
+                        marker="*",
+                        markersize=11,
+                        color=OKABE_ITO["orange"],
+                        markeredgecolor="black",
+                        label="log reached the goal",
+                    )
+                )
         ax.set_aspect("equal", adjustable="box")
         if world is None:
             finite = np.isfinite(x) & np.isfinite(y)

@@ -81,8 +81,9 @@ def pass_colours(run: Run, numbers: Sequence[int]) -> tuple[dict[int, str], list
     numbers = sorted(set(numbers))
     if len(numbers) <= MANY_PASSES:
         colours = {n: PASS_COLOURS[(n - 1) % len(PASS_COLOURS)] for n in numbers}
-        legend = [(f"pass {n}" + (f" ({kinds[n]})" if kinds.get(n) else ""), colours[n])
-                  for n in numbers]
+        legend = [
+            (f"pass {n}" + (f" ({kinds[n]})" if kinds.get(n) else ""), colours[n]) for n in numbers
+        ]
         return colours, legend
     roles = {n: kinds.get(n) or ("outbound" if n % 2 else "return") for n in numbers}
     colours = {n: ROLE_COLOURS.get(roles[n], GREY) for n in numbers}
@@ -141,8 +142,13 @@ def _radius(item: dict[str, Any], default: float = 1.0) -> float:
 def _draw_obstacle(ax: Axes, obstacle: Any) -> None:
     from matplotlib.patches import Circle, Polygon, Rectangle
 
-    style: dict[str, Any] = {"facecolor": LIGHT_GREY, "edgecolor": GREY, "linewidth": 0.8,
-                             "zorder": 1, "hatch": "////"}
+    style: dict[str, Any] = {
+        "facecolor": LIGHT_GREY,
+        "edgecolor": GREY,
+        "linewidth": 0.8,
+        "zorder": 1,
+        "hatch": "////",
+    }
     if not isinstance(obstacle, dict):
         return
     points = obstacle.get("points", obstacle.get("polygon", obstacle.get("vertices")))
@@ -232,8 +238,9 @@ def _memorised_ticks(run: Run, route: Route | None) -> list[tuple[int, int]]:
     return []
 
 
-def draw_objects(ax: Axes, run: Run) -> tuple[list[Artist], dict[str, tuple[float, float, float]],
-                                            dict[str, Any] | None]:
+def draw_objects(
+    ax: Axes, run: Run
+) -> tuple[list[Artist], dict[str, tuple[float, float, float]], dict[str, Any] | None]:
     """Draw the run's field and objects: its world when ``meta["world"]`` has one, else the
     objects placed from the sightings (translucent). Returns the legend handles, the place
     ``(x, y, radius)`` of each object id, and the world (or None)."""
@@ -254,41 +261,102 @@ def draw_objects(ax: Axes, run: Run) -> tuple[list[Artist], dict[str, tuple[floa
         if obstacles:
             from matplotlib.patches import Patch
 
-            handles.append(Patch(facecolor=LIGHT_GREY, edgecolor=GREY, hatch="////",
-                                 label="obstacle"))
+            handles.append(
+                Patch(facecolor=LIGHT_GREY, edgecolor=GREY, hatch="////", label="obstacle")
+            )
         for item in world.get("landmarks", []) or []:
             xy = _xy(item)
             if xy is None:
                 continue
-            ax.add_patch(Circle(xy, _radius(item), facecolor=OKABE_ITO["sky"],
-                                edgecolor=OKABE_ITO["blue"], linewidth=0.8, zorder=2))
-            ax.annotate(str(item.get("id", "")), xy, xytext=(0, 0),
-                        textcoords="offset points", ha="center", va="center",
-                        fontsize=7, zorder=6, color="black")
+            ax.add_patch(
+                Circle(
+                    xy,
+                    _radius(item),
+                    facecolor=OKABE_ITO["sky"],
+                    edgecolor=OKABE_ITO["blue"],
+                    linewidth=0.8,
+                    zorder=2,
+                )
+            )
+            ax.annotate(
+                str(item.get("id", "")),
+                xy,
+                xytext=(0, 0),
+                textcoords="offset points",
+                ha="center",
+                va="center",
+                fontsize=7,
+                zorder=6,
+                color="black",
+            )
         base = _xy(world.get("base"))
         if base is not None:
             # above the trajectory, S0 and the rings that meet there (zorder 7.5), below the
             # start and end squares (8) and large enough to show around them
-            span = max((float(v) for v in size), default=100.0) if isinstance(
-                size, list) and len(size) == 2 else 100.0
-            ax.add_patch(RegularPolygon(base, numVertices=6,
-                                        radius=max(_radius(world["base"], 2.0), 0.025 * span),
-                                        facecolor=OKABE_ITO["green"], edgecolor="black",
-                                        linewidth=0.8, zorder=7.5))
-            handles.append(Line2D([], [], marker="h", linestyle="", markersize=8,
-                                  markerfacecolor=OKABE_ITO["green"],
-                                  markeredgecolor="black", label="base"))
+            span = (
+                max((float(v) for v in size), default=100.0)
+                if isinstance(size, list) and len(size) == 2
+                else 100.0
+            )
+            ax.add_patch(
+                RegularPolygon(
+                    base,
+                    numVertices=6,
+                    radius=max(_radius(world["base"], 2.0), 0.025 * span),
+                    facecolor=OKABE_ITO["green"],
+                    edgecolor="black",
+                    linewidth=0.8,
+                    zorder=7.5,
+                )
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    marker="h",
+                    linestyle="",
+                    markersize=8,
+                    markerfacecolor=OKABE_ITO["green"],
+                    markeredgecolor="black",
+                    label="base",
+                )
+            )
         resource = _xy(world.get("resource"))
         if resource is not None:
-            ax.add_patch(Circle(resource, max(_radius(world["resource"], 2.0), 1.0),
-                                facecolor=OKABE_ITO["vermillion"], edgecolor="black",
-                                linewidth=0.8, zorder=3))
-            handles.append(Line2D([], [], marker="o", linestyle="", markersize=7,
-                                  markerfacecolor=OKABE_ITO["vermillion"],
-                                  markeredgecolor="black", label="resource"))
-        handles.append(Line2D([], [], marker="o", linestyle="", markersize=7,
-                              markerfacecolor=OKABE_ITO["sky"],
-                              markeredgecolor=OKABE_ITO["blue"], label="landmark (id)"))
+            ax.add_patch(
+                Circle(
+                    resource,
+                    max(_radius(world["resource"], 2.0), 1.0),
+                    facecolor=OKABE_ITO["vermillion"],
+                    edgecolor="black",
+                    linewidth=0.8,
+                    zorder=3,
+                )
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    marker="o",
+                    linestyle="",
+                    markersize=7,
+                    markerfacecolor=OKABE_ITO["vermillion"],
+                    markeredgecolor="black",
+                    label="resource",
+                )
+            )
+        handles.append(
+            Line2D(
+                [],
+                [],
+                marker="o",
+                linestyle="",
+                markersize=7,
+                markerfacecolor=OKABE_ITO["sky"],
+                markeredgecolor=OKABE_ITO["blue"],
+                label="landmark (id)",
+            )
+        )
     estimated: dict[str, tuple[float, float, float]] = {}
     if world is None:
         estimated = estimated_objects(run)
@@ -297,36 +365,61 @@ def draw_objects(ax: Axes, run: Run) -> tuple[list[Artist], dict[str, tuple[floa
         if "x" in run.frames.columns:
             xs += run.frames["x"].dropna().tolist()
         middle = (min(xs) + max(xs)) / 2 if xs else 0.0
-        for object_id, (ex, ey, er) in sorted(estimated.items(),
-                                             key=lambda item: natural_key(item[0])):
+        for object_id, (ex, ey, er) in sorted(
+            estimated.items(), key=lambda item: natural_key(item[0])
+        ):
             kind = kinds.get(object_id, "landmark")
-            style: dict[str, Any] = {"facecolor": KIND_COLOURS.get(kind, GREY),
-                                     "edgecolor": "black", "linewidth": 0.6, "alpha": 0.45,
-                                     "zorder": 2}
+            style: dict[str, Any] = {
+                "facecolor": KIND_COLOURS.get(kind, GREY),
+                "edgecolor": "black",
+                "linewidth": 0.6,
+                "alpha": 0.45,
+                "zorder": 2,
+            }
             if kind == "base":
                 ax.add_patch(RegularPolygon((ex, ey), numVertices=6, radius=er, **style))
             else:
                 ax.add_patch(Circle((ex, ey), er, **style))
             if kind == "landmark":
-                ax.annotate(object_id, (ex, ey), ha="center", va="center", fontsize=7,
-                            zorder=6)
+                ax.annotate(object_id, (ex, ey), ha="center", va="center", fontsize=7, zorder=6)
             else:  # above, towards the middle: to the right of a goal on the right it
                 # ran into the legend (and the references' labels sit below them)
                 inward = -1 if ex > middle else 1
-                ax.annotate(kind, (ex, ey), xytext=(6 * inward, 6), textcoords="offset points",
-                            ha="right" if inward < 0 else "left", va="bottom", fontsize=7,
-                            zorder=6)
+                ax.annotate(
+                    kind,
+                    (ex, ey),
+                    xytext=(6 * inward, 6),
+                    textcoords="offset points",
+                    ha="right" if inward < 0 else "left",
+                    va="bottom",
+                    fontsize=7,
+                    zorder=6,
+                )
         if estimated:
-            handles.append(Line2D([], [], marker="o", linestyle="", markersize=8,
-                                  markerfacecolor=KIND_COLOURS["landmark"], alpha=0.45,
-                                  markeredgecolor="black",
-                                  label="object (id), placed from sightings"))
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    marker="o",
+                    linestyle="",
+                    markersize=8,
+                    markerfacecolor=KIND_COLOURS["landmark"],
+                    alpha=0.45,
+                    markeredgecolor="black",
+                    label="object (id), placed from sightings",
+                )
+            )
     places = _landmarks_by_id(world) if world is not None else estimated
     return handles, places, world
 
 
-def ring_references(ax: Axes, route: Route, places: dict[str, tuple[float, float, float]],
-                    reverse: bool, label_scenes: bool | None = None) -> list[Artist]:
+def ring_references(
+    ax: Axes,
+    route: Route,
+    places: dict[str, tuple[float, float, float]],
+    reverse: bool,
+    label_scenes: bool | None = None,
+) -> list[Artist]:
     """Ring each scene's reference landmark (solid black for a direct route, dashed purple
     for a reverse one) where ``places`` knows it; label them ``R<i>`` (reverse) or, with
     ``label_scenes``, ``S<i>``. Returns the legend handle (none if nothing was drawn)."""
@@ -343,22 +436,51 @@ def ring_references(ax: Axes, route: Route, places: dict[str, tuple[float, float
                 continue
             lx, ly, radius = places[object_id]
             ring = radius + (2.4 if reverse else 1.2)
-            ax.add_patch(Circle((lx, ly), ring, fill=False, edgecolor=colour,
-                                linestyle=style, linewidth=1.1, zorder=5))
+            ax.add_patch(
+                Circle(
+                    (lx, ly),
+                    ring,
+                    fill=False,
+                    edgecolor=colour,
+                    linestyle=style,
+                    linewidth=1.1,
+                    zorder=5,
+                )
+            )
             if offset == 0 and label_scenes:
-                ax.annotate(f"{prefix}{index}", (lx, ly), xytext=(-6, -10),
-                            textcoords="offset points", fontsize=7, color=colour,
-                            zorder=7, ha="right")
+                ax.annotate(
+                    f"{prefix}{index}",
+                    (lx, ly),
+                    xytext=(-6, -10),
+                    textcoords="offset points",
+                    fontsize=7,
+                    color=colour,
+                    zorder=7,
+                    ha="right",
+                )
             drawn = True
     if not drawn:
         return []
     numbers = range(len(route.scenes))
-    label = (f"reference (reverse route, {scene_range('R', numbers)})" if reverse
-             else "reference (direct)")
+    label = (
+        f"reference (reverse route, {scene_range('R', numbers)})"
+        if reverse
+        else "reference (direct)"
+    )
     if label_scenes and not reverse:
         label = f"reference (scenes {scene_range('S', numbers)})"
-    return [Line2D([], [], marker="o", linestyle="", markersize=8, markerfacecolor="none",
-                   markeredgecolor=colour, label=label)]
+    return [
+        Line2D(
+            [],
+            [],
+            marker="o",
+            linestyle="",
+            markersize=8,
+            markerfacecolor="none",
+            markeredgecolor=colour,
+            label=label,
+        )
+    ]
 
 
 def plot_run_map(
@@ -386,7 +508,8 @@ def plot_run_map(
         frames = run.frames
         numbered = has_passes(run)
         passes = (
-            frames["pass"].to_numpy(dtype=np.int64) if numbered
+            frames["pass"].to_numpy(dtype=np.int64)
+            if numbered
             else np.ones(len(frames), dtype=np.int64)
         )
         x = frames["x"].to_numpy(dtype=float)
@@ -398,66 +521,148 @@ def plot_run_map(
             number = int(passes[start])
             # Overlap one frame so that consecutive legs join; a later pass is drawn over
             # an earlier one, thinner, so that where a route is repeated both show.
-            ax.plot(x[start:min(stop + 1, len(x))], y[start:min(stop + 1, len(y))],
-                    color=colours[number], linewidth=widths[number],
-                    zorder=4 + 0.001 * numbers.index(number), solid_capstyle="butt")
+            ax.plot(
+                x[start : min(stop + 1, len(x))],
+                y[start : min(stop + 1, len(y))],
+                color=colours[number],
+                linewidth=widths[number],
+                zorder=4 + 0.001 * numbers.index(number),
+                solid_capstyle="butt",
+            )
         if numbered:
             by_label = dict(legend)
-            label_width = {lab: max(w for n, w in widths.items() if colours[n] == colour)
-                           for lab, colour in by_label.items()}
-            handles.extend(Line2D([], [], color=colour, linewidth=label_width[label],
-                                  label=label) for label, colour in legend)
+            label_width = {
+                lab: max(w for n, w in widths.items() if colours[n] == colour)
+                for lab, colour in by_label.items()
+            }
+            handles.extend(
+                Line2D([], [], color=colour, linewidth=label_width[label], label=label)
+                for label, colour in legend
+            )
         else:
             handles.append(Line2D([], [], color=PASS_COLOURS[0], label="trajectory"))
         finite = np.flatnonzero(np.isfinite(x) & np.isfinite(y))
         if len(finite):
-            ax.plot(x[finite[0]], y[finite[0]], marker="s", markersize=3.5, color="black",
-                    linestyle="", zorder=8)
-            ax.plot(x[finite[-1]], y[finite[-1]], marker="s", markersize=3.5,
-                    markerfacecolor="white", markeredgecolor="black", markeredgewidth=0.8,
-                    linestyle="", zorder=8)
-            handles.append(Line2D([], [], marker="s", linestyle="", markersize=4,
-                                  color="black", label="start"))
-            handles.append(Line2D([], [], marker="s", linestyle="", markersize=4,
-                                  markerfacecolor="white", markeredgecolor="black",
-                                  label="end"))
+            ax.plot(
+                x[finite[0]],
+                y[finite[0]],
+                marker="s",
+                markersize=3.5,
+                color="black",
+                linestyle="",
+                zorder=8,
+            )
+            ax.plot(
+                x[finite[-1]],
+                y[finite[-1]],
+                marker="s",
+                markersize=3.5,
+                markerfacecolor="white",
+                markeredgecolor="black",
+                markeredgewidth=0.8,
+                linestyle="",
+                zorder=8,
+            )
+            handles.append(
+                Line2D([], [], marker="s", linestyle="", markersize=4, color="black", label="start")
+            )
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    marker="s",
+                    linestyle="",
+                    markersize=4,
+                    markerfacecolor="white",
+                    markeredgecolor="black",
+                    label="end",
+                )
+            )
         memorised = _memorised_ticks(run, route)
         for index, tick in memorised:
             where = _position_at(frames, tick)
             if where is None:
                 continue
-            ax.plot(*where, marker="^", markersize=6, markerfacecolor="white",
-                    markeredgecolor=DIRECT_COLOUR, zorder=7, linestyle="")
+            ax.plot(
+                *where,
+                marker="^",
+                markersize=6,
+                markerfacecolor="white",
+                markeredgecolor=DIRECT_COLOUR,
+                zorder=7,
+                linestyle="",
+            )
             # Alternate sides so that labels of nearby scenes do not overlap.
             side = 1 if index % 2 == 0 else -1
-            ax.annotate(f"S{index}", where, xytext=(5 * side, 2), textcoords="offset points",
-                        ha="left" if side > 0 else "right", va="center", fontsize=7,
-                        zorder=9, bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
-                                        "edgecolor": "none", "alpha": 0.8})
+            ax.annotate(
+                f"S{index}",
+                where,
+                xytext=(5 * side, 2),
+                textcoords="offset points",
+                ha="left" if side > 0 else "right",
+                va="center",
+                fontsize=7,
+                zorder=9,
+                bbox={
+                    "boxstyle": "square,pad=0.1",
+                    "facecolor": "white",
+                    "edgecolor": "none",
+                    "alpha": 0.8,
+                },
+            )
         if memorised:
-            handles.append(Line2D([], [], marker="^", linestyle="", markerfacecolor="white",
-                                  markeredgecolor=DIRECT_COLOUR,
-                                  label="memorised scene "
-                                        f"({scene_range('S', [i for i, _ in memorised])})"))
-        homed = [int(e["tick"]) for e in run.events
-                 if e.get("type") == "scene_matched" and e.get("route") == "back"
-                 and isinstance(e.get("scene"), int) and isinstance(e.get("tick"), int)]
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    marker="^",
+                    linestyle="",
+                    markerfacecolor="white",
+                    markeredgecolor=DIRECT_COLOUR,
+                    label=f"memorised scene ({scene_range('S', [i for i, _ in memorised])})",
+                )
+            )
+        homed = [
+            int(e["tick"])
+            for e in run.events
+            if e.get("type") == "scene_matched"
+            and e.get("route") == "back"
+            and isinstance(e.get("scene"), int)
+            and isinstance(e.get("tick"), int)
+        ]
         for tick in homed:
             where = _position_at(frames, tick)
             if where is not None:
-                ax.plot(*where, marker="v", markersize=5, markerfacecolor=REVERSE_COLOUR,
-                        markeredgecolor="black", markeredgewidth=0.4, zorder=7, linestyle="")
+                ax.plot(
+                    *where,
+                    marker="v",
+                    markersize=5,
+                    markerfacecolor=REVERSE_COLOUR,
+                    markeredgecolor="black",
+                    markeredgewidth=0.4,
+                    zorder=7,
+                    linestyle="",
+                )
         if homed:
-            handles.append(Line2D([], [], marker="v", linestyle="",
-                                  markerfacecolor=REVERSE_COLOUR, markeredgecolor="black",
-                                  label="reverse route scene matched"))
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    marker="v",
+                    linestyle="",
+                    markerfacecolor=REVERSE_COLOUR,
+                    markeredgecolor="black",
+                    label="reverse route scene matched",
+                )
+            )
         for routes, reverse in ((route, False), (back, True)):
             if routes is not None:
                 handles.extend(ring_references(ax, routes, landmark_xy, reverse))
         ax.set_aspect("equal", adjustable="box")
         if world is None:
-            _square_limits(ax, x[finite] if len(finite) else x, y[finite] if len(finite) else y,
-                           landmark_xy)
+            _square_limits(
+                ax, x[finite] if len(finite) else x, y[finite] if len(finite) else y, landmark_xy
+            )
         ax.set_xlabel("x (cells)")
         ax.set_ylabel("y (cells)")
         ax.set_title("Run map")
@@ -481,17 +686,24 @@ def estimated_objects(run: Run) -> dict[str, tuple[float, float, float]]:
         return {}
     pose = frames.set_index("tick")[["x", "y", "yaw_deg"]]
     joined = sightings.join(pose, on="tick", how="inner")
-    joined = joined[np.isfinite(joined[["x", "y", "yaw_deg", "center_dir_deg",
-                                        "center_dist"]].to_numpy(dtype=float)).all(axis=1)]
+    joined = joined[
+        np.isfinite(
+            joined[["x", "y", "yaw_deg", "center_dir_deg", "center_dist"]].to_numpy(dtype=float)
+        ).all(axis=1)
+    ]
     if len(joined) == 0:
         return {}
-    bearing = np.radians(joined["yaw_deg"].to_numpy(dtype=float)
-                         + joined["center_dir_deg"].to_numpy(dtype=float))
+    bearing = np.radians(
+        joined["yaw_deg"].to_numpy(dtype=float) + joined["center_dir_deg"].to_numpy(dtype=float)
+    )
     dist = joined["center_dist"].to_numpy(dtype=float)
     ox = joined["x"].to_numpy(dtype=float) + dist * np.sin(bearing)
     oy = joined["y"].to_numpy(dtype=float) + dist * np.cos(bearing)
-    width = (joined["right_dir_deg"].to_numpy(dtype=float)
-             - joined["left_dir_deg"].to_numpy(dtype=float) + 180.0) % 360.0 - 180.0
+    width = (
+        joined["right_dir_deg"].to_numpy(dtype=float)
+        - joined["left_dir_deg"].to_numpy(dtype=float)
+        + 180.0
+    ) % 360.0 - 180.0
     radius = dist * np.sin(np.radians(np.abs(width)) / 2)
     ids = joined["id"].astype(str).to_numpy()
     out = {}
@@ -510,8 +722,9 @@ def _kinds_by_id(run: Run) -> dict[str, str]:
     return dict(zip(ids[first], run.sightings["kind"][first].astype(str), strict=True))
 
 
-def _square_limits(ax: Axes, x: np.ndarray, y: np.ndarray,
-                   objects: dict[str, tuple[float, float, float]]) -> None:
+def _square_limits(
+    ax: Axes, x: np.ndarray, y: np.ndarray, objects: dict[str, tuple[float, float, float]]
+) -> None:
     """Limits around the trajectory and objects, at least 30% as wide as they are high."""
     xs = np.concatenate([x, [v[0] for v in objects.values()]]) if objects else x
     ys = np.concatenate([y, [v[1] for v in objects.values()]]) if objects else y
@@ -530,8 +743,9 @@ def _square_limits(ax: Axes, x: np.ndarray, y: np.ndarray,
 def _field_patch(width: float, height: float) -> Rectangle:
     from matplotlib.patches import Rectangle
 
-    return Rectangle((0.0, 0.0), width, height, facecolor="#F7F7F7", edgecolor="black",
-                     linewidth=0.8, zorder=0)
+    return Rectangle(
+        (0.0, 0.0), width, height, facecolor="#F7F7F7", edgecolor="black", linewidth=0.8, zorder=0
+    )
 
 
 def _unwrapped_with_breaks(ticks: np.ndarray, degrees: np.ndarray) -> tuple[np.ndarray, ...]:
@@ -569,10 +783,23 @@ def shade_passes(ax: Axes, run: Run) -> bool:
         t1 = float(ticks[stop]) if stop < len(ticks) else float(ticks[-1]) + 1
         ax.axvspan(t0, t1, color=colours[number], alpha=0.10, linewidth=0, zorder=0)
         if len(numbers) <= MANY_PASSES and (t1 - t0) / span >= 0.06:
-            ax.text((t0 + t1) / 2, 0.99, f"pass {number}", transform=top, ha="center",
-                    va="top", fontsize=7, color="#444444", zorder=6,
-                    bbox={"boxstyle": "square,pad=0.1", "facecolor": "white",
-                          "edgecolor": "none", "alpha": 0.7})
+            ax.text(
+                (t0 + t1) / 2,
+                0.99,
+                f"pass {number}",
+                transform=top,
+                ha="center",
+                va="top",
+                fontsize=7,
+                color="#444444",
+                zorder=6,
+                bbox={
+                    "boxstyle": "square,pad=0.1",
+                    "facecolor": "white",
+                    "edgecolor": "none",
+                    "alpha": 0.7,
+                },
+            )
     return len(numbers) <= MANY_PASSES
 
 
@@ -593,13 +820,36 @@ def plot_compass(run: Run, ax: Axes | None = None) -> Figure:
             ax.plot(t2, y2, color=OKABE_ITO["orange"], linewidth=1.0, zorder=2)
             handles.append(Line2D([], [], color=OKABE_ITO["orange"], label="yaw (pose)"))
         compass = frames["compass_deg"].to_numpy(dtype=float)
-        ax.plot(ticks, compass, linestyle="", marker=".", markersize=1.6,
-                color=OKABE_ITO["blue"], zorder=3)
-        handles.insert(0, Line2D([], [], linestyle="", marker=".", markersize=6,
-                                 color=OKABE_ITO["blue"], label="compass"))
+        ax.plot(
+            ticks,
+            compass,
+            linestyle="",
+            marker=".",
+            markersize=1.6,
+            color=OKABE_ITO["blue"],
+            zorder=3,
+        )
+        handles.insert(
+            0,
+            Line2D(
+                [],
+                [],
+                linestyle="",
+                marker=".",
+                markersize=6,
+                color=OKABE_ITO["blue"],
+                label="compass",
+            ),
+        )
         if not np.isfinite(compass).any():
-            ax.text(0.5, 0.5, "no compass readings in this run", transform=ax.transAxes,
-                    ha="center", va="center")
+            ax.text(
+                0.5,
+                0.5,
+                "no compass readings in this run",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+            )
         ax.set_ylim(0, 360)
         ax.set_yticks([0, 90, 180, 270, 360], ["0 N", "90 E", "180 S", "270 W", "360 N"])
         if len(ticks):
@@ -645,8 +895,9 @@ def plot_sightings(run: Run, ax: Axes | None = None) -> Figure:
                 start = float(ticks[first])
                 end = float(ticks[last + 1]) if last + 1 < len(ticks) else float(ticks[last]) + 1
                 spans.append((start, end - start))
-            ax.broken_barh(spans, (lane - 0.35, 0.7),
-                           facecolors=KIND_COLOURS.get(kind, GREY), linewidth=0)
+            ax.broken_barh(
+                spans, (lane - 0.35, 0.7), facecolors=KIND_COLOURS.get(kind, GREY), linewidth=0
+            )
         ax.set_yticks(range(len(ids)), ids)
         ax.set_ylim(max(len(ids), 1) - 0.3, -0.7)
         if len(ticks):
@@ -658,10 +909,19 @@ def plot_sightings(run: Run, ax: Axes | None = None) -> Figure:
         ax.set_title("Sightings per marker")
         seconds_axis(ax, run.tick_s)
         if not ids:
-            ax.text(0.5, 0.5, "no sightings in this run", transform=ax.transAxes,
-                    ha="center", va="center")
-        ax.legend(handles=[Patch(color=KIND_COLOURS.get(k, GREY), label=k) for k in kinds_seen],
-                  loc="upper left", bbox_to_anchor=(1.01, 1.0))
+            ax.text(
+                0.5,
+                0.5,
+                "no sightings in this run",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+            )
+        ax.legend(
+            handles=[Patch(color=KIND_COLOURS.get(k, GREY), label=k) for k in kinds_seen],
+            loc="upper left",
+            bbox_to_anchor=(1.01, 1.0),
+        )
     return fig
 
 
@@ -679,8 +939,12 @@ def state_lanes(states: Sequence[str | None]) -> list[list[str]]:
     return lanes
 
 
-LEVEL_COLOURS = (OKABE_ITO["blue"], OKABE_ITO["vermillion"], OKABE_ITO["green"],
-                 OKABE_ITO["purple"])
+LEVEL_COLOURS = (
+    OKABE_ITO["blue"],
+    OKABE_ITO["vermillion"],
+    OKABE_ITO["green"],
+    OKABE_ITO["purple"],
+)
 
 
 def state_rows(lanes: Sequence[Sequence[str]]) -> list[tuple[int, str]]:
@@ -712,10 +976,17 @@ def plot_states(run: Run, ax: Axes | None = None) -> Figure:
         ends = np.append(ticks[1:], ticks[-1] + 1) if len(ticks) else ticks
         for index, (level, value) in enumerate(rows):
             active = np.array([v == value for v in lanes[level]], dtype=bool)
-            spans = [(float(ticks[a]), float(ends[b - 1] - ticks[a]))
-                     for a, b in _segments(active) if active[a]]
-            ax.broken_barh(spans, (index - 0.4, 0.8),
-                           facecolors=LEVEL_COLOURS[level % len(LEVEL_COLOURS)], linewidth=0)
+            spans = [
+                (float(ticks[a]), float(ends[b - 1] - ticks[a]))
+                for a, b in _segments(active)
+                if active[a]
+            ]
+            ax.broken_barh(
+                spans,
+                (index - 0.4, 0.8),
+                facecolors=LEVEL_COLOURS[level % len(LEVEL_COLOURS)],
+                linewidth=0,
+            )
         for index in range(1, len(rows)):
             if rows[index][0] != rows[index - 1][0]:
                 ax.axhline(index - 0.5, color=GREY, linewidth=0.6)
@@ -729,8 +1000,16 @@ def plot_states(run: Run, ax: Axes | None = None) -> Figure:
         ax.set_title("Automaton states")
         seconds_axis(ax, run.tick_s)
         levels = sorted({level for level, _ in rows})
-        ax.legend(handles=[Patch(color=LEVEL_COLOURS[lv % len(LEVEL_COLOURS)],
-                                 label=STATE_LEVELS[lv] if lv < len(STATE_LEVELS)
-                                 else f"level {lv + 1}") for lv in levels],
-                  loc="upper left", bbox_to_anchor=(1.01, 1.0), title="level")
+        ax.legend(
+            handles=[
+                Patch(
+                    color=LEVEL_COLOURS[lv % len(LEVEL_COLOURS)],
+                    label=STATE_LEVELS[lv] if lv < len(STATE_LEVELS) else f"level {lv + 1}",
+                )
+                for lv in levels
+            ],
+            loc="upper left",
+            bbox_to_anchor=(1.01, 1.0),
+            title="level",
+        )
     return fig

@@ -25,9 +25,9 @@ def sweep_summary(
     for combo, members in combos.items():
         n = len(members)
         reached = sum(r["followed"] == "true" for r in members) / n
-        recognised = sum(
-            int(r["recognised"]) / max(int(r.get("scenes") or 1), 1) for r in members
-        ) / n
+        recognised = (
+            sum(int(r["recognised"]) / max(int(r.get("scenes") or 1), 1) for r in members) / n
+        )
         lost = sum(int(r.get("losses") or 0) > 0 or bool(r.get("lost_scene")) for r in members) / n
         out.append((combo, reached, recognised, lost))
     return out
@@ -48,16 +48,31 @@ def plot_sweep(
         labels = [", ".join(combo) or "(base settings)" for combo, *_ in summary]
         fig, ax = figure_of(ax, 6.5, 0.26 * len(summary) + 1.4)
         positions = list(range(len(summary)))
-        ax.barh(positions, [s[1] for s in summary], height=0.6, color=OKABE_ITO["sky"],
-                zorder=2)
-        ax.plot([s[2] for s in summary], positions, linestyle="", marker="D", markersize=5,
-                color=OKABE_ITO["orange"], markeredgecolor="black", markeredgewidth=0.5,
-                zorder=4)
+        ax.barh(positions, [s[1] for s in summary], height=0.6, color=OKABE_ITO["sky"], zorder=2)
+        ax.plot(
+            [s[2] for s in summary],
+            positions,
+            linestyle="",
+            marker="D",
+            markersize=5,
+            color=OKABE_ITO["orange"],
+            markeredgecolor="black",
+            markeredgewidth=0.5,
+            zorder=4,
+        )
         # a combination never lost gets no cross: a cross at 0 read like a measured point
         lost = [(s[3], y) for s, y in zip(summary, positions, strict=True) if s[3] > 0]
-        ax.plot([x for x, _ in lost], [y for _, y in lost], linestyle="", marker="X",
-                markersize=6, color=OKABE_ITO["vermillion"], markeredgecolor="black",
-                markeredgewidth=0.5, zorder=5)
+        ax.plot(
+            [x for x, _ in lost],
+            [y for _, y in lost],
+            linestyle="",
+            marker="X",
+            markersize=6,
+            color=OKABE_ITO["vermillion"],
+            markeredgecolor="black",
+            markeredgewidth=0.5,
+            zorder=5,
+        )
         ax.set_yticks(positions, labels)
         ax.set_ylim(len(summary) - 0.5, -0.5)
         ax.set_xlim(0, 1.02)
@@ -69,11 +84,26 @@ def plot_sweep(
         ax.legend(
             handles=[
                 Patch(color=OKABE_ITO["sky"], label="route followed"),
-                Line2D([], [], linestyle="", marker="D", color=OKABE_ITO["orange"],
-                       markeredgecolor="black", label="scenes recognised (mean)"),
-                Line2D([], [], linestyle="", marker="X", color=OKABE_ITO["vermillion"],
-                       markeredgecolor="black", label="lost at least once (none: no cross)"),
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker="D",
+                    color=OKABE_ITO["orange"],
+                    markeredgecolor="black",
+                    label="scenes recognised (mean)",
+                ),
+                Line2D(
+                    [],
+                    [],
+                    linestyle="",
+                    marker="X",
+                    color=OKABE_ITO["vermillion"],
+                    markeredgecolor="black",
+                    label="lost at least once (none: no cross)",
+                ),
             ],
-            loc="upper left", bbox_to_anchor=(1.01, 1.0),
+            loc="upper left",
+            bbox_to_anchor=(1.01, 1.0),
         )
     return fig

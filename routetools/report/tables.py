@@ -86,8 +86,7 @@ def parse_results(text: str, source: str) -> list[RunResult]:
         cell = dict(zip(columns, row, strict=True))
         if cell["category"] not in known:
             raise ReportError(
-                f"{where}: category {cell['category']!r} is not one of "
-                f"{', '.join(sorted(known))}."
+                f"{where}: category {cell['category']!r} is not one of {', '.join(sorted(known))}."
             )
         try:
             heading = float(cell["heading"])

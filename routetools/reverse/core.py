@@ -79,13 +79,15 @@ def route_positions(route: Route, speed_cells_per_tick: float) -> list[Point]:
     (x east, y north, in cells)."""
     points = [(0.0, 0.0)]
     for scene in route.scenes:
-        points.append(_ahead(points[-1], scene.heading_deg, speed_cells_per_tick
-                             * scene.period_ticks))
+        points.append(
+            _ahead(points[-1], scene.heading_deg, speed_cells_per_tick * scene.period_ticks)
+        )
     return points
 
 
-def _reproject(edge: Edge | None, origin: Point, compass_deg: float, viewer: Point,
-               facing_deg: float) -> Edge | None:
+def _reproject(
+    edge: Edge | None, origin: Point, compass_deg: float, viewer: Point, facing_deg: float
+) -> Edge | None:
     if edge is None:
         return None
     x, y = _ahead(origin, compass_deg + edge.dir_deg, edge.dist_cells)
@@ -117,8 +119,10 @@ def predicted_landmarks(
     for landmark in scene.landmarks:
         placed: list[tuple[float, SceneObject]] = []  # (centre bearing, object)
         for obj in landmark.objects:
-            edges = [_reproject(e, origin, scene.compass_deg, viewer, facing_deg)
-                     for e in (obj.left, obj.center, obj.right)]
+            edges = [
+                _reproject(e, origin, scene.compass_deg, viewer, facing_deg)
+                for e in (obj.left, obj.center, obj.right)
+            ]
             left, center, right = edges
             if center is None or abs(center.dir_deg) > half or center.dist_cells > range_cells:
                 continue
@@ -147,8 +151,11 @@ def predicted_landmarks(
 def _reference_point(scene: Scene, origin: Point) -> Point | None:
     """Where the reference landmark of ``scene`` (memorised at ``origin``) is: the mean of
     its objects' centres (``None`` when it has no geometry)."""
-    places = [_ahead(origin, scene.compass_deg + o.center.dir_deg, o.center.dist_cells)
-              for o in scene.reference.objects if o.center is not None]
+    places = [
+        _ahead(origin, scene.compass_deg + o.center.dir_deg, o.center.dist_cells)
+        for o in scene.reference.objects
+        if o.center is not None
+    ]
     if not places:
         return None
     return sum(p[0] for p in places) / len(places), sum(p[1] for p in places) / len(places)
@@ -173,8 +180,9 @@ def _predict(
     for step in range(0, max(1, math.ceil(length_cells)) + 1, 2):
         viewer = _ahead(start, heading_deg, min(step, length_cells))
         facing = math.degrees(math.atan2(target[0] - viewer[0], target[1] - viewer[1]))
-        landmarks = predicted_landmarks(line, origin, viewer, facing, fov_deg, range_cells,
-                                        heading_deg)
+        landmarks = predicted_landmarks(
+            line, origin, viewer, facing, fov_deg, range_cells, heading_deg
+        )
         if landmarks is not None:
             return landmarks, facing
     return None, heading_deg
@@ -216,9 +224,7 @@ def reverse_route(
         ReverseError: the route is empty, already a reverse route, or a parameter is bad.
     """
     if method not in REVERSE_METHODS:
-        raise ReverseError(
-            f"method must be one of {', '.join(REVERSE_METHODS)}, got {method!r}."
-        )
+        raise ReverseError(f"method must be one of {', '.join(REVERSE_METHODS)}, got {method!r}.")
     if not (speed_cells_per_tick > 0 and math.isfinite(speed_cells_per_tick)):
         raise ReverseError(
             f"speed must be a number of cells per tick > 0, got {speed_cells_per_tick!r}."
@@ -254,9 +260,15 @@ def reverse_route(
             compass = wrap_heading_deg(line.compass_deg + 180.0)
             landmarks = None
             if method == "predicted":
-                landmarks, facing = _predict(line, points[i], points[i + 2], heading2,
-                                             speed_cells_per_tick * period2, fov_deg,
-                                             range_cells)
+                landmarks, facing = _predict(
+                    line,
+                    points[i],
+                    points[i + 2],
+                    heading2,
+                    speed_cells_per_tick * period2,
+                    fov_deg,
+                    range_cells,
+                )
                 if landmarks is None:
                     mirrored += 1
                 else:
@@ -290,7 +302,11 @@ def reverse_route(
         "kept_scenes": len(back) - 1,
     }
     if method == "predicted":
-        record.update(speed_cells_per_tick=speed_cells_per_tick, fov_deg=fov_deg,
-                      range_cells=range_cells, mirrored_scenes=mirrored)
+        record.update(
+            speed_cells_per_tick=speed_cells_per_tick,
+            fov_deg=fov_deg,
+            range_cells=range_cells,
+            mirrored_scenes=mirrored,
+        )
     meta = {**route.meta, "reverse": record}
     return Route(kind=RouteKind.REVERSE, goal=Goal.BASE, scenes=tuple(back), meta=meta)

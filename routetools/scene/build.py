@@ -263,8 +263,7 @@ def _segment(
     passing = passing_starts(ticks, tracks, config)
     if segmentation == "passing":
         return _merge_short(ticks, passing, config)
-    return _merge_short(ticks, sorted({*passing, *segment_starts(ticks, headings, config)}),
-                        config)
+    return _merge_short(ticks, sorted({*passing, *segment_starts(ticks, headings, config)}), config)
 
 
 def _merge_short(ticks: np.ndarray, starts: list[int], config: SceneConfig) -> list[int]:
@@ -481,9 +480,9 @@ def _exit_side(track: _Track, next_tick: dict[int, int], config: SceneConfig) ->
     return _side(track.dirs[int(np.argmin(track.dists))])
 
 
-def _with_reference(landmarks: tuple[Landmark, ...], index: int, bypass: Bypass) -> tuple[
-    Landmark, ...
-]:
+def _with_reference(
+    landmarks: tuple[Landmark, ...], index: int, bypass: Bypass
+) -> tuple[Landmark, ...]:
     return tuple(
         dataclasses.replace(lm, bypass=bypass if i == index else None)
         for i, lm in enumerate(landmarks)
@@ -516,9 +515,9 @@ def _before_final_approach(
             break
         begin = tick
     return {
-        tick: landmarks if tick >= begin else tuple(
-            lm for lm in landmarks if landmark_kind(lm) is not ObjectKind.RESOURCE
-        )
+        tick: landmarks
+        if tick >= begin
+        else tuple(lm for lm in landmarks if landmark_kind(lm) is not ObjectKind.RESOURCE)
         for tick, landmarks in seen.items()
     }
 
@@ -600,8 +599,7 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
     scenes: list[Scene] = []
     references: list[dict[str, Any]] = []
     goal_at = [
-        _is_resource_visible(seen[int(ticks[memorise])]) is not None
-        for _, _, memorise in segments
+        _is_resource_visible(seen[int(ticks[memorise])]) is not None for _, _, memorise in segments
     ]
     for k, (start, end, memorise) in enumerate(segments):
         landmarks = seen[int(ticks[memorise])]
@@ -623,9 +621,20 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
             # (a segment shorter than min_segment_ticks before it becomes the goal scene)
             if cut > memorise and ticks[cut] - ticks[start] >= config.min_segment_ticks:
                 scenes.append(
-                    _scene(ticks, headings, compass, start, cut, memorise, landmarks, config,
-                           frame_ticks=[int(t) for t in ticks[memorise : cut + 1]], seen=seen,
-                           references=references, tracks=tracks)
+                    _scene(
+                        ticks,
+                        headings,
+                        compass,
+                        start,
+                        cut,
+                        memorise,
+                        landmarks,
+                        config,
+                        frame_ticks=[int(t) for t in ticks[memorise : cut + 1]],
+                        seen=seen,
+                        references=references,
+                        tracks=tracks,
+                    )
                 )
                 start = cut
             landmarks = seen[int(ticks[cut])]
@@ -633,14 +642,35 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
             memorise = cut
         if goal_index is not None:
             scenes.append(
-                _goal_scene(ticks, headings, compass, start, final_index, memorise, landmarks,
-                            goal_index, config, references)
+                _goal_scene(
+                    ticks,
+                    headings,
+                    compass,
+                    start,
+                    final_index,
+                    memorise,
+                    landmarks,
+                    goal_index,
+                    config,
+                    references,
+                )
             )
             break
         scenes.append(
-            _scene(ticks, headings, compass, start, end_index, memorise, landmarks, config,
-                   frame_ticks=[int(t) for t in ticks[memorise : end_index + 1]], seen=seen,
-                   references=references, tracks=tracks)
+            _scene(
+                ticks,
+                headings,
+                compass,
+                start,
+                end_index,
+                memorise,
+                landmarks,
+                config,
+                frame_ticks=[int(t) for t in ticks[memorise : end_index + 1]],
+                seen=seen,
+                references=references,
+                tracks=tracks,
+            )
         )
 
     meta: dict[str, Any] = {

@@ -160,8 +160,7 @@ class SceneConfig:
         return _DIRECTION_BY_INDEX[self.direction_index(dir_deg)]
 
 
-_INT_FIELDS = ("heading_smooth_ticks", "min_segment_ticks", "max_order_violations",
-               "swerve_ticks")
+_INT_FIELDS = ("heading_smooth_ticks", "min_segment_ticks", "max_order_violations", "swerve_ticks")
 _INT_MINIMUM = {"max_order_violations": 0, "swerve_ticks": 0}
 _WEIGHTS = (
     "weight_presence",

@@ -91,8 +91,12 @@ class _View:
 
 
 def _place(where: Edge, config: SceneConfig) -> _Place:
-    return _Place(where.dir_deg, where.dist_cells, config.direction_index(where.dir_deg),
-                  config.distance_index(where.dist_cells))
+    return _Place(
+        where.dir_deg,
+        where.dist_cells,
+        config.direction_index(where.dir_deg),
+        config.distance_index(where.dist_cells),
+    )
 
 
 def _view(landmark: Landmark, config: SceneConfig) -> _View:

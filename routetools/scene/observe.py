@@ -207,9 +207,7 @@ def landmark_bearing(landmark: Landmark) -> Edge | None:
     centers = [obj.center for obj in landmark.objects if obj.center is not None]
     if not centers:
         return None
-    return Edge(
-        sum(c.dir_deg for c in centers) / len(centers), min(c.dist_cells for c in centers)
-    )
+    return Edge(sum(c.dir_deg for c in centers) / len(centers), min(c.dist_cells for c in centers))
 
 
 def landmark_label(landmark: Landmark) -> str:

@@ -20,9 +20,7 @@ def route_rows(route: Route, config: SceneConfig) -> list[tuple[str, ...]]:
                 direction = distance = "-"
             else:
                 direction = f"{config.direction_category(where.dir_deg)} ({where.dir_deg:+.0f})"
-                distance = (
-                    f"{config.distance_category(where.dist_cells)} ({where.dist_cells:.1f})"
-                )
+                distance = f"{config.distance_category(where.dist_cells)} ({where.dist_cells:.1f})"
             kinds = sorted({obj.kind.value for obj in landmark.objects})
             ids = landmark_label(landmark)
             if kinds != ["landmark"]:

@@ -263,8 +263,14 @@ def to_dot(automata: Mapping[str, Automaton]) -> str:
     to bottom, a row of clusters per level (the behaviour on top); edge labels break after
     each action, and the rows that apply in every state leave one dashed ``any state`` box
     (instead of an edge from every state)."""
-    lines = ["digraph automata {", "  rankdir=TB;", "  nodesep=0.25;", "  ranksep=0.35;",
-             "  node [shape=ellipse, fontsize=10];", "  edge [fontsize=8];"]
+    lines = [
+        "digraph automata {",
+        "  rankdir=TB;",
+        "  nodesep=0.25;",
+        "  ranksep=0.35;",
+        "  node [shape=ellipse, fontsize=10];",
+        "  edge [fontsize=8];",
+    ]
     for name, automaton in automata.items():
         lines.append(f'  subgraph "cluster_{name}" {{')
         lines.append(f'    label="{name} (level {int(automaton.level)})";')
@@ -272,8 +278,9 @@ def to_dot(automata: Mapping[str, Automaton]) -> str:
             shape = "doublecircle" if state in automaton.finals else "ellipse"
             lines.append(f'    "{name}.{state}" [label="{state}", shape={shape}];')
         if any(row.state == ANY_STATE for row in automaton.transitions):
-            lines.append(f'    "{name}.{ANY_STATE}" [label="{ANY_LABEL}", shape=box, '
-                         "style=dashed];")
+            lines.append(
+                f'    "{name}.{ANY_STATE}" [label="{ANY_LABEL}", shape=box, style=dashed];'
+            )
         lines.append(f'    "{name}.__start" [shape=point, label=""];')
         lines.append(f'    "{name}.__start" -> "{name}.{automaton.initial}";')
         for source, target, label in _edges(automaton):
@@ -328,6 +335,14 @@ def to_mermaid(automata: Mapping[str, Automaton]) -> str:
     every block; a bare stream of several diagrams is no valid Mermaid input)."""
     parts = ["# Automata", ""]
     for name, automaton in automata.items():
-        parts += [f"## {name} (level {int(automaton.level)})", "", automaton.description, "",
-                  "```mermaid", to_mermaid_diagram(automaton).rstrip("\n"), "```", ""]
+        parts += [
+            f"## {name} (level {int(automaton.level)})",
+            "",
+            automaton.description,
+            "",
+            "```mermaid",
+            to_mermaid_diagram(automaton).rstrip("\n"),
+            "```",
+            "",
+        ]
     return "\n".join(parts)

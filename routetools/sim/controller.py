@@ -202,8 +202,10 @@ class BaseController:
             if source is None and mem.scenes:
                 source = route_of(mem.scenes, self.tick)
             mem.homing_source = source
-            mem.back = None if source is None else reverse_route(
-                source, now_tick=self.tick, **self.reverse_options
+            mem.back = (
+                None
+                if source is None
+                else reverse_route(source, now_tick=self.tick, **self.reverse_options)
             )
             mem.back_index = 0
             mem.lost = 0
@@ -244,8 +246,9 @@ class BaseController:
         """The task is done."""
         self.mem.finished = True
 
-    def add_scene(self, observed: tuple[Landmark, ...], choice: int, bypass: Bypass,
-                  heading_deg: float) -> None:
+    def add_scene(
+        self, observed: tuple[Landmark, ...], choice: int, bypass: Bypass, heading_deg: float
+    ) -> None:
         """Memorise the scene in view: landmark ``choice`` is the reference, gone around on
         ``bypass``, the segment's heading is ``heading_deg``; a new segment begins."""
         mem = self.mem
@@ -284,9 +287,12 @@ class BaseController:
         mem = self.mem
         homing = self.book.current.kind == "homing"
         mem.lost += 1
-        self._event("lost", scene=mem.back_index if homing else mem.scene_index,
-                    route="back" if homing else "direct",
-                    why="the scene and the next were not found by a full scan")
+        self._event(
+            "lost",
+            scene=mem.back_index if homing else mem.scene_index,
+            route="back" if homing else "direct",
+            why="the scene and the next were not found by a full scan",
+        )
 
     # -- conditions: behaviour -----------------------------------------------------------
     @registry.condition("resource_seen")
@@ -628,6 +634,11 @@ def make_controller(
     from routetools.sim.profiles import controller_class, profile_automata
 
     cls = controller_class(profile)
-    return cls(world, field_, options, scene_config,
-               automata if automata is not None else profile_automata(profile),
-               record_events=record_events)
+    return cls(
+        world,
+        field_,
+        options,
+        scene_config,
+        automata if automata is not None else profile_automata(profile),
+        record_events=record_events,
+    )

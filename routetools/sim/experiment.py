@@ -135,8 +135,9 @@ def _simulate_task(context: _Context, task: tuple[int, RunSpec]) -> _Outcome:
         ablation=ablation,
     )
     result = simulate(context.worlds[spec.world_index], options)
-    files = (sim_run_files(result, context.files[spec.world_index], spec.run)
-             if context.record else None)
+    files = (
+        sim_run_files(result, context.files[spec.world_index], spec.run) if context.record else None
+    )
     return result.result_row(spec.run), outcome_document(result, spec.run), files
 
 
@@ -181,10 +182,12 @@ def run_experiment(
         return row, document
 
     with executor_or_local(executor, jobs) as running:
-        rows, where = run_ordered(running, _simulate_task, context, tasks,
-                                  on_done=on_done, store=store)
-    return ExperimentResult(results=tuple(r for r, _ in rows),
-                            outcomes=tuple(o for _, o in rows), where=tuple(where))
+        rows, where = run_ordered(
+            running, _simulate_task, context, tasks, on_done=on_done, store=store
+        )
+    return ExperimentResult(
+        results=tuple(r for r, _ in rows), outcomes=tuple(o for _, o in rows), where=tuple(where)
+    )
 
 
 def results_csv(results: Sequence[RunResult]) -> str:
@@ -194,9 +197,22 @@ def results_csv(results: Sequence[RunResult]) -> str:
     writer.writerow(RESULT_COLUMNS)
     for r in results:
         writer.writerow(
-            [r.world, r.run, r.seed, f"{r.heading_deg:g}", r.category.value, r.passes,
-             r.round_trips, r.returned, r.not_returned, r.ticks, r.profile, r.ablation,
-             r.returned_by_route, r.fallback_ticks]
+            [
+                r.world,
+                r.run,
+                r.seed,
+                f"{r.heading_deg:g}",
+                r.category.value,
+                r.passes,
+                r.round_trips,
+                r.returned,
+                r.not_returned,
+                r.ticks,
+                r.profile,
+                r.ablation,
+                r.returned_by_route,
+                r.fallback_ticks,
+            ]
         )
     return out.getvalue()
 
@@ -227,8 +243,15 @@ def write_experiment(
         if keep_dir is not None:
             keep_dir.mkdir()
         result = run_experiment(
-            worlds, options, runs=runs, jobs=jobs, world_files=world_files,
-            keep_runs_dir=keep_dir, on_done=on_done, combinations=combos, executor=executor,
+            worlds,
+            options,
+            runs=runs,
+            jobs=jobs,
+            world_files=world_files,
+            keep_runs_dir=keep_dir,
+            on_done=on_done,
+            combinations=combos,
+            executor=executor,
         )
         headline = [r for r in result.results if (r.profile, r.ablation) == combos[0]]
         ablations = ablation_table(result.results)

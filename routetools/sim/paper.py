@@ -361,8 +361,10 @@ class PaperController(BaseController):
             bypass = Bypass.LEFT if where.dir_deg >= 0 else Bypass.RIGHT
             reach = where.radius_cells + self.cc.clearance_cells
             offset = math.degrees(math.asin(min(1.0, reach / max(where.dist_cells, 1e-6))))
-            heading = self.percept.compass_deg + where.dir_deg + (
-                -offset if bypass is Bypass.LEFT else offset
+            heading = (
+                self.percept.compass_deg
+                + where.dir_deg
+                + (-offset if bypass is Bypass.LEFT else offset)
             )
             mem.track = self._track(reference, bypass)
         self.add_scene(observed, choice, bypass, heading)
@@ -372,9 +374,7 @@ class PaperController(BaseController):
         """The scout has left its reference: remember its ids and the way back to it."""
         track = self.mem.track
         if track is not None:
-            self.mem.passed.append(
-                (track.ids, wrap_heading_deg(self.percept.compass_deg + 180.0))
-            )
+            self.mem.passed.append((track.ids, wrap_heading_deg(self.percept.compass_deg + 180.0)))
 
     @registry.action("follow_match")
     def act_follow_match(self, _: str = "") -> None:
@@ -393,8 +393,9 @@ class PaperController(BaseController):
         else:
             mem.scene_index = found.index
             self._presume(self._segments(self.direct_route().scenes, found.index))
-        self._event("scene_matched", scene=found.index, score=round(found.score, 6),
-                    route=found.route)
+        self._event(
+            "scene_matched", scene=found.index, score=round(found.score, 6), route=found.route
+        )
 
     @registry.action("next_scene")
     def act_next_scene(self, _: str = "") -> None:

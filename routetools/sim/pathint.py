@@ -288,8 +288,12 @@ class OdometryController(BaseController):
             mem.back_index = record.scene_index + 1
         else:
             mem.scene_index = record.scene_index
-        self._event("scene_matched", scene=record.scene_index, score=round(record.score, 6),
-                    route=record.route)
+        self._event(
+            "scene_matched",
+            scene=record.scene_index,
+            score=round(record.score, 6),
+            route=record.route,
+        )
 
     @registry.action("memorise_scene")
     def act_memorise_scene(self, _: str = "") -> None:
@@ -312,8 +316,10 @@ class OdometryController(BaseController):
             cx, cy, radius = track.disc()
             dist = max(math.hypot(cx - mem.ex, cy - mem.ey), 1e-6)
             offset = math.degrees(math.asin(min(1.0, (radius + self.cc.clearance_cells) / dist)))
-            heading = self.percept.compass_deg + centre_dir + (
-                -offset if bypass is Bypass.LEFT else offset
+            heading = (
+                self.percept.compass_deg
+                + centre_dir
+                + (-offset if bypass is Bypass.LEFT else offset)
             )
             mem.track = track
             mem.used.append((cx, cy, radius))
@@ -329,9 +335,7 @@ class OdometryController(BaseController):
         if kind == "home":
             mem.goal_xy = (0.0, 0.0)
         elif kind in ("resource", "base"):
-            index = self.view.kind_index(
-                DiscKind.RESOURCE if kind == "resource" else DiscKind.BASE
-            )
+            index = self.view.kind_index(DiscKind.RESOURCE if kind == "resource" else DiscKind.BASE)
             if index >= 0:
                 px, py, _radius = self._seen_positions()
                 mem.goal_xy = (float(px[index]), float(py[index]))

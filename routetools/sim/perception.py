@@ -150,8 +150,9 @@ class View:
             observed = self.observed()
             if not observed or not 0 <= index < len(route.scenes):
                 return None
-            verdict = match_scene(route.scenes[index], observed, self.percept.compass_deg,
-                                  self.config, explain=False)
+            verdict = match_scene(
+                route.scenes[index], observed, self.percept.compass_deg, self.config, explain=False
+            )
             return verdict if verdict.matched else None
 
         return self.cached(("match", id(route), index), compute)

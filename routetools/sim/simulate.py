@@ -112,7 +112,12 @@ def simulate(
     if automata is None:
         automata = profile_automata(options.profile, options.ablation)
     controller = make_controller(
-        options.profile, world, field_, options, config, automata=automata,
+        options.profile,
+        world,
+        field_,
+        options,
+        config,
+        automata=automata,
         record_events=options.record,
     )
     odometric = controller if isinstance(controller, OdometryController) else None
@@ -136,9 +141,7 @@ def simulate(
     tick = 0
     for tick in range(options.ticks):
         compass = (yaw + rng.normal(0.0, animat.compass_noise_deg)) % 360.0
-        seen = field_.sense(
-            x, y, yaw, rng, animat.bearing_noise_deg, animat.distance_noise
-        )
+        seen = field_.sense(x, y, yaw, rng, animat.bearing_noise_deg, animat.distance_noise)
         free, side = field_.clearance_ahead(x, y, yaw, margin)
         percept = Percept(
             compass_deg=compass,
@@ -206,8 +209,15 @@ def simulate(
             }
         )
         columns = [
-            "tick", "id", "kind", "left_dir_deg", "left_dist", "center_dir_deg", "center_dist",
-            "right_dir_deg", "right_dist",
+            "tick",
+            "id",
+            "kind",
+            "left_dir_deg",
+            "left_dist",
+            "center_dir_deg",
+            "center_dist",
+            "right_dir_deg",
+            "right_dist",
         ]
         sightings = pd.DataFrame.from_records(s_rows, columns=columns)
         sightings["tick"] = sightings["tick"].astype(np.int64)

@@ -208,11 +208,19 @@ def _base_rows(home_start: tuple[str, ...]) -> tuple[Transition, ...]:
     """At the base: finish, repeat the route, or rest and search again."""
     return (
         T("at_base", "task_done", "finished", ("finish",)),
-        T("at_base", "route_known", "forager_orient",
-          ("begin_pass:forager", "start:turn_to_heading")),
+        T(
+            "at_base",
+            "route_known",
+            "forager_orient",
+            ("begin_pass:forager", "start:turn_to_heading"),
+        ),
         T("at_base", "always", "resting", ("start:rest",)),
-        T("resting", "sub_finished", "scout_orient",
-          ("begin_pass:scout", "set_heading:search", "start:turn_to_heading")),
+        T(
+            "resting",
+            "sub_finished",
+            "scout_orient",
+            ("begin_pass:scout", "set_heading:search", "start:turn_to_heading"),
+        ),
         T("scout_orient", "sub_finished", "scout_look", ()),
     )
 
@@ -225,9 +233,16 @@ _P_GO = ("start:go_around_landmark",)
 _P_FALLBACK = ("start_leg:fallback", "start:move_on_heading")
 _P_LOOK = ("set_search:base", "start:search_landmark")
 _P_HOMING_STATES = (
-    "homing_leg", "homing_orient", "homing_match", "homing_scan", "homing_probe", "homing_go",
+    "homing_leg",
+    "homing_orient",
+    "homing_match",
+    "homing_scan",
+    "homing_probe",
+    "homing_go",
     "homing_end",
-    "homing_fallback", "homing_look", "homing_onward",
+    "homing_fallback",
+    "homing_look",
+    "homing_onward",
 )
 
 PAPER_FORAGE = Automaton(
@@ -239,18 +254,25 @@ PAPER_FORAGE = Automaton(
         T(ANY_STATE, "obstacle_ahead", SAME_STATE, ("push:go_around_obstacle",)),
         # scout: memorise a scene per segment, go around its reference, look for the resource
         T("scout_look", "resource_seen", "scout_to_resource", ("memorise_scene", *_P_TO_RESOURCE)),
-        T("scout_look", "search_too_long", "homing_leg",
-          ("event:search_failed", "end_pass", *_P_HOME)),
+        T(
+            "scout_look",
+            "search_too_long",
+            "homing_leg",
+            ("event:search_failed", "end_pass", *_P_HOME),
+        ),
         T("scout_look", "reference_available", "scout_go", ("memorise_scene", *_P_GO)),
         T("scout_look", "always", "scout_scan", ("set_search:new", "start:search_landmark")),
         T("scout_scan", "resource_seen", "scout_look", ()),
         T("scout_scan", "sub_done", "scout_look", ()),
-        T("scout_scan", "sub_failed", "homing_leg",
-          ("event:search_failed", "end_pass", *_P_HOME)),
+        T("scout_scan", "sub_failed", "homing_leg", ("event:search_failed", "end_pass", *_P_HOME)),
         T("scout_go", "resource_seen", "scout_look", ("close_scene", "note_passed")),
         T("scout_go", "sub_finished", "scout_look", ("close_scene", "note_passed")),
-        T("scout_to_resource", "at_resource", "homing_leg",
-          ("close_scene", "event:reached_resource", "end_pass", *_P_HOME)),
+        T(
+            "scout_to_resource",
+            "at_resource",
+            "homing_leg",
+            ("close_scene", "event:reached_resource", "end_pass", *_P_HOME),
+        ),
         T("scout_to_resource", "sub_finished", "scout_look", ("close_scene",)),
         # homing: the reverse route as the paper computes it. Each scene's leg is walked on
         # the heading the reversal assigns, for its period (by the timer), looking for the
@@ -258,40 +280,76 @@ PAPER_FORAGE = Automaton(
         # it, scans for it (or the next), and goes around its reference landmark on the
         # mirrored side. The base scene ends it: the base in view is gone to.
         *_homing_guard(_P_HOMING_STATES, _P_TO_BASE),
-        T("homing_leg", "back_scene_in_leg", "homing_go",
-          ("keep_match:near", "follow_match", *_P_GO)),
-        T("homing_leg", "sub_finished", "homing_orient",
-          ("face_back_scene", "start:turn_to_heading")),
+        T(
+            "homing_leg",
+            "back_scene_in_leg",
+            "homing_go",
+            ("keep_match:near", "follow_match", *_P_GO),
+        ),
+        T(
+            "homing_leg",
+            "sub_finished",
+            "homing_orient",
+            ("face_back_scene", "start:turn_to_heading"),
+        ),
         T("homing_orient", "sub_finished", "homing_match", ()),
         T("homing_match", "!back_route_left", "homing_end", ("event:route_end", *_P_LOOK)),
-        T("homing_match", "back_scene_matched", "homing_go",
-          ("keep_match:near", "follow_match", *_P_GO)),
+        T(
+            "homing_match",
+            "back_scene_matched",
+            "homing_go",
+            ("keep_match:near", "follow_match", *_P_GO),
+        ),
         T("homing_match", "always", "homing_scan", ("set_search:back", "start:search_landmark")),
         T("homing_scan", "sub_done", "homing_go", ("follow_match", *_P_GO)),
         # not found by a full scan: search for it as a lost ant does, moving a little on
         # the scene's compass bearing and scanning again, before the fallback
-        T("homing_scan", "sub_failed&lost_budget", "homing_probe",
-          ("lost", "start_leg:probe_back", "start:move_on_heading")),
+        T(
+            "homing_scan",
+            "sub_failed&lost_budget",
+            "homing_probe",
+            ("lost", "start_leg:probe_back", "start:move_on_heading"),
+        ),
         T("homing_scan", "sub_failed", "homing_fallback", ("lost", *_P_FALLBACK)),
-        T("homing_probe", "scene_in_probe", "homing_go",
-          ("keep_match:near", "follow_match", *_P_GO)),
-        T("homing_probe", "sub_finished", "homing_scan",
-          ("set_search:back", "start:search_landmark")),
+        T(
+            "homing_probe",
+            "scene_in_probe",
+            "homing_go",
+            ("keep_match:near", "follow_match", *_P_GO),
+        ),
+        T(
+            "homing_probe",
+            "sub_finished",
+            "homing_scan",
+            ("set_search:back", "start:search_landmark"),
+        ),
         T("homing_go", "sub_done", "homing_leg", ("start_leg:back", "start:move_on_heading")),
         T("homing_go", "sub_failed", "homing_scan", ("set_search:back", "start:search_landmark")),
         T("homing_end", "sub_done", "homing_final", _P_TO_BASE),
         T("homing_end", "sub_failed", "homing_fallback", _P_FALLBACK),
         # lost: towards where the base presumably is (the route's compass readings x
         # timers), watching for a later scene of the route; scan there, walk on, scan again
-        T("homing_fallback", "later_back_scene_matched", "homing_go",
-          ("keep_match:later", "follow_match", *_P_GO)),
+        T(
+            "homing_fallback",
+            "later_back_scene_matched",
+            "homing_go",
+            ("keep_match:later", "follow_match", *_P_GO),
+        ),
         T("homing_fallback", "sub_finished", "homing_look", _P_LOOK),
         T("homing_look", "sub_done", "homing_final", _P_TO_BASE),
-        T("homing_look", "sub_failed&onward_left", "homing_onward",
-          ("start_leg:onward", "start:move_on_heading")),
+        T(
+            "homing_look",
+            "sub_failed&onward_left",
+            "homing_onward",
+            ("start_leg:onward", "start:move_on_heading"),
+        ),
         T("homing_look", "sub_failed", "homing_fallback", _P_FALLBACK),
-        T("homing_onward", "later_back_scene_matched", "homing_go",
-          ("keep_match:later", "follow_match", *_P_GO)),
+        T(
+            "homing_onward",
+            "later_back_scene_matched",
+            "homing_go",
+            ("keep_match:later", "follow_match", *_P_GO),
+        ),
         T("homing_onward", "sub_finished", "homing_look", _P_LOOK),
         T("homing_final", "at_base", "at_base", _REACHED_BASE),
         T("homing_final", "sub_finished", "homing_end", _P_LOOK),
@@ -301,27 +359,59 @@ PAPER_FORAGE = Automaton(
         # heading for its period and look again
         T("forager_orient", "sub_finished", "forager_match", ()),
         T("forager_match", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
-        T("forager_match", "scene_matched", "forager_go",
-          ("keep_match:scene", "follow_match", *_P_GO)),
-        T("forager_match", "always", "forager_search",
-          ("set_search:scene", "start:search_landmark")),
+        T(
+            "forager_match",
+            "scene_matched",
+            "forager_go",
+            ("keep_match:scene", "follow_match", *_P_GO),
+        ),
+        T(
+            "forager_match",
+            "always",
+            "forager_search",
+            ("set_search:scene", "start:search_landmark"),
+        ),
         T("forager_search", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
         T("forager_search", "sub_done", "forager_go", ("follow_match", *_P_GO)),
-        T("forager_search", "sub_failed&lost_budget", "forager_probe",
-          ("lost", "start_leg:probe", "start:move_on_heading")),
-        T("forager_search", "sub_failed", "homing_leg",
-          ("event:search_failed", "end_pass", *_P_HOME)),
+        T(
+            "forager_search",
+            "sub_failed&lost_budget",
+            "forager_probe",
+            ("lost", "start_leg:probe", "start:move_on_heading"),
+        ),
+        T(
+            "forager_search",
+            "sub_failed",
+            "homing_leg",
+            ("event:search_failed", "end_pass", *_P_HOME),
+        ),
         T("forager_probe", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
-        T("forager_probe", "scene_in_probe", "forager_go",
-          ("keep_match:either", "follow_match", *_P_GO)),
-        T("forager_probe", "sub_finished", "forager_orient",
-          ("next_scene", "start:turn_to_heading")),
+        T(
+            "forager_probe",
+            "scene_in_probe",
+            "forager_go",
+            ("keep_match:either", "follow_match", *_P_GO),
+        ),
+        T(
+            "forager_probe",
+            "sub_finished",
+            "forager_orient",
+            ("next_scene", "start:turn_to_heading"),
+        ),
         T("forager_go", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
         T("forager_go", "sub_done", "forager_orient", ("next_scene", "start:turn_to_heading")),
-        T("forager_go", "sub_failed", "forager_search",
-          ("set_search:scene", "start:search_landmark")),
-        T("forager_to_resource", "at_resource", "homing_leg",
-          ("event:reached_resource", "end_pass", *_P_HOME)),
+        T(
+            "forager_go",
+            "sub_failed",
+            "forager_search",
+            ("set_search:scene", "start:search_landmark"),
+        ),
+        T(
+            "forager_to_resource",
+            "at_resource",
+            "homing_leg",
+            ("event:reached_resource", "end_pass", *_P_HOME),
+        ),
         T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),
     description="Scout, homing and forager behaviour of the paper's animat: the foraging task.",
@@ -333,7 +423,11 @@ _TO_HOME = ("set_goal:home", "start:move_on_bearing")
 _TO_BASE = ("set_goal:base", "start:move_on_bearing")
 _TO_RESOURCE = ("set_goal:resource", "start:move_on_bearing")
 _O_HOMING_STATES = (
-    "homing_orient", "homing_match", "homing_scan", "homing_go", "homing_vector",
+    "homing_orient",
+    "homing_match",
+    "homing_scan",
+    "homing_go",
+    "homing_vector",
     "homing_spiral",
 )
 
@@ -346,10 +440,18 @@ ODOMETRY_FORAGE = Automaton(
         T(ANY_STATE, "obstacle_ahead", SAME_STATE, ("push:go_around_obstacle",)),
         # scout: memorise a scene per segment, pass its reference, search for the resource
         T("scout_look", "resource_seen", "scout_to_resource", ("memorise_scene", *_TO_RESOURCE)),
-        T("scout_look", "search_too_long", "homing_orient",
-          ("event:search_failed", "end_pass", *_HOME)),
-        T("scout_look", "reference_available", "scout_go",
-          ("memorise_scene", "start:go_around_landmark")),
+        T(
+            "scout_look",
+            "search_too_long",
+            "homing_orient",
+            ("event:search_failed", "end_pass", *_HOME),
+        ),
+        T(
+            "scout_look",
+            "reference_available",
+            "scout_go",
+            ("memorise_scene", "start:go_around_landmark"),
+        ),
         T("scout_look", "always", "scout_scan", ("set_search:new", "start:search_landmark")),
         T("scout_scan", "resource_seen", "scout_look", ()),
         T("scout_scan", "sub_done", "scout_look", ()),
@@ -357,8 +459,12 @@ ODOMETRY_FORAGE = Automaton(
         T("scout_scan", "sub_failed", "homing_orient", ("event:search_failed", "end_pass", *_HOME)),
         T("scout_go", "resource_seen", "scout_look", ("close_scene",)),
         T("scout_go", "sub_finished", "scout_look", ("close_scene",)),
-        T("scout_to_resource", "at_resource", "homing_orient",
-          ("close_scene", "event:reached_resource", "end_pass", *_HOME)),
+        T(
+            "scout_to_resource",
+            "at_resource",
+            "homing_orient",
+            ("close_scene", "event:reached_resource", "end_pass", *_HOME),
+        ),
         T("scout_to_resource", "sub_finished", "scout_look", ("close_scene",)),
         # homing: the reverse route scene by scene (turn to the scene's compass reading,
         # match it, go around its reference landmark); the base scene ends it. Lost (a
@@ -366,55 +472,101 @@ ODOMETRY_FORAGE = Automaton(
         # should be by path integration and rejoins the route when a later scene matches.
         *_homing_guard(_O_HOMING_STATES, _TO_BASE),
         T("homing_orient", "sub_finished", "homing_match", ()),
-        T("homing_match", "!back_route_left", "homing_vector",
-          ("event:route_end", *_TO_HOME)),
-        T("homing_match", "back_scene_matched", "homing_go",
-          ("keep_match:near", "follow_match", "start:go_around_landmark")),
+        T("homing_match", "!back_route_left", "homing_vector", ("event:route_end", *_TO_HOME)),
+        T(
+            "homing_match",
+            "back_scene_matched",
+            "homing_go",
+            ("keep_match:near", "follow_match", "start:go_around_landmark"),
+        ),
         T("homing_match", "always", "homing_scan", ("set_search:back", "start:search_landmark")),
         T("homing_scan", "sub_done", "homing_go", ("follow_match", "start:go_around_landmark")),
         T("homing_scan", "sub_failed", "homing_vector", ("lost", *_TO_HOME)),
         T("homing_go", "sub_done", "homing_orient", ("next_back_scene", "start:turn_to_heading")),
         T("homing_go", "sub_failed", "homing_scan", ("set_search:back", "start:search_landmark")),
         # the fallback: the home vector, watching for a later scene of the route
-        T("homing_vector", "later_back_scene_matched", "homing_go",
-          ("keep_match:later", "follow_match", "start:go_around_landmark")),
-        T("homing_vector", "sub_finished", "homing_search",
-          ("set_search:base", "start:search_landmark")),
+        T(
+            "homing_vector",
+            "later_back_scene_matched",
+            "homing_go",
+            ("keep_match:later", "follow_match", "start:go_around_landmark"),
+        ),
+        T(
+            "homing_vector",
+            "sub_finished",
+            "homing_search",
+            ("set_search:base", "start:search_landmark"),
+        ),
         T("homing_final", "at_base", "at_base", _REACHED_BASE),
         T("homing_final", "sub_finished", "homing_vector", _TO_HOME),
         T("homing_search", "at_base", "at_base", _REACHED_BASE),
         T("homing_search", "sub_done", "homing_final", _TO_BASE),
-        T("homing_search", "sub_failed", "homing_spiral",
-          ("set_goal:spiral", "start:move_on_bearing")),
+        T(
+            "homing_search",
+            "sub_failed",
+            "homing_spiral",
+            ("set_goal:spiral", "start:move_on_bearing"),
+        ),
         # not in view from where it should be: a square spiral around that place,
         # scanning for the base at every corner (as a lost ant searches for its nest)
-        T("homing_spiral", "later_back_scene_matched", "homing_go",
-          ("keep_match:later", "follow_match", "start:go_around_landmark")),
-        T("homing_spiral", "sub_finished", "homing_search",
-          ("set_search:base", "start:search_landmark")),
+        T(
+            "homing_spiral",
+            "later_back_scene_matched",
+            "homing_go",
+            ("keep_match:later", "follow_match", "start:go_around_landmark"),
+        ),
+        T(
+            "homing_spiral",
+            "sub_finished",
+            "homing_search",
+            ("set_search:base", "start:search_landmark"),
+        ),
         *_base_rows(_HOME),
         # forager: repeat the direct route scene by scene
         T("forager_orient", "sub_finished", "forager_match", ()),
         T("forager_match", "resource_seen", "forager_to_resource", _TO_RESOURCE),
-        T("forager_match", "scene_matched", "forager_go",
-          ("keep_match:scene", "follow_match", "start:go_around_landmark")),
-        T("forager_match", "always", "forager_search",
-          ("set_search:scene", "start:search_landmark")),
+        T(
+            "forager_match",
+            "scene_matched",
+            "forager_go",
+            ("keep_match:scene", "follow_match", "start:go_around_landmark"),
+        ),
+        T(
+            "forager_match",
+            "always",
+            "forager_search",
+            ("set_search:scene", "start:search_landmark"),
+        ),
         T("forager_search", "resource_seen", "forager_to_resource", _TO_RESOURCE),
-        T("forager_search", "sub_done", "forager_go",
-          ("follow_match", "start:go_around_landmark")),
-        T("forager_search", "sub_failed&lost_budget", "forager_probe",
-          ("lost", "set_goal:next_place", "start:move_on_bearing")),
-        T("forager_search", "sub_failed", "homing_orient",
-          ("event:search_failed", "end_pass", *_HOME)),
+        T("forager_search", "sub_done", "forager_go", ("follow_match", "start:go_around_landmark")),
+        T(
+            "forager_search",
+            "sub_failed&lost_budget",
+            "forager_probe",
+            ("lost", "set_goal:next_place", "start:move_on_bearing"),
+        ),
+        T(
+            "forager_search",
+            "sub_failed",
+            "homing_orient",
+            ("event:search_failed", "end_pass", *_HOME),
+        ),
         T("forager_probe", "resource_seen", "forager_to_resource", _TO_RESOURCE),
         T("forager_probe", "sub_finished", "forager_orient", ("start:turn_to_heading",)),
         T("forager_go", "resource_seen", "forager_to_resource", _TO_RESOURCE),
         T("forager_go", "sub_done", "forager_orient", ("next_scene", "start:turn_to_heading")),
-        T("forager_go", "sub_failed", "forager_search",
-          ("set_search:scene", "start:search_landmark")),
-        T("forager_to_resource", "at_resource", "homing_orient",
-          ("event:reached_resource", "end_pass", *_HOME)),
+        T(
+            "forager_go",
+            "sub_failed",
+            "forager_search",
+            ("set_search:scene", "start:search_landmark"),
+        ),
+        T(
+            "forager_to_resource",
+            "at_resource",
+            "homing_orient",
+            ("event:reached_resource", "end_pass", *_HOME),
+        ),
         T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),
     description="Scout, homing and forager behaviour with path integration: the foraging task.",
@@ -455,8 +607,11 @@ def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict
             if "back_scene" in row.condition:
                 continue
             if row.next_state == _FIRST_HOMING[profile] and row.state != row.next_state:
-                keep = tuple(a for a in row.actions if a.startswith(("event:", "end_pass",
-                                                                     "close_scene", "begin")))
+                keep = tuple(
+                    a
+                    for a in row.actions
+                    if a.startswith(("event:", "end_pass", "close_scene", "begin"))
+                )
                 row = T(row.state, row.condition, fallback, (*keep, *start))
             rows.append(row)
     elif ablation == "no-fallback":
@@ -469,10 +624,18 @@ def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict
             rows.append(row)
         rows += [
             T("homing_stranded", "at_base", "at_base", _REACHED_BASE),
-            T("homing_stranded", "base_seen", "homing_final",
-              _P_TO_BASE if profile == "paper" else _TO_BASE),
-            T("homing_stranded", "later_back_scene_matched", "homing_go",
-              ("keep_match:later", "follow_match", "start:go_around_landmark")),
+            T(
+                "homing_stranded",
+                "base_seen",
+                "homing_final",
+                _P_TO_BASE if profile == "paper" else _TO_BASE,
+            ),
+            T(
+                "homing_stranded",
+                "later_back_scene_matched",
+                "homing_go",
+                ("keep_match:later", "follow_match", "start:go_around_landmark"),
+            ),
             T("homing_stranded", "sub_finished", SAME_STATE, stranded),
         ]
     else:

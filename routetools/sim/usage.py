@@ -104,8 +104,7 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
                 ticks=counts,
                 route_scenes=int(starts[number].get("route_scenes", 0)),
                 matches=sum(
-                    1 for e in events
-                    if e["type"] == "scene_matched" and e.get("route") == route
+                    1 for e in events if e["type"] == "scene_matched" and e.get("route") == route
                 ),
                 lost=sum(1 for e in events if e["type"] == "lost"),
             )
@@ -117,10 +116,12 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
 class UsageSummary:
     """Totals over many passes (homing passes after a found resource, forager passes)."""
 
-    homing_ticks: dict[str, int] = field(default_factory=lambda: dict.fromkeys(
-        ("route", "goal", "fallback"), 0))
-    forager_ticks: dict[str, int] = field(default_factory=lambda: dict.fromkeys(
-        ("route", "goal", "fallback"), 0))
+    homing_ticks: dict[str, int] = field(
+        default_factory=lambda: dict.fromkeys(("route", "goal", "fallback"), 0)
+    )
+    forager_ticks: dict[str, int] = field(
+        default_factory=lambda: dict.fromkeys(("route", "goal", "fallback"), 0)
+    )
     homing_passes: int = 0
     homing_matches: int = 0
     homing_scenes: int = 0

@@ -136,69 +136,81 @@ _DEFAULTS = AnimatConfig()
 ANIMAT_SPEC = Object(
     {
         "fov_deg": Field(
-            Number(minimum_exclusive=0, maximum=360), required=False,
-            description=f"Locator sector, degrees (default {_DEFAULTS.fov_deg:g})."
+            Number(minimum_exclusive=0, maximum=360),
+            required=False,
+            description=f"Locator sector, degrees (default {_DEFAULTS.fov_deg:g}).",
         ),
         "range": Field(
-            _POSITIVE, required=False,
+            _POSITIVE,
+            required=False,
             description=f"Locator range, cells (default {_DEFAULTS.range_cells:g}).",
         ),
         "speed": Field(
-            _POSITIVE, required=False,
+            _POSITIVE,
+            required=False,
             description=f"Cells per tick (default {_DEFAULTS.speed_cells_per_tick:g}).",
         ),
         "turn_deg": Field(
-            Number(minimum_exclusive=0, maximum=180), required=False,
+            Number(minimum_exclusive=0, maximum=180),
+            required=False,
             description=f"Degrees per tick (default {_DEFAULTS.turn_deg_per_tick:g}).",
         ),
         "radius": Field(
-            _POSITIVE, required=False,
+            _POSITIVE,
+            required=False,
             description=f"Body radius, cells (default {_DEFAULTS.radius_cells:g}).",
         ),
         "compass_noise_deg": Field(
-            _COORD, required=False,
+            _COORD,
+            required=False,
             description=(
                 "Standard deviation of the compass, degrees, drawn every tick "
                 f"(default {_DEFAULTS.compass_noise_deg:g})."
             ),
         ),
         "bearing_noise_deg": Field(
-            _COORD, required=False,
+            _COORD,
+            required=False,
             description=(
                 "Standard deviation of locator bearings, degrees "
                 f"(default {_DEFAULTS.bearing_noise_deg:g})."
             ),
         ),
         "distance_noise": Field(
-            Number(minimum=0, maximum=0.5), required=False,
+            Number(minimum=0, maximum=0.5),
+            required=False,
             description=(
                 "Relative standard deviation of locator distances "
                 f"(default {_DEFAULTS.distance_noise:g})."
             ),
         ),
         "odometry_noise": Field(
-            Number(minimum=0, maximum=0.5), required=False,
+            Number(minimum=0, maximum=0.5),
+            required=False,
             description=(
                 "Relative standard deviation of the odometer's reading, drawn every tick "
                 f"(default {_DEFAULTS.odometry_noise:g})."
             ),
         ),
         "odometry_bias": Field(
-            Number(minimum=0, maximum=0.5), required=False,
+            Number(minimum=0, maximum=0.5),
+            required=False,
             description=(
                 "Relative standard deviation of the odometer's scale error, drawn once per "
                 f"run (default {_DEFAULTS.odometry_bias:g})."
             ),
         ),
         "odometry_drift_deg": Field(
-            Number(minimum=0, maximum=90), required=False,
+            Number(minimum=0, maximum=90),
+            required=False,
             description=(
                 "Standard deviation of the slowly wandering direction error of path "
                 f"integration, degrees (default {_DEFAULTS.odometry_drift_deg:g})."
             ),
         ),
         "odometry_drift_ticks": Field(
-            _POSITIVE, required=False,
+            _POSITIVE,
+            required=False,
             description=(
                 "Correlation time of that direction error, ticks "
                 f"(default {_DEFAULTS.odometry_drift_ticks:g})."
@@ -211,9 +223,7 @@ WORLD_SPEC = Object(
         "format": Field(Const(WORLD_FORMAT)),
         "version": Field(Const(WORLD_VERSION)),
         "name": Field(String(), description="Short name used in results."),
-        "size": Field(
-            Array(_POSITIVE, exact_items=2), description="[width, height] in cells."
-        ),
+        "size": Field(Array(_POSITIVE, exact_items=2), description="[width, height] in cells."),
         "base": Field(DISC_SPEC, description="Where every pass starts and ends."),
         "resource": Field(DISC_SPEC, description="The target of the search."),
         "landmarks": Field(Array(LANDMARK_SPEC), description="Recognisable objects."),
@@ -263,8 +273,10 @@ def validate_world_document(document: Any) -> list[str]:
         return problems
     size = document.get("size")
     width = height = None
-    if isinstance(size, list) and len(size) == 2 and all(
-        isinstance(v, int | float) and not isinstance(v, bool) for v in size
+    if (
+        isinstance(size, list)
+        and len(size) == 2
+        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in size)
     ):
         width, height = float(size[0]), float(size[1])
     discs: list[tuple[str, tuple[float, float, float]]] = []
@@ -278,8 +290,10 @@ def validate_world_document(document: Any) -> list[str]:
             if disc is not None:
                 discs.append((join_path(key, index), disc))
     for path, (x, y, r) in discs:
-        if width is not None and height is not None and (
-            x - r < 0 or y - r < 0 or x + r > width or y + r > height
+        if (
+            width is not None
+            and height is not None
+            and (x - r < 0 or y - r < 0 or x + r > width or y + r > height)
         ):
             problems.append(
                 f"{path}: expected a disc inside the {width:g} x {height:g} field, "
@@ -299,18 +313,14 @@ def world_from_document(document: dict[str, Any]) -> World:
         return Disc(float(d["x"]), float(d["y"]), float(d["radius"]))
 
     animat_doc = document.get("animat") or {}
-    animat = AnimatConfig(
-        **{ANIMAT_KEYS[k]: float(v) for k, v in animat_doc.items()}
-    )
+    animat = AnimatConfig(**{ANIMAT_KEYS[k]: float(v) for k, v in animat_doc.items()})
     return World(
         name=str(document["name"]),
         width_cells=float(document["size"][0]),
         height_cells=float(document["size"][1]),
         base=disc(document["base"]),
         resource=disc(document["resource"]),
-        landmarks=tuple(
-            WorldLandmark(id=lm["id"], disc=disc(lm)) for lm in document["landmarks"]
-        ),
+        landmarks=tuple(WorldLandmark(id=lm["id"], disc=disc(lm)) for lm in document["landmarks"]),
         obstacles=tuple(disc(o) for o in document.get("obstacles") or ()),
         animat=animat,
     )
@@ -345,8 +355,9 @@ def load_world(path: Path) -> World:
     """Read, validate and return the world stored at ``path``."""
     text = read_text(Path(path), "world file")
     if not text.strip():
-        raise FileFormatError(f"world file {path} is empty; a routetools.world YAML document "
-                              "was expected.")
+        raise FileFormatError(
+            f"world file {path} is empty; a routetools.world YAML document was expected."
+        )
     try:
         return parse_world(text, str(path))
     except RouteToolsError:

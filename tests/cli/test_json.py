@@ -55,14 +55,31 @@ def route(log_run) -> Path:
 
 
 def test_ingest_bag_and_images(tmp_path):
-    bag = _json("ingest", "bag", str(RECORDINGS / "out.mcap"), "-o", str(tmp_path / "bag"),
-                "--end", "1.0", "--quiet")
+    bag = _json(
+        "ingest",
+        "bag",
+        str(RECORDINGS / "out.mcap"),
+        "-o",
+        str(tmp_path / "bag"),
+        "--end",
+        "1.0",
+        "--quiet",
+    )
     assert bag["ticks"] == 11  # 0.0 ... 1.0 s, a frame each 0.1 s
     assert bag["counts"] == _read(tmp_path / "bag" / "meta.json")["counts"]
     folder = RECORDINGS / "out-images"
-    images = _json("ingest", "images", str(folder), "-o", str(tmp_path / "images"),
-                   "--camera-info", str(folder / "camera.yaml"),
-                   "--timestamps", str(folder / "timestamps.csv"), "--quiet")
+    images = _json(
+        "ingest",
+        "images",
+        str(folder),
+        "-o",
+        str(tmp_path / "images"),
+        "--camera-info",
+        str(folder / "camera.yaml"),
+        "--timestamps",
+        str(folder / "timestamps.csv"),
+        "--quiet",
+    )
     assert images["ticks"] == len(list(folder.glob("*.png")))
     assert images["counts"] == _read(tmp_path / "images" / "meta.json")["counts"]
 
@@ -73,8 +90,17 @@ def test_replay(log_run, route, tmp_path):
     for key in ("followed", "reached_goal", "goal_tick", "scenes", "scenes_recognised", "lost"):
         assert document[key] == outcome[key], key
     assert document["followed"] is True and document["route"]["path"] == str(route)
-    sweep = _json("replay", str(route), str(log_run), "-o", str(tmp_path / "sweep"),
-                  "--sweep", "goal_dist_cells=1,6", "--jobs", "1")
+    sweep = _json(
+        "replay",
+        str(route),
+        str(log_run),
+        "-o",
+        str(tmp_path / "sweep"),
+        "--sweep",
+        "goal_dist_cells=1,6",
+        "--jobs",
+        "1",
+    )
     with (tmp_path / "sweep" / "sweep.csv").open(newline="", encoding="utf-8") as handle:
         rows = list(csv.DictReader(handle))
     assert sweep["rows"] == len(rows) == 2 and sweep["combinations"] == 2
@@ -82,12 +108,23 @@ def test_replay(log_run, route, tmp_path):
 
 
 def test_sim_run_and_experiment(tmp_path):
-    run = _json("sim", "run", str(WORLD), "-o", str(tmp_path / "run"), "--ticks", "3000",
-                "--quiet")
+    run = _json("sim", "run", str(WORLD), "-o", str(tmp_path / "run"), "--ticks", "3000", "--quiet")
     outcome = _read(tmp_path / "run" / "outcome.json")
     assert {k: run[k] for k in outcome} == outcome
-    experiment = _json("sim", "experiment", str(WORLD), "-o", str(tmp_path / "exp"),
-                       "--runs", "2", "--ticks", "3000", "--jobs", "1", "--quiet")
+    experiment = _json(
+        "sim",
+        "experiment",
+        str(WORLD),
+        "-o",
+        str(tmp_path / "exp"),
+        "--runs",
+        "2",
+        "--ticks",
+        "3000",
+        "--jobs",
+        "1",
+        "--quiet",
+    )
     with (tmp_path / "exp" / "results.csv").open(newline="", encoding="utf-8") as handle:
         rows = list(csv.DictReader(handle))
     assert experiment["runs"] == len(rows) == 2
@@ -95,12 +132,13 @@ def test_sim_run_and_experiment(tmp_path):
     returned = sum(int(r["returned"]) for r in counted)
     assert experiment["return_rate"]["successes"] == returned
     assert experiment["return_rate"]["total"] == returned + sum(
-        int(r["not_returned"]) for r in counted)
+        int(r["not_returned"]) for r in counted
+    )
     assert experiment["profile"] == "paper" and len(experiment["combinations"]) == 1
 
 
 def test_pipeline(log_run, tmp_path):
-    document = _json("pipeline", str(log_run), "-o", str(tmp_path / "out"), "--format", "png",
-                     "--quiet")
-    assert document == {"output": str(tmp_path / "out"),
-                        **_read(tmp_path / "out" / "summary.json")}
+    document = _json(
+        "pipeline", str(log_run), "-o", str(tmp_path / "out"), "--format", "png", "--quiet"
+    )
+    assert document == {"output": str(tmp_path / "out"), **_read(tmp_path / "out" / "summary.json")}

@@ -38,7 +38,8 @@ def test_unterminated_string_says_at_once(tmp_path):
     bad = tmp_path / "r.json"
     bad.write_text('{\n  "format": "routetools.route",\n  "kind": "dir', encoding="utf-8")
     assert error("reverse", bad, "-o", "-") == (
-        f"{bad} is not valid JSON: Unterminated string starting at line 3 column 11.")
+        f"{bad} is not valid JSON: Unterminated string starting at line 3 column 11."
+    )
 
 
 def test_empty_file_is_called_empty(tmp_path):
@@ -48,7 +49,8 @@ def test_empty_file_is_called_empty(tmp_path):
     blank = tmp_path / "w.yaml"
     blank.write_text("\n", encoding="utf-8")
     assert error("sim", "run", blank, "-o", tmp_path / "out") == (
-        f"world file {blank} is empty; a routetools.world YAML document was expected.")
+        f"world file {blank} is empty; a routetools.world YAML document was expected."
+    )
 
 
 def test_validate_names_a_file_without_format(tmp_path):
@@ -58,7 +60,8 @@ def test_validate_names_a_file_without_format(tmp_path):
     assert result.exit_code == 1
     assert result.stderr.splitlines()[1].strip() == (
         f'{other} has no "format" key at its top level, so it is no routetools file; validate '
-        "checks routetools.route, routetools.world files and run and replay directories.")
+        "checks routetools.route, routetools.world files and run and replay directories."
+    )
     assert "None" not in result.stderr
 
 
@@ -68,8 +71,9 @@ def test_parquet_errors_are_our_sentence(run_dir, tmp_path):
     frames = broken / "frames.parquet"
     frames.write_bytes(frames.read_bytes()[:200])
     message = error("scene", "build", broken, "-o", "-")
-    assert message == (f"{frames} is not a readable Parquet table: it is truncated; write the "
-                       "run again.")
+    assert message == (
+        f"{frames} is not a readable Parquet table: it is truncated; write the run again."
+    )
     frames.write_bytes(b"")
     assert "it is empty" in error("scene", "build", broken, "-o", "-")
     frames.write_bytes(b"tick,t_ns\n1,2\n")
@@ -80,20 +84,24 @@ def test_ingest_log_on_a_directory(tmp_path):
     logs = tmp_path / "logs"
     logs.mkdir()
     assert error("ingest", "log", logs, "-o", tmp_path / "out") == (
-        f"log {logs} is a directory; give a .csv, .tsv or .jsonl log file.")
+        f"log {logs} is a directory; give a .csv, .tsv or .jsonl log file."
+    )
 
 
 def test_a_world_given_as_route_is_named(run_dir, tmp_path):
     assert error("replay", WORLD, run_dir, "-o", tmp_path / "r") == (
-        f"{WORLD} is a world file (routetools.world), not a route; give a routetools.route file.")
+        f"{WORLD} is a world file (routetools.world), not a route; give a routetools.route file."
+    )
     assert error("sim", "run", ROUTE, "-o", tmp_path / "s") == (
-        f"{ROUTE} is a route file (routetools.route), not a world; give a routetools.world file.")
+        f"{ROUTE} is a route file (routetools.route), not a world; give a routetools.world file."
+    )
 
 
 def test_validate_recognises_a_replay_output(run_dir, tmp_path):
     out = tmp_path / "replay"
-    ok = runner.invoke(app, ["replay", str(run_dir / "route.json"), str(run_dir), "-o", str(out),
-                             "-q"])
+    ok = runner.invoke(
+        app, ["replay", str(run_dir / "route.json"), str(run_dir), "-o", str(out), "-q"]
+    )
     assert ok.exit_code == 0, ok.output
     result = runner.invoke(app, ["validate", str(out)])
     assert result.exit_code == 0, result.output
@@ -117,7 +125,8 @@ def test_dictionary_list_has_each_name_once():
 
 
 def test_scene_build_has_quiet(run_dir, tmp_path):
-    result = runner.invoke(app, ["scene", "build", str(run_dir), "-o", str(tmp_path / "r.json"),
-                                 "--quiet"])
+    result = runner.invoke(
+        app, ["scene", "build", str(run_dir), "-o", str(tmp_path / "r.json"), "--quiet"]
+    )
     assert result.exit_code == 0, result.output
     assert (tmp_path / "r.json").is_file()

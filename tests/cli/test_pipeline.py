@@ -106,8 +106,9 @@ def test_a_run_directory_is_taken_as_it_is(done, tmp_path):
     out = tmp_path / "from-run"
     result = _pipeline(out, str(done / "out"))
     assert result.exit_code == 0, result.output
-    scenes = [json.loads((d / "route.json").read_text(encoding="utf-8"))["scenes"]
-              for d in (out, done)]
+    scenes = [
+        json.loads((d / "route.json").read_text(encoding="utf-8"))["scenes"] for d in (out, done)
+    ]
     assert scenes[0] == scenes[1]
     assert not (out / "replay-back").exists()
     assert "reverse route was not replayed" in result.stdout

@@ -35,16 +35,23 @@ def inputs(tmp_path_factory) -> dict[str, Path]:
     """A simulated run (1120 ticks) and its rendering as an MCAP bag."""
     base = tmp_path_factory.mktemp("signals")
     run = base / "run"
-    subprocess.run(routetools("sim", "run", WORLD, "-o", run, "-q"), check=True,
-                   capture_output=True)
+    subprocess.run(
+        routetools("sim", "run", WORLD, "-o", run, "-q"), check=True, capture_output=True
+    )
     bag = base / "run.mcap"
-    subprocess.run(routetools("sim", "render", run, "-o", bag, "-q", "--image-format", "jpeg",
-                              "--size", "320x240"), check=True, capture_output=True)
+    subprocess.run(
+        routetools(
+            "sim", "render", run, "-o", bag, "-q", "--image-format", "jpeg", "--size", "320x240"
+        ),
+        check=True,
+        capture_output=True,
+    )
     return {"run": run, "bag": bag}
 
 
-def interrupt(args: list[str], out_dir: Path, signum: int, terminal: bool = False,
-              workers: int = 0) -> tuple[int, str]:
+def interrupt(
+    args: list[str], out_dir: Path, signum: int, terminal: bool = False, workers: int = 0
+) -> tuple[int, str]:
     """Start ``args`` in ``out_dir``; once it has ``workers`` more processes (or, with none,
     once it writes a temporary output), send ``signum`` to its process group; return its
     exit status and stderr."""
@@ -53,8 +60,9 @@ def interrupt(args: list[str], out_dir: Path, signum: int, terminal: bool = Fals
         stderr: int = follower
     else:
         stderr = subprocess.PIPE
-    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=stderr,
-                            start_new_session=True, cwd=out_dir)
+    proc = subprocess.Popen(
+        args, stdout=subprocess.DEVNULL, stderr=stderr, start_new_session=True, cwd=out_dir
+    )
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline and proc.poll() is None:
@@ -107,8 +115,9 @@ def test_render_interrupted(inputs, tmp_path, signum):
     check(*interrupt(args, tmp_path, signum), signum, tmp_path)
 
 
-@pytest.mark.parametrize(("signum", "terminal"), [(signal.SIGINT, True), (signal.SIGINT, False),
-                                                  (signal.SIGTERM, False)])
+@pytest.mark.parametrize(
+    ("signum", "terminal"), [(signal.SIGINT, True), (signal.SIGINT, False), (signal.SIGTERM, False)]
+)
 def test_ingest_with_workers_interrupted(inputs, tmp_path, signum, terminal):
     args = routetools("ingest", "bag", inputs["bag"], "-o", "ingested", "--jobs", "2", "-q")
     check(*interrupt(args, tmp_path, signum, terminal=terminal, workers=2), signum, tmp_path)
@@ -117,16 +126,27 @@ def test_ingest_with_workers_interrupted(inputs, tmp_path, signum, terminal):
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_replay_sweep_interrupted(inputs, tmp_path, signum):
     run = inputs["run"]
-    args = routetools("replay", run / "route.json", *[run] * 40, "-o", "sweep", "--jobs", "2",
-                      "--sweep", "match_threshold=0.5,0.6,0.7,0.8", "-q")
+    args = routetools(
+        "replay",
+        run / "route.json",
+        *[run] * 40,
+        "-o",
+        "sweep",
+        "--jobs",
+        "2",
+        "--sweep",
+        "match_threshold=0.5,0.6,0.7,0.8",
+        "-q",
+    )
     check(*interrupt(args, tmp_path, signum, workers=2), signum, tmp_path)
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
 def test_sim_experiment_interrupted(tmp_path, signum):
     worlds = sample_path("worlds")
-    args = routetools("sim", "experiment", *sorted(worlds.glob("*.yaml")), "-o", "exp",
-                      "--jobs", "2", "-q")
+    args = routetools(
+        "sim", "experiment", *sorted(worlds.glob("*.yaml")), "-o", "exp", "--jobs", "2", "-q"
+    )
     check(*interrupt(args, tmp_path, signum, workers=2), signum, tmp_path)
 
 
@@ -144,8 +164,7 @@ def test_stdout_into_head_ends_quietly(tmp_path):
     big = tmp_path / "big.json"
     big.write_text(json.dumps({**route, "scenes": scenes}), encoding="utf-8")
     for args in (("reverse", big, "-o", "-"), ("scene", "show", big, "--plain")):
-        proc = subprocess.Popen(routetools(*args), stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE)
+        proc = subprocess.Popen(routetools(*args), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         assert proc.stdout.read(10)
         proc.stdout.close()  # what head does after its lines
         err = proc.stderr.read().decode()

@@ -89,9 +89,11 @@ def test_bad_input_file_exits_1(tmp_path):
 
 def test_debug_anywhere_on_the_command_line(tmp_path):
     missing = str(tmp_path / "missing.json")
-    for args in (["--debug", "reverse", missing, "-o", "-"],
-                 ["reverse", "--debug", missing, "-o", "-"],
-                 ["reverse", missing, "-o", "-", "--debug"]):
+    for args in (
+        ["--debug", "reverse", missing, "-o", "-"],
+        ["reverse", "--debug", missing, "-o", "-"],
+        ["reverse", missing, "-o", "-", "--debug"],
+    ):
         result = runner.invoke(app, args)
         assert result.exit_code == 1
         assert isinstance(result.exception, RouteToolsError), args  # the traceback is shown

@@ -50,8 +50,13 @@ def _dask_command() -> list[str]:
 
 def _start(args: list[str], log: Path) -> subprocess.Popen:
     with open(log, "wb") as out:
-        return subprocess.Popen([*_dask_command(), *args], stdout=out, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL, start_new_session=True)
+        return subprocess.Popen(
+            [*_dask_command(), *args],
+            stdout=out,
+            stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL,
+            start_new_session=True,
+        )
 
 
 def _stop(processes: list[subprocess.Popen]) -> list[int]:
@@ -76,13 +81,27 @@ def cluster(tmp_path_factory: pytest.TempPathFactory):
     writes its address to a scheduler file) and two one-thread workers, each under a nanny
     (which restarts a worker that was killed); yields once both workers are connected."""
     distributed = pytest.importorskip(
-        "distributed", reason="the cluster tests need Dask: pip install 'routetools[dask]'")
+        "distributed", reason="the cluster tests need Dask: pip install 'routetools[dask]'"
+    )
     if not Path("/proc/self/stat").exists():
         pytest.skip("needs Linux /proc to check that no process is left")
     root = tmp_path_factory.mktemp("cluster")
     info = root / "scheduler.json"
-    processes = [_start(["scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                         "--scheduler-file", str(info)], root / "scheduler.log")]
+    processes = [
+        _start(
+            [
+                "scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--no-dashboard",
+                "--scheduler-file",
+                str(info),
+            ],
+            root / "scheduler.log",
+        )
+    ]
     client = None
     try:
         deadline = time.monotonic() + START_TIMEOUT_S
@@ -92,10 +111,26 @@ def cluster(tmp_path_factory: pytest.TempPathFactory):
             time.sleep(0.1)
         address = json.loads(info.read_text())["address"]
         for n in range(WORKERS):
-            processes.append(_start(
-                ["worker", address, "--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard",
-                 "--memory-limit", "0", "--death-timeout", "30", "--local-directory",
-                 str(root / f"worker{n}")], root / f"worker{n}.log"))
+            processes.append(
+                _start(
+                    [
+                        "worker",
+                        address,
+                        "--nthreads",
+                        "1",
+                        "--host",
+                        "127.0.0.1",
+                        "--no-dashboard",
+                        "--memory-limit",
+                        "0",
+                        "--death-timeout",
+                        "30",
+                        "--local-directory",
+                        str(root / f"worker{n}"),
+                    ],
+                    root / f"worker{n}.log",
+                )
+            )
         client = distributed.Client(address, timeout=30, set_as_default=False)
         found = Cluster(address, client, processes, root)
         found.wait_for_workers()

@@ -26,8 +26,11 @@ runner = CliRunner()
 
 def tree(directory: Path) -> dict[str, bytes]:
     """Every file under ``directory`` (relative name -> bytes)."""
-    return {p.relative_to(directory).as_posix(): p.read_bytes()
-            for p in sorted(directory.rglob("*")) if p.is_file()}
+    return {
+        p.relative_to(directory).as_posix(): p.read_bytes()
+        for p in sorted(directory.rglob("*"))
+        if p.is_file()
+    }
 
 
 def invoke(args: list[str]) -> str:
@@ -42,8 +45,24 @@ TICKS = 500
 
 def experiment(out: Path, *extra: object) -> str:
     """The 20-run experiment (2 worlds x 10 runs) with every run directory kept."""
-    return invoke(["sim", "experiment", *EXPERIMENT_WORLDS, "-o", out, "--runs", 10,
-                   "--ticks", TICKS, "--seed", 7, "--keep-runs", "--quiet", *extra])
+    return invoke(
+        [
+            "sim",
+            "experiment",
+            *EXPERIMENT_WORLDS,
+            "-o",
+            out,
+            "--runs",
+            10,
+            "--ticks",
+            TICKS,
+            "--seed",
+            7,
+            "--keep-runs",
+            "--quiet",
+            *extra,
+        ]
+    )
 
 
 @pytest.fixture(scope="module")
@@ -55,7 +74,8 @@ def local_experiment(tmp_path_factory) -> dict[str, bytes]:
 
 
 def test_experiment_on_the_cluster_is_byte_identical_to_the_local_pool(
-        cluster, local_experiment, tmp_path):
+    cluster, local_experiment, tmp_path
+):
     output = experiment(tmp_path / "cluster", "--scheduler", cluster.address)
     local = local_experiment
     assert len([name for name in local if name.endswith("/meta.json")]) == 20
@@ -64,7 +84,8 @@ def test_experiment_on_the_cluster_is_byte_identical_to_the_local_pool(
     # task order, whatever finished first: world by world, run by run
     names = [w.stem for w in EXPERIMENT_WORLDS]
     assert [(r["world"], r["run"]) for r in rows] == [
-        (name, str(run)) for name in names for run in range(10)]
+        (name, str(run)) for name in names for run in range(10)
+    ]
     # how many runs ran where: the two workers' addresses, counts adding up to 20
     line = next(li for li in output.splitlines() if "ran on the Dask scheduler" in li)
     counts = line.split(": ", 1)[1].split(", ")
@@ -92,8 +113,13 @@ def test_a_worker_killed_mid_experiment_loses_nothing(cluster, local_experiment)
         os.kill(pids[victim], signal.SIGKILL)
 
     with DaskExecutor(cluster.address) as executor:
-        result = run_experiment(worlds, SimOptions(seed=7, ticks=TICKS, record=False), runs=10,
-                                executor=executor, on_done=kill_a_busy_worker)
+        result = run_experiment(
+            worlds,
+            SimOptions(seed=7, ticks=TICKS, record=False),
+            runs=10,
+            executor=executor,
+            on_done=kill_a_busy_worker,
+        )
     assert killed and killed[0][1], "no worker was running a task when one was killed"
     assert results_csv(result.results).encode() == local_experiment["results.csv"]
     cluster.wait_for_workers()  # the nanny restarts it, for the tests after this one
@@ -105,8 +131,22 @@ def sim_runs(root: Path, count: int = 3) -> list[Path]:
     runs = []
     for seed, heading in ((0, 0), (4, 120), (2, 0))[:count]:
         out = root / f"run{seed}"
-        invoke(["sim", "run", WORLDS / "cfg03_straight.yaml", "-o", out, "--ticks", 800,
-                "--seed", seed, "--heading", heading, "--quiet"])
+        invoke(
+            [
+                "sim",
+                "run",
+                WORLDS / "cfg03_straight.yaml",
+                "-o",
+                out,
+                "--ticks",
+                800,
+                "--seed",
+                seed,
+                "--heading",
+                heading,
+                "--quiet",
+            ]
+        )
         runs.append(out)
     return runs
 
@@ -116,13 +156,25 @@ def test_sweep_on_the_cluster_is_byte_identical_to_the_local_pool(cluster, tmp_p
     sweep = ["--sweep", "match_threshold=0.4,0.8,0.95", "--sweep", "delta_cells=2,8"]
     route = runs[0] / "route.json"
     invoke(["replay", route, *runs, "-o", tmp_path / "local", *sweep, "--jobs", 2, "-q"])
-    invoke(["replay", route, *runs, "-o", tmp_path / "cluster", *sweep,
-            "--scheduler", cluster.address, "-q"])
+    invoke(
+        [
+            "replay",
+            route,
+            *runs,
+            "-o",
+            tmp_path / "cluster",
+            *sweep,
+            "--scheduler",
+            cluster.address,
+            "-q",
+        ]
+    )
     local = tree(tmp_path / "local")
     assert tree(tmp_path / "cluster") == local
     rows = list(csv.DictReader(io.StringIO(local["sweep.csv"].decode())))
     assert [(r["match_threshold"], r["delta_cells"], r["run"]) for r in rows] == [
-        (t, d, str(run)) for t, d, run in product(("0.4", "0.8", "0.95"), ("2", "8"), runs)]
+        (t, d, str(run)) for t, d, run in product(("0.4", "0.8", "0.95"), ("2", "8"), runs)
+    ]
     assert {r["followed"] for r in rows} == {"true", "false"}  # rows that differ
 
 
@@ -131,16 +183,20 @@ def test_ingest_batch_on_the_cluster_matches_the_local_pool(cluster, tmp_path):
     (tmp_path / "broken.mcap").write_bytes(b"not a bag")
     inputs = [good, tmp_path / "broken.mcap"]
     for name, extra in (("local", ["--jobs", "2"]), ("cluster", ["--scheduler", cluster.address])):
-        result = runner.invoke(app, ["ingest", "batch", *map(str, inputs), "-o",
-                                     str(tmp_path / name), "-q", *extra])
+        result = runner.invoke(
+            app, ["ingest", "batch", *map(str, inputs), "-o", str(tmp_path / name), "-q", *extra]
+        )
         assert result.exit_code == 1, result.output
     local, remote = tree(tmp_path / "local"), tree(tmp_path / "cluster")
-    assert {k: v for k, v in remote.items() if k != "manifest.csv"} == \
-        {k: v for k, v in local.items() if k != "manifest.csv"}
+    assert {k: v for k, v in remote.items() if k != "manifest.csv"} == {
+        k: v for k, v in local.items() if k != "manifest.csv"
+    }
 
     def without_seconds(text: bytes) -> list[dict]:
-        return [{k: v for k, v in row.items() if k != "seconds"}
-                for row in csv.DictReader(io.StringIO(text.decode()))]
+        return [
+            {k: v for k, v in row.items() if k != "seconds"}
+            for row in csv.DictReader(io.StringIO(text.decode()))
+        ]
 
     assert without_seconds(remote["manifest.csv"]) == without_seconds(local["manifest.csv"])
     assert [r["status"] for r in without_seconds(local["manifest.csv"])] == ["ingested", "failed"]
@@ -168,21 +224,38 @@ def test_an_unreachable_scheduler_is_one_sentence_before_any_work(command, tmp_p
         result = runner.invoke(app, [*map(str, args), "--scheduler", address, "-q"])
     assert result.exit_code == 1
     lines = result.output.strip().splitlines()
-    assert lines == [f"error: cannot reach the Dask scheduler at {address} within 1 s; "
-                     "start one with `dask scheduler` or check the address."]
+    assert lines == [
+        f"error: cannot reach the Dask scheduler at {address} within 1 s; "
+        "start one with `dask scheduler` or check the address."
+    ]
     assert not out.exists()
 
 
 @pytest.mark.parametrize("signum", ["SIGINT", "SIGTERM"])
-def test_an_interrupt_stops_a_local_cluster_and_writes_nothing(signum, run_in_own_group,
-                                                              tmp_path):
+def test_an_interrupt_stops_a_local_cluster_and_writes_nothing(signum, run_in_own_group, tmp_path):
     pytest.importorskip("distributed", reason="needs Dask: pip install 'routetools[dask]'")
     out = tmp_path / "exp"
     # the command, its resource tracker and two worker processes: the cluster is up
     code, most, left = run_in_own_group(
-        ["sim", "experiment", str(EXPERIMENT_WORLDS[0]), "-o", str(out), "--runs", "20",
-         "--ticks", "3000", "--scheduler", "local", "--jobs", "2", "-q"],
-        interrupt_at=4, signum=getattr(signal, signum))
+        [
+            "sim",
+            "experiment",
+            str(EXPERIMENT_WORLDS[0]),
+            "-o",
+            str(out),
+            "--runs",
+            "20",
+            "--ticks",
+            "3000",
+            "--scheduler",
+            "local",
+            "--jobs",
+            "2",
+            "-q",
+        ],
+        interrupt_at=4,
+        signum=getattr(signal, signum),
+    )
     assert most >= 4
     assert code == 128 + getattr(signal, signum)
     assert left == []

@@ -17,16 +17,19 @@ from routetools.executor import LocalExecutor, batch_sizes, count_where, run_ord
 WORLDS = sample_path("worlds")
 
 
-@pytest.mark.parametrize(("count", "slots", "min_batch", "expected"), [
-    (0, 2, 1, []),
-    (1, 2, 1, [1]),
-    # 20 tasks, 2 slots: 4 batches a slot wanted, so ceil(20 / 8) = 3 a batch -> 7 batches
-    (20, 2, 1, [3, 3, 3, 3, 3, 3, 2]),
-    # 20 tasks, 8 at least a batch: ceil(20 / 8) = 3 batches of 7, 7, 6
-    (20, 2, 8, [7, 7, 6]),
-    (5, 100, 1, [1, 1, 1, 1, 1]),
-    (5, 2, 16, [5]),
-])
+@pytest.mark.parametrize(
+    ("count", "slots", "min_batch", "expected"),
+    [
+        (0, 2, 1, []),
+        (1, 2, 1, [1]),
+        # 20 tasks, 2 slots: 4 batches a slot wanted, so ceil(20 / 8) = 3 a batch -> 7 batches
+        (20, 2, 1, [3, 3, 3, 3, 3, 3, 2]),
+        # 20 tasks, 8 at least a batch: ceil(20 / 8) = 3 batches of 7, 7, 6
+        (20, 2, 8, [7, 7, 6]),
+        (5, 100, 1, [1, 1, 1, 1, 1]),
+        (5, 2, 16, [5]),
+    ],
+)
 def test_batch_sizes(count, slots, min_batch, expected):
     assert batch_sizes(count, slots, min_batch) == expected
 
@@ -73,8 +76,9 @@ def _pid_and_call(context: None, task: str) -> tuple[int, int]:
 def test_grouped_batches_keep_a_key_together():
     tasks = [f"{key}{n}" for n in range(4) for key in "ab"]  # a0 b0 a1 b1 ...
     with LocalExecutor(2) as executor:
-        results, _ = run_ordered(executor, _pid_and_call, None, tasks, min_batch=4,
-                                 key=lambda task: task[0])
+        results, _ = run_ordered(
+            executor, _pid_and_call, None, tasks, min_batch=4, key=lambda task: task[0]
+        )
     for key in "ab":
         calls = [r for t, r in zip(tasks, results, strict=True) if t[0] == key]
         # one batch: one process, four calls in a row
@@ -121,8 +125,13 @@ def test_without_scheduler_dask_is_never_imported(tmp_path):
         print(json.dumps(sorted(m for m in sys.modules
                                 if m.split(".")[0] in ("dask", "distributed"))))
     """)
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                          cwd=Path(__file__).resolve().parents[2], timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-c", script],
+        capture_output=True,
+        text=True,
+        cwd=Path(__file__).resolve().parents[2],
+        timeout=300,
+    )
     assert done.returncode == 0, done.stderr
     for made in ("exp/results.csv", "sweep/sweep.csv", "batch/manifest.csv", "batch/walk"):
         assert (tmp_path / made).exists(), done.stderr

@@ -31,8 +31,10 @@ WORLD = {
     "size": [100, 100],
     "base": {"x": 5, "y": 5, "radius": 2},
     "resource": {"x": 95, "y": 95, "radius": 2},
-    "landmarks": [{"id": 3, "x": 45, "y": 70, "radius": 2},
-                  {"id": 7, "x": 58, "y": 74, "radius": 2}],
+    "landmarks": [
+        {"id": 3, "x": 45, "y": 70, "radius": 2},
+        {"id": 7, "x": 58, "y": 74, "radius": 2},
+    ],
     "obstacles": [],
     "animat": {"fov_deg": 120, "range": 60},
 }
@@ -44,17 +46,36 @@ def walk_run() -> Run:
     t = np.arange(FRAMES)
     yaw = np.zeros(FRAMES)
     yaw[-1] = 90.0
-    frames = pd.DataFrame({"tick": t, "t_ns": 2_000_000_000 + t * 100_000_000,
-                           "compass_deg": yaw, "x": np.full(FRAMES, 50.0),
-                           "y": 40.0 + t, "yaw_deg": yaw})
+    frames = pd.DataFrame(
+        {
+            "tick": t,
+            "t_ns": 2_000_000_000 + t * 100_000_000,
+            "compass_deg": yaw,
+            "x": np.full(FRAMES, 50.0),
+            "y": 40.0 + t,
+            "yaw_deg": yaw,
+        }
+    )
     sightings = pd.DataFrame({"tick": pd.Series([], dtype="int64")})
     for column in ("id", "kind"):
         sightings[column] = pd.Series([], dtype=object)
-    for column in ("left_dir_deg", "left_dist", "center_dir_deg", "center_dist",
-                   "right_dir_deg", "right_dist"):
+    for column in (
+        "left_dir_deg",
+        "left_dist",
+        "center_dir_deg",
+        "center_dist",
+        "right_dir_deg",
+        "right_dist",
+    ):
         sightings[column] = pd.Series([], dtype="float64")
-    meta = {"format": "routetools.run", "version": 1, "source": {"kind": "sim"},
-            "tick_s": 0.1, "cell_m": 0.1, "world": WORLD}
+    meta = {
+        "format": "routetools.run",
+        "version": 1,
+        "source": {"kind": "sim"},
+        "tick_s": 0.1,
+        "cell_m": 0.1,
+        "world": WORLD,
+    }
     return Run(meta=meta, frames=frames, sightings=sightings)
 
 
@@ -88,19 +109,46 @@ def walk(tmp_path_factory: pytest.TempPathFactory) -> Walk:
     ingested = ingest_bag(root / "walk.mcap")
     route = Route(RouteKind.DIRECT, Goal.RESOURCE, (_scene(0, 5, 3), _scene(5, 11, 7)))
     back = Route(RouteKind.REVERSE, Goal.BASE, (_scene(30, 40, 7),))
-    write_run(root / "run", ingested, extra_files={"route.json": dumps_route(route),
-                                                    "back.json": dumps_route(back)})
-    timeline = pd.DataFrame({
-        "tick": np.arange(FRAMES, dtype=np.int64), "scene": np.zeros(FRAMES, dtype=np.int64),
-        "score": np.linspace(0.5, 1.0, FRAMES), "next_score": np.full(FRAMES, np.nan),
-        "verdict": pd.Series(["matched"] * (FRAMES - 1) + ["lost"], dtype="string"),
-        "reasons": pd.Series(["scene 0: matched"] * FRAMES, dtype="string")})
+    write_run(
+        root / "run",
+        ingested,
+        extra_files={"route.json": dumps_route(route), "back.json": dumps_route(back)},
+    )
+    timeline = pd.DataFrame(
+        {
+            "tick": np.arange(FRAMES, dtype=np.int64),
+            "scene": np.zeros(FRAMES, dtype=np.int64),
+            "score": np.linspace(0.5, 1.0, FRAMES),
+            "next_score": np.full(FRAMES, np.nan),
+            "verdict": pd.Series(["matched"] * (FRAMES - 1) + ["lost"], dtype="string"),
+            "reasons": pd.Series(["scene 0: matched"] * FRAMES, dtype="string"),
+        }
+    )
     replay = root / "replay"
     replay.mkdir()
-    pq.write_table(pa.Table.from_pandas(timeline, preserve_index=False),
-                   replay / "timeline.parquet")
-    (replay / "outcome.json").write_text(dump_json(
-        {"format": "routetools.replay", "version": 1, "followed": False,
-         "reached_goal": False, "scenes": 1, "scenes_recognised": 1}), encoding="utf-8")
-    return Walk(root / "sim", root / "walk.mcap", root / "run", read_run(root / "run"), route,
-                back, replay, timeline)
+    pq.write_table(
+        pa.Table.from_pandas(timeline, preserve_index=False), replay / "timeline.parquet"
+    )
+    (replay / "outcome.json").write_text(
+        dump_json(
+            {
+                "format": "routetools.replay",
+                "version": 1,
+                "followed": False,
+                "reached_goal": False,
+                "scenes": 1,
+                "scenes_recognised": 1,
+            }
+        ),
+        encoding="utf-8",
+    )
+    return Walk(
+        root / "sim",
+        root / "walk.mcap",
+        root / "run",
+        read_run(root / "run"),
+        route,
+        back,
+        replay,
+        timeline,
+    )

@@ -37,7 +37,8 @@ def _read(path: Path) -> tuple[dict[str, str], dict[str, list]]:
                     with contextlib.suppress(TypeError):  # added by another schema already
                         pool.Add(proto)
                 classes[schema.name] = message_factory.GetMessageClass(
-                    pool.FindMessageTypeByName(schema.name))
+                    pool.FindMessageTypeByName(schema.name)
+                )
             topics[channel.topic] = schema.name
             decoded = classes[schema.name].FromString(message.data)
             stamped = decoded.entities[0] if schema.name == "foxglove.SceneUpdate" else decoded
@@ -50,8 +51,14 @@ def _read(path: Path) -> tuple[dict[str, str], dict[str, list]]:
 @pytest.fixture(scope="module")
 def exported(walk, tmp_path_factory):
     out = tmp_path_factory.mktemp("fox") / "view.mcap"
-    summary = write_foxglove(walk.run, out, bag=walk.bag, route=walk.route, back=walk.back,
-                             replay=read_replay_dir(walk.replay_dir))
+    summary = write_foxglove(
+        walk.run,
+        out,
+        bag=walk.bag,
+        route=walk.route,
+        back=walk.back,
+        replay=read_replay_dir(walk.replay_dir),
+    )
     return out, summary
 
 
@@ -69,9 +76,15 @@ def test_schemas_topics_and_counts_match_the_run(walk, exported):
         "/replay/verdicts": "foxglove.Log",
     }  # the reverse route's one scene starts at tick 30, after the run's 12 frames
     counts = {topic: len(found) for topic, found in messages.items()}
-    assert counts == {"/camera/image": frames, "/camera/annotations": frames,
-                      "/animat/pose": frames, "/animat/trajectory": 1, "/world": 1,
-                      "/route/scenes": 2, "/replay/verdicts": len(walk.timeline)}
+    assert counts == {
+        "/camera/image": frames,
+        "/camera/annotations": frames,
+        "/animat/pose": frames,
+        "/animat/trajectory": 1,
+        "/world": 1,
+        "/route/scenes": 2,
+        "/replay/verdicts": len(walk.timeline),
+    }
     assert summary.messages == counts and summary.scenes_left_out == 1
     assert len(messages["/animat/trajectory"][0].poses) == frames
 
@@ -93,8 +106,7 @@ def test_annotations_outline_the_rendered_markers(walk, exported):
     truth = frame_views(read_run(walk.sim_dir), RenderOptions())
     k = 320.0 / math.tan(math.radians(60.0))  # fx of a 640 px wide, 120 degree pinhole
     sightings = walk.run.sightings
-    for tick, (note, views) in enumerate(zip(messages["/camera/annotations"], truth,
-                                             strict=True)):
+    for tick, (note, views) in enumerate(zip(messages["/camera/annotations"], truth, strict=True)):
         seen = sightings[sightings["tick"] == tick]
         views = [v for v in views if v.inside]  # a marker cut by the edge is not detected
         loops = [p for p in note.points if p.type == p.LINE_LOOP]
@@ -107,8 +119,10 @@ def test_annotations_outline_the_rendered_markers(walk, exported):
             assert best < 1.5
         for line, (_, row) in zip(ticks, seen.iterrows(), strict=True):
             xs = sorted({round(p.x, 6) for p in line.points})
-            expected = sorted(320.0 + k * math.tan(math.radians(row[f"{e}_dir_deg"]))
-                              for e in ("left", "center", "right"))
+            expected = sorted(
+                320.0 + k * math.tan(math.radians(row[f"{e}_dir_deg"]))
+                for e in ("left", "center", "right")
+            )
             assert np.allclose(xs, expected, atol=1e-6)
         texts = {t.text.split("  ")[0] for t in note.texts}
         assert {f"id {i}" for i in seen["id"]} <= texts
@@ -155,8 +169,14 @@ def test_world_entities(exported):
 
 def test_same_input_same_bytes(walk, exported, tmp_path):
     again = tmp_path / "again.mcap"
-    write_foxglove(walk.run, again, bag=walk.bag, route=walk.route, back=walk.back,
-                   replay=read_replay_dir(walk.replay_dir))
+    write_foxglove(
+        walk.run,
+        again,
+        bag=walk.bag,
+        route=walk.route,
+        back=walk.back,
+        replay=read_replay_dir(walk.replay_dir),
+    )
     assert again.read_bytes() == exported[0].read_bytes()
 
 
@@ -176,15 +196,36 @@ def test_a_recorded_run_needs_its_bag(walk, tmp_path):
 def test_cli_writes_and_refuses_to_overwrite(walk, tmp_path):
     runner = CliRunner()
     out = tmp_path / "view.mcap"
-    args = ["export", "foxglove", str(walk.run_dir), "--bag", str(walk.bag), "-o", str(out),
-            "--quiet"]
+    args = [
+        "export",
+        "foxglove",
+        str(walk.run_dir),
+        "--bag",
+        str(walk.bag),
+        "-o",
+        str(out),
+        "--quiet",
+    ]
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
     assert "/route/scenes 2" in result.stderr and "1 route scenes" in result.stderr
     again = runner.invoke(app, args)
-    assert again.exit_code == 1 and again.stderr.startswith("error: ") and (
-        "already exists" in again.stderr)
-    wrong = runner.invoke(app, ["export", "foxglove", str(walk.run_dir), "-o",
-                                str(tmp_path / "y.mcap"), "--bag", str(walk.run_dir / "no.mcap")])
+    assert (
+        again.exit_code == 1
+        and again.stderr.startswith("error: ")
+        and ("already exists" in again.stderr)
+    )
+    wrong = runner.invoke(
+        app,
+        [
+            "export",
+            "foxglove",
+            str(walk.run_dir),
+            "-o",
+            str(tmp_path / "y.mcap"),
+            "--bag",
+            str(walk.run_dir / "no.mcap"),
+        ],
+    )
     assert wrong.exit_code == 1 and wrong.stderr.count("\n") == 1
     assert not (tmp_path / "y.mcap").exists()

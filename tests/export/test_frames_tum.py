@@ -44,8 +44,18 @@ def test_frames_of_a_simulated_run_are_rendered(walk, tmp_path):
 def test_frames_cli_force_rules(walk, tmp_path):
     runner = CliRunner()
     out = tmp_path / "f"
-    args = ["export", "frames", str(walk.run_dir), "--bag", str(walk.bag), "-o", str(out),
-            "--every", "6", "-q"]
+    args = [
+        "export",
+        "frames",
+        str(walk.run_dir),
+        "--bag",
+        str(walk.bag),
+        "-o",
+        str(out),
+        "--every",
+        "6",
+        "-q",
+    ]
     assert runner.invoke(app, args).exit_code == 0
     again = runner.invoke(app, args)
     assert again.exit_code == 1 and "already exists" in again.stderr
@@ -77,23 +87,41 @@ def test_tum_yaw_quaternion_hand_checked():
     """Compass 30 degrees (north-north-east) is ENU yaw 60: q = (0, 0, sin 30, cos 30)."""
     import pandas as pd
 
-    frames = pd.DataFrame({"tick": [0, 1, 2], "t_ns": [0, 1_500_000_000, 3_000_000_001],
-                           "compass_deg": [30.0] * 3, "x": [1.0, np.nan, 2.0],
-                           "y": [0.0, 0.0, -3.0], "yaw_deg": [30.0, 30.0, 225.0]})
+    frames = pd.DataFrame(
+        {
+            "tick": [0, 1, 2],
+            "t_ns": [0, 1_500_000_000, 3_000_000_001],
+            "compass_deg": [30.0] * 3,
+            "x": [1.0, np.nan, 2.0],
+            "y": [0.0, 0.0, -3.0],
+            "yaw_deg": [30.0, 30.0, 225.0],
+        }
+    )
     run = Run(meta={"tick_s": 1.5, "cell_m": 0.5}, frames=frames, sightings=pd.DataFrame())
     rows = _parse(tum_text(run))
     assert len(rows) == 2  # the frame without a position is left out
     assert rows[0] == pytest.approx([0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.5, math.sqrt(3) / 2])
     # compass 225 (south-west) = ENU yaw -135: q = (0, 0, sin -67.5, cos -67.5)
-    assert rows[1] == pytest.approx([3.000000001, 1.0, -1.5, 0.0, 0.0, 0.0,
-                                     math.sin(math.radians(-67.5)),
-                                     math.cos(math.radians(-67.5))], abs=1e-9)
+    assert rows[1] == pytest.approx(
+        [
+            3.000000001,
+            1.0,
+            -1.5,
+            0.0,
+            0.0,
+            0.0,
+            math.sin(math.radians(-67.5)),
+            math.cos(math.radians(-67.5)),
+        ],
+        abs=1e-9,
+    )
     assert tum_text(run).splitlines()[2].startswith("3.000000001 ")
 
 
 def test_tum_read_by_evo(walk, tmp_path):
     file_interface = pytest.importorskip(
-        "evo.tools.file_interface", reason="evo is not installed (pip install '.[test]')")
+        "evo.tools.file_interface", reason="evo is not installed (pip install '.[test]')"
+    )
     out = tmp_path / "traj.txt"
     assert write_tum(walk.run, out) == 12
     trajectory = file_interface.read_tum_trajectory_file(str(out))
@@ -106,8 +134,11 @@ def test_tum_read_by_evo(walk, tmp_path):
 
 
 def test_tum_without_pose_is_one_sentence(walk, tmp_path):
-    run = Run(meta=walk.run.meta, frames=walk.run.frames[["tick", "t_ns", "compass_deg"]],
-              sightings=walk.run.sightings)
+    run = Run(
+        meta=walk.run.meta,
+        frames=walk.run.frames[["tick", "t_ns", "compass_deg"]],
+        sightings=walk.run.sightings,
+    )
     with pytest.raises(ExportError, match="has no pose"):
         tum_text(run)
 
@@ -121,6 +152,7 @@ def test_tum_cli_same_bytes_and_force(walk, tmp_path):
     assert runner.invoke(app, args).exit_code == 1
     assert runner.invoke(app, [*args, "--force"]).exit_code == 0
     assert out.read_bytes() == first
-    inside = runner.invoke(app, ["export", "tum", str(walk.run_dir), "-o",
-                                 str(walk.run_dir / "t.txt")])
+    inside = runner.invoke(
+        app, ["export", "tum", str(walk.run_dir), "-o", str(walk.run_dir / "t.txt")]
+    )
     assert inside.exit_code == 1 and "never modified" in inside.stderr

@@ -19,9 +19,21 @@ def small_bag(root: Path, name: str = "walk", ticks: int = 40, seed: int = 0) ->
     runner = CliRunner()
     run = root / f".{name}-run"
     bag = root / f"{name}.mcap"
-    for args in (["sim", "run", str(STRAIGHT), "-o", str(run), "--ticks", str(ticks),
-                  "--seed", str(seed), "--quiet"],
-                 ["sim", "render", str(run), "-o", str(bag), "--size", "160x120", "--quiet"]):
+    for args in (
+        [
+            "sim",
+            "run",
+            str(STRAIGHT),
+            "-o",
+            str(run),
+            "--ticks",
+            str(ticks),
+            "--seed",
+            str(seed),
+            "--quiet",
+        ],
+        ["sim", "render", str(run), "-o", str(bag), "--size", "160x120", "--quiet"],
+    ):
         result = runner.invoke(app, args)
         assert result.exit_code == 0, result.output
     return bag

@@ -35,17 +35,25 @@ FX = (WIDTH / 2) / math.tan(math.radians(60))
 def make_run(n: int = 24, cell_m: float = CELL_M) -> Run:
     """An animat walking north-east through the hand-placed world, turning slowly."""
     t = np.arange(n)
-    frames = pd.DataFrame({
-        "tick": t,
-        "t_ns": 1_000_000_000 + t * 100_000_000,
-        "compass_deg": (20.0 + 2.0 * t + 1.5) % 360,
-        "x": 50.0 + 0.4 * t,
-        "y": 30.0 + 1.0 * t,
-        "yaw_deg": (20.0 + 2.0 * t) % 360 - 30.0 * (t >= n // 2),
-    })
+    frames = pd.DataFrame(
+        {
+            "tick": t,
+            "t_ns": 1_000_000_000 + t * 100_000_000,
+            "compass_deg": (20.0 + 2.0 * t + 1.5) % 360,
+            "x": 50.0 + 0.4 * t,
+            "y": 30.0 + 1.0 * t,
+            "yaw_deg": (20.0 + 2.0 * t) % 360 - 30.0 * (t >= n // 2),
+        }
+    )
     frames["yaw_deg"] = frames["yaw_deg"] % 360
-    meta = {"format": "routetools.run", "version": 1, "source": {"kind": "sim"},
-            "tick_s": 0.1, "cell_m": cell_m, "world": WORLD}
+    meta = {
+        "format": "routetools.run",
+        "version": 1,
+        "source": {"kind": "sim"},
+        "tick_s": 0.1,
+        "cell_m": cell_m,
+        "world": WORLD,
+    }
     return Run(meta=meta, frames=frames, sightings=empty_sightings())
 
 
@@ -83,15 +91,26 @@ def truth(run: Run, marker_m: float = MARKER_M) -> list[dict]:
             depth = math.sqrt(d * d + quiet_half * quiet_half) * math.cos(abs(bearing) + qedge)
             top = HEIGHT / 2 - FX * quiet_half / depth
             inside = u[0] >= 0 and u[1] <= WIDTH - 1 and top >= 0
-            seen.append({"tick": tick, "id": str(lm["id"]), "dist": d, "lq": lq, "rq": rq,
-                         "dir_deg": math.degrees(bearing), "dist_cells": d / cell_m,
-                         "left_dir_deg": math.degrees(bearing - edge),
-                         "right_dir_deg": math.degrees(bearing + edge),
-                         "edge_dist_cells": math.hypot(d, half) / cell_m,
-                         "ok": inside and width >= 15})
+            seen.append(
+                {
+                    "tick": tick,
+                    "id": str(lm["id"]),
+                    "dist": d,
+                    "lq": lq,
+                    "rq": rq,
+                    "dir_deg": math.degrees(bearing),
+                    "dist_cells": d / cell_m,
+                    "left_dir_deg": math.degrees(bearing - edge),
+                    "right_dir_deg": math.degrees(bearing + edge),
+                    "edge_dist_cells": math.hypot(d, half) / cell_m,
+                    "ok": inside and width >= 15,
+                }
+            )
         for s in seen:
-            overlapped = any(o is not s and o["dist"] < s["dist"]
-                             and o["lq"] < s["rq"] and s["lq"] < o["rq"] for o in seen)
+            overlapped = any(
+                o is not s and o["dist"] < s["dist"] and o["lq"] < s["rq"] and s["lq"] < o["rq"]
+                for o in seen
+            )
             if s["ok"] and not overlapped:
                 out.append(s)
     return out

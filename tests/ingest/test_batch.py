@@ -31,8 +31,11 @@ def camera_frames(bag: Path) -> int:
     from rosbags.highlevel import AnyReader
 
     with AnyReader([bag]) as reader:
-        return sum(c.msgcount for c in reader.connections if c.msgtype.endswith("/Image")
-                   or c.msgtype.endswith("/CompressedImage"))
+        return sum(
+            c.msgcount
+            for c in reader.connections
+            if c.msgtype.endswith("/Image") or c.msgtype.endswith("/CompressedImage")
+        )
 
 
 def manifest(out: Path) -> list[dict[str, str]]:
@@ -68,12 +71,10 @@ def test_a_bad_bag_is_reported_and_the_others_are_ingested(bags, tmp_path):
     assert "cannot be read" in rows[0]["error"] and "does not exist" in rows[3]["error"]
     assert rows[1]["error"] == "" and int(rows[1]["sightings"]) > 0
     assert f"failed: {bags / 'broken.mcap'}: " in output
-    assert sorted(p.name for p in out.iterdir()) == ["day1", "day2", "manifest.csv",
-                                                     "meta.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["day1", "day2", "manifest.csv", "meta.json"]
     # the same run as `ingest bag` writes for the same (absolute) path
     single = tmp_path / "single"
-    result = runner.invoke(app, ["ingest", "bag", str(bags / "day1.mcap"), "-o", str(single),
-                                 "-q"])
+    result = runner.invoke(app, ["ingest", "bag", str(bags / "day1.mcap"), "-o", str(single), "-q"])
     assert result.exit_code == 0, result.output
     assert files(out / "day1") == files(single)
 
@@ -84,8 +85,7 @@ def test_a_batch_resumes_and_force_redoes_it(bags, tmp_path):
     before = files(out / "day1")
     stamp = (out / "day1" / "frames.parquet").stat().st_mtime_ns
     # complete inputs are skipped; the failed one is tried again; a new one is added
-    status, output = batch(bags / "day1.mcap", bags / "broken.mcap", bags / "day2.mcap",
-                           "-o", out)
+    status, output = batch(bags / "day1.mcap", bags / "broken.mcap", bags / "day2.mcap", "-o", out)
     assert status == 1
     rows = manifest(out)
     assert [r["status"] for r in rows] == ["skipped", "failed", "ingested"]
@@ -104,16 +104,21 @@ def test_resuming_with_other_options_is_refused(bags, tmp_path):
     assert batch(bags / "day1.mcap", "-o", out)[0] == 0
     status, output = batch(bags / "day1.mcap", "-o", out, "--ids", "1-9")
     assert status == 1
-    assert output.strip() == (f"error: {out} was ingested with other options; give the same "
-                              "options to resume it, or --force to ingest every input again "
-                              "with these.")
+    assert output.strip() == (
+        f"error: {out} was ingested with other options; give the same "
+        "options to resume it, or --force to ingest every input again "
+        "with these."
+    )
     assert batch(bags / "day1.mcap", "-o", out, "--ids", "1-9", "--force")[0] == 0
 
 
-@pytest.mark.parametrize(("inputs", "message"), [
-    (["{bags}/day1.mcap", "{tmp}/other/day1.mcap"], "would both be ingested into day1/"),
-    (["{bags}/*.bag"], "no recording matches"),
-])
+@pytest.mark.parametrize(
+    ("inputs", "message"),
+    [
+        (["{bags}/day1.mcap", "{tmp}/other/day1.mcap"], "would both be ingested into day1/"),
+        (["{bags}/*.bag"], "no recording matches"),
+    ],
+)
 def test_inputs_that_cannot_make_a_batch(bags, tmp_path, inputs, message):
     (tmp_path / "other").mkdir()
     shutil.copy(bags / "day1.mcap", tmp_path / "other" / "day1.mcap")

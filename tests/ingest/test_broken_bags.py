@@ -40,9 +40,9 @@ def chunk_middle(path: Path) -> int:
             pos = reader.chunk_infos[0].pos
         finally:
             reader.close()
-        header_len = int.from_bytes(data[pos:pos + 4], "little")
+        header_len = int.from_bytes(data[pos : pos + 4], "little")
         start = pos + 4 + header_len + 4
-        data_len = int.from_bytes(data[start - 4:start], "little")
+        data_len = int.from_bytes(data[start - 4 : start], "little")
         return start + data_len // 2
     if path.suffix == ".mcap":
         from mcap.reader import make_reader
@@ -58,8 +58,9 @@ def corpus(realdata: Path, tmp: Path) -> list[tuple[str, Path]]:
     """(what, path) of every broken copy: 10 % .. 90 % of the bytes, and one flipped byte."""
     out = []
     for name, inner in BAGS:
-        source = SAMPLES / "recordings" / name[7:] if name.startswith("sample:") \
-            else realdata / name
+        source = (
+            SAMPLES / "recordings" / name[7:] if name.startswith("sample:") else realdata / name
+        )
         for case in [*(f"cut {p}%" for p in range(10, 100, 10)), "flipped byte"]:
             target = tmp / f"{len(out):03d}" / source.name
             target.parent.mkdir(parents=True)
@@ -74,7 +75,7 @@ def corpus(realdata: Path, tmp: Path) -> list[tuple[str, Path]]:
             if case == "flipped byte":
                 data[chunk_middle(broken)] ^= 0x10
             else:
-                del data[len(data) * int(case[4:-1]) // 100:]
+                del data[len(data) * int(case[4:-1]) // 100 :]
             broken.write_bytes(bytes(data))
             out.append((f"{name} {case}", target))
     return out
@@ -87,7 +88,9 @@ def test_broken_bags_never_crash_ingest(realdata, tmp_path):
         before = sorted(p.name for p in bag.parent.iterdir())
         result = runner.invoke(app, ["ingest", "bag", str(bag), "-o", str(out), "-q"])
         assert result.exception is None or isinstance(result.exception, SystemExit), (
-            what, result.exception)
+            what,
+            result.exception,
+        )
         assert "Traceback" not in result.output, what
         assert result.exit_code in (0, 1), (what, result.output)
         lines = result.stderr.splitlines()
@@ -103,8 +106,7 @@ def test_broken_bags_never_crash_ingest(realdata, tmp_path):
     # the rendered sample's flipped byte spoils one PNG frame: the rest is read, and said so
     _, code, said = next(o for o in outcomes if o[0] == "sample:out.mcap flipped byte")
     assert code == 0 and re.search(r": \d+ frames, 1 failed to decode", said), said
-    leftovers = [p for p in (tmp_path / "runs").rglob(".*")] if (tmp_path / "runs").exists() \
-        else []
+    leftovers = [p for p in (tmp_path / "runs").rglob(".*")] if (tmp_path / "runs").exists() else []
     assert leftovers == []
 
 

@@ -51,22 +51,26 @@ def _bag_without_camera_info(path: Path, frames: list[bytes]) -> None:
     store = get_typestore(Stores.ROS2_HUMBLE)
     types = store.types
     with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
-        conn = writer.add_connection("/cam/compressed", "sensor_msgs/msg/CompressedImage",
-                                     typestore=store)
+        conn = writer.add_connection(
+            "/cam/compressed", "sensor_msgs/msg/CompressedImage", typestore=store
+        )
         for i, data in enumerate(frames):
             t = 1_000_000_000 + i * 50_000_000
             msg = types["sensor_msgs/msg/CompressedImage"](
                 header=types["std_msgs/msg/Header"](
-                    stamp=types["builtin_interfaces/msg/Time"](sec=t // 10**9,
-                                                               nanosec=t % 10**9),
-                    frame_id="cam"),
-                format="png", data=np.frombuffer(data, dtype=np.uint8))
+                    stamp=types["builtin_interfaces/msg/Time"](sec=t // 10**9, nanosec=t % 10**9),
+                    frame_id="cam",
+                ),
+                format="png",
+                data=np.frombuffer(data, dtype=np.uint8),
+            )
             writer.write(conn, t, store.serialize_cdr(msg, "sensor_msgs/msg/CompressedImage"))
 
 
 def _marker_png(marker_id: int) -> bytes:
     marker = cv2.aruco.generateImageMarker(
-        cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_4X4_50), marker_id, 120)
+        cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_4X4_50), marker_id, 120
+    )
     image = np.full((480, 640), 255, dtype=np.uint8)
     image[180:300, 260:380] = marker
     return cv2.imencode(".png", image)[1].tobytes()
@@ -80,8 +84,10 @@ def test_ingest_bag_cli_writes_a_run(tmp_path, rendered):
     assert len(run.frames) == 24 and len(run.sightings) > 40
     again = runner.invoke(app, ["ingest", "bag", str(rendered), "-o", str(out), "--quiet"])
     assert again.exit_code == 1 and "--force" in again.output
-    forced = runner.invoke(app, ["ingest", "bag", str(rendered), "-o", str(out), "-q", "-f",
-                                 "--ids", "2-3", "--jobs", "2"])
+    forced = runner.invoke(
+        app,
+        ["ingest", "bag", str(rendered), "-o", str(out), "-q", "-f", "--ids", "2-3", "--jobs", "2"],
+    )
     assert forced.exit_code == 0, forced.output
     assert set(read_run(out).sightings["id"]) == {"2", "3"}
 
@@ -89,8 +95,14 @@ def test_ingest_bag_cli_writes_a_run(tmp_path, rendered):
 def test_inspect_cli(rendered):
     result = runner.invoke(app, ["ingest", "inspect", str(rendered)])
     assert result.exit_code == 0, result.output
-    for text in ("/camera/image/compressed", "sensor_msgs/msg/CompressedImage", "camera info",
-                 "compass (heading)", "odometry (pose)", "ros1"):
+    for text in (
+        "/camera/image/compressed",
+        "sensor_msgs/msg/CompressedImage",
+        "camera info",
+        "compass (heading)",
+        "odometry (pose)",
+        "ros1",
+    ):
         assert text in result.output
 
 
@@ -98,8 +110,11 @@ def test_truncated_and_corrupt_bags(tmp_path, rendered, world_run):
     data = rendered.read_bytes()
     truncated = tmp_path / "truncated.bag"
     truncated.write_bytes(data[: len(data) * 3 // 5])
-    _fails(["ingest", "bag", str(truncated), "-o", str(tmp_path / "o1")], tmp_path / "o1",
-           "truncated.bag")
+    _fails(
+        ["ingest", "bag", str(truncated), "-o", str(tmp_path / "o1")],
+        tmp_path / "o1",
+        "truncated.bag",
+    )
     junk = tmp_path / "junk.mcap"
     junk.write_bytes(b"\x89MCAP0\r\n" + bytes(range(256)) * 8)
     _fails(["ingest", "bag", str(junk), "-o", str(tmp_path / "o2")], tmp_path / "o2", "junk")
@@ -113,21 +128,30 @@ def test_truncated_and_corrupt_bags(tmp_path, rendered, world_run):
 def test_files_and_folders_that_are_no_bags(tmp_path):
     text = tmp_path / "notes.txt"
     text.write_text("not a bag", encoding="utf-8")
-    _fails(["ingest", "bag", str(text), "-o", str(tmp_path / "o1")], tmp_path / "o1",
-           "notes.txt cannot be read as a ROS bag")
+    _fails(
+        ["ingest", "bag", str(text), "-o", str(tmp_path / "o1")],
+        tmp_path / "o1",
+        "notes.txt cannot be read as a ROS bag",
+    )
     folder = tmp_path / "folder"
     folder.mkdir()
-    _fails(["ingest", "bag", str(folder), "-o", str(tmp_path / "o2")], tmp_path / "o2",
-           "folder cannot be read as a ROS bag")
+    _fails(
+        ["ingest", "bag", str(folder), "-o", str(tmp_path / "o2")],
+        tmp_path / "o2",
+        "folder cannot be read as a ROS bag",
+    )
 
 
-@pytest.mark.parametrize(("option", "value", "match"), [
-    ("--ids", "1-x", "--ids '1-x'"),
-    ("--ids", "9-1", "ends before it starts"),
-    ("--marker-size", "1=big", "--marker-size '1=big'"),
-    ("--dictionary", "DICT_9X9_7", "not an OpenCV predefined ArUco dictionary"),
-    ("--jobs", "0", "'--jobs': Input should be greater than or equal to 1"),
-])
+@pytest.mark.parametrize(
+    ("option", "value", "match"),
+    [
+        ("--ids", "1-x", "--ids '1-x'"),
+        ("--ids", "9-1", "ends before it starts"),
+        ("--marker-size", "1=big", "--marker-size '1=big'"),
+        ("--dictionary", "DICT_9X9_7", "not an OpenCV predefined ArUco dictionary"),
+        ("--jobs", "0", "'--jobs': Input should be greater than or equal to 1"),
+    ],
+)
 def test_bad_options(tmp_path, rendered, option, value, match):
     """Usage errors: exit 2, the usage line and the reason, before the bag is read."""
     out = tmp_path / "run"
@@ -143,18 +167,37 @@ def test_missing_calibration_and_undecodable_frames(tmp_path):
     out = tmp_path / "run"
     _fails(["ingest", "bag", str(bag), "-o", str(out)], out, "--camera-info")
     cal = tmp_path / "cam.yaml"
-    cal.write_text("image_width: 640\nimage_height: 480\n"
-                   "camera_matrix: {rows: 3, cols: 3, data: [400, 0, 320, 0, 400, 240, 0, 0, 1]}\n"
-                   "distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}\n",
-                   encoding="utf-8")
-    result = runner.invoke(app, ["ingest", "bag", str(bag), "-o", str(out), "-q",
-                                 "--camera-info", str(cal), "--marker-size", "0.2"])
+    cal.write_text(
+        "image_width: 640\nimage_height: 480\n"
+        "camera_matrix: {rows: 3, cols: 3, data: [400, 0, 320, 0, 400, 240, 0, 0, 1]}\n"
+        "distortion_coefficients: {rows: 1, cols: 5, data: [0, 0, 0, 0, 0]}\n",
+        encoding="utf-8",
+    )
+    result = runner.invoke(
+        app,
+        [
+            "ingest",
+            "bag",
+            str(bag),
+            "-o",
+            str(out),
+            "-q",
+            "--camera-info",
+            str(cal),
+            "--marker-size",
+            "0.2",
+        ],
+    )
     assert result.exit_code == 0, result.output
     assert "1 failed to decode" in result.output
     run = read_run(out)
-    assert run.meta["counts"] == {"frames_read": 3, "frames_decoded": 2, "frames_failed": 1,
-                                  "sightings": 2,
-                                  "goal_sightings": {"resource": 0, "base": 0}}
+    assert run.meta["counts"] == {
+        "frames_read": 3,
+        "frames_decoded": 2,
+        "frames_failed": 1,
+        "sightings": 2,
+        "goal_sightings": {"resource": 0, "base": 0},
+    }
     assert run.frames["tick"].tolist() == [0, 2]  # the failed frame leaves a gap
     # marker centred at x = 320 (pixels 260..379 -> centre 319.5): bearing ~0; its 120 px
     # at f = 400 px with 0.2 m side: distance 0.2 * 400 / 120 = 0.667 m = 6.67 cells
@@ -167,10 +210,16 @@ def test_missing_calibration_and_undecodable_frames(tmp_path):
 
 def test_wrong_topic_type_and_images_without_calibration(tmp_path, rendered):
     out = tmp_path / "run"
-    _fails(["ingest", "bag", str(rendered), "-o", str(out), "--camera-topic", "/odom"], out,
-           "not a camera message type")
-    _fails(["ingest", "bag", str(rendered), "-o", str(out), "--camera-topic", "/nope"], out,
-           "has no topic '/nope'")
+    _fails(
+        ["ingest", "bag", str(rendered), "-o", str(out), "--camera-topic", "/odom"],
+        out,
+        "not a camera message type",
+    )
+    _fails(
+        ["ingest", "bag", str(rendered), "-o", str(out), "--camera-topic", "/nope"],
+        out,
+        "has no topic '/nope'",
+    )
     folder = tmp_path / "imgs"
     folder.mkdir()
     (folder / "a.png").write_bytes(_marker_png(3))
@@ -179,7 +228,6 @@ def test_wrong_topic_type_and_images_without_calibration(tmp_path, rendered):
 
 def test_log_cli(tmp_path):
     log = tmp_path / "sim.jsonl"
-    log.write_text('{"tick": 0, "compass_deg": 5, "objects": []}\n{"tick": 1}\n',
-                   encoding="utf-8")
+    log.write_text('{"tick": 0, "compass_deg": 5, "objects": []}\n{"tick": 1}\n', encoding="utf-8")
     out = tmp_path / "run"
     _fails(["ingest", "log", str(log), "-o", str(out)], out, "line 2: compass_deg is missing")

@@ -26,16 +26,24 @@ def _yaw_putting_edge_at(u_px: float, half_m: float, dist_cells: float, side: in
 def _run(poses: list[tuple[float, float]]) -> Run:
     """Frames at ``(distance south of landmark 1 in cells, yaw)``."""
     n = len(poses)
-    frames = pd.DataFrame({
-        "tick": np.arange(n),
-        "t_ns": 1_000_000_000 + np.arange(n) * 100_000_000,
-        "compass_deg": [yaw for _, yaw in poses],
-        "x": np.full(n, float(LANDMARK["x"])),
-        "y": [LANDMARK["y"] - d for d, _ in poses],
-        "yaw_deg": [yaw for _, yaw in poses],
-    })
-    meta = {"format": "routetools.run", "version": 1, "source": {"kind": "sim"},
-            "tick_s": 0.1, "cell_m": CELL_M, "world": WORLD}
+    frames = pd.DataFrame(
+        {
+            "tick": np.arange(n),
+            "t_ns": 1_000_000_000 + np.arange(n) * 100_000_000,
+            "compass_deg": [yaw for _, yaw in poses],
+            "x": np.full(n, float(LANDMARK["x"])),
+            "y": [LANDMARK["y"] - d for d, _ in poses],
+            "yaw_deg": [yaw for _, yaw in poses],
+        }
+    )
+    meta = {
+        "format": "routetools.run",
+        "version": 1,
+        "source": {"kind": "sim"},
+        "tick_s": 0.1,
+        "cell_m": CELL_M,
+        "world": WORLD,
+    }
     return Run(meta=meta, frames=frames, sightings=empty_sightings())
 
 
@@ -46,20 +54,35 @@ def test_markers_whose_quiet_zone_ends_at_the_image_edge_are_detected(tmp_path):
     # the border, and the marker went with it); markers whose black square runs past the
     # edge (the last 30 frames) must still give nothing.
     quiet_half = MARKER_M * (1 + 2 * QUIET) / 2
-    edge = [(d, _yaw_putting_edge_at(WIDTH - 1 - m if side > 0 else m, quiet_half, d, side))
-            for d in (8.0, 15.0, 30.0) for m in (0.6, 1.5, 2.5) for side in (1, -1)]
+    edge = [
+        (d, _yaw_putting_edge_at(WIDTH - 1 - m if side > 0 else m, quiet_half, d, side))
+        for d in (8.0, 15.0, 30.0)
+        for m in (0.6, 1.5, 2.5)
+        for side in (1, -1)
+    ]
     top = [(2.91, 0.0)]  # top of the quiet zone at 240 - FX * 0.375 / 0.291 = 1.9 px
-    cut = [(d, _yaw_putting_edge_at(WIDTH - 1 + k if side > 0 else -k, MARKER_M / 2, d, side))
-           for d in (8.0, 15.0, 30.0) for k in (0.5, 1.0, 2.0, 4.0, 8.0) for side in (1, -1)]
+    cut = [
+        (d, _yaw_putting_edge_at(WIDTH - 1 + k if side > 0 else -k, MARKER_M / 2, d, side))
+        for d in (8.0, 15.0, 30.0)
+        for k in (0.5, 1.0, 2.0, 4.0, 8.0)
+        for side in (1, -1)
+    ]
     run = _run(edge + top + cut)
     bag = tmp_path / "edges.mcap"
     render_run(run, bag)
     sightings = ingest_bag(bag).sightings
 
     expected = truth(run)
-    near_edge = [e for e in expected if e["id"] == "1" and e["tick"] < len(edge)
-                 and min(WIDTH / 2 + FX * math.tan(e["lq"]),
-                         WIDTH - 1 - (WIDTH / 2 + FX * math.tan(e["rq"]))) < 3]
+    near_edge = [
+        e
+        for e in expected
+        if e["id"] == "1"
+        and e["tick"] < len(edge)
+        and min(
+            WIDTH / 2 + FX * math.tan(e["lq"]), WIDTH - 1 - (WIDTH / 2 + FX * math.tan(e["rq"]))
+        )
+        < 3
+    ]
     assert len(near_edge) == len(edge)
     assert any(e["tick"] == len(edge) and e["id"] == "1" for e in expected)
     for e in expected:

@@ -17,8 +17,9 @@ def _frames(tmp_path, world_run, copies: int) -> tuple[list[FramePayload], Detec
     with BagReader(bag, IngestOptions()) as reader:
         camera = reader.recording().camera
         base = list(reader.frames())
-    frames = [f._replace(index=i, t_ns=i) for i, f in
-              enumerate(f for _ in range(copies) for f in base)]
+    frames = [
+        f._replace(index=i, t_ns=i) for i, f in enumerate(f for _ in range(copies) for f in base)
+    ]
     frames.insert(5, FramePayload(5, -1, b"not an image"))  # a frame that does not decode
     frames = [f._replace(index=i) for i, f in enumerate(frames)]
     return frames, DetectConfig("DICT_4X4_50", IdFilter(), MarkerSizes(), camera)
@@ -42,8 +43,11 @@ def test_pool_gives_the_inline_results_in_order(tmp_path, world_run):
             yield frame
 
     done = []
-    pooled = list(detect_frames(slow_start(), config, jobs=2, chunk_frames=4,
-                                on_result=done.append, stats=stats))
+    pooled = list(
+        detect_frames(
+            slow_start(), config, jobs=2, chunk_frames=4, on_result=done.append, stats=stats
+        )
+    )
     assert pooled == inline
     assert done == inline
     assert stats.startup_s is not None and stats.startup_s > 0
@@ -54,7 +58,8 @@ def test_pool_gives_the_inline_results_in_order(tmp_path, world_run):
 def test_short_inputs_skip_the_pool(tmp_path, world_run):
     frames, config = _frames(tmp_path, world_run, copies=1)
     stats = DetectStats()
-    results = list(detect_frames(iter(frames), config, jobs=2, expected_frames=len(frames),
-                                 stats=stats))
+    results = list(
+        detect_frames(iter(frames), config, jobs=2, expected_frames=len(frames), stats=stats)
+    )
     assert len(frames) < MIN_POOL_FRAMES
     assert stats.inline_frames == len(results) == len(frames) and stats.startup_s is None

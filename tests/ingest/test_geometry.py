@@ -20,8 +20,9 @@ from routetools.ingest.heading import (
 )
 
 
-@pytest.mark.parametrize(("yaw_enu", "compass"), [(0, 90), (90, 0), (180, 270), (-90, 180),
-                                                  (45, 45), (135, 315)])
+@pytest.mark.parametrize(
+    ("yaw_enu", "compass"), [(0, 90), (90, 0), (180, 270), (-90, 180), (45, 45), (135, 315)]
+)
 def test_enu_yaw_vs_compass(yaw_enu, compass):
     assert enu_yaw_to_compass_deg(yaw_enu) == pytest.approx(compass)
     assert enu_yaw_to_compass_deg(compass_to_enu_yaw_deg(compass)) == pytest.approx(compass)
@@ -31,8 +32,9 @@ def test_quaternions():
     # a yaw of +90 deg (facing north in ENU) is q = (0, 0, sin 45, cos 45)
     s = math.sqrt(0.5)
     assert quaternion_yaw_enu_deg(0, 0, s, s) == pytest.approx(90)
-    assert enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(*yaw_quaternion(-30.0))) == \
-        pytest.approx(120)
+    assert enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(*yaw_quaternion(-30.0))) == pytest.approx(
+        120
+    )
 
 
 def test_magnetometer_heading():
@@ -58,16 +60,16 @@ def _project(camera: CameraModel, centre, right, size):
     h = size / 2
     c = np.asarray(centre, dtype=float)
     r = np.asarray(right, dtype=float)
-    pts = np.array([c - r * h + up * h, c + r * h + up * h, c + r * h - up * h,
-                    c - r * h - up * h])
+    pts = np.array([c - r * h + up * h, c + r * h + up * h, c + r * h - up * h, c - r * h - up * h])
     img, _ = cv2.projectPoints(pts, np.zeros(3), np.zeros(3), camera.matrix, camera.dist)
     return img.reshape(4, 2), pts
 
 
 @pytest.mark.parametrize("bearing_deg", [-40.0, -10.0, 0.0, 25.0])
 def test_marker_geometry_with_distortion(bearing_deg):
-    camera = CameraModel(640, 480, (450.0, 0, 318.0, 0, 455.0, 242.0, 0, 0, 1),
-                         (0.12, -0.25, 0.001, -0.0005, 0.05))
+    camera = CameraModel(
+        640, 480, (450.0, 0, 318.0, 0, 455.0, 242.0, 0, 0, 1), (0.12, -0.25, 0.001, -0.0005, 0.05)
+    )
     d, size = 2.0, 0.3
     b = math.radians(bearing_deg)
     centre = [d * math.sin(b), 0.05, d * math.cos(b)]
@@ -99,10 +101,16 @@ def test_camera_files(tmp_path, realdata):
         "camera_matrix: {rows: 3, cols: 3, data: [200, 0, 160, 0, 201, 120, 0, 0, 1]}\n"
         "distortion_model: plumb_bob\n"
         "distortion_coefficients: {rows: 1, cols: 5, data: [0.1, -0.2, 0, 0, 0]}\n",
-        encoding="utf-8")
+        encoding="utf-8",
+    )
     cam = load_camera_file(ros)
-    assert (cam.width_px, cam.height_px, cam.k[0], cam.k[4], cam.d[:2]) == \
-        (320, 240, 200.0, 201.0, (0.1, -0.2))
+    assert (cam.width_px, cam.height_px, cam.k[0], cam.k[4], cam.d[:2]) == (
+        320,
+        240,
+        200.0,
+        201.0,
+        (0.1, -0.2),
+    )
     cv = load_camera_file(realdata / "opencv_contrib_aruco" / "tutorial_camera_charuco.yml")
     assert cv.k[0] == pytest.approx(452.51072219637672)
     assert cv.k[5] == pytest.approx(277.75155919135995)

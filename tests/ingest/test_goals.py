@@ -26,8 +26,10 @@ WORLD = {
     "size": [120, 120],
     "base": {"x": 20, "y": 20, "radius": 3},
     "resource": {"x": 80, "y": 90, "radius": 2},
-    "landmarks": [{"id": 1, "x": 20, "y": 85, "radius": 2},
-                  {"id": 2, "x": 70, "y": 60, "radius": 2}],
+    "landmarks": [
+        {"id": 1, "x": 20, "y": 85, "radius": 2},
+        {"id": 2, "x": 70, "y": 60, "radius": 2},
+    ],
     "obstacles": [],
     "animat": {"fov_deg": 120, "range": 60},
 }
@@ -55,8 +57,14 @@ def goal_walk() -> Run:
     frames.insert(1, "t_ns", 2_000_000_000 + t * 100_000_000)
     frames.insert(2, "compass_deg", frames["yaw_deg"])
     frames["pass"] = np.where(t < 10, 1, 2)
-    meta = {"format": "routetools.run", "version": 1, "source": {"kind": "sim"},
-            "tick_s": 0.1, "cell_m": CELL_M, "world": WORLD}
+    meta = {
+        "format": "routetools.run",
+        "version": 1,
+        "source": {"kind": "sim"},
+        "tick_s": 0.1,
+        "cell_m": CELL_M,
+        "world": WORLD,
+    }
     return Run(meta=meta, frames=frames, sightings=empty_sightings())
 
 
@@ -68,8 +76,9 @@ def goal_truth(run: Run, kind: str) -> dict[int, tuple[float, float]]:
     for tick, x, y, yaw in run.frames[["tick", "x", "y", "yaw_deg"]].itertuples(index=False):
         dx, dy = goal["x"] - x, goal["y"] - y
         h = math.radians(yaw)
-        bearing = math.degrees(math.atan2(dx * math.cos(h) - dy * math.sin(h),
-                                          dx * math.sin(h) + dy * math.cos(h)))
+        bearing = math.degrees(
+            math.atan2(dx * math.cos(h) - dy * math.sin(h), dx * math.sin(h) + dy * math.cos(h))
+        )
         dist = math.hypot(dx, dy)
         if 8 <= dist <= 60 and abs(bearing) <= 40:
             out[int(tick)] = (bearing, dist)
@@ -114,8 +123,10 @@ def test_goal_markers_come_back_at_the_true_bearings(goal_bag, ids):
     assert set(run.sightings.loc[run.sightings["kind"] == "landmark", "id"]) <= {"1", "2"}
     assert run.meta["source"]["goal_marker_ids"] == {"resource": [48], "base": [49]}
     counts = run.meta["counts"]["goal_sightings"]
-    assert counts == {"resource": len(_goal_rows(run, "resource")),
-                      "base": len(_goal_rows(run, "base"))}
+    assert counts == {
+        "resource": len(_goal_rows(run, "resource")),
+        "base": len(_goal_rows(run, "base")),
+    }
 
 
 def test_goal_markers_turned_off_are_plain_markers(goal_bag):
@@ -124,8 +135,9 @@ def test_goal_markers_turned_off_are_plain_markers(goal_bag):
     assert set(run.sightings["kind"]) == {"landmark"}
     assert {"48", "49"} <= set(run.sightings["id"])
     assert run.meta["source"]["goal_marker_ids"] == {"resource": [], "base": []}
-    off = ingest_bag(bag, IngestOptions(ids=parse_ids("1-9"), resource_ids=MarkerIds(),
-                                        base_ids=MarkerIds()))
+    off = ingest_bag(
+        bag, IngestOptions(ids=parse_ids("1-9"), resource_ids=MarkerIds(), base_ids=MarkerIds())
+    )
     assert set(off.sightings["id"]) <= {"1", "2"}
 
 
@@ -157,8 +169,9 @@ def test_goal_id_parsing_and_clashes(tmp_path):
     clash = {**WORLD, "landmarks": [*WORLD["landmarks"], {"id": 48, "x": 5, "y": 5}]}
     run = goal_walk()
     bad = Run(meta={**run.meta, "world": clash}, frames=run.frames, sightings=run.sightings)
-    with pytest.raises(SimError, match="landmark 48 of the world has ArUco id 48, which marks "
-                                       "the resource"):
+    with pytest.raises(
+        SimError, match="landmark 48 of the world has ArUco id 48, which marks the resource"
+    ):
         render_run(bad, tmp_path / "x.mcap")
     with pytest.raises(SimError, match="not in the dictionary"):
         render_run(run, tmp_path / "y.mcap", RenderOptions(base_marker_id=50))
@@ -170,16 +183,17 @@ def test_goal_id_parsing_and_clashes(tmp_path):
 def test_cli_goal_options(tmp_path, goal_bag):
     _, bag = goal_bag
     out = tmp_path / "run"
-    result = runner.invoke(app, ["ingest", "bag", str(bag), "-o", str(out), "-q",
-                                 "--ids", "1-9"])
+    result = runner.invoke(app, ["ingest", "bag", str(bag), "-o", str(out), "-q", "--ids", "1-9"])
     assert result.exit_code == 0, result.output
     meta = json.loads((out / "meta.json").read_text())
     assert meta["source"]["goal_marker_ids"] == {"resource": [48], "base": [49]}
     kinds = set(read_run(out).sightings["kind"])
     assert kinds == {"landmark", "resource", "base"}
-    for args, match in ((["--resource-ids", "all"], "--resource-ids all would make"),
-                        (["--base-ids", "4-2"], "--base-ids '4-2'"),
-                        (["--resource-ids", "5", "--base-ids", "5"], "share an id")):
+    for args, match in (
+        (["--resource-ids", "all"], "--resource-ids all would make"),
+        (["--base-ids", "4-2"], "--base-ids '4-2'"),
+        (["--resource-ids", "5", "--base-ids", "5"], "share an id"),
+    ):
         bad = tmp_path / "bad"
         res = runner.invoke(app, ["ingest", "bag", str(bag), "-o", str(bad), "-q", *args])
         assert res.exit_code == 2 and "Usage: " in res.output and match in res.output
@@ -190,14 +204,30 @@ def test_sim_render_pass_and_goal_ids_cli(tmp_path):
     run_dir = tmp_path / "sim"
     write_run(run_dir, goal_walk())
     out = tmp_path / "back.mcap"
-    result = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(out), "--pass", "2",
-                                 "-q", "--resource-id", "none", "--base-id", "30"])
+    result = runner.invoke(
+        app,
+        [
+            "sim",
+            "render",
+            str(run_dir),
+            "-o",
+            str(out),
+            "--pass",
+            "2",
+            "-q",
+            "--resource-id",
+            "none",
+            "--base-id",
+            "30",
+        ],
+    )
     assert result.exit_code == 0, result.output
     ingested = ingest_bag(out)
     # only the ten homing frames, stamped as in the run (ticks 10..19 of the run)
     assert ingested.meta["counts"]["frames_read"] == 10
-    assert ingested.frames["t_ns"].tolist() == [2_000_000_000 + k * 100_000_000
-                                               for k in range(10, 20)]
+    assert ingested.frames["t_ns"].tolist() == [
+        2_000_000_000 + k * 100_000_000 for k in range(10, 20)
+    ]
     assert set(ingested.sightings["kind"]) <= {"landmark", "base"}
     assert len(_goal_rows(ingested, "base")) >= 8
     assert ingested.meta["source"]["goal_marker_ids"] == {"resource": [], "base": [30]}

@@ -44,10 +44,22 @@ def test_jsonl_log_with_units_and_ids(tmp_path):
     path = tmp_path / "sim.jsonl"
     lines = [
         {"format": "routetools.log", "tick_s": 0.5, "cell_m": 0.05},
-        {"tick": 0, "compass_deg": 350, "objects": [
-            {"id": 12, "center_dir_deg": 3, "center_dist": 9},
-            {"id": 4, "left_dir_deg": -5, "left_dist": 4.1, "center_dir_deg": -2,
-             "center_dist": 4, "right_dir_deg": 1, "right_dist": 4.1}]},
+        {
+            "tick": 0,
+            "compass_deg": 350,
+            "objects": [
+                {"id": 12, "center_dir_deg": 3, "center_dist": 9},
+                {
+                    "id": 4,
+                    "left_dir_deg": -5,
+                    "left_dist": 4.1,
+                    "center_dir_deg": -2,
+                    "center_dist": 4,
+                    "right_dir_deg": 1,
+                    "right_dist": 4.1,
+                },
+            ],
+        },
         {"tick": 2, "compass_deg": None, "objects": []},
     ]
     path.write_text("\n".join(json.dumps(x) for x in lines) + "\n", encoding="utf-8")
@@ -58,11 +70,14 @@ def test_jsonl_log_with_units_and_ids(tmp_path):
     assert "x" not in run.frames.columns
 
 
-@pytest.mark.parametrize(("text", "message"), [
-    ("tick,compass_deg,id\nx,1,\n", "line 2: tick 'x' is not"),
-    ("tick,compass_deg,id,center_dir_deg,center_dist\n0,1,5,,3\n", "center_dir_deg is missing"),
-    ("x,y\n1,2\n", "no compass_deg or tick column"),
-])
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("tick,compass_deg,id\nx,1,\n", "line 2: tick 'x' is not"),
+        ("tick,compass_deg,id,center_dir_deg,center_dist\n0,1,5,,3\n", "center_dir_deg is missing"),
+        ("x,y\n1,2\n", "no compass_deg or tick column"),
+    ],
+)
 def test_bad_logs(tmp_path, text, message):
     path = tmp_path / "bad.csv"
     path.write_text(text, encoding="utf-8")

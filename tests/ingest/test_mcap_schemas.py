@@ -25,12 +25,14 @@ from routetools.render import RenderOptions, render_run
 
 SERVICE_TOPIC = "/add_two_ints/_service_event"
 # what rosbag2 stores as the schema of a service-event topic (ros2/rosbag2#2365)
-SRV_SCHEMA = ("=" * 80 + "\nSRV: example_interfaces/srv/AddTwoInts\nint64 a\nint64 b\n---\n"
-              "int64 sum\n")
+SRV_SCHEMA = (
+    "=" * 80 + "\nSRV: example_interfaces/srv/AddTwoInts\nint64 a\nint64 b\n---\nint64 sum\n"
+)
 
 
-def _rewrite(src: Path, dst: Path, *, short_names: bool, service_event: bool,
-             zstd_payloads: bool = False) -> None:
+def _rewrite(
+    src: Path, dst: Path, *, short_names: bool, service_event: bool, zstd_payloads: bool = False
+) -> None:
     """Copy the MCAP ``src`` to ``dst`` message by message with the mcap writer."""
     compressor = zstandard.ZstdCompressor()
     with src.open("rb") as f_in, dst.open("wb") as f_out:
@@ -42,21 +44,30 @@ def _rewrite(src: Path, dst: Path, *, short_names: bool, service_event: bool,
         for schema, channel, message in reader.iter_messages(log_time_order=True):
             if schema.id not in schema_ids:
                 name = schema.name.replace("/msg/", "/") if short_names else schema.name
-                schema_ids[schema.id] = writer.register_schema(name, schema.encoding,
-                                                               schema.data)
+                schema_ids[schema.id] = writer.register_schema(name, schema.encoding, schema.data)
             if channel.id not in channel_ids:
                 channel_ids[channel.id] = writer.register_channel(
-                    channel.topic, channel.message_encoding, schema_ids[schema.id])
+                    channel.topic, channel.message_encoding, schema_ids[schema.id]
+                )
             data = compressor.compress(message.data) if zstd_payloads else message.data
-            writer.add_message(channel_ids[channel.id], log_time=message.log_time,
-                               publish_time=message.publish_time, data=data)
+            writer.add_message(
+                channel_ids[channel.id],
+                log_time=message.log_time,
+                publish_time=message.publish_time,
+                data=data,
+            )
         if service_event:
-            sid = writer.register_schema("example_interfaces/srv/AddTwoInts_Event", "ros2msg",
-                                         SRV_SCHEMA.encode())
+            sid = writer.register_schema(
+                "example_interfaces/srv/AddTwoInts_Event", "ros2msg", SRV_SCHEMA.encode()
+            )
             cid = writer.register_channel(SERVICE_TOPIC, "cdr", sid)
             for i in range(3):
-                writer.add_message(cid, log_time=1_000_000_000 + i, publish_time=0,
-                                   data=b"\x00\x01\x00\x00" + bytes(40))
+                writer.add_message(
+                    cid,
+                    log_time=1_000_000_000 + i,
+                    publish_time=0,
+                    data=b"\x00\x01\x00\x00" + bytes(40),
+                )
         writer.finish()
 
 
@@ -75,8 +86,7 @@ def test_type_names_are_normalised():
 
 
 @pytest.mark.parametrize("zstd_payloads", [False, True], ids=["plain", "zstd-per-message"])
-def test_short_type_names_and_an_unparseable_schema(tmp_path, original, world_run,
-                                                    zstd_payloads):
+def test_short_type_names_and_an_unparseable_schema(tmp_path, original, world_run, zstd_payloads):
     odd = tmp_path / "odd.mcap"
     _rewrite(original, odd, short_names=True, service_event=True, zstd_payloads=zstd_payloads)
     want = ingest_bag(original)
@@ -88,24 +98,27 @@ def test_short_type_names_and_an_unparseable_schema(tmp_path, original, world_ru
     assert SERVICE_TOPIC in str(ours[0].message)
     assert "\n" not in str(ours[0].message)
     assert len(got.frames) == len(world_run.frames) == 24
-    assert got.frames["compass_deg"].round(6).tolist() == \
-        world_run.frames["compass_deg"].round(6).tolist()
+    assert (
+        got.frames["compass_deg"].round(6).tolist()
+        == world_run.frames["compass_deg"].round(6).tolist()
+    )
     assert len(got.sightings) > 40
     assert got.sightings.equals(want.sightings)
     assert got.frames.equals(want.frames)
 
 
 @pytest.mark.parametrize("zstd_payloads", [False, True], ids=["plain", "zstd-per-message"])
-def test_short_type_names_without_unparseable_schema_use_rosbags(tmp_path, original,
-                                                                 zstd_payloads):
+def test_short_type_names_without_unparseable_schema_use_rosbags(tmp_path, original, zstd_payloads):
     odd = tmp_path / "short.mcap"
     _rewrite(original, odd, short_names=True, service_event=False, zstd_payloads=zstd_payloads)
     listing = inspect_bag(odd)
     assert listing.camera == "/camera/image/compressed"
     assert listing.camera_info == "/camera/camera_info"
     assert listing.compass == "/imu/data" and listing.odom == "/odom"
-    assert {t.msgtype for t in listing.topics} >= {"sensor_msgs/msg/CompressedImage",
-                                                   "sensor_msgs/msg/CameraInfo"}
+    assert {t.msgtype for t in listing.topics} >= {
+        "sensor_msgs/msg/CompressedImage",
+        "sensor_msgs/msg/CameraInfo",
+    }
     named = IngestOptions(topics=TopicChoice(camera="/camera/image/compressed"))
     assert ingest_bag(odd, named).sightings.equals(ingest_bag(original).sightings)
 

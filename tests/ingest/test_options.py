@@ -53,9 +53,19 @@ def test_options_by_keyword():
 
     from routetools.ingest.options import options_from_keywords
 
-    options = options_from_keywords(ids=[3, 1, 2], marker_size=0.1, resource_ids=48,
-                                    base_ids="none", camera_info="cal.yaml", cell_size=0.2,
-                                    tick=0.5, jobs=2, start=1.0, end=3.0, odom_topic="/odom")
+    options = options_from_keywords(
+        ids=[3, 1, 2],
+        marker_size=0.1,
+        resource_ids=48,
+        base_ids="none",
+        camera_info="cal.yaml",
+        cell_size=0.2,
+        tick=0.5,
+        jobs=2,
+        start=1.0,
+        end=3.0,
+        odom_topic="/odom",
+    )
     assert [i for i in range(6) if options.ids.accepts(i)] == [1, 2, 3]
     assert options.marker_sizes.size_m(7) == 0.1
     assert options.resource_ids.ids() == [48]

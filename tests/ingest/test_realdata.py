@@ -13,8 +13,9 @@ from routetools.io.rundir import read_run, write_run
 
 
 def test_aruco_marker_bag_finds_marker_1(realdata):
-    run = ingest_bag(realdata / "fiducials" / "aruco_marker.bag",
-                     IngestOptions(dictionary="DICT_5X5_1000"))
+    run = ingest_bag(
+        realdata / "fiducials" / "aruco_marker.bag", IngestOptions(dictionary="DICT_5X5_1000")
+    )
     # The frame also shows marker 47 at its bottom edge (whole, but its lower corners 1.8 and
     # 4.1 px above the last row): OpenCV's 3 px border rule drops it (see MarkerDetector).
     assert run.sightings["id"].tolist() == ["1"]
@@ -27,8 +28,9 @@ def test_aruco_marker_bag_finds_marker_1(realdata):
 
 
 def test_non_aruco_fiducial_gives_no_sightings_and_a_valid_run(realdata, tmp_path):
-    run = ingest_bag(realdata / "fiducials" / "fiducial_board_611.bag",
-                     IngestOptions(dictionary="DICT_5X5_1000"))
+    run = ingest_bag(
+        realdata / "fiducials" / "fiducial_board_611.bag", IngestOptions(dictionary="DICT_5X5_1000")
+    )
     assert len(run.sightings) == 0
     assert run.meta["counts"]["frames_decoded"] == 1
     assert run.meta["source"]["topics"]["camera"] == "raspicam_node/camera/image/compressed"
@@ -38,19 +40,28 @@ def test_non_aruco_fiducial_gives_no_sightings_and_a_valid_run(realdata, tmp_pat
 
 
 def test_run_without_sightings_reads_back(realdata, tmp_path):
-    run = ingest_bag(realdata / "fiducials" / "fiducial_board_611.bag",
-                     IngestOptions(dictionary="DICT_5X5_1000"))
+    run = ingest_bag(
+        realdata / "fiducials" / "fiducial_board_611.bag", IngestOptions(dictionary="DICT_5X5_1000")
+    )
     write_run(tmp_path / "run", run)
     assert len(read_run(tmp_path / "run").sightings) == 0
 
 
-@pytest.mark.parametrize("name", ["rosbagjs/example-lz4.bag", "rosbag2/sqlite3_talker",
-                                  "rosbag2/mcap_talker", "rosbag2/mcap_talker/talker.mcap"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "rosbagjs/example-lz4.bag",
+        "rosbag2/sqlite3_talker",
+        "rosbag2/mcap_talker",
+        "rosbag2/mcap_talker/talker.mcap",
+    ],
+)
 def test_bags_without_camera_list_their_topics(realdata, name):
     with pytest.raises(IngestError, match="has no camera topic") as err:
         ingest_bag(realdata / name)
-    assert "/topic (std_msgs/msg/String, 10)" in str(err.value) or \
-        "/turtle1/pose (turtlesim/msg/Pose, 1344)" in str(err.value)
+    assert "/topic (std_msgs/msg/String, 10)" in str(
+        err.value
+    ) or "/turtle1/pose (turtlesim/msg/Pose, 1344)" in str(err.value)
 
 
 def test_empty_bag(realdata):
@@ -73,12 +84,18 @@ def test_charuco_photos(realdata, tmp_path):
     folder.mkdir()
     for name in ("img_00.jpg", "img_02.jpg"):
         shutil.copy(realdata / "opencv_contrib_aruco" / name, folder / name)
-    (tmp_path / "times.csv").write_text("file,t_s,compass_deg\nimg_00.jpg,1.0,10\n"
-                                        "img_02.jpg,1.5,20\n", encoding="utf-8")
-    run = ingest_images(folder, IngestOptions(
-        dictionary="DICT_6X6_250", marker_sizes=None,
-        camera_info=realdata / "opencv_contrib_aruco" / "tutorial_camera_charuco.yml",
-        timestamps=tmp_path / "times.csv"))
+    (tmp_path / "times.csv").write_text(
+        "file,t_s,compass_deg\nimg_00.jpg,1.0,10\nimg_02.jpg,1.5,20\n", encoding="utf-8"
+    )
+    run = ingest_images(
+        folder,
+        IngestOptions(
+            dictionary="DICT_6X6_250",
+            marker_sizes=None,
+            camera_info=realdata / "opencv_contrib_aruco" / "tutorial_camera_charuco.yml",
+            timestamps=tmp_path / "times.csv",
+        ),
+    )
     ids = {int(i) for i in run.sightings["id"]}
     assert ids and ids <= set(range(17))
     assert len(ids) >= 10

@@ -11,8 +11,11 @@ from routetools.ingest import IngestOptions, ingest_bag
 from routetools.io.rundir import read_run, write_run
 from routetools.render import BagFormat, RenderOptions, render_run
 
-FORMATS = [(BagFormat.ROS2_MCAP, "rec.mcap"), (BagFormat.ROS2_SQLITE3, "rec_sqlite"),
-           (BagFormat.ROS1, "rec.bag")]
+FORMATS = [
+    (BagFormat.ROS2_MCAP, "rec.mcap"),
+    (BagFormat.ROS2_SQLITE3, "rec_sqlite"),
+    (BagFormat.ROS1, "rec.bag"),
+]
 
 
 def _match(run, expected):
@@ -26,8 +29,12 @@ def _match(run, expected):
         row = rows.iloc[0]
         dir_err.append(abs(row["center_dir_deg"] - e["dir_deg"]))
         dist_err.append(abs(row["center_dist"] / e["dist_cells"] - 1))
-        edge_err.append(max(abs(row["left_dir_deg"] - e["left_dir_deg"]),
-                            abs(row["right_dir_deg"] - e["right_dir_deg"])))
+        edge_err.append(
+            max(
+                abs(row["left_dir_deg"] - e["left_dir_deg"]),
+                abs(row["right_dir_deg"] - e["right_dir_deg"]),
+            )
+        )
         assert row["left_dist"] == pytest.approx(e["edge_dist_cells"], rel=0.1)
         assert row["right_dist"] == pytest.approx(e["edge_dist_cells"], rel=0.1)
     return found, np.array(dir_err), np.array(dist_err), np.array(edge_err)
@@ -57,9 +64,13 @@ def test_render_ingest_matches_trigonometry(tmp_path, world_run, marker_truth, f
     assert np.allclose(frames["yaw_deg"], world_run.frames["yaw_deg"], atol=1e-6)
     assert run.meta["tick_s"] == pytest.approx(0.1)
     assert run.meta["cell_m"] == pytest.approx(0.1)
-    assert run.meta["counts"] == {"frames_read": 24, "frames_decoded": 24, "frames_failed": 0,
-                                  "sightings": len(run.sightings),
-                                  "goal_sightings": {"resource": 0, "base": 0}}
+    assert run.meta["counts"] == {
+        "frames_read": 24,
+        "frames_decoded": 24,
+        "frames_failed": 0,
+        "sightings": len(run.sightings),
+        "goal_sightings": {"resource": 0, "base": 0},
+    }
     assert run.meta["source"]["kind"] == "bag"
     assert run.meta["source"]["dictionary"] == "DICT_4X4_50"
 

@@ -72,14 +72,16 @@ def test_image_sample_detects_what_the_bag_detects():
     multiple of 20) the image must give exactly the bag's sightings of that frame."""
     with as_file(RECORDINGS / "out-images") as folder:
         stamps = _csv(folder / "timestamps.csv")
-        options = IngestOptions(camera_info=folder / "camera.yaml",
-                                timestamps=folder / "timestamps.csv")
+        options = IngestOptions(
+            camera_info=folder / "camera.yaml", timestamps=folder / "timestamps.csv"
+        )
         run = ingest_images(folder, options)
         images = sorted(p.name for p in folder.iterdir() if p.suffix == ".png")
     assert [r["file"] for r in stamps] == images
     assert len(run.frames) == len(images)
-    np.testing.assert_array_equal(run.frames["t_ns"],
-                                  [round(float(r["t_s"]) * 1e9) for r in stamps])
+    np.testing.assert_array_equal(
+        run.frames["t_ns"], [round(float(r["t_s"]) * 1e9) for r in stamps]
+    )
     np.testing.assert_allclose(run.frames["compass_deg"], [float(r["compass_deg"]) for r in stamps])
     bag = _ingest("out.mcap").sightings
     columns = ["id", "kind", "left_dir_deg", "center_dir_deg", "right_dir_deg", "center_dist"]
@@ -88,8 +90,9 @@ def test_image_sample_detects_what_the_bag_detects():
         mine = run.sightings[run.sightings["tick"] == k].sort_values("id")[columns]
         theirs = bag[bag["tick"] == 10 * k].sort_values("id")[columns]
         assert mine["id"].tolist() == theirs["id"].tolist(), k
-        np.testing.assert_allclose(mine.iloc[:, 2:].to_numpy(float),
-                                   theirs.iloc[:, 2:].to_numpy(float), atol=1e-9)
+        np.testing.assert_allclose(
+            mine.iloc[:, 2:].to_numpy(float), theirs.iloc[:, 2:].to_numpy(float), atol=1e-9
+        )
         compared += len(mine)
     assert compared >= 20
     assert "resource" in set(run.sightings["kind"])
@@ -110,8 +113,18 @@ def test_samples_are_what_the_simulator_makes_now(tmp_path):
     spec = importlib.util.spec_from_file_location("make_recordings", script)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    args = ["sim", "run", str(module.WORLD), "-o", str(tmp_path / "run"), "--seed",
-            str(module.SEED), "--passes", "2", "--quiet"]
+    args = [
+        "sim",
+        "run",
+        str(module.WORLD),
+        "-o",
+        str(tmp_path / "run"),
+        "--seed",
+        str(module.SEED),
+        "--passes",
+        "2",
+        "--quiet",
+    ]
     assert CliRunner().invoke(app, args).exit_code == 0
     frames = read_run(tmp_path / "run").frames
     for number, name in module.LEGS.items():
@@ -128,5 +141,8 @@ def test_samples_are_what_the_simulator_makes_now(tmp_path):
     pose = {int(r["tick"]): (float(r["x"]), float(r["y"])) for r in rows}
     assert sorted(pose) == out["tick"].tolist()
     np.testing.assert_allclose([pose[t] for t in sorted(pose)], out[["x", "y"]], atol=1e-3)
-    np.testing.assert_allclose([float(r["compass_deg"]) for r in stamps],
-                               out["compass_deg"].iloc[::module.IMAGE_EVERY], atol=1e-3)
+    np.testing.assert_allclose(
+        [float(r["compass_deg"]) for r in stamps],
+        out["compass_deg"].iloc[:: module.IMAGE_EVERY],
+        atol=1e-3,
+    )

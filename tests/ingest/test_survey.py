@@ -34,9 +34,12 @@ def test_real_bag_in_another_dictionary_gets_the_hint(realdata, tmp_path):
     assert result.exit_code == 0, result.output
     assert result.stderr.splitlines()[-1] == (
         "note: 0 sightings with DICT_4X4_50; DICT_5X5_1000 finds markers in 1 of 1 sampled "
-        "frames: rerun with --dictionary DICT_5X5_1000")
-    again = runner.invoke(app, ["ingest", "bag", str(bag), "-o", str(tmp_path / "run2"),
-                                "--dictionary", "DICT_5X5_1000"])
+        "frames: rerun with --dictionary DICT_5X5_1000"
+    )
+    again = runner.invoke(
+        app,
+        ["ingest", "bag", str(bag), "-o", str(tmp_path / "run2"), "--dictionary", "DICT_5X5_1000"],
+    )
     assert "1 sightings" in again.stderr and "note:" not in again.stderr
 
 
@@ -46,7 +49,8 @@ def test_no_marker_in_any_dictionary(realdata, tmp_path):
     assert result.exit_code == 0, result.output
     assert result.stderr.splitlines()[-1] == (
         "note: 0 sightings with DICT_4X4_50; no predefined ArUco dictionary finds a marker in "
-        "the 1 sampled frame either.")
+        "the 1 sampled frame either."
+    )
 
 
 def test_inspect_detect_prints_the_survey(realdata):
@@ -56,9 +60,12 @@ def test_inspect_detect_prints_the_survey(realdata):
     rows = [line for line in result.stdout.splitlines() if "DICT_" in line]
     assert len(rows) == 11  # ten families and the verdict
     assert any("DICT_5X5_1000" in r and "1 of 1" in r for r in rows)
-    assert rows[-1] == ("DICT_5X5_1000 finds markers in 1 of 1 sampled frames: ingest with "
-                        "--dictionary DICT_5X5_1000")
-    no_camera = runner.invoke(app, ["ingest", "inspect", "--detect",
-                                    str(realdata / "rosbagjs" / "example-lz4.bag")])
+    assert rows[-1] == (
+        "DICT_5X5_1000 finds markers in 1 of 1 sampled frames: ingest with "
+        "--dictionary DICT_5X5_1000"
+    )
+    no_camera = runner.invoke(
+        app, ["ingest", "inspect", "--detect", str(realdata / "rosbagjs" / "example-lz4.bag")]
+    )
     assert no_camera.exit_code == 1
     assert "no camera topic" in no_camera.stderr

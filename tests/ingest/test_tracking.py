@@ -21,8 +21,9 @@ def test_tracked_frames_find_what_full_detection_finds(tmp_path, run_factory, ma
     tracked = ingest_bag(bag, IngestOptions(full_pass_every=4)).sightings
     key = ["tick", "id"]
     assert len(marker_truth(world_run)) > 40 and len(full) > 40
-    assert sorted(map(tuple, tracked[key].to_numpy().tolist())) == \
-        sorted(map(tuple, full[key].to_numpy().tolist()))
+    assert sorted(map(tuple, tracked[key].to_numpy().tolist())) == sorted(
+        map(tuple, full[key].to_numpy().tolist())
+    )
     both = full.merge(tracked, on=key, suffixes=("_full", "_tracked"))
     diff = np.abs(both["center_dir_deg_full"] - both["center_dir_deg_tracked"])
     assert np.median(diff) < 1e-9 and diff.max() < 0.25
@@ -39,10 +40,10 @@ def test_tracked_frames_find_what_full_detection_finds(tmp_path, run_factory, ma
 def test_a_marker_only_the_full_detection_finds_is_kept_by_tracking(realdata):
     # In this photo OpenCV's full detection (threshold windows 3, 13, 23 px) finds all 17
     # markers of the board, the fast pass alone (13 px) misses marker 0.
-    gray = cv2.imread(str(realdata / "opencv_contrib_aruco" / "img_02.jpg"),
-                      cv2.IMREAD_GRAYSCALE)
-    detector = MarkerDetector(DetectConfig("DICT_6X6_250", IdFilter(), MarkerSizes(),
-                                           pinhole_camera(640, 480, 60)))
+    gray = cv2.imread(str(realdata / "opencv_contrib_aruco" / "img_02.jpg"), cv2.IMREAD_GRAYSCALE)
+    detector = MarkerDetector(
+        DetectConfig("DICT_6X6_250", IdFilter(), MarkerSizes(), pinhole_camera(640, 480, 60))
+    )
     full = detector.detect_markers(gray)
     assert sorted(i for i, _ in full) == list(range(17))
     fast_only = detector.detect_markers(gray, previous=[])

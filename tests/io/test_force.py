@@ -28,15 +28,15 @@ def one_sentence(result) -> str:
 
 
 def tree(path: Path) -> dict[str, bytes]:
-    return {str(p.relative_to(path)): p.read_bytes() for p in sorted(path.rglob("*"))
-            if p.is_file()}
+    return {
+        str(p.relative_to(path)): p.read_bytes() for p in sorted(path.rglob("*")) if p.is_file()
+    }
 
 
 @pytest.fixture(scope="module")
 def sim_run(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("force") / "run"
-    result = runner.invoke(app, ["sim", "run", str(WORLD), "-o", str(out), "-q",
-                                 "--ticks", "300"])
+    result = runner.invoke(app, ["sim", "run", str(WORLD), "-o", str(out), "-q", "--ticks", "300"])
     assert result.exit_code == 0, result.output
     return out
 
@@ -46,8 +46,9 @@ def test_force_keeps_a_directory_routetools_did_not_write(tmp_path):
     important.mkdir()
     (important / "thesis.tex").write_text("\\chapter{Years of work}", encoding="utf-8")
     before = tree(important)
-    result = runner.invoke(app, ["sim", "run", str(WORLD), "-o", str(important), "--force",
-                                 "-q", "--ticks", "50"])
+    result = runner.invoke(
+        app, ["sim", "run", str(WORLD), "-o", str(important), "--force", "-q", "--ticks", "50"]
+    )
     assert "routetools did not write" in one_sentence(result)
     assert tree(important) == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["important"]
@@ -56,15 +57,17 @@ def test_force_keeps_a_directory_routetools_did_not_write(tmp_path):
 def test_force_replaces_an_empty_directory_and_a_routetools_output(tmp_path, sim_run):
     empty = tmp_path / "empty"
     empty.mkdir()
-    ok = runner.invoke(app, ["report", str(sim_run), "-o", str(empty), "--force", "-q",
-                             "--format", "png"])
+    ok = runner.invoke(
+        app, ["report", str(sim_run), "-o", str(empty), "--force", "-q", "--format", "png"]
+    )
     assert ok.exit_code == 0, ok.output
     assert (empty / "index.html").is_file()
     # the report marks itself, so a second --force replaces it
     assert json.loads((empty / "meta.json").read_text())["format"] == "routetools.report"
     (empty / "stale.txt").write_text("from the first report", encoding="utf-8")
-    again = runner.invoke(app, ["report", str(sim_run), "-o", str(empty), "--force", "-q",
-                                "--format", "png"])
+    again = runner.invoke(
+        app, ["report", str(sim_run), "-o", str(empty), "--force", "-q", "--format", "png"]
+    )
     assert again.exit_code == 0, again.output
     assert not (empty / "stale.txt").exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty"]
@@ -96,8 +99,10 @@ def test_output_that_is_or_holds_an_input_is_refused(tmp_path, sim_run):
     ]
     for args in cases:
         message = one_sentence(runner.invoke(app, args))
-        assert any(m in message for m in ("is an input", "holds the input", "inside the input")
-                   ), (args, message)
+        assert any(m in message for m in ("is an input", "holds the input", "inside the input")), (
+            args,
+            message,
+        )
     assert tree(copy) == before
 
 
@@ -110,8 +115,12 @@ def test_reverse_may_replace_a_file_with_force(tmp_path):
 
 
 def test_markers_recognised(tmp_path):
-    for name, tag in (("meta.json", "routetools.run"), ("outcome.json", "routetools.replay"),
-                      ("summary.json", "routetools.pipeline"), ("sweep.json", "routetools.sweep")):
+    for name, tag in (
+        ("meta.json", "routetools.run"),
+        ("outcome.json", "routetools.replay"),
+        ("summary.json", "routetools.pipeline"),
+        ("sweep.json", "routetools.sweep"),
+    ):
         folder = tmp_path / name
         folder.mkdir()
         (folder / name).write_text(json.dumps({"format": tag}), encoding="utf-8")
@@ -123,8 +132,9 @@ def test_markers_recognised(tmp_path):
     assert output_format(foreign) is None
     with pytest.raises(OutputExistsError, match="did not write"):
         check_output(foreign, force=True)
-    with pytest.raises(OutputExistsError, match="did not write"), atomic_directory(
-        foreign, force=True
+    with (
+        pytest.raises(OutputExistsError, match="did not write"),
+        atomic_directory(foreign, force=True),
     ):
         pass
     assert sorted(p.name for p in foreign.iterdir()) == ["meta.json", "summary.json"]
@@ -169,19 +179,39 @@ def test_two_processes_writing_the_same_output_never_mix(tmp_path):
     import sys
 
     def command(seed: int, out: Path, *extra: str) -> list[str]:
-        return [sys.executable, "-m", "routetools.cli.main", "sim", "run", str(WORLD),
-                "-o", str(out), "--seed", str(seed), "--ticks", "400", "-q", *extra]
+        return [
+            sys.executable,
+            "-m",
+            "routetools.cli.main",
+            "sim",
+            "run",
+            str(WORLD),
+            "-o",
+            str(out),
+            "--seed",
+            str(seed),
+            "--ticks",
+            "400",
+            "-q",
+            *extra,
+        ]
 
     refs = {}
     for seed in (1, 2):
-        subprocess.run(command(seed, tmp_path / f"ref{seed}"), check=True,
-                       capture_output=True)
+        subprocess.run(command(seed, tmp_path / f"ref{seed}"), check=True, capture_output=True)
         refs[seed] = tree(tmp_path / f"ref{seed}")
     assert refs[1] != refs[2]
     for round_, extra in enumerate([(), ("--force",)]):
         same = tmp_path / "same"  # new in the first round, replaced in the second
-        procs = [subprocess.Popen(command(seed, same, *extra), stderr=subprocess.PIPE,
-                                  stdout=subprocess.PIPE, text=True) for seed in (1, 2)]
+        procs = [
+            subprocess.Popen(
+                command(seed, same, *extra),
+                stderr=subprocess.PIPE,
+                stdout=subprocess.PIPE,
+                text=True,
+            )
+            for seed in (1, 2)
+        ]
         results = [(p.wait(timeout=120), p.stderr.read()) for p in procs]
         for proc in procs:
             proc.stdout.close()

@@ -29,17 +29,46 @@ from routetools.errors import RouteToolsError
 
 SAMPLES = sample_path()
 EXAMPLES = int(os.environ.get("ROUTETOOLS_FUZZ_EXAMPLES", "150"))
-FUZZ = settings(max_examples=EXAMPLES, deadline=None, database=None, derandomize=True,
-                suppress_health_check=list(HealthCheck))
+FUZZ = settings(
+    max_examples=EXAMPLES,
+    deadline=None,
+    database=None,
+    derandomize=True,
+    suppress_health_check=list(HealthCheck),
+)
 
 # -- strategies --------------------------------------------------------------------------
 
-SCALARS = (st.none() | st.booleans() | st.integers(-(2**70), 2**70)
-           | st.floats(allow_nan=True, allow_infinity=True) | st.text(max_size=12)
-           | st.sampled_from(["", "left", "right", "landmark", "resource", "base", "direct",
-                              "reverse", "routetools.route", "routetools.run", "1e400", "-0"]))
-VALUES = st.recursive(SCALARS, lambda inner: st.lists(inner, max_size=4)
-                      | st.dictionaries(st.text(max_size=8), inner, max_size=4), max_leaves=8)
+SCALARS = (
+    st.none()
+    | st.booleans()
+    | st.integers(-(2**70), 2**70)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=12)
+    | st.sampled_from(
+        [
+            "",
+            "left",
+            "right",
+            "landmark",
+            "resource",
+            "base",
+            "direct",
+            "reverse",
+            "routetools.route",
+            "routetools.run",
+            "1e400",
+            "-0",
+        ]
+    )
+)
+VALUES = st.recursive(
+    SCALARS,
+    lambda inner: (
+        st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=8), inner, max_size=4)
+    ),
+    max_leaves=8,
+)
 
 
 def _paths(document: Any, prefix: tuple[Any, ...] = ()) -> list[tuple[Any, ...]]:
@@ -96,10 +125,12 @@ def damaged_bytes(draw: Any, data: bytes) -> bytes:
         elif action == "cut":
             del out[at:]
         elif action == "insert":
-            out[at:at] = draw(st.binary(min_size=1, max_size=8)
-                              | st.sampled_from([b"\x00", b"\xff\xfe", b'"', b"{", b"\n", b"NaN"]))
+            out[at:at] = draw(
+                st.binary(min_size=1, max_size=8)
+                | st.sampled_from([b"\x00", b"\xff\xfe", b'"', b"{", b"\n", b"NaN"])
+            )
         elif action == "delete":
-            del out[at:at + draw(st.integers(1, 16))]
+            del out[at : at + draw(st.integers(1, 16))]
         else:
             end = min(len(out), at + draw(st.integers(1, 64)))
             out[at:at] = out[at:end]
@@ -181,9 +212,19 @@ CONFIG_TEXT = (SAMPLES / "scene-config.toml").read_text(encoding="utf-8")
 
 
 @FUZZ
-@given(document=changed_documents({"scene": {"delta_cells": 8.0, "close_max_cells": 20.0,
-                                             "match_threshold": 0.6, "ahead_max_deg": 10}}),
-       toml=st.booleans())
+@given(
+    document=changed_documents(
+        {
+            "scene": {
+                "delta_cells": 8.0,
+                "close_max_cells": 20.0,
+                "match_threshold": 0.6,
+                "ahead_max_deg": 10,
+            }
+        }
+    ),
+    toml=st.booleans(),
+)
 def test_scene_config_documents(scratch, document, toml):
     from routetools.scene import load_scene_config
 
@@ -198,6 +239,7 @@ def test_scene_config_documents(scratch, document, toml):
 
 def _toml(document: Any) -> str:
     """A rough TOML writer for flat and one-level tables (strings quoted with JSON)."""
+
     def value(v: Any) -> str:
         if isinstance(v, bool):
             return "true" if v else "false"
@@ -214,9 +256,14 @@ def _toml(document: Any) -> str:
     lines, tables = [], []
     for key, v in document.items():
         if isinstance(v, dict):
-            tables.append(f"[{json.dumps(key)}]\n" + "".join(
-                f"{json.dumps(k)} = {value(x)}\n" for k, x in v.items()
-                if not isinstance(x, dict) and x is not None))
+            tables.append(
+                f"[{json.dumps(key)}]\n"
+                + "".join(
+                    f"{json.dumps(k)} = {value(x)}\n"
+                    for k, x in v.items()
+                    if not isinstance(x, dict) and x is not None
+                )
+            )
         elif v is not None:
             lines.append(f"{json.dumps(key)} = {value(v)}\n")
     return "".join(lines) + "\n".join(tables)
@@ -244,16 +291,51 @@ LOG_CSV = (
 )
 LOG_LINES = [
     {"format": "routetools.log", "tick_s": 0.5, "cell_m": 0.05},
-    {"tick": 0, "compass_deg": 350, "x": 1, "y": 2, "objects": [
-        {"id": 12, "center_dir_deg": 3, "center_dist": 9},
-        {"id": 4, "kind": "landmark", "left_dir_deg": -5, "left_dist": 4.1,
-         "center_dir_deg": -2, "center_dist": 4, "right_dir_deg": 1, "right_dist": 4.1}]},
+    {
+        "tick": 0,
+        "compass_deg": 350,
+        "x": 1,
+        "y": 2,
+        "objects": [
+            {"id": 12, "center_dir_deg": 3, "center_dist": 9},
+            {
+                "id": 4,
+                "kind": "landmark",
+                "left_dir_deg": -5,
+                "left_dist": 4.1,
+                "center_dir_deg": -2,
+                "center_dist": 4,
+                "right_dir_deg": 1,
+                "right_dist": 4.1,
+            },
+        ],
+    },
     {"tick": 2, "compass_deg": None, "objects": []},
 ]
 
 
-CELLS = st.sampled_from(["", "0", "1", "-1", "2.5", "1e400", "nan", "inf", "-0", "x", "red",
-                         "landmark", "resource", "base", "kind", "9" * 30, "0x1F", " 3 "])
+CELLS = st.sampled_from(
+    [
+        "",
+        "0",
+        "1",
+        "-1",
+        "2.5",
+        "1e400",
+        "nan",
+        "inf",
+        "-0",
+        "x",
+        "red",
+        "landmark",
+        "resource",
+        "base",
+        "kind",
+        "9" * 30,
+        "0x1F",
+        " 3 ",
+    ]
+)
 
 
 def _ingest_log(path: Path) -> Any:
@@ -272,8 +354,10 @@ def test_jsonl_log_documents(scratch, lines):
 
 
 @FUZZ
-@given(data=damaged_bytes(LOG_CSV.encode()),
-       jsonl=damaged_bytes("".join(json.dumps(r) + "\n" for r in LOG_LINES).encode()))
+@given(
+    data=damaged_bytes(LOG_CSV.encode()),
+    jsonl=damaged_bytes("".join(json.dumps(r) + "\n" for r in LOG_LINES).encode()),
+)
 def test_log_bytes(scratch, data, jsonl):
     csv_path = scratch / "log.csv"
     csv_path.write_bytes(data)
@@ -287,8 +371,9 @@ def test_log_bytes(scratch, data, jsonl):
 @given(cells=st.lists(st.lists(CELLS, min_size=14, max_size=14), max_size=6))
 def test_csv_log_generated_cells(scratch, cells):
     path = scratch / "log.csv"
-    body = "".join(",".join(c.replace(",", ";").replace("\n", " ") for c in row) + "\n"
-                   for row in cells)
+    body = "".join(
+        ",".join(c.replace(",", ";").replace("\n", " ") for c in row) + "\n" for row in cells
+    )
     path.write_text(LOG_CSV.splitlines()[0] + "\n" + body, encoding="utf-8")
     refused_or_read(_ingest_log, path)
 
@@ -296,7 +381,9 @@ def test_csv_log_generated_cells(scratch, cells):
 # -- camera calibration: ROS camera_info YAML, OpenCV FileStorage ------------------------
 
 CAMERA_INFO = {
-    "image_width": 640, "image_height": 480, "camera_name": "cam",
+    "image_width": 640,
+    "image_height": 480,
+    "camera_name": "cam",
     "camera_matrix": {"rows": 3, "cols": 3, "data": [400, 0, 320, 0, 400, 240, 0, 0, 1]},
     "distortion_model": "plumb_bob",
     "distortion_coefficients": {"rows": 1, "cols": 5, "data": [0.1, -0.05, 0, 0, 0]},
@@ -357,8 +444,9 @@ def good_run(tmp_path_factory) -> Path:
 
     out = tmp_path_factory.mktemp("fuzzrun") / "run"
     world = SAMPLES / "worlds" / "cfg01_sparse.yaml"
-    result = CliRunner().invoke(app, ["sim", "run", str(world), "-o", str(out), "-q",
-                                      "--ticks", "120"])
+    result = CliRunner().invoke(
+        app, ["sim", "run", str(world), "-o", str(out), "-q", "--ticks", "120"]
+    )
     assert result.exit_code == 0, result.output
     return out
 
@@ -381,14 +469,15 @@ def _read_run(path: Path) -> Any:
 def test_run_meta_documents(good_run, scratch, data):
     run = _run_copy(good_run, scratch)
     meta = json.loads((run / "meta.json").read_text(encoding="utf-8"))
-    (run / "meta.json").write_text(json.dumps(data.draw(changed_documents(meta))),
-                                   encoding="utf-8")
+    (run / "meta.json").write_text(json.dumps(data.draw(changed_documents(meta))), encoding="utf-8")
     refused_or_read(_read_run, run)
 
 
 @FUZZ
-@given(data=st.data(), name=st.sampled_from(["meta.json", "frames.parquet",
-                                             "sightings.parquet", "events.jsonl"]))
+@given(
+    data=st.data(),
+    name=st.sampled_from(["meta.json", "frames.parquet", "sightings.parquet", "events.jsonl"]),
+)
 def test_run_file_bytes(good_run, scratch, data, name):
     run = _run_copy(good_run, scratch)
     target = run / name
@@ -433,29 +522,41 @@ def test_run_tables(good_run, scratch, data, name):
 # -- the command line: only exit statuses 0 and 1, never a traceback -------------------
 
 
-@settings(max_examples=max(20, EXAMPLES // 10), deadline=None, database=None,
-          derandomize=True, suppress_health_check=list(HealthCheck))
+@settings(
+    max_examples=max(20, EXAMPLES // 10),
+    deadline=None,
+    database=None,
+    derandomize=True,
+    suppress_health_check=list(HealthCheck),
+)
 @given(route=damaged_bytes(ROUTE_TEXT.encode()), world=changed_documents(WORLD))
 def test_validate_exits_0_or_1(scratch, route, world):
     from routetools.cli.main import app
 
     (scratch / "v-route.json").write_bytes(route)
     (scratch / "v-world.yaml").write_text(as_yaml(world), encoding="utf-8")
-    result = CliRunner().invoke(app, ["validate", str(scratch / "v-route.json"),
-                                      str(scratch / "v-world.yaml")])
+    result = CliRunner().invoke(
+        app, ["validate", str(scratch / "v-route.json"), str(scratch / "v-world.yaml")]
+    )
     assert result.exit_code in (0, 1), result.output
     assert result.exception is None or isinstance(result.exception, SystemExit), result.output
 
 
 # -- inputs that broke PyYAML / json callers before: bad scalars, deep nesting ----------
 
-NASTY = ["a: 2021-13-45\n", "a: !!int abc\n", "a: !!float x\n", "a: !!timestamp 2020-99-99\n",
-         "[" * 600 + "]" * 600, '{"a":' * 1200 + "1" + "}" * 1200,
-         "image_width: [1]\ncamera_matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n",
-         "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   data: [ [ ] ]\n",
-         "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix [1, 2\n",
-         "<?xml version=\"1.0\"?><opencv_storage><camera_matrix type_id=\"opencv-matrix\">"
-         "<data>1 0 0 0 1 0 0 0 x</data></camera_matrix></opencv_storage>"]
+NASTY = [
+    "a: 2021-13-45\n",
+    "a: !!int abc\n",
+    "a: !!float x\n",
+    "a: !!timestamp 2020-99-99\n",
+    "[" * 600 + "]" * 600,
+    '{"a":' * 1200 + "1" + "}" * 1200,
+    "image_width: [1]\ncamera_matrix: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n",
+    "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix\n   data: [ [ ] ]\n",
+    "%YAML:1.0\n---\ncamera_matrix: !!opencv-matrix [1, 2\n",
+    '<?xml version="1.0"?><opencv_storage><camera_matrix type_id="opencv-matrix">'
+    "<data>1 0 0 0 1 0 0 0 x</data></camera_matrix></opencv_storage>",
+]
 
 
 @pytest.mark.parametrize("text", NASTY, ids=range(len(NASTY)))
@@ -464,10 +565,16 @@ def test_nasty_texts_in_every_reader(scratch, text):
     from routetools.scene import load_scene_config
     from routetools.sim.world import load_world
 
-    readers = [(load_route, "route.json"), (load_world, "world.yaml"),
-               (load_scene_config, "scene.yaml"), (load_scene_config, "scene.toml"),
-               (_camera, "camera.yaml"), (_camera, "camera.yml"), (_ingest_log, "log.jsonl"),
-               (_ingest_log, "log.csv")]
+    readers = [
+        (load_route, "route.json"),
+        (load_world, "world.yaml"),
+        (load_scene_config, "scene.yaml"),
+        (load_scene_config, "scene.toml"),
+        (_camera, "camera.yaml"),
+        (_camera, "camera.yml"),
+        (_ingest_log, "log.jsonl"),
+        (_ingest_log, "log.csv"),
+    ]
     for read, name in readers:
         path = scratch / name
         path.write_text(text, encoding="utf-8")

@@ -37,10 +37,11 @@ def test_sample_round_trips_byte_for_byte():
 
 
 def test_bad_dir_deg_is_reported_with_exact_path():
-    doc = mutated(lambda d: d["scenes"][3]["landmarks"][0]["objects"][0]["left"].update(
-        dir_deg="abc"))
+    doc = mutated(
+        lambda d: d["scenes"][3]["landmarks"][0]["objects"][0]["left"].update(dir_deg="abc")
+    )
     assert problems_of(doc) == [
-        'scenes[3].landmarks[0].objects[0].left.dir_deg: expected a number in [-180, 180), '
+        "scenes[3].landmarks[0].objects[0].left.dir_deg: expected a number in [-180, 180), "
         'got "abc"'
     ]
 
@@ -52,6 +53,7 @@ def test_every_problem_is_reported():
         d["scenes"][2]["landmarks"][0]["objects"][0]["kind"] = "tree"
         d["scenes"][2]["landmarks"][1]["objects"][0]["center"]["dist"] = -1
         d["extra"] = 1
+
     found = problems_of(mutated(breakit))
     assert found == [
         "scenes[0].heading_deg: expected a number in [0, 360), got 360",
@@ -69,32 +71,51 @@ def test_every_problem_is_reported():
         (lambda d: d.update(format="other"), 'format: expected "routetools.route", got "other"'),
         (lambda d: d.update(version=2), "version: expected 1, got 2"),
         (lambda d: d.pop("version"), "version: missing (expected 1)"),
-        (lambda d: d.update(kind="sideways"),
-         'kind: expected one of "direct" | "reverse", got "sideways"'),
+        (
+            lambda d: d.update(kind="sideways"),
+            'kind: expected one of "direct" | "reverse", got "sideways"',
+        ),
         (lambda d: d.update(scenes=[]), "scenes: expected a list of at least 1 item, got []"),
         (lambda d: d["scenes"][0].pop("compass_deg"), "scenes[0].compass_deg: missing"),
-        (lambda d: d["scenes"][0].update(t_start=1.5),
-         "scenes[0].t_start: expected an integer >= 0, got 1.5"),
-        (lambda d: d["scenes"][0].update(t_start=True),
-         "scenes[0].t_start: expected an integer >= 0, got true"),
-        (lambda d: d["scenes"][2].update(t_start=100),
-         "scenes[2].t_start: expected >= the previous scene's t_start (120), got 100"),
-        (lambda d: d["scenes"][1]["landmarks"][0].update(bypass=None),
-         "scenes[1].landmarks: expected exactly one landmark with a bypass (the reference), "
-         "got 0"),
-        (lambda d: d["scenes"][0]["landmarks"][0].update(bypass="left"),
-         "scenes[0].landmarks: expected exactly one landmark with a bypass (the reference), "
-         "got 2"),
-        (lambda d: d["scenes"][1]["landmarks"][0]["objects"][0].update(id=None),
-         "scenes[1].landmarks[0].objects[0].id: expected an integer marker id or a non-empty "
-         "string, got null"),
-        (lambda d: d["scenes"][1]["landmarks"][0]["objects"][0].update(left=None),
-         "scenes[1].landmarks[0].objects[0]: expected left, center and right all given or "
-         "all null"),
-        (lambda d: d["scenes"][1]["landmarks"][0]["objects"][0].update(
-            left=None, center=None, right=None),
-         'scenes[1].landmarks[0].objects[0]: edges may be null only for the base object of a '
-         'base scene (kind "base" in a landmark with bypass "none")'),
+        (
+            lambda d: d["scenes"][0].update(t_start=1.5),
+            "scenes[0].t_start: expected an integer >= 0, got 1.5",
+        ),
+        (
+            lambda d: d["scenes"][0].update(t_start=True),
+            "scenes[0].t_start: expected an integer >= 0, got true",
+        ),
+        (
+            lambda d: d["scenes"][2].update(t_start=100),
+            "scenes[2].t_start: expected >= the previous scene's t_start (120), got 100",
+        ),
+        (
+            lambda d: d["scenes"][1]["landmarks"][0].update(bypass=None),
+            "scenes[1].landmarks: expected exactly one landmark with a bypass (the reference), "
+            "got 0",
+        ),
+        (
+            lambda d: d["scenes"][0]["landmarks"][0].update(bypass="left"),
+            "scenes[0].landmarks: expected exactly one landmark with a bypass (the reference), "
+            "got 2",
+        ),
+        (
+            lambda d: d["scenes"][1]["landmarks"][0]["objects"][0].update(id=None),
+            "scenes[1].landmarks[0].objects[0].id: expected an integer marker id or a non-empty "
+            "string, got null",
+        ),
+        (
+            lambda d: d["scenes"][1]["landmarks"][0]["objects"][0].update(left=None),
+            "scenes[1].landmarks[0].objects[0]: expected left, center and right all given or "
+            "all null",
+        ),
+        (
+            lambda d: d["scenes"][1]["landmarks"][0]["objects"][0].update(
+                left=None, center=None, right=None
+            ),
+            "scenes[1].landmarks[0].objects[0]: edges may be null only for the base object of a "
+            'base scene (kind "base" in a landmark with bypass "none")',
+        ),
         (lambda d: d.update(meta=[]), "meta: expected an object, got []"),
     ],
 )
@@ -124,8 +145,9 @@ def test_truncated_json(tmp_path):
 
 def test_non_utf8(tmp_path):
     path = tmp_path / "latin1.json"
-    path.write_bytes(SAMPLE.read_text(encoding="utf-8").replace("hand-made", "caf\u00e9")
-                     .encode("latin-1"))
+    path.write_bytes(
+        SAMPLE.read_text(encoding="utf-8").replace("hand-made", "caf\u00e9").encode("latin-1")
+    )
     with pytest.raises(FileFormatError, match="not UTF-8"):
         load_route(path)
 
@@ -179,4 +201,7 @@ def test_schema_accepts_sample_structure():
     assert set(GOOD["scenes"][0]["landmarks"][0]["objects"][0]) == set(obj["properties"])
     assert scene["properties"]["heading_deg"] == {
         "description": "Movement direction on the segment, clockwise from north.",
-        "type": "number", "minimum": 0, "exclusiveMaximum": 360}
+        "type": "number",
+        "minimum": 0,
+        "exclusiveMaximum": 360,
+    }

@@ -273,8 +273,9 @@ def test_events_not_utf8(run_dir: Path) -> None:
 
 def test_corrupt_parquet(run_dir: Path) -> None:
     (run_dir / "frames.parquet").write_bytes(b"PAR1 this is not parquet")
-    with pytest.raises(RunFormatError,
-                       match=r"frames.parquet is not a readable Parquet table: it is truncated"):
+    with pytest.raises(
+        RunFormatError, match=r"frames.parquet is not a readable Parquet table: it is truncated"
+    ):
         read_run(run_dir)
 
 

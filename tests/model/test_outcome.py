@@ -53,8 +53,12 @@ def test_table1_hand_counted():
     table = table1(results)
     by = {r.category: r for r in table.rows}
     assert [r.category for r in table.rows][:5] == [
-        Category.FULL, Category.FULL_LATE, Category.REPEAT_LOST,
-        Category.REPEAT_FAILED_RETURNED, Category.NEVER_FOUND]
+        Category.FULL,
+        Category.FULL_LATE,
+        Category.REPEAT_LOST,
+        Category.REPEAT_FAILED_RETURNED,
+        Category.NEVER_FOUND,
+    ]
     assert by[Category.FULL].experiments == 2 and by[Category.FULL].returned == 4
     assert (by[Category.NEVER_FOUND].passes_min, by[Category.NEVER_FOUND].passes_max) == (20, 20)
     assert by[Category.NOT_RETURNED].not_returned == 1
@@ -63,8 +67,10 @@ def test_table1_hand_counted():
     assert (table.return_rate.successes, table.return_rate.total) == (11, 13)
     assert (table.full_success_rate.successes, table.full_success_rate.total) == (3, 6)
     text = table1_markdown(table)
-    assert "| 2 | found resource, returned, went a 2nd time, returned (`full`) | 4 | 2 | 0 | 4 |" \
+    assert (
+        "| 2 | found resource, returned, went a 2nd time, returned (`full`) | 4 | 2 | 0 | 4 |"
         in text
+    )
     assert "Return rate: 84.6% (11 of 13 round trips" in text
 
 
@@ -82,7 +88,9 @@ def test_return_rate_counts_the_trips_with_a_known_outcome_not_all_round_trips()
     assert table.return_rate.value == 0.75
     low, high = wilson_by_quadratic(3, 4)
     assert (table.return_rate.ci_low, table.return_rate.ci_high) == (
-        pytest.approx(low, abs=1e-12), pytest.approx(high, abs=1e-12))
+        pytest.approx(low, abs=1e-12),
+        pytest.approx(high, abs=1e-12),
+    )
     assert "Return rate: 75.0% (3 of 4 round trips" in table1_markdown(table)
 
 
@@ -114,13 +122,26 @@ def test_ablation_table_by_hand():
     from routetools.model.outcome import ablation_csv, ablation_markdown, ablation_table
 
     def run(category, returned, not_returned, by_route, profile="paper", ablation="none"):
-        return RunResult(world="w", run=0, seed=1, heading_deg=0.0, category=Category(category),
-                         passes=4, round_trips=returned + not_returned, returned=returned,
-                         not_returned=not_returned, ticks=100, profile=profile,
-                         ablation=ablation, returned_by_route=by_route)
+        return RunResult(
+            world="w",
+            run=0,
+            seed=1,
+            heading_deg=0.0,
+            category=Category(category),
+            passes=4,
+            round_trips=returned + not_returned,
+            returned=returned,
+            not_returned=not_returned,
+            ticks=100,
+            profile=profile,
+            ablation=ablation,
+            returned_by_route=by_route,
+        )
 
     results = [
-        run("full", 2, 0, 2), run("full_late", 3, 1, 1), run("never_found", 9, 0, 9),
+        run("full", 2, 0, 2),
+        run("full_late", 3, 1, 1),
+        run("never_found", 9, 0, 9),
         run("repeat_lost", 1, 1, 0, ablation="no-fallback"),
     ]
     first, second = ablation_table(results)
@@ -134,7 +155,10 @@ def test_ablation_table_by_hand():
     assert first.return_rate.ci_low == pytest.approx(0.4365, abs=5e-4)
     assert first.return_rate.ci_high == pytest.approx(0.9699, abs=5e-4)
     assert (second.ablation, second.return_rate.successes, second.return_rate.total) == (
-        "no-fallback", 1, 2)
+        "no-fallback",
+        1,
+        2,
+    )
     text = ablation_markdown((first, second))
     assert "| paper | none | 3 | 83.3% (5/6; 43.6%-97.0%) | 100.0% (2/2;" in text
     lines = ablation_csv((first, second)).splitlines()

@@ -34,13 +34,20 @@ def test_bag_contents(tmp_path, walk_run, fmt):
     bag = tmp_path / name
     render_run(walk_run, bag, RenderOptions(bag_format=fmt))
     msgs = _messages(bag)
-    assert set(msgs) == {"/camera/image/compressed", "/camera/camera_info", "/imu/data",
-                         "/odom", "/cmd_vel", "/routetools/render_info"}
+    assert set(msgs) == {
+        "/camera/image/compressed",
+        "/camera/camera_info",
+        "/imu/data",
+        "/odom",
+        "/cmd_vel",
+        "/routetools/render_info",
+    }
     stamps = walk_run.frames["t_ns"].tolist()
     for topic in ("/camera/image/compressed", "/camera/camera_info", "/imu/data", "/odom"):
         assert [t for t, _ in msgs[topic]] == stamps
-        assert [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
-                for _, m in msgs[topic]] == stamps
+        assert [
+            m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for _, m in msgs[topic]
+        ] == stamps
     assert [t for t, _ in msgs["/cmd_vel"]] == stamps
     info = msgs["/camera/camera_info"][0][1]
     k = info.K if fmt is BagFormat.ROS1 else info.k
@@ -48,8 +55,7 @@ def test_bag_contents(tmp_path, walk_run, fmt):
     assert (info.width, info.height) == (640, 480)
     # Imu: the compass heading 3 deg (clockwise from north) = ENU yaw 87 deg
     q = msgs["/imu/data"][0][1].orientation
-    assert (q.z, q.w) == pytest.approx((math.sin(math.radians(43.5)),
-                                        math.cos(math.radians(43.5))))
+    assert (q.z, q.w) == pytest.approx((math.sin(math.radians(43.5)), math.cos(math.radians(43.5))))
     # Odometry: the true pose in metres, facing north = ENU yaw 90 deg
     odom = msgs["/odom"][2][1]
     assert (odom.pose.pose.position.x, odom.pose.pose.position.y) == pytest.approx((5.0, 4.4))
@@ -76,7 +82,8 @@ def test_marker_pixels_follow_the_pinhole_model(tmp_path, walk_run):
     assert (rows.min() + rows.max()) / 2 == pytest.approx(239.5, abs=1.0)
     # the detector reads id 4 in every frame; "blue" is not drawn
     detector = cv2.aruco.ArucoDetector(
-        cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_4X4_50), cv2.aruco.DetectorParameters())
+        cv2.aruco.getPredefinedDictionary(cv2.aruco.DICT_4X4_50), cv2.aruco.DetectorParameters()
+    )
     for _, msg in _messages(bag)["/camera/image/compressed"]:
         _, ids, _ = detector.detectMarkers(cv2.imdecode(msg.data, cv2.IMREAD_GRAYSCALE))
         assert np.asarray(ids).ravel().tolist() == [4]
@@ -108,18 +115,34 @@ def test_sim_render_cli(tmp_path, walk_run):
     run_dir = tmp_path / "simrun"
     write_run(run_dir, walk_run)
     out = tmp_path / "rec.bag"
-    result = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(out), "--format",
-                                 "ros1", "--size", "320x240", "--quiet"])
+    result = runner.invoke(
+        app,
+        [
+            "sim",
+            "render",
+            str(run_dir),
+            "-o",
+            str(out),
+            "--format",
+            "ros1",
+            "--size",
+            "320x240",
+            "--quiet",
+        ],
+    )
     assert result.exit_code == 0, result.output
     info = _messages(out)["/camera/camera_info"][0][1]
     assert (info.width, info.height) == (320, 240)
     again = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(out)])
     assert again.exit_code == 1 and "--force" in again.output
-    for args, match in ((["--format", "ros3"], "'ros3' is not one of"),
-                        (["--size", "big"], "--size 'big'"),
-                        (["--dictionary", "nope"], "not an OpenCV predefined")):
-        bad = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(tmp_path / "n.mcap"),
-                                  *args])
+    for args, match in (
+        (["--format", "ros3"], "'ros3' is not one of"),
+        (["--size", "big"], "--size 'big'"),
+        (["--dictionary", "nope"], "not an OpenCV predefined"),
+    ):
+        bad = runner.invoke(
+            app, ["sim", "render", str(run_dir), "-o", str(tmp_path / "n.mcap"), *args]
+        )
         assert bad.exit_code == 2 and "Usage: " in bad.output and match in bad.output
         assert not (tmp_path / "n.mcap").exists()
     ingest = runner.invoke(app, ["ingest", "bag", str(out), "-o", str(tmp_path / "run"), "-q"])
@@ -143,15 +166,17 @@ def test_sim_render_one_pass(tmp_path, walk_run):
     run_dir = tmp_path / "legs"
     write_run(run_dir, legs)
     out = tmp_path / "leg.mcap"
-    result = runner.invoke(app, ["sim", "render", str(run_dir), "-o", str(out), "--pass", "1",
-                                 "-q"])
+    result = runner.invoke(
+        app, ["sim", "render", str(run_dir), "-o", str(out), "--pass", "1", "-q"]
+    )
     assert result.exit_code == 0, result.output
     stamps = [t for t, _ in _messages(out)["/camera/image/compressed"]]
     assert stamps == walk_run.frames["t_ns"].tolist()[:2]
     flat = tmp_path / "flat"
     write_run(flat, walk_run)
     for run_path, number, match in ((run_dir, "7", "no pass 7"), (flat, "1", "no 'pass'")):
-        bad = runner.invoke(app, ["sim", "render", str(run_path), "-o", str(tmp_path / "n.mcap"),
-                                  "--pass", number])
+        bad = runner.invoke(
+            app, ["sim", "render", str(run_path), "-o", str(tmp_path / "n.mcap"), "--pass", number]
+        )
         assert bad.exit_code == 1 and "error: " in bad.output and match in bad.output
         assert "Traceback" not in bad.output and not (tmp_path / "n.mcap").exists()

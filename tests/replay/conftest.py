@@ -75,8 +75,15 @@ def make_run(
     sightings = pd.DataFrame(
         rows,
         columns=[
-            "tick", "id", "kind", "left_dir_deg", "left_dist", "center_dir_deg",
-            "center_dist", "right_dir_deg", "right_dist",
+            "tick",
+            "id",
+            "kind",
+            "left_dir_deg",
+            "left_dist",
+            "center_dir_deg",
+            "center_dist",
+            "right_dir_deg",
+            "right_dist",
         ],
     )
     if sightings.empty:

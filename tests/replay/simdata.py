@@ -73,8 +73,9 @@ def _ingested(run: Run, root: Path) -> tuple[Path, Path]:
     ingested = ingest_bag(bag)
     ingested_dir = root / "ingested"
     write_run(ingested_dir, ingested)
-    frames = ingested.frames.drop(columns=[c for c in ("x", "y", "yaw_deg")
-                                           if c in ingested.frames.columns])
+    frames = ingested.frames.drop(
+        columns=[c for c in ("x", "y", "yaw_deg") if c in ingested.frames.columns]
+    )
     bare_dir = root / "bare"
     write_run(bare_dir, replace(ingested, frames=frames, path=None))
     return ingested_dir, bare_dir
@@ -91,8 +92,14 @@ def make_sim_data(root: Path) -> SimData:
     write_sim_run(other_dir, other, str(STRAIGHT))
     worlds = [world, legacy(load_world(REPEATED))]
     experiment_dir = root / "experiment"
-    write_experiment(experiment_dir, worlds, [str(STRAIGHT), str(REPEATED)],
-                     odometry_options(seed=5, ticks=2000, record=False), runs=2, jobs=1)
+    write_experiment(
+        experiment_dir,
+        worlds,
+        [str(STRAIGHT), str(REPEATED)],
+        odometry_options(seed=5, ticks=2000, record=False),
+        runs=2,
+        jobs=1,
+    )
     run = read_run(run_dir)
     ingested_dir, bare_dir = _ingested(run, root)
     return SimData(

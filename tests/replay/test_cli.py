@@ -20,16 +20,18 @@ def invoke(*args: str):
     return runner.invoke(app, [str(a) for a in args], catch_exceptions=False)
 
 
-def test_single_replay_writes_timeline_outcome_and_route(tmp_path, sample_route,
-                                                         build_following):
+def test_single_replay_writes_timeline_outcome_and_route(tmp_path, sample_route, build_following):
     run = build_following(tmp_path / "run", sample_route)
     out = tmp_path / "replay"
     result = invoke("replay", SAMPLE_ROUTE, run, "-o", out, "--quiet")
     assert result.exit_code == 0, result.output
     assert "followed: yes" in result.output
     assert "log reached the goal at tick 325" in result.output
-    assert sorted(p.name for p in out.iterdir()) == ["outcome.json", "route.json",
-                                                    "timeline.parquet"]
+    assert sorted(p.name for p in out.iterdir()) == [
+        "outcome.json",
+        "route.json",
+        "timeline.parquet",
+    ]
     table = pq.read_table(out / "timeline.parquet")
     assert table.column_names == ["tick", "scene", "score", "next_score", "verdict", "reasons"]
     assert table.num_rows == 326
@@ -39,8 +41,10 @@ def test_single_replay_writes_timeline_outcome_and_route(tmp_path, sample_route,
     assert outcome["followed"] is True and outcome["reached_goal"] is True
     assert outcome["scenes_recognised"] == 4
     assert outcome["recognised"] == [
-        {"scene": 0, "tick": 0}, {"scene": 1, "tick": 120},
-        {"scene": 2, "tick": 150}, {"scene": 3, "tick": 260},
+        {"scene": 0, "tick": 0},
+        {"scene": 1, "tick": 120},
+        {"scene": 2, "tick": 150},
+        {"scene": 3, "tick": 260},
     ]
     assert outcome["lost"] is None
     assert outcome["settings"]["replay"]["lost_after_ticks"] == 60
@@ -52,8 +56,9 @@ def test_single_replay_writes_timeline_outcome_and_route(tmp_path, sample_route,
 
 
 def test_replay_is_deterministic(tmp_path, sample_route, build_following):
-    run = build_following(tmp_path / "run", sample_route, until_scene=1, elsewhere=True,
-                          goal_tick=None)
+    run = build_following(
+        tmp_path / "run", sample_route, until_scene=1, elsewhere=True, goal_tick=None
+    )
     for name in ("a", "b"):
         assert invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / name, "-q").exit_code == 0
     for name in ("outcome.json", "timeline.parquet", "route.json"):
@@ -64,13 +69,23 @@ def test_replay_is_deterministic(tmp_path, sample_route, build_following):
     assert "neither scene 1 nor scene 2" in outcome["lost"]["why"]
 
 
-def test_set_changes_the_outcome_and_bad_keys_are_refused(tmp_path, sample_route,
-                                                           build_following):
-    run = build_following(tmp_path / "run", sample_route, until_scene=1, elsewhere=True,
-                          goal_tick=None)
+def test_set_changes_the_outcome_and_bad_keys_are_refused(tmp_path, sample_route, build_following):
+    run = build_following(
+        tmp_path / "run", sample_route, until_scene=1, elsewhere=True, goal_tick=None
+    )
     out = tmp_path / "r"
-    ok = invoke("replay", SAMPLE_ROUTE, run, "-o", out, "-q", "--set", "lost_after_ticks=10",
-                "--set", "period_factor=0")
+    ok = invoke(
+        "replay",
+        SAMPLE_ROUTE,
+        run,
+        "-o",
+        out,
+        "-q",
+        "--set",
+        "lost_after_ticks=10",
+        "--set",
+        "period_factor=0",
+    )
     assert ok.exit_code == 0, ok.output
     assert json.loads((out / "outcome.json").read_text())["lost"]["tick"] == 20
 
@@ -80,22 +95,30 @@ def test_set_changes_the_outcome_and_bad_keys_are_refused(tmp_path, sample_route
     assert not (tmp_path / "x").exists()
     worse = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "x", "--set", "delta_cells")
     assert worse.exit_code == 2 and "is not KEY=VALUE" in worse.output
-    value = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "x", "--set",
-                   "lost_after_ticks=-3")
+    value = invoke(
+        "replay", SAMPLE_ROUTE, run, "-o", tmp_path / "x", "--set", "lost_after_ticks=-3"
+    )
     assert value.exit_code == 2 and "lost_after_ticks" in value.output
     mp = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "x", "--set", "min_period=10")
     assert mp.exit_code == 2 and "only with --reverse" in mp.output
     assert "Traceback" not in bad.output + worse.output + value.output + mp.output
 
 
-def test_sweep_writes_one_row_per_combination_and_run(tmp_path, sample_route,
-                                                      build_following):
+def test_sweep_writes_one_row_per_combination_and_run(tmp_path, sample_route, build_following):
     good = build_following(tmp_path / "good", sample_route)
-    lost = build_following(tmp_path / "lost", sample_route, until_scene=1, elsewhere=True,
-                           goal_tick=None)
+    lost = build_following(
+        tmp_path / "lost", sample_route, until_scene=1, elsewhere=True, goal_tick=None
+    )
     out1, out2 = tmp_path / "s1", tmp_path / "s2"
-    args = ["--sweep", "lost_after_ticks=10,60,200", "--sweep", "match_threshold=0.5,0.9",
-            "--set", "period_factor=0", "-q"]
+    args = [
+        "--sweep",
+        "lost_after_ticks=10,60,200",
+        "--sweep",
+        "match_threshold=0.5,0.9",
+        "--set",
+        "period_factor=0",
+        "-q",
+    ]
     r1 = invoke("replay", SAMPLE_ROUTE, good, lost, "-o", out1, "--jobs", "1", *args)
     assert r1.exit_code == 0, r1.output
     r2 = invoke("replay", SAMPLE_ROUTE, good, lost, "-o", out2, "--jobs", "2", *args)
@@ -103,12 +126,24 @@ def test_sweep_writes_one_row_per_combination_and_run(tmp_path, sample_route,
     assert (out1 / "sweep.csv").read_bytes() == (out2 / "sweep.csv").read_bytes()
     rows = list(csv.DictReader((out1 / "sweep.csv").open()))
     assert len(rows) == 3 * 2 * 2
-    assert list(rows[0]) == ["lost_after_ticks", "match_threshold", "run", "followed",
-                             "scenes", "recognised", "log_reached_goal", "ending", "lost_scene",
-                             "lost_tick", "losses", "goal_tick"]
+    assert list(rows[0]) == [
+        "lost_after_ticks",
+        "match_threshold",
+        "run",
+        "followed",
+        "scenes",
+        "recognised",
+        "log_reached_goal",
+        "ending",
+        "lost_scene",
+        "lost_tick",
+        "losses",
+        "goal_tick",
+    ]
     order = [(r["lost_after_ticks"], r["match_threshold"], r["run"]) for r in rows]
-    expected = [(a, m, str(p)) for a in ("10", "60", "200") for m in ("0.5", "0.9")
-                for p in (good, lost)]
+    expected = [
+        (a, m, str(p)) for a in ("10", "60", "200") for m in ("0.5", "0.9") for p in (good, lost)
+    ]
     assert order == expected
     # Exact copies of the memorised scenes score 1.0, so both thresholds behave alike.
     by = {(r["lost_after_ticks"], r["match_threshold"], r["run"]): r for r in rows}
@@ -148,8 +183,9 @@ def test_reverse_flag_reverses_the_direct_route_and_sweeps_min_period(
         for t in range(scene.t_start_tick, scene.t_start_tick + 5):
             rows.extend(scene_sightings(scene, t))
     arrival = back.scenes[-1].t_start_tick + 20
-    run = build_run(tmp_path / "run", ticks, compass, rows,
-                    events=[{"tick": arrival, "type": "reached_base"}])
+    run = build_run(
+        tmp_path / "run", ticks, compass, rows, events=[{"tick": arrival, "type": "reached_base"}]
+    )
     out = tmp_path / "rev"
     result = invoke("replay", SAMPLE_ROUTE, run, "-o", out, "--reverse", "-q")
     assert result.exit_code == 0, result.output
@@ -158,8 +194,19 @@ def test_reverse_flag_reverses_the_direct_route_and_sweeps_min_period(
     assert outcome["route"]["kind"] == "reverse" and outcome["route"]["scenes"] == 3
     assert (out / "route.json").read_text() == dumps_route(back)
 
-    sweep = invoke("replay", SAMPLE_ROUTE, run, "-o", tmp_path / "sw", "--reverse", "-q",
-                   "--sweep", "min_period=0,50,200", "-j", "1")
+    sweep = invoke(
+        "replay",
+        SAMPLE_ROUTE,
+        run,
+        "-o",
+        tmp_path / "sw",
+        "--reverse",
+        "-q",
+        "--sweep",
+        "min_period=0,50,200",
+        "-j",
+        "1",
+    )
     assert sweep.exit_code == 0, sweep.output
     rows = list(csv.DictReader((tmp_path / "sw" / "sweep.csv").open()))
     # Scenes kept: min_period 0 -> all 3 direct scenes but the last, + base = 4; 50 -> 3;
@@ -182,21 +229,48 @@ def test_a_foreign_run_says_not_followed_though_the_log_reached_the_goal(
     assert outcome["followed"] is False and outcome["reached_goal"] is True
 
 
-def test_reverse_method_is_a_replay_setting_used_with_reverse(tmp_path, sample_route,
-                                                              build_following):
+def test_reverse_method_is_a_replay_setting_used_with_reverse(
+    tmp_path, sample_route, build_following
+):
     run = build_following(tmp_path / "run", sample_route)
     for method in ("mirror", "predicted"):
         out = tmp_path / method
-        result = invoke("replay", SAMPLE_ROUTE, run, "--reverse", "--set",
-                        f"reverse_method={method}", "-o", out, "-q")
+        result = invoke(
+            "replay",
+            SAMPLE_ROUTE,
+            run,
+            "--reverse",
+            "--set",
+            f"reverse_method={method}",
+            "-o",
+            out,
+            "-q",
+        )
         assert result.exit_code == 0, result.output
         followed = json.loads((out / "route.json").read_text())
         assert followed["meta"]["reverse"]["method"] == method
         expected = reverse_route(sample_route, method=method)
         assert (out / "route.json").read_text() == dumps_route(expected)
-    refused = invoke("replay", SAMPLE_ROUTE, run, "--set", "reverse_method=predicted",
-                     "-o", tmp_path / "no", "-q")
+    refused = invoke(
+        "replay",
+        SAMPLE_ROUTE,
+        run,
+        "--set",
+        "reverse_method=predicted",
+        "-o",
+        tmp_path / "no",
+        "-q",
+    )
     assert refused.exit_code == 2 and "applies only with --reverse" in refused.output
-    bad = invoke("replay", SAMPLE_ROUTE, run, "--reverse", "--set", "reverse_method=flip",
-                 "-o", tmp_path / "bad", "-q")
+    bad = invoke(
+        "replay",
+        SAMPLE_ROUTE,
+        run,
+        "--reverse",
+        "--set",
+        "reverse_method=flip",
+        "-o",
+        tmp_path / "bad",
+        "-q",
+    )
     assert bad.exit_code == 2 and "reverse_method: expected one of mirror, predicted" in bad.output

@@ -73,8 +73,9 @@ def test_run_that_went_elsewhere_is_lost_at_the_expected_scene_and_tick(
     assert frame.loc[235, "verdict"] == "lost"
     assert (frame["verdict"] == "lost").sum() == 1
 
-    strict = replay_route(sample_route, read_run(path), default_scene_config(),
-                          ReplayConfig(stop_at_loss=True))
+    strict = replay_route(
+        sample_route, read_run(path), default_scene_config(), ReplayConfig(stop_at_loss=True)
+    )
     assert strict.timeline[-1].tick == 235 and strict.ending is Ending.LOST
 
 
@@ -96,8 +97,9 @@ def test_lost_allowance_follows_the_settings(tmp_path, sample_route, build_follo
     assert (result.lost.scene, result.lost.tick) == (1, 233)  # 129 + 104
 
 
-def test_first_scene_never_seen_is_lost_at_scene_zero(tmp_path, sample_route, build_run,
-                                                      one_sighting):
+def test_first_scene_never_seen_is_lost_at_scene_zero(
+    tmp_path, sample_route, build_run, one_sighting
+):
     rows = [one_sighting(t, 9, "landmark", 0.0, 20.0) for t in range(100)]
     run = read_run(build_run(tmp_path / "run", range(100), [40.0] * 100, rows))
     result = replay_route(sample_route, run, default_scene_config(), ReplayConfig())
@@ -106,8 +108,9 @@ def test_first_scene_never_seen_is_lost_at_scene_zero(tmp_path, sample_route, bu
     assert result.recognised == ()
 
 
-def test_mirror_reverse_scene_is_awaited_for_its_period(tmp_path, sample_route, build_run,
-                                                       one_sighting):
+def test_mirror_reverse_scene_is_awaited_for_its_period(
+    tmp_path, sample_route, build_run, one_sighting
+):
     # The sample route reversed at its end (tick 330, min period 50): scene 2 mirrored on
     # [330, 400], scene 1 on [400, 510], scene 0 skipped (30 < 50), the base from 540. The
     # mirrored view is memorised at the far end of its segment: before anything is
@@ -121,8 +124,9 @@ def test_mirror_reverse_scene_is_awaited_for_its_period(tmp_path, sample_route, 
     mirror = replay_route(back, run, default_scene_config(), ReplayConfig())
     assert (mirror.lost.scene, mirror.lost.tick) == (0, 330 + 166)
     meta = {**back.meta, "reverse": {**back.meta["reverse"], "method": "predicted"}}
-    predicted = replay_route(dataclasses.replace(back, meta=meta), run, default_scene_config(),
-                             ReplayConfig())
+    predicted = replay_route(
+        dataclasses.replace(back, meta=meta), run, default_scene_config(), ReplayConfig()
+    )
     assert (predicted.lost.scene, predicted.lost.tick) == (0, 330 + 61)
 
 
@@ -134,23 +138,24 @@ def test_a_glimpse_of_the_next_scene_does_not_skip_the_active_one(
     # shown. The route's gap from scene 0 to scene 1 is 120 ticks (t_start 0 -> 120): with
     # skip_fraction 0.5 the next scene may replace an unrecognised active one from tick 60.
     scenes = sample_route.scenes
-    shown = {**dict.fromkeys(range(10, 20), 1), **dict.fromkeys(range(30, 40), 0),
-             **dict.fromkeys(range(120, 130), 1)}
+    shown = {
+        **dict.fromkeys(range(10, 20), 1),
+        **dict.fromkeys(range(30, 40), 0),
+        **dict.fromkeys(range(120, 130), 1),
+    }
     ticks = range(0, 140)
     compass = [scenes[shown.get(t, 0)].compass_deg for t in ticks]
     rows = [row for t, k in shown.items() for row in scene_sightings(scenes[k], t)]
     run = read_run(build_run(tmp_path / "run", ticks, compass, rows))
     result = replay_route(sample_route, run, default_scene_config(), ReplayConfig())
     assert [(r.scene, r.tick) for r in result.recognised] == [(0, 30), (1, 120)]
-    eager = replay_route(sample_route, run, default_scene_config(),
-                         ReplayConfig(skip_fraction=0.0))
+    eager = replay_route(sample_route, run, default_scene_config(), ReplayConfig(skip_fraction=0.0))
     assert [(r.scene, r.tick) for r in eager.recognised] == [(1, 10)]
     frame = result.timeline_frame().set_index("tick")
     assert frame.loc[10, "verdict"] == "searching" and frame.loc[10, "scene"] == 0
 
 
-def test_run_that_ends_early_reports_neither_goal_nor_loss(tmp_path, sample_route,
-                                                           build_following):
+def test_run_that_ends_early_reports_neither_goal_nor_loss(tmp_path, sample_route, build_following):
     path = build_following(tmp_path / "run", sample_route, end_tick=200, goal_tick=None)
     result = replay_route(sample_route, read_run(path), default_scene_config(), ReplayConfig())
     assert result.ending is Ending.RUN_ENDED
@@ -176,8 +181,9 @@ def test_passing_the_reference_makes_the_next_scene_active(
     assert "reference landmark of scene 0 passed" in frame.loc[10, "reasons"]
     assert [r.scene for r in result.recognised] == [0]
     # With the rule off the active scene stays 0.
-    off = replay_route(sample_route, run, default_scene_config(),
-                       ReplayConfig(passed_dist_cells=0.0))
+    off = replay_route(
+        sample_route, run, default_scene_config(), ReplayConfig(passed_dist_cells=0.0)
+    )
     assert set(off.timeline_frame()["scene"]) == {0}
 
 
@@ -192,8 +198,12 @@ def test_base_reached_by_the_runs_event(tmp_path, build_run, one_sighting):
     run = read_run(build_run(tmp_path / "run", range(50), [180.0] * 50, rows, events=events))
     result = replay_route(_base_route(), run, default_scene_config(), ReplayConfig())
     assert result.reached_goal and result.goal_tick == 30 and result.goal_how == "event"
-    ignored = replay_route(_base_route(), run, default_scene_config(),
-                           ReplayConfig(goal_events=False, lost_after_ticks=100))
+    ignored = replay_route(
+        _base_route(),
+        run,
+        default_scene_config(),
+        ReplayConfig(goal_events=False, lost_after_ticks=100),
+    )
     assert not ignored.reached_goal and ignored.ending is Ending.RUN_ENDED
 
 
@@ -219,8 +229,9 @@ def test_select_frames_by_pass_and_ticks(tmp_path, build_run, one_sighting):
     passes = [1] * 10 + [2] * 10
     rows = [one_sighting(t, 1, "landmark", 0.0, 10.0) for t in range(20)]
     events = [{"tick": 3, "type": "x"}, {"tick": 15, "type": "reached_base"}]
-    run = read_run(build_run(tmp_path / "run", range(20), [0.0] * 20, rows, events,
-                             extra={"pass": passes}))
+    run = read_run(
+        build_run(tmp_path / "run", range(20), [0.0] * 20, rows, events, extra={"pass": passes})
+    )
     leg = select_frames(run, pass_number=2)
     assert leg.frames["tick"].tolist() == list(range(10, 20))
     assert leg.sightings["tick"].tolist() == list(range(10, 20))

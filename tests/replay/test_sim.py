@@ -74,16 +74,18 @@ def test_direct_route_on_the_forager_leg_reaches_the_resource(sim):
     assert sim.pass_kind(3) == "forager"
     first, last = sim.pass_frames(3)
     leg = select_frames(sim.run, pass_number=3)
-    result = replay_route(sim.route, leg, default_scene_config(),
-                          ReplayConfig(goal_events=False))
+    result = replay_route(sim.route, leg, default_scene_config(), ReplayConfig(goal_events=False))
     assert result.reached_goal and result.goal_how == "sighting"
     resource = sim.world.resource
     x, y = position(sim.run, result.goal_tick)
     reach = resource.radius_cells + ReplayConfig().goal_dist_cells
     assert math.hypot(x - resource.x, y - resource.y) <= reach
     # Every scene the simulated forager matched on this leg was recognised by the replay.
-    matched = {e["scene"] for e in sim.run.events if e["type"] == "scene_matched"
-               and e["route"] == "direct" and first <= e["tick"] <= last}
+    matched = {
+        e["scene"]
+        for e in sim.run.events
+        if e["type"] == "scene_matched" and e["route"] == "direct" and first <= e["tick"] <= last
+    }
     assert matched and matched <= {r.scene for r in result.recognised}
 
 
@@ -120,8 +122,13 @@ def test_return_leg_that_went_elsewhere_is_lost_after_the_turn(sim, tmp_path):
     after = frames["tick"] >= cut
     frames.loc[after, "compass_deg"] = (frames.loc[after, "compass_deg"] + 90.0) % 360.0
     sightings = leg.sightings[leg.sightings["tick"] < cut].reset_index(drop=True)
-    diverted = replace(leg, frames=frames, sightings=sightings,
-                       events=tuple(e for e in leg.events if e["tick"] < cut), path=None)
+    diverted = replace(
+        leg,
+        frames=frames,
+        sightings=sightings,
+        events=tuple(e for e in leg.events if e["tick"] < cut),
+        path=None,
+    )
     write_run(tmp_path / "diverted", diverted)
     diverted = read_run(tmp_path / "diverted")
 
@@ -130,20 +137,24 @@ def test_return_leg_that_went_elsewhere_is_lost_after_the_turn(sim, tmp_path):
     assert result.ending is Ending.LOST
     # Identical up to the turn.
     before = [r for r in full.timeline if r.tick < cut]
-    assert [(r.tick, r.scene, r.verdict) for r in result.timeline[:len(before)]] == [
+    assert [(r.tick, r.scene, r.verdict) for r in result.timeline[: len(before)]] == [
         (r.tick, r.scene, r.verdict) for r in before
     ]
     loss = result.lost
     assert loss.tick > cut and loss.scene >= 1  # it had got past the first scene
     # Hand rule: lost one tick after the allowance since the last progress ran out.
     rows = {r.tick: r for r in result.timeline}
-    progress = max(r.tick for r in result.timeline if r.tick < loss.tick
-                   and r.verdict.value in PROGRESS)
+    progress = max(
+        r.tick for r in result.timeline if r.tick < loss.tick and r.verdict.value in PROGRESS
+    )
     recognised = [r.scene for r in result.recognised if r.tick <= progress]
     j = max(recognised)
     scenes = sim.back.scenes
-    gap = (scenes[j + 1].t_start_tick - scenes[j].t_start_tick if j + 1 < len(scenes)
-           else scenes[j].period_ticks)
+    gap = (
+        scenes[j + 1].t_start_tick - scenes[j].t_start_tick
+        if j + 1 < len(scenes)
+        else scenes[j].period_ticks
+    )
     assert loss.tick - progress == math.floor(60 + 1.5 * gap) + 1
     assert loss.scene == rows[loss.tick].scene
     assert "matched for" in loss.why
@@ -152,8 +163,19 @@ def test_return_leg_that_went_elsewhere_is_lost_after_the_turn(sim, tmp_path):
 def test_cli_reverse_gives_the_simulators_back_route_and_reaches_the_base(sim, tmp_path):
     min_period = sim.back.meta["reverse"]["min_period_ticks"]
     out = tmp_path / "back"
-    invoke("replay", sim.run_dir / "route.json", sim.run_dir, "--reverse", "--pass", "2",
-           "--set", f"min_period={min_period}", "-o", out, "-q")
+    invoke(
+        "replay",
+        sim.run_dir / "route.json",
+        sim.run_dir,
+        "--reverse",
+        "--pass",
+        "2",
+        "--set",
+        f"min_period={min_period}",
+        "-o",
+        out,
+        "-q",
+    )
     assert (out / "route.json").read_text() == dumps_route(sim.back)
     outcome = json.loads((out / "outcome.json").read_text())
     first, last = sim.pass_frames(2)
@@ -170,8 +192,9 @@ def test_reverse_route_on_the_ingested_recording_of_the_return_leg(sim):
     result = replay_route(sim.back, run, default_scene_config(), ReplayConfig())
     assert result.reached_goal and result.goal_how == "sighting"
     reach = ReplayConfig().goal_dist_cells
-    close = run.sightings[(run.sightings["kind"] == "base")
-                          & (run.sightings["center_dist"] <= reach)]["tick"]
+    close = run.sightings[
+        (run.sightings["kind"] == "base") & (run.sightings["center_dist"] <= reach)
+    ]["tick"]
     # The goal is the first close sighting of the base after being away from it.
     assert result.goal_tick == int(close[close > int(run.frames["tick"].iloc[0])].min())
     assert result.scenes_recognised >= 2
@@ -183,9 +206,18 @@ def test_sweep_on_simulated_runs_against_hand_expectations(sim, tmp_path):
     from the allowance alone; the default 0.6 recognises what the simulated forager
     matched."""
     runs = [sim.run_dir, sim.other_dir]
-    args = ["replay", sim.run_dir / "route.json", *runs, "--pass", "3",
-            "--sweep", "match_threshold=1,0.6", "--sweep", "lost_after_ticks=60,5000",
-            "-q"]
+    args = [
+        "replay",
+        sim.run_dir / "route.json",
+        *runs,
+        "--pass",
+        "3",
+        "--sweep",
+        "match_threshold=1,0.6",
+        "--sweep",
+        "lost_after_ticks=60,5000",
+        "-q",
+    ]
     invoke(*args, "-o", tmp_path / "s1", "-j", "1")
     invoke(*args, "-o", tmp_path / "s2", "-j", "2")
     text = (tmp_path / "s1" / "sweep.csv").read_bytes()
@@ -213,11 +245,19 @@ def test_sweep_on_simulated_runs_against_hand_expectations(sim, tmp_path):
                 assert int(row["losses"]) == len(range(first + 61, goal + 1, 61))
             else:
                 assert row["lost_scene"] == row["lost_tick"] == "" and row["losses"] == "0"
-    main = [r for r in rows if r["run"] == str(sim.run_dir)
-            and r["match_threshold"] == "0.6" and r["lost_after_ticks"] == "5000"]
+    main = [
+        r
+        for r in rows
+        if r["run"] == str(sim.run_dir)
+        and r["match_threshold"] == "0.6"
+        and r["lost_after_ticks"] == "5000"
+    ]
     first, last = sim.pass_frames(3)
-    matched = {e["scene"] for e in sim.run.events if e["type"] == "scene_matched"
-               and e["route"] == "direct" and first <= e["tick"] <= last}
+    matched = {
+        e["scene"]
+        for e in sim.run.events
+        if e["type"] == "scene_matched" and e["route"] == "direct" and first <= e["tick"] <= last
+    }
     assert int(main[0]["recognised"]) >= len(matched) > 0
     assert main[0]["losses"] == "0"
     meta = json.loads((tmp_path / "s1" / "sweep.json").read_text())
@@ -229,13 +269,28 @@ def test_replay_to_dir_from_python_writes_what_the_cli_writes(sim, tmp_path):
 
     min_period = sim.back.meta["reverse"]["min_period_ticks"]
     route_file = sim.run_dir / "route.json"
-    invoke("replay", route_file, sim.run_dir, "--reverse", "--pass", "2", "--set",
-           f"min_period={min_period}", "-o", tmp_path / "cli", "-q")
+    invoke(
+        "replay",
+        route_file,
+        sim.run_dir,
+        "--reverse",
+        "--pass",
+        "2",
+        "--set",
+        f"min_period={min_period}",
+        "-o",
+        tmp_path / "cli",
+        "-q",
+    )
     frames = []
     followed, result = replay_to_dir(
-        route_file, sim.run_dir, tmp_path / "api",
-        config=ReplayConfig(min_period_ticks=min_period), reverse=True,
-        window=FrameWindow(pass_number=2), overrides={"min_period": str(min_period)},
+        route_file,
+        sim.run_dir,
+        tmp_path / "api",
+        config=ReplayConfig(min_period_ticks=min_period),
+        reverse=True,
+        window=FrameWindow(pass_number=2),
+        overrides={"min_period": str(min_period)},
         on_start=frames.append,
     )
     assert dumps_route(followed) == dumps_route(sim.back) and result.reached_goal
@@ -244,8 +299,6 @@ def test_replay_to_dir_from_python_writes_what_the_cli_writes(sim, tmp_path):
     for name in ("outcome.json", "timeline.parquet", "route.json"):
         assert (tmp_path / "api" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
     # A Run object works as well; the outcome then names the run by its path.
-    _, again = replay_to_dir(sim.back, sim.run, tmp_path / "obj",
-                             window=FrameWindow(pass_number=2))
+    _, again = replay_to_dir(sim.back, sim.run, tmp_path / "obj", window=FrameWindow(pass_number=2))
     assert again.timeline == result.timeline
-    assert json.loads((tmp_path / "obj" / "outcome.json").read_text())["run"] == str(
-        sim.run.path)
+    assert json.loads((tmp_path / "obj" / "outcome.json").read_text())["run"] == str(sim.run.path)

@@ -54,8 +54,10 @@ def results_csv(rows=RESULT_ROWS) -> str:
     """A results.csv with the given rows (a row of the first ten columns is run under the
     paper profile with no ablation, and none of its returns by the route)."""
     lines = [",".join(RESULT_COLUMNS)]
-    lines += [",".join(str(v) for v in (*row, "paper", "none", 0, 0)[: len(RESULT_COLUMNS)])
-              for row in rows]
+    lines += [
+        ",".join(str(v) for v in (*row, "paper", "none", 0, 0)[: len(RESULT_COLUMNS)])
+        for row in rows
+    ]
     return "\n".join(lines) + "\n"
 
 
@@ -68,18 +70,30 @@ def _obj(object_id, kind, dir_deg, dist) -> SceneObject:
 def small_route() -> Route:
     """A direct route of three scenes: landmark 1, landmark 2, the resource."""
     scenes = (
-        Scene(0, 60, 40.0, 40.0, (Landmark((_obj(1, ObjectKind.LANDMARK, 0.0, 30.0),),
-                                           Bypass.LEFT),)),
-        Scene(60, 120, 45.0, 45.0, (Landmark((_obj(2, ObjectKind.LANDMARK, 5.0, 25.0),),
-                                             Bypass.RIGHT),)),
-        Scene(120, 160, 30.0, 30.0, (Landmark((_obj("resource", ObjectKind.RESOURCE, 0.0,
-                                                    20.0),), Bypass.NONE),)),
+        Scene(
+            0, 60, 40.0, 40.0, (Landmark((_obj(1, ObjectKind.LANDMARK, 0.0, 30.0),), Bypass.LEFT),)
+        ),
+        Scene(
+            60,
+            120,
+            45.0,
+            45.0,
+            (Landmark((_obj(2, ObjectKind.LANDMARK, 5.0, 25.0),), Bypass.RIGHT),),
+        ),
+        Scene(
+            120,
+            160,
+            30.0,
+            30.0,
+            (Landmark((_obj("resource", ObjectKind.RESOURCE, 0.0, 20.0),), Bypass.NONE),),
+        ),
     )
     return Route(RouteKind.DIRECT, Goal.RESOURCE, scenes, {"source": "test"})
 
 
-def write_sim_like_run(path: Path, with_pose: bool = True, with_world: bool = True,
-                       with_state: bool = True) -> Path:
+def write_sim_like_run(
+    path: Path, with_pose: bool = True, with_world: bool = True, with_state: bool = True
+) -> Path:
     """A two-pass run (out to the resource, back to the base) with pose, world, states."""
     ticks = list(range(0, 320))
     xs, ys, passes, states, compass = [], [], [], [], []
@@ -144,8 +158,11 @@ def write_sim_like_run(path: Path, with_pose: bool = True, with_world: bool = Tr
     )
     route = small_route()
     extra = {"route.json": dumps_route(route), "back.json": dumps_route(reverse_route(route))}
-    write_run(path, Run(meta=meta, frames=pd.DataFrame(frames), sightings=sightings,
-                        events=events), extra_files=extra)
+    write_run(
+        path,
+        Run(meta=meta, frames=pd.DataFrame(frames), sightings=sightings, events=events),
+        extra_files=extra,
+    )
     return path
 
 

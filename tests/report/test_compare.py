@@ -44,9 +44,11 @@ def test_fisher_exact_textbook_values():
 def _hypergeometric_p(a: int, b: int, c: int, d: int) -> float:
     """Brute force over every table with the same margins, in exact fractions."""
     row1, col1, n = a + b, a + c, a + b + c + d
-    probability = {k: Fraction(math.comb(row1, k) * math.comb(n - row1, col1 - k),
-                               math.comb(n, col1))
-                   for k in range(0, min(row1, col1) + 1) if col1 - k <= n - row1}
+    probability = {
+        k: Fraction(math.comb(row1, k) * math.comb(n - row1, col1 - k), math.comb(n, col1))
+        for k in range(0, min(row1, col1) + 1)
+        if col1 - k <= n - row1
+    }
     return float(sum(p for p in probability.values() if p <= probability[a]))
 
 
@@ -70,7 +72,9 @@ def inputs(tmp_path):
         "lost_tick,losses,goal_tick\n"
         "0.5,r,true,6,6,true,reached_goal,,,0,513\n"
         "0.7,r,false,6,4,true,lost,4,300,1,513\n"
-        "0.9,r,false,6,2,false,lost,2,100,1,\n", encoding="utf-8")
+        "0.9,r,false,6,2,false,lost,2,100,1,\n",
+        encoding="utf-8",
+    )
     return first, second, sweep
 
 
@@ -84,13 +88,25 @@ def test_rates_counted_by_hand(inputs, tmp_path):
     rows = list(csv.DictReader((out / "compare.csv").read_text(encoding="utf-8").splitlines()))
     assert [r["input"] for r in rows] == ["all", "four", "sweep"]
     assert [r["kind"] for r in rows] == ["experiment", "experiment", "sweep"]
-    counts = [(r["return_rate_successes"], r["return_rate_total"], r["full_success_successes"],
-               r["full_success_total"], r["route_share_successes"], r["route_share_total"],
-               r["followed_successes"], r["followed_total"], r["reached_goal_successes"])
-              for r in rows]
-    assert counts == [("16", "17", "5", "7", "0", "16", "", "", ""),
-                      ("8", "9", "3", "4", "0", "8", "", "", ""),
-                      ("", "", "", "", "", "", "1", "3", "2")]
+    counts = [
+        (
+            r["return_rate_successes"],
+            r["return_rate_total"],
+            r["full_success_successes"],
+            r["full_success_total"],
+            r["route_share_successes"],
+            r["route_share_total"],
+            r["followed_successes"],
+            r["followed_total"],
+            r["reached_goal_successes"],
+        )
+        for r in rows
+    ]
+    assert counts == [
+        ("16", "17", "5", "7", "0", "16", "", "", ""),
+        ("8", "9", "3", "4", "0", "8", "", "", ""),
+        ("", "", "", "", "", "", "1", "3", "2"),
+    ]
     assert float(rows[0]["return_rate"]) == pytest.approx(16 / 17, abs=5e-5)
     low, high = _wilson(16, 17)
     assert float(rows[0]["return_rate_ci_low"]) == pytest.approx(low, abs=5e-5)
@@ -109,8 +125,14 @@ def test_rates_counted_by_hand(inputs, tmp_path):
     assert "| sweep | sweep | 3 | n/a |" in markdown
     html = (out / "index.html").read_text(encoding="utf-8")
     assert 'src="compare.png"' in html and "Fisher exact" in html
-    assert {p.name for p in out.iterdir()} >= {"compare.md", "compare.csv", "compare.png",
-                                               "compare.pdf", "compare.svg", "index.html"}
+    assert {p.name for p in out.iterdir()} >= {
+        "compare.md",
+        "compare.csv",
+        "compare.png",
+        "compare.pdf",
+        "compare.svg",
+        "index.html",
+    }
 
 
 def test_replay_inputs(tmp_path):
@@ -118,12 +140,22 @@ def test_replay_inputs(tmp_path):
 
     replay = tmp_path / "replay"
     replay.mkdir()
-    pd.DataFrame({"tick": [0], "scene": [0], "score": [1.0], "next_score": [float("nan")],
-                  "verdict": ["matched"], "reasons": [""]}).to_parquet(
-        replay / "timeline.parquet")
-    (replay / "outcome.json").write_text(dump_json(
-        {"format": "routetools.replay", "version": 1, "followed": False,
-         "reached_goal": True}), encoding="utf-8")
+    pd.DataFrame(
+        {
+            "tick": [0],
+            "scene": [0],
+            "score": [1.0],
+            "next_score": [float("nan")],
+            "verdict": ["matched"],
+            "reasons": [""],
+        }
+    ).to_parquet(replay / "timeline.parquet")
+    (replay / "outcome.json").write_text(
+        dump_json(
+            {"format": "routetools.replay", "version": 1, "followed": False, "reached_goal": True}
+        ),
+        encoding="utf-8",
+    )
     summary = write_compare([replay, replay], tmp_path / "c")
     assert summary.inputs[0].name == summary.inputs[1].name == str(replay)  # names repeat
     followed = summary.inputs[0].proportions["followed"]
@@ -133,8 +165,14 @@ def test_replay_inputs(tmp_path):
 def test_same_inputs_same_bytes(inputs, tmp_path):
     write_compare(list(inputs), tmp_path / "a", ("png", "svg", "pdf"))
     write_compare(list(inputs), tmp_path / "b", ("png", "svg", "pdf"))
-    for name in ("compare.csv", "compare.md", "compare.png", "compare.svg", "compare.pdf",
-                 "index.html"):
+    for name in (
+        "compare.csv",
+        "compare.md",
+        "compare.png",
+        "compare.svg",
+        "compare.pdf",
+        "index.html",
+    ):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes()
 
 
@@ -147,26 +185,29 @@ def test_bad_inputs_are_one_sentence(inputs, tmp_path):
         write_compare([inputs[0], run_like], tmp_path / "x")
     assert not (tmp_path / "x").exists()
     runner = CliRunner()
-    result = runner.invoke(app, ["compare", str(inputs[0]), str(tmp_path / "nothing"), "-o",
-                                 str(tmp_path / "y")])
+    result = runner.invoke(
+        app, ["compare", str(inputs[0]), str(tmp_path / "nothing"), "-o", str(tmp_path / "y")]
+    )
     assert result.exit_code == 1 and result.stderr.startswith("error: ")
     assert result.stderr.count("\n") == 1 and not (tmp_path / "y").exists()
     assert runner.invoke(app, ["compare", "-o", str(tmp_path / "z")]).exit_code == 2
-    ok = runner.invoke(app, ["compare", *map(str, inputs), "-o", str(tmp_path / "z"),
-                             "--format", "png"])
+    ok = runner.invoke(
+        app, ["compare", *map(str, inputs), "-o", str(tmp_path / "z"), "--format", "png"]
+    )
     assert ok.exit_code == 0 and "3 inputs compared" in ok.stdout
     again = runner.invoke(app, ["compare", str(inputs[0]), "-o", str(tmp_path / "z")])
     assert again.exit_code == 1 and "already exists" in again.stderr
-    forced = runner.invoke(app, ["compare", str(inputs[0]), "-o", str(tmp_path / "z"),
-                                 "--force"])
+    forced = runner.invoke(app, ["compare", str(inputs[0]), "-o", str(tmp_path / "z"), "--force"])
     assert forced.exit_code == 0
 
 
-@pytest.mark.parametrize("table", [(5, 2, 1, 6), (1, 9, 11, 3), (0, 12, 7, 5), (20, 0, 18, 1),
-                                   (13, 40, 2, 61)])
+@pytest.mark.parametrize(
+    "table", [(5, 2, 1, 6), (1, 9, 11, 3), (0, 12, 7, 5), (20, 0, 18, 1), (13, 40, 2, 61)]
+)
 def test_fisher_exact_matches_scipy(table):
     """SciPy (when installed: evo brings it with the test extra) computes the same p."""
     stats = pytest.importorskip("scipy.stats", reason="scipy is not installed")
     a, b, c, d = table
     assert fisher_exact(a, b, c, d) == pytest.approx(
-        stats.fisher_exact([[a, b], [c, d]], alternative="two-sided").pvalue, rel=1e-9)
+        stats.fisher_exact([[a, b], [c, d]], alternative="two-sided").pvalue, rel=1e-9
+    )

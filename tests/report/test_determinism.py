@@ -25,23 +25,52 @@ for args in json.loads(sys.argv[1]):
 
 
 def files_of(directory):
-    return {p.relative_to(directory).as_posix(): p.read_bytes()
-            for p in sorted(directory.rglob("*")) if p.is_file()}
+    return {
+        p.relative_to(directory).as_posix(): p.read_bytes()
+        for p in sorted(directory.rglob("*"))
+        if p.is_file()
+    }
 
 
 def commands(sim, out):
     """Replay a lost leg, report it, sweep two runs, report the experiment (all
     written under ``out``, so that the paths recorded in the outputs are the same)."""
     return [
-        ["replay", str(sim.run_dir / "back.json"), str(sim.run_dir), "--pass", "1", "-o",
-         str(out / "replay"), "-q"],
-        ["report", str(out / "replay"), "-o", str(out / "replay-report"), "-q",
-         "--format", "svg"],
-        ["replay", str(sim.run_dir / "route.json"), str(sim.run_dir), str(sim.other_dir),
-         "--pass", "3", "--sweep", "match_threshold=0.6,1", "-o", str(out / "sweep"), "-q",
-         "-j", "1"],
-        ["report", str(sim.experiment_dir), "-o", str(out / "experiment-report"), "-q",
-         "--format", "pdf,svg"],
+        [
+            "replay",
+            str(sim.run_dir / "back.json"),
+            str(sim.run_dir),
+            "--pass",
+            "1",
+            "-o",
+            str(out / "replay"),
+            "-q",
+        ],
+        ["report", str(out / "replay"), "-o", str(out / "replay-report"), "-q", "--format", "svg"],
+        [
+            "replay",
+            str(sim.run_dir / "route.json"),
+            str(sim.run_dir),
+            str(sim.other_dir),
+            "--pass",
+            "3",
+            "--sweep",
+            "match_threshold=0.6,1",
+            "-o",
+            str(out / "sweep"),
+            "-q",
+            "-j",
+            "1",
+        ],
+        [
+            "report",
+            str(sim.experiment_dir),
+            "-o",
+            str(out / "experiment-report"),
+            "-q",
+            "--format",
+            "pdf,svg",
+        ],
     ]
 
 
@@ -52,21 +81,34 @@ def test_outputs_are_byte_identical_in_another_process(sim, tmp_path):
         assert result.exit_code == 0, result.output
     first = files_of(out)
     expected = {
-        "replay/timeline.parquet", "replay/outcome.json", "replay/route.json",
-        "replay-report/replay.svg", "replay-report/replay.png",
-        "replay-report/replay_map.svg", "replay-report/replay_map.png",
-        "replay-report/index.html", "sweep/sweep.csv", "sweep/sweep.json",
-        "experiment-report/summary.json", "experiment-report/table1.csv",
-        "experiment-report/table1.tex", "experiment-report/table1.md",
-        "experiment-report/success_by_world.pdf", "experiment-report/success_by_world.svg",
+        "replay/timeline.parquet",
+        "replay/outcome.json",
+        "replay/route.json",
+        "replay-report/replay.svg",
+        "replay-report/replay.png",
+        "replay-report/replay_map.svg",
+        "replay-report/replay_map.png",
+        "replay-report/index.html",
+        "sweep/sweep.csv",
+        "sweep/sweep.json",
+        "experiment-report/summary.json",
+        "experiment-report/table1.csv",
+        "experiment-report/table1.tex",
+        "experiment-report/table1.md",
+        "experiment-report/success_by_world.pdf",
+        "experiment-report/success_by_world.svg",
     }
     assert expected <= set(first)
 
     # The same commands, into the same place, in a fresh interpreter.
     moved = tmp_path / "first"
     out.rename(moved)
-    done = subprocess.run([sys.executable, "-c", SCRIPT, json.dumps(commands(sim, out))],
-                          capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [sys.executable, "-c", SCRIPT, json.dumps(commands(sim, out))],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 0, done.stdout + done.stderr
     second = files_of(out)
     assert set(second) == set(first)

@@ -20,8 +20,12 @@ def run_and_routes(tmp_path):
 
 
 def _legend_texts(fig):
-    return [t.get_text() for ax in fig.axes if ax.get_legend() is not None
-            for t in ax.get_legend().get_texts()]
+    return [
+        t.get_text()
+        for ax in fig.axes
+        if ax.get_legend() is not None
+        for t in ax.get_legend().get_texts()
+    ]
 
 
 def test_map_legend_names_the_labels_and_no_placeholder(run_and_routes):
@@ -82,13 +86,22 @@ def test_states_labels_are_readable(run_and_routes):
 
 
 def _result(world: str, run: int, category: Category) -> RunResult:
-    return RunResult(world=world, run=run, seed=run, heading_deg=0.0, category=category,
-                     passes=4, round_trips=2, returned=2, not_returned=0, ticks=20000)
+    return RunResult(
+        world=world,
+        run=run,
+        seed=run,
+        heading_deg=0.0,
+        category=category,
+        passes=4,
+        round_trips=2,
+        returned=2,
+        not_returned=0,
+        ticks=20000,
+    )
 
 
 def test_success_axis_ends_at_the_number_of_runs():
-    results = [_result("w1", i, Category.FULL if i < 3 else Category.FULL_LATE)
-               for i in range(5)]
+    results = [_result("w1", i, Category.FULL if i < 3 else Category.FULL_LATE) for i in range(5)]
     fig = plot_success_by_world(results)
     ax = fig.axes[0]
     assert list(ax.get_yticks()) == [0, 1, 2, 3, 4, 5]
@@ -97,10 +110,26 @@ def test_success_axis_ends_at_the_number_of_runs():
 
 
 def test_sweep_draws_no_lost_cross_at_zero():
-    rows = [{"k": "a", "run": "r", "followed": "true", "scenes": "4", "recognised": "4",
-             "losses": "0", "lost_scene": ""},
-            {"k": "b", "run": "r", "followed": "false", "scenes": "4", "recognised": "2",
-             "losses": "1", "lost_scene": "2"}]
+    rows = [
+        {
+            "k": "a",
+            "run": "r",
+            "followed": "true",
+            "scenes": "4",
+            "recognised": "4",
+            "losses": "0",
+            "lost_scene": "",
+        },
+        {
+            "k": "b",
+            "run": "r",
+            "followed": "false",
+            "scenes": "4",
+            "recognised": "2",
+            "losses": "1",
+            "lost_scene": "2",
+        },
+    ]
     ax = plot_sweep(rows, ["k"]).axes[0]
     (crosses,) = [line for line in ax.get_lines() if line.get_marker() == "X"]
     assert list(crosses.get_xdata()) == [1.0] and list(crosses.get_ydata()) == [1]
@@ -112,9 +141,15 @@ def test_replay_scores_legend_is_readable():
 
     from routetools.report.replayplots import plot_replay
 
-    timeline = pd.DataFrame({"tick": [0, 1, 2], "scene": [0, 0, 0], "score": [0.9, 0.8, 0.7],
-                             "next_score": [float("nan")] * 3,
-                             "verdict": ["matched", "matched", "reached_goal"]})
+    timeline = pd.DataFrame(
+        {
+            "tick": [0, 1, 2],
+            "scene": [0, 0, 0],
+            "score": [0.9, 0.8, 0.7],
+            "next_score": [float("nan")] * 3,
+            "verdict": ["matched", "matched", "reached_goal"],
+        }
+    )
     fig = plot_replay(timeline, {"goal_tick": 2, "lost": None}, 0.6, tick_s=0.5)
     texts = _legend_texts(fig)
     assert "reached goal" in texts and not [t for t in texts if "_" in t]

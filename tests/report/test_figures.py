@@ -30,8 +30,9 @@ runner = CliRunner()
 
 
 def report(path, out, *extra):
-    result = runner.invoke(app, ["report", str(path), "-o", str(out), "-q", *extra],
-                           catch_exceptions=False)
+    result = runner.invoke(
+        app, ["report", str(path), "-o", str(out), "-q", *extra], catch_exceptions=False
+    )
     assert result.exit_code == 0, result.output
     return result
 
@@ -70,8 +71,14 @@ def test_experiment_report_files(experiment_dir, tmp_path):
     index, images = check_index(out)
     assert images == ["ablation.png", "success_by_world.png"]
     assert "94.1%" in index and "Table 1" in index and "Ablation" in index
-    for name in ("table1.md", "table1.csv", "table1.tex", "summary.json", "ablation.md",
-                 "ablation.csv"):
+    for name in (
+        "table1.md",
+        "table1.csv",
+        "table1.tex",
+        "summary.json",
+        "ablation.md",
+        "ablation.csv",
+    ):
         assert (out / name).stat().st_size > 0
 
 
@@ -82,8 +89,9 @@ def test_reports_are_not_overwritten_without_force(experiment_dir, tmp_path):
     again = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "e1")])
     assert again.exit_code == 1 and "use --force" in again.output
     assert (tmp_path / "e1" / "index.html").read_bytes() == before
-    forced = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "e1"),
-                                 "--force", "-q"])
+    forced = runner.invoke(
+        app, ["report", str(experiment_dir), "-o", str(tmp_path / "e1"), "--force", "-q"]
+    )
     assert forced.exit_code == 0
     assert (tmp_path / "e1" / "success_by_world.pdf").is_file()
 
@@ -93,8 +101,9 @@ def test_format_option_limits_the_vector_formats(experiment_dir, tmp_path):
     report(experiment_dir, out, "--format", "svg")
     assert (out / "success_by_world.svg").is_file() and (out / "success_by_world.png").is_file()
     assert not (out / "success_by_world.pdf").exists()
-    bad = runner.invoke(app, ["report", str(experiment_dir), "-o", str(tmp_path / "x"),
-                              "--format", "jpg"])
+    bad = runner.invoke(
+        app, ["report", str(experiment_dir), "-o", str(tmp_path / "x"), "--format", "jpg"]
+    )
     assert bad.exit_code == 2 and "--format 'jpg'" in bad.output
     assert not (tmp_path / "x").exists()
 
@@ -111,8 +120,7 @@ def test_run_report_draws_map_compass_sightings_and_states(sim_like_run, tmp_pat
 
 
 def test_run_without_pose_or_world_skips_the_map_with_a_note(tmp_path):
-    run = write_sim_like_run(tmp_path / "run", with_pose=False, with_world=False,
-                             with_state=False)
+    run = write_sim_like_run(tmp_path / "run", with_pose=False, with_world=False, with_state=False)
     out = tmp_path / "rep"
     result = report(run, out)
     assert not (out / "map.png").exists()
@@ -136,11 +144,13 @@ def test_replay_report_shows_scenes_scores_and_loss(tmp_path):
     from routetools.io.routefile import load_route
 
     route = load_route(SAMPLE_ROUTE)
-    run = following_run(tmp_path / "run", route, until_scene=1, elsewhere=True,
-                        goal_tick=None)
+    run = following_run(tmp_path / "run", route, until_scene=1, elsewhere=True, goal_tick=None)
     replay_dir = tmp_path / "replay"
-    result = runner.invoke(app, ["replay", str(SAMPLE_ROUTE), str(run), "-o", str(replay_dir),
-                                 "-q"], catch_exceptions=False)
+    result = runner.invoke(
+        app,
+        ["replay", str(SAMPLE_ROUTE), str(run), "-o", str(replay_dir), "-q"],
+        catch_exceptions=False,
+    )
     assert result.exit_code == 0, result.output
     out = tmp_path / "rep"
     assert "replay report" in report(replay_dir, out).output
@@ -148,7 +158,7 @@ def test_replay_report_shows_scenes_scores_and_loss(tmp_path):
     index, images = check_index(out)
     assert images == ["replay.png"]
     assert "Why it was lost: neither scene 1 nor scene 2 matched" in index
-    assert "<td class=\"num\">235</td>" in index
+    assert '<td class="num">235</td>' in index
 
 
 def test_sweep_report(tmp_path):
@@ -157,9 +167,22 @@ def test_sweep_report(tmp_path):
     route = load_route(SAMPLE_ROUTE)
     run = following_run(tmp_path / "run", route)
     sweep_dir = tmp_path / "sweep"
-    result = runner.invoke(app, ["replay", str(SAMPLE_ROUTE), str(run), "-o", str(sweep_dir),
-                                 "-q", "-j", "1", "--sweep", "lost_after_ticks=10,200"],
-                           catch_exceptions=False)
+    result = runner.invoke(
+        app,
+        [
+            "replay",
+            str(SAMPLE_ROUTE),
+            str(run),
+            "-o",
+            str(sweep_dir),
+            "-q",
+            "-j",
+            "1",
+            "--sweep",
+            "lost_after_ticks=10,200",
+        ],
+        catch_exceptions=False,
+    )
     assert result.exit_code == 0, result.output
     out = tmp_path / "rep"
     report(sweep_dir, out)
@@ -175,8 +198,7 @@ def test_unknown_directory_is_refused(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-def test_plot_functions_draw_on_a_given_axes_and_leave_rc_alone(experiment_dir,
-                                                                 sim_like_run):
+def test_plot_functions_draw_on_a_given_axes_and_leave_rc_alone(experiment_dir, sim_like_run):
     before = dict(mpl.rcParams)
     run = read_run(sim_like_run)
     results = read_results(experiment_dir / "results.csv")
@@ -215,17 +237,22 @@ def test_pass_colours_few_by_number_many_by_kind(tmp_path):
     assert [label for label, _ in legend] == ["pass 1", "pass 2"]
     # Eight passes without pass_start events: odd ones outbound, even ones return.
     colours, legend = pass_colours(run, list(range(1, 9)))
-    assert legend == [("outbound passes (4)", ROLE_COLOURS["outbound"]),
-                      ("return passes (4)", ROLE_COLOURS["return"])]
+    assert legend == [
+        ("outbound passes (4)", ROLE_COLOURS["outbound"]),
+        ("return passes (4)", ROLE_COLOURS["return"]),
+    ]
     assert colours[3] == ROLE_COLOURS["outbound"] and colours[8] == ROLE_COLOURS["return"]
     kinds = ["scout", "homing", "scout", "homing", "scout", "homing", "forager", "homing"]
-    events = tuple({"tick": i, "type": "pass_start", "pass": i + 1, "kind": k}
-                   for i, k in enumerate(kinds))
+    events = tuple(
+        {"tick": i, "type": "pass_start", "pass": i + 1, "kind": k} for i, k in enumerate(kinds)
+    )
     from dataclasses import replace
 
     colours, legend = pass_colours(replace(run, events=events), list(range(1, 9)))
-    assert legend == [("scout passes (3)", ROLE_COLOURS["scout"]),
-                      ("homing passes (4)", ROLE_COLOURS["homing"]),
-                      ("forager passes (1)", ROLE_COLOURS["forager"])]
+    assert legend == [
+        ("scout passes (3)", ROLE_COLOURS["scout"]),
+        ("homing passes (4)", ROLE_COLOURS["homing"]),
+        ("forager passes (1)", ROLE_COLOURS["forager"]),
+    ]
     _, legend = pass_colours(replace(run, events=events[:2]), [1, 2])
     assert [label for label, _ in legend] == ["pass 1 (scout)", "pass 2 (homing)"]

@@ -11,15 +11,18 @@ from tests.report.test_figures import check_figures, check_index
 def test_report_of_an_ingested_real_recording(realdata, tmp_path):
     """One camera frame of a Raspberry Pi camera with ArUco marker 1: no compass, no pose,
     no pass, state, events or world. The report shows what there is and lists the rest."""
-    run = ingest_bag(realdata / "fiducials" / "aruco_marker.bag",
-                     IngestOptions(dictionary="DICT_5X5_1000"))
+    run = ingest_bag(
+        realdata / "fiducials" / "aruco_marker.bag", IngestOptions(dictionary="DICT_5X5_1000")
+    )
     write_run(tmp_path / "run", run)
     summary = write_report(tmp_path / "run", tmp_path / "rep", formats=("svg",))
     assert summary.kind.value == "run"
     check_figures(tmp_path / "rep", ["compass", "sightings"], formats=("png", "svg"))
     index, images = check_index(tmp_path / "rep")
     assert images == ["compass.png", "sightings.png"]
-    assert ("Not in this run (so not shown): compass readings, pose (x, y), yaw_deg, pass "
-            "column, state column, events, world in meta.json, route.json, back.json, "
-            "outcome.json.") in summary.notes
+    assert (
+        "Not in this run (so not shown): compass readings, pose (x, y), yaw_deg, pass "
+        "column, state column, events, world in meta.json, route.json, back.json, "
+        "outcome.json."
+    ) in summary.notes
     assert "1 frames (ticks 0-0), 1 sightings of 1 objects" in index

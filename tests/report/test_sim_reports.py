@@ -70,9 +70,11 @@ def test_simulated_experiment_report_counts_match_results_csv(sim, tmp_path):
     by_route = sum(int(r["returned_by_route"]) for r in solvable)
     summary = json.loads((out / "summary.json").read_text())
     assert summary["experiments"] == 4 and summary["worlds"] == 2
-    for key, (k, n) in (("return_rate", (returned, attempted)),
-                        ("full_success_rate", (full, len(solvable))),
-                        ("route_share", (by_route, returned))):
+    for key, (k, n) in (
+        ("return_rate", (returned, attempted)),
+        ("full_success_rate", (full, len(solvable))),
+        ("route_share", (by_route, returned)),
+    ):
         assert (summary[key]["successes"], summary[key]["total"]) == (k, n)
         assert summary[key]["value"] == pytest.approx(k / n)
         low, high = wilson_by_quadratic(k, n)
@@ -108,8 +110,10 @@ def test_ingested_recording_report_says_what_is_missing(sim, tmp_path):
     index, images = check_index(out)
     every_file_linked(out, index)
     assert images == [f"{s}.png" for s in stems]
-    assert ("Not in this run (so not shown): pass column, state column, events, world in "
-            "meta.json, route.json, back.json, outcome.json.") in index
+    assert (
+        "Not in this run (so not shown): pass column, state column, events, world in "
+        "meta.json, route.json, back.json, outcome.json."
+    ) in index
     assert "no state column" in index and "has no world" in index
     assert "note: Not in this run" in result.output
 
@@ -147,8 +151,17 @@ def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
     replay_dir = tmp_path / "replay"
     # (on the outbound leg, without the period allowance the route is lost every 61 ticks)
     tighter = ("--set", "period_factor=0") if lost else ()
-    invoke("replay", sim.run_dir / "back.json", sim.run_dir, "--pass", number, "-o",
-           replay_dir, "-q", *tighter)
+    invoke(
+        "replay",
+        sim.run_dir / "back.json",
+        sim.run_dir,
+        "--pass",
+        number,
+        "-o",
+        replay_dir,
+        "-q",
+        *tighter,
+    )
     outcome = json.loads((replay_dir / "outcome.json").read_text())
     out = tmp_path / "rep"
     formats = ("png", "pdf", "svg") if lost else ("png",)
@@ -164,8 +177,10 @@ def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
         assert len(outcome["losses"]) > 1  # the outbound leg is lost again and again
         assert f"The route was lost {len(outcome['losses'])} times" in index
         for number, loss in enumerate(outcome["losses"], start=1):
-            assert (f'<tr><td class="num">{number}</td><td class="num">{loss["scene"]}</td>'
-                    f'<td class="num">{loss["tick"]}</td></tr>') in index
+            assert (
+                f'<tr><td class="num">{number}</td><td class="num">{loss["scene"]}</td>'
+                f'<td class="num">{loss["tick"]}</td></tr>'
+            ) in index
     else:
         assert outcome["reached_goal"] and "<td>yes</td>" in index
     for scene in outcome["recognised"]:
@@ -174,8 +189,21 @@ def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
 
 def test_sweep_report_of_simulated_runs(sim, tmp_path):
     sweep_dir = tmp_path / "sweep"
-    invoke("replay", sim.run_dir / "route.json", sim.run_dir, sim.other_dir, "--pass", "3",
-           "--sweep", "match_threshold=0.6,1", "-o", sweep_dir, "-q", "-j", "1")
+    invoke(
+        "replay",
+        sim.run_dir / "route.json",
+        sim.run_dir,
+        sim.other_dir,
+        "--pass",
+        "3",
+        "--sweep",
+        "match_threshold=0.6,1",
+        "-o",
+        sweep_dir,
+        "-q",
+        "-j",
+        "1",
+    )
     out = tmp_path / "rep"
     invoke("report", sweep_dir, "-o", out, "-q")
     check_figures(out, ["sweep"])

@@ -14,11 +14,12 @@ def test_a_plot_on_an_axes_in_a_subfigure_returns_the_whole_figure(tmp_path):
     fig = Figure(figsize=(8, 3))
     _left, right = fig.subfigures(1, 2)
     ax = right.add_subplot()
-    results = [RunResult("w1", 0, 0, 0.0, Category.FULL, 4, 2, 2, 0, 10),
-               RunResult("w2", 1, 1, 0.0, Category.NOT_RETURNED, 2, 1, 0, 1, 10)]
+    results = [
+        RunResult("w1", 0, 0, 0.0, Category.FULL, 4, 2, 2, 0, 10),
+        RunResult("w2", 1, 1, 0.0, Category.NOT_RETURNED, 2, 1, 0, 1, 10),
+    ]
     returned = plot_success_by_world(results, ax=ax)
     assert returned is fig
     # a bar per world and category present (2 x 2): each world has one run, of one category
     assert sorted(p.get_height() for p in ax.patches) == [0, 0, 1, 1]
-    assert [p.name for p in save_figure(returned, tmp_path, "success", ["png"])] == [
-        "success.png"]
+    assert [p.name for p in save_figure(returned, tmp_path, "success", ["png"])] == ["success.png"]

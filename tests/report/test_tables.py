@@ -47,8 +47,9 @@ def wilson_by_quadratic(k: int, n: int) -> tuple[float, float]:
 
 def make_report(experiment_dir, tmp_path, *extra):
     out = tmp_path / "report"
-    result = runner.invoke(app, ["report", str(experiment_dir), "-o", str(out), "-q", *extra],
-                           catch_exceptions=False)
+    result = runner.invoke(
+        app, ["report", str(experiment_dir), "-o", str(out), "-q", *extra], catch_exceptions=False
+    )
     assert result.exit_code == 0, result.output
     return out
 
@@ -56,8 +57,17 @@ def make_report(experiment_dir, tmp_path, *extra):
 def test_table1_csv_matches_the_hand_count(experiment_dir, tmp_path):
     out = make_report(experiment_dir, tmp_path)
     rows = list(csv.reader((out / "table1.csv").open()))
-    assert rows[0] == ["experiments", "category", "outcome", "passes_min", "passes_max",
-                       "round_trips_min", "round_trips_max", "not_returned", "returned"]
+    assert rows[0] == [
+        "experiments",
+        "category",
+        "outcome",
+        "passes_min",
+        "passes_max",
+        "round_trips_min",
+        "round_trips_max",
+        "not_returned",
+        "returned",
+    ]
     assert [[r[0], r[1], *r[3:]] for r in rows[1:]] == EXPECTED_CSV
     assert rows[1][2] == "found resource, returned, went a 2nd time, returned"
 
@@ -76,8 +86,13 @@ def test_summary_json_has_fractions_and_wilson_intervals(experiment_dir, tmp_pat
     assert fs["value"] == pytest.approx(5 / 7)
     low, high = wilson_by_quadratic(5, 7)
     assert (fs["ci95_low"], fs["ci95_high"]) == (pytest.approx(low), pytest.approx(high))
-    assert summary["categories"] == {"full": 3, "full_late": 2, "repeat_lost": 1,
-                                     "repeat_failed_returned": 1, "never_found": 1}
+    assert summary["categories"] == {
+        "full": 3,
+        "full_late": 2,
+        "repeat_lost": 1,
+        "repeat_failed_returned": 1,
+        "never_found": 1,
+    }
     assert summary["worlds"] == 3
 
 
@@ -89,23 +104,26 @@ def test_table1_tex_is_booktabs_with_the_hand_counted_cells(experiment_dir, tmp_
         assert rule in lines
     assert lines.index("\\toprule") < lines.index("\\midrule") < lines.index("\\bottomrule")
     assert "3 & found resource, returned, went a 2nd time, returned & 4 & 2 & 0 & 6 \\\\" in lines
-    assert ("2 & found resource not at once, returned, went a 2nd time, returned & 6--8 & "
-            "3--4 & 0 & 7 \\\\") in lines
+    assert (
+        "2 & found resource not at once, returned, went a 2nd time, returned & 6--8 & "
+        "3--4 & 0 & 7 \\\\"
+    ) in lines
     assert "% Return rate: 94.1\\% (16/17; 95\\% CI" in tex
     assert "_" not in tex.replace("\\_", "")  # nothing unescaped
 
 
 def test_table1_md_rows(experiment_dir, tmp_path):
     md = (make_report(experiment_dir, tmp_path) / "table1.md").read_text()
-    assert ("| 2 | found resource not at once, returned, went a 2nd time, returned "
-            "(`full_late`) | 6-8 | 3-4 | 0 | 7 |") in md
+    assert (
+        "| 2 | found resource not at once, returned, went a 2nd time, returned "
+        "(`full_late`) | 6-8 | 3-4 | 0 | 7 |"
+    ) in md
     assert "Return rate: 94.1% (16 of 17 round trips" in md
 
 
 def test_latex_escape_of_every_special_character():
     assert latex_escape("a_b & 50% #1 {x} $y ~ ^ \\") == (
-        "a\\_b \\& 50\\% \\#1 \\{x\\} \\$y \\textasciitilde{} \\textasciicircum{} "
-        "\\textbackslash{}"
+        "a\\_b \\& 50\\% \\#1 \\{x\\} \\$y \\textasciitilde{} \\textasciicircum{} \\textbackslash{}"
     )
 
 
@@ -148,8 +166,10 @@ PAPER_GROUPS = [
     ("full_late", [(6, 3, 3, 0), (6, 3, 3, 0), (12, 6, 6, 0)]),
     ("repeat_lost", [(3, 2, 1, 1)] * 5),
     ("repeat_failed_returned", [(10, 5, 4, 1), (8, 4, 3, 1)]),
-    ("never_found", [(14, 7, 7, 0), (48, 24, 24, 0), (40, 20, 19, 1), (40, 20, 19, 1),
-                     (36, 18, 18, 0)]),
+    (
+        "never_found",
+        [(14, 7, 7, 0), (48, 24, 24, 0), (40, 20, 19, 1), (40, 20, 19, 1), (36, 18, 18, 0)],
+    ),
 ]
 
 
@@ -159,8 +179,9 @@ def paper_rows():
     for category, runs in PAPER_GROUPS:
         for passes, trips, returned, lost in runs:
             world, run = f"cfg{number // 5 + 1:02d}", number % 5
-            rows.append((world, run, number, 72.0 * run, category, passes, trips, returned,
-                         lost, 20000))
+            rows.append(
+                (world, run, number, 72.0 * run, category, passes, trips, returned, lost, 20000)
+            )
             number += 1
     return rows
 
@@ -188,8 +209,10 @@ def test_the_papers_table_1_and_headline_figures(tmp_path):
     assert round(100 * fs["value"]) == 84  # the paper's 84%
     for got, (k, n) in ((rr, (94, 101)), (fs, (38, 45))):
         low, high = wilson_by_quadratic(k, n)
-        assert (got["ci95_low"], got["ci95_high"]) == (pytest.approx(low, abs=1e-12),
-                                                       pytest.approx(high, abs=1e-12))
+        assert (got["ci95_low"], got["ci95_high"]) == (
+            pytest.approx(low, abs=1e-12),
+            pytest.approx(high, abs=1e-12),
+        )
     assert summary["worlds"] == 10 and summary["experiments"] == 50
     assert summary["round_trips"] == 35 * 2 + 12 + 10 + 9 + 89
     tex = (out / "table1.tex").read_text()
@@ -233,8 +256,15 @@ def test_table1_tex_fits_the_line_when_typeset(experiment_dir, tmp_path):
     report = make_report(experiment_dir, tmp_path)
     (report / "doc.tex").write_text(
         "\\documentclass{article}\\usepackage{booktabs}\\usepackage{tabularx}"
-        "\\begin{document}\\noindent\\input{table1.tex}\\end{document}\n", encoding="utf-8")
-    subprocess.run(["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
-                   cwd=report, capture_output=True, check=True, timeout=120)
+        "\\begin{document}\\noindent\\input{table1.tex}\\end{document}\n",
+        encoding="utf-8",
+    )
+    subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "doc.tex"],
+        cwd=report,
+        capture_output=True,
+        check=True,
+        timeout=120,
+    )
     log = (report / "doc.log").read_text(encoding="utf-8", errors="replace")
     assert "Overfull \\hbox" not in log

@@ -41,46 +41,119 @@ DIRECT = {
     "goal": "resource",
     "meta": {"source": "hand"},
     "scenes": [
-        {"t_start": 0, "t_end": 100, "heading_deg": 350.0, "compass_deg": 348.0,
-         "landmarks": [
-             {"bypass": "left", "objects": [obj(1, (-10.0, 20.0), (-8.0, 19.0), (-6.0, 20.0))]},
-             {"bypass": None, "objects": [obj(2, (5.0, 30.0), (7.0, 29.0), (9.0, 30.0))]}]},
-        {"t_start": 100, "t_end": 130, "heading_deg": 20.0, "compass_deg": 22.0,
-         "landmarks": [
-             {"bypass": "right", "objects": [obj(4, (0.0, 10.0), (2.0, 9.0), (4.0, 11.0))]}]},
-        {"t_start": 130, "t_end": 250, "heading_deg": 100.0, "compass_deg": 99.0,
-         "landmarks": [
-             {"bypass": "left", "objects": [obj(5, (-30.0, 25.0), (-28.0, 24.0), (-26.0, 26.0))]},
-             {"bypass": None, "objects": [
-                 obj(6, (40.0, 50.0), (42.0, 49.0), (44.0, 51.0)),
-                 obj(8, (46.0, 52.0), (48.0, 53.0), (50.0, 54.0))]}]},
-        {"t_start": 250, "t_end": 330, "heading_deg": 190.0, "compass_deg": 191.0,
-         "landmarks": [
-             {"bypass": "right", "objects": [obj(7, (-5.0, 15.0), (-3.0, 14.0), (-1.0, 16.0))]}]},
-        {"t_start": 330, "t_end": 400, "heading_deg": 270.0, "compass_deg": 268.0,
-         "landmarks": [
-             {"bypass": "none", "objects": [
-                 obj("resource", (-2.0, 12.0), (0.0, 11.0), (2.0, 12.0), kind="resource")]}]},
+        {
+            "t_start": 0,
+            "t_end": 100,
+            "heading_deg": 350.0,
+            "compass_deg": 348.0,
+            "landmarks": [
+                {"bypass": "left", "objects": [obj(1, (-10.0, 20.0), (-8.0, 19.0), (-6.0, 20.0))]},
+                {"bypass": None, "objects": [obj(2, (5.0, 30.0), (7.0, 29.0), (9.0, 30.0))]},
+            ],
+        },
+        {
+            "t_start": 100,
+            "t_end": 130,
+            "heading_deg": 20.0,
+            "compass_deg": 22.0,
+            "landmarks": [
+                {"bypass": "right", "objects": [obj(4, (0.0, 10.0), (2.0, 9.0), (4.0, 11.0))]}
+            ],
+        },
+        {
+            "t_start": 130,
+            "t_end": 250,
+            "heading_deg": 100.0,
+            "compass_deg": 99.0,
+            "landmarks": [
+                {
+                    "bypass": "left",
+                    "objects": [obj(5, (-30.0, 25.0), (-28.0, 24.0), (-26.0, 26.0))],
+                },
+                {
+                    "bypass": None,
+                    "objects": [
+                        obj(6, (40.0, 50.0), (42.0, 49.0), (44.0, 51.0)),
+                        obj(8, (46.0, 52.0), (48.0, 53.0), (50.0, 54.0)),
+                    ],
+                },
+            ],
+        },
+        {
+            "t_start": 250,
+            "t_end": 330,
+            "heading_deg": 190.0,
+            "compass_deg": 191.0,
+            "landmarks": [
+                {"bypass": "right", "objects": [obj(7, (-5.0, 15.0), (-3.0, 14.0), (-1.0, 16.0))]}
+            ],
+        },
+        {
+            "t_start": 330,
+            "t_end": 400,
+            "heading_deg": 270.0,
+            "compass_deg": 268.0,
+            "landmarks": [
+                {
+                    "bypass": "none",
+                    "objects": [
+                        obj("resource", (-2.0, 12.0), (0.0, 11.0), (2.0, 12.0), kind="resource")
+                    ],
+                }
+            ],
+        },
     ],
 }
 
 EXPECTED_SCENES = [
-    {"t_start": 400, "t_end": 470, "heading_deg": 90.0, "compass_deg": 11.0,
-     "landmarks": [
-         {"bypass": "left", "objects": [obj(7, (1.0, 16.0), (3.0, 14.0), (5.0, 15.0))]}]},
-    {"t_start": 470, "t_end": 550, "heading_deg": 10.0, "compass_deg": 279.0,
-     "landmarks": [
-         {"bypass": None, "objects": [
-             obj(8, (-50.0, 54.0), (-48.0, 53.0), (-46.0, 52.0)),
-             obj(6, (-44.0, 51.0), (-42.0, 49.0), (-40.0, 50.0))]},
-         {"bypass": "right", "objects": [obj(5, (26.0, 26.0), (28.0, 24.0), (30.0, 25.0))]}]},
-    {"t_start": 550, "t_end": 670, "heading_deg": 280.0, "compass_deg": 202.0,
-     "landmarks": [
-         {"bypass": "left", "objects": [obj(4, (-4.0, 11.0), (-2.0, 9.0), (0.0, 10.0))]}]},
-    {"t_start": 700, "t_end": 800, "heading_deg": 170.0, "compass_deg": 170.0,
-     "landmarks": [
-         {"bypass": "none", "objects": [
-             {"id": "base", "kind": "base", "left": None, "center": None, "right": None}]}]},
+    {
+        "t_start": 400,
+        "t_end": 470,
+        "heading_deg": 90.0,
+        "compass_deg": 11.0,
+        "landmarks": [
+            {"bypass": "left", "objects": [obj(7, (1.0, 16.0), (3.0, 14.0), (5.0, 15.0))]}
+        ],
+    },
+    {
+        "t_start": 470,
+        "t_end": 550,
+        "heading_deg": 10.0,
+        "compass_deg": 279.0,
+        "landmarks": [
+            {
+                "bypass": None,
+                "objects": [
+                    obj(8, (-50.0, 54.0), (-48.0, 53.0), (-46.0, 52.0)),
+                    obj(6, (-44.0, 51.0), (-42.0, 49.0), (-40.0, 50.0)),
+                ],
+            },
+            {"bypass": "right", "objects": [obj(5, (26.0, 26.0), (28.0, 24.0), (30.0, 25.0))]},
+        ],
+    },
+    {
+        "t_start": 550,
+        "t_end": 670,
+        "heading_deg": 280.0,
+        "compass_deg": 202.0,
+        "landmarks": [
+            {"bypass": "left", "objects": [obj(4, (-4.0, 11.0), (-2.0, 9.0), (0.0, 10.0))]}
+        ],
+    },
+    {
+        "t_start": 700,
+        "t_end": 800,
+        "heading_deg": 170.0,
+        "compass_deg": 170.0,
+        "landmarks": [
+            {
+                "bypass": "none",
+                "objects": [
+                    {"id": "base", "kind": "base", "left": None, "center": None, "right": None}
+                ],
+            }
+        ],
+    },
 ]
 
 
@@ -99,7 +172,12 @@ def test_min_period_zero_keeps_every_scene_and_now_shifts_ticks():
     back = reverse_route(route, min_period_ticks=0, now_tick=1000)
     # by hand: periods assigned are 70, 80, 120, 30 -> ticks from 1000
     assert [(s.t_start_tick, s.t_end_tick) for s in back.scenes] == [
-        (1000, 1070), (1070, 1150), (1150, 1270), (1270, 1300), (1300, 1400)]
+        (1000, 1070),
+        (1070, 1150),
+        (1150, 1270),
+        (1270, 1300),
+        (1300, 1400),
+    ]
     # S1 kept now: heading 20+180=200, compass 348+180=528->168, mirrored A becomes ref right
     first = back.scenes[3]
     assert (first.heading_deg, first.compass_deg) == (200.0, 168.0)

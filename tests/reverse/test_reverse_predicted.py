@@ -47,8 +47,9 @@ from routetools.scene import landmark_label
 
 
 def thing(object_id, dir_deg: float, dist: float, kind=ObjectKind.LANDMARK) -> SceneObject:
-    return SceneObject(object_id, kind, Edge(dir_deg - 2, dist), Edge(dir_deg, dist),
-                       Edge(dir_deg + 2, dist))
+    return SceneObject(
+        object_id, kind, Edge(dir_deg - 2, dist), Edge(dir_deg, dist), Edge(dir_deg + 2, dist)
+    )
 
 
 DIRECT = Route(
@@ -56,26 +57,47 @@ DIRECT = Route(
     goal=Goal.RESOURCE,
     meta={"source": "hand"},
     scenes=(
-        Scene(0, 10, 0.0, 0.0, (
-            Landmark((thing(2, -30.0, 20.0),)),
-            Landmark((thing(1, math.degrees(math.atan2(10, 12)), math.hypot(10, 12)),),
-                     Bypass.LEFT),
-            Landmark((thing(3, 90.0, 30.0),)),
-        )),
-        Scene(10, 30, 90.0, 90.0, (
-            Landmark((thing(4, math.degrees(math.atan2(25, 4)) - 90, math.hypot(25, 4)),),
-                     Bypass.RIGHT),
-        )),
-        Scene(30, 40, 90.0, 90.0, (
-            Landmark((thing("resource", 0.0, 10.0, ObjectKind.RESOURCE),), Bypass.NONE),
-        )),
+        Scene(
+            0,
+            10,
+            0.0,
+            0.0,
+            (
+                Landmark((thing(2, -30.0, 20.0),)),
+                Landmark(
+                    (thing(1, math.degrees(math.atan2(10, 12)), math.hypot(10, 12)),), Bypass.LEFT
+                ),
+                Landmark((thing(3, 90.0, 30.0),)),
+            ),
+        ),
+        Scene(
+            10,
+            30,
+            90.0,
+            90.0,
+            (
+                Landmark(
+                    (thing(4, math.degrees(math.atan2(25, 4)) - 90, math.hypot(25, 4)),),
+                    Bypass.RIGHT,
+                ),
+            ),
+        ),
+        Scene(
+            30,
+            40,
+            90.0,
+            90.0,
+            (Landmark((thing("resource", 0.0, 10.0, ObjectKind.RESOURCE),), Bypass.NONE),),
+        ),
     ),
 )
 
 
 def centres(scene: Scene) -> list[tuple[str, float, float]]:
-    return [(landmark_label(lm), lm.objects[0].center.dir_deg, lm.objects[0].center.dist_cells)
-            for lm in scene.landmarks]
+    return [
+        (landmark_label(lm), lm.objects[0].center.dir_deg, lm.objects[0].center.dist_cells)
+        for lm in scene.landmarks
+    ]
 
 
 def test_the_layout_by_dead_reckoning() -> None:
@@ -85,8 +107,7 @@ def test_the_layout_by_dead_reckoning() -> None:
 
 
 def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
-    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted",
-                         speed_cells_per_tick=1.0)
+    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", speed_cells_per_tick=1.0)
     # the base scene: S0's heading turned round
     assert [s.heading_deg for s in back.scenes] == [270.0, 270.0, 180.0]
     first, second, base = back.scenes
@@ -116,7 +137,8 @@ def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
     # Ticks and periods are those of the paper's algorithm, whatever the method.
     mirror = reverse_route(DIRECT, min_period_ticks=0)
     assert [(s.t_start_tick, s.t_end_tick) for s in back.scenes] == [
-        (s.t_start_tick, s.t_end_tick) for s in mirror.scenes]
+        (s.t_start_tick, s.t_end_tick) for s in mirror.scenes
+    ]
 
 
 def test_mirror_is_the_default_and_differs() -> None:
@@ -129,8 +151,7 @@ def test_mirror_is_the_default_and_differs() -> None:
 
 def test_speed_scales_the_layout() -> None:
     # At 2 cells per tick P3 = (60, 10): D is 35 west and 4 north.
-    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted",
-                         speed_cells_per_tick=2.0)
+    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", speed_cells_per_tick=2.0)
     [(_, _, dist)] = centres(back.scenes[0])
     assert dist == pytest.approx(math.hypot(35, 4))
     assert back.scenes[0].compass_deg == pytest.approx(360 - math.degrees(math.atan2(35, 4)))
@@ -140,16 +161,18 @@ def test_a_reference_beyond_range_is_predicted_from_where_it_comes_into_range() 
     # With a 5-cell range, A (10.2 cells from P2) is out of range where the S0 scene starts;
     # 6 cells on (steps of 2), at (14, 10), it is sqrt(20) = 4.47 away, and B (25.1 away)
     # is dropped. D, 6.4 cells from P3, is 5 cells away 2 cells on, at (28, 10).
-    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", range_cells=5.0,
-                         speed_cells_per_tick=1.0)
+    back = reverse_route(
+        DIRECT, min_period_ticks=0, method="predicted", range_cells=5.0, speed_cells_per_tick=1.0
+    )
     first, second, _ = back.scenes
     assert [lm.objects[0].id for lm in second.landmarks] == [1]
     assert centres(second)[0][2] == pytest.approx(math.sqrt(20))
     assert centres(first)[0][2] == pytest.approx(5.0)
     assert back.meta["reverse"]["mirrored_scenes"] == 0
     # With a 1-cell range nothing is ever in range: both scenes are mirrored.
-    never = reverse_route(DIRECT, min_period_ticks=0, method="predicted", range_cells=1.0,
-                          speed_cells_per_tick=1.0)
+    never = reverse_route(
+        DIRECT, min_period_ticks=0, method="predicted", range_cells=1.0, speed_cells_per_tick=1.0
+    )
     mirror = reverse_route(DIRECT, min_period_ticks=0)
     assert never.scenes[:2] == mirror.scenes[:2]
     assert never.meta["reverse"]["mirrored_scenes"] == 2
@@ -173,14 +196,29 @@ def test_the_reverse_command_takes_the_method(tmp_path) -> None:
     runner = CliRunner()
     for method in ("mirror", "predicted"):
         out = tmp_path / f"{method}.json"
-        result = runner.invoke(app, ["reverse", str(direct), "-o", str(out), "--min-period",
-                                     "0", "--method", method, "--speed", "1"])
+        result = runner.invoke(
+            app,
+            [
+                "reverse",
+                str(direct),
+                "-o",
+                str(out),
+                "--min-period",
+                "0",
+                "--method",
+                method,
+                "--speed",
+                "1",
+            ],
+        )
         assert result.exit_code == 0, result.output
-        expected = reverse_route(load_route(direct), min_period_ticks=0, method=method,
-                                 speed_cells_per_tick=1.0)
+        expected = reverse_route(
+            load_route(direct), min_period_ticks=0, method=method, speed_cells_per_tick=1.0
+        )
         assert out.read_text(encoding="utf-8") == dumps_route(expected)
-    bad = runner.invoke(app, ["reverse", str(direct), "-o", str(tmp_path / "x.json"),
-                              "--method", "flip"])
+    bad = runner.invoke(
+        app, ["reverse", str(direct), "-o", str(tmp_path / "x.json"), "--method", "flip"]
+    )
     # a bad option value is a usage error, refused by the parser
     assert bad.exit_code == 2 and "'flip' is not one of 'mirror', 'predicted'" in bad.output
     assert not (tmp_path / "x.json").exists()

@@ -113,13 +113,31 @@ def test_reverse_of_reverse_is_refused(route):
 
 
 def test_one_scene_route_reverses_to_base_scene_alone():
-    scene = Scene(10, 60, 90.0, 91.0, (Landmark((SceneObject(
-        "resource", ObjectKind.RESOURCE, Edge(-1, 5), Edge(0, 4), Edge(1, 5)),), Bypass.NONE),))
+    scene = Scene(
+        10,
+        60,
+        90.0,
+        91.0,
+        (
+            Landmark(
+                (
+                    SceneObject(
+                        "resource", ObjectKind.RESOURCE, Edge(-1, 5), Edge(0, 4), Edge(1, 5)
+                    ),
+                ),
+                Bypass.NONE,
+            ),
+        ),
+    )
     back = reverse_route(Route(RouteKind.DIRECT, Goal.RESOURCE, (scene,)))
     assert len(back.scenes) == 1
     base = back.scenes[0]
     assert (base.t_start_tick, base.t_end_tick, base.heading_deg, base.compass_deg) == (
-        60, 110, 270.0, 270.0)
+        60,
+        110,
+        270.0,
+        270.0,
+    )
 
 
 def test_empty_route_is_an_error():

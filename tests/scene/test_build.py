@@ -94,8 +94,9 @@ def test_compass_only_and_noisy_compass(lshape: LShape, rng: np.random.Generator
     assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{resource}", "none")]
     noise = rng.uniform(-4.0, 4.0, size=len(run.frames))
     noisy_frames = run.frames.assign(compass_deg=(run.frames["compass_deg"] + noise) % 360)
-    noisy = build_route(dataclasses.replace(run, frames=noisy_frames), CONFIG,
-                        segmentation="heading")
+    noisy = build_route(
+        dataclasses.replace(run, frames=noisy_frames), CONFIG, segmentation="heading"
+    )
     assert summary(noisy) == summary(route)
     assert abs(noisy.scenes[1].t_start_tick - lshape.turn_end_tick) <= 3
     assert abs(noisy.scenes[1].heading_deg - 90.0) < 3.0
@@ -285,13 +286,18 @@ def test_a_resource_glimpsed_and_lost_again_does_not_end_the_route() -> None:
     shown = sorted(set(run.sightings.loc[run.sightings["kind"] == "resource", "tick"]))
     assert shown == [0, 1, 2, *range(110, poses[-1].tick + 1)]
     route = build_route(run, CONFIG)
-    assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{3}", "left"),
-                              ("{resource}", "none")]
+    assert summary(route) == [
+        ("{1}", "left"),
+        ("{2}", "right"),
+        ("{3}", "left"),
+        ("{resource}", "none"),
+    ]
     assert route.scenes[-1].t_start_tick == 110
     # With the scout's events the memorised scenes decide: one at tick 0, which shows it.
     events = [{"tick": 0, "type": "scene_memorised"}]
     assert summary(build_route(make_run(poses, [*discs, *resources], events), CONFIG)) == [
-        ("{resource}", "none")]
+        ("{resource}", "none")
+    ]
 
 
 def test_obstacle_swerves_in_clutter_build_no_extra_scenes() -> None:

@@ -43,8 +43,17 @@ def test_build_with_config_file_and_set(tmp_path: Path, write_lshape) -> None:
     config = SAMPLES / "scene-config.toml"
     result = runner.invoke(
         app,
-        ["scene", "build", str(run_dir), "-o", str(out), "--config", str(config),
-         "--set", "compass_tolerance_deg=10"],
+        [
+            "scene",
+            "build",
+            str(run_dir),
+            "-o",
+            str(out),
+            "--config",
+            str(config),
+            "--set",
+            "compass_tolerance_deg=10",
+        ],
     )
     assert result.exit_code == 0, result.output
     recorded = json.loads(out.read_text())["meta"]["scene_config"]
@@ -80,13 +89,28 @@ def test_show_prints_the_route(tmp_path: Path) -> None:
     # medium); the reference {1,3} at mean bearing (0 + 9) / 2 = 4.5 (ahead), nearest centre
     # 21.5 cells (medium).
     assert lines[1].split("\t") == [
-        "0", "0-120", "40.0", "41.5", "0", "{2}", "left (-32)", "medium (29.5)", ""
+        "0",
+        "0-120",
+        "40.0",
+        "41.5",
+        "0",
+        "{2}",
+        "left (-32)",
+        "medium (29.5)",
+        "",
     ]
     assert lines[2].split("\t")[4:] == [
-        "1", "{1,3}", "ahead (+4)", "medium (21.5)", "REF bypass left"
+        "1",
+        "{1,3}",
+        "ahead (+4)",
+        "medium (21.5)",
+        "REF bypass left",
     ]
     assert lines[-1].split("\t")[5:] == [
-        "{resource} resource", "ahead (+0)", "close (17.5)", "REF bypass none"
+        "{resource} resource",
+        "ahead (+0)",
+        "close (17.5)",
+        "REF bypass none",
     ]
 
 

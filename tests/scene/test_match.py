@@ -141,8 +141,10 @@ def test_compass_exactly_at_the_tolerance_matches(memorised_deg: float, compass:
     assert CONFIG.compass_tolerance_deg == 30.0
     result = match_scene(memorised, memorised.landmarks, compass, CONFIG)
     assert result.matched
-    assert any(f"compass {compass:.1f} vs {memorised_deg:.1f} within tolerance 30" in r
-               for r in result.reasons)
+    assert any(
+        f"compass {compass:.1f} vs {memorised_deg:.1f} within tolerance 30" in r
+        for r in result.reasons
+    )
     # one hundredth of a degree more is beyond it
     beyond = compass + (0.01 if wrap_dir_deg(compass - memorised_deg) > 0 else -0.01)
     assert not match_scene(memorised, memorised.landmarks, beyond % 360.0, CONFIG).matched
@@ -177,8 +179,12 @@ def test_goal_objects_match_by_kind() -> None:
 
 def test_a_split_group_still_finds_the_reference() -> None:
     # The reference {1,3} is seen as two landmarks {1} and {3}: similarity 2*1/(2+1).
-    observed = [MEMORISED.landmarks[0], lm(obj(1, -3, 22)), lm(obj(3, 9, 23)),
-                MEMORISED.landmarks[2]]
+    observed = [
+        MEMORISED.landmarks[0],
+        lm(obj(1, -3, 22)),
+        lm(obj(3, 9, 23)),
+        MEMORISED.landmarks[2],
+    ]
     result = match_scene(MEMORISED, observed, 40.0, CONFIG)
     assert result.reference_index in (1, 2)
     assert any("similarity 0.67" in r for r in result.reasons)
@@ -195,7 +201,9 @@ def test_explain_false_gives_the_same_verdict() -> None:
     full = match_scene(MEMORISED, observed, 50.0, CONFIG)
     quiet = match_scene(MEMORISED, observed, 50.0, CONFIG, explain=False)
     assert (quiet.matched, quiet.score, quiet.correspondence) == (
-        full.matched, full.score, full.correspondence
+        full.matched,
+        full.score,
+        full.correspondence,
     )
     assert len(quiet.reasons) < len(full.reasons)
 
@@ -203,8 +211,7 @@ def test_explain_false_gives_the_same_verdict() -> None:
 @st.composite
 def scenes(draw):
     count = draw(st.integers(1, 6))
-    dirs = sorted(draw(st.lists(st.floats(-58, 58), min_size=count, max_size=count,
-                                unique=True)))
+    dirs = sorted(draw(st.lists(st.floats(-58, 58), min_size=count, max_size=count, unique=True)))
     landmarks = []
     for d in dirs:
         oid = draw(st.integers(1, 4))
@@ -241,17 +248,26 @@ def test_a_mirrored_view_matches_the_reversed_routes_scene() -> None:
     # Landmarks on the line y = 50. Going out the animat is at (0, 20) heading north; coming
     # back it is at (0, 80) heading south. Reflection in y = 50 maps one pose onto the other
     # and keeps the landmarks in place, so every bearing is negated: the mirrored view.
-    discs = [Disc("1", "landmark", -20, 50), Disc("2", "landmark", -3, 50),
-             Disc("3", "landmark", 1, 50), Disc("4", "landmark", 25, 50)]
+    discs = [
+        Disc("1", "landmark", -20, 50),
+        Disc("2", "landmark", -3, 50),
+        Disc("3", "landmark", 1, 50),
+        Disc("4", "landmark", 25, 50),
+    ]
     out_pose, back_pose = Pose(0, 0.0, 20.0, 0.0), Pose(500, 0.0, 80.0, 180.0)
     assert all(visible(out_pose, d) and visible(back_pose, d) for d in discs)
     out_view = group_landmarks([seen_object(out_pose, d) for d in discs], CONFIG)
     assert [[o.id for o in x.objects] for x in out_view] == [[1], [2, 3], [4]]
-    first = Scene(0, 120, 0.0, 0.0, (out_view[0], dataclasses.replace(out_view[1],
-                                                                     bypass=Bypass.LEFT),
-                                     out_view[2]))
-    goal = Scene(120, 200, 90.0, 90.0, (lm(obj("resource", 0, 10, kind="resource"),
-                                           bypass=Bypass.NONE),))
+    first = Scene(
+        0,
+        120,
+        0.0,
+        0.0,
+        (out_view[0], dataclasses.replace(out_view[1], bypass=Bypass.LEFT), out_view[2]),
+    )
+    goal = Scene(
+        120, 200, 90.0, 90.0, (lm(obj("resource", 0, 10, kind="resource"), bypass=Bypass.NONE),)
+    )
     direct = Route(RouteKind.DIRECT, Goal.RESOURCE, (first, goal))
     back = reverse_route(direct, min_period_ticks=0)
     reversed_scene = back.scenes[0]

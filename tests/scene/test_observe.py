@@ -68,14 +68,20 @@ def test_hand_layout_groups_a_chain_and_keeps_goals_apart() -> None:
     # Left to right inside the group: bearings atan2(-12,30) < atan2(-7,31) < atan2(-1,32).
     dirs = [obj.center.dir_deg for obj in landmarks[0].objects]
     assert dirs == pytest.approx(
-        [math.degrees(math.atan2(-12, 30)), math.degrees(math.atan2(-7, 31)),
-         math.degrees(math.atan2(-1, 32))]
+        [
+            math.degrees(math.atan2(-12, 30)),
+            math.degrees(math.atan2(-7, 31)),
+            math.degrees(math.atan2(-1, 32)),
+        ]
     )
 
 
 def test_smaller_delta_splits_the_chain() -> None:
-    discs = [Disc("1", "landmark", -12, 30), Disc("2", "landmark", -7, 31),
-             Disc("3", "landmark", -1, 32)]
+    discs = [
+        Disc("1", "landmark", -12, 30),
+        Disc("2", "landmark", -7, 31),
+        Disc("3", "landmark", -1, 32),
+    ]
     objects = [seen_object(ORIGIN, d) for d in discs]
     # Gaps (edge points, world coordinates): 1-2 about 4.6 and 2-3 about 5.5.
     gap12, gap23 = world_gap(objects[0], objects[1]), world_gap(objects[1], objects[2])
@@ -136,8 +142,17 @@ def test_groups_are_compact_and_separated(positions, delta: float) -> None:
 def sightings_frame(rows: list[tuple]) -> pd.DataFrame:
     frame = pd.DataFrame(
         rows,
-        columns=["tick", "id", "kind", "left_dir_deg", "left_dist", "center_dir_deg",
-                 "center_dist", "right_dir_deg", "right_dist"],
+        columns=[
+            "tick",
+            "id",
+            "kind",
+            "left_dir_deg",
+            "left_dist",
+            "center_dir_deg",
+            "center_dist",
+            "right_dir_deg",
+            "right_dist",
+        ],
     )
     frame["id"] = frame["id"].astype("string")
     frame["kind"] = frame["kind"].astype("string")
@@ -175,8 +190,11 @@ def test_bad_kind_is_a_scene_error() -> None:
 def test_observe_on_a_run_read_back_from_disk(tmp_path: Path) -> None:
     # Two markers 1.5 cells apart at 20 cells ahead-left, one alone to the right.
     pose = Pose(0, 0.0, 0.0, 30.0)
-    discs = [Disc("1", "landmark", 2, 20), Disc("2", "landmark", 3.5, 20),
-             Disc("9", "landmark", 25, 10)]
+    discs = [
+        Disc("1", "landmark", 2, 20),
+        Disc("2", "landmark", 3.5, 20),
+        Disc("9", "landmark", 25, 10),
+    ]
     write_run(tmp_path / "r", make_run([pose], discs))
     run = read_run(tmp_path / "r")
     landmarks = observe(run.sightings[run.sightings["tick"] == 0], default_scene_config())

@@ -31,8 +31,15 @@ def test_every_table_set_is_well_formed(profile, ablation):
     automata = profile_automata(profile, ablation)
     assert {a.level for a in automata.values()} == {Level.BASIC, Level.META, Level.BEHAVIOUR}
     assert [a.name for a in automata.values() if a.level is Level.BEHAVIOUR] == ["forage"]
-    for name in ("move", "turn", "stop", "service", "go_around_landmark",
-                 "go_around_obstacle", "search_landmark"):
+    for name in (
+        "move",
+        "turn",
+        "stop",
+        "service",
+        "go_around_landmark",
+        "go_around_obstacle",
+        "search_landmark",
+    ):
         assert name in automata
 
 
@@ -58,7 +65,8 @@ def test_ablations_take_rows_out():
         assert any("back_scene" in r.condition for r in full.transitions)
         fallback = controller_class(profile).fallback_states
         assert reachable(profile_automata(profile, "no-fallback")["forage"]) & fallback == {
-            "homing_stranded"}
+            "homing_stranded"
+        }
         assert reachable(full) & fallback == fallback - {"homing_stranded"}
 
 
@@ -135,8 +143,9 @@ def test_cli_draws_the_automata():
     blocks = mermaid.output.split("```mermaid\n")[1:]
     assert len(blocks) == len(AUTOMATA)
     assert all(b.count("stateDiagram-v2") == 1 and "\n```\n" in b for b in blocks)
-    assert [line[3:].split(" (")[0] for line in mermaid.output.splitlines()
-            if line.startswith("## ")] == list(AUTOMATA)
+    assert [
+        line[3:].split(" (")[0] for line in mermaid.output.splitlines() if line.startswith("## ")
+    ] == list(AUTOMATA)
     one = runner.invoke(app, ["sim", "automata", "--format", "mermaid", "--automaton", "move"])
     assert one.exit_code == 0 and one.output.startswith("%% move (level 1)\nstateDiagram-v2\n")
     assert one.output.count("stateDiagram-v2") == 1 and "```" not in one.output
@@ -167,11 +176,12 @@ def test_dot_has_one_edge_per_row_and_levels_in_rows():
     edges = [line for line in dot.splitlines() if "->" in line and "invis" not in line]
     assert len(edges) == sum(len(a.transitions) + 1 for a in automata.values())
     assert dot.count('label="any state"') == sum(
-        any(r.state == "*" for r in a.transitions) for a in automata.values())
+        any(r.state == "*" for r in a.transitions) for a in automata.values()
+    )
     if shutil.which("dot") is None:
         pytest.skip("Graphviz dot is not installed; the layout width is not measured")
-    svg = subprocess.run(["dot", "-Tsvg"], input=dot.encode(), capture_output=True,
-                         check=True, timeout=60).stdout.decode()
-    width, height = (int(v) for v in re.search(r'width="(\d+)pt" height="(\d+)pt"',
-                                                svg).groups())
+    svg = subprocess.run(
+        ["dot", "-Tsvg"], input=dot.encode(), capture_output=True, check=True, timeout=60
+    ).stdout.decode()
+    width, height = (int(v) for v in re.search(r'width="(\d+)pt" height="(\d+)pt"', svg).groups())
     assert width < 4000 and height < 4000

@@ -59,8 +59,10 @@ def test_forager_replays_a_straight_route():
     end = forager[-1]
     assert math.hypot(end[0] - 100, end[1] - 180) <= 2 + 1 + 0.5 + 1
     # ... having stayed close to the scout's path all the way
-    gaps = np.min(np.hypot(forager[:, None, 0] - scout[None, :, 0],
-                           forager[:, None, 1] - scout[None, :, 1]), axis=1)
+    gaps = np.min(
+        np.hypot(forager[:, None, 0] - scout[None, :, 0], forager[:, None, 1] - scout[None, :, 1]),
+        axis=1,
+    )
     assert gaps.max() < 6.0
     matched = [e["scene"] for e in events_of(result, "scene_matched") if e["route"] == "direct"]
     assert matched == sorted(matched) and len(matched) >= 3
@@ -83,8 +85,7 @@ def test_homing_by_the_reverse_route_reaches_the_base():
 
 def test_an_obstacle_on_the_bearing_is_gone_around():
     # the resource is in view from the base, an obstacle sits on the straight line to it
-    world = make_world(landmarks=[], obstacles=[(95, 45, 5)], base=(100, 20),
-                       resource=(101, 75))
+    world = make_world(landmarks=[], obstacles=[(95, 45, 5)], base=(100, 20), resource=(101, 75))
     result = simulate(legacy(world), odometry_options(seed=2, ticks=600, passes=2))
     assert events_of(result, "reached_resource") and events_of(result, "reached_base")
     xy = result.frames[["x", "y"]].to_numpy()
@@ -125,8 +126,11 @@ def test_homing_follows_the_reverse_route_not_the_home_vector():
         assert not states.isin(["homing_vector", "homing_spiral"]).any()
         assert (states == "homing_go").sum() > 0.4 * len(states)
         start, end = frames["tick"].min(), frames["tick"].max()
-        back = [e["scene"] for e in result.events if e["type"] == "scene_matched"
-                and e["route"] == "back" and start <= e["tick"] <= end]
+        back = [
+            e["scene"]
+            for e in result.events
+            if e["type"] == "scene_matched" and e["route"] == "back" and start <= e["tick"] <= end
+        ]
         assert back == sorted(back) and len(back) >= 2
         # every landmark is passed on the same side of the field as on the way out: the
         # reverse route mirrors the bypass side along with the view
@@ -144,8 +148,9 @@ def test_home_by_the_route_when_path_integration_is_badly_off():
     result = simulate(legacy(world), odometry_options(seed=6, ticks=4000))
     assert result.outcome.category is Category.FULL
     assert result.outcome.returned == 2
-    assert sum(1 for e in result.events if e["type"] == "scene_matched"
-               and e["route"] == "back") >= 4
+    assert (
+        sum(1 for e in result.events if e["type"] == "scene_matched" and e["route"] == "back") >= 4
+    )
 
 
 def test_behaviour_changes_with_the_tables_alone():
@@ -169,8 +174,9 @@ def test_runs_are_deterministic_per_seed():
     pd.testing.assert_frame_equal(first.sightings, again.sightings)
     assert first.events == again.events and first.outcome == again.outcome
     other = simulate(legacy(world), odometry_options(seed=12, ticks=1500))
-    assert not np.array_equal(first.frames["compass_deg"].to_numpy()[:100],
-                              other.frames["compass_deg"].to_numpy()[:100])
+    assert not np.array_equal(
+        first.frames["compass_deg"].to_numpy()[:100], other.frames["compass_deg"].to_numpy()[:100]
+    )
 
 
 def test_spiral_search_corners():

@@ -117,8 +117,9 @@ def test_culling_changes_nothing_on_a_large_dense_field():
     rng = np.random.default_rng(5)
     total = collisions = 0
     for _ in range(150):
-        x, y, yaw = (float(v) for v in (rng.uniform(2, 398), rng.uniform(2, 398),
-                                        rng.uniform(0, 360)))
+        x, y, yaw = (
+            float(v) for v in (rng.uniform(2, 398), rng.uniform(2, 398), rng.uniform(0, 360))
+        )
         want = []
         for k, (cx, cy, _r, _, reported) in enumerate(discs):
             d = math.hypot(cx - x, cy - y)
@@ -137,12 +138,13 @@ def test_culling_changes_nothing_on_a_large_dense_field():
             if not hidden:
                 want.append((round(bearing, 9), round(d, 9)))
         seen = field.sense(x, y, yaw)
-        got = [(round(float(b), 9), round(float(d), 9))
-               for b, d in zip(seen.center_dir, seen.center_dist, strict=True)]
+        got = [
+            (round(float(b), 9), round(float(d), 9))
+            for b, d in zip(seen.center_dir, seen.center_dist, strict=True)
+        ]
         assert sorted(got) == sorted(want)
         total += len(want)
-        inside = any(math.hypot(cx - x, cy - y) < r + 1.0 for cx, cy, r, solid, _ in discs
-                     if solid)
+        inside = any(math.hypot(cx - x, cy - y) < r + 1.0 for cx, cy, r, solid, _ in discs if solid)
         outside = not (1.0 <= x <= 399.0 and 1.0 <= y <= 399.0)
         assert field.collides(x, y) == (inside or outside)
         collisions += inside

@@ -32,8 +32,9 @@ def test_scale_error_is_drawn_once_per_run():
 
 
 def test_direction_error_wanders_with_its_deviation_and_correlation_time():
-    animat = AnimatConfig(odometry_noise=0.0, odometry_bias=0.0, odometry_drift_deg=4.0,
-                          odometry_drift_ticks=50.0)
+    animat = AnimatConfig(
+        odometry_noise=0.0, odometry_bias=0.0, odometry_drift_deg=4.0, odometry_drift_ticks=50.0
+    )
     odometer = Odometer(animat, np.random.default_rng(7))
     drift = np.array([(odometer.read(1.0, 180.0)[1] - 180.0) for _ in range(200_000)])
     assert np.std(drift) == pytest.approx(4.0, rel=0.1)

@@ -53,8 +53,16 @@ def test_a_paper_run_never_touches_the_odometer(monkeypatch):
     untouched = simulate(world, options)
     pd.testing.assert_frame_equal(plain.frames, untouched.frames)
     # an odometer with enormous errors changes nothing either
-    wild = replace(world, animat=replace(world.animat, odometry_noise=0.5, odometry_bias=0.5,
-                                         odometry_drift_deg=90.0, odometry_drift_ticks=1.0))
+    wild = replace(
+        world,
+        animat=replace(
+            world.animat,
+            odometry_noise=0.5,
+            odometry_bias=0.5,
+            odometry_drift_deg=90.0,
+            odometry_drift_ticks=1.0,
+        ),
+    )
     monkeypatch.undo()
     noisy = simulate(wild, options)
     pd.testing.assert_frame_equal(plain.frames, noisy.frames)
@@ -84,13 +92,17 @@ def test_the_route_alone_brings_the_animat_home(seed):
         # reverse-route scenes are recognised one after the other (the last may be left
         # out when the base comes into view first)
         first, last = frames["tick"].min(), frames["tick"].max()
-        matched = [e["scene"] for e in events_of(result, "scene_matched")
-                   if e["route"] == "back" and first <= e["tick"] <= last]
+        matched = [
+            e["scene"]
+            for e in events_of(result, "scene_matched")
+            if e["route"] == "back" and first <= e["tick"] <= last
+        ]
         assert matched == list(range(len(matched))) and len(matched) >= 2
         # ... and the way home keeps close to the way out (true positions, for the test)
         xy = frames[["x", "y"]].to_numpy()
-        gaps = np.min(np.hypot(xy[:, None, 0] - scout[None, :, 0],
-                               xy[:, None, 1] - scout[None, :, 1]), axis=1)
+        gaps = np.min(
+            np.hypot(xy[:, None, 0] - scout[None, :, 0], xy[:, None, 1] - scout[None, :, 1]), axis=1
+        )
         assert np.median(gaps) < 4.0
         end = xy[-1]
         assert math.hypot(end[0] - 100, end[1] - 20) <= 3 + 1
@@ -102,8 +114,9 @@ def wall_world():
     by four landmarks. The wall hides what is behind it."""
     wall = [(50 + 10 * k, 100, 4.9) for k in range(15)]
     landmarks = [(1, 60, 55, 3), (2, 25, 80, 3), (3, 25, 125, 3), (4, 60, 150, 3)]
-    return check_world(make_world(landmarks=landmarks, obstacles=wall, base=(100, 20),
-                                  resource=(100, 175)))
+    return check_world(
+        make_world(landmarks=landmarks, obstacles=wall, base=(100, 20), resource=(100, 175))
+    )
 
 
 def test_without_the_reverse_route_the_animat_does_not_get_home():
@@ -120,18 +133,32 @@ def test_without_the_reverse_route_the_animat_does_not_get_home():
 
 
 def _scene(t0: int, t1: int, heading: float) -> Scene:
-    obj = SceneObject(id=1, kind=ObjectKind.LANDMARK, left=Edge(-5.0, 20.0),
-                      center=Edge(0.0, 19.0), right=Edge(5.0, 20.0))
-    return Scene(t_start_tick=t0, t_end_tick=t1, heading_deg=heading, compass_deg=heading,
-                 landmarks=(Landmark(objects=(obj,), bypass=Bypass.LEFT),))
+    obj = SceneObject(
+        id=1,
+        kind=ObjectKind.LANDMARK,
+        left=Edge(-5.0, 20.0),
+        center=Edge(0.0, 19.0),
+        right=Edge(5.0, 20.0),
+    )
+    return Scene(
+        t_start_tick=t0,
+        t_end_tick=t1,
+        heading_deg=heading,
+        compass_deg=heading,
+        landmarks=(Landmark(objects=(obj,), bypass=Bypass.LEFT),),
+    )
 
 
 def test_reverse_sources_and_the_presumed_position_by_hand():
     # periods 60, 30, 80, 10 on headings 0, 90, 180, 270. The reversal starts from the
     # second-to-last scene with the last period (10 < 50: scene 2 skipped), then scene 1
     # gets period 80 (kept), scene 0 gets 30 (skipped): one kept scene, from scene 1.
-    scenes = (_scene(0, 60, 0.0), _scene(60, 90, 90.0), _scene(90, 170, 180.0),
-              _scene(170, 180, 270.0))
+    scenes = (
+        _scene(0, 60, 0.0),
+        _scene(60, 90, 90.0),
+        _scene(90, 170, 180.0),
+        _scene(170, 180, 270.0),
+    )
     route = Route(kind=RouteKind.DIRECT, goal=Goal.RESOURCE, scenes=scenes)
     assert reverse_sources(route, 50) == (1,)
     assert len(reverse_route(route, min_period_ticks=50).scenes) == 2  # + the base scene

@@ -30,19 +30,39 @@ def _ring(bx: float, by: float, radius: float = 12.0, discs: int = 14) -> list[t
     r = radius * math.sin(math.pi / discs) * 0.995
     step = 360.0 / discs
     return [
-        (bx + radius * math.sin(math.radians((k - 0.5) * step)),
-         by + radius * math.cos(math.radians((k - 0.5) * step)), r)
+        (
+            bx + radius * math.sin(math.radians((k - 0.5) * step)),
+            by + radius * math.cos(math.radians((k - 0.5) * step)),
+            r,
+        )
         for k in range(2, discs)
     ]
 
 
 def _nest_world():
-    animat = AnimatConfig(odometry_bias=0.3, odometry_drift_deg=30.0, odometry_noise=0.1,
-                          range_cells=40.0, **LEGACY_ANIMAT)
-    landmarks = [(1, 66, 60, 3), (2, 54, 90, 3), (3, 80, 115, 3), (4, 110, 135, 3),
-                 (5, 140, 150, 3)]
-    return check_world(make_world(landmarks=landmarks, obstacles=_ring(60, 30), base=(60, 30),
-                                  resource=(170, 170), animat=animat))
+    animat = AnimatConfig(
+        odometry_bias=0.3,
+        odometry_drift_deg=30.0,
+        odometry_noise=0.1,
+        range_cells=40.0,
+        **LEGACY_ANIMAT,
+    )
+    landmarks = [
+        (1, 66, 60, 3),
+        (2, 54, 90, 3),
+        (3, 80, 115, 3),
+        (4, 110, 135, 3),
+        (5, 140, 150, 3),
+    ]
+    return check_world(
+        make_world(
+            landmarks=landmarks,
+            obstacles=_ring(60, 30),
+            base=(60, 30),
+            resource=(170, 170),
+            animat=animat,
+        )
+    )
 
 
 def test_the_ring_hides_the_base_except_through_the_gap():

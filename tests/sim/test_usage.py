@@ -21,7 +21,8 @@ def test_usage_counts_the_trace_and_the_events():
         first, last = frames["tick"][mine].min(), frames["tick"][mine].max()
         route = "back" if u.kind == "homing" else "direct"
         assert u.matches == sum(
-            1 for e in result.events
+            1
+            for e in result.events
             if e["type"] == "scene_matched" and e["route"] == route and first <= e["tick"] <= last
         )
         assert u.after_found

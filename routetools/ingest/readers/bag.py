@@ -148,8 +148,11 @@ class BagTopics:
         def named_topic(name: str | None, types: tuple[str, ...], role: str) -> TopicInfo | None:
             if name is None:
                 return None
-            info = by_topic.get(name) or by_topic.get(name.lstrip("/")) or by_topic.get(
-                "/" + name.lstrip("/"))
+            info = (
+                by_topic.get(name)
+                or by_topic.get(name.lstrip("/"))
+                or by_topic.get("/" + name.lstrip("/"))
+            )
             if info is None:
                 raise IngestError(
                     f"{path} has no topic {name!r} (given as the {role} topic); its topics are: "
@@ -162,9 +165,11 @@ class BagTopics:
                 )
             return info
 
-        self.camera = named_topic(named.camera, IMAGE_TYPES, "camera") or _pick(
-            [t for t in topics if t.msgtype == IMAGE_TYPES[0] and t.count]
-        ) or _pick([t for t in topics if t.msgtype == IMAGE_TYPES[1] and t.count])
+        self.camera = (
+            named_topic(named.camera, IMAGE_TYPES, "camera")
+            or _pick([t for t in topics if t.msgtype == IMAGE_TYPES[0] and t.count])
+            or _pick([t for t in topics if t.msgtype == IMAGE_TYPES[1] and t.count])
+        )
         self.camera_info = named_topic(named.camera_info, (CAMERA_INFO_TYPE,), "camera info")
         if self.camera_info is None:
             infos = [t for t in topics if t.msgtype == CAMERA_INFO_TYPE and t.count]
@@ -176,8 +181,12 @@ class BagTopics:
         if self.compass is None:
             for kind in (IMU_TYPE, MAG_TYPE, "float", ODOM_TYPE):
                 if kind == "float":
-                    pool = [t for t in topics if t.msgtype in FLOAT_TYPES and any(
-                        w in t.topic.lower() for w in ("heading", "compass", "yaw"))]
+                    pool = [
+                        t
+                        for t in topics
+                        if t.msgtype in FLOAT_TYPES
+                        and any(w in t.topic.lower() for w in ("heading", "compass", "yaw"))
+                    ]
                 else:
                     pool = [t for t in topics if t.msgtype == kind]
                 self.compass = _pick([t for t in pool if t.count])
@@ -217,8 +226,12 @@ def inspect_bag(path: Path, named: TopicChoice | None = None) -> BagListing:
     finally:
         reader.close()
     return BagListing(
-        path=str(path), storage=_storage(path), topics=tuple(topics), messages=total,
-        duration_s=duration, start_ns=start,
+        path=str(path),
+        storage=_storage(path),
+        topics=tuple(topics),
+        messages=total,
+        duration_s=duration,
+        start_ns=start,
         camera=chosen.camera.topic if chosen.camera else None,
         camera_info=chosen.camera_info.topic if chosen.camera_info else None,
         compass=chosen.compass.topic if chosen.compass else None,
@@ -297,9 +310,12 @@ class BagReader(FrameReader):
             )
         self._camera: TopicInfo = camera
         chosen = self.topics
-        logger.debug("%s: camera %s, camera info %s, compass %s, odometry %s", self.path,
-                     camera.topic, *(t.topic if t else "none" for t in (
-                         chosen.camera_info, chosen.compass, chosen.odom)))
+        logger.debug(
+            "%s: camera %s, camera info %s, compass %s, odometry %s",
+            self.path,
+            camera.topic,
+            *(t.topic if t else "none" for t in (chosen.camera_info, chosen.compass, chosen.odom)),
+        )
         start = int(self._reader.start_time)
         self._start_ns = start + (
             int(self.options.start_s * 1e9) if self.options.start_s is not None else 0
@@ -316,8 +332,11 @@ class BagReader(FrameReader):
             self._reader = None
 
     def _connections(self, info: Any) -> list[Any]:
-        return [c for c in self._reader.connections
-                if c.topic == info.topic and normalize_msgtype(c.msgtype) == info.msgtype]
+        return [
+            c
+            for c in self._reader.connections
+            if c.topic == info.topic and normalize_msgtype(c.msgtype) == info.msgtype
+        ]
 
     def _messages(
         self, infos: list[Any], start: int | None = None, stop: int | None = None
@@ -361,16 +380,24 @@ class BagReader(FrameReader):
             known = self._reader.typestore.fielddefs
             normal = normalize_msgtype(msgtype)
             name = self._typenames[msgtype] = (
-                normal if msgtype not in known and normal in known else msgtype)
+                normal if msgtype not in known and normal in known else msgtype
+            )
         return self._reader.deserialize(raw, name)
 
     def recording(self) -> Recording:
         """Read CameraInfo, heading and odometry samples (a pass that skips the images)."""
         t = self.topics
-        wanted = [x for x in {id(i): i for i in (t.camera_info, t.compass, t.odom)
-                              if i is not None}.values()]
-        render_info = [c for c in t.topics if c.topic == RENDER_INFO_TOPIC
-                       and c.msgtype == "std_msgs/msg/String"]
+        wanted = [
+            x
+            for x in {
+                id(i): i for i in (t.camera_info, t.compass, t.odom) if i is not None
+            }.values()
+        ]
+        render_info = [
+            c
+            for c in t.topics
+            if c.topic == RENDER_INFO_TOPIC and c.msgtype == "std_msgs/msg/String"
+        ]
         camera: CameraModel | None = None
         head_t: list[int] = []
         head_v: list[float] = []
@@ -383,8 +410,7 @@ class BagReader(FrameReader):
         # only the first CameraInfo is used: read it on its own and stop
         if t.camera_info is not None:
             for conn, _, msg in self._messages([t.camera_info]):
-                camera = camera_from_message(
-                    msg, f"the CameraInfo on {conn.topic} of {self.path}")
+                camera = camera_from_message(msg, f"the CameraInfo on {conn.topic} of {self.path}")
                 break
         wanted = [x for x in wanted if x.msgtype != CAMERA_INFO_TYPE]
         for conn, log_ns, msg in self._messages(wanted + render_info):
@@ -395,9 +421,12 @@ class BagReader(FrameReader):
                     doc = None
                 hints = doc if isinstance(doc, dict) else {}
                 if not isinstance(doc, dict):
-                    logger.warning("%s: the message on %s is not a JSON object; its hints "
-                                   "(dictionary, marker and cell size) are not used",
-                                   self.path, RENDER_INFO_TOPIC)
+                    logger.warning(
+                        "%s: the message on %s is not a JSON object; its hints "
+                        "(dictionary, marker and cell size) are not used",
+                        self.path,
+                        RENDER_INFO_TOPIC,
+                    )
                 continue
             stamp = _stamp_ns(msg, log_ns)
             if t.compass is not None and conn.topic == t.compass.topic:
@@ -415,11 +444,19 @@ class BagReader(FrameReader):
                 q = msg.pose.pose.orientation
                 pyaw.append(enu_yaw_to_compass_deg(quaternion_yaw_enu_deg(q.x, q.y, q.z, q.w)))
         if no_heading:
-            logger.info("%s: %d of %d messages on the compass topic %s carry no heading (an "
-                        "unset orientation or field) and were skipped", self.path, no_heading,
-                        no_heading + len(head_v), t.compass.topic if t.compass else "?")
-        count = self._camera.count if self.options.start_s is None and self.options.end_s is None \
+            logger.info(
+                "%s: %d of %d messages on the compass topic %s carry no heading (an "
+                "unset orientation or field) and were skipped",
+                self.path,
+                no_heading,
+                no_heading + len(head_v),
+                t.compass.topic if t.compass else "?",
+            )
+        count = (
+            self._camera.count
+            if self.options.start_s is None and self.options.end_s is None
             else None
+        )
         source = {
             "kind": "bag",
             "path": str(self.path),
@@ -436,13 +473,18 @@ class BagReader(FrameReader):
         return Recording(
             source=source,
             camera=camera,
-            headings=Samples(np.asarray(head_t, dtype=np.int64),
-                             {"compass_deg": np.asarray(head_v, dtype=np.float64)}),
-            poses=Samples(np.asarray(pose_t, dtype=np.int64), {
-                "x_m": np.asarray(px, dtype=np.float64),
-                "y_m": np.asarray(py, dtype=np.float64),
-                "yaw_deg": np.asarray(pyaw, dtype=np.float64),
-            }),
+            headings=Samples(
+                np.asarray(head_t, dtype=np.int64),
+                {"compass_deg": np.asarray(head_v, dtype=np.float64)},
+            ),
+            poses=Samples(
+                np.asarray(pose_t, dtype=np.int64),
+                {
+                    "x_m": np.asarray(px, dtype=np.float64),
+                    "y_m": np.asarray(py, dtype=np.float64),
+                    "yaw_deg": np.asarray(pyaw, dtype=np.float64),
+                },
+            ),
             frame_count=count,
             hints=hints,
         )
@@ -458,5 +500,12 @@ class BagReader(FrameReader):
             if compressed:
                 yield FramePayload(index, stamp, data)
             else:
-                yield FramePayload(index, stamp, data, str(msg.encoding), int(msg.width),
-                                   int(msg.height), int(msg.step))
+                yield FramePayload(
+                    index,
+                    stamp,
+                    data,
+                    str(msg.encoding),
+                    int(msg.width),
+                    int(msg.height),
+                    int(msg.step),
+                )

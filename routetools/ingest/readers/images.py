@@ -39,8 +39,12 @@ class ImageFolderReader(FrameReader):
         entries = sorted(self.path.iterdir())
         self.files = [p for p in entries if p.is_file() and p.suffix.lower() in IMAGE_SUFFIXES]
         if len(self.files) < len(entries):
-            logger.debug("%s: %d entries are not images (%s) and were skipped", self.path,
-                         len(entries) - len(self.files), ", ".join(IMAGE_SUFFIXES))
+            logger.debug(
+                "%s: %d entries are not images (%s) and were skipped",
+                self.path,
+                len(entries) - len(self.files),
+                ", ".join(IMAGE_SUFFIXES),
+            )
         if not self.files:
             raise IngestError(
                 f"{self.path} holds no images ({', '.join(IMAGE_SUFFIXES)}); nothing to ingest."
@@ -76,8 +80,10 @@ class ImageFolderReader(FrameReader):
             for line, row in enumerate(reader, start=2):
                 name = (row.get("file") or "").strip()
                 if name not in index:
-                    raise IngestError(f"timestamps file {path} line {line}: {name!r} is not an "
-                                      f"image in {self.path}.")
+                    raise IngestError(
+                        f"timestamps file {path} line {line}: {name!r} is not an "
+                        f"image in {self.path}."
+                    )
                 i = index[name]
                 seen[i] = True
                 for column in ("t_s", "compass_deg"):
@@ -89,23 +95,31 @@ class ImageFolderReader(FrameReader):
                     except ValueError:
                         value = math.nan
                     if not math.isfinite(value):
-                        raise IngestError(f"timestamps file {path} line {line}: {column} "
-                                          f"{text!r} is not a number.")
+                        raise IngestError(
+                            f"timestamps file {path} line {line}: {column} "
+                            f"{text!r} is not a number."
+                        )
                     if column == "t_s":
                         self.t_ns[i] = round(value * 1e9)
                     else:
                         self.compass[i] = value % 360.0
         if not seen.all():
             missing = self.files[int(np.argmin(seen))].name
-            raise IngestError(f"timestamps file {path} has no line for {missing}; give one line "
-                              "per image.")
+            raise IngestError(
+                f"timestamps file {path} has no line for {missing}; give one line per image."
+            )
 
     def recording(self) -> Recording:
         """The compass samples from the timestamps file (the camera comes from --camera-info)."""
         known = ~np.isnan(self.compass)
         return Recording(
-            source={"kind": "images", "path": str(self.path), "storage": "files",
-                    "topics": {}, "timestamps": str(self.timestamps) if self.timestamps else None},
+            source={
+                "kind": "images",
+                "path": str(self.path),
+                "storage": "files",
+                "topics": {},
+                "timestamps": str(self.timestamps) if self.timestamps else None,
+            },
             camera=None,
             headings=Samples(self.t_ns[known], {"compass_deg": self.compass[known]}),
             poses=Samples(),

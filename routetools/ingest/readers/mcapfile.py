@@ -99,12 +99,16 @@ class McapSource:
             except Exception as err:
                 text = str(err).strip().splitlines()
                 reason = text[0] if text and text[0] else type(err).__name__
-                topics = sorted(c.topic for c in summary.channels.values()
-                                if c.schema_id == schema_id)
+                topics = sorted(
+                    c.topic for c in summary.channels.values() if c.schema_id == schema_id
+                )
                 warnings.warn(
                     f"{self.path}: skipped topic{'s' if len(topics) != 1 else ''} "
                     f"{', '.join(topics) or '(none)'}: the schema {schema.name} cannot be "
-                    f"parsed ({reason.rstrip('.:')}).", IngestWarning, stacklevel=2)
+                    f"parsed ({reason.rstrip('.:')}).",
+                    IngestWarning,
+                    stacklevel=2,
+                )
                 continue
             usable[schema_id] = name
         counts = summary.statistics.channel_message_counts
@@ -115,17 +119,26 @@ class McapSource:
             if channel.message_encoding != "cdr":
                 warnings.warn(
                     f"{self.path}: skipped topic {channel.topic}: its messages are "
-                    f"{channel.message_encoding!r}, not ROS 2 'cdr'.", IngestWarning,
-                    stacklevel=2)
+                    f"{channel.message_encoding!r}, not ROS 2 'cdr'.",
+                    IngestWarning,
+                    stacklevel=2,
+                )
                 continue
-            self.connections.append(McapConnection(
-                channel_id, channel.topic, usable[channel.schema_id],
-                int(counts.get(channel_id, 0))))
+            self.connections.append(
+                McapConnection(
+                    channel_id,
+                    channel.topic,
+                    usable[channel.schema_id],
+                    int(counts.get(channel_id, 0)),
+                )
+            )
         self.start_time = int(summary.statistics.message_start_time)
         self.end_time = int(summary.statistics.message_end_time) + 1
 
     def messages(
-        self, connections: list[McapConnection], start: int | None = None,
+        self,
+        connections: list[McapConnection],
+        start: int | None = None,
         stop: int | None = None,
     ) -> Iterator[tuple[McapConnection, int, bytes]]:
         """``(connection, log_time_ns, raw_cdr)`` of the given connections in log-time order,
@@ -133,7 +146,8 @@ class McapSource:
         by_id = {c.id: c for c in connections}
         topics = sorted({c.topic for c in connections})
         for _, channel, message in self._reader.iter_messages(
-                topics=topics, starting_at=start, ending_before=stop, log_time_order=True):
+            topics=topics, starting_at=start, ending_before=stop, log_time_order=True
+        ):
             conn = by_id.get(channel.id)
             if conn is not None:
                 yield conn, int(message.log_time), message.data

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from routetools.api import sample_path
-from tests.conftest import group_members
+from tests.factories.processes import group_members
 
 SAMPLES = sample_path()
 WORLD = SAMPLES / "worlds" / "cfg01_sparse.yaml"

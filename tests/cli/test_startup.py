@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from tests.replay.conftest import SAMPLE_ROUTE
+from tests.factories.replay import SAMPLE_ROUTE
 
 HEAVY = ("pandas", "numpy", "cv2", "pyarrow", "matplotlib", "rosbags")
 

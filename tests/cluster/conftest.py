@@ -17,7 +17,7 @@ from typing import Any
 
 import pytest
 
-from tests.conftest import group_members
+from tests.factories.processes import group_members
 
 WORKERS = 2
 START_TIMEOUT_S = 60.0

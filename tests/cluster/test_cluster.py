@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 
 from routetools.api import sample_path
 from routetools.cli.main import app
-from tests.ingest.bags import small_bag
+from tests.factories.bags import small_bag
 
 WORLDS = sample_path("worlds")
 EXPERIMENT_WORLDS = [WORLDS / "cfg03_straight.yaml", WORLDS / "cfg01_sparse.yaml"]

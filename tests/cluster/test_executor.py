@@ -104,7 +104,7 @@ def test_without_scheduler_dask_is_never_imported(tmp_path):
     script = textwrap.dedent(f"""
         import json, sys
         from routetools.cli.main import app
-        from tests.ingest.bags import small_bag
+        from tests.factories.bags import small_bag
 
         def run(args):
             try:

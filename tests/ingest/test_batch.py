@@ -10,8 +10,7 @@ import pytest
 from typer.testing import CliRunner
 
 from routetools.cli.main import app
-
-from .bags import small_bag
+from tests.factories.bags import small_bag
 
 runner = CliRunner()
 

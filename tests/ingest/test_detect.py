@@ -10,8 +10,7 @@ import pandas as pd
 from routetools.ingest import ingest_bag
 from routetools.model.run import Run, empty_sightings
 from routetools.render import render_run
-
-from .conftest import CELL_M, FX, MARKER_M, QUIET, WIDTH, WORLD, truth
+from tests.factories.ingest import CELL_M, FX, MARKER_M, QUIET, WIDTH, WORLD, truth
 
 LANDMARK = WORLD["landmarks"][0]  # id 1 at (40, 60)
 

@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 from routetools.cli.main import app
 from routetools.io.routefile import dumps_route
 from routetools.reverse import reverse_route
-from tests.replay.conftest import SAMPLE_ROUTE
+from tests.factories.replay import SAMPLE_ROUTE
 
 runner = CliRunner()
 

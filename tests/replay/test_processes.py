@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from tests.replay.conftest import SAMPLE_ROUTE
+from tests.factories.replay import SAMPLE_ROUTE
 
 
 def test_no_process_is_left_after_a_sweep_with_two_jobs(

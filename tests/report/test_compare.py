@@ -14,7 +14,7 @@ from routetools.cli.main import app
 from routetools.errors import ReportError
 from routetools.io.files import dump_json
 from routetools.report.compare import fisher_exact, write_compare
-from tests.report.conftest import RESULT_ROWS, results_csv
+from tests.factories.report import RESULT_ROWS, results_csv
 
 
 def _wilson(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:

@@ -10,7 +10,7 @@ from routetools.model.outcome import Category, RunResult
 from routetools.report import plot_compass, plot_run_map, plot_sightings, plot_states
 from routetools.report.experiment import plot_success_by_world
 from routetools.report.sweepplots import plot_sweep
-from tests.report.conftest import write_sim_like_run
+from tests.factories.report import write_sim_like_run
 
 
 @pytest.fixture

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import re
 
 import matplotlib as mpl
 import pytest
@@ -23,8 +22,8 @@ from routetools.report import (
     write_report,
 )
 from routetools.report.style import new_figure
-from tests.replay.conftest import SAMPLE_ROUTE, following_run
-from tests.report.conftest import write_sim_like_run
+from tests.factories.replay import SAMPLE_ROUTE, following_run
+from tests.factories.report import check_figures, check_index, write_sim_like_run
 
 runner = CliRunner()
 
@@ -35,32 +34,6 @@ def report(path, out, *extra):
     )
     assert result.exit_code == 0, result.output
     return result
-
-
-def check_figures(out, stems, formats=("png", "pdf", "svg")):
-    for stem in stems:
-        for fmt in formats:
-            path = out / f"{stem}.{fmt}"
-            assert path.is_file(), path
-            assert path.stat().st_size > 1000, path
-    for stem in stems:
-        assert (out / f"{stem}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        if "pdf" in formats:
-            assert (out / f"{stem}.pdf").read_bytes()[:5] == b"%PDF-"
-        if "svg" in formats:
-            assert b"<svg" in (out / f"{stem}.svg").read_bytes()[:1000]
-
-
-def check_index(out):
-    index = (out / "index.html").read_text()
-    images = re.findall(r'<img src="([^"]+)"', index)
-    links = re.findall(r'href="([^"]+)"', index)
-    for target in images + links:
-        assert "://" not in target and not target.startswith("/"), target
-        assert (out / target).is_file(), target
-    assert "http://" not in index and "https://" not in index
-    assert "<script" not in index
-    return index, images
 
 
 def test_experiment_report_files(experiment_dir, tmp_path):

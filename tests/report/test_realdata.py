@@ -5,7 +5,7 @@ from __future__ import annotations
 from routetools.ingest import IngestOptions, ingest_bag
 from routetools.io.rundir import write_run
 from routetools.report import write_report
-from tests.report.test_figures import check_figures, check_index
+from tests.factories.report import check_figures, check_index
 
 
 def test_report_of_an_ingested_real_recording(realdata, tmp_path):

@@ -17,8 +17,7 @@ from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.report import write_report
-from tests.report.test_figures import check_figures, check_index
-from tests.report.test_tables import wilson_by_quadratic
+from tests.factories.report import check_figures, check_index, wilson_by_quadratic
 
 runner = CliRunner()
 RUN_FIGURES = ["map", "compass", "sightings", "states"]

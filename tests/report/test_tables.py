@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import json
-import math
 
 import pytest
 from typer.testing import CliRunner
@@ -13,7 +12,7 @@ from routetools.cli.main import app
 from routetools.errors import ReportError
 from routetools.model.outcome import table1
 from routetools.report import latex_escape, parse_results, summary_document
-from tests.report.conftest import RESULT_ROWS, results_csv
+from tests.factories.report import RESULT_ROWS, Z, results_csv, wilson_by_quadratic
 
 runner = CliRunner()
 
@@ -32,17 +31,6 @@ EXPECTED_CSV = [
     ["1", "repeat_failed_returned", "3", "3", "2", "2", "0", "2"],
     ["1", "never_found", "14", "14", "7", "7", "0", "7"],
 ]
-Z = 1.959963984540054
-
-
-def wilson_by_quadratic(k: int, n: int) -> tuple[float, float]:
-    """Wilson bounds as the roots of (p - x)^2 = z^2 x (1 - x) / n (independent form)."""
-    p = k / n
-    a = 1 + Z * Z / n
-    b = -(2 * p + Z * Z / n)
-    c = p * p
-    disc = math.sqrt(b * b - 4 * a * c)
-    return (-b - disc) / (2 * a), (-b + disc) / (2 * a)
 
 
 def make_report(experiment_dir, tmp_path, *extra):

@@ -16,8 +16,7 @@ from routetools.io.rundir import read_run
 from routetools.model import Bypass, Goal, ObjectKind, Run
 from routetools.scene import SceneConfig, default_scene_config, landmark_label
 from routetools.scene.build import build_route, route_window, segment_starts
-
-from .conftest import Disc, LShape, Pose, make_run, straight, turn
+from tests.factories.scene import Disc, LShape, Pose, make_run, straight, turn
 
 CONFIG = default_scene_config()
 

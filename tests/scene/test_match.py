@@ -23,8 +23,7 @@ from routetools.model import (
 )
 from routetools.reverse import reverse_route
 from routetools.scene import default_scene_config, group_landmarks, match_scene
-
-from .conftest import Disc, Pose, seen_object, visible
+from tests.factories.scene import Disc, Pose, seen_object, visible
 
 CONFIG = default_scene_config()
 

@@ -22,8 +22,7 @@ from routetools.scene import (
     objects_from_sightings,
     observe,
 )
-
-from .conftest import Disc, Pose, make_run, seen_object, view
+from tests.factories.scene import Disc, Pose, make_run, seen_object, view
 
 ORIGIN = Pose(0, 0.0, 0.0, 0.0)
 

@@ -14,19 +14,14 @@ from routetools.sim.profiles import profile_automata, profile_problems
 from routetools.sim.simulate import simulate
 from routetools.sim.tables import ODOMETRY_FORAGE
 from routetools.sim.world import AnimatConfig
-
-from .helpers import STRAIGHT, legacy, make_world, odometry_options
-
-
-def events_of(result, kind):
-    return [e for e in result.events if e["type"] == kind]
-
-
-def pass_frames(result, kind):
-    """Frames of the passes of one kind (by the events), as {pass: frames}."""
-    kinds = {e["pass"]: e["kind"] for e in events_of(result, "pass_start")}
-    frames = result.frames
-    return {p: frames[frames["pass"] == p] for p, k in kinds.items() if k == kind}
+from tests.factories.sim import (
+    STRAIGHT,
+    events_of,
+    legacy,
+    make_world,
+    odometry_options,
+    pass_frames,
+)
 
 
 def test_scout_in_an_empty_world_gives_up_and_returns():

@@ -11,9 +11,7 @@ from typer.testing import CliRunner
 from routetools.cli.main import app
 from routetools.io.rundir import read_run
 from routetools.sim.world import dumps_world
-
-from .helpers import STRAIGHT, make_world
-from .test_world import BAD
+from tests.factories.sim import BAD, STRAIGHT, make_world
 
 runner = CliRunner()
 

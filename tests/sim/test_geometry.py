@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 
 from routetools.sim.geometry import LOOKAHEAD_CELLS, Field
-
-from .helpers import make_world
+from tests.factories.sim import make_world
 
 
 def expected(px, py, heading, lx, ly, r):

@@ -29,9 +29,7 @@ from routetools.sim.config import SimOptions
 from routetools.sim.paper import PaperController, PaperMemory, reverse_sources, segments_vector
 from routetools.sim.simulate import simulate
 from routetools.sim.world import AnimatConfig, check_world, load_world
-
-from .helpers import STRAIGHT, make_world
-from .test_behaviour import events_of, pass_frames
+from tests.factories.sim import STRAIGHT, events_of, make_world, pass_frames
 
 
 def test_the_paper_controller_has_no_odometry():

@@ -21,8 +21,7 @@ import math
 from routetools.sim.profiles import profile_automata
 from routetools.sim.simulate import simulate
 from routetools.sim.world import AnimatConfig, check_world
-
-from .helpers import LEGACY_ANIMAT, make_world, odometry_options
+from tests.factories.sim import LEGACY_ANIMAT, make_world, odometry_options
 
 
 def _ring(bx: float, by: float, radius: float = 12.0, discs: int = 14) -> list[tuple]:

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from routetools.sim.simulate import simulate
 from routetools.sim.usage import UsageSummary, pass_usage
-
-from .helpers import STRAIGHT, legacy, make_world, odometry_options
+from tests.factories.sim import STRAIGHT, legacy, make_world, odometry_options
 
 
 def test_usage_counts_the_trace_and_the_events():

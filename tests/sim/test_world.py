@@ -8,8 +8,7 @@ from typer.testing import CliRunner
 from routetools.cli.main import app
 from routetools.errors import ValidationError
 from routetools.sim.world import dumps_world, load_world, parse_world, world_document
-
-from .helpers import STRAIGHT, make_world
+from tests.factories.sim import BAD, STRAIGHT, make_world
 
 GOOD = """\
 format: routetools.world
@@ -25,24 +24,6 @@ obstacles:
 animat:
   fov_deg: 90
   range: 40
-"""
-
-BAD = """\
-format: routetools.world
-version: 1
-name: ""
-size: [200, 200]
-base: {x: 30, y: 30}
-resource: {x: 199, y: 150, radius: 2}
-landmarks:
-  - {id: 1, x: 60, y: 55, radius: 3}
-  - {id: true, x: 62, y: 56, radius: -1}
-  - {id: 2, x: 61, y: 57, radius: 3}
-obstacles:
-  - {x: 100, y: 90, radius: 5, colour: red}
-animat:
-  fov_deg: 400
-  rnage: 40
 """
 
 

@@ -22,7 +22,7 @@ from routetools.model import Route, Run
 from routetools.sim.experiment import write_experiment, write_sim_run
 from routetools.sim.simulate import SimResult, simulate
 from routetools.sim.world import World, load_world
-from tests.sim.helpers import legacy, odometry_options
+from tests.factories.sim import legacy, odometry_options
 
 WORLDS = sample_path("worlds")
 STRAIGHT = WORLDS / "cfg03_straight.yaml"

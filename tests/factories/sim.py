@@ -47,3 +47,33 @@ def make_world(
 STRAIGHT = dict(
     landmarks=[(1, 106, 50, 3), (2, 94, 80, 3), (3, 106, 110, 3), (4, 94, 140, 3)],
 )
+
+
+BAD = """\
+format: routetools.world
+version: 1
+name: ""
+size: [200, 200]
+base: {x: 30, y: 30}
+resource: {x: 199, y: 150, radius: 2}
+landmarks:
+  - {id: 1, x: 60, y: 55, radius: 3}
+  - {id: true, x: 62, y: 56, radius: -1}
+  - {id: 2, x: 61, y: 57, radius: 3}
+obstacles:
+  - {x: 100, y: 90, radius: 5, colour: red}
+animat:
+  fov_deg: 400
+  rnage: 40
+"""
+
+
+def events_of(result, kind):
+    return [e for e in result.events if e["type"] == kind]
+
+
+def pass_frames(result, kind):
+    """Frames of the passes of one kind (by the events), as {pass: frames}."""
+    kinds = {e["pass"]: e["kind"] for e in events_of(result, "pass_start")}
+    frames = result.frames
+    return {p: frames[frames["pass"] == p] for p, k in kinds.items() if k == kind}

@@ -522,65 +522,82 @@ def _before_final_approach(
     }
 
 
-def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGMENTATION) -> Route:
-    """Build the direct route a run shows (see the module docstring for every rule).
+@dataclass(frozen=True, slots=True)
+class _Window:
+    """The frames of the outbound search (step 1) and what was seen at them."""
 
-    Raises:
-        SceneError: the run is unusable: no frames, no heading or compass to segment it,
-            or no landmark seen at all.
-    """
-    check_segmentation(segmentation)
+    ticks: np.ndarray
+    headings: np.ndarray  # NaN filled from the neighbours
+    compass: np.ndarray  # NaN where unknown
+    seen: dict[int, tuple[Landmark, ...]]  # the landmarks seen at each tick (no base)
+    heading_source: str
+
+    def view(self, index: int) -> tuple[Landmark, ...]:
+        return self.seen.get(int(self.ticks[index]), ())
+
+
+def _observe(run: Run, config: SceneConfig, where: str) -> _Window:
+    """Step 1 and the landmarks of every frame of the window (raises when unusable)."""
     frames = run.frames
-    where = f"the run {run.path}" if run.path is not None else "the run"
     if len(frames) == 0:
         raise SceneError(f"{where} has no frames; record or simulate a run with frames.")
-    ticks_all = frames["tick"].to_numpy().astype(np.int64)
     headings_all, heading_source = run_headings(run)
-    compass_all = frames["compass_deg"].to_numpy(dtype=float, na_value=np.nan)
     first, last = route_window(run)
-    ticks = ticks_all[first : last + 1]
+    ticks = frames["tick"].to_numpy().astype(np.int64)[first : last + 1]
     headings = headings_all[first : last + 1]
-    compass = compass_all[first : last + 1]
+    compass = frames["compass_deg"].to_numpy(dtype=float, na_value=np.nan)[first : last + 1]
     if np.isnan(headings).all():
         raise SceneError(
             f"{where} has no compass_deg or yaw_deg reading in ticks {ticks[0]}..{ticks[-1]}; "
             "a route needs headings, so ingest or simulate the run with a compass."
         )
-    headings = _fill_nan(headings)
     window_sightings = run.sightings[
         (run.sightings["tick"] >= ticks[0]) & (run.sightings["tick"] <= ticks[-1])
     ]
-    objects = objects_by_tick(window_sightings)
     # The base is where a direct route starts, not a landmark of its scenes.
     seen: dict[int, tuple[Landmark, ...]] = {
         tick: group_landmarks([o for o in objs if o.kind is not ObjectKind.BASE], config)
-        for tick, objs in objects.items()
+        for tick, objs in objects_by_tick(window_sightings).items()
     }
     if not any(seen.values()):
         raise SceneError(
             f"{where} shows no landmark or resource in ticks {ticks[0]}..{ticks[-1]}; "
             "there is no scene to memorise."
         )
+    return _Window(ticks, _fill_nan(headings), compass, seen, heading_source)
 
-    memorised = [e["tick"] for e in run.events if e["type"] == "scene_memorised"]
-    memorised = sorted({t for t in memorised if ticks[0] <= t <= ticks[-1]})
-    tracks: list[LandmarkTrack] | None = None
+
+def _segment_window(
+    run: Run, window: _Window, segmentation: str, config: SceneConfig
+) -> tuple[_Window, str, list[int], list[LandmarkTrack] | None]:
+    """Step 2: the segments' first frames, from the events or by ``segmentation``; the
+    window (without events: the resource only from its final approach), the segmentation
+    used and the landmark tracks (``None`` with events)."""
+    ticks = window.ticks
+    memorised = sorted(
+        {
+            e["tick"]
+            for e in run.events
+            if e["type"] == "scene_memorised" and ticks[0] <= e["tick"] <= ticks[-1]
+        }
+    )
     if memorised:
-        used_segmentation = "events"
         starts = sorted({int(np.searchsorted(ticks, t, side="left")) for t in memorised})
-        starts = [s for s in starts if s < ticks.size]
-    else:
-        used_segmentation = segmentation
-        seen = _before_final_approach(seen, config)
-        tracks = track_landmarks(ticks.tolist(), headings, seen)
-        starts = _segment(segmentation, ticks, headings, tracks, config)
+        return window, "events", [s for s in starts if s < ticks.size], None
+    window = dataclasses.replace(window, seen=_before_final_approach(window.seen, config))
+    tracks = track_landmarks(ticks.tolist(), window.headings, window.seen)
+    starts = _segment(segmentation, ticks, window.headings, tracks, config)
+    return window, segmentation, starts, tracks
 
-    # Segment bounds, and the frame at which each scene is memorised (first with sightings).
-    bounds = [*starts, ticks.size]
-    segments: list[tuple[int, int, int]] = []  # (start index, end index, memorise index)
+
+def _memorise_frames(window: _Window, starts: list[int], where: str) -> list[tuple[int, int, int]]:
+    """(start, end, memorise) frame indices of each segment, memorised at its first frame
+    with sightings; a segment in which nothing is seen is merged into the previous one."""
+    bounds = [*starts, window.ticks.size]
+    segments: list[tuple[int, int, int]] = []
     for k in range(len(starts)):
         start, end = bounds[k], bounds[k + 1]
-        memorise = next((i for i in range(start, end) if seen.get(int(ticks[i]))), None)
+        memorise = next((i for i in range(start, end) if window.view(i)), None)
         if memorise is None:
             if segments:
                 s0, _, m0 = segments[-1]
@@ -591,28 +608,36 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
         raise SceneError(
             f"{where} shows no landmark or resource in any segment; there is no scene to memorise."
         )
+    return segments
 
+
+def _scenes(
+    window: _Window,
+    segments: list[tuple[int, int, int]],
+    from_events: bool,
+    tracks: Sequence[LandmarkTrack] | None,
+    config: SceneConfig,
+) -> tuple[list[Scene], list[dict[str, Any]], bool]:
+    """Steps 3-5: a scene per segment, up to the goal scene; the references chosen, and
+    whether the resource was seen."""
+    ticks, seen = window.ticks, window.seen
     resource_ticks = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
     resource_tick = resource_ticks[0] if resource_ticks else None
     final_index = ticks.size - 1
-
     scenes: list[Scene] = []
     references: list[dict[str, Any]] = []
-    goal_at = [
-        _is_resource_visible(seen[int(ticks[memorise])]) is not None for _, _, memorise in segments
-    ]
+    goal_at = [_is_resource_visible(window.view(memorise)) is not None for *_, memorise in segments]
     for k, (start, end, memorise) in enumerate(segments):
-        landmarks = seen[int(ticks[memorise])]
+        landmarks = window.view(memorise)
         end_index = min(end, final_index)  # the next segment's first frame ends this one
-        t_end = int(ticks[end_index])
         goal_index = _is_resource_visible(landmarks)
         # With events, a later memorised scene that shows the resource is the goal scene;
         # otherwise the segment is cut where the resource first comes into view.
-        wait_for_event = used_segmentation == "events" and any(goal_at[k + 1 :])
+        wait_for_event = from_events and any(goal_at[k + 1 :])
         if (
             resource_tick is not None
             and goal_index is None
-            and resource_tick <= t_end
+            and resource_tick <= int(ticks[end_index])
             and not wait_for_event
         ):
             # The resource comes into view during this segment: close it there and add a
@@ -621,68 +646,50 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
             # (a segment shorter than min_segment_ticks before it becomes the goal scene)
             if cut > memorise and ticks[cut] - ticks[start] >= config.min_segment_ticks:
                 scenes.append(
-                    _scene(
-                        ticks,
-                        headings,
-                        compass,
-                        start,
-                        cut,
-                        memorise,
-                        landmarks,
-                        config,
-                        frame_ticks=[int(t) for t in ticks[memorise : cut + 1]],
-                        seen=seen,
-                        references=references,
-                        tracks=tracks,
-                    )
+                    _scene(window, start, cut, memorise, landmarks, config, references, tracks)
                 )
                 start = cut
-            landmarks = seen[int(ticks[cut])]
+            landmarks = window.view(cut)
             goal_index = _is_resource_visible(landmarks)
             memorise = cut
         if goal_index is not None:
             scenes.append(
                 _goal_scene(
-                    ticks,
-                    headings,
-                    compass,
-                    start,
-                    final_index,
-                    memorise,
-                    landmarks,
-                    goal_index,
-                    config,
-                    references,
+                    window, start, final_index, memorise, landmarks, goal_index, config, references
                 )
             )
             break
         scenes.append(
-            _scene(
-                ticks,
-                headings,
-                compass,
-                start,
-                end_index,
-                memorise,
-                landmarks,
-                config,
-                frame_ticks=[int(t) for t in ticks[memorise : end_index + 1]],
-                seen=seen,
-                references=references,
-                tracks=tracks,
-            )
+            _scene(window, start, end_index, memorise, landmarks, config, references, tracks)
         )
+    return scenes, references, resource_tick is not None
 
+
+def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGMENTATION) -> Route:
+    """Build the direct route a run shows (see the module docstring for every rule).
+
+    Raises:
+        SceneError: the run is unusable: no frames, no heading or compass to segment it,
+            or no landmark seen at all.
+    """
+    check_segmentation(segmentation)
+    where = f"the run {run.path}" if run.path is not None else "the run"
+    window = _observe(run, config, where)
+    window, used_segmentation, starts, tracks = _segment_window(run, window, segmentation, config)
+    segments = _memorise_frames(window, starts, where)
+    scenes, references, resource_seen = _scenes(
+        window, segments, used_segmentation == "events", tracks, config
+    )
     meta: dict[str, Any] = {
         "built_by": "routetools scene build",
         "run": str(run.path) if run.path is not None else None,
         "source": run.meta.get("source"),
         "tick_s": run.meta.get("tick_s"),
         "cell_m": run.meta.get("cell_m"),
-        "window_ticks": [int(ticks[0]), int(ticks[-1])],
+        "window_ticks": [int(window.ticks[0]), int(window.ticks[-1])],
         "segmentation": used_segmentation,
-        "heading_from": heading_source,
-        "resource_seen": resource_tick is not None,
+        "heading_from": window.heading_source,
+        "resource_seen": resource_seen,
         "resource_reached": any(e["type"] == "reached_resource" for e in run.events),
         "references": references,
         "scene_config": config_to_dict(config),
@@ -723,20 +730,17 @@ def _compass_of(compass: np.ndarray, memorise: int, end: int, heading_deg: float
 
 
 def _scene(
-    ticks: np.ndarray,
-    headings: np.ndarray,
-    compass: np.ndarray,
+    window: _Window,
     start: int,
     end_index: int,
     memorise: int,
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
-    *,
-    frame_ticks: list[int],
-    seen: dict[int, tuple[Landmark, ...]],
     references: list[dict[str, Any]],
-    tracks: Sequence[LandmarkTrack] | None = None,
+    tracks: Sequence[LandmarkTrack] | None,
 ) -> Scene:
+    ticks, seen = window.ticks, window.seen
+    frame_ticks = [int(t) for t in ticks[memorise : end_index + 1]]
     passed = frozenset(id_key(i) for i in references[-1]["ids"]) if references else frozenset()
     closest = (
         None if tracks is None else _closest_track(tracks, memorise, end_index, config, passed)
@@ -771,7 +775,7 @@ def _scene(
         where = landmark_bearing(landmarks[index])
         bypass = _side(where.dir_deg) if where is not None else Bypass.LEFT
     assert bypass is not None
-    heading = _heading_of(headings, memorise, end_index, config)
+    heading = _heading_of(window.headings, memorise, end_index, config)
     references.append(
         {
             "scene": len(references),
@@ -784,15 +788,13 @@ def _scene(
         t_start_tick=int(ticks[start]),
         t_end_tick=int(ticks[end_index]),
         heading_deg=heading,
-        compass_deg=_compass_of(compass, memorise, end_index + 1, heading),
+        compass_deg=_compass_of(window.compass, memorise, end_index + 1, heading),
         landmarks=_with_reference(landmarks, index, bypass),
     )
 
 
 def _goal_scene(
-    ticks: np.ndarray,
-    headings: np.ndarray,
-    compass: np.ndarray,
+    window: _Window,
     start: int,
     end_index: int,
     memorise: int,
@@ -801,7 +803,8 @@ def _goal_scene(
     config: SceneConfig,
     references: list[dict[str, Any]],
 ) -> Scene:
-    heading = _heading_of(headings, memorise, end_index, config)
+    ticks = window.ticks
+    heading = _heading_of(window.headings, memorise, end_index, config)
     references.append(
         {
             "scene": len(references),
@@ -814,7 +817,7 @@ def _goal_scene(
         t_start_tick=int(ticks[start]),
         t_end_tick=int(ticks[end_index]),
         heading_deg=heading,
-        compass_deg=_compass_of(compass, memorise, end_index + 1, heading),
+        compass_deg=_compass_of(window.compass, memorise, end_index + 1, heading),
         landmarks=_with_reference(landmarks, goal_index, Bypass.NONE),
     )
 

@@ -13,12 +13,13 @@ import pandas as pd
 from routetools import __version__
 from routetools.model import RUN_FORMAT, RUN_VERSION, Route, Run
 from routetools.model.outcome import RunResult
+from routetools.model.run import SIGHTING_COLUMNS
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig, default_scene_config
 from routetools.sim.automata import Automaton
 from routetools.sim.config import CELL_M, TICK_S, SimOptions
-from routetools.sim.controller import make_controller
-from routetools.sim.geometry import Field
+from routetools.sim.controller import BaseController, make_controller
+from routetools.sim.geometry import Field, Seen
 from routetools.sim.odometry import Odometer
 from routetools.sim.passes import Outcome
 from routetools.sim.pathint import OdometryController
@@ -129,15 +130,7 @@ def simulate(
     res_reach = resource.radius_cells + body + 0.5
     margin = options.control.corridor_margin_cells
     blocked = False
-    record = options.record
-    f_tick: list[int] = []
-    f_compass: list[float] = []
-    f_x: list[float] = []
-    f_y: list[float] = []
-    f_yaw: list[float] = []
-    f_pass: list[int] = []
-    f_state: list[str] = []
-    s_rows: list[tuple[Any, ...]] = []
+    recorder = _Recorder(field_) if options.record else None
     tick = 0
     for tick in range(options.ticks):
         compass = (yaw + rng.normal(0.0, animat.compass_noise_deg)) % 360.0
@@ -153,78 +146,17 @@ def simulate(
             blocked=blocked,
         )
         turn, forward = controller.step(tick, percept)
-        if record:
-            f_tick.append(tick)
-            f_compass.append(compass)
-            f_x.append(x)
-            f_y.append(y)
-            f_yaw.append(yaw)
-            f_pass.append(controller.book.number)
-            f_state.append(controller.state_label())
-            for k in range(len(seen)):
-                index = int(seen.index[k])
-                s_rows.append(
-                    (
-                        tick,
-                        field_.id_strings[index],
-                        field_.kind_names[index],
-                        float(seen.left_dir[k]),
-                        float(seen.left_dist[k]),
-                        float(seen.center_dir[k]),
-                        float(seen.center_dist[k]),
-                        float(seen.right_dir[k]),
-                        float(seen.right_dist[k]),
-                    )
-                )
+        if recorder is not None:
+            recorder.add(tick, compass, x, y, yaw, controller, seen)
         if controller.finished:
             break
         # physics: turn (limited), then move forward unless blocked
         turn = max(-animat.turn_deg_per_tick, min(animat.turn_deg_per_tick, turn))
         yaw = (yaw + turn) % 360.0
-        step = max(0.0, min(forward, animat.speed_cells_per_tick))
-        rad = math.radians(yaw)
-        moved = 0.0
-        blocked = False
-        if step > 0:
-            nx, ny = x + step * math.sin(rad), y + step * math.cos(rad)
-            if field_.collides(nx, ny):
-                blocked = True
-            else:
-                x, y, moved = nx, ny, step
+        x, y, moved, blocked = _move(field_, x, y, yaw, forward, animat.speed_cells_per_tick)
         if odometric is not None and odometer is not None:
             odometric.odometry(*odometer.read(moved, (compass + turn) % 360.0))
     outcome = controller.book.outcome(tick + 1)
-    frames = sightings = None
-    if record:
-        frames = pd.DataFrame(
-            {
-                "tick": np.asarray(f_tick, dtype=np.int64),
-                "t_ns": np.asarray([round(t * TICK_S * 1e9) for t in f_tick], dtype=np.int64),
-                "compass_deg": np.asarray(f_compass, dtype=float),
-                "x": np.asarray(f_x, dtype=float),
-                "y": np.asarray(f_y, dtype=float),
-                "yaw_deg": np.asarray(f_yaw, dtype=float),
-                "pass": np.asarray(f_pass, dtype=np.int64),
-                "state": pd.array(f_state, dtype="string"),
-            }
-        )
-        columns = [
-            "tick",
-            "id",
-            "kind",
-            "left_dir_deg",
-            "left_dist",
-            "center_dir_deg",
-            "center_dist",
-            "right_dir_deg",
-            "right_dist",
-        ]
-        sightings = pd.DataFrame.from_records(s_rows, columns=columns)
-        sightings["tick"] = sightings["tick"].astype(np.int64)
-        for name in ("id", "kind"):
-            sightings[name] = sightings[name].astype("string")
-        for name in columns[3:]:
-            sightings[name] = sightings[name].astype(float)
     mem = controller.mem
     direct = mem.direct
     back = (
@@ -238,7 +170,85 @@ def simulate(
         outcome=outcome,
         direct=direct,
         back=back,
-        frames=frames,
-        sightings=sightings,
+        frames=recorder.frames() if recorder is not None else None,
+        sightings=recorder.sightings() if recorder is not None else None,
         events=tuple(controller.events),
     )
+
+
+def _move(
+    field_: Field, x: float, y: float, yaw: float, forward: float, speed: float
+) -> tuple[float, float, float, bool]:
+    """Move ``forward`` (at most ``speed``) cells on ``yaw`` unless that collides: the new
+    position, the distance moved and whether the move was blocked."""
+    step = max(0.0, min(forward, speed))
+    if step <= 0:
+        return x, y, 0.0, False
+    rad = math.radians(yaw)
+    nx, ny = x + step * math.sin(rad), y + step * math.cos(rad)
+    if field_.collides(nx, ny):
+        return x, y, 0.0, True
+    return nx, ny, step, False
+
+
+class _Recorder:
+    """The frames and sightings tables of a simulated run, tick by tick."""
+
+    def __init__(self, field_: Field) -> None:
+        self.field = field_
+        self.columns: dict[str, list[Any]] = {
+            name: [] for name in ("tick", "compass_deg", "x", "y", "yaw_deg", "pass", "state")
+        }
+        self.rows: list[tuple[Any, ...]] = []
+
+    def add(
+        self,
+        tick: int,
+        compass: float,
+        x: float,
+        y: float,
+        yaw: float,
+        controller: BaseController,
+        seen: Seen,
+    ) -> None:
+        """One tick: the pose, pass and state, and every object seen."""
+        for name, value in zip(
+            self.columns,
+            (tick, compass, x, y, yaw, controller.book.number, controller.state_label()),
+            strict=True,
+        ):
+            self.columns[name].append(value)
+        for k in range(len(seen)):
+            index = int(seen.index[k])
+            self.rows.append(
+                (
+                    tick,
+                    self.field.id_strings[index],
+                    self.field.kind_names[index],
+                    float(seen.left_dir[k]),
+                    float(seen.left_dist[k]),
+                    float(seen.center_dir[k]),
+                    float(seen.center_dist[k]),
+                    float(seen.right_dir[k]),
+                    float(seen.right_dist[k]),
+                )
+            )
+
+    def frames(self) -> pd.DataFrame:
+        c = self.columns
+        return pd.DataFrame(
+            {
+                "tick": np.asarray(c["tick"], dtype=np.int64),
+                "t_ns": np.asarray([round(t * TICK_S * 1e9) for t in c["tick"]], dtype=np.int64),
+                "compass_deg": np.asarray(c["compass_deg"], dtype=float),
+                "x": np.asarray(c["x"], dtype=float),
+                "y": np.asarray(c["y"], dtype=float),
+                "yaw_deg": np.asarray(c["yaw_deg"], dtype=float),
+                "pass": np.asarray(c["pass"], dtype=np.int64),
+                "state": pd.array(c["state"], dtype="string"),
+            }
+        )
+
+    def sightings(self) -> pd.DataFrame:
+        sightings = pd.DataFrame.from_records(self.rows, columns=list(SIGHTING_COLUMNS))
+        return sightings.astype(dict(SIGHTING_COLUMNS))

@@ -293,13 +293,59 @@ def _evaluate(
     reasons: list[str] = []
     failures: list[str] = []
     matched_pairs = [(i, j) for i, j in enumerate(assignment) if j is not None]
-    m = len(mem)
-
-    # Presence and the reference landmark.
     reference_index = assignment[ref] if ref is not None else None
+    presence, clutter = _presence(
+        mem, obs, ref, assignment, similarity, matched_pairs, explain, reasons, failures
+    )
+    order, relations = _relations(mem, obs, matched_pairs, config, explain, reasons, failures)
+    categories = _categories(mem, obs, matched_pairs, config, explain, reasons)
+    terms: list[tuple[str, float, float]] = [
+        ("presence", presence, config.weight_presence),
+        ("clutter", clutter, config.weight_clutter),
+        ("order", order, config.weight_order),
+        ("relations", relations, config.weight_relations),
+        ("categories", categories, config.weight_categories),
+    ]
+    compass = _compass(compass_deg, memorised.compass_deg, config, explain, reasons, failures)
+    if compass is not None:
+        terms.append(("compass", compass, config.weight_compass))
+
+    total_weight = sum(w for _, _, w in terms if w > 0)
+    score = sum(v * w for _, v, w in terms) / total_weight if total_weight > 0 else 0.0
+    score = min(1.0, max(0.0, score))
+    if score < config.match_threshold:
+        failures.append(f"score {score:.2f} below threshold {config.match_threshold:g}")
+    matched = not failures
+    if matched:
+        reasons.append(f"matched: score {score:.2f} >= threshold {config.match_threshold:g}")
+    else:
+        reasons.append(f"not matched: {'; '.join(failures)}")
+    return MatchResult(
+        matched=matched,
+        score=score,
+        correspondence=tuple(enumerate(assignment)),
+        reference_index=reference_index,
+        reasons=tuple(reasons),
+        terms=tuple((name, value) for name, value, _ in terms),
+    )
+
+
+def _presence(
+    mem: list[_View],
+    obs: list[_View],
+    ref: int | None,
+    assignment: list[int | None],
+    similarity: list[list[float]],
+    matched_pairs: list[tuple[int, int]],
+    explain: bool,
+    reasons: list[str],
+    failures: list[str],
+) -> tuple[float, float]:
+    """Presence (the memorised landmarks found, by similarity) and clutter (the share of
+    what is seen that the scene holds); the reference landmark must be found."""
     if ref is None:
         failures.append("the memorised scene has no reference landmark")
-    elif reference_index is None:
+    elif assignment[ref] is None:
         failures.append(f"reference landmark {mem[ref].label} not found")
     if explain:
         for i, j in enumerate(assignment):
@@ -314,11 +360,24 @@ def _evaluate(
         for j, view in enumerate(obs):
             if j not in used:
                 reasons.append(f"observed #{j} {view.label} is not in the memorised scene")
+    m = len(mem)
     presence = sum(similarity[i][j] for i, j in matched_pairs) / m if m else 0.0
     extra = len(obs) - len(matched_pairs)
     clutter = len(matched_pairs) / (len(matched_pairs) + extra) if matched_pairs else 0.0
+    return presence, clutter
 
-    # Pairwise relations: left-of / right-of and nearer / farther.
+
+def _relations(
+    mem: list[_View],
+    obs: list[_View],
+    matched_pairs: list[tuple[int, int]],
+    config: SceneConfig,
+    explain: bool,
+    reasons: list[str],
+    failures: list[str],
+) -> tuple[float, float]:
+    """Pairwise relations of the matched landmarks: left-of / right-of (the order) and
+    nearer / farther; each the share of pairs that held (1 when there is no pair)."""
     order_pairs = order_held = 0
     rel_pairs = rel_held = 0
     tol = config.order_tolerance_deg
@@ -366,8 +425,19 @@ def _evaluate(
         reasons.append(f"nearer/farther: {rel_held} of {rel_pairs} pairs held")
     order = order_held / order_pairs if order_pairs else 1.0
     relations = rel_held / rel_pairs if rel_pairs else 1.0
+    return order, relations
 
-    # Categories of each matched landmark.
+
+def _categories(
+    mem: list[_View],
+    obs: list[_View],
+    matched_pairs: list[tuple[int, int]],
+    config: SceneConfig,
+    explain: bool,
+    reasons: list[str],
+) -> float:
+    """How far each matched landmark moved on the direction and distance scales (0 steps:
+    1, 4 or more: 0), averaged."""
     steps: list[float] = []
     for i, j in matched_pairs:
         a, b = mem[i].place, obs[j].place
@@ -382,52 +452,35 @@ def _evaluate(
                 f"{config.distance_category(a.dist_cells)}; observed "
                 f"{config.direction_category(b.dir_deg)}, {config.distance_category(b.dist_cells)}"
             )
-    categories = sum(steps) / len(steps) if steps else 0.0
+    return sum(steps) / len(steps) if steps else 0.0
 
-    # Compass.
-    terms: list[tuple[str, float, float]] = [
-        ("presence", presence, config.weight_presence),
-        ("clutter", clutter, config.weight_clutter),
-        ("order", order, config.weight_order),
-        ("relations", relations, config.weight_relations),
-        ("categories", categories, config.weight_categories),
-    ]
-    now, then = compass_deg, memorised.compass_deg
+
+def _compass(
+    now: float | None,
+    then: float | None,
+    config: SceneConfig,
+    explain: bool,
+    reasons: list[str],
+    failures: list[str],
+) -> float | None:
+    """The compass term (``None`` when either reading is unknown: not checked); a reading
+    beyond the tolerance fails the match."""
     if now is None or then is None or _is_unknown(now) or _is_unknown(then):
         side = "observed" if _is_unknown(now) else "memorised"
         reasons.append(f"compass unknown ({side} reading missing), not checked")
-    else:
-        diff = abs(wrap_dir_deg(now - then))
-        within = diff <= config.compass_tolerance_deg
-        text = (
-            f"compass {now:.1f} vs {then:.1f} "
-            f"{'within' if within else 'beyond'} tolerance {config.compass_tolerance_deg:g}"
-        )
-        if within:
-            if explain:
-                reasons.append(text)
-        else:
-            failures.append(text)
-        terms.append(("compass", 1.0 - diff / 180.0, config.weight_compass))
-
-    total_weight = sum(w for _, _, w in terms if w > 0)
-    score = sum(v * w for _, v, w in terms) / total_weight if total_weight > 0 else 0.0
-    score = min(1.0, max(0.0, score))
-    if score < config.match_threshold:
-        failures.append(f"score {score:.2f} below threshold {config.match_threshold:g}")
-    matched = not failures
-    if matched:
-        reasons.append(f"matched: score {score:.2f} >= threshold {config.match_threshold:g}")
-    else:
-        reasons.append(f"not matched: {'; '.join(failures)}")
-    return MatchResult(
-        matched=matched,
-        score=score,
-        correspondence=tuple(enumerate(assignment)),
-        reference_index=reference_index,
-        reasons=tuple(reasons),
-        terms=tuple((name, value) for name, value, _ in terms),
+        return None
+    diff = abs(wrap_dir_deg(now - then))
+    within = diff <= config.compass_tolerance_deg
+    text = (
+        f"compass {now:.1f} vs {then:.1f} "
+        f"{'within' if within else 'beyond'} tolerance {config.compass_tolerance_deg:g}"
     )
+    if within:
+        if explain:
+            reasons.append(text)
+    else:
+        failures.append(text)
+    return 1.0 - diff / 180.0
 
 
 def _sign(value: int) -> int:

@@ -27,7 +27,7 @@ def sample_path(name: str = "") -> Path:
             for d in root.iterdir()
             if not d.name.startswith(("_", "."))
             for f in (d.iterdir() if d.is_dir() else [d])
-            if not f.name.startswith(("_", ".")) and not f.name.endswith(".py")
+            if not f.name.startswith(("_", "."))
         )
         raise RouteToolsError(f"there is no sample {name!r}; the samples are {', '.join(known)}.")
     return Path(str(target))

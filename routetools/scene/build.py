@@ -739,8 +739,6 @@ def _scene(
     references: list[dict[str, Any]],
     tracks: Sequence[LandmarkTrack] | None,
 ) -> Scene:
-    ticks, seen = window.ticks, window.seen
-    frame_ticks = [int(t) for t in ticks[memorise : end_index + 1]]
     passed = frozenset(id_key(i) for i in references[-1]["ids"]) if references else frozenset()
     closest = (
         None if tracks is None else _closest_track(tracks, memorise, end_index, config, passed)
@@ -750,11 +748,12 @@ def _scene(
     if closest is not None:
         # the scene is memorised where its reference is first seen in the segment
         memorise, index, bypass = closest
-        landmarks = seen[int(ticks[memorise])]
+        landmarks = window.view(memorise)
         rule = "closest"
     else:
+        frame_ticks = [int(t) for t in window.ticks[memorise : end_index + 1]]
         index, bypass, rule = _choose_passed(
-            landmarks, frame_ticks, seen, config, closest_first=tracks is None
+            landmarks, frame_ticks, window.seen, config, closest_first=tracks is None
         )
     if index is None:
         used = [i for ref in references for i in ref["ids"]]
@@ -762,7 +761,7 @@ def _scene(
         if index is None and tracks is not None:
             # the scout memorises when it sees a landmark it has not gone around yet
             for later in range(memorise + 1, end_index + 1):
-                view = seen.get(int(ticks[later]), ())
+                view = window.view(later)
                 index = choose_reference(view, config, exclude=used, goal_kind=None)
                 if index is not None:
                     memorise, landmarks = later, view
@@ -785,8 +784,8 @@ def _scene(
         }
     )
     return Scene(
-        t_start_tick=int(ticks[start]),
-        t_end_tick=int(ticks[end_index]),
+        t_start_tick=int(window.ticks[start]),
+        t_end_tick=int(window.ticks[end_index]),
         heading_deg=heading,
         compass_deg=_compass_of(window.compass, memorise, end_index + 1, heading),
         landmarks=_with_reference(landmarks, index, bypass),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections import defaultdict
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -196,9 +197,7 @@ class _Recorder:
 
     def __init__(self, field_: Field) -> None:
         self.field = field_
-        self.columns: dict[str, list[Any]] = {
-            name: [] for name in ("tick", "compass_deg", "x", "y", "yaw_deg", "pass", "state")
-        }
+        self.columns: defaultdict[str, list[Any]] = defaultdict(list)
         self.rows: list[tuple[Any, ...]] = []
 
     def add(
@@ -212,11 +211,16 @@ class _Recorder:
         seen: Seen,
     ) -> None:
         """One tick: the pose, pass and state, and every object seen."""
-        for name, value in zip(
-            self.columns,
-            (tick, compass, x, y, yaw, controller.book.number, controller.state_label()),
-            strict=True,
-        ):
+        row = {
+            "tick": tick,
+            "compass_deg": compass,
+            "x": x,
+            "y": y,
+            "yaw_deg": yaw,
+            "pass": controller.book.number,
+            "state": controller.state_label(),
+        }
+        for name, value in row.items():
             self.columns[name].append(value)
         for k in range(len(seen)):
             index = int(seen.index[k])

@@ -14,6 +14,7 @@ from routetools.report.style import (
     figure_of,
     figure_style,
     integer_ticks,
+    marker_entry,
     readable,
     root_figure,
     seconds_axis,
@@ -84,14 +85,11 @@ def plot_replay_scenes(
                 zorder=5,
             )
             handles.append(
-                Line2D(
-                    [],
-                    [],
-                    linestyle="",
+                marker_entry(
+                    "scene recognised",
                     marker="o",
                     color=OKABE_ITO["green"],
                     markeredgecolor="black",
-                    label="scene recognised",
                 )
             )
         lost = outcome.get("lost")
@@ -108,15 +106,12 @@ def plot_replay_scenes(
                 zorder=6,
             )
             handles.append(
-                Line2D(
-                    [],
-                    [],
-                    linestyle="",
+                marker_entry(
+                    "lost again",
                     marker="X",
                     markersize=6,
                     color="white",
                     markeredgecolor=OKABE_ITO["vermillion"],
-                    label="lost again",
                 )
             )
         if lost:
@@ -150,15 +145,12 @@ def plot_replay_scenes(
             )
             handles.insert(
                 2 if recognised else 1,
-                Line2D(
-                    [],
-                    [],
-                    linestyle="",
+                marker_entry(
+                    "route lost (first)",
                     marker="X",
                     markersize=8,
                     color=OKABE_ITO["vermillion"],
                     markeredgecolor="black",
-                    label="route lost (first)",
                 ),
             )
         if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
@@ -173,15 +165,12 @@ def plot_replay_scenes(
                 zorder=6,
             )
             handles.append(
-                Line2D(
-                    [],
-                    [],
-                    linestyle="",
+                marker_entry(
+                    "log reached the goal",
                     marker="*",
                     markersize=10,
                     color=OKABE_ITO["orange"],
                     markeredgecolor="black",
-                    label="log reached the goal",
                 )
             )
         labels = [
@@ -243,14 +232,7 @@ def plot_replay_scores(
                 zorder=5 if big else 3,
             )
             handles.append(
-                Line2D(
-                    [],
-                    [],
-                    linestyle="",
-                    marker=VERDICT_MARKERS[verdict],
-                    color=colour,
-                    label=readable(verdict),
-                )
+                marker_entry(readable(verdict), marker=VERDICT_MARKERS[verdict], color=colour)
             )
         if threshold is not None:
             ax.axhline(threshold, color=OKABE_ITO["purple"], linestyle="--", linewidth=1.0)
@@ -371,15 +353,12 @@ def plot_replay_map(
             )
         if recognised:
             handles.append(
-                Line2D(
-                    [],
-                    [],
-                    linestyle="",
+                marker_entry(
+                    "scene recognised here",
                     marker="o",
                     markersize=8,
                     color=OKABE_ITO["green"],
                     markeredgecolor="black",
-                    label="scene recognised here",
                 )
             )
         losses = outcome.get("losses") or []
@@ -428,28 +407,22 @@ def plot_replay_map(
                     },
                 )
                 handles.append(
-                    Line2D(
-                        [],
-                        [],
-                        linestyle="",
+                    marker_entry(
+                        "route lost (first)",
                         marker="X",
                         markersize=9,
                         color=OKABE_ITO["vermillion"],
                         markeredgecolor="black",
-                        label="route lost (first)",
                     )
                 )
             if len(losses) > 1:
                 handles.append(
-                    Line2D(
-                        [],
-                        [],
-                        linestyle="",
+                    marker_entry(
+                        "lost again",
                         marker="X",
                         markersize=7,
                         color="white",
                         markeredgecolor=OKABE_ITO["vermillion"],
-                        label="lost again",
                     )
                 )
         if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
@@ -465,15 +438,12 @@ def plot_replay_map(
                     zorder=9,
                 )
                 handles.append(
-                    Line2D(
-                        [],
-                        [],
-                        linestyle="",
+                    marker_entry(
+                        "log reached the goal",
                         marker="*",
                         markersize=11,
                         color=OKABE_ITO["orange"],
                         markeredgecolor="black",
-                        label="log reached the goal",
                     )
                 )
         ax.set_aspect("equal", adjustable="box")

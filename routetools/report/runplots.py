@@ -22,6 +22,7 @@ from routetools.report.style import (
     figure_of,
     figure_style,
     integer_ticks,
+    marker_entry,
     readable,
     seconds_axis,
 )
@@ -244,7 +245,6 @@ def draw_objects(
     """Draw the run's field and objects: its world when ``meta["world"]`` has one, else the
     objects placed from the sightings (translucent). Returns the legend handles, the place
     ``(x, y, radius)`` of each object id, and the world (or None)."""
-    from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, RegularPolygon
 
     world = _world(run)
@@ -310,15 +310,12 @@ def draw_objects(
                 )
             )
             handles.append(
-                Line2D(
-                    [],
-                    [],
+                marker_entry(
+                    "base",
                     marker="h",
-                    linestyle="",
                     markersize=8,
                     markerfacecolor=OKABE_ITO["green"],
                     markeredgecolor="black",
-                    label="base",
                 )
             )
         resource = _xy(world.get("resource"))
@@ -334,27 +331,21 @@ def draw_objects(
                 )
             )
             handles.append(
-                Line2D(
-                    [],
-                    [],
+                marker_entry(
+                    "resource",
                     marker="o",
-                    linestyle="",
                     markersize=7,
                     markerfacecolor=OKABE_ITO["vermillion"],
                     markeredgecolor="black",
-                    label="resource",
                 )
             )
         handles.append(
-            Line2D(
-                [],
-                [],
+            marker_entry(
+                "landmark (id)",
                 marker="o",
-                linestyle="",
                 markersize=7,
                 markerfacecolor=OKABE_ITO["sky"],
                 markeredgecolor=OKABE_ITO["blue"],
-                label="landmark (id)",
             )
         )
     estimated: dict[str, tuple[float, float, float]] = {}
@@ -397,16 +388,13 @@ def draw_objects(
                 )
         if estimated:
             handles.append(
-                Line2D(
-                    [],
-                    [],
+                marker_entry(
+                    "object (id), placed from sightings",
                     marker="o",
-                    linestyle="",
                     markersize=8,
                     markerfacecolor=KIND_COLOURS["landmark"],
                     alpha=0.45,
                     markeredgecolor="black",
-                    label="object (id), placed from sightings",
                 )
             )
     places = _landmarks_by_id(world) if world is not None else estimated
@@ -423,7 +411,6 @@ def ring_references(
     """Ring each scene's reference landmark (solid black for a direct route, dashed purple
     for a reverse one) where ``places`` knows it; label them ``R<i>`` (reverse) or, with
     ``label_scenes``, ``S<i>``. Returns the legend handle (none if nothing was drawn)."""
-    from matplotlib.lines import Line2D
     from matplotlib.patches import Circle
 
     colour, style = (REVERSE_COLOUR, "--") if reverse else (DIRECT_COLOUR, "-")
@@ -470,15 +457,8 @@ def ring_references(
     if label_scenes and not reverse:
         label = f"reference (scenes {scene_range('S', numbers)})"
     return [
-        Line2D(
-            [],
-            [],
-            marker="o",
-            linestyle="",
-            markersize=8,
-            markerfacecolor="none",
-            markeredgecolor=colour,
-            label=label,
+        marker_entry(
+            label, marker="o", markersize=8, markerfacecolor="none", markeredgecolor=colour
         )
     ]
 
@@ -563,19 +543,14 @@ def plot_run_map(
                 linestyle="",
                 zorder=8,
             )
+            handles.append(marker_entry("start", marker="s", markersize=4, color="black"))
             handles.append(
-                Line2D([], [], marker="s", linestyle="", markersize=4, color="black", label="start")
-            )
-            handles.append(
-                Line2D(
-                    [],
-                    [],
+                marker_entry(
+                    "end",
                     marker="s",
-                    linestyle="",
                     markersize=4,
                     markerfacecolor="white",
                     markeredgecolor="black",
-                    label="end",
                 )
             )
         memorised = _memorised_ticks(run, route)
@@ -612,14 +587,11 @@ def plot_run_map(
             )
         if memorised:
             handles.append(
-                Line2D(
-                    [],
-                    [],
+                marker_entry(
+                    f"memorised scene ({scene_range('S', [i for i, _ in memorised])})",
                     marker="^",
-                    linestyle="",
                     markerfacecolor="white",
                     markeredgecolor=DIRECT_COLOUR,
-                    label=f"memorised scene ({scene_range('S', [i for i, _ in memorised])})",
                 )
             )
         homed = [
@@ -645,14 +617,11 @@ def plot_run_map(
                 )
         if homed:
             handles.append(
-                Line2D(
-                    [],
-                    [],
+                marker_entry(
+                    "reverse route scene matched",
                     marker="v",
-                    linestyle="",
                     markerfacecolor=REVERSE_COLOUR,
                     markeredgecolor="black",
-                    label="reverse route scene matched",
                 )
             )
         for routes, reverse in ((route, False), (back, True)):
@@ -831,15 +800,7 @@ def plot_compass(run: Run, ax: Axes | None = None) -> Figure:
         )
         handles.insert(
             0,
-            Line2D(
-                [],
-                [],
-                linestyle="",
-                marker=".",
-                markersize=6,
-                color=OKABE_ITO["blue"],
-                label="compass",
-            ),
+            marker_entry("compass", marker=".", markersize=6, color=OKABE_ITO["blue"]),
         )
         if not np.isfinite(compass).any():
             ax.text(

@@ -17,6 +17,7 @@ if TYPE_CHECKING:
     from matplotlib.axes._secondary_axes import SecondaryAxis
     from matplotlib.axis import Axis
     from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
     from matplotlib.typing import RcKeyType
     from numpy.typing import ArrayLike
 
@@ -123,6 +124,13 @@ def integer_ticks(axis: Axis) -> None:
     locator = axis.get_major_locator()
     if isinstance(locator, MaxNLocator):
         locator.set_params(integer=True)
+
+
+def marker_entry(label: str, **style: Any) -> Line2D:
+    """A legend entry for markers drawn without a line (``marker=...``, colours, size)."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], linestyle="", label=label, **style)
 
 
 def readable(slug: str) -> str:

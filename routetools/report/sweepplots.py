@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
-from routetools.report.style import OKABE_ITO, figure_of, figure_style, readable
+from routetools.report.style import OKABE_ITO, figure_of, figure_style, marker_entry, readable
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -40,7 +40,6 @@ def plot_sweep(
     fraction of runs whose route was followed to the goal, a diamond for the mean fraction of scenes
     recognised, a cross for the fraction of runs lost at least once (none where no run was
     lost)."""
-    from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
     with figure_style():
@@ -84,23 +83,17 @@ def plot_sweep(
         ax.legend(
             handles=[
                 Patch(color=OKABE_ITO["sky"], label="route followed"),
-                Line2D(
-                    [],
-                    [],
-                    linestyle="",
+                marker_entry(
+                    "scenes recognised (mean)",
                     marker="D",
                     color=OKABE_ITO["orange"],
                     markeredgecolor="black",
-                    label="scenes recognised (mean)",
                 ),
-                Line2D(
-                    [],
-                    [],
-                    linestyle="",
+                marker_entry(
+                    "lost at least once (none: no cross)",
                     marker="X",
                     color=OKABE_ITO["vermillion"],
                     markeredgecolor="black",
-                    label="lost at least once (none: no cross)",
                 ),
             ],
             loc="upper left",

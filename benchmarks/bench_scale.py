@@ -87,13 +87,11 @@ class Workload:
 
     @staticmethod
     def cold() -> None:
-        """Empty this process's caches (runs read, detectors built): the pool's forks would
-        inherit them warm, while a new cluster's workers start cold."""
-        from routetools.ingest.frames import _DETECTORS
+        """Empty this process's cache of runs read: the pool's forks would inherit it warm,
+        while a new cluster's workers start cold."""
         from routetools.replay.sweep import _observations
 
         _observations.cache_clear()
-        _DETECTORS.clear()
 
     def bare(self) -> float:
         self.cold()

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.factories.processes import group_members
+from tests.factories.processes import cpu_seconds, group_members
 
 PROJECT_ROOT = Path(__file__).resolve().parents[1]
 REALDATA = PROJECT_ROOT.parent / "shared" / "realdata"
@@ -32,7 +32,8 @@ def run_in_own_group():
     """``run(args) -> (returncode, most_processes_seen, processes_left)``: run a command as
     the leader of a new process group, count the group's processes while it runs (every
     10 ms) and list those still alive the moment it has exited. With ``interrupt_at=N`` the
-    group gets ``signum`` (SIGINT) once N of its processes are seen."""
+    group gets ``signum`` (SIGINT) once N of its processes are seen; with
+    ``interrupt_after_cpu_s=S``, once the command has used S seconds of CPU."""
     import contextlib
     import os
     import signal
@@ -49,6 +50,7 @@ def run_in_own_group():
         timeout_s: float = 120,
         interrupt_at: int | None = None,
         signum: int = signal.SIGINT,
+        interrupt_after_cpu_s: float | None = None,
     ) -> tuple[int, int, list[int]]:
         with tempfile.TemporaryFile() as err:
             # not a pipe: reading a pipe to its end would wait for the processes that
@@ -65,9 +67,13 @@ def run_in_own_group():
                 if time.monotonic() > deadline:
                     proc.kill()
                 most = max(most, len(group_members(proc.pid)))
-                if interrupt_at is not None and most >= interrupt_at:
+                due = (interrupt_at is not None and most >= interrupt_at) or (
+                    interrupt_after_cpu_s is not None
+                    and cpu_seconds(proc.pid) >= interrupt_after_cpu_s
+                )
+                if due:
                     os.killpg(proc.pid, signum)  # as Ctrl-C in a terminal does (SIGINT)
-                    interrupt_at = None
+                    interrupt_at = interrupt_after_cpu_s = None
                 time.sleep(0.01)
             left = group_members(proc.pid)
             for pid in left:  # do not leave them to other tests

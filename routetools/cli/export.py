@@ -10,6 +10,7 @@ import typer
 from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
 
 app = typer.Typer(
+    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
     no_args_is_help=True,
     add_completion=False,
     help="Export a run for other tools: Foxglove, PNG frames, evo (TUM).",
@@ -38,13 +39,11 @@ def foxglove(
     bag: Annotated[Path | None, BAG_OPTION] = None,
     route: Annotated[
         Path | None,
-        typer.Option(
-            help="The memorised (direct) route \\[default: RUN_DIR/route.json when there]."
-        ),
+        typer.Option(help="The memorised (direct) route [default: RUN_DIR/route.json when there]."),
     ] = None,
     back: Annotated[
         Path | None,
-        typer.Option(help="The reverse route \\[default: RUN_DIR/back.json when there]."),
+        typer.Option(help="The reverse route [default: RUN_DIR/back.json when there]."),
     ] = None,
     replay: Annotated[
         Path | None,

@@ -32,6 +32,7 @@ if TYPE_CHECKING:  # the library is imported by the commands that run (start-up 
     from routetools.model import Run
 
 app = typer.Typer(
+    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
     no_args_is_help=True,
     help="Turn ROS bags, MCAP files, image folders and simulation logs into runs.",
 )
@@ -66,27 +67,27 @@ def _marker_size(text: str) -> None:
 
 OUTPUT = typer.Option("--output", "-o", help="The run directory to create.")
 DICTIONARY = typer.Option(
-    help="OpenCV ArUco dictionary \\[default: DICT_4X4_50, or the rendered bag's].",
+    help="OpenCV ArUco dictionary [default: DICT_4X4_50, or the rendered bag's].",
     callback=checked_by(_dictionary),
 )
 IDS = typer.Option(
-    help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 \\[default: all]. "
+    help="Accepted landmark marker ids: all, 7, 1-9, 1-4,7 [default: all]. "
     "Goal markers (--resource-ids, --base-ids) are kept whatever this says.",
     callback=checked_by(_ids),
 )
 RESOURCE_IDS = typer.Option(
     help="Marker ids of the resource (same syntax as --ids), or none "
-    "\\[default: 48, or the rendered bag's].",
+    "[default: 48, or the rendered bag's].",
     callback=checked_by(_goal_ids("--resource-ids")),
 )
 BASE_IDS = typer.Option(
     help="Marker ids of the base (same syntax as --ids), or none "
-    "\\[default: 49, or the rendered bag's].",
+    "[default: 49, or the rendered bag's].",
     callback=checked_by(_goal_ids("--base-ids")),
 )
 MARKER_SIZE = typer.Option(
     help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
-    " \\[default: 0.5, or the rendered bag's].",
+    " [default: 0.5, or the rendered bag's].",
     callback=checked_by(_marker_size),
 )
 CAMERA_INFO = typer.Option(
@@ -94,10 +95,10 @@ CAMERA_INFO = typer.Option(
     "instead of the recording's CameraInfo."
 )
 CELL_SIZE = typer.Option(
-    help="Metres per cell \\[default: 0.1, or the rendered bag's].", callback=finite_positive
+    help="Metres per cell [default: 0.1, or the rendered bag's].", callback=finite_positive
 )
 TICK = typer.Option(
-    help="Resample to this many seconds per tick \\[default: one tick per frame].",
+    help="Resample to this many seconds per tick [default: one tick per frame].",
     callback=finite_positive,
 )
 JOBS = typer.Option(min=1, help="Worker processes for decoding and detection.")
@@ -144,18 +145,12 @@ def _run_with_progress(
 ) -> tuple[Run, str | None]:
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
-    from routetools.ingest.frames import worker_pool
     from routetools.ingest.readers import READERS
 
-    # the workers start while the recording is opened and its samples are read
-    with (
-        one_line_warnings(),
-        worker_pool(options.jobs) as pool,
-        READERS[kind](path, options) as reader,
-    ):
+    with one_line_warnings(), READERS[kind](path, options) as reader:
         recording_checked = reader  # opened: bad input fails before the bar appears
         if quiet:  # no bar: rich is not even imported
-            run = ingest_reader(recording_checked, options, None, pool)
+            run = ingest_reader(recording_checked, options, None)
         else:
             with progress_bar(quiet, unit="frames") as bar:
                 task = bar.add_task("ingest", total=None)
@@ -165,7 +160,7 @@ def _run_with_progress(
                         return
                     bar.update(task, completed=done, total=total)
 
-                run = ingest_reader(recording_checked, options, progress, pool)
+                run = ingest_reader(recording_checked, options, progress)
                 done = run.meta["counts"]["frames_read"]
                 bar.update(task, completed=done, total=done)
         hint = dictionary_hint(reader, run)
@@ -386,14 +381,14 @@ def log(
     cell_size: Annotated[
         float | None,
         typer.Option(
-            help="Metres per cell \\[default: the log's header, else 0.1].",
+            help="Metres per cell [default: the log's header, else 0.1].",
             callback=finite_positive,
         ),
     ] = None,
     tick: Annotated[
         float | None,
         typer.Option(
-            help="Seconds per tick of the log \\[default: the log's header, else 0.1].",
+            help="Seconds per tick of the log [default: the log's header, else 0.1].",
             callback=finite_positive,
         ),
     ] = None,

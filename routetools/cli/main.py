@@ -41,7 +41,7 @@ class LazyCommandsGroup(RouteToolsGroup):
         if name in LAZY_COMMANDS and name not in self.commands:
             module = importlib.import_module(LAZY_COMMANDS[name])
             # built as a member of a throw-away group, as add_typer would build it
-            holder = typer.Typer(add_completion=False, callback=lambda: None)
+            holder = typer.Typer(add_completion=False, callback=lambda: None, rich_markup_mode=None)
             if hasattr(module, "register"):
                 module.register(holder)
             else:
@@ -54,6 +54,7 @@ class LazyCommandsGroup(RouteToolsGroup):
 
 
 app = typer.Typer(
+    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
     cls=LazyCommandsGroup,
     no_args_is_help=True,
     add_completion=True,

@@ -34,7 +34,7 @@ def register(app: typer.Typer) -> None:
             typer.Argument(
                 metavar="OUT_RECORDING",
                 help="The outbound recording (bag, .mcap, .csv/.jsonl log or run directory) "
-                "\\[default: the bundled sample out.mcap].",
+                "[default: the bundled sample out.mcap].",
             ),
         ] = None,
         back_recording: Annotated[
@@ -42,7 +42,7 @@ def register(app: typer.Typer) -> None:
             typer.Argument(
                 metavar="BACK_RECORDING",
                 help="The return leg's recording, to replay the reverse route on "
-                "\\[default with the bundled sample: its back.mcap].",
+                "[default with the bundled sample: its back.mcap].",
             ),
         ] = None,
         output: Annotated[Path, typer.Option("--output", "-o", help="Output directory.")] = Path(

@@ -73,7 +73,7 @@ def render(
         typer.Option(
             min=1,
             max=170,
-            help="Horizontal field of view, degrees \\[default: the world's animat fov_deg].",
+            help="Horizontal field of view, degrees [default: the world's animat fov_deg].",
         ),
     ] = None,
     dictionary: Annotated[
@@ -94,7 +94,7 @@ def render(
     max_range: Annotated[
         float | None,
         typer.Option(
-            help="Draw landmarks up to this many cells away \\[default: the animat's range; "
+            help="Draw landmarks up to this many cells away [default: the animat's range; "
             "inf = all].",
             callback=positive,
         ),
@@ -111,14 +111,14 @@ def render(
     resource_id: Annotated[
         str | None,
         typer.Option(
-            help="ArUco id drawn on the resource, or none \\[default: 48].",
+            help="ArUco id drawn on the resource, or none [default: 48].",
             callback=checked_by(lambda text: _goal_id(text, "resource")),
         ),
     ] = None,
     base_id: Annotated[
         str | None,
         typer.Option(
-            help="ArUco id drawn on the base, or none \\[default: 49].",
+            help="ArUco id drawn on the base, or none [default: 49].",
             callback=checked_by(lambda text: _goal_id(text, "base")),
         ),
     ] = None,

@@ -11,7 +11,9 @@ import typer
 from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, stderr_console, usage_errors
 
 app = typer.Typer(
-    no_args_is_help=True, help="Scenes: build a direct route from a run, show a route."
+    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
+    no_args_is_help=True,
+    help="Scenes: build a direct route from a run, show a route.",
 )
 
 CONFIG_OPTION = typer.Option(

@@ -21,6 +21,7 @@ from routetools.cli.common import (
 )
 
 app = typer.Typer(
+    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
     no_args_is_help=True,
     help="The animat simulator: runs, experiments, automata, rendered recordings.",
 )

@@ -22,7 +22,7 @@ from routetools.errors import IngestError
 from routetools.ingest.camera import load_camera_file
 from routetools.ingest.defaults import HEADING_HOLD_NS
 from routetools.ingest.detect import DetectConfig, check_dictionary
-from routetools.ingest.frames import FrameResult, WorkerPool, detect_frames, worker_pool
+from routetools.ingest.frames import FrameResult, detect_frames
 from routetools.ingest.heading import interpolate_angles_deg, interpolate_values
 from routetools.ingest.options import IngestOptions, MarkerSizes
 from routetools.ingest.readers.base import READERS, FrameReader, Recording
@@ -214,12 +214,8 @@ def ingest_reader(
     reader: FrameReader,
     options: IngestOptions,
     progress: ProgressFn | None = None,
-    pool: WorkerPool | None = None,
 ) -> Run:
-    """Run the pipeline on an opened reader: samples, camera, streamed detection, the run.
-
-    ``pool``: workers started before the reader was opened (:func:`worker_pool`), so that
-    they start meanwhile; without it, ``options.jobs > 1`` starts them here."""
+    """Run the pipeline on an opened reader: samples, camera, streamed detection, the run."""
     recording = reader.recording()
     dictionary, sizes, cell_m = options.resolved(
         recording.hints.get("dictionary"),
@@ -260,8 +256,6 @@ def ingest_reader(
             options.jobs,
             options.chunk_frames,
             on_result=tick,
-            expected_frames=total,
-            pool=pool,
         )
     )
     return build_run(results, recording, options, config, cell_m)
@@ -287,8 +281,8 @@ def ingest_path(
     """Ingest ``path`` with the registered reader of ``kind`` (``bag``, ``images``)."""
     if kind not in READERS:
         raise IngestError(f"unknown input kind {kind!r}; choose one of {', '.join(READERS)}.")
-    with worker_pool(options.jobs) as pool, READERS[kind](Path(path), options) as reader:
-        return ingest_reader(reader, options, progress, pool)
+    with READERS[kind](Path(path), options) as reader:
+        return ingest_reader(reader, options, progress)
 
 
 def ingest_bag(

@@ -1,23 +1,20 @@
-"""Decoding and detection of camera frames, in this process or in a pool of worker processes.
+"""Decoding and detection of camera frames, on one or more threads of this process.
 
 Frames travel as :class:`FramePayload` (the encoded bytes, never a decoded image) in chunks;
 results come back in submission order, so ``--jobs N`` gives the same output as ``--jobs 1``.
-At most ``2 * jobs`` chunks are in flight, so memory does not grow with the recording. While
-the worker pool starts (in a background thread), this process detects frames itself.
+At most ``2 * jobs`` chunks are in flight, so memory does not grow with the recording.
 """
 
 from __future__ import annotations
 
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
-from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures import Future
 from contextlib import contextmanager
-from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
-from routetools._pools import helpers_running, shutdown_and_join, stop_helper_processes
 from routetools.ingest.detect import DetectConfig, MarkerDetector, MarkerSighting
 
 
@@ -45,19 +42,6 @@ class FrameResult(NamedTuple):
     t_ns: int
     decoded: bool
     sightings: tuple[MarkerSighting, ...]
-
-
-@dataclass(slots=True)
-class DetectStats:
-    """Where the frames of one :func:`detect_frames` call went (filled in as it runs).
-
-    ``startup_s`` is the pool's start-up time, set (from the starting thread) once the workers
-    are up; ``None`` when no pool was started or it is still starting.
-    """
-
-    inline_frames: int = 0
-    pool_frames: int = 0
-    startup_s: float | None = None
 
 
 _CHANNELS = {
@@ -111,26 +95,17 @@ def decode_gray(frame: FramePayload) -> np.ndarray | None:
     return cv2.cvtColor(image, code)
 
 
-_DETECTORS: dict[DetectConfig, MarkerDetector] = {}
-"""Per-process cache of detectors (a worker builds its detector once, not per chunk)."""
+def process_chunk(
+    config: DetectConfig, chunk: list[FramePayload], detector: MarkerDetector | None = None
+) -> list[FrameResult]:
+    """Decode and detect one chunk of consecutive frames (with ``detector``, else a new one).
 
-
-def _detector(config: DetectConfig) -> MarkerDetector:
-    detector = _DETECTORS.get(config)
-    if detector is None:
-        _DETECTORS.clear()
-        detector = _DETECTORS[config] = MarkerDetector(config)
-    return detector
-
-
-def process_chunk(config: DetectConfig, chunk: list[FramePayload]) -> list[FrameResult]:
-    """Decode and detect a chunk of frames (runs in a worker or in this process); frames of a
-    video whose index is not a multiple of ``config.full_pass_every`` are tracked from the
-    frame before (:meth:`MarkerDetector.detect_markers`), the first of a chunk never is."""
-    detector = _detector(config)
+    Markers are tracked from frame to frame (``config.full_pass_every``); the tracking state
+    never crosses a chunk, so the results do not depend on which thread ran it.
+    """
+    detector = detector or MarkerDetector(config)
     out = []
     every = max(1, config.full_pass_every)
-    # tracking state never crosses a chunk: results do not depend on which process ran it
     previous: list[tuple[int, np.ndarray]] | None = None
     for frame in chunk:
         gray = decode_gray(frame)
@@ -144,145 +119,6 @@ def process_chunk(config: DetectConfig, chunk: list[FramePayload]) -> list[Frame
     return out
 
 
-def _worker_init() -> None:
-    import cv2
-
-    from routetools.io.signals import worker_init
-
-    worker_init()  # Ctrl-C and SIGTERM are the parent's to handle
-    cv2.setNumThreads(1)
-
-
-def _ready() -> int:
-    """A no-op task: its result says a worker process is up."""
-    import os
-
-    return os.getpid()
-
-
-class WorkerPool:
-    """A process pool started in a background thread.
-
-    Starting the pool blocks for the forkserver's start-up (a fresh interpreter importing
-    OpenCV and numpy, ~0.2-0.8 s); meanwhile this process keeps detecting frames itself, so
-    the start-up costs no throughput (see :func:`detect_frames`).
-    """
-
-    def __init__(self, jobs: int, stats: DetectStats | None = None) -> None:
-        import threading
-
-        self.jobs = jobs
-        self.stats = stats
-        self.startup_s: float | None = None
-        self._helpers_running = helpers_running()
-        self.executor: ProcessPoolExecutor | None = None
-        self.error: BaseException | None = None
-        self._done = threading.Event()
-        self._spawn_forkserver()
-        self._thread = threading.Thread(target=self._start, name="ingest-pool-start", daemon=True)
-        self._thread.start()
-
-    @staticmethod
-    def _spawn_forkserver() -> None:
-        """Spawn the forkserver now (it preloads in the background) with SIGINT ignored, so
-        that a Ctrl-C while it imports OpenCV makes it print no traceback.
-
-        The server preloads OpenCV, this module and the main script once, so each worker is
-        a fork that imports nothing more (routetools.ingest is lazy: no pandas in workers).
-        """
-        from multiprocessing import forkserver
-
-        from routetools.io.signals import sigint_ignored
-
-        try:
-            forkserver.set_forkserver_preload(
-                ["__main__", "cv2", "numpy", "routetools.ingest.frames"]
-            )
-            with sigint_ignored():
-                forkserver.ensure_running()
-        except (OSError, ValueError):
-            pass  # _start reports what goes wrong
-
-    def _start(self) -> None:
-        import multiprocessing
-        import time
-
-        t0 = time.perf_counter()
-        try:
-            # forkserver: workers start clean (no inherited threads or open bags)
-            context = multiprocessing.get_context("forkserver")
-            executor = ProcessPoolExecutor(
-                max_workers=self.jobs, mp_context=context, initializer=_worker_init
-            )
-            self.executor = executor
-            for future in [executor.submit(_ready) for _ in range(self.jobs)]:
-                future.result()
-        except BaseException as err:  # reported to the caller's thread
-            self.error = err
-        finally:
-            self.startup_s = time.perf_counter() - t0
-            if self.stats is not None:
-                self.stats.startup_s = self.startup_s
-            self._done.set()
-
-    def ready(self) -> bool:
-        """Whether the workers are up (or starting them failed)."""
-        return self._done.is_set()
-
-    def wait(self) -> ProcessPoolExecutor:
-        """The started executor (raises what starting it raised)."""
-        self._done.wait()
-        if self.error is not None:
-            raise self.error
-        assert self.executor is not None
-        return self.executor
-
-    def close(self, stop: bool = False) -> None:
-        """Wait for the start-up to end, shut the workers down and join them (with
-        ``stop``, after an error or an interrupt: terminate them at once), then stop the
-        forkserver and the resource tracker, so that no process outlives the ingest."""
-        from routetools.io.signals import stop_workers
-
-        self._thread.join()
-        executor, self.executor = self.executor, None
-        if executor is not None:
-            if stop:
-                # interrupted or failed: the unwinding still holds the pool's semaphores, and
-                # a resource tracker stopped now would report them leaked; stop it (and the
-                # forkserver) at exit, once they are freed
-                import atexit
-
-                stop_workers(executor)
-                del executor
-                atexit.register(stop_helper_processes, self._helpers_running)
-                return
-            shutdown_and_join(executor)
-            del executor
-            stop_helper_processes(keep=self._helpers_running)
-
-
-def _inline(
-    chunks: Iterator[list[FramePayload]],
-    config: DetectConfig,
-    until: Callable[[], bool] | None = None,
-) -> Iterator[list[FrameResult]]:
-    """Process chunks in this process with one OpenCV thread; with ``until``, stop (leaving
-    the rest of ``chunks`` unread) as soon as it says so."""
-    import cv2
-
-    # one job = one core: OpenCV's own threads would blur the --jobs comparison
-    threads = cv2.getNumThreads()
-    cv2.setNumThreads(1)
-    try:
-        while until is None or not until():
-            chunk = next(chunks, None)
-            if chunk is None:
-                return
-            yield process_chunk(config, chunk)
-    finally:
-        cv2.setNumThreads(threads)
-
-
 def _chunks(frames: Iterable[FramePayload], size: int) -> Iterator[list[FramePayload]]:
     chunk: list[FramePayload] = []
     for frame in frames:
@@ -294,10 +130,17 @@ def _chunks(frames: Iterable[FramePayload], size: int) -> Iterator[list[FramePay
         yield chunk
 
 
-MIN_POOL_FRAMES = 300
-"""Inputs known to have fewer frames are detected in this process whatever ``jobs`` says:
-the pool's start-up (~0.3-0.6 s, a fresh interpreter importing OpenCV) is longer than one
-core takes for them (~450 frames/s at 640x480)."""
+@contextmanager
+def _one_opencv_thread() -> Iterator[None]:
+    """OpenCV's own thread pool held to one thread meanwhile (its setting is global)."""
+    import cv2
+
+    before = cv2.getNumThreads()
+    cv2.setNumThreads(1)
+    try:
+        yield
+    finally:
+        cv2.setNumThreads(before)
 
 
 def detect_frames(
@@ -306,83 +149,48 @@ def detect_frames(
     jobs: int = 1,
     chunk_frames: int = 16,
     on_result: Callable[[FrameResult], None] | None = None,
-    expected_frames: int | None = None,
-    stats: DetectStats | None = None,
-    pool: WorkerPool | None = None,
 ) -> Iterator[FrameResult]:
-    """Decode and detect ``frames`` in order, with ``jobs`` worker processes (1 = inline).
+    """Decode and detect ``frames`` in order, with ``jobs`` detection threads.
 
-    With ``jobs > 1`` the pool starts in the background (or ``pool``, started earlier by the
-    caller with :func:`worker_pool`, is used) while this process detects the first chunks
-    itself; once the workers are up, chunks go to them (at most ``2 * jobs`` in flight) and
-    this process only reads and hands out frames; when ``expected_frames`` says the input is
-    shorter than :data:`MIN_POOL_FRAMES`, no pool is used. ``frames`` is consumed lazily;
-    ``on_result`` is called for every result (progress); ``stats`` records how many frames
-    went where. A pool started here is shut down here; a given one is left to its owner.
+    This thread reads ``frames`` (lazily) and hands them out in chunks of ``chunk_frames``
+    to the threads, at most ``2 * jobs`` chunks in flight, so memory stays flat; results come
+    back in order, so every ``jobs`` gives the same output. Decoding and detection run in
+    OpenCV, which releases the GIL: the threads use the cores without worker processes.
+    Each detection thread runs OpenCV on one thread (OpenCV's own threads cost more than they
+    earn on the fast passes of tracked frames). ``on_result`` is called for every
+    result (progress). An error or an interrupt drops the chunks not started and waits for
+    the running ones (at most one chunk per thread) before it propagates.
     """
-    chunks = _chunks(frames, chunk_frames)
-    stats = stats if stats is not None else DetectStats()
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
 
-    def emit(results: list[FrameResult], inline: bool = False) -> Iterator[FrameResult]:
-        if inline:
-            stats.inline_frames += len(results)
-        else:
-            stats.pool_frames += len(results)
-        for result in results:
+    local = threading.local()
+
+    def work(chunk: list[FramePayload]) -> list[FrameResult]:
+        detector = getattr(local, "detector", None)
+        if detector is None:  # one detector per thread: OpenCV's objects are not shared
+            detector = local.detector = MarkerDetector(config)
+        return process_chunk(config, chunk, detector)
+
+    pending: deque[Future[list[FrameResult]]] = deque()
+
+    def done(future: Future[list[FrameResult]]) -> Iterator[FrameResult]:
+        for result in future.result():
             if on_result:
                 on_result(result)
             yield result
 
-    if jobs <= 1 or (expected_frames is not None and expected_frames < MIN_POOL_FRAMES):
-        for results in _inline(chunks, config):
-            yield from emit(results, inline=True)
-        return
-    own = pool is None
-    if pool is None:
-        pool = WorkerPool(jobs, stats)
-    elif pool.jobs != jobs:
-        raise ValueError(f"the pool has {pool.jobs} workers, not jobs={jobs}")
-    else:
-        pool.stats = stats
-        if pool.startup_s is not None:
-            stats.startup_s = pool.startup_s
-    pending: deque[Future[list[FrameResult]]] = deque()
-    try:
-        for results in _inline(chunks, config, until=pool.ready):
-            yield from emit(results, inline=True)
-        if pool.error is not None:  # no worker processes here (e.g. no forkserver): go on
-            for results in _inline(chunks, config):
-                yield from emit(results, inline=True)
-        else:
-            executor = pool.wait()
-            for chunk in chunks:
-                pending.append(executor.submit(process_chunk, config, chunk))
-                while len(pending) >= 2 * jobs:
-                    yield from emit(pending.popleft().result())
+    with (
+        _one_opencv_thread(),
+        ThreadPoolExecutor(max(1, jobs), thread_name_prefix="ingest-detect") as executor,
+    ):
+        try:
+            for chunk in _chunks(frames, chunk_frames):
+                pending.append(executor.submit(work, chunk))
+                while len(pending) >= 2 * max(1, jobs):
+                    yield from done(pending.popleft())
             while pending:
-                yield from emit(pending.popleft().result())
-    except BaseException:  # an error, an interrupt, or the consumer closing us early
-        for future in pending:
-            future.cancel()
-        if own:
-            pool.close(stop=True)
-        raise
-    if own:
-        pool.close()
-
-
-@contextmanager
-def worker_pool(jobs: int) -> Iterator[WorkerPool | None]:
-    """A :class:`WorkerPool` of ``jobs`` workers, started now (so that they start while the
-    caller opens its input) and closed on leaving (stopped at once after an error or an
-    interrupt); ``None`` for ``jobs <= 1``."""
-    if jobs <= 1:
-        yield None
-        return
-    pool = WorkerPool(jobs)
-    try:
-        yield pool
-    except BaseException:
-        pool.close(stop=True)
-        raise
-    pool.close()
+                yield from done(pending.popleft())
+        except BaseException:  # an error, an interrupt, or the consumer closing us early
+            executor.shutdown(wait=True, cancel_futures=True)
+            raise

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from routetools.api import sample_path
-from tests.factories.processes import group_members
+from tests.factories.processes import cpu_seconds, group_members
 
 SAMPLES = sample_path()
 WORLD = SAMPLES / "worlds" / "cfg01_sparse.yaml"
@@ -32,7 +32,7 @@ def routetools(*args: object) -> list[str]:
 
 @pytest.fixture(scope="module")
 def inputs(tmp_path_factory) -> dict[str, Path]:
-    """A simulated run (1120 ticks) and its rendering as an MCAP bag."""
+    """A simulated run (7636 ticks) and its rendering as an MCAP bag (320x240 JPEG)."""
     base = tmp_path_factory.mktemp("signals")
     run = base / "run"
     subprocess.run(
@@ -50,11 +50,16 @@ def inputs(tmp_path_factory) -> dict[str, Path]:
 
 
 def interrupt(
-    args: list[str], out_dir: Path, signum: int, terminal: bool = False, workers: int = 0
+    args: list[str],
+    out_dir: Path,
+    signum: int,
+    terminal: bool = False,
+    workers: int = 0,
+    cpu_s: float = 0.0,
 ) -> tuple[int, str]:
-    """Start ``args`` in ``out_dir``; once it has ``workers`` more processes (or, with none,
-    once it writes a temporary output), send ``signum`` to its process group; return its
-    exit status and stderr."""
+    """Start ``args`` in ``out_dir``; once it has ``workers`` more processes, or has used
+    ``cpu_s`` seconds of CPU (or, with neither, once it writes a temporary output), send
+    ``signum`` to its process group; return its exit status and stderr."""
     if terminal:
         leader, follower = pty.openpty()
         stderr: int = follower
@@ -68,7 +73,9 @@ def interrupt(
         while time.monotonic() < deadline and proc.poll() is None:
             if workers and len(group_members(proc.pid)) > workers:
                 break
-            if not workers and any(p.name.startswith(".") for p in out_dir.iterdir()):
+            if cpu_s and cpu_seconds(proc.pid) >= cpu_s:
+                break
+            if not workers and not cpu_s and any(p.name.startswith(".") for p in out_dir.iterdir()):
                 break
             time.sleep(0.05)
         time.sleep(0.2)
@@ -118,9 +125,10 @@ def test_render_interrupted(inputs, tmp_path, signum):
 @pytest.mark.parametrize(
     ("signum", "terminal"), [(signal.SIGINT, True), (signal.SIGINT, False), (signal.SIGTERM, False)]
 )
-def test_ingest_with_workers_interrupted(inputs, tmp_path, signum, terminal):
+def test_ingest_with_threads_interrupted(inputs, tmp_path, signum, terminal):
     args = routetools("ingest", "bag", inputs["bag"], "-o", "ingested", "--jobs", "2", "-q")
-    check(*interrupt(args, tmp_path, signum, terminal=terminal, workers=2), signum, tmp_path)
+    # imports take ~0.5 s of CPU, detecting its frames ~10 s more: 1.2 s is mid-way
+    check(*interrupt(args, tmp_path, signum, terminal=terminal, cpu_s=1.2), signum, tmp_path)
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])

@@ -149,7 +149,7 @@ def test_files_and_folders_that_are_no_bags(tmp_path):
         ("--ids", "9-1", "ends before it starts"),
         ("--marker-size", "1=big", "--marker-size '1=big'"),
         ("--dictionary", "DICT_9X9_7", "not an OpenCV predefined ArUco dictionary"),
-        ("--jobs", "0", "'--jobs': Input should be greater than or equal to 1"),
+        ("--jobs", "0", "Invalid value for '--jobs': 0 is not in the range x>=1"),
     ],
 )
 def test_bad_options(tmp_path, rendered, option, value, match):

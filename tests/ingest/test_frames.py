@@ -1,11 +1,14 @@
-"""Detection in worker processes: the same results, in order, as in this process."""
+"""Detection on several threads: the same results, in order, as on one."""
 
 from __future__ import annotations
 
-import time
+import threading
+
+import cv2
+import pytest
 
 from routetools.ingest.detect import DetectConfig
-from routetools.ingest.frames import MIN_POOL_FRAMES, DetectStats, FramePayload, detect_frames
+from routetools.ingest.frames import FramePayload, detect_frames
 from routetools.ingest.options import IdFilter, IngestOptions, MarkerSizes
 from routetools.ingest.readers.bag import BagReader
 from routetools.render import render_run
@@ -25,41 +28,53 @@ def _frames(tmp_path, world_run, copies: int) -> tuple[list[FramePayload], Detec
     return frames, DetectConfig("DICT_4X4_50", IdFilter(), MarkerSizes(), camera)
 
 
-def test_pool_gives_the_inline_results_in_order(tmp_path, world_run):
+def _detect_threads() -> list[threading.Thread]:
+    return [t for t in threading.enumerate() if t.name.startswith("ingest-detect")]
+
+
+def test_threads_give_the_one_thread_results_in_order(tmp_path, world_run):
     frames, config = _frames(tmp_path, world_run, copies=3)
-    inline = list(detect_frames(iter(frames), config, jobs=1, chunk_frames=4))
-    assert [r.index for r in inline] == list(range(len(frames)))
-    assert not inline[5].decoded and sum(len(r.sightings) for r in inline) > 40
-    stats = DetectStats()
+    one = list(detect_frames(iter(frames), config, jobs=1, chunk_frames=4))
+    assert [r.index for r in one] == list(range(len(frames)))
+    assert not one[5].decoded and sum(len(r.sightings) for r in one) > 40
+    for jobs in (2, 3):
+        done = []
+        threaded = list(
+            detect_frames(iter(frames), config, jobs=jobs, chunk_frames=4, on_result=done.append)
+        )
+        assert threaded == one
+        assert done == one
+    assert not _detect_threads()
 
-    def slow_start():
-        # hand out a few frames, then wait until the workers are up, so that both the
-        # in-process phase (during the pool's start-up) and the pool phase are exercised
-        for k, frame in enumerate(frames):
-            if k == 12:
-                deadline = time.monotonic() + 30
-                while stats.startup_s is None and time.monotonic() < deadline:
-                    time.sleep(0.01)
-            yield frame
 
-    done = []
-    pooled = list(
+def test_opencv_threads_are_restored(tmp_path, world_run):
+    frames, config = _frames(tmp_path, world_run, copies=1)
+    before = cv2.getNumThreads()
+    seen = []
+    list(
         detect_frames(
-            slow_start(), config, jobs=2, chunk_frames=4, on_result=done.append, stats=stats
+            iter(frames), config, jobs=2, on_result=lambda _: seen.append(cv2.getNumThreads())
         )
     )
-    assert pooled == inline
-    assert done == inline
-    assert stats.startup_s is not None and stats.startup_s > 0
-    assert stats.inline_frames >= 12 and stats.pool_frames > 0
-    assert stats.inline_frames + stats.pool_frames == len(frames)
+    assert set(seen) == {1}  # each detection thread runs OpenCV on one thread
+    assert cv2.getNumThreads() == before
 
 
-def test_short_inputs_skip_the_pool(tmp_path, world_run):
-    frames, config = _frames(tmp_path, world_run, copies=1)
-    stats = DetectStats()
-    results = list(
-        detect_frames(iter(frames), config, jobs=2, expected_frames=len(frames), stats=stats)
-    )
-    assert len(frames) < MIN_POOL_FRAMES
-    assert stats.inline_frames == len(results) == len(frames) and stats.startup_s is None
+def test_an_error_in_the_input_stops_every_thread(tmp_path, world_run):
+    frames, config = _frames(tmp_path, world_run, copies=3)
+
+    def broken():
+        yield from frames[:40]
+        raise OSError("the bag ends in the middle of a chunk")
+
+    with pytest.raises(OSError, match="middle of a chunk"):
+        list(detect_frames(broken(), config, jobs=2, chunk_frames=4))
+    assert not _detect_threads()
+
+
+def test_a_consumer_that_stops_early_stops_every_thread(tmp_path, world_run):
+    frames, config = _frames(tmp_path, world_run, copies=3)
+    results = detect_frames(iter(frames), config, jobs=2, chunk_frames=4)
+    assert next(results).index == 0
+    results.close()
+    assert not _detect_threads()

@@ -1,42 +1,34 @@
-"""No worker, forkserver or resource-tracker process outlives `ingest bag --jobs 2`."""
+"""`ingest bag --jobs 2` detects on threads: it starts no process, so none can outlive it."""
 
 from __future__ import annotations
 
 from routetools.render import RenderOptions, render_run
 
+SMALL = RenderOptions(width_px=320, height_px=240)
 
-def test_no_process_is_left_after_ingest_with_two_jobs(tmp_path, run_factory, run_in_own_group):
+
+def test_ingest_with_two_jobs_starts_no_process(tmp_path, run_factory, run_in_own_group):
     bag = tmp_path / "rec.mcap"
-    render_run(run_factory(40), bag, RenderOptions(width_px=320, height_px=240))
-    # --start makes the frame count unknown in advance, so the pool is started however
-    # short the recording is
+    render_run(run_factory(300), bag, SMALL)
     code, most, left = run_in_own_group(
-        [
-            "ingest",
-            "bag",
-            str(bag),
-            "-o",
-            str(tmp_path / "run"),
-            "--jobs",
-            "2",
-            "--start",
-            "0",
-            "--quiet",
-        ]
+        ["ingest", "bag", str(bag), "-o", str(tmp_path / "run"), "--jobs", "2", "--quiet"]
     )
     assert code == 0
-    assert most >= 3  # the command, and at least the forkserver and a worker, did run
+    assert most == 1  # the command alone: no worker, forkserver or resource tracker
     assert left == []
+    assert (tmp_path / "run" / "sightings.parquet").is_file()
 
 
-def test_no_process_is_left_after_an_interrupted_ingest(tmp_path, run_factory, run_in_own_group):
+def test_an_interrupted_ingest_leaves_nothing(tmp_path, run_factory, run_in_own_group):
     bag = tmp_path / "rec.mcap"
-    render_run(run_factory(600), bag, RenderOptions(width_px=320, height_px=240))
+    render_run(run_factory(2000), bag, SMALL)
     out = tmp_path / "run"
+    # imports take ~0.5 s of CPU, detecting the 2000 frames ~2.5 s more: 1.2 s is mid-way
     code, most, left = run_in_own_group(
-        ["ingest", "bag", str(bag), "-o", str(out), "--jobs", "2", "--quiet"], interrupt_at=4
+        ["ingest", "bag", str(bag), "-o", str(out), "--jobs", "2", "--quiet"],
+        interrupt_after_cpu_s=1.2,
     )
-    assert most >= 4  # the command, the forkserver and two workers were up when interrupted
-    assert code != 0
+    assert code == 130
+    assert most == 1
     assert left == []
-    assert not out.exists()
+    assert not out.exists() and sorted(p.name for p in tmp_path.iterdir()) == ["rec.mcap"]

@@ -150,19 +150,34 @@ def detect_frames(
     chunk_frames: int = 16,
     on_result: Callable[[FrameResult], None] | None = None,
 ) -> Iterator[FrameResult]:
-    """Decode and detect ``frames`` in order, with ``jobs`` detection threads.
+    """Decode and detect ``frames`` in order: in this thread (``jobs=1``) or on ``jobs``
+    detection threads.
 
-    This thread reads ``frames`` (lazily) and hands them out in chunks of ``chunk_frames``
-    to the threads, at most ``2 * jobs`` chunks in flight, so memory stays flat; results come
-    back in order, so every ``jobs`` gives the same output. Decoding and detection run in
-    OpenCV, which releases the GIL: the threads use the cores without worker processes.
-    Each detection thread runs OpenCV on one thread (OpenCV's own threads cost more than they
-    earn on the fast passes of tracked frames). ``on_result`` is called for every
-    result (progress). An error or an interrupt drops the chunks not started and waits for
-    the running ones (at most one chunk per thread) before it propagates.
+    ``frames`` is read lazily in chunks of ``chunk_frames``. With threads, this thread hands
+    the chunks out, at most ``2 * jobs`` in flight (memory stays flat), and results come
+    back in order, so every ``jobs`` gives the same output; decoding and detection run in
+    OpenCV, which releases the GIL, so the threads use the cores without worker processes.
+    OpenCV is held to one thread of its own meanwhile (its threads cost more than they earn
+    on the fast passes of tracked frames). ``on_result`` is called for every result
+    (progress). An error or an interrupt drops the chunks not started and waits for the
+    running ones (at most one per thread) before it propagates.
     """
     import threading
     from concurrent.futures import ThreadPoolExecutor
+
+    def emit(results: list[FrameResult]) -> Iterator[FrameResult]:
+        for result in results:
+            if on_result:
+                on_result(result)
+            yield result
+
+    chunks = _chunks(frames, chunk_frames)
+    if jobs <= 1:  # handing chunks to one other thread would cost ~10% (GIL hand-offs)
+        with _one_opencv_thread():
+            detector = MarkerDetector(config)
+            for chunk in chunks:
+                yield from emit(process_chunk(config, chunk, detector))
+        return
 
     local = threading.local()
 
@@ -173,24 +188,17 @@ def detect_frames(
         return process_chunk(config, chunk, detector)
 
     pending: deque[Future[list[FrameResult]]] = deque()
-
-    def done(future: Future[list[FrameResult]]) -> Iterator[FrameResult]:
-        for result in future.result():
-            if on_result:
-                on_result(result)
-            yield result
-
     with (
         _one_opencv_thread(),
-        ThreadPoolExecutor(max(1, jobs), thread_name_prefix="ingest-detect") as executor,
+        ThreadPoolExecutor(jobs, thread_name_prefix="ingest-detect") as executor,
     ):
         try:
-            for chunk in _chunks(frames, chunk_frames):
+            for chunk in chunks:
                 pending.append(executor.submit(work, chunk))
-                while len(pending) >= 2 * max(1, jobs):
-                    yield from done(pending.popleft())
+                while len(pending) >= 2 * jobs:
+                    yield from emit(pending.popleft().result())
             while pending:
-                yield from done(pending.popleft())
+                yield from emit(pending.popleft().result())
         except BaseException:  # an error, an interrupt, or the consumer closing us early
             executor.shutdown(wait=True, cancel_futures=True)
             raise

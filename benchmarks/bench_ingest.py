@@ -8,8 +8,10 @@ ROS 2 MCAP bag of 640x480 JPEG frames, then measures, in this one run:
   -> ``cv2.imdecode(GRAYSCALE)`` -> ``ArucoDetector(DetectorParameters())``, every default
   left as it is), ``routetools ingest bag --jobs 1`` and ``--jobs 2``. The ratios are
   bare wall time / ingest wall time (= ingest throughput / bare throughput), medians of the
-  per-round ratios (targets: >= 0.9 with one job, >= 1.7 with two). CPU seconds (user +
-  system, workers included) are printed beside them: they show the work done, which the
+  per-round ratios (targets: >= 0.9 with one job, >= 1.7 with two). For reference, the
+  same loop with OpenCV's own threads off (``cv2.setNumThreads(1)``) runs in the same
+  rounds: it shows how much of the baseline's speed comes from OpenCV using every core.
+  CPU seconds (user + system, every thread) are printed beside them: they show the work done, which the
   machine's other load changes much less than the wall time. Each round also runs two bare
   loops side by side: their throughput over one loop's is what the machine gave two
   processes at that moment (2.0 on two free cores), the ceiling of ``--jobs 2``;
@@ -66,6 +68,10 @@ with AnyReader([Path(sys.argv[1])]) as reader:
 print(found)
 """
 """The baseline, verbatim: what a user writes by hand with the libraries' defaults."""
+
+BARE_ONE_THREAD = BARE_LOOP.replace("import cv2\n", "import cv2\ncv2.setNumThreads(1)\n")
+"""For reference only: the same loop with OpenCV's own threads off (how much of the
+baseline's speed its threads give on this machine)."""
 
 PEAK_RSS = """
 import resource, sys
@@ -295,6 +301,7 @@ def main() -> None:
         bare = [sys.executable, "-c", BARE_LOOP, str(bag)]
         commands = {
             "bare": bare,
+            "bare1": [sys.executable, "-c", BARE_ONE_THREAD, str(bag)],
             "jobs1": ingest_args(bag, out1, 1),
             "jobs2": ingest_args(bag, out2, 2),
         }
@@ -319,6 +326,8 @@ def main() -> None:
         "jobs2_vs_bare": [r["bare"] / r["jobs2"] for r in rounds],
         "jobs2_vs_jobs1": [r["jobs1"] / r["jobs2"] for r in rounds],
         "cpu_jobs1_vs_bare": [r["bare_cpu"] / r["jobs1_cpu"] for r in rounds],
+        "bare1_vs_bare": [r["bare"] / r["bare1"] for r in rounds],
+        "jobs1_vs_bare1": [r["bare1"] / r["jobs1"] for r in rounds],
         "ceiling_vs_bare": [2 * r["bare"] / r["pair"] for r in rounds],
         "jobs2_vs_ceiling": [r["pair"] / (2 * r["jobs2"]) for r in rounds],
     }
@@ -341,11 +350,18 @@ def main() -> None:
             f"{wall['bare']:.2f} s wall, {cpu['bare']:.2f} s CPU (median of rounds)",
         ),
         (
+            "bare loop, OpenCV on one thread (reference)",
+            f"{wall['bare1']:.2f} s wall, {cpu['bare1']:.2f} s CPU: "
+            f"{med['bare1_vs_bare']:.2f} x bare (rounds {spread['bare1_vs_bare']}): what "
+            "OpenCV's own threads give the baseline",
+        ),
+        (
             "ingest --jobs 1",
             f"{wall['jobs1']:.2f} s wall, {cpu['jobs1']:.2f} s CPU: "
             f"**{med['jobs1_vs_bare']:.2f} x bare** (target >= 0.9; rounds "
             f"{spread['jobs1_vs_bare']}; by CPU time "
-            f"{med['cpu_jobs1_vs_bare']:.2f} x)",
+            f"{med['cpu_jobs1_vs_bare']:.2f} x; {med['jobs1_vs_bare1']:.2f} x the "
+            "one-thread loop)",
         ),
         (
             "ingest --jobs 2",

@@ -7,9 +7,83 @@ rosbags, mcap, cv2, pyarrow) are re-raised as one of these at the edge, ``from e
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Final
+
+_NO_VALUE: Final = object()
+
+
+@dataclass(frozen=True)
+class Param:
+    """A parameter named in a message: a Python caller reads its keyword (``seed=-1``), a
+    command-line user the command's flag (``--seed -1``).
+
+    Attributes:
+        name: the keyword of the function or options object that takes it (``cell_m``).
+        value: the value given or advised; left out, the message names only the parameter.
+    """
+
+    name: str
+    value: object = _NO_VALUE
+
+    def text(self, flag: str | None = None, is_flag: bool = False) -> str:
+        """The parameter as a Python caller writes it, or with ``flag`` as on the command line
+        (a boolean flag, ``is_flag``, shows no value)."""
+        if flag is None:
+            return self.name if self.value is _NO_VALUE else f"{self.name}={self.value!r}"
+        return flag if self.value is _NO_VALUE or is_flag else f"{flag} {self.value!r}"
+
+
+FlagOf = Callable[[str], "tuple[str, bool] | None"]
+"""A parameter name -> the flag that sets it and whether it is a boolean flag (``None``:
+the command has no such flag, the Python name is shown)."""
+
 
 class RouteToolsError(Exception):
-    """Base class of all routetools errors; the message is one full sentence."""
+    """Base class of all routetools errors; the message is one full sentence.
+
+    The message is given in parts: text, :class:`Param` (a parameter named as the reader
+    knows it) or another routetools error (its message, parameters kept)::
+
+        SimError(Param("seed", -1), " must be an integer >= 0.")
+
+    ``str(err)`` names the parameters by their Python keywords; the CLI renders them as its
+    flags with :meth:`render`.
+
+    Attributes:
+        parameter: the parameter the error is about (the first one named, unless given),
+            ``None`` when the message names none.
+    """
+
+    def __init__(self, *parts: str | Param | RouteToolsError, parameter: str | None = None):
+        super().__init__(*parts)
+        self.parameter = parameter or next(
+            (p.name if isinstance(p, Param) else p.parameter for p in parts if _names_one(p)),
+            None,
+        )
+
+    def render(self, flag_of: FlagOf | None = None) -> str:
+        """The message, with parameters named by ``flag_of`` where it knows them."""
+        out = []
+        for part in self.args:
+            if isinstance(part, Param):
+                found = flag_of(part.name) if flag_of else None
+                out.append(part.text(*found) if found else part.text())
+            elif isinstance(part, RouteToolsError):
+                out.append(part.render(flag_of))
+            else:
+                out.append(str(part))
+        return "".join(out)
+
+    def __str__(self) -> str:
+        return self.render()
+
+
+def _names_one(part: object) -> bool:
+    return isinstance(part, Param) or (
+        isinstance(part, RouteToolsError) and part.parameter is not None
+    )
 
 
 class ValidationError(RouteToolsError):
@@ -33,7 +107,7 @@ class FileFormatError(RouteToolsError):
 
 
 class OutputExistsError(RouteToolsError):
-    """An output path exists and ``--force`` was not given."""
+    """An output path exists and ``force`` was not given."""
 
 
 class ReverseError(RouteToolsError):

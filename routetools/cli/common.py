@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import typer
 from typer.core import TyperGroup
 
-from routetools.errors import RouteToolsError
+from routetools.errors import FlagOf, RouteToolsError
 
 if TYPE_CHECKING:  # rich is imported by the commands that print with it (start-up time)
     from rich.console import Console
@@ -50,6 +50,49 @@ def check_scheduler_jobs(scheduler: str | None, jobs: int | None) -> None:
         )
 
 
+OPTION_OF_PARAMETER: dict[str, str] = {
+    "cell_m": "cell_size",
+    "tick_s": "tick",
+    "start_s": "start",
+    "end_s": "end",
+    "marker_size_m": "marker_size",
+    "fov_deg": "fov",
+    "width_px": "size",
+    "height_px": "size",
+    "settings": "set",
+    "sweep": "sweep",
+}
+"""The library parameters that a command takes under another name: parameter -> the
+command's parameter (its option's Python name). Every other parameter is the command's
+option of the same name."""
+
+
+def flag_of(command: Any) -> FlagOf:
+    """The flags of ``command`` (a click command) by the library parameter they set: its
+    first long option, and whether it is a boolean flag."""
+
+    def find(parameter: str) -> tuple[str, bool] | None:
+        names = (parameter, OPTION_OF_PARAMETER.get(parameter))
+        for param in getattr(command, "params", ()):
+            if param.name in names and param.param_type_name == "option":
+                flag = next((o for o in param.opts if o.startswith("--")), param.opts[0])
+                return flag, bool(getattr(param, "is_flag", False))
+        return None
+
+    return find
+
+
+def message(err: RouteToolsError, command: Any = None) -> str:
+    """The message of ``err`` as the user of ``command`` (default: the running one) reads
+    it: the library's parameters named by the command's flags."""
+    from typer._click.globals import get_current_context
+
+    if command is None:
+        ctx = get_current_context(silent=True)
+        command = ctx.command if ctx is not None else None
+    return err.render(flag_of(command))
+
+
 def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]:
     """An option callback: the library's ``parse`` must accept the option's value (it is
     passed on unchanged); a :class:`RouteToolsError` becomes a usage error: exit 2, with
@@ -61,7 +104,7 @@ def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]
         try:
             parse(value)
         except RouteToolsError as err:
-            raise typer.BadParameter(str(err)) from None
+            raise typer.BadParameter(message(err, ctx.command)) from None
         return value
 
     return callback
@@ -76,7 +119,7 @@ def usage_errors() -> Iterator[None]:
     try:
         yield
     except RouteToolsError as err:
-        raise UsageError(str(err)) from None
+        raise UsageError(message(err)) from None
 
 
 def positive(ctx: Any, param: Any, value: float | None) -> float | None:
@@ -165,8 +208,8 @@ class RouteToolsGroup(TyperGroup):
         except RouteToolsError as err:
             if (ctx.obj or {}).get("debug"):
                 raise
-            message = str(err)
-            sys.stderr.write(f"error: {message}\n")
+            command = self.get_command(ctx, ctx.invoked_subcommand or "")
+            sys.stderr.write(f"error: {message(err, command)}\n")
             sys.stderr.flush()
             raise typer.Exit(1) from None
 

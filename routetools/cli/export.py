@@ -7,9 +7,10 @@ from typing import Annotated
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, RouteToolsGroup
 
 app = typer.Typer(
+    cls=RouteToolsGroup,
     no_args_is_help=True,
     add_completion=False,
     help="Export a run for other tools: Foxglove, PNG frames, evo (TUM).",

@@ -16,6 +16,7 @@ from routetools.cli.common import (
     JSON_OPTION,
     QUIET_OPTION,
     SCHEDULER_OPTION,
+    RouteToolsGroup,
     check_scheduler_jobs,
     checked_by,
     finite_positive,
@@ -32,6 +33,7 @@ if TYPE_CHECKING:  # the library is imported by the commands that run (start-up 
     from routetools.model import Run
 
 app = typer.Typer(
+    cls=RouteToolsGroup,
     no_args_is_help=True,
     help="Turn ROS bags, MCAP files, image folders and simulation logs into runs.",
 )
@@ -49,11 +51,11 @@ def _ids(text: str) -> None:
     parse_ids(text)
 
 
-def _goal_ids(option: str) -> Callable[[str], None]:
+def _goal_ids(parameter: str) -> Callable[[str], None]:
     def parse(text: str) -> None:
         from routetools.ingest.options import parse_goal_ids
 
-        parse_goal_ids(text, option)
+        parse_goal_ids(text, parameter)
 
     return parse
 
@@ -77,12 +79,12 @@ IDS = typer.Option(
 RESOURCE_IDS = typer.Option(
     help="Marker ids of the resource (same syntax as --ids), or none "
     "\\[default: 48, or the rendered bag's].",
-    callback=checked_by(_goal_ids("--resource-ids")),
+    callback=checked_by(_goal_ids("resource_ids")),
 )
 BASE_IDS = typer.Option(
     help="Marker ids of the base (same syntax as --ids), or none "
     "\\[default: 49, or the rendered bag's].",
-    callback=checked_by(_goal_ids("--base-ids")),
+    callback=checked_by(_goal_ids("base_ids")),
 )
 MARKER_SIZE = typer.Option(
     help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"

@@ -8,10 +8,18 @@ from typing import Annotated
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, stderr_console, usage_errors
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    RouteToolsGroup,
+    stderr_console,
+    usage_errors,
+)
 
 app = typer.Typer(
-    no_args_is_help=True, help="Scenes: build a direct route from a run, show a route."
+    cls=RouteToolsGroup,
+    no_args_is_help=True,
+    help="Scenes: build a direct route from a run, show a route.",
 )
 
 CONFIG_OPTION = typer.Option(

@@ -14,6 +14,7 @@ from routetools.cli.common import (
     JSON_OPTION,
     QUIET_OPTION,
     SCHEDULER_OPTION,
+    RouteToolsGroup,
     check_scheduler_jobs,
     checked_by,
     print_json,
@@ -21,6 +22,7 @@ from routetools.cli.common import (
 )
 
 app = typer.Typer(
+    cls=RouteToolsGroup,
     no_args_is_help=True,
     help="The animat simulator: runs, experiments, automata, rendered recordings.",
 )

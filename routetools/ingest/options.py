@@ -1,4 +1,4 @@
-"""Ingest options: one frozen config object, and the parsers of ``--ids`` and ``--marker-size``."""
+"""Ingest options: one frozen config object, and the parsers of id lists and marker sizes."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from routetools.errors import IngestError
+from routetools.errors import IngestError, Param
 from routetools.ingest.defaults import (
     DEFAULT_BASE_MARKER_IDS,
     DEFAULT_CELL_M,
@@ -19,7 +19,7 @@ from routetools.ingest.defaults import (
 
 
 def _ranges_text(ranges: tuple[tuple[int, int], ...]) -> str:
-    """Id ranges in ``--ids`` syntax: ``1-4,7``."""
+    """Id ranges in the syntax of ``ids``: ``1-4,7``."""
     return ",".join(str(lo) if lo == hi else f"{lo}-{hi}" for lo, hi in ranges)
 
 
@@ -34,15 +34,16 @@ class IdFilter:
         return not self.ranges or any(lo <= marker_id <= hi for lo, hi in self.ranges)
 
     def describe(self) -> str:
-        """The filter in ``--ids`` syntax (``all`` when everything is accepted)."""
+        """The filter in the syntax of ``ids`` (``all`` when everything is accepted)."""
         return _ranges_text(self.ranges) if self.ranges else "all"
 
 
 _RANGE = re.compile(r"^\s*(\d+)\s*(?:-\s*(\d+)\s*)?$")
 
 
-def parse_ids(text: str | None) -> IdFilter:
-    """Parse ``--ids``: ``all``, ``7``, ``1-9`` or a comma list of those (``1-4,7,9``).
+def parse_ids(text: str | None, parameter: str = "ids") -> IdFilter:
+    """Parse ``ids``: ``all``, ``7``, ``1-9`` or a comma list of those (``1-4,7,9``);
+    ``parameter`` is the name the errors give it.
 
     Raises:
         IngestError: naming the part that is not a non-negative id or an ascending range.
@@ -54,15 +55,20 @@ def parse_ids(text: str | None) -> IdFilter:
         match = _RANGE.match(part)
         if not match:
             raise IngestError(
-                f"--ids {text!r}: {part.strip()!r} is not a marker id or a range like 1-9; "
-                "give ids and ranges separated by commas, e.g. --ids 1-9 or --ids 1,3,5-7."
+                Param(parameter, text),
+                f": {part.strip()!r} is not a marker id or a range like 1-9; "
+                "give ids and ranges separated by commas, e.g. ",
+                Param(parameter, "1-9"),
+                " or ",
+                Param(parameter, "1,3,5-7"),
+                ".",
             )
         lo = int(match.group(1))
         hi = int(match.group(2)) if match.group(2) is not None else lo
         if hi < lo:
             raise IngestError(
-                f"--ids {text!r}: the range {part.strip()!r} ends before it starts; "
-                f"write it as {hi}-{lo}."
+                Param(parameter, text),
+                f": the range {part.strip()!r} ends before it starts; write it as {hi}-{lo}.",
             )
         ranges.append((lo, hi))
     return IdFilter(tuple(sorted(ranges)))
@@ -92,12 +98,13 @@ class MarkerIds:
         return sorted({i for lo, hi in self.ranges for i in range(lo, hi + 1)})
 
     def describe(self) -> str:
-        """The set in ``--ids`` syntax (``none`` when empty)."""
+        """The set in the syntax of ``ids`` (``none`` when empty)."""
         return _ranges_text(self.ranges) if self.ranges else "none"
 
 
-def parse_goal_ids(text: str | None, option: str = "--resource-ids") -> MarkerIds | None:
-    """Parse ``--resource-ids`` / ``--base-ids``: ``48``, ``48-49``, ``1,5-7`` or ``none``.
+def parse_goal_ids(text: str | None, parameter: str = "resource_ids") -> MarkerIds | None:
+    """Parse ``resource_ids`` / ``base_ids`` (``parameter``, the name the errors give it):
+    ``48``, ``48-49``, ``1,5-7`` or ``none``.
 
     ``None`` (option not given) stays ``None``: the recording's or the shared default applies.
 
@@ -110,14 +117,12 @@ def parse_goal_ids(text: str | None, option: str = "--resource-ids") -> MarkerId
         return MarkerIds()
     if text.strip().lower() == "all":
         raise IngestError(
-            f"{option} all would make every marker the goal; give the goal's marker ids "
-            f"(e.g. {option} 48 or 48-49) or none."
+            Param(parameter, text.strip()),
+            " would make every marker the goal; give the goal's marker ids (e.g. ",
+            Param(parameter, "48"),
+            " or '48-49') or 'none'.",
         )
-    try:
-        ranges = parse_ids(text).ranges
-    except IngestError as err:
-        raise IngestError(str(err).replace("--ids", option)) from None
-    return MarkerIds(ranges)
+    return MarkerIds(parse_ids(text, parameter).ranges)
 
 
 @dataclass(frozen=True, slots=True)
@@ -130,8 +135,10 @@ class GoalMarkers:
     def __post_init__(self) -> None:
         if self.resource.overlaps(self.base):
             raise IngestError(
-                f"--resource-ids {self.resource.describe()} and --base-ids "
-                f"{self.base.describe()} share an id; a marker can mark only one goal."
+                Param("resource_ids", self.resource.describe()),
+                " and ",
+                Param("base_ids", self.base.describe()),
+                " share an id; a marker can mark only one goal.",
             )
 
     def kind_of(self, marker_id: int) -> str | None:
@@ -181,14 +188,15 @@ def _positive_size(text: str, whole: str) -> float:
         value = math.nan
     if not math.isfinite(value) or value <= 0:
         raise IngestError(
-            f"--marker-size {whole!r}: {text.strip()!r} is not a positive size in metres; "
-            "give one size (0.1) or per-id sizes (1=0.1,2=0.15, optionally default=0.1)."
+            Param("marker_size", whole),
+            f": {text.strip()!r} is not a positive size in metres; "
+            "give one size (0.1) or per-id sizes (1=0.1,2=0.15, optionally default=0.1).",
         )
     return value
 
 
 def parse_marker_size(text: str | None) -> MarkerSizes:
-    """Parse ``--marker-size``: ``0.1`` for all markers, or ``1=0.1,2=0.15[,default=0.1]``.
+    """Parse ``marker_size``: ``0.1`` for all markers, or ``1=0.1,2=0.15[,default=0.1]``.
 
     Raises:
         IngestError: naming the part that is not a positive size or not ``id=size``.
@@ -204,8 +212,9 @@ def parse_marker_size(text: str | None) -> MarkerSizes:
         key = key.strip()
         if not sep:
             raise IngestError(
-                f"--marker-size {text!r}: {part.strip()!r} is not of the form id=size; "
-                "write per-id sizes as 1=0.1,2=0.15."
+                Param("marker_size", text),
+                f": {part.strip()!r} is not of the form id=size; write per-id sizes as "
+                "1=0.1,2=0.15.",
             )
         size = _positive_size(value, text)
         if key.lower() == "default":
@@ -214,8 +223,8 @@ def parse_marker_size(text: str | None) -> MarkerSizes:
             per_id[int(key)] = size
         else:
             raise IngestError(
-                f"--marker-size {text!r}: {key!r} is not a marker id (a non-negative integer) "
-                "or 'default'."
+                Param("marker_size", text),
+                f": {key!r} is not a marker id (a non-negative integer) or 'default'.",
             )
     return MarkerSizes(default_m=default, per_id_m=tuple(sorted(per_id.items())))
 
@@ -275,17 +284,23 @@ class IngestOptions:
 
     def __post_init__(self) -> None:
         if self.cell_m is not None and not (math.isfinite(self.cell_m) and self.cell_m > 0):
-            raise IngestError(f"--cell-size {self.cell_m} must be a positive number of metres.")
+            raise IngestError(Param("cell_m", self.cell_m), " must be a positive number of metres.")
         if self.tick_s is not None and not (math.isfinite(self.tick_s) and self.tick_s > 0):
-            raise IngestError(f"--tick {self.tick_s} must be a positive number of seconds.")
+            raise IngestError(
+                Param("tick_s", self.tick_s), " must be a positive number of seconds."
+            )
         if self.jobs < 1:
-            raise IngestError(f"--jobs {self.jobs} must be at least 1.")
+            raise IngestError(Param("jobs", self.jobs), " must be at least 1.")
         if self.full_pass_every < 1:
-            raise IngestError(f"full_pass_every {self.full_pass_every} must be at least 1.")
+            raise IngestError(
+                Param("full_pass_every", self.full_pass_every), " must be at least 1."
+            )
         if self.start_s is not None and self.end_s is not None and self.end_s <= self.start_s:
             raise IngestError(
-                f"--end {self.end_s} must be after --start {self.start_s} (seconds from the "
-                "recording's start)."
+                Param("end_s", self.end_s),
+                " must be after ",
+                Param("start_s", self.start_s),
+                " (seconds from the recording's start).",
             )
 
     def resolved(
@@ -377,10 +392,10 @@ def options_from_keywords(**keywords: Any) -> IngestOptions:
         ids=ids if isinstance(ids, IdFilter) else parse_ids(_text(ids)),
         resource_ids=resource_ids
         if isinstance(resource_ids, MarkerIds)
-        else parse_goal_ids(_text(resource_ids), "--resource-ids"),
+        else parse_goal_ids(_text(resource_ids), "resource_ids"),
         base_ids=base_ids
         if isinstance(base_ids, MarkerIds)
-        else parse_goal_ids(_text(base_ids), "--base-ids"),
+        else parse_goal_ids(_text(base_ids), "base_ids"),
         marker_sizes=marker_size
         if isinstance(marker_size, MarkerSizes)
         else parse_marker_size(_text(marker_size))

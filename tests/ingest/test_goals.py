@@ -160,10 +160,11 @@ def test_goal_id_parsing_and_clashes(tmp_path):
     assert parse_goal_ids("48-49,3") == MarkerIds(((3, 3), (48, 49)))
     assert GoalMarkers().kind_of(48) == "resource" and GoalMarkers().kind_of(49) == "base"
     assert GoalMarkers().kind_of(1) is None
-    with pytest.raises(IngestError, match="--base-ids all would make every marker"):
-        parse_goal_ids("all", "--base-ids")
-    with pytest.raises(IngestError, match="--resource-ids 'x'"):
+    with pytest.raises(IngestError, match="base_ids='all' would make every marker"):
+        parse_goal_ids("all", "base_ids")
+    with pytest.raises(IngestError, match="resource_ids='x'") as caught:
         parse_goal_ids("x")
+    assert caught.value.parameter == "resource_ids"
     with pytest.raises(IngestError, match="share an id"):
         GoalMarkers(MarkerIds.of([5, 6]), MarkerIds.of([6]))
     clash = {**WORLD, "landmarks": [*WORLD["landmarks"], {"id": 48, "x": 5, "y": 5}]}
@@ -190,7 +191,7 @@ def test_cli_goal_options(tmp_path, goal_bag):
     kinds = set(read_run(out).sightings["kind"])
     assert kinds == {"landmark", "resource", "base"}
     for args, match in (
-        (["--resource-ids", "all"], "--resource-ids all would make"),
+        (["--resource-ids", "all"], "--resource-ids 'all' would make"),
         (["--base-ids", "4-2"], "--base-ids '4-2'"),
         (["--resource-ids", "5", "--base-ids", "5"], "share an id"),
     ):

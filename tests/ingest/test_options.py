@@ -1,4 +1,4 @@
-"""--ids and --marker-size syntax."""
+"""The syntax of ids and marker sizes; option checks name the parameter."""
 
 from __future__ import annotations
 
@@ -19,8 +19,9 @@ def test_ids_ranges_and_lists():
 
 @pytest.mark.parametrize("text", ["1-", "a", "1..9", "9-1", "-3", "1,,2", "1.5"])
 def test_bad_ids_name_the_part(text):
-    with pytest.raises(IngestError, match="--ids"):
+    with pytest.raises(IngestError, match=f"^ids={text!r}: ") as caught:
         parse_ids(text)
+    assert caught.value.parameter == "ids" and "--" not in str(caught.value)
 
 
 def test_marker_sizes():
@@ -34,17 +35,21 @@ def test_marker_sizes():
 
 @pytest.mark.parametrize("text", ["0", "-1", "big", "1=", "x=0.1", "1=0.1,2", "nan", "1=inf"])
 def test_bad_marker_sizes(text):
-    with pytest.raises(IngestError, match="--marker-size"):
+    with pytest.raises(IngestError, match="^marker_size=") as caught:
         parse_marker_size(text)
+    assert caught.value.parameter == "marker_size"
 
 
 def test_option_ranges_are_checked():
-    with pytest.raises(IngestError, match="--jobs"):
+    with pytest.raises(IngestError, match=r"^jobs=0 must be at least 1\.$") as caught:
         IngestOptions(jobs=0)
-    with pytest.raises(IngestError, match="--end"):
+    assert caught.value.parameter == "jobs"
+    with pytest.raises(IngestError, match=r"^end_s=1\.0 must be after start_s=2\.0 ") as caught:
         IngestOptions(start_s=2.0, end_s=1.0)
-    with pytest.raises(IngestError, match="--cell-size"):
+    assert caught.value.parameter == "end_s"
+    with pytest.raises(IngestError, match=r"^cell_m=-0\.1 must be a positive") as caught:
         IngestOptions(cell_m=-0.1)
+    assert caught.value.parameter == "cell_m"
 
 
 def test_options_by_keyword():
@@ -78,5 +83,5 @@ def test_options_by_keyword():
         options_from_keywords(size=0.1)
     with pytest.raises(IngestError):
         options_from_keywords(resource_ids=5, base_ids=5)  # one marker, two goals
-    with pytest.raises(IngestError, match="--end"):
+    with pytest.raises(IngestError, match="end_s=1.0 must be after start_s=3.0"):
         options_from_keywords(start=3.0, end=1.0)

@@ -7,11 +7,17 @@ rosbags, mcap, cv2, pyarrow) are re-raised as one of these at the edge, ``from e
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import enum
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
-from typing import Final
+from typing import Final, TypeAlias
 
-_NO_VALUE: Final = object()
+
+class _Unset(enum.Enum):
+    NO_VALUE = enum.auto()  # an enum member: still itself after pickling (process pools)
+
+
+_NO_VALUE: Final = _Unset.NO_VALUE
 
 
 @dataclass(frozen=True)
@@ -28,16 +34,24 @@ class Param:
     value: object = _NO_VALUE
 
     def text(self, flag: str | None = None, is_flag: bool = False) -> str:
-        """The parameter as a Python caller writes it, or with ``flag`` as on the command line
-        (a boolean flag, ``is_flag``, shows no value)."""
+        """The parameter as a Python caller writes it (``ids='1-9'``), or with ``flag`` as a
+        shell command line takes it (``--ids 1-9``; a boolean flag, ``is_flag``, alone)."""
         if flag is None:
             return self.name if self.value is _NO_VALUE else f"{self.name}={self.value!r}"
-        return flag if self.value is _NO_VALUE or is_flag else f"{flag} {self.value!r}"
+        if self.value is _NO_VALUE or is_flag:
+            return flag
+        import shlex
+
+        return f"{flag} {shlex.quote(str(self.value))}"
 
 
 FlagOf = Callable[[str], "tuple[str, bool] | None"]
 """A parameter name -> the flag that sets it and whether it is a boolean flag (``None``:
 the command has no such flag, the Python name is shown)."""
+
+
+Part: TypeAlias = "str | Param | RouteToolsError"
+"""A piece of a message: text, a parameter, or another error's message."""
 
 
 class RouteToolsError(Exception):
@@ -56,50 +70,60 @@ class RouteToolsError(Exception):
             ``None`` when the message names none.
     """
 
-    def __init__(self, *parts: str | Param | RouteToolsError, parameter: str | None = None):
+    def __init__(self, *parts: Part, parameter: str | None = None) -> None:
         super().__init__(*parts)
-        self.parameter = parameter or next(
-            (p.name if isinstance(p, Param) else p.parameter for p in parts if _names_one(p)),
-            None,
-        )
+        self.parameter: str | None = parameter or _first_parameter(parts)
 
     def render(self, flag_of: FlagOf | None = None) -> str:
         """The message, with parameters named by ``flag_of`` where it knows them."""
-        out = []
-        for part in self.args:
-            if isinstance(part, Param):
-                found = flag_of(part.name) if flag_of else None
-                out.append(part.text(*found) if found else part.text())
-            elif isinstance(part, RouteToolsError):
-                out.append(part.render(flag_of))
-            else:
-                out.append(str(part))
-        return "".join(out)
+        return render(self.args, flag_of)
 
     def __str__(self) -> str:
         return self.render()
 
 
-def _names_one(part: object) -> bool:
-    return isinstance(part, Param) or (
-        isinstance(part, RouteToolsError) and part.parameter is not None
-    )
+def render(parts: Iterable[Part], flag_of: FlagOf | None = None) -> str:
+    """A message of ``parts``: each :class:`Param` as ``flag_of`` names it (the CLI: the
+    command's flag), else by its Python keyword."""
+    out = []
+    for part in parts:
+        if isinstance(part, Param):
+            found = flag_of(part.name) if flag_of else None
+            out.append(part.text(*found) if found else part.text())
+        elif isinstance(part, RouteToolsError):
+            out.append(part.render(flag_of))
+        else:
+            out.append(str(part))
+    return "".join(out)
+
+
+def _first_parameter(parts: Iterable[Part]) -> str | None:
+    for part in parts:
+        if isinstance(part, Param):
+            return part.name
+        if isinstance(part, RouteToolsError) and part.parameter is not None:
+            return part.parameter
+    return None
 
 
 class ValidationError(RouteToolsError):
     """A document (route, world, config) breaks its format; lists every problem found.
 
     Attributes:
-        source: what was validated (a file name or a description).
+        source: what was validated (a file name, a description, or the parameter that
+            gave it).
         problems: one ``path: message`` line per problem, in document order.
     """
 
-    def __init__(self, source: str, problems: list[str]) -> None:
+    def __init__(self, source: str | Param, problems: list[str]) -> None:
         self.source = source
         self.problems = list(problems)
         count = len(self.problems)
-        head = f"{source} is not valid ({count} problem{'s' if count != 1 else ''}):"
-        super().__init__("\n  ".join([head, *self.problems]))
+        tail = f" is not valid ({count} problem{'s' if count != 1 else ''}):"
+        super().__init__(source, "\n  ".join([tail, *self.problems]))
+
+    def __reduce__(self) -> tuple[type[ValidationError], tuple[str | Param, list[str]]]:
+        return type(self), (self.source, self.problems)
 
 
 class FileFormatError(RouteToolsError):

@@ -22,7 +22,7 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any, TypeVar
 
-from routetools.errors import ClusterError
+from routetools.errors import ClusterError, Param
 
 Task = TypeVar("Task")
 Result = TypeVar("Result")
@@ -254,8 +254,9 @@ class DaskExecutor(Executor):
             import distributed
         except ImportError as err:
             raise ClusterError(
-                "--scheduler needs Dask, which is not installed; install it with "
-                "pip install 'routetools[dask]'."
+                Param("scheduler"),
+                " needs Dask, which is not installed; install it with "
+                "pip install 'routetools[dask]'.",
             ) from err
         self.address = address
         self._cluster: Any = None

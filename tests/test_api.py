@@ -237,8 +237,9 @@ def test_replay_on_the_log(log_run, route, tmp_path):
 
     with pytest.raises(ValidationError, match="no_such_key"):
         rt.replay(route, log_run, no_such_key=1)
-    with pytest.raises(ReplayError, match="only with --reverse"):
+    with pytest.raises(ReplayError, match="only with reverse=True") as caught:
         rt.replay(route, log_run, min_period=30)
+    assert caught.value.parameter == "reverse"
 
 
 def test_simulate_is_the_run_the_samples_come_from(tmp_path):

@@ -51,25 +51,32 @@ def check_scheduler_jobs(scheduler: str | None, jobs: int | None) -> None:
 
 
 OPTION_OF_PARAMETER: dict[str, str] = {
-    "cell_m": "cell_size",
+    "cell_m": "cell_size",  # ingest: IngestOptions.cell_m
     "tick_s": "tick",
     "start_s": "start",
     "end_s": "end",
-    "marker_size_m": "marker_size",
+    "marker_size_m": "marker_size",  # sim render: RenderOptions.marker_size_m
     "fov_deg": "fov",
-    "width_px": "size",
-    "height_px": "size",
-    "settings": "set",
-    "sweep": "sweep",
+    "heading_deg": "heading",  # sim run: SimOptions.heading_deg
+    "min_period_ticks": "min_period",  # reverse: reverse_route(min_period_ticks=...)
+    "now_tick": "now",
+    "speed_cells_per_tick": "speed",
+    "settings": "set_items",  # replay: the KEY=VALUE settings (--set)
+    "sweeps": "sweep_items",
 }
 """The library parameters that a command takes under another name: parameter -> the
 command's parameter (its option's Python name). Every other parameter is the command's
 option of the same name."""
 
 
-def flag_of(command: Any) -> FlagOf:
-    """The flags of ``command`` (a click command) by the library parameter they set: its
-    first long option, and whether it is a boolean flag."""
+def flag_of(command: Any = None) -> FlagOf:
+    """The flags of ``command`` (a click command; default: the running one) by the library
+    parameter they set: its first long option, and whether it is a boolean flag."""
+    if command is None:
+        from typer._click.globals import get_current_context
+
+        ctx = get_current_context(silent=True)
+        command = ctx.command if ctx is not None else None
 
     def find(parameter: str) -> tuple[str, bool] | None:
         names = (parameter, OPTION_OF_PARAMETER.get(parameter))
@@ -85,11 +92,6 @@ def flag_of(command: Any) -> FlagOf:
 def message(err: RouteToolsError, command: Any = None) -> str:
     """The message of ``err`` as the user of ``command`` (default: the running one) reads
     it: the library's parameters named by the command's flags."""
-    from typer._click.globals import get_current_context
-
-    if command is None:
-        ctx = get_current_context(silent=True)
-        command = ctx.command if ctx is not None else None
     return err.render(flag_of(command))
 
 

@@ -20,6 +20,7 @@ from routetools.cli.common import (
     check_scheduler_jobs,
     checked_by,
     finite_positive,
+    flag_of,
     print_json,
     usage_errors,
 )
@@ -183,7 +184,7 @@ def dictionary_hint(reader: FrameReader, run: Run) -> str | None:
     if counts["sightings"] or not counts["frames_decoded"]:
         return None
     survey = survey_dictionaries(reader.frames(), counts["frames_read"])
-    return survey.hint(run.meta["source"]["dictionary"])
+    return survey.hint(run.meta["source"]["dictionary"], flag_of=flag_of())
 
 
 def _finish(

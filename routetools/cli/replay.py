@@ -100,7 +100,7 @@ def register(app: typer.Typer) -> None:
         check_scheduler_jobs(scheduler, jobs)
         base_config = load_scene_config(config_path)
         with usage_errors():  # every --set / --sweep key and value, before any input is read
-            settings = parse_assignments(set_items or [], "--set")
+            settings = parse_assignments(set_items or [])
             sweeps = parse_sweeps(sweep_items or [])
             clash = sorted(set(settings) & set(sweeps))
             if clash:

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from routetools.errors import ExportError, RouteToolsError
+from routetools.errors import ExportError, Param, RouteToolsError
 from routetools.export.annotate import MarkerMark, frame_marks
 from routetools.ingest.camera import CameraModel
 from routetools.model.run import Run
@@ -102,7 +102,7 @@ class FrameSource:
         from routetools.ingest.defaults import DEFAULT_DICTIONARY
 
         if every < 1:
-            raise ExportError(f"--every {every} must be at least 1.")
+            raise ExportError(Param("every", every), " must be at least 1.")
         self.run, self.bag, self.every = run, bag, every
         source = run.meta.get("source") or {}
         self._by_tick = _sightings_by_tick(run)
@@ -126,7 +126,9 @@ class FrameSource:
             where = self.run.path or "the run"
             raise ExportError(
                 f"{where} is not a simulated run (its meta.json has no world), so its frames "
-                "cannot be rendered; give the bag it was ingested from with --bag."
+                "cannot be rendered; give the bag it was ingested from with ",
+                Param("bag"),
+                ".",
             )
 
     @staticmethod
@@ -134,7 +136,7 @@ class FrameSource:
         try:
             return make()
         except RouteToolsError as err:
-            raise ExportError(str(err)) from err
+            raise ExportError(err) from err
 
     def _bag_camera(self, source: dict[str, Any]) -> CameraModel:
         camera = source.get("camera")
@@ -151,7 +153,9 @@ class FrameSource:
         if recorded is None:
             raise ExportError(
                 f"neither the run's meta.json nor {self.bag} has camera intrinsics, so the "
-                "bearings cannot be drawn; ingest the bag again with --camera-info."
+                "bearings cannot be drawn; ingest the bag again with ",
+                Param("camera_info"),
+                ".",
             )
         return recorded
 

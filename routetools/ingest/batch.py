@@ -31,7 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from routetools import __version__
-from routetools.errors import IngestError, OutputExistsError, RouteToolsError
+from routetools.errors import IngestError, OutputExistsError, Param, RouteToolsError
 from routetools.executor import Executor, executor_or_local
 from routetools.ingest.options import IngestOptions
 from routetools.io.files import check_output, dump_json, output_format, write_file_atomic
@@ -178,8 +178,9 @@ def _check_dir(out_dir: Path, options: IngestOptions, inputs: Sequence[Path], fo
     check_output(out_dir, True, inputs)
     if not force and meta.get("options") != options_document(options):
         raise IngestError(
-            f"{out_dir} was ingested with other options; give the same options to resume it, "
-            "or --force to ingest every input again with these."
+            f"{out_dir} was ingested with other options; give the same options to resume it, or ",
+            Param("force", True),
+            " to ingest every input again with these.",
         )
 
 

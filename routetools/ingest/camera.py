@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from routetools.errors import FileFormatError, IngestError
+from routetools.errors import FileFormatError, IngestError, Param
 from routetools.io.files import parse_yaml
 
 
@@ -81,7 +81,9 @@ def _check(k: list[float], d: list[float], source: str) -> None:
     if k[0] <= 0 or k[4] <= 0:
         raise IngestError(
             f"{source} has a camera matrix with focal lengths {k[0]} and {k[4]}; the camera "
-            "is not calibrated. Give a calibration with --camera-info FILE."
+            "is not calibrated. Give a calibration file with ",
+            Param("camera_info"),
+            ".",
         )
 
 
@@ -100,7 +102,9 @@ def camera_from_message(msg: Any, source: str) -> CameraModel:
     if d_list and model not in {"plumb_bob", "rational_polynomial"}:
         raise IngestError(
             f"{source} uses the distortion model {model!r}; only plumb_bob and "
-            "rational_polynomial are supported. Give a calibration with --camera-info FILE."
+            "rational_polynomial are supported. Give a calibration file with ",
+            Param("camera_info"),
+            ".",
         )
     return CameraModel(int(msg.width), int(msg.height), tuple(k_list), tuple(d_list), model)
 
@@ -168,7 +172,7 @@ def _opencv_document(text: str, source: str) -> Any:
     try:
         return parse_yaml(body, source, Loader)
     except FileFormatError as err:
-        raise IngestError(str(err)) from err
+        raise IngestError(err) from err
 
 
 def load_camera_file(path: Path) -> CameraModel:
@@ -179,7 +183,9 @@ def load_camera_file(path: Path) -> CameraModel:
     """
     path = Path(path)
     if not path.is_file():
-        raise IngestError(f"calibration file {path} does not exist; check the --camera-info path.")
+        raise IngestError(
+            f"calibration file {path} does not exist; check the ", Param("camera_info"), " path."
+        )
     source = f"calibration file {path}"
     try:
         text = path.read_text(encoding="utf-8")
@@ -195,7 +201,7 @@ def load_camera_file(path: Path) -> CameraModel:
         try:
             doc = parse_yaml(text, source)
         except FileFormatError as err:
-            raise IngestError(str(err)) from err
+            raise IngestError(err) from err
     if not isinstance(doc, dict) or not ({"camera_matrix", "K", "k"} & set(doc)):
         raise IngestError(
             f"{source} has no camera_matrix; give a ROS camera_info YAML or an OpenCV "

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from routetools.errors import IngestError
+from routetools.errors import IngestError, Param
 from routetools.ingest.camera import load_camera_file
 from routetools.ingest.defaults import HEADING_HOLD_NS
 from routetools.ingest.detect import DetectConfig, check_dictionary
@@ -89,13 +89,13 @@ def build_run(
     import pandas as pd
 
     if not results:
-        where = (
-            " in the selected --start/--end range"
+        where: tuple[str | Param, ...] = (
+            (" in the selected ", Param("start_s"), "/", Param("end_s"), " range")
             if (options.start_s is not None or options.end_s is not None)
-            else ""
+            else ()
         )
         raise IngestError(
-            f"{recording.source.get('path')} has no camera frames{where}; nothing to ingest."
+            f"{recording.source.get('path')} has no camera frames", *where, "; nothing to ingest."
         )
     failed = sum(1 for r in results if not r.decoded)
     if failed == len(results):
@@ -230,8 +230,9 @@ def ingest_reader(
     camera = load_camera_file(options.camera_info) if options.camera_info else recording.camera
     if camera is None:
         raise IngestError(
-            f"{reader.path} has no camera calibration (no CameraInfo message); give one with "
-            "--camera-info FILE (a ROS camera_info YAML or an OpenCV calibration file)."
+            f"{reader.path} has no camera calibration (no CameraInfo message); give one with ",
+            Param("camera_info"),
+            " (a ROS camera_info YAML or an OpenCV calibration file).",
         )
     config = DetectConfig(
         dictionary,

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
-from routetools.errors import IngestError
+from routetools.errors import IngestError, Param
 from routetools.ingest.camera import CameraModel
 from routetools.ingest.options import GoalMarkers, IdFilter, MarkerSizes
 
@@ -84,8 +84,9 @@ def get_dictionary(name: str) -> cv2.aruco.Dictionary:
     value = getattr(cv2.aruco, key, None)
     if not key.startswith("DICT_") or not isinstance(value, int):
         raise IngestError(
-            f"--dictionary {name!r} is not an OpenCV predefined ArUco dictionary; choose one of "
-            f"{', '.join(dictionary_names())}."
+            Param("dictionary", name),
+            " is not an OpenCV predefined ArUco dictionary; choose one of "
+            f"{', '.join(dictionary_names())}.",
         )
     return cv2.aruco.getPredefinedDictionary(value)
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
+from routetools.errors import FlagOf, Param, render
 from routetools.ingest.frames import FramePayload, decode_gray
 
 SURVEY_DICTIONARIES = (
@@ -56,9 +57,10 @@ class DictionarySurvey:
             return None
         return max(found, key=lambda c: (c.frames_with_markers, len(c.ids)))
 
-    def hint(self, chosen: str, what: str = "0 sightings") -> str:
+    def hint(self, chosen: str, what: str = "0 sightings", flag_of: FlagOf | None = None) -> str:
         """One line: ``0 sightings with DICT_4X4_50; DICT_5X5_1000 finds markers in 1 of 1
-        sampled frames: rerun with --dictionary DICT_5X5_1000``."""
+        sampled frames: rerun with dictionary='DICT_5X5_1000'`` (the parameter as ``flag_of``
+        names it, see :func:`routetools.errors.render`)."""
         best = self.best
         if best is None:
             plural = "" if self.sampled_frames == 1 else "s"
@@ -66,11 +68,12 @@ class DictionarySurvey:
                 f"{what} with {chosen}; no predefined ArUco dictionary finds a marker in "
                 f"the {self.sampled_frames} sampled frame{plural} either."
             )
-        return (
+        advice = (
             f"{what} with {chosen}; {best.dictionary} finds markers in "
-            f"{best.frames_with_markers} of {self.sampled_frames} sampled frames: rerun "
-            f"with --dictionary {best.dictionary}"
+            f"{best.frames_with_markers} of {self.sampled_frames} sampled frames: rerun with ",
+            Param("dictionary", best.dictionary),
         )
+        return render(advice, flag_of)
 
 
 def sample_indices(total: int, count: int = MAX_SURVEY_FRAMES) -> list[int]:

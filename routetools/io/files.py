@@ -18,7 +18,7 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
-from routetools.errors import FileFormatError, OutputExistsError
+from routetools.errors import FileFormatError, OutputExistsError, Param
 from routetools.io.signals import signals_deferred
 
 MAX_DOCUMENT_BYTES = 64 * 1024 * 1024
@@ -236,13 +236,16 @@ def check_output(
     if not path.exists() and not path.is_symlink():
         return
     if not force:
-        raise OutputExistsError(f"{path} already exists; use --force to replace it.")
+        raise OutputExistsError(
+            f"{path} already exists; use ", Param("force", True), " to replace it."
+        )
     foreign = path.is_dir() and not path.is_symlink() and any(path.iterdir())
     if foreign and output_format(path) is None:
         raise OutputExistsError(
             f"{path} is a directory that routetools did not write (no routetools "
-            "meta.json, outcome.json or summary.json in it); --force replaces only "
-            "routetools outputs, so move it away or give another name."
+            "meta.json, outcome.json or summary.json in it); ",
+            Param("force", True),
+            " replaces only routetools outputs, so move it away or give another name.",
         )
 
 
@@ -266,7 +269,9 @@ def commit_output(produced: Path, path: Path, force: bool = False) -> None:
                 if not force:
                     raise OutputExistsError(
                         f"{path} was written by another process meanwhile; it was not "
-                        "replaced (use --force to replace it)."
+                        "replaced (use ",
+                        Param("force", True),
+                        " to replace it).",
                     ) from err
         check_output(path, force)
         old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=parent))

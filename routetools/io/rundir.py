@@ -206,7 +206,7 @@ def read_run(path: Path) -> Run:
             parse_json(read_text(meta_path, "run meta"), str(meta_path)), str(meta_path)
         )
     except FileFormatError as err:
-        raise RunFormatError(str(err)) from err
+        raise RunFormatError(err) from err
     frames = validate_frames(_read_parquet(path / FRAMES_FILE), str(path / FRAMES_FILE))
     sightings = validate_sightings(
         _read_parquet(path / SIGHTINGS_FILE),
@@ -224,7 +224,7 @@ def read_run(path: Path) -> Run:
                 if line.strip()
             ]
         except FileFormatError as err:
-            raise RunFormatError(str(err)) from err
+            raise RunFormatError(err) from err
         events = validate_events(parsed, str(events_path))
     return Run(meta=meta, frames=frames, sightings=sightings, events=events, path=path)
 

@@ -4,7 +4,7 @@ Public API::
 
     render_run(run, out_path, options=None, force=False, progress=None) -> RenderSummary
     frame_views(run, options=None) -> list[list[MarkerView]]   # per-frame truth
-    select_pass(run, number) -> Run   # the frames of one pass (leg)
+    select_pass(run, pass_number) -> Run  # the frames of one pass (leg)
     rendered_frames(run, options=None) -> Iterator[(image, views)]   # in memory
     render_camera(run, options=None) -> CameraModel
     RenderOptions, BagFormat, ImageFormat, parse_size

@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from routetools.errors import SimError
+from routetools.errors import Param, SimError
 from routetools.ingest.camera import CameraModel, pinhole_camera
 from routetools.ingest.defaults import (
     DEFAULT_BASE_MARKER_IDS,
@@ -112,18 +112,22 @@ class RenderOptions:
     def __post_init__(self) -> None:
         if self.width_px < 16 or self.height_px < 16:
             raise SimError(
-                f"--size {self.width_px}x{self.height_px} is too small; give at least 16x16 pixels."
+                f"the image size {self.width_px}x{self.height_px} is too small; give at least "
+                "16x16 pixels.",
+                parameter="width_px" if self.width_px < 16 else "height_px",
             )
         if self.marker_size_m <= 0 or not math.isfinite(self.marker_size_m):
             raise SimError(
-                f"--marker-size {self.marker_size_m} must be a positive number of metres."
+                Param("marker_size_m", self.marker_size_m), " must be a positive number of metres."
             )
         if self.fov_deg is not None and not 1 <= self.fov_deg <= 170:
-            raise SimError(f"--fov {self.fov_deg} must be between 1 and 170 degrees.")
+            raise SimError(Param("fov_deg", self.fov_deg), " must be between 1 and 170 degrees.")
         if not 1 <= self.jpeg_quality <= 100:
-            raise SimError(f"--jpeg-quality {self.jpeg_quality} must be between 1 and 100.")
+            raise SimError(Param("jpeg_quality", self.jpeg_quality), " must be between 1 and 100.")
         if not 0 <= self.png_compression <= 9:
-            raise SimError(f"--png-compression {self.png_compression} must be between 0 and 9.")
+            raise SimError(
+                Param("png_compression", self.png_compression), " must be between 0 and 9."
+            )
         if self.resource_marker_id is not None and self.resource_marker_id == self.base_marker_id:
             raise SimError(
                 f"the resource and the base both have marker id "
@@ -141,16 +145,16 @@ class RenderSummary:
     camera: CameraModel
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    """Parse ``--size WxH`` (e.g. ``640x480``)."""
-    parts = text.lower().replace("*", "x").split("x")
+def parse_size(size: str) -> tuple[int, int]:
+    """Parse an image size ``WxH`` (e.g. ``640x480``) into width and height in pixels."""
+    parts = size.lower().replace("*", "x").split("x")
     if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
-        raise SimError(f"--size {text!r} is not WIDTHxHEIGHT in pixels, e.g. 640x480.")
+        raise SimError(Param("size", size), " is not WIDTHxHEIGHT in pixels, e.g. 640x480.")
     return int(parts[0]), int(parts[1])
 
 
-def select_pass(run: Run, number: int) -> Run:
-    """The run restricted to the frames of pass ``number`` (the ``pass`` column).
+def select_pass(run: Run, pass_number: int) -> Run:
+    """The run restricted to the frames of pass ``pass_number`` (the ``pass`` column).
 
     Raises:
         SimError: the run has no ``pass`` column, or no frame of that pass.
@@ -158,14 +162,17 @@ def select_pass(run: Run, number: int) -> Run:
     frames = run.frames
     if "pass" not in frames.columns:
         raise SimError(
-            "the run's frames have no 'pass' column, so --pass cannot pick a leg; "
-            "render the whole run (leave out --pass)."
+            "the run's frames have no 'pass' column, so ",
+            Param("pass_number"),
+            " cannot pick a leg; render the whole run (leave out ",
+            Param("pass_number"),
+            ").",
         )
     passes = frames["pass"].dropna()
-    keep = frames["pass"] == number
+    keep = frames["pass"] == pass_number
     if not keep.any():
         have = ", ".join(str(int(p)) for p in sorted(passes.unique()))
-        raise SimError(f"the run has no pass {number}; its passes are: {have or 'none'}.")
+        raise SimError(f"the run has no pass {pass_number}; its passes are: {have or 'none'}.")
     chosen = frames[keep.fillna(False).to_numpy(dtype=bool)].reset_index(drop=True)
     ticks = set(chosen["tick"].tolist())
     sightings = run.sightings[run.sightings["tick"].isin(ticks)].reset_index(drop=True)

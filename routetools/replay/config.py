@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from routetools.errors import ReplayError, ValidationError
+from routetools.errors import Param, ReplayError, ValidationError
 from routetools.reverse import (
     DEFAULT_MIN_PERIOD_TICKS,
     DEFAULT_SPEED_CELLS_PER_TICK,
@@ -127,7 +127,7 @@ def replay_config_to_dict(config: ReplayConfig) -> dict[str, Any]:
     return {name: getattr(config, name) for name in replay_field_names()}
 
 
-def _coerce(name: str, value: Any, source: str) -> Any:
+def _coerce(name: str, value: Any, source: str | Param) -> Any:
     if name in _CHOICE_FIELDS:
         return str(value).strip()
     if name in _BOOL_FIELDS:
@@ -170,9 +170,10 @@ def split_overrides(
     scene: SceneConfig,
     replay: ReplayConfig,
     overrides: Mapping[str, Any],
-    source: str = "--set",
+    source: str | Param = Param("settings"),
 ) -> tuple[SceneConfig, ReplayConfig]:
-    """Apply ``KEY=VALUE`` overrides to whichever configuration owns each key.
+    """Apply ``KEY=VALUE`` overrides to whichever configuration owns each key; ``source``
+    names them in errors.
 
     Raises:
         ValidationError: an unknown key (the message lists every valid key) or a bad value.
@@ -201,32 +202,40 @@ def split_overrides(
     return new_scene, new_replay
 
 
-def parse_assignments(items: Sequence[str], option: str) -> dict[str, str]:
-    """``KEY=VALUE`` strings of ``--set`` into a dict (later ones win)."""
+def parse_assignments(items: Sequence[str], parameter: str = "settings") -> dict[str, str]:
+    """``KEY=VALUE`` strings into a dict (later ones win); ``parameter`` names them in errors."""
     out: dict[str, str] = {}
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key.strip() or not value.strip():
             raise ReplayError(
-                f"{option} {item!r} is not KEY=VALUE; write e.g. {option} delta_cells=6."
+                Param(parameter, item),
+                " is not KEY=VALUE; write e.g. ",
+                Param(parameter, "delta_cells=6"),
+                ".",
             )
         out[key.strip()] = value.strip()
     return out
 
 
 def parse_sweeps(items: Sequence[str]) -> dict[str, tuple[str, ...]]:
-    """``KEY=V1,V2,...`` strings of ``--sweep`` into ``{key: values}`` in the given order."""
+    """``KEY=V1,V2,...`` strings (the ``sweeps``) into ``{key: values}`` in the given order."""
     out: dict[str, tuple[str, ...]] = {}
     for item in items:
         key, sep, raw = item.partition("=")
         values = tuple(v.strip() for v in raw.split(",") if v.strip())
         if not sep or not key.strip() or not values:
             raise ReplayError(
-                f"--sweep {item!r} is not KEY=V1,V2,...; write e.g. --sweep delta_cells=4,6,8."
+                Param("sweeps", item),
+                " is not KEY=V1,V2,...; write e.g. ",
+                Param("sweeps", "delta_cells=4,6,8"),
+                ".",
             )
         key = key.strip()
         if key in out:
-            raise ReplayError(f"--sweep names {key!r} twice; give all its values in one option.")
+            raise ReplayError(
+                Param("sweeps"), f" names {key!r} twice; give all its values in one option."
+            )
         out[key] = values
     return out
 

@@ -53,7 +53,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from routetools.errors import ReplayError
+from routetools.errors import Param, ReplayError
 from routetools.model import Bypass, Goal, Route, RouteKind, Run, SceneObject
 from routetools.replay.config import ReplayConfig
 from routetools.scene import SceneConfig, group_landmarks, match_scene, objects_by_tick
@@ -229,8 +229,13 @@ def select_frames(
     if pass_number is not None:
         if "pass" not in frames.columns:
             raise ReplayError(
-                f"{run.path or 'the run'} has no 'pass' column, so --pass {pass_number} "
-                "cannot select a leg; use --from-tick/--to-tick instead."
+                f"{run.path or 'the run'} has no 'pass' column, so ",
+                Param("pass_number", pass_number),
+                " cannot select a leg; use ",
+                Param("from_tick"),
+                "/",
+                Param("to_tick"),
+                " instead.",
             )
         keep &= frames["pass"].to_numpy() == pass_number
     if from_tick is not None:

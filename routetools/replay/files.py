@@ -105,7 +105,7 @@ def read_replay_dir(path: Path) -> ReplayDir:
             read_text(path / OUTCOME_FILE, "replay outcome"), str(path / OUTCOME_FILE)
         )
     except RouteToolsError as err:
-        raise ReplayError(str(err)) from err
+        raise ReplayError(err) from err
     if not isinstance(outcome, dict) or outcome.get("format") != REPLAY_FORMAT:
         raise ReplayError(
             f"{path / OUTCOME_FILE} is not a {REPLAY_FORMAT} outcome; give the "

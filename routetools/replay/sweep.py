@@ -17,7 +17,7 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from routetools.errors import ReplayError, RouteToolsError
+from routetools.errors import Param, ReplayError, RouteToolsError
 from routetools.executor import Executor, executor_or_local, run_ordered
 from routetools.io.rundir import read_run
 from routetools.model import Route, RouteKind
@@ -101,8 +101,10 @@ def prepare_route(route: Route, reverse: bool, config: ReplayConfig) -> Route:
         return route
     if route.kind is not RouteKind.DIRECT:
         raise ReplayError(
-            "--reverse needs a direct route, but this route is already a reverse route; "
-            "drop --reverse to replay it as it is."
+            Param("reverse", True),
+            " needs a direct route, but this route is already a reverse route; drop ",
+            Param("reverse", True),
+            " to replay it as it is.",
         )
     return reverse_route(
         route,
@@ -118,8 +120,11 @@ def check_min_period_use(keys: Sequence[str], reverse: bool) -> None:
     used = [k for k in keys if canonical_key(k) in REVERSE_KEYS]
     if not reverse and used:
         raise ReplayError(
-            f"{used[0]} applies only with --reverse (when the direct route is reversed "
-            f"before the replay); add --reverse or drop the {used[0]} setting."
+            f"{used[0]} applies only with ",
+            Param("reverse", True),
+            " (when the direct route is reversed before the replay); add ",
+            Param("reverse", True),
+            f" or drop the {used[0]} setting.",
         )
 
 
@@ -136,7 +141,7 @@ def _run_task(context: None, task: _Task) -> SweepRow:
         result = replay_observations(task.route, observations, task.scene_config, task.config)
     except RouteToolsError as err:
         # Re-raised as a plain ReplayError so it crosses the process boundary intact.
-        raise ReplayError(str(err)) from None
+        raise ReplayError(*err.args, parameter=err.parameter) from None
     return SweepRow(
         values=task.values,
         run=task.run,
@@ -170,7 +175,7 @@ def run_sweep(
         route: the route (a direct route when ``reverse``; it is reversed per combination,
             so ``min_period`` can be swept).
         runs: run directories, as given (the ``run`` column repeats them).
-        scene_config, config: the base settings (``--set`` already applied).
+        scene_config, config: the base settings (the ``settings`` already applied).
         sweeps: key -> values (strings, as on the command line); empty = one combination.
         reverse: reverse the direct route before replaying.
         window: which frames of each run to replay.
@@ -188,7 +193,7 @@ def run_sweep(
         read_run(Path(run))
     tasks = []
     for combo in combinations(sweeps) if sweeps else [{}]:
-        scene_c, replay_c = split_overrides(scene_config, config, combo, source="--sweep")
+        scene_c, replay_c = split_overrides(scene_config, config, combo, source=Param("sweeps"))
         followed = prepare_route(route, reverse, replay_c)
         values = tuple(combo[k] for k in sweeps)
         for run in runs:

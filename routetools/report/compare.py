@@ -25,7 +25,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from routetools.errors import ReportError, RouteToolsError
+from routetools.errors import Param, ReportError, RouteToolsError
 from routetools.model.outcome import Proportion, wilson_interval
 from routetools.report.core import ReportKind, detect_kind
 
@@ -124,12 +124,13 @@ def _sweep(path: Path) -> tuple[int, dict[str, Proportion]]:
     try:
         rows = list(csv.DictReader(read_text(path / "sweep.csv", "sweep table").splitlines()))
     except RouteToolsError as err:
-        raise ReportError(str(err)) from err
+        raise ReportError(err) from err
     if not rows or "followed" not in rows[0] or "log_reached_goal" not in rows[0]:
         raise ReportError(
             f"{path / 'sweep.csv'} has no rows with the columns followed and "
-            "log_reached_goal; give a directory written by `routetools replay "
-            "--sweep`."
+            "log_reached_goal; give the directory of a replay with ",
+            Param("sweeps"),
+            ".",
         )
     return len(rows), {
         "followed": wilson_interval(sum(_flag(r["followed"]) for r in rows), len(rows)),
@@ -143,7 +144,7 @@ def _replay(path: Path) -> tuple[int, dict[str, Proportion]]:
     try:
         outcome = read_replay_dir(path).outcome
     except RouteToolsError as err:
-        raise ReportError(str(err)) from err
+        raise ReportError(err) from err
     return 1, {
         "followed": wilson_interval(int(bool(outcome.get("followed"))), 1),
         "reached_goal": wilson_interval(int(bool(outcome.get("reached_goal"))), 1),

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from routetools.errors import ReportError, RouteToolsError
+from routetools.errors import Param, ReportError, RouteToolsError
 from routetools.io.files import atomic_directory, dump_json, parse_json, read_text
 from routetools.report.html import Page
 from routetools.report.style import FORMATS, save_figure
@@ -73,13 +73,16 @@ def _is_run(path: Path) -> bool:
     return (path / "meta.json").is_file() and (path / "frames.parquet").is_file()
 
 
-def parse_formats(text: str) -> tuple[str, ...]:
+def parse_formats(formats: str) -> tuple[str, ...]:
     """``"pdf,svg"`` -> ``("pdf", "svg")``, checked against the supported formats."""
-    wanted = tuple(dict.fromkeys(f.strip().lower() for f in text.split(",") if f.strip()))
+    wanted = tuple(dict.fromkeys(f.strip().lower() for f in formats.split(",") if f.strip()))
     bad = [f for f in wanted if f not in FORMATS]
     if bad or not wanted:
         raise ReportError(
-            f"--format {text!r} is not a list of {', '.join(FORMATS)}; write e.g. --format pdf,png."
+            Param("formats", formats),
+            f" is not a list of {', '.join(FORMATS)}; write e.g. ",
+            Param("formats", "pdf,png"),
+            ".",
         )
     return wanted
 
@@ -163,7 +166,7 @@ def _read_json(path: Path, what: str) -> Any:
     try:
         return parse_json(read_text(path, what), str(path))
     except RouteToolsError as err:
-        raise ReportError(str(err)) from err
+        raise ReportError(err) from err
 
 
 # -- experiments -----------------------------------------------------------------------
@@ -325,7 +328,7 @@ def _run(path: Path, writer: _Writer) -> Page:
     try:
         run = read_run(path)
     except RouteToolsError as err:
-        raise ReportError(str(err)) from err
+        raise ReportError(err) from err
     page = Page(f"Run report: {writer.shown.name}")
     frames = run.frames
     ticks = frames["tick"]
@@ -475,7 +478,7 @@ def _replay(path: Path, writer: _Writer) -> Page:
     try:
         outcome, timeline = read_replay_dir(path)
     except RouteToolsError as err:
-        raise ReportError(str(err)) from err
+        raise ReportError(err) from err
     if "next_score" not in timeline.columns:
         raise ReportError(f"{path / 'timeline.parquet'} lacks the column 'next_score'.")
     page = Page(f"Replay report: {writer.shown.name}")
@@ -631,7 +634,7 @@ def _sweep(path: Path, writer: _Writer) -> Page:
     try:
         text = read_text(path / "sweep.csv", "sweep table")
     except RouteToolsError as err:
-        raise ReportError(str(err)) from err
+        raise ReportError(err) from err
     rows = list(csv.DictReader(text.splitlines()))
     if not rows:
         raise ReportError(f"{path / 'sweep.csv'} has no rows; there is nothing to report.")

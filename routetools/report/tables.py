@@ -136,7 +136,7 @@ def read_results(path: Path) -> list[RunResult]:
     try:
         text = read_text(Path(path), "results file")
     except FileFormatError as err:
-        raise ReportError(str(err)) from err
+        raise ReportError(err) from err
     return parse_results(text, str(path))
 
 

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-from routetools.errors import ReverseError
+from routetools.errors import Param, ReverseError
 from routetools.model import (
     Bypass,
     Edge,
@@ -224,15 +224,20 @@ def reverse_route(
         ReverseError: the route is empty, already a reverse route, or a parameter is bad.
     """
     if method not in REVERSE_METHODS:
-        raise ReverseError(f"method must be one of {', '.join(REVERSE_METHODS)}, got {method!r}.")
+        raise ReverseError(
+            Param("method"), f" must be one of {', '.join(REVERSE_METHODS)}, got {method!r}."
+        )
     if not (speed_cells_per_tick > 0 and math.isfinite(speed_cells_per_tick)):
         raise ReverseError(
-            f"speed must be a number of cells per tick > 0, got {speed_cells_per_tick!r}."
+            Param("speed_cells_per_tick"),
+            f" must be a number of cells per tick > 0, got {speed_cells_per_tick!r}.",
         )
     if not 0 < fov_deg <= 360:
-        raise ReverseError(f"fov must be in (0, 360] degrees, got {fov_deg!r}.")
+        raise ReverseError(Param("fov_deg"), f" must be in (0, 360] degrees, got {fov_deg!r}.")
     if not range_cells > 0:
-        raise ReverseError(f"range must be a number of cells > 0, got {range_cells!r}.")
+        raise ReverseError(
+            Param("range_cells"), f" must be a number of cells > 0, got {range_cells!r}."
+        )
     if route.kind is not RouteKind.DIRECT:
         raise ReverseError(
             "this route is already a reverse route; reverse the direct route it came from."
@@ -240,11 +245,13 @@ def reverse_route(
     if not route.scenes:
         raise ReverseError("the route has no scenes; an empty route cannot be reversed.")
     if min_period_ticks < 0:
-        raise ReverseError(f"min_period must be >= 0 ticks, got {min_period_ticks}.")
+        raise ReverseError(
+            Param("min_period_ticks"), f" must be >= 0 ticks, got {min_period_ticks}."
+        )
     last = route.scenes[-1]
     now = last.t_end_tick if now_tick is None else now_tick
     if now < 0:
-        raise ReverseError(f"now must be a tick >= 0, got {now}.")
+        raise ReverseError(Param("now_tick"), f" must be a tick >= 0, got {now}.")
 
     period2 = last.period_ticks
     heading2 = last.heading_deg

@@ -62,7 +62,7 @@ from typing import Any
 
 import numpy as np
 
-from routetools.errors import SceneError
+from routetools.errors import Param, SceneError
 from routetools.model import (
     Bypass,
     Goal,
@@ -247,7 +247,8 @@ def check_segmentation(segmentation: str) -> None:
     """Raise :class:`SceneError` unless ``segmentation`` is one of :data:`SEGMENTATIONS`."""
     if segmentation not in SEGMENTATIONS:
         raise SceneError(
-            f"segmentation must be one of {', '.join(SEGMENTATIONS)}, got {segmentation!r}."
+            Param("segmentation"),
+            f" must be one of {', '.join(SEGMENTATIONS)}, got {segmentation!r}.",
         )
 
 

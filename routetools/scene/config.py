@@ -25,7 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from routetools.errors import FileFormatError, SceneError, ValidationError
+from routetools.errors import FileFormatError, Param, SceneError, ValidationError
 from routetools.io.files import parse_yaml, read_text
 from routetools.model import wrap_dir_deg
 
@@ -250,7 +250,7 @@ def config_to_dict(config: SceneConfig) -> dict[str, Any]:
     return {name: getattr(config, name) for name in field_names()}
 
 
-def _coerce(name: str, value: Any, source: str) -> Any:
+def _coerce(name: str, value: Any, source: str | Param) -> Any:
     """Turn a file or command-line value into the setting's type, or raise."""
     if isinstance(value, bool):
         raise ValidationError(source, [f"{name}: expected a number, got {value!r}"])
@@ -279,9 +279,12 @@ def _coerce(name: str, value: Any, source: str) -> Any:
 
 
 def config_with_overrides(
-    config: SceneConfig, overrides: Mapping[str, str | float], source: str = "--set"
+    config: SceneConfig,
+    overrides: Mapping[str, str | float],
+    source: str | Param = Param("settings"),
 ) -> SceneConfig:
-    """A copy of ``config`` with some settings replaced (``--set KEY=VALUE`` sweeps).
+    """A copy of ``config`` with some settings replaced (``KEY=VALUE`` settings and sweeps);
+    ``source`` names them in errors.
 
     Values may be strings (parsed as numbers); key names are checked.
 
@@ -303,7 +306,7 @@ def config_with_overrides(
 
 
 def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
-    """Parse ``KEY=VALUE`` strings of ``--set`` options into a dict.
+    """Parse ``KEY=VALUE`` strings (the ``settings``) into a dict.
 
     Raises:
         SceneError: an item without ``=``.
@@ -312,7 +315,12 @@ def parse_set_options(items: list[str] | tuple[str, ...]) -> dict[str, str]:
     for item in items:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
-            raise SceneError(f"--set {item!r} is not KEY=VALUE; write e.g. --set delta_cells=6.")
+            raise SceneError(
+                Param("settings", item),
+                " is not KEY=VALUE; write e.g. ",
+                Param("settings", "delta_cells=6"),
+                ".",
+            )
         out[key.strip()] = value.strip()
     return out
 
@@ -337,7 +345,7 @@ def load_scene_config(path: Path | None) -> SceneConfig:
     try:
         text = read_text(path, "scene configuration")
     except FileFormatError as err:
-        raise SceneError(str(err)) from err
+        raise SceneError(err) from err
     document: Any
     if suffix == ".toml":
         try:
@@ -350,7 +358,7 @@ def load_scene_config(path: Path | None) -> SceneConfig:
         try:
             document = parse_yaml(text, str(path))
         except FileFormatError as err:
-            raise SceneError(str(err)) from err
+            raise SceneError(err) from err
         if document is None:
             document = {}
     if not isinstance(document, dict):
@@ -366,7 +374,7 @@ def load_scene_config(path: Path | None) -> SceneConfig:
 def metres_to_cells(metres: float, cell_m: float) -> float:
     """A real distance in metres in cells (a cell is ``cell_m`` metres)."""
     if cell_m <= 0:
-        raise SceneError(f"cell_m must be > 0 metres, got {cell_m}.")
+        raise SceneError(Param("cell_m"), f" must be > 0 metres, got {cell_m}.")
     return metres / cell_m
 
 
@@ -378,7 +386,7 @@ def cells_to_metres(cells: float, cell_m: float) -> float:
 def seconds_to_ticks(seconds: float, tick_s: float) -> int:
     """A duration in seconds as a whole number of ticks (rounded to the nearest tick)."""
     if tick_s <= 0:
-        raise SceneError(f"tick_s must be > 0 seconds, got {tick_s}.")
+        raise SceneError(Param("tick_s"), f" must be > 0 seconds, got {tick_s}.")
     return round(seconds / tick_s)
 
 

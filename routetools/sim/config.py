@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from routetools.errors import SimError
+from routetools.errors import Param, SimError
 from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS
 
 TICK_S = 0.1
@@ -87,7 +87,9 @@ class ControlConfig:
     def __post_init__(self) -> None:
         for name, value in asdict(self).items():
             if not isinstance(value, int | float) or isinstance(value, bool) or value < 0:
-                raise SimError(f"control setting {name} must be a number >= 0, got {value!r}.")
+                raise SimError(
+                    f"control setting {name} must be a number >= 0, got {value!r}.", parameter=name
+                )
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,15 +117,15 @@ class SimOptions:
         from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
 
         if not isinstance(self.seed, int) or self.seed < 0:
-            raise SimError(f"the seed must be an integer >= 0, got {self.seed!r}.")
+            raise SimError(Param("seed"), f" must be an integer >= 0, got {self.seed!r}.")
         if not 0 <= self.heading_deg < 360:
             raise SimError(
-                f"the start heading must be in [0, 360) degrees, got {self.heading_deg!r}."
+                Param("heading_deg"), f" must be in [0, 360) degrees, got {self.heading_deg!r}."
             )
         if self.ticks < 1:
-            raise SimError(f"the ticks per run must be at least 1, got {self.ticks}.")
+            raise SimError(Param("ticks"), f" (per run) must be at least 1, got {self.ticks}.")
         if self.passes < 1:
-            raise SimError(f"the passes per run must be at least 1, got {self.passes}.")
+            raise SimError(Param("passes"), f" (per run) must be at least 1, got {self.passes}.")
         check_choice("profile", self.profile, PROFILES)
         check_choice("ablation", self.ablation, ABLATIONS)
         check_choice("reverse method", self.reverse_method, REVERSE_METHODS)

@@ -33,7 +33,10 @@ __all__ = [
 def check_choice(kind: str, value: str, choices: tuple[str, ...]) -> str:
     """``value`` when it is one of ``choices``; otherwise a :class:`SimError` naming them."""
     if value not in choices:
-        raise SimError(f"unknown {kind} {value!r}; expected one of {', '.join(choices)}.")
+        raise SimError(
+            f"unknown {kind} {value!r}; expected one of {', '.join(choices)}.",
+            parameter=kind.replace(" ", "_"),
+        )
     return value
 
 

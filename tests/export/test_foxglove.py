@@ -188,8 +188,9 @@ def test_a_simulated_run_is_rendered(walk, tmp_path):
 
 
 def test_a_recorded_run_needs_its_bag(walk, tmp_path):
-    with pytest.raises(ExportError, match=r"not a simulated run .* --bag"):
+    with pytest.raises(ExportError, match=r"not a simulated run .* with bag\.$") as caught:
         write_foxglove(walk.run, tmp_path / "x.mcap")
+    assert caught.value.parameter == "bag"
     assert not (tmp_path / "x.mcap").exists()
 
 

@@ -145,9 +145,9 @@ def test_files_and_folders_that_are_no_bags(tmp_path):
 @pytest.mark.parametrize(
     ("option", "value", "match"),
     [
-        ("--ids", "1-x", "--ids '1-x'"),
+        ("--ids", "1-x", "--ids 1-x: '1-x' is not a marker id"),
         ("--ids", "9-1", "ends before it starts"),
-        ("--marker-size", "1=big", "--marker-size '1=big'"),
+        ("--marker-size", "1=big", "--marker-size 1=big: 'big' is not a positive size"),
         ("--dictionary", "DICT_9X9_7", "not an OpenCV predefined ArUco dictionary"),
         ("--jobs", "0", "'--jobs': Input should be greater than or equal to 1"),
     ],

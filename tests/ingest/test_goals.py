@@ -191,8 +191,8 @@ def test_cli_goal_options(tmp_path, goal_bag):
     kinds = set(read_run(out).sightings["kind"])
     assert kinds == {"landmark", "resource", "base"}
     for args, match in (
-        (["--resource-ids", "all"], "--resource-ids 'all' would make"),
-        (["--base-ids", "4-2"], "--base-ids '4-2'"),
+        (["--resource-ids", "all"], "--resource-ids all would make"),
+        (["--base-ids", "4-2"], "--base-ids 4-2"),
         (["--resource-ids", "5", "--base-ids", "5"], "share an id"),
     ):
         bad = tmp_path / "bad"

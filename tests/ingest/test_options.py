@@ -35,7 +35,7 @@ def test_marker_sizes():
 
 @pytest.mark.parametrize("text", ["0", "-1", "big", "1=", "x=0.1", "1=0.1,2", "nan", "1=inf"])
 def test_bad_marker_sizes(text):
-    with pytest.raises(IngestError, match="^marker_size=") as caught:
+    with pytest.raises(IngestError, match=r"^marker_size=") as caught:
         parse_marker_size(text)
     assert caught.value.parameter == "marker_size"
 
@@ -83,5 +83,5 @@ def test_options_by_keyword():
         options_from_keywords(size=0.1)
     with pytest.raises(IngestError):
         options_from_keywords(resource_ids=5, base_ids=5)  # one marker, two goals
-    with pytest.raises(IngestError, match="end_s=1.0 must be after start_s=3.0"):
+    with pytest.raises(IngestError, match=r"end_s=1\.0 must be after start_s=3\.0"):
         options_from_keywords(start=3.0, end=1.0)

@@ -36,8 +36,9 @@ def test_directory_replaced_only_with_force_and_only_when_complete(tmp_path):
 def test_file_writers(tmp_path):
     path = tmp_path / "a.json"
     write_file_atomic(path, "one")
-    with pytest.raises(OutputExistsError, match="use --force"):
+    with pytest.raises(OutputExistsError, match="use force=True to replace it") as caught:
         write_file_atomic(path, "two")
+    assert caught.value.parameter == "force"
     write_file_atomic(path, "two", force=True)
     assert path.read_text(encoding="utf-8") == "two"
 

@@ -137,7 +137,7 @@ def test_sim_render_cli(tmp_path, walk_run):
     assert again.exit_code == 1 and "--force" in again.output
     for args, match in (
         (["--format", "ros3"], "'ros3' is not one of"),
-        (["--size", "big"], "--size 'big'"),
+        (["--size", "big"], "--size big is not WIDTHxHEIGHT"),
         (["--dictionary", "nope"], "not an OpenCV predefined"),
     ):
         bad = runner.invoke(

@@ -77,7 +77,7 @@ def test_format_option_limits_the_vector_formats(experiment_dir, tmp_path):
     bad = runner.invoke(
         app, ["report", str(experiment_dir), "-o", str(tmp_path / "x"), "--format", "jpg"]
     )
-    assert bad.exit_code == 2 and "--format 'jpg'" in bad.output
+    assert bad.exit_code == 2 and "--format jpg is not a list" in bad.output
     assert not (tmp_path / "x").exists()
 
 

@@ -181,7 +181,9 @@ def test_a_reference_beyond_range_is_predicted_from_where_it_comes_into_range() 
 def test_bad_method_and_speed_are_refused() -> None:
     with pytest.raises(ReverseError, match="method must be one of mirror, predicted"):
         reverse_route(DIRECT, method="flip")
-    with pytest.raises(ReverseError, match="speed must be a number of cells per tick > 0"):
+    with pytest.raises(
+        ReverseError, match=r"^speed_cells_per_tick must be a number of cells per tick > 0"
+    ):
         reverse_route(DIRECT, method="predicted", speed_cells_per_tick=0.0)
 
 

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from routetools.errors import IngestError
+from routetools.errors import IngestError, Param
 from routetools.ingest.camera import CameraModel, camera_from_message
 from routetools.ingest.frames import FramePayload
 from routetools.ingest.heading import (
@@ -306,7 +306,9 @@ class BagReader(FrameReader):
             self.close()
             raise IngestError(
                 f"{self.path} has no camera topic (sensor_msgs Image or CompressedImage); its "
-                f"topics are: {_listing(topics)}. Name one with --camera-topic if it is there."
+                f"topics are: {_listing(topics)}. Name one with ",
+                Param("camera_topic"),
+                " if it is there.",
             )
         self._camera: TopicInfo = camera
         chosen = self.topics

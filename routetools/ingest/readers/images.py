@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from routetools.errors import IngestError
+from routetools.errors import IngestError, Param
 from routetools.ingest.defaults import DEFAULT_TICK_S
 from routetools.ingest.frames import FramePayload
 from routetools.ingest.readers.base import FrameReader, Recording, Samples, register
@@ -66,7 +66,7 @@ class ImageFolderReader(FrameReader):
     def _read_timestamps(self, path: Path) -> None:
         if not path.is_file():
             raise IngestError(
-                f"timestamps file {path} does not exist; check the --timestamps path."
+                f"timestamps file {path} does not exist; check the ", Param("timestamps"), " path."
             )
         index = {p.name: i for i, p in enumerate(self.files)}
         seen = np.zeros(len(self.files), dtype=bool)
@@ -110,7 +110,7 @@ class ImageFolderReader(FrameReader):
             )
 
     def recording(self) -> Recording:
-        """The compass samples from the timestamps file (the camera comes from --camera-info)."""
+        """The compass samples from the timestamps file (the camera comes from ``camera_info``)."""
         known = ~np.isnan(self.compass)
         return Recording(
             source={

@@ -3,6 +3,11 @@
 Every error that the toolkit raises on purpose derives from :class:`RouteToolsError`; the
 CLI turns it into ``error: <message>`` and exit status 1. Third-party errors (json, yaml,
 rosbags, mcap, cv2, pyarrow) are re-raised as one of these at the edge, ``from err``.
+
+A message names a parameter with :class:`Param`: a Python caller reads the keyword
+(``seed=-1``, ``force=True``), a command-line user the running command's flag (``--seed -1``,
+``--force``; see ``routetools/cli/common.py``). Flags are the CLI's words, never the
+library's.
 """
 
 from __future__ import annotations

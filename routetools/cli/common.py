@@ -153,7 +153,9 @@ def stdout_console() -> Console:
 
 
 class RouteToolsGroup(TyperGroup):
-    """The one place where our errors become ``error: <sentence>`` and exit status 1.
+    """The one place where our errors become ``error: <sentence>`` and exit status 1, with
+    the library's parameters named by the flags of the command that ran (the root and each
+    command group are one, so the innermost group, which knows that command, says it).
 
     Unknown exceptions are bugs and keep their traceback; ``--debug`` (anywhere on the
     command line) shows the traceback of our own errors too. SIGINT and SIGTERM unwind the

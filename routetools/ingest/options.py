@@ -120,7 +120,7 @@ def parse_goal_ids(text: str | None, parameter: str = "resource_ids") -> MarkerI
             Param(parameter, text.strip()),
             " would make every marker the goal; give the goal's marker ids (e.g. ",
             Param(parameter, "48"),
-            " or '48-49') or 'none'.",
+            " or 48-49) or none.",
         )
     return MarkerIds(parse_ids(text, parameter).ranges)
 

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING, Any
 import typer
 from typer.core import TyperGroup
 
-from routetools.errors import RouteToolsError
+from routetools.errors import FlagOf, RouteToolsError
 
 if TYPE_CHECKING:  # rich is imported by the commands that print with it (start-up time)
     from rich.console import Console
@@ -50,6 +50,51 @@ def check_scheduler_jobs(scheduler: str | None, jobs: int | None) -> None:
         )
 
 
+OPTION_OF_PARAMETER: dict[str, str] = {
+    "cell_m": "cell_size",  # ingest: IngestOptions.cell_m
+    "tick_s": "tick",
+    "start_s": "start",
+    "end_s": "end",
+    "marker_size_m": "marker_size",  # sim render: RenderOptions.marker_size_m
+    "fov_deg": "fov",
+    "heading_deg": "heading",  # sim run: SimOptions.heading_deg
+    "min_period_ticks": "min_period",  # reverse: reverse_route(min_period_ticks=...)
+    "now_tick": "now",
+    "speed_cells_per_tick": "speed",
+    "settings": "set_items",  # replay: the KEY=VALUE settings (--set)
+    "sweeps": "sweep_items",
+}
+"""The library parameters that a command takes under another name: parameter -> the
+command's parameter (its option's Python name). Every other parameter is the command's
+option of the same name."""
+
+
+def flag_of(command: Any = None) -> FlagOf:
+    """The flags of ``command`` (a click command; default: the running one) by the library
+    parameter they set: its first long option, and whether it is a boolean flag."""
+    if command is None:
+        from typer._click.globals import get_current_context
+
+        ctx = get_current_context(silent=True)
+        command = ctx.command if ctx is not None else None
+
+    def find(parameter: str) -> tuple[str, bool] | None:
+        names = (parameter, OPTION_OF_PARAMETER.get(parameter))
+        for param in getattr(command, "params", ()):
+            if param.name in names and param.param_type_name == "option":
+                flag = next((o for o in param.opts if o.startswith("--")), param.opts[0])
+                return flag, bool(getattr(param, "is_flag", False))
+        return None
+
+    return find
+
+
+def message(err: RouteToolsError, command: Any = None) -> str:
+    """The message of ``err`` as the user of ``command`` (default: the running one) reads
+    it: the library's parameters named by the command's flags."""
+    return err.render(flag_of(command))
+
+
 def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]:
     """An option callback: the library's ``parse`` must accept the option's value (it is
     passed on unchanged); a :class:`RouteToolsError` becomes a usage error: exit 2, with
@@ -61,7 +106,7 @@ def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]
         try:
             parse(value)
         except RouteToolsError as err:
-            raise typer.BadParameter(str(err)) from None
+            raise typer.BadParameter(message(err, ctx.command)) from None
         return value
 
     return callback
@@ -76,7 +121,7 @@ def usage_errors() -> Iterator[None]:
     try:
         yield
     except RouteToolsError as err:
-        raise UsageError(str(err)) from None
+        raise UsageError(message(err)) from None
 
 
 def positive(ctx: Any, param: Any, value: float | None) -> float | None:
@@ -108,7 +153,9 @@ def stdout_console() -> Console:
 
 
 class RouteToolsGroup(TyperGroup):
-    """The one place where our errors become ``error: <sentence>`` and exit status 1.
+    """The one place where our errors become ``error: <sentence>`` and exit status 1, with
+    the library's parameters named by the flags of the command that ran (the root and each
+    command group are one, so the innermost group, which knows that command, says it).
 
     Unknown exceptions are bugs and keep their traceback; ``--debug`` (anywhere on the
     command line) shows the traceback of our own errors too. SIGINT and SIGTERM unwind the
@@ -165,8 +212,8 @@ class RouteToolsGroup(TyperGroup):
         except RouteToolsError as err:
             if (ctx.obj or {}).get("debug"):
                 raise
-            message = str(err)
-            sys.stderr.write(f"error: {message}\n")
+            command = self.get_command(ctx, ctx.invoked_subcommand or "")
+            sys.stderr.write(f"error: {message(err, command)}\n")
             sys.stderr.flush()
             raise typer.Exit(1) from None
 

@@ -16,9 +16,11 @@ from routetools.cli.common import (
     JSON_OPTION,
     QUIET_OPTION,
     SCHEDULER_OPTION,
+    RouteToolsGroup,
     check_scheduler_jobs,
     checked_by,
     finite_positive,
+    flag_of,
     print_json,
     usage_errors,
 )
@@ -33,6 +35,7 @@ if TYPE_CHECKING:  # the library is imported by the commands that run (start-up 
 
 app = typer.Typer(
     rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
+    cls=RouteToolsGroup,
     no_args_is_help=True,
     help="Turn ROS bags, MCAP files, image folders and simulation logs into runs.",
 )
@@ -50,11 +53,11 @@ def _ids(text: str) -> None:
     parse_ids(text)
 
 
-def _goal_ids(option: str) -> Callable[[str], None]:
+def _goal_ids(parameter: str) -> Callable[[str], None]:
     def parse(text: str) -> None:
         from routetools.ingest.options import parse_goal_ids
 
-        parse_goal_ids(text, option)
+        parse_goal_ids(text, parameter)
 
     return parse
 
@@ -78,12 +81,12 @@ IDS = typer.Option(
 RESOURCE_IDS = typer.Option(
     help="Marker ids of the resource (same syntax as --ids), or none "
     "[default: 48, or the rendered bag's].",
-    callback=checked_by(_goal_ids("--resource-ids")),
+    callback=checked_by(_goal_ids("resource_ids")),
 )
 BASE_IDS = typer.Option(
     help="Marker ids of the base (same syntax as --ids), or none "
     "[default: 49, or the rendered bag's].",
-    callback=checked_by(_goal_ids("--base-ids")),
+    callback=checked_by(_goal_ids("base_ids")),
 )
 MARKER_SIZE = typer.Option(
     help="Marker side in metres: 0.5, or per id 1=0.1,2=0.15[,default=0.1]"
@@ -176,7 +179,7 @@ def dictionary_hint(reader: FrameReader, run: Run) -> str | None:
     if counts["sightings"] or not counts["frames_decoded"]:
         return None
     survey = survey_dictionaries(reader.frames(), counts["frames_read"])
-    return survey.hint(run.meta["source"]["dictionary"])
+    return survey.hint(run.meta["source"]["dictionary"], flag_of=flag_of())
 
 
 def _finish(

@@ -8,10 +8,17 @@ from typing import Annotated
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, stderr_console, usage_errors
+from routetools.cli.common import (
+    FORCE_OPTION,
+    QUIET_OPTION,
+    RouteToolsGroup,
+    stderr_console,
+    usage_errors,
+)
 
 app = typer.Typer(
     rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
+    cls=RouteToolsGroup,
     no_args_is_help=True,
     help="Scenes: build a direct route from a run, show a route.",
 )

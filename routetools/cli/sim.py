@@ -14,6 +14,7 @@ from routetools.cli.common import (
     JSON_OPTION,
     QUIET_OPTION,
     SCHEDULER_OPTION,
+    RouteToolsGroup,
     check_scheduler_jobs,
     checked_by,
     print_json,
@@ -22,6 +23,7 @@ from routetools.cli.common import (
 
 app = typer.Typer(
     rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
+    cls=RouteToolsGroup,
     no_args_is_help=True,
     help="The animat simulator: runs, experiments, automata, rendered recordings.",
 )

@@ -11,10 +11,10 @@ ROS 2 MCAP bag of 640x480 JPEG frames, then measures, in this one run:
   per-round ratios (targets: >= 0.9 with one job, >= 1.7 with two). For reference, the
   same loop with OpenCV's own threads off (``cv2.setNumThreads(1)``) runs in the same
   rounds: it shows how much of the baseline's speed comes from OpenCV using every core.
-  CPU seconds (user + system, every thread) are printed beside them: they show the work done, which the
-  machine's other load changes much less than the wall time. Each round also runs two bare
-  loops side by side: their throughput over one loop's is what the machine gave two
-  processes at that moment (2.0 on two free cores), the ceiling of ``--jobs 2``;
+  CPU seconds (user + system, every thread) are printed beside them: they show the work
+  done, which the machine's other load changes much less than the wall time. Each round
+  also runs two bare loops side by side: their throughput over one loop's is what the
+  machine gave two processes at that moment (2.0 on two free cores), the ceiling of ``--jobs 2``;
 - **accuracy** against the truth (plain trigonometry on the true pose): recall of the markers
   >= 15 px wide whose quiet zone is wholly in the image and not hidden by a nearer one
   (target >= 99.5 %); centre-bearing error (target median <= 0.1 deg); distance error;

@@ -26,18 +26,9 @@ from routetools.model.route import (
     SceneObject,
 )
 from routetools.model.run import Run
+from tests.factories.runs import ANIMAT, frames_table, hand_run, world_doc
 
-WORLD = {
-    "size": [100, 100],
-    "base": {"x": 5, "y": 5, "radius": 2},
-    "resource": {"x": 95, "y": 95, "radius": 2},
-    "landmarks": [
-        {"id": 3, "x": 45, "y": 70, "radius": 2},
-        {"id": 7, "x": 58, "y": 74, "radius": 2},
-    ],
-    "obstacles": [],
-    "animat": {"fov_deg": 120, "range": 60},
-}
+WORLD = world_doc([(3, 45, 70, 2), (7, 58, 74, 2)], animat=ANIMAT)
 FRAMES = 12
 
 
@@ -46,37 +37,10 @@ def walk_run() -> Run:
     t = np.arange(FRAMES)
     yaw = np.zeros(FRAMES)
     yaw[-1] = 90.0
-    frames = pd.DataFrame(
-        {
-            "tick": t,
-            "t_ns": 2_000_000_000 + t * 100_000_000,
-            "compass_deg": yaw,
-            "x": np.full(FRAMES, 50.0),
-            "y": 40.0 + t,
-            "yaw_deg": yaw,
-        }
+    frames = frames_table(
+        t, yaw, t0_ns=2_000_000_000, x=np.full(FRAMES, 50.0), y=40.0 + t, yaw_deg=yaw
     )
-    sightings = pd.DataFrame({"tick": pd.Series([], dtype="int64")})
-    for column in ("id", "kind"):
-        sightings[column] = pd.Series([], dtype=object)
-    for column in (
-        "left_dir_deg",
-        "left_dist",
-        "center_dir_deg",
-        "center_dist",
-        "right_dir_deg",
-        "right_dist",
-    ):
-        sightings[column] = pd.Series([], dtype="float64")
-    meta = {
-        "format": "routetools.run",
-        "version": 1,
-        "source": {"kind": "sim"},
-        "tick_s": 0.1,
-        "cell_m": 0.1,
-        "world": WORLD,
-    }
-    return Run(meta=meta, frames=frames, sightings=sightings)
+    return hand_run(frames, source="sim", world=WORLD)
 
 
 def _scene(t0: int, t1: int, object_id: int) -> Scene:

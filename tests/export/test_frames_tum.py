@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -12,8 +13,8 @@ from routetools.cli.main import app
 from routetools.errors import ExportError
 from routetools.export import tum_text, write_frames, write_tum
 from routetools.io.rundir import read_run
-from routetools.model.run import Run
 from routetools.render import RenderOptions, frame_views
+from tests.factories.runs import hand_run
 
 
 def test_frames_every_n_and_an_outline_pixel(walk, tmp_path):
@@ -97,7 +98,7 @@ def test_tum_yaw_quaternion_hand_checked():
             "yaw_deg": [30.0, 30.0, 225.0],
         }
     )
-    run = Run(meta={"tick_s": 1.5, "cell_m": 0.5}, frames=frames, sightings=pd.DataFrame())
+    run = hand_run(frames, tick_s=1.5, cell_m=0.5)
     rows = _parse(tum_text(run))
     assert len(rows) == 2  # the frame without a position is left out
     assert rows[0] == pytest.approx([0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.5, math.sqrt(3) / 2])
@@ -134,11 +135,7 @@ def test_tum_read_by_evo(walk, tmp_path):
 
 
 def test_tum_without_pose_is_one_sentence(walk, tmp_path):
-    run = Run(
-        meta=walk.run.meta,
-        frames=walk.run.frames[["tick", "t_ns", "compass_deg"]],
-        sightings=walk.run.sightings,
-    )
+    run = replace(walk.run, frames=walk.run.frames[["tick", "t_ns", "compass_deg"]])
     with pytest.raises(ExportError, match="has no pose"):
         tum_text(run)
 

@@ -5,25 +5,18 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pandas as pd
 import pytest
 
-from routetools.model.run import Run, empty_sightings
+from routetools.model.run import Run
+from tests.factories.runs import ANIMAT, frames_table, hand_run, world_doc
 
-WORLD = {
-    "size": [120, 120],
-    "base": {"x": 10, "y": 10, "radius": 2},
-    "resource": {"x": 100, "y": 100, "radius": 2},
-    "landmarks": [
-        {"id": 1, "x": 40, "y": 60, "radius": 2},
-        {"id": 2, "x": 70, "y": 55, "radius": 2},
-        {"id": 3, "x": 55, "y": 85, "radius": 3},
-        {"id": "red", "x": 85, "y": 80, "radius": 2},
-        {"id": 9, "x": 25, "y": 85, "radius": 2},
-    ],
-    "obstacles": [],
-    "animat": {"fov_deg": 120, "range": 60},
-}
+WORLD = world_doc(
+    [(1, 40, 60, 2), (2, 70, 55, 2), (3, 55, 85, 3), ("red", 85, 80, 2), (9, 25, 85, 2)],
+    size=(120, 120),
+    base=(10, 10, 2),
+    resource=(100, 100, 2),
+    animat=ANIMAT,
+)
 
 MARKER_M = 0.5
 QUIET = 0.25
@@ -35,26 +28,16 @@ FX = (WIDTH / 2) / math.tan(math.radians(60))
 def make_run(n: int = 24, cell_m: float = CELL_M) -> Run:
     """An animat walking north-east through the hand-placed world, turning slowly."""
     t = np.arange(n)
-    frames = pd.DataFrame(
-        {
-            "tick": t,
-            "t_ns": 1_000_000_000 + t * 100_000_000,
-            "compass_deg": (20.0 + 2.0 * t + 1.5) % 360,
-            "x": 50.0 + 0.4 * t,
-            "y": 30.0 + 1.0 * t,
-            "yaw_deg": (20.0 + 2.0 * t) % 360 - 30.0 * (t >= n // 2),
-        }
+    yaw = (20.0 + 2.0 * t) % 360 - 30.0 * (t >= n // 2)
+    frames = frames_table(
+        t,
+        (20.0 + 2.0 * t + 1.5) % 360,
+        t0_ns=1_000_000_000,
+        x=50.0 + 0.4 * t,
+        y=30.0 + 1.0 * t,
+        yaw_deg=yaw % 360,
     )
-    frames["yaw_deg"] = frames["yaw_deg"] % 360
-    meta = {
-        "format": "routetools.run",
-        "version": 1,
-        "source": {"kind": "sim"},
-        "tick_s": 0.1,
-        "cell_m": cell_m,
-        "world": WORLD,
-    }
-    return Run(meta=meta, frames=frames, sightings=empty_sightings())
+    return hand_run(frames, source="sim", cell_m=cell_m, world=WORLD)
 
 
 def truth(run: Run, marker_m: float = MARKER_M) -> list[dict]:

@@ -6,30 +6,15 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-import pandas as pd
 import pytest
 
 from routetools.api import sample_path
 from routetools.io.routefile import load_route
 from routetools.io.rundir import write_run
-from routetools.model import Route, Run, Scene, empty_sightings
+from routetools.model import Route, Scene
+from tests.factories.runs import frames_table, hand_run, sighting
 
 SAMPLE_ROUTE = sample_path("route.json")
-
-
-def sighting(tick: int, object_id: Any, kind: str, dir_deg: float, dist: float) -> dict:
-    """One sighting row with edges 3 degrees either side of the centre."""
-    return {
-        "tick": tick,
-        "id": str(object_id),
-        "kind": kind,
-        "left_dir_deg": dir_deg - 3.0,
-        "left_dist": dist + 0.5,
-        "center_dir_deg": dir_deg,
-        "center_dist": dist,
-        "right_dir_deg": dir_deg + 3.0,
-        "right_dist": dist + 0.5,
-    }
 
 
 def scene_rows(scene: Scene, tick: int) -> list[dict]:
@@ -55,7 +40,7 @@ def scene_rows(scene: Scene, tick: int) -> list[dict]:
     return rows
 
 
-def make_run(
+def write_hand_run(
     path: Path,
     ticks: Sequence[int],
     compass: Sequence[float],
@@ -64,38 +49,8 @@ def make_run(
     extra: dict[str, Any] | None = None,
 ) -> Path:
     """Write a run directory with the given frames, sightings and events."""
-    frames = pd.DataFrame(
-        {
-            "tick": list(ticks),
-            "t_ns": [t * 100_000_000 for t in ticks],
-            "compass_deg": list(compass),
-            **(extra or {}),
-        }
-    )
-    sightings = pd.DataFrame(
-        rows,
-        columns=[
-            "tick",
-            "id",
-            "kind",
-            "left_dir_deg",
-            "left_dist",
-            "center_dir_deg",
-            "center_dist",
-            "right_dir_deg",
-            "right_dist",
-        ],
-    )
-    if sightings.empty:
-        sightings = empty_sightings()
-    meta = {
-        "format": "routetools.run",
-        "version": 1,
-        "source": {"kind": "hand-built test run"},
-        "tick_s": 0.1,
-        "cell_m": 0.1,
-    }
-    write_run(path, Run(meta=meta, frames=frames, sightings=sightings, events=tuple(events)))
+    frames = frames_table(ticks, list(compass), **(extra or {}))
+    write_run(path, hand_run(frames, rows, events, source="hand-built test run"))
     return path
 
 
@@ -134,7 +89,7 @@ def following_run(
             rows.append(sighting(t, 8, "landmark", 25.0, 30.0))
     if goal_tick is not None:
         rows.append(sighting(goal_tick, "resource", "resource", 0.0, goal_dist))
-    return make_run(path, ticks, compass, rows)
+    return write_hand_run(path, ticks, compass, rows)
 
 
 @pytest.fixture
@@ -151,8 +106,8 @@ def build_following() -> Callable[..., Path]:
 
 @pytest.fixture
 def build_run() -> Callable[..., Path]:
-    """The :func:`make_run` builder."""
-    return make_run
+    """The :func:`write_hand_run` builder."""
+    return write_hand_run
 
 
 @pytest.fixture

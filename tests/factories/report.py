@@ -6,7 +6,6 @@ import math
 import re
 from pathlib import Path
 
-import pandas as pd
 import pytest
 
 from routetools.io.routefile import dumps_route
@@ -19,12 +18,12 @@ from routetools.model import (
     ObjectKind,
     Route,
     RouteKind,
-    Run,
     Scene,
     SceneObject,
 )
 from routetools.model.outcome import RESULT_COLUMNS
 from routetools.reverse import reverse_route
+from tests.factories.runs import frames_table, hand_run, sighting, world_doc
 
 # Eight runs counted by hand in test_tables.py.
 RESULT_ROWS = [
@@ -38,17 +37,13 @@ RESULT_ROWS = [
     ("w10", 1, 8, 72.0, "full", 4, 2, 2, 0, 20000),
 ]
 
-WORLD = {
-    "size": [200, 200],
-    "base": {"x": 100.0, "y": 100.0, "radius": 3.0},
-    "resource": {"x": 150.0, "y": 160.0, "radius": 2.0},
-    "landmarks": [
-        {"id": 1, "x": 120.0, "y": 125.0, "radius": 2.0},
-        {"id": 2, "x": 140.0, "y": 140.0, "radius": 2.0},
-        {"id": 3, "x": 60.0, "y": 150.0, "radius": 2.0},
-    ],
-    "obstacles": [{"x": 80.0, "y": 130.0, "radius": 4.0}],
-}
+WORLD = world_doc(
+    [(1, 120.0, 125.0, 2.0), (2, 140.0, 140.0, 2.0), (3, 60.0, 150.0, 2.0)],
+    size=(200, 200),
+    base=(100.0, 100.0, 3.0),
+    resource=(150.0, 160.0, 2.0),
+    obstacles=[(80.0, 130.0, 4.0)],
+)
 
 
 def results_csv(rows=RESULT_ROWS) -> str:
@@ -112,44 +107,21 @@ def write_sim_like_run(
         passes.append(p)
         states.append(state)
         compass.append((heading + 3 * math.sin(t / 7)) % 360)
-    frames = {"tick": ticks, "t_ns": [t * 100_000_000 for t in ticks], "compass_deg": compass}
-    if with_pose:
-        frames.update({"x": xs, "y": ys, "yaw_deg": compass})
-    frames["pass"] = passes
+    pose = {"x": xs, "y": ys, "yaw_deg": compass} if with_pose else {}
+    frames = frames_table(ticks, compass, **pose, **{"pass": passes})
     if with_state:
         frames["state"] = states
     rows = []
     for t in ticks:
         if t % 40 < 25:
-            rows.append((t, "1", "landmark", -10.0, 30.0))
+            rows.append(sighting(t, 1, "landmark", -10.0, 30.0, edge_dist=0))
         if 50 <= t < 150:
-            rows.append((t, "2", "landmark", 5.0, 25.0))
+            rows.append(sighting(t, 2, "landmark", 5.0, 25.0, edge_dist=0))
         if 120 <= t < 160:
-            rows.append((t, "resource", "resource", 0.0, max(1.0, 20.0 - (t - 120) / 2)))
+            dist = max(1.0, 20.0 - (t - 120) / 2)
+            rows.append(sighting(t, "resource", "resource", 0.0, dist, edge_dist=0))
         if t >= 300:
-            rows.append((t, "base", "base", 0.0, 3.0))
-    sightings = pd.DataFrame(
-        {
-            "tick": [r[0] for r in rows],
-            "id": [r[1] for r in rows],
-            "kind": [r[2] for r in rows],
-            "left_dir_deg": [r[3] - 3 for r in rows],
-            "left_dist": [r[4] for r in rows],
-            "center_dir_deg": [r[3] for r in rows],
-            "center_dist": [r[4] for r in rows],
-            "right_dir_deg": [r[3] + 3 for r in rows],
-            "right_dist": [r[4] for r in rows],
-        }
-    )
-    meta = {
-        "format": "routetools.run",
-        "version": 1,
-        "source": {"kind": "hand-built test run"},
-        "tick_s": 0.1,
-        "cell_m": 0.1,
-    }
-    if with_world:
-        meta["world"] = WORLD
+            rows.append(sighting(t, "base", "base", 0.0, 3.0, edge_dist=0))
     events = (
         {"tick": 0, "type": "scene_memorised", "scene": 0, "pass": 1},
         {"tick": 60, "type": "scene_memorised", "scene": 1, "pass": 1},
@@ -159,11 +131,9 @@ def write_sim_like_run(
     )
     route = small_route()
     extra = {"route.json": dumps_route(route), "back.json": dumps_route(reverse_route(route))}
-    write_run(
-        path,
-        Run(meta=meta, frames=pd.DataFrame(frames), sightings=sightings, events=events),
-        extra_files=extra,
-    )
+    world = WORLD if with_world else None
+    run = hand_run(frames, rows, events, source="hand-built test run", world=world)
+    write_run(path, run, extra_files=extra)
     return path
 
 

@@ -14,11 +14,11 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-import pandas as pd
 import pytest
 
 from routetools.io.rundir import write_run
 from routetools.model import Edge, ObjectKind, Run, SceneObject
+from tests.factories.runs import frames_table, hand_run
 
 
 def wrap(angle: float) -> float:
@@ -99,47 +99,22 @@ def make_run(
 ) -> Run:
     """A run (frames with compass = heading, sightings of the visible discs)."""
     discs = list(discs)
-    frames = pd.DataFrame(
-        {
-            "tick": [p.tick for p in poses],
-            "t_ns": [p.tick * 100_000_000 for p in poses],
-            "compass_deg": [p.heading % 360 for p in poses],
-            "x": [p.x for p in poses],
-            "y": [p.y for p in poses],
-        }
+    headings = [p.heading % 360 for p in poses]
+    yaw = {"yaw_deg": headings} if with_yaw else {}
+    frames = frames_table(
+        [p.tick for p in poses],
+        headings,
+        x=[p.x for p in poses],
+        y=[p.y for p in poses],
+        **yaw,
     )
-    if with_yaw:
-        frames["yaw_deg"] = [p.heading % 360 for p in poses]
-    rows = []
-    for pose in poses:
-        for disc in discs:
-            if visible(pose, disc):
-                ld, lr, cd, cr, rd, rr = view(pose, disc)
-                rows.append((pose.tick, disc.id, disc.kind, ld, lr, cd, cr, rd, rr))
-    sightings = pd.DataFrame(
-        rows,
-        columns=[
-            "tick",
-            "id",
-            "kind",
-            "left_dir_deg",
-            "left_dist",
-            "center_dir_deg",
-            "center_dist",
-            "right_dir_deg",
-            "right_dist",
-        ],
-    )
-    sightings["id"] = sightings["id"].astype("string")
-    sightings["kind"] = sightings["kind"].astype("string")
-    meta = {
-        "format": "routetools.run",
-        "version": 1,
-        "source": {"kind": "test layout"},
-        "tick_s": 0.1,
-        "cell_m": 0.1,
-    }
-    return Run(meta=meta, frames=frames, sightings=sightings, events=tuple(events))
+    rows = [
+        (pose.tick, disc.id, disc.kind, *view(pose, disc))
+        for pose in poses
+        for disc in discs
+        if visible(pose, disc)
+    ]
+    return hand_run(frames, rows, events, source="test layout")
 
 
 @dataclass(frozen=True)

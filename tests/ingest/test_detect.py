@@ -5,12 +5,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pandas as pd
 
 from routetools.ingest import ingest_bag
-from routetools.model.run import Run, empty_sightings
+from routetools.model.run import Run
 from routetools.render import render_run
 from tests.factories.ingest import CELL_M, FX, MARKER_M, QUIET, WIDTH, WORLD, truth
+from tests.factories.runs import frames_table, hand_run
 
 LANDMARK = WORLD["landmarks"][0]  # id 1 at (40, 60)
 
@@ -25,25 +25,16 @@ def _yaw_putting_edge_at(u_px: float, half_m: float, dist_cells: float, side: in
 def _run(poses: list[tuple[float, float]]) -> Run:
     """Frames at ``(distance south of landmark 1 in cells, yaw)``."""
     n = len(poses)
-    frames = pd.DataFrame(
-        {
-            "tick": np.arange(n),
-            "t_ns": 1_000_000_000 + np.arange(n) * 100_000_000,
-            "compass_deg": [yaw for _, yaw in poses],
-            "x": np.full(n, float(LANDMARK["x"])),
-            "y": [LANDMARK["y"] - d for d, _ in poses],
-            "yaw_deg": [yaw for _, yaw in poses],
-        }
+    yaw = [yaw for _, yaw in poses]
+    frames = frames_table(
+        range(n),
+        yaw,
+        t0_ns=1_000_000_000,
+        x=np.full(n, float(LANDMARK["x"])),
+        y=[LANDMARK["y"] - d for d, _ in poses],
+        yaw_deg=yaw,
     )
-    meta = {
-        "format": "routetools.run",
-        "version": 1,
-        "source": {"kind": "sim"},
-        "tick_s": 0.1,
-        "cell_m": CELL_M,
-        "world": WORLD,
-    }
-    return Run(meta=meta, frames=frames, sightings=empty_sightings())
+    return hand_run(frames, source="sim", cell_m=CELL_M, world=WORLD)
 
 
 def test_markers_whose_quiet_zone_ends_at_the_image_edge_are_detected(tmp_path):

@@ -16,23 +16,20 @@ from routetools.errors import IngestError, SimError
 from routetools.ingest import IngestOptions, ingest_bag, parse_ids
 from routetools.ingest.options import GoalMarkers, MarkerIds, parse_goal_ids
 from routetools.io.rundir import read_run, write_run
-from routetools.model.run import Run, empty_sightings
+from routetools.model.run import Run
 from routetools.render import RenderOptions, render_run
+from tests.factories.runs import ANIMAT, frames_table, hand_run, world_doc
 
 runner = CliRunner()
 CELL_M = 0.1
 
-WORLD = {
-    "size": [120, 120],
-    "base": {"x": 20, "y": 20, "radius": 3},
-    "resource": {"x": 80, "y": 90, "radius": 2},
-    "landmarks": [
-        {"id": 1, "x": 20, "y": 85, "radius": 2},
-        {"id": 2, "x": 70, "y": 60, "radius": 2},
-    ],
-    "obstacles": [],
-    "animat": {"fov_deg": 120, "range": 60},
-}
+WORLD = world_doc(
+    [(1, 20, 85, 2), (2, 70, 60, 2)],
+    size=(120, 120),
+    base=(20, 20, 3),
+    resource=(80, 90, 2),
+    animat=ANIMAT,
+)
 
 
 def _azimuth(dx: float, dy: float) -> float:
@@ -52,20 +49,11 @@ def goal_walk() -> Run:
         yaw = (_azimuth(base["x"] - x, base["y"] - y) - 7.0) % 360
         rows.append((x, y, yaw))
     t = np.arange(len(rows))
-    frames = pd.DataFrame(rows, columns=["x", "y", "yaw_deg"])
-    frames.insert(0, "tick", t)
-    frames.insert(1, "t_ns", 2_000_000_000 + t * 100_000_000)
-    frames.insert(2, "compass_deg", frames["yaw_deg"])
-    frames["pass"] = np.where(t < 10, 1, 2)
-    meta = {
-        "format": "routetools.run",
-        "version": 1,
-        "source": {"kind": "sim"},
-        "tick_s": 0.1,
-        "cell_m": CELL_M,
-        "world": WORLD,
-    }
-    return Run(meta=meta, frames=frames, sightings=empty_sightings())
+    x, y, yaw = (list(column) for column in zip(*rows, strict=True))
+    frames = frames_table(
+        t, yaw, t0_ns=2_000_000_000, x=x, y=y, yaw_deg=yaw, **{"pass": np.where(t < 10, 1, 2)}
+    )
+    return hand_run(frames, source="sim", cell_m=CELL_M, world=WORLD)
 
 
 def goal_truth(run: Run, kind: str) -> dict[int, tuple[float, float]]:

@@ -16,6 +16,7 @@ import pytest
 from routetools.errors import RouteToolsError, RunFormatError
 from routetools.io.rundir import read_run, write_run
 from routetools.model import Run
+from tests.factories.runs import hand_run
 
 
 def good_run() -> Run:
@@ -43,15 +44,8 @@ def good_run() -> Run:
             "right_dist": [10.0, 30.0, 9.0],
         }
     )
-    meta = {
-        "format": "routetools.run",
-        "version": 1,
-        "source": {"kind": "test"},
-        "tick_s": 0.1,
-        "cell_m": 0.05,
-    }
     events = ({"tick": 0, "type": "scene_memorised", "scene": 0}, {"tick": 3, "type": "lost"})
-    return Run(meta=meta, frames=frames, sightings=sightings, events=events)
+    return hand_run(frames, sightings, events, cell_m=0.05)
 
 
 @pytest.fixture

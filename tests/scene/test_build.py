@@ -13,9 +13,10 @@ import pytest
 from routetools.errors import SceneError
 from routetools.io.routefile import dumps_route, parse_route
 from routetools.io.rundir import read_run
-from routetools.model import Bypass, Goal, ObjectKind, Run
+from routetools.model import Bypass, Goal, ObjectKind
 from routetools.scene import SceneConfig, default_scene_config, landmark_label
 from routetools.scene.build import build_route, route_window, segment_starts
+from tests.factories.runs import hand_run
 from tests.factories.scene import Disc, LShape, Pose, make_run, straight, turn
 
 CONFIG = default_scene_config()
@@ -158,11 +159,9 @@ def test_route_window_follows_the_events() -> None:
     frames = pd.DataFrame(
         {"tick": np.arange(200), "t_ns": np.arange(200) * 10, "compass_deg": np.zeros(200)}
     )
-    meta = {"format": "routetools.run", "version": 1, "source": {}, "tick_s": 1, "cell_m": 1}
 
     def window(events):
-        run = Run(meta, frames, pd.DataFrame(), tuple(events))
-        return route_window(run)
+        return route_window(hand_run(frames, events=events, source={}, tick_s=1, cell_m=1))
 
     assert window([]) == (0, 199)
     failed_then_found = [

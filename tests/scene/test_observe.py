@@ -6,7 +6,6 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -22,6 +21,7 @@ from routetools.scene import (
     objects_from_sightings,
     observe,
 )
+from tests.factories.runs import sightings_table
 from tests.factories.scene import Disc, Pose, make_run, seen_object, view
 
 ORIGIN = Pose(0, 0.0, 0.0, 0.0)
@@ -138,29 +138,9 @@ def test_groups_are_compact_and_separated(positions, delta: float) -> None:
     assert firsts == sorted(firsts)
 
 
-def sightings_frame(rows: list[tuple]) -> pd.DataFrame:
-    frame = pd.DataFrame(
-        rows,
-        columns=[
-            "tick",
-            "id",
-            "kind",
-            "left_dir_deg",
-            "left_dist",
-            "center_dir_deg",
-            "center_dist",
-            "right_dir_deg",
-            "right_dist",
-        ],
-    )
-    frame["id"] = frame["id"].astype("string")
-    frame["kind"] = frame["kind"].astype("string")
-    return frame
-
-
 def test_objects_from_sightings_ids_edges_and_order() -> None:
     nan = float("nan")
-    rows = sightings_frame(
+    rows = sightings_table(
         [
             (5, "7", "landmark", 10.0, 20.0, 12.0, 19.0, 14.0, 20.0),
             (5, "red", "landmark", -30.0, 10.0, nan, nan, -26.0, 12.0),
@@ -181,7 +161,7 @@ def test_objects_from_sightings_ids_edges_and_order() -> None:
 
 
 def test_bad_kind_is_a_scene_error() -> None:
-    rows = sightings_frame([(0, "1", "tree", 0.0, 1.0, 0.0, 1.0, 0.0, 1.0)])
+    rows = sightings_table([(0, "1", "tree", 0.0, 1.0, 0.0, 1.0, 0.0, 1.0)])
     with pytest.raises(SceneError, match="kind 'tree'"):
         objects_from_sightings(rows)
 

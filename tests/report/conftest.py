@@ -1,3 +1,4 @@
-"""Fixtures of the report tests (defined in tests/factories/report.py)."""
+"""Fixtures of the report tests (defined in tests/factories/)."""
 
+from tests.factories.figures import drawn  # noqa: F401
 from tests.factories.report import experiment_dir, sim, sim_like_run  # noqa: F401

@@ -10,6 +10,7 @@ from routetools.model.outcome import Category, RunResult
 from routetools.report import plot_compass, plot_run_map, plot_sightings, plot_states
 from routetools.report.experiment import plot_success_by_world
 from routetools.report.sweepplots import plot_sweep
+from tests.factories.figures import legend_texts
 from tests.factories.report import write_sim_like_run
 
 
@@ -19,18 +20,9 @@ def run_and_routes(tmp_path):
     return read_run(path), load_route(path / "route.json"), load_route(path / "back.json")
 
 
-def _legend_texts(fig):
-    return [
-        t.get_text()
-        for ax in fig.axes
-        if ax.get_legend() is not None
-        for t in ax.get_legend().get_texts()
-    ]
-
-
 def test_map_legend_names_the_labels_and_no_placeholder(run_and_routes):
     run, route, back = run_and_routes
-    texts = _legend_texts(plot_run_map(run, route, back))
+    texts = legend_texts(plot_run_map(run, route, back))
     assert not [t for t in texts if "<i>" in t or "_" in t]
     # three memorised scenes (events 0, 1, 2) and the reverse route's scenes from R0 on
     assert "memorised scene (S0-S2)" in texts
@@ -106,7 +98,7 @@ def test_success_axis_ends_at_the_number_of_runs():
     ax = fig.axes[0]
     assert list(ax.get_yticks()) == [0, 1, 2, 3, 4, 5]
     assert ax.get_ylim()[1] < 6
-    assert _legend_texts(fig) == ["full", "full, found late"]
+    assert legend_texts(fig) == ["full", "full, found late"]
 
 
 def test_sweep_draws_no_lost_cross_at_zero():
@@ -151,7 +143,7 @@ def test_replay_scores_legend_is_readable():
         }
     )
     fig = plot_replay(timeline, {"goal_tick": 2, "lost": None}, 0.6, tick_s=0.5)
-    texts = _legend_texts(fig)
+    texts = legend_texts(fig)
     assert "reached goal" in texts and not [t for t in texts if "_" in t]
     (top,) = fig.axes[0].child_axes
     assert top.get_xlabel().startswith("time (s")

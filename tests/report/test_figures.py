@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import json
+import math
 
 import matplotlib as mpl
 import pytest
 from typer.testing import CliRunner
 
 from routetools.cli.main import app
+from routetools.io.routefile import load_route
 from routetools.io.rundir import read_run
 from routetools.model.outcome import ablation_table
 from routetools.report import (
@@ -22,6 +24,16 @@ from routetools.report import (
     write_report,
 )
 from routetools.report.style import new_figure
+from tests.factories.figures import (
+    at,
+    legend_texts,
+    legend_title,
+    marker_lines,
+    points,
+    spans,
+    texts,
+    tick_texts,
+)
 from tests.factories.replay import SAMPLE_ROUTE, following_run
 from tests.factories.report import check_figures, check_index, write_sim_like_run
 
@@ -36,7 +48,7 @@ def report(path, out, *extra):
     return result
 
 
-def test_experiment_report_files(experiment_dir, tmp_path):
+def test_experiment_report_files(experiment_dir, tmp_path, drawn):
     out = tmp_path / "rep"
     result = report(experiment_dir, out)
     assert "experiment report" in result.output
@@ -53,6 +65,39 @@ def test_experiment_report_files(experiment_dir, tmp_path):
         "ablation.csv",
     ):
         assert (out / name).stat().st_size > 0
+    check_success_by_world(drawn["success_by_world"].axes[0])
+    check_ablation(drawn["ablation"].axes[0])
+
+
+def check_success_by_world(ax):
+    """RESULT_ROWS by world (w10 last): w1 full 2, repeat_lost 1; w2 full_late 2,
+    never_found 1; w10 full 1, repeat_failed_returned 1."""
+    assert tick_texts(ax.get_xticklabels()) == ["w1", "w2", "w10"]
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("world (landmark configuration)", "runs")
+    assert ax.get_title() == "Outcome by world (label: full successes / runs)"
+    # a stack per category present (the order of Table 1), a bar per world in each
+    expected = {
+        "full": [2, 0, 1],
+        "full, found late": [0, 2, 0],
+        "2nd search failed, lost": [1, 0, 0],
+        "2nd search failed, returned": [0, 0, 1],
+        "never found": [0, 1, 0],
+    }
+    assert legend_texts(ax) == list(expected)
+    assert legend_title(ax) == "outcome"
+    heights = [bar.get_height() for bar in ax.patches]
+    assert heights == [h for stack in expected.values() for h in stack]
+    assert texts(ax) == ["2/3", "2/3", "1/2"]  # full successes / runs per world
+    assert list(ax.get_yticks()) == [0, 1, 2, 3]
+
+
+def check_ablation(ax):
+    """One combination (paper, none): return rate 16/17, full success 5/7, route share 0/16."""
+    assert tick_texts(ax.get_xticklabels()) == ["paper\nnone"]
+    assert legend_texts(ax) == ["return rate", "full success", "route share"]
+    assert [bar.get_height() for bar in ax.patches] == pytest.approx([16 / 17, 5 / 7, 0.0])
+    assert ax.get_ylabel() == "fraction"
+    assert ax.get_title() == "Ablation (runs that found the resource at least once)"
 
 
 def test_reports_are_not_overwritten_without_force(experiment_dir, tmp_path):
@@ -81,7 +126,7 @@ def test_format_option_limits_the_vector_formats(experiment_dir, tmp_path):
     assert not (tmp_path / "x").exists()
 
 
-def test_run_report_draws_map_compass_sightings_and_states(sim_like_run, tmp_path):
+def test_run_report_draws_map_compass_sightings_and_states(sim_like_run, tmp_path, drawn):
     # Every format of a run report is checked on a simulated run in test_sim_reports.py.
     out = tmp_path / "rep"
     report(sim_like_run, out, "--format", "svg")
@@ -90,9 +135,133 @@ def test_run_report_draws_map_compass_sightings_and_states(sim_like_run, tmp_pat
     index, images = check_index(out)
     assert images == [f"{s}.png" for s in stems]
     assert "Reverse route (back.json)" in index and "reached_base" in index
+    check_sim_like_map(drawn["map"].axes[0], len(load_route(sim_like_run / "back.json").scenes))
+    check_sim_like_compass(drawn["compass"].axes[0], with_pose=True)
+    check_sim_like_sightings(drawn["sightings"].axes[0])
+    check_sim_like_states(drawn["states"].axes[0])
 
 
-def test_run_without_pose_or_world_skips_the_map_with_a_note(tmp_path):
+def _sim_like_xy(tick):
+    """Where write_sim_like_run puts the animat at ``tick``."""
+    if tick < 160:
+        return (100 + 50 * tick / 159, 100 + 60 * tick / 159)
+    return (150 - 50 * (tick - 160) / 159, 160 - 60 * (tick - 160) / 159)
+
+
+def check_sim_like_map(ax, back_scenes):
+    """The hand-laid WORLD (field, an obstacle, landmarks 1-3, base, resource), two passes,
+    the three memorised scenes (events at ticks 0, 60, 120) and the rings of the route's
+    references (landmark 1, 2, the resource) and of back.json's."""
+    from matplotlib.patches import Circle, Rectangle, RegularPolygon
+
+    kinds = [type(p) for p in ax.patches]
+    assert kinds[:7] == [Rectangle, Circle, Circle, Circle, Circle, RegularPolygon, Circle]
+    field, obstacle, *landmarks = ax.patches[:5]
+    assert (field.get_width(), field.get_height()) == (200.0, 200.0)
+    assert obstacle.center == (80.0, 130.0) and obstacle.radius == 4.0
+    assert [lm.center for lm in landmarks] == [(120.0, 125.0), (140.0, 140.0), (60.0, 150.0)]
+    assert ax.patches[5].xy == (100.0, 100.0)  # the base
+    assert ax.patches[6].center == (150.0, 160.0)  # the resource
+    rings = ax.patches[7:]
+    direct = [r.center for r in rings if r.get_linestyle() == "-"]
+    assert direct == [(120.0, 125.0), (140.0, 140.0), (150.0, 160.0)]
+    assert all(r.get_linestyle() == "--" for r in rings[3:]) and rings[3:]
+    assert texts(ax) == ["1", "2", "3", "S0", "S1", "S2", *(f"R{i}" for i in range(back_scenes))]
+    trajectories = [line for line in ax.get_lines() if line.get_linestyle() == "-"]
+    assert [len(line.get_xdata()) for line in trajectories] == [161, 160]  # + 1 joining frame
+    assert points(trajectories[:1])[:1] == at(_sim_like_xy(0))
+    assert points(trajectories[1:])[-1:] == at(_sim_like_xy(319))
+    assert points(marker_lines(ax, "^")) == at(*(_sim_like_xy(t) for t in (0, 60, 120)))
+    assert points(marker_lines(ax, "s")) == at(_sim_like_xy(0), _sim_like_xy(319))
+    assert legend_texts(ax) == [
+        "obstacle",
+        "base",
+        "resource",
+        "landmark (id)",
+        "pass 1",
+        "pass 2",
+        "start",
+        "end",
+        "memorised scene (S0-S2)",
+        "reference (direct)",
+        f"reference (reverse route, R0-R{back_scenes - 1})",
+    ]
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_title()) == (
+        "x (cells)",
+        "y (cells)",
+        "Run map",
+    )
+    assert ax.get_xlim() == (0.0, 200.0) and ax.get_ylim() == (0.0, 200.0)
+
+
+def _sim_like_compass():
+    return [((40.0 if t < 160 else 220.0) + 3 * math.sin(t / 7)) % 360 for t in range(320)]
+
+
+def check_sim_like_compass(ax, with_pose):
+    """320 compass readings as dots, the yaw (= the compass) as a line when there is a pose,
+    the two passes tinted and named."""
+    (dots,) = marker_lines(ax, ".")
+    assert list(dots.get_xdata()) == list(range(320))
+    assert list(dots.get_ydata()) == pytest.approx(_sim_like_compass())
+    yaw = [line for line in ax.get_lines() if line.get_linestyle() == "-"]
+    if with_pose:
+        assert list(yaw[0].get_ydata()) == pytest.approx(_sim_like_compass())
+    assert len(yaw) == (1 if with_pose else 0)
+    assert legend_texts(ax) == (["compass", "yaw (pose)"] if with_pose else ["compass"])
+    assert tick_texts(ax.get_yticklabels()) == ["0 N", "90 E", "180 S", "270 W", "360 N"]
+    assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_title()) == (
+        "tick",
+        "heading (deg)",
+        "Compass",
+    )
+    assert texts(ax) == ["pass 1", "pass 2"]
+    assert len(ax.patches) == 2  # a tint per pass
+
+
+def check_sim_like_sightings(ax):
+    """A lane per id (natural order), a bar per run of frames in which it was seen:
+    landmark 1 while tick % 40 < 25, landmark 2 in 50-149, the resource 120-159, the base
+    from 300."""
+    assert tick_texts(ax.get_yticklabels()) == ["1", "2", "base", "resource"]
+    assert [spans(c) for c in ax.collections] == [
+        [(40.0 * k, 25.0) for k in range(8)],
+        [(50.0, 100.0)],
+        [(300.0, 20.0)],
+        [(120.0, 40.0)],
+    ]
+    assert legend_texts(ax) == ["landmark", "base", "resource"]
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("tick", "object id")
+    assert ax.get_title() == "Sightings per marker"
+
+
+def check_sim_like_states(ax):
+    """States by level in order of appearance: scout (0-159) and homing (160-319); move on
+    bearing except at tick % 60 in 45-59 before 160 (go around); move and turn alike."""
+    assert tick_texts(ax.get_yticklabels()) == [
+        "scout",
+        "homing",
+        "move on bearing",
+        "go around",
+        "move",
+        "turn",
+    ]
+    on_bearing = [(0.0, 45.0), (60.0, 45.0), (120.0, 200.0)]
+    around = [(45.0, 15.0), (105.0, 15.0)]
+    assert [spans(c) for c in ax.collections] == [
+        [(0.0, 160.0)],
+        [(160.0, 160.0)],
+        on_bearing,
+        around,
+        on_bearing,
+        around,
+    ]
+    assert legend_texts(ax) == ["behaviour", "meta-automaton", "basic automaton"]
+    assert legend_title(ax) == "level"
+    assert ax.get_title() == "Automaton states"
+
+
+def test_run_without_pose_or_world_skips_the_map_with_a_note(tmp_path, drawn):
     run = write_sim_like_run(tmp_path / "run", with_pose=False, with_world=False, with_state=False)
     out = tmp_path / "rep"
     result = report(run, out)
@@ -103,18 +272,41 @@ def test_run_without_pose_or_world_skips_the_map_with_a_note(tmp_path):
     assert "No map: the run has no pose" in index
     assert "no state column" in index
     assert "note: No map" in result.output
+    assert set(drawn) == {"compass", "sightings"}
+    check_sim_like_compass(drawn["compass"].axes[0], with_pose=False)
+    check_sim_like_sightings(drawn["sightings"].axes[0])
 
 
-def test_run_with_pose_but_no_world_draws_the_trajectory(tmp_path):
+def test_run_with_pose_but_no_world_draws_the_trajectory(tmp_path, drawn):
+    from matplotlib.patches import Circle, RegularPolygon
+
     run = write_sim_like_run(tmp_path / "run", with_world=False)
     out = tmp_path / "rep"
     report(run, out, "--format", "png")
     check_figures(out, ["map", "compass", "sightings", "states"], formats=("png",))
     assert "has no world" in (out / "index.html").read_text()
+    ax = drawn["map"].axes[0]
+    # no field: the four objects seen (1, 2, base, resource), placed from the sightings
+    # (the base a hexagon), then the rings of route.json's three references
+    placed = ax.patches[:4]
+    assert [type(p) for p in placed] == [Circle, Circle, RegularPolygon, Circle]
+    assert all(p.get_alpha() < 1 for p in placed)
+    assert [r.get_linestyle() for r in ax.patches[4:7]] == ["-", "-", "-"]
+    assert texts(ax)[:7] == ["1", "2", "base", "resource", "S0", "S1", "S2"]
+    entries = legend_texts(ax)
+    assert entries[:6] == [
+        "object (id), placed from sightings",
+        "pass 1",
+        "pass 2",
+        "start",
+        "end",
+        "memorised scene (S0-S2)",
+    ]
+    assert "obstacle" not in entries and "landmark (id)" not in entries
+    assert points(marker_lines(ax, "^")) == at(*(_sim_like_xy(t) for t in (0, 60, 120)))
 
 
-def test_replay_report_shows_scenes_scores_and_loss(tmp_path):
-    from routetools.io.routefile import load_route
+def test_replay_report_shows_scenes_scores_and_loss(tmp_path, drawn):
 
     route = load_route(SAMPLE_ROUTE)
     run = following_run(tmp_path / "run", route, until_scene=1, elsewhere=True, goal_tick=None)
@@ -132,11 +324,29 @@ def test_replay_report_shows_scenes_scores_and_loss(tmp_path):
     assert images == ["replay.png"]
     assert "Why it was lost: neither scene 1 nor scene 2 matched" in index
     assert '<td class="num">235</td>' in index
+    # the run showed scene 0 from tick 0 and scene 1 from tick 120, then other landmarks
+    assert set(drawn) == {"replay"}  # the hand-built run has no pose: no map
+    scenes, scores = drawn["replay"].axes
+    assert tick_texts(scenes.get_yticklabels()) == ["0 {1,3}", "1 {4}", "2 {5}", "3 {resource}"]
+    assert scenes.get_ylabel() == "route scene" and scores.get_ylabel() == "match score"
+    assert legend_texts(scenes) == ["active scene", "scene recognised", "route lost (first)"]
+    (active,) = [line for line in scenes.get_lines() if line.get_linestyle() == "-"]
+    assert list(active.get_xdata()) == list(range(331))  # ticks 0-330
+    assert points(marker_lines(scenes, "o")) == at((0, 0), (120, 1))
+    assert points(marker_lines(scenes, "X")) == at((235, 1))
+    assert texts(scenes) == ["lost: scene 1, tick 235"]
+    (top,) = scenes.child_axes
+    assert top.get_xlabel() == "time (s; 0.1 s per tick)"
+    # a verdict marker per tick; the loss among them; the default threshold 0.6
+    verdicts = [line for line in scores.get_lines() if line.get_linestyle() == "None"]
+    assert sum(len(line.get_xdata()) for line in verdicts) == 331
+    assert list(marker_lines(scores, "X")[0].get_xdata()) == [235]
+    entries = legend_texts(scores)
+    assert "lost" in entries and "match threshold 0.6" in entries
+    assert scores.get_title() == "Match scores (active scene)"
 
 
-def test_sweep_report(tmp_path):
-    from routetools.io.routefile import load_route
-
+def test_sweep_report(tmp_path, drawn):
     route = load_route(SAMPLE_ROUTE)
     run = following_run(tmp_path / "run", route)
     sweep_dir = tmp_path / "sweep"
@@ -161,6 +371,19 @@ def test_sweep_report(tmp_path):
     report(sweep_dir, out)
     check_figures(out, ["sweep"])
     check_index(out)
+    # the run shows every scene of the route and the resource: followed under both settings
+    ax = drawn["sweep"].axes[0]
+    assert tick_texts(ax.get_yticklabels()) == ["10", "200"]
+    assert ax.get_ylabel() == "lost after ticks"
+    assert ax.get_title() == "Sweep: 2 combinations x 1 run"
+    assert [bar.get_width() for bar in ax.patches] == [1.0, 1.0]  # followed: 1 of 1
+    assert points(marker_lines(ax, "D")) == at((1.0, 0), (1.0, 1))  # 4 of 4 scenes
+    assert len(points(marker_lines(ax, "X"))) == 0  # never lost
+    assert legend_texts(ax) == [
+        "route followed",
+        "scenes recognised (mean)",
+        "lost at least once (none: no cross)",
+    ]
 
 
 def test_unknown_directory_is_refused(tmp_path):

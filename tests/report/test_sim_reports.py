@@ -10,13 +10,16 @@ from __future__ import annotations
 import csv
 import json
 import math
+import re
 from collections import defaultdict
 
 import pytest
 from typer.testing import CliRunner
 
 from routetools.cli.main import app
+from routetools.io.rundir import read_run
 from routetools.report import write_report
+from tests.factories.figures import at, legend_texts, marker_lines, points, texts, tick_texts
 from tests.factories.report import check_figures, check_index, wilson_by_quadratic
 
 runner = CliRunner()
@@ -36,7 +39,33 @@ def every_file_linked(out, index):
         assert f'href="{name}"' in index, name
 
 
-def test_simulated_experiment_report_counts_match_results_csv(sim, tmp_path):
+def natural(name):
+    """``w2`` before ``w10``: digits compared as numbers."""
+    return [(0, int(p)) if p.isdigit() else (1, p) for p in re.split(r"(\d+)", name) if p]
+
+
+def pass_segments(frames):
+    """How many frames each stretch of one pass number holds, in order."""
+    lengths = []
+    previous = None
+    for number in frames["pass"].tolist():
+        if number != previous:
+            lengths.append(0)
+            previous = number
+        lengths[-1] += 1
+    return lengths
+
+
+def check_lanes(ax, sightings):
+    """A lane per object id seen (natural order), its kind in the legend once."""
+    ids = sorted({str(i) for i in sightings["id"]}, key=natural)
+    assert tick_texts(ax.get_yticklabels()) == ids
+    assert len(ax.collections) == len(ids)
+    kinds = dict(zip(sightings["id"].astype(str), sightings["kind"].astype(str), strict=True))
+    assert legend_texts(ax) == list(dict.fromkeys(kinds[i] for i in ids))
+
+
+def test_simulated_experiment_report_counts_match_results_csv(sim, tmp_path, drawn):
     out = tmp_path / "rep"
     invoke("report", sim.experiment_dir, "-o", out, "-q")
     check_figures(out, ["ablation", "success_by_world"])
@@ -83,9 +112,29 @@ def test_simulated_experiment_report_counts_match_results_csv(sim, tmp_path):
     assert "Experiment settings (meta.json)" in index
     for row in rows:
         assert row["world"] in index
+    # The figures: a bar stack per world, as tall as its runs, labelled full / runs.
+    ax = drawn["success_by_world"].axes[0]
+    worlds = sorted({r["world"] for r in rows}, key=natural)
+    assert tick_texts(ax.get_xticklabels()) == worlds
+    categories = {r["category"] for r in rows}
+    assert len(legend_texts(ax)) == len(categories)
+    heights = [bar.get_height() for bar in ax.patches]
+    assert len(heights) == len(categories) * len(worlds)
+    for k, world in enumerate(worlds):
+        of_world = [r for r in rows if r["world"] == world]
+        assert sum(heights[k :: len(worlds)]) == len(of_world)
+        full_here = sum(r["category"] in ("full", "full_late") for r in of_world)
+        assert texts(ax)[k] == f"{full_here}/{len(of_world)}"
+    ax = drawn["ablation"].axes[0]
+    combos = dict.fromkeys(f"{r['profile']}\n{r['ablation']}" for r in rows)
+    assert tick_texts(ax.get_xticklabels()) == list(combos)
+    assert legend_texts(ax) == ["return rate", "full success", "route share"]
+    assert [bar.get_height() for bar in ax.patches] == pytest.approx(
+        [returned / attempted, full / len(solvable), by_route / returned]
+    )
 
 
-def test_simulated_run_report_is_complete(sim, tmp_path):
+def test_simulated_run_report_is_complete(sim, tmp_path, drawn):
     out = tmp_path / "rep"
     invoke("report", sim.run_dir, "-o", out, "-q")
     check_figures(out, RUN_FIGURES)
@@ -96,9 +145,45 @@ def test_simulated_run_report_is_complete(sim, tmp_path):
     assert "Reverse route (back.json)" in index and "Route (route.json)" in index
     # The outcome table shows the simulator's category.
     assert sim.result.outcome.category.value in index
+    run = sim.run
+    ax = drawn["map"].axes[0]
+    # a disc and its id per landmark of the world, the world's size as the limits
+    landmarks = sim.world.landmarks
+    assert texts(ax)[: len(landmarks)] == [str(lm.id) for lm in landmarks]
+    centres = {(p.center, p.radius) for p in ax.patches if hasattr(p, "center")}
+    for lm in landmarks:
+        assert ((lm.disc.x, lm.disc.y), lm.disc.radius_cells) in centres
+    assert ax.get_xlim() == (0.0, sim.world.width_cells)
+    # a line per stretch of one pass (one frame more, to join the next), a triangle per
+    # memorised scene, a purple one per reverse scene matched on the way home
+    lines = [line for line in ax.get_lines() if line.get_linestyle() == "-"]
+    segments = pass_segments(run.frames)
+    assert [len(line.get_xdata()) for line in lines] == [n + 1 for n in segments[:-1]] + [
+        segments[-1]
+    ]
+    memorised = [e for e in run.events if e["type"] == "scene_memorised"]
+    homed = [e for e in run.events if e["type"] == "scene_matched" and e.get("route") == "back"]
+    assert len(marker_lines(ax, "^")) == len(memorised) > 0
+    assert len(marker_lines(ax, "v")) == len(homed) > 0
+    kinds = [(e["pass"], e["kind"]) for e in run.events if e["type"] == "pass_start"]
+    entries = legend_texts(ax)
+    assert [t for t in entries if t.startswith("pass ")] == [f"pass {n} ({k})" for n, k in kinds]
+    assert f"memorised scene (S0-S{len(memorised) - 1})" in entries
+    assert f"reference (reverse route, R0-R{len(sim.back.scenes) - 1})" in entries
+    check_lanes(drawn["sightings"].axes[0], run.sightings)
+    # a row per state of each level (behaviour / meta-automaton / basic automaton)
+    levels = [str(v).split("/") for v in run.frames["state"]]
+    rows = [
+        value.replace("_", " ")
+        for level in range(3)
+        for value in dict.fromkeys(parts[level] for parts in levels)
+    ]
+    assert tick_texts(drawn["states"].axes[0].get_yticklabels()) == rows
+    (dots,) = marker_lines(drawn["compass"].axes[0], ".")
+    assert list(dots.get_ydata()) == pytest.approx(run.frames["compass_deg"].tolist())
 
 
-def test_ingested_recording_report_says_what_is_missing(sim, tmp_path):
+def test_ingested_recording_report_says_what_is_missing(sim, tmp_path, drawn):
     """A run made by rendering a simulated leg to a bag and ingesting it: no world, pass,
     state or events, but a pose (from the bag's odometry)."""
     out = tmp_path / "rep"
@@ -115,9 +200,19 @@ def test_ingested_recording_report_says_what_is_missing(sim, tmp_path):
     ) in index
     assert "no state column" in index and "has no world" in index
     assert "note: Not in this run" in result.output
+    # no world: an object per id seen, placed from the sightings, on one trajectory
+    ingested = read_run(sim.ingested_dir)
+    ax = drawn["map"].axes[0]
+    ids = sorted({str(i) for i in ingested.sightings["id"]}, key=natural)
+    assert texts(ax) == ids  # landmark ids; the base and the resource by their kind
+    assert len(ax.patches) == len(ids)
+    assert legend_texts(ax) == ["object (id), placed from sightings", "trajectory", "start", "end"]
+    (line,) = [line for line in ax.get_lines() if line.get_linestyle() == "-"]
+    assert len(line.get_xdata()) == len(ingested.frames)
+    check_lanes(drawn["sightings"].axes[0], ingested.sightings)
 
 
-def test_ingested_recording_without_pose_has_no_map(sim, tmp_path):
+def test_ingested_recording_without_pose_has_no_map(sim, tmp_path, drawn):
     out = tmp_path / "rep"
     invoke("report", sim.bare_dir, "-o", out, "-q", "--format", "svg")
     check_figures(out, ["compass", "sightings"], formats=("png", "svg"))
@@ -126,11 +221,15 @@ def test_ingested_recording_without_pose_has_no_map(sim, tmp_path):
     assert images == ["compass.png", "sightings.png"]
     assert "No map: the run has no pose" in index
     assert "pose (x, y)" in index
+    bare = read_run(sim.bare_dir)
+    ax = drawn["compass"].axes[0]
+    assert legend_texts(ax) == ["compass"]  # no yaw without a pose
+    assert [line.get_linestyle() for line in ax.get_lines()] == ["None"]
+    check_lanes(drawn["sightings"].axes[0], bare.sightings)
 
 
 def test_objects_placed_from_sightings_are_where_the_world_has_them(sim):
     """The ingested run has no world; the map places the markers from pose + sightings."""
-    from routetools.io.rundir import read_run
     from routetools.report.runplots import estimated_objects
 
     placed = estimated_objects(read_run(sim.ingested_dir))
@@ -146,7 +245,7 @@ def test_objects_placed_from_sightings_are_where_the_world_has_them(sim):
 
 
 @pytest.mark.parametrize(("number", "lost"), [(2, False), (1, True)])
-def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
+def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost, drawn):
     replay_dir = tmp_path / "replay"
     # (on the outbound leg, without the period allowance the route is lost every 61 ticks)
     tighter = ("--set", "period_factor=0") if lost else ()
@@ -184,9 +283,33 @@ def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost):
         assert outcome["reached_goal"] and "<td>yes</td>" in index
     for scene in outcome["recognised"]:
         assert f'<td class="num">{scene["tick"]}</td>' in index
+    # what the figures draw is what outcome.json says
+    recognised = [(r["tick"], r["scene"]) for r in outcome["recognised"]]
+    scenes, scores = drawn["replay"].axes
+    assert points(marker_lines(scenes, "o")) == at(*recognised)
+    route_scenes = len(sim.back.scenes)
+    assert [t.get_text().split(" ")[0] for t in scenes.get_yticklabels()] == [
+        str(i) for i in range(route_scenes)
+    ]
+    losses = [(x["tick"], x["scene"]) for x in outcome["losses"]]
+    crosses = points(marker_lines(scenes, "X"))
+    assert sorted(map(tuple, crosses)) == sorted(losses)
+    verdicts = [line for line in scores.get_lines() if line.get_linestyle() == "None"]
+    assert sum(len(line.get_xdata()) for line in verdicts) == outcome["ticks_replayed"]
+    ax = drawn["replay_map"].axes[0]
+    first = outcome["lost"]
+    tail = [str(scene) for _, scene in recognised]
+    tail += [f"lost: scene {first['scene']}, tick {first['tick']}"] if lost else []
+    drawn_texts = texts(ax)
+    assert drawn_texts[len(drawn_texts) - len(tail) :] == tail
+    assert len(marker_lines(ax, "X")) == len(losses)
+    entries = legend_texts(ax)
+    assert ("route lost (first)" in entries) is lost
+    assert ("lost again" in entries) is (len(losses) > 1)
+    assert ("log reached the goal" in entries) is (outcome["reached_goal"] and not lost)
 
 
-def test_sweep_report_of_simulated_runs(sim, tmp_path):
+def test_sweep_report_of_simulated_runs(sim, tmp_path, drawn):
     sweep_dir = tmp_path / "sweep"
     invoke(
         "replay",
@@ -213,6 +336,15 @@ def test_sweep_report_of_simulated_runs(sim, tmp_path):
     # The rows table: every row of sweep.csv, each naming its run.
     assert index.count(f"<td>{sim.other_dir}</td>") == 2
     assert index.count(f"<td>{sim.run_dir}</td>") == 2
+    ax = drawn["sweep"].axes[0]
+    assert tick_texts(ax.get_yticklabels()) == ["0.6", "1"]
+    assert ax.get_ylabel() == "match threshold"
+    assert ax.get_title() == "Sweep: 2 combinations x 2 runs"
+    followed = [
+        sum(r["followed"] == "true" for r in rows if r["match_threshold"] == value) / 2
+        for value in ("0.6", "1")
+    ]
+    assert [bar.get_width() for bar in ax.patches] == pytest.approx(followed)
 
 
 def test_write_report_is_callable_from_python_for_every_kind(sim, tmp_path):

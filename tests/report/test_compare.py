@@ -14,6 +14,7 @@ from routetools.cli.main import app
 from routetools.errors import ReportError
 from routetools.io.files import dump_json
 from routetools.report.compare import fisher_exact, write_compare
+from tests.factories.figures import legend_texts, tick_texts
 from tests.factories.report import RESULT_ROWS, results_csv
 
 
@@ -78,7 +79,7 @@ def inputs(tmp_path):
     return first, second, sweep
 
 
-def test_rates_counted_by_hand(inputs, tmp_path):
+def test_rates_counted_by_hand(inputs, tmp_path, drawn):
     """RESULT_ROWS, by hand: without never_found (w2/1) the returned round trips are
     2+2+1+3+4+2+2 = 16 and not returned 1, so 16/17; full or full_late: 5 of 7 runs; no
     return by the route: 0/16. The first four rows: 8/9, 3 of 4, 0/8. The sweep: 1 of 3
@@ -133,6 +134,39 @@ def test_rates_counted_by_hand(inputs, tmp_path):
         "compare.svg",
         "index.html",
     }
+    check_compare_figure(drawn["compare"].axes[0])
+
+
+def check_compare_figure(ax):
+    """A row per input (top to bottom as given), a dot per proportion it has, centred on its
+    row, with the Wilson interval as the error bar."""
+    assert tick_texts(ax.get_yticklabels()) == ["all", "four", "sweep"]
+    assert tick_texts(ax.get_xticklabels()) == ["0%", "25%", "50%", "75%", "100%"]
+    assert ax.get_xlabel() == "share (95% Wilson interval)"
+    assert legend_texts(ax) == [
+        "return rate",
+        "full success",
+        "route share",
+        "route followed",
+        "log reached the goal",
+    ]
+    dots = [container.lines[0] for container in ax.containers]
+    assert [list(line.get_xdata()) for line in dots] == [
+        pytest.approx([16 / 17, 8 / 9]),
+        pytest.approx([5 / 7, 3 / 4]),
+        [0.0, 0.0],
+        pytest.approx([1 / 3]),
+        pytest.approx([2 / 3]),
+    ]
+    rows = {0: [], 1: [], 2: []}
+    for line in dots:
+        for y in line.get_ydata():
+            rows[round(y)].append(y)
+    assert [len(r) for r in rows.values()] == [3, 3, 2]
+    assert [sum(r) / len(r) for r in rows.values()] == pytest.approx([0, 1, 2])
+    (bars,) = ax.containers[0].lines[2]  # return rate of "all" first: 16/17
+    (x0, _), (x1, _) = bars.get_segments()[0]
+    assert (x0, x1) == pytest.approx(_wilson(16, 17))
 
 
 def test_replay_inputs(tmp_path):

@@ -5,10 +5,11 @@ from __future__ import annotations
 from routetools.ingest import IngestOptions, ingest_bag
 from routetools.io.rundir import write_run
 from routetools.report import write_report
+from tests.factories.figures import legend_texts, texts, tick_texts
 from tests.factories.report import check_figures, check_index
 
 
-def test_report_of_an_ingested_real_recording(realdata, tmp_path):
+def test_report_of_an_ingested_real_recording(realdata, tmp_path, drawn):
     """One camera frame of a Raspberry Pi camera with ArUco marker 1: no compass, no pose,
     no pass, state, events or world. The report shows what there is and lists the rest."""
     run = ingest_bag(
@@ -26,3 +27,8 @@ def test_report_of_an_ingested_real_recording(realdata, tmp_path):
         "outcome.json."
     ) in summary.notes
     assert "1 frames (ticks 0-0), 1 sightings of 1 objects" in index
+    compass = drawn["compass"].axes[0]
+    assert texts(compass) == ["no compass readings in this run"]
+    sightings = drawn["sightings"].axes[0]
+    assert tick_texts(sightings.get_yticklabels()) == ["1"]  # marker 1, seen in the one frame
+    assert legend_texts(sightings) == ["landmark"]

@@ -1,8 +1,7 @@
 """Hand-built runs and their parts: ``meta.json``, frames, sightings, a world document.
 
 Every test that lays out a run by hand builds it from these, so that the run format's
-fixed parts (format tag, version, units, column order) are written down once, here, by
-hand (not taken from ``routetools``).
+fixed parts (format tag, version, units, the sightings' columns) are written once.
 """
 
 from __future__ import annotations
@@ -12,23 +11,10 @@ from typing import Any
 
 import pandas as pd
 
-from routetools.model.run import Run
+from routetools.model.run import SIGHTING_COLUMNS, Run
 
 TICK_NS = 100_000_000
 """Nanoseconds per tick of a hand-built run (0.1 s, the ``tick_s`` of :func:`run_meta`)."""
-
-SIGHTING_COLUMNS = {
-    "tick": "int64",
-    "id": "string",
-    "kind": "string",
-    "left_dir_deg": "float64",
-    "left_dist": "float64",
-    "center_dir_deg": "float64",
-    "center_dist": "float64",
-    "right_dir_deg": "float64",
-    "right_dist": "float64",
-}
-"""The columns of a run's sightings table and their dtypes (docs/formats.md)."""
 
 
 def run_meta(

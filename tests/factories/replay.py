@@ -120,11 +120,3 @@ def scene_sightings() -> Callable[[Scene, int], list[dict]]:
 def one_sighting() -> Callable[..., dict]:
     """The :func:`sighting` builder."""
     return sighting
-
-
-@pytest.fixture(scope="session")
-def sim(tmp_path_factory: pytest.TempPathFactory):
-    """Simulated run, second run, experiment and ingested leg (see ``simdata``)."""
-    from tests.factories.simdata import sim_data
-
-    return sim_data(tmp_path_factory)

@@ -152,14 +152,6 @@ def sim_like_run(tmp_path: Path) -> Path:
     return write_sim_like_run(tmp_path / "run")
 
 
-@pytest.fixture(scope="session")
-def sim(tmp_path_factory: pytest.TempPathFactory):
-    """Simulated run, second run, experiment and ingested leg (see ``tests.replay.simdata``)."""
-    from tests.factories.simdata import sim_data
-
-    return sim_data(tmp_path_factory)
-
-
 def check_figures(out, stems, formats=("png", "pdf", "svg")):
     for stem in stems:
         for fmt in formats:

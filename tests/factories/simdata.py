@@ -3,7 +3,7 @@
 Everything comes from the project's own code with fixed seeds: ``routetools.sim`` runs a
 foraging run in the bundled straight world (a few hundred ticks) and a tiny experiment,
 with the ``odometry`` profile at the speed and turn rate of before the calibration
-(``tests/sim/helpers.py``: the replay's tick settings and these tests were made for them);
+(``tests/factories/sim.py``: the replay's tick settings and these tests were made for them);
 ``routetools.render`` + ``routetools.ingest`` turn the run's first return leg into a
 recording and back into a run with no world, no pass, no state and no events.
 """
@@ -123,3 +123,9 @@ def sim_data(factory: pytest.TempPathFactory) -> SimData:
     if "data" not in _CACHE:
         _CACHE["data"] = make_sim_data(factory.mktemp("sim"))
     return _CACHE["data"]
+
+
+@pytest.fixture(scope="session")
+def sim(tmp_path_factory: pytest.TempPathFactory) -> SimData:
+    """Simulated run, second run, experiment and ingested leg (see :func:`make_sim_data`)."""
+    return sim_data(tmp_path_factory)

@@ -1,4 +1,4 @@
-"""Fixtures of the replay tests (defined in tests/factories/replay.py)."""
+"""Fixtures of the replay tests (defined in tests/factories/)."""
 
 from tests.factories.replay import (  # noqa: F401
     build_following,
@@ -6,5 +6,5 @@ from tests.factories.replay import (  # noqa: F401
     one_sighting,
     sample_route,
     scene_sightings,
-    sim,
 )
+from tests.factories.simdata import sim  # noqa: F401

@@ -39,6 +39,7 @@ def legend_texts(where: Any) -> list[str]:
 
 
 def legend_title(ax: Any) -> str:
+    """The title of an axes' legend."""
     return ax.get_legend().get_title().get_text()
 
 

@@ -87,26 +87,34 @@ def small_route() -> Route:
     return Route(RouteKind.DIRECT, Goal.RESOURCE, scenes, {"source": "test"})
 
 
+SIM_LIKE_TICKS = 320
+"""Ticks of the sim-like run: pass 1 out (0-159), pass 2 back (160-319)."""
+
+
+def sim_like_frame(tick: int) -> tuple[float, float, float, int, str]:
+    """``(x, y, compass_deg, pass, state)`` of the sim-like run at ``tick``: out from the
+    base (100, 100) to the resource (150, 160) heading 40 deg, back heading 220 deg, the
+    compass swinging 3 deg either side."""
+    if tick < 160:
+        f = tick / 159
+        x, y, number, heading = 100 + 50 * f, 100 + 60 * f, 1, 40.0
+        state = "scout/move_on_bearing/move" if tick % 60 < 45 else "scout/go_around/turn"
+    else:
+        f = (tick - 160) / 159
+        x, y, number, heading = 150 - 50 * f, 160 - 60 * f, 2, 220.0
+        state = "homing/move_on_bearing/move"
+    return x, y, (heading + 3 * math.sin(tick / 7)) % 360, number, state
+
+
 def write_sim_like_run(
     path: Path, with_pose: bool = True, with_world: bool = True, with_state: bool = True
 ) -> Path:
-    """A two-pass run (out to the resource, back to the base) with pose, world, states."""
-    ticks = list(range(0, 320))
-    xs, ys, passes, states, compass = [], [], [], [], []
-    for t in ticks:
-        if t < 160:
-            f = t / 159
-            x, y, p, heading = 100 + 50 * f, 100 + 60 * f, 1, 40.0
-            state = "scout/move_on_bearing/move" if t % 60 < 45 else "scout/go_around/turn"
-        else:
-            f = (t - 160) / 159
-            x, y, p, heading = 150 - 50 * f, 160 - 60 * f, 2, 220.0
-            state = "homing/move_on_bearing/move"
-        xs.append(x)
-        ys.append(y)
-        passes.append(p)
-        states.append(state)
-        compass.append((heading + 3 * math.sin(t / 7)) % 360)
+    """A two-pass run (out to the resource, back to the base) with pose, world, states
+    (:func:`sim_like_frame`)."""
+    ticks = list(range(SIM_LIKE_TICKS))
+    xs, ys, compass, passes, states = (
+        list(c) for c in zip(*map(sim_like_frame, ticks), strict=True)
+    )
     pose = {"x": xs, "y": ys, "yaw_deg": compass} if with_pose else {}
     frames = frames_table(ticks, compass, **pose, **{"pass": passes})
     if with_state:

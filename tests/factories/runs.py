@@ -82,24 +82,22 @@ def sightings_table(rows: Iterable[Mapping[str, Any] | Sequence[Any]] = ()) -> p
 
 
 def hand_run(
-    frames: pd.DataFrame | Mapping[str, Any],
+    frames: pd.DataFrame,
     sightings: pd.DataFrame | Iterable[Mapping[str, Any] | Sequence[Any]] = (),
     events: Iterable[Mapping[str, Any]] = (),
-    meta: Mapping[str, Any] | None = None,
-    **meta_keys: Any,
+    **meta: Any,
 ) -> Run:
-    """A run of the given frames, sightings (a table or rows for :func:`sightings_table`)
-    and events; its meta is ``meta`` as given, else :func:`run_meta` of ``meta_keys``."""
-    if not isinstance(frames, pd.DataFrame):
-        frames = pd.DataFrame(dict(frames))
+    """A run of the given frames, sightings (a table, or rows for :func:`sightings_table`)
+    and events, its meta :func:`run_meta` of the keywords (``source``, ``world``, ...)."""
     if not isinstance(sightings, pd.DataFrame):
         sightings = sightings_table(sightings)
     return Run(
-        meta=dict(meta) if meta is not None else run_meta(**meta_keys),
-        frames=frames,
-        sightings=sightings,
-        events=tuple(dict(e) for e in events),
+        meta=run_meta(**meta), frames=frames, sightings=sightings, events=tuple(map(dict, events))
     )
+
+
+ANIMAT = {"fov_deg": 120, "range": 60}
+"""The rendered animat of the hand-laid worlds: a 120 deg field of view, 60 cells of range."""
 
 
 def disc(x: float, y: float, radius: float, **keys: Any) -> dict[str, Any]:
@@ -128,7 +126,3 @@ def world_doc(
     if animat is not None:
         world["animat"] = dict(animat)
     return world
-
-
-ANIMAT = {"fov_deg": 120, "range": 60}
-"""The rendered animat of the hand-laid worlds: a 120 deg field of view, 60 cells of range."""

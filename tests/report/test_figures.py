@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import math
 
 import matplotlib as mpl
 import pytest
@@ -35,7 +34,13 @@ from tests.factories.figures import (
     tick_texts,
 )
 from tests.factories.replay import SAMPLE_ROUTE, following_run
-from tests.factories.report import check_figures, check_index, write_sim_like_run
+from tests.factories.report import (
+    SIM_LIKE_TICKS,
+    check_figures,
+    check_index,
+    sim_like_frame,
+    write_sim_like_run,
+)
 
 runner = CliRunner()
 
@@ -142,10 +147,7 @@ def test_run_report_draws_map_compass_sightings_and_states(sim_like_run, tmp_pat
 
 
 def _sim_like_xy(tick):
-    """Where write_sim_like_run puts the animat at ``tick``."""
-    if tick < 160:
-        return (100 + 50 * tick / 159, 100 + 60 * tick / 159)
-    return (150 - 50 * (tick - 160) / 159, 160 - 60 * (tick - 160) / 159)
+    return sim_like_frame(tick)[:2]
 
 
 def check_sim_like_map(ax, back_scenes):
@@ -194,20 +196,17 @@ def check_sim_like_map(ax, back_scenes):
     assert ax.get_xlim() == (0.0, 200.0) and ax.get_ylim() == (0.0, 200.0)
 
 
-def _sim_like_compass():
-    return [((40.0 if t < 160 else 220.0) + 3 * math.sin(t / 7)) % 360 for t in range(320)]
-
-
 def check_sim_like_compass(ax, with_pose):
     """320 compass readings as dots, the yaw (= the compass) as a line when there is a pose,
     the two passes tinted and named."""
+    compass = [sim_like_frame(t)[2] for t in range(SIM_LIKE_TICKS)]
     (dots,) = marker_lines(ax, ".")
-    assert list(dots.get_xdata()) == list(range(320))
-    assert list(dots.get_ydata()) == pytest.approx(_sim_like_compass())
+    assert list(dots.get_xdata()) == list(range(SIM_LIKE_TICKS))
+    assert list(dots.get_ydata()) == pytest.approx(compass)
     yaw = [line for line in ax.get_lines() if line.get_linestyle() == "-"]
-    if with_pose:
-        assert list(yaw[0].get_ydata()) == pytest.approx(_sim_like_compass())
-    assert len(yaw) == (1 if with_pose else 0)
+    assert [list(line.get_ydata()) for line in yaw] == (
+        [pytest.approx(compass)] if with_pose else []
+    )
     assert legend_texts(ax) == (["compass", "yaw (pose)"] if with_pose else ["compass"])
     assert tick_texts(ax.get_yticklabels()) == ["0 N", "90 E", "180 S", "270 W", "360 N"]
     assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_title()) == (

@@ -306,7 +306,9 @@ def test_replay_reports_of_simulated_legs(sim, tmp_path, number, lost, drawn):
     entries = legend_texts(ax)
     assert ("route lost (first)" in entries) is lost
     assert ("lost again" in entries) is (len(losses) > 1)
-    assert ("log reached the goal" in entries) is (outcome["reached_goal"] and not lost)
+    goal = bool(outcome["reached_goal"]) and outcome["goal_tick"] is not None
+    assert ("log reached the goal" in entries) is goal
+    assert len(marker_lines(ax, "*")) == int(goal)
 
 
 def test_sweep_report_of_simulated_runs(sim, tmp_path, drawn):

@@ -34,8 +34,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 from routetools.api import sample_path
+from routetools.io.worldfile import load_world
 from routetools.model import Route, Run
 from routetools.model.outcome import RunResult, table1
+from routetools.model.world import World
 from routetools.replay import ReplayConfig, replay_route, select_frames
 from routetools.reverse import REVERSE_METHODS, reverse_route
 from routetools.scene import default_scene_config, landmark_label
@@ -45,7 +47,6 @@ from routetools.sim.experiment import run_seed, run_specs
 from routetools.sim.generate import generate_world
 from routetools.sim.simulate import simulate
 from routetools.sim.usage import PassUsage, UsageSummary, pass_usage
-from routetools.sim.world import World, load_world
 
 SAMPLES = sample_path("worlds")
 TARGET_AGREEMENT = 0.90

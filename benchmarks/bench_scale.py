@@ -129,12 +129,12 @@ class Workload:
 def workloads(root: Path, ticks: int, frames: int) -> list[Workload]:
     from routetools.ingest.batch import _ingest_task
     from routetools.ingest.options import IngestOptions
+    from routetools.io.worldfile import load_world
     from routetools.replay import ReplayConfig
     from routetools.replay.sweep import MIN_REPLAYS_PER_BATCH, FrameWindow, _run_task, _Task
     from routetools.scene import default_scene_config
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import _Context, _simulate_task, run_specs
-    from routetools.sim.world import load_world
 
     # runs: the ten sample worlds, one run each, the paper's 20000 ticks
     worlds = tuple(load_world(p) for p in sorted(WORLDS.glob("cfg*.yaml")))

@@ -41,7 +41,9 @@ from typing import Any
 import numpy as np
 
 from routetools.api import sample_path
+from routetools.io.worldfile import check_world, load_world
 from routetools.model.outcome import Category, ablation_markdown, ablation_table, table1
+from routetools.model.world import Disc, World, WorldLandmark
 from routetools.sim.config import ControlConfig, SimOptions
 from routetools.sim.experiment import run_experiment, run_specs
 from routetools.sim.generate import generate_world
@@ -49,7 +51,6 @@ from routetools.sim.geometry import Field
 from routetools.sim.profiles import ABLATIONS, PROFILES
 from routetools.sim.simulate import simulate
 from routetools.sim.usage import UsageSummary, pass_usage
-from routetools.sim.world import Disc, World, WorldLandmark, check_world, load_world
 
 SAMPLES = sample_path("worlds")
 TARGETS = {"return": 0.93, "full": 0.84, "route": 0.80}

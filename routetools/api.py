@@ -34,11 +34,11 @@ if TYPE_CHECKING:
 
     from routetools.model import Route, Run
     from routetools.model.outcome import RunResult, Table1
+    from routetools.model.world import World
     from routetools.replay import Loss, ReplayResult
     from routetools.report import ReportSummary
     from routetools.scene import SceneConfig
     from routetools.sim.simulate import SimResult
-    from routetools.sim.world import World
 
 PathLike = str | os.PathLike[str]
 
@@ -158,7 +158,7 @@ def load_route(path: PathLike) -> Route:
 
 def load_world(path: PathLike) -> World:
     """Read a world file (``routetools.world`` YAML) of the simulator."""
-    from routetools.sim.world import load_world as load
+    from routetools.io.worldfile import load_world as load
 
     return load(Path(path))
 
@@ -465,11 +465,11 @@ def run_experiment(
     With ``out_dir`` the experiment directory (results.csv, table1.md, ablation.md...) is
     written. ``on_done(count)`` is called as runs finish.
     """
+    from routetools.model.world import World
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import run_experiment as run
     from routetools.sim.experiment import write_experiment
     from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
-    from routetools.sim.world import World
 
     worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
     profiles = [check_choice("profile", p, PROFILES) for p in _names(profile)]

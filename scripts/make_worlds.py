@@ -13,8 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
+from routetools.io.worldfile import check_world, dumps_world
+from routetools.model.world import AnimatConfig, Disc, World, WorldLandmark
 from routetools.sim.generate import generate_world
-from routetools.sim.world import AnimatConfig, Disc, World, WorldLandmark, check_world, dumps_world
 
 HERE = Path(__file__).resolve().parents[1] / "data" / "samples" / "worlds"
 

@@ -9,7 +9,7 @@ from typing import Any
 from routetools.errors import RouteToolsError
 from routetools.io.files import output_format, parse_json, parse_yaml, read_text
 from routetools.io.routefile import ROUTE_FORMAT, load_route, route_schema
-from routetools.sim.world import WORLD_FORMAT, load_world, world_schema
+from routetools.io.worldfile import WORLD_FORMAT, load_world, world_schema
 
 SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"route": route_schema, "world": world_schema}
 

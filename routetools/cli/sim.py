@@ -87,10 +87,10 @@ def run_command(
 ) -> None:
     """Simulate one foraging run and write it as a routetools.run directory."""
     from routetools.io.files import check_output
+    from routetools.io.worldfile import load_world
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import write_sim_run
     from routetools.sim.simulate import simulate
-    from routetools.sim.world import load_world
 
     check_output(output, force, [world])
     loaded = load_world(world)
@@ -160,11 +160,11 @@ def experiment_command(
     results.csv, table1.md (the first combination) and ablation.md / ablation.csv."""
     from routetools.executor import count_where, open_executor
     from routetools.io.files import check_output
+    from routetools.io.worldfile import load_world
     from routetools.model.outcome import ablation_table
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import write_experiment
     from routetools.sim.profiles import ABLATIONS, PROFILES
-    from routetools.sim.world import load_world
 
     combinations = [
         (p, a)

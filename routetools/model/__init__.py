@@ -35,6 +35,7 @@ if TYPE_CHECKING:
         Run,
         empty_sightings,
     )
+    from routetools.model.world import AnimatConfig, Disc, World, WorldLandmark
 
 _EXPORTS = exports(
     {
@@ -62,6 +63,7 @@ _EXPORTS = exports(
             "Run",
             "empty_sightings",
         ),
+        "routetools.model.world": ("AnimatConfig", "Disc", "World", "WorldLandmark"),
     }
 )
 
@@ -72,7 +74,9 @@ __all__ = [
     "RUN_FORMAT",
     "RUN_VERSION",
     "SIGHTING_COLUMNS",
+    "AnimatConfig",
     "Bypass",
+    "Disc",
     "Edge",
     "Goal",
     "Landmark",
@@ -83,6 +87,8 @@ __all__ = [
     "Run",
     "Scene",
     "SceneObject",
+    "World",
+    "WorldLandmark",
     "empty_sightings",
     "wrap_dir_deg",
     "wrap_heading_deg",

@@ -130,7 +130,7 @@ class SimOptions:
 
     def reverse_options(self, animat: Any) -> dict[str, Any]:
         """The keyword arguments of ``reverse_route`` for these options and ``animat``
-        (an :class:`~routetools.sim.world.AnimatConfig`)."""
+        (an :class:`~routetools.model.world.AnimatConfig`)."""
         return {
             "min_period_ticks": self.control.min_period_ticks,
             "method": self.reverse_method,

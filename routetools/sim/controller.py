@@ -30,6 +30,7 @@ from routetools.model import (
     wrap_dir_deg,
     wrap_heading_deg,
 )
+from routetools.model.world import World
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig
 from routetools.sim.automata import Automaton, Machine, Registry
@@ -38,7 +39,6 @@ from routetools.sim.geometry import DiscKind, Field
 from routetools.sim.passes import PassBook
 from routetools.sim.perception import Percept, View
 from routetools.sim.tables import STOP
-from routetools.sim.world import World
 
 
 @dataclass(slots=True)

@@ -16,6 +16,7 @@ from routetools.executor import Executor, executor_or_local, run_ordered
 from routetools.io.files import atomic_directory, dump_json
 from routetools.io.routefile import dumps_route
 from routetools.io.rundir import write_run
+from routetools.io.worldfile import world_document
 from routetools.model import Run
 from routetools.model.outcome import (
     RESULT_COLUMNS,
@@ -26,9 +27,9 @@ from routetools.model.outcome import (
     table1,
     table1_markdown,
 )
+from routetools.model.world import World
 from routetools.sim.config import SimOptions
 from routetools.sim.simulate import SimResult, simulate
-from routetools.sim.world import World, world_document
 
 
 @dataclass(frozen=True, slots=True)

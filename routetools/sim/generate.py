@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 
-from routetools.sim.world import AnimatConfig, Disc, World, WorldLandmark, check_world
+from routetools.io.worldfile import check_world
+from routetools.model.world import AnimatConfig, Disc, World, WorldLandmark
 
 
 def generate_world(

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from routetools.model import ObjectId
-from routetools.sim.world import World
+from routetools.model.world import World
 
 
 class DiscKind(enum.IntEnum):

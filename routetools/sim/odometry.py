@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from routetools.sim.world import AnimatConfig
+from routetools.model.world import AnimatConfig
 
 
 class Odometer:

@@ -12,9 +12,11 @@ import numpy as np
 import pandas as pd
 
 from routetools import __version__
+from routetools.io.worldfile import world_document
 from routetools.model import RUN_FORMAT, RUN_VERSION, Route, Run
 from routetools.model.outcome import RunResult
 from routetools.model.run import SIGHTING_COLUMNS
+from routetools.model.world import World
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig, default_scene_config
 from routetools.sim.automata import Automaton
@@ -26,7 +28,6 @@ from routetools.sim.passes import Outcome
 from routetools.sim.pathint import OdometryController
 from routetools.sim.perception import Percept
 from routetools.sim.profiles import profile_automata
-from routetools.sim.world import World, world_document
 
 
 @dataclass(frozen=True, slots=True)

@@ -95,9 +95,9 @@ def test_experiment_on_the_cluster_is_byte_identical_to_the_local_pool(
 
 def test_a_worker_killed_mid_experiment_loses_nothing(cluster, local_experiment):
     from routetools.executor import DaskExecutor
+    from routetools.io.worldfile import load_world
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import results_csv, run_experiment
-    from routetools.sim.world import load_world
 
     cluster.wait_for_workers()
     worlds = [load_world(path) for path in EXPERIMENT_WORLDS]

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from routetools.model.world import AnimatConfig, Disc, World, WorldLandmark
 from routetools.sim.config import ControlConfig, SimOptions
-from routetools.sim.world import AnimatConfig, Disc, World, WorldLandmark
 
 LEGACY_ANIMAT = dict(speed_cells_per_tick=1.0, turn_deg_per_tick=10.0)
 """The animat's speed and turn rate before the calibration of ``docs/sim.md`` (the

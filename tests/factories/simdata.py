@@ -18,10 +18,11 @@ import pytest
 from routetools.api import sample_path
 from routetools.io.routefile import load_route
 from routetools.io.rundir import read_run, write_run
+from routetools.io.worldfile import load_world
 from routetools.model import Route, Run
+from routetools.model.world import World
 from routetools.sim.experiment import write_experiment, write_sim_run
 from routetools.sim.simulate import SimResult, simulate
-from routetools.sim.world import World, load_world
 from tests.factories.sim import legacy, odometry_options
 
 WORLDS = sample_path("worlds")

@@ -189,7 +189,7 @@ WORLD = yaml.safe_load(WORLD_TEXT)
 @FUZZ
 @given(document=changed_documents(WORLD))
 def test_world_documents(scratch, document):
-    from routetools.sim.world import load_world
+    from routetools.io.worldfile import load_world
 
     path = scratch / "world.yaml"
     path.write_text(as_yaml(document), encoding="utf-8")
@@ -199,7 +199,7 @@ def test_world_documents(scratch, document):
 @FUZZ
 @given(data=damaged_bytes(WORLD_TEXT.encode()))
 def test_world_bytes(scratch, data):
-    from routetools.sim.world import load_world
+    from routetools.io.worldfile import load_world
 
     path = scratch / "world.yaml"
     path.write_bytes(data)
@@ -562,8 +562,8 @@ NASTY = [
 @pytest.mark.parametrize("text", NASTY, ids=range(len(NASTY)))
 def test_nasty_texts_in_every_reader(scratch, text):
     from routetools.io.routefile import load_route
+    from routetools.io.worldfile import load_world
     from routetools.scene import load_scene_config
-    from routetools.sim.world import load_world
 
     readers = [
         (load_route, "route.json"),

@@ -14,6 +14,7 @@ from dataclasses import replace
 import pytest
 
 from routetools.api import sample_path
+from routetools.io.worldfile import load_world
 from routetools.replay import select_frames
 from routetools.scene import default_scene_config, landmark_label
 from routetools.scene.build import build_route
@@ -21,7 +22,6 @@ from routetools.sim.config import SimOptions
 from routetools.sim.experiment import run_seed, run_specs
 from routetools.sim.generate import generate_world
 from routetools.sim.simulate import simulate
-from routetools.sim.world import load_world
 
 WORLDS = sample_path("worlds")
 SAMPLE_RUNS = ("cfg02_dense", "cfg03_straight", "cfg08_groups", "cfg10_mixed")

@@ -9,11 +9,11 @@ import numpy as np
 import pandas as pd
 
 from routetools.model.outcome import Category
+from routetools.model.world import AnimatConfig
 from routetools.sim.pathint import spiral_corner
 from routetools.sim.profiles import profile_automata, profile_problems
 from routetools.sim.simulate import simulate
 from routetools.sim.tables import ODOMETRY_FORAGE
-from routetools.sim.world import AnimatConfig
 from tests.factories.sim import (
     STRAIGHT,
     events_of,

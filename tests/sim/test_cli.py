@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.io.rundir import read_run
-from routetools.sim.world import dumps_world
+from routetools.io.worldfile import dumps_world
 from tests.factories.sim import BAD, STRAIGHT, make_world
 
 runner = CliRunner()

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
+from routetools.model.world import AnimatConfig
 from routetools.sim.odometry import Odometer
-from routetools.sim.world import AnimatConfig
 
 EXACT = AnimatConfig(odometry_noise=0.0, odometry_bias=0.0, odometry_drift_deg=0.0)
 

@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 
 from routetools.api import sample_path
+from routetools.io.worldfile import check_world, load_world
 from routetools.model import (
     Bypass,
     Edge,
@@ -23,12 +24,12 @@ from routetools.model import (
     Scene,
     SceneObject,
 )
+from routetools.model.world import AnimatConfig
 from routetools.reverse import reverse_route
 from routetools.sim import odometry
 from routetools.sim.config import SimOptions
 from routetools.sim.paper import PaperController, PaperMemory, reverse_sources, segments_vector
 from routetools.sim.simulate import simulate
-from routetools.sim.world import AnimatConfig, check_world, load_world
 from tests.factories.sim import STRAIGHT, events_of, make_world, pass_frames
 
 

@@ -18,9 +18,10 @@ from __future__ import annotations
 
 import math
 
+from routetools.io.worldfile import check_world
+from routetools.model.world import AnimatConfig
 from routetools.sim.profiles import profile_automata
 from routetools.sim.simulate import simulate
-from routetools.sim.world import AnimatConfig, check_world
 from tests.factories.sim import LEGACY_ANIMAT, make_world, odometry_options
 
 

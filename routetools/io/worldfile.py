@@ -1,16 +1,16 @@
-"""The ``routetools.world`` file format, version 1 (YAML): the animat's field and objects.
+"""The ``routetools.world`` file format, version 1 (YAML): validation, reading, writing.
 
-Coordinates are in cells, origin at the bottom-left corner, ``+y`` is north. Every object
-is a disc. The format is described once in :data:`WORLD_SPEC`; the validator and the
-published JSON Schema (``routetools schema world``) both derive from it. Cross-field rules
-(objects inside the field, discs that do not overlap) are checked in
-:func:`validate_world_document`.
+The records are in :mod:`routetools.model.world` (coordinates in cells, origin at the
+bottom-left corner, ``+y`` north, every object a disc). The format is described once in
+:data:`WORLD_SPEC`; the validator and the published JSON Schema (``routetools schema
+world``) both derive from it. Cross-field rules (objects inside the field, discs that do
+not overlap) are checked in :func:`validate_world_document`.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
@@ -28,39 +28,10 @@ from routetools.io.spec import (
     items_of,
     join_path,
 )
-from routetools.model import ObjectId
+from routetools.model.world import AnimatConfig, Disc, World, WorldLandmark
 
 WORLD_FORMAT = "routetools.world"
 WORLD_VERSION = 1
-
-
-@dataclass(frozen=True, slots=True)
-class AnimatConfig:
-    """The animat's body and sensors (defaults follow the paper; units in the names).
-
-    The cell is the robot's characteristic length, so the body radius is 1 cell. The
-    locator's 120 degree sector matches the robots' camera; its 60 cell range is 30% of
-    the 200 cell field (the paper gives no number; this keeps a few landmarks in view).
-
-    Path integration is imperfect, as an ant's or a wheeled robot's is: the odometer has a
-    scale error drawn once per run (``odometry_bias``) and noise drawn every tick
-    (``odometry_noise``), and the direction it integrates in is off from the compass by a
-    slowly wandering error (an Ornstein-Uhlenbeck process with standard deviation
-    ``odometry_drift_deg`` and correlation time ``odometry_drift_ticks``).
-    """
-
-    fov_deg: float = 120.0
-    range_cells: float = 60.0
-    speed_cells_per_tick: float = 0.5
-    turn_deg_per_tick: float = 1.5
-    radius_cells: float = 1.0
-    compass_noise_deg: float = 2.0
-    bearing_noise_deg: float = 0.5
-    distance_noise: float = 0.02
-    odometry_noise: float = 0.02
-    odometry_bias: float = 0.05
-    odometry_drift_deg: float = 3.0
-    odometry_drift_ticks: float = 500.0
 
 
 ANIMAT_KEYS: dict[str, str] = {
@@ -78,37 +49,6 @@ ANIMAT_KEYS: dict[str, str] = {
     "odometry_drift_ticks": "odometry_drift_ticks",
 }
 """World-file key -> :class:`AnimatConfig` field."""
-
-
-@dataclass(frozen=True, slots=True)
-class Disc:
-    """A round object on the field."""
-
-    x: float
-    y: float
-    radius_cells: float
-
-
-@dataclass(frozen=True, slots=True)
-class WorldLandmark:
-    """A recognisable object; ids need not be unique."""
-
-    id: ObjectId
-    disc: Disc
-
-
-@dataclass(frozen=True, slots=True)
-class World:
-    """A validated world."""
-
-    name: str
-    width_cells: float
-    height_cells: float
-    base: Disc
-    resource: Disc
-    landmarks: tuple[WorldLandmark, ...]
-    obstacles: tuple[Disc, ...] = ()
-    animat: AnimatConfig = field(default_factory=AnimatConfig)
 
 
 _POSITIVE = Number(minimum_exclusive=0)
@@ -306,8 +246,16 @@ def validate_world_document(document: Any) -> list[str]:
     return problems
 
 
-def world_from_document(document: dict[str, Any]) -> World:
-    """Build a :class:`World` from a document that passed validation."""
+def world_from_document(document: Any, source: str = "the world document") -> World:
+    """Validate a parsed world document and build its :class:`World`
+    (:meth:`World.from_document` calls this).
+
+    Raises:
+        ValidationError: every problem of the document, under ``source``.
+    """
+    problems = validate_world_document(document)
+    if problems:
+        raise ValidationError(source, problems)
 
     def disc(d: dict[str, Any]) -> Disc:
         return Disc(float(d["x"]), float(d["y"]), float(d["radius"]))
@@ -345,10 +293,7 @@ def parse_world(text: str, source: str) -> World:
     except (ValueError, TypeError, OverflowError, RecursionError) as err:
         # a scalar that does not convert (2021-13-45, !!int x), or nesting too deep
         raise ValidationError(source, [f"(document): not valid YAML: {err}"]) from err
-    problems = validate_world_document(document)
-    if problems:
-        raise ValidationError(source, problems)
-    return world_from_document(document)
+    return world_from_document(document, source)
 
 
 def load_world(path: Path) -> World:

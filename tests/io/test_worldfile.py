@@ -7,7 +7,7 @@ from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.errors import ValidationError
-from routetools.sim.world import dumps_world, load_world, parse_world, world_document
+from routetools.io.worldfile import dumps_world, load_world, parse_world, world_document
 from tests.factories.sim import BAD, STRAIGHT, make_world
 
 GOOD = """\

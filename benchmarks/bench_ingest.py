@@ -99,6 +99,9 @@ def hand_placed_run(n: int, seed: int = 7) -> Run:
         )
     ]
     world = {
+        "format": "routetools.world",
+        "version": 1,
+        "name": "bench-ingest",
         "size": [130, 130],
         "base": {"x": 5, "y": 5, "radius": 2},
         "resource": {"x": 125, "y": 125, "radius": 2},

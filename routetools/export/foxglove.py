@@ -197,27 +197,16 @@ def image_annotations(
 
 def world_objects(run: Run) -> list[tuple[str, str, float, float, float]]:
     """``(id, kind, x, y, radius)`` in cells of the landmarks, the base and the resource:
-    from ``meta.world`` for a simulated run, else placed from the sightings and the pose
-    (:func:`routetools.report.runplots.estimated_objects`)."""
-    world = run.meta.get("world")
-    out: list[tuple[str, str, float, float, float]] = []
-    if isinstance(world, dict):
-        for landmark in world.get("landmarks") or []:
-            out.append(
-                (
-                    str(landmark.get("id")),
-                    "landmark",
-                    float(landmark["x"]),
-                    float(landmark["y"]),
-                    float(landmark.get("radius", 1.0)),
-                )
-            )
-        for kind in ("base", "resource"):
-            disc = world.get(kind)
-            if isinstance(disc, dict) and "x" in disc and "y" in disc:
-                out.append(
-                    (kind, kind, float(disc["x"]), float(disc["y"]), float(disc.get("radius", 1.0)))
-                )
+    from the world of a simulated run (:attr:`Run.world`), else placed from the sightings
+    and the pose (:func:`routetools.report.runplots.estimated_objects`)."""
+    world = run.world
+    if world is not None:
+        out = [
+            (str(lm.id), "landmark", lm.disc.x, lm.disc.y, lm.disc.radius_cells)
+            for lm in world.landmarks
+        ]
+        for kind, disc in (("base", world.base), ("resource", world.resource)):
+            out.append((kind, kind, disc.x, disc.y, disc.radius_cells))
         return out
     from routetools.report.runplots import estimated_objects
 
@@ -386,7 +375,7 @@ def _small_messages(
                     t_first,
                     objects,
                     cell_m,
-                    not isinstance(run.meta.get("world"), dict),
+                    run.world is None,
                     schemas["foxglove.SceneUpdate"],
                 ),
             )

@@ -122,7 +122,7 @@ class FrameSource:
         """How many frames iterating gives at most."""
 
     def _check_simulated(self) -> None:
-        if not isinstance(self.run.meta.get("world"), dict):
+        if self.run.world is None:
             where = self.run.path or "the run"
             raise ExportError(
                 f"{where} is not a simulated run (its meta.json has no world), so its frames "

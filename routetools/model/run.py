@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
 
+from routetools.model.world import World
+
 if TYPE_CHECKING:  # imported where used: `from routetools.model import Run` is light
     import pandas as pd
 
@@ -80,6 +82,20 @@ class Run:
     def cell_m(self) -> float:
         """Metres per cell."""
         return float(self.meta["cell_m"])
+
+    @property
+    def world(self) -> World | None:
+        """The world of a simulated run (``meta["world"]``, a ``routetools.world`` document
+        with every default filled in); ``None`` for a run without one (a recording).
+
+        Raises:
+            ValidationError: ``meta["world"]`` is there but not a world document.
+        """
+        document = self.meta.get("world")
+        if document is None:
+            return None
+        where = self.path / "meta.json" if self.path is not None else "the run's meta.json"
+        return World.from_document(document, f"the world in {where}")
 
 
 def empty_sightings() -> pd.DataFrame:

@@ -1,8 +1,9 @@
 """``render_run``: the camera frames of a simulated run, written as a real bag.
 
-Needs only ``meta.world`` (landmarks with id/x/y, ``animat.fov_deg``/``range``), ``meta.tick_s``,
-``meta.cell_m`` and the frames' ``t_ns``, ``x``, ``y``, ``yaw_deg`` (``compass_deg`` feeds the
-Imu when present). Topics (every message stamped with the frame's ``t_ns``):
+Needs the run's world (``meta.world``, a ``routetools.world`` document: its landmarks, goals
+and ``animat.fov_deg``/``range``), ``meta.tick_s``, ``meta.cell_m`` and the frames' ``t_ns``,
+``x``, ``y``, ``yaw_deg`` (``compass_deg`` feeds the Imu when present). Topics (every message
+stamped with the frame's ``t_ns``):
 
 - ``/camera/image/compressed`` sensor_msgs/CompressedImage (PNG, mono8; or JPEG);
 - ``/camera/camera_info`` sensor_msgs/CameraInfo (pinhole, no distortion);
@@ -30,13 +31,12 @@ from typing import Any
 
 import numpy as np
 
-from routetools.errors import SimError
+from routetools.errors import RouteToolsError, SimError
 from routetools.ingest.camera import CameraModel, pinhole_camera
 from routetools.ingest.defaults import (
     DEFAULT_BASE_MARKER_IDS,
     DEFAULT_CAMERA_HEIGHT_M,
     DEFAULT_DICTIONARY,
-    DEFAULT_FOV_DEG,
     DEFAULT_IMAGE_SIZE,
     DEFAULT_MARKER_SIZE_M,
     DEFAULT_QUIET_ZONE,
@@ -44,6 +44,7 @@ from routetools.ingest.defaults import (
 )
 from routetools.ingest.heading import compass_to_enu_yaw_deg, yaw_quaternion
 from routetools.model.run import Run
+from routetools.model.world import World
 from routetools.render.bagwrite import BagFormat, BagSink, open_bag
 from routetools.render.draw import MarkerAtlas, draw_frame, floor_background
 from routetools.render.scene import MarkerView, billboards, marker_views
@@ -180,7 +181,7 @@ def select_pass(run: Run, number: int) -> Run:
 
 @dataclass(frozen=True, slots=True)
 class _Setup:
-    world: dict[str, Any]
+    world: World
     cell_m: float
     camera: CameraModel
     max_range: float | None
@@ -189,11 +190,14 @@ class _Setup:
 
 
 def _setup(run: Run, options: RenderOptions) -> _Setup:
-    world = run.meta.get("world")
-    if not isinstance(world, dict) or not isinstance(world.get("landmarks"), list):
+    try:
+        world = run.world
+    except RouteToolsError as err:
+        raise SimError(f"render needs the run's world: {err}") from err
+    if world is None:
         raise SimError(
-            "the run has no meta.world with landmarks; render needs a simulated run (or a run "
-            "whose meta.world is a world document)."
+            "the run has no meta.world; render needs a simulated run (or a run whose "
+            "meta.world is a world document)."
         )
     for column in ("t_ns", "x", "y", "yaw_deg"):
         if column not in run.frames.columns:
@@ -206,12 +210,11 @@ def _setup(run: Run, options: RenderOptions) -> _Setup:
             "the run's frames have missing x, y or yaw_deg values; render needs "
             "the true pose of every frame."
         )
-    animat = world.get("animat") or {}
-    fov = options.fov_deg or float(animat.get("fov_deg", DEFAULT_FOV_DEG))
+    fov = options.fov_deg or world.animat.fov_deg
     if options.max_range_cells is not None:
         max_range = None if math.isinf(options.max_range_cells) else options.max_range_cells
     else:
-        max_range = float(animat.get("range", 60.0))
+        max_range = world.animat.range_cells
     from routetools.ingest.detect import dictionary_size
 
     size = dictionary_size(options.dictionary)

@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from routetools.errors import SimError
+from routetools.model.world import World, WorldLandmark
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,9 +49,9 @@ class MarkerView:
     """``landmark``, ``resource`` or ``base``."""
 
 
-def landmark_marker_id(landmark: dict[str, Any], dictionary_size: int) -> int | None:
+def landmark_marker_id(landmark: WorldLandmark, dictionary_size: int) -> int | None:
     """The ArUco id of a landmark: its id when that is an integer the dictionary has."""
-    value = landmark.get("id")
+    value = landmark.id
     if isinstance(value, bool):
         return None
     if isinstance(value, int):
@@ -64,7 +64,7 @@ def landmark_marker_id(landmark: dict[str, Any], dictionary_size: int) -> int | 
 
 
 def billboards(
-    world: dict[str, Any], dictionary_size: int, goal_marker_ids: dict[str, int] | None = None
+    world: World, dictionary_size: int, goal_marker_ids: dict[str, int] | None = None
 ) -> list[tuple[int, int, str, float, float]]:
     """What carries a marker: ``(landmark_index, marker_id, kind, x, y)`` for every landmark
     with a usable id, and for the resource / base when ``goal_marker_ids`` gives them an id.
@@ -80,22 +80,23 @@ def billboards(
                 f"the {kind} marker id {goal_id} is not in the dictionary "
                 f"(ids 0..{dictionary_size - 1}); choose another --{kind}-id."
             )
-    for index, landmark in enumerate(world.get("landmarks") or []):
+    for index, landmark in enumerate(world.landmarks):
         marker_id = landmark_marker_id(landmark, dictionary_size)
         if marker_id is None:
             continue
         for kind, goal_id in goals.items():
             if goal_id == marker_id:
                 raise SimError(
-                    f"landmark {landmark.get('id')!r} of the world has ArUco id {marker_id}, "
+                    f"landmark {landmark.id!r} of the world has ArUco id {marker_id}, "
                     f"which marks the {kind}; give the {kind} another id (--{kind}-id) or "
                     "renumber the landmark."
                 )
-        out.append((index, marker_id, "landmark", float(landmark["x"]), float(landmark["y"])))
+        out.append((index, marker_id, "landmark", landmark.disc.x, landmark.disc.y))
+    discs = {"resource": world.resource, "base": world.base}
     for kind, marker_id in goals.items():
-        disc = world.get(kind)
-        if isinstance(disc, dict) and "x" in disc and "y" in disc:
-            out.append((-1, marker_id, kind, float(disc["x"]), float(disc["y"])))
+        disc = discs.get(kind)
+        if disc is not None:
+            out.append((-1, marker_id, kind, disc.x, disc.y))
     return out
 
 
@@ -114,7 +115,7 @@ def _square(centre: np.ndarray, right: np.ndarray, side: float) -> np.ndarray:
 
 
 def marker_views(
-    world: dict[str, Any],
+    world: World,
     x_cells: float,
     y_cells: float,
     yaw_deg: float,
@@ -136,9 +137,6 @@ def marker_views(
     ``goal_marker_ids`` maps ``resource`` / ``base`` to the id drawn on them (absent = none);
     ``carriers`` (from :func:`billboards`) saves working them out again for every frame.
     """
-    landmarks = world.get("landmarks")
-    if not isinstance(landmarks, list):
-        raise SimError("the run's meta.world has no landmarks list; render needs the world.")
     if carriers is None:
         carriers = billboards(world, dictionary_size, goal_marker_ids)
     heading = math.radians(yaw_deg)

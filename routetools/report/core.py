@@ -5,7 +5,7 @@ from __future__ import annotations
 import enum
 import json
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -312,6 +312,17 @@ def _optional_route(path: Path, writer: _Writer, page: Page) -> Route | None:
         return None
 
 
+def _without_broken_world(run: Run, writer: _Writer, page: Page) -> Run:
+    """The run, without its ``meta["world"]`` (and with a note saying why) when that is not
+    a world document: the figures then place the objects from the sightings."""
+    try:
+        run.world  # noqa: B018 (validates the world document)
+    except RouteToolsError as err:
+        writer.note(page, f"The world in meta.json is not used: {err}")
+        return replace(run, meta={k: v for k, v in run.meta.items() if k != "world"})
+    return run
+
+
 def _run(path: Path, writer: _Writer) -> Page:
     from routetools.io.rundir import read_run
     from routetools.report.runplots import (
@@ -337,6 +348,7 @@ def _run(path: Path, writer: _Writer) -> Page:
         if len(frames)
         else f"Source: {writer.shown}. The run has no frames."
     )
+    run = _without_broken_world(run, writer, page)
     route = _optional_route(path / "route.json", writer, page)
     back = _optional_route(path / "back.json", writer, page)
     page.heading("What the run holds")
@@ -367,14 +379,14 @@ def _run(path: Path, writer: _Writer) -> Page:
     if has_pose(run):
         caption = (
             "Field, objects and trajectory by pass"
-            if run.meta.get("world")
+            if run.world is not None
             else "Trajectory (the run's pose) and objects placed from the sightings"
         )
         if route is not None:
             caption += "; memorised scenes S<i> and their reference landmarks"
         if back is not None:
             caption += "; the reverse route's reference landmarks R<i> (dashed)"
-        if run.meta.get("world") is None:
+        if run.world is None:
             writer.note(
                 page,
                 "The run's meta has no world (true field and object places), "
@@ -429,7 +441,7 @@ def _inventory(
         return "yes" if flag else "no"
 
     states = "state" in columns and bool(run.frames["state"].notna().any())
-    world = isinstance(run.meta.get("world"), dict)
+    world = run.world is not None
     compass = bool(run.frames["compass_deg"].notna().any()) if len(run.frames) else False
     return [
         ("compass readings", yes(compass), "the compass figure; matching scenes"),
@@ -610,6 +622,7 @@ def _replay_map(
     if not has_pose(run):
         writer.note(page, f"No map: the replayed run {outcome['run']} has no pose (x, y).")
         return
+    run = _without_broken_world(run, writer, page)
     writer.figure(
         page,
         "replay_map",

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
-from routetools.model import Route, Run
+from routetools.model import Disc, Route, Run, World
 from routetools.report.experiment import natural_key
 from routetools.report.style import (
     GREY,
@@ -120,59 +120,20 @@ def has_passes(run: Run) -> bool:
     return "pass" in frames.columns and bool(frames["pass"].notna().all())
 
 
-def _world(run: Run) -> dict[str, Any] | None:
-    world = run.meta.get("world")
-    return world if isinstance(world, dict) else None
+def _draw_obstacle(ax: Axes, obstacle: Disc) -> None:
+    from matplotlib.patches import Circle
 
-
-def _xy(item: Any) -> tuple[float, float] | None:
-    if isinstance(item, dict) and _is_number(item.get("x")) and _is_number(item.get("y")):
-        return float(item["x"]), float(item["y"])
-    return None
-
-
-def _is_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-
-
-def _radius(item: dict[str, Any], default: float = 1.0) -> float:
-    value = item.get("radius", item.get("r", default))
-    return float(value) if _is_number(value) else default
-
-
-def _draw_obstacle(ax: Axes, obstacle: Any) -> None:
-    from matplotlib.patches import Circle, Polygon, Rectangle
-
-    style: dict[str, Any] = {
-        "facecolor": LIGHT_GREY,
-        "edgecolor": GREY,
-        "linewidth": 0.8,
-        "zorder": 1,
-        "hatch": "////",
-    }
-    if not isinstance(obstacle, dict):
-        return
-    points = obstacle.get("points", obstacle.get("polygon", obstacle.get("vertices")))
-    if isinstance(points, list) and len(points) >= 3:
-        xy = [(float(p[0]), float(p[1])) for p in points]
-        ax.add_patch(Polygon(xy, closed=True, **style))
-        return
-    if all(_is_number(obstacle.get(k)) for k in ("x0", "y0", "x1", "y1")):
-        x0, y0 = min(obstacle["x0"], obstacle["x1"]), min(obstacle["y0"], obstacle["y1"])
-        width, height = abs(obstacle["x1"] - obstacle["x0"]), abs(obstacle["y1"] - obstacle["y0"])
-        ax.add_patch(Rectangle((x0, y0), width, height, **style))
-        return
-    centre = _xy(obstacle)
-    if centre is None:
-        return
-    if _is_number(obstacle.get("w")) and _is_number(obstacle.get("h")):
-        w, h = float(obstacle["w"]), float(obstacle["h"])
-        ax.add_patch(Rectangle((centre[0] - w / 2, centre[1] - h / 2), w, h, **style))
-    elif _is_number(obstacle.get("width")) and _is_number(obstacle.get("height")):
-        w, h = float(obstacle["width"]), float(obstacle["height"])
-        ax.add_patch(Rectangle((centre[0] - w / 2, centre[1] - h / 2), w, h, **style))
-    else:
-        ax.add_patch(Circle(centre, _radius(obstacle), **style))
+    ax.add_patch(
+        Circle(
+            (obstacle.x, obstacle.y),
+            obstacle.radius_cells,
+            facecolor=LIGHT_GREY,
+            edgecolor=GREY,
+            linewidth=0.8,
+            zorder=1,
+            hatch="////",
+        )
+    )
 
 
 def _segments(values: np.ndarray) -> Iterable[tuple[int, int]]:
@@ -198,19 +159,12 @@ def _position_at(frames: pd.DataFrame, tick: int) -> tuple[float, float] | None:
     return x, y
 
 
-def _landmarks_by_id(world: dict[str, Any] | None) -> dict[str, tuple[float, float, float]]:
-    """Places of the world's objects by id (the resource and the base as ``resource`` and
-    ``base``, the ids the simulator gives them)."""
-    out: dict[str, tuple[float, float, float]] = {}
-    for item in (world or {}).get("landmarks", []) or []:
-        xy = _xy(item)
-        if xy is not None and "id" in item:
-            out[str(item["id"])] = (xy[0], xy[1], _radius(item))
-    for kind in ("resource", "base"):
-        item = (world or {}).get(kind)
-        xy = _xy(item)
-        if xy is not None and isinstance(item, dict):
-            out[kind] = (xy[0], xy[1], _radius(item, 2.0))
+def _places(world: World) -> dict[str, tuple[float, float, float]]:
+    """Places ``(x, y, radius)`` of the world's objects by id (the resource and the base as
+    ``resource`` and ``base``, the ids the simulator gives them)."""
+    out = {str(lm.id): (lm.disc.x, lm.disc.y, lm.disc.radius_cells) for lm in world.landmarks}
+    for kind, disc in (("resource", world.resource), ("base", world.base)):
+        out[kind] = (disc.x, disc.y, disc.radius_cells)
     return out
 
 
@@ -241,37 +195,37 @@ def _memorised_ticks(run: Run, route: Route | None) -> list[tuple[int, int]]:
 
 def draw_objects(
     ax: Axes, run: Run
-) -> tuple[list[Artist], dict[str, tuple[float, float, float]], dict[str, Any] | None]:
-    """Draw the run's field and objects: its world when ``meta["world"]`` has one, else the
-    objects placed from the sightings (translucent). Returns the legend handles, the place
-    ``(x, y, radius)`` of each object id, and the world (or None)."""
+) -> tuple[list[Artist], dict[str, tuple[float, float, float]], World | None]:
+    """Draw the run's field and objects: its world (:attr:`Run.world`) when it has one, else
+    the objects placed from the sightings (translucent). Returns the legend handles, the
+    place ``(x, y, radius)`` of each object id, and the world (or None).
+
+    Raises:
+        ValidationError: the run's ``meta["world"]`` is not a world document.
+    """
     from matplotlib.patches import Circle, RegularPolygon
 
-    world = _world(run)
+    world = run.world
     handles: list[Artist] = []
     if world is not None:
-        size = world.get("size")
-        if isinstance(size, list) and len(size) == 2:
-            ax.add_patch(_field_patch(float(size[0]), float(size[1])))
-            ax.set_xlim(0, float(size[0]))
-            ax.set_ylim(0, float(size[1]))
-        obstacles = world.get("obstacles", []) or []
-        for obstacle in obstacles:
+        width, height = world.width_cells, world.height_cells
+        ax.add_patch(_field_patch(width, height))
+        ax.set_xlim(0, width)
+        ax.set_ylim(0, height)
+        for obstacle in world.obstacles:
             _draw_obstacle(ax, obstacle)
-        if obstacles:
+        if world.obstacles:
             from matplotlib.patches import Patch
 
             handles.append(
                 Patch(facecolor=LIGHT_GREY, edgecolor=GREY, hatch="////", label="obstacle")
             )
-        for item in world.get("landmarks", []) or []:
-            xy = _xy(item)
-            if xy is None:
-                continue
+        for landmark in world.landmarks:
+            xy = (landmark.disc.x, landmark.disc.y)
             ax.add_patch(
                 Circle(
                     xy,
-                    _radius(item),
+                    landmark.disc.radius_cells,
                     facecolor=OKABE_ITO["sky"],
                     edgecolor=OKABE_ITO["blue"],
                     linewidth=0.8,
@@ -279,7 +233,7 @@ def draw_objects(
                 )
             )
             ax.annotate(
-                str(item.get("id", "")),
+                str(landmark.id),
                 xy,
                 xytext=(0, 0),
                 textcoords="offset points",
@@ -289,56 +243,47 @@ def draw_objects(
                 zorder=6,
                 color="black",
             )
-        base = _xy(world.get("base"))
-        if base is not None:
-            # above the trajectory, S0 and the rings that meet there (zorder 7.5), below the
-            # start and end squares (8) and large enough to show around them
-            span = (
-                max((float(v) for v in size), default=100.0)
-                if isinstance(size, list) and len(size) == 2
-                else 100.0
+        # above the trajectory, S0 and the rings that meet there (zorder 7.5), below the
+        # start and end squares (8) and large enough to show around them
+        ax.add_patch(
+            RegularPolygon(
+                (world.base.x, world.base.y),
+                numVertices=6,
+                radius=max(world.base.radius_cells, 0.025 * max(width, height)),
+                facecolor=OKABE_ITO["green"],
+                edgecolor="black",
+                linewidth=0.8,
+                zorder=7.5,
             )
-            ax.add_patch(
-                RegularPolygon(
-                    base,
-                    numVertices=6,
-                    radius=max(_radius(world["base"], 2.0), 0.025 * span),
-                    facecolor=OKABE_ITO["green"],
-                    edgecolor="black",
-                    linewidth=0.8,
-                    zorder=7.5,
-                )
+        )
+        handles.append(
+            marker_entry(
+                "base",
+                marker="h",
+                markersize=8,
+                markerfacecolor=OKABE_ITO["green"],
+                markeredgecolor="black",
             )
-            handles.append(
-                marker_entry(
-                    "base",
-                    marker="h",
-                    markersize=8,
-                    markerfacecolor=OKABE_ITO["green"],
-                    markeredgecolor="black",
-                )
+        )
+        ax.add_patch(
+            Circle(
+                (world.resource.x, world.resource.y),
+                max(world.resource.radius_cells, 1.0),
+                facecolor=OKABE_ITO["vermillion"],
+                edgecolor="black",
+                linewidth=0.8,
+                zorder=3,
             )
-        resource = _xy(world.get("resource"))
-        if resource is not None:
-            ax.add_patch(
-                Circle(
-                    resource,
-                    max(_radius(world["resource"], 2.0), 1.0),
-                    facecolor=OKABE_ITO["vermillion"],
-                    edgecolor="black",
-                    linewidth=0.8,
-                    zorder=3,
-                )
+        )
+        handles.append(
+            marker_entry(
+                "resource",
+                marker="o",
+                markersize=7,
+                markerfacecolor=OKABE_ITO["vermillion"],
+                markeredgecolor="black",
             )
-            handles.append(
-                marker_entry(
-                    "resource",
-                    marker="o",
-                    markersize=7,
-                    markerfacecolor=OKABE_ITO["vermillion"],
-                    markeredgecolor="black",
-                )
-            )
+        )
         handles.append(
             marker_entry(
                 "landmark (id)",
@@ -397,7 +342,7 @@ def draw_objects(
                     markeredgecolor="black",
                 )
             )
-    places = _landmarks_by_id(world) if world is not None else estimated
+    places = _places(world) if world is not None else estimated
     return handles, places, world
 
 

@@ -28,6 +28,9 @@ from routetools.model.route import (
 from routetools.model.run import Run
 
 WORLD = {
+    "format": "routetools.world",
+    "version": 1,
+    "name": "export-conftest",
     "size": [100, 100],
     "base": {"x": 5, "y": 5, "radius": 2},
     "resource": {"x": 95, "y": 95, "radius": 2},

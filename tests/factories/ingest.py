@@ -11,6 +11,9 @@ import pytest
 from routetools.model.run import Run, empty_sightings
 
 WORLD = {
+    "format": "routetools.world",
+    "version": 1,
+    "name": "factories-ingest",
     "size": [120, 120],
     "base": {"x": 10, "y": 10, "radius": 2},
     "resource": {"x": 100, "y": 100, "radius": 2},

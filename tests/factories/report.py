@@ -39,6 +39,9 @@ RESULT_ROWS = [
 ]
 
 WORLD = {
+    "format": "routetools.world",
+    "version": 1,
+    "name": "factories-report",
     "size": [200, 200],
     "base": {"x": 100.0, "y": 100.0, "radius": 3.0},
     "resource": {"x": 150.0, "y": 160.0, "radius": 2.0},

@@ -23,6 +23,9 @@ runner = CliRunner()
 CELL_M = 0.1
 
 WORLD = {
+    "format": "routetools.world",
+    "version": 1,
+    "name": "ingest-test_goals",
     "size": [120, 120],
     "base": {"x": 20, "y": 20, "radius": 3},
     "resource": {"x": 80, "y": 90, "radius": 2},
@@ -166,7 +169,7 @@ def test_goal_id_parsing_and_clashes(tmp_path):
         parse_goal_ids("x")
     with pytest.raises(IngestError, match="share an id"):
         GoalMarkers(MarkerIds.of([5, 6]), MarkerIds.of([6]))
-    clash = {**WORLD, "landmarks": [*WORLD["landmarks"], {"id": 48, "x": 5, "y": 5}]}
+    clash = {**WORLD, "landmarks": [*WORLD["landmarks"], {"id": 48, "x": 5, "y": 5, "radius": 2}]}
     run = goal_walk()
     bad = Run(meta={**run.meta, "world": clash}, frames=run.frames, sightings=run.sightings)
     with pytest.raises(

@@ -9,6 +9,9 @@ import pytest
 from routetools.model.run import Run
 
 WORLD = {
+    "format": "routetools.world",
+    "version": 1,
+    "name": "render-conftest",
     "size": [100, 100],
     "base": {"x": 5, "y": 5, "radius": 2},
     "resource": {"x": 95, "y": 95, "radius": 2},

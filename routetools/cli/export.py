@@ -58,9 +58,9 @@ def foxglove(
     from routetools.cli.common import progress_bar
     from routetools.export import write_foxglove
     from routetools.io.files import check_output
+    from routetools.io.replayfile import read_replay_dir
     from routetools.io.routefile import load_route
     from routetools.io.rundir import read_run
-    from routetools.replay.files import read_replay_dir
 
     route = _route_beside(run_dir, route, "route.json")
     back = _route_beside(run_dir, back, "back.json")

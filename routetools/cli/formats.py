@@ -46,9 +46,13 @@ def _validate_replay(path: Path) -> None:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
+    from routetools.io.replayfile import outcome_from_document
     from routetools.io.rundir import parquet_damage
 
-    parse_json(read_text(path / "outcome.json", "replay outcome"), str(path / "outcome.json"))
+    outcome = path / "outcome.json"
+    outcome_from_document(
+        parse_json(read_text(outcome, "replay outcome"), str(outcome)), str(outcome)
+    )
     load_route(path / "route.json")
     timeline = path / "timeline.parquet"
     if not timeline.is_file():
@@ -65,9 +69,9 @@ def validate_path(path: Path) -> str:
     """Validate one file, run or replay directory; return what it is, or raise with its
     problems (another routetools output is named, not checked)."""
     if path.is_dir():
+        from routetools.io.replayfile import REPLAY_FORMAT
         from routetools.io.rundir import read_run  # pandas and pyarrow: only for runs
         from routetools.model.run import RUN_FORMAT
-        from routetools.replay.files import REPLAY_FORMAT
 
         tag = output_format(path)
         if tag == REPLAY_FORMAT:

@@ -44,7 +44,7 @@ from routetools.model.route import Route
 from routetools.model.run import Run
 
 if TYPE_CHECKING:
-    from routetools.replay.files import ReplayDir
+    from routetools.io.replayfile import ReplayDir
 
 WORLD_FRAME = "world"
 CAMERA_FRAME = "camera"

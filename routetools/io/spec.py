@@ -152,6 +152,20 @@ class String(Spec):
 
 
 @dataclass(frozen=True)
+class Boolean(Spec):
+    """``true`` or ``false``."""
+
+    def check(self, value: Any, path: str, problems: list[str]) -> None:
+        """Check that ``value`` is a boolean."""
+        if not isinstance(value, bool):
+            self._fail(problems, path, "true or false", value)
+
+    def schema(self) -> dict[str, Any]:
+        """JSON Schema of a boolean."""
+        return {"type": "boolean"}
+
+
+@dataclass(frozen=True)
 class Const(Spec):
     """Exactly one value (used for ``format`` and ``version`` tags)."""
 

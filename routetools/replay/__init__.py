@@ -13,6 +13,13 @@ import sys
 import types
 from typing import Any
 
+from routetools.io.replayfile import (
+    OUTCOME_FILE,
+    REPLAY_FORMAT,
+    ROUTE_FILE,
+    TIMELINE_FILE,
+    write_replay_dir,
+)
 from routetools.replay.config import (
     ReplayConfig,
     all_keys,
@@ -38,17 +45,12 @@ from routetools.replay.core import (
     select_frames,
 )
 from routetools.replay.files import (
-    OUTCOME_FILE,
-    REPLAY_FORMAT,
-    ROUTE_FILE,
     SWEEP_FILE,
     SWEEP_FORMAT,
     SWEEP_META_FILE,
-    TIMELINE_FILE,
     replay_document,
     replay_to_dir,
     settings_document,
-    write_replay_dir,
     write_sweep_dir,
 )
 from routetools.replay.sweep import (

@@ -1,4 +1,5 @@
-"""Replay outputs on disk: the replay directory and the sweep directory (atomic).
+"""Replay outputs on disk: the replay directory (its format is
+:mod:`routetools.io.replayfile`) and the sweep directory (atomic).
 
 :func:`replay_to_dir` is the one call that does what ``routetools replay ROUTE RUN_DIR -o
 OUT_DIR`` does: read (or take) the run, pick the frames, reverse the route if asked, follow
@@ -10,13 +11,11 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any, NamedTuple
-
-import pyarrow as pa
-import pyarrow.parquet as pq
+from typing import Any
 
 from routetools.io.files import atomic_directory, dump_json
-from routetools.io.routefile import dumps_route, load_route
+from routetools.io.replayfile import REPLAY_FORMAT, REPLAY_VERSION, write_replay_dir
+from routetools.io.routefile import load_route
 from routetools.io.rundir import read_run
 from routetools.model import Route, Run
 from routetools.replay.config import ReplayConfig, replay_config_to_dict
@@ -24,12 +23,8 @@ from routetools.replay.core import ReplayResult, outcome_document, replay_route,
 from routetools.replay.sweep import FrameWindow, prepare_route
 from routetools.scene import SceneConfig, config_to_dict, default_scene_config
 
-REPLAY_FORMAT = "routetools.replay"
 SWEEP_FORMAT = "routetools.sweep"
-OUTPUT_VERSION = 1
-TIMELINE_FILE = "timeline.parquet"
-OUTCOME_FILE = "outcome.json"
-ROUTE_FILE = "route.json"
+SWEEP_VERSION = 1
 SWEEP_FILE = "sweep.csv"
 SWEEP_META_FILE = "sweep.json"
 
@@ -55,72 +50,12 @@ def replay_document(
     """The whole ``outcome.json`` document."""
     return {
         "format": REPLAY_FORMAT,
-        "version": OUTPUT_VERSION,
+        "version": REPLAY_VERSION,
         **outcome_document(result),
         "route": route_summary(route, route_source),
         "run": run_source,
         "settings": settings,
     }
-
-
-def write_replay_dir(
-    out_dir: Path,
-    result: ReplayResult,
-    route: Route,
-    document: dict[str, Any],
-    force: bool = False,
-) -> None:
-    """Write ``timeline.parquet``, ``outcome.json`` and the replayed ``route.json``."""
-    table = pa.Table.from_pandas(result.timeline_frame(), preserve_index=False)
-    with atomic_directory(Path(out_dir), force=force) as tmp:
-        pq.write_table(table, tmp / TIMELINE_FILE, compression="zstd")
-        (tmp / OUTCOME_FILE).write_text(dump_json(document), encoding="utf-8")
-        (tmp / ROUTE_FILE).write_text(dumps_route(route), encoding="utf-8")
-
-
-class ReplayDir(NamedTuple):
-    """A replay directory read back: its ``outcome.json`` and ``timeline.parquet``."""
-
-    outcome: dict[str, Any]
-    timeline: Any
-
-
-def read_replay_dir(path: Path) -> ReplayDir:
-    """Read a directory written by ``routetools replay``.
-
-    Raises:
-        ReplayError: no such directory, or its outcome or timeline is missing or broken.
-    """
-    from routetools.errors import ReplayError, RouteToolsError
-    from routetools.io.files import parse_json, read_text
-
-    path = Path(path)
-    if not (path / OUTCOME_FILE).is_file() or not (path / TIMELINE_FILE).is_file():
-        raise ReplayError(
-            f"{path} is not a replay directory (it needs {OUTCOME_FILE} and "
-            f"{TIMELINE_FILE}); give a directory written by `routetools replay`."
-        )
-    try:
-        outcome = parse_json(
-            read_text(path / OUTCOME_FILE, "replay outcome"), str(path / OUTCOME_FILE)
-        )
-    except RouteToolsError as err:
-        raise ReplayError(str(err)) from err
-    if not isinstance(outcome, dict) or outcome.get("format") != REPLAY_FORMAT:
-        raise ReplayError(
-            f"{path / OUTCOME_FILE} is not a {REPLAY_FORMAT} outcome; give the "
-            "directory written by `routetools replay`."
-        )
-    try:
-        timeline = pq.read_table(path / TIMELINE_FILE).to_pandas()
-    except (pa.ArrowException, OSError) as err:
-        raise ReplayError(
-            f"{path / TIMELINE_FILE} cannot be read as a Parquet table; write the replay again."
-        ) from err
-    missing = [c for c in ("tick", "scene", "score", "verdict") if c not in timeline.columns]
-    if missing:
-        raise ReplayError(f"{path / TIMELINE_FILE} lacks the column {missing[0]!r}.")
-    return ReplayDir(outcome, timeline)
 
 
 def write_sweep_dir(
@@ -133,7 +68,7 @@ def write_sweep_dir(
     with atomic_directory(Path(out_dir), force=force) as tmp:
         (tmp / SWEEP_FILE).write_text(csv_text, encoding="utf-8")
         (tmp / SWEEP_META_FILE).write_text(
-            dump_json({"format": SWEEP_FORMAT, "version": OUTPUT_VERSION, **meta}),
+            dump_json({"format": SWEEP_FORMAT, "version": SWEEP_VERSION, **meta}),
             encoding="utf-8",
         )
 
@@ -253,5 +188,5 @@ def replay_to_dir(
         run_source,
         settings_document(scene_config, config, reverse, window, overrides),
     )
-    write_replay_dir(Path(out_dir), result, followed, document, force=force)
+    write_replay_dir(Path(out_dir), result.timeline_frame(), followed, document, force=force)
     return followed, result

@@ -138,15 +138,15 @@ def _sweep(path: Path) -> tuple[int, dict[str, Proportion]]:
 
 
 def _replay(path: Path) -> tuple[int, dict[str, Proportion]]:
-    from routetools.replay.files import read_replay_dir
+    from routetools.io.replayfile import read_replay_dir
 
     try:
         outcome = read_replay_dir(path).outcome
     except RouteToolsError as err:
         raise ReportError(str(err)) from err
     return 1, {
-        "followed": wilson_interval(int(bool(outcome.get("followed"))), 1),
-        "reached_goal": wilson_interval(int(bool(outcome.get("reached_goal"))), 1),
+        "followed": wilson_interval(int(outcome.followed), 1),
+        "reached_goal": wilson_interval(int(outcome.reached_goal), 1),
     }
 
 

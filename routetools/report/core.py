@@ -15,8 +15,10 @@ from routetools.report.html import Page
 from routetools.report.style import FORMATS, save_figure
 
 if TYPE_CHECKING:
+    import pandas as pd
     from matplotlib.figure import Figure
 
+    from routetools.io.replayfile import ReplayOutcome
     from routetools.model import Route, Run, Scene
 
 REPORT_FORMAT = "routetools.report"
@@ -481,26 +483,26 @@ def _route_rows(route: Route) -> list[tuple[object, ...]]:
 
 
 def _replay(path: Path, writer: _Writer) -> Page:
-    from routetools.replay.files import read_replay_dir
+    from routetools.io.replayfile import read_replay_dir
     from routetools.report.replayplots import plot_replay
 
     try:
-        outcome, timeline = read_replay_dir(path)
+        replayed = read_replay_dir(path)
     except RouteToolsError as err:
         raise ReportError(str(err)) from err
+    outcome, timeline = replayed.outcome, replayed.timeline
     if "next_score" not in timeline.columns:
         raise ReportError(f"{path / 'timeline.parquet'} lacks the column 'next_score'.")
     page = Page(f"Replay report: {writer.shown.name}")
     route = _optional_route(path / "route.json", writer, page)
-    summary = outcome.get("route") or {}
+    summary = outcome.route
     page.paragraph(
-        f"Source: {writer.shown}. A {summary.get('kind', '?')} route to the "
-        f"{summary.get('goal', '?')} "
-        f"({outcome.get('scenes')} scenes) replayed over {outcome.get('run')}, ticks "
-        f"{outcome.get('first_tick')}-{outcome.get('last_tick')}."
+        f"Source: {writer.shown}. A {summary.kind.value} route to the {summary.goal.value} "
+        f"({outcome.scenes} scenes) replayed over {outcome.run}, ticks "
+        f"{outcome.first_tick}-{outcome.last_tick}."
     )
     page.heading("Outcome")
-    lost = outcome.get("lost")
+    lost = outcome.lost
     page.table(
         (
             "followed",
@@ -512,18 +514,18 @@ def _replay(path: Path, writer: _Writer) -> Page:
         ),
         [
             (
-                "yes" if outcome.get("followed") else "no",
-                "yes" if outcome.get("reached_goal") else "no",
-                f"{outcome.get('scenes_recognised')} of {outcome.get('scenes')}",
-                "-" if outcome.get("goal_tick") is None else outcome["goal_tick"],
-                "-" if not lost else lost["scene"],
-                "-" if not lost else lost["tick"],
+                "yes" if outcome.followed else "no",
+                "yes" if outcome.reached_goal else "no",
+                f"{outcome.scenes_recognised} of {outcome.scenes}",
+                "-" if outcome.goal_tick is None else outcome.goal_tick,
+                "-" if lost is None else lost.scene,
+                "-" if lost is None else lost.tick,
             )
         ],
     )
-    if lost:
-        page.paragraph(f"Why it was lost: {lost['why']}")
-    losses = outcome.get("losses") or []
+    if lost is not None:
+        page.paragraph(f"Why it was lost: {lost.why}")
+    losses = outcome.losses
     if len(losses) > 1:
         page.paragraph(
             f"The route was lost {len(losses)} times (the replay goes on after a "
@@ -531,9 +533,9 @@ def _replay(path: Path, writer: _Writer) -> Page:
         )
         page.table(
             ("loss", "scene", "tick"),
-            [(i + 1, x["scene"], x["tick"]) for i, x in enumerate(losses)],
+            [(i + 1, x.scene, x.tick) for i, x in enumerate(losses)],
         )
-    recognised = {r["scene"]: r["tick"] for r in outcome.get("recognised") or []}
+    recognised = {r.scene: r.tick for r in outcome.recognised}
     if route is not None:
         page.heading("Scenes")
         page.table(
@@ -543,10 +545,10 @@ def _replay(path: Path, writer: _Writer) -> Page:
                 for (i, s), row in zip(enumerate(route.scenes), _route_rows(route), strict=True)
             ],
         )
-    threshold = ((outcome.get("settings") or {}).get("scene") or {}).get("match_threshold")
+    threshold = outcome.match_threshold
     page.heading("Timeline")
     labels = None
-    if route is not None and len(route.scenes) == outcome.get("scenes"):
+    if route is not None and len(route.scenes) == outcome.scenes:
         from routetools.scene import landmark_label
 
         labels = [landmark_label(scene.reference) for scene in route.scenes]
@@ -572,7 +574,7 @@ def _replay(path: Path, writer: _Writer) -> Page:
     return page
 
 
-def _tick_s(route: Any, path: Path, shown: Path, outcome: dict[str, Any]) -> float | None:
+def _tick_s(route: Route | None, path: Path, shown: Path, outcome: ReplayOutcome) -> float | None:
     """Seconds per tick of a replay: its route's ``meta.tick_s``, else its run's."""
     value = route.meta.get("tick_s") if route is not None else None
     if not isinstance(value, int | float):
@@ -582,13 +584,11 @@ def _tick_s(route: Any, path: Path, shown: Path, outcome: dict[str, Any]) -> flo
     return float(value) if isinstance(value, int | float) and value > 0 else None
 
 
-def _replayed_run(path: Path, shown: Path, outcome: dict[str, Any]) -> Path | None:
+def _replayed_run(path: Path, shown: Path, outcome: ReplayOutcome) -> Path | None:
     """The run a replay was made on: the path in ``outcome.json`` (absolute or relative to
     the working directory; when it lies beside where the replay is ``shown``, the same place
     beside ``path``), else a directory of its name beside the replay."""
-    named = outcome.get("run")
-    if not isinstance(named, str) or not named:
-        return None
+    named = outcome.run
     candidates = [Path(named), path.parent / Path(named).name]
     if shown != path and Path(named).is_relative_to(shown.parent):
         candidates[0] = path.parent / Path(named).relative_to(shown.parent)
@@ -599,7 +599,12 @@ def _replayed_run(path: Path, shown: Path, outcome: dict[str, Any]) -> Path | No
 
 
 def _replay_map(
-    path: Path, outcome: dict[str, Any], timeline: Any, route: Any, writer: _Writer, page: Page
+    path: Path,
+    outcome: ReplayOutcome,
+    timeline: pd.DataFrame,
+    route: Route | None,
+    writer: _Writer,
+    page: Page,
 ) -> None:
     from routetools.io.rundir import read_run
     from routetools.report.replayplots import plot_replay_map
@@ -610,23 +615,23 @@ def _replay_map(
     if where is None:
         writer.note(
             page,
-            f"No map: the replayed run {outcome.get('run')!r} named in "
+            f"No map: the replayed run {outcome.run!r} named in "
             "outcome.json is not found from here (nor beside the replay).",
         )
         return
     try:
         run = read_run(where)
     except RouteToolsError as err:
-        writer.note(page, f"No map: the replayed run {outcome['run']} cannot be read: {err}")
+        writer.note(page, f"No map: the replayed run {outcome.run} cannot be read: {err}")
         return
     if not has_pose(run):
-        writer.note(page, f"No map: the replayed run {outcome['run']} has no pose (x, y).")
+        writer.note(page, f"No map: the replayed run {outcome.run} has no pose (x, y).")
         return
     run = _without_broken_world(run, writer, page)
     writer.figure(
         page,
         "replay_map",
-        f"The replayed ticks of {outcome['run']} on the map: "
+        f"The replayed ticks of {outcome.run} on the map: "
         "scenes where they were recognised, where the route was lost, the goal; "
         "the route's reference landmarks ringed and numbered by scene",
         lambda: plot_replay_map(run, timeline, outcome, route),

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
@@ -24,6 +24,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
+    from routetools.io.replayfile import ReplayOutcome
     from routetools.model import Route, Run
 
 VERDICT_COLOURS: dict[str, str] = {
@@ -48,7 +49,7 @@ VERDICT_MARKERS: dict[str, str] = {
 
 def plot_replay_scenes(
     timeline: pd.DataFrame,
-    outcome: Mapping[str, Any],
+    outcome: ReplayOutcome,
     ax: Axes | None = None,
     scene_labels: Sequence[str] | None = None,
 ) -> Figure:
@@ -61,7 +62,7 @@ def plot_replay_scenes(
         fig, ax = figure_of(ax, 6.5, 2.6)
         ticks = timeline["tick"].to_numpy(dtype=float)
         scenes = timeline["scene"].to_numpy(dtype=float)
-        count = int(outcome.get("scenes") or (scenes.max() + 1 if len(scenes) else 1))
+        count = int(outcome.scenes or (scenes.max() + 1 if len(scenes) else 1))
         ax.step(
             ticks,
             scenes,
@@ -71,11 +72,11 @@ def plot_replay_scenes(
             label="active scene",
         )
         handles = [Line2D([], [], color=OKABE_ITO["blue"], label="active scene")]
-        recognised = outcome.get("recognised") or []
+        recognised = outcome.recognised
         if recognised:
             ax.plot(
-                [r["tick"] for r in recognised],
-                [r["scene"] for r in recognised],
+                [r.tick for r in recognised],
+                [r.scene for r in recognised],
                 linestyle="",
                 marker="o",
                 markersize=5,
@@ -92,12 +93,12 @@ def plot_replay_scenes(
                     markeredgecolor="black",
                 )
             )
-        lost = outcome.get("lost")
-        later = (outcome.get("losses") or [])[1:]
+        lost = outcome.lost
+        later = outcome.losses[1:]
         if later:
             ax.plot(
-                [x["tick"] for x in later],
-                [x["scene"] for x in later],
+                [x.tick for x in later],
+                [x.scene for x in later],
                 linestyle="",
                 marker="X",
                 markersize=6,
@@ -114,11 +115,11 @@ def plot_replay_scenes(
                     markeredgecolor=OKABE_ITO["vermillion"],
                 )
             )
-        if lost:
-            ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--", linewidth=1.0)
+        if lost is not None:
+            ax.axvline(lost.tick, color=OKABE_ITO["vermillion"], linestyle="--", linewidth=1.0)
             ax.plot(
-                [lost["tick"]],
-                [lost["scene"]],
+                [lost.tick],
+                [lost.scene],
                 linestyle="",
                 marker="X",
                 markersize=9,
@@ -126,10 +127,10 @@ def plot_replay_scenes(
                 markeredgecolor="black",
                 zorder=7,
             )
-            left = len(ticks) and lost["tick"] > (ticks[0] + ticks[-1]) / 2
+            left = len(ticks) and lost.tick > (ticks[0] + ticks[-1]) / 2
             ax.annotate(
-                f"lost: scene {lost['scene']}, tick {lost['tick']}",
-                (lost["tick"], lost["scene"]),
+                f"lost: scene {lost.scene}, tick {lost.tick}",
+                (lost.tick, lost.scene),
                 xytext=(-6 if left else 6, 8),
                 textcoords="offset points",
                 ha="right" if left else "left",
@@ -153,9 +154,9 @@ def plot_replay_scenes(
                     markeredgecolor="black",
                 ),
             )
-        if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
+        if outcome.reached_goal and outcome.goal_tick is not None:
             ax.plot(
-                [outcome["goal_tick"]],
+                [outcome.goal_tick],
                 [count - 1],
                 linestyle="",
                 marker="*",
@@ -189,7 +190,7 @@ def plot_replay_scenes(
 
 def plot_replay_scores(
     timeline: pd.DataFrame,
-    outcome: Mapping[str, Any],
+    outcome: ReplayOutcome,
     threshold: float | None = None,
     ax: Axes | None = None,
     tick_s: float | None = None,
@@ -247,9 +248,9 @@ def plot_replay_scores(
             )
         if np.isfinite(next_score).any():
             handles.append(Line2D([], [], color=GREY, linestyle=":", label="next scene"))
-        lost = outcome.get("lost")
-        if lost:
-            ax.axvline(lost["tick"], color=OKABE_ITO["vermillion"], linestyle="--", linewidth=1.0)
+        lost = outcome.lost
+        if lost is not None:
+            ax.axvline(lost.tick, color=OKABE_ITO["vermillion"], linestyle="--", linewidth=1.0)
         ax.set_ylim(-0.03, 1.05)
         ax.set_ylabel("match score")
         ax.set_xlabel("tick")
@@ -262,7 +263,7 @@ def plot_replay_scores(
 
 def plot_replay(
     timeline: pd.DataFrame,
-    outcome: Mapping[str, Any],
+    outcome: ReplayOutcome,
     threshold: float | None = None,
     axes: tuple[Axes, Axes] | None = None,
     scene_labels: Sequence[str] | None = None,
@@ -289,7 +290,7 @@ def plot_replay(
 def plot_replay_map(
     run: Run,
     timeline: pd.DataFrame,
-    outcome: Mapping[str, Any],
+    outcome: ReplayOutcome,
     route: Route | None = None,
     ax: Axes | None = None,
 ) -> Figure:
@@ -327,9 +328,9 @@ def plot_replay_map(
                     ax, route, places, reverse=route.kind is RouteKind.REVERSE, label_scenes=True
                 )
             )
-        recognised = outcome.get("recognised") or []
+        recognised = outcome.recognised
         for item in recognised:
-            where = _position_at(frames, int(item["tick"]))
+            where = _position_at(frames, int(item.tick))
             if where is None:
                 continue
             ax.plot(
@@ -343,7 +344,7 @@ def plot_replay_map(
                 zorder=7,
             )
             ax.annotate(
-                str(item["scene"]),
+                str(item.scene),
                 where,
                 ha="center",
                 va="center",
@@ -361,9 +362,9 @@ def plot_replay_map(
                     markeredgecolor="black",
                 )
             )
-        losses = outcome.get("losses") or []
+        losses = outcome.losses
         for item in losses[1:]:
-            where = _position_at(frames, int(item["tick"]))
+            where = _position_at(frames, int(item.tick))
             if where is not None:
                 ax.plot(
                     *where,
@@ -374,9 +375,9 @@ def plot_replay_map(
                     markeredgecolor=OKABE_ITO["vermillion"],
                     zorder=8,
                 )
-        lost = outcome.get("lost")
-        if lost:
-            where = _position_at(frames, int(lost["tick"]))
+        lost = outcome.lost
+        if lost is not None:
+            where = _position_at(frames, int(lost.tick))
             if where is not None:
                 ax.plot(
                     *where,
@@ -391,7 +392,7 @@ def plot_replay_map(
                 # ran into the legend
                 left = where[0] > float(np.nanmean(frames["x"].to_numpy(dtype=float)))
                 ax.annotate(
-                    f"lost: scene {lost['scene']}, tick {lost['tick']}",
+                    f"lost: scene {lost.scene}, tick {lost.tick}",
                     where,
                     xytext=(-8 if left else 8, -10),
                     textcoords="offset points",
@@ -425,8 +426,8 @@ def plot_replay_map(
                         markeredgecolor=OKABE_ITO["vermillion"],
                     )
                 )
-        if outcome.get("reached_goal") and outcome.get("goal_tick") is not None:
-            where = _position_at(frames, int(outcome["goal_tick"]))
+        if outcome.reached_goal and outcome.goal_tick is not None:
+            where = _position_at(frames, int(outcome.goal_tick))
             if where is not None:
                 ax.plot(
                     *where,

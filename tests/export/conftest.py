@@ -26,6 +26,7 @@ from routetools.model.route import (
     SceneObject,
 )
 from routetools.model.run import Run
+from tests.factories.replay import outcome_document
 
 WORLD = {
     "format": "routetools.world",
@@ -134,14 +135,15 @@ def walk(tmp_path_factory: pytest.TempPathFactory) -> Walk:
     )
     (replay / "outcome.json").write_text(
         dump_json(
-            {
-                "format": "routetools.replay",
-                "version": 1,
-                "followed": False,
-                "reached_goal": False,
-                "scenes": 1,
-                "scenes_recognised": 1,
-            }
+            outcome_document(
+                ending="lost",
+                scenes_recognised=1,
+                recognised=[{"scene": 0, "tick": 0}],
+                lost={"scene": 0, "tick": FRAMES - 1, "why": "nothing matched"},
+                losses=[{"scene": 0, "tick": FRAMES - 1}],
+                ticks_replayed=FRAMES,
+                last_tick=FRAMES - 1,
+            )
         ),
         encoding="utf-8",
     )

@@ -15,9 +15,9 @@ from typer.testing import CliRunner
 from routetools.cli.main import app
 from routetools.errors import ExportError
 from routetools.export import write_foxglove
+from routetools.io.replayfile import read_replay_dir
 from routetools.io.rundir import read_run
 from routetools.render import RenderOptions, frame_views
-from routetools.replay.files import read_replay_dir
 
 
 def _read(path: Path) -> tuple[dict[str, str], dict[str, list]]:

@@ -173,3 +173,35 @@ def sim(tmp_path_factory: pytest.TempPathFactory):
     from tests.factories.simdata import sim_data
 
     return sim_data(tmp_path_factory)
+
+
+def outcome_document(**fields: Any) -> dict[str, Any]:
+    """A whole ``outcome.json`` of a one-scene direct route that was never recognised (the
+    keys of ``fields`` replace those of the document)."""
+    return {
+        "format": "routetools.replay",
+        "version": 1,
+        "followed": False,
+        "reached_goal": False,
+        "ending": "run_ended",
+        "goal_tick": None,
+        "goal_how": None,
+        "scenes": 1,
+        "scenes_recognised": 0,
+        "recognised": [],
+        "lost": None,
+        "losses": [],
+        "ticks_replayed": 1,
+        "first_tick": 0,
+        "last_tick": 0,
+        "route": {
+            "path": "route.json",
+            "kind": "direct",
+            "goal": "resource",
+            "scenes": 1,
+            "periods_ticks": [10],
+        },
+        "run": "run",
+        "settings": {},
+        **fields,
+    }

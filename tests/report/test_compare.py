@@ -14,6 +14,7 @@ from routetools.cli.main import app
 from routetools.errors import ReportError
 from routetools.io.files import dump_json
 from routetools.report.compare import fisher_exact, write_compare
+from tests.factories.replay import outcome_document
 from tests.factories.report import RESULT_ROWS, results_csv
 
 
@@ -151,9 +152,7 @@ def test_replay_inputs(tmp_path):
         }
     ).to_parquet(replay / "timeline.parquet")
     (replay / "outcome.json").write_text(
-        dump_json(
-            {"format": "routetools.replay", "version": 1, "followed": False, "reached_goal": True}
-        ),
+        dump_json(outcome_document(reached_goal=True, ending="reached_goal", goal_tick=0)),
         encoding="utf-8",
     )
     summary = write_compare([replay, replay], tmp_path / "c")

@@ -139,7 +139,9 @@ def test_sweep_draws_no_lost_cross_at_zero():
 def test_replay_scores_legend_is_readable():
     import pandas as pd
 
+    from routetools.io.replayfile import outcome_from_document
     from routetools.report.replayplots import plot_replay
+    from tests.factories.replay import outcome_document
 
     timeline = pd.DataFrame(
         {
@@ -150,7 +152,8 @@ def test_replay_scores_legend_is_readable():
             "verdict": ["matched", "matched", "reached_goal"],
         }
     )
-    fig = plot_replay(timeline, {"goal_tick": 2, "lost": None}, 0.6, tick_s=0.5)
+    outcome = outcome_from_document(outcome_document(goal_tick=2))
+    fig = plot_replay(timeline, outcome, 0.6, tick_s=0.5)
     texts = _legend_texts(fig)
     assert "reached goal" in texts and not [t for t in texts if "_" in t]
     (top,) = fig.axes[0].child_axes

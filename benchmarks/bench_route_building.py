@@ -87,8 +87,8 @@ def ordered_agreement(a: Sequence[str], b: Sequence[str]) -> float:
 
 
 def _pass_of(result, kind: str, found: bool) -> int | None:
-    starts = {e["pass"]: e["kind"] for e in result.events if e["type"] == "pass_start"}
-    reached = {e["pass"] for e in result.events if e["type"] == "reached_resource"}
+    starts = {e.payload["pass"]: e.payload["kind"] for e in result.events if e.type == "pass_start"}
+    reached = {e.payload["pass"] for e in result.events if e.type == "reached_resource"}
     for number, pass_kind in sorted(starts.items()):
         if pass_kind == kind and (number in reached) == found:
             return number

@@ -28,6 +28,7 @@ from routetools.model.run import (
     RUN_VERSION,
     SIGHTING_COLUMNS,
     ColumnDtype,
+    Event,
     Run,
 )
 
@@ -145,15 +146,16 @@ def validate_meta(meta: Any, where: str = META_FILE) -> dict[str, Any]:
     return dict(meta)
 
 
-def validate_events(events: Iterable[Any], where: str = EVENTS_FILE) -> tuple[dict[str, Any], ...]:
-    """Validate events: objects with an integer ``tick`` and a string ``type``."""
+def validate_events(events: Iterable[Any], where: str = EVENTS_FILE) -> tuple[Event, ...]:
+    """Validate event documents (objects with an integer ``tick`` and a string ``type``)
+    and return them as events."""
     out = []
     for number, event in enumerate(events, start=1):
         problems: list[str] = []
         EVENT_SPEC.check(event, "", problems)
         if problems:
             raise RunFormatError(f"{where} line {number}: {'; '.join(problems)}.")
-        out.append(dict(event))
+        out.append(Event.from_document(event))
     return tuple(out)
 
 
@@ -213,7 +215,7 @@ def read_run(path: Path) -> Run:
         frames["tick"].to_numpy(),
         str(path / SIGHTINGS_FILE),
     )
-    events: tuple[dict[str, Any], ...] = ()
+    events: tuple[Event, ...] = ()
     events_path = path / EVENTS_FILE
     if events_path.exists():
         try:
@@ -252,14 +254,15 @@ def write_run(
     meta = validate_meta(run.meta, "the run's meta")
     frames = validate_frames(run.frames, "the run's frames")
     sightings = validate_sightings(run.sightings, frames["tick"].to_numpy(), "the run's sightings")
-    events = validate_events(run.events, "the run's events")
+    events = validate_events((e.document() for e in run.events), "the run's events")
     with atomic_directory(Path(path), force=force) as tmp:
         (tmp / META_FILE).write_text(dump_json(meta), encoding="utf-8")
         _write_parquet(frames, tmp / FRAMES_FILE)
         _write_parquet(sightings, tmp / SIGHTINGS_FILE)
         if events:
             text = "".join(
-                json.dumps(e, ensure_ascii=False, allow_nan=False, separators=(",", ":")) + "\n"
+                json.dumps(e.document(), ensure_ascii=False, allow_nan=False, separators=(",", ":"))
+                + "\n"
                 for e in events
             )
             (tmp / EVENTS_FILE).write_text(text, encoding="utf-8")

@@ -32,6 +32,7 @@ if TYPE_CHECKING:
         RUN_FORMAT,
         RUN_VERSION,
         SIGHTING_COLUMNS,
+        Event,
         Run,
         empty_sightings,
     )
@@ -60,6 +61,7 @@ _EXPORTS = exports(
             "RUN_FORMAT",
             "RUN_VERSION",
             "SIGHTING_COLUMNS",
+            "Event",
             "Run",
             "empty_sightings",
         ),
@@ -78,6 +80,7 @@ __all__ = [
     "Bypass",
     "Disc",
     "Edge",
+    "Event",
     "Goal",
     "Landmark",
     "ObjectId",

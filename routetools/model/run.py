@@ -11,6 +11,7 @@ consume. On disk it is a directory (see :mod:`routetools.io.rundir`):
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Literal
@@ -64,13 +65,38 @@ EVENT_TYPES = (
 
 
 @dataclass(frozen=True, slots=True)
+class Event:
+    """One line of ``events.jsonl``: what happened at a tick.
+
+    ``payload`` holds the event's other fields (``scene``, ``route``, ``pass``, ``kind``...)
+    as they were written; :meth:`document` gives the line back with ``tick`` and ``type``
+    first.
+    """
+
+    tick: int
+    type: str
+    payload: Mapping[str, Any] = field(default_factory=dict)
+
+    def document(self) -> dict[str, Any]:
+        """The event as the JSON object of its ``events.jsonl`` line."""
+        return {"tick": self.tick, "type": self.type, **self.payload}
+
+    @classmethod
+    def from_document(cls, document: Mapping[str, Any]) -> Event:
+        """The event of a JSON object with an integer ``tick`` and a string ``type``
+        (checked by :func:`routetools.io.rundir.validate_events`)."""
+        payload = {k: v for k, v in document.items() if k not in ("tick", "type")}
+        return cls(int(document["tick"]), str(document["type"]), payload)
+
+
+@dataclass(frozen=True, slots=True)
 class Run:
     """One run in memory. The tables are sorted by ``tick``; treat them as read-only."""
 
     meta: dict[str, Any]
     frames: pd.DataFrame
     sightings: pd.DataFrame
-    events: tuple[dict[str, Any], ...] = ()
+    events: tuple[Event, ...] = ()
     path: Path | None = field(default=None, compare=False)
 
     @property

@@ -174,7 +174,7 @@ def select_pass(run: Run, number: int) -> Run:
         meta=run.meta,
         frames=chosen,
         sightings=sightings,
-        events=tuple(e for e in run.events if e.get("tick") in ticks),
+        events=tuple(e for e in run.events if e.tick in ticks),
         path=run.path,
     )
 

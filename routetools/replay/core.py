@@ -201,8 +201,8 @@ def prepare_observations(run: Run) -> Observations:
     objects = [by_tick.get(int(t), ()) for t in ticks.tolist()]
     events: dict[str, list[int]] = {}
     for event in run.events:
-        if event.get("type") in GOAL_EVENTS.values():
-            events.setdefault(str(event["type"]), []).append(int(event["tick"]))
+        if event.type in GOAL_EVENTS.values():
+            events.setdefault(event.type, []).append(event.tick)
     return Observations(
         ticks=tuple(int(t) for t in ticks),
         compass_deg=tuple(float(c) for c in compass),
@@ -253,8 +253,8 @@ def select_frames(
     events = tuple(
         e
         for e in run.events
-        if first <= int(e["tick"]) <= last
-        or (pass_number is not None and e.get("pass") == pass_number)
+        if first <= e.tick <= last
+        or (pass_number is not None and e.payload.get("pass") == pass_number)
     )
     return Run(meta=run.meta, frames=chosen, sightings=sightings, events=events, path=run.path)
 

@@ -370,7 +370,7 @@ def _run(path: Path, writer: _Writer) -> Page:
             )
     counts: dict[str, int] = {}
     for event in run.events:
-        counts[str(event.get("type"))] = counts.get(str(event.get("type")), 0) + 1
+        counts[event.type] = counts.get(event.type, 0) + 1
     if counts:
         page.heading("Events")
         page.table(("type", "count"), sorted(counts.items()))

@@ -66,8 +66,9 @@ def pass_kinds(run: Run) -> dict[int, str]:
     """``{pass number: kind}`` from the run's ``pass_start`` events (simulated runs)."""
     out = {}
     for event in run.events:
-        if event.get("type") == "pass_start" and isinstance(event.get("pass"), int):
-            out[int(event["pass"])] = str(event.get("kind", ""))
+        number = event.payload.get("pass")
+        if event.type == "pass_start" and isinstance(number, int):
+            out[number] = str(event.payload.get("kind", ""))
     return out
 
 
@@ -181,12 +182,12 @@ def _reference_ids(route: Route) -> list[list[str]]:
 
 def _memorised_ticks(run: Run, route: Route | None) -> list[tuple[int, int]]:
     """(scene index, tick) of each memorised direct scene."""
-    events = [e for e in run.events if e.get("type") == "scene_memorised"]
+    events = [e for e in run.events if e.type == "scene_memorised"]
     if events:
         out = []
         for number, event in enumerate(events):
-            scene = event.get("scene", number)
-            out.append((int(scene) if isinstance(scene, int) else number, int(event["tick"])))
+            scene = event.payload.get("scene", number)
+            out.append((int(scene) if isinstance(scene, int) else number, event.tick))
         return out
     if route is not None:
         return [(i, scene.t_start_tick) for i, scene in enumerate(route.scenes)]
@@ -540,12 +541,11 @@ def plot_run_map(
                 )
             )
         homed = [
-            int(e["tick"])
+            e.tick
             for e in run.events
-            if e.get("type") == "scene_matched"
-            and e.get("route") == "back"
-            and isinstance(e.get("scene"), int)
-            and isinstance(e.get("tick"), int)
+            if e.type == "scene_matched"
+            and e.payload.get("route") == "back"
+            and isinstance(e.payload.get("scene"), int)
         ]
         for tick in homed:
             where = _position_at(frames, tick)

@@ -283,9 +283,9 @@ def _merge_short(ticks: np.ndarray, starts: list[int], config: SceneConfig) -> l
 def route_window(run: Run) -> tuple[int, int]:
     """Frame index range ``[first, last]`` (inclusive) of the outbound search (see module doc)."""
     ticks = run.frames["tick"].to_numpy()
-    events = sorted(run.events, key=lambda e: e["tick"])
-    reached = [e["tick"] for e in events if e["type"] == "reached_resource"]
-    bases = [e["tick"] for e in events if e["type"] == "reached_base"]
+    events = sorted(run.events, key=lambda e: e.tick)
+    reached = [e.tick for e in events if e.type == "reached_resource"]
+    bases = [e.tick for e in events if e.type == "reached_base"]
     begin_tick, end_tick = int(ticks[0]), int(ticks[-1])
     if reached:
         end_tick = reached[0]
@@ -576,9 +576,9 @@ def _segment_window(
     ticks = window.ticks
     memorised = sorted(
         {
-            e["tick"]
+            e.tick
             for e in run.events
-            if e["type"] == "scene_memorised" and ticks[0] <= e["tick"] <= ticks[-1]
+            if e.type == "scene_memorised" and ticks[0] <= e.tick <= ticks[-1]
         }
     )
     if memorised:
@@ -690,7 +690,7 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
         "segmentation": used_segmentation,
         "heading_from": window.heading_source,
         "resource_seen": resource_seen,
-        "resource_reached": any(e["type"] == "reached_resource" for e in run.events),
+        "resource_reached": any(e.type == "reached_resource" for e in run.events),
         "references": references,
         "scene_config": config_to_dict(config),
     }

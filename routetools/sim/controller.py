@@ -22,6 +22,7 @@ from typing import Any, ClassVar
 
 from routetools.model import (
     Bypass,
+    Event,
     Goal,
     Landmark,
     Route,
@@ -100,7 +101,7 @@ class BaseController:
         self.view = View(field_, scene_config)
         self.id_strings = field_.id_strings
         self.record_events = record_events
-        self.events: list[dict[str, Any]] = []
+        self.events: list[Event] = []
         self.book = PassBook()
         self.tick = 0
         self.command = (0.0, 0.0)
@@ -157,7 +158,7 @@ class BaseController:
 
     def _event(self, event_type: str, **data: Any) -> None:
         if self.record_events:
-            self.events.append({"tick": self.tick, "type": event_type, **data})
+            self.events.append(Event(self.tick, event_type, data))
 
     def _meta_limit(self, name: str) -> int:
         """The tick budget of a meta-automaton started now (profiles refine it)."""

@@ -13,7 +13,7 @@ import pandas as pd
 
 from routetools import __version__
 from routetools.io.worldfile import world_document
-from routetools.model import RUN_FORMAT, RUN_VERSION, Route, Run
+from routetools.model import RUN_FORMAT, RUN_VERSION, Event, Route, Run
 from routetools.model.outcome import RunResult
 from routetools.model.run import SIGHTING_COLUMNS
 from routetools.model.world import World
@@ -41,7 +41,7 @@ class SimResult:
     back: Route | None
     frames: pd.DataFrame | None
     sightings: pd.DataFrame | None
-    events: tuple[dict[str, Any], ...]
+    events: tuple[Event, ...]
 
     def result_row(self, run: int = 0) -> RunResult:
         """The run as one row of ``results.csv``."""

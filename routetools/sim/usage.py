@@ -80,8 +80,8 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
     passes = frames["pass"].to_numpy()
     ticks_of = frames["tick"].to_numpy()
     parts = PARTS[result.options.profile]
-    starts = {e["pass"]: e for e in result.events if e["type"] == "pass_start"}
-    reached = {e["pass"] for e in result.events if e["type"] == "reached_resource"}
+    starts = {e.payload["pass"]: e.payload for e in result.events if e.type == "pass_start"}
+    reached = {e.payload["pass"] for e in result.events if e.type == "reached_resource"}
     out = []
     for number in sorted(starts):
         kind = starts[number]["kind"]
@@ -89,7 +89,7 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
             continue
         mine = passes == number
         first, last = int(ticks_of[mine].min()), int(ticks_of[mine].max())
-        events = [e for e in result.events if first <= e["tick"] <= last]
+        events = [e for e in result.events if first <= e.tick <= last]
         counts = dict.fromkeys(("route", "goal", "fallback"), 0)
         for state in behaviour[mine]:
             part = parts[kind].get(str(state))
@@ -104,9 +104,11 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
                 ticks=counts,
                 route_scenes=int(starts[number].get("route_scenes", 0)),
                 matches=sum(
-                    1 for e in events if e["type"] == "scene_matched" and e.get("route") == route
+                    1
+                    for e in events
+                    if e.type == "scene_matched" and e.payload.get("route") == route
                 ),
-                lost=sum(1 for e in events if e["type"] == "lost"),
+                lost=sum(1 for e in events if e.type == "lost"),
             )
         )
     return tuple(out)

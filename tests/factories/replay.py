@@ -12,7 +12,7 @@ import pytest
 from routetools.api import sample_path
 from routetools.io.routefile import load_route
 from routetools.io.rundir import write_run
-from routetools.model import Route, Run, Scene, empty_sightings
+from routetools.model import Event, Route, Run, Scene, empty_sightings
 
 SAMPLE_ROUTE = sample_path("route.json")
 
@@ -95,7 +95,15 @@ def make_run(
         "tick_s": 0.1,
         "cell_m": 0.1,
     }
-    write_run(path, Run(meta=meta, frames=frames, sightings=sightings, events=tuple(events)))
+    write_run(
+        path,
+        Run(
+            meta=meta,
+            frames=frames,
+            sightings=sightings,
+            events=tuple(Event.from_document(e) for e in events),
+        ),
+    )
     return path
 
 

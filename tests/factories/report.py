@@ -14,6 +14,7 @@ from routetools.io.rundir import write_run
 from routetools.model import (
     Bypass,
     Edge,
+    Event,
     Goal,
     Landmark,
     ObjectKind,
@@ -154,11 +155,11 @@ def write_sim_like_run(
     if with_world:
         meta["world"] = WORLD
     events = (
-        {"tick": 0, "type": "scene_memorised", "scene": 0, "pass": 1},
-        {"tick": 60, "type": "scene_memorised", "scene": 1, "pass": 1},
-        {"tick": 120, "type": "scene_memorised", "scene": 2, "pass": 1},
-        {"tick": 159, "type": "reached_resource"},
-        {"tick": 319, "type": "reached_base"},
+        Event(0, "scene_memorised", {"scene": 0, "pass": 1}),
+        Event(60, "scene_memorised", {"scene": 1, "pass": 1}),
+        Event(120, "scene_memorised", {"scene": 2, "pass": 1}),
+        Event(159, "reached_resource"),
+        Event(319, "reached_base"),
     )
     route = small_route()
     extra = {"route.json": dumps_route(route), "back.json": dumps_route(reverse_route(route))}

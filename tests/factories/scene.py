@@ -18,7 +18,7 @@ import pandas as pd
 import pytest
 
 from routetools.io.rundir import write_run
-from routetools.model import Edge, ObjectKind, Run, SceneObject
+from routetools.model import Edge, Event, ObjectKind, Run, SceneObject
 
 
 def wrap(angle: float) -> float:
@@ -139,7 +139,12 @@ def make_run(
         "tick_s": 0.1,
         "cell_m": 0.1,
     }
-    return Run(meta=meta, frames=frames, sightings=sightings, events=tuple(events))
+    return Run(
+        meta=meta,
+        frames=frames,
+        sightings=sightings,
+        events=tuple(Event.from_document(e) for e in events),
+    )
 
 
 @dataclass(frozen=True)

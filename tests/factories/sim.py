@@ -69,11 +69,11 @@ animat:
 
 
 def events_of(result, kind):
-    return [e for e in result.events if e["type"] == kind]
+    return [e for e in result.events if e.type == kind]
 
 
 def pass_frames(result, kind):
     """Frames of the passes of one kind (by the events), as {pass: frames}."""
-    kinds = {e["pass"]: e["kind"] for e in events_of(result, "pass_start")}
+    kinds = {e.payload["pass"]: e.payload["kind"] for e in events_of(result, "pass_start")}
     frames = result.frames
     return {p: frames[frames["pass"] == p] for p, k in kinds.items() if k == kind}

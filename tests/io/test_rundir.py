@@ -15,7 +15,7 @@ import pytest
 
 from routetools.errors import RouteToolsError, RunFormatError
 from routetools.io.rundir import read_run, write_run
-from routetools.model import Run
+from routetools.model import Event, Run
 
 
 def good_run() -> Run:
@@ -50,7 +50,7 @@ def good_run() -> Run:
         "tick_s": 0.1,
         "cell_m": 0.05,
     }
-    events = ({"tick": 0, "type": "scene_memorised", "scene": 0}, {"tick": 3, "type": "lost"})
+    events = (Event(0, "scene_memorised", {"scene": 0}), Event(3, "lost"))
     return Run(meta=meta, frames=frames, sightings=sightings, events=events)
 
 
@@ -76,9 +76,9 @@ def test_round_trip(run_dir: Path) -> None:
     assert run.frames["state"].isna().tolist() == [False, False, True, False]
     assert run.sightings["id"].tolist() == ["7", "resource", "7"]
     assert run.sightings["center_dist"].tolist() == [9.9, 29.9, 8.9]
-    assert run.events == (
-        {"tick": 0, "type": "scene_memorised", "scene": 0},
-        {"tick": 3, "type": "lost"},
+    assert run.events == (Event(0, "scene_memorised", {"scene": 0}), Event(3, "lost"))
+    assert (run_dir / "events.jsonl").read_text() == (
+        '{"tick":0,"type":"scene_memorised","scene":0}\n{"tick":3,"type":"lost"}\n'
     )
     assert run.path == run_dir
 
@@ -260,7 +260,7 @@ def test_bad_events_line(run_dir: Path, lines: list[str], expected: str) -> None
 
 def test_blank_event_lines_are_skipped_and_events_optional(run_dir: Path) -> None:
     (run_dir / "events.jsonl").write_text('\n{"tick": 2, "type": "custom"}\n\n')
-    assert read_run(run_dir).events == ({"tick": 2, "type": "custom"},)
+    assert read_run(run_dir).events == (Event(2, "custom"),)
     (run_dir / "events.jsonl").unlink()
     assert read_run(run_dir).events == ()
 

@@ -235,7 +235,7 @@ def test_select_frames_by_pass_and_ticks(tmp_path, build_run, one_sighting):
     leg = select_frames(run, pass_number=2)
     assert leg.frames["tick"].tolist() == list(range(10, 20))
     assert leg.sightings["tick"].tolist() == list(range(10, 20))
-    assert [e["tick"] for e in leg.events] == [15]
+    assert [e.tick for e in leg.events] == [15]
     assert select_frames(run, from_tick=5, to_tick=7).frames["tick"].tolist() == [5, 6, 7]
     with pytest.raises(Exception, match="no frames"):
         select_frames(run, pass_number=3)

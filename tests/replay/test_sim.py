@@ -43,7 +43,7 @@ def angle_gap(a, b):
 
 
 def events(run, kind, first, last):
-    return [e for e in run.events if e["type"] == kind and first <= e["tick"] <= last + 1]
+    return [e for e in run.events if e.type == kind and first <= e.tick <= last + 1]
 
 
 @pytest.mark.parametrize("number", [2, 4])
@@ -62,7 +62,7 @@ def test_reverse_route_on_the_simulated_return_leg_reaches_the_base(sim, number)
         assert math.hypot(x - base.x, y - base.y) <= base.radius_cells + config.goal_dist_cells
         # ... and the simulator logged the arrival no earlier.
         (arrival,) = events(sim.run, "reached_base", first, last)
-        assert result.goal_tick <= arrival["tick"]
+        assert result.goal_tick <= arrival.tick
         scenes = [r.scene for r in result.recognised]
         ticks = [r.tick for r in result.recognised]
         assert scenes == sorted(scenes) and ticks == sorted(ticks) and scenes[0] == 0
@@ -82,9 +82,9 @@ def test_direct_route_on_the_forager_leg_reaches_the_resource(sim):
     assert math.hypot(x - resource.x, y - resource.y) <= reach
     # Every scene the simulated forager matched on this leg was recognised by the replay.
     matched = {
-        e["scene"]
+        e.payload["scene"]
         for e in sim.run.events
-        if e["type"] == "scene_matched" and e["route"] == "direct" and first <= e["tick"] <= last
+        if e.type == "scene_matched" and e.payload["route"] == "direct" and first <= e.tick <= last
     }
     assert matched and matched <= {r.scene for r in result.recognised}
 
@@ -126,7 +126,7 @@ def test_return_leg_that_went_elsewhere_is_lost_after_the_turn(sim, tmp_path):
         leg,
         frames=frames,
         sightings=sightings,
-        events=tuple(e for e in leg.events if e["tick"] < cut),
+        events=tuple(e for e in leg.events if e.tick < cut),
         path=None,
     )
     write_run(tmp_path / "diverted", diverted)
@@ -254,9 +254,9 @@ def test_sweep_on_simulated_runs_against_hand_expectations(sim, tmp_path):
     ]
     first, last = sim.pass_frames(3)
     matched = {
-        e["scene"]
+        e.payload["scene"]
         for e in sim.run.events
-        if e["type"] == "scene_matched" and e["route"] == "direct" and first <= e["tick"] <= last
+        if e.type == "scene_matched" and e.payload["route"] == "direct" and first <= e.tick <= last
     }
     assert int(main[0]["recognised"]) >= len(matched) > 0
     assert main[0]["losses"] == "0"

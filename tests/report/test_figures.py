@@ -10,6 +10,7 @@ from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.io.rundir import read_run
+from routetools.model import Event
 from routetools.model.outcome import ablation_table
 from routetools.report import (
     plot_ablation,
@@ -216,9 +217,7 @@ def test_pass_colours_few_by_number_many_by_kind(tmp_path):
     ]
     assert colours[3] == ROLE_COLOURS["outbound"] and colours[8] == ROLE_COLOURS["return"]
     kinds = ["scout", "homing", "scout", "homing", "scout", "homing", "forager", "homing"]
-    events = tuple(
-        {"tick": i, "type": "pass_start", "pass": i + 1, "kind": k} for i, k in enumerate(kinds)
-    )
+    events = tuple(Event(i, "pass_start", {"pass": i + 1, "kind": k}) for i, k in enumerate(kinds))
     from dataclasses import replace
 
     colours, legend = pass_colours(replace(run, events=events), list(range(1, 9)))

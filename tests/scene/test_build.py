@@ -13,7 +13,7 @@ import pytest
 from routetools.errors import SceneError
 from routetools.io.routefile import dumps_route, parse_route
 from routetools.io.rundir import read_run
-from routetools.model import Bypass, Goal, ObjectKind, Run
+from routetools.model import Bypass, Event, Goal, ObjectKind, Run
 from routetools.scene import SceneConfig, default_scene_config, landmark_label
 from routetools.scene.build import build_route, route_window, segment_starts
 from tests.factories.scene import Disc, LShape, Pose, make_run, straight, turn
@@ -161,7 +161,7 @@ def test_route_window_follows_the_events() -> None:
     meta = {"format": "routetools.run", "version": 1, "source": {}, "tick_s": 1, "cell_m": 1}
 
     def window(events):
-        run = Run(meta, frames, pd.DataFrame(), tuple(events))
+        run = Run(meta, frames, pd.DataFrame(), tuple(Event.from_document(e) for e in events))
         return route_window(run)
 
     assert window([]) == (0, 199)

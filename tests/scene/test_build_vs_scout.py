@@ -59,7 +59,7 @@ def agreements() -> list[tuple[str, int, int, float]]:
     for name, world, seed, heading in cases():
         result = simulate(world, SimOptions(seed=seed, heading_deg=heading))
         assert result.direct is not None, f"{name}: the scout found nothing"
-        found = next(e["pass"] for e in result.events if e["type"] == "reached_resource")
+        found = next(e.payload["pass"] for e in result.events if e.type == "reached_resource")
         outbound = replace(select_frames(result.to_run(), pass_number=found), events=())
         built = build_route(outbound, config)
         ours = [landmark_label(s.reference) for s in built.scenes]

@@ -59,7 +59,11 @@ def test_forager_replays_a_straight_route():
         axis=1,
     )
     assert gaps.max() < 6.0
-    matched = [e["scene"] for e in events_of(result, "scene_matched") if e["route"] == "direct"]
+    matched = [
+        e.payload["scene"]
+        for e in events_of(result, "scene_matched")
+        if e.payload["route"] == "direct"
+    ]
     assert matched == sorted(matched) and len(matched) >= 3
 
 
@@ -73,7 +77,7 @@ def test_homing_by_the_reverse_route_reaches_the_base():
     for frames in homing.values():
         x, y = frames["x"].to_numpy()[-1], frames["y"].to_numpy()[-1]
         assert math.hypot(x - 100, y - 20) <= 3 + 1  # on the base disc
-    back_matches = [e for e in events_of(result, "scene_matched") if e["route"] == "back"]
+    back_matches = [e for e in events_of(result, "scene_matched") if e.payload["route"] == "back"]
     assert back_matches, "homing should recognise reverse-route scenes on the way"
     assert result.outcome.returned == 2 and result.outcome.not_returned == 0
 
@@ -122,9 +126,9 @@ def test_homing_follows_the_reverse_route_not_the_home_vector():
         assert (states == "homing_go").sum() > 0.4 * len(states)
         start, end = frames["tick"].min(), frames["tick"].max()
         back = [
-            e["scene"]
+            e.payload["scene"]
             for e in result.events
-            if e["type"] == "scene_matched" and e["route"] == "back" and start <= e["tick"] <= end
+            if e.type == "scene_matched" and e.payload["route"] == "back" and start <= e.tick <= end
         ]
         assert back == sorted(back) and len(back) >= 2
         # every landmark is passed on the same side of the field as on the way out: the
@@ -144,7 +148,8 @@ def test_home_by_the_route_when_path_integration_is_badly_off():
     assert result.outcome.category is Category.FULL
     assert result.outcome.returned == 2
     assert (
-        sum(1 for e in result.events if e["type"] == "scene_matched" and e["route"] == "back") >= 4
+        sum(1 for e in result.events if e.type == "scene_matched" and e.payload["route"] == "back")
+        >= 4
     )
 
 
@@ -156,7 +161,9 @@ def test_behaviour_changes_with_the_tables_alone():
     world = make_world(**STRAIGHT)
     result = simulate(legacy(world), odometry_options(seed=6, ticks=4000), automata=automata)
     assert result.outcome.returned == 2
-    assert not [e for e in result.events if e["type"] == "scene_matched" and e["route"] == "back"]
+    assert not [
+        e for e in result.events if e.type == "scene_matched" and e.payload["route"] == "back"
+    ]
     _, states = homing_states(result, 2)
     assert (states == "homing_vector").any() and not (states == "homing_go").any()
 

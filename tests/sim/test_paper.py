@@ -92,9 +92,9 @@ def test_the_route_alone_brings_the_animat_home(seed):
         # out when the base comes into view first)
         first, last = frames["tick"].min(), frames["tick"].max()
         matched = [
-            e["scene"]
+            e.payload["scene"]
             for e in events_of(result, "scene_matched")
-            if e["route"] == "back" and first <= e["tick"] <= last
+            if e.payload["route"] == "back" and first <= e.tick <= last
         ]
         assert matched == list(range(len(matched))) and len(matched) >= 2
         # ... and the way home keeps close to the way out (true positions, for the test)

@@ -22,7 +22,7 @@ def test_usage_counts_the_trace_and_the_events():
         assert u.matches == sum(
             1
             for e in result.events
-            if e["type"] == "scene_matched" and e["route"] == route and first <= e["tick"] <= last
+            if e.type == "scene_matched" and e.payload["route"] == route and first <= e.tick <= last
         )
         assert u.after_found
     assert usages[0].route_scenes == len(result.back.scenes) - 1

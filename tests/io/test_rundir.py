@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -293,3 +294,12 @@ def test_writer_rejects_what_the_reader_rejects(tmp_path: Path) -> None:
 
 def test_run_errors_are_routetools_errors() -> None:
     assert issubclass(RunFormatError, RouteToolsError)
+
+
+def test_an_events_payload_keeps_its_keys_in_order(tmp_path: Path) -> None:
+    line = '{"tick":7,"type":"scene_matched","route":"back","scene":2,"why":"ok"}\n'
+    event = Event.from_document(json.loads(line))
+    assert event == Event(7, "scene_matched", {"route": "back", "scene": 2, "why": "ok"})
+    assert list(event.payload) == ["route", "scene", "why"]
+    write_run(tmp_path / "r", replace(good_run(), events=(event,)))
+    assert (tmp_path / "r" / "events.jsonl").read_text() == line

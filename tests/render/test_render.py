@@ -105,6 +105,10 @@ def test_render_needs_a_world_and_poses(tmp_path, walk_run):
     no_world = replace(walk_run, meta={k: v for k, v in walk_run.meta.items() if k != "world"})
     with pytest.raises(SimError, match=r"meta\.world"):
         render_run(no_world, tmp_path / "a.mcap")
+    world = {k: v for k, v in walk_run.meta["world"].items() if k != "size"}
+    broken = replace(walk_run, meta={**walk_run.meta, "world": world})
+    with pytest.raises(SimError, match=r"(?s)render needs the run's world: .* size: missing"):
+        render_run(broken, tmp_path / "c.mcap")
     no_yaw = replace(walk_run, frames=walk_run.frames.drop(columns="yaw_deg"))
     with pytest.raises(SimError, match="yaw_deg"):
         render_run(no_yaw, tmp_path / "b.mcap")

@@ -32,9 +32,11 @@ if TYPE_CHECKING:
         RUN_FORMAT,
         RUN_VERSION,
         SIGHTING_COLUMNS,
+        Event,
         Run,
         empty_sightings,
     )
+    from routetools.model.world import AnimatConfig, Disc, World, WorldLandmark
 
 _EXPORTS = exports(
     {
@@ -59,9 +61,11 @@ _EXPORTS = exports(
             "RUN_FORMAT",
             "RUN_VERSION",
             "SIGHTING_COLUMNS",
+            "Event",
             "Run",
             "empty_sightings",
         ),
+        "routetools.model.world": ("AnimatConfig", "Disc", "World", "WorldLandmark"),
     }
 )
 
@@ -72,8 +76,11 @@ __all__ = [
     "RUN_FORMAT",
     "RUN_VERSION",
     "SIGHTING_COLUMNS",
+    "AnimatConfig",
     "Bypass",
+    "Disc",
     "Edge",
+    "Event",
     "Goal",
     "Landmark",
     "ObjectId",
@@ -83,6 +90,8 @@ __all__ = [
     "Run",
     "Scene",
     "SceneObject",
+    "World",
+    "WorldLandmark",
     "empty_sightings",
     "wrap_dir_deg",
     "wrap_heading_deg",

@@ -11,6 +11,7 @@ from typing import Any
 
 import pandas as pd
 
+from routetools.model import Event
 from routetools.model.run import SIGHTING_COLUMNS, Run
 
 TICK_NS = 100_000_000
@@ -84,15 +85,19 @@ def sightings_table(rows: Iterable[Mapping[str, Any] | Sequence[Any]] = ()) -> p
 def hand_run(
     frames: pd.DataFrame,
     sightings: pd.DataFrame | Iterable[Mapping[str, Any] | Sequence[Any]] = (),
-    events: Iterable[Mapping[str, Any]] = (),
+    events: Iterable[Event | Mapping[str, Any]] = (),
     **meta: Any,
 ) -> Run:
     """A run of the given frames, sightings (a table, or rows for :func:`sightings_table`)
-    and events, its meta :func:`run_meta` of the keywords (``source``, ``world``, ...)."""
+    and events (:class:`Event`, or their ``events.jsonl`` documents), its meta
+    :func:`run_meta` of the keywords (``source``, ``world``, ...)."""
     if not isinstance(sightings, pd.DataFrame):
         sightings = sightings_table(sightings)
     return Run(
-        meta=run_meta(**meta), frames=frames, sightings=sightings, events=tuple(map(dict, events))
+        meta=run_meta(**meta),
+        frames=frames,
+        sightings=sightings,
+        events=tuple(e if isinstance(e, Event) else Event.from_document(e) for e in events),
     )
 
 
@@ -113,10 +118,15 @@ def world_doc(
     resource: tuple[float, float, float] = (95, 95, 2),
     obstacles: Iterable[tuple[float, float, float]] = (),
     animat: Mapping[str, Any] | None = None,
+    name: str = "hand-laid",
 ) -> dict[str, Any]:
-    """A world as a run's ``meta["world"]`` holds it: ``(id, x, y, radius)`` landmarks,
-    ``(x, y, radius)`` goals and obstacles; ``animat`` (field of view and range) when given."""
+    """A ``routetools.world`` document as a run's ``meta["world"]`` holds it: ``(id, x, y,
+    radius)`` landmarks, ``(x, y, radius)`` goals and obstacles; ``animat`` (field of view
+    and range) when given."""
     world: dict[str, Any] = {
+        "format": "routetools.world",
+        "version": 1,
+        "name": name,
         "size": list(size),
         "base": disc(*base),
         "resource": disc(*resource),

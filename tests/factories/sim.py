@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+from routetools.model.world import AnimatConfig, Disc, World, WorldLandmark
 from routetools.sim.config import ControlConfig, SimOptions
-from routetools.sim.world import AnimatConfig, Disc, World, WorldLandmark
 
 LEGACY_ANIMAT = dict(speed_cells_per_tick=1.0, turn_deg_per_tick=10.0)
 """The animat's speed and turn rate before the calibration of ``docs/sim.md`` (the
@@ -69,11 +69,11 @@ animat:
 
 
 def events_of(result, kind):
-    return [e for e in result.events if e["type"] == kind]
+    return [e for e in result.events if e.type == kind]
 
 
 def pass_frames(result, kind):
     """Frames of the passes of one kind (by the events), as {pass: frames}."""
-    kinds = {e["pass"]: e["kind"] for e in events_of(result, "pass_start")}
+    kinds = {e.payload["pass"]: e.payload["kind"] for e in events_of(result, "pass_start")}
     frames = result.frames
     return {p: frames[frames["pass"] == p] for p, k in kinds.items() if k == kind}

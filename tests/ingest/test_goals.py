@@ -155,7 +155,7 @@ def test_goal_id_parsing_and_clashes(tmp_path):
     assert caught.value.parameter == "resource_ids"
     with pytest.raises(IngestError, match="share an id"):
         GoalMarkers(MarkerIds.of([5, 6]), MarkerIds.of([6]))
-    clash = {**WORLD, "landmarks": [*WORLD["landmarks"], {"id": 48, "x": 5, "y": 5}]}
+    clash = {**WORLD, "landmarks": [*WORLD["landmarks"], {"id": 48, "x": 5, "y": 5, "radius": 2}]}
     run = goal_walk()
     bad = Run(meta={**run.meta, "world": clash}, frames=run.frames, sightings=run.sightings)
     with pytest.raises(

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +16,7 @@ import pytest
 
 from routetools.errors import RouteToolsError, RunFormatError
 from routetools.io.rundir import read_run, write_run
-from routetools.model import Run
+from routetools.model import Event, Run
 from tests.factories.runs import hand_run
 
 
@@ -70,9 +71,9 @@ def test_round_trip(run_dir: Path) -> None:
     assert run.frames["state"].isna().tolist() == [False, False, True, False]
     assert run.sightings["id"].tolist() == ["7", "resource", "7"]
     assert run.sightings["center_dist"].tolist() == [9.9, 29.9, 8.9]
-    assert run.events == (
-        {"tick": 0, "type": "scene_memorised", "scene": 0},
-        {"tick": 3, "type": "lost"},
+    assert run.events == (Event(0, "scene_memorised", {"scene": 0}), Event(3, "lost"))
+    assert (run_dir / "events.jsonl").read_text() == (
+        '{"tick":0,"type":"scene_memorised","scene":0}\n{"tick":3,"type":"lost"}\n'
     )
     assert run.path == run_dir
 
@@ -254,7 +255,7 @@ def test_bad_events_line(run_dir: Path, lines: list[str], expected: str) -> None
 
 def test_blank_event_lines_are_skipped_and_events_optional(run_dir: Path) -> None:
     (run_dir / "events.jsonl").write_text('\n{"tick": 2, "type": "custom"}\n\n')
-    assert read_run(run_dir).events == ({"tick": 2, "type": "custom"},)
+    assert read_run(run_dir).events == (Event(2, "custom"),)
     (run_dir / "events.jsonl").unlink()
     assert read_run(run_dir).events == ()
 
@@ -287,3 +288,12 @@ def test_writer_rejects_what_the_reader_rejects(tmp_path: Path) -> None:
 
 def test_run_errors_are_routetools_errors() -> None:
     assert issubclass(RunFormatError, RouteToolsError)
+
+
+def test_an_events_payload_keeps_its_keys_in_order(tmp_path: Path) -> None:
+    line = '{"tick":7,"type":"scene_matched","route":"back","scene":2,"why":"ok"}\n'
+    event = Event.from_document(json.loads(line))
+    assert event == Event(7, "scene_matched", {"route": "back", "scene": 2, "why": "ok"})
+    assert list(event.payload) == ["route", "scene", "why"]
+    write_run(tmp_path / "r", replace(good_run(), events=(event,)))
+    assert (tmp_path / "r" / "events.jsonl").read_text() == line

@@ -161,11 +161,13 @@ def test_simulated_run_report_is_complete(sim, tmp_path, drawn):
     assert [len(line.get_xdata()) for line in lines] == [n + 1 for n in segments[:-1]] + [
         segments[-1]
     ]
-    memorised = [e for e in run.events if e["type"] == "scene_memorised"]
-    homed = [e for e in run.events if e["type"] == "scene_matched" and e.get("route") == "back"]
+    memorised = [e for e in run.events if e.type == "scene_memorised"]
+    homed = [
+        e for e in run.events if e.type == "scene_matched" and e.payload.get("route") == "back"
+    ]
     assert len(marker_lines(ax, "^")) == len(memorised) > 0
     assert len(marker_lines(ax, "v")) == len(homed) > 0
-    kinds = [(e["pass"], e["kind"]) for e in run.events if e["type"] == "pass_start"]
+    kinds = [(e.payload["pass"], e.payload["kind"]) for e in run.events if e.type == "pass_start"]
     entries = legend_texts(ax)
     assert [t for t in entries if t.startswith("pass ")] == [f"pass {n} ({k})" for n, k in kinds]
     assert f"memorised scene (S0-S{len(memorised) - 1})" in entries

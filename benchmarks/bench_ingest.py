@@ -24,6 +24,9 @@ ROS 2 MCAP bag of 640x480 JPEG frames, then measures, in this one run:
   ``schema`` and ``scene show`` beside ``python -c pass`` (best of --startup-runs,
   alternating; target <= 0.2 s).
 
+Every command runs from cached bytecode, as an installed package does (the environment's
+``PYTHONDONTWRITEBYTECODE`` is dropped for them).
+
 Usage: python benchmarks/bench_ingest.py [--frames 2000] [--rounds 5] [--run SIM_RUN_DIR]
 """
 
@@ -284,6 +287,9 @@ def main() -> None:
     parser.add_argument("--startup-runs", type=int, default=7)
     parser.add_argument("--run", type=Path, help="a simulated run directory to render instead")
     args = parser.parse_args()
+    # every command runs from cached bytecode, as an installed package does (pip compiles
+    # it); a PYTHONDONTWRITEBYTECODE environment would have each start compile its sources
+    os.environ.pop("PYTHONDONTWRITEBYTECODE", None)
     from routetools.io.rundir import read_run
     from routetools.render import ImageFormat, RenderOptions, render_run
 
@@ -308,7 +314,8 @@ def main() -> None:
             "jobs1": ingest_args(bag, out1, 1),
             "jobs2": ingest_args(bag, out2, 2),
         }
-        timed(bare)  # warm the page cache
+        for args in commands.values():  # warm the page cache and the bytecode caches
+            timed(args)
         rounds: list[dict[str, float]] = []
         for r in range(args.rounds):
             names = list(commands) if r % 2 == 0 else list(reversed(commands))

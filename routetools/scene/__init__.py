@@ -6,7 +6,7 @@ The names below are the stable API that the simulator, ingest and replay call;
 
 from typing import TYPE_CHECKING
 
-from routetools._lazy import lazy_module
+from routetools._lazy import exports, lazy_module
 from routetools.scene.config import (
     DIRECTION_CATEGORIES,
     DISTANCE_CATEGORIES,
@@ -21,7 +21,9 @@ from routetools.scene.config import (
     seconds_to_ticks,
     ticks_to_seconds,
 )
-from routetools.scene.match import MatchResult, match_scene
+
+# imported here, not on first use: the function `observe` shares its module's name, which
+# an import of the module would otherwise bind on this package in the function's place
 from routetools.scene.observe import (
     group_landmarks,
     landmark_bearing,
@@ -32,10 +34,20 @@ from routetools.scene.observe import (
     observe,
     parse_object_id,
 )
-from routetools.scene.reference import choose_reference
+
+# the matcher and the builder (numpy) are imported on first use: `scene show` needs neither
+_EXPORTS = exports(
+    {
+        "routetools.scene.match": ["MatchResult", "match_scene"],
+        "routetools.scene.reference": ["choose_reference"],
+        "routetools.scene.build": ["build_route"],
+    }
+)
 
 if TYPE_CHECKING:
     from routetools.scene.build import build_route
+    from routetools.scene.match import MatchResult, match_scene
+    from routetools.scene.reference import choose_reference
 
 __all__ = [
     "DIRECTION_CATEGORIES",
@@ -64,5 +76,4 @@ __all__ = [
     "ticks_to_seconds",
 ]
 
-# build_route is imported on first use: it needs numpy, and `scene show` does not
-__getattr__, __dir__ = lazy_module(__name__, {"build_route": "routetools.scene.build"})
+__getattr__, __dir__ = lazy_module(__name__, _EXPORTS)

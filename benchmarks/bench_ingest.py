@@ -314,8 +314,8 @@ def main() -> None:
             "jobs1": ingest_args(bag, out1, 1),
             "jobs2": ingest_args(bag, out2, 2),
         }
-        for args in commands.values():  # warm the page cache and the bytecode caches
-            timed(args)
+        for command in commands.values():  # warm the page cache and the bytecode caches
+            timed(command)
         rounds: list[dict[str, float]] = []
         for r in range(args.rounds):
             names = list(commands) if r % 2 == 0 else list(reversed(commands))

@@ -104,7 +104,9 @@ TICK = typer.Option(
     help="Resample to this many seconds per tick [default: one tick per frame].",
     callback=finite_positive,
 )
-JOBS = typer.Option(min=1, help="Worker processes for decoding and detection.")
+JOBS = typer.Option(
+    min=1, help="Threads decoding and detecting the frames (the run is the same for every N)."
+)
 CAMERA_TOPIC = typer.Option(help="Image topic.")
 CAMERA_INFO_TOPIC = typer.Option(help="CameraInfo topic.")
 COMPASS_TOPIC = typer.Option(

@@ -44,7 +44,7 @@ class MarkerSighting(NamedTuple):
 
 @dataclass(frozen=True, slots=True)
 class DetectConfig:
-    """What a detector needs; hashable so worker processes can cache their detector.
+    """What a detector needs; hashable (a cache key for its detector).
 
     ``ids`` selects landmark markers; a marker whose id is in ``goals`` is a goal marker and
     is kept whatever ``ids`` says (``--ids 1-9`` does not drop the resource's marker 48).

@@ -255,7 +255,8 @@ class IngestOptions:
         camera_info: a calibration file used instead of the recording's CameraInfo.
         cell_m: metres per cell; ``None`` = recording's or shared default.
         tick_s: resample to this clock (seconds per tick); ``None`` = one tick per frame.
-        jobs: worker processes for decoding and detection (1 = in this process).
+        jobs: threads decoding and detecting the frames (1 = the calling thread); the run
+            is the same for every value.
         start_s, end_s: time range relative to the recording's first message, in seconds.
         topics: topics named explicitly.
         timestamps: timestamps CSV of an image folder.

@@ -436,15 +436,15 @@ def _closest_track(
     last: int,
     config: SceneConfig,
     passed: frozenset[str] = frozenset(),
-) -> tuple[int, int, Bypass] | None:
+) -> tuple[LandmarkTrack, int, Bypass] | None:
     """The landmark that came closest in frames ``first..last``, if it came within "close".
 
-    Returns the frame where it is first seen in that span, its index in that frame's
-    landmarks, and its bypass side: the side where it left the view (when it did so at a
-    side within the span), else its side at the closest approach.
+    Returns its track, the position (into the track's lists) of its first sighting in that
+    span, and its bypass side: the side where it left the view (when it did so at a side
+    within the span), else its side at the closest approach.
     """
     side_limit = config.fov_deg / 4
-    best: tuple[float, int, int, Bypass] | None = None
+    best: tuple[float, int, int, Bypass, LandmarkTrack, int] | None = None
     for track in tracks:
         span = track.span(first, last)
         if not span:
@@ -459,12 +459,118 @@ def _closest_track(
         end = span[-1]
         left_view = end == len(track.frames) - 1 and abs(track.dirs[end]) >= side_limit
         side = _side(track.dirs[end] if left_view else track.dirs[nearest])
-        key = (track.dists[nearest], track.frames[span[0]], track.members[span[0]], side)
-        if best is None or key[:3] < best[:3]:
-            best = key
+        key = (track.dists[nearest], track.frames[span[0]], track.members[span[0]])
+        if best is None or key < best[:3]:
+            best = (*key, side, track, span[0])
     if best is None:
         return None
-    return best[1], best[2], best[3]
+    return best[4], best[5], best[3]
+
+
+RETAKE_TICKS = 120
+"""The scout takes a reference again within this many ticks of losing it (it looks for it
+and scans on the spot, a full turn at most)."""
+
+RETAKE_CELLS = 5.0
+"""A reference taken again is seen at about the distance it left the view at (within this
+many cells): the animat scanned on the spot, it did not walk on."""
+
+_Reference = tuple[int, int, Bypass]
+"""A scene's reference as the run shows it: the frame it is memorised at, its index in
+that frame's landmarks, and its bypass side."""
+
+
+def _retaken(
+    tracks: Sequence[LandmarkTrack],
+    ticks: np.ndarray,
+    first: int,
+    last: int,
+    config: SceneConfig,
+    passed: frozenset[str],
+) -> tuple[int, _Reference] | None:
+    """Where the segment's reference is taken again after it left the view at its edge.
+
+    The scout goes around its reference until the reference leaves the view on that side;
+    when an obstacle turns the reference out of view there, it takes the landmark for gone
+    around (or lost) and, having scanned, memorises a new scene of the same landmark. So
+    when the landmark that comes closest in frames ``first..last`` (its track ``T``) was
+    seen before on an earlier track sharing an id with it, which ended at the edge of the
+    view (``|bearing| >= 3/8 fov_deg``, within an eighth of the view of the edge) at least
+    ``swerve_ticks`` (not an obstacle swerve) and at most :data:`RETAKE_TICKS` before ``T``
+    starts, at a distance within :data:`RETAKE_CELLS` of ``T``'s first one, the segment
+    splits at ``T``'s first frame. Returns that frame and the first part's reference: the
+    earlier track, memorised where it is first seen in the segment, with the bypass side
+    it left the view on. ``None`` when there is no such split (or a part would be shorter
+    than ``min_segment_ticks``).
+    """
+    closest = _closest_track(tracks, first, last, config, passed)
+    if closest is None:
+        return None
+    track, position, _ = closest
+    split = track.frames[position]
+    if (
+        ticks[split] - ticks[first] < config.min_segment_ticks
+        or ticks[last] - ticks[split] < config.min_segment_ticks
+    ):
+        return None
+    edge = 3 * config.fov_deg / 8
+    for earlier in tracks:
+        if earlier is track or not earlier.keys & track.keys:
+            continue
+        span = earlier.span(first, split - 1)
+        end = len(earlier.frames) - 1
+        if (
+            span
+            and span[-1] == end
+            and abs(earlier.dirs[end]) >= edge
+            and config.swerve_ticks <= ticks[split] - ticks[earlier.frames[end]] <= RETAKE_TICKS
+            and abs(earlier.dists[end] - track.dists[position]) <= RETAKE_CELLS
+            and not _seen_again(earlier, span, passed, config)
+        ):
+            seen = span[0]
+            return split, (earlier.frames[seen], earlier.members[seen], _side(earlier.dirs[end]))
+    return None
+
+
+def _departed(
+    window: _Window,
+    track: LandmarkTrack,
+    position: int,
+    start: int,
+    end_index: int,
+    config: SceneConfig,
+) -> tuple[int, int]:
+    """The frame where the scout memorises a segment's reference (``track``, first seen in
+    the segment at ``position``), and its index there.
+
+    After going around a landmark the scout moves clear of it for ``depart_ticks`` before
+    it memorises the next scene, so the view is taken no earlier: where the reference's
+    track is seen from then on, or, when that track starts later, the first frame from then
+    on where a landmark sharing an id with it is seen in the compass direction the track
+    starts in (within ``ahead_max_deg``: the same landmark, grouped or tracked apart).
+    """
+    frame = track.frames[position]
+    ready = int(np.searchsorted(window.ticks, window.ticks[start] + config.depart_ticks))
+    if frame < ready:
+        later = next(
+            (k for k in range(position, len(track.frames)) if ready <= track.frames[k]), None
+        )
+        if later is None or track.frames[later] > end_index:
+            return frame, track.members[position]
+        return track.frames[later], track.members[later]
+    azimuth = track.azimuths[position]
+    for index in range(ready, frame):
+        for member, landmark in enumerate(window.view(index)):
+            where = landmark_bearing(landmark)
+            if (
+                where is not None
+                and landmark_kind(landmark) is ObjectKind.LANDMARK
+                and track.keys & {id_key(obj.id) for obj in landmark.objects}
+                and abs(wrap_dir_deg(window.headings[index] + where.dir_deg - azimuth))
+                <= config.ahead_max_deg
+            ):
+                return index, member
+    return frame, track.members[position]
 
 
 def _exit_side(track: _Track, next_tick: dict[int, int], config: SceneConfig) -> Bypass:
@@ -645,8 +751,8 @@ def _scenes(
             cut = int(np.searchsorted(ticks, resource_tick, side="left"))
             # (a segment shorter than min_segment_ticks before it becomes the goal scene)
             if cut > memorise and ticks[cut] - ticks[start] >= config.min_segment_ticks:
-                scenes.append(
-                    _scene(window, start, cut, memorise, landmarks, config, references, tracks)
+                scenes.extend(
+                    _scenes_of(window, start, cut, memorise, landmarks, config, references, tracks)
                 )
                 start = cut
             landmarks = window.view(cut)
@@ -659,8 +765,8 @@ def _scenes(
                 )
             )
             break
-        scenes.append(
-            _scene(window, start, end_index, memorise, landmarks, config, references, tracks)
+        scenes.extend(
+            _scenes_of(window, start, end_index, memorise, landmarks, config, references, tracks)
         )
     return scenes, references, resource_tick is not None
 
@@ -729,6 +835,36 @@ def _compass_of(compass: np.ndarray, memorise: int, end: int, heading_deg: float
     return heading_deg
 
 
+def _passed_keys(references: list[dict[str, Any]]) -> frozenset[str]:
+    """The ids of the last reference chosen (the landmark just gone around)."""
+    return frozenset(id_key(i) for i in references[-1]["ids"]) if references else frozenset()
+
+
+def _scenes_of(
+    window: _Window,
+    start: int,
+    end_index: int,
+    memorise: int,
+    landmarks: tuple[Landmark, ...],
+    config: SceneConfig,
+    references: list[dict[str, Any]],
+    tracks: Sequence[LandmarkTrack] | None,
+) -> list[Scene]:
+    """The scene of a segment, or two when its reference is taken again (:func:`_retaken`)."""
+    split = (
+        None
+        if tracks is None
+        else _retaken(tracks, window.ticks, memorise, end_index, config, _passed_keys(references))
+    )
+    if split is None:
+        return [_scene(window, start, end_index, memorise, landmarks, config, references, tracks)]
+    frame, reference = split
+    return [
+        _scene(window, start, frame, memorise, landmarks, config, references, tracks, reference),
+        _scene(window, frame, end_index, frame, window.view(frame), config, references, tracks),
+    ]
+
+
 def _scene(
     window: _Window,
     start: int,
@@ -738,16 +874,21 @@ def _scene(
     config: SceneConfig,
     references: list[dict[str, Any]],
     tracks: Sequence[LandmarkTrack] | None,
+    reference: _Reference | None = None,
 ) -> Scene:
-    passed = frozenset(id_key(i) for i in references[-1]["ids"]) if references else frozenset()
-    closest = (
-        None if tracks is None else _closest_track(tracks, memorise, end_index, config, passed)
-    )
     index: int | None
     bypass: Bypass | None
-    if closest is not None:
-        # the scene is memorised where its reference is first seen in the segment
-        memorise, index, bypass = closest
+    if reference is None and tracks is not None:
+        closest = _closest_track(tracks, memorise, end_index, config, _passed_keys(references))
+        if closest is not None:
+            track, position, side = closest
+            if start > 0:  # the segment starts where a landmark was gone around
+                reference = (*_departed(window, track, position, start, end_index, config), side)
+            else:
+                reference = (track.frames[position], track.members[position], side)
+    if reference is not None:
+        # the scene is memorised where the scout would see its reference
+        memorise, index, bypass = reference
         landmarks = window.view(memorise)
         rule = "closest"
     else:

@@ -89,6 +89,9 @@ class SceneConfig:
             obstacle swerve, not a new segment (0: every change counts).
         passed_max_cells: a landmark that came this near and then left the view at a side
             has been gone around (segmentation by passing).
+        depart_ticks: after a landmark is gone around, the scout moves clear of it for
+            about this many ticks before it memorises the next scene (route building takes
+            that scene's view no earlier; 0: at the segment's start).
         fov_deg: the camera's or locator's field of view (for the reference choice).
         reference_max_dir_deg: the scout prefers reference candidates within this bearing.
     """
@@ -116,6 +119,7 @@ class SceneConfig:
     min_segment_ticks: int = 10
     swerve_ticks: int = 20
     passed_max_cells: float = 10.0
+    depart_ticks: int = 20
     fov_deg: float = 120.0
     reference_max_dir_deg: float = 45.0
 
@@ -160,8 +164,14 @@ class SceneConfig:
         return _DIRECTION_BY_INDEX[self.direction_index(dir_deg)]
 
 
-_INT_FIELDS = ("heading_smooth_ticks", "min_segment_ticks", "max_order_violations", "swerve_ticks")
-_INT_MINIMUM = {"max_order_violations": 0, "swerve_ticks": 0}
+_INT_FIELDS = (
+    "heading_smooth_ticks",
+    "min_segment_ticks",
+    "max_order_violations",
+    "swerve_ticks",
+    "depart_ticks",
+)
+_INT_MINIMUM = {"max_order_violations": 0, "swerve_ticks": 0, "depart_ticks": 0}
 _WEIGHTS = (
     "weight_presence",
     "weight_order",

@@ -20,6 +20,9 @@ from routetools.scene.observe import id_key, landmark_bearing, landmark_kind
 GATE_DEG = 25.0
 """Largest change of a landmark's compass direction from one sighting to the next."""
 
+GATE_CELLS = 10.0
+"""Largest change of a landmark's distance per frame from one sighting to the next."""
+
 GAP_FRAMES = 1
 """Frames a landmark may go unseen without ending its track."""
 
@@ -58,6 +61,7 @@ def track_landmarks(
     seen: Mapping[int, tuple[Landmark, ...]],
     gate_deg: float = GATE_DEG,
     gap_frames: int = GAP_FRAMES,
+    gate_cells: float = GATE_CELLS,
 ) -> list[LandmarkTrack]:
     """Every track of the ``landmark``-kind landmarks seen at the frames ``ticks``.
 
@@ -80,11 +84,12 @@ def track_landmarks(
             azimuth = float(headings[index]) + where.dir_deg
             sightings.append((member, keys, where.dir_deg, where.dist_cells, azimuth))
         pairs = []
-        for s_index, (_, keys, _, _, azimuth) in enumerate(sightings):
+        for s_index, (_, keys, _, dist, azimuth) in enumerate(sightings):
             for t_index, track in enumerate(open_tracks):
                 if keys & track.keys:
                     change = abs(wrap_dir_deg(azimuth - track.azimuths[-1]))
-                    if change <= gate_deg:
+                    jump = abs(dist - track.dists[-1])
+                    if change <= gate_deg and jump <= gate_cells * (index - track.frames[-1]):
                         pairs.append((change, s_index, t_index))
         used_sightings: set[int] = set()
         used_tracks: set[int] = set()

@@ -316,3 +316,25 @@ def test_an_unknown_segmentation_is_refused() -> None:
     run = make_run([start, *straight(start, 20)], [Disc("5", "landmark", -6, 40)])
     with pytest.raises(SceneError, match="segmentation must be one of heading, passing, both"):
         build_route(run, CONFIG, segmentation="turns")
+
+
+def test_a_reference_taken_again_after_a_scan_starts_a_new_scene() -> None:
+    # Landmark 1 at (40, 40) is 45 degrees right of the animat at the origin facing north.
+    # Turning left on the spot at 4.5 degrees a tick, it sees it at 45 + 4.5 k degrees:
+    # out of view (beyond 60) from tick 4, last seen at tick 3 (58.5, at the view's edge);
+    # it comes back on the left once 45 + 4.5 k - 360 >= -60, at tick 57, from the same
+    # place (same distance), 54 ticks later. The animat then walks on at 49.5 degrees and
+    # passes it 4.5 degrees to its left: a second scene of the same landmark, kept on the
+    # left (bypass right), as the scout memorises one after scanning for its reference.
+    poses = [Pose(0, 0.0, 0.0, 0.0)]
+    poses.extend(turn(poses[-1], -310, 4.5))
+    poses.extend(straight(poses[-1], 75))
+    run = make_run(poses, [Disc("1", "landmark", 40, 40)])
+    shown = sorted(set(run.sightings["tick"]))
+    assert shown[:5] == [0, 1, 2, 3, 57]
+    route = build_route(run, CONFIG)
+    assert summary(route) == [("{1}", "left"), ("{1}", "right")]
+    assert [s.t_start_tick for s in route.scenes] == [0, 57]
+    # Back within swerve_ticks it is an obstacle swerve, not a new scene.
+    slow = dataclasses.replace(CONFIG, swerve_ticks=60)
+    assert summary(build_route(run, slow)) == [("{1}", "right")]

@@ -24,14 +24,17 @@ The steps (documented in ``docs/scene.md``):
    - ``both``: the starts of both.
 
    Starts closer than ``min_segment_ticks`` to the previous one or to the end are dropped.
+   Without events a segment also splits where its reference is taken again after it left
+   the view at its edge (the scout scanned for it and memorised it again, :func:`_retaken`).
 3. **Scenes.** Each segment's scene is what was seen at its first frame with sightings
    (:func:`routetools.scene.observe.observe`; base objects are left out: the base is where
    a direct route starts, not one of its landmarks) or, without events, at the first frame
-   where its reference is seen; a segment in which nothing is seen is merged into the
-   previous one. The heading is the segment's dominant heading (the median of the frames
-   around the heading held by most frames, within ``ahead_max_deg``); the compass is the
-   reading at the memorised frame (or the first known one, or the heading when the run has
-   no compass).
+   where its reference is seen, no earlier than ``depart_ticks`` after the start of a
+   segment that begins where a landmark was gone around (:func:`_departed`); a segment in
+   which nothing is seen is merged into the previous one. The heading is the segment's
+   dominant heading (the median of the frames around the heading held by most frames,
+   within ``ahead_max_deg``); the compass is the reading at the memorised frame (or the
+   first known one, or the heading when the run has no compass).
 4. **Reference and bypass side.** The reference is the landmark gone around: among the
    landmarks approached to within "close" (``close_max_cells``) during the segment, the one
    that came closest (without events: every track in the segment; with events: the

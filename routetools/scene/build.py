@@ -885,7 +885,7 @@ def _scene(
         closest = _closest_track(tracks, memorise, end_index, config, _passed_keys(references))
         if closest is not None:
             track, position, side = closest
-            if start > 0:  # the segment starts where a landmark was gone around
+            if start > 0:  # a later segment: it starts where the animat left a landmark
                 reference = (*_departed(window, track, position, start, end_index, config), side)
             else:
                 reference = (track.frames[position], track.members[position], side)

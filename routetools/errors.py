@@ -25,7 +25,7 @@ class _Unset(enum.Enum):
 _NO_VALUE: Final = _Unset.NO_VALUE
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Param:
     """A parameter named in a message: a Python caller reads its keyword (``seed=-1``), a
     command-line user the command's flag (``--seed -1``).

@@ -25,7 +25,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from routetools.errors import Param, ReportError, RouteToolsError
+from routetools.errors import ReportError, RouteToolsError
 from routetools.model.outcome import Proportion, wilson_interval
 from routetools.report.core import ReportKind, detect_kind
 
@@ -128,9 +128,7 @@ def _sweep(path: Path) -> tuple[int, dict[str, Proportion]]:
     if not rows or "followed" not in rows[0] or "log_reached_goal" not in rows[0]:
         raise ReportError(
             f"{path / 'sweep.csv'} has no rows with the columns followed and "
-            "log_reached_goal; give the directory of a replay with ",
-            Param("sweeps"),
-            ".",
+            "log_reached_goal; give a directory that a replay sweep wrote."
         )
     return len(rows), {
         "followed": wilson_interval(sum(_flag(r["followed"]) for r in rows), len(rows)),

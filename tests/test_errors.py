@@ -137,8 +137,6 @@ def test_dictionary_hint_names_the_keyword():
 
 
 FLAG = re.compile(r"(?<![\w-])--[a-z]")
-ALLOWED: dict[tuple[str, str], str] = {}
-"""(module, string) pairs that may name a flag, with the reason (none today)."""
 
 
 def _message_strings(source: str) -> list[tuple[int, str]]:
@@ -157,14 +155,15 @@ def _message_strings(source: str) -> list[tuple[int, str]]:
 
 
 def test_no_library_message_names_a_flag():
-    """Flags are the CLI's words: outside routetools/cli the messages name parameters."""
+    """Flags are the CLI's words: outside routetools/cli the messages name parameters (no
+    string needs an exception; docstrings and comments may still tell of the commands)."""
     package = Path(routetools.__file__).parent
     found = [
         f"{path.relative_to(package)}:{line}: {text!r}"
         for path in sorted(package.rglob("*.py"))
         if "cli" not in path.relative_to(package).parts
         for line, text in _message_strings(path.read_text(encoding="utf-8"))
-        if FLAG.search(text) and (path.relative_to(package).as_posix(), text) not in ALLOWED
+        if FLAG.search(text)
     ]
     assert found == []
 

@@ -10,6 +10,7 @@ import typer
 from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, RouteToolsGroup
 
 app = typer.Typer(
+    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
     cls=RouteToolsGroup,
     no_args_is_help=True,
     add_completion=False,
@@ -39,13 +40,11 @@ def foxglove(
     bag: Annotated[Path | None, BAG_OPTION] = None,
     route: Annotated[
         Path | None,
-        typer.Option(
-            help="The memorised (direct) route \\[default: RUN_DIR/route.json when there]."
-        ),
+        typer.Option(help="The memorised (direct) route [default: RUN_DIR/route.json when there]."),
     ] = None,
     back: Annotated[
         Path | None,
-        typer.Option(help="The reverse route \\[default: RUN_DIR/back.json when there]."),
+        typer.Option(help="The reverse route [default: RUN_DIR/back.json when there]."),
     ] = None,
     replay: Annotated[
         Path | None,
@@ -59,9 +58,9 @@ def foxglove(
     from routetools.cli.common import progress_bar
     from routetools.export import write_foxglove
     from routetools.io.files import check_output
+    from routetools.io.replayfile import read_replay_dir
     from routetools.io.routefile import load_route
     from routetools.io.rundir import read_run
-    from routetools.replay.files import read_replay_dir
 
     route = _route_beside(run_dir, route, "route.json")
     back = _route_beside(run_dir, back, "back.json")

@@ -17,6 +17,7 @@ from routetools.cli.common import (
 )
 
 app = typer.Typer(
+    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
     cls=RouteToolsGroup,
     no_args_is_help=True,
     help="Scenes: build a direct route from a run, show a route.",

@@ -14,6 +14,7 @@ from dataclasses import replace
 import pytest
 
 from routetools.api import sample_path
+from routetools.io.worldfile import load_world
 from routetools.replay import select_frames
 from routetools.scene import default_scene_config, landmark_label
 from routetools.scene.build import build_route
@@ -21,7 +22,6 @@ from routetools.sim.config import SimOptions
 from routetools.sim.experiment import run_seed, run_specs
 from routetools.sim.generate import generate_world
 from routetools.sim.simulate import simulate
-from routetools.sim.world import load_world
 
 WORLDS = sample_path("worlds")
 SAMPLE_RUNS = ("cfg02_dense", "cfg03_straight", "cfg08_groups", "cfg10_mixed")
@@ -59,7 +59,7 @@ def agreements() -> list[tuple[str, int, int, float]]:
     for name, world, seed, heading in cases():
         result = simulate(world, SimOptions(seed=seed, heading_deg=heading))
         assert result.direct is not None, f"{name}: the scout found nothing"
-        found = next(e["pass"] for e in result.events if e["type"] == "reached_resource")
+        found = next(e.payload["pass"] for e in result.events if e.type == "reached_resource")
         outbound = replace(select_frames(result.to_run(), pass_number=found), events=())
         built = build_route(outbound, config)
         ours = [landmark_label(s.reference) for s in built.scenes]

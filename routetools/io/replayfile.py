@@ -247,7 +247,7 @@ def read_replay_dir(path: Path) -> ReplayDir:
     try:
         document = parse_json(read_text(outcome_path, "replay outcome"), str(outcome_path))
     except RouteToolsError as err:
-        raise ReplayError(str(err)) from err
+        raise ReplayError(err) from err
     if not isinstance(document, dict) or document.get("format") != REPLAY_FORMAT:
         raise ReplayError(
             f"{outcome_path} is not a {REPLAY_FORMAT} outcome; give the "
@@ -256,7 +256,7 @@ def read_replay_dir(path: Path) -> ReplayDir:
     try:
         outcome = outcome_from_document(document, str(outcome_path))
     except ValidationError as err:
-        raise ReplayError(str(err)) from err
+        raise ReplayError(err) from err
     try:
         timeline: pd.DataFrame = pq.read_table(timeline_path).to_pandas()
     except (pa.ArrowException, OSError) as err:

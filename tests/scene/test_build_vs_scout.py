@@ -69,9 +69,9 @@ def agreements() -> list[tuple[str, int, int, float]]:
 
 
 def test_built_routes_agree_with_the_scout(agreements) -> None:
-    # Measured 15 December 2026: agreements 0.88, 1, 0.8, 0.91, 1 and every scene count
-    # within 1 (with the simulator's paper profile in progress: 0.73, 1, 0.86, 0.91, 1, the
-    # dense run 2 scenes over).
+    # Measured 15 December 2026 (paper animat, the builder's distance gate, departure and
+    # split rules): agreements 0.73, 1, 0.86, 0.82, 1; the dense run 2 scenes over, the
+    # others within 1.
     for name, _, _, agreement in agreements:
         assert agreement >= 0.7, f"{name}: agreement {agreement:.2f}"
     within = [name for name, built, scout, _ in agreements if abs(built - scout) <= 1]

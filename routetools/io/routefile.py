@@ -24,6 +24,7 @@ from routetools.io.spec import (
     Number,
     Object,
     String,
+    header_problems,
     items_of,
     join_path,
 )
@@ -118,16 +119,9 @@ def route_schema() -> dict[str, Any]:
 
 def validate_route_document(document: Any) -> list[str]:
     """Every problem of a parsed route document, each as ``path: message``."""
-    problems: list[str] = []
-    if isinstance(document, dict):
-        # A wrong format/version makes every other message noise: report just that.
-        for key, expected in (("format", ROUTE_FORMAT), ("version", ROUTE_VERSION)):
-            if key not in document:
-                problems.append(f"{key}: missing (expected {expected!r})")
-            else:
-                Const(expected).check(document[key], key, problems)
-        if problems:
-            return problems
+    problems = header_problems(document, ROUTE_FORMAT, ROUTE_VERSION)
+    if problems:
+        return problems
     ROUTE_SPEC.check(document, "", problems)
     previous_start: int | None = None
     for s_index, scene in enumerate(items_of(document, "scenes")):

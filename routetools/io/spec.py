@@ -181,6 +181,20 @@ class Const(Spec):
         return {"const": self.value}
 
 
+def header_problems(document: Any, format_tag: str, version: int) -> list[str]:
+    """The problems of a document's ``format`` and ``version`` tags (none when it is not an
+    object: its spec reports that). A wrong tag makes every other message noise, so a
+    format's validator reports just these when there are any."""
+    problems: list[str] = []
+    if isinstance(document, dict):
+        for key, expected in (("format", format_tag), ("version", version)):
+            if key not in document:
+                problems.append(f"{key}: missing (expected {expected!r})")
+            else:
+                Const(expected).check(document[key], key, problems)
+    return problems
+
+
 @dataclass(frozen=True)
 class AnyOf(Spec):
     """One of several alternatives (e.g. an integer or a string id)."""

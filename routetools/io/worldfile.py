@@ -25,6 +25,7 @@ from routetools.io.spec import (
     Number,
     Object,
     String,
+    header_problems,
     items_of,
     join_path,
 )
@@ -199,15 +200,9 @@ def _disc_of(value: Any) -> tuple[float, float, float] | None:
 
 def validate_world_document(document: Any) -> list[str]:
     """Every problem of a parsed world document, each as ``path: message``."""
-    problems: list[str] = []
-    if isinstance(document, dict):
-        for key, expected in (("format", WORLD_FORMAT), ("version", WORLD_VERSION)):
-            if key not in document:
-                problems.append(f"{key}: missing (expected {expected!r})")
-            else:
-                Const(expected).check(document[key], key, problems)
-        if problems:
-            return problems
+    problems = header_problems(document, WORLD_FORMAT, WORLD_VERSION)
+    if problems:
+        return problems
     WORLD_SPEC.check(document, "", problems)
     if not isinstance(document, dict):
         return problems

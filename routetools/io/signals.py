@@ -138,6 +138,12 @@ def stop_workers(executor: ProcessPoolExecutor) -> None:
         if process.is_alive():
             process.kill()
             process.join()
+    # the pool's manager thread notices the dead workers and ends; left running, it could
+    # still touch the pool's pipes while the interpreter closes them (once seen under load:
+    # a stray "OSError: Bad file descriptor" from a thread beside the interrupt's one line)
+    manager = getattr(executor, "_executor_manager_thread", None)
+    if manager is not None:
+        manager.join(timeout=5)
 
 
 @contextmanager

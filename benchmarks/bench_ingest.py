@@ -47,7 +47,7 @@ import numpy as np
 import pandas as pd
 
 from routetools.api import sample_path
-from routetools.model.run import Run
+from routetools.model.run import Run, empty_sightings
 
 SAMPLE_ROUTE = sample_path("route.json")
 
@@ -137,23 +137,7 @@ def hand_placed_run(n: int, seed: int = 7) -> Run:
         "cell_m": 0.1,
         "world": world,
     }
-    sightings = pd.DataFrame(
-        {
-            c: pd.Series(dtype=object if c in ("id", "kind") else float)
-            for c in (
-                "tick",
-                "id",
-                "kind",
-                "left_dir_deg",
-                "left_dist",
-                "center_dir_deg",
-                "center_dist",
-                "right_dir_deg",
-                "right_dist",
-            )
-        }
-    ).astype({"tick": "int64"})
-    return Run(meta=meta, frames=frames, sightings=sightings)
+    return Run(meta=meta, frames=frames, sightings=empty_sightings())
 
 
 def timed(args: list[str]) -> tuple[float, float]:

@@ -18,6 +18,7 @@ import numpy as np
 import pandas as pd
 
 from routetools.model import Bypass, Edge, Landmark, ObjectKind, Scene, SceneObject
+from routetools.model.run import SIGHTING_GEOMETRY_COLUMNS
 from routetools.scene import default_scene_config, group_landmarks, match_scene, objects_by_tick
 
 
@@ -83,17 +84,7 @@ def main() -> None:
             "tick": np.repeat(np.arange(ticks), 5),
             "id": pd.Series([str(i) for i in range(5)] * ticks, dtype="string"),
             "kind": pd.Series(["landmark"] * 5 * ticks, dtype="string"),
-            **{
-                name: rng.uniform(1, 50, 5 * ticks)
-                for name in (
-                    "left_dir_deg",
-                    "left_dist",
-                    "center_dir_deg",
-                    "center_dist",
-                    "right_dir_deg",
-                    "right_dist",
-                )
-            },
+            **{name: rng.uniform(1, 50, 5 * ticks) for name in SIGHTING_GEOMETRY_COLUMNS},
         }
     )
     base = best_of(lambda: table.groupby("tick").size(), repeat=3, number=1)

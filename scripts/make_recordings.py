@@ -36,6 +36,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from routetools.model.run import SIGHTING_GEOMETRY_COLUMNS
+
 HERE = Path(__file__).resolve().parents[1] / "data" / "samples" / "recordings"
 WORLD = HERE.parent / "worlds" / "cfg09_long_diagonal.yaml"
 SEED = 3
@@ -53,12 +55,7 @@ LOG_COLUMNS = (
     "compass_deg",
     "id",
     "kind",
-    "left_dir_deg",
-    "left_dist",
-    "center_dir_deg",
-    "center_dist",
-    "right_dir_deg",
-    "right_dist",
+    *SIGHTING_GEOMETRY_COLUMNS,
 )
 
 

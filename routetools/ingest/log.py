@@ -35,20 +35,12 @@ from routetools.errors import IngestError
 from routetools.ingest.core import sightings_table
 from routetools.ingest.defaults import DEFAULT_CELL_M, DEFAULT_TICK_S
 from routetools.ingest.options import IdFilter, IngestOptions
-from routetools.model.run import RUN_FORMAT, RUN_VERSION, Run
+from routetools.model.run import RUN_FORMAT, RUN_VERSION, SIGHTING_GEOMETRY_COLUMNS, Run
 
 logger = logging.getLogger(__name__)
 
 LOG_FORMAT = "routetools.log"
 KINDS = ("landmark", "resource", "base")
-_GEOMETRY = (
-    "left_dir_deg",
-    "left_dist",
-    "center_dir_deg",
-    "center_dist",
-    "right_dir_deg",
-    "right_dist",
-)
 
 
 def _number(value: Any, where: str, name: str, required: bool) -> float:
@@ -97,7 +89,9 @@ def _object(obj: Any, where: str, ids: IdFilter) -> tuple[Any, ...] | None:
     kind = str(obj.get("kind") or "landmark")
     if kind not in KINDS:
         raise IngestError(f"{where}: kind {kind!r} is not one of {', '.join(KINDS)}.")
-    values = [_number(obj.get(n), where, n, n.startswith("center")) for n in _GEOMETRY]
+    values = [
+        _number(obj.get(n), where, n, n.startswith("center")) for n in SIGHTING_GEOMETRY_COLUMNS
+    ]
     return (ident, kind, *values)
 
 

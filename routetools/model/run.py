@@ -54,6 +54,12 @@ SIGHTING_COLUMNS: dict[str, ColumnDtype] = {
 """Columns of ``sightings.parquet`` (bearings relative to the heading, clockwise positive,
 degrees; distances in cells)."""
 
+SIGHTING_GEOMETRY_COLUMNS: tuple[str, ...] = tuple(
+    name for name in SIGHTING_COLUMNS if name not in ("tick", "id", "kind")
+)
+"""The six geometry columns of a sighting: left edge, centre and right edge, each as a
+bearing (``*_dir_deg``) and a distance (``*_dist``)."""
+
 EVENT_TYPES = (
     "scene_memorised",
     "scene_matched",

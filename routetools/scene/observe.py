@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 
 from routetools.errors import SceneError
 from routetools.model import Edge, Landmark, ObjectId, ObjectKind, SceneObject
+from routetools.model.run import SIGHTING_GEOMETRY_COLUMNS
 from routetools.scene.config import SceneConfig
 
 if TYPE_CHECKING:  # numpy and pandas are imported where used: `scene show` needs neither
@@ -50,16 +51,7 @@ def _edge(dir_deg: float, dist: float) -> Edge | None:
     return Edge(float(dir_deg), float(dist))
 
 
-_SIGHTING_FIELDS = (
-    "id",
-    "kind",
-    "left_dir_deg",
-    "left_dist",
-    "center_dir_deg",
-    "center_dist",
-    "right_dir_deg",
-    "right_dist",
-)
+_SIGHTING_FIELDS = ("id", "kind", *SIGHTING_GEOMETRY_COLUMNS)
 
 
 def _columns(rows: pd.DataFrame) -> list[np.ndarray]:

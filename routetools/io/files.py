@@ -16,9 +16,9 @@ import sys
 import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
-from routetools.errors import FileFormatError, OutputExistsError, Param
+from routetools.errors import FileFormatError, OutputExistsError, Param, RouteToolsError
 from routetools.io.signals import signals_deferred
 
 MAX_DOCUMENT_BYTES = 64 * 1024 * 1024
@@ -144,6 +144,23 @@ def wrong_document(path: Path | str, text: str, wanted: str) -> FileFormatError 
         f"{path} is a {KNOWN_FORMATS[tag]} file ({tag}), not a {KNOWN_FORMATS[wanted]}; "
         f"give a {wanted} file."
     )
+
+
+Parsed = TypeVar("Parsed")
+
+
+def parse_as(
+    path: Path | str, text: str, wanted: str, parse: Callable[[str, str], Parsed]
+) -> Parsed:
+    """``parse(text, str(path))``; when that fails and the text is another routetools
+    format than ``wanted``, the error says so instead (:func:`wrong_document`)."""
+    try:
+        return parse(text, str(path))
+    except RouteToolsError:
+        wrong = wrong_document(path, text, wanted)
+        if wrong is not None:
+            raise wrong from None
+        raise
 
 
 def dump_json(document: Any) -> str:

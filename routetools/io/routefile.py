@@ -11,8 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, TypeGuard
 
-from routetools.errors import RouteToolsError, ValidationError
-from routetools.io.files import dump_json, parse_json, read_text, wrong_document
+from routetools.errors import ValidationError
+from routetools.io.files import dump_json, parse_as, parse_json, read_text
 from routetools.io.spec import (
     AnyOf,
     Array,
@@ -266,14 +266,7 @@ def parse_route(text: str, source: str) -> Route:
 
 def load_route(path: Path) -> Route:
     """Read, validate and return the route stored at ``path``."""
-    text = read_text(path, "route file")
-    try:
-        return parse_route(text, str(path))
-    except RouteToolsError:
-        wrong = wrong_document(path, text, ROUTE_FORMAT)
-        if wrong is not None:
-            raise wrong from None
-        raise
+    return parse_as(path, read_text(path, "route file"), ROUTE_FORMAT, parse_route)
 
 
 def dumps_route(route: Route) -> str:

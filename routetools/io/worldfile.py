@@ -14,8 +14,8 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from routetools.errors import FileFormatError, RouteToolsError, SimError, ValidationError
-from routetools.io.files import read_text, wrong_document
+from routetools.errors import FileFormatError, SimError, ValidationError
+from routetools.io.files import parse_as, read_text
 from routetools.io.spec import (
     AnyOf,
     Array,
@@ -298,13 +298,7 @@ def load_world(path: Path) -> World:
         raise FileFormatError(
             f"world file {path} is empty; a routetools.world YAML document was expected."
         )
-    try:
-        return parse_world(text, str(path))
-    except RouteToolsError:
-        wrong = wrong_document(path, text, WORLD_FORMAT)
-        if wrong is not None:
-            raise wrong from None
-        raise
+    return parse_as(path, text, WORLD_FORMAT, parse_world)
 
 
 def _disc_document(d: Disc) -> dict[str, float]:

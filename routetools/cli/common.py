@@ -218,6 +218,16 @@ class RouteToolsGroup(TyperGroup):
             raise typer.Exit(1) from None
 
 
+def command_group(help: str, **options: Any) -> typer.Typer:
+    """A command group (``routetools sim``, ``ingest``...): its errors printed by
+    :class:`RouteToolsGroup` with its commands' flags, its usage shown when called alone,
+    and typer's plain help (``rich_markup_mode=None``: rich's help formatter costs ~0.1 s
+    of start-up)."""
+    return typer.Typer(
+        rich_markup_mode=None, cls=RouteToolsGroup, no_args_is_help=True, help=help, **options
+    )
+
+
 ROOT_FLAGS = ("--debug", "--verbose", "-v", "-vv")
 """The root options that may stand anywhere on the command line (before ``--``)."""
 

@@ -7,14 +7,10 @@ from typing import Annotated
 
 import typer
 
-from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, RouteToolsGroup
+from routetools.cli.common import FORCE_OPTION, QUIET_OPTION, command_group
 
-app = typer.Typer(
-    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
-    cls=RouteToolsGroup,
-    no_args_is_help=True,
-    add_completion=False,
-    help="Export a run for other tools: Foxglove, PNG frames, evo (TUM).",
+app = command_group(
+    "Export a run for other tools: Foxglove, PNG frames, evo (TUM).", add_completion=False
 )
 
 RUN_ARGUMENT = typer.Argument(help="A run directory (routetools.run).")

@@ -16,9 +16,9 @@ from routetools.cli.common import (
     JSON_OPTION,
     QUIET_OPTION,
     SCHEDULER_OPTION,
-    RouteToolsGroup,
     check_scheduler_jobs,
     checked_by,
+    command_group,
     finite_positive,
     flag_of,
     print_json,
@@ -33,12 +33,7 @@ if TYPE_CHECKING:  # the library is imported by the commands that run (start-up 
     from routetools.ingest.readers.base import FrameReader
     from routetools.model import Run
 
-app = typer.Typer(
-    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
-    cls=RouteToolsGroup,
-    no_args_is_help=True,
-    help="Turn ROS bags, MCAP files, image folders and simulation logs into runs.",
-)
+app = command_group("Turn ROS bags, MCAP files, image folders and simulation logs into runs.")
 
 
 def _dictionary(name: str) -> None:

@@ -11,17 +11,12 @@ import typer
 from routetools.cli.common import (
     FORCE_OPTION,
     QUIET_OPTION,
-    RouteToolsGroup,
+    command_group,
     stderr_console,
     usage_errors,
 )
 
-app = typer.Typer(
-    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
-    cls=RouteToolsGroup,
-    no_args_is_help=True,
-    help="Scenes: build a direct route from a run, show a route.",
-)
+app = command_group("Scenes: build a direct route from a run, show a route.")
 
 CONFIG_OPTION = typer.Option(
     "--config", "-c", help="Scene configuration override file (.toml, .yaml or .yml)."

@@ -14,19 +14,14 @@ from routetools.cli.common import (
     JSON_OPTION,
     QUIET_OPTION,
     SCHEDULER_OPTION,
-    RouteToolsGroup,
     check_scheduler_jobs,
     checked_by,
+    command_group,
     print_json,
     progress_bar,
 )
 
-app = typer.Typer(
-    rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
-    cls=RouteToolsGroup,
-    no_args_is_help=True,
-    help="The animat simulator: runs, experiments, automata, rendered recordings.",
-)
+app = command_group("The animat simulator: runs, experiments, automata, rendered recordings.")
 
 TICKS_OPTION = typer.Option(
     min=1, help="Ticks per run (the run ends earlier when its passes are done)."

@@ -28,14 +28,17 @@ from __future__ import annotations
 
 import argparse
 import functools
+import math
 import multiprocessing
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from routetools.api import sample_path
 from routetools.io.worldfile import load_world
-from routetools.model import Route, Run
+from routetools.model import Route, Run, Scene
 from routetools.model.outcome import RunResult, table1
 from routetools.model.world import World
 from routetools.replay import ReplayConfig, replay_route, select_frames
@@ -187,13 +190,72 @@ def compare_building(cases: Sequence[Case], segmentation: str) -> Agreement:
     return Agreement(len(rows), mean, within, tuple(rows))
 
 
-def compare_reverse(cases: Sequence[Case], method: str) -> tuple[int, int, int]:
-    """(reverse scenes recognised, reverse scenes, runs): the scout's route reversed with
-    ``method`` as the animat did at the start of its return (same minimum period and start
-    tick), replayed on that return leg; the base scene is not counted."""
+@dataclass(frozen=True)
+class ReverseCount:
+    """Reverse scenes (base scene not counted) replayed on return legs."""
+
+    recognised: int
+    scenes: int
+    reached_recognised: int  # of the scenes the return leg reached (see reached_scenes)
+    reached: int
+    runs: int
+
+
+def _reference_place(scene: Scene, x: float, y: float) -> tuple[float, float] | None:
+    """Where the reference landmark of ``scene``, memorised at true ``(x, y)``, is: the mean
+    of its objects' centres placed by their bearing from the compass reading and distance."""
+    places = [
+        (
+            x + o.center.dist_cells * math.sin(math.radians(scene.compass_deg + o.center.dir_deg)),
+            y + o.center.dist_cells * math.cos(math.radians(scene.compass_deg + o.center.dir_deg)),
+        )
+        for o in scene.reference.objects
+        if o.center is not None
+    ]
+    if not places:
+        return None
+    return sum(p[0] for p in places) / len(places), sum(p[1] for p in places) / len(places)
+
+
+def reached_scenes(case: Case, min_period_ticks: int) -> list[bool]:
+    """For each reverse scene (in the reverse route's order, base scene not included): did
+    the return leg reach it? Yes when its reference landmark was, at some frame before the
+    animat set off for a base it saw (the simulator's ``homing_final`` state), within the
+    locator's range and half the field of view of the animat's true position and heading.
+    A scene the leg never reached cannot be recognised by any method: once the homing animat
+    sees the base it leaves the route for it, and the scenes after that are never needed."""
+    assert case.scout is not None and case.homing is not None and case.outbound is not None
+    scenes = case.scout.scenes
+    sources = [  # the direct scene each kept reverse scene is made of (see reverse_route)
+        i for i in range(len(scenes) - 2, -1, -1) if scenes[i + 1].period_ticks >= min_period_ticks
+    ]
+    frames = case.homing.frames
+    final = frames["state"].astype(str).str.startswith("homing_final").cummax()
+    before = frames.loc[~final]
+    scout = case.outbound.frames.set_index("tick")
+    half, reach = case.animat["fov_deg"] / 2, case.animat["range_cells"]
+    out = []
+    for i in sources:
+        tick = scenes[i].t_start_tick
+        place = _reference_place(scenes[i], float(scout.at[tick, "x"]), float(scout.at[tick, "y"]))
+        if place is None or before.empty:
+            out.append(False)
+            continue
+        dx = place[0] - before["x"].to_numpy()
+        dy = place[1] - before["y"].to_numpy()
+        bearing = (np.degrees(np.arctan2(dx, dy)) - before["yaw_deg"].to_numpy() + 180) % 360 - 180
+        out.append(bool(np.any((np.hypot(dx, dy) <= reach) & (np.abs(bearing) <= half))))
+    return out
+
+
+def compare_reverse(cases: Sequence[Case], method: str) -> ReverseCount:
+    """The scout's route reversed with ``method`` as the animat did at the start of its
+    return (same minimum period and start tick), replayed on that return leg: reverse scenes
+    recognised, of all and of those the leg reached (:func:`reached_scenes`; a recognised
+    scene counts as reached); the base scene is not counted."""
     config, replay_config = default_scene_config(), ReplayConfig()
     min_period = SimOptions().control.min_period_ticks
-    recognised = total = runs = 0
+    recognised = total = reached_recognised = reached = runs = 0
     for case in cases:
         if case.scout is None or case.homing is None:
             continue
@@ -205,11 +267,15 @@ def compare_reverse(cases: Sequence[Case], method: str) -> tuple[int, int, int]:
             **case.animat,
         )
         result = replay_route(back, case.homing, config, replay_config)
-        scenes = len(back.scenes) - 1
-        recognised += sum(r.scene < scenes for r in result.recognised)
-        total += scenes
+        seen = {r.scene for r in result.recognised}
+        for scene, was_reached in enumerate(reached_scenes(case, min_period)):
+            total += 1
+            recognised += scene in seen
+            if was_reached or scene in seen:
+                reached += 1
+                reached_recognised += scene in seen
         runs += 1
-    return recognised, total, runs
+    return ReverseCount(recognised, total, reached_recognised, reached, runs)
 
 
 def report_building(name: str, cases: Sequence[Case], verbose: bool) -> None:
@@ -233,14 +299,18 @@ def report_reverse(by_method: dict[str, list[Case]]) -> None:
         "\nreverse scenes recognised, replayed on the return leg after the find "
         "(base scene not counted)"
     )
-    print("| animat homed by | route replayed | runs | reverse scenes recognised |")
-    print("|---|---|---|---|")
+    print(
+        "| animat homed by | route replayed | runs | reverse scenes recognised "
+        "| of the scenes the return leg reached |"
+    )
+    print("|---|---|---|---|---|")
     for homed, cases in by_method.items():
         for method in REVERSE_METHODS:
-            recognised, total, runs = compare_reverse(cases, method)
+            n = compare_reverse(cases, method)
             print(
-                f"| {homed} | {method} | {runs} | {recognised}/{total} "
-                f"({recognised / max(total, 1):.0%}) |"
+                f"| {homed} | {method} | {n.runs} | {n.recognised}/{n.scenes} "
+                f"({n.recognised / max(n.scenes, 1):.1%}) | {n.reached_recognised}/{n.reached} "
+                f"({n.reached_recognised / max(n.reached, 1):.1%}) |"
             )
     print("\nthe simulator homing by each method (all runs)")
     print(

@@ -7,18 +7,21 @@ Two ways to make a reverse scene from a direct one (``method``):
 - ``predicted`` (beyond the paper): the view expected where the reverse segment *starts*.
   The direct route is laid out by dead reckoning from its own data (scene ``j`` memorised
   at ``P_j``; ``P_{j+1} = P_j + speed * period_j`` along ``heading_j``; the route ends at
-  ``P_L``). The reverse scene made of direct scene ``i`` is followed from ``P_{i+2}`` on
-  ``heading_{i+1} + 180`` (the heading the algorithm assigns); there the animat is expected
-  to face that scene's reference landmark. Every edge point of scene ``i``'s objects (bearing
-  relative to the compass reading ``compass_i``, distance) is placed in that layout and seen
-  again from there, facing the reference; objects whose centre falls outside the field of
-  view or beyond the locator's range are dropped, landmarks with no object left are dropped,
-  and the rest are ordered left to right. When the reference is beyond the range there, the
-  view is predicted from the first point of the reverse segment (in steps of 2 cells) where
-  it is in range. The reference keeps its landmark; its bypass side is the side of the
+  ``P_L``), and so is the walk home: the first reverse segment starts at ``P_L``, and each
+  starts where the one before ends, ``speed * period`` along its heading (the animat walks
+  each kept reverse segment; the segments of skipped scenes are not walked). There the
+  animat walks on the segment's heading and is expected to face that scene's reference
+  landmark, turned from the heading by at most ``max_turn_deg`` (default 30, the matcher's
+  compass tolerance: the scene can match while the animat walks). Every edge point of the
+  direct scene's objects (bearing relative to its compass reading, distance) is placed in
+  that layout and seen again from there; objects whose centre falls outside the field of
+  view or beyond the locator's range are dropped, landmarks with no object left are
+  dropped, and the rest are ordered left to right. When the reference is not in view there,
+  the view is predicted from the first point of the reverse segment (in steps of 2 cells)
+  where it is. The reference keeps its landmark; its bypass side is the side of the
   movement direction where it lies (on the right -> kept on the right -> ``left``). The
-  scene's compass reading is the facing. When the reference falls outside the view all
-  along the segment, that scene is mirrored instead (``meta.reverse.mirrored_scenes``).
+  scene's compass reading is the facing. When the reference is out of view all along the
+  segment, that scene is mirrored instead (``meta.reverse.mirrored_scenes``).
 """
 
 from __future__ import annotations
@@ -44,6 +47,10 @@ DEFAULT_MIN_PERIOD_TICKS = 50
 
 REVERSE_METHODS = ("mirror", "predicted")
 """How reverse scenes are made: the paper's mirrored view, or the predicted one."""
+
+DEFAULT_MAX_TURN_DEG = 30.0
+"""``predicted``: how far the expected facing may turn from the reverse segment's heading
+towards the reference (the scene matcher's default compass tolerance)."""
 
 DEFAULT_SPEED_CELLS_PER_TICK = 0.5
 """The simulator's calibrated animat speed (the world format's default): the default of
@@ -169,17 +176,20 @@ def _predict(
     length_cells: float,
     fov_deg: float,
     range_cells: float,
+    max_turn_deg: float,
 ) -> tuple[tuple[Landmark, ...] | None, float]:
     """The predicted view of ``line`` (memorised at ``origin``) for a reverse segment from
-    ``start`` on ``heading_deg``, facing the reference: where the segment starts, or as soon
-    after (every 2 cells) as the reference is in range; and the facing. ``None`` when the
-    reference is never in view."""
+    ``start`` on ``heading_deg``, facing the reference as far as ``max_turn_deg`` from the
+    heading allows: where the segment starts, or as soon after (every 2 cells) as the
+    reference is in view; and the facing. ``None`` when the reference is never in view."""
     target = _reference_point(line, origin)
     if target is None:
         return None, heading_deg
     for step in range(0, max(1, math.ceil(length_cells)) + 1, 2):
         viewer = _ahead(start, heading_deg, min(step, length_cells))
-        facing = math.degrees(math.atan2(target[0] - viewer[0], target[1] - viewer[1]))
+        towards = math.degrees(math.atan2(target[0] - viewer[0], target[1] - viewer[1]))
+        turn = max(-max_turn_deg, min(max_turn_deg, wrap_dir_deg(towards - heading_deg)))
+        facing = heading_deg + turn
         landmarks = predicted_landmarks(
             line, origin, viewer, facing, fov_deg, range_cells, heading_deg
         )
@@ -197,6 +207,7 @@ def reverse_route(
     speed_cells_per_tick: float = DEFAULT_SPEED_CELLS_PER_TICK,
     fov_deg: float = 120.0,
     range_cells: float = 60.0,
+    max_turn_deg: float = DEFAULT_MAX_TURN_DEG,
 ) -> Route:
     """Compute the reverse route (home to base) of a direct route.
 
@@ -219,6 +230,8 @@ def reverse_route(
         range_cells: with ``predicted``, the locator's range; landmarks expected farther are
             dropped, and when the reference is, the view is predicted from where, along the
             reverse segment, it first comes within range.
+        max_turn_deg: with ``predicted``, how far the expected facing may turn from the
+            reverse segment's heading towards the reference.
 
     Raises:
         ReverseError: the route is empty, already a reverse route, or a parameter is bad.
@@ -238,6 +251,10 @@ def reverse_route(
         raise ReverseError(
             Param("range_cells"), f" must be a number of cells > 0, got {range_cells!r}."
         )
+    if not 0 <= max_turn_deg <= 180:
+        raise ReverseError(
+            Param("max_turn_deg"), f" must be in [0, 180] degrees, got {max_turn_deg!r}."
+        )
     if route.kind is not RouteKind.DIRECT:
         raise ReverseError(
             "this route is already a reverse route; reverse the direct route it came from."
@@ -256,6 +273,7 @@ def reverse_route(
     period2 = last.period_ticks
     heading2 = last.heading_deg
     points = route_positions(route, speed_cells_per_tick) if method == "predicted" else []
+    start = points[-1] if points else (0.0, 0.0)  # where the next reverse segment starts
     mirrored = 0
     back: list[Scene] = []
     for i in range(len(route.scenes) - 2, -1, -1):
@@ -267,15 +285,11 @@ def reverse_route(
             compass = wrap_heading_deg(line.compass_deg + 180.0)
             landmarks = None
             if method == "predicted":
+                length = speed_cells_per_tick * period2
                 landmarks, facing = _predict(
-                    line,
-                    points[i],
-                    points[i + 2],
-                    heading2,
-                    speed_cells_per_tick * period2,
-                    fov_deg,
-                    range_cells,
+                    line, points[i], start, heading2, length, fov_deg, range_cells, max_turn_deg
                 )
+                start = _ahead(start, heading2, length)
                 if landmarks is None:
                     mirrored += 1
                 else:
@@ -313,6 +327,7 @@ def reverse_route(
             speed_cells_per_tick=speed_cells_per_tick,
             fov_deg=fov_deg,
             range_cells=range_cells,
+            max_turn_deg=max_turn_deg,
             mirrored_scenes=mirrored,
         )
     meta = {**route.meta, "reverse": record}

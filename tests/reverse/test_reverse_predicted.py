@@ -10,11 +10,13 @@ Direct route, speed 1 cell per tick, laid out from P0 = (0, 0) (x east, y north)
   S2 [30,40] heading 90, compass 90, from P2 = (20, 10): the resource ahead; ends at P3 = (30, 10)
 
 Reverse (min period 0): the scene of S1 is followed from P3 on 90 + 180 = 270 (west), the
-scene of S0 from P2 on 270 (S1's heading turned round); the base scene gets S0's heading
-turned round, 180. At the start of each, the animat faces the scene's reference:
+scene of S0 from where that walk ends, P3 + 10 cells west = P2, on 270 (S1's heading turned
+round); the base scene gets S0's heading turned round, 180. At the start of each, the
+animat faces the scene's reference, turned from the heading by at most 30 degrees:
   from P3 = (30, 10): D is 5 west and 4 north, at azimuth 360 - atan2(5, 4) = 308.660,
-      distance sqrt(41) = 6.403: compass 308.660, D at bearing 0; relative to the
-      movement (270) D lies +38.660 to the right -> kept on the right -> bypass "left"
+      distance sqrt(41) = 6.403, +38.660 right of the movement (270) -> kept on the right
+      -> bypass "left"; the facing turns 30 of those: compass 300, D at bearing +8.660
+      (with no limit on the turn: compass 308.660, D at bearing 0)
   from P2 = (20, 10): A is 10 west, 2 north: azimuth 360 - atan2(10, 2) = 281.310,
       distance sqrt(104) = 10.198, +11.310 right of 270 -> bypass "left";
       B is 30 west, 7.3205 north: azimuth 283.713, so +2.403 right of the facing,
@@ -111,10 +113,11 @@ def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
     # the base scene: S0's heading turned round
     assert [s.heading_deg for s in back.scenes] == [270.0, 270.0, 180.0]
     first, second, base = back.scenes
-    assert first.compass_deg == pytest.approx(360 - math.degrees(math.atan2(5, 4)))  # 308.66
+    towards_d = 360 - math.degrees(math.atan2(5, 4))  # 308.66
+    assert first.compass_deg == pytest.approx(300.0)
     [(label, bearing, dist)] = centres(first)
     assert label == "{4}"
-    assert bearing == pytest.approx(0.0, abs=1e-9)
+    assert bearing == pytest.approx(towards_d - 300.0)  # 8.66
     assert dist == pytest.approx(math.sqrt(41))
     assert first.reference.bypass is Bypass.LEFT
     facing = 360 - math.degrees(math.atan2(10, 2))  # 281.31
@@ -141,6 +144,41 @@ def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
     ]
 
 
+def test_the_turn_towards_the_reference_may_be_unlimited() -> None:
+    back = reverse_route(
+        DIRECT, min_period_ticks=0, method="predicted", speed_cells_per_tick=1.0, max_turn_deg=180
+    )
+    first = back.scenes[0]
+    assert first.compass_deg == pytest.approx(360 - math.degrees(math.atan2(5, 4)))  # 308.66
+    assert centres(first)[0][1] == pytest.approx(0.0, abs=1e-9)
+    assert back.meta["reverse"]["max_turn_deg"] == 180
+    with pytest.raises(ReverseError, match=r"^max_turn_deg must be in \[0, 180\] degrees"):
+        reverse_route(DIRECT, method="predicted", max_turn_deg=-1)
+
+
+def test_a_skipped_scene_is_not_walked() -> None:
+    # With a minimum period of 15 the scene of S1 (assigned S2's 10 ticks) is skipped, so the
+    # walk home starts with S0's scene at P3 = (30, 10), not at P2: A is 20 west and 2 north,
+    # azimuth 360 - atan2(20, 2) = 275.711 (+5.711 right of 270: faced fully), distance
+    # sqrt(404); B is 40 west and 7.3205 north, +4.660 right of the facing; C is due south of
+    # P3 (behind): dropped.
+    back = reverse_route(DIRECT, min_period_ticks=15, method="predicted", speed_cells_per_tick=1.0)
+    kept, base = back.scenes
+    facing = 360 - math.degrees(math.atan2(20, 2))
+    assert kept.compass_deg == pytest.approx(facing)
+    north = 20 * math.cos(math.radians(30)) - 10
+    assert centres(kept) == [
+        ("{1}", pytest.approx(0.0, abs=1e-9), pytest.approx(math.sqrt(404))),
+        (
+            "{2}",
+            pytest.approx(360 - math.degrees(math.atan2(40, north)) - facing),
+            pytest.approx(math.hypot(40, north)),
+        ),
+    ]
+    assert kept.heading_deg == 270.0 and kept.reference.bypass is Bypass.LEFT
+    assert base.landmarks[0].objects[0].kind is ObjectKind.BASE
+
+
 def test_mirror_is_the_default_and_differs() -> None:
     mirror = reverse_route(DIRECT, min_period_ticks=0)
     assert mirror.meta["reverse"]["method"] == "mirror"
@@ -150,7 +188,7 @@ def test_mirror_is_the_default_and_differs() -> None:
 
 
 def test_speed_scales_the_layout() -> None:
-    # At 2 cells per tick P3 = (60, 10): D is 35 west and 4 north.
+    # At 2 cells per tick P3 = (60, 10): D is 35 west and 4 north, 6.5 deg right of west.
     back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", speed_cells_per_tick=2.0)
     [(_, _, dist)] = centres(back.scenes[0])
     assert dist == pytest.approx(math.hypot(35, 4))

@@ -201,7 +201,10 @@ def _returns_within(
 
 
 def passing_starts(
-    ticks: np.ndarray, tracks: Sequence[LandmarkTrack], config: SceneConfig
+    ticks: np.ndarray,
+    headings: np.ndarray,
+    tracks: Sequence[LandmarkTrack],
+    config: SceneConfig,
 ) -> list[int]:
     """Frame indices where segments start because a landmark was gone around.
 
@@ -224,6 +227,7 @@ def passing_starts(
     )
     starts = [0]
     passed: frozenset[str] = frozenset()
+    left: list[_Left] = []
     for last, track in exits:
         start = starts[-1]
         if last < start:
@@ -234,10 +238,35 @@ def passing_starts(
             nearest <= config.passed_max_cells
             and _approached(track, span)
             and not _seen_again(track, span, passed, config)
+            and not _behind(track, span[0], left, config)
         ):
             starts.append(last + 1)
             passed = track.keys
+            left.append((track.keys, _back_deg(headings, last + 1)))
     return starts
+
+
+_Left = tuple[frozenset[str], float]
+"""A reference gone around: its ids and the compass direction back to it (the heading the
+animat left it on, turned by 180 degrees)."""
+
+
+def _back_deg(headings: np.ndarray, frame: int) -> float:
+    """The way back to a landmark left at ``frame``: the heading there turned by 180."""
+    return wrap_heading_deg(float(headings[min(frame, headings.size - 1)]) + 180.0)
+
+
+def _behind(
+    track: LandmarkTrack, position: int, left: Sequence[_Left], config: SceneConfig
+) -> bool:
+    """Whether the scout would not take the track's landmark for a reference: it shares an
+    id with a reference gone around and lies (at ``position``) within ``passed_cone_deg``
+    of the way back to it."""
+    return config.passed_cone_deg > 0 and any(
+        track.keys & keys
+        and abs(wrap_dir_deg(track.azimuths[position] - back)) <= config.passed_cone_deg
+        for keys, back in left
+    )
 
 
 SEGMENTATIONS = ("heading", "passing", "both")
@@ -264,7 +293,7 @@ def _segment(
 ) -> list[int]:
     if segmentation == "heading":
         return segment_starts(ticks, headings, config)
-    passing = passing_starts(ticks, tracks, config)
+    passing = passing_starts(ticks, headings, tracks, config)
     if segmentation == "passing":
         return _merge_short(ticks, passing, config)
     return _merge_short(ticks, sorted({*passing, *segment_starts(ticks, headings, config)}), config)
@@ -440,8 +469,10 @@ def _closest_track(
     last: int,
     config: SceneConfig,
     passed: frozenset[str] = frozenset(),
+    left: Sequence[_Left] = (),
 ) -> tuple[LandmarkTrack, int, Bypass] | None:
-    """The landmark that came closest in frames ``first..last``, if it came within "close".
+    """The landmark that came closest in frames ``first..last``, if it came within "close"
+    (leaving out those the scout would not take, :func:`_behind`).
 
     Returns its track, the position (into the track's lists) of its first sighting in that
     span, and its bypass side: the side where it left the view (when it did so at a side
@@ -458,6 +489,7 @@ def _closest_track(
             track.dists[nearest] > config.close_max_cells
             or not _approached(track, span)
             or _seen_again(track, span, passed, config)
+            or _behind(track, span[0], left, config)
         ):
             continue
         end = span[-1]
@@ -491,6 +523,7 @@ def _retaken(
     last: int,
     config: SceneConfig,
     passed: frozenset[str],
+    left: Sequence[_Left],
 ) -> tuple[int, _Reference] | None:
     """Where the segment's reference is taken again after it left the view at its edge.
 
@@ -507,7 +540,7 @@ def _retaken(
     it left the view on. ``None`` when there is no such split (or a part would be shorter
     than ``min_segment_ticks``).
     """
-    closest = _closest_track(tracks, first, last, config, passed)
+    closest = _closest_track(tracks, first, last, config, passed, left)
     if closest is None:
         return None
     track, position, _ = closest
@@ -736,6 +769,7 @@ def _scenes(
     final_index = ticks.size - 1
     scenes: list[Scene] = []
     references: list[dict[str, Any]] = []
+    left: list[_Left] = []
     goal_at = [_is_resource_visible(window.view(memorise)) is not None for *_, memorise in segments]
     for k, (start, end, memorise) in enumerate(segments):
         landmarks = window.view(memorise)
@@ -756,7 +790,9 @@ def _scenes(
             # (a segment shorter than min_segment_ticks before it becomes the goal scene)
             if cut > memorise and ticks[cut] - ticks[start] >= config.min_segment_ticks:
                 scenes.extend(
-                    _scenes_of(window, start, cut, memorise, landmarks, config, references, tracks)
+                    _scenes_of(
+                        window, start, cut, memorise, landmarks, config, references, left, tracks
+                    )
                 )
                 start = cut
             landmarks = window.view(cut)
@@ -770,7 +806,9 @@ def _scenes(
             )
             break
         scenes.extend(
-            _scenes_of(window, start, end_index, memorise, landmarks, config, references, tracks)
+            _scenes_of(
+                window, start, end_index, memorise, landmarks, config, references, left, tracks
+            )
         )
     return scenes, references, resource_tick is not None
 
@@ -852,21 +890,39 @@ def _scenes_of(
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
     references: list[dict[str, Any]],
+    left: list[_Left],
     tracks: Sequence[LandmarkTrack] | None,
 ) -> list[Scene]:
     """The scene of a segment, or two when its reference is taken again (:func:`_retaken`)."""
-    split = (
-        None
-        if tracks is None
-        else _retaken(tracks, window.ticks, memorise, end_index, config, _passed_keys(references))
-    )
+    if tracks is None:
+        split = None
+    else:
+        _leave(window, start, references, left)
+        split = _retaken(
+            tracks, window.ticks, memorise, end_index, config, _passed_keys(references), left
+        )
     if split is None:
-        return [_scene(window, start, end_index, memorise, landmarks, config, references, tracks)]
+        return [
+            _scene(window, start, end_index, memorise, landmarks, config, references, left, tracks)
+        ]
     frame, reference = split
+    first = _scene(
+        window, start, frame, memorise, landmarks, config, references, left, tracks, reference
+    )
     return [
-        _scene(window, start, frame, memorise, landmarks, config, references, tracks, reference),
-        _scene(window, frame, end_index, frame, window.view(frame), config, references, tracks),
+        first,
+        _scene(
+            window, frame, end_index, frame, window.view(frame), config, references, left, tracks
+        ),
     ]
+
+
+def _leave(
+    window: _Window, start: int, references: list[dict[str, Any]], left: list[_Left]
+) -> None:
+    """A segment starts at frame ``start``: the last reference chosen was left there."""
+    if len(left) < len(references):
+        left.append((_passed_keys(references), _back_deg(window.headings, start)))
 
 
 def _scene(
@@ -877,13 +933,17 @@ def _scene(
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
     references: list[dict[str, Any]],
+    left: list[_Left],
     tracks: Sequence[LandmarkTrack] | None,
     reference: _Reference | None = None,
 ) -> Scene:
     index: int | None
     bypass: Bypass | None
     if reference is None and tracks is not None:
-        closest = _closest_track(tracks, memorise, end_index, config, _passed_keys(references))
+        _leave(window, start, references, left)
+        closest = _closest_track(
+            tracks, memorise, end_index, config, _passed_keys(references), left
+        )
         if closest is not None:
             track, position, side = closest
             if start > 0:  # a later segment: it starts where the animat left a landmark

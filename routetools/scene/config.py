@@ -94,6 +94,10 @@ class SceneConfig:
             that scene's view no earlier; 0: at the segment's start).
         fov_deg: the camera's or locator's field of view (for the reference choice).
         reference_max_dir_deg: the scout prefers reference candidates within this bearing.
+        passed_cone_deg: the scout takes no landmark for a new reference that shares an id
+            with a reference it has gone around and lies within this of the way back to
+            it (the compass heading it left that reference on, turned by 180 degrees);
+            route building without events follows it (0: off).
     """
 
     delta_cells: float = 8.0
@@ -119,9 +123,10 @@ class SceneConfig:
     min_segment_ticks: int = 10
     swerve_ticks: int = 20
     passed_max_cells: float = 10.0
-    depart_ticks: int = 20
+    depart_ticks: int = 18
     fov_deg: float = 120.0
     reference_max_dir_deg: float = 45.0
+    passed_cone_deg: float = 60.0
 
     def __post_init__(self) -> None:
         problems = config_problems(self)
@@ -234,6 +239,10 @@ def config_problems(config: SceneConfig) -> list[str]:
     ):
         if not 0 < values[name] <= limit:
             problems.append(f"{name}: expected a number in (0, {limit}], got {values[name]!r}")
+    if not 0 <= values["passed_cone_deg"] <= 180:
+        problems.append(
+            f"passed_cone_deg: expected a number in [0, 180], got {values['passed_cone_deg']!r}"
+        )
     if not 0 <= values["match_threshold"] <= 1:
         problems.append(
             f"match_threshold: expected a number in [0, 1], got {values['match_threshold']!r}"

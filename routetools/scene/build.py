@@ -639,30 +639,36 @@ def _is_resource_visible(landmarks: tuple[Landmark, ...]) -> int | None:
     return None
 
 
-def _before_final_approach(
-    seen: dict[int, tuple[Landmark, ...]], config: SceneConfig
-) -> dict[int, tuple[Landmark, ...]]:
-    """``seen`` without the resource before it comes into view for the last time.
+def _resource_visits(
+    ticks: np.ndarray, seen: dict[int, tuple[Landmark, ...]], config: SceneConfig
+) -> tuple[dict[int, int], int | None]:
+    """The resource scenes of a run without events, as the scout memorises them.
 
-    The last stretch of frames showing the resource, with gaps of at most
-    ``swerve_ticks`` (an obstacle swerve), is the approach the route leads to; a resource
-    seen before that and lost from view again (the animat went on elsewhere) was not
-    reached from there, so those sightings do not end the route.
+    The scout memorises a scene with the resource as reference whenever the resource comes
+    into view, and goes to it; with the resource out of view for more than
+    ``goal_lost_ticks`` it gives up and memorises a new scene. So each stretch of frames
+    showing the resource (gaps of at most ``goal_lost_ticks`` kept) but the last is a
+    *detour*: returned as its first frame index -> the frame index where the resource
+    counts as lost (the first frame more than ``goal_lost_ticks`` after the stretch's
+    last sighting). The last stretch is the approach the route leads to: returned is its
+    first tick (``None`` when the resource is never seen).
     """
     shown = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
     if not shown:
-        return seen
-    begin = shown[-1]
-    for tick in reversed(shown[:-1]):
-        if begin - tick > config.swerve_ticks:
-            break
-        begin = tick
-    return {
-        tick: landmarks
-        if tick >= begin
-        else tuple(lm for lm in landmarks if landmark_kind(lm) is not ObjectKind.RESOURCE)
-        for tick, landmarks in seen.items()
+        return {}, None
+    stretches = [[shown[0], shown[0]]]
+    for tick in shown[1:]:
+        if tick - stretches[-1][1] > config.goal_lost_ticks:
+            stretches.append([tick, tick])
+        else:
+            stretches[-1][1] = tick
+    detours = {
+        int(np.searchsorted(ticks, first)): int(
+            np.searchsorted(ticks, last + config.goal_lost_ticks, side="right")
+        )
+        for first, last in stretches[:-1]
     }
+    return detours, stretches[-1][0]
 
 
 @dataclass(frozen=True, slots=True)
@@ -674,6 +680,11 @@ class _Window:
     compass: np.ndarray  # NaN where unknown
     seen: dict[int, tuple[Landmark, ...]]  # the landmarks seen at each tick (no base)
     heading_source: str
+    detours: dict[int, int] = dataclasses.field(default_factory=dict)
+    """Without events: the resource scenes before the final approach, each as its first
+    frame -> the frame where the resource counts as lost (:func:`_resource_visits`)."""
+    approach_tick: int | None = None
+    """Without events: where the final approach to the resource starts."""
 
     def view(self, index: int) -> tuple[Landmark, ...]:
         return self.seen.get(int(self.ticks[index]), ())
@@ -727,10 +738,13 @@ def _segment_window(
     if memorised:
         starts = sorted({int(np.searchsorted(ticks, t, side="left")) for t in memorised})
         return window, "events", [s for s in starts if s < ticks.size], None
-    window = dataclasses.replace(window, seen=_before_final_approach(window.seen, config))
+    detours, approach = _resource_visits(ticks, window.seen, config)
+    window = dataclasses.replace(window, detours=detours, approach_tick=approach)
     tracks = track_landmarks(ticks.tolist(), window.headings, window.seen)
-    starts = _segment(segmentation, ticks, window.headings, tracks, config)
-    return window, segmentation, starts, tracks
+    starts = set(_segment(segmentation, ticks, window.headings, tracks, config))
+    for first, lost in detours.items():  # going to the resource, the scout memorises nothing
+        starts = {s for s in starts if not first < s < lost} | {first, lost}
+    return window, segmentation, sorted(starts), tracks
 
 
 def _memorise_frames(window: _Window, starts: list[int], where: str) -> list[tuple[int, int, int]]:
@@ -766,6 +780,8 @@ def _scenes(
     ticks, seen = window.ticks, window.seen
     resource_ticks = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
     resource_tick = resource_ticks[0] if resource_ticks else None
+    if window.approach_tick is not None:
+        resource_tick = window.approach_tick
     final_index = ticks.size - 1
     scenes: list[Scene] = []
     references: list[dict[str, Any]] = []
@@ -774,6 +790,15 @@ def _scenes(
     for k, (start, end, memorise) in enumerate(segments):
         landmarks = window.view(memorise)
         end_index = min(end, final_index)  # the next segment's first frame ends this one
+        if start in window.detours:  # a resource scene before the final approach
+            goal_index = _is_resource_visible(landmarks)
+            assert goal_index is not None
+            scenes.append(
+                _goal_scene(
+                    window, start, end_index, memorise, landmarks, goal_index, config, references
+                )
+            )
+            continue
         goal_index = _is_resource_visible(landmarks)
         # With events, a later memorised scene that shows the resource is the goal scene;
         # otherwise the segment is cut where the resource first comes into view.
@@ -946,7 +971,8 @@ def _scene(
         )
         if closest is not None:
             track, position, side = closest
-            if start > 0:  # a later segment: it starts where the animat left a landmark
+            # a later segment starts where the animat left a landmark (not the resource)
+            if start > 0 and start not in window.detours.values():
                 reference = (*_departed(window, track, position, start, end_index, config), side)
             else:
                 reference = (track.frames[position], track.members[position], side)

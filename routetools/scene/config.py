@@ -98,6 +98,10 @@ class SceneConfig:
             with a reference it has gone around and lies within this of the way back to
             it (the compass heading it left that reference on, turned by 180 degrees);
             route building without events follows it (0: off).
+        goal_lost_ticks: the scout gives up going to the resource when it has been out of
+            view this long, and memorises a new scene; route building without events
+            makes a resource scene of each stretch of frames showing the resource (gaps
+            this long at most), the last one ending the route.
     """
 
     delta_cells: float = 8.0
@@ -127,6 +131,7 @@ class SceneConfig:
     fov_deg: float = 120.0
     reference_max_dir_deg: float = 45.0
     passed_cone_deg: float = 60.0
+    goal_lost_ticks: int = 40
 
     def __post_init__(self) -> None:
         problems = config_problems(self)
@@ -175,8 +180,14 @@ _INT_FIELDS = (
     "max_order_violations",
     "swerve_ticks",
     "depart_ticks",
+    "goal_lost_ticks",
 )
-_INT_MINIMUM = {"max_order_violations": 0, "swerve_ticks": 0, "depart_ticks": 0}
+_INT_MINIMUM = {
+    "max_order_violations": 0,
+    "swerve_ticks": 0,
+    "depart_ticks": 0,
+    "goal_lost_ticks": 0,
+}
 _WEIGHTS = (
     "weight_presence",
     "weight_order",

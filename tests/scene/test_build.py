@@ -273,11 +273,15 @@ def test_a_straight_run_past_three_landmarks_builds_three_scenes() -> None:
     assert len(build_route(make_run(poses, discs), CONFIG, segmentation="heading").scenes) == 1
 
 
-def test_a_resource_glimpsed_and_lost_again_does_not_end_the_route() -> None:
+def test_a_resource_glimpsed_and_lost_again_is_a_scene_but_does_not_end_the_route() -> None:
     # The resource at (-30, 20) is in view from (0, y) while atan2(30, 20 - y) <= 60
     # degrees, i.e. y <= 20 - 30 / tan(60) = 2.68: ticks 0-2; the animat goes on north past
     # the three landmarks, and the resource at (0, 170) comes into view 60 cells away, at
-    # y = 110 (tick 110). Only that last approach ends the route.
+    # y = 110 (tick 110). The scout memorises a resource scene at tick 0 and goes for it;
+    # out of view for more than goal_lost_ticks (40) it is lost at tick 43, the first frame
+    # more than 40 ticks after tick 2. Landmark 1, passed meanwhile (it leaves the view at
+    # tick 30), makes no scene; landmarks 2 and 3 do (2 leaves the view at tick
+    # floor(72 - 4 / tan(60)) + 1 = 70). Only the last approach ends the route.
     poses, discs = three_landmarks_run(with_swerves=False)
     resources = [Disc("resource", "resource", -30, 20), Disc("resource", "resource", 0, 170)]
     run = make_run(poses, [*discs, *resources])
@@ -285,12 +289,13 @@ def test_a_resource_glimpsed_and_lost_again_does_not_end_the_route() -> None:
     assert shown == [0, 1, 2, *range(110, poses[-1].tick + 1)]
     route = build_route(run, CONFIG)
     assert summary(route) == [
-        ("{1}", "left"),
+        ("{resource}", "none"),
         ("{2}", "right"),
         ("{3}", "left"),
         ("{resource}", "none"),
     ]
-    assert route.scenes[-1].t_start_tick == 110
+    assert [s.t_start_tick for s in route.scenes] == [0, 43, 70, 110]
+    assert route.scenes[0].t_end_tick == 43
     # With the scout's events the memorised scenes decide: one at tick 0, which shows it.
     events = [{"tick": 0, "type": "scene_memorised"}]
     assert summary(build_route(make_run(poses, [*discs, *resources], events), CONFIG)) == [

@@ -639,36 +639,61 @@ def _is_resource_visible(landmarks: tuple[Landmark, ...]) -> int | None:
     return None
 
 
+@dataclass(frozen=True, slots=True)
+class _Visits:
+    """The resource as the scout meets it in a run without events (frame indices)."""
+
+    detours: dict[int, int]
+    """Each resource scene before the final approach: its first frame -> the frame where
+    the resource counts as lost."""
+    glimpses: tuple[int, ...]
+    """Frames where a segment starts because the resource was seen for one frame only."""
+    approach_tick: int | None
+    """Where the final approach (the route's last scene) starts; ``None``: never seen."""
+
+
 def _resource_visits(
     ticks: np.ndarray, seen: dict[int, tuple[Landmark, ...]], config: SceneConfig
-) -> tuple[dict[int, int], int | None]:
-    """The resource scenes of a run without events, as the scout memorises them.
+) -> _Visits:
+    """Where the scout memorises resource scenes, from the frames alone.
 
-    The scout memorises a scene with the resource as reference whenever the resource comes
-    into view, and goes to it; with the resource out of view for more than
-    ``goal_lost_ticks`` it gives up and memorises a new scene. So each stretch of frames
-    showing the resource (gaps of at most ``goal_lost_ticks`` kept) but the last is a
-    *detour*: returned as its first frame index -> the frame index where the resource
-    counts as lost (the first frame more than ``goal_lost_ticks`` after the stretch's
-    last sighting). The last stretch is the approach the route leads to: returned is its
-    first tick (``None`` when the resource is never seen).
+    The resource in view makes the scout leave its scene; seen still at the next frame, it
+    memorises a scene with the resource as reference and goes to it (until the resource
+    has been out of view for more than ``goal_lost_ticks``: it is lost, and a new scene
+    follows); gone at the next frame, it was only glimpsed, and the scout memorises a new
+    scene there with the landmarks in view. The last stretch of frames showing the
+    resource (gaps of at most ``goal_lost_ticks``) is the approach the route leads to
+    (failing a stretch, the last glimpse); the stretches before it are *detours*.
     """
-    shown = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
-    if not shown:
-        return {}, None
-    stretches = [[shown[0], shown[0]]]
-    for tick in shown[1:]:
-        if tick - stretches[-1][1] > config.goal_lost_ticks:
-            stretches.append([tick, tick])
-        else:
-            stretches[-1][1] = tick
-    detours = {
-        int(np.searchsorted(ticks, first)): int(
-            np.searchsorted(ticks, last + config.goal_lost_ticks, side="right")
-        )
-        for first, last in stretches[:-1]
-    }
-    return detours, stretches[-1][0]
+    n = ticks.size
+    visible = [_is_resource_visible(seen.get(int(t), ())) is not None for t in ticks]
+    stretches: list[tuple[int, int]] = []  # first frame, frame where it is lost
+    glimpses: list[int] = []
+    going: list[int] | None = None  # first and last frame showing it, going to it
+    for index in range(n):
+        if going is None:
+            if visible[index] and index + 1 < n and not visible[index + 1]:
+                glimpses.append(index + 1)
+            elif visible[index]:
+                going = [index, index]
+        elif visible[index]:
+            going[1] = index
+        elif ticks[index] - ticks[going[1]] > config.goal_lost_ticks:
+            stretches.append((going[0], index))
+            going = None
+    if going is not None:
+        approach: int | None = going[0]
+    elif stretches:
+        approach = stretches.pop()[0]
+    elif glimpses:
+        approach = glimpses.pop() - 1
+    else:
+        approach = None
+    return _Visits(
+        detours=dict(stretches),
+        glimpses=tuple(g for g in glimpses if approach is None or g <= approach),
+        approach_tick=None if approach is None else int(ticks[approach]),
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -680,14 +705,16 @@ class _Window:
     compass: np.ndarray  # NaN where unknown
     seen: dict[int, tuple[Landmark, ...]]  # the landmarks seen at each tick (no base)
     heading_source: str
-    detours: dict[int, int] = dataclasses.field(default_factory=dict)
-    """Without events: the resource scenes before the final approach, each as its first
-    frame -> the frame where the resource counts as lost (:func:`_resource_visits`)."""
-    approach_tick: int | None = None
-    """Without events: where the final approach to the resource starts."""
+    visits: _Visits | None = None  # without events: the resource as the scout meets it
 
     def view(self, index: int) -> tuple[Landmark, ...]:
         return self.seen.get(int(self.ticks[index]), ())
+
+    def resumed(self, index: int) -> bool:
+        """Whether a segment starting at frame ``index`` follows the resource lost or
+        glimpsed (the scout memorises at once, it has no landmark to move clear of)."""
+        visits = self.visits
+        return visits is not None and (index in visits.glimpses or index in visits.detours.values())
 
 
 def _observe(run: Run, config: SceneConfig, where: str) -> _Window:
@@ -738,11 +765,11 @@ def _segment_window(
     if memorised:
         starts = sorted({int(np.searchsorted(ticks, t, side="left")) for t in memorised})
         return window, "events", [s for s in starts if s < ticks.size], None
-    detours, approach = _resource_visits(ticks, window.seen, config)
-    window = dataclasses.replace(window, detours=detours, approach_tick=approach)
+    visits = _resource_visits(ticks, window.seen, config)
+    window = dataclasses.replace(window, visits=visits)
     tracks = track_landmarks(ticks.tolist(), window.headings, window.seen)
-    starts = set(_segment(segmentation, ticks, window.headings, tracks, config))
-    for first, lost in detours.items():  # going to the resource, the scout memorises nothing
+    starts = {*_segment(segmentation, ticks, window.headings, tracks, config), *visits.glimpses}
+    for first, lost in visits.detours.items():  # going to the resource it memorises nothing
         starts = {s for s in starts if not first < s < lost} | {first, lost}
     return window, segmentation, sorted(starts), tracks
 
@@ -780,8 +807,9 @@ def _scenes(
     ticks, seen = window.ticks, window.seen
     resource_ticks = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
     resource_tick = resource_ticks[0] if resource_ticks else None
-    if window.approach_tick is not None:
-        resource_tick = window.approach_tick
+    detours = window.visits.detours if window.visits is not None else {}
+    if window.visits is not None:
+        resource_tick = window.visits.approach_tick
     final_index = ticks.size - 1
     scenes: list[Scene] = []
     references: list[dict[str, Any]] = []
@@ -790,7 +818,7 @@ def _scenes(
     for k, (start, end, memorise) in enumerate(segments):
         landmarks = window.view(memorise)
         end_index = min(end, final_index)  # the next segment's first frame ends this one
-        if start in window.detours:  # a resource scene before the final approach
+        if start in detours:  # a resource scene before the final approach
             goal_index = _is_resource_visible(landmarks)
             assert goal_index is not None
             scenes.append(
@@ -924,7 +952,13 @@ def _scenes_of(
     else:
         _leave(window, start, references, left)
         split = _retaken(
-            tracks, window.ticks, memorise, end_index, config, _passed_keys(references), left
+            tracks,
+            window.ticks,
+            memorise,
+            end_index,
+            config,
+            _gone_around(window, start, references),
+            left,
         )
     if split is None:
         return [
@@ -940,6 +974,12 @@ def _scenes_of(
             window, frame, end_index, frame, window.view(frame), config, references, left, tracks
         ),
     ]
+
+
+def _gone_around(window: _Window, start: int, references: list[dict[str, Any]]) -> frozenset[str]:
+    """The ids of the landmark just gone around when a segment starts at ``start``: the
+    last reference, unless the segment follows the resource lost or glimpsed."""
+    return frozenset() if window.resumed(start) else _passed_keys(references)
 
 
 def _leave(
@@ -967,12 +1007,12 @@ def _scene(
     if reference is None and tracks is not None:
         _leave(window, start, references, left)
         closest = _closest_track(
-            tracks, memorise, end_index, config, _passed_keys(references), left
+            tracks, memorise, end_index, config, _gone_around(window, start, references), left
         )
         if closest is not None:
             track, position, side = closest
             # a later segment starts where the animat left a landmark (not the resource)
-            if start > 0 and start not in window.detours.values():
+            if start > 0 and not window.resumed(start):
                 reference = (*_departed(window, track, position, start, end_index, config), side)
             else:
                 reference = (track.frames[position], track.members[position], side)

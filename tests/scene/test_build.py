@@ -303,6 +303,32 @@ def test_a_resource_glimpsed_and_lost_again_is_a_scene_but_does_not_end_the_rout
     ]
 
 
+def test_a_resource_glimpsed_for_one_frame_starts_a_new_scene_at_once() -> None:
+    # A resource at (-20, 100) is seen at tick 55 only (through a gap, say), 49 cells away
+    # at -24 degrees: the scout leaves its scene of landmark 2 (at (-4, 72)), does not see
+    # the resource at the next frame, and memorises a new scene there, at tick 56, at once
+    # (nothing to move clear of): landmark 2 again, hypot(4, 72 - 56) = 16.49 cells ahead.
+    # The scene of landmark 2 before it is memorised depart_ticks (18) after landmark 1
+    # left the view at tick 30: hypot(4, 72 - 48) = 24.33 cells away.
+    poses, discs = three_landmarks_run(with_swerves=False)
+    resources = [Disc("resource", "resource", -20, 100), Disc("resource", "resource", 0, 170)]
+    run = make_run(poses, [*discs, *resources])
+    sightings = run.sightings
+    keep = (sightings["kind"] != "resource") | sightings["tick"].isin([55, *range(110, 116)])
+    run = dataclasses.replace(run, sightings=sightings[keep].reset_index(drop=True))
+    route = build_route(run, CONFIG)
+    assert summary(route) == [
+        ("{1}", "left"),
+        ("{2}", "right"),
+        ("{2}", "right"),
+        ("{3}", "left"),
+        ("{resource}", "none"),
+    ]
+    assert [s.t_start_tick for s in route.scenes] == [0, 30, 56, 70, 110]
+    distances = [route.scenes[k].reference.objects[0].center.dist_cells for k in (1, 2)]
+    assert distances == pytest.approx([math.hypot(4, 24), math.hypot(4, 16)])
+
+
 def test_obstacle_swerves_in_clutter_build_no_extra_scenes() -> None:
     poses, discs = three_landmarks_run(with_swerves=True)
     run = make_run(poses, discs)

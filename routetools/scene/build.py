@@ -238,7 +238,7 @@ def passing_starts(
             nearest <= config.passed_max_cells
             and _approached(track, span)
             and not _seen_again(track, span, passed, config)
-            and not _behind(track, span[0], left, config)
+            and not _behind(track.keys, track.azimuths[span[0]], left, config)
         ):
             starts.append(last + 1)
             passed = track.keys
@@ -257,16 +257,47 @@ def _back_deg(headings: np.ndarray, frame: int) -> float:
 
 
 def _behind(
-    track: LandmarkTrack, position: int, left: Sequence[_Left], config: SceneConfig
+    ids: frozenset[str], azimuth_deg: float, left: Sequence[_Left], config: SceneConfig
 ) -> bool:
-    """Whether the scout would not take the track's landmark for a reference: it shares an
-    id with a reference gone around and lies (at ``position``) within ``passed_cone_deg``
-    of the way back to it."""
+    """Whether the scout would not take a landmark (its ids, seen in compass direction
+    ``azimuth_deg``) for a reference: it shares an id with a reference gone around and
+    lies within ``passed_cone_deg`` of the way back to it."""
     return config.passed_cone_deg > 0 and any(
-        track.keys & keys
-        and abs(wrap_dir_deg(track.azimuths[position] - back)) <= config.passed_cone_deg
+        ids & keys and abs(wrap_dir_deg(azimuth_deg - back)) <= config.passed_cone_deg
         for keys, back in left
     )
+
+
+def _choose_open(
+    window: _Window,
+    frame: int,
+    landmarks: tuple[Landmark, ...],
+    left: Sequence[_Left],
+    config: SceneConfig,
+) -> int | None:
+    """:func:`choose_reference` among the landmarks seen at ``frame`` that are not
+    :func:`_behind` (the scout's own choice)."""
+    keep = _not_behind(window, frame, landmarks, left, config)
+    index = choose_reference([landmarks[i] for i in keep], config, goal_kind=None)
+    return None if index is None else keep[index]
+
+
+def _not_behind(
+    window: _Window,
+    frame: int,
+    landmarks: tuple[Landmark, ...],
+    left: Sequence[_Left],
+    config: SceneConfig,
+) -> list[int]:
+    """The indices of ``landmarks`` (seen at ``frame``) that are not :func:`_behind`."""
+    keep = []
+    for index, landmark in enumerate(landmarks):
+        where = landmark_bearing(landmark)
+        keys = frozenset(id_key(obj.id) for obj in landmark.objects)
+        azimuth = float(window.headings[frame]) + (where.dir_deg if where is not None else 0.0)
+        if where is None or not _behind(keys, azimuth, left, config):
+            keep.append(index)
+    return keep
 
 
 SEGMENTATIONS = ("heading", "passing", "both")
@@ -489,7 +520,7 @@ def _closest_track(
             track.dists[nearest] > config.close_max_cells
             or not _approached(track, span)
             or _seen_again(track, span, passed, config)
-            or _behind(track, span[0], left, config)
+            or _behind(track.keys, track.azimuths[span[0]], left, config)
         ):
             continue
         end = span[-1]
@@ -1023,17 +1054,26 @@ def _scene(
         rule = "closest"
     else:
         frame_ticks = [int(t) for t in window.ticks[memorise : end_index + 1]]
+        keep = list(range(len(landmarks)))
+        if tracks is not None:
+            keep = _not_behind(window, memorise, landmarks, left, config)
         index, bypass, rule = _choose_passed(
-            landmarks, frame_ticks, window.seen, config, closest_first=tracks is None
+            tuple(landmarks[i] for i in keep),
+            frame_ticks,
+            window.seen,
+            config,
+            closest_first=tracks is None,
         )
+        index = None if index is None else keep[index]
     if index is None:
         used = [i for ref in references for i in ref["ids"]]
-        index = choose_reference(landmarks, config, exclude=used, goal_kind=None)
-        if index is None and tracks is not None:
-            # the scout memorises when it sees a landmark it has not gone around yet
-            for later in range(memorise + 1, end_index + 1):
+        if tracks is None:
+            index = choose_reference(landmarks, config, exclude=used, goal_kind=None)
+        else:
+            # the scout memorises when it sees a landmark it may take (not behind it)
+            for later in range(memorise, end_index + 1):
                 view = window.view(later)
-                index = choose_reference(view, config, exclude=used, goal_kind=None)
+                index = _choose_open(window, later, view, left, config)
                 if index is not None:
                     memorise, landmarks = later, view
                     break

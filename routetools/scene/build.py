@@ -88,6 +88,18 @@ from routetools.scene.observe import (
     objects_by_tick,
 )
 from routetools.scene.reference import choose_reference
+from routetools.scene.scout import (
+    Left,
+    Visits,
+    back_deg,
+    behind,
+    choose_open,
+    open_indices,
+    replay_scout,
+    resource_index,
+    resource_visits,
+    side_of,
+)
 from routetools.scene.tracks import LandmarkTrack, track_landmarks
 
 __all__ = [
@@ -227,7 +239,7 @@ def passing_starts(
     )
     starts = [0]
     passed: frozenset[str] = frozenset()
-    left: list[_Left] = []
+    left: list[Left] = []
     for last, track in exits:
         start = starts[-1]
         if last < start:
@@ -238,72 +250,18 @@ def passing_starts(
             nearest <= config.passed_max_cells
             and _approached(track, span)
             and not _seen_again(track, span, passed, config)
-            and not _behind(track.keys, track.azimuths[span[0]], left, config)
+            and not behind(track.keys, track.azimuths[span[0]], left, config)
         ):
             starts.append(last + 1)
             passed = track.keys
-            left.append((track.keys, _back_deg(headings, last + 1)))
+            left.append((track.keys, back_deg(headings, last + 1)))
     return starts
 
 
-_Left = tuple[frozenset[str], float]
-"""A reference gone around: its ids and the compass direction back to it (the heading the
-animat left it on, turned by 180 degrees)."""
-
-
-def _back_deg(headings: np.ndarray, frame: int) -> float:
-    """The way back to a landmark left at ``frame``: the heading there turned by 180."""
-    return wrap_heading_deg(float(headings[min(frame, headings.size - 1)]) + 180.0)
-
-
-def _behind(
-    ids: frozenset[str], azimuth_deg: float, left: Sequence[_Left], config: SceneConfig
-) -> bool:
-    """Whether the scout would not take a landmark (its ids, seen in compass direction
-    ``azimuth_deg``) for a reference: it shares an id with a reference gone around and
-    lies within ``passed_cone_deg`` of the way back to it."""
-    return config.passed_cone_deg > 0 and any(
-        ids & keys and abs(wrap_dir_deg(azimuth_deg - back)) <= config.passed_cone_deg
-        for keys, back in left
-    )
-
-
-def _choose_open(
-    window: _Window,
-    frame: int,
-    landmarks: tuple[Landmark, ...],
-    left: Sequence[_Left],
-    config: SceneConfig,
-) -> int | None:
-    """:func:`choose_reference` among the landmarks seen at ``frame`` that are not
-    :func:`_behind` (the scout's own choice)."""
-    keep = _not_behind(window, frame, landmarks, left, config)
-    index = choose_reference([landmarks[i] for i in keep], config, goal_kind=None)
-    return None if index is None else keep[index]
-
-
-def _not_behind(
-    window: _Window,
-    frame: int,
-    landmarks: tuple[Landmark, ...],
-    left: Sequence[_Left],
-    config: SceneConfig,
-) -> list[int]:
-    """The indices of ``landmarks`` (seen at ``frame``) that are not :func:`_behind`."""
-    keep = []
-    for index, landmark in enumerate(landmarks):
-        where = landmark_bearing(landmark)
-        keys = frozenset(id_key(obj.id) for obj in landmark.objects)
-        azimuth = float(window.headings[frame]) + (where.dir_deg if where is not None else 0.0)
-        if where is None or not _behind(keys, azimuth, left, config):
-            keep.append(index)
-    return keep
-
-
-SEGMENTATIONS = ("heading", "passing", "both")
+SEGMENTATIONS = ("heading", "passing", "both", "scout")
 """The ways ``scene build`` segments a run without ``scene_memorised`` events."""
 
-DEFAULT_SEGMENTATION = "passing"
+DEFAULT_SEGMENTATION = "scout"
 
 
 def check_segmentation(segmentation: str) -> None:
@@ -407,11 +365,6 @@ def _track(
     return track
 
 
-def _side(dir_deg: float) -> Bypass:
-    # Lost from view on the right = kept on the animat's right = it passes the left side.
-    return Bypass.LEFT if dir_deg >= 0 else Bypass.RIGHT
-
-
 def _choose_passed(
     landmarks: tuple[Landmark, ...],
     frame_ticks: Sequence[int],
@@ -458,11 +411,11 @@ def _choose_passed(
                 k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
             )
             if gone and abs(track.dirs[k]) >= side_limit:
-                passed.append((-(start_dist - nearest), tick, index, _side(track.dirs[k])))
+                passed.append((-(start_dist - nearest), tick, index, side_of(track.dirs[k])))
                 exit_found = True
                 break
         if not exit_found and start_dist - nearest >= config.delta_cells:
-            approached.append((nearest, index, _side(nearest_dir)))
+            approached.append((nearest, index, side_of(nearest_dir)))
     if close and closest_first:
         _, index, side = min(close)
         return index, side, "closest"
@@ -500,10 +453,10 @@ def _closest_track(
     last: int,
     config: SceneConfig,
     passed: frozenset[str] = frozenset(),
-    left: Sequence[_Left] = (),
+    left: Sequence[Left] = (),
 ) -> tuple[LandmarkTrack, int, Bypass] | None:
     """The landmark that came closest in frames ``first..last``, if it came within "close"
-    (leaving out those the scout would not take, :func:`_behind`).
+    (leaving out those the scout would not take, :func:`~routetools.scene.scout.behind`).
 
     Returns its track, the position (into the track's lists) of its first sighting in that
     span, and its bypass side: the side where it left the view (when it did so at a side
@@ -520,12 +473,12 @@ def _closest_track(
             track.dists[nearest] > config.close_max_cells
             or not _approached(track, span)
             or _seen_again(track, span, passed, config)
-            or _behind(track.keys, track.azimuths[span[0]], left, config)
+            or behind(track.keys, track.azimuths[span[0]], left, config)
         ):
             continue
         end = span[-1]
         left_view = end == len(track.frames) - 1 and abs(track.dirs[end]) >= side_limit
-        side = _side(track.dirs[end] if left_view else track.dirs[nearest])
+        side = side_of(track.dirs[end] if left_view else track.dirs[nearest])
         key = (track.dists[nearest], track.frames[span[0]], track.members[span[0]])
         if best is None or key < best[:3]:
             best = (*key, side, track, span[0])
@@ -554,7 +507,7 @@ def _retaken(
     last: int,
     config: SceneConfig,
     passed: frozenset[str],
-    left: Sequence[_Left],
+    left: Sequence[Left],
 ) -> tuple[int, _Reference] | None:
     """Where the segment's reference is taken again after it left the view at its edge.
 
@@ -596,7 +549,7 @@ def _retaken(
             and not _seen_again(earlier, span, passed, config)
         ):
             seen = span[0]
-            return split, (earlier.frames[seen], earlier.members[seen], _side(earlier.dirs[end]))
+            return split, (earlier.frames[seen], earlier.members[seen], side_of(earlier.dirs[end]))
     return None
 
 
@@ -650,8 +603,8 @@ def _exit_side(track: _Track, next_tick: dict[int, int], config: SceneConfig) ->
             k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
         )
         if gone and abs(track.dirs[k]) >= config.fov_deg / 4:
-            return _side(track.dirs[k])
-    return _side(track.dirs[int(np.argmin(track.dists))])
+            return side_of(track.dirs[k])
+    return side_of(track.dirs[int(np.argmin(track.dists))])
 
 
 def _with_reference(
@@ -660,70 +613,6 @@ def _with_reference(
     return tuple(
         dataclasses.replace(lm, bypass=bypass if i == index else None)
         for i, lm in enumerate(landmarks)
-    )
-
-
-def _is_resource_visible(landmarks: tuple[Landmark, ...]) -> int | None:
-    for index, landmark in enumerate(landmarks):
-        if landmark_kind(landmark) is ObjectKind.RESOURCE and landmark_bearing(landmark):
-            return index
-    return None
-
-
-@dataclass(frozen=True, slots=True)
-class _Visits:
-    """The resource as the scout meets it in a run without events (frame indices)."""
-
-    detours: dict[int, int]
-    """Each resource scene before the final approach: its first frame -> the frame where
-    the resource counts as lost."""
-    glimpses: tuple[int, ...]
-    """Frames where a segment starts because the resource was seen for one frame only."""
-    approach_tick: int | None
-    """Where the final approach (the route's last scene) starts; ``None``: never seen."""
-
-
-def _resource_visits(
-    ticks: np.ndarray, seen: dict[int, tuple[Landmark, ...]], config: SceneConfig
-) -> _Visits:
-    """Where the scout memorises resource scenes, from the frames alone.
-
-    The resource in view makes the scout leave its scene; seen still at the next frame, it
-    memorises a scene with the resource as reference and goes to it (until the resource
-    has been out of view for more than ``goal_lost_ticks``: it is lost, and a new scene
-    follows); gone at the next frame, it was only glimpsed, and the scout memorises a new
-    scene there with the landmarks in view. The last stretch of frames showing the
-    resource (gaps of at most ``goal_lost_ticks``) is the approach the route leads to
-    (failing a stretch, the last glimpse); the stretches before it are *detours*.
-    """
-    n = ticks.size
-    visible = [_is_resource_visible(seen.get(int(t), ())) is not None for t in ticks]
-    stretches: list[tuple[int, int]] = []  # first frame, frame where it is lost
-    glimpses: list[int] = []
-    going: list[int] | None = None  # first and last frame showing it, going to it
-    for index in range(n):
-        if going is None:
-            if visible[index] and index + 1 < n and not visible[index + 1]:
-                glimpses.append(index + 1)
-            elif visible[index]:
-                going = [index, index]
-        elif visible[index]:
-            going[1] = index
-        elif ticks[index] - ticks[going[1]] > config.goal_lost_ticks:
-            stretches.append((going[0], index))
-            going = None
-    if going is not None:
-        approach: int | None = going[0]
-    elif stretches:
-        approach = stretches.pop()[0]
-    elif glimpses:
-        approach = glimpses.pop() - 1
-    else:
-        approach = None
-    return _Visits(
-        detours=dict(stretches),
-        glimpses=tuple(g for g in glimpses if approach is None or g <= approach),
-        approach_tick=None if approach is None else int(ticks[approach]),
     )
 
 
@@ -736,16 +625,15 @@ class _Window:
     compass: np.ndarray  # NaN where unknown
     seen: dict[int, tuple[Landmark, ...]]  # the landmarks seen at each tick (no base)
     heading_source: str
-    visits: _Visits | None = None  # without events: the resource as the scout meets it
+    visits: Visits | None = None  # without events: the resource as the scout meets it
 
     def view(self, index: int) -> tuple[Landmark, ...]:
         return self.seen.get(int(self.ticks[index]), ())
 
     def resumed(self, index: int) -> bool:
         """Whether a segment starting at frame ``index`` follows the resource lost or
-        glimpsed (the scout memorises at once, it has no landmark to move clear of)."""
-        visits = self.visits
-        return visits is not None and (index in visits.glimpses or index in visits.detours.values())
+        glimpsed (:meth:`Visits.resumed`)."""
+        return self.visits is not None and self.visits.resumed(index)
 
 
 def _observe(run: Run, config: SceneConfig, where: str) -> _Window:
@@ -796,8 +684,10 @@ def _segment_window(
     if memorised:
         starts = sorted({int(np.searchsorted(ticks, t, side="left")) for t in memorised})
         return window, "events", [s for s in starts if s < ticks.size], None
-    visits = _resource_visits(ticks, window.seen, config)
+    visits = resource_visits(ticks, window.seen, config)
     window = dataclasses.replace(window, visits=visits)
+    if segmentation == "scout":
+        return window, segmentation, [], None
     tracks = track_landmarks(ticks.tolist(), window.headings, window.seen)
     starts = {*_segment(segmentation, ticks, window.headings, tracks, config), *visits.glimpses}
     for first, lost in visits.detours.items():  # going to the resource it memorises nothing
@@ -836,7 +726,7 @@ def _scenes(
     """Steps 3-5: a scene per segment, up to the goal scene; the references chosen, and
     whether the resource was seen."""
     ticks, seen = window.ticks, window.seen
-    resource_ticks = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
+    resource_ticks = [t for t in sorted(seen) if resource_index(seen[t]) is not None]
     resource_tick = resource_ticks[0] if resource_ticks else None
     detours = window.visits.detours if window.visits is not None else {}
     if window.visits is not None:
@@ -844,13 +734,13 @@ def _scenes(
     final_index = ticks.size - 1
     scenes: list[Scene] = []
     references: list[dict[str, Any]] = []
-    left: list[_Left] = []
-    goal_at = [_is_resource_visible(window.view(memorise)) is not None for *_, memorise in segments]
+    left: list[Left] = []
+    goal_at = [resource_index(window.view(memorise)) is not None for *_, memorise in segments]
     for k, (start, end, memorise) in enumerate(segments):
         landmarks = window.view(memorise)
         end_index = min(end, final_index)  # the next segment's first frame ends this one
         if start in detours:  # a resource scene before the final approach
-            goal_index = _is_resource_visible(landmarks)
+            goal_index = resource_index(landmarks)
             assert goal_index is not None
             scenes.append(
                 _goal_scene(
@@ -858,7 +748,7 @@ def _scenes(
                 )
             )
             continue
-        goal_index = _is_resource_visible(landmarks)
+        goal_index = resource_index(landmarks)
         # With events, a later memorised scene that shows the resource is the goal scene;
         # otherwise the segment is cut where the resource first comes into view.
         wait_for_event = from_events and any(goal_at[k + 1 :])
@@ -880,7 +770,7 @@ def _scenes(
                 )
                 start = cut
             landmarks = window.view(cut)
-            goal_index = _is_resource_visible(landmarks)
+            goal_index = resource_index(landmarks)
             memorise = cut
         if goal_index is not None:
             scenes.append(
@@ -908,10 +798,14 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
     where = f"the run {run.path}" if run.path is not None else "the run"
     window = _observe(run, config, where)
     window, used_segmentation, starts, tracks = _segment_window(run, window, segmentation, config)
-    segments = _memorise_frames(window, starts, where)
-    scenes, references, resource_seen = _scenes(
-        window, segments, used_segmentation == "events", tracks, config
-    )
+    if used_segmentation == "scout":
+        scenes, references = _scout_scenes(window, config, where)
+        resource_seen = any(resource_index(view) is not None for view in window.seen.values())
+    else:
+        segments = _memorise_frames(window, starts, where)
+        scenes, references, resource_seen = _scenes(
+            window, segments, used_segmentation == "events", tracks, config
+        )
     meta: dict[str, Any] = {
         "built_by": "routetools scene build",
         "run": str(run.path) if run.path is not None else None,
@@ -927,6 +821,62 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
         "scene_config": config_to_dict(config),
     }
     return Route(kind=RouteKind.DIRECT, goal=Goal.RESOURCE, scenes=tuple(scenes), meta=meta)
+
+
+def _turned(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig) -> int:
+    """The first frame after the turn on the spot a search starts with (0 when it does not
+    start turning): where the smoothed heading (running median of
+    ``heading_smooth_ticks``) first changes by at most ``settle_rate_deg_per_tick``."""
+    unwrapped = np.degrees(np.unwrap(np.radians(headings)))
+    smooth = _running_median(unwrapped, config.heading_smooth_ticks)
+    rates = np.abs(np.diff(smooth)) / np.maximum(1, np.diff(ticks))
+    settled = np.flatnonzero(rates <= config.settle_rate_deg_per_tick)
+    return int(settled[0]) if settled.size else 0
+
+
+def _scout_scenes(
+    window: _Window, config: SceneConfig, where: str
+) -> tuple[list[Scene], list[dict[str, Any]]]:
+    """Steps 2-5 by the ``scout`` segmentation: the scenes the scout memorised, replayed on
+    the frames (:func:`routetools.scene.scout.replay_scout`) from the end of the turn on the
+    spot the search starts with (:func:`_turned`; from the first frame when nothing may be
+    taken after it). Each scene is the view at its memorising frame, up to the next one."""
+    assert window.visits is not None
+    ticks, headings = window.ticks, window.headings
+    memorised = replay_scout(
+        ticks, headings, window.seen, window.visits, _turned(ticks, headings, config), config
+    )
+    if not memorised:
+        memorised = replay_scout(ticks, headings, window.seen, window.visits, 0, config)
+    if not memorised:
+        raise SceneError(
+            f"{where} shows no landmark the scout could take for a reference; there is no "
+            "scene to memorise."
+        )
+    scenes: list[Scene] = []
+    references: list[dict[str, Any]] = []
+    ends = [m.frame for m in memorised[1:]] + [ticks.size - 1]
+    for scene, end in zip(memorised, ends, strict=True):
+        landmarks = window.view(scene.frame)
+        heading = _heading_of(headings, scene.frame, end, config)
+        references.append(
+            {
+                "scene": len(references),
+                "rule": "goal" if scene.bypass is Bypass.NONE else "choose_reference",
+                "ids": [obj.id for obj in landmarks[scene.index].objects],
+                "bypass": scene.bypass.value,
+            }
+        )
+        scenes.append(
+            Scene(
+                t_start_tick=int(ticks[scene.frame]),
+                t_end_tick=int(ticks[end]),
+                heading_deg=heading,
+                compass_deg=_compass_of(window.compass, scene.frame, end + 1, heading),
+                landmarks=_with_reference(landmarks, scene.index, scene.bypass),
+            )
+        )
+    return scenes, references
 
 
 def _heading_of(headings: np.ndarray, start: int, end: int, config: SceneConfig) -> float:
@@ -974,7 +924,7 @@ def _scenes_of(
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
     references: list[dict[str, Any]],
-    left: list[_Left],
+    left: list[Left],
     tracks: Sequence[LandmarkTrack] | None,
 ) -> list[Scene]:
     """The scene of a segment, or two when its reference is taken again (:func:`_retaken`)."""
@@ -1013,12 +963,10 @@ def _gone_around(window: _Window, start: int, references: list[dict[str, Any]]) 
     return frozenset() if window.resumed(start) else _passed_keys(references)
 
 
-def _leave(
-    window: _Window, start: int, references: list[dict[str, Any]], left: list[_Left]
-) -> None:
+def _leave(window: _Window, start: int, references: list[dict[str, Any]], left: list[Left]) -> None:
     """A segment starts at frame ``start``: the last reference chosen was left there."""
     if len(left) < len(references):
-        left.append((_passed_keys(references), _back_deg(window.headings, start)))
+        left.append((_passed_keys(references), back_deg(window.headings, start)))
 
 
 def _scene(
@@ -1029,7 +977,7 @@ def _scene(
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
     references: list[dict[str, Any]],
-    left: list[_Left],
+    left: list[Left],
     tracks: Sequence[LandmarkTrack] | None,
     reference: _Reference | None = None,
 ) -> Scene:
@@ -1056,7 +1004,7 @@ def _scene(
         frame_ticks = [int(t) for t in window.ticks[memorise : end_index + 1]]
         keep = list(range(len(landmarks)))
         if tracks is not None:
-            keep = _not_behind(window, memorise, landmarks, left, config)
+            keep = open_indices(landmarks, float(window.headings[memorise]), left, config)
         index, bypass, rule = _choose_passed(
             tuple(landmarks[i] for i in keep),
             frame_ticks,
@@ -1073,7 +1021,7 @@ def _scene(
             # the scout memorises when it sees a landmark it may take (not behind it)
             for later in range(memorise, end_index + 1):
                 view = window.view(later)
-                index = _choose_open(window, later, view, left, config)
+                index = choose_open(view, float(window.headings[later]), left, config)
                 if index is not None:
                     memorise, landmarks = later, view
                     break
@@ -1083,7 +1031,7 @@ def _scene(
         if index is None:
             index, rule = 0, "first"
         where = landmark_bearing(landmarks[index])
-        bypass = _side(where.dir_deg) if where is not None else Bypass.LEFT
+        bypass = side_of(where.dir_deg) if where is not None else Bypass.LEFT
     assert bypass is not None
     heading = _heading_of(window.headings, memorise, end_index, config)
     references.append(

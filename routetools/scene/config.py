@@ -98,10 +98,16 @@ class SceneConfig:
             with a reference it has gone around and lies within this of the way back to
             it (the compass heading it left that reference on, turned by 180 degrees);
             route building without events follows it (0: off).
-        goal_lost_ticks: the scout gives up going to the resource when it has been out of
-            view this long, and memorises a new scene; route building without events
-            makes a resource scene of each stretch of frames showing the resource (gaps
-            this long at most), the last one ending the route.
+        lost_sight_ticks: the scout gives up its reference, or going to the resource,
+            when it has been out of view longer than this, and memorises a new scene;
+            route building without events makes a resource scene of each stretch of
+            frames showing the resource (gaps this long at most), the last one ending the
+            route.
+        track_gate_deg: the scout follows its reference from frame to frame by its ids and
+            its compass direction, within this of where it was last seen (``scout``
+            segmentation).
+        pass_margin_deg: the reference is gone around when it leaves the view within this
+            of the view's edge on its bypass side (``scout`` segmentation).
     """
 
     delta_cells: float = 8.0
@@ -131,7 +137,9 @@ class SceneConfig:
     fov_deg: float = 120.0
     reference_max_dir_deg: float = 45.0
     passed_cone_deg: float = 60.0
-    goal_lost_ticks: int = 40
+    lost_sight_ticks: int = 40
+    track_gate_deg: float = 30.0
+    pass_margin_deg: float = 15.0
 
     def __post_init__(self) -> None:
         problems = config_problems(self)
@@ -180,13 +188,13 @@ _INT_FIELDS = (
     "max_order_violations",
     "swerve_ticks",
     "depart_ticks",
-    "goal_lost_ticks",
+    "lost_sight_ticks",
 )
 _INT_MINIMUM = {
     "max_order_violations": 0,
     "swerve_ticks": 0,
     "depart_ticks": 0,
-    "goal_lost_ticks": 0,
+    "lost_sight_ticks": 0,
 }
 _WEIGHTS = (
     "weight_presence",
@@ -250,9 +258,13 @@ def config_problems(config: SceneConfig) -> list[str]:
     ):
         if not 0 < values[name] <= limit:
             problems.append(f"{name}: expected a number in (0, {limit}], got {values[name]!r}")
-    if not 0 <= values["passed_cone_deg"] <= 180:
+    for name in ("passed_cone_deg", "track_gate_deg"):
+        if not 0 <= values[name] <= 180:
+            problems.append(f"{name}: expected a number in [0, 180], got {values[name]!r}")
+    if not 0 <= values["pass_margin_deg"] <= values["fov_deg"] / 2:
         problems.append(
-            f"passed_cone_deg: expected a number in [0, 180], got {values['passed_cone_deg']!r}"
+            "pass_margin_deg: expected a number in [0, fov_deg / 2], "
+            f"got {values['pass_margin_deg']!r}"
         )
     if not 0 <= values["match_threshold"] <= 1:
         problems.append(

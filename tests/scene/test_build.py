@@ -80,7 +80,7 @@ def mirrored(poses, discs):
 
 def test_mirrored_layout_swaps_the_bypass_sides(lshape: LShape) -> None:
     poses, discs = mirrored(lshape.poses, lshape.discs)
-    route = build_route(make_run(poses, discs), CONFIG)
+    route = build_route(make_run(poses, discs), CONFIG, segmentation="passing")
     assert summary(route) == [("{1}", "right"), ("{2}", "left"), ("{resource}", "none")]
     assert route.scenes[1].heading_deg == pytest.approx(270.0)
     # Mirrored, the group lies to the right and its members swap: 4 is now left of 3.
@@ -121,7 +121,7 @@ def test_resource_in_view_at_the_start_is_the_reference() -> None:
 
 def test_without_a_resource_the_route_ends_with_a_landmark_scene(lshape: LShape) -> None:
     discs = [d for d in lshape.discs if d.kind != "resource"]
-    route = build_route(make_run(lshape.poses, discs), CONFIG)
+    route = build_route(make_run(lshape.poses, discs), CONFIG, segmentation="passing")
     assert route.meta["resource_seen"] is False
     assert summary(route) == [("{1}", "left"), ("{2}", "right")]
     assert route.scenes[-1].t_end_tick == lshape.poses[-1].tick
@@ -131,7 +131,9 @@ def test_a_landmark_still_in_view_takes_its_side_from_the_last_bearing() -> None
     # Straight north with a landmark that stays ahead-left until the end (never lost).
     start = Pose(0, 0.0, 0.0, 0.0)
     poses = [start, *straight(start, 20)]
-    route = build_route(make_run(poses, [Disc("5", "landmark", -6, 40)]), CONFIG)
+    route = build_route(
+        make_run(poses, [Disc("5", "landmark", -6, 40)]), CONFIG, segmentation="passing"
+    )
     assert summary(route) == [("{5}", "right")]
     assert route.meta["references"][0]["rule"] == "approached"
 
@@ -189,7 +191,7 @@ def test_the_route_starts_at_the_first_scene_with_sightings(lshape: LShape) -> N
     # still starts with the segment.
     run = make_run(lshape.poses, lshape.discs)
     late = run.sightings[run.sightings["tick"] >= 10]
-    route = build_route(dataclasses.replace(run, sightings=late), CONFIG)
+    route = build_route(dataclasses.replace(run, sightings=late), CONFIG, segmentation="passing")
     first = route.scenes[0]
     assert first.t_start_tick == 0
     d = 50 - 10  # landmark 1 at (4, 50), animat at (0, 10): centre distance sqrt(4^2 + 40^2)
@@ -212,7 +214,7 @@ def test_a_landmark_approached_within_close_beats_a_far_passed_one() -> None:
     start = Pose(0, 0.0, 0.0, 0.0)
     poses = [start, *straight(start, 72)]
     discs = [Disc("1", "landmark", 25, 40), Disc("2", "landmark", -2, 78)]
-    route = build_route(make_run(poses, discs), CONFIG)
+    route = build_route(make_run(poses, discs), CONFIG, segmentation="passing")
     assert summary(route) == [("{2}", "right")]
     assert route.meta["references"][0]["rule"] == "closest"
     # The scene is memorised where its reference is first seen: 60 cells away at y = 18.
@@ -262,13 +264,27 @@ def three_landmarks_run(with_swerves: bool) -> tuple[list[Pose], list[Disc]]:
 
 def test_a_straight_run_past_three_landmarks_builds_three_scenes() -> None:
     poses, discs = three_landmarks_run(with_swerves=False)
-    route = build_route(make_run(poses, discs), CONFIG)
+    route = build_route(make_run(poses, discs), CONFIG, segmentation="passing")
     assert route.meta["segmentation"] == "passing"
     assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{3}", "left")]
     # Each segment ends at the frame after its landmark was last seen, at 60 degrees: the
     # landmark 4 cells off the path is then 4 / tan(60) = 2.31 cells ahead.
     exits = [math.floor(y - 4 / math.tan(math.radians(60))) + 1 for y in (32, 72)]
+    assert exits == [30, 70]
     assert [s.t_start_tick for s in route.scenes] == [0, *exits]
+    # The scout (the default) memorises landmark 1 at tick 0 (32 cells, 7 degrees right:
+    # bypass left); it leaves the view at its right edge (last seen at tick 29, at
+    # atan2(4, 3) = 53 degrees, beyond 60 - pass_margin_deg = 45): gone around; the scout
+    # moves clear for depart_ticks (18) and memorises landmark 2 at tick 48 (24.3 cells,
+    # -9.5 degrees: bypass right); the same for landmark 3 at tick 70 + 18 = 88.
+    scout = build_route(make_run(poses, discs), CONFIG)
+    assert scout.meta["segmentation"] == "scout"
+    assert summary(scout) == summary(route)
+    assert [s.t_start_tick for s in scout.scenes] == [0, 48, 88]
+    assert [s.t_end_tick for s in scout.scenes] == [48, 88, poses[-1].tick]
+    assert scout.scenes[1].reference.objects[0].center.dist_cells == pytest.approx(
+        math.hypot(4, 72 - 48)
+    )
     # Heading segmentation sees one straight segment.
     assert len(build_route(make_run(poses, discs), CONFIG, segmentation="heading").scenes) == 1
 
@@ -278,7 +294,7 @@ def test_a_resource_glimpsed_and_lost_again_is_a_scene_but_does_not_end_the_rout
     # degrees, i.e. y <= 20 - 30 / tan(60) = 2.68: ticks 0-2; the animat goes on north past
     # the three landmarks, and the resource at (0, 170) comes into view 60 cells away, at
     # y = 110 (tick 110). The scout memorises a resource scene at tick 0 and goes for it;
-    # out of view for more than goal_lost_ticks (40) it is lost at tick 43, the first frame
+    # out of view for more than lost_sight_ticks (40) it is lost at tick 43, the first frame
     # more than 40 ticks after tick 2. Landmark 1, passed meanwhile (it leaves the view at
     # tick 30), makes no scene; landmarks 2 and 3 do (2 leaves the view at tick
     # floor(72 - 4 / tan(60)) + 1 = 70). Only the last approach ends the route.
@@ -287,15 +303,18 @@ def test_a_resource_glimpsed_and_lost_again_is_a_scene_but_does_not_end_the_rout
     run = make_run(poses, [*discs, *resources])
     shown = sorted(set(run.sightings.loc[run.sightings["kind"] == "resource", "tick"]))
     assert shown == [0, 1, 2, *range(110, poses[-1].tick + 1)]
-    route = build_route(run, CONFIG)
-    assert summary(route) == [
-        ("{resource}", "none"),
-        ("{2}", "right"),
-        ("{3}", "left"),
-        ("{resource}", "none"),
-    ]
-    assert [s.t_start_tick for s in route.scenes] == [0, 43, 70, 110]
-    assert route.scenes[0].t_end_tick == 43
+    # The scout memorises landmark 2 at once at tick 43 (nothing to move clear of), and
+    # landmark 3 depart_ticks (18) after landmark 2 left the view: at tick 88.
+    for segmentation, starts in (("passing", [0, 43, 70, 110]), ("scout", [0, 43, 88, 110])):
+        route = build_route(run, CONFIG, segmentation=segmentation)
+        assert summary(route) == [
+            ("{resource}", "none"),
+            ("{2}", "right"),
+            ("{3}", "left"),
+            ("{resource}", "none"),
+        ], segmentation
+        assert [s.t_start_tick for s in route.scenes] == starts
+        assert route.scenes[0].t_end_tick == 43
     # With the scout's events the memorised scenes decide: one at tick 0, which shows it.
     events = [{"tick": 0, "type": "scene_memorised"}]
     assert summary(build_route(make_run(poses, [*discs, *resources], events), CONFIG)) == [
@@ -316,23 +335,29 @@ def test_a_resource_glimpsed_for_one_frame_starts_a_new_scene_at_once() -> None:
     sightings = run.sightings
     keep = (sightings["kind"] != "resource") | sightings["tick"].isin([55, *range(110, 116)])
     run = dataclasses.replace(run, sightings=sightings[keep].reset_index(drop=True))
-    route = build_route(run, CONFIG)
-    assert summary(route) == [
-        ("{1}", "left"),
-        ("{2}", "right"),
-        ("{2}", "right"),
-        ("{3}", "left"),
-        ("{resource}", "none"),
-    ]
-    assert [s.t_start_tick for s in route.scenes] == [0, 30, 56, 70, 110]
-    distances = [route.scenes[k].reference.objects[0].center.dist_cells for k in (1, 2)]
-    assert distances == pytest.approx([math.hypot(4, 24), math.hypot(4, 16)])
+    # (passing starts its segments where the landmarks left the view, at ticks 30 and 70;
+    # the scout memorises 18 ticks later: 48 and 88.)
+    for segmentation, starts in (
+        ("passing", [0, 30, 56, 70, 110]),
+        ("scout", [0, 48, 56, 88, 110]),
+    ):
+        route = build_route(run, CONFIG, segmentation=segmentation)
+        assert summary(route) == [
+            ("{1}", "left"),
+            ("{2}", "right"),
+            ("{2}", "right"),
+            ("{3}", "left"),
+            ("{resource}", "none"),
+        ], segmentation
+        assert [s.t_start_tick for s in route.scenes] == starts
+        distances = [route.scenes[k].reference.objects[0].center.dist_cells for k in (1, 2)]
+        assert distances == pytest.approx([math.hypot(4, 24), math.hypot(4, 16)])
 
 
 def test_obstacle_swerves_in_clutter_build_no_extra_scenes() -> None:
     poses, discs = three_landmarks_run(with_swerves=True)
     run = make_run(poses, discs)
-    for segmentation in ("passing", "both"):
+    for segmentation in ("passing", "both", "scout"):
         route = build_route(run, CONFIG, segmentation=segmentation)
         assert summary(route) == [("{1}", "left"), ("{2}", "right"), ("{3}", "left")]
     assert len(build_route(run, CONFIG, segmentation="heading").scenes) == 1
@@ -344,7 +369,9 @@ def test_obstacle_swerves_in_clutter_build_no_extra_scenes() -> None:
 def test_an_unknown_segmentation_is_refused() -> None:
     start = Pose(0, 0.0, 0.0, 0.0)
     run = make_run([start, *straight(start, 20)], [Disc("5", "landmark", -6, 40)])
-    with pytest.raises(SceneError, match="segmentation must be one of heading, passing, both"):
+    with pytest.raises(
+        SceneError, match="segmentation must be one of heading, passing, both, scout"
+    ):
         build_route(run, CONFIG, segmentation="turns")
 
 
@@ -362,9 +389,68 @@ def test_a_reference_taken_again_after_a_scan_starts_a_new_scene() -> None:
     run = make_run(poses, [Disc("1", "landmark", 40, 40)])
     shown = sorted(set(run.sightings["tick"]))
     assert shown[:5] == [0, 1, 2, 3, 57]
-    route = build_route(run, CONFIG)
+    route = build_route(run, CONFIG, segmentation="passing")
     assert summary(route) == [("{1}", "left"), ("{1}", "right")]
     assert [s.t_start_tick for s in route.scenes] == [0, 57]
     # Back within swerve_ticks it is an obstacle swerve, not a new scene.
     slow = dataclasses.replace(CONFIG, swerve_ticks=60)
-    assert summary(build_route(run, slow)) == [("{1}", "right")]
+    assert summary(build_route(run, slow, segmentation="passing")) == [("{1}", "right")]
+
+
+def there_and_back_run() -> tuple[list[Pose], list[Disc]]:
+    """North from (0, 0) to (0, 70) past landmark 1 at (4, 32), a half turn on the spot to
+    the right at 4.5 degrees a tick (40 ticks, to tick 110), south to (0, 10) past
+    landmark 2 at (-12, 20) (12 cells off the path: beyond passed_max_cells, within
+    "close")."""
+    poses = [Pose(0, 0.0, 0.0, 0.0)]
+    poses.extend(straight(poses[-1], 70))
+    poses.extend(turn(poses[-1], 180, 4.5))
+    poses.extend(straight(poses[-1], 60))
+    return poses, [Disc("1", "landmark", 4, 32), Disc("2", "landmark", -12, 20)]
+
+
+def test_a_landmark_gone_around_lying_back_the_way_the_animat_came_is_not_taken_again() -> None:
+    # Landmark 1 is gone around on the way north (it leaves the view on the right at tick
+    # 30, heading 0: the way back to it is 180 degrees). Turning back at (0, 70), the
+    # animat sees it again from 38 cells (beyond 2 * passed_max_cells: not "just gone
+    # around") in compass direction atan2(4, -38) = 174 degrees, within passed_cone_deg
+    # (60) of the way back: the scout takes it for no new reference. It takes landmark 2
+    # (direction atan2(-12, -50) = 193.5) once that is in view in the turn, at heading
+    # 193.5 - 60 = 133.5, i.e. at tick 70 + ceil(133.5 / 4.5) = 100, on its right (bypass
+    # left). `passing` ends no segment where landmark 1 leaves the view again, and takes 2,
+    # which comes within 12 cells.
+    poses, discs = there_and_back_run()
+    run = make_run(poses, discs)
+    for segmentation, starts in (("passing", [0, 30]), ("scout", [0, 100])):
+        route = build_route(run, CONFIG, segmentation=segmentation)
+        assert summary(route) == [("{1}", "left"), ("{2}", "left")], segmentation
+        assert [s.t_start_tick for s in route.scenes] == starts
+    # Without the rule landmark 1 is taken again: by `passing` as the landmark that comes
+    # closest (4 cells) in the second segment, which then ends where it leaves the view;
+    # by the scout when it comes into view in the turn, at 174 - 60 = 114 degrees: tick
+    # 70 + ceil(114 / 4.5) = 96.
+    off = dataclasses.replace(CONFIG, passed_cone_deg=0.0)
+    again = build_route(run, off, segmentation="passing")
+    assert [landmark_label(s.reference) for s in again.scenes] == ["{1}", "{1}", "{2}"]
+    again = build_route(run, off, segmentation="scout")
+    assert [landmark_label(s.reference) for s in again.scenes] == ["{1}", "{1}"]
+    assert again.scenes[1].t_start_tick == 96
+
+
+def test_the_scout_memorises_its_first_scene_after_the_turn_a_search_starts_with() -> None:
+    # Turning left on the spot from north at 4.5 degrees a tick (69 ticks, to heading
+    # -310.5 = 49.5), the animat sees landmark 1 at (40, 40) at ticks 0-3
+    # (45 + 4.5 k <= 60) and again from tick 57; the scout turns to its search heading
+    # first and looks only then: the smoothed heading (a running median of 5 frames)
+    # changes by at most settle_rate_deg_per_tick from tick 69 on (the median of ticks
+    # 67-71 is already the last heading). It memorises landmark 1 there, at
+    # 45 - 49.5 = -4.5 degrees (kept on the left: bypass right), and walks on past it.
+    poses = [Pose(0, 0.0, 0.0, 0.0)]
+    poses.extend(turn(poses[-1], -310, 4.5))
+    poses.extend(straight(poses[-1], 75))
+    run = make_run(poses, [Disc("1", "landmark", 40, 40)])
+    assert sorted(set(run.sightings["tick"]))[:5] == [0, 1, 2, 3, 57]
+    route = build_route(run, CONFIG)
+    assert summary(route) == [("{1}", "right")]
+    assert route.scenes[0].t_start_tick == 69
+    assert route.scenes[0].reference.objects[0].center.dir_deg == pytest.approx(-4.5, abs=0.01)

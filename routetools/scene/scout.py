@@ -1,0 +1,276 @@
+"""The scout's online rules, as route building without events imitates them.
+
+The simulated scout (``routetools.sim``, ``docs/sim.md``) memorises a scene, takes a
+reference landmark with :func:`routetools.scene.reference.choose_reference` (leaving out
+the references it has gone around that lie back the way it came), follows that landmark
+from frame to frame by its ids and compass direction, and ends the segment when the
+landmark leaves the view on its bypass side (gone around) or has been out of view too long
+(lost). Then it moves clear of it, looks, scans when nothing may be taken, and memorises
+the next scene. The resource in view makes it leave its scene and go to the resource.
+
+Everything here works on frames alone (ticks, headings, the landmarks seen at each tick):
+no events, no positions. :func:`replay_scout` replays the whole of it (the ``scout``
+segmentation of ``scene build``); the other segmentations use the pieces
+(:func:`resource_visits`, :func:`behind`, :func:`choose_open`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from routetools.model import Bypass, Landmark, ObjectKind, wrap_dir_deg, wrap_heading_deg
+from routetools.scene.config import SceneConfig
+from routetools.scene.observe import id_key, landmark_bearing, landmark_kind
+from routetools.scene.reference import choose_reference
+
+Left = tuple[frozenset[str], float]
+"""A reference gone around: its ids and the compass direction back to it (the heading the
+animat left it on, turned by 180 degrees)."""
+
+Seen = Mapping[int, tuple[Landmark, ...]]
+"""The landmarks seen at each tick."""
+
+
+def side_of(dir_deg: float) -> Bypass:
+    """The bypass side of a landmark at bearing ``dir_deg``: on the right (kept on the
+    animat's right) -> it passes the landmark's left side, ``left``; else ``right``."""
+    return Bypass.LEFT if dir_deg >= 0 else Bypass.RIGHT
+
+
+def back_deg(headings: np.ndarray, frame: int) -> float:
+    """The way back to a landmark left at ``frame``: the heading there turned by 180."""
+    return wrap_heading_deg(float(headings[min(frame, headings.size - 1)]) + 180.0)
+
+
+def behind(
+    ids: frozenset[str], azimuth_deg: float, left: Sequence[Left], config: SceneConfig
+) -> bool:
+    """Whether the scout would not take a landmark (its ids, seen in compass direction
+    ``azimuth_deg``) for a reference: it shares an id with a reference gone around and
+    lies within ``passed_cone_deg`` of the way back to it."""
+    return config.passed_cone_deg > 0 and any(
+        ids & keys and abs(wrap_dir_deg(azimuth_deg - back)) <= config.passed_cone_deg
+        for keys, back in left
+    )
+
+
+def open_indices(
+    landmarks: tuple[Landmark, ...], heading_deg: float, left: Sequence[Left], config: SceneConfig
+) -> list[int]:
+    """The indices of ``landmarks`` (seen on ``heading_deg``) that are not :func:`behind`."""
+    keep = []
+    for index, landmark in enumerate(landmarks):
+        where = landmark_bearing(landmark)
+        keys = frozenset(id_key(obj.id) for obj in landmark.objects)
+        if where is None or not behind(keys, heading_deg + where.dir_deg, left, config):
+            keep.append(index)
+    return keep
+
+
+def choose_open(
+    landmarks: tuple[Landmark, ...], heading_deg: float, left: Sequence[Left], config: SceneConfig
+) -> int | None:
+    """The scout's reference choice: :func:`choose_reference` among the landmarks seen on
+    ``heading_deg`` that are not :func:`behind` (``None``: none may be taken)."""
+    keep = open_indices(landmarks, heading_deg, left, config)
+    index = choose_reference([landmarks[i] for i in keep], config, goal_kind=None)
+    return None if index is None else keep[index]
+
+
+def resource_index(landmarks: tuple[Landmark, ...]) -> int | None:
+    """The index of the resource among ``landmarks`` (``None`` when it is not in view)."""
+    for index, landmark in enumerate(landmarks):
+        if landmark_kind(landmark) is ObjectKind.RESOURCE and landmark_bearing(landmark):
+            return index
+    return None
+
+
+@dataclass(frozen=True, slots=True)
+class Visits:
+    """The resource as the scout meets it in a run without events (frame indices)."""
+
+    detours: dict[int, int]
+    """Each resource scene before the final approach: its first frame -> the frame where
+    the resource counts as lost."""
+    glimpses: tuple[int, ...]
+    """Frames where a segment starts because the resource was seen for one frame only."""
+    approach_tick: int | None
+    """Where the final approach (the route's last scene) starts; ``None``: never seen."""
+
+    def resumed(self, index: int) -> bool:
+        """Whether a segment starting at frame ``index`` follows the resource lost or
+        glimpsed (the scout memorises at once: it has no landmark to move clear of)."""
+        return index in self.glimpses or index in self.detours.values()
+
+
+def resource_visits(ticks: np.ndarray, seen: Seen, config: SceneConfig) -> Visits:
+    """Where the scout memorises resource scenes, from the frames alone.
+
+    The resource in view makes the scout leave its scene; seen still at the next frame, it
+    memorises a scene with the resource as reference and goes to it (until the resource
+    has been out of view for more than ``lost_sight_ticks``: it is lost, and a new scene
+    follows); gone at the next frame, it was only glimpsed, and the scout memorises a new
+    scene there with the landmarks in view. The last stretch of frames showing the
+    resource (gaps of at most ``lost_sight_ticks``) is the approach the route leads to
+    (failing a stretch, the last glimpse); the stretches before it are *detours*.
+    """
+    n = ticks.size
+    visible = [resource_index(seen.get(int(t), ())) is not None for t in ticks]
+    stretches: list[tuple[int, int]] = []  # first frame, frame where it is lost
+    glimpses: list[int] = []
+    going: list[int] | None = None  # first and last frame showing it, going to it
+    for index in range(n):
+        if going is None:
+            if visible[index] and index + 1 < n and not visible[index + 1]:
+                glimpses.append(index + 1)
+            elif visible[index]:
+                going = [index, index]
+        elif visible[index]:
+            going[1] = index
+        elif ticks[index] - ticks[going[1]] > config.lost_sight_ticks:
+            stretches.append((going[0], index))
+            going = None
+    if going is not None:
+        approach: int | None = going[0]
+    elif stretches:
+        approach = stretches.pop()[0]
+    elif glimpses:
+        approach = glimpses.pop() - 1
+    else:
+        approach = None
+    return Visits(
+        detours=dict(stretches),
+        glimpses=tuple(g for g in glimpses if approach is None or g <= approach),
+        approach_tick=None if approach is None else int(ticks[approach]),
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class Memorised:
+    """A scene as the replayed scout memorises it: the frame, the reference's index in that
+    frame's landmarks, its bypass side (``none`` for the resource)."""
+
+    frame: int
+    index: int
+    bypass: Bypass
+
+
+def replay_scout(
+    ticks: np.ndarray,
+    headings: np.ndarray,
+    seen: Seen,
+    visits: Visits,
+    first: int,
+    config: SceneConfig,
+) -> list[Memorised]:
+    """The scenes the scout memorised, replayed on the frames from frame ``first`` on.
+
+    At each memorising frame the reference is :func:`choose_open`'s (the scout scans,
+    frame after frame, while there is none); it is followed by its ids and compass
+    direction (within ``track_gate_deg`` of where it was last seen, :func:`_go_around`)
+    until it leaves the view within ``pass_margin_deg`` of the view's edge on its bypass
+    side (gone around: the scout moves clear for ``depart_ticks`` and looks again) or has
+    been out of view for more than ``lost_sight_ticks`` (lost: it looks again at once).
+    The resource (:func:`resource_visits`) ends the scene it comes into view in: a detour
+    is a resource scene up to where the resource is lost, a glimpse a new scene at once,
+    the final approach the last scene.
+    """
+    n = ticks.size
+    approach = (
+        n if visits.approach_tick is None else int(np.searchsorted(ticks, visits.approach_tick))
+    )
+    out: list[Memorised] = []
+    left: list[Left] = []
+    frame = first
+    while frame < n:
+        if frame >= approach or frame in visits.detours:
+            goal = min(frame, approach)
+            index = resource_index(seen.get(int(ticks[goal]), ()))
+            assert index is not None
+            out.append(Memorised(goal, index, Bypass.NONE))
+            if goal == approach:
+                break
+            frame = visits.detours[goal]
+            continue
+        view = seen.get(int(ticks[frame]), ())
+        index = choose_open(view, float(headings[frame]), left, config)
+        if index is None:  # scanning
+            frame += 1
+            continue
+        landmark = view[index]
+        where = landmark_bearing(landmark)
+        assert where is not None
+        bypass = side_of(where.dir_deg)
+        out.append(Memorised(frame, index, bypass))
+        end, passed = _go_around(ticks, headings, seen, visits, approach, frame, landmark, config)
+        if end >= n:
+            break
+        frame = end
+        if passed:  # it moves clear on its heading, then notes the way back to it
+            frame = _departed(ticks, headings, end, config)
+        ids = frozenset(id_key(obj.id) for obj in landmark.objects)
+        left.append((ids, back_deg(headings, frame)))
+    return out
+
+
+def _go_around(
+    ticks: np.ndarray,
+    headings: np.ndarray,
+    seen: Seen,
+    visits: Visits,
+    approach: int,
+    frame: int,
+    landmark: Landmark,
+    config: SceneConfig,
+) -> tuple[int, bool]:
+    """Follow the reference memorised at ``frame`` as the scout does; returns the frame
+    where its segment ends (``ticks.size``: at the end of the window) and whether it was
+    gone around (else lost, or the resource came into view)."""
+    ids = frozenset(id_key(obj.id) for obj in landmark.objects)
+    where = landmark_bearing(landmark)
+    assert where is not None
+    side = 1.0 if where.dir_deg >= 0 else -1.0
+    last_dir, seen_tick = where.dir_deg, int(ticks[frame])
+    azimuth = float(headings[frame]) + where.dir_deg
+    edge = config.fov_deg / 2 - config.pass_margin_deg
+    for index in range(frame + 1, ticks.size):
+        if index >= approach or index in visits.detours or index in visits.glimpses:
+            return index, False
+        best: tuple[float, float] | None = None  # gap, bearing
+        for candidate in seen.get(int(ticks[index]), ()):
+            pos = landmark_bearing(candidate)
+            if (
+                pos is None
+                or landmark_kind(candidate) is not ObjectKind.LANDMARK
+                or not ids & {id_key(obj.id) for obj in candidate.objects}
+            ):
+                continue
+            gap = abs(wrap_dir_deg(float(headings[index]) + pos.dir_deg - azimuth))
+            if gap <= config.track_gate_deg and (best is None or gap < best[0]):
+                best = (gap, pos.dir_deg)
+        if best is not None:
+            last_dir, seen_tick = best[1], int(ticks[index])
+            azimuth = float(headings[index]) + last_dir
+        elif side * last_dir >= edge:
+            return index, True
+        elif ticks[index] - seen_tick > config.lost_sight_ticks:
+            return index, False
+    return ticks.size, False
+
+
+def _departed(ticks: np.ndarray, headings: np.ndarray, end: int, config: SceneConfig) -> int:
+    """Where the scout looks again after going around a landmark (left the view at frame
+    ``end``): ``depart_ticks`` later, having moved clear on the heading it held; when an
+    obstacle swerve is under way then (the heading is off that course by more than
+    ``ahead_max_deg``), where it is back on it, if that is within ``swerve_ticks``."""
+    look = int(np.searchsorted(ticks, ticks[end] + config.depart_ticks))
+    held = float(headings[min(end, ticks.size - 1)])
+    for index in range(look, ticks.size):
+        if ticks[index] - ticks[look] > config.swerve_ticks:
+            break
+        if abs(wrap_dir_deg(float(headings[index]) - held)) <= config.ahead_max_deg:
+            return index
+    return look

@@ -180,7 +180,7 @@ def _route(route: Route | PathLike) -> Route:
 
 
 def build_route(
-    run: Run | PathLike, config: SceneConfig | PathLike | None = None, segmentation: str = "passing"
+    run: Run | PathLike, config: SceneConfig | PathLike | None = None, segmentation: str = "scout"
 ) -> Route:
     """The direct route a run shows, as ``routetools scene build``.
 

@@ -46,10 +46,11 @@ def build(
         str,
         typer.Option(
             "--segmentation",
-            help="Without scene_memorised events, start segments where the reference was "
-            "gone around (passing), at sustained changes of course (heading), or both.",
+            help="Without scene_memorised events: replay the scout's own rules on the "
+            "frames (scout), start segments where a landmark was gone around (passing), at "
+            "sustained changes of course (heading), or both of the last two (both).",
         ),
-    ] = "passing",
+    ] = "scout",
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
 ) -> None:

@@ -4,7 +4,7 @@ A floor under what ``benchmarks/bench_route_building.py`` measures on every samp
 40 random layouts: on a few fixed runs (dense, straight, grouped, mixed and one random
 layout) the ordered agreement of the reference landmarks (longest common subsequence over
 the longer length, computed here independently) stays high and the scene count within 1 in
-all runs but at most one.
+every run.
 """
 
 from __future__ import annotations
@@ -69,12 +69,12 @@ def agreements() -> list[tuple[str, int, int, float]]:
 
 
 def test_built_routes_agree_with_the_scout(agreements) -> None:
-    # Measured 15 December 2026 (paper animat, the builder's distance gate, departure and
-    # split rules): agreements 0.73, 1, 0.86, 0.82, 1; the dense run 2 scenes over, the
-    # others within 1.
+    # Measured 15 December 2026 (paper animat, the default `scout` segmentation):
+    # agreements 1, 1, 1, 0.92, 1, every scene count within 1 (`passing`: 0.9, 1, 0.86,
+    # 0.82, 1, mean 0.915).
     for name, _, _, agreement in agreements:
-        assert agreement >= 0.7, f"{name}: agreement {agreement:.2f}"
+        assert agreement >= 0.85, f"{name}: agreement {agreement:.2f}"
     within = [name for name, built, scout, _ in agreements if abs(built - scout) <= 1]
-    assert len(within) >= len(agreements) - 1, agreements
+    assert len(within) == len(agreements), agreements
     mean = sum(row[3] for row in agreements) / len(agreements)
-    assert mean >= 0.85
+    assert mean >= 0.95

@@ -823,31 +823,41 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
     return Route(kind=RouteKind.DIRECT, goal=Goal.RESOURCE, scenes=tuple(scenes), meta=meta)
 
 
-def _turned(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig) -> int:
-    """The first frame after the turn on the spot a search starts with (0 when it does not
-    start turning): where the smoothed heading (running median of
-    ``heading_smooth_ticks``) first changes by at most ``settle_rate_deg_per_tick``."""
+def _steady(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig) -> np.ndarray:
+    """Per frame: whether the animat is not turning on the spot there, so the scout may
+    look. Turning is the smoothed heading (running median of ``heading_smooth_ticks``)
+    changing by more than ``settle_rate_deg_per_tick``: a search that starts turning (to
+    its search heading) looks first where that turn is over (the heading then holds to the
+    next frame); later the scout looks where the heading held from the frame before (a
+    scan stops when it finds a reference; an obstacle swerve is over)."""
+    if ticks.size < 2:
+        return np.ones(ticks.size, dtype=bool)
     unwrapped = np.degrees(np.unwrap(np.radians(headings)))
     smooth = _running_median(unwrapped, config.heading_smooth_ticks)
-    rates = np.abs(np.diff(smooth)) / np.maximum(1, np.diff(ticks))
-    settled = np.flatnonzero(rates <= config.settle_rate_deg_per_tick)
-    return int(settled[0]) if settled.size else 0
+    held = (
+        np.abs(np.diff(smooth)) / np.maximum(1, np.diff(ticks)) <= config.settle_rate_deg_per_tick
+    )
+    first = int(np.argmax(held)) if held.any() else 0
+    steady: np.ndarray = np.r_[False, held]
+    steady[: first + 1] = False
+    steady[first] = True
+    return steady
 
 
 def _scout_scenes(
     window: _Window, config: SceneConfig, where: str
 ) -> tuple[list[Scene], list[dict[str, Any]]]:
     """Steps 2-5 by the ``scout`` segmentation: the scenes the scout memorised, replayed on
-    the frames (:func:`routetools.scene.scout.replay_scout`) from the end of the turn on the
-    spot the search starts with (:func:`_turned`; from the first frame when nothing may be
-    taken after it). Each scene is the view at its memorising frame, up to the next one."""
+    the frames (:func:`routetools.scene.scout.replay_scout`), looking only where the animat
+    is not turning on the spot (:func:`_steady`; anywhere when that finds nothing). Each
+    scene is the view at its memorising frame, up to the next one."""
     assert window.visits is not None
     ticks, headings = window.ticks, window.headings
-    memorised = replay_scout(
-        ticks, headings, window.seen, window.visits, _turned(ticks, headings, config), config
-    )
+    steady = _steady(ticks, headings, config)
+    memorised = replay_scout(ticks, headings, window.seen, window.visits, steady, config)
     if not memorised:
-        memorised = replay_scout(ticks, headings, window.seen, window.visits, 0, config)
+        anywhere = np.ones(ticks.size, dtype=bool)
+        memorised = replay_scout(ticks, headings, window.seen, window.visits, anywhere, config)
     if not memorised:
         raise SceneError(
             f"{where} shows no landmark the scout could take for a reference; there is no "

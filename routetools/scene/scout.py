@@ -163,17 +163,20 @@ def replay_scout(
     headings: np.ndarray,
     seen: Seen,
     visits: Visits,
-    first: int,
+    steady: np.ndarray,
     config: SceneConfig,
 ) -> list[Memorised]:
-    """The scenes the scout memorised, replayed on the frames from frame ``first`` on.
+    """The scenes the scout memorised, replayed on the frames.
 
-    At each memorising frame the reference is :func:`choose_open`'s (the scout scans,
-    frame after frame, while there is none); it is followed by its ids and compass
-    direction (within ``track_gate_deg`` of where it was last seen, :func:`_go_around`)
-    until it leaves the view within ``pass_margin_deg`` of the view's edge on its bypass
-    side (gone around: the scout moves clear for ``depart_ticks`` and looks again) or has
-    been out of view for more than ``lost_sight_ticks`` (lost: it looks again at once).
+    The scout looks only where it is not turning on the spot (``steady``, per frame: it
+    turns to its search heading, or away from an obstacle, before it looks, and a scan
+    stops when it finds a reference). Where it looks the reference is
+    :func:`choose_open`'s (it scans, frame after frame, while there is none); it is
+    followed by its ids and compass direction (within ``track_gate_deg`` of where it was
+    last seen, :func:`_go_around`) until it leaves the view within ``pass_margin_deg`` of
+    the view's edge on its bypass side (gone around: the scout moves clear for
+    ``depart_ticks`` and looks again, :func:`_departed`) or has been out of view for more
+    than ``lost_sight_ticks`` (lost: it looks again at once).
     The resource (:func:`resource_visits`) ends the scene it comes into view in: a detour
     is a resource scene up to where the resource is lost, a glimpse a new scene at once,
     the final approach the last scene.
@@ -184,7 +187,7 @@ def replay_scout(
     )
     out: list[Memorised] = []
     left: list[Left] = []
-    frame = first
+    frame = 0
     while frame < n:
         if frame >= approach or frame in visits.detours:
             goal = min(frame, approach)
@@ -196,8 +199,8 @@ def replay_scout(
             frame = visits.detours[goal]
             continue
         view = seen.get(int(ticks[frame]), ())
-        index = choose_open(view, float(headings[frame]), left, config)
-        if index is None:  # scanning
+        index = choose_open(view, float(headings[frame]), left, config) if steady[frame] else None
+        if index is None:  # turning, or scanning
             frame += 1
             continue
         landmark = view[index]
@@ -209,8 +212,11 @@ def replay_scout(
         if end >= n:
             break
         frame = end
-        if passed:  # it moves clear on its heading, then notes the way back to it
-            frame = _departed(ticks, headings, end, config)
+        if passed:  # it moves clear (unless the resource comes into view meanwhile)
+            resource = min(
+                (f for f in (approach, *visits.detours, *visits.glimpses) if f >= end), default=n
+            )
+            frame = min(_departed(ticks, headings, end, config), resource)
         ids = frozenset(id_key(obj.id) for obj in landmark.objects)
         left.append((ids, back_deg(headings, frame)))
     return out

@@ -412,29 +412,34 @@ def there_and_back_run() -> tuple[list[Pose], list[Disc]]:
 def test_a_landmark_gone_around_lying_back_the_way_the_animat_came_is_not_taken_again() -> None:
     # Landmark 1 is gone around on the way north (it leaves the view on the right at tick
     # 30, heading 0: the way back to it is 180 degrees). Turning back at (0, 70), the
-    # animat sees it again from 38 cells (beyond 2 * passed_max_cells: not "just gone
-    # around") in compass direction atan2(4, -38) = 174 degrees, within passed_cone_deg
-    # (60) of the way back: the scout takes it for no new reference. It takes landmark 2
-    # (direction atan2(-12, -50) = 193.5) once that is in view in the turn, at heading
-    # 193.5 - 60 = 133.5, i.e. at tick 70 + ceil(133.5 / 4.5) = 100, on its right (bypass
-    # left). `passing` ends no segment where landmark 1 leaves the view again, and takes 2,
-    # which comes within 12 cells.
+    # animat sees it again from 37-38 cells (beyond 2 * passed_max_cells: not "just gone
+    # around"), in compass direction 174 degrees (atan2(4, -37) at (0, 69)): within
+    # passed_cone_deg (60) of the way back, so the scout takes it for no new reference.
+    # The scout looks once the half turn is over (the heading holds 180 from tick 110 to
+    # 111): at (0, 69) landmark 2 is 50.4 cells away, 13.8 degrees right (bypass left).
+    # `passing` ends no segment where landmark 1 leaves the view again, and takes 2, which
+    # comes within 12 cells.
     poses, discs = there_and_back_run()
     run = make_run(poses, discs)
-    for segmentation, starts in (("passing", [0, 30]), ("scout", [0, 100])):
+    for segmentation, starts in (("passing", [0, 30]), ("scout", [0, 111])):
         route = build_route(run, CONFIG, segmentation=segmentation)
         assert summary(route) == [("{1}", "left"), ("{2}", "left")], segmentation
         assert [s.t_start_tick for s in route.scenes] == starts
+    scout = build_route(run, CONFIG, segmentation="scout")
+    reference = scout.scenes[1].reference.objects[0].center
+    assert (reference.dist_cells, reference.dir_deg) == pytest.approx(
+        (math.hypot(12, 49), math.degrees(math.atan2(12, 49)))
+    )
     # Without the rule landmark 1 is taken again: by `passing` as the landmark that comes
     # closest (4 cells) in the second segment, which then ends where it leaves the view;
-    # by the scout when it comes into view in the turn, at 174 - 60 = 114 degrees: tick
-    # 70 + ceil(114 / 4.5) = 96.
+    # by the scout at tick 111, 37.2 cells ("medium", nearer than 2) and 6 degrees left
+    # (bypass right).
     off = dataclasses.replace(CONFIG, passed_cone_deg=0.0)
     again = build_route(run, off, segmentation="passing")
     assert [landmark_label(s.reference) for s in again.scenes] == ["{1}", "{1}", "{2}"]
     again = build_route(run, off, segmentation="scout")
-    assert [landmark_label(s.reference) for s in again.scenes] == ["{1}", "{1}"]
-    assert again.scenes[1].t_start_tick == 96
+    assert summary(again) == [("{1}", "left"), ("{1}", "right")]
+    assert again.scenes[1].t_start_tick == 111
 
 
 def test_the_scout_memorises_its_first_scene_after_the_turn_a_search_starts_with() -> None:

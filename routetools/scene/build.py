@@ -9,12 +9,18 @@ The steps (documented in ``docs/scene.md``):
 2. **Segments.** From the ``scene_memorised`` events in the window when there are any, else
    by ``segmentation`` (:data:`SEGMENTATIONS`):
 
-   - ``passing`` (default): landmarks are tracked from frame to frame
+   - ``scout`` (default): the scout's own online rules replayed on the frames
+     (:func:`routetools.scene.scout.replay_scout`, :func:`_scout_scenes`): where it looks
+     (not while turning on the spot, :func:`_steady`), the reference it takes, how it goes
+     around it and moves clear, how the resource interrupts it. This gives the scenes,
+     references and bypass sides at once; steps 3 and 4 are for the other segmentations.
+   - ``passing``: landmarks are tracked from frame to frame
      (:mod:`routetools.scene.tracks`); a segment ends when a landmark approached during it
      (distance fallen by ``APPROACH_CELLS``) to within ``passed_max_cells`` leaves the view
      at a side (its track ends at ``|bearing| >= fov_deg / 4``): it has been gone around
      (:func:`passing_starts`). The landmark just gone around, seen again with the same ids
-     within ``2 * passed_max_cells``, does not count again.
+     within ``2 * passed_max_cells``, does not count again, nor does one the scout would
+     not take for a reference (:func:`routetools.scene.scout.behind`).
    - ``heading``: the heading (``yaw_deg`` where known, else ``compass_deg``) is smoothed
      by a running median of ``heading_smooth_ticks`` frames; a change of course of more
      than ``heading_change_deg`` from the segment's heading ends the segment, and the next
@@ -42,7 +48,9 @@ The steps (documented in ``docs/scene.md``):
    within "close": the *passed* landmark (distance fallen by Delta, then out of view at a
    side) that came closest; failing that, the approached one that came closest; failing
    that, :func:`routetools.scene.reference.choose_reference`, excluding the ids of the
-   earlier references. The side it left the view on gives the bypass: lost on the right ->
+   earlier references (without events: every rule leaves out the landmarks the scout would
+   not take, :func:`routetools.scene.scout.behind`, instead). The side it left the view on
+   gives the bypass: lost on the right ->
    the animat kept it on its right -> ``left``; lost on the left -> ``right`` (when it did
    not leave at a side: its side at the closest approach; for a chosen one: its side when
    memorised).
@@ -50,9 +58,11 @@ The steps (documented in ``docs/scene.md``):
    it: if it is visible when a scene is memorised, that scene's reference is the resource
    (``bypass: none``); if it comes into view mid-segment (and, with events, no later
    ``scene_memorised`` shows it), a last scene is memorised where it is first seen. Later
-   scenes are dropped. Without events, the resource counts only from where it comes into
-   view for the last time (gaps of at most ``swerve_ticks`` kept): a resource seen earlier
-   and lost from view again was not reached from there (:func:`_before_final_approach`).
+   scenes are dropped. Without events the resource is met as the scout meets it
+   (:func:`routetools.scene.scout.resource_visits`): every stretch of frames showing it
+   (gaps of at most ``lost_sight_ticks``) is a resource scene, up to where it counts as
+   lost; only the last one ends the route; a resource seen for one frame only ends the
+   scene it interrupts, and a new one starts at once.
 """
 
 from __future__ import annotations
@@ -671,8 +681,9 @@ def _segment_window(
     run: Run, window: _Window, segmentation: str, config: SceneConfig
 ) -> tuple[_Window, str, list[int], list[LandmarkTrack] | None]:
     """Step 2: the segments' first frames, from the events or by ``segmentation``; the
-    window (without events: the resource only from its final approach), the segmentation
-    used and the landmark tracks (``None`` with events)."""
+    window (without events: with the resource's visits), the segmentation used and the
+    landmark tracks (``None`` with events; with ``scout`` no starts or tracks either: its
+    replay makes the scenes, :func:`_scout_scenes`)."""
     ticks = window.ticks
     memorised = sorted(
         {
@@ -689,10 +700,10 @@ def _segment_window(
     if segmentation == "scout":
         return window, segmentation, [], None
     tracks = track_landmarks(ticks.tolist(), window.headings, window.seen)
-    starts = {*_segment(segmentation, ticks, window.headings, tracks, config), *visits.glimpses}
+    kept = {*_segment(segmentation, ticks, window.headings, tracks, config), *visits.glimpses}
     for first, lost in visits.detours.items():  # going to the resource it memorises nothing
-        starts = {s for s in starts if not first < s < lost} | {first, lost}
-    return window, segmentation, sorted(starts), tracks
+        kept = {s for s in kept if not first < s < lost} | {first, lost}
+    return window, segmentation, sorted(kept), tracks
 
 
 def _memorise_frames(window: _Window, starts: list[int], where: str) -> list[tuple[int, int, int]]:

@@ -967,14 +967,12 @@ def _scenes_of(
             _scene(window, start, end_index, memorise, landmarks, config, references, left, tracks)
         ]
     frame, reference = split
-    first = _scene(
-        window, start, frame, memorise, landmarks, config, references, left, tracks, reference
-    )
+    later = window.view(frame)
     return [
-        first,
         _scene(
-            window, frame, end_index, frame, window.view(frame), config, references, left, tracks
+            window, start, frame, memorise, landmarks, config, references, left, tracks, reference
         ),
+        _scene(window, frame, end_index, frame, later, config, references, left, tracks),
     ]
 
 

@@ -100,6 +100,15 @@ def test_compass_only_and_noisy_compass(lshape: LShape, rng: np.random.Generator
     assert summary(noisy) == summary(route)
     assert abs(noisy.scenes[1].t_start_tick - lshape.turn_end_tick) <= 3
     assert abs(noisy.scenes[1].heading_deg - 90.0) < 3.0
+    # The scout replayed on the noisy compass looks where it did on the clean one (after
+    # the turn, which ends at tick 69), within a frame or two.
+    clean = build_route(run, CONFIG)
+    noisy = build_route(dataclasses.replace(run, frames=noisy_frames), CONFIG)
+    assert summary(noisy) == summary(clean) == summary(route)
+    starts = [s.t_start_tick for s in clean.scenes]
+    assert starts[1] > lshape.turn_end_tick
+    shifts = [a - s.t_start_tick for a, s in zip(starts, noisy.scenes, strict=True)]
+    assert all(abs(shift) <= 2 for shift in shifts)
 
 
 def test_missing_compass_readings_fall_back_to_the_heading(lshape: LShape) -> None:

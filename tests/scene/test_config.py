@@ -106,6 +106,10 @@ def test_unknown_key_lists_the_valid_keys() -> None:
         ({"min_segment_ticks": "0"}, r"min_segment_ticks: expected an integer >= 1"),
         ({"compass_tolerance_deg": "nan"}, r"compass_tolerance_deg: expected a finite number"),
         ({"delta_cells": True}, r"delta_cells: expected a number, got True"),
+        ({"passed_cone_deg": "200"}, r"passed_cone_deg: expected a number in \[0, 180\]"),
+        ({"track_gate_deg": "-1"}, r"track_gate_deg: expected a number in \[0, 180\]"),
+        ({"pass_margin_deg": "61"}, r"pass_margin_deg: expected a number in \[0, fov_deg / 2\]"),
+        ({"lost_sight_ticks": "-1"}, r"lost_sight_ticks: expected an integer >= 0"),
     ],
 )
 def test_bad_values(overrides: dict, expected: str) -> None:

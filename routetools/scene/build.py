@@ -99,11 +99,13 @@ from routetools.scene.observe import (
 )
 from routetools.scene.reference import choose_reference
 from routetools.scene.scout import (
+    APPROACH_CELLS,
     Left,
     Visits,
     back_deg,
     behind,
     choose_open,
+    memorised_at_once,
     open_indices,
     replay_scout,
     resource_index,
@@ -436,10 +438,6 @@ def _choose_passed(
         _, index, side = min(approached)
         return index, side, "approached"
     return None, None, "none"
-
-
-APPROACH_CELLS = 2.0
-"""A landmark is approached when its distance falls by at least this much."""
 
 
 def _approached(track: LandmarkTrack, span: list[int]) -> bool:
@@ -860,11 +858,17 @@ def _scout_scenes(
 ) -> tuple[list[Scene], list[dict[str, Any]]]:
     """Steps 2-5 by the ``scout`` segmentation: the scenes the scout memorised, replayed on
     the frames (:func:`routetools.scene.scout.replay_scout`), looking only where the animat
-    is not turning on the spot (:func:`_steady`; anywhere when that finds nothing). Each
-    scene is the view at its memorising frame, up to the next one."""
+    is not turning on the spot (:func:`_steady`, and at the first frame when the run starts
+    turning while it moves, :func:`routetools.scene.scout.memorised_at_once`; anywhere when
+    that finds nothing). Each scene is the view at its memorising frame, up to the next
+    one."""
     assert window.visits is not None
     ticks, headings = window.ticks, window.headings
     steady = _steady(ticks, headings, config)
+    if not steady[0] and memorised_at_once(
+        ticks, headings, window.seen, int(np.argmax(steady)), config
+    ):
+        steady[0] = True
     memorised = replay_scout(ticks, headings, window.seen, window.visits, steady, config)
     if not memorised:
         anywhere = np.ones(ticks.size, dtype=bool)

@@ -245,26 +245,70 @@ def _go_around(
     for index in range(frame + 1, ticks.size):
         if index >= approach or index in visits.detours or index in visits.glimpses:
             return index, False
-        best: tuple[float, float] | None = None  # gap, bearing
-        for candidate in seen.get(int(ticks[index]), ()):
-            pos = landmark_bearing(candidate)
-            if (
-                pos is None
-                or landmark_kind(candidate) is not ObjectKind.LANDMARK
-                or not ids & {id_key(obj.id) for obj in candidate.objects}
-            ):
-                continue
-            gap = abs(wrap_dir_deg(float(headings[index]) + pos.dir_deg - azimuth))
-            if gap <= config.track_gate_deg and (best is None or gap < best[0]):
-                best = (gap, pos.dir_deg)
-        if best is not None:
-            last_dir, seen_tick = best[1], int(ticks[index])
-            azimuth = float(headings[index]) + last_dir
+        heading = float(headings[index])
+        pos = _sighting(seen.get(int(ticks[index]), ()), ids, heading, azimuth, config)
+        if pos is not None:
+            last_dir, seen_tick = pos[0], int(ticks[index])
+            azimuth = heading + last_dir
         elif side * last_dir >= edge:
             return index, True
         elif ticks[index] - seen_tick > config.lost_sight_ticks:
             return index, False
     return ticks.size, False
+
+
+def _sighting(
+    view: tuple[Landmark, ...],
+    ids: frozenset[str],
+    heading_deg: float,
+    azimuth_deg: float,
+    config: SceneConfig,
+) -> tuple[float, float] | None:
+    """The followed landmark in ``view`` (seen on ``heading_deg``): the landmark sharing
+    an id with ``ids`` whose compass direction is nearest ``azimuth_deg``, within
+    ``track_gate_deg``; its bearing and distance (``None``: not in view)."""
+    best: tuple[float, float, float] | None = None  # gap, bearing, distance
+    for candidate in view:
+        pos = landmark_bearing(candidate)
+        if (
+            pos is None
+            or landmark_kind(candidate) is not ObjectKind.LANDMARK
+            or not ids & {id_key(obj.id) for obj in candidate.objects}
+        ):
+            continue
+        gap = abs(wrap_dir_deg(heading_deg + pos.dir_deg - azimuth_deg))
+        if gap <= config.track_gate_deg and (best is None or gap < best[0]):
+            best = (gap, pos.dir_deg, pos.dist_cells)
+    return None if best is None else (best[1], best[2])
+
+
+APPROACH_CELLS = 2.0
+"""A landmark is approached when its distance falls by at least this much."""
+
+
+def memorised_at_once(
+    ticks: np.ndarray, headings: np.ndarray, seen: Seen, last: int, config: SceneConfig
+) -> bool:
+    """Whether a run that starts turning (frames ``0..last``) starts with the scout's first
+    scene: it memorised at the first frame and turns while it moves, to pass the landmark
+    it took there, which then comes nearer by at least :data:`APPROACH_CELLS` (the median
+    of its first three sightings against that of its last three in the turn). A search
+    that starts by turning on the spot to its search heading keeps the distances."""
+    first = seen.get(int(ticks[0]), ())
+    index = choose_open(first, float(headings[0]), (), config)
+    if index is None:
+        return False
+    where = landmark_bearing(first[index])
+    assert where is not None
+    ids = frozenset(id_key(obj.id) for obj in first[index].objects)
+    azimuth, dists = float(headings[0]) + where.dir_deg, []
+    for frame in range(min(last, ticks.size - 1) + 1):
+        heading = float(headings[frame])
+        pos = _sighting(seen.get(int(ticks[frame]), ()), ids, heading, azimuth, config)
+        if pos is not None:
+            azimuth = heading + pos[0]
+            dists.append(pos[1])
+    return len(dists) >= 6 and float(np.median(dists[:3]) - np.median(dists[-3:])) >= APPROACH_CELLS
 
 
 def _departed(ticks: np.ndarray, headings: np.ndarray, end: int, config: SceneConfig) -> int:

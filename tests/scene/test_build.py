@@ -468,3 +468,33 @@ def test_the_scout_memorises_its_first_scene_after_the_turn_a_search_starts_with
     assert summary(route) == [("{1}", "right")]
     assert route.scenes[0].t_start_tick == 69
     assert route.scenes[0].reference.objects[0].center.dir_deg == pytest.approx(-4.5, abs=0.01)
+
+
+def test_a_run_that_starts_turning_while_it_moves_starts_with_a_scene() -> None:
+    # From the origin facing north, landmark 1 at (15, 45) is 47.43 cells away, 18.43
+    # degrees right. The animat turns right at 1.5 degrees a tick to 30 (ticks 1-20),
+    # then goes straight. Turned on the spot, the distance holds: that is the turn to the
+    # search heading, and the scout looks where it is over (the smoothed heading holds
+    # from tick 20 to 21): landmark 1 at 18.43 - 30 = -11.57 degrees, bypass right. Turned
+    # while moving 0.5 cells a tick, the landmark comes nearer (to about 38 cells): the
+    # scout memorised it at tick 0 and turns to pass it (bypass left).
+    def run_turning(speed: float):
+        poses = [Pose(0, 0.0, 0.0, 0.0)]
+        for k in range(1, 21):
+            rad = math.radians(1.5 * k)
+            last = poses[-1]
+            poses.append(
+                Pose(k, last.x + speed * math.sin(rad), last.y + speed * math.cos(rad), 1.5 * k)
+            )
+        poses.extend(straight(poses[-1], 40, speed=0.5))
+        return make_run(poses, [Disc("1", "landmark", 15, 45)])
+
+    for speed, start, dir_deg, bypass in ((0.0, 20, -11.57, "right"), (0.5, 0, 18.43, "left")):
+        route = build_route(run_turning(speed), CONFIG)
+        assert summary(route) == [("{1}", bypass)]
+        first = route.scenes[0]
+        assert first.t_start_tick == start
+        centre = first.reference.objects[0].center
+        assert (centre.dir_deg, centre.dist_cells) == pytest.approx(
+            (dir_deg, math.hypot(15, 45)), abs=0.01
+        )

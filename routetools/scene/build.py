@@ -9,12 +9,18 @@ The steps (documented in ``docs/scene.md``):
 2. **Segments.** From the ``scene_memorised`` events in the window when there are any, else
    by ``segmentation`` (:data:`SEGMENTATIONS`):
 
-   - ``passing`` (default): landmarks are tracked from frame to frame
+   - ``scout`` (default): the scout's own online rules replayed on the frames
+     (:func:`routetools.scene.scout.replay_scout`, :func:`_scout_scenes`): where it looks
+     (not while turning on the spot, :func:`_steady`), the reference it takes, how it goes
+     around it and moves clear, how the resource interrupts it. This gives the scenes,
+     references and bypass sides at once; steps 3 and 4 are for the other segmentations.
+   - ``passing``: landmarks are tracked from frame to frame
      (:mod:`routetools.scene.tracks`); a segment ends when a landmark approached during it
      (distance fallen by ``APPROACH_CELLS``) to within ``passed_max_cells`` leaves the view
      at a side (its track ends at ``|bearing| >= fov_deg / 4``): it has been gone around
      (:func:`passing_starts`). The landmark just gone around, seen again with the same ids
-     within ``2 * passed_max_cells``, does not count again.
+     within ``2 * passed_max_cells``, does not count again, nor does one the scout would
+     not take for a reference (:func:`routetools.scene.scout.behind`).
    - ``heading``: the heading (``yaw_deg`` where known, else ``compass_deg``) is smoothed
      by a running median of ``heading_smooth_ticks`` frames; a change of course of more
      than ``heading_change_deg`` from the segment's heading ends the segment, and the next
@@ -42,7 +48,9 @@ The steps (documented in ``docs/scene.md``):
    within "close": the *passed* landmark (distance fallen by Delta, then out of view at a
    side) that came closest; failing that, the approached one that came closest; failing
    that, :func:`routetools.scene.reference.choose_reference`, excluding the ids of the
-   earlier references. The side it left the view on gives the bypass: lost on the right ->
+   earlier references (without events: every rule leaves out the landmarks the scout would
+   not take, :func:`routetools.scene.scout.behind`, instead). The side it left the view on
+   gives the bypass: lost on the right ->
    the animat kept it on its right -> ``left``; lost on the left -> ``right`` (when it did
    not leave at a side: its side at the closest approach; for a chosen one: its side when
    memorised).
@@ -50,9 +58,11 @@ The steps (documented in ``docs/scene.md``):
    it: if it is visible when a scene is memorised, that scene's reference is the resource
    (``bypass: none``); if it comes into view mid-segment (and, with events, no later
    ``scene_memorised`` shows it), a last scene is memorised where it is first seen. Later
-   scenes are dropped. Without events, the resource counts only from where it comes into
-   view for the last time (gaps of at most ``swerve_ticks`` kept): a resource seen earlier
-   and lost from view again was not reached from there (:func:`_before_final_approach`).
+   scenes are dropped. Without events the resource is met as the scout meets it
+   (:func:`routetools.scene.scout.resource_visits`): every stretch of frames showing it
+   (gaps of at most ``lost_sight_ticks``) is a resource scene, up to where it counts as
+   lost; only the last one ends the route; a resource seen for one frame only ends the
+   scene it interrupts, and a new one starts at once.
 """
 
 from __future__ import annotations
@@ -88,6 +98,20 @@ from routetools.scene.observe import (
     objects_by_tick,
 )
 from routetools.scene.reference import choose_reference
+from routetools.scene.scout import (
+    APPROACH_CELLS,
+    Left,
+    Visits,
+    back_deg,
+    behind,
+    choose_open,
+    memorised_at_once,
+    open_indices,
+    replay_scout,
+    resource_index,
+    resource_visits,
+    side_of,
+)
 from routetools.scene.tracks import LandmarkTrack, track_landmarks
 
 __all__ = [
@@ -201,7 +225,10 @@ def _returns_within(
 
 
 def passing_starts(
-    ticks: np.ndarray, tracks: Sequence[LandmarkTrack], config: SceneConfig
+    ticks: np.ndarray,
+    headings: np.ndarray,
+    tracks: Sequence[LandmarkTrack],
+    config: SceneConfig,
 ) -> list[int]:
     """Frame indices where segments start because a landmark was gone around.
 
@@ -224,6 +251,7 @@ def passing_starts(
     )
     starts = [0]
     passed: frozenset[str] = frozenset()
+    left: list[Left] = []
     for last, track in exits:
         start = starts[-1]
         if last < start:
@@ -234,16 +262,18 @@ def passing_starts(
             nearest <= config.passed_max_cells
             and _approached(track, span)
             and not _seen_again(track, span, passed, config)
+            and not behind(track.keys, track.azimuths[span[0]], left, config)
         ):
             starts.append(last + 1)
             passed = track.keys
+            left.append((track.keys, back_deg(headings, last + 1)))
     return starts
 
 
-SEGMENTATIONS = ("heading", "passing", "both")
+SEGMENTATIONS = ("heading", "passing", "both", "scout")
 """The ways ``scene build`` segments a run without ``scene_memorised`` events."""
 
-DEFAULT_SEGMENTATION = "passing"
+DEFAULT_SEGMENTATION = "scout"
 
 
 def check_segmentation(segmentation: str) -> None:
@@ -264,7 +294,7 @@ def _segment(
 ) -> list[int]:
     if segmentation == "heading":
         return segment_starts(ticks, headings, config)
-    passing = passing_starts(ticks, tracks, config)
+    passing = passing_starts(ticks, headings, tracks, config)
     if segmentation == "passing":
         return _merge_short(ticks, passing, config)
     return _merge_short(ticks, sorted({*passing, *segment_starts(ticks, headings, config)}), config)
@@ -347,11 +377,6 @@ def _track(
     return track
 
 
-def _side(dir_deg: float) -> Bypass:
-    # Lost from view on the right = kept on the animat's right = it passes the left side.
-    return Bypass.LEFT if dir_deg >= 0 else Bypass.RIGHT
-
-
 def _choose_passed(
     landmarks: tuple[Landmark, ...],
     frame_ticks: Sequence[int],
@@ -398,11 +423,11 @@ def _choose_passed(
                 k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
             )
             if gone and abs(track.dirs[k]) >= side_limit:
-                passed.append((-(start_dist - nearest), tick, index, _side(track.dirs[k])))
+                passed.append((-(start_dist - nearest), tick, index, side_of(track.dirs[k])))
                 exit_found = True
                 break
         if not exit_found and start_dist - nearest >= config.delta_cells:
-            approached.append((nearest, index, _side(nearest_dir)))
+            approached.append((nearest, index, side_of(nearest_dir)))
     if close and closest_first:
         _, index, side = min(close)
         return index, side, "closest"
@@ -413,10 +438,6 @@ def _choose_passed(
         _, index, side = min(approached)
         return index, side, "approached"
     return None, None, "none"
-
-
-APPROACH_CELLS = 2.0
-"""A landmark is approached when its distance falls by at least this much."""
 
 
 def _approached(track: LandmarkTrack, span: list[int]) -> bool:
@@ -440,8 +461,10 @@ def _closest_track(
     last: int,
     config: SceneConfig,
     passed: frozenset[str] = frozenset(),
+    left: Sequence[Left] = (),
 ) -> tuple[LandmarkTrack, int, Bypass] | None:
-    """The landmark that came closest in frames ``first..last``, if it came within "close".
+    """The landmark that came closest in frames ``first..last``, if it came within "close"
+    (leaving out those the scout would not take, :func:`~routetools.scene.scout.behind`).
 
     Returns its track, the position (into the track's lists) of its first sighting in that
     span, and its bypass side: the side where it left the view (when it did so at a side
@@ -458,11 +481,12 @@ def _closest_track(
             track.dists[nearest] > config.close_max_cells
             or not _approached(track, span)
             or _seen_again(track, span, passed, config)
+            or behind(track.keys, track.azimuths[span[0]], left, config)
         ):
             continue
         end = span[-1]
         left_view = end == len(track.frames) - 1 and abs(track.dirs[end]) >= side_limit
-        side = _side(track.dirs[end] if left_view else track.dirs[nearest])
+        side = side_of(track.dirs[end] if left_view else track.dirs[nearest])
         key = (track.dists[nearest], track.frames[span[0]], track.members[span[0]])
         if best is None or key < best[:3]:
             best = (*key, side, track, span[0])
@@ -491,6 +515,7 @@ def _retaken(
     last: int,
     config: SceneConfig,
     passed: frozenset[str],
+    left: Sequence[Left],
 ) -> tuple[int, _Reference] | None:
     """Where the segment's reference is taken again after it left the view at its edge.
 
@@ -507,7 +532,7 @@ def _retaken(
     it left the view on. ``None`` when there is no such split (or a part would be shorter
     than ``min_segment_ticks``).
     """
-    closest = _closest_track(tracks, first, last, config, passed)
+    closest = _closest_track(tracks, first, last, config, passed, left)
     if closest is None:
         return None
     track, position, _ = closest
@@ -532,7 +557,7 @@ def _retaken(
             and not _seen_again(earlier, span, passed, config)
         ):
             seen = span[0]
-            return split, (earlier.frames[seen], earlier.members[seen], _side(earlier.dirs[end]))
+            return split, (earlier.frames[seen], earlier.members[seen], side_of(earlier.dirs[end]))
     return None
 
 
@@ -586,8 +611,8 @@ def _exit_side(track: _Track, next_tick: dict[int, int], config: SceneConfig) ->
             k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
         )
         if gone and abs(track.dirs[k]) >= config.fov_deg / 4:
-            return _side(track.dirs[k])
-    return _side(track.dirs[int(np.argmin(track.dists))])
+            return side_of(track.dirs[k])
+    return side_of(track.dirs[int(np.argmin(track.dists))])
 
 
 def _with_reference(
@@ -599,39 +624,6 @@ def _with_reference(
     )
 
 
-def _is_resource_visible(landmarks: tuple[Landmark, ...]) -> int | None:
-    for index, landmark in enumerate(landmarks):
-        if landmark_kind(landmark) is ObjectKind.RESOURCE and landmark_bearing(landmark):
-            return index
-    return None
-
-
-def _before_final_approach(
-    seen: dict[int, tuple[Landmark, ...]], config: SceneConfig
-) -> dict[int, tuple[Landmark, ...]]:
-    """``seen`` without the resource before it comes into view for the last time.
-
-    The last stretch of frames showing the resource, with gaps of at most
-    ``swerve_ticks`` (an obstacle swerve), is the approach the route leads to; a resource
-    seen before that and lost from view again (the animat went on elsewhere) was not
-    reached from there, so those sightings do not end the route.
-    """
-    shown = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
-    if not shown:
-        return seen
-    begin = shown[-1]
-    for tick in reversed(shown[:-1]):
-        if begin - tick > config.swerve_ticks:
-            break
-        begin = tick
-    return {
-        tick: landmarks
-        if tick >= begin
-        else tuple(lm for lm in landmarks if landmark_kind(lm) is not ObjectKind.RESOURCE)
-        for tick, landmarks in seen.items()
-    }
-
-
 @dataclass(frozen=True, slots=True)
 class _Window:
     """The frames of the outbound search (step 1) and what was seen at them."""
@@ -641,9 +633,15 @@ class _Window:
     compass: np.ndarray  # NaN where unknown
     seen: dict[int, tuple[Landmark, ...]]  # the landmarks seen at each tick (no base)
     heading_source: str
+    visits: Visits | None = None  # without events: the resource as the scout meets it
 
     def view(self, index: int) -> tuple[Landmark, ...]:
         return self.seen.get(int(self.ticks[index]), ())
+
+    def resumed(self, index: int) -> bool:
+        """Whether a segment starting at frame ``index`` follows the resource lost or
+        glimpsed (:meth:`Visits.resumed`)."""
+        return self.visits is not None and self.visits.resumed(index)
 
 
 def _observe(run: Run, config: SceneConfig, where: str) -> _Window:
@@ -681,8 +679,9 @@ def _segment_window(
     run: Run, window: _Window, segmentation: str, config: SceneConfig
 ) -> tuple[_Window, str, list[int], list[LandmarkTrack] | None]:
     """Step 2: the segments' first frames, from the events or by ``segmentation``; the
-    window (without events: the resource only from its final approach), the segmentation
-    used and the landmark tracks (``None`` with events)."""
+    window (without events: with the resource's visits), the segmentation used and the
+    landmark tracks (``None`` with events; with ``scout`` no starts or tracks either: its
+    replay makes the scenes, :func:`_scout_scenes`)."""
     ticks = window.ticks
     memorised = sorted(
         {
@@ -694,10 +693,15 @@ def _segment_window(
     if memorised:
         starts = sorted({int(np.searchsorted(ticks, t, side="left")) for t in memorised})
         return window, "events", [s for s in starts if s < ticks.size], None
-    window = dataclasses.replace(window, seen=_before_final_approach(window.seen, config))
+    visits = resource_visits(ticks, window.seen, config)
+    window = dataclasses.replace(window, visits=visits)
+    if segmentation == "scout":
+        return window, segmentation, [], None
     tracks = track_landmarks(ticks.tolist(), window.headings, window.seen)
-    starts = _segment(segmentation, ticks, window.headings, tracks, config)
-    return window, segmentation, starts, tracks
+    kept = {*_segment(segmentation, ticks, window.headings, tracks, config), *visits.glimpses}
+    for first, lost in visits.detours.items():  # going to the resource it memorises nothing
+        kept = {s for s in kept if not first < s < lost} | {first, lost}
+    return window, segmentation, sorted(kept), tracks
 
 
 def _memorise_frames(window: _Window, starts: list[int], where: str) -> list[tuple[int, int, int]]:
@@ -731,16 +735,29 @@ def _scenes(
     """Steps 3-5: a scene per segment, up to the goal scene; the references chosen, and
     whether the resource was seen."""
     ticks, seen = window.ticks, window.seen
-    resource_ticks = [t for t in sorted(seen) if _is_resource_visible(seen[t]) is not None]
+    resource_ticks = [t for t in sorted(seen) if resource_index(seen[t]) is not None]
     resource_tick = resource_ticks[0] if resource_ticks else None
+    detours = window.visits.detours if window.visits is not None else {}
+    if window.visits is not None:
+        resource_tick = window.visits.approach_tick
     final_index = ticks.size - 1
     scenes: list[Scene] = []
     references: list[dict[str, Any]] = []
-    goal_at = [_is_resource_visible(window.view(memorise)) is not None for *_, memorise in segments]
+    left: list[Left] = []
+    goal_at = [resource_index(window.view(memorise)) is not None for *_, memorise in segments]
     for k, (start, end, memorise) in enumerate(segments):
         landmarks = window.view(memorise)
         end_index = min(end, final_index)  # the next segment's first frame ends this one
-        goal_index = _is_resource_visible(landmarks)
+        if start in detours:  # a resource scene before the final approach
+            goal_index = resource_index(landmarks)
+            assert goal_index is not None
+            scenes.append(
+                _goal_scene(
+                    window, start, end_index, memorise, landmarks, goal_index, config, references
+                )
+            )
+            continue
+        goal_index = resource_index(landmarks)
         # With events, a later memorised scene that shows the resource is the goal scene;
         # otherwise the segment is cut where the resource first comes into view.
         wait_for_event = from_events and any(goal_at[k + 1 :])
@@ -756,11 +773,13 @@ def _scenes(
             # (a segment shorter than min_segment_ticks before it becomes the goal scene)
             if cut > memorise and ticks[cut] - ticks[start] >= config.min_segment_ticks:
                 scenes.extend(
-                    _scenes_of(window, start, cut, memorise, landmarks, config, references, tracks)
+                    _scenes_of(
+                        window, start, cut, memorise, landmarks, config, references, left, tracks
+                    )
                 )
                 start = cut
             landmarks = window.view(cut)
-            goal_index = _is_resource_visible(landmarks)
+            goal_index = resource_index(landmarks)
             memorise = cut
         if goal_index is not None:
             scenes.append(
@@ -770,7 +789,9 @@ def _scenes(
             )
             break
         scenes.extend(
-            _scenes_of(window, start, end_index, memorise, landmarks, config, references, tracks)
+            _scenes_of(
+                window, start, end_index, memorise, landmarks, config, references, left, tracks
+            )
         )
     return scenes, references, resource_tick is not None
 
@@ -786,10 +807,14 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
     where = f"the run {run.path}" if run.path is not None else "the run"
     window = _observe(run, config, where)
     window, used_segmentation, starts, tracks = _segment_window(run, window, segmentation, config)
-    segments = _memorise_frames(window, starts, where)
-    scenes, references, resource_seen = _scenes(
-        window, segments, used_segmentation == "events", tracks, config
-    )
+    if used_segmentation == "scout":
+        scenes, references = _scout_scenes(window, config, where)
+        resource_seen = any(resource_index(view) is not None for view in window.seen.values())
+    else:
+        segments = _memorise_frames(window, starts, where)
+        scenes, references, resource_seen = _scenes(
+            window, segments, used_segmentation == "events", tracks, config
+        )
     meta: dict[str, Any] = {
         "built_by": "routetools scene build",
         "run": str(run.path) if run.path is not None else None,
@@ -805,6 +830,78 @@ def build_route(run: Run, config: SceneConfig, segmentation: str = DEFAULT_SEGME
         "scene_config": config_to_dict(config),
     }
     return Route(kind=RouteKind.DIRECT, goal=Goal.RESOURCE, scenes=tuple(scenes), meta=meta)
+
+
+def _steady(ticks: np.ndarray, headings: np.ndarray, config: SceneConfig) -> np.ndarray:
+    """Per frame: whether the animat is not turning on the spot there, so the scout may
+    look. Turning is the smoothed heading (running median of ``heading_smooth_ticks``)
+    changing by more than ``settle_rate_deg_per_tick``: a search that starts turning (to
+    its search heading) looks first where that turn is over (the heading then holds to the
+    next frame); later the scout looks where the heading held from the frame before (a
+    scan stops when it finds a reference; an obstacle swerve is over)."""
+    if ticks.size < 2:
+        return np.ones(ticks.size, dtype=bool)
+    unwrapped = np.degrees(np.unwrap(np.radians(headings)))
+    smooth = _running_median(unwrapped, config.heading_smooth_ticks)
+    held = (
+        np.abs(np.diff(smooth)) / np.maximum(1, np.diff(ticks)) <= config.settle_rate_deg_per_tick
+    )
+    first = int(np.argmax(held)) if held.any() else 0
+    steady: np.ndarray = np.r_[False, held]
+    steady[: first + 1] = False
+    steady[first] = True
+    return steady
+
+
+def _scout_scenes(
+    window: _Window, config: SceneConfig, where: str
+) -> tuple[list[Scene], list[dict[str, Any]]]:
+    """Steps 2-5 by the ``scout`` segmentation: the scenes the scout memorised, replayed on
+    the frames (:func:`routetools.scene.scout.replay_scout`), looking only where the animat
+    is not turning on the spot (:func:`_steady`, and at the first frame when the run starts
+    turning while it moves, :func:`routetools.scene.scout.memorised_at_once`; anywhere when
+    that finds nothing). Each scene is the view at its memorising frame, up to the next
+    one."""
+    assert window.visits is not None
+    ticks, headings = window.ticks, window.headings
+    steady = _steady(ticks, headings, config)
+    if not steady[0] and memorised_at_once(
+        ticks, headings, window.seen, int(np.argmax(steady)), config
+    ):
+        steady[0] = True
+    memorised = replay_scout(ticks, headings, window.seen, window.visits, steady, config)
+    if not memorised:
+        anywhere = np.ones(ticks.size, dtype=bool)
+        memorised = replay_scout(ticks, headings, window.seen, window.visits, anywhere, config)
+    if not memorised:
+        raise SceneError(
+            f"{where} shows no landmark the scout could take for a reference; there is no "
+            "scene to memorise."
+        )
+    scenes: list[Scene] = []
+    references: list[dict[str, Any]] = []
+    ends = [m.frame for m in memorised[1:]] + [ticks.size - 1]
+    for scene, end in zip(memorised, ends, strict=True):
+        landmarks = window.view(scene.frame)
+        heading = _heading_of(headings, scene.frame, end, config)
+        references.append(
+            {
+                "scene": len(references),
+                "rule": "goal" if scene.bypass is Bypass.NONE else "choose_reference",
+                "ids": [obj.id for obj in landmarks[scene.index].objects],
+                "bypass": scene.bypass.value,
+            }
+        )
+        scenes.append(
+            Scene(
+                t_start_tick=int(ticks[scene.frame]),
+                t_end_tick=int(ticks[end]),
+                heading_deg=heading,
+                compass_deg=_compass_of(window.compass, scene.frame, end + 1, heading),
+                landmarks=_with_reference(landmarks, scene.index, scene.bypass),
+            )
+        )
+    return scenes, references
 
 
 def _heading_of(headings: np.ndarray, start: int, end: int, config: SceneConfig) -> float:
@@ -852,21 +949,47 @@ def _scenes_of(
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
     references: list[dict[str, Any]],
+    left: list[Left],
     tracks: Sequence[LandmarkTrack] | None,
 ) -> list[Scene]:
     """The scene of a segment, or two when its reference is taken again (:func:`_retaken`)."""
-    split = (
-        None
-        if tracks is None
-        else _retaken(tracks, window.ticks, memorise, end_index, config, _passed_keys(references))
-    )
+    if tracks is None:
+        split = None
+    else:
+        _leave(window, start, references, left)
+        split = _retaken(
+            tracks,
+            window.ticks,
+            memorise,
+            end_index,
+            config,
+            _gone_around(window, start, references),
+            left,
+        )
     if split is None:
-        return [_scene(window, start, end_index, memorise, landmarks, config, references, tracks)]
+        return [
+            _scene(window, start, end_index, memorise, landmarks, config, references, left, tracks)
+        ]
     frame, reference = split
+    later = window.view(frame)
     return [
-        _scene(window, start, frame, memorise, landmarks, config, references, tracks, reference),
-        _scene(window, frame, end_index, frame, window.view(frame), config, references, tracks),
+        _scene(
+            window, start, frame, memorise, landmarks, config, references, left, tracks, reference
+        ),
+        _scene(window, frame, end_index, frame, later, config, references, left, tracks),
     ]
+
+
+def _gone_around(window: _Window, start: int, references: list[dict[str, Any]]) -> frozenset[str]:
+    """The ids of the landmark just gone around when a segment starts at ``start``: the
+    last reference, unless the segment follows the resource lost or glimpsed."""
+    return frozenset() if window.resumed(start) else _passed_keys(references)
+
+
+def _leave(window: _Window, start: int, references: list[dict[str, Any]], left: list[Left]) -> None:
+    """A segment starts at frame ``start``: the last reference chosen was left there."""
+    if len(left) < len(references):
+        left.append((_passed_keys(references), back_deg(window.headings, start)))
 
 
 def _scene(
@@ -877,16 +1000,21 @@ def _scene(
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
     references: list[dict[str, Any]],
+    left: list[Left],
     tracks: Sequence[LandmarkTrack] | None,
     reference: _Reference | None = None,
 ) -> Scene:
     index: int | None
     bypass: Bypass | None
     if reference is None and tracks is not None:
-        closest = _closest_track(tracks, memorise, end_index, config, _passed_keys(references))
+        _leave(window, start, references, left)
+        closest = _closest_track(
+            tracks, memorise, end_index, config, _gone_around(window, start, references), left
+        )
         if closest is not None:
             track, position, side = closest
-            if start > 0:  # a later segment: it starts where the animat left a landmark
+            # a later segment starts where the animat left a landmark (not the resource)
+            if start > 0 and not window.resumed(start):
                 reference = (*_departed(window, track, position, start, end_index, config), side)
             else:
                 reference = (track.frames[position], track.members[position], side)
@@ -897,17 +1025,26 @@ def _scene(
         rule = "closest"
     else:
         frame_ticks = [int(t) for t in window.ticks[memorise : end_index + 1]]
+        keep = list(range(len(landmarks)))
+        if tracks is not None:
+            keep = open_indices(landmarks, float(window.headings[memorise]), left, config)
         index, bypass, rule = _choose_passed(
-            landmarks, frame_ticks, window.seen, config, closest_first=tracks is None
+            tuple(landmarks[i] for i in keep),
+            frame_ticks,
+            window.seen,
+            config,
+            closest_first=tracks is None,
         )
+        index = None if index is None else keep[index]
     if index is None:
         used = [i for ref in references for i in ref["ids"]]
-        index = choose_reference(landmarks, config, exclude=used, goal_kind=None)
-        if index is None and tracks is not None:
-            # the scout memorises when it sees a landmark it has not gone around yet
-            for later in range(memorise + 1, end_index + 1):
+        if tracks is None:
+            index = choose_reference(landmarks, config, exclude=used, goal_kind=None)
+        else:
+            # the scout memorises when it sees a landmark it may take (not behind it)
+            for later in range(memorise, end_index + 1):
                 view = window.view(later)
-                index = choose_reference(view, config, exclude=used, goal_kind=None)
+                index = choose_open(view, float(window.headings[later]), left, config)
                 if index is not None:
                     memorise, landmarks = later, view
                     break
@@ -917,7 +1054,7 @@ def _scene(
         if index is None:
             index, rule = 0, "first"
         where = landmark_bearing(landmarks[index])
-        bypass = _side(where.dir_deg) if where is not None else Bypass.LEFT
+        bypass = side_of(where.dir_deg) if where is not None else Bypass.LEFT
     assert bypass is not None
     heading = _heading_of(window.headings, memorise, end_index, config)
     references.append(

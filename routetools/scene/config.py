@@ -94,6 +94,20 @@ class SceneConfig:
             that scene's view no earlier; 0: at the segment's start).
         fov_deg: the camera's or locator's field of view (for the reference choice).
         reference_max_dir_deg: the scout prefers reference candidates within this bearing.
+        passed_cone_deg: the scout takes no landmark for a new reference that shares an id
+            with a reference it has gone around and lies within this of the way back to
+            it (the compass heading it left that reference on, turned by 180 degrees);
+            route building without events follows it (0: off).
+        lost_sight_ticks: the scout gives up its reference, or going to the resource,
+            when it has been out of view longer than this, and memorises a new scene;
+            route building without events makes a resource scene of each stretch of
+            frames showing the resource (gaps this long at most), the last one ending the
+            route.
+        track_gate_deg: the scout follows its reference from frame to frame by its ids and
+            its compass direction, within this of where it was last seen (``scout``
+            segmentation).
+        pass_margin_deg: the reference is gone around when it leaves the view within this
+            of the view's edge on its bypass side (``scout`` segmentation).
     """
 
     delta_cells: float = 8.0
@@ -119,9 +133,13 @@ class SceneConfig:
     min_segment_ticks: int = 10
     swerve_ticks: int = 20
     passed_max_cells: float = 10.0
-    depart_ticks: int = 20
+    depart_ticks: int = 18
     fov_deg: float = 120.0
     reference_max_dir_deg: float = 45.0
+    passed_cone_deg: float = 60.0
+    lost_sight_ticks: int = 40
+    track_gate_deg: float = 30.0
+    pass_margin_deg: float = 15.0
 
     def __post_init__(self) -> None:
         problems = config_problems(self)
@@ -170,8 +188,14 @@ _INT_FIELDS = (
     "max_order_violations",
     "swerve_ticks",
     "depart_ticks",
+    "lost_sight_ticks",
 )
-_INT_MINIMUM = {"max_order_violations": 0, "swerve_ticks": 0, "depart_ticks": 0}
+_INT_MINIMUM = {
+    "max_order_violations": 0,
+    "swerve_ticks": 0,
+    "depart_ticks": 0,
+    "lost_sight_ticks": 0,
+}
 _WEIGHTS = (
     "weight_presence",
     "weight_order",
@@ -234,6 +258,14 @@ def config_problems(config: SceneConfig) -> list[str]:
     ):
         if not 0 < values[name] <= limit:
             problems.append(f"{name}: expected a number in (0, {limit}], got {values[name]!r}")
+    for name in ("passed_cone_deg", "track_gate_deg"):
+        if not 0 <= values[name] <= 180:
+            problems.append(f"{name}: expected a number in [0, 180], got {values[name]!r}")
+    if not 0 <= values["pass_margin_deg"] <= values["fov_deg"] / 2:
+        problems.append(
+            "pass_margin_deg: expected a number in [0, fov_deg / 2], "
+            f"got {values['pass_margin_deg']!r}"
+        )
     if not 0 <= values["match_threshold"] <= 1:
         problems.append(
             f"match_threshold: expected a number in [0, 1], got {values['match_threshold']!r}"

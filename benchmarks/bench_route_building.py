@@ -12,16 +12,22 @@
     the scout's direct route is reversed with each ``--method`` as the animat did when its
     return started (the simulator's minimum period, the start tick of the return, the
     animat's speed, view and range) and replayed on that return leg (the pass after the
-    find): the share of reverse scenes recognised (base scene not counted). Then the
-    simulator's outcomes per homing method: return rate, full-success rate, share of
+    find): the share of reverse scenes recognised (base scene not counted), of all of them
+    and of those the return leg reached (:func:`reached_scenes`: the reference landmark was
+    in the animat's view before it set off for a base it saw; once it sees the base it
+    leaves the route, and no method can be recognised where the animat never looked). Then
+    the simulator's outcomes per homing method: return rate, full-success rate, share of
     homing ticks spent following the route, reverse scenes matched per homing pass.
 
-The random layouts' seeds (1001-1040 by default) were never used for tuning; tuning used
-seeds 2001-2060 and the sample worlds with experiment seed 7. The simulator is taken as it
-is (profile and settings at their defaults). Everything is deterministic.
+Seeds: by default the sample worlds with experiment seed 13 and random layouts 5001-5040,
+which nothing was tuned on. Tuning (15 December 2026) used the sample worlds with
+experiment seeds 7, 0 and 11 and random layouts 2001-2060, 1001-1040 and 3001-3040 (the
+earlier held-out and fresh sets, used for tuning once their figures were taken; see
+docs/scene.md and docs/method.md). The simulator is taken as it is (profile and settings at
+their defaults). Everything is deterministic.
 
-Run: python benchmarks/bench_route_building.py [--random 40] [--first-seed 1001]
-     [--sample-seed 0] [--jobs 2] [--verbose]
+Run: python benchmarks/bench_route_building.py [--random 40] [--first-seed 5001]
+     [--sample-seed 13] [--jobs 2] [--verbose]
 """
 
 from __future__ import annotations
@@ -336,9 +342,9 @@ def report_reverse(by_method: dict[str, list[Case]]) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--random", type=int, default=40, help="random layouts")
-    parser.add_argument("--first-seed", type=int, default=1001, help="first layout seed")
+    parser.add_argument("--first-seed", type=int, default=5001, help="first layout seed")
     parser.add_argument(
-        "--sample-seed", type=int, default=0, help="experiment seed of the sample-world runs"
+        "--sample-seed", type=int, default=13, help="experiment seed of the sample-world runs"
     )
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--verbose", action="store_true", help="list every disagreeing run")

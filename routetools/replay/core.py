@@ -24,7 +24,9 @@ The verdict of a tick is one of :class:`Verdict`:
   the last scene; before any recognition, from the route's start, or the reversal's
   ``now_tick``, to the first scene). The loss is recorded (scene,
   tick, why) and, unless ``stop_at_loss``, the replay goes on like the animat does (the
-  forager searches for the current or next scene, the homing animat heads for the base):
+  forager searches for the current or next scene; the homing animat heads for the base,
+  watching for any later scene of its route, so a reverse route that had been picked up (a
+  scene recognised) is rejoined at any later scene that matches, verdict ``advanced``):
   a later match puts it back on track, and each further allowance without one is another
   loss;
 - ``reached_goal``: the goal is reached: an object of the goal's kind (resource or base)
@@ -54,9 +56,15 @@ import numpy as np
 import pandas as pd
 
 from routetools.errors import Param, ReplayError
-from routetools.model import Bypass, Goal, Route, RouteKind, Run, SceneObject
+from routetools.model import Bypass, Goal, Landmark, Route, RouteKind, Run, SceneObject
 from routetools.replay.config import ReplayConfig
-from routetools.scene import SceneConfig, group_landmarks, match_scene, objects_by_tick
+from routetools.scene import (
+    MatchResult,
+    SceneConfig,
+    group_landmarks,
+    match_scene,
+    objects_by_tick,
+)
 from routetools.scene.observe import id_key
 
 
@@ -357,6 +365,16 @@ class _Follower:
         if current.matched:
             self._recognise(tick)
             return Verdict.MATCHED, score, next_score, reasons
+        rejoined = self._rejoin(landmarks, compass, objects)
+        if rejoined is not None:
+            later, result = rejoined
+            reasons.append(
+                f"rejoined the route at scene {later} after a loss: " + "; ".join(result.reasons)
+            )
+            self.k = later
+            self._recognise(tick)
+            self.ref_close_tick = self.ref_last_seen = None
+            return Verdict.ADVANCED, result.score, math.nan, reasons
         if self._reference_passed(tick, seen_now):
             reasons.append(
                 f"reference landmark of scene {k} passed: seen within "
@@ -388,6 +406,35 @@ class _Follower:
         self.progress_tick = tick  # a further loss needs another allowance
         self.stopped = self.config.stop_at_loss
         return Verdict.LOST, score, next_score, reasons
+
+    def _rejoin(
+        self,
+        landmarks: Sequence[Landmark],
+        compass: float | None,
+        objects: Sequence[SceneObject],
+    ) -> tuple[int, MatchResult] | None:
+        """A reverse route, lost after it had been picked up (a scene recognised), is
+        rejoined at the first later scene (after the next, before the base scene) that
+        matches: the lost homing animat, heading for the base, watches for any later scene
+        of its route. ``None`` otherwise."""
+        if self.route.kind is not RouteKind.REVERSE or self.on_track:
+            return None
+        if self.last_recognised is None:
+            return None
+        in_view = {id_key(obj.id) for obj in objects}
+        for later in range(self.k + 2, len(self.route.scenes) - 1):
+            if not self.reference_ids[later] & in_view:
+                continue
+            result = match_scene(
+                self.route.scenes[later],
+                landmarks,
+                compass,
+                self.scene_config,
+                explain=self.explain,
+            )
+            if result.matched:
+                return later, result
+        return None
 
     def _may_skip(self, tick: int) -> bool:
         """Whether the next scene may become active now: at once when the active one was

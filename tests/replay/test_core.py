@@ -278,3 +278,64 @@ def test_followed_needs_the_last_landmark_scene_and_no_loss_after_it(
     assert not route_followed(sample_route, seen, [Loss(2, 200, "")], goal_tick=325)
     assert not route_followed(sample_route, seen, [], goal_tick=None)
     assert not route_followed(sample_route, {0: 0, 1: 120}, [], goal_tick=325)
+
+
+def _hand_reverse(direct: Route) -> Route:
+    """Direct scenes 0-2 of the sample route as a reverse route (their views as they are),
+    ``predicted`` (each scene awaited from its t_start: 0, 120, 150), then the base."""
+    base = Scene(260, 330, 200.0, 200.0, (Landmark((BASE_OBJECT,), Bypass.NONE),))
+    return Route(
+        kind=RouteKind.REVERSE,
+        goal=Goal.BASE,
+        scenes=(*direct.scenes[:3], base),
+        meta={"reverse": {"method": "predicted", "now_tick": 0}},
+    )
+
+
+def _shown(tmp_path, build_run, scene_sightings, route: Route, shown: dict[int, int]):
+    """A run of ticks 0-399 that sees scene ``shown[t]`` of ``route`` at tick ``t`` (the
+    compass reading that scene's compass), nothing but landmark 9 otherwise."""
+    scenes = route.scenes
+    ticks = range(400)
+    compass = [scenes[shown.get(t, 0)].compass_deg for t in ticks]
+    rows = [row for t, k in shown.items() for row in scene_sightings(scenes[k], t)]
+    rows += [
+        {"tick": t, "id": "9", "kind": "landmark", "center_dir_deg": 0.0, "center_dist": 50.0}
+        for t in ticks
+        if t not in shown
+    ]
+    return read_run(build_run(tmp_path / "run", ticks, compass, rows))
+
+
+def test_a_lost_reverse_route_is_rejoined_at_a_later_scene(
+    tmp_path, sample_route, build_run, scene_sightings
+):
+    # Scene 0 seen at ticks 0-9 (recognised at 0), then neither it nor scene 1 for more than
+    # the allowance, 60 + 1.5 * (120 - 0) = 240 ticks after tick 9: lost at 250. Scene 2,
+    # two scenes on, comes into view at 300: the lost homing animat, heading for the base,
+    # watches for any later scene, and so does the replay of a reverse route.
+    back = _hand_reverse(sample_route)
+    shown = {**dict.fromkeys(range(10), 0), **dict.fromkeys(range(300, 310), 2)}
+    run = _shown(tmp_path, build_run, scene_sightings, back, shown)
+    result = replay_route(back, run, default_scene_config(), ReplayConfig())
+    assert [(loss.scene, loss.tick) for loss in result.losses] == [(0, 250)]
+    assert [(r.scene, r.tick) for r in result.recognised] == [(0, 0), (2, 300)]
+    frame = result.timeline_frame().set_index("tick")
+    assert frame.loc[300, "verdict"] == "advanced" and frame.loc[300, "scene"] == 2
+    assert "rejoined the route at scene 2 after a loss" in frame.loc[300, "reasons"]
+    # A direct route is not rejoined so: the lost forager looks for its current or next
+    # scene only (scene 2 of the direct sample route is never recognised).
+    direct = replay_route(sample_route, run, default_scene_config(), ReplayConfig())
+    assert [(r.scene, r.tick) for r in direct.recognised] == [(0, 0)]
+
+
+def test_a_reverse_route_never_picked_up_is_not_rejoined(
+    tmp_path, sample_route, build_run, scene_sightings
+):
+    # Scene 0 never seen: lost at tick 61 (a predicted first scene is awaited from the
+    # start). Scene 2's view at 100-109 is no sign of progress on a route not yet picked up.
+    back = _hand_reverse(sample_route)
+    run = _shown(tmp_path, build_run, scene_sightings, back, dict.fromkeys(range(100, 110), 2))
+    result = replay_route(back, run, default_scene_config(), ReplayConfig())
+    assert result.losses[0].tick == 61
+    assert result.recognised == ()

@@ -362,6 +362,10 @@ def ring_references(
     colour, style = (REVERSE_COLOUR, "--") if reverse else (DIRECT_COLOUR, "-")
     prefix = "R" if reverse else "S"
     label_scenes = reverse if label_scenes is None else label_scenes
+    # labels go to the lower left of a ring, or to its lower right where that would leave
+    # the axes (a reference at the map's left edge)
+    xs = [place[0] for place in places.values()]
+    left_edge = min(xs, default=0.0) + 0.1 * (max(xs, default=0.0) - min(xs, default=0.0))
     drawn = False
     for index, ids in enumerate(_reference_ids(route)):
         for offset, object_id in enumerate(ids):
@@ -381,15 +385,16 @@ def ring_references(
                 )
             )
             if offset == 0 and label_scenes:
+                rightwards = lx <= left_edge
                 ax.annotate(
                     f"{prefix}{index}",
                     (lx, ly),
-                    xytext=(-6, -10),
+                    xytext=(6 if rightwards else -6, -10),
                     textcoords="offset points",
                     fontsize=7,
                     color=colour,
                     zorder=7,
-                    ha="right",
+                    ha="left" if rightwards else "right",
                 )
             drawn = True
     if not drawn:

@@ -150,3 +150,21 @@ def test_replay_scores_legend_is_readable():
     assert "reached goal" in texts and not [t for t in texts if "_" in t]
     (top,) = fig.axes[0].child_axes
     assert top.get_xlabel().startswith("time (s")
+
+
+def test_a_reference_label_at_the_maps_left_edge_stays_inside(run_and_routes):
+    """Reference labels sit to the lower left of their ring, but at the map's left edge
+    (the first tenth of the references' spread) to the lower right, inside the axes."""
+    import matplotlib.pyplot as plt
+
+    from routetools.report.runplots import ring_references
+
+    _, _, back = run_and_routes
+    ids = [str(scene.reference.objects[0].id) for scene in back.scenes[:2]]
+    places = {ids[0]: (0.0, 50.0, 1.0), ids[1]: (100.0, 50.0, 1.0)}
+    fig, ax = plt.subplots()
+    ring_references(ax, back, places, reverse=True)
+    labels = {t.get_text(): t for t in ax.texts}
+    assert labels["R0"].get_ha() == "left" and tuple(labels["R0"].xyann) == (6, -10)
+    assert labels["R1"].get_ha() == "right" and tuple(labels["R1"].xyann) == (-6, -10)
+    plt.close(fig)

@@ -18,14 +18,18 @@ Two ways to make a reverse scene from a direct one (``method``):
   view or beyond the locator's range are dropped, landmarks with no object left are
   dropped, and the rest are ordered left to right. When the reference is not in view there,
   the view is predicted from the first point of the reverse segment (in steps of 2 cells)
-  where it is. The reference keeps its landmark; its bypass side is the side of the
-  movement direction where it lies (on the right -> kept on the right -> ``left``). The
+  where it is. The reference keeps its landmark (but a scene whose reference is the
+  resource, a glimpse the scout memorised on the way, takes its landmark nearest where the
+  reverse segment starts: the way home goes around no resource); its bypass side is the
+  side of the movement direction where it lies (on the right -> kept on the right ->
+  ``left``). The
   scene's compass reading is the facing. When the reference is out of view all along the
   segment, that scene is mirrored instead (``meta.reverse.mirrored_scenes``).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from routetools.errors import Param, ReverseError
@@ -155,17 +159,46 @@ def predicted_landmarks(
     return tuple(lm for _, lm in out)
 
 
-def _reference_point(scene: Scene, origin: Point) -> Point | None:
-    """Where the reference landmark of ``scene`` (memorised at ``origin``) is: the mean of
-    its objects' centres (``None`` when it has no geometry)."""
+def _landmark_point(scene: Scene, landmark: Landmark, origin: Point) -> Point | None:
+    """Where a landmark of ``scene`` (memorised at ``origin``) is: the mean of its objects'
+    centres (``None`` when it has no geometry)."""
     places = [
         _ahead(origin, scene.compass_deg + o.center.dir_deg, o.center.dist_cells)
-        for o in scene.reference.objects
+        for o in landmark.objects
         if o.center is not None
     ]
     if not places:
         return None
     return sum(p[0] for p in places) / len(places), sum(p[1] for p in places) / len(places)
+
+
+def _reference_point(scene: Scene, origin: Point) -> Point | None:
+    """Where the reference landmark of ``scene`` (memorised at ``origin``) is."""
+    return _landmark_point(scene, scene.reference, origin)
+
+
+def _landmark_reference(scene: Scene, origin: Point, start: Point) -> Scene:
+    """``scene`` with the resource as its reference (a glimpse the scout memorised on the
+    way) given, for the way home, the landmark nearest ``start`` as its reference: the
+    resource lies where the return starts and is not gone around on it. Unchanged when
+    the reference is a landmark, or the scene has no other landmark with geometry."""
+    reference = scene.reference
+    if all(obj.kind is ObjectKind.LANDMARK for obj in reference.objects):
+        return scene
+    nearest: tuple[float, int] | None = None
+    for index, landmark in enumerate(scene.landmarks):
+        if any(obj.kind is not ObjectKind.LANDMARK for obj in landmark.objects):
+            continue
+        place = _landmark_point(scene, landmark, origin)
+        if place is not None and (nearest is None or math.dist(place, start) < nearest[0]):
+            nearest = (math.dist(place, start), index)
+    if nearest is None:
+        return scene
+    landmarks = tuple(
+        Landmark(lm.objects, Bypass.LEFT if index == nearest[1] else None)  # side: re-projected
+        for index, lm in enumerate(scene.landmarks)
+    )
+    return dataclasses.replace(scene, landmarks=landmarks)
 
 
 def _predict(
@@ -287,7 +320,14 @@ def reverse_route(
             if method == "predicted":
                 length = speed_cells_per_tick * period2
                 landmarks, facing = _predict(
-                    line, points[i], start, heading2, length, fov_deg, range_cells, max_turn_deg
+                    _landmark_reference(line, points[i], start),
+                    points[i],
+                    start,
+                    heading2,
+                    length,
+                    fov_deg,
+                    range_cells,
+                    max_turn_deg,
                 )
                 start = _ahead(start, heading2, length)
                 if landmarks is None:

@@ -262,3 +262,49 @@ def test_the_reverse_command_takes_the_method(tmp_path) -> None:
     # a bad option value is a usage error, refused by the parser
     assert bad.exit_code == 2 and "'flip' is not one of 'mirror', 'predicted'" in bad.output
     assert not (tmp_path / "x.json").exists()
+
+
+def test_a_scene_of_the_resource_on_the_way_gets_a_landmark_for_the_way_home() -> None:
+    # S0 as above but memorised with the resource (a glimpse, at A's place (10, 12)) as its
+    # reference and B{2} as its only other landmark. The way home passes no resource: from
+    # P2 = (20, 10) on 270 the reference is B, the landmark nearest P2 (30.880 cells;
+    # azimuth 283.713, +13.713 right of 270: faced fully, kept on the right -> "left"); the
+    # resource, 10 west and 2 north (azimuth 281.310), is seen 2.403 left of B.
+    glimpse = Scene(
+        0,
+        10,
+        0.0,
+        0.0,
+        (
+            Landmark((thing(2, -30.0, 20.0),)),
+            Landmark(
+                (
+                    thing(
+                        "resource",
+                        math.degrees(math.atan2(10, 12)),
+                        math.hypot(10, 12),
+                        ObjectKind.RESOURCE,
+                    ),
+                ),
+                Bypass.NONE,
+            ),
+        ),
+    )
+    direct = Route(DIRECT.kind, DIRECT.goal, (glimpse, *DIRECT.scenes[1:]), DIRECT.meta)
+    back = reverse_route(direct, min_period_ticks=0, method="predicted", speed_cells_per_tick=1.0)
+    second = back.scenes[1]
+    north = 20 * math.cos(math.radians(30)) - 10
+    facing = 360 - math.degrees(math.atan2(30, north))
+    assert second.compass_deg == pytest.approx(facing)
+    assert centres(second) == [
+        (
+            "{resource}",
+            pytest.approx(360 - math.degrees(math.atan2(10, 2)) - facing),
+            pytest.approx(math.sqrt(104)),
+        ),
+        ("{2}", pytest.approx(0.0, abs=1e-9), pytest.approx(math.hypot(30, north))),
+    ]
+    assert second.reference.objects[0].id == 2 and second.reference.bypass is Bypass.LEFT
+    # the paper's mirror keeps the resource as the reference
+    mirrored = reverse_route(direct, min_period_ticks=0).scenes[1]
+    assert mirrored.reference.objects[0].kind is ObjectKind.RESOURCE

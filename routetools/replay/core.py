@@ -417,9 +417,11 @@ class _Follower:
         rejoined at the first later scene (after the next, before the base scene) that
         matches: the lost homing animat, heading for the base, watches for any later scene
         of its route. ``None`` otherwise."""
-        if self.route.kind is not RouteKind.REVERSE or self.on_track:
-            return None
-        if self.last_recognised is None:
+        if (
+            self.route.kind is not RouteKind.REVERSE
+            or self.on_track
+            or self.last_recognised is None
+        ):
             return None
         in_view = {id_key(obj.id) for obj in objects}
         for later in range(self.k + 2, len(self.route.scenes) - 1):

@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import argparse
 import functools
-import math
 import multiprocessing
 import time
 from collections.abc import Sequence
@@ -44,11 +43,11 @@ import numpy as np
 
 from routetools.api import sample_path
 from routetools.io.worldfile import load_world
-from routetools.model import Route, Run, Scene
+from routetools.model import Route, Run
 from routetools.model.outcome import RunResult, table1
 from routetools.model.world import World
 from routetools.replay import ReplayConfig, replay_route, select_frames
-from routetools.reverse import REVERSE_METHODS, reverse_route
+from routetools.reverse import REVERSE_METHODS, landmark_point, reverse_route
 from routetools.scene import default_scene_config, landmark_label
 from routetools.scene.build import SEGMENTATIONS, build_route
 from routetools.sim.config import SimOptions
@@ -207,22 +206,6 @@ class ReverseCount:
     runs: int
 
 
-def _reference_place(scene: Scene, x: float, y: float) -> tuple[float, float] | None:
-    """Where the reference landmark of ``scene``, memorised at true ``(x, y)``, is: the mean
-    of its objects' centres placed by their bearing from the compass reading and distance."""
-    places = [
-        (
-            x + o.center.dist_cells * math.sin(math.radians(scene.compass_deg + o.center.dir_deg)),
-            y + o.center.dist_cells * math.cos(math.radians(scene.compass_deg + o.center.dir_deg)),
-        )
-        for o in scene.reference.objects
-        if o.center is not None
-    ]
-    if not places:
-        return None
-    return sum(p[0] for p in places) / len(places), sum(p[1] for p in places) / len(places)
-
-
 def reached_scenes(case: Case, min_period_ticks: int) -> list[bool]:
     """For each reverse scene (in the reverse route's order, base scene not included): did
     the return leg reach it? Yes when its reference landmark was, at some frame before the
@@ -243,7 +226,8 @@ def reached_scenes(case: Case, min_period_ticks: int) -> list[bool]:
     out = []
     for i in sources:
         tick = scenes[i].t_start_tick
-        place = _reference_place(scenes[i], float(scout.at[tick, "x"]), float(scout.at[tick, "y"]))
+        where = (float(scout.at[tick, "x"]), float(scout.at[tick, "y"]))
+        place = landmark_point(scenes[i], scenes[i].reference, where)
         if place is None or before.empty:
             out.append(False)
             continue

@@ -159,9 +159,10 @@ def predicted_landmarks(
     return tuple(lm for _, lm in out)
 
 
-def _landmark_point(scene: Scene, landmark: Landmark, origin: Point) -> Point | None:
-    """Where a landmark of ``scene`` (memorised at ``origin``) is: the mean of its objects'
-    centres (``None`` when it has no geometry)."""
+def landmark_point(scene: Scene, landmark: Landmark, origin: Point) -> Point | None:
+    """Where a landmark of ``scene`` memorised at ``origin`` (x east, y north, cells) is:
+    the mean of its objects' centres, placed by their bearing from the scene's compass
+    reading and their distance (``None`` when it has no geometry)."""
     places = [
         _ahead(origin, scene.compass_deg + o.center.dir_deg, o.center.dist_cells)
         for o in landmark.objects
@@ -174,7 +175,7 @@ def _landmark_point(scene: Scene, landmark: Landmark, origin: Point) -> Point | 
 
 def _reference_point(scene: Scene, origin: Point) -> Point | None:
     """Where the reference landmark of ``scene`` (memorised at ``origin``) is."""
-    return _landmark_point(scene, scene.reference, origin)
+    return landmark_point(scene, scene.reference, origin)
 
 
 def _landmark_reference(scene: Scene, origin: Point, start: Point) -> Scene:
@@ -189,7 +190,7 @@ def _landmark_reference(scene: Scene, origin: Point, start: Point) -> Scene:
     for index, landmark in enumerate(scene.landmarks):
         if any(obj.kind is not ObjectKind.LANDMARK for obj in landmark.objects):
             continue
-        place = _landmark_point(scene, landmark, origin)
+        place = landmark_point(scene, landmark, origin)
         if place is not None and (nearest is None or math.dist(place, start) < nearest[0]):
             nearest = (math.dist(place, start), index)
     if nearest is None:

@@ -53,6 +53,7 @@ from routetools.scene.build import SEGMENTATIONS, build_route
 from routetools.sim.config import SimOptions
 from routetools.sim.experiment import run_seed, run_specs
 from routetools.sim.generate import generate_world
+from routetools.sim.paper import reverse_sources
 from routetools.sim.simulate import simulate
 from routetools.sim.usage import PassUsage, UsageSummary, pass_usage
 
@@ -215,16 +216,13 @@ def reached_scenes(case: Case, min_period_ticks: int) -> list[bool]:
     sees the base it leaves the route for it, and the scenes after that are never needed."""
     assert case.scout is not None and case.homing is not None and case.outbound is not None
     scenes = case.scout.scenes
-    sources = [  # the direct scene each kept reverse scene is made of (see reverse_route)
-        i for i in range(len(scenes) - 2, -1, -1) if scenes[i + 1].period_ticks >= min_period_ticks
-    ]
     frames = case.homing.frames
     final = frames["state"].astype(str).str.startswith("homing_final").cummax()
     before = frames.loc[~final]
     scout = case.outbound.frames.set_index("tick")
     half, reach = case.animat["fov_deg"] / 2, case.animat["range_cells"]
     out = []
-    for i in sources:
+    for i in reverse_sources(case.scout, min_period_ticks):
         tick = scenes[i].t_start_tick
         where = (float(scout.at[tick, "x"]), float(scout.at[tick, "y"]))
         place = landmark_point(scenes[i], scenes[i].reference, where)

@@ -173,11 +173,6 @@ def landmark_point(scene: Scene, landmark: Landmark, origin: Point) -> Point | N
     return sum(p[0] for p in places) / len(places), sum(p[1] for p in places) / len(places)
 
 
-def _reference_point(scene: Scene, origin: Point) -> Point | None:
-    """Where the reference landmark of ``scene`` (memorised at ``origin``) is."""
-    return landmark_point(scene, scene.reference, origin)
-
-
 def _landmark_reference(scene: Scene, origin: Point, start: Point) -> Scene:
     """``scene`` with the resource as its reference (a glimpse the scout memorised on the
     way) given, for the way home, the landmark nearest ``start`` as its reference: the
@@ -191,8 +186,11 @@ def _landmark_reference(scene: Scene, origin: Point, start: Point) -> Scene:
         if any(obj.kind is not ObjectKind.LANDMARK for obj in landmark.objects):
             continue
         place = landmark_point(scene, landmark, origin)
-        if place is not None and (nearest is None or math.dist(place, start) < nearest[0]):
-            nearest = (math.dist(place, start), index)
+        if place is None:
+            continue
+        dist = math.dist(place, start)
+        if nearest is None or dist < nearest[0]:
+            nearest = (dist, index)
     if nearest is None:
         return scene
     landmarks = tuple(
@@ -216,7 +214,7 @@ def _predict(
     ``start`` on ``heading_deg``, facing the reference as far as ``max_turn_deg`` from the
     heading allows: where the segment starts, or as soon after (every 2 cells) as the
     reference is in view; and the facing. ``None`` when the reference is never in view."""
-    target = _reference_point(line, origin)
+    target = landmark_point(line, line.reference, origin)
     if target is None:
         return None, heading_deg
     for step in range(0, max(1, math.ceil(length_cells)) + 1, 2):

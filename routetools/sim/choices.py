@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import enum
 
+from routetools.errors import SimError
+
 
 class Profile(enum.StrEnum):
     """Which animat: the paper's (no odometer) or the extension with path integration."""
@@ -22,6 +24,23 @@ class Ablation(enum.StrEnum):
     NONE = "none"
     NO_REVERSE_ROUTE = "no-reverse-route"
     NO_FALLBACK = "no-fallback"
+
+
+PROFILES = tuple(p.value for p in Profile)
+"""The profiles' names, the default first."""
+
+ABLATIONS = tuple(a.value for a in Ablation)
+"""The ablations' names, ``none`` first."""
+
+
+def check_choice(kind: str, value: str, choices: tuple[str, ...]) -> str:
+    """``value`` when it is one of ``choices``; otherwise a :class:`SimError` naming them."""
+    if value not in choices:
+        raise SimError(
+            f"unknown {kind} {value!r}; expected one of {', '.join(choices)}.",
+            parameter=kind.replace(" ", "_"),
+        )
+    return value
 
 
 class PassKind(enum.StrEnum):

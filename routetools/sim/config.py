@@ -8,6 +8,7 @@ from typing import Any
 
 from routetools.errors import Param, SimError
 from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS
+from routetools.sim.choices import ABLATIONS, PROFILES, Ablation, Profile, check_choice
 from routetools.sim.robot import RobotErrors
 
 TICK_S = 0.1
@@ -127,8 +128,6 @@ class SimOptions:
 
     def __post_init__(self) -> None:
         from routetools.reverse import REVERSE_METHODS
-        from routetools.sim.choices import Ablation, Profile
-        from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
 
         if not isinstance(self.seed, int) or self.seed < 0:
             raise SimError(Param("seed"), f" must be an integer >= 0, got {self.seed!r}.")

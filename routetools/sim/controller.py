@@ -11,7 +11,7 @@ This module holds what does not depend on the profile: the engine, pass bookkeep
 turning, scanning, resting, obstacle avoidance by the range finder and the basic
 movements. :mod:`routetools.sim.paper` (the paper's animat: locator, compass, timer and
 range finders only) and :mod:`routetools.sim.pathint` (the ``odometry`` extension) add the
-rest. :func:`make_controller` picks one by profile.
+rest. :func:`routetools.sim.profiles.make_controller` picks one by profile.
 """
 
 from __future__ import annotations
@@ -643,28 +643,4 @@ def route_of(scenes: list[Scene], tick: int) -> Route:
         goal=Goal.RESOURCE,
         scenes=tuple(scenes),
         meta={"source": "sim", "memorised_until_tick": tick},
-    )
-
-
-def make_controller(
-    profile: str,
-    world: World,
-    field_: Field,
-    options: SimOptions,
-    scene_config: SceneConfig,
-    automata: Mapping[str, Automaton] | None = None,
-    record_events: bool = True,
-) -> BaseController:
-    """The controller of ``profile`` (``paper`` or ``odometry``) running ``automata``
-    (default: the profile's own tables)."""
-    from routetools.sim.profiles import controller_class, profile_automata
-
-    cls = controller_class(profile)
-    return cls(
-        world,
-        field_,
-        options,
-        scene_config,
-        automata if automata is not None else profile_automata(profile),
-        record_events=record_events,
     )

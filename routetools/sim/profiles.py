@@ -8,37 +8,29 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
-from routetools.errors import SimError
 from routetools.sim.automata import Automaton
-from routetools.sim.choices import Profile
-from routetools.sim.tables import ABLATIONS, ODOMETRY_AUTOMATA, PAPER_AUTOMATA, ablated
+from routetools.sim.choices import ABLATIONS, PROFILES, check_choice
+from routetools.sim.tables import ODOMETRY_AUTOMATA, PAPER_AUTOMATA, ablated
 
 if TYPE_CHECKING:
+    from routetools.model.world import World
+    from routetools.scene import SceneConfig
+    from routetools.sim.config import SimOptions
     from routetools.sim.controller import BaseController
-
-PROFILES = tuple(p.value for p in Profile)
-"""The profiles' names (:class:`~routetools.sim.choices.Profile`), the default first."""
+    from routetools.sim.geometry import Field
 
 __all__ = [
     "ABLATIONS",
     "PROFILES",
     "check_choice",
     "controller_class",
+    "make_controller",
     "profile_automata",
     "profile_problems",
 ]
-
-
-def check_choice(kind: str, value: str, choices: tuple[str, ...]) -> str:
-    """``value`` when it is one of ``choices``; otherwise a :class:`SimError` naming them."""
-    if value not in choices:
-        raise SimError(
-            f"unknown {kind} {value!r}; expected one of {', '.join(choices)}.",
-            parameter=kind.replace(" ", "_"),
-        )
-    return value
 
 
 def controller_class(profile: str) -> type[BaseController]:
@@ -72,4 +64,26 @@ def profile_problems(profile: str, ablation: str = "none") -> list[str]:
         registry.conditions,
         registry.actions,
         arguments=registry.arguments,
+    )
+
+
+def make_controller(
+    profile: str,
+    world: World,
+    field_: Field,
+    options: SimOptions,
+    scene_config: SceneConfig,
+    automata: Mapping[str, Automaton] | None = None,
+    record_events: bool = True,
+) -> BaseController:
+    """The controller of ``profile`` (``paper`` or ``odometry``) running ``automata``
+    (default: the profile's own tables)."""
+    cls = controller_class(profile)
+    return cls(
+        world,
+        field_,
+        options,
+        scene_config,
+        automata if automata is not None else profile_automata(profile),
+        record_events=record_events,
     )

@@ -22,13 +22,13 @@ from routetools.scene import SceneConfig, default_scene_config
 from routetools.sim.automata import Automaton
 from routetools.sim.choices import PassKind
 from routetools.sim.config import CELL_M, TICK_S, SimOptions
-from routetools.sim.controller import BaseController, make_controller
+from routetools.sim.controller import BaseController
 from routetools.sim.geometry import DiscKind, Field, Seen
 from routetools.sim.odometry import Odometer
 from routetools.sim.passes import Outcome
 from routetools.sim.pathint import OdometryController
 from routetools.sim.perception import Percept
-from routetools.sim.profiles import profile_automata
+from routetools.sim.profiles import make_controller, profile_automata
 from routetools.sim.robot import DISPLACE_STREAM, Robot, displaced
 
 

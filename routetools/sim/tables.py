@@ -19,7 +19,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from routetools.sim.automata import ANY_STATE, SAME_STATE, Automaton, Level, Transition
-from routetools.sim.choices import Ablation
+from routetools.sim.choices import ABLATIONS
 
 T = Transition
 
@@ -584,9 +584,6 @@ ODOMETRY_AUTOMATA: dict[str, Automaton] = {
     a.name: a for a in (ODOMETRY_FORAGE, MOVE_ON_BEARING, GO_AROUND_BY_TRACK, *_SHARED)
 }
 """The ``odometry`` profile's automata by name, the behaviour first."""
-
-ABLATIONS = tuple(a.value for a in Ablation)
-"""The ablations' names (:class:`~routetools.sim.choices.Ablation`), ``none`` first."""
 
 _FALLBACK_ENTRY = {"paper": "homing_fallback", "odometry": "homing_vector"}
 _FIRST_HOMING = {"paper": "homing_leg", "odometry": "homing_orient"}

@@ -199,9 +199,9 @@ def test_a_misspelt_action_argument_is_rejected() -> None:
     from routetools.scene import default_scene_config
     from routetools.sim.automata import table_problems
     from routetools.sim.config import SimOptions
-    from routetools.sim.controller import make_controller
     from routetools.sim.geometry import Field
     from routetools.sim.paper import PaperController
+    from routetools.sim.profiles import make_controller
     from tests.factories.sim import STRAIGHT, make_world
 
     automata = profile_automata("paper")

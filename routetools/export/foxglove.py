@@ -52,6 +52,7 @@ import numpy as np
 from routetools.errors import ExportError
 from routetools.export.annotate import MarkerMark, stack_labels
 from routetools.export.frames import kind_colour
+from routetools.io.worldfile import run_world
 from routetools.model.route import Route
 from routetools.model.run import Run
 
@@ -292,9 +293,10 @@ def image_annotations(
 
 def world_objects(run: Run) -> list[tuple[str, str, float, float, float]]:
     """``(id, kind, x, y, radius)`` in cells of the landmarks, the base and the resource:
-    from the world of a simulated run (:attr:`Run.world`), else placed from the sightings
-    and the pose (:func:`routetools.report.runplots.estimated_objects`)."""
-    world = run.world
+    from the world of a simulated run (:func:`~routetools.io.worldfile.run_world`), else
+    placed from the sightings and the pose
+    (:func:`routetools.report.runplots.estimated_objects`)."""
+    world = run_world(run)
     if world is not None:
         out = [
             (str(lm.id), "landmark", lm.disc.x, lm.disc.y, lm.disc.radius_cells)
@@ -475,7 +477,7 @@ def _small_messages(
                     t_first,
                     objects,
                     cell_m,
-                    run.world is None,
+                    run_world(run) is None,
                     schemas["foxglove.SceneUpdate"],
                 ),
             )

@@ -21,6 +21,7 @@ import numpy as np
 from routetools.errors import ExportError, Param, RouteToolsError
 from routetools.export.annotate import MarkerMark, frame_marks
 from routetools.ingest.camera import CameraModel
+from routetools.io.worldfile import run_world
 from routetools.model.run import Run
 
 if TYPE_CHECKING:
@@ -122,7 +123,7 @@ class FrameSource:
         """How many frames iterating gives at most."""
 
     def _check_simulated(self) -> None:
-        if self.run.world is None:
+        if run_world(self.run) is None:
             where = self.run.path or "the run"
             raise ExportError(
                 f"{where} is not a simulated run (its meta.json has no world), so its frames "

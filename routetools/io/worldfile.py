@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from routetools.errors import FileFormatError, SimError, ValidationError
 from routetools.io.files import parse_as, read_text
@@ -30,6 +30,9 @@ from routetools.io.spec import (
     join_path,
 )
 from routetools.model.world import AnimatConfig, Disc, World, WorldLandmark
+
+if TYPE_CHECKING:
+    from routetools.model.run import Run
 
 WORLD_FORMAT = "routetools.world"
 WORLD_VERSION = 1
@@ -242,8 +245,8 @@ def validate_world_document(document: Any) -> list[str]:
 
 
 def world_from_document(document: Any, source: str = "the world document") -> World:
-    """Validate a parsed world document and build its :class:`World`
-    (:meth:`World.from_document` calls this).
+    """Validate a parsed world document (a YAML file's or the ``world`` of a run's
+    ``meta.json``) and build its :class:`World`.
 
     Raises:
         ValidationError: every problem of the document, under ``source``.
@@ -267,6 +270,20 @@ def world_from_document(document: Any, source: str = "the world document") -> Wo
         obstacles=tuple(disc(o) for o in document.get("obstacles") or ()),
         animat=animat,
     )
+
+
+def run_world(run: Run) -> World | None:
+    """The world of a simulated run (``run.meta["world"]``, a ``routetools.world`` document
+    with every default filled in); ``None`` for a run without one (a recording).
+
+    Raises:
+        ValidationError: ``meta["world"]`` is there but not a world document.
+    """
+    document = run.meta.get("world")
+    if document is None:
+        return None
+    where = run.path / "meta.json" if run.path is not None else "the run's meta.json"
+    return world_from_document(document, f"the world in {where}")
 
 
 def parse_world(text: str, source: str) -> World:

@@ -19,8 +19,6 @@ from typing import TYPE_CHECKING, Any, Literal
 if TYPE_CHECKING:  # imported where used: `from routetools.model import Run` is light
     import pandas as pd
 
-    from routetools.model.world import World
-
 RUN_FORMAT = "routetools.run"
 RUN_VERSION = 1
 
@@ -114,22 +112,6 @@ class Run:
     def cell_m(self) -> float:
         """Metres per cell."""
         return float(self.meta["cell_m"])
-
-    @property
-    def world(self) -> World | None:
-        """The world of a simulated run (``meta["world"]``, a ``routetools.world`` document
-        with every default filled in); ``None`` for a run without one (a recording).
-
-        Raises:
-            ValidationError: ``meta["world"]`` is there but not a world document.
-        """
-        from routetools.model.world import World  # recordings (ingest) have none
-
-        document = self.meta.get("world")
-        if document is None:
-            return None
-        where = self.path / "meta.json" if self.path is not None else "the run's meta.json"
-        return World.from_document(document, f"the world in {where}")
 
 
 def empty_sightings() -> pd.DataFrame:

@@ -3,13 +3,12 @@
 Coordinates are in cells, origin at the bottom-left corner, ``+y`` is north; every object
 is a disc. On disk a world is a ``routetools.world`` YAML document, read and written by
 :mod:`routetools.io.worldfile`; a simulated run's ``meta.json`` holds the same document
-with every default filled in (:attr:`routetools.model.Run.world` reads it back).
+with every default filled in (:func:`routetools.io.worldfile.run_world` reads it back).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
 
 from routetools.model.route import ObjectId
 
@@ -72,16 +71,3 @@ class World:
     landmarks: tuple[WorldLandmark, ...]
     obstacles: tuple[Disc, ...] = ()
     animat: AnimatConfig = field(default_factory=AnimatConfig)
-
-    @classmethod
-    def from_document(cls, document: Any, source: str = "the world document") -> World:
-        """The world of a parsed ``routetools.world`` document (a YAML file's or the
-        ``world`` of a run's ``meta.json``), validated first.
-
-        Raises:
-            ValidationError: the document breaks the format (every problem, each with its
-                path, under ``source``).
-        """
-        from routetools.io.worldfile import world_from_document  # the format lives in io
-
-        return world_from_document(document, source)

@@ -43,6 +43,7 @@ from routetools.ingest.defaults import (
     DEFAULT_RESOURCE_MARKER_IDS,
 )
 from routetools.ingest.heading import compass_to_enu_yaw_deg, yaw_quaternion
+from routetools.io.worldfile import run_world
 from routetools.model.run import Run
 from routetools.model.world import World
 from routetools.render.bagwrite import BagFormat, BagSink, open_bag
@@ -198,7 +199,7 @@ class _Setup:
 
 def _setup(run: Run, options: RenderOptions) -> _Setup:
     try:
-        world = run.world
+        world = run_world(run)
     except RouteToolsError as err:
         raise SimError(f"render needs the run's world: {err}") from err
     if world is None:

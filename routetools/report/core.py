@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 from routetools.errors import Param, ReportError, RouteToolsError
 from routetools.io.files import atomic_directory, dump_json, parse_json, read_text
+from routetools.io.worldfile import run_world
 from routetools.model.outcome import counted
 from routetools.report.html import Page
 from routetools.report.style import FORMATS, save_figure
@@ -345,7 +346,7 @@ def _without_broken_world(run: Run, writer: _Writer, page: Page) -> Run:
     """The run, without its ``meta["world"]`` (and with a note saying why) when that is not
     a world document: the figures then place the objects from the sightings."""
     try:
-        run.world  # noqa: B018 (validates the world document)
+        run_world(run)  # validates the world document
     except RouteToolsError as err:
         writer.note(page, f"The world in meta.json is not used: {err}")
         return replace(run, meta={k: v for k, v in run.meta.items() if k != "world"})
@@ -408,16 +409,17 @@ def _run(path: Path, writer: _Writer) -> Page:
         return page
     page.heading("Map")
     if has_pose(run):
+        with_world = run_world(run) is not None
         caption = (
             "Field, objects and trajectory by pass"
-            if run.world is not None
+            if with_world
             else "Trajectory (the run's pose) and objects placed from the sightings"
         )
         if route is not None:
             caption += "; memorised scenes S<i> and their reference landmarks"
         if back is not None:
             caption += "; the reverse route's reference landmarks R<i> (dashed)"
-        if run.world is None:
+        if not with_world:
             writer.note(
                 page,
                 "The run's meta has no world (true field and object places), "
@@ -472,7 +474,7 @@ def _inventory(
         return "yes" if flag else "no"
 
     states = "state" in columns and bool(run.frames["state"].notna().any())
-    world = run.world is not None
+    world = run_world(run) is not None
     compass = bool(run.frames["compass_deg"].notna().any()) if len(run.frames) else False
     return [
         ("compass readings", yes(compass), "the compass figure; matching scenes"),

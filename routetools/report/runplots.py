@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pandas as pd
 
+from routetools.io.worldfile import run_world
 from routetools.model import Disc, Route, Run, World
 from routetools.report.experiment import natural_key
 from routetools.report.labels import MapLabel, place_labels, scale_bar
@@ -201,18 +202,19 @@ def _memorised_ticks(run: Run, route: Route | None) -> list[tuple[int, int]]:
 def draw_objects(
     ax: Axes, run: Run, labels: list[MapLabel]
 ) -> tuple[list[Artist], dict[str, tuple[float, float, float]], World | None]:
-    """Draw the run's field and objects: its world (:attr:`Run.world`) when it has one, else
-    the objects placed from the sightings (translucent). Their labels (a landmark's id in
-    its disc, or beside it when the disc is too small to hold it; a goal's kind) are added
-    to ``labels``, for :func:`~routetools.report.labels.place_labels`. Returns the legend
-    handles, the place ``(x, y, radius)`` of each object id, and the world (or None).
+    """Draw the run's field and objects: its world
+    (:func:`~routetools.io.worldfile.run_world`) when it has one, else the objects placed
+    from the sightings (translucent). Their labels (a landmark's id in its disc, or beside
+    it when the disc is too small to hold it; a goal's kind) are added to ``labels``, for
+    :func:`~routetools.report.labels.place_labels`. Returns the legend handles, the place
+    ``(x, y, radius)`` of each object id, and the world (or None).
 
     Raises:
         ValidationError: the run's ``meta["world"]`` is not a world document.
     """
     from matplotlib.patches import Circle, RegularPolygon
 
-    world = run.world
+    world = run_world(run)
     handles: list[Artist] = []
     if world is not None:
         width, height = world.width_cells, world.height_cells

@@ -13,7 +13,14 @@ from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.errors import ValidationError
-from routetools.io.worldfile import dumps_world, load_world, parse_world, world_document
+from routetools.io.worldfile import (
+    dumps_world,
+    load_world,
+    parse_world,
+    run_world,
+    world_document,
+    world_from_document,
+)
 from routetools.model import AnimatConfig, Disc, Run, World, WorldLandmark, empty_sightings
 from tests.factories.sim import BAD, STRAIGHT, make_world
 
@@ -109,7 +116,7 @@ HAND_WRITTEN = {
 
 
 def test_world_from_a_hand_written_document():
-    world = World.from_document(HAND_WRITTEN)
+    world = world_from_document(HAND_WRITTEN)
     assert world == World(
         name="hand",
         width_cells=50.0,
@@ -126,17 +133,17 @@ def test_world_from_a_hand_written_document():
 
 
 def test_world_document_round_trip_through_meta_json():
-    world = World.from_document(HAND_WRITTEN)
+    world = world_from_document(HAND_WRITTEN)
     stored = json.loads(json.dumps(world_document(world)))  # as a run's meta.json holds it
     assert stored["animat"]["fov_deg"] == 120.0  # every default filled in
-    assert World.from_document(stored) == world
+    assert world_from_document(stored) == world
     assert parse_world(dumps_world(world), "again") == world
 
 
 def test_a_bad_world_document_is_one_clear_error():
     document = {**HAND_WRITTEN, "base": {"x": 5, "y": 5, "r": 2}}
     with pytest.raises(ValidationError) as info:
-        World.from_document(document, "the world in run/meta.json")
+        world_from_document(document, "the world in run/meta.json")
     assert info.value.problems == [
         "base.radius: missing",
         "base.r: unknown key (allowed: x, y, radius)",
@@ -147,9 +154,9 @@ def test_a_bad_world_document_is_one_clear_error():
 def test_a_runs_world_is_typed_and_absent_for_a_recording():
     meta = {"format": "routetools.run", "version": 1, "source": {}, "tick_s": 0.1, "cell_m": 0.1}
     recording = Run(meta=meta, frames=pd.DataFrame(), sightings=empty_sightings())
-    assert recording.world is None
+    assert run_world(recording) is None
     simulated = replace(recording, meta={**meta, "world": HAND_WRITTEN})
-    assert simulated.world == World.from_document(HAND_WRITTEN)
+    assert run_world(simulated) == world_from_document(HAND_WRITTEN)
     broken = replace(recording, meta={**meta, "world": {"size": [10, 10]}}, path=Path("run"))
     with pytest.raises(ValidationError, match=r"the world in run/meta.json is not valid"):
-        broken.world  # noqa: B018
+        run_world(broken)

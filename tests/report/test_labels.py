@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from matplotlib.text import Text
 
+from routetools.io.worldfile import run_world
 from routetools.model.route import (
     Bypass,
     Edge,
@@ -180,4 +181,4 @@ def test_the_legend_names_only_the_references_drawn():
     (handle,) = ring_references(ax, back, places, True, labels)
     assert handle.get_label() == "reference (reverse route, R0-R3)"
     assert [label.text for label in labels] == ["R0", "R1", "R2", "R3"]
-    assert places_without_base.world is not None
+    assert run_world(places_without_base) is not None

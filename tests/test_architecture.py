@@ -1,13 +1,25 @@
-"""The package map of docs/architecture.md, kept: what each part imports when it is loaded.
+"""The package map of docs/architecture.md, kept: which modules import which.
 
-Only imports that run when a module is loaded count (the module's top level, outside
-``if TYPE_CHECKING:``); imports inside functions are how a command loads only what it
-needs, and are not layering. The allowed sets are written here by hand from the map.
+Three rules, read from the source with ``ast``:
+
+- layering: what each part imports when it is loaded (the module's top level, outside
+  ``if TYPE_CHECKING:``) is beneath it in the map; imports inside functions are how a
+  command loads only what it needs, and may go sideways;
+- no cycles: counting imports inside functions too, the modules' import graph has no cycle,
+  and the model (the bottom) imports no other part even inside a function;
+- no stage imports the front end (the package ``routetools``, its API, the pipeline or the
+  CLI), even inside a function or for typing only.
+
+An import is an ``import`` or ``from ... import`` statement (relative ones resolved), a
+``from P import name`` of a lazy package's name (counted as an import of the module the
+name comes from, ``_EXPORTS``), or ``importlib.import_module("...")`` of a constant name.
 """
 
 from __future__ import annotations
 
 import ast
+import importlib
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 import routetools
@@ -46,69 +58,246 @@ ALLOWED: dict[str, set[str]] = {
     },
 }
 
+FRONT_END = {"api", "cli", "pipeline"}
 
-def loaded_imports(tree: ast.Module) -> set[str]:
-    """The ``routetools.<part>`` names imported when the module is loaded."""
-    names: set[str] = set()
-    for node in tree.body:
-        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
-            continue
-        for sub in ast.walk(node) if isinstance(node, ast.If | ast.Try) else [node]:
-            if isinstance(sub, ast.ImportFrom) and sub.module and sub.level == 0:
-                modules = [sub.module]
-            elif isinstance(sub, ast.Import):
-                modules = [alias.name for alias in sub.names]
-            else:
-                continue
-            names.update(m.split(".")[1] for m in modules if m.startswith("routetools."))
+# Issue 23 item 1 (one front end) removes these: the pipeline names the API's Replay
+# record, and the callable routetools.replay package forwards to api.replay.
+KNOWN_UPWARD = {
+    ("routetools.pipeline", "routetools.api"),
+    ("routetools.replay", "routetools.api"),
+}
+
+Graph = dict[str, dict[str, int]]
+"""module -> {module it imports: the line of the first such import}."""
+
+
+def module_names(root: Path) -> dict[str, Path]:
+    """Every module of the package at ``root`` by its dotted name (a package by its own)."""
+    names = {}
+    for path in sorted(root.rglob("*.py")):
+        parts = (root.name, *path.relative_to(root).with_suffix("").parts)
+        names[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
     return names
 
 
-def part_of(path: Path) -> str:
-    return path.relative_to(PACKAGE).with_suffix("").parts[0]
+class _Imports(ast.NodeVisitor):
+    """The package's modules one module imports (see the module docstring)."""
+
+    def __init__(
+        self,
+        module: str,
+        is_package: bool,
+        modules: Mapping[str, Path],
+        lazy_names: Mapping[str, Mapping[str, str]],
+        *,
+        in_functions: bool,
+        for_typing: bool,
+    ) -> None:
+        self.package = module if is_package else module.rpartition(".")[0]
+        self.modules = modules
+        self.lazy_names = lazy_names
+        self.in_functions = in_functions
+        self.for_typing = for_typing
+        self.found: dict[str, int] = {}
+
+    def add(self, name: str, line: int) -> None:
+        while name and name not in self.modules:  # a name in a module: the module
+            name = name.rpartition(".")[0]
+        if name:
+            self.found.setdefault(name, line)
+
+    def visit_If(self, node: ast.If) -> None:
+        if not self.for_typing and "TYPE_CHECKING" in ast.unparse(node.test):
+            for sub in node.orelse:
+                self.visit(sub)
+        else:
+            self.generic_visit(node)
+
+    def visit_FunctionDef(self, node: ast.FunctionDef | ast.AsyncFunctionDef) -> None:
+        if self.in_functions:
+            self.generic_visit(node)
+
+    visit_AsyncFunctionDef = visit_FunctionDef
+
+    def visit_Lambda(self, node: ast.Lambda) -> None:
+        if self.in_functions:
+            self.generic_visit(node)
+
+    def visit_Import(self, node: ast.Import) -> None:
+        for alias in node.names:
+            self.add(alias.name, node.lineno)
+
+    def visit_ImportFrom(self, node: ast.ImportFrom) -> None:
+        if node.level:
+            base = self.package.split(".")[: len(self.package.split(".")) - node.level + 1]
+            source = ".".join([*base, node.module] if node.module else base)
+        else:
+            source = node.module or ""
+        for alias in node.names:
+            name = f"{source}.{alias.name}"
+            lazy = self.lazy_names.get(source, {}).get(alias.name)
+            self.add(name if name in self.modules else lazy or source, node.lineno)
+
+    def visit_Call(self, node: ast.Call) -> None:
+        called = ast.unparse(node.func)
+        if called in ("importlib.import_module", "import_module") and node.args:
+            first = node.args[0]
+            if isinstance(first, ast.Constant) and isinstance(first.value, str):
+                self.add(first.value, node.lineno)
+        self.generic_visit(node)
+
+
+def import_graph(
+    root: Path,
+    lazy_names: Mapping[str, Mapping[str, str]] | None = None,
+    *,
+    in_functions: bool = True,
+    for_typing: bool = False,
+) -> Graph:
+    """The import graph of the package at ``root`` (itself and one module's own package
+    left out). ``lazy_names``: package -> {name: the module it is imported from}."""
+    modules = module_names(root)
+    graph: Graph = {}
+    for module, path in modules.items():
+        visitor = _Imports(
+            module,
+            path.name == "__init__.py",
+            modules,
+            lazy_names or {},
+            in_functions=in_functions,
+            for_typing=for_typing,
+        )
+        visitor.visit(ast.parse(path.read_text(encoding="utf-8")))
+        graph[module] = {
+            name: line
+            for name, line in visitor.found.items()
+            if name != module and not module.startswith(f"{name}.")
+        }
+    return graph
+
+
+def lazy_packages() -> dict[str, dict[str, str]]:
+    """Each lazy package of routetools -> its ``{name: module}`` (PEP 562, ``_lazy``)."""
+    tables = {}
+    for module, path in module_names(PACKAGE).items():
+        if path.name == "__init__.py" and "lazy_module(" in path.read_text(encoding="utf-8"):
+            tables[module] = dict(importlib.import_module(module)._EXPORTS)
+    return tables
+
+
+def cycles(graph: Graph) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan), sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    found: list[list[str]] = []
+
+    def visit(node: str) -> None:
+        index[node] = low[node] = len(index)
+        stack.append(node)
+        for target in graph.get(node, {}):
+            if target not in index:
+                visit(target)
+                low[node] = min(low[node], low[target])
+            elif target in stack:
+                low[node] = min(low[node], index[target])
+        if low[node] == index[node]:
+            component = [stack.pop()]
+            while component[-1] != node:
+                component.append(stack.pop())
+            if len(component) > 1:
+                found.append(sorted(component))
+
+    for node in sorted(graph):
+        if node not in index:
+            visit(node)
+    return sorted(found)
+
+
+def cycle_edges(graph: Graph) -> Iterator[str]:
+    """``a:line -> b`` for every import inside a cycle."""
+    for component in cycles(graph):
+        for source in component:
+            for target, line in sorted(graph[source].items()):
+                if target in component:
+                    yield f"{source}:{line} -> {target}"
+
+
+def part_of(module: str) -> str:
+    return module.split(".")[1] if "." in module else ""
 
 
 def test_each_part_loads_only_the_parts_beneath_it() -> None:
+    graph = import_graph(PACKAGE, lazy_packages(), in_functions=False)
     found: dict[str, set[str]] = {}
-    for path in sorted(PACKAGE.rglob("*.py")):
-        if path == PACKAGE / "__init__.py":
+    for module, imported in sorted(graph.items()):
+        if module == "routetools":
             continue  # the package itself (next test)
-        part = part_of(path)
-        imported = loaded_imports(ast.parse(path.read_text(encoding="utf-8"))) - {part}
-        found.setdefault(part, set()).update(imported)
+        part = part_of(module)
+        parts = {part_of(name) for name in imported} - {part}
+        found.setdefault(part, set()).update(parts)
         allowed = ALLOWED.get(part, BASE)
-        assert imported <= allowed, f"{path.relative_to(PACKAGE)} loads {imported - allowed}"
+        assert parts <= allowed, f"{module} loads {parts - allowed}"
     assert set(ALLOWED) <= set(found), "the map names a part that is gone"
     assert set(found) - set(ALLOWED) <= BASE, "a new part needs its place in the map"
 
 
 def test_the_package_itself_loads_nothing() -> None:
-    tree = ast.parse((PACKAGE / "__init__.py").read_text(encoding="utf-8"))
-    assert loaded_imports(tree) == set()
+    assert import_graph(PACKAGE, in_functions=False)["routetools"] == {}
+
+
+def test_no_import_cycle_even_through_imports_inside_functions() -> None:
+    graph = import_graph(PACKAGE, lazy_packages())
+    for source, target in KNOWN_UPWARD:
+        graph[source].pop(target, None)
+    edges = list(cycle_edges(graph))
+    assert not edges, "import cycles:\n" + "\n".join(edges)
+
+
+def test_the_model_imports_no_other_part_even_inside_a_function() -> None:
+    graph = import_graph(PACKAGE, lazy_packages())
+    found = {
+        f"{module}:{line} imports {name}"
+        for module, imported in graph.items()
+        if part_of(module) == "model"
+        for name, line in imported.items()
+        if part_of(name) not in ALLOWED["model"] | {"model"}
+    }
+    assert not found, f"the model is pure: {sorted(found)}"
+
+
+def test_a_cycle_through_an_import_inside_a_function_is_found(tmp_path: Path) -> None:
+    root = tmp_path / "pkg"
+    (root / "low").mkdir(parents=True)
+    (root / "__init__.py").write_text("")
+    (root / "low" / "__init__.py").write_text("")
+    (root / "low" / "base.py").write_text(
+        "from typing import TYPE_CHECKING\n"
+        "if TYPE_CHECKING:\n"
+        "    from pkg import top\n"  # for typing only: no edge
+        "def late():\n"
+        "    from ..top import run\n"  # lazy and relative: base -> top
+    )
+    (root / "top.py").write_text("from pkg.low import base\nrun = 1\n")
+    graph = import_graph(root)
+    assert graph["pkg.low.base"] == {"pkg.top": 5}
+    assert list(cycle_edges(graph)) == ["pkg.low.base:5 -> pkg.top", "pkg.top:1 -> pkg.low.base"]
+    assert cycles(import_graph(root, in_functions=False)) == []
 
 
 def test_no_stage_imports_the_front_end() -> None:
-    """Not even inside a function: a stage that imports ``routetools`` (the package, whose
-    names are the API) or ``routetools.api`` depends on the front end above it."""
-    front = {"api", "cli", "pipeline"}
+    """Not even inside a function or for typing: a stage that imports ``routetools`` (the
+    package, whose names are the API), the API, the pipeline or the CLI depends on the
+    front end above it."""
+    graph = import_graph(PACKAGE, lazy_packages(), for_typing=True)
     # replay/__init__.py makes the module callable (rt.replay(...)) through the package; it
-    # goes when rt.replay_route replaces it (issue 23)
-    known = {"replay/__init__.py"}
-    offenders = []
-    for path in sorted(PACKAGE.rglob("*.py")):
-        if path == PACKAGE / "__init__.py" or part_of(path) in front:
-            continue
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if isinstance(node, ast.ImportFrom) and node.level == 0:
-                names = [node.module or ""]
-            elif isinstance(node, ast.Import):
-                names = [alias.name for alias in node.names]
-            else:
-                continue
-            where = path.relative_to(PACKAGE).as_posix()
-            if (
-                any(name in ("routetools", "routetools.api") for name in names)
-                and where not in known
-            ):
-                offenders.append(f"{where}:{node.lineno}")
+    # goes when rt.replay_route replaces it (issue 23 item 1)
+    known = {"routetools.replay"}
+    offenders = [
+        f"{module}:{line} imports {name}"
+        for module, imported in sorted(graph.items())
+        if module != "routetools" and part_of(module) not in FRONT_END and module not in known
+        for name, line in imported.items()
+        if name == "routetools" or part_of(name) in FRONT_END
+    ]
     assert offenders == []

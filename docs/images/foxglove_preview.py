@@ -30,9 +30,19 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Circle
 from mcap.reader import make_reader
 
-CLASSES = {cls.DESCRIPTOR.full_name: cls for cls in (
-    CameraCalibration, CompressedImage, FrameTransform, ImageAnnotations, Log, PoseInFrame,
-    PosesInFrame, SceneUpdate)}
+CLASSES = {
+    cls.DESCRIPTOR.full_name: cls
+    for cls in (
+        CameraCalibration,
+        CompressedImage,
+        FrameTransform,
+        ImageAnnotations,
+        Log,
+        PoseInFrame,
+        PosesInFrame,
+        SceneUpdate,
+    )
+}
 
 
 def latest(path: Path, at_ns: int) -> dict[str, list]:
@@ -42,8 +52,7 @@ def latest(path: Path, at_ns: int) -> dict[str, list]:
         for schema, channel, message in make_reader(stream).iter_messages():
             if message.log_time > at_ns:
                 break  # the file is in time order
-            out.setdefault(channel.topic, []).append(
-                CLASSES[schema.name].FromString(message.data))
+            out.setdefault(channel.topic, []).append(CLASSES[schema.name].FromString(message.data))
     return out
 
 
@@ -73,12 +82,19 @@ def main() -> None:
             image_ax.plot(xy[:, 0], xy[:, 1], color=rgb(points.outline_color), linewidth=1.6)
         else:  # LINE_LIST: the left edge, centre and right edge ticks
             for a, b in xy.reshape(-1, 2, 2):
-                image_ax.plot([a[0], b[0]], [a[1], b[1]], color=rgb(points.outline_color),
-                              linewidth=1.6)
+                image_ax.plot(
+                    [a[0], b[0]], [a[1], b[1]], color=rgb(points.outline_color), linewidth=1.6
+                )
     for text in notes.texts:
-        image_ax.text(text.position.x, text.position.y, text.text, color=rgb(text.text_color),
-                      fontsize=7, va="bottom", bbox={"facecolor": "white", "alpha": 0.8,
-                                                     "edgecolor": "none", "pad": 1})
+        image_ax.text(
+            text.position.x,
+            text.position.y,
+            text.text,
+            color=rgb(text.text_color),
+            fontsize=7,
+            va="bottom",
+            bbox={"facecolor": "white", "alpha": 0.8, "edgecolor": "none", "pad": 1},
+        )
     seconds = frame.timestamp.seconds + frame.timestamp.nanos / 1e9
     image_ax.set_title(f"/camera/image + /camera/annotations at {seconds:.1f} s", fontsize=9)
     image_ax.set_axis_off()
@@ -87,33 +103,60 @@ def main() -> None:
     map_ax.plot(xy[:, 0], xy[:, 1], color="#0072B2", linewidth=1.0, label="/animat/trajectory")
     for entity in messages["/world"][-1].entities:
         for cylinder in entity.cylinders:
-            map_ax.add_patch(Circle(
-                (cylinder.pose.position.x, cylinder.pose.position.y), cylinder.size.x / 2,
-                color=rgb(cylinder.color), alpha=0.6))
+            map_ax.add_patch(
+                Circle(
+                    (cylinder.pose.position.x, cylinder.pose.position.y),
+                    cylinder.size.x / 2,
+                    color=rgb(cylinder.color),
+                    alpha=0.6,
+                )
+            )
         label = entity.texts[0]
-        map_ax.annotate(label.text.split(" (")[0], (label.pose.position.x,
-                                                    label.pose.position.y),
-                        fontsize=6, ha="center", va="bottom", xytext=(0, 4),
-                        textcoords="offset points")
+        map_ax.annotate(
+            label.text.split(" (")[0],
+            (label.pose.position.x, label.pose.position.y),
+            fontsize=6,
+            ha="center",
+            va="bottom",
+            xytext=(0, 4),
+            textcoords="offset points",
+        )
     for topic, marker in (("/route/scenes", "^"), ("/route/back_scenes", "v")):
         for update in messages.get(topic, []):
             for entity in update.entities:
                 sphere = entity.spheres[0]
-                map_ax.plot(sphere.pose.position.x, sphere.pose.position.y, marker=marker,
-                            color=rgb(sphere.color), markersize=6, linestyle="")
-                map_ax.annotate(entity.id, (sphere.pose.position.x, sphere.pose.position.y),
-                                fontsize=7, xytext=(5, -8), textcoords="offset points")
+                map_ax.plot(
+                    sphere.pose.position.x,
+                    sphere.pose.position.y,
+                    marker=marker,
+                    color=rgb(sphere.color),
+                    markersize=6,
+                    linestyle="",
+                )
+                map_ax.annotate(
+                    entity.id,
+                    (sphere.pose.position.x, sphere.pose.position.y),
+                    fontsize=7,
+                    xytext=(5, -8),
+                    textcoords="offset points",
+                )
     pose = messages["/animat/pose"][-1].pose
     yaw = 2 * np.arctan2(pose.orientation.z, pose.orientation.w)
-    map_ax.annotate("", (pose.position.x + 0.8 * np.cos(yaw), pose.position.y
-                         + 0.8 * np.sin(yaw)), (pose.position.x, pose.position.y),
-                    arrowprops={"arrowstyle": "-|>", "color": "black"})
+    map_ax.annotate(
+        "",
+        (pose.position.x + 0.8 * np.cos(yaw), pose.position.y + 0.8 * np.sin(yaw)),
+        (pose.position.x, pose.position.y),
+        arrowprops={"arrowstyle": "-|>", "color": "black"},
+    )
     map_ax.set_aspect("equal")
     map_ax.set_xlabel("x east (m)")
     map_ax.set_ylabel("y north (m)")
     log = messages.get("/replay/verdicts", [])
-    map_ax.set_title("/world, /animat/pose, /route/scenes (top view)" + (
-        f"\n/replay/verdicts: {log[-1].message.split(' - ')[0]}" if log else ""), fontsize=9)
+    map_ax.set_title(
+        "/world, /animat/pose, /route/scenes (top view)"
+        + (f"\n/replay/verdicts: {log[-1].message.split(' - ')[0]}" if log else ""),
+        fontsize=9,
+    )
     fig.savefig(args.output, dpi=110, metadata={"Software": "routetools"})
 
 

@@ -113,9 +113,7 @@ def options_document(options: IngestOptions) -> dict[str, Any]:
             return {k: plain(v) for k, v in value.items()}
         return value
 
-    document = plain(asdict(options))
-    document.pop("jobs", None)
-    return document
+    return {k: plain(v) for k, v in asdict(options).items() if k != "jobs"}
 
 
 def _ingest_task(options: IngestOptions, path: str) -> tuple[Any, float, str, tuple[str, ...]]:

@@ -73,7 +73,7 @@ def decode_gray(frame: FramePayload) -> np.ndarray | None:
     try:
         if enc in {"mono16", "16uc1"}:
             rows = buffer[: h * step].reshape(h, step)[:, : w * 2]
-            return (rows.copy().view("<u2") >> 8).astype(np.uint8)
+            return (rows.copy().view(np.dtype("<u2")) >> 8).astype(np.uint8)
         channels = _CHANNELS.get(enc)
         if channels is None or h <= 0 or w <= 0:
             return None

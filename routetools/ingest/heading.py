@@ -13,8 +13,12 @@ A ``std_msgs/Float32``/``Float64`` heading topic is taken as compass degrees alr
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
 
 
 def quaternion_yaw_enu_deg(x: float, y: float, z: float, w: float) -> float:
@@ -65,7 +69,7 @@ def interpolate_angles_deg(
 
 def interpolate_values(
     sample_t_ns: np.ndarray, values: np.ndarray, query_t_ns: np.ndarray, hold_ns: int
-) -> np.ndarray:
+) -> NDArray[np.float64]:
     """Linear interpolation of plain values with the same rules as the angles."""
     query = np.asarray(query_t_ns, dtype=np.int64)
     if len(sample_t_ns) == 0:
@@ -74,7 +78,9 @@ def interpolate_values(
     t = np.asarray(sample_t_ns, dtype=np.int64)[order]
     v = np.asarray(values, dtype=np.float64)[order]
     tf = (t - t[0]).astype(np.float64)
-    out = np.interp((query - t[0]).astype(np.float64), tf, v, left=np.nan, right=np.nan)
+    out: NDArray[np.float64] = np.interp(
+        (query - t[0]).astype(np.float64), tf, v, left=np.nan, right=np.nan
+    )
     late = (query > t[-1]) & (query - t[-1] <= hold_ns)
     out[late] = v[-1]
     return out

@@ -86,7 +86,8 @@ def _renderer(fig: Figure) -> RendererBase:
     canvas = fig.canvas
     if not isinstance(canvas, FigureCanvasAgg):
         canvas = FigureCanvasAgg(fig)
-    return canvas.get_renderer()
+    renderer: RendererBase = canvas.get_renderer()
+    return renderer
 
 
 def overlap(a: Box, b: Box) -> float:

@@ -14,11 +14,15 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from routetools.model import ObjectId
 from routetools.model.world import World
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
 
 
 class DiscKind(enum.IntEnum):
@@ -39,7 +43,7 @@ LOOKAHEAD_CELLS = 12.0
 """How far ahead the range finder and the collision check look."""
 
 
-def wrap_dir(values: np.ndarray) -> np.ndarray:
+def wrap_dir(values: NDArray[np.float64]) -> NDArray[np.float64]:
     """Wrap bearings (degrees) into [-180, 180)."""
     return (values + 180.0) % 360.0 - 180.0
 

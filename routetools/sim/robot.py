@@ -36,12 +36,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from routetools.errors import SimError
 from routetools.model.world import AnimatConfig
 from routetools.sim.geometry import EMPTY_SEEN, DiscKind, Field, Seen, wrap_dir
+
+if TYPE_CHECKING:
+    from numpy.typing import NDArray
 
 ERROR_STREAM = 0x0E77
 """Second word of the seed of the errors' own generator: ``[seed, ERROR_STREAM]``."""
@@ -118,15 +122,15 @@ class RobotErrors:
         """The camera's focal length in pixels for a horizontal field of view ``fov_deg``."""
         return (self.image_width_px / 2.0) / math.tan(math.radians(min(fov_deg, 179.0)) / 2.0)
 
-    def detection_probability(self, side_px: np.ndarray | float) -> np.ndarray:
+    def detection_probability(self, side_px: np.ndarray | float) -> NDArray[np.float64]:
         """The chance (at noise scale 1, in the centre of the view) that a marker whose side
         spans ``side_px`` pixels is detected."""
-        side = np.asarray(side_px, dtype=float)
+        side = np.asarray(side_px, dtype=np.float64)
         return 1.0 / (1.0 + np.exp(-(side - self.marker_px50) / self.marker_px_spread))
 
-    def edge_factor(self, bearing_deg: np.ndarray, half_fov_deg: float) -> np.ndarray:
+    def edge_factor(self, bearing_deg: np.ndarray, half_fov_deg: float) -> NDArray[np.float64]:
         """The share of detections kept at ``bearing_deg`` (noise scale 1)."""
-        where = np.abs(np.asarray(bearing_deg, dtype=float)) / max(half_fov_deg, 1e-9)
+        where = np.abs(np.asarray(bearing_deg, dtype=np.float64)) / max(half_fov_deg, 1e-9)
         beyond = np.clip((where - self.edge_start) / max(1.0 - self.edge_start, 1e-9), 0.0, 1.0)
         return 1.0 - self.edge_miss * beyond
 

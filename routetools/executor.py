@@ -20,13 +20,14 @@ import math
 import os
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
-from typing import Any, TypeVar
+from typing import Any, TypeVar, overload
 
 from routetools.errors import ClusterError, Param
 
 Task = TypeVar("Task")
 Result = TypeVar("Result")
 Context = TypeVar("Context")
+Stored = TypeVar("Stored")
 
 CONNECT_TIMEOUT_S = 5.0
 """Longest wait for a scheduler to answer (shorter when Dask's own
@@ -52,7 +53,7 @@ def batch_sizes(count: int, slots: int, min_batch: int = 1) -> list[int]:
 
 
 def _batches(
-    tasks: Sequence[Any], slots: int, min_batch: int, key: Callable[[Any], str] | None
+    tasks: Sequence[Task], slots: int, min_batch: int, key: Callable[[Task], str] | None
 ) -> list[list[int]]:
     """Task indices cut into batches; with ``key``, tasks of equal key stay together as
     far as the sizes allow (e.g. the replays of one run, so a worker reads it once)."""
@@ -66,7 +67,9 @@ def _batches(
     return out
 
 
-def run_batch(fn: Callable[[Any, Any], Any], context: Any, tasks: Sequence[Any]) -> list[Any]:
+def run_batch(
+    fn: Callable[[Context, Task], Result], context: Context, tasks: Sequence[Task]
+) -> list[Result]:
     """Run one batch: ``[fn(context, task) for task in tasks]``."""
     return [fn(context, task) for task in tasks]
 
@@ -109,6 +112,7 @@ class Executor:
         self.close()
 
 
+@overload
 def run_ordered(
     executor: Executor,
     fn: Callable[[Context, Task], Result],
@@ -117,12 +121,38 @@ def run_ordered(
     min_batch: int = 1,
     key: Callable[[Task], str] | None = None,
     on_done: Callable[[int], None] | None = None,
-    store: Callable[[int, Result], Any] | None = None,
-) -> tuple[list[Any], list[str]]:
+    store: None = None,
+) -> tuple[list[Result], list[str]]: ...
+
+
+@overload
+def run_ordered(
+    executor: Executor,
+    fn: Callable[[Context, Task], Result],
+    context: Context,
+    tasks: Sequence[Task],
+    min_batch: int = 1,
+    key: Callable[[Task], str] | None = None,
+    on_done: Callable[[int], None] | None = None,
+    *,
+    store: Callable[[int, Result], Stored],
+) -> tuple[list[Stored], list[str]]: ...
+
+
+def run_ordered(
+    executor: Executor,
+    fn: Callable[[Context, Task], Result],
+    context: Context,
+    tasks: Sequence[Task],
+    min_batch: int = 1,
+    key: Callable[[Task], str] | None = None,
+    on_done: Callable[[int], None] | None = None,
+    store: Callable[[int, Result], Stored] | None = None,
+) -> tuple[list[Result], list[str]] | tuple[list[Stored], list[str]]:
     """Every task's result (or what ``store(index, result)`` makes of it, as results
     arrive: e.g. write a large part and keep the rest) and where it ran, in task order;
     ``on_done`` is called with the number of tasks finished so far."""
-    results: list[Any] = [None] * len(tasks)
+    results: list[Any] = [None] * len(tasks)  # a Result or a Stored each, filled below
     where: list[str] = [""] * len(tasks)
     runs = executor.run(fn, context, tasks, min_batch, key)
     for done, (index, result, worker) in enumerate(runs, start=1):
@@ -134,14 +164,16 @@ def run_ordered(
 
 
 _CONTEXT: dict[str, Any] = {}
-"""A local worker's context, set once by its initializer."""
+"""A local worker's context (of the one ``fn`` its pool runs), set once by its initializer."""
 
 
-def _set_context(context: Any) -> None:
+def _set_context(context: object) -> None:
     _CONTEXT["context"] = context
 
 
-def _local_batch(fn: Callable[[Any, Any], Any], tasks: Sequence[Any]) -> tuple[str, list[Any]]:
+def _local_batch(
+    fn: Callable[[Context, Task], Result], tasks: Sequence[Task]
+) -> tuple[str, list[Result]]:
     return f"local process {os.getpid()}", run_batch(fn, _CONTEXT["context"], tasks)
 
 
@@ -221,14 +253,14 @@ class LocalExecutor(Executor):
 
 
 def _dask_batch(
-    fn: Callable[[Any, Any], Any], context: Any, tasks: Sequence[Any]
-) -> tuple[str, list[Any]]:
+    fn: Callable[[Context, Task], Result], context: Context, tasks: Sequence[Task]
+) -> tuple[str, list[Result]]:
     from distributed import get_worker
 
     return get_worker().address, run_batch(fn, context, tasks)
 
 
-def _identity(value: Any) -> Any:
+def _identity(value: Context) -> Context:
     return value
 
 

@@ -23,7 +23,7 @@ import signal
 import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, TypeVar
 
 if TYPE_CHECKING:
     from concurrent.futures import ProcessPoolExecutor
@@ -113,7 +113,7 @@ def sigint_ignored() -> Iterator[None]:
         signal.signal(signal.SIGINT, previous)
 
 
-def worker_init(initializer: Callable[..., object] | None = None, *initargs: Any) -> None:
+def worker_init(initializer: Callable[..., object] | None = None, *initargs: object) -> None:
     """The initializer of a pool's worker processes: SIGINT ignored, SIGTERM ends the
     worker quietly; then ``initializer(*initargs)``, the pool's own set-up, if given.
 

@@ -4,12 +4,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from routetools.errors import Param, SimError
 from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS
 from routetools.sim.choices import ABLATIONS, PROFILES, Ablation, Profile, check_choice
 from routetools.sim.robot import RobotErrors
+
+if TYPE_CHECKING:
+    from routetools.model.world import AnimatConfig
 
 TICK_S = 0.1
 """Seconds per tick (conventional: the simulation runs in ticks)."""
@@ -155,9 +158,8 @@ class SimOptions:
         object.__setattr__(self, "ablation", Ablation(self.ablation))
         check_choice("reverse method", self.reverse_method, REVERSE_METHODS)
 
-    def reverse_options(self, animat: Any) -> dict[str, Any]:
-        """The keyword arguments of ``reverse_route`` for these options and ``animat``
-        (an :class:`~routetools.model.world.AnimatConfig`)."""
+    def reverse_options(self, animat: AnimatConfig) -> dict[str, Any]:
+        """The keyword arguments of ``reverse_route`` for these options and ``animat``."""
         return {
             "min_period_ticks": self.control.min_period_ticks,
             "method": self.reverse_method,

@@ -106,7 +106,7 @@ def grid(sweeps: Mapping[str, Sequence[float]]) -> list[Point]:
     return [tuple(zip(keys, vs, strict=True)) for vs in itertools.product(*sweeps.values())]
 
 
-def _typed(record: Any, key: str, value: float) -> Any:
+def _typed(record: object, key: str, value: float) -> float:
     current = getattr(record, key)
     return int(value) if isinstance(current, int) and float(value).is_integer() else value
 

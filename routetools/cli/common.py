@@ -40,13 +40,30 @@ SCHEDULER_OPTION = typer.Option(
 )
 
 
+class UsageProblem(typer.BadParameter):
+    """A usage error (exit 2, after the usage line) of one sentence: text, or one of our
+    errors, read with the flags of the command it was raised in.
+
+    A :class:`typer.BadParameter` (typer's public usage error) that says only its sentence,
+    without "Invalid value: ".
+    """
+
+    def __init__(self, problem: str | RouteToolsError) -> None:
+        super().__init__(str(problem))
+        self.problem = problem
+
+    def format_message(self) -> str:
+        """The sentence; our error's parameters named by the running command's flags."""
+        if isinstance(self.problem, RouteToolsError):
+            return message(self.problem, self.ctx.command if self.ctx is not None else None)
+        return self.problem
+
+
 def check_scheduler_jobs(scheduler: str | None, jobs: int | None) -> None:
     """``--jobs`` sizes the local pool or ``--scheduler local``; a running scheduler's
     workers are its own (a usage error: exit 2)."""
-    from typer._click.exceptions import UsageError
-
     if scheduler not in (None, "local") and jobs is not None:
-        raise UsageError(
+        raise UsageProblem(
             f"--jobs sets the local pool or --scheduler local, not the workers of {scheduler}; "
             "drop --jobs (start as many `dask worker` processes as you want instead)."
         )
@@ -71,14 +88,9 @@ command's parameter (its option's Python name). Every other parameter is the com
 option of the same name."""
 
 
-def flag_of(command: Any = None) -> FlagOf:
-    """The flags of ``command`` (a click command; default: the running one) by the library
+def flag_of(command: Any) -> FlagOf:
+    """The flags of ``command`` (a click command, or ``None``: no flags) by the library
     parameter they set: its first long option, and whether it is a boolean flag."""
-    if command is None:
-        from typer._click.globals import get_current_context
-
-        ctx = get_current_context(silent=True)
-        command = ctx.command if ctx is not None else None
 
     def find(parameter: str) -> tuple[str, bool] | None:
         names = (parameter, OPTION_OF_PARAMETER.get(parameter))
@@ -91,9 +103,9 @@ def flag_of(command: Any = None) -> FlagOf:
     return find
 
 
-def message(err: RouteToolsError, command: Any = None) -> str:
-    """The message of ``err`` as the user of ``command`` (default: the running one) reads
-    it: the library's parameters named by the command's flags."""
+def message(err: RouteToolsError, command: Any) -> str:
+    """The message of ``err`` as the user of ``command`` (a click command) reads it: the
+    library's parameters named by the command's flags."""
     return err.render(flag_of(command))
 
 
@@ -118,12 +130,10 @@ def checked_by(parse: Callable[[Any], object]) -> Callable[[Any, Any, Any], Any]
 def usage_errors() -> Iterator[None]:
     """Within the block (options checked together), a :class:`RouteToolsError` is a usage
     error: exit 2 with the usage line."""
-    from typer._click.exceptions import UsageError  # typer bundles its own click
-
     try:
         yield
     except RouteToolsError as err:
-        raise UsageError(message(err)) from None
+        raise UsageProblem(err) from None
 
 
 def positive(ctx: Any, param: Any, value: float | None) -> float | None:
@@ -190,35 +200,21 @@ class RouteToolsGroup(TyperGroup):
         """Parse and run the command line, with the root flags (``--debug``, ``-v``) moved to
         the front and the signals caught (see :mod:`routetools.io.signals`); with
         ``standalone_mode=False`` the exit status is returned (usage errors raised) instead
-        of exiting."""
-        from typer._click.exceptions import ClickException
-        from typer.exceptions import Abort
-
+        of exiting. Usage errors are plain text (the usage line and one sentence): the root
+        group has no rich markup."""
         from routetools.io.signals import INTERRUPTED_MESSAGE, Interrupted, catch_signals
 
         argv = debug_first(list(sys.argv[1:] if args is None else args))
         with catch_signals():
             try:
-                # exits happen here, so that usage errors are plain text, not a rich box
-                status = super().main(
-                    argv, prog_name, complete_var, False, windows_expand_args, **extra
+                return super().main(
+                    argv, prog_name, complete_var, standalone_mode, windows_expand_args, **extra
                 )
-            except ClickException as err:  # usage errors: the usage line and one sentence
-                if not standalone_mode:
-                    raise
-                err.show()
-                status = err.exit_code
-            except Abort:
-                sys.stderr.write("Aborted!\n")
-                status = 1
             except Interrupted as err:
                 # a command that keeps finished parts (ingest batch) says so in err.message
                 _interrupted(err, err.message or INTERRUPTED_MESSAGE)
             finally:
                 _flush_stdout()
-        if not standalone_mode:
-            return status
-        sys.exit(status if isinstance(status, int) else 0)
 
     def invoke(self, ctx: Any) -> Any:
         """Run the command, turning :class:`RouteToolsError` into a one-line message."""
@@ -381,10 +377,8 @@ JSON_OPTION = typer.Option(
 
 def json_to_stdout(json_output: bool, output: str) -> None:
     """``--json`` and ``-o -`` both want standard output: a usage error (exit 2)."""
-    from typer._click.exceptions import UsageError
-
     if json_output and output == "-":
-        raise UsageError(
+        raise UsageProblem(
             "--json prints the summary on stdout, where -o - writes the output; "
             "give -o a file name to have both."
         )

@@ -177,7 +177,7 @@ def one_line_warnings() -> Iterator[None]:
 
 
 def _run_with_progress(
-    kind: str, path: Path, options: IngestOptions, quiet: bool
+    kind: str, path: Path, options: IngestOptions, quiet: bool, command: Any
 ) -> tuple[Run, str | None]:
     from routetools.cli.common import progress_bar
     from routetools.ingest import ingest_reader
@@ -199,20 +199,21 @@ def _run_with_progress(
                 run = ingest_reader(recording_checked, options, progress)
                 done = run.meta["counts"]["frames_read"]
                 bar.update(task, completed=done, total=done)
-        hint = dictionary_hint(reader, run)
+        hint = dictionary_hint(reader, run, command)
     return run, hint
 
 
-def dictionary_hint(reader: FrameReader, run: Run) -> str | None:
+def dictionary_hint(reader: FrameReader, run: Run, command: Any) -> str | None:
     """When the run has frames but no sighting: the survey's one-line hint (which
-    predefined dictionary finds markers in a sample of the frames)."""
+    predefined dictionary finds markers in a sample of the frames), with the flags of
+    ``command`` (the click command that runs)."""
     counts = run.meta["counts"]
     if counts["sightings"] or not counts["frames_decoded"]:
         return None
     from routetools.ingest.survey import survey_dictionaries
 
     survey = survey_dictionaries(reader.frames(), counts["frames_read"])
-    return survey.hint(run.meta["source"]["dictionary"], flag_of=flag_of())
+    return survey.hint(run.meta["source"]["dictionary"], flag_of=flag_of(command))
 
 
 def _finish(
@@ -248,6 +249,7 @@ def _finish(
 
 @app.command()
 def bag(
+    ctx: typer.Context,
     path: Annotated[Path, typer.Argument(help="ROS 1 .bag, ROS 2 bag directory, .db3 or .mcap.")],
     output: Annotated[Path, OUTPUT],
     camera_topic: Annotated[str | None, CAMERA_TOPIC] = None,
@@ -273,7 +275,7 @@ def bag(
     with usage_errors():  # options checked together (e.g. --start after --end)
         options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info], force)
-    run, hint = _run_with_progress("bag", path, options, quiet)
+    run, hint = _run_with_progress("bag", path, options, quiet, ctx.command)
     _finish(run, output, force, hint, json_output)
 
 
@@ -397,6 +399,7 @@ def batch(
 
 @app.command()
 def images(
+    ctx: typer.Context,
     path: Annotated[Path, typer.Argument(help="A folder of images, taken in name order.")],
     output: Annotated[Path, OUTPUT],
     camera_info: Annotated[
@@ -435,7 +438,7 @@ def images(
     with usage_errors():  # options checked together (e.g. --start after --end)
         options = build_options(**locals())
     check_inputs_and_output(output, [path, camera_info, timestamps], force)
-    run, hint = _run_with_progress("images", path, options, quiet)
+    run, hint = _run_with_progress("images", path, options, quiet, ctx.command)
     if timestamps is None:
         from routetools.ingest.defaults import DEFAULT_TICK_S
 

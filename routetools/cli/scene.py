@@ -98,9 +98,9 @@ def build(
     json_to_stdout(json_output, output)
     scene_config = _config(config, settings)
     if all_legs and output == "-":
-        from typer._click.exceptions import UsageError
+        from routetools.cli.common import UsageProblem
 
-        raise UsageError("--all-legs writes a directory of routes; give -o DIR, not -o -.")
+        raise UsageProblem("--all-legs writes a directory of routes; give -o DIR, not -o -.")
     if output != "-":
         check_output(Path(output), force, [run_dir, config])
     run = read_run(run_dir)

@@ -389,9 +389,9 @@ def automata_command(
     automata = profile_automata(profile)
     if automaton is not None:
         if automaton not in automata:
-            from typer._click.exceptions import UsageError
+            from routetools.cli.common import UsageProblem
 
-            raise UsageError(
+            raise UsageProblem(
                 f"--automaton {automaton!r} is not an automaton of the {profile} "
                 f"profile; choose one of {', '.join(automata)}."
             )

@@ -1,7 +1,7 @@
 """routetools: offline analysis and replay of landmark-and-compass robot routes.
 
 ``import routetools as rt`` gives the stages as functions (:mod:`routetools.api`):
-``rt.ingest_bag``, ``rt.build_route``, ``rt.reverse_route``, ``rt.replay``,
+``rt.ingest_bag``, ``rt.build_route``, ``rt.reverse_route``, ``rt.replay_route``,
 ``rt.simulate``, ``rt.run_experiment``, ``rt.run_pipeline``, ``rt.write_report``... Each
 name is imported when first used, so ``import routetools`` itself costs nothing.
 """
@@ -15,6 +15,7 @@ TYPE_CHECKING = False  # (not typing's: importing typing alone costs more than t
 __all__ = [
     "Experiment",
     "Replay",
+    "Sweep",
     "__version__",
     "build_route",
     "build_routes",
@@ -24,7 +25,8 @@ __all__ = [
     "load_route",
     "load_world",
     "read_run",
-    "replay",
+    "replay_route",
+    "replay_sweep",
     "reverse_route",
     "run_experiment",
     "run_pipeline",
@@ -38,15 +40,14 @@ __all__ = [
 # configures logging; ``routetools -v`` does
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
-API_NAMES = frozenset(__all__) - {"__version__", "replay"}
-"""The functions and records of :mod:`routetools.api` offered here. ``replay`` is
-offered too: it is the package :mod:`routetools.replay`, which calls
-:func:`routetools.api.replay` when called."""
+API_NAMES = frozenset(__all__) - {"__version__"}
+"""The functions and records of :mod:`routetools.api` offered here."""
 
 if TYPE_CHECKING:
     from routetools.api import (
         Experiment,
         Replay,
+        Sweep,
         build_route,
         build_routes,
         ingest_bag,
@@ -55,6 +56,8 @@ if TYPE_CHECKING:
         load_route,
         load_world,
         read_run,
+        replay_route,
+        replay_sweep,
         reverse_route,
         run_experiment,
         run_pipeline,
@@ -71,10 +74,6 @@ def __getattr__(name: str) -> object:
         from routetools import api
 
         value: object = getattr(api, name)
-    elif name == "replay":
-        import importlib
-
-        value = importlib.import_module("routetools.replay")
     elif name == "__version__":
         from routetools._version import __version__  # importlib.metadata costs ~40 ms
 

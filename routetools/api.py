@@ -9,7 +9,7 @@ output without ``force=True``, as the commands do)::
     run = rt.ingest_bag(rt.sample_path("recordings/out.mcap"))
     route = rt.build_route(run)
     back = rt.reverse_route(route)
-    result = rt.replay(route, run)
+    result = rt.replay_route(route, run)
     result.followed, result.reached_goal, result.timeline
 
 Heavy libraries (pandas, OpenCV, matplotlib) are imported by the functions that need them,
@@ -36,7 +36,7 @@ if TYPE_CHECKING:
     from routetools.model import Route, Run
     from routetools.model.outcome import RunResult, Table1
     from routetools.model.world import World
-    from routetools.replay import Loss, ReplayResult
+    from routetools.replay import Replay, ReplayConfig, Setting, Sweep
     from routetools.report import ReportSummary
     from routetools.scene import SceneConfig
     from routetools.sim.sensitivity import SensitivityStudy
@@ -47,6 +47,7 @@ PathLike = str | os.PathLike[str]
 __all__ = [
     "Experiment",
     "Replay",
+    "Sweep",
     "build_route",
     "build_routes",
     "ingest_bag",
@@ -55,7 +56,8 @@ __all__ = [
     "load_route",
     "load_world",
     "read_run",
-    "replay",
+    "replay_route",
+    "replay_sweep",
     "reverse_route",
     "run_experiment",
     "run_pipeline",
@@ -344,59 +346,13 @@ def reverse_route(
     )
 
 
-@dataclass(frozen=True, slots=True)
-class Replay:
-    """A route followed over a run: the verdicts, and where the replay was written (if it
-    was)."""
-
-    route: Route
-    """The route followed (reversed first when the replay was asked to)."""
-    result: ReplayResult
-    out_dir: Path | None = None
-
-    @property
-    def followed(self) -> bool:
-        """The route led to its goal (its last scene recognised, no loss after it)."""
-        return self.result.followed
-
-    @property
-    def reached_goal(self) -> bool:
-        """The log reached the route's goal, however it got there."""
-        return self.result.reached_goal
-
-    @property
-    def lost(self) -> Loss | None:
-        """Where the route was first lost (``scene``, ``tick``, ``why``), or ``None``."""
-        return self.result.lost
-
-    @property
-    def goal_tick(self) -> int | None:
-        """The tick the goal was reached at, or ``None``."""
-        return self.result.goal_tick
-
-    @property
-    def scenes_recognised(self) -> int:
-        """How many of the route's scenes were recognised."""
-        return self.result.scenes_recognised
-
-    @property
-    def timeline(self) -> pd.DataFrame:
-        """One row per tick replayed: ``tick``, ``scene``, ``score``, ``next_score``,
-        ``verdict``, ``reasons`` (as ``timeline.parquet``)."""
-        return self.result.timeline_frame()
-
-    def document(self) -> dict[str, Any]:
-        """The result as ``outcome.json`` holds it (without the route and settings)."""
-        from routetools.replay import outcome_document
-
-        return outcome_document(self.result)
-
-
-def replay(
+def replay_route(
     route: Route | PathLike,
     run: Run | PathLike,
+    config: ReplayConfig | None = None,
     *,
-    config: SceneConfig | PathLike | None = None,
+    scene_config: SceneConfig | PathLike | None = None,
+    settings: Mapping[str, Setting] | None = None,
     reverse: bool = False,
     pass_number: int | None = None,
     from_tick: int | None = None,
@@ -404,24 +360,31 @@ def replay(
     explain: bool = False,
     out_dir: PathLike | None = None,
     force: bool = False,
+    on_start: Callable[[int], None] | None = None,
     progress: Callable[[int], None] | None = None,
-    **settings: Any,
 ) -> Replay:
-    """Follow a route over a run's logged observations, as ``routetools replay``.
+    """Follow a route over a run's logged observations, as ``routetools replay ROUTE
+    RUN_DIR``.
 
     Args:
         route: the route, or the path of its file.
         run: the run, or the path of its directory.
-        config: the scene configuration (object or file; ``None``: the defaults).
-        reverse: reverse the (direct) route first.
-        pass_number, from_tick, to_tick: pick the frames replayed (a pass of a simulated
-            run, a range of ticks).
-        explain: keep each tick's reasons in the timeline.
+        config: how the route is followed (a :class:`~routetools.replay.ReplayConfig`;
+            ``None``: the defaults).
+        scene_config: the scene configuration (object or file; ``None``: the defaults).
+        settings: ``KEY=VALUE`` settings over both configurations, as ``routetools replay
+            --set`` takes them (``{"lost_after_ticks": 300, "match_threshold": 0.5}``);
+            ``outcome.json`` records them as given.
+        reverse: reverse the (direct) route first (with ``config``'s ``min_period_ticks``,
+            ``reverse_method`` and ``speed_cells_per_tick``).
+        pass_number: replay only this pass (leg, 1-based) of a run with a ``pass`` column.
+        from_tick: the first tick replayed.
+        to_tick: the last tick replayed.
+        explain: keep every relation the matcher checked in the timeline's reasons.
         out_dir: write the replay directory (timeline.parquet, outcome.json, route.json).
         force: replace an existing ``out_dir`` that routetools wrote.
+        on_start: called with the number of frames to replay, before the replay starts.
         progress: called as ``progress(n)`` with the ticks done since its last call.
-        settings: the replay's and matcher's settings, as ``--set KEY=VALUE`` takes them
-            (``lost_after_ticks=300``, ``min_period=30``, ``match_threshold=0.5``...).
 
     Raises:
         ValidationError: an unknown setting or a bad value (``parameter`` names it).
@@ -429,42 +392,134 @@ def replay(
         RunFormatError, FileFormatError: a path to no valid run or route.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
-    from routetools.replay import FrameWindow, ReplayConfig, replay_to_dir, split_overrides
-    from routetools.replay.files import replay_run
-    from routetools.replay.sweep import check_min_period_use
+    from routetools.replay import (
+        FrameWindow,
+        Replay,
+        ReplayConfig,
+        apply_settings,
+        replay_run,
+        replay_to_dir,
+    )
 
-    check_min_period_use(list(settings), reverse)
-    scene_config, replay_config = split_overrides(
-        _scene_config(config), ReplayConfig(), settings, source="the replay settings"
+    scene, replay_config = apply_settings(
+        _scene_config(scene_config), config or ReplayConfig(), settings or {}, reverse=reverse
     )
     window = FrameWindow(pass_number, from_tick, to_tick)
     if out_dir is None:
         followed, result = replay_run(
             _route(route),
             _run(run),
-            scene_config,
+            scene,
             replay_config,
             reverse=reverse,
             window=window,
             explain=explain,
+            on_start=on_start,
             progress=progress,
         )
-    else:
-        _check_output(out_dir, force, [route, run, config])
-        followed, result = replay_to_dir(
-            route,
-            run,
-            out_dir,
-            scene_config,
-            replay_config,
-            reverse=reverse,
-            window=window,
-            overrides=settings,
-            explain=explain,
-            force=force,
-            progress=progress,
-        )
-    return Replay(followed, result, None if out_dir is None else Path(out_dir))
+        return Replay(followed, result)
+    _check_output(out_dir, force, [route, run, scene_config])
+    followed, result = replay_to_dir(
+        route,
+        run,
+        out_dir,
+        scene,
+        replay_config,
+        reverse=reverse,
+        window=window,
+        overrides=settings,
+        explain=explain,
+        force=force,
+        on_start=on_start,
+        progress=progress,
+    )
+    return Replay(followed, result, Path(out_dir))
+
+
+def replay_sweep(
+    route: Route | PathLike,
+    runs: Sequence[PathLike],
+    sweeps: Mapping[str, Sequence[str]],
+    out_dir: PathLike | None = None,
+    *,
+    config: ReplayConfig | None = None,
+    scene_config: SceneConfig | PathLike | None = None,
+    settings: Mapping[str, Setting] | None = None,
+    reverse: bool = False,
+    pass_number: int | None = None,
+    from_tick: int | None = None,
+    to_tick: int | None = None,
+    jobs: int | None = None,
+    executor: Executor | None = None,
+    force: bool = False,
+    progress: Callable[[int], None] | None = None,
+) -> Sweep:
+    """Replay a route for every combination of swept settings on every run, as
+    ``routetools replay ROUTE RUN_DIR... --sweep KEY=V1,V2``: the rows of ``sweep.csv``.
+
+    Args:
+        route: the route (a direct route with ``reverse``, reversed per combination, so
+            that ``min_period`` can be swept), or the path of its file.
+        runs: the run directories (the ``run`` column names them as given).
+        sweeps: each swept key and its values, as ``--sweep`` takes them
+            (``{"delta_cells": ["4", "6"]}``; empty: one combination).
+        out_dir: write the sweep directory (sweep.csv, sweep.json).
+        config, scene_config, settings, reverse: as :func:`replay_route`'s.
+        pass_number, from_tick, to_tick: as :func:`replay_route`'s, for every run.
+        jobs: worker processes (default: every CPU); 1 runs in this process.
+        executor: run on this executor (``routetools.executor``) instead of a local pool.
+        force: replace an existing ``out_dir`` that routetools wrote.
+        progress: called as ``progress(1)`` as each row is done.
+
+    Raises:
+        ValidationError: an unknown setting or a bad value (``parameter`` names it).
+        ReplayError: settings that do not go together, a key both set and swept, frames
+            that select nothing.
+        RunFormatError, FileFormatError: a path to no valid run or route.
+        OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
+    """
+    from routetools.replay import (
+        FrameWindow,
+        ReplayConfig,
+        Sweep,
+        apply_settings,
+        combinations,
+        run_sweep,
+        sweep_csv,
+        sweep_meta,
+        write_sweep_dir,
+    )
+
+    given = settings or {}
+    scene, replay_config = apply_settings(
+        _scene_config(scene_config), config or ReplayConfig(), given, sweeps, reverse
+    )
+    _check_output(out_dir, force, [route, *runs, scene_config])
+    window = FrameWindow(pass_number, from_tick, to_tick)
+    names = [os.fspath(r) for r in runs]
+    rows = run_sweep(
+        _route(route),
+        names,
+        scene,
+        replay_config,
+        sweeps,
+        reverse=reverse,
+        window=window,
+        jobs=jobs,
+        progress=progress,
+        executor=executor,
+    )
+    if out_dir is not None:
+        source = os.fspath(route) if isinstance(route, str | os.PathLike) else None
+        meta = sweep_meta(source, names, reverse, window, given, sweeps, len(rows))
+        write_sweep_dir(Path(out_dir), sweep_csv(list(sweeps), rows), meta, force=force)
+    return Sweep(
+        tuple(sweeps),
+        tuple(rows),
+        tuple(names),
+        len(combinations(sweeps)),
+        None if out_dir is None else Path(out_dir),
+    )
 
 
 def simulate(
@@ -834,3 +889,16 @@ def write_report(
     wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
     check_output(Path(out_dir), force, [path])
     return write(Path(path), Path(out_dir), wanted, force=force)
+
+
+_STAGE_RECORDS = {"Replay": "routetools.replay.files", "Sweep": "routetools.replay.sweep"}
+"""The results that live with their stage, by the module that defines them."""
+
+
+def __getattr__(name: str) -> object:
+    # a stage's result is imported when first asked for: the replay stage loads pandas
+    if name in _STAGE_RECORDS:
+        import importlib
+
+        return getattr(importlib.import_module(_STAGE_RECORDS[name]), name)
+    raise AttributeError(f"module 'routetools.api' has no attribute {name!r}")

@@ -33,10 +33,9 @@ from routetools.errors import MissingRecordingError, RouteToolsError
 from routetools.io.samples import sample_path
 
 if TYPE_CHECKING:
-    from routetools.api import Replay
     from routetools.ingest import IngestOptions
     from routetools.model import Route, Run
-    from routetools.replay import ReplayResult
+    from routetools.replay import Replay, ReplayResult
     from routetools.scene import SceneConfig
 
 PIPELINE_FORMAT = "routetools.pipeline"
@@ -164,7 +163,7 @@ def methods_sentence(mirror: ReplayResult, predicted: ReplayResult) -> str:
     return text
 
 
-def _index_page(
+def index_page(
     title: str,
     rows: list[tuple[str, str, str]],
     methods: list[tuple[str, ReplayResult]] | None = None,
@@ -241,15 +240,10 @@ def run_pipeline(
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
         RouteToolsError: bad settings or input (the stage's error); nothing is written then.
     """
-    from routetools.api import Replay
     from routetools.io.files import atomic_directory, check_output, dump_json
-    from routetools.io.routefile import dumps_route
-    from routetools.io.rundir import write_run
-    from routetools.replay import ReplayConfig, replay_to_dir
-    from routetools.report import parse_formats, write_report
-    from routetools.reverse import reverse_route
+    from routetools.replay import Replay
+    from routetools.report import parse_formats
     from routetools.scene import SceneConfig, load_scene_config
-    from routetools.scene.build import build_route
 
     if options is None:
         from routetools.ingest.options import options_from_keywords
@@ -257,6 +251,56 @@ def run_pipeline(
         options = options_from_keywords(**ingest_options)
     elif ingest_options:
         raise RouteToolsError("give the ingest options either as options= or by keyword, not both.")
+    legs = _legs(out_recording, back_recording)
+    wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
+    output = Path(out_dir)
+    config_path = None if config is None or isinstance(config, SceneConfig) else Path(config)
+    check_output(output, force, [*(leg.source for leg in legs), config_path, options.camera_info])
+    scene_config = config if isinstance(config, SceneConfig) else load_scene_config(config_path)
+    report = progress or (lambda task, done, total: None)
+
+    with atomic_directory(output, force=force) as tmp:
+        runs = _ingest(legs, options, output, report)
+        routes = _routes(runs["out"], scene_config, min_period_ticks)
+        _write_routes_and_runs(tmp, routes, legs, runs)
+        results = _replay(legs, runs, routes, scene_config, min_period_ticks, tmp, output, report)
+        _write_reports(tmp, [leg.name for leg in legs] + list(results), wanted, output, report)
+        compared = _compared(results) if "back" in runs else None
+        (tmp / "report" / "index.html").write_text(
+            index_page(
+                f"routetools pipeline: {legs[0].source.name}",
+                index_lines(legs, results),
+                compared,
+            ),
+            encoding="utf-8",
+        )
+        summary = summary_document(legs, routes, min_period_ticks, results, compared)
+        (tmp / "summary.json").write_text(dump_json(summary), encoding="utf-8")
+
+    return PipelineResult(
+        out_dir=output,
+        legs=tuple(legs),
+        runs=runs,
+        route=routes["route.json"],
+        back=routes["back.json"],
+        back_predicted=routes["back-predicted.json"],
+        replays={
+            name: Replay(route, result, output / name)
+            for name, (route, result, _) in results.items()
+        },
+        summary=summary,
+    )
+
+
+Replayed = dict[str, "tuple[Route, ReplayResult, str | None]"]
+"""The pipeline's replays by directory: the route followed, the result and, for a reverse
+route, the reverse method that made it (see :data:`REPLAYS`)."""
+
+
+def _legs(
+    out_recording: str | os.PathLike[str] | None, back_recording: str | os.PathLike[str] | None
+) -> list[Leg]:
+    """The recordings (the bundled samples when none is given); each must exist."""
     if out_recording is None:  # the bundled sample recordings
         out_recording = sample_path("recordings/out.mcap")
         back_recording = sample_path("recordings/back.mcap")
@@ -266,130 +310,168 @@ def run_pipeline(
     for leg in legs:
         if not leg.source.exists():
             raise MissingRecordingError(f"the recording {leg.source} does not exist.")
-    wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
-    output = Path(out_dir)
-    config_path = None if config is None or isinstance(config, SceneConfig) else Path(config)
-    check_output(output, force, [*(leg.source for leg in legs), config_path, options.camera_info])
-    scene_config = config if isinstance(config, SceneConfig) else load_scene_config(config_path)
-    report = progress or (lambda task, done, total: None)
-    results: dict[str, tuple[Route, ReplayResult]] = {}
+    return legs
+
+
+def _ingest(
+    legs: Sequence[Leg], options: IngestOptions, output: Path, report: Progress
+) -> dict[str, Run]:
+    """Each leg's run, with its ``path`` where it will be once written (routes and replays
+    name it)."""
     runs: dict[str, Run] = {}
+    for leg in legs:
+        task = f"ingest {leg.source.name}"
+        report(task, 0, None)
+        run = read_leg(leg.source, options, functools.partial(report, task))
+        runs[leg.name] = dataclasses.replace(run, path=output / leg.name)
+        report(task, len(run.frames), len(run.frames))
+    return runs
 
-    with atomic_directory(output, force=force) as tmp:
-        for leg in legs:
-            task = f"ingest {leg.source.name}"
-            report(task, 0, None)
-            run = read_leg(leg.source, options, functools.partial(report, task))
-            # where the run will be once written: routes and replays name it
-            runs[leg.name] = dataclasses.replace(run, path=output / leg.name)
-            report(task, len(run.frames), len(run.frames))
-        direct = build_route(runs["out"], scene_config)
-        back = reverse_route(direct, min_period_ticks=min_period_ticks)
-        predicted = reverse_route(direct, min_period_ticks=min_period_ticks, method="predicted")
-        routes = {"route.json": direct, "back.json": back, "back-predicted.json": predicted}
-        documents = {name: dumps_route(route) for name, route in routes.items()}
-        for name, text in documents.items():
-            (tmp / name).write_text(text, encoding="utf-8")
-        # the outbound run's report draws the direct route and the paper's reverse route
-        beside = {name: documents[name] for name in ("route.json", "back.json")}
-        for leg in legs:
-            write_run(
-                tmp / leg.name, runs[leg.name], extra_files=beside if leg.name == "out" else None
-            )
-        methods: dict[str, str | None] = {}
-        for leg, (name, route_file, method) in (
-            (one, replay) for one in legs for replay in REPLAYS[one.name]
-        ):
-            methods[name] = method
-            frames = len(runs[leg.name].frames)
-            task = f"replay {route_file}"
-            done = [0]
-            report(task, 0, frames)
 
-            def advance(
-                n: int, task: str = task, done: list[int] = done, frames: int = frames
-            ) -> None:
-                done[0] += n
-                report(task, done[0], frames)
+def _routes(run: Run, scene_config: SceneConfig, min_period_ticks: int) -> dict[str, Route]:
+    """The direct route of the outbound run and its two reverse routes, by file name."""
+    from routetools.reverse import reverse_route
+    from routetools.scene.build import build_route
 
-            results[name] = replay_to_dir(
-                routes[route_file],
-                runs[leg.name],
-                tmp / name,
-                scene_config,
-                ReplayConfig(min_period_ticks=min_period_ticks),
-                route_source=str(output / route_file),
-                progress=advance,
-            )
-            report(task, frames, frames)  # a replay stops at its goal
-        parts = [leg.name for leg in legs] + list(results)
-        report("report", 0, len(parts))
-        for number, part in enumerate(parts, start=1):
-            write_report(tmp / part, tmp / "report" / part, wanted, located_at=output / part)
-            report("report", number, len(parts))
-        lines = [
-            (
-                leg.name,
-                leg.name,
-                f"the {'outbound' if leg.name == 'out' else 'return'} run, from {leg.source.name}",
-            )
-            for leg in legs
-        ]
-        lines += [
-            (
-                name,
-                name,
-                f"{'direct route' if methods[name] is None else f'{methods[name]} reverse route'}"
-                f" replayed: {verdict(*r)}",
-            )
-            for name, r in results.items()
-        ]
-        compared = None
-        if "back" in runs:
-            compared = [
-                (f"{method}{' (the paper)' if method == 'mirror' else ''}", results[name][1])
-                for name, _, method in REPLAYS["back"]
-            ]
-        (tmp / "report" / "index.html").write_text(
-            _index_page(f"routetools pipeline: {legs[0].source.name}", lines, compared),
-            encoding="utf-8",
+    direct = build_route(run, scene_config)
+    return {
+        "route.json": direct,
+        "back.json": reverse_route(direct, min_period_ticks=min_period_ticks),
+        "back-predicted.json": reverse_route(
+            direct, min_period_ticks=min_period_ticks, method="predicted"
+        ),
+    }
+
+
+def _write_routes_and_runs(
+    tmp: Path, routes: dict[str, Route], legs: Sequence[Leg], runs: dict[str, Run]
+) -> None:
+    """The route files, and the run directories (the outbound one with the direct and the
+    paper's reverse route beside it, which its report draws)."""
+    from routetools.io.routefile import dumps_route
+    from routetools.io.rundir import write_run
+
+    documents = {name: dumps_route(route) for name, route in routes.items()}
+    for name, text in documents.items():
+        (tmp / name).write_text(text, encoding="utf-8")
+    beside = {name: documents[name] for name in ("route.json", "back.json")}
+    for leg in legs:
+        write_run(tmp / leg.name, runs[leg.name], extra_files=beside if leg.name == "out" else None)
+
+
+def _replay(
+    legs: Sequence[Leg],
+    runs: dict[str, Run],
+    routes: dict[str, Route],
+    scene_config: SceneConfig,
+    min_period_ticks: int,
+    tmp: Path,
+    output: Path,
+    report: Progress,
+) -> Replayed:
+    """Each replay of :data:`REPLAYS`, written to its directory."""
+    from routetools.replay import ReplayConfig, replay_to_dir
+
+    results: Replayed = {}
+    for leg, (name, route_file, method) in (
+        (one, replay) for one in legs for replay in REPLAYS[one.name]
+    ):
+        frames = len(runs[leg.name].frames)
+        task = f"replay {route_file}"
+        done = [0]
+        report(task, 0, frames)
+
+        def advance(n: int, task: str = task, done: list[int] = done, frames: int = frames) -> None:
+            done[0] += n
+            report(task, done[0], frames)
+
+        route, result = replay_to_dir(
+            routes[route_file],
+            runs[leg.name],
+            tmp / name,
+            scene_config,
+            ReplayConfig(min_period_ticks=min_period_ticks),
+            route_source=str(output / route_file),
+            progress=advance,
         )
-        summary = {
-            "format": PIPELINE_FORMAT,
-            "version": PIPELINE_VERSION,
-            "recordings": {leg.name: os.fspath(leg.source) for leg in legs},
-            "route_scenes": len(direct.scenes),
-            "back_scenes": len(back.scenes),
-            "back_predicted_scenes": len(predicted.scenes),
-            "min_period": min_period_ticks,
-            "replays": {
-                name: {
-                    "followed": r.followed,
-                    "reached_goal": r.reached_goal,
-                    "scenes": r.scene_count,
-                    "scenes_recognised": r.scenes_recognised,
-                    "lost": None
-                    if r.lost is None
-                    else {"scene": r.lost.scene, "tick": r.lost.tick, "why": r.lost.why},
-                    "route_kind": route.kind.value,
-                    "method": methods[name],
-                }
-                for name, (route, r) in results.items()
-            },
-        }
-        if compared is not None:
-            summary["methods_sentence"] = methods_sentence(compared[0][1], compared[1][1])
-        (tmp / "summary.json").write_text(dump_json(summary), encoding="utf-8")
+        results[name] = (route, result, method)
+        report(task, frames, frames)  # a replay stops at its goal
+    return results
 
-    return PipelineResult(
-        out_dir=output,
-        legs=tuple(legs),
-        runs=runs,
-        route=direct,
-        back=back,
-        back_predicted=predicted,
-        replays={
-            name: Replay(route, result, output / name) for name, (route, result) in results.items()
+
+def _write_reports(
+    tmp: Path, parts: Sequence[str], formats: Sequence[str], output: Path, report: Progress
+) -> None:
+    """``report/<part>/`` of each run and replay, drawn as they will be in ``output``."""
+    from routetools.report import write_report
+
+    report("report", 0, len(parts))
+    for number, part in enumerate(parts, start=1):
+        write_report(tmp / part, tmp / "report" / part, formats, located_at=output / part)
+        report("report", number, len(parts))
+
+
+def _compared(results: Replayed) -> list[tuple[str, ReplayResult]]:
+    """The return leg's replays by both reverse methods, the paper's first."""
+    return [
+        (f"{method}{' (the paper)' if method == 'mirror' else ''}", results[name][1])
+        for name, _, method in REPLAYS["back"]
+    ]
+
+
+def index_lines(legs: Sequence[Leg], results: Replayed) -> list[tuple[str, str, str]]:
+    """The index page's list: each run and replay, its link and one line on it."""
+    lines = [
+        (
+            leg.name,
+            leg.name,
+            f"the {'outbound' if leg.name == 'out' else 'return'} run, from {leg.source.name}",
+        )
+        for leg in legs
+    ]
+    lines += [
+        (
+            name,
+            name,
+            f"{'direct route' if method is None else f'{method} reverse route'}"
+            f" replayed: {verdict(route, result)}",
+        )
+        for name, (route, result, method) in results.items()
+    ]
+    return lines
+
+
+def summary_document(
+    legs: Sequence[Leg],
+    routes: dict[str, Route],
+    min_period_ticks: int,
+    results: Replayed,
+    compared: list[tuple[str, ReplayResult]] | None,
+) -> dict[str, Any]:
+    """``summary.json``: the recordings, the routes' sizes and each replay's verdicts."""
+    summary: dict[str, Any] = {
+        "format": PIPELINE_FORMAT,
+        "version": PIPELINE_VERSION,
+        "recordings": {leg.name: os.fspath(leg.source) for leg in legs},
+        "route_scenes": len(routes["route.json"].scenes),
+        "back_scenes": len(routes["back.json"].scenes),
+        "back_predicted_scenes": len(routes["back-predicted.json"].scenes),
+        "min_period": min_period_ticks,
+        "replays": {
+            name: {
+                "followed": r.followed,
+                "reached_goal": r.reached_goal,
+                "scenes": r.scene_count,
+                "scenes_recognised": r.scenes_recognised,
+                "lost": None
+                if r.lost is None
+                else {"scene": r.lost.scene, "tick": r.lost.tick, "why": r.lost.why},
+                "route_kind": route.kind.value,
+                "method": method,
+            }
+            for name, (route, r, method) in results.items()
         },
-        summary=summary,
-    )
+    }
+    if compared is not None:
+        summary["methods_sentence"] = methods_sentence(compared[0][1], compared[1][1])
+    return summary

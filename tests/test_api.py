@@ -59,11 +59,15 @@ def test_import_is_light_and_names_load_on_use():
         rt.no_such_name  # noqa: B018
 
 
-def test_replay_is_the_callable_package():
+def test_no_module_is_callable():
+    """``rt.replay_route`` is a function; the replay package is a plain module."""
+    import types
+
     import routetools.replay
 
-    assert rt.replay is sys.modules["routetools.replay"] is routetools.replay
-    assert callable(rt.replay) and rt.replay.ReplayConfig is not None
+    assert type(routetools.replay) is types.ModuleType and not callable(routetools.replay)
+    assert rt.replay_route.__module__ == "routetools.api" and "replay" not in rt.__all__
+    assert rt.Replay is routetools.replay.Replay and rt.Sweep is routetools.replay.Sweep
 
 
 def test_sample_path():
@@ -209,7 +213,9 @@ def test_reverse_route_hand_worked(tmp_path):
 
 
 def test_replay_on_the_log(log_run, route, tmp_path):
-    result = rt.replay(route, log_run)
+    from routetools.replay import ReplayConfig
+
+    result = rt.replay_route(route, log_run)
     assert result.followed and result.reached_goal and result.lost is None
     # the goal is the first tick the resource is seen within 6 cells (the default reach)
     close = [
@@ -224,22 +230,43 @@ def test_replay_on_the_log(log_run, route, tmp_path):
     assert timeline["verdict"].iloc[-1] == "reached_goal"
     assert result.scenes_recognised == len(route.scenes)
 
-    short = rt.replay(route, log_run, to_tick=100)
+    short = rt.replay_route(route, log_run, to_tick=100)
     assert short.timeline["tick"].max() == 100 and not short.reached_goal
-    strict = rt.replay(route, log_run, goal_dist_cells=1.0)
+    strict = rt.replay_route(route, log_run, ReplayConfig(goal_dist_cells=1.0))
     assert strict.goal_tick is None or strict.goal_tick > result.goal_tick
+    by_key = rt.replay_route(route, log_run, settings={"goal_dist_cells": "1.0"})
+    assert by_key.goal_tick == strict.goal_tick
 
-    written = rt.replay(route, log_run, out_dir=tmp_path / "replay")
+    written = rt.replay_route(route, log_run, out_dir=tmp_path / "replay")
     outcome = json.loads((tmp_path / "replay" / "outcome.json").read_text(encoding="utf-8"))
     assert outcome["followed"] is True and outcome["goal_tick"] == result.goal_tick
     assert written.out_dir == tmp_path / "replay"
     assert written.document()["goal_tick"] == result.goal_tick
 
     with pytest.raises(ValidationError, match="no_such_key"):
-        rt.replay(route, log_run, no_such_key=1)
+        rt.replay_route(route, log_run, settings={"no_such_key": 1})
     with pytest.raises(ReplayError, match="only with reverse=True") as caught:
-        rt.replay(route, log_run, min_period=30)
+        rt.replay_route(route, log_run, settings={"min_period": 30})
     assert caught.value.parameter == "reverse"
+
+
+def test_replay_sweep_on_the_log(route, tmp_path):
+    run = rt.ingest_log(LOG, tmp_path / "run")
+    sweep = rt.replay_sweep(
+        route, [run.path], {"goal_dist_cells": ["1", "6"]}, tmp_path / "sweep", jobs=1
+    )
+    assert sweep.keys == ("goal_dist_cells",) and sweep.combinations == 2
+    single = [rt.replay_route(route, run, settings={"goal_dist_cells": v}) for v in ("1", "6")]
+    assert [r.goal_tick for r in sweep.rows] == [r.goal_tick for r in single]
+    assert sweep.followed == sum(r.followed for r in single)
+    with (tmp_path / "sweep" / "sweep.csv").open(newline="", encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    assert [r["goal_dist_cells"] for r in rows] == ["1", "6"]
+    assert [r["run"] for r in rows] == [str(run.path)] * 2
+    with pytest.raises(ReplayError, match="both settings and sweeps"):
+        rt.replay_sweep(
+            route, [run.path], {"delta_cells": ["4"]}, settings={"delta_cells": "5"}, jobs=1
+        )
 
 
 def test_simulate_is_the_run_the_samples_come_from(tmp_path):

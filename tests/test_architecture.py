@@ -88,12 +88,10 @@ def test_the_package_itself_loads_nothing() -> None:
 
 
 def test_no_stage_imports_the_front_end() -> None:
-    """Not even inside a function: a stage that imports ``routetools`` (the package, whose
-    names are the API) or ``routetools.api`` depends on the front end above it."""
-    front = {"api", "cli", "pipeline"}
-    # replay/__init__.py makes the module callable (rt.replay(...)) through the package; it
-    # goes when rt.replay_route replaces it (issue 23)
-    known = {"replay/__init__.py"}
+    """Not even inside a function: a stage (the pipeline too) that imports ``routetools``
+    (the package, whose names are the API) or ``routetools.api`` depends on the front end
+    above it, and makes a cycle with it (the API calls the stages)."""
+    front = {"api", "cli"}
     offenders = []
     for path in sorted(PACKAGE.rglob("*.py")):
         if path == PACKAGE / "__init__.py" or part_of(path) in front:
@@ -106,9 +104,6 @@ def test_no_stage_imports_the_front_end() -> None:
             else:
                 continue
             where = path.relative_to(PACKAGE).as_posix()
-            if (
-                any(name in ("routetools", "routetools.api") for name in names)
-                and where not in known
-            ):
+            if any(name in ("routetools", "routetools.api") for name in names):
                 offenders.append(f"{where}:{node.lineno}")
     assert offenders == []

@@ -241,9 +241,9 @@ def test_replay_names_an_unknown_setting():
     import routetools as rt
 
     route = rt.load_route(rt.sample_path("route.json"))
-    with pytest.raises(ValidationError) as caught:
-        rt.replay(route, rt.sample_path("recordings/out.csv"), bogus_setting=3)
-    assert caught.value.parameter == "bogus_setting"
+    with pytest.raises(ValidationError, match="bogus_setting: unknown setting") as caught:
+        rt.replay_route(route, rt.sample_path("recordings/out.csv"), settings={"bogus_setting": 3})
+    assert caught.value.parameter == "settings"
 
 
 def test_built_in_types_where_they_fit(tmp_path):

@@ -1,7 +1,7 @@
 """`routetools pipeline`: a recording in, a route, its reverse, their replays and a report out.
 
-The chain itself is :func:`routetools.pipeline.run_pipeline`; this module parses the options
-and prints what it made.
+The chain itself is ``rt.run_pipeline`` (:func:`routetools.pipeline.run_pipeline`); this
+module parses the options and prints what it made.
 """
 
 from __future__ import annotations
@@ -75,7 +75,8 @@ def register(app: typer.Typer) -> None:
         With no recording it runs on the bundled sample (a rendered outbound leg and its
         return leg), which is what a newcomer runs first.
         """
-        from routetools.pipeline import run_pipeline, verdict
+        from routetools import api
+        from routetools.pipeline import verdict
 
         with usage_errors():
             options = ingest_cli.build_options(
@@ -98,7 +99,7 @@ def register(app: typer.Typer) -> None:
                     tasks[task] = bar.add_task(task, total=total, **unit)
                 bar.update(tasks[task], completed=done, total=total)
 
-            made = run_pipeline(
+            made = api.run_pipeline(
                 recording,
                 back_recording,
                 output,

@@ -19,7 +19,6 @@ from routetools.cli.common import (
     stdout_console,
     usage_errors,
 )
-from routetools.errors import ReplayError
 
 if TYPE_CHECKING:  # imported by the command when it runs (start-up time)
     from rich.console import Console
@@ -82,133 +81,94 @@ def register(app: typer.Typer) -> None:
         and a summary is printed. Several runs or --sweep: OUT_DIR/sweep.csv has one row per
         combination of settings and run.
         """
-        from routetools.io.files import check_output
-        from routetools.io.routefile import load_route
+        from routetools import api
         from routetools.replay import (
-            FrameWindow,
             ReplayConfig,
+            apply_settings,
+            combinations,
             parse_assignments,
             parse_sweeps,
-            replay_to_dir,
-            run_sweep,
-            split_overrides,
-            sweep_csv,
-            write_sweep_dir,
         )
-        from routetools.replay.sweep import check_min_period_use
         from routetools.scene import load_scene_config
 
         check_scheduler_jobs(scheduler, jobs)
-        base_config = load_scene_config(config_path)
+        base = load_scene_config(config_path)  # --set and --sweep apply over it
         with usage_errors():  # every --set / --sweep key and value, before any input is read
             settings = parse_assignments(set_items or [])
             sweeps = parse_sweeps(sweep_items or [])
-            clash = sorted(set(settings) & set(sweeps))
-            if clash:
-                raise ReplayError(
-                    f"{clash[0]!r} is given with both --set and --sweep; use only one of them."
-                )
-            check_min_period_use([*settings, *sweeps], reverse)
-            scene_config, config = split_overrides(
-                base_config, ReplayConfig(), settings, source="--set"
-            )
-            for key, values in sweeps.items():
-                for value in values:
-                    split_overrides(scene_config, config, {key: value}, source="--sweep")
-        check_output(output, force, [route_path, *runs, config_path])
-        route = load_route(route_path)
-        window = FrameWindow(pass_number, from_tick, to_tick)
-        console = stdout_console()
+            apply_settings(base, ReplayConfig(), settings, sweeps, reverse)
 
         if len(runs) == 1 and not sweeps:
             with progress_bar(quiet, unit="ticks") as bar:
                 task = bar.add_task("replaying", total=None)
-                followed, result = replay_to_dir(
-                    route,
+                replayed = api.replay_route(
+                    route_path,
                     runs[0],
-                    output,
-                    scene_config,
-                    config,
+                    scene_config=config_path,
+                    settings=settings,
                     reverse=reverse,
-                    window=window,
-                    overrides=settings,
-                    route_source=str(route_path),
                     explain=explain,
+                    out_dir=output,
                     force=force,
                     on_start=lambda total: bar.update(task, total=total),
                     progress=lambda n: bar.update(task, advance=n),
+                    pass_number=pass_number,
+                    from_tick=from_tick,
+                    to_tick=to_tick,
                 )
             if json_output:
-                from routetools.replay import outcome_document
                 from routetools.replay.files import route_summary
 
                 print_json(
                     {
                         "output": str(output),
-                        **outcome_document(result),
-                        "route": route_summary(followed, str(route_path)),
+                        **replayed.document(),
+                        "route": route_summary(replayed.route, str(route_path)),
                         "run": str(runs[0]),
                     }
                 )
             else:
-                _print_summary(console, followed, result, output)
+                _print_summary(stdout_console(), replayed.route, replayed.result, output)
             return
 
         from routetools.executor import open_executor
 
-        total = len(runs) * max(1, _product(sweeps))
+        total = len(runs) * len(combinations(sweeps))
         with open_executor(scheduler, jobs) as executor, progress_bar(quiet, unit="replays") as bar:
             task = bar.add_task("sweeping", total=total)
-            rows = run_sweep(
-                route,
-                [str(r) for r in runs],
-                scene_config,
-                config,
+            sweep = api.replay_sweep(
+                route_path,
+                runs,
                 sweeps,
+                output,
+                scene_config=config_path,
+                settings=settings,
                 reverse=reverse,
-                window=window,
-                progress=lambda n: bar.update(task, advance=n),
                 executor=executor,
+                force=force,
+                progress=lambda n: bar.update(task, advance=n),
+                pass_number=pass_number,
+                from_tick=from_tick,
+                to_tick=to_tick,
             )
-        meta = {
-            "route": str(route_path),
-            "runs": [str(r) for r in runs],
-            "reverse": reverse,
-            "pass": pass_number,
-            "from_tick": from_tick,
-            "to_tick": to_tick,
-            "set": settings,
-            "sweep": {k: list(v) for k, v in sweeps.items()},
-            "rows": len(rows),
-        }
-        write_sweep_dir(output, sweep_csv(list(sweeps), rows), meta, force=force)
-        n_followed = sum(r.followed for r in rows)
-        reached = sum(r.reached_goal for r in rows)
         if json_output:
             print_json(
                 {
                     "output": str(output),
-                    "rows": len(rows),
-                    "combinations": max(1, _product(sweeps)),
+                    "rows": len(sweep.rows),
+                    "combinations": sweep.combinations,
                     "runs": len(runs),
-                    "followed": n_followed,
-                    "reached_goal": reached,
+                    "followed": sweep.followed,
+                    "reached_goal": sweep.reached_goal,
                 }
             )
             return
-        console.print(
-            f"wrote {output}/sweep.csv: {counted(len(rows), 'row')} "
-            f"({counted(max(1, _product(sweeps)), 'combination')} x "
-            f"{counted(len(runs), 'run')}); "
-            f"route followed to the goal in {n_followed}; the log reached the goal in {reached}."
+        stdout_console().print(
+            f"wrote {output}/sweep.csv: {counted(len(sweep.rows), 'row')} "
+            f"({counted(sweep.combinations, 'combination')} x "
+            f"{counted(len(runs), 'run')}); route followed to the goal in {sweep.followed}; "
+            f"the log reached the goal in {sweep.reached_goal}."
         )
-
-
-def _product(sweeps: dict[str, tuple[str, ...]]) -> int:
-    count = 1
-    for values in sweeps.values():
-        count *= len(values)
-    return count if sweeps else 0
 
 
 def _print_summary(console: Console, route: Route, result: ReplayResult, output: Path) -> None:

@@ -1,17 +1,11 @@
 """Replay: follow a route over a run's logged observations; parameter sweeps.
 
-Public names: :func:`replay_to_dir` (a route on a run directory -> a replay directory, as
-``routetools replay`` does), :func:`replay_route` / :func:`replay_observations` (pure), the
-settings :class:`ReplayConfig`, :func:`run_sweep`, and the writers of the output
-directories.
-
-Calling the package, ``routetools.replay(route, run, ...)`` (that is, ``rt.replay``), calls
-:func:`routetools.api.replay`.
+Public names: :func:`replay_to_dir` (a route on a run directory -> a replay directory),
+:func:`replay_route` / :func:`replay_observations` (pure), the settings
+:class:`ReplayConfig` and :func:`apply_settings`, :func:`run_sweep`, the results
+:class:`Replay` and :class:`Sweep`, and the writers of the output directories. The use
+cases are ``rt.replay_route`` and ``rt.replay_sweep`` (:mod:`routetools.api`).
 """
-
-import sys
-import types
-from typing import Any
 
 from routetools.io.replayfile import (
     OUTCOME_FILE,
@@ -22,7 +16,10 @@ from routetools.io.replayfile import (
 )
 from routetools.replay.config import (
     ReplayConfig,
+    Setting,
     all_keys,
+    apply_settings,
+    check_min_period_use,
     combinations,
     parse_assignments,
     parse_sweeps,
@@ -48,14 +45,18 @@ from routetools.replay.files import (
     SWEEP_FILE,
     SWEEP_FORMAT,
     SWEEP_META_FILE,
+    Replay,
     replay_document,
+    replay_run,
     replay_to_dir,
     settings_document,
+    sweep_meta,
     write_sweep_dir,
 )
 from routetools.replay.sweep import (
     SWEEP_RESULT_COLUMNS,
     FrameWindow,
+    Sweep,
     SweepRow,
     prepare_route,
     run_sweep,
@@ -77,12 +78,17 @@ __all__ = [
     "Loss",
     "Observations",
     "Recognition",
+    "Replay",
     "ReplayConfig",
     "ReplayResult",
+    "Setting",
+    "Sweep",
     "SweepRow",
     "TickRecord",
     "Verdict",
     "all_keys",
+    "apply_settings",
+    "check_min_period_use",
     "combinations",
     "outcome_document",
     "parse_assignments",
@@ -93,25 +99,14 @@ __all__ = [
     "replay_document",
     "replay_observations",
     "replay_route",
+    "replay_run",
     "replay_to_dir",
     "run_sweep",
     "select_frames",
     "settings_document",
     "split_overrides",
     "sweep_csv",
+    "sweep_meta",
     "write_replay_dir",
     "write_sweep_dir",
 ]
-
-
-class _ReplayPackage(types.ModuleType):
-    """``routetools.replay`` is also the API's ``rt.replay``: the package's name is the
-    function's, so calling the package calls :func:`routetools.api.replay`."""
-
-    def __call__(self, *args: Any, **kwargs: Any) -> Any:
-        from routetools.api import replay
-
-        return replay(*args, **kwargs)
-
-
-sys.modules[__name__].__class__ = _ReplayPackage

@@ -207,6 +207,57 @@ def split_overrides(
     return new_scene, new_replay
 
 
+def check_min_period_use(keys: Sequence[str], reverse: bool) -> None:
+    """``min_period``, ``reverse_method`` and ``speed_cells_per_tick`` only mean something
+    when the route is reversed here."""
+    used = [k for k in keys if canonical_key(k) in REVERSE_KEYS]
+    if not reverse and used:
+        raise ReplayError(
+            f"{used[0]} applies only with ",
+            Param("reverse", True),
+            " (when the direct route is reversed before the replay); add ",
+            Param("reverse", True),
+            f" or drop the {used[0]} setting.",
+        )
+
+
+Setting = str | int | float | bool
+"""A value of a ``KEY=VALUE`` setting: text as on the command line, or a Python value."""
+
+
+def apply_settings(
+    scene: SceneConfig,
+    replay: ReplayConfig,
+    settings: Mapping[str, Setting],
+    sweeps: Mapping[str, Sequence[str]] | None = None,
+    reverse: bool = False,
+) -> tuple[SceneConfig, ReplayConfig]:
+    """The configurations of a replay or sweep: ``settings`` (``KEY=VALUE``, the keys of
+    both configurations) applied over ``scene`` and ``replay``, and every swept value
+    checked over them, before any input is read.
+
+    Raises:
+        ReplayError: a key both set and swept, or a reversal setting without ``reverse``.
+        ValidationError: an unknown key (the message lists every valid key) or a bad value.
+    """
+    sweeps = sweeps or {}
+    clash = sorted(set(settings) & set(sweeps))
+    if clash:
+        raise ReplayError(
+            f"{clash[0]!r} is given with both ",
+            Param("settings"),
+            " and ",
+            Param("sweeps"),
+            "; use only one of them.",
+        )
+    check_min_period_use([*settings, *sweeps], reverse)
+    scene, replay = split_overrides(scene, replay, settings, source=Param("settings"))
+    for key, values in sweeps.items():
+        for value in values:
+            split_overrides(scene, replay, {key: value}, source=Param("sweeps"))
+    return scene, replay
+
+
 def parse_assignments(items: Sequence[str], parameter: str = "settings") -> dict[str, str]:
     """``KEY=VALUE`` strings into a dict (later ones win); ``parameter`` names them in errors."""
     out: dict[str, str] = {}

@@ -9,9 +9,10 @@ it and write ``timeline.parquet``, ``outcome.json`` and ``route.json``.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from routetools.io.files import atomic_directory, dump_json
 from routetools.io.replayfile import REPLAY_FORMAT, REPLAY_VERSION, write_replay_dir
@@ -19,14 +20,69 @@ from routetools.io.routefile import load_route
 from routetools.io.rundir import read_run
 from routetools.model import Route, Run
 from routetools.replay.config import ReplayConfig, replay_config_to_dict
-from routetools.replay.core import ReplayResult, outcome_document, replay_route, select_frames
+from routetools.replay.core import (
+    Loss,
+    ReplayResult,
+    outcome_document,
+    replay_route,
+    select_frames,
+)
 from routetools.replay.sweep import FrameWindow, prepare_route
 from routetools.scene import SceneConfig, config_to_dict, default_scene_config
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 SWEEP_FORMAT = "routetools.sweep"
 SWEEP_VERSION = 1
 SWEEP_FILE = "sweep.csv"
 SWEEP_META_FILE = "sweep.json"
+
+
+@dataclass(frozen=True, slots=True)
+class Replay:
+    """A route followed over a run: the verdicts, and where the replay was written (if it
+    was)."""
+
+    route: Route
+    """The route followed (reversed first when the replay was asked to)."""
+    result: ReplayResult
+    out_dir: Path | None = None
+
+    @property
+    def followed(self) -> bool:
+        """The route led to its goal (its last scene recognised, no loss after it)."""
+        return self.result.followed
+
+    @property
+    def reached_goal(self) -> bool:
+        """The log reached the route's goal, however it got there."""
+        return self.result.reached_goal
+
+    @property
+    def lost(self) -> Loss | None:
+        """Where the route was first lost (``scene``, ``tick``, ``why``), or ``None``."""
+        return self.result.lost
+
+    @property
+    def goal_tick(self) -> int | None:
+        """The tick the goal was reached at, or ``None``."""
+        return self.result.goal_tick
+
+    @property
+    def scenes_recognised(self) -> int:
+        """How many of the route's scenes were recognised."""
+        return self.result.scenes_recognised
+
+    @property
+    def timeline(self) -> pd.DataFrame:
+        """One row per tick replayed: ``tick``, ``scene``, ``score``, ``next_score``,
+        ``verdict``, ``reasons`` (as ``timeline.parquet``)."""
+        return self.result.timeline_frame()
+
+    def document(self) -> dict[str, Any]:
+        """The result as ``outcome.json`` holds it (without the route and settings)."""
+        return outcome_document(self.result)
 
 
 def route_summary(route: Route, source: str | None) -> dict[str, Any]:
@@ -71,6 +127,29 @@ def write_sweep_dir(
             dump_json({"format": SWEEP_FORMAT, "version": SWEEP_VERSION, **meta}),
             encoding="utf-8",
         )
+
+
+def sweep_meta(
+    route_source: str | None,
+    runs: Sequence[str],
+    reverse: bool,
+    window: FrameWindow,
+    settings: Mapping[str, Any],
+    sweeps: Mapping[str, Sequence[str]],
+    rows: int,
+) -> dict[str, Any]:
+    """``sweep.json`` (less its format and version): what was swept over which runs."""
+    return {
+        "route": route_source,
+        "runs": list(runs),
+        "reverse": reverse,
+        "pass": window.pass_number,
+        "from_tick": window.from_tick,
+        "to_tick": window.to_tick,
+        "set": dict(settings),
+        "sweep": {k: list(v) for k, v in sweeps.items()},
+        "rows": rows,
+    }
 
 
 def settings_document(

@@ -22,9 +22,8 @@ from routetools.executor import Executor, executor_or_local, run_ordered
 from routetools.io.rundir import read_run
 from routetools.model import Route, RouteKind
 from routetools.replay.config import (
-    REVERSE_KEYS,
     ReplayConfig,
-    canonical_key,
+    check_min_period_use,
     combinations,
     split_overrides,
 )
@@ -62,6 +61,36 @@ class SweepRow:
     lost_tick: int | None
     losses: int
     goal_tick: int | None
+
+
+@dataclass(frozen=True, slots=True)
+class Sweep:
+    """A route replayed for every combination of swept settings on every run: the rows of
+    ``sweep.csv``, and where the sweep was written (if it was)."""
+
+    keys: tuple[str, ...]
+    """The swept keys, in order (the first columns of ``sweep.csv``)."""
+    rows: tuple[SweepRow, ...]
+    """One row per combination and run: combinations in order, the runs within each."""
+    runs: tuple[str, ...]
+    """The run directories, as given (the ``run`` column)."""
+    combinations: int
+    """How many combinations of swept values were replayed (1 when nothing is swept)."""
+    out_dir: Path | None = None
+
+    @property
+    def followed(self) -> int:
+        """In how many rows the route was followed to the goal."""
+        return sum(r.followed for r in self.rows)
+
+    @property
+    def reached_goal(self) -> int:
+        """In how many rows the log reached the goal (``log_reached_goal``)."""
+        return sum(r.reached_goal for r in self.rows)
+
+    def csv(self) -> str:
+        """``sweep.csv``'s text."""
+        return sweep_csv(self.keys, self.rows)
 
 
 SWEEP_RESULT_COLUMNS = (
@@ -112,20 +141,6 @@ def prepare_route(route: Route, reverse: bool, config: ReplayConfig) -> Route:
         method=config.reverse_method,
         speed_cells_per_tick=config.speed_cells_per_tick,
     )
-
-
-def check_min_period_use(keys: Sequence[str], reverse: bool) -> None:
-    """``min_period``, ``reverse_method`` and ``speed_cells_per_tick`` only mean something
-    when the route is reversed here."""
-    used = [k for k in keys if canonical_key(k) in REVERSE_KEYS]
-    if not reverse and used:
-        raise ReplayError(
-            f"{used[0]} applies only with ",
-            Param("reverse", True),
-            " (when the direct route is reversed before the replay); add ",
-            Param("reverse", True),
-            f" or drop the {used[0]} setting.",
-        )
 
 
 @functools.lru_cache(maxsize=4)

@@ -605,6 +605,8 @@ class Experiment:
     combinations: tuple[tuple[str, str], ...]
     """The (profile, ablation) pairs run; the first is the headline."""
     out_dir: Path | None = None
+    where: tuple[str, ...] = ()
+    """Which worker ran each run, as :attr:`rows` (``routetools.executor``)."""
 
     @property
     def results(self) -> pd.DataFrame:
@@ -669,11 +671,6 @@ class Experiment:
         return document
 
 
-def _names(value: str | Sequence[str]) -> list[str]:
-    parts = value.split(",") if isinstance(value, str) else list(value)
-    return list(dict.fromkeys(p.strip() for p in parts if p.strip()))
-
-
 def run_experiment(
     worlds: Iterable[World | PathLike] | World | PathLike,
     runs: int = 5,
@@ -691,14 +688,15 @@ def run_experiment(
     out_dir: PathLike | None = None,
     keep_runs: bool = False,
     force: bool = False,
-    on_done: Callable[[int], None] | None = None,
+    on_progress: Callable[[int, int], None] | None = None,
+    executor: Executor | None = None,
 ) -> Experiment:
     """Run the paper's experiment, as ``routetools sim experiment``: every world ``runs``
     times (evenly spaced start headings) per profile and ablation.
 
     Args:
         worlds: the worlds, or paths of their files (one, or several).
-        runs: runs per world, with evenly spaced start headings.
+        runs: runs per world (at least 1), with evenly spaced start headings.
         profile: the profiles: a name, a comma-separated list or a list.
         jobs: worker processes (default: every CPU).
         ablation: the ablations of homing, as ``profile``.
@@ -707,24 +705,25 @@ def run_experiment(
         out_dir: write the experiment directory (results.csv, table1.md, ablation.md...).
         keep_runs: also write every run directory under ``out_dir/runs/``.
         force: replace an existing ``out_dir`` that routetools wrote.
-        on_done: called as ``on_done(count)`` as runs finish.
+        on_progress: called as ``on_progress(done, total)`` as runs finish.
+        executor: run on this executor (``routetools.executor``) instead of a local pool.
 
     Raises:
-        SimError: no world, no profile or ablation, an unknown one, or a bad option.
+        SimError: no world, no profile or ablation, an unknown one, fewer than one run, or
+            a bad option.
         FileFormatError, ValidationError: a path to no valid world file.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
     from routetools.model.world import World
     from routetools.sim.config import SimOptions
+    from routetools.sim.experiment import check_runs, write_experiment
     from routetools.sim.experiment import run_experiment as run
-    from routetools.sim.experiment import write_experiment
-    from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
+    from routetools.sim.profiles import ABLATIONS, PROFILES, choices_of
 
     worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
-    profiles = [check_choice("profile", p, PROFILES) for p in _names(profile)]
-    ablations = [check_choice("ablation", a, ABLATIONS) for a in _names(ablation)]
-    if not profiles or not ablations:
-        raise SimError("an experiment needs at least one profile and one ablation.")
+    profiles = choices_of("profile", profile, PROFILES)
+    ablations = choices_of("ablation", ablation, ABLATIONS)
+    check_runs(runs)
     if not worlds:
         raise SimError("an experiment needs at least one world.")
     combinations = [(p, a) for p in profiles for a in ablations]
@@ -743,6 +742,8 @@ def run_experiment(
         displace_cells=displace_cells,
         base_view_cells=base_view_cells,
     )
+    total = len(loaded) * runs * len(combinations)
+    on_done = None if on_progress is None else (lambda done: on_progress(done, total))
     if out_dir is None:
         result = run(
             loaded,
@@ -752,6 +753,7 @@ def run_experiment(
             world_files=files,
             on_done=on_done,
             combinations=combinations,
+            executor=executor,
         )
     else:
         result = write_experiment(
@@ -765,9 +767,13 @@ def run_experiment(
             force=force,
             on_done=on_done,
             combinations=combinations,
+            executor=executor,
         )
     return Experiment(
-        result.results, tuple(combinations), None if out_dir is None else Path(out_dir)
+        result.results,
+        tuple(combinations),
+        None if out_dir is None else Path(out_dir),
+        result.where,
     )
 
 
@@ -820,11 +826,11 @@ def run_sensitivity(
     """
     from routetools.model.world import World
     from routetools.sim.config import SimOptions
-    from routetools.sim.profiles import ABLATIONS, check_choice
+    from routetools.sim.profiles import ABLATIONS, choices_of
     from routetools.sim.sensitivity import grid, parse_sweeps, write_sensitivity
 
     worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
-    ablations = [check_choice("ablation", a, ABLATIONS) for a in _names(ablation)]
+    ablations = choices_of("ablation", ablation, ABLATIONS)
     grid_of = (
         parse_sweeps(list(sweeps))
         if not isinstance(sweeps, Mapping)

@@ -331,9 +331,20 @@ def test_experiment_results_and_table(experiment):
         experiment.table1("paper", "no-fallback")
 
 
-def test_experiment_rejects_bad_names():
-    with pytest.raises(SimError, match="unknown profile"):
-        rt.run_experiment([rt.sample_path("worlds/cfg01_sparse.yaml")], profile="nope")
+def test_experiment_rejects_bad_names_and_no_runs(tmp_path):
+    world = rt.sample_path("worlds/cfg01_sparse.yaml")
+    with pytest.raises(SimError, match="profile 'nope' is not one of paper, odometry"):
+        rt.run_experiment([world], profile="nope")
+    with pytest.raises(SimError, match="ablation needs at least one of") as caught:
+        rt.run_experiment([world], ablation=" , ")
+    assert caught.value.parameter == "ablation"
+    # no run would make every rate 0 of 0 (NaN): refused before anything is written
+    with pytest.raises(SimError) as caught:
+        rt.run_experiment([world], runs=0, out_dir=tmp_path / "exp")
+    assert str(caught.value) == "runs must be an integer >= 1 (runs per world), got 0."
+    assert caught.value.parameter == "runs" and not (tmp_path / "exp").exists()
+    with pytest.raises(SimError, match="runs must be"):
+        rt.run_sensitivity([world], tmp_path / "sens", ["noise_scale=0"], runs=0)
 
 
 def test_pipeline_and_report_on_the_log(route, tmp_path):

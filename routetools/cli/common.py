@@ -77,6 +77,7 @@ OPTION_OF_PARAMETER: dict[str, str] = {
     "marker_size_m": "marker_size",  # sim render: RenderOptions.marker_size_m
     "fov_deg": "fov",
     "heading_deg": "heading",  # sim run: SimOptions.heading_deg
+    "ablation": "ablate",  # sim run, experiment, sensitivity
     "min_period_ticks": "min_period",  # reverse: reverse_route(min_period_ticks=...)
     "now_tick": "now",
     "speed_cells_per_tick": "speed",

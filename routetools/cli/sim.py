@@ -60,29 +60,27 @@ PROFILE_HELP = (
 )
 
 
-def _choices(option: str, text: str, allowed: tuple[str, ...]) -> list[str]:
-    """A comma-separated option value as a list of allowed names (in order, no repeats)."""
-    from routetools.errors import SimError
-
-    names = [part.strip() for part in text.split(",") if part.strip()]
-    if not names:
-        raise SimError(f"{option} needs at least one of {', '.join(allowed)}.")
-    for name in names:
-        if name not in allowed:
-            raise SimError(f"{option} {name!r} is not one of {', '.join(allowed)}.")
-    return list(dict.fromkeys(names))
-
-
 def _profiles(text: str) -> None:
-    from routetools.sim.profiles import PROFILES
+    from routetools.sim.profiles import PROFILES, choices_of
 
-    _choices("--profile", text, PROFILES)
+    choices_of("profile", text, PROFILES)
 
 
 def _ablations(text: str) -> None:
-    from routetools.sim.profiles import ABLATIONS
+    from routetools.sim.profiles import ABLATIONS, choices_of
 
-    _choices("--ablate", text, ABLATIONS)
+    choices_of("ablation", text, ABLATIONS)
+
+
+def _runs(runs: int) -> None:
+    from routetools.sim.experiment import check_runs
+
+    check_runs(runs)
+
+
+RUNS_OPTION = typer.Option(
+    help="Runs per world, evenly spaced headings.", callback=checked_by(_runs)
+)
 
 
 def _heading(heading_deg: float) -> None:
@@ -154,7 +152,7 @@ def run_command(
 def experiment_command(
     worlds: Annotated[list[Path], typer.Argument(help="World files.")],
     output: Annotated[Path, typer.Option("--output", "-o", help="Experiment directory.")],
-    runs: Annotated[int, typer.Option(min=1, help="Runs per world, evenly spaced headings.")] = 5,
+    runs: Annotated[int, RUNS_OPTION] = 5,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
     seed: Annotated[int, SEED_OPTION] = 0,
@@ -191,65 +189,47 @@ def experiment_command(
 ) -> None:
     """Run the paper's experiment: every world --runs times per profile and ablation; write
     results.csv, table1.md (the first combination) and ablation.md / ablation.csv."""
+    from routetools import api
     from routetools.executor import count_where, open_executor
-    from routetools.io.files import check_output
-    from routetools.io.worldfile import load_world
     from routetools.model.outcome import ablation_table
-    from routetools.sim.config import SimOptions
-    from routetools.sim.experiment import write_experiment
-    from routetools.sim.profiles import ABLATIONS, PROFILES
 
-    combinations = [
-        (p, a)
-        for p in _choices("--profile", profile, PROFILES)
-        for a in _choices("--ablate", ablate, ABLATIONS)
-    ]
     check_scheduler_jobs(scheduler, jobs)
-    check_output(output, force, worlds)
-    loaded = [load_world(path) for path in worlds]
-    options = SimOptions(
-        seed=seed,
-        ticks=ticks,
-        passes=passes,
-        record=False,
-        profile=combinations[0][0],
-        ablation=combinations[0][1],
-        reverse_method=reverse_method,
-        noise_scale=noise_scale,
-        displace_cells=displace_cells,
-        base_view_cells=base_view_cells,
-    )
-    total = len(loaded) * runs * len(combinations)
     start = time.monotonic()
     with (
         open_executor(scheduler, jobs or os.cpu_count() or 1) as executor,
         progress_bar(quiet, unit="runs") as bar,
     ):
-        task = bar.add_task("simulating", total=total)
+        task = bar.add_task("simulating", total=None)
 
-        def done(count: int) -> None:
-            bar.update(task, completed=count)
+        def done(count: int, total: int) -> None:
+            bar.update(task, completed=count, total=total)
 
-        result = write_experiment(
-            output,
-            loaded,
-            [str(p) for p in worlds],
-            options,
-            runs=runs,
+        experiment = api.run_experiment(
+            worlds,
+            runs,
+            profile,
+            ablation=ablate,
+            seed=seed,
+            ticks=ticks,
+            passes=passes,
+            reverse_method=reverse_method,
+            noise_scale=noise_scale,
+            displace_cells=displace_cells,
+            base_view_cells=base_view_cells,
+            out_dir=output,
             keep_runs=keep_runs,
             force=force,
-            on_done=done,
-            combinations=combinations,
+            on_progress=done,
             executor=executor,
         )
         ran_on = executor.describe()
     typer.echo(
-        f"wrote {output}: {counted(len(result.results), 'run')} in "
+        f"wrote {output}: {counted(len(experiment.rows), 'run')} in "
         f"{time.monotonic() - start:.1f} s",
         err=True,
     )
-    typer.echo(f"  ran on {ran_on}: {count_where(result.where)}", err=True)
-    for row in ablation_table(result.results):
+    typer.echo(f"  ran on {ran_on}: {count_where(experiment.where)}", err=True)
+    for row in ablation_table(experiment.rows):
         figures = ", ".join(
             f"{name} {p.value:.1%} ({p.successes}/{p.total})" if p.total else f"{name} n/a"
             for name, p in (
@@ -261,15 +241,7 @@ def experiment_command(
         )
         typer.echo(f"  {row.profile}, {row.ablation}: {figures}", err=True)
     if json_output:
-        from routetools.api import Experiment
-
-        print_json(
-            {
-                "output": str(output),
-                "runs": len(result.results),
-                **Experiment(result.results, tuple(combinations), output).summary(),
-            }
-        )
+        print_json({"output": str(output), "runs": len(experiment.rows), **experiment.summary()})
 
 
 @app.command("sensitivity")
@@ -294,7 +266,7 @@ def sensitivity_command(
             callback=checked_by(_ablations),
         ),
     ] = "none",
-    runs: Annotated[int, typer.Option(min=1, help="Runs per world, evenly spaced headings.")] = 5,
+    runs: Annotated[int, RUNS_OPTION] = 5,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
     seed: Annotated[int, SEED_OPTION] = 0,
@@ -316,9 +288,7 @@ def sensitivity_command(
     sensitivity figure."""
     from routetools.api import run_sensitivity
     from routetools.executor import count_where, open_executor
-    from routetools.sim.profiles import ABLATIONS
 
-    ablations = _choices("--ablate", ablate, ABLATIONS)
     check_scheduler_jobs(scheduler, jobs)
     start = time.monotonic()
     with (
@@ -334,7 +304,7 @@ def sensitivity_command(
             worlds,
             output,
             sweep,
-            ablation=ablations,
+            ablation=ablate,
             runs=runs,
             ticks=ticks,
             passes=passes,

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from routetools._version import __version__
+from routetools.errors import Param, SimError
 from routetools.executor import Executor, executor_or_local, run_ordered
 from routetools.io.files import atomic_directory, dump_json
 from routetools.io.routefile import dumps_route
@@ -59,8 +60,17 @@ def run_seed(seed: int, world_index: int, run: int) -> int:
     return int(state) % (2**31)
 
 
+def check_runs(runs: int) -> int:
+    """``runs`` when it is a number of runs per world (>= 1): with none, every rate of the
+    experiment would be 0 of 0."""
+    if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
+        raise SimError(Param("runs"), f" must be an integer >= 1 (runs per world), got {runs!r}.")
+    return runs
+
+
 def run_specs(world_count: int, runs: int, seed: int) -> list[RunSpec]:
     """The runs of an experiment: ``runs`` evenly spaced start headings per world."""
+    check_runs(runs)
     return [
         RunSpec(w, r, run_seed(seed, w, r), round(r * 360.0 / runs, 6) % 360.0)
         for w in range(world_count)

@@ -8,9 +8,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-from routetools.errors import SimError
+from routetools.errors import Param, SimError
 from routetools.sim.automata import Automaton
 from routetools.sim.choices import Profile
 from routetools.sim.tables import ABLATIONS, ODOMETRY_AUTOMATA, PAPER_AUTOMATA, ablated
@@ -25,6 +26,7 @@ __all__ = [
     "ABLATIONS",
     "PROFILES",
     "check_choice",
+    "choices_of",
     "controller_class",
     "profile_automata",
     "profile_problems",
@@ -39,6 +41,23 @@ def check_choice(kind: str, value: str, choices: tuple[str, ...]) -> str:
             parameter=kind.replace(" ", "_"),
         )
     return value
+
+
+def choices_of(parameter: str, value: str | Sequence[str], choices: tuple[str, ...]) -> list[str]:
+    """The names of ``value`` (a name, a comma-separated list or a list; in order, no
+    repeats), each one of ``choices``; ``parameter`` names the value in errors.
+
+    Raises:
+        SimError: no name, or one that is not of ``choices``.
+    """
+    parts = value.split(",") if isinstance(value, str) else list(value)
+    names = list(dict.fromkeys(p.strip() for p in parts if p.strip()))
+    if not names:
+        raise SimError(Param(parameter), f" needs at least one of {', '.join(choices)}.")
+    for name in names:
+        if name not in choices:
+            raise SimError(Param(parameter), f" {name!r} is not one of {', '.join(choices)}.")
+    return names
 
 
 def controller_class(profile: str) -> type[BaseController]:

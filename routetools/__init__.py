@@ -2,8 +2,9 @@
 
 ``import routetools as rt`` gives the stages as functions (:mod:`routetools.api`):
 ``rt.ingest_bag``, ``rt.build_route``, ``rt.reverse_route``, ``rt.replay_route``,
-``rt.simulate``, ``rt.run_experiment``, ``rt.run_pipeline``, ``rt.write_report``... Each
-name is imported when first used, so ``import routetools`` itself costs nothing.
+``rt.simulate``, ``rt.run_experiment``, ``rt.run_pipeline``, ``rt.write_report``,
+``rt.compare``, ``rt.export_foxglove``... Each name is imported when first used, so
+``import routetools`` itself costs nothing.
 """
 
 from __future__ import annotations
@@ -19,6 +20,10 @@ __all__ = [
     "__version__",
     "build_route",
     "build_routes",
+    "compare",
+    "export_foxglove",
+    "export_frames",
+    "export_tum",
     "ingest_bag",
     "ingest_images",
     "ingest_log",
@@ -50,6 +55,10 @@ if TYPE_CHECKING:
         Sweep,
         build_route,
         build_routes,
+        compare,
+        export_foxglove,
+        export_frames,
+        export_tum,
         ingest_bag,
         ingest_images,
         ingest_log,

@@ -28,13 +28,9 @@ def compare(
 ) -> None:
     """Compare experiments, sweeps or replays: return rate, full success, route share (or
     routes followed) with Wilson intervals and Fisher exact p-values against the first."""
-    from routetools.io.files import check_output
-    from routetools.report import parse_formats
-    from routetools.report.compare import write_compare
+    from routetools import api
 
-    wanted = parse_formats(formats)
-    check_output(output, force, inputs)
-    summary = write_compare(inputs, output, wanted, force=force)
+    summary = api.compare(inputs, output, formats, force)
     typer.echo(
         f"wrote {output}/index.html: {counted(len(summary.inputs), 'input')} compared, "
         f"{counted(len(summary.files), 'file')}",

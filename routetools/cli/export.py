@@ -28,14 +28,6 @@ BAG_OPTION = typer.Option(
 )
 
 
-def _route_beside(run_dir: Path, given: Path | None, name: str) -> Path | None:
-    """``given``, else ``RUN_DIR/name`` when it exists (ingest and sim write them there)."""
-    if given is not None:
-        return given
-    beside = run_dir / name
-    return beside if beside.is_file() else None
-
-
 @app.command()
 def foxglove(
     run_dir: Annotated[Path, RUN_ARGUMENT],
@@ -59,29 +51,18 @@ def foxglove(
 ) -> None:
     """Write a run as an MCAP file for Foxglove: camera frames with the sightings drawn,
     the trajectory, landmarks, the route's scenes and a replay's verdicts."""
+    from routetools import api
     from routetools.cli.common import progress_bar
-    from routetools.export import write_foxglove
-    from routetools.io.files import check_output
-    from routetools.io.replayfile import read_replay_dir
-    from routetools.io.routefile import load_route
-    from routetools.io.rundir import read_run
 
-    route = _route_beside(run_dir, route, "route.json")
-    back = _route_beside(run_dir, back, "back.json")
-    check_output(output, force, [run_dir, bag, route, back, replay])
-    run = read_run(run_dir)
-    direct = load_route(route) if route is not None else None
-    reverse = load_route(back) if back is not None else None
-    replayed = read_replay_dir(replay) if replay is not None else None
     with progress_bar(quiet, unit="frames") as bar:
-        task = bar.add_task("export", total=len(run.frames))
-        summary = write_foxglove(
-            run,
+        task = bar.add_task("export", total=None)
+        summary = api.export_foxglove(
+            run_dir,
             output,
             bag=bag,
-            route=direct,
-            back=reverse,
-            replay=replayed,
+            route=route,
+            back=back,
+            replay=replay,
             force=force,
             progress=lambda done, total: bar.update(task, completed=done, total=total),
         )
@@ -125,17 +106,13 @@ def frames(
 ) -> None:
     """Write a run's camera frames as PNG files with the detected markers drawn: outline,
     id and distance, and the left edge, centre and right edge bearings."""
+    from routetools import api
     from routetools.cli.common import progress_bar
-    from routetools.export import write_frames
-    from routetools.io.files import check_output
-    from routetools.io.rundir import read_run
 
-    check_output(output, force, [run_dir, bag])
-    run = read_run(run_dir)
     with progress_bar(quiet, unit="frames") as bar:
         task = bar.add_task("export", total=None)
-        summary = write_frames(
-            run,
+        summary = api.export_frames(
+            run_dir,
             output,
             bag=bag,
             every=every,
@@ -168,12 +145,9 @@ def tum(
 ) -> None:
     """Write a run's trajectory in the TUM format (t x y z qx qy qz qw; seconds, metres,
     yaw as a quaternion) for evo: `evo_traj tum traj.txt --plot`."""
-    from routetools.export import write_tum
-    from routetools.io.files import check_output
-    from routetools.io.rundir import read_run
+    from routetools import api
 
-    check_output(output, force, [run_dir])
-    poses = write_tum(read_run(run_dir), output, force=force)
+    poses = api.export_tum(run_dir, output, force=force)
     typer.echo(f"wrote {output}: {counted(poses, 'pose')}", err=True)
     if json_output:
         print_json({"output": str(output), "poses": poses})

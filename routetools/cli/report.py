@@ -50,15 +50,12 @@ def register(app: typer.Typer) -> None:
         json_output: bool = JSON_OPTION,
     ) -> None:
         """Tables, figures and an offline index.html for a paper or a quick look."""
-        from routetools.io.files import check_output
-        from routetools.report import parse_formats, write_report
+        from routetools import api
 
-        wanted = parse_formats(formats)
-        check_output(output, force, [path])
         console = stderr_console()
         status = console.status("writing the report", spinner="dots")
         with contextlib.nullcontext() if quiet else status:
-            summary = write_report(path, output, wanted, force=force)
+            summary = api.write_report(path, output, formats, force)
         figures = sum(1 for f in summary.files if f.endswith(".png"))
         typer.echo(
             f"wrote {output}/index.html: {summary.kind.value} report, "

@@ -247,12 +247,14 @@ def load_world(path: PathLike) -> World:
     return load(Path(path))
 
 
-def _scene_config(config: SceneConfig | PathLike | None) -> SceneConfig:
-    from routetools.scene import SceneConfig, load_scene_config
+def _scene_config(
+    config: SceneConfig | PathLike | None, settings: Mapping[str, str | float] | None = None
+) -> SceneConfig:
+    from routetools.scene import SceneConfig, config_with_overrides, load_scene_config
 
-    if isinstance(config, SceneConfig):
-        return config
-    return load_scene_config(None if config is None else Path(config))
+    if not isinstance(config, SceneConfig):
+        config = load_scene_config(None if config is None else Path(config))
+    return config_with_overrides(config, settings) if settings else config
 
 
 def _run(run: Run | PathLike) -> Run:
@@ -268,6 +270,10 @@ def build_route(
     config: SceneConfig | PathLike | None = None,
     segmentation: str = "scout",
     pass_number: int | None = None,
+    *,
+    settings: Mapping[str, str | float] | None = None,
+    out_path: PathLike | None = None,
+    force: bool = False,
 ) -> Route:
     """The direct route a run shows, as ``routetools scene build``: on the first outbound
     leg that reaches the resource (of pass ``pass_number``, ``--pass``, when given).
@@ -281,17 +287,28 @@ def build_route(
             ``both``.
         pass_number: build the route from this pass (leg, 1-based) of a run with a
             ``pass`` column; ``None``: the first pass that reaches the resource.
+        settings: ``KEY=VALUE`` scene settings over ``config``, as ``--set`` takes them
+            (``{"delta_cells": 6}``).
+        out_path: write the route file there too.
+        force: replace an existing ``out_path``.
 
     Raises:
         SceneError: an unknown segmentation, or a run that shows no route.
         RunFormatError: ``run`` is a path that is no readable run directory.
-        ValidationError: a configuration file with an unknown key or a bad value.
+        ValidationError: a configuration file or setting with an unknown key or a bad value.
+        OutputExistsError: ``out_path`` exists and ``force`` is not given, or it is an input.
     """
+    from routetools.io.routefile import write_route
     from routetools.scene.build import build_route as build
     from routetools.scene.build import check_segmentation
 
     check_segmentation(segmentation)
-    return build(_run(run), _scene_config(config), segmentation, pass_number)
+    scene_config = _scene_config(config, settings)
+    _check_output(out_path, force, [run, config])
+    route = build(_run(run), scene_config, segmentation, pass_number)
+    if out_path is not None:
+        write_route(Path(out_path), route, force=force)
+    return route
 
 
 def build_routes(
@@ -299,24 +316,37 @@ def build_routes(
     config: SceneConfig | PathLike | None = None,
     segmentation: str = "scout",
     pass_number: int | None = None,
+    *,
+    settings: Mapping[str, str | float] | None = None,
+    out_dir: PathLike | None = None,
+    force: bool = False,
 ) -> list[Route]:
     """One direct route per outbound leg that reaches the resource, as ``routetools scene
-    build --all-legs`` (``route-1.json``, ...); when none does, the one :func:`build_route`
-    builds.
+    build --all-legs``; when none does, the one :func:`build_route` builds.
 
     Args:
-        run, config, segmentation, pass_number: as :func:`build_route`'s.
+        run, config, segmentation, pass_number, settings: as :func:`build_route`'s.
+        out_dir: write the routes there too (``route-1.json``, ... and ``summary.json``
+            with each one's pass and ticks).
+        force: replace an existing ``out_dir`` that routetools wrote.
 
     Raises:
         SceneError: an unknown segmentation, or a run that shows no route.
         RunFormatError: ``run`` is a path that is no readable run directory.
-        ValidationError: a configuration file with an unknown key or a bad value.
+        ValidationError: a configuration file or setting with an unknown key or a bad value.
+        OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
+    from routetools.io.routefile import write_legs_dir
     from routetools.scene.build import build_routes as build
     from routetools.scene.build import check_segmentation
 
     check_segmentation(segmentation)
-    return build(_run(run), _scene_config(config), segmentation, pass_number)
+    scene_config = _scene_config(config, settings)
+    _check_output(out_dir, force, [run, config])
+    routes = build(_run(run), scene_config, segmentation, pass_number)
+    if out_dir is not None:
+        write_legs_dir(Path(out_dir), routes, force=force)
+    return routes
 
 
 def reverse_route(
@@ -325,6 +355,9 @@ def reverse_route(
     method: str = "mirror",
     now_tick: int | None = None,
     speed_cells_per_tick: float = 0.5,
+    *,
+    out_path: PathLike | None = None,
+    force: bool = False,
 ) -> Route:
     """The reverse route (back to base) of a direct route, as ``routetools reverse``.
 
@@ -334,22 +367,31 @@ def reverse_route(
         method: ``mirror`` (the paper's mirrored views) or ``predicted`` (the views
             expected where each reverse segment starts).
         now_tick: the model time the return starts (default: the last scene's end).
-        speed_cells_per_tick: the animat's speed, for ``method="predicted"``.
+        speed_cells_per_tick: the animat's speed, for ``method="predicted"`` (0.5: the
+            simulator's calibrated animat).
+        out_path: write the reverse route file there too.
+        force: replace an existing ``out_path``.
 
     Raises:
         ReverseError: an empty or reverse route, or a bad parameter (``parameter`` names
             it).
         FileFormatError, ValidationError: ``route`` is a path to no valid route file.
+        OutputExistsError: ``out_path`` exists and ``force`` is not given, or it is an input.
     """
+    from routetools.io.routefile import write_route
     from routetools.reverse import reverse_route as reverse
 
-    return reverse(
+    _check_output(out_path, force, [route])
+    back = reverse(
         _route(route),
         min_period_ticks=min_period_ticks,
         now_tick=now_tick,
         method=method,
         speed_cells_per_tick=speed_cells_per_tick,
     )
+    if out_path is not None:
+        write_route(Path(out_path), back, force=force)
+    return back
 
 
 def replay_route(

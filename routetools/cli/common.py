@@ -83,6 +83,8 @@ OPTION_OF_PARAMETER: dict[str, str] = {
     "speed_cells_per_tick": "speed",
     "settings": "set_items",  # replay: the KEY=VALUE settings (--set)
     "sweeps": "sweep_items",
+    "out_dir": "output",  # every command that writes: out_dir= or out_path=, -o
+    "out_path": "output",
 }
 """The library parameters that a command takes under another name: parameter -> the
 command's parameter (its option's Python name). Every other parameter is the command's
@@ -383,6 +385,13 @@ def json_to_stdout(json_output: bool, output: str) -> None:
             "--json prints the summary on stdout, where -o - writes the output; "
             "give -o a file name to have both."
         )
+
+
+def print_text(text: str) -> None:
+    """``-o -``: the output on standard output, flushed now (a reader that has gone ends the
+    command as SIGPIPE would)."""
+    sys.stdout.write(text)
+    sys.stdout.flush()
 
 
 def print_json(document: Any) -> None:

@@ -19,6 +19,7 @@ from routetools.cli.common import (
     finite_positive,
     json_to_stdout,
     print_json,
+    print_text,
     show_log,
 )
 from routetools.errors import RouteToolsError
@@ -109,7 +110,7 @@ def reverse(
     route: Annotated[Path, typer.Argument(help="A direct route (routetools.route JSON).")],
     output: Annotated[str, typer.Option("--output", "-o", help="Output file, or - for stdout.")],
     # the defaults are the library's, written out (importing them costs start-up time) and
-    # kept equal by tests/cli/test_flags.py::test_reverse_command_defaults_are_the_function_defaults
+    # kept equal by tests/cli/test_front_end.py (every command against its function)
     min_period: Annotated[
         int, typer.Option(min=0, help="Skip scenes whose assigned period is shorter (ticks).")
     ] = 50,
@@ -135,22 +136,27 @@ def reverse(
     json_output: bool = JSON_OPTION,
 ) -> None:
     """Compute the reverse route (back to base) of a direct route."""
-    from routetools.io.files import check_output, write_output
-    from routetools.io.routefile import dumps_route, load_route
-    from routetools.reverse import reverse_route
+    from routetools import api
 
     json_to_stdout(json_output, output)
-    if output != "-":
-        check_output(Path(output), force, [route])
-    direct = load_route(route)
-    back = reverse_route(
-        direct, min_period_ticks=min_period, now_tick=now, method=method, speed_cells_per_tick=speed
+    back = api.reverse_route(
+        route,
+        min_period_ticks=min_period,
+        method=method,
+        now_tick=now,
+        speed_cells_per_tick=speed,
+        out_path=None if output == "-" else output,
+        force=force,
     )
-    write_output(output, dumps_route(back), force=force)
-    if output != "-":
+    direct_scenes = back.meta["reverse"]["direct_scenes"]
+    if output == "-":
+        from routetools.io.routefile import dumps_route
+
+        print_text(dumps_route(back))
+    else:
         typer.echo(
             f"wrote {output}: {counted(len(back.scenes), 'scene')} "
-            f"({len(back.scenes) - 1} kept of {len(direct.scenes)} direct, plus the base)",
+            f"({len(back.scenes) - 1} kept of {direct_scenes} direct, plus the base)",
             err=True,
         )
     if json_output:
@@ -159,7 +165,7 @@ def reverse(
                 "output": output,
                 "scenes": len(back.scenes),
                 "kept": len(back.scenes) - 1,
-                "direct_scenes": len(direct.scenes),
+                "direct_scenes": direct_scenes,
             }
         )
 

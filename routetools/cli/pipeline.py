@@ -30,7 +30,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     def pipeline(
-        recording: Annotated[
+        out_recording: Annotated[
             Path | None,
             typer.Argument(
                 metavar="OUT_RECORDING",
@@ -49,7 +49,7 @@ def register(app: typer.Typer) -> None:
         output: Annotated[Path, typer.Option("--output", "-o", help="Output directory.")] = Path(
             "pipeline-out"
         ),
-        config_path: Annotated[
+        config: Annotated[
             Path | None,
             typer.Option("--config", "-c", help="Scene configuration file (.toml or .yaml)."),
         ] = None,
@@ -100,10 +100,10 @@ def register(app: typer.Typer) -> None:
                 bar.update(tasks[task], completed=done, total=total)
 
             made = api.run_pipeline(
-                recording,
+                out_recording,
                 back_recording,
                 output,
-                config=config_path,
+                config=config,
                 min_period_ticks=min_period,
                 formats=formats,
                 force=force,

@@ -51,7 +51,7 @@ def register(app: typer.Typer) -> None:
         ] = None,
         from_tick: Annotated[int | None, typer.Option(min=0, help="First tick to replay.")] = None,
         to_tick: Annotated[int | None, typer.Option(min=0, help="Last tick to replay.")] = None,
-        config_path: Annotated[
+        scene_config: Annotated[
             Path | None,
             typer.Option("--config", help="Scene configuration file (.toml or .yaml)."),
         ] = None,
@@ -92,7 +92,7 @@ def register(app: typer.Typer) -> None:
         from routetools.scene import load_scene_config
 
         check_scheduler_jobs(scheduler, jobs)
-        base = load_scene_config(config_path)  # --set and --sweep apply over it
+        base = load_scene_config(scene_config)  # --set and --sweep apply over it
         with usage_errors():  # every --set / --sweep key and value, before any input is read
             settings = parse_assignments(set_items or [])
             sweeps = parse_sweeps(sweep_items or [])
@@ -104,7 +104,7 @@ def register(app: typer.Typer) -> None:
                 replayed = api.replay_route(
                     route_path,
                     runs[0],
-                    scene_config=config_path,
+                    scene_config=scene_config,
                     settings=settings,
                     reverse=reverse,
                     explain=explain,
@@ -141,7 +141,7 @@ def register(app: typer.Typer) -> None:
                 runs,
                 sweeps,
                 output,
-                scene_config=config_path,
+                scene_config=scene_config,
                 settings=settings,
                 reverse=reverse,
                 executor=executor,

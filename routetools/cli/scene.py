@@ -90,47 +90,53 @@ def build(
     json_output: bool = JSON_OPTION,
 ) -> None:
     """Build the direct route a run shows: segments, scenes, references, bypass sides."""
-    from routetools.io.files import atomic_directory, check_output, dump_json, write_output
-    from routetools.io.routefile import dumps_route
-    from routetools.io.rundir import read_run
-    from routetools.scene.build import build_route, build_routes
+    from routetools import api
+    from routetools.cli.common import print_text
+    from routetools.io.routefile import dumps_route, leg_file_names
+    from routetools.scene import parse_set_options
 
     json_to_stdout(json_output, output)
-    scene_config = _config(config, settings)
+    _config(config, settings)  # a bad --set is a usage error, before any input is read
     if all_legs and output == "-":
         from routetools.cli.common import UsageProblem
 
         raise UsageProblem("--all-legs writes a directory of routes; give -o DIR, not -o -.")
-    if output != "-":
-        check_output(Path(output), force, [run_dir, config])
-    run = read_run(run_dir)
+    given = parse_set_options(settings or [])
+    written = None if output == "-" else Path(output)
     status = stderr_console().status("building the route", spinner="dots")
     with contextlib.nullcontext() if quiet or output == "-" else status:
         if all_legs:
-            routes = build_routes(run, scene_config, segmentation, pass_number)
+            routes = api.build_routes(
+                run_dir,
+                config,
+                segmentation,
+                pass_number,
+                settings=given,
+                out_dir=written,
+                force=force,
+            )
         else:
-            routes = [build_route(run, scene_config, segmentation, pass_number)]
-    if not all_legs:
-        write_output(output, dumps_route(routes[0]), force=force)
-    else:
-        names = [f"route-{k}.json" for k in range(1, len(routes) + 1)]
-        with atomic_directory(Path(output), force=force) as tmp:
-            for name, route in zip(names, routes, strict=True):
-                (tmp / name).write_text(dumps_route(route), encoding="utf-8")
-            legs = [
-                {"route": name, "pass": r.meta["pass"], "ticks": r.meta["window_ticks"]}
-                for name, r in zip(names, routes, strict=True)
+            routes = [
+                api.build_route(
+                    run_dir,
+                    config,
+                    segmentation,
+                    pass_number,
+                    settings=given,
+                    out_path=written,
+                    force=force,
+                )
             ]
-            summary = {"format": "routetools.legs", "version": 1, "legs": legs}
-            (tmp / "summary.json").write_text(dump_json(summary), encoding="utf-8")
-    if output != "-":
-        for k, route in enumerate(routes, start=1):
+    if output == "-":
+        print_text(dumps_route(routes[0]))
+    else:
+        for name, route in zip(leg_file_names(len(routes)), routes, strict=True):
             refs = ", ".join(
                 f"{'{' + ','.join(str(i) for i in r['ids']) + '}'} {r['bypass']}"
                 for r in route.meta["references"]
             )
             first, last = route.meta["window_ticks"]
-            where = f"{output}/route-{k}.json" if all_legs else output
+            where = f"{output}/{name}" if all_legs else output
             typer.echo(
                 f"wrote {where}: {counted(len(route.scenes), 'scene')}, ticks {first}..{last} "
                 f"(segments from {route.meta['segmentation']}); references: {refs}",

@@ -13,7 +13,6 @@ import json
 import os
 import re
 import shutil
-import sys
 import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
@@ -446,15 +445,6 @@ def write_file_atomic(path: Path, data: bytes | str, force: bool = False) -> Non
         commit_output(tmp, path, force)
     finally:
         tmp.unlink(missing_ok=True)
-
-
-def write_output(target: str, data: str, force: bool = False) -> None:
-    """Write text to a file atomically, or to standard output when ``target`` is ``-``."""
-    if target == "-":
-        sys.stdout.write(data)
-        sys.stdout.flush()
-        return
-    write_file_atomic(Path(target), data, force=force)
 
 
 @contextlib.contextmanager

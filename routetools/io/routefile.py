@@ -12,7 +12,14 @@ from pathlib import Path
 from typing import Any, TypeGuard
 
 from routetools.errors import ValidationError
-from routetools.io.files import dump_json, parse_as, parse_json, read_text
+from routetools.io.files import (
+    atomic_directory,
+    dump_json,
+    parse_as,
+    parse_json,
+    read_text,
+    write_file_atomic,
+)
 from routetools.io.spec import (
     AnyOf,
     Array,
@@ -276,3 +283,32 @@ def dumps_route(route: Route) -> str:
     if problems:
         raise ValidationError("the route to be written", problems)
     return dump_json(document)
+
+
+LEGS_FORMAT = "routetools.legs"
+LEGS_VERSION = 1
+
+
+def leg_file_names(count: int) -> list[str]:
+    """The route files of a directory of legs: ``route-1.json``, ``route-2.json``, ..."""
+    return [f"route-{k}.json" for k in range(1, count + 1)]
+
+
+def write_route(path: Path, route: Route, force: bool = False) -> None:
+    """Write one route file atomically."""
+    write_file_atomic(Path(path), dumps_route(route), force=force)
+
+
+def write_legs_dir(out_dir: Path, routes: list[Route], force: bool = False) -> None:
+    """Write one route file per leg (:func:`leg_file_names`) and ``summary.json`` (each
+    file's pass and ticks) into ``out_dir``, atomically."""
+    names = leg_file_names(len(routes))
+    with atomic_directory(Path(out_dir), force=force) as tmp:
+        for name, route in zip(names, routes, strict=True):
+            (tmp / name).write_text(dumps_route(route), encoding="utf-8")
+        legs = [
+            {"route": name, "pass": r.meta["pass"], "ticks": r.meta["window_ticks"]}
+            for name, r in zip(names, routes, strict=True)
+        ]
+        summary = {"format": LEGS_FORMAT, "version": LEGS_VERSION, "legs": legs}
+        (tmp / "summary.json").write_text(dump_json(summary), encoding="utf-8")

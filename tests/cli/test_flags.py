@@ -65,29 +65,6 @@ def test_a_library_error_reads_with_the_command_flag():
     )
 
 
-def test_reverse_command_defaults_are_the_function_defaults():
-    """``routetools reverse`` and ``rt.reverse_route`` (and the stage's own function) share
-    every default: the command once had --speed 1.0 against the function's 0.5."""
-    import inspect
-
-    import routetools as rt
-    from routetools.reverse import reverse_route
-
-    def defaults(function):
-        return {
-            OPTION_OF_PARAMETER.get(name, name): p.default
-            for name, p in inspect.signature(function).parameters.items()
-            if p.default is not inspect.Parameter.empty
-        }
-
-    command = {p.name: p.default for p in _all_commands()[("reverse",)].params}
-    api, stage = defaults(rt.reverse_route), defaults(reverse_route)
-    assert set(api) == {"min_period", "method", "now", "speed"}
-    assert {name: command[name] for name in api} == api
-    assert {name: stage[name] for name in api} == api  # the stage has more (fov_deg...)
-    assert command["speed"] == 0.5  # the README's
-
-
 @pytest.mark.parametrize(
     ("args", "message"),
     [

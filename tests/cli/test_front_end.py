@@ -1,0 +1,163 @@
+"""One front end: each command calls its library function, and they share every default.
+
+A command's option and the function's parameter it sets have the same name, or the name
+that ``OPTION_OF_PARAMETER`` gives (``min_period_ticks`` -> ``min_period``); the ingest
+options, which the functions take as keywords, must give the library's own
+``IngestOptions`` when left at the command's default.
+"""
+
+from __future__ import annotations
+
+import inspect
+import os
+import subprocess
+import sys
+from enum import Enum
+from typing import Any
+
+import pytest
+import typer
+from typer.testing import CliRunner
+
+import routetools as rt
+from routetools.cli.common import OPTION_OF_PARAMETER
+from routetools.cli.main import app
+
+runner = CliRunner()
+
+FUNCTIONS: dict[tuple[str, ...], tuple[str, ...]] = {
+    ("reverse",): ("reverse_route",),
+    ("replay",): ("replay_route", "replay_sweep"),
+    ("scene", "build"): ("build_route", "build_routes"),
+    ("sim", "run"): ("simulate",),
+    ("sim", "experiment"): ("run_experiment",),
+    ("sim", "sensitivity"): ("run_sensitivity",),
+    ("report",): ("write_report",),
+    ("compare",): ("compare",),
+    ("export", "foxglove"): ("export_foxglove",),
+    ("export", "frames"): ("export_frames",),
+    ("export", "tum"): ("export_tum",),
+    ("pipeline",): ("run_pipeline",),
+    ("ingest", "bag"): ("ingest_bag",),
+    ("ingest", "images"): ("ingest_images",),
+    ("ingest", "log"): ("ingest_log",),
+}
+"""Each command and the ``rt`` functions it calls."""
+
+NO_FUNCTION = {
+    ("validate",),  # check files: prints each one's problems
+    ("schema",),  # prints a JSON Schema
+    ("scene", "show"),  # prints a route
+    ("scene", "config"),  # prints a configuration
+    ("sim", "automata"),  # prints the automata
+    ("sim", "render"),  # a synthetic recording: a test-data tool
+    ("ingest", "inspect"),  # prints a bag's topics
+    ("ingest", "batch"),  # many bags, resumable, with a manifest
+}
+"""The commands that are no use case of ``rt`` (they print, or make test data)."""
+
+
+def _commands(command: Any, ctx: Any, path: tuple[str, ...] = ()) -> Any:
+    names = getattr(command, "list_commands", lambda _: [])(ctx)
+    if not names:
+        yield path, command
+    for name in names:
+        yield from _commands(command.get_command(ctx, name), ctx, (*path, name))
+
+
+@pytest.fixture(scope="module")
+def commands() -> dict[tuple[str, ...], Any]:
+    root = typer.main.get_command(app)
+    with typer.Context(root) as ctx:
+        return dict(_commands(root, ctx))
+
+
+def _plain(value: object) -> object:
+    if isinstance(value, os.PathLike):
+        return os.fspath(value)
+    if isinstance(value, Enum):
+        return value.value
+    return value
+
+
+def _option(command: Any, parameter: str) -> Any:
+    """The command's option or argument that sets the library's ``parameter``, or None."""
+    names = (parameter, OPTION_OF_PARAMETER.get(parameter))
+    return next((p for p in command.params if p.name in names), None)
+
+
+def test_every_command_has_its_function_or_is_known_to_have_none(commands):
+    assert set(commands) == set(FUNCTIONS) | NO_FUNCTION
+    for names in FUNCTIONS.values():
+        assert all(name in rt.__all__ for name in names)
+
+
+@pytest.mark.parametrize("path", sorted(FUNCTIONS))
+def test_a_command_and_its_functions_share_every_default(commands, path):
+    command = commands[path]
+    shared = 0
+    for name in FUNCTIONS[path]:
+        for parameter in inspect.signature(getattr(rt, name)).parameters.values():
+            option = _option(command, parameter.name)
+            if option is None or option.required or parameter.default is parameter.empty:
+                continue
+            shared += 1
+            assert _plain(option.default) == _plain(parameter.default), (
+                f"{' '.join(path)}: {option.name} defaults to {option.default!r}, "
+                f"rt.{name}'s {parameter.name} to {parameter.default!r}"
+            )
+    assert shared, f"{path} shares no default with its function"
+
+
+@pytest.mark.parametrize("path", [("ingest", "bag"), ("ingest", "images"), ("pipeline",)])
+def test_the_ingest_options_default_to_the_library_options(commands, path):
+    """The functions take the ingest options as keywords (``jobs=2``); at the command's
+    defaults they are the library's defaults."""
+    from routetools.ingest.options import OPTION_KEYWORDS, options_from_keywords
+
+    given = {
+        p.name: p.default
+        for p in commands[path].params
+        if p.name in OPTION_KEYWORDS and p.default is not None
+    }
+    assert given  # --jobs 1
+    assert options_from_keywords(**given) == options_from_keywords()
+
+
+def test_reverse_speed_is_the_simulators_animat():
+    """``reverse --method predicted`` once defaulted to --speed 1.0 against the function's
+    0.5: the simulator's calibrated animat speed, the stage's default (the pipeline's
+    predicted route uses it)."""
+    from routetools.reverse import reverse_route as stage
+
+    def speed(function: Any) -> object:
+        return inspect.signature(function).parameters["speed_cells_per_tick"].default
+
+    assert speed(rt.reverse_route) == speed(stage) == 0.5  # the README's
+
+
+def test_the_commands_import_the_api_only_when_they_run():
+    """Start-up: building the command line (``--help`` of every command) loads neither the
+    API nor pandas."""
+    code = (
+        "import sys\n"
+        "from typer.testing import CliRunner\n"
+        "from routetools.cli.main import app\n"
+        "for args in (['replay', '--help'], ['pipeline', '--help'], ['sim', 'experiment', "
+        "'--help'], ['export', 'tum', '--help'], ['compare', '--help']):\n"
+        "    assert CliRunner().invoke(app, args).exit_code == 0\n"
+        "print('routetools.api' in sys.modules, 'pandas' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout.split()
+    assert out == ["False", "False"]
+
+
+def test_runs_zero_is_the_librarys_sentence(tmp_path):
+    world = rt.sample_path("worlds/cfg01_sparse.yaml")
+    args = ["sim", "experiment", str(world), "-o", str(tmp_path / "x"), "--runs", "0"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert "--runs must be an integer >= 1 (runs per world), got 0." in result.stderr
+    assert not (tmp_path / "x").exists()

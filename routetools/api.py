@@ -34,6 +34,7 @@ if TYPE_CHECKING:
 
     from routetools.executor import Executor
     from routetools.export import FoxgloveSummary, FramesSummary
+    from routetools.ingest import IngestOptions
     from routetools.model import Route, Run
     from routetools.model.outcome import RunResult, Table1
     from routetools.model.world import World
@@ -94,9 +95,10 @@ def ingest_bag(
     path: PathLike,
     out_dir: PathLike | None = None,
     *,
+    options: IngestOptions | None = None,
     force: bool = False,
     progress: Callable[[int, int | None], None] | None = None,
-    **options: Any,
+    **keywords: Any,
 ) -> Run:
     """Ingest a ROS 1 / ROS 2 bag or an MCAP file into a run, as ``routetools ingest bag``.
 
@@ -104,23 +106,25 @@ def ingest_bag(
         path: a ROS 1 ``.bag``, a ROS 2 bag directory, a ``.db3`` or an ``.mcap`` file.
         out_dir: write the run there too (the returned run then has that ``path``);
             ``None``: nothing is written.
+        options: the ingest options, as an :class:`~routetools.ingest.IngestOptions`.
         force: replace an existing ``out_dir`` that routetools wrote.
         progress: called as ``progress(done, total)`` as frames are detected.
-        options: the command's options by their parameter names (``ids="1-9"``,
+        keywords: or the options by the command's parameter names (``ids="1-9"``,
             ``marker_size=0.1``, ``camera_info=path``, ``jobs=2``, ``start=1.5``...: see
             :data:`routetools.ingest.options.OPTION_KEYWORDS`).
 
     Raises:
         MissingRecordingError: ``path`` (or ``camera_info``) does not exist (also a
             :class:`FileNotFoundError`).
-        IngestError: an unknown option or a bad value (``parameter`` names it), or a
-            recording that cannot be read (no camera, no calibration, a corrupt bag).
+        IngestError: an unknown option or a bad value (``parameter`` names it), options
+            given both ways, or a recording that cannot be read (no camera, no
+            calibration, a corrupt bag).
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
     from routetools.ingest import ingest_bag as ingest
-    from routetools.ingest.options import options_from_keywords
+    from routetools.ingest.options import resolve_options
 
-    settings = options_from_keywords(**options)
+    settings = resolve_options(options, keywords)
     _check_output(out_dir, force, [path, settings.camera_info])
     return _write_ingested(ingest(Path(path), settings, progress), out_dir, force)
 
@@ -130,9 +134,10 @@ def ingest_images(
     camera_info: PathLike,
     out_dir: PathLike | None = None,
     *,
+    options: IngestOptions | None = None,
     force: bool = False,
     progress: Callable[[int, int | None], None] | None = None,
-    **options: Any,
+    **keywords: Any,
 ) -> Run:
     """Ingest a folder of camera frames (in name order) with its calibration file, as
     ``routetools ingest images``.
@@ -142,22 +147,27 @@ def ingest_images(
         camera_info: the calibration (a ROS camera_info YAML or an OpenCV file).
         out_dir: write the run there too (the returned run then has that ``path``);
             ``None``: nothing is written.
+        options: the ingest options, as an :class:`~routetools.ingest.IngestOptions`
+            (its ``camera_info`` is ``camera_info``).
         force: replace an existing ``out_dir`` that routetools wrote.
         progress: called as ``progress(done, total)`` as frames are detected.
-        options: as :func:`ingest_bag`'s; ``timestamps=`` a CSV of ``file,t_s,compass_deg``
-            (without it, frames are 0.1 s apart and the compass is unknown).
+        keywords: or the options as :func:`ingest_bag`'s; ``timestamps=`` a CSV of
+            ``file,t_s,compass_deg`` (without it, frames are 0.1 s apart and the compass
+            is unknown).
 
     Raises:
         MissingRecordingError: the folder, the calibration or the timestamps file does not
             exist (also a :class:`FileNotFoundError`).
-        IngestError: an unknown option or a bad value, an unusable calibration or
-            timestamps file, an unreadable image.
+        IngestError: an unknown option or a bad value, options given both ways, an
+            unusable calibration or timestamps file, an unreadable image.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
     from routetools.ingest import ingest_images as ingest
-    from routetools.ingest.options import options_from_keywords
+    from routetools.ingest.options import resolve_options
 
-    settings = options_from_keywords(camera_info=camera_info, **options)
+    settings = dataclasses.replace(
+        resolve_options(options, keywords), camera_info=Path(camera_info)
+    )
     _check_output(out_dir, force, [path, camera_info, settings.timestamps])
     return _write_ingested(ingest(Path(path), settings, progress), out_dir, force)
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from routetools.errors import MissingRecordingError, RouteToolsError
+from routetools.errors import MissingRecordingError
 from routetools.io.samples import sample_path
 
 if TYPE_CHECKING:
@@ -240,17 +240,13 @@ def run_pipeline(
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
         RouteToolsError: bad settings or input (the stage's error); nothing is written then.
     """
+    from routetools.ingest.options import resolve_options
     from routetools.io.files import atomic_directory, check_output, dump_json
     from routetools.replay import Replay
     from routetools.report import parse_formats
     from routetools.scene import SceneConfig, load_scene_config
 
-    if options is None:
-        from routetools.ingest.options import options_from_keywords
-
-        options = options_from_keywords(**ingest_options)
-    elif ingest_options:
-        raise RouteToolsError("give the ingest options either as options= or by keyword, not both.")
+    options = resolve_options(options, ingest_options)
     legs = _legs(out_recording, back_recording)
     wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
     output = Path(out_dir)

@@ -32,7 +32,6 @@ if TYPE_CHECKING:  # the library is imported by the commands that run (start-up 
 
     from routetools.ingest import IngestOptions
     from routetools.ingest.readers.bag import BagListing
-    from routetools.ingest.readers.base import FrameReader
     from routetools.model import Run
 
 app = command_group("Turn ROS bags, MCAP files, image folders and simulation logs into runs.")
@@ -156,14 +155,6 @@ def build_options(**kwargs: Any) -> IngestOptions:
     return options_from_keywords(**{k: v for k, v in kwargs.items() if k in OPTION_KEYWORDS})
 
 
-def check_inputs_and_output(output: Path, inputs: list[Path | None], force: bool) -> None:
-    """Refuse an output that is (or holds) one of the inputs, or that exists without
-    ``force`` (see :func:`routetools.io.files.check_output`)."""
-    from routetools.io.files import check_output
-
-    check_output(output, force, inputs)
-
-
 @contextmanager
 def one_line_warnings() -> Iterator[None]:
     """Show the library's warnings (a skipped topic...) as ``warning: <sentence>`` on stderr."""
@@ -176,52 +167,40 @@ def one_line_warnings() -> Iterator[None]:
         yield
 
 
-def _run_with_progress(
-    kind: str, path: Path, options: IngestOptions, quiet: bool, command: Any
-) -> tuple[Run, str | None]:
-    from routetools.cli.common import progress_bar
-    from routetools.ingest import ingest_reader
-    from routetools.ingest.readers import READERS
+def _with_progress(
+    quiet: bool, ingest: Callable[[Callable[[int, int | None], None] | None], Run]
+) -> Run:
+    """``ingest(progress)`` with a bar of the frames detected on stderr (when ``quiet``,
+    none: rich is not even imported), and the library's warnings on one line each."""
+    with one_line_warnings():
+        if quiet:
+            return ingest(None)
+        from routetools.cli.common import progress_bar
 
-    with one_line_warnings(), READERS[kind](path, options) as reader:
-        recording_checked = reader  # opened: bad input fails before the bar appears
-        if quiet:  # no bar: rich is not even imported
-            run = ingest_reader(recording_checked, options, None)
-        else:
-            with progress_bar(quiet, unit="frames") as bar:
-                task = bar.add_task("ingest", total=None)
+        with progress_bar(quiet, unit="frames") as bar:
+            task = bar.add_task("ingest", total=None)
 
-                def progress(done: int, total: int | None) -> None:
-                    if done % 8 and done != total:
-                        return
-                    bar.update(task, completed=done, total=total)
+            def progress(done: int, total: int | None) -> None:
+                if done % 8 and done != total:
+                    return
+                bar.update(task, completed=done, total=total)
 
-                run = ingest_reader(recording_checked, options, progress)
-                done = run.meta["counts"]["frames_read"]
-                bar.update(task, completed=done, total=done)
-        hint = dictionary_hint(reader, run, command)
-    return run, hint
+            run = ingest(progress)
+            done = run.meta["counts"]["frames_read"]
+            bar.update(task, completed=done, total=done)
+        return run
 
 
-def dictionary_hint(reader: FrameReader, run: Run, command: Any) -> str | None:
-    """When the run has frames but no sighting: the survey's one-line hint (which
-    predefined dictionary finds markers in a sample of the frames), with the flags of
-    ``command`` (the click command that runs)."""
-    counts = run.meta["counts"]
-    if counts["sightings"] or not counts["frames_decoded"]:
-        return None
-    from routetools.ingest.survey import survey_dictionaries
+def _hint(kind: str, path: Path, options: IngestOptions, run: Run, command: Any) -> str | None:
+    """The dictionary hint of a run without sightings, with the flags of ``command``."""
+    from routetools.ingest import dictionary_hint
 
-    survey = survey_dictionaries(reader.frames(), counts["frames_read"])
-    return survey.hint(run.meta["source"]["dictionary"], flag_of=flag_of(command))
+    with one_line_warnings():
+        return dictionary_hint(kind, path, options, run, flag_of(command))
 
 
-def _finish(
-    run: Run, output: Path, force: bool, hint: str | None = None, json_output: bool = False
-) -> None:
-    from routetools.io.rundir import write_run
-
-    write_run(output, run, force=force)
+def _finish(run: Run, output: Path, hint: str | None = None, json_output: bool = False) -> None:
+    """What the written run holds: one line on stderr (and the hint), or ``--json``."""
     counts = run.meta["counts"]
     failed = f", {counts['frames_failed']} failed to decode" if counts["frames_failed"] else ""
     typer.echo(
@@ -272,11 +251,17 @@ def bag(
     json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest a ROS bag or MCAP file: ArUco sightings, compass and pose per camera frame."""
+    from routetools import api
+
     with usage_errors():  # options checked together (e.g. --start after --end)
         options = build_options(**locals())
-    check_inputs_and_output(output, [path, camera_info], force)
-    run, hint = _run_with_progress("bag", path, options, quiet, ctx.command)
-    _finish(run, output, force, hint, json_output)
+    run = _with_progress(
+        quiet,
+        lambda progress: api.ingest_bag(
+            path, output, options=options, force=force, progress=progress
+        ),
+    )
+    _finish(run, output, _hint("bag", path, options, run, ctx.command), json_output)
 
 
 @app.command()
@@ -435,10 +420,17 @@ def images(
             f"images in {path} need a camera calibration; give it with --camera-info FILE "
             "(a ROS camera_info YAML or an OpenCV calibration file)."
         )
+    from routetools import api
+
     with usage_errors():  # options checked together (e.g. --start after --end)
         options = build_options(**locals())
-    check_inputs_and_output(output, [path, camera_info, timestamps], force)
-    run, hint = _run_with_progress("images", path, options, quiet, ctx.command)
+    run = _with_progress(
+        quiet,
+        lambda progress: api.ingest_images(
+            path, camera_info, output, options=options, force=force, progress=progress
+        ),
+    )
+    hint = _hint("images", path, options, run, ctx.command)
     if timestamps is None:
         from routetools.ingest.defaults import DEFAULT_TICK_S
 
@@ -447,7 +439,7 @@ def images(
             "the compass is unknown (a CSV of file,t_s,compass_deg gives them).",
             err=True,
         )
-    _finish(run, output, force, hint, json_output)
+    _finish(run, output, hint, json_output)
 
 
 @app.command()
@@ -469,14 +461,14 @@ def log(
     json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest another simulator's log (per tick: pose, heading, visible objects)."""
-    from routetools.ingest import IngestOptions, ingest_log, parse_ids
+    from routetools import api
 
-    with usage_errors():
-        options = IngestOptions(
-            ids=parse_ids(ids), cell_m=cell_size, tick_s=tick, start_s=start, end_s=end
-        )
-    check_inputs_and_output(output, [path], force)
-    _finish(ingest_log(path, options), output, force, json_output=json_output)
+    with usage_errors():  # options checked together (e.g. --start after --end)
+        build_options(ids=ids, cell_size=cell_size, tick=tick, start=start, end=end)
+    run = api.ingest_log(
+        path, output, force=force, ids=ids, cell_size=cell_size, tick=tick, start=start, end=end
+    )
+    _finish(run, output, json_output=json_output)
 
 
 @app.command()

@@ -27,6 +27,7 @@ _EXPORTS = {
     "MarkerSizes": "routetools.ingest.options",
     "TopicChoice": "routetools.ingest.options",
     "ingest_bag": "routetools.ingest.core",
+    "dictionary_hint": "routetools.ingest.core",
     "ingest_images": "routetools.ingest.core",
     "ingest_log": "routetools.ingest.log",
     "ingest_path": "routetools.ingest.core",
@@ -45,6 +46,7 @@ __all__ = [
     "IngestOptions",
     "MarkerSizes",
     "TopicChoice",
+    "dictionary_hint",
     "ingest_bag",
     "ingest_images",
     "ingest_log",
@@ -59,7 +61,13 @@ __all__ = [
 
 if TYPE_CHECKING:
     from routetools.ingest.camera import CameraModel, load_camera_file, pinhole_camera
-    from routetools.ingest.core import ingest_bag, ingest_images, ingest_path, ingest_reader
+    from routetools.ingest.core import (
+        dictionary_hint,
+        ingest_bag,
+        ingest_images,
+        ingest_path,
+        ingest_reader,
+    )
     from routetools.ingest.log import ingest_log
     from routetools.ingest.options import (
         IdFilter,

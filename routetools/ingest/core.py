@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from routetools.errors import IngestError, Param
+from routetools.errors import FlagOf, IngestError, Param
 from routetools.ingest.camera import load_camera_file
 from routetools.ingest.defaults import HEADING_HOLD_NS
 from routetools.ingest.detect import DetectConfig, check_dictionary
@@ -284,6 +284,23 @@ def ingest_path(
         raise IngestError(f"unknown input kind {kind!r}; choose one of {', '.join(READERS)}.")
     with READERS[kind](Path(path), options) as reader:
         return ingest_reader(reader, options, progress)
+
+
+def dictionary_hint(
+    kind: str, path: Path, options: IngestOptions, run: Run, flag_of: FlagOf | None = None
+) -> str | None:
+    """When ``run``, ingested from ``path`` by the reader of ``kind``, has frames but no
+    sighting: one line on which predefined ArUco dictionary finds markers in a sample of
+    the recording's frames (the parameter named as ``flag_of`` names it); else ``None``."""
+    counts = run.meta["counts"]
+    if counts["sightings"] or not counts["frames_decoded"]:
+        return None
+    from routetools.ingest.survey import survey_dictionaries
+
+    with READERS[kind](Path(path), options) as reader:
+        survey = survey_dictionaries(reader.frames(), counts["frames_read"])
+    hint: str = survey.hint(run.meta["source"]["dictionary"], flag_of=flag_of)
+    return hint
 
 
 def ingest_bag(

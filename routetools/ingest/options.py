@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -419,4 +420,18 @@ def options_from_keywords(**keywords: Any) -> IngestOptions:
     )
     if options.resource_ids is not None and options.base_ids is not None:
         options.goals()  # the two lists must not share an id
+    return options
+
+
+def resolve_options(options: IngestOptions | None, keywords: Mapping[str, Any]) -> IngestOptions:
+    """The ingest options given as ``options``, or by keyword (:func:`options_from_keywords`;
+    none: the defaults), not both.
+
+    Raises:
+        IngestError: both given, an unknown keyword or a bad value.
+    """
+    if options is None:
+        return options_from_keywords(**keywords)
+    if keywords:
+        raise IngestError("give the ingest options either as options= or by keyword, not both.")
     return options

@@ -107,3 +107,20 @@ def test_no_stage_imports_the_front_end() -> None:
             if any(name in ("routetools", "routetools.api") for name in names):
                 offenders.append(f"{where}:{node.lineno}")
     assert offenders == []
+
+
+def test_no_private_typer_imports():
+    """The CLI uses typer's public names (``typer.BadParameter``, ``typer.Exit``...): typer
+    bundles its own click as ``typer._click``, whose layout is typer's to change."""
+    offenders = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module or ""]
+            elif isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            else:
+                continue
+            if any(name.startswith("typer._") or name == "click" for name in names):
+                offenders.append(f"{path.relative_to(PACKAGE).as_posix()}:{node.lineno}")
+    assert offenders == []

@@ -38,6 +38,7 @@ if TYPE_CHECKING:
     from routetools.model import Route, Run
     from routetools.model.outcome import RunResult, Table1
     from routetools.model.world import World
+    from routetools.render import RenderOptions, RenderSummary
     from routetools.replay import Replay, ReplayConfig, Setting, Sweep
     from routetools.report import ReportSummary
     from routetools.report.compare import CompareSummary
@@ -63,6 +64,7 @@ __all__ = [
     "load_route",
     "load_world",
     "read_run",
+    "render_run",
     "replay_route",
     "replay_sweep",
     "reverse_route",
@@ -651,6 +653,43 @@ def simulate(
         source = os.fspath(world) if isinstance(world, str | os.PathLike) else None
         write_sim_run(Path(out_dir), result, source, force=force)
     return result
+
+
+def render_run(
+    run: Run | PathLike,
+    out_path: PathLike,
+    options: RenderOptions | None = None,
+    *,
+    pass_number: int | None = None,
+    force: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> RenderSummary:
+    """Render a simulated run's camera frames (ArUco markers on the landmarks, the resource
+    and the base) into a real bag, as ``routetools sim render``.
+
+    Args:
+        run: a simulated run (its ``meta.world``), or the path of its directory.
+        out_path: the bag: ``X.mcap`` (ROS 2 MCAP), ``X.db3`` or a directory (ROS 2
+            SQLite), ``X.bag`` (ROS 1), as ``options.bag_format`` says.
+        options: a :class:`~routetools.render.RenderOptions` (image size, field of view,
+            dictionary, marker size, image and bag format...; ``None``: the defaults).
+        pass_number: render only the frames of this pass (the run's ``pass`` column).
+        force: replace an existing ``out_path`` that routetools wrote.
+        progress: called as ``progress(done, total)`` as frames are rendered.
+
+    Raises:
+        SimError: a run without a world, or without that pass.
+        RunFormatError: ``run`` is a path that is no readable run directory.
+        OutputExistsError: ``out_path`` exists and ``force`` is not given, or it is an input.
+    """
+    from routetools.render import render_run as render
+    from routetools.render import select_pass
+
+    _check_output(out_path, force, [run])
+    loaded = _run(run)
+    if pass_number is not None:
+        loaded = select_pass(loaded, pass_number)
+    return render(loaded, Path(out_path), options, force=force, progress=progress)
 
 
 @dataclass(frozen=True, slots=True)

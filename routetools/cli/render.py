@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 import typer
 
@@ -18,6 +18,9 @@ from routetools.cli.common import (
     print_json,
     usage_errors,
 )
+
+if TYPE_CHECKING:  # imported by the command when it runs (start-up time)
+    from routetools.render import RenderOptions
 
 
 def _size(text: str) -> None:
@@ -45,6 +48,40 @@ def _goal_id(text: str | None, name: str) -> int | None:
     if not text.strip().isdigit():
         raise SimError(f"--{name}-id {text!r} is not a marker id (a non-negative integer) or none.")
     return int(text)
+
+
+def render_options(
+    format: str,
+    size: str,
+    fov: float | None,
+    dictionary: str,
+    marker_size: float,
+    image_format: str,
+    jpeg_quality: int,
+    png_compression: int,
+    max_range: float | None,
+    resource_id: str | None,
+    base_id: str | None,
+) -> RenderOptions:
+    """The :class:`~routetools.render.RenderOptions` of the command's flags."""
+    from routetools.ingest.detect import check_dictionary
+    from routetools.render import BagFormat, ImageFormat, RenderOptions, parse_size
+
+    width, height = parse_size(size)
+    return RenderOptions(
+        width_px=width,
+        height_px=height,
+        fov_deg=fov,
+        dictionary=check_dictionary(dictionary),
+        marker_size_m=marker_size,
+        image_format=ImageFormat(image_format.lower().replace("jpg", "jpeg")),
+        jpeg_quality=jpeg_quality,
+        png_compression=png_compression,
+        bag_format=BagFormat(format),
+        max_range_cells=max_range,
+        resource_marker_id=_goal_id(resource_id, "resource"),
+        base_marker_id=_goal_id(base_id, "base"),
+    )
 
 
 def register(app: typer.Typer) -> None:
@@ -132,52 +169,36 @@ def render(
     """Render a simulated run's camera frames (ArUco markers on landmarks, the resource and
     the base) into a real bag."""
 
+    from routetools import api
     from routetools.cli.common import progress_bar
-    from routetools.ingest.detect import check_dictionary
-    from routetools.io.files import check_output
-    from routetools.io.rundir import read_run
-    from routetools.render import (
-        BagFormat,
-        ImageFormat,
-        RenderOptions,
-        parse_size,
-        render_run,
-        select_pass,
-    )
 
-    bag_format = BagFormat(format)
-    img_format = ImageFormat(image_format.lower().replace("jpg", "jpeg"))
-    width, height = parse_size(size)
     with usage_errors():  # a combination of options, e.g. one id for resource and base
-        options = RenderOptions(
-            width_px=width,
-            height_px=height,
-            fov_deg=fov,
-            dictionary=check_dictionary(dictionary),
-            marker_size_m=marker_size,
-            image_format=img_format,
-            jpeg_quality=jpeg_quality,
-            png_compression=png_compression,
-            bag_format=bag_format,
-            max_range_cells=max_range,
-            resource_marker_id=_goal_id(resource_id, "resource"),
-            base_marker_id=_goal_id(base_id, "base"),
+        options = render_options(
+            format,
+            size,
+            fov,
+            dictionary,
+            marker_size,
+            image_format,
+            jpeg_quality,
+            png_compression,
+            max_range,
+            resource_id,
+            base_id,
         )
-    check_output(output, force, [run_dir])
-    run = read_run(run_dir)
-    if pass_number is not None:
-        run = select_pass(run, pass_number)
     with progress_bar(quiet, unit="frames") as bar:
-        task = bar.add_task("render", total=len(run.frames))
+        task = bar.add_task("render", total=None)
 
         def progress(done: int, total: int) -> None:
             if done % 8 and done != total:
                 return
-            bar.update(task, completed=done)
+            bar.update(task, completed=done, total=total)
 
-        summary = render_run(run, output, options, force=force, progress=progress)
+        summary = api.render_run(
+            run_dir, output, options, pass_number=pass_number, force=force, progress=progress
+        )
     typer.echo(
-        f"wrote {output}: {counted(summary.frames, 'frame')} ({bag_format.value}), "
+        f"wrote {output}: {counted(summary.frames, 'frame')} ({options.bag_format.value}), "
         f"{counted(summary.markers_drawn, 'marker')} drawn",
         err=True,
     )
@@ -185,7 +206,7 @@ def render(
         print_json(
             {
                 "output": str(output),
-                "format": bag_format.value,
+                "format": options.bag_format.value,
                 "frames": summary.frames,
                 "markers_drawn": summary.markers_drawn,
             }

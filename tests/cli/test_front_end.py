@@ -32,6 +32,7 @@ FUNCTIONS: dict[tuple[str, ...], tuple[str, ...]] = {
     ("sim", "run"): ("simulate",),
     ("sim", "experiment"): ("run_experiment",),
     ("sim", "sensitivity"): ("run_sensitivity",),
+    ("sim", "render"): ("render_run",),
     ("report",): ("write_report",),
     ("compare",): ("compare",),
     ("export", "foxglove"): ("export_foxglove",),
@@ -50,11 +51,10 @@ NO_FUNCTION = {
     ("scene", "show"),  # prints a route
     ("scene", "config"),  # prints a configuration
     ("sim", "automata"),  # prints the automata
-    ("sim", "render"),  # a synthetic recording: a test-data tool
     ("ingest", "inspect"),  # prints a bag's topics
     ("ingest", "batch"),  # many bags, resumable, with a manifest
 }
-"""The commands that are no use case of ``rt`` (they print, or make test data)."""
+"""The commands that are no use case of ``rt`` (they print, or check files)."""
 
 
 def _commands(command: Any, ctx: Any, path: tuple[str, ...] = ()) -> Any:
@@ -122,6 +122,17 @@ def test_the_ingest_options_default_to_the_library_options(commands, path):
     }
     assert given  # --jobs 1
     assert options_from_keywords(**given) == options_from_keywords()
+
+
+def test_the_render_options_default_to_the_library_options(commands):
+    """``sim render`` builds its ``RenderOptions`` from its flags: at their defaults, the
+    library's."""
+    from routetools.cli.render import render_options
+    from routetools.render import RenderOptions
+
+    flags = {p.name: p.default for p in commands[("sim", "render")].params}
+    names = inspect.signature(render_options).parameters
+    assert render_options(**{name: flags[name] for name in names}) == RenderOptions()
 
 
 def test_reverse_speed_is_the_simulators_animat():

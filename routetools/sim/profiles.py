@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 from routetools.sim.automata import Automaton
-from routetools.sim.choices import ABLATIONS, PROFILES, check_choice
+from routetools.sim.choices import ABLATIONS, PROFILES, check_choice, choices_of
 from routetools.sim.tables import ODOMETRY_AUTOMATA, PAPER_AUTOMATA, ablated
 
 if TYPE_CHECKING:
@@ -26,6 +26,7 @@ __all__ = [
     "ABLATIONS",
     "PROFILES",
     "check_choice",
+    "choices_of",
     "controller_class",
     "make_controller",
     "profile_automata",

@@ -58,13 +58,12 @@ from routetools.model import Route, Run
 from routetools.model.outcome import RunResult, table1
 from routetools.model.world import World
 from routetools.replay import ReplayConfig, replay_route, select_frames
-from routetools.reverse import REVERSE_METHODS, landmark_point, reverse_route
+from routetools.reverse import REVERSE_METHODS, landmark_point, reverse_route, reverse_sources
 from routetools.scene import default_scene_config, landmark_label
 from routetools.scene.build import DEFAULT_SEGMENTATION, SEGMENTATIONS, build_route
 from routetools.sim.config import SimOptions
 from routetools.sim.experiment import run_seed, run_specs
 from routetools.sim.generate import generate_world
-from routetools.sim.paper import reverse_sources
 from routetools.sim.simulate import simulate
 from routetools.sim.usage import PassUsage, UsageSummary, pass_usage
 
@@ -273,7 +272,7 @@ def reached_scenes(case: Case, min_period_ticks: int) -> list[bool]:
     scout = case.outbound.frames.set_index("tick")
     half, reach = case.animat["fov_deg"] / 2, case.animat["range_cells"]
     out = []
-    for i in reverse_sources(case.scout, min_period_ticks):
+    for i in reverse_sources(reverse_route(case.scout, min_period_ticks=min_period_ticks)):
         tick = scenes[i].t_start_tick
         where = (float(scout.at[tick, "x"]), float(scout.at[tick, "y"]))
         place = landmark_point(scenes[i], scenes[i].reference, where)

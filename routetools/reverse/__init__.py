@@ -10,6 +10,7 @@ from routetools.reverse.core import (
     mirror_landmarks,
     predicted_landmarks,
     reverse_route,
+    reverse_sources,
     route_positions,
 )
 
@@ -23,5 +24,6 @@ __all__ = [
     "mirror_landmarks",
     "predicted_landmarks",
     "reverse_route",
+    "reverse_sources",
     "route_positions",
 ]

@@ -308,12 +308,14 @@ def reverse_route(
     start = points[-1] if points else (0.0, 0.0)  # where the next reverse segment starts
     mirrored = 0
     back: list[Scene] = []
+    sources: list[int] = []  # the direct scene each kept reverse scene comes from
     for i in range(len(route.scenes) - 2, -1, -1):
         line = route.scenes[i]
         heading2 = wrap_heading_deg(heading2 + 180.0)
         heading1, period1 = line.heading_deg, line.period_ticks
         t = now + period2
         if period2 >= min_period_ticks:
+            sources.append(i)
             compass = wrap_heading_deg(line.compass_deg + 180.0)
             landmarks = None
             if method == "predicted":
@@ -360,6 +362,7 @@ def reverse_route(
         "now_tick": last.t_end_tick if now_tick is None else now_tick,
         "direct_scenes": len(route.scenes),
         "kept_scenes": len(back) - 1,
+        "sources": sources,
     }
     if method == "predicted":
         record.update(
@@ -371,3 +374,21 @@ def reverse_route(
         )
     meta = {**route.meta, "reverse": record}
     return Route(kind=RouteKind.REVERSE, goal=Goal.BASE, scenes=tuple(back), meta=meta)
+
+
+def reverse_sources(back: Route) -> tuple[int, ...]:
+    """For each non-base scene of a reverse route (in its order), the index of the direct
+    scene it was made from, as :func:`reverse_route` records it (``meta.reverse.sources``).
+
+    Raises:
+        ReverseError: ``back`` is not a reverse route made by :func:`reverse_route` that
+            records its sources.
+    """
+    record = back.meta.get("reverse") if back.kind is RouteKind.REVERSE else None
+    sources = record.get("sources") if isinstance(record, dict) else None
+    if not isinstance(sources, list) or len(sources) != len(back.scenes) - 1:
+        raise ReverseError(
+            "the route does not record which direct scene each reverse scene comes from "
+            "(meta.reverse.sources); reverse its direct route again with this version."
+        )
+    return tuple(int(i) for i in sources)

@@ -39,6 +39,7 @@ from routetools.model import (
     wrap_dir_deg,
     wrap_heading_deg,
 )
+from routetools.reverse import reverse_sources
 from routetools.scene import choose_reference
 from routetools.scene.observe import id_key
 from routetools.sim.automata import Registry
@@ -108,19 +109,6 @@ def segments_vector(
         x += speed_cells_per_tick * scene.period_ticks * math.sin(rad)
         y += speed_cells_per_tick * scene.period_ticks * math.cos(rad)
     return x, y
-
-
-def reverse_sources(direct: Route, min_period_ticks: int) -> tuple[int, ...]:
-    """For each non-base scene of ``reverse_route(direct, min_period_ticks)``, the index of
-    the direct scene it mirrors (the reversal's skip rule, replayed on the periods)."""
-    scenes = direct.scenes
-    period2 = scenes[-1].period_ticks
-    sources = []
-    for i in range(len(scenes) - 2, -1, -1):
-        if period2 >= min_period_ticks:
-            sources.append(i)
-        period2 = scenes[i].period_ticks
-    return tuple(sources)
 
 
 class PaperController(BaseController):
@@ -322,10 +310,7 @@ class PaperController(BaseController):
             elif previous.found:
                 direct = self.direct_route()
                 self._presume(self._segments(direct.scenes, len(direct.scenes)))
-            source = mem.homing_source
-            mem.back_sources = (
-                () if source is None else reverse_sources(source, self.cc.min_period_ticks)
-            )
+            mem.back_sources = () if mem.back is None else reverse_sources(mem.back)
             mem.onward_done = 0
 
     # -- actions -----------------------------------------------------------------------------

@@ -18,10 +18,14 @@ period2=70, heading2=270
 from __future__ import annotations
 
 import copy
+import dataclasses
 import json
 
+import pytest
+
+from routetools.errors import ReverseError
 from routetools.io.routefile import parse_route, route_to_document
-from routetools.reverse import reverse_route
+from routetools.reverse import reverse_route, reverse_sources
 
 
 def obj(id_, left, center, right, kind="landmark"):
@@ -165,6 +169,8 @@ def test_handworked_reversal_field_for_field():
     assert back["scenes"] == EXPECTED_SCENES
     assert back["meta"]["source"] == "hand"
     assert back["meta"]["reverse"]["min_period_ticks"] == 50
+    # by hand (above): the kept reverse scenes come from S4, S3 and S2 (indices 3, 2, 1)
+    assert back["meta"]["reverse"]["sources"] == [3, 2, 1]
 
 
 def test_min_period_zero_keeps_every_scene_and_now_shifts_ticks():
@@ -183,6 +189,17 @@ def test_min_period_zero_keeps_every_scene_and_now_shifts_ticks():
     assert (first.heading_deg, first.compass_deg) == (200.0, 168.0)
     assert [lm.bypass.value if lm.bypass else None for lm in first.landmarks] == [None, "right"]
     assert [o.id for lm in first.landmarks for o in lm.objects] == [2, 1]
+    assert reverse_sources(back) == (3, 2, 1, 0)
+
+
+def test_a_reverse_route_without_its_sources_is_refused():
+    back = reverse_route(parse_route(json.dumps(DIRECT), "hand"))
+    reverse = {k: v for k, v in back.meta["reverse"].items() if k != "sources"}
+    old = dataclasses.replace(back, meta={**back.meta, "reverse": reverse})
+    with pytest.raises(ReverseError, match="meta.reverse.sources"):
+        reverse_sources(old)
+    with pytest.raises(ReverseError, match="meta.reverse.sources"):
+        reverse_sources(parse_route(json.dumps(DIRECT), "hand"))  # a direct route
 
 
 def test_input_document_and_route_unchanged():

@@ -25,10 +25,10 @@ from routetools.model import (
     SceneObject,
 )
 from routetools.model.world import AnimatConfig
-from routetools.reverse import reverse_route
+from routetools.reverse import reverse_route, reverse_sources
 from routetools.sim import odometry
 from routetools.sim.config import SimOptions
-from routetools.sim.paper import PaperController, PaperMemory, reverse_sources, segments_vector
+from routetools.sim.paper import PaperController, PaperMemory, segments_vector
 from routetools.sim.simulate import simulate
 from tests.factories.sim import STRAIGHT, events_of, make_world, pass_frames
 
@@ -160,9 +160,11 @@ def test_reverse_sources_and_the_presumed_position_by_hand():
         _scene(170, 180, 270.0),
     )
     route = Route(kind=RouteKind.DIRECT, goal=Goal.RESOURCE, scenes=scenes)
-    assert reverse_sources(route, 50) == (1,)
-    assert len(reverse_route(route, min_period_ticks=50).scenes) == 2  # + the base scene
-    assert reverse_sources(route, 0) == (2, 1, 0)
+    back = reverse_route(route, min_period_ticks=50)
+    assert reverse_sources(back) == (1,)
+    assert back.meta["reverse"]["sources"] == [1]
+    assert len(back.scenes) == 2  # + the base scene
+    assert reverse_sources(reverse_route(route, min_period_ticks=0)) == (2, 1, 0)
     # at 0.5 cells a tick: 30 north, 15 east, 40 south, 5 west
     assert segments_vector(scenes, 4, 0.5) == pytest.approx((15 - 5, 30 - 40))
     # recognising the reverse scene from direct scene 1 presumes the animat at the end of

@@ -36,6 +36,13 @@ def _sha(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def _as_before(back):
+    """A reverse route without ``meta.reverse.sources``, which reverse routes record since
+    issue 23 (the fingerprints were made before): the rest must be the same bytes."""
+    reverse = {k: v for k, v in back.meta["reverse"].items() if k != "sources"}
+    return replace(back, meta={**back.meta, "reverse": reverse})
+
+
 def fingerprint(result) -> dict:
     """What a run produced, hashed from its full-precision text (no file writer involved)."""
     o = result.outcome
@@ -44,7 +51,7 @@ def fingerprint(result) -> dict:
         "sightings": _sha(result.sightings.to_csv(index=False)),
         "events": _sha("\n".join(json.dumps(e.document(), sort_keys=True) for e in result.events)),
         "direct": _sha(dumps_route(result.direct)) if result.direct else None,
-        "back": _sha(dumps_route(result.back)) if result.back else None,
+        "back": _sha(dumps_route(_as_before(result.back))) if result.back else None,
         "outcome": [
             o.passes,
             o.round_trips,

@@ -196,9 +196,9 @@ def test_a_reverse_route_without_its_sources_is_refused():
     back = reverse_route(parse_route(json.dumps(DIRECT), "hand"))
     reverse = {k: v for k, v in back.meta["reverse"].items() if k != "sources"}
     old = dataclasses.replace(back, meta={**back.meta, "reverse": reverse})
-    with pytest.raises(ReverseError, match="meta.reverse.sources"):
+    with pytest.raises(ReverseError, match=r"meta\.reverse\.sources"):
         reverse_sources(old)
-    with pytest.raises(ReverseError, match="meta.reverse.sources"):
+    with pytest.raises(ReverseError, match=r"meta\.reverse\.sources"):
         reverse_sources(parse_route(json.dumps(DIRECT), "hand"))  # a direct route
 
 

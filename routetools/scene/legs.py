@@ -12,7 +12,9 @@ gave up, went home and set out again) the route is one *outbound leg*:
   the base is within half of Delta (:data:`BASE_FRACTION`; seen so, or, when the frames
   have positions, that near the run's first position, where the robot started; gaps of at
   most ``lost_sight_ticks`` ticks joined); a stay that holds the first frame departs
-  there. With ``reached_base`` events, their frames are the stays. A search that came
+  there. A later stay found by position counts only when the robot turned in it by
+  :data:`RESTART_TURN_DEG` (driving over the base on the way is no return). With
+  ``reached_base`` events, their frames are the stays. A search that came
   back to the base and set out again is a *restart*: its route starts where it set out the
   last time. Without any stay, the first leg starts at the first frame; a stretch that
   starts with the resource within Delta (a way back) has no leg until the base is reached.
@@ -98,6 +100,7 @@ def _legs_of(
     ticks = frames["tick"].to_numpy().astype(np.int64)
     if ticks.size == 0:
         return []
+    compass = None
     if any(e.type in ("reached_resource", "reached_base") for e in run.events):
         at_resource = _at_event(ticks, run, "reached_resource") == 0
         base = _at_event(ticks, run, "reached_base")
@@ -106,7 +109,9 @@ def _legs_of(
         at_resource = _nearest(run, ticks, ObjectKind.RESOURCE) <= config.delta_cells
         base = np.minimum(_nearest(run, ticks, ObjectKind.BASE), _from_start(frames, run))
         gap = config.lost_sight_ticks
-    departures = _departures(ticks, base, BASE_FRACTION * config.delta_cells, gap)
+        if "x" in frames.columns:  # the stays are where the robot is, not where it looks
+            compass = frames["compass_deg"].to_numpy(dtype=float, na_value=np.nan)
+    departures = _departures(ticks, base, BASE_FRACTION * config.delta_cells, gap, compass)
     legs: list[Leg] = []
     after = -1  # the previous arrival's frame
     for arrival in np.flatnonzero(at_resource[1:] & ~at_resource[:-1]) + 1:
@@ -129,17 +134,46 @@ BASE_FRACTION = 0.5
 passes by the base, as the scout going around a landmark near it does, is not a return."""
 
 
-def _departures(ticks: np.ndarray, dist: np.ndarray, within: float, gap_ticks: int) -> list[int]:
+RESTART_TURN_DEG = 60.0
+"""A stay at the base seen in the frames (not told by events) is a return only when the
+compass turned by at least this much during it (the range of its unwrapped readings): a
+robot that came home turns to set out again, a search that drives over the base on its
+way keeps its heading."""
+
+
+def _departures(
+    ticks: np.ndarray,
+    dist: np.ndarray,
+    within: float,
+    gap_ticks: int,
+    compass: np.ndarray | None = None,
+) -> list[int]:
     """Where the robot sets out from the base each time: the last frame of each stay (a
     stretch of frames within ``within`` of the base, gaps of at most ``gap_ticks`` ticks
-    joined); a stay that holds the first frame, where the robot started, departs there."""
+    joined); a stay that holds the first frame, where the robot started, departs there.
+    With ``compass`` (per frame), a later stay counts only when the robot turned in it by
+    :data:`RESTART_TURN_DEG`."""
     stays: list[list[int]] = []
     for index in np.flatnonzero(dist <= within):
         if stays and ticks[index] - ticks[stays[-1][1]] <= max(gap_ticks, 1):
             stays[-1][1] = int(index)
         else:
             stays.append([int(index), int(index)])
-    return [0 if first == 0 else last for first, last in stays]
+    return [
+        0 if first == 0 else last
+        for first, last in stays
+        if first == 0 or compass is None or _turn_deg(compass[first : last + 1]) >= RESTART_TURN_DEG
+    ]
+
+
+def _turn_deg(compass: np.ndarray) -> float:
+    """How far a heading turned over a stretch: the range of its unwrapped readings
+    (missing readings left out; 0 without any)."""
+    known = compass[~np.isnan(compass)]
+    if known.size == 0:
+        return 0.0
+    unwrapped = np.degrees(np.unwrap(np.radians(known)))
+    return float(unwrapped.max() - unwrapped.min())
 
 
 def _passes(run: Run) -> list[int] | None:

@@ -14,12 +14,13 @@ from tests.factories.runs import frames_table, hand_run, sighting
 CONFIG = default_scene_config()  # Delta = 8 cells, lost_sight_ticks = 40
 
 
-def run_of(n: int, resource: dict[int, float], base: dict[int, float], **columns):
-    """``n`` frames (one a tick, heading north); the resource and the base seen at the
-    given ticks at the given distances, straight ahead."""
+def run_of(n: int, resource: dict[int, float], base: dict[int, float], compass=None, **columns):
+    """``n`` frames (one a tick, heading north unless ``compass`` is given); the resource
+    and the base seen at the given ticks at the given distances, straight ahead."""
     rows = [sighting(t, "resource", "resource", 0.0, d) for t, d in resource.items()]
     rows += [sighting(t, "base", "base", 0.0, d) for t, d in base.items()]
-    return hand_run(frames_table(range(n), np.zeros(n), **columns), rows)
+    headings = np.zeros(n) if compass is None else np.asarray(compass, dtype=float)
+    return hand_run(frames_table(range(n), headings, **columns), rows)
 
 
 def test_a_recording_ends_at_the_first_arrival_and_starts_at_the_base() -> None:
@@ -42,11 +43,23 @@ def test_a_restart_starts_at_the_last_departure_from_the_base() -> None:
 
 def test_positions_near_the_start_count_as_the_base() -> None:
     # no base in view; the robot comes back within half of Delta of where it started at
-    # ticks 100-110 (2 cells) and sets out again from tick 110
+    # ticks 100-110 (2 cells), turns there from west (270) through north to east (90),
+    # 18 degrees a tick, 180 in all, and sets out again from tick 110
     x = [0.0] * 5 + [20.0] * 95 + [2.0] * 11 + [30.0] * 89
+    compass = [270.0] * 100 + [(270.0 + 18.0 * k) % 360 for k in range(11)] + [90.0] * 89
     resource = {t: 20.0 - (t - 168) for t in range(168, 185)}
-    run = run_of(200, resource, {}, x=x, y=[0.0] * 200)
+    run = run_of(200, resource, {}, compass, x=x, y=[0.0] * 200)
     assert route_leg(run, CONFIG) == Leg(110, 180, None, True)
+
+
+def test_driving_over_the_start_on_the_way_is_no_return() -> None:
+    # the same positions, but the robot keeps its heading over the start at ticks 100-110
+    # (it turns by 50 degrees there, less than RESTART_TURN_DEG = 60): one leg from tick 0
+    x = [0.0] * 5 + [20.0] * 95 + [2.0] * 11 + [30.0] * 89
+    compass = [0.0] * 100 + [5.0 * k for k in range(11)] + [50.0] * 89
+    resource = {t: 20.0 - (t - 168) for t in range(168, 185)}
+    run = run_of(200, resource, {}, compass, x=x, y=[0.0] * 200)
+    assert route_leg(run, CONFIG) == Leg(0, 180, None, True)
 
 
 def test_every_leg_that_reaches_the_resource() -> None:

@@ -174,6 +174,20 @@ def resource_visits(ticks: np.ndarray, seen: Seen, config: SceneConfig) -> Visit
     )
 
 
+def _joins(
+    ticks: np.ndarray, visits: Visits, frame: int, approach: int, config: SceneConfig
+) -> bool:
+    """Whether the resource, in view at ``frame``, stays in view up to the final approach
+    (glimpses at most ``lost_sight_ticks`` apart): a scout that sees it while it looks
+    goes to it then, and that is the approach."""
+    if approach >= ticks.size:
+        return False
+    shown = [frame, *(g - 1 for g in visits.glimpses if frame < g - 1 < approach), approach]
+    return all(
+        int(ticks[b]) - int(ticks[a]) <= config.lost_sight_ticks for a, b in zip(shown, shown[1:])
+    )
+
+
 @dataclass(frozen=True, slots=True)
 class Memorised:
     """A scene as the replayed scout memorises it: the frame, the reference's index in that
@@ -207,8 +221,11 @@ def replay_scout(
     an edge without coming near or being turned towards is not a reference the robot went
     around: no scene is memorised, and it looks again at once.
     The resource (:func:`resource_visits`) ends the scene it comes into view in: a detour
-    is a resource scene up to where the resource is lost, a glimpse a new scene at once,
-    the final approach the last scene.
+    is a resource scene up to where the resource is lost, a glimpse a new scene at once
+    (where the scout looks even if it turns: it is moving, not scanning), the final
+    approach the last scene. Seen where the scout looks, the resource is the approach at
+    once when it stays in view up to the final approach (:func:`_joins`): a scout that
+    sees it while it looks goes to it there.
     """
     n = ticks.size
     approach = (
@@ -232,9 +249,12 @@ def replay_scout(
         if out and out[-1].bypass is not Bypass.NONE:  # the previous scene's reference
             memorised = seen.get(int(ticks[out[-1].frame]), ())[out[-1].index]
             gone = (frozenset(id_key(obj.id) for obj in memorised.objects), out[-1].bypass)
-        index = (
-            choose_open(view, float(headings[frame]), left, config, gone) if steady[frame] else None
-        )
+        looks = steady[frame] or visits.resumed(frame)  # after a glimpse, at once
+        goal = resource_index(view)
+        if looks and goal is not None and _joins(ticks, visits, frame, approach, config):
+            out.append(Memorised(frame, goal, Bypass.NONE))  # looking, it goes at once
+            break
+        index = choose_open(view, float(headings[frame]), left, config, gone) if looks else None
         if index is None:  # turning, or scanning
             frame += 1
             continue

@@ -498,3 +498,63 @@ def test_a_run_that_starts_turning_while_it_moves_starts_with_a_scene() -> None:
         assert (centre.dir_deg, centre.dist_cells) == pytest.approx(
             (dir_deg, math.hypot(15, 45)), abs=0.01
         )
+
+
+def test_after_a_glimpse_the_scout_memorises_at_once_even_while_it_turns() -> None:
+    # The run of the test above, the compass swinging from tick 50 to 70 as in a turn on
+    # the move (4 degrees a tick, out and back: the smoothed heading changes by 4 degrees
+    # a tick at tick 56, more than settle_rate_deg_per_tick): the scout, which does not
+    # look while it turns on the spot, does not wait for the heading to settle after a
+    # glimpse (it memorises at the next frame, moving): landmark 2 again at tick 56.
+    poses, discs = three_landmarks_run(with_swerves=False)
+    resources = [Disc("resource", "resource", -20, 100), Disc("resource", "resource", 0, 170)]
+    run = make_run(poses, [*discs, *resources])
+    sightings = run.sightings
+    keep = (sightings["kind"] != "resource") | sightings["tick"].isin([55, *range(110, 116)])
+    swing = {t: 4.0 * min(t - 50, 70 - t) for t in range(50, 71)}
+    heading = [swing.get(int(t), c) for t, c in zip(run.frames["tick"], run.frames["compass_deg"])]
+    frames = run.frames.assign(compass_deg=heading, yaw_deg=heading)
+    run = dataclasses.replace(run, frames=frames, sightings=sightings[keep].reset_index(drop=True))
+    route = build_route(run, CONFIG)
+    assert [landmark_label(s.reference) for s in route.scenes] == [
+        "{1}",
+        "{2}",
+        "{2}",
+        "{3}",
+        "{resource}",
+    ]
+    assert route.scenes[2].t_start_tick == 56
+
+
+def test_a_resource_in_view_where_the_scout_looks_is_the_approach() -> None:
+    # The run of the glimpse test: the scout looks again at tick 48, depart_ticks (18)
+    # after landmark 1 left the view. The resource (0, 170) is in view there for one frame,
+    # again at tick 80 (32 ticks later) and from tick 110 on (30 later), never out of view
+    # for more than lost_sight_ticks (40): seen while it looks, the scout goes to it at
+    # once, and the approach, the route's last scene, starts at tick 48.
+    poses, discs = three_landmarks_run(with_swerves=False)
+    run = make_run(poses, [*discs, Disc("resource", "resource", 0, 170)])
+    sightings = run.sightings
+    resource = sightings["kind"] == "resource"
+    shown = sightings[resource & (sightings["tick"] >= 110)]
+    # the resource where the scout looks, for one frame at ticks 48 and 80 (as seen at 110)
+    glimpses = shown.iloc[[0, 0]].assign(tick=[48, 80])
+    run = dataclasses.replace(
+        run,
+        sightings=pd.concat([sightings[~resource], glimpses, shown])
+        .sort_values("tick", kind="stable")
+        .reset_index(drop=True),
+    )
+    route = build_route(run, CONFIG)
+    assert summary(route) == [("{1}", "left"), ("{resource}", "none")]
+    assert [s.t_start_tick for s in route.scenes] == [0, 48]
+    # seen at tick 48 only, then not for 62 ticks: not the approach, which starts at 110,
+    # and the route goes on past landmarks 2 and 3
+    rows = run.sightings
+    lone = dataclasses.replace(
+        run,
+        sightings=rows[(rows["tick"] != 80) | (rows["kind"] != "resource")].reset_index(drop=True),
+    )
+    route = build_route(lone, CONFIG)
+    assert route.scenes[-1].t_start_tick == 110
+    assert {"{2}", "{3}"} <= {landmark_label(s.reference) for s in route.scenes}

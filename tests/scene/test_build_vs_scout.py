@@ -83,8 +83,8 @@ def agreements() -> dict[str, list[tuple[str, int, int, float]]]:
 FLOORS = {"leg": (0.75, 0.9), "whole": (0.75, 0.9), "recording": (0.7, 0.8)}
 """Per view: the lowest agreement of a run, and of the mean. Measured 22 December 2026
 (the default simulator, with the robot error model): leg and whole run 1, 1, 0.91, 0.91,
-0.8 (mean 0.92), scene counts within 1 in all; as a recording 0.85, 0.86, 0.73, 0.83, 1
-(mean 0.85), 13 scenes against 11 in the dense world."""
+1 (mean 0.96), scene counts within 1 in all; as a recording 0.85, 1, 0.91, 0.83, 1
+(mean 0.92), 13 scenes against 11 in the dense world."""
 
 
 def test_built_routes_agree_with_the_scout(agreements) -> None:

@@ -23,7 +23,9 @@ Seeds: by default the sample worlds with experiment seed 13 and random layouts 5
 Tuning (15 December 2026) used the sample worlds with experiment seeds 7, 0 and 11 and
 random layouts 2001-2060, 1001-1040 and 3001-3040; issue 22's rules (22 December 2026)
 were chosen on the default set (seed 13 / 5001), at noise scale 1 and 0, and measured on
-the fresh sets 23 / 8001, 29 / 9001 and 31 / 10001 (docs/scene.md). The simulator is taken
+the fresh sets 23 / 8001, 29 / 9001 and 31 / 10001 (docs/scene.md); its second session's
+rules (the restart's turn, the glimpse and look rules) on the default set and 23 / 8001,
+measured on the fresh sets 37 / 11001, 41 / 12001 and 43 / 13001. The simulator is taken
 as it is (profile and settings at their defaults, the robot error model at
 ``--noise-scale``). Everything is deterministic.
 

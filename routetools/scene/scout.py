@@ -16,6 +16,7 @@ segmentation of ``scene build``); the other segmentations use the pieces
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -184,7 +185,8 @@ def _joins(
         return False
     shown = [frame, *(g - 1 for g in visits.glimpses if frame < g - 1 < approach), approach]
     return all(
-        int(ticks[b]) - int(ticks[a]) <= config.lost_sight_ticks for a, b in zip(shown, shown[1:])
+        int(ticks[b]) - int(ticks[a]) <= config.lost_sight_ticks
+        for a, b in itertools.pairwise(shown)
     )
 
 
@@ -250,9 +252,9 @@ def replay_scout(
             memorised = seen.get(int(ticks[out[-1].frame]), ())[out[-1].index]
             gone = (frozenset(id_key(obj.id) for obj in memorised.objects), out[-1].bypass)
         looks = steady[frame] or visits.resumed(frame)  # after a glimpse, at once
-        goal = resource_index(view)
-        if looks and goal is not None and _joins(ticks, visits, frame, approach, config):
-            out.append(Memorised(frame, goal, Bypass.NONE))  # looking, it goes at once
+        in_view = resource_index(view)
+        if looks and in_view is not None and _joins(ticks, visits, frame, approach, config):
+            out.append(Memorised(frame, in_view, Bypass.NONE))  # looking, it goes at once
             break
         index = choose_open(view, float(headings[frame]), left, config, gone) if looks else None
         if index is None:  # turning, or scanning

@@ -512,7 +512,10 @@ def test_after_a_glimpse_the_scout_memorises_at_once_even_while_it_turns() -> No
     sightings = run.sightings
     keep = (sightings["kind"] != "resource") | sightings["tick"].isin([55, *range(110, 116)])
     swing = {t: 4.0 * min(t - 50, 70 - t) for t in range(50, 71)}
-    heading = [swing.get(int(t), c) for t, c in zip(run.frames["tick"], run.frames["compass_deg"])]
+    heading = [
+        swing.get(int(t), c)
+        for t, c in zip(run.frames["tick"], run.frames["compass_deg"], strict=True)
+    ]
     frames = run.frames.assign(compass_deg=heading, yaw_deg=heading)
     run = dataclasses.replace(run, frames=frames, sightings=sightings[keep].reset_index(drop=True))
     route = build_route(run, CONFIG)

@@ -16,7 +16,7 @@ import typer
 from typer.core import TyperGroup
 
 from routetools.errors import FlagOf, RouteToolsError
-from routetools.model.outcome import counted as counted  # the commands' plurals
+from routetools.model.words import counted as counted  # the commands' plurals
 
 if TYPE_CHECKING:  # rich is imported by the commands that print with it (start-up time)
     from rich.console import Console

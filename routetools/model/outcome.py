@@ -231,15 +231,6 @@ def table1(results: Sequence[RunResult]) -> Table1:
     )
 
 
-def counted(count: int, noun: str) -> str:
-    """``count`` and ``noun``, plural unless the count is 1: ``1 run``, ``2 runs``, ``4
-    passes`` (``noun`` is a regular English noun: its plural adds ``s``, or ``es`` after s,
-    x, ch and sh)."""
-    if count == 1:
-        return f"{count} {noun}"
-    return f"{count} {noun}{'es' if noun.endswith(('s', 'x', 'ch', 'sh')) else 's'}"
-
-
 def _span(low: int, high: int) -> str:
     return str(low) if low == high else f"{low}-{high}"
 

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 from routetools.errors import Param, ReportError, RouteToolsError
 from routetools.io.files import atomic_directory, dump_json, parse_json, read_text
 from routetools.io.worldfile import run_world
-from routetools.model.outcome import counted
+from routetools.model.words import counted
 from routetools.report.html import Page
 from routetools.report.style import FORMATS, save_figure
 

@@ -11,7 +11,6 @@ from routetools.model.outcome import (
     RoundTrip,
     RunResult,
     classify,
-    counted,
     table1,
     table1_markdown,
     wilson_interval,
@@ -183,9 +182,3 @@ def test_ablation_table_by_hand():
     lines = ablation_csv((first, second)).splitlines()
     assert lines[0].startswith("profile,ablation,runs,return_rate_successes,return_rate_total")
     assert lines[1].startswith("paper,none,3,5,6,0.833333,0.436")
-
-
-def test_counts_are_plural_unless_one():
-    assert [counted(n, "figure") for n in (0, 1, 2)] == ["0 figures", "1 figure", "2 figures"]
-    assert [counted(n, "pass") for n in (1, 4)] == ["1 pass", "4 passes"]
-    assert counted(1, "run") == "1 run" and counted(3, "box") == "3 boxes"

@@ -60,7 +60,8 @@ from routetools.model.world import World
 from routetools.replay import ReplayConfig, replay_route, select_frames
 from routetools.reverse import REVERSE_METHODS, landmark_point, reverse_route
 from routetools.scene import default_scene_config, landmark_label
-from routetools.scene.build import DEFAULT_SEGMENTATION, SEGMENTATIONS, build_route
+from routetools.scene.build import build_route
+from routetools.scene.segmentation import DEFAULT_SEGMENTATION, SEGMENTATIONS
 from routetools.sim.config import SimOptions
 from routetools.sim.experiment import run_seed, run_specs
 from routetools.sim.generate import generate_world

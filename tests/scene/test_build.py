@@ -15,7 +15,10 @@ from routetools.io.routefile import dumps_route, parse_route
 from routetools.io.rundir import read_run
 from routetools.model import Bypass, Goal, ObjectKind
 from routetools.scene import SceneConfig, default_scene_config, landmark_label
-from routetools.scene.build import build_route, route_window, segment_starts
+from routetools.scene.build import build_route
+from routetools.scene.segment_heading import segment_starts
+from routetools.scene.segmentation import Segmentation
+from routetools.scene.window import route_window
 from tests.factories.runs import hand_run
 from tests.factories.scene import Disc, LShape, Pose, make_run, straight, turn
 
@@ -382,6 +385,23 @@ def test_an_unknown_segmentation_is_refused() -> None:
         SceneError, match="segmentation must be one of heading, passing, both, scout"
     ):
         build_route(run, CONFIG, segmentation="turns")
+    # the events are where a route's segments come from, not a segmentation to ask for
+    with pytest.raises(SceneError, match="got 'events'"):
+        build_route(run, CONFIG, segmentation="events")
+
+
+def test_a_segmentation_is_its_enum_or_its_value(write_lshape) -> None:
+    run = read_run(write_lshape())
+    by_name = build_route(run, CONFIG, segmentation="passing")
+    assert build_route(run, CONFIG, segmentation=Segmentation.PASSING) == by_name
+    assert type(by_name.meta["segmentation"]) is str
+    # the references are plain JSON in the route's meta
+    assert by_name.meta["references"][0] == {
+        "scene": 0,
+        "rule": "closest",
+        "ids": [1],
+        "bypass": "left",
+    }
 
 
 def test_a_reference_taken_again_after_a_scan_starts_a_new_scene() -> None:

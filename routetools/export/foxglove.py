@@ -295,7 +295,7 @@ def world_objects(run: Run) -> list[tuple[str, str, float, float, float]]:
     """``(id, kind, x, y, radius)`` in cells of the landmarks, the base and the resource:
     from the world of a simulated run (:func:`~routetools.io.worldfile.run_world`), else
     placed from the sightings and the pose
-    (:func:`routetools.report.runplots.estimated_objects`)."""
+    (:func:`routetools.report.mapobjects.estimated_objects`)."""
     world = run_world(run)
     if world is not None:
         out = [
@@ -305,7 +305,7 @@ def world_objects(run: Run) -> list[tuple[str, str, float, float, float]]:
         for kind, disc in (("base", world.base), ("resource", world.resource)):
             out.append((kind, kind, disc.x, disc.y, disc.radius_cells))
         return out
-    from routetools.report.runplots import estimated_objects
+    from routetools.report.mapobjects import estimated_objects
 
     kinds = dict(
         zip(run.sightings["id"].astype(str), run.sightings["kind"].astype(str), strict=True)

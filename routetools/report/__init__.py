@@ -13,19 +13,15 @@ from routetools.report.core import (
     write_report,
 )
 from routetools.report.experiment import CATEGORY_COLOURS, plot_ablation, plot_success_by_world
+from routetools.report.passes import has_pose
 from routetools.report.replayplots import (
     plot_replay,
     plot_replay_map,
     plot_replay_scenes,
     plot_replay_scores,
 )
-from routetools.report.runplots import (
-    has_pose,
-    plot_compass,
-    plot_run_map,
-    plot_sightings,
-    plot_states,
-)
+from routetools.report.runmap import plot_run_map
+from routetools.report.runseries import plot_compass, plot_sightings, plot_states
 from routetools.report.style import FORMATS, OKABE_ITO, PALETTE, figure_style, save_figure
 from routetools.report.sweepplots import plot_sweep
 from routetools.report.tables import (

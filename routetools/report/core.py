@@ -355,13 +355,9 @@ def _without_broken_world(run: Run, writer: _Writer, page: Page) -> Run:
 
 def _run(path: Path, writer: _Writer) -> Page:
     from routetools.io.rundir import read_run
-    from routetools.report.runplots import (
-        has_pose,
-        plot_compass,
-        plot_run_map,
-        plot_sightings,
-        plot_states,
-    )
+    from routetools.report.passes import has_pose
+    from routetools.report.runmap import plot_run_map
+    from routetools.report.runseries import plot_compass, plot_sightings, plot_states
 
     try:
         run = read_run(path)
@@ -466,7 +462,7 @@ def _inventory(
     run: Run, path: Path, route: Route | None, back: Route | None
 ) -> list[tuple[str, str, str]]:
     """Which optional parts a run has: a recording has no world, pass or state."""
-    from routetools.report.runplots import has_passes, has_pose
+    from routetools.report.passes import has_passes, has_pose
 
     columns = set(run.frames.columns)
 
@@ -638,8 +634,8 @@ def _replay_map(
     page: Page,
 ) -> None:
     from routetools.io.rundir import read_run
+    from routetools.report.passes import has_pose
     from routetools.report.replayplots import plot_replay_map
-    from routetools.report.runplots import has_pose
 
     page.heading("Map")
     where = _replayed_run(path, writer.shown, outcome)

@@ -306,11 +306,11 @@ def plot_replay_map(
 
     from routetools.model import RouteKind
     from routetools.report.labels import MapLabel, place_labels, scale_bar
-    from routetools.report.runplots import (
-        _position_at,
-        _square_limits,
+    from routetools.report.mapobjects import (
         draw_objects,
+        position_at,
         ring_references,
+        square_limits,
     )
 
     with figure_style():
@@ -338,7 +338,7 @@ def plot_replay_map(
             )
         recognised = outcome.recognised
         for item in recognised:
-            where = _position_at(frames, int(item.tick))
+            where = position_at(frames, int(item.tick))
             if where is None:
                 continue
             markers.append((*where, 4.5))
@@ -373,7 +373,7 @@ def plot_replay_map(
             )
         losses = outcome.losses
         for item in losses[1:]:
-            where = _position_at(frames, int(item.tick))
+            where = position_at(frames, int(item.tick))
             if where is not None:
                 markers.append((*where, 3.5))
                 ax.plot(
@@ -387,7 +387,7 @@ def plot_replay_map(
                 )
         lost = outcome.lost
         if lost is not None:
-            where = _position_at(frames, int(lost.tick))
+            where = position_at(frames, int(lost.tick))
             if where is not None:
                 ax.plot(
                     *where,
@@ -427,7 +427,7 @@ def plot_replay_map(
                     )
                 )
         if outcome.reached_goal and outcome.goal_tick is not None:
-            where = _position_at(frames, int(outcome.goal_tick))
+            where = position_at(frames, int(outcome.goal_tick))
             if where is not None:
                 markers.append((*where, 7.0))
                 ax.plot(
@@ -451,7 +451,7 @@ def plot_replay_map(
         ax.set_aspect("equal", adjustable="box")
         if world is None:
             finite = np.isfinite(x) & np.isfinite(y)
-            _square_limits(ax, x[finite], y[finite], places)
+            square_limits(ax, x[finite], y[finite], places)
         ax.set_xlabel("x (cells)")
         ax.set_ylabel("y (cells)")
         ax.set_title("Replay on the map")

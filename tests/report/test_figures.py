@@ -440,7 +440,7 @@ def test_write_report_api(experiment_dir, tmp_path):
 
 
 def test_pass_colours_few_by_number_many_by_kind(tmp_path):
-    from routetools.report.runplots import PASS_COLOURS, ROLE_COLOURS, pass_colours
+    from routetools.report.passes import PASS_COLOURS, ROLE_COLOURS, pass_colours
 
     run = read_run(write_sim_like_run(tmp_path / "run"))
     colours, legend = pass_colours(run, [1, 2])

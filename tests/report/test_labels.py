@@ -173,7 +173,7 @@ def test_the_legend_names_only_the_references_drawn():
     )
     import matplotlib.figure
 
-    from routetools.report.runplots import ring_references
+    from routetools.report.mapobjects import ring_references
 
     ax = matplotlib.figure.Figure().add_subplot()
     labels: list = []

@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from routetools.report.runplots import estimated_objects
+from routetools.report.mapobjects import estimated_objects
 from tests.factories.runs import frames_table, hand_run, sighting
 
 

@@ -246,7 +246,7 @@ def test_ingested_recording_without_pose_has_no_map(sim, tmp_path, drawn):
 
 def test_objects_placed_from_sightings_are_where_the_world_has_them(sim):
     """The ingested run has no world; the map places the markers from pose + sightings."""
-    from routetools.report.runplots import estimated_objects
+    from routetools.report.mapobjects import estimated_objects
 
     placed = estimated_objects(read_run(sim.ingested_dir))
     truth = {str(lm.id): lm.disc for lm in sim.world.landmarks}

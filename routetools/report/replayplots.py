@@ -23,9 +23,11 @@ from routetools.report.style import (
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
 
-    from routetools.io.replayfile import ReplayOutcome
+    from routetools.io.replayfile import LostAt, ReplayOutcome, SceneTick
     from routetools.model import Route, Run
+    from routetools.report.labels import MapLabel
 
 VERDICT_COLOURS: dict[str, str] = {
     "matched": OKABE_ITO["green"],
@@ -74,86 +76,13 @@ def plot_replay_scenes(
         handles = [Line2D([], [], color=OKABE_ITO["blue"], label="active scene")]
         recognised = outcome.recognised
         if recognised:
-            ax.plot(
-                [r.tick for r in recognised],
-                [r.scene for r in recognised],
-                linestyle="",
-                marker="o",
-                markersize=5,
-                color=OKABE_ITO["green"],
-                markeredgecolor="black",
-                markeredgewidth=0.5,
-                zorder=5,
-            )
-            handles.append(
-                marker_entry(
-                    "scene recognised",
-                    marker="o",
-                    color=OKABE_ITO["green"],
-                    markeredgecolor="black",
-                )
-            )
+            handles.append(_draw_recognitions(ax, recognised))
         lost = outcome.lost
         later = outcome.losses[1:]
         if later:
-            ax.plot(
-                [x.tick for x in later],
-                [x.scene for x in later],
-                linestyle="",
-                marker="X",
-                markersize=6,
-                color="white",
-                markeredgecolor=OKABE_ITO["vermillion"],
-                zorder=6,
-            )
-            handles.append(
-                marker_entry(
-                    "lost again",
-                    marker="X",
-                    markersize=6,
-                    color="white",
-                    markeredgecolor=OKABE_ITO["vermillion"],
-                )
-            )
+            handles.append(_draw_later_losses(ax, later))
         if lost is not None:
-            ax.axvline(lost.tick, color=OKABE_ITO["vermillion"], linestyle="--", linewidth=1.0)
-            ax.plot(
-                [lost.tick],
-                [lost.scene],
-                linestyle="",
-                marker="X",
-                markersize=9,
-                color=OKABE_ITO["vermillion"],
-                markeredgecolor="black",
-                zorder=7,
-            )
-            left = len(ticks) and lost.tick > (ticks[0] + ticks[-1]) / 2
-            ax.annotate(
-                f"lost: scene {lost.scene}, tick {lost.tick}",
-                (lost.tick, lost.scene),
-                xytext=(-6 if left else 6, 8),
-                textcoords="offset points",
-                ha="right" if left else "left",
-                fontsize=7,
-                color=OKABE_ITO["vermillion"],
-                zorder=8,
-                bbox={
-                    "boxstyle": "square,pad=0.1",
-                    "facecolor": "white",
-                    "edgecolor": "none",
-                    "alpha": 0.8,
-                },
-            )
-            handles.insert(
-                2 if recognised else 1,
-                marker_entry(
-                    "route lost (first)",
-                    marker="X",
-                    markersize=8,
-                    color=OKABE_ITO["vermillion"],
-                    markeredgecolor="black",
-                ),
-            )
+            handles.insert(2 if recognised else 1, _draw_first_loss(ax, lost, ticks))
         if outcome.reached_goal and outcome.goal_tick is not None:
             ax.plot(
                 [outcome.goal_tick],
@@ -186,6 +115,87 @@ def plot_replay_scenes(
         ax.set_title("Route scenes along the replay")
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     return fig
+
+
+def _draw_recognitions(ax: Axes, recognised: Sequence[SceneTick]) -> Line2D:
+    """The recognitions as dots; their legend handle."""
+    ax.plot(
+        [r.tick for r in recognised],
+        [r.scene for r in recognised],
+        linestyle="",
+        marker="o",
+        markersize=5,
+        color=OKABE_ITO["green"],
+        markeredgecolor="black",
+        markeredgewidth=0.5,
+        zorder=5,
+    )
+    return marker_entry(
+        "scene recognised",
+        marker="o",
+        color=OKABE_ITO["green"],
+        markeredgecolor="black",
+    )
+
+
+def _draw_later_losses(ax: Axes, later: Sequence[SceneTick]) -> Line2D:
+    """The losses after the first as open crosses; their legend handle."""
+    ax.plot(
+        [x.tick for x in later],
+        [x.scene for x in later],
+        linestyle="",
+        marker="X",
+        markersize=6,
+        color="white",
+        markeredgecolor=OKABE_ITO["vermillion"],
+        zorder=6,
+    )
+    return marker_entry(
+        "lost again",
+        marker="X",
+        markersize=6,
+        color="white",
+        markeredgecolor=OKABE_ITO["vermillion"],
+    )
+
+
+def _draw_first_loss(ax: Axes, lost: LostAt, ticks: np.ndarray) -> Line2D:
+    """The first loss: a dashed line, a cross and its note; its legend handle."""
+    ax.axvline(lost.tick, color=OKABE_ITO["vermillion"], linestyle="--", linewidth=1.0)
+    ax.plot(
+        [lost.tick],
+        [lost.scene],
+        linestyle="",
+        marker="X",
+        markersize=9,
+        color=OKABE_ITO["vermillion"],
+        markeredgecolor="black",
+        zorder=7,
+    )
+    left = len(ticks) and lost.tick > (ticks[0] + ticks[-1]) / 2
+    ax.annotate(
+        f"lost: scene {lost.scene}, tick {lost.tick}",
+        (lost.tick, lost.scene),
+        xytext=(-6 if left else 6, 8),
+        textcoords="offset points",
+        ha="right" if left else "left",
+        fontsize=7,
+        color=OKABE_ITO["vermillion"],
+        zorder=8,
+        bbox={
+            "boxstyle": "square,pad=0.1",
+            "facecolor": "white",
+            "edgecolor": "none",
+            "alpha": 0.8,
+        },
+    )
+    return marker_entry(
+        "route lost (first)",
+        marker="X",
+        markersize=8,
+        color=OKABE_ITO["vermillion"],
+        markeredgecolor="black",
+    )
 
 
 def plot_replay_scores(
@@ -305,10 +315,9 @@ def plot_replay_map(
     from matplotlib.lines import Line2D
 
     from routetools.model import RouteKind
-    from routetools.report.labels import MapLabel, place_labels, scale_bar
+    from routetools.report.labels import place_labels, scale_bar
     from routetools.report.mapobjects import (
         draw_objects,
-        position_at,
         ring_references,
         square_limits,
     )
@@ -336,118 +345,9 @@ def plot_replay_map(
                     label_scenes=True,
                 )
             )
-        recognised = outcome.recognised
-        for item in recognised:
-            where = position_at(frames, int(item.tick))
-            if where is None:
-                continue
-            markers.append((*where, 4.5))
-            ax.plot(
-                *where,
-                linestyle="",
-                marker="o",
-                markersize=9,
-                color=OKABE_ITO["green"],
-                markeredgecolor="black",
-                markeredgewidth=0.5,
-                zorder=7,
-            )
-            ax.annotate(
-                str(item.scene),
-                where,
-                ha="center",
-                va="center",
-                fontsize=6.5,
-                color="white",
-                zorder=8,
-            )
-        if recognised:
-            handles.append(
-                marker_entry(
-                    "scene recognised here",
-                    marker="o",
-                    markersize=8,
-                    color=OKABE_ITO["green"],
-                    markeredgecolor="black",
-                )
-            )
-        losses = outcome.losses
-        for item in losses[1:]:
-            where = position_at(frames, int(item.tick))
-            if where is not None:
-                markers.append((*where, 3.5))
-                ax.plot(
-                    *where,
-                    linestyle="",
-                    marker="X",
-                    markersize=7,
-                    color="white",
-                    markeredgecolor=OKABE_ITO["vermillion"],
-                    zorder=8,
-                )
-        lost = outcome.lost
-        if lost is not None:
-            where = position_at(frames, int(lost.tick))
-            if where is not None:
-                ax.plot(
-                    *where,
-                    linestyle="",
-                    marker="X",
-                    markersize=11,
-                    color=OKABE_ITO["vermillion"],
-                    markeredgecolor="black",
-                    zorder=9,
-                )
-                labels.insert(  # first: the other labels keep clear of it
-                    0,
-                    MapLabel(
-                        f"lost: scene {lost.scene}, tick {lost.tick}",
-                        *where,
-                        marker_pt=5.5,
-                        color=OKABE_ITO["vermillion"],
-                    ),
-                )
-                handles.append(
-                    marker_entry(
-                        "route lost (first)",
-                        marker="X",
-                        markersize=9,
-                        color=OKABE_ITO["vermillion"],
-                        markeredgecolor="black",
-                    )
-                )
-            if len(losses) > 1:
-                handles.append(
-                    marker_entry(
-                        "lost again",
-                        marker="X",
-                        markersize=7,
-                        color="white",
-                        markeredgecolor=OKABE_ITO["vermillion"],
-                    )
-                )
-        if outcome.reached_goal and outcome.goal_tick is not None:
-            where = position_at(frames, int(outcome.goal_tick))
-            if where is not None:
-                markers.append((*where, 7.0))
-                ax.plot(
-                    *where,
-                    linestyle="",
-                    marker="*",
-                    markersize=14,
-                    color=OKABE_ITO["orange"],
-                    markeredgecolor="black",
-                    zorder=9,
-                )
-                handles.append(
-                    marker_entry(
-                        "log reached the goal",
-                        marker="*",
-                        markersize=11,
-                        color=OKABE_ITO["orange"],
-                        markeredgecolor="black",
-                    )
-                )
+        handles.extend(_draw_recognised(ax, frames, outcome, markers))
+        handles.extend(_draw_losses(ax, frames, outcome, labels, markers))
+        handles.extend(_draw_goal(ax, frames, outcome, markers))
         ax.set_aspect("equal", adjustable="box")
         if world is None:
             finite = np.isfinite(x) & np.isfinite(y)
@@ -459,3 +359,157 @@ def plot_replay_map(
         scale_bar(ax, run.cell_m)
         place_labels(ax, labels, markers)
     return fig
+
+
+def _draw_recognised(
+    ax: Axes,
+    frames: pd.DataFrame,
+    outcome: ReplayOutcome,
+    markers: list[tuple[float, float, float]],
+) -> list[Line2D]:
+    """Each scene where it was first recognised, a numbered dot; the legend handle."""
+    from routetools.report.mapobjects import position_at
+
+    handles: list[Line2D] = []
+    recognised = outcome.recognised
+    for item in recognised:
+        where = position_at(frames, int(item.tick))
+        if where is None:
+            continue
+        markers.append((*where, 4.5))
+        ax.plot(
+            *where,
+            linestyle="",
+            marker="o",
+            markersize=9,
+            color=OKABE_ITO["green"],
+            markeredgecolor="black",
+            markeredgewidth=0.5,
+            zorder=7,
+        )
+        ax.annotate(
+            str(item.scene),
+            where,
+            ha="center",
+            va="center",
+            fontsize=6.5,
+            color="white",
+            zorder=8,
+        )
+    if recognised:
+        handles.append(
+            marker_entry(
+                "scene recognised here",
+                marker="o",
+                markersize=8,
+                color=OKABE_ITO["green"],
+                markeredgecolor="black",
+            )
+        )
+    return handles
+
+
+def _draw_losses(
+    ax: Axes,
+    frames: pd.DataFrame,
+    outcome: ReplayOutcome,
+    labels: list[MapLabel],
+    markers: list[tuple[float, float, float]],
+) -> list[Line2D]:
+    """The first loss (a cross and its label) and the later ones (open crosses); the
+    legend handles."""
+    from routetools.report.labels import MapLabel
+    from routetools.report.mapobjects import position_at
+
+    handles: list[Line2D] = []
+    losses = outcome.losses
+    for item in losses[1:]:
+        where = position_at(frames, int(item.tick))
+        if where is not None:
+            markers.append((*where, 3.5))
+            ax.plot(
+                *where,
+                linestyle="",
+                marker="X",
+                markersize=7,
+                color="white",
+                markeredgecolor=OKABE_ITO["vermillion"],
+                zorder=8,
+            )
+    lost = outcome.lost
+    if lost is not None:
+        where = position_at(frames, int(lost.tick))
+        if where is not None:
+            ax.plot(
+                *where,
+                linestyle="",
+                marker="X",
+                markersize=11,
+                color=OKABE_ITO["vermillion"],
+                markeredgecolor="black",
+                zorder=9,
+            )
+            labels.insert(  # first: the other labels keep clear of it
+                0,
+                MapLabel(
+                    f"lost: scene {lost.scene}, tick {lost.tick}",
+                    *where,
+                    marker_pt=5.5,
+                    color=OKABE_ITO["vermillion"],
+                ),
+            )
+            handles.append(
+                marker_entry(
+                    "route lost (first)",
+                    marker="X",
+                    markersize=9,
+                    color=OKABE_ITO["vermillion"],
+                    markeredgecolor="black",
+                )
+            )
+        if len(losses) > 1:
+            handles.append(
+                marker_entry(
+                    "lost again",
+                    marker="X",
+                    markersize=7,
+                    color="white",
+                    markeredgecolor=OKABE_ITO["vermillion"],
+                )
+            )
+    return handles
+
+
+def _draw_goal(
+    ax: Axes,
+    frames: pd.DataFrame,
+    outcome: ReplayOutcome,
+    markers: list[tuple[float, float, float]],
+) -> list[Line2D]:
+    """Where the log reached the goal, a star; the legend handle."""
+    from routetools.report.mapobjects import position_at
+
+    handles: list[Line2D] = []
+    if outcome.reached_goal and outcome.goal_tick is not None:
+        where = position_at(frames, int(outcome.goal_tick))
+        if where is not None:
+            markers.append((*where, 7.0))
+            ax.plot(
+                *where,
+                linestyle="",
+                marker="*",
+                markersize=14,
+                color=OKABE_ITO["orange"],
+                markeredgecolor="black",
+                zorder=9,
+            )
+            handles.append(
+                marker_entry(
+                    "log reached the goal",
+                    marker="*",
+                    markersize=11,
+                    color=OKABE_ITO["orange"],
+                    markeredgecolor="black",
+                )
+            )
+    return handles

@@ -12,7 +12,7 @@ import pytest
 def drawn(monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]:
     """``{stem: Figure}`` of every figure that reports and comparisons written in this test
     save (the files are still written)."""
-    import routetools.report.core
+    import routetools.report.page_parts
     import routetools.report.style
 
     figures: dict[str, Any] = {}
@@ -23,7 +23,7 @@ def drawn(monkeypatch: pytest.MonkeyPatch) -> dict[str, Any]:
         return save(fig, out_dir, stem, formats)
 
     monkeypatch.setattr(routetools.report.style, "save_figure", keep)
-    monkeypatch.setattr(routetools.report.core, "save_figure", keep)
+    monkeypatch.setattr(routetools.report.page_parts, "save_figure", keep)
     return figures
 
 

@@ -19,7 +19,8 @@ from routetools.io.routefile import load_route
 from routetools.io.rundir import read_run
 from routetools.model import Route, Run
 from routetools.replay.config import ReplayConfig, replay_config_to_dict
-from routetools.replay.core import ReplayResult, outcome_document, replay_route, select_frames
+from routetools.replay.core import outcome_document, replay_route, select_frames
+from routetools.replay.records import ReplayResult
 from routetools.replay.sweep import FrameWindow, prepare_route
 from routetools.scene import SceneConfig, config_to_dict, default_scene_config
 

@@ -28,12 +28,8 @@ from routetools.replay.config import (
     combinations,
     split_overrides,
 )
-from routetools.replay.core import (
-    Observations,
-    prepare_observations,
-    replay_observations,
-    select_frames,
-)
+from routetools.replay.core import prepare_observations, replay_observations, select_frames
+from routetools.replay.records import Observations
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig
 

@@ -21,12 +21,12 @@ from routetools.replay import (
     select_frames,
 )
 from routetools.replay.core import (
-    Loss,
     last_route_scene,
     loss_limit_ticks,
     outcome_document,
     route_followed,
 )
+from routetools.replay.records import Loss
 from routetools.reverse import BASE_OBJECT, reverse_route
 from routetools.scene import default_scene_config
 

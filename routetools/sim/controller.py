@@ -7,10 +7,11 @@ registered by name with :class:`~routetools.sim.automata.Registry` decorators; c
 have no side effects (what a condition found, e.g. a matching scene, is cached for the
 tick by :class:`~routetools.sim.perception.View`, and the action that follows asks again).
 
-This module holds what does not depend on the profile: the engine, pass bookkeeping,
-turning, scanning, resting, obstacle avoidance by the range finder and the basic
-movements. :mod:`routetools.sim.paper` (the paper's animat: locator, compass, timer and
-range finders only) and :mod:`routetools.sim.pathint` (the ``odometry`` extension) add the
+This module holds what does not depend on the profile: the engine, pass bookkeeping and
+the behaviour's conditions and actions; turning, scanning, resting, obstacle avoidance by
+the range finder and the basic movements are :mod:`routetools.sim.movement`'s.
+:mod:`routetools.sim.paper` (the paper's animat: locator, compass, timer and range
+finders only) and :mod:`routetools.sim.pathint` (the ``odometry`` extension) add the
 rest. :func:`routetools.sim.profiles.make_controller` picks one by profile.
 """
 
@@ -29,7 +30,6 @@ from routetools.model import (
     Route,
     RouteKind,
     Scene,
-    wrap_dir_deg,
     wrap_heading_deg,
 )
 from routetools.model.world import World
@@ -39,6 +39,7 @@ from routetools.sim.automata import AUTOMATON_NAME, Automaton, Machine, Registry
 from routetools.sim.choices import Candidate, EventKind, PassKind, SearchMode
 from routetools.sim.config import SimOptions
 from routetools.sim.geometry import DiscKind, Field
+from routetools.sim.movement import Movement
 from routetools.sim.passes import PassBook
 from routetools.sim.perception import Percept, View
 from routetools.sim.tables import STOP
@@ -76,10 +77,11 @@ class Memory:
     finished: bool = False
 
 
-class BaseController:
-    """The engine and the profile-independent conditions and actions."""
+class BaseController(Movement):
+    """The engine and the profile-independent conditions and actions (those that move the
+    animat from :class:`~routetools.sim.movement.Movement`)."""
 
-    registry: ClassVar[Registry] = Registry()
+    registry: ClassVar[Registry] = Registry(Movement.registry)
     fallback_states: ClassVar[frozenset[str]] = frozenset()
     """Behaviour states in which the return is not by the route (counted as fallback)."""
     mem: Memory
@@ -124,11 +126,6 @@ class BaseController:
         self._basic_cache: dict[str, Machine] = {}
         self.mem.turn_target_deg = options.heading_deg
         self.begin_pass(PassKind.SCOUT)
-
-    @property
-    def percept(self) -> Percept:
-        """This tick's sensor readings."""
-        return self.view.percept
 
     # -- the engine ----------------------------------------------------------------------
     def step(self, tick: int, percept: Percept) -> tuple[float, float]:
@@ -438,66 +435,11 @@ class BaseController:
         homing = self.book.current.kind == PassKind.HOMING
         return self.mem.lost < (self.cc.homing_probes if homing else self.cc.max_lost)
 
-    @registry.condition("obstacle_ahead")
-    def cond_obstacle_ahead(self, _: object = None) -> bool:
-        """Moving, and something solid is close ahead (range finder)."""
-        if self.basic.automaton.name != "move":
-            return False
-        if self.meta and self.meta[-1].automaton.name == "go_around_obstacle":
-            return False
-        return self.percept.free_ahead_cells < self.cc.obstacle_trigger_cells
-
     # -- conditions: meta ----------------------------------------------------------------
     @registry.condition("timeout")
     def cond_timeout(self, _: object = None) -> bool:
         """The running meta-automaton has taken too long."""
         return self.tick - self.mem.meta_start > self.mem.meta_limit
-
-    @registry.condition("path_clear")
-    def cond_path_clear(self, _: object = None) -> bool:
-        """The range finder sees free space ahead."""
-        return self.percept.free_ahead_cells >= self.cc.obstacle_clear_cells
-
-    @registry.condition("obstacle_close")
-    def cond_obstacle_close(self, _: object = None) -> bool:
-        """Something solid is close ahead."""
-        return self.percept.free_ahead_cells < self.cc.obstacle_trigger_cells
-
-    @registry.condition("sidestep_done")
-    def cond_sidestep_done(self, _: object = None) -> bool:
-        """The side-step after turning away is long enough."""
-        return self.tick - self.mem.sidestep_start >= self.cc.sidestep_cells / self.speed
-
-    @registry.condition("departed")
-    def cond_departed(self, _: object = None) -> bool:
-        """The animat has moved on clear of the landmark it passed."""
-        return self.tick - self.mem.sidestep_start >= self.cc.depart_cells / self.speed
-
-    @registry.condition("turned_too_far")
-    def cond_turned_too_far(self, _: object = None) -> bool:
-        """Turning away has gone almost all the way round (boxed in)."""
-        return self.mem.avoid_turned_deg >= 300.0
-
-    @registry.condition("full_turn")
-    def cond_full_turn(self, _: object = None) -> bool:
-        """The scan has turned a full circle."""
-        return self.mem.scan_turned_deg >= 360.0
-
-    @registry.condition("aligned")
-    def cond_aligned(self, _: object = None) -> bool:
-        """The compass shows the heading turned to."""
-        error = wrap_dir_deg(self.mem.turn_target_deg - self.percept.compass_deg)
-        return abs(error) <= self.cc.aligned_deg
-
-    @registry.condition("rest_over")
-    def cond_rest_over(self, _: object = None) -> bool:
-        """The rest at the base is over."""
-        return self.mem.rest_done >= self.cc.rest_ticks
-
-    @registry.condition("blocked")
-    def cond_blocked(self, _: object = None) -> bool:
-        """The bump sensor: the last move was blocked."""
-        return self.percept.blocked
 
     # -- actions: behaviour --------------------------------------------------------------
     @registry.action("start", AUTOMATON_NAME)
@@ -562,78 +504,6 @@ class BaseController:
                 self._basic_cache[name] = machine
             machine.state = machine.automaton.initial
             self.basic = machine
-
-    @registry.action("choose_side")
-    def act_choose_side(self, _: str = "") -> None:
-        """Choose the side to turn away to: away from the obstacle, kept for a while."""
-        mem = self.mem
-        if self.tick - mem.avoid_tick > 60:
-            block = self.percept.block_dir_deg
-            if block > 1.0:
-                mem.avoid_side = -1.0
-            elif block < -1.0:
-                mem.avoid_side = 1.0
-            else:
-                error = wrap_dir_deg(mem.desired_deg - self.percept.compass_deg)
-                mem.avoid_side = -1.0 if error < 0 else 1.0
-        mem.avoid_tick = self.tick
-        mem.avoid_turned_deg = 0.0
-
-    @registry.action("aim_away")
-    def act_aim_away(self, _: str = "") -> None:
-        """Turn on the spot to the chosen side."""
-        mem = self.mem
-        mem.desired_deg = wrap_heading_deg(
-            self.percept.compass_deg + mem.avoid_side * self.turn_rate
-        )
-        mem.avoid_turned_deg += self.turn_rate
-        mem.avoid_tick = self.tick
-
-    @registry.action("hold_heading")
-    def act_hold_heading(self, _: str = "") -> None:
-        """Keep the present heading (the side-step)."""
-        self.mem.desired_deg = self.percept.compass_deg
-        self.mem.sidestep_start = self.tick
-
-    @registry.action("aim_scan")
-    def act_aim_scan(self, _: str = "") -> None:
-        """Turn on by one step (clockwise) to scan."""
-        mem = self.mem
-        mem.desired_deg = wrap_heading_deg(self.percept.compass_deg + self.turn_rate)
-        mem.scan_turned_deg += self.turn_rate
-
-    @registry.action("aim_heading")
-    def act_aim_heading(self, _: str = "") -> None:
-        """Aim at the heading to turn to."""
-        self.mem.desired_deg = self.mem.turn_target_deg
-
-    # -- actions: basic --------------------------------------------------------------------
-    @registry.action("halt")
-    def act_halt(self, _: str = "") -> None:
-        """Motors off."""
-        self.command = (0.0, 0.0)
-
-    @registry.action("forward")
-    def act_forward(self, _: str = "") -> None:
-        """Steer to the desired heading and move; slow down or stop for big corrections."""
-        error = wrap_dir_deg(self.mem.desired_deg - self.percept.compass_deg)
-        turn = max(-self.turn_rate, min(self.turn_rate, error))
-        size = abs(error)
-        forward = self.speed if size < 30 else (0.5 * self.speed if size < 60 else 0.0)
-        self.command = (turn, forward)
-
-    @registry.action("turn")
-    def act_turn(self, _: str = "") -> None:
-        """Turn on the spot towards the desired heading."""
-        error = wrap_dir_deg(self.mem.desired_deg - self.percept.compass_deg)
-        if self.basic.automaton.name == "move":  # bumped: turn away by the avoidance side
-            error = self.mem.avoid_side * self.turn_rate
-        self.command = (max(-self.turn_rate, min(self.turn_rate, error)), 0.0)
-
-    @registry.action("count_rest")
-    def act_count_rest(self, _: str = "") -> None:
-        """Count a tick of rest."""
-        self.mem.rest_done += 1
 
 
 def route_of(scenes: list[Scene], tick: int) -> Route:

@@ -268,6 +268,54 @@ def reverse_route(
     Raises:
         ReverseError: the route is empty, already a reverse route, or a parameter is bad.
     """
+    _check_arguments(
+        route, min_period_ticks, method, speed_cells_per_tick, fov_deg, range_cells, max_turn_deg
+    )
+    last = route.scenes[-1]
+    now = last.t_end_tick if now_tick is None else now_tick
+    if now < 0:
+        raise ReverseError(Param("now_tick"), f" must be a tick >= 0, got {now}.")
+
+    back, mirrored = _reversed_scenes(
+        route,
+        now,
+        min_period_ticks,
+        method,
+        speed_cells_per_tick,
+        fov_deg,
+        range_cells,
+        max_turn_deg,
+    )
+    record: dict[str, object] = {
+        "method": method,
+        "min_period_ticks": min_period_ticks,
+        "now_tick": last.t_end_tick if now_tick is None else now_tick,
+        "direct_scenes": len(route.scenes),
+        "kept_scenes": len(back) - 1,
+    }
+    if method == "predicted":
+        record.update(
+            speed_cells_per_tick=speed_cells_per_tick,
+            fov_deg=fov_deg,
+            range_cells=range_cells,
+            max_turn_deg=max_turn_deg,
+            mirrored_scenes=mirrored,
+        )
+    meta = {**route.meta, "reverse": record}
+    return Route(kind=RouteKind.REVERSE, goal=Goal.BASE, scenes=tuple(back), meta=meta)
+
+
+def _check_arguments(
+    route: Route,
+    min_period_ticks: int,
+    method: str,
+    speed_cells_per_tick: float,
+    fov_deg: float,
+    range_cells: float,
+    max_turn_deg: float,
+) -> None:
+    """Raise :class:`ReverseError` unless :func:`reverse_route` can reverse ``route`` with
+    these arguments."""
     if method not in REVERSE_METHODS:
         raise ReverseError(
             Param("method"), f" must be one of {', '.join(REVERSE_METHODS)}, got {method!r}."
@@ -297,11 +345,21 @@ def reverse_route(
         raise ReverseError(
             Param("min_period_ticks"), f" must be >= 0 ticks, got {min_period_ticks}."
         )
-    last = route.scenes[-1]
-    now = last.t_end_tick if now_tick is None else now_tick
-    if now < 0:
-        raise ReverseError(Param("now_tick"), f" must be a tick >= 0, got {now}.")
 
+
+def _reversed_scenes(
+    route: Route,
+    now: int,
+    min_period_ticks: int,
+    method: str,
+    speed_cells_per_tick: float,
+    fov_deg: float,
+    range_cells: float,
+    max_turn_deg: float,
+) -> tuple[list[Scene], int]:
+    """The reverse route's scenes, the base scene last, and how many of them ``predicted``
+    left mirrored (see :func:`reverse_route`)."""
+    last = route.scenes[-1]
     period2 = last.period_ticks
     heading2 = last.heading_deg
     points = route_positions(route, speed_cells_per_tick) if method == "predicted" else []
@@ -354,20 +412,4 @@ def reverse_route(
             landmarks=(Landmark(objects=(BASE_OBJECT,), bypass=Bypass.NONE),),
         )
     )
-    record: dict[str, object] = {
-        "method": method,
-        "min_period_ticks": min_period_ticks,
-        "now_tick": last.t_end_tick if now_tick is None else now_tick,
-        "direct_scenes": len(route.scenes),
-        "kept_scenes": len(back) - 1,
-    }
-    if method == "predicted":
-        record.update(
-            speed_cells_per_tick=speed_cells_per_tick,
-            fov_deg=fov_deg,
-            range_cells=range_cells,
-            max_turn_deg=max_turn_deg,
-            mirrored_scenes=mirrored,
-        )
-    meta = {**route.meta, "reverse": record}
-    return Route(kind=RouteKind.REVERSE, goal=Goal.BASE, scenes=tuple(back), meta=meta)
+    return back, mirrored

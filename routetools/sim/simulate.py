@@ -129,11 +129,6 @@ def simulate(
     odometric = controller if isinstance(controller, OdometryController) else None
     odometer = Odometer(animat, rng) if odometric is not None else None
     x, y, yaw = world.base.x, world.base.y, options.heading_deg
-    body = animat.radius_cells
-    base, resource = world.base, world.resource
-    base_reach = base.radius_cells + body
-    res_reach = resource.radius_cells + body + 0.5
-    margin = options.control.corridor_margin_cells
     blocked = False
     recorder = _Recorder(field_) if options.record else None
     robot = (
@@ -146,23 +141,8 @@ def simulate(
     pass_number = controller.book.number
     tick = 0
     for tick in range(options.ticks):
-        compass = (yaw + rng.normal(0.0, animat.compass_noise_deg)) % 360.0
-        seen = field_.sense(x, y, yaw, rng, animat.bearing_noise_deg, animat.distance_noise)
-        if robot is not None:
-            compass = (compass + robot.compass_error_deg(yaw)) % 360.0
-            seen = robot.detect(seen, field_, CELL_M)
-        if options.base_view_cells is not None:
-            seen = _base_within(seen, base_index, options.base_view_cells)
-        free, side = field_.clearance_ahead(x, y, yaw, margin)
-        percept = Percept(
-            compass_deg=compass,
-            seen=seen,
-            free_ahead_cells=free,
-            block_dir_deg=side,
-            at_base=math.hypot(x - base.x, y - base.y) <= base_reach,
-            at_resource=math.hypot(x - resource.x, y - resource.y) <= res_reach,
-            blocked=blocked,
-        )
+        percept = _sense(world, field_, options, robot, rng, base_index, (x, y, yaw), blocked)
+        compass, seen = percept.compass_deg, percept.seen
         turn, forward = controller.step(tick, percept)
         if recorder is not None:
             recorder.add(tick, compass, x, y, yaw, controller, seen)
@@ -185,6 +165,54 @@ def simulate(
             yaw = (yaw + robot.slip_deg()) % 360.0
         if odometric is not None and odometer is not None:
             odometric.odometry(*odometer.read(moved, (compass + turn) % 360.0))
+    return _result(world, options, controller, recorder, tick)
+
+
+def _sense(
+    world: World,
+    field_: Field,
+    options: SimOptions,
+    robot: Robot | None,
+    rng: np.random.Generator,
+    base_index: int,
+    pose: tuple[float, float, float],
+    blocked: bool,
+) -> Percept:
+    """What the controller is given at the pose ``(x, y, yaw)``: the compass reading and
+    the sightings with their noise (drawn from ``rng`` and the robot's generators, always
+    in this order), the range finder's clearance, the goals reached, the bump."""
+    x, y, yaw = pose
+    animat = world.animat
+    base, resource = world.base, world.resource
+    compass = (yaw + rng.normal(0.0, animat.compass_noise_deg)) % 360.0
+    seen = field_.sense(x, y, yaw, rng, animat.bearing_noise_deg, animat.distance_noise)
+    if robot is not None:
+        compass = (compass + robot.compass_error_deg(yaw)) % 360.0
+        seen = robot.detect(seen, field_, CELL_M)
+    if options.base_view_cells is not None:
+        seen = _base_within(seen, base_index, options.base_view_cells)
+    free, side = field_.clearance_ahead(x, y, yaw, options.control.corridor_margin_cells)
+    return Percept(
+        compass_deg=compass,
+        seen=seen,
+        free_ahead_cells=free,
+        block_dir_deg=side,
+        at_base=math.hypot(x - base.x, y - base.y) <= base.radius_cells + animat.radius_cells,
+        at_resource=math.hypot(x - resource.x, y - resource.y)
+        <= resource.radius_cells + animat.radius_cells + 0.5,
+        blocked=blocked,
+    )
+
+
+def _result(
+    world: World,
+    options: SimOptions,
+    controller: BaseController,
+    recorder: _Recorder | None,
+    tick: int,
+) -> SimResult:
+    """The result of a run that ended at ``tick``: its outcome, its routes, and what was
+    recorded."""
     outcome = controller.book.outcome(tick + 1)
     mem = controller.mem
     direct = mem.direct

@@ -240,19 +240,7 @@ def ingest_batch(
     worker_options = replace(
         options, jobs=1, camera_info=Path(os.path.abspath(camera)) if camera else None
     )
-    items: list[BatchItem] = []
-    todo: list[int] = []
-    for index, (path, name) in enumerate(zip(inputs, names, strict=True)):
-        counts = None if force else _complete(out_dir / name)
-        if counts is None:
-            items.append(BatchItem(str(path), name, "pending"))
-            todo.append(index)
-        else:
-            items.append(
-                BatchItem(
-                    str(path), name, "skipped", counts.get("frames_read"), counts.get("sightings")
-                )
-            )
+    items, todo = _first_items(inputs, names, out_dir, force)
     out_dir.mkdir(parents=True, exist_ok=True)
     meta = {
         "format": BATCH_FORMAT,
@@ -285,6 +273,27 @@ def ingest_batch(
                 written = time.monotonic()
     write_file_atomic(manifest, manifest_csv(items), force=True)
     return items
+
+
+def _first_items(
+    inputs: Sequence[Path], names: Sequence[str], out_dir: Path, force: bool
+) -> tuple[list[BatchItem], list[int]]:
+    """The manifest's first rows (an input already complete in ``out_dir`` is skipped,
+    unless ``force``) and the indices of the inputs still to ingest."""
+    items: list[BatchItem] = []
+    todo: list[int] = []
+    for index, (path, name) in enumerate(zip(inputs, names, strict=True)):
+        counts = None if force else _complete(out_dir / name)
+        if counts is None:
+            items.append(BatchItem(str(path), name, "pending"))
+            todo.append(index)
+        else:
+            items.append(
+                BatchItem(
+                    str(path), name, "skipped", counts.get("frames_read"), counts.get("sightings")
+                )
+            )
+    return items, todo
 
 
 def _finish(

@@ -104,13 +104,7 @@ def build_run(
             "could be decoded; the images are corrupt or in an unsupported encoding."
         )
     ticks, times, kept = _resample(results, options.tick_s)
-    if options.tick_s is not None:
-        tick_s = float(options.tick_s)
-    else:
-        stamps = np.asarray([r.t_ns for r in results], dtype=np.int64)
-        diffs = np.diff(stamps)
-        diffs = diffs[diffs > 0]
-        tick_s = float(np.median(diffs)) / 1e9 if len(diffs) else 0.1
+    tick_s = _tick_s(results, options)
     heads = recording.headings
     compass = interpolate_angles_deg(
         heads.t_ns, heads.values.get("compass_deg", np.zeros(0)), times, HEADING_HOLD_NS
@@ -127,25 +121,7 @@ def build_run(
         frames["yaw_deg"] = interpolate_angles_deg(
             poses.t_ns, poses.values["yaw_deg"], times, HEADING_HOLD_NS
         )
-    rows: list[tuple[Any, ...]] = []
-    for tick, result in zip(ticks.tolist(), kept, strict=True):
-        for s in result.sightings:
-            # a goal marker is the goal object itself: id = kind, as in the simulator's runs
-            ident = str(s.marker_id) if s.kind == "landmark" else s.kind
-            rows.append(
-                (
-                    tick,
-                    ident,
-                    s.kind,
-                    s.left_dir_deg,
-                    s.left_dist_m / cell_m,
-                    s.center_dir_deg,
-                    s.center_dist_m / cell_m,
-                    s.right_dir_deg,
-                    s.right_dist_m / cell_m,
-                )
-            )
-    sightings = sightings_table(rows)
+    sightings = sightings_table(_sighting_rows(ticks, kept, cell_m))
     _log_what_was_left_out(str(recording.source.get("path")), results, kept, compass)
     source = dict(recording.source)
     source.update(
@@ -174,6 +150,43 @@ def build_run(
         },
     }
     return Run(meta=meta, frames=frames, sightings=sightings)
+
+
+def _tick_s(results: list[FrameResult], options: IngestOptions) -> float:
+    """Seconds per tick: ``options.tick_s``, else the median interval between frames
+    (0.1 s when the frames give no interval)."""
+    if options.tick_s is not None:
+        return float(options.tick_s)
+    stamps = np.asarray([r.t_ns for r in results], dtype=np.int64)
+    diffs = np.diff(stamps)
+    diffs = diffs[diffs > 0]
+    return float(np.median(diffs)) / 1e9 if len(diffs) else 0.1
+
+
+def _sighting_rows(
+    ticks: np.ndarray, kept: list[FrameResult], cell_m: float
+) -> list[tuple[Any, ...]]:
+    """The rows of the sightings table: each kept frame's sightings at its tick, distances
+    in cells."""
+    rows: list[tuple[Any, ...]] = []
+    for tick, result in zip(ticks.tolist(), kept, strict=True):
+        for s in result.sightings:
+            # a goal marker is the goal object itself: id = kind, as in the simulator's runs
+            ident = str(s.marker_id) if s.kind == "landmark" else s.kind
+            rows.append(
+                (
+                    tick,
+                    ident,
+                    s.kind,
+                    s.left_dir_deg,
+                    s.left_dist_m / cell_m,
+                    s.center_dir_deg,
+                    s.center_dist_m / cell_m,
+                    s.right_dir_deg,
+                    s.right_dist_m / cell_m,
+                )
+            )
+    return rows
 
 
 def _log_what_was_left_out(

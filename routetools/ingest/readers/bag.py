@@ -433,18 +433,7 @@ class BagReader(FrameReader):
         wanted = [x for x in wanted if x.msgtype != CAMERA_INFO_TYPE]
         for conn, log_ns, msg in self._messages(wanted + render_info):
             if conn.topic == RENDER_INFO_TOPIC:
-                try:
-                    doc = json.loads(msg.data)
-                except ValueError:
-                    doc = None
-                hints = doc if isinstance(doc, dict) else {}
-                if not isinstance(doc, dict):
-                    logger.warning(
-                        "%s: the message on %s is not a JSON object; its hints "
-                        "(dictionary, marker and cell size) are not used",
-                        self.path,
-                        RENDER_INFO_TOPIC,
-                    )
+                hints = self._render_hints(msg)
                 continue
             stamp = _stamp_ns(msg, log_ns)
             if t.compass is not None and conn.topic == t.compass.topic:
@@ -475,24 +464,8 @@ class BagReader(FrameReader):
             if self.options.start_s is None and self.options.end_s is None
             else None
         )
-        source = {
-            "kind": "bag",
-            "path": str(self.path),
-            "storage": _storage(self.path),
-            "topics": {
-                "camera": self._camera.topic,
-                "camera_type": self._camera.msgtype,
-                "camera_info": t.camera_info.topic if t.camera_info else None,
-                "compass": t.compass.topic if t.compass else None,
-                "compass_type": t.compass.msgtype if t.compass else None,
-                "odom": t.odom.topic if t.odom else None,
-            },
-        }
-        truncated = getattr(self._reader, "truncated_at_byte", None)
-        if truncated is not None:
-            source["truncated_at_byte"] = truncated
         return Recording(
-            source=source,
+            source=self._source(),
             camera=camera,
             headings=Samples(
                 np.asarray(head_t, dtype=np.int64),
@@ -509,6 +482,44 @@ class BagReader(FrameReader):
             frame_count=count,
             hints=hints,
         )
+
+    def _render_hints(self, msg: Any) -> dict[str, Any]:
+        """The renderer's hints (dictionary, marker and cell size) of a message on
+        ``RENDER_INFO_TOPIC``: its JSON object, or none (with a warning)."""
+        try:
+            doc = json.loads(msg.data)
+        except ValueError:
+            doc = None
+        if not isinstance(doc, dict):
+            logger.warning(
+                "%s: the message on %s is not a JSON object; its hints "
+                "(dictionary, marker and cell size) are not used",
+                self.path,
+                RENDER_INFO_TOPIC,
+            )
+            return {}
+        return doc
+
+    def _source(self) -> dict[str, Any]:
+        """Where the recording came from: the bag, its storage and the topics read."""
+        t = self.topics
+        source = {
+            "kind": "bag",
+            "path": str(self.path),
+            "storage": _storage(self.path),
+            "topics": {
+                "camera": self._camera.topic,
+                "camera_type": self._camera.msgtype,
+                "camera_info": t.camera_info.topic if t.camera_info else None,
+                "compass": t.compass.topic if t.compass else None,
+                "compass_type": t.compass.msgtype if t.compass else None,
+                "odom": t.odom.topic if t.odom else None,
+            },
+        }
+        truncated = getattr(self._reader, "truncated_at_byte", None)
+        if truncated is not None:
+            source["truncated_at_byte"] = truncated
+        return source
 
     def frames(self) -> Iterator[FramePayload]:
         """Stream the camera frames of the selected range."""

@@ -362,6 +362,41 @@ def rendered_frames(
         yield image, views
 
 
+def _write_image(sink: BagSink, t: int, image: np.ndarray, options: RenderOptions) -> None:
+    """One frame's image on ``IMAGE_TOPIC``, encoded as ``options`` say."""
+    types = sink.types
+    data, fmt = _encode(image, options)
+    sink.write(
+        IMAGE_TOPIC,
+        "sensor_msgs/msg/CompressedImage",
+        t,
+        types["sensor_msgs/msg/CompressedImage"](
+            header=sink.header(IMAGE_TOPIC, t, "camera_optical"),
+            format=fmt,
+            data=np.frombuffer(data, dtype=np.uint8),
+        ),
+    )
+
+
+def _motion(
+    t_ns: np.ndarray, poses: tuple[np.ndarray, np.ndarray, np.ndarray], i: int, cell_m: float
+) -> tuple[float, float]:
+    """The speed (m/s) and turn rate (rad/s, counter-clockwise) at frame ``i``, from its
+    pose and the next one's (the previous one's at the last frame); ``poses`` holds the
+    frames' ``x``, ``y`` (cells) and ``yaw_deg``."""
+    xs, ys, yaws = poses
+    total = len(t_ns)
+    j = i + 1 if i + 1 < total else i
+    h = i if i + 1 < total else i - 1
+    dt = (t_ns[j] - t_ns[h]) / 1e9 if total > 1 and t_ns[j] > t_ns[h] else 0.0
+    speed = omega = 0.0
+    if dt > 0:
+        speed = math.hypot(xs[j] - xs[h], ys[j] - ys[h]) * cell_m / dt
+        turn = (yaws[j] - yaws[h] + 180.0) % 360.0 - 180.0
+        omega = -math.radians(turn) / dt
+    return speed, omega
+
+
 def render_run(
     run: Run,
     out_path: Path,
@@ -394,29 +429,12 @@ def render_run(
             if i == 0:
                 _write_static(sink, t, camera, options, setup.cell_m)
             drawn += len(views)
-            data, fmt = _encode(image, options)
-            sink.write(
-                IMAGE_TOPIC,
-                "sensor_msgs/msg/CompressedImage",
-                t,
-                types["sensor_msgs/msg/CompressedImage"](
-                    header=sink.header(IMAGE_TOPIC, t, "camera_optical"),
-                    format=fmt,
-                    data=np.frombuffer(data, dtype=np.uint8),
-                ),
-            )
+            _write_image(sink, t, image, options)
             sink.write(
                 CAMERA_INFO_TOPIC, "sensor_msgs/msg/CameraInfo", t, _camera_info(sink, t, camera)
             )
             heading = compass[i] if math.isfinite(compass[i]) else yaws[i]
-            j = i + 1 if i + 1 < total else i
-            h = i if i + 1 < total else i - 1
-            dt = (t_ns[j] - t_ns[h]) / 1e9 if total > 1 and t_ns[j] > t_ns[h] else 0.0
-            speed = omega = 0.0
-            if dt > 0:
-                speed = math.hypot(xs[j] - xs[h], ys[j] - ys[h]) * setup.cell_m / dt
-                turn = (yaws[j] - yaws[h] + 180.0) % 360.0 - 180.0
-                omega = -math.radians(turn) / dt
+            speed, omega = _motion(t_ns, (xs, ys, yaws), i, setup.cell_m)
             sink.write(
                 IMU_TOPIC,
                 "sensor_msgs/msg/Imu",

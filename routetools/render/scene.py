@@ -114,6 +114,35 @@ def _square(centre: np.ndarray, right: np.ndarray, side: float) -> np.ndarray:
     )
 
 
+def _corners(
+    centre: np.ndarray,
+    across: np.ndarray,
+    eye: np.ndarray,
+    axes: tuple[np.ndarray, np.ndarray],
+    k: np.ndarray,
+    marker_size_m: float,
+    quiet_zone: float,
+) -> dict[str, np.ndarray]:
+    """The image corners of a billboard's square with its quiet zone (``quad``) and of its
+    marker (``marker``), seen from ``eye`` with the camera's ``(right, forward)`` axes and
+    intrinsics ``k``; none when a corner is not in front of the camera."""
+    right, forward = axes
+    fx, fy, cx, cy = k[0, 0], k[1, 1], k[0, 2], k[1, 2]
+    corners: dict[str, np.ndarray] = {}
+    for name, side in (
+        ("quad", marker_size_m * (1 + 2 * quiet_zone)),
+        ("marker", marker_size_m),
+    ):
+        pts = _square(centre, across, side) - eye
+        cam_x = pts[:, :2] @ right
+        cam_z = pts[:, :2] @ forward
+        cam_y = -pts[:, 2]
+        if (cam_z <= 0.05).any():
+            return {}
+        corners[name] = np.stack([fx * cam_x / cam_z + cx, fy * cam_y / cam_z + cy], axis=1)
+    return corners
+
+
 def marker_views(
     world: World,
     x_cells: float,
@@ -143,7 +172,6 @@ def marker_views(
     forward = np.array([math.sin(heading), math.cos(heading)])
     right = np.array([math.cos(heading), -math.sin(heading)])
     eye = np.array([x_cells * cell_m, y_cells * cell_m, camera_height_m])
-    fx, fy, cx, cy = k[0, 0], k[1, 1], k[0, 2], k[1, 2]
     views = []
     for index, marker_id, kind, x_lm, y_lm in carriers:
         centre = np.array([x_lm * cell_m, y_lm * cell_m, camera_height_m])
@@ -155,19 +183,7 @@ def marker_views(
             continue
         sight = rel / dist_m
         across = np.array([sight[1], -sight[0], 0.0])
-        corners: dict[str, np.ndarray] = {}
-        for name, side in (
-            ("quad", marker_size_m * (1 + 2 * quiet_zone)),
-            ("marker", marker_size_m),
-        ):
-            pts = _square(centre, across, side) - eye
-            cam_x = pts[:, :2] @ right
-            cam_z = pts[:, :2] @ forward
-            cam_y = -pts[:, 2]
-            if (cam_z <= 0.05).any():
-                corners = {}
-                break
-            corners[name] = np.stack([fx * cam_x / cam_z + cx, fy * cam_y / cam_z + cy], axis=1)
+        corners = _corners(centre, across, eye, (right, forward), k, marker_size_m, quiet_zone)
         if not corners:
             continue
         depth = float(rel @ forward)

@@ -1,6 +1,6 @@
 """The package map of docs/architecture.md, kept: which modules import which.
 
-Three rules, read from the source with ``ast``:
+Four rules, read from the source with ``ast``:
 
 - layering: what each part imports when it is loaded (the module's top level, outside
   ``if TYPE_CHECKING:``) is beneath it in the map; imports inside functions are how a
@@ -9,6 +9,8 @@ Three rules, read from the source with ``ast``:
   and the model (the bottom) imports no other part even inside a function;
 - no stage imports the front end (the package ``routetools``, its API, the pipeline or the
   CLI), even inside a function or for typing only.
+- small parts: no module is over 600 lines and no function over 80, but the ones named in
+  ``LONG_MODULES`` and ``LONG_FUNCTIONS``, each with its reason.
 
 An import is an ``import`` or ``from ... import`` statement (relative ones resolved), a
 ``from P import name`` of a lazy package's name (counted as an import of the module the
@@ -301,3 +303,102 @@ def test_no_stage_imports_the_front_end() -> None:
         if name == "routetools" or part_of(name) in FRONT_END
     ]
     assert offenders == []
+
+
+# -- small parts (issue 23 item 7) ------------------------------------------------------
+
+MAX_MODULE_LINES = 600
+MAX_FUNCTION_LINES = 80
+
+LONG_MODULES = {
+    "api.py": "the front end, which issue 23 item 1 (one front end) rewrites",
+    "sim/tables.py": "table data: the automata's transition tables",
+}
+"""Modules (relative to the package) that may be longer than :data:`MAX_MODULE_LINES`."""
+
+# the front end (api.py, cli/, pipeline.py): issue 23 item 1 makes the commands thin callers
+# of one typed function each
+_FRONT_END = "the front end, which issue 23 item 1 (one front end) rewrites"
+LONG_FUNCTIONS = {
+    "api.py:run_experiment": _FRONT_END,
+    "api.py:run_sensitivity": _FRONT_END,
+    "cli/ingest.py:batch": _FRONT_END,
+    "cli/pipeline.py:register": _FRONT_END,
+    "cli/pipeline.py:register.pipeline": _FRONT_END,
+    "cli/render.py:render": _FRONT_END,
+    "cli/replay.py:register": _FRONT_END,
+    "cli/replay.py:register.replay": _FRONT_END,
+    "cli/scene.py:build": _FRONT_END,
+    "cli/sim.py:experiment_command": _FRONT_END,
+    "cli/sim.py:sensitivity_command": _FRONT_END,
+    "pipeline.py:run_pipeline": _FRONT_END,
+}
+"""Functions (``module:qualified name``) that may be longer than :data:`MAX_FUNCTION_LINES`."""
+
+
+def function_lengths(source: str) -> dict[str, int]:
+    """Lines of every function and method of a module's source (from its ``def`` line to
+    its last line, nested functions included), by qualified name (``Class.method``,
+    ``outer.inner``)."""
+    lengths: dict[str, int] = {}
+
+    def visit(node: ast.AST, prefix: str) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+                name = f"{prefix}{child.name}"
+                if not isinstance(child, ast.ClassDef):
+                    assert child.end_lineno is not None
+                    lengths[name] = child.end_lineno - child.lineno + 1
+                visit(child, f"{name}.")
+            else:
+                visit(child, prefix)
+
+    visit(ast.parse(source), "")
+    return lengths
+
+
+def _sources() -> Iterator[tuple[str, str]]:
+    for path in sorted(PACKAGE.rglob("*.py")):
+        yield path.relative_to(PACKAGE).as_posix(), path.read_text(encoding="utf-8")
+
+
+def test_function_lengths_count_each_def_to_its_last_line() -> None:
+    source = (
+        "class A:\n"
+        "    def method(self):\n"  # 2 lines
+        "        return 1\n"
+        "def outer():\n"  # 5 lines, its inner function's 3 with them
+        "    def inner():\n"
+        "        x = 1\n"
+        "        return x\n"
+        "    return inner\n"
+    )
+    assert function_lengths(source) == {"A.method": 2, "outer": 5, "outer.inner": 3}
+
+
+def test_no_module_is_over_600_lines_but_the_named_ones() -> None:
+    lengths = {name: len(source.splitlines()) for name, source in _sources()}
+    too_long = sorted(
+        f"{name}: {n} lines"
+        for name, n in lengths.items()
+        if n > MAX_MODULE_LINES and name not in LONG_MODULES
+    )
+    assert not too_long, f"split these modules (at most {MAX_MODULE_LINES} lines): {too_long}"
+    stale = sorted(name for name in LONG_MODULES if lengths.get(name, 0) <= MAX_MODULE_LINES)
+    assert not stale, f"no longer too long (or gone), drop them from LONG_MODULES: {stale}"
+
+
+def test_no_function_is_over_80_lines_but_the_named_ones() -> None:
+    lengths = {
+        f"{module}:{name}": n
+        for module, source in _sources()
+        for name, n in function_lengths(source).items()
+    }
+    too_long = sorted(
+        f"{name}: {n} lines"
+        for name, n in lengths.items()
+        if n > MAX_FUNCTION_LINES and name not in LONG_FUNCTIONS
+    )
+    assert not too_long, f"split these functions (at most {MAX_FUNCTION_LINES} lines): {too_long}"
+    stale = sorted(name for name in LONG_FUNCTIONS if lengths.get(name, 0) <= MAX_FUNCTION_LINES)
+    assert not stale, f"no longer too long (or gone), drop them from LONG_FUNCTIONS: {stale}"

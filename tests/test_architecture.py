@@ -8,7 +8,7 @@ Four rules, read from the source with ``ast``:
 - no cycles: counting imports inside functions too, the modules' import graph has no cycle,
   and the model (the bottom) imports no other part even inside a function;
 - no stage imports the front end (the package ``routetools``, its API, the pipeline or the
-  CLI), even inside a function or for typing only.
+  CLI), even inside a function or for typing only;
 - small parts: no module is over 600 lines and no function over 80, but the ones named in
   ``LONG_MODULES`` and ``LONG_FUNCTIONS``, each with its reason.
 

@@ -105,6 +105,7 @@ def file_descriptor_set(message_class: Any) -> bytes:
 
 
 def stamp(message: Any, t_ns: int) -> None:
+    """Set a timestamp message (seconds, nanos) to ``t_ns``."""
     message.seconds, message.nanos = divmod(int(t_ns), 1_000_000_000)
 
 
@@ -116,6 +117,7 @@ def _set_colour(message: Any, rgb: tuple[int, int, int], alpha: float = 1.0) -> 
 def set_pose(
     message: Any, x_m: float, y_m: float, yaw_compass_deg: float, z_m: float = 0.0
 ) -> None:
+    """Set a pose message's position (metres) and orientation (from a compass yaw)."""
     from routetools.ingest.heading import compass_to_enu_yaw_deg, yaw_quaternion
 
     message.position.x, message.position.y, message.position.z = x_m, y_m, z_m

@@ -21,6 +21,7 @@ __all__ = ["experiment_page", "sensitivity_page"]
 
 
 def experiment_page(path: Path, writer: ReportWriter) -> Page:
+    """The report of an experiment directory: Table 1, the ablation, success by world."""
     from routetools.model.outcome import (
         ablation_csv,
         ablation_markdown,
@@ -99,6 +100,7 @@ def _escape(text: str) -> str:
 
 
 def sensitivity_page(path: Path, writer: ReportWriter) -> Page:
+    """The report of a sensitivity study: its table and figure."""
     from routetools.model.outcome import proportion_text
     from routetools.report.sensitivity import plot_sensitivity, proportion_of, read_sensitivity
 

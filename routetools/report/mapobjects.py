@@ -57,6 +57,8 @@ def _draw_obstacle(ax: Axes, obstacle: Disc) -> None:
 
 
 def position_at(frames: pd.DataFrame, tick: int) -> tuple[float, float] | None:
+    """The run's position at ``tick`` (the last frame at or before it; the first before
+    any), None when unknown."""
     ticks = frames["tick"].to_numpy()
     index = int(np.searchsorted(ticks, tick, side="right")) - 1
     if index < 0:

@@ -45,21 +45,26 @@ class ReportWriter:
         self.notes: list[str] = []
 
     def text(self, name: str, data: str) -> None:
+        """Write a text file of the report."""
         (self.tmp / name).write_text(data, encoding="utf-8")
         self.files.append(name)
 
     def figure(self, page: Page, stem: str, caption: str, make: Callable[[], Figure]) -> None:
+        """Save the figure ``make`` draws in every format and show it on ``page``."""
         fig = make()
         written = save_figure(fig, self.tmp, stem, self.formats)
         self.files.extend(p.name for p in written)
         page.figure(stem, caption, self.formats)
 
     def note(self, page: Page, text: str) -> None:
+        """Add a note to ``page`` and to the report's summary."""
         page.note(text)
         self.notes.append(text)
 
 
 def read_json(path: Path, what: str) -> Any:
+    """The JSON document at ``path`` (``what`` names it in messages), a broken one a
+    :class:`ReportError`."""
     try:
         return parse_json(read_text(path, what), str(path))
     except RouteToolsError as err:
@@ -67,6 +72,7 @@ def read_json(path: Path, what: str) -> Any:
 
 
 def optional_route(path: Path, writer: ReportWriter, page: Page) -> Route | None:
+    """The route at ``path``, or None when there is none or it is broken (with a note)."""
     from routetools.io.routefile import load_route
 
     if not path.is_file():
@@ -90,6 +96,7 @@ def without_broken_world(run: Run, writer: ReportWriter, page: Page) -> Run:
 
 
 def route_rows(route: Route) -> list[tuple[object, ...]]:
+    """A route's table rows: scene, ticks, heading, compass, reference and its bypass."""
     from routetools.scene import landmark_label
 
     def reference(scene: Scene) -> str:

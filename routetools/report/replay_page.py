@@ -28,6 +28,7 @@ __all__ = ["replay_page", "sweep_page"]
 
 
 def replay_page(path: Path, writer: ReportWriter) -> Page:
+    """The report of a replay directory: outcome, scenes, timeline and map."""
     from routetools.io.replayfile import read_replay_dir
     from routetools.report.replayplots import plot_replay
 
@@ -151,6 +152,7 @@ def _replay_map(
 
 
 def sweep_page(path: Path, writer: ReportWriter) -> Page:
+    """The report of a replay sweep: its figure and rows."""
     import csv
 
     from routetools.report.sweepplots import plot_sweep

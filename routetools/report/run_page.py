@@ -26,6 +26,8 @@ __all__ = ["run_page"]
 
 
 def run_page(path: Path, writer: ReportWriter) -> Page:
+    """The report of a run directory: what it holds, its outcome and events, its figures
+    and routes."""
     from routetools.io.rundir import read_run
     from routetools.report.runseries import plot_compass, plot_sightings, plot_states
 

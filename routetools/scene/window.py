@@ -46,6 +46,8 @@ def fill_nan(values: np.ndarray) -> np.ndarray:
 
 
 def running_median(values: np.ndarray, window: int) -> np.ndarray:
+    """The running median of ``values`` over ``window`` frames (the ends padded with their own
+    values)."""
     if window <= 1 or values.size < 2:
         return values.copy()
     half = window // 2
@@ -75,6 +77,7 @@ def route_window(
 
 
 def frame_range(run: Run, leg: Leg) -> tuple[int, int]:
+    """Frame index range ``[first, last]`` (inclusive) of ``leg``'s ticks."""
     ticks = run.frames["tick"].to_numpy()
     first = int(np.searchsorted(ticks, leg.first_tick, side="left"))
     last = int(np.searchsorted(ticks, leg.last_tick, side="right")) - 1
@@ -94,6 +97,7 @@ class Window:
     visits: Visits | None = None  # without events: the resource as the scout meets it
 
     def view(self, index: int) -> tuple[Landmark, ...]:
+        """The landmarks seen at frame ``index``."""
         return self.seen.get(int(self.ticks[index]), ())
 
     def resumed(self, index: int) -> bool:
@@ -154,6 +158,8 @@ def heading_of(headings: np.ndarray, start: int, end: int, config: SceneConfig) 
 
 
 def compass_of(compass: np.ndarray, memorise: int, end: int, heading_deg: float) -> float:
+    """A scene's compass reading: the one at its memorised frame, else the first known one
+    before ``end``, else ``heading_deg``."""
     if not math.isnan(compass[memorise]):
         return wrap_heading_deg(float(compass[memorise]))
     later = compass[memorise : max(end, memorise + 1)]
@@ -166,6 +172,8 @@ def compass_of(compass: np.ndarray, memorise: int, end: int, heading_deg: float)
 def with_reference(
     landmarks: tuple[Landmark, ...], index: int, bypass: Bypass
 ) -> tuple[Landmark, ...]:
+    """``landmarks`` with the one at ``index`` the reference (``bypass``) and no other with a
+    bypass."""
     return tuple(
         dataclasses.replace(lm, bypass=bypass if i == index else None)
         for i, lm in enumerate(landmarks)

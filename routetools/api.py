@@ -9,7 +9,7 @@ output without ``force=True``, as the commands do)::
     run = rt.ingest_bag(rt.sample_path("recordings/out.mcap"))
     route = rt.build_route(run)
     back = rt.reverse_route(route)
-    result = rt.replay(route, run)
+    result = rt.replay_route(route, run)
     result.followed, result.reached_goal, result.timeline
 
 Heavy libraries (pandas, OpenCV, matplotlib) are imported by the functions that need them,
@@ -33,11 +33,15 @@ if TYPE_CHECKING:
     import pandas as pd
 
     from routetools.executor import Executor
+    from routetools.export import FoxgloveSummary, FramesSummary
+    from routetools.ingest import IngestOptions
     from routetools.model import Route, Run
     from routetools.model.outcome import RunResult, Table1
     from routetools.model.world import World
-    from routetools.replay import Loss, ReplayResult
+    from routetools.render import RenderOptions, RenderSummary
+    from routetools.replay import Replay, ReplayConfig, Setting, Sweep
     from routetools.report import ReportSummary
+    from routetools.report.compare import CompareSummary
     from routetools.scene import SceneConfig
     from routetools.sim.sensitivity import SensitivityStudy
     from routetools.sim.simulate import SimResult
@@ -47,15 +51,22 @@ PathLike = str | os.PathLike[str]
 __all__ = [
     "Experiment",
     "Replay",
+    "Sweep",
     "build_route",
     "build_routes",
+    "compare",
+    "export_foxglove",
+    "export_frames",
+    "export_tum",
     "ingest_bag",
     "ingest_images",
     "ingest_log",
     "load_route",
     "load_world",
     "read_run",
-    "replay",
+    "render_run",
+    "replay_route",
+    "replay_sweep",
     "reverse_route",
     "run_experiment",
     "run_pipeline",
@@ -86,9 +97,10 @@ def ingest_bag(
     path: PathLike,
     out_dir: PathLike | None = None,
     *,
+    options: IngestOptions | None = None,
     force: bool = False,
     progress: Callable[[int, int | None], None] | None = None,
-    **options: Any,
+    **keywords: Any,
 ) -> Run:
     """Ingest a ROS 1 / ROS 2 bag or an MCAP file into a run, as ``routetools ingest bag``.
 
@@ -96,23 +108,25 @@ def ingest_bag(
         path: a ROS 1 ``.bag``, a ROS 2 bag directory, a ``.db3`` or an ``.mcap`` file.
         out_dir: write the run there too (the returned run then has that ``path``);
             ``None``: nothing is written.
+        options: the ingest options, as an :class:`~routetools.ingest.IngestOptions`.
         force: replace an existing ``out_dir`` that routetools wrote.
         progress: called as ``progress(done, total)`` as frames are detected.
-        options: the command's options by their parameter names (``ids="1-9"``,
+        keywords: or the options by the command's parameter names (``ids="1-9"``,
             ``marker_size=0.1``, ``camera_info=path``, ``jobs=2``, ``start=1.5``...: see
             :data:`routetools.ingest.options.OPTION_KEYWORDS`).
 
     Raises:
         MissingRecordingError: ``path`` (or ``camera_info``) does not exist (also a
             :class:`FileNotFoundError`).
-        IngestError: an unknown option or a bad value (``parameter`` names it), or a
-            recording that cannot be read (no camera, no calibration, a corrupt bag).
+        IngestError: an unknown option or a bad value (``parameter`` names it), options
+            given both ways, or a recording that cannot be read (no camera, no
+            calibration, a corrupt bag).
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
     from routetools.ingest import ingest_bag as ingest
-    from routetools.ingest.options import options_from_keywords
+    from routetools.ingest.options import resolve_options
 
-    settings = options_from_keywords(**options)
+    settings = resolve_options(options, keywords)
     _check_output(out_dir, force, [path, settings.camera_info])
     return _write_ingested(ingest(Path(path), settings, progress), out_dir, force)
 
@@ -122,9 +136,10 @@ def ingest_images(
     camera_info: PathLike,
     out_dir: PathLike | None = None,
     *,
+    options: IngestOptions | None = None,
     force: bool = False,
     progress: Callable[[int, int | None], None] | None = None,
-    **options: Any,
+    **keywords: Any,
 ) -> Run:
     """Ingest a folder of camera frames (in name order) with its calibration file, as
     ``routetools ingest images``.
@@ -134,22 +149,27 @@ def ingest_images(
         camera_info: the calibration (a ROS camera_info YAML or an OpenCV file).
         out_dir: write the run there too (the returned run then has that ``path``);
             ``None``: nothing is written.
+        options: the ingest options, as an :class:`~routetools.ingest.IngestOptions`
+            (its ``camera_info`` is ``camera_info``).
         force: replace an existing ``out_dir`` that routetools wrote.
         progress: called as ``progress(done, total)`` as frames are detected.
-        options: as :func:`ingest_bag`'s; ``timestamps=`` a CSV of ``file,t_s,compass_deg``
-            (without it, frames are 0.1 s apart and the compass is unknown).
+        keywords: or the options as :func:`ingest_bag`'s; ``timestamps=`` a CSV of
+            ``file,t_s,compass_deg`` (without it, frames are 0.1 s apart and the compass
+            is unknown).
 
     Raises:
         MissingRecordingError: the folder, the calibration or the timestamps file does not
             exist (also a :class:`FileNotFoundError`).
-        IngestError: an unknown option or a bad value, an unusable calibration or
-            timestamps file, an unreadable image.
+        IngestError: an unknown option or a bad value, options given both ways, an
+            unusable calibration or timestamps file, an unreadable image.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
     from routetools.ingest import ingest_images as ingest
-    from routetools.ingest.options import options_from_keywords
+    from routetools.ingest.options import resolve_options
 
-    settings = options_from_keywords(camera_info=camera_info, **options)
+    settings = dataclasses.replace(
+        resolve_options(options, keywords), camera_info=Path(camera_info)
+    )
     _check_output(out_dir, force, [path, camera_info, settings.timestamps])
     return _write_ingested(ingest(Path(path), settings, progress), out_dir, force)
 
@@ -239,12 +259,14 @@ def load_world(path: PathLike) -> World:
     return load(Path(path))
 
 
-def _scene_config(config: SceneConfig | PathLike | None) -> SceneConfig:
-    from routetools.scene import SceneConfig, load_scene_config
+def _scene_config(
+    config: SceneConfig | PathLike | None, settings: Mapping[str, str | float] | None = None
+) -> SceneConfig:
+    from routetools.scene import SceneConfig, config_with_overrides, load_scene_config
 
-    if isinstance(config, SceneConfig):
-        return config
-    return load_scene_config(None if config is None else Path(config))
+    if not isinstance(config, SceneConfig):
+        config = load_scene_config(None if config is None else Path(config))
+    return config_with_overrides(config, settings) if settings else config
 
 
 def _run(run: Run | PathLike) -> Run:
@@ -260,6 +282,10 @@ def build_route(
     config: SceneConfig | PathLike | None = None,
     segmentation: str = "scout",
     pass_number: int | None = None,
+    *,
+    settings: Mapping[str, str | float] | None = None,
+    out_path: PathLike | None = None,
+    force: bool = False,
 ) -> Route:
     """The direct route a run shows, as ``routetools scene build``: on the first outbound
     leg that reaches the resource (of pass ``pass_number``, ``--pass``, when given).
@@ -273,17 +299,28 @@ def build_route(
             ``both``.
         pass_number: build the route from this pass (leg, 1-based) of a run with a
             ``pass`` column; ``None``: the first pass that reaches the resource.
+        settings: ``KEY=VALUE`` scene settings over ``config``, as ``--set`` takes them
+            (``{"delta_cells": 6}``).
+        out_path: write the route file there too.
+        force: replace an existing ``out_path``.
 
     Raises:
         SceneError: an unknown segmentation, or a run that shows no route.
         RunFormatError: ``run`` is a path that is no readable run directory.
-        ValidationError: a configuration file with an unknown key or a bad value.
+        ValidationError: a configuration file or setting with an unknown key or a bad value.
+        OutputExistsError: ``out_path`` exists and ``force`` is not given, or it is an input.
     """
+    from routetools.io.routefile import write_route
     from routetools.scene.build import build_route as build
     from routetools.scene.build import check_segmentation
 
     check_segmentation(segmentation)
-    return build(_run(run), _scene_config(config), segmentation, pass_number)
+    scene_config = _scene_config(config, settings)
+    _check_output(out_path, force, [run, config])
+    route = build(_run(run), scene_config, segmentation, pass_number)
+    if out_path is not None:
+        write_route(Path(out_path), route, force=force)
+    return route
 
 
 def build_routes(
@@ -291,24 +328,37 @@ def build_routes(
     config: SceneConfig | PathLike | None = None,
     segmentation: str = "scout",
     pass_number: int | None = None,
+    *,
+    settings: Mapping[str, str | float] | None = None,
+    out_dir: PathLike | None = None,
+    force: bool = False,
 ) -> list[Route]:
     """One direct route per outbound leg that reaches the resource, as ``routetools scene
-    build --all-legs`` (``route-1.json``, ...); when none does, the one :func:`build_route`
-    builds.
+    build --all-legs``; when none does, the one :func:`build_route` builds.
 
     Args:
-        run, config, segmentation, pass_number: as :func:`build_route`'s.
+        run, config, segmentation, pass_number, settings: as :func:`build_route`'s.
+        out_dir: write the routes there too (``route-1.json``, ... and ``summary.json``
+            with each one's pass and ticks).
+        force: replace an existing ``out_dir`` that routetools wrote.
 
     Raises:
         SceneError: an unknown segmentation, or a run that shows no route.
         RunFormatError: ``run`` is a path that is no readable run directory.
-        ValidationError: a configuration file with an unknown key or a bad value.
+        ValidationError: a configuration file or setting with an unknown key or a bad value.
+        OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
+    from routetools.io.routefile import write_legs_dir
     from routetools.scene.build import build_routes as build
     from routetools.scene.build import check_segmentation
 
     check_segmentation(segmentation)
-    return build(_run(run), _scene_config(config), segmentation, pass_number)
+    scene_config = _scene_config(config, settings)
+    _check_output(out_dir, force, [run, config])
+    routes = build(_run(run), scene_config, segmentation, pass_number)
+    if out_dir is not None:
+        write_legs_dir(Path(out_dir), routes, force=force)
+    return routes
 
 
 def reverse_route(
@@ -317,6 +367,9 @@ def reverse_route(
     method: str = "mirror",
     now_tick: int | None = None,
     speed_cells_per_tick: float = 0.5,
+    *,
+    out_path: PathLike | None = None,
+    force: bool = False,
 ) -> Route:
     """The reverse route (back to base) of a direct route, as ``routetools reverse``.
 
@@ -326,77 +379,40 @@ def reverse_route(
         method: ``mirror`` (the paper's mirrored views) or ``predicted`` (the views
             expected where each reverse segment starts).
         now_tick: the model time the return starts (default: the last scene's end).
-        speed_cells_per_tick: the animat's speed, for ``method="predicted"``.
+        speed_cells_per_tick: the animat's speed, for ``method="predicted"`` (0.5: the
+            simulator's calibrated animat).
+        out_path: write the reverse route file there too.
+        force: replace an existing ``out_path``.
 
     Raises:
         ReverseError: an empty or reverse route, or a bad parameter (``parameter`` names
             it).
         FileFormatError, ValidationError: ``route`` is a path to no valid route file.
+        OutputExistsError: ``out_path`` exists and ``force`` is not given, or it is an input.
     """
+    from routetools.io.routefile import write_route
     from routetools.reverse import reverse_route as reverse
 
-    return reverse(
+    _check_output(out_path, force, [route])
+    back = reverse(
         _route(route),
         min_period_ticks=min_period_ticks,
         now_tick=now_tick,
         method=method,
         speed_cells_per_tick=speed_cells_per_tick,
     )
+    if out_path is not None:
+        write_route(Path(out_path), back, force=force)
+    return back
 
 
-@dataclass(frozen=True, slots=True)
-class Replay:
-    """A route followed over a run: the verdicts, and where the replay was written (if it
-    was)."""
-
-    route: Route
-    """The route followed (reversed first when the replay was asked to)."""
-    result: ReplayResult
-    out_dir: Path | None = None
-
-    @property
-    def followed(self) -> bool:
-        """The route led to its goal (its last scene recognised, no loss after it)."""
-        return self.result.followed
-
-    @property
-    def reached_goal(self) -> bool:
-        """The log reached the route's goal, however it got there."""
-        return self.result.reached_goal
-
-    @property
-    def lost(self) -> Loss | None:
-        """Where the route was first lost (``scene``, ``tick``, ``why``), or ``None``."""
-        return self.result.lost
-
-    @property
-    def goal_tick(self) -> int | None:
-        """The tick the goal was reached at, or ``None``."""
-        return self.result.goal_tick
-
-    @property
-    def scenes_recognised(self) -> int:
-        """How many of the route's scenes were recognised."""
-        return self.result.scenes_recognised
-
-    @property
-    def timeline(self) -> pd.DataFrame:
-        """One row per tick replayed: ``tick``, ``scene``, ``score``, ``next_score``,
-        ``verdict``, ``reasons`` (as ``timeline.parquet``)."""
-        return self.result.timeline_frame()
-
-    def document(self) -> dict[str, Any]:
-        """The result as ``outcome.json`` holds it (without the route and settings)."""
-        from routetools.replay import outcome_document
-
-        return outcome_document(self.result)
-
-
-def replay(
+def replay_route(
     route: Route | PathLike,
     run: Run | PathLike,
+    config: ReplayConfig | None = None,
     *,
-    config: SceneConfig | PathLike | None = None,
+    scene_config: SceneConfig | PathLike | None = None,
+    settings: Mapping[str, Setting] | None = None,
     reverse: bool = False,
     pass_number: int | None = None,
     from_tick: int | None = None,
@@ -404,24 +420,31 @@ def replay(
     explain: bool = False,
     out_dir: PathLike | None = None,
     force: bool = False,
+    on_start: Callable[[int], None] | None = None,
     progress: Callable[[int], None] | None = None,
-    **settings: Any,
 ) -> Replay:
-    """Follow a route over a run's logged observations, as ``routetools replay``.
+    """Follow a route over a run's logged observations, as ``routetools replay ROUTE
+    RUN_DIR``.
 
     Args:
         route: the route, or the path of its file.
         run: the run, or the path of its directory.
-        config: the scene configuration (object or file; ``None``: the defaults).
-        reverse: reverse the (direct) route first.
-        pass_number, from_tick, to_tick: pick the frames replayed (a pass of a simulated
-            run, a range of ticks).
-        explain: keep each tick's reasons in the timeline.
+        config: how the route is followed (a :class:`~routetools.replay.ReplayConfig`;
+            ``None``: the defaults).
+        scene_config: the scene configuration (object or file; ``None``: the defaults).
+        settings: ``KEY=VALUE`` settings over both configurations, as ``routetools replay
+            --set`` takes them (``{"lost_after_ticks": 300, "match_threshold": 0.5}``);
+            ``outcome.json`` records them as given.
+        reverse: reverse the (direct) route first (with ``config``'s ``min_period_ticks``,
+            ``reverse_method`` and ``speed_cells_per_tick``).
+        pass_number: replay only this pass (leg, 1-based) of a run with a ``pass`` column.
+        from_tick: the first tick replayed.
+        to_tick: the last tick replayed.
+        explain: keep every relation the matcher checked in the timeline's reasons.
         out_dir: write the replay directory (timeline.parquet, outcome.json, route.json).
         force: replace an existing ``out_dir`` that routetools wrote.
+        on_start: called with the number of frames to replay, before the replay starts.
         progress: called as ``progress(n)`` with the ticks done since its last call.
-        settings: the replay's and matcher's settings, as ``--set KEY=VALUE`` takes them
-            (``lost_after_ticks=300``, ``min_period=30``, ``match_threshold=0.5``...).
 
     Raises:
         ValidationError: an unknown setting or a bad value (``parameter`` names it).
@@ -429,42 +452,134 @@ def replay(
         RunFormatError, FileFormatError: a path to no valid run or route.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
-    from routetools.replay import FrameWindow, ReplayConfig, replay_to_dir, split_overrides
-    from routetools.replay.files import replay_run
-    from routetools.replay.sweep import check_min_period_use
+    from routetools.replay import (
+        FrameWindow,
+        Replay,
+        ReplayConfig,
+        apply_settings,
+        replay_run,
+        replay_to_dir,
+    )
 
-    check_min_period_use(list(settings), reverse)
-    scene_config, replay_config = split_overrides(
-        _scene_config(config), ReplayConfig(), settings, source="the replay settings"
+    scene, replay_config = apply_settings(
+        _scene_config(scene_config), config or ReplayConfig(), settings or {}, reverse=reverse
     )
     window = FrameWindow(pass_number, from_tick, to_tick)
     if out_dir is None:
         followed, result = replay_run(
             _route(route),
             _run(run),
-            scene_config,
+            scene,
             replay_config,
             reverse=reverse,
             window=window,
             explain=explain,
+            on_start=on_start,
             progress=progress,
         )
-    else:
-        _check_output(out_dir, force, [route, run, config])
-        followed, result = replay_to_dir(
-            route,
-            run,
-            out_dir,
-            scene_config,
-            replay_config,
-            reverse=reverse,
-            window=window,
-            overrides=settings,
-            explain=explain,
-            force=force,
-            progress=progress,
-        )
-    return Replay(followed, result, None if out_dir is None else Path(out_dir))
+        return Replay(followed, result)
+    _check_output(out_dir, force, [route, run, scene_config])
+    followed, result = replay_to_dir(
+        route,
+        run,
+        out_dir,
+        scene,
+        replay_config,
+        reverse=reverse,
+        window=window,
+        overrides=settings,
+        explain=explain,
+        force=force,
+        on_start=on_start,
+        progress=progress,
+    )
+    return Replay(followed, result, Path(out_dir))
+
+
+def replay_sweep(
+    route: Route | PathLike,
+    runs: Sequence[PathLike],
+    sweeps: Mapping[str, Sequence[str]],
+    out_dir: PathLike | None = None,
+    *,
+    config: ReplayConfig | None = None,
+    scene_config: SceneConfig | PathLike | None = None,
+    settings: Mapping[str, Setting] | None = None,
+    reverse: bool = False,
+    pass_number: int | None = None,
+    from_tick: int | None = None,
+    to_tick: int | None = None,
+    jobs: int | None = None,
+    executor: Executor | None = None,
+    force: bool = False,
+    progress: Callable[[int], None] | None = None,
+) -> Sweep:
+    """Replay a route for every combination of swept settings on every run, as
+    ``routetools replay ROUTE RUN_DIR... --sweep KEY=V1,V2``: the rows of ``sweep.csv``.
+
+    Args:
+        route: the route (a direct route with ``reverse``, reversed per combination, so
+            that ``min_period`` can be swept), or the path of its file.
+        runs: the run directories (the ``run`` column names them as given).
+        sweeps: each swept key and its values, as ``--sweep`` takes them
+            (``{"delta_cells": ["4", "6"]}``; empty: one combination).
+        out_dir: write the sweep directory (sweep.csv, sweep.json).
+        config, scene_config, settings, reverse: as :func:`replay_route`'s.
+        pass_number, from_tick, to_tick: as :func:`replay_route`'s, for every run.
+        jobs: worker processes (default: every CPU); 1 runs in this process.
+        executor: run on this executor (``routetools.executor``) instead of a local pool.
+        force: replace an existing ``out_dir`` that routetools wrote.
+        progress: called as ``progress(1)`` as each row is done.
+
+    Raises:
+        ValidationError: an unknown setting or a bad value (``parameter`` names it).
+        ReplayError: settings that do not go together, a key both set and swept, frames
+            that select nothing.
+        RunFormatError, FileFormatError: a path to no valid run or route.
+        OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
+    """
+    from routetools.replay import (
+        FrameWindow,
+        ReplayConfig,
+        Sweep,
+        apply_settings,
+        combinations,
+        run_sweep,
+        sweep_csv,
+        sweep_meta,
+        write_sweep_dir,
+    )
+
+    given = settings or {}
+    scene, replay_config = apply_settings(
+        _scene_config(scene_config), config or ReplayConfig(), given, sweeps, reverse
+    )
+    _check_output(out_dir, force, [route, *runs, scene_config])
+    window = FrameWindow(pass_number, from_tick, to_tick)
+    names = [os.fspath(r) for r in runs]
+    rows = run_sweep(
+        _route(route),
+        names,
+        scene,
+        replay_config,
+        sweeps,
+        reverse=reverse,
+        window=window,
+        jobs=jobs,
+        progress=progress,
+        executor=executor,
+    )
+    if out_dir is not None:
+        source = os.fspath(route) if isinstance(route, str | os.PathLike) else None
+        meta = sweep_meta(source, names, reverse, window, given, sweeps, len(rows))
+        write_sweep_dir(Path(out_dir), sweep_csv(list(sweeps), rows), meta, force=force)
+    return Sweep(
+        tuple(sweeps),
+        tuple(rows),
+        tuple(names),
+        len(combinations(sweeps)),
+        None if out_dir is None else Path(out_dir),
+    )
 
 
 def simulate(
@@ -540,6 +655,43 @@ def simulate(
     return result
 
 
+def render_run(
+    run: Run | PathLike,
+    out_path: PathLike,
+    options: RenderOptions | None = None,
+    *,
+    pass_number: int | None = None,
+    force: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> RenderSummary:
+    """Render a simulated run's camera frames (ArUco markers on the landmarks, the resource
+    and the base) into a real bag, as ``routetools sim render``.
+
+    Args:
+        run: a simulated run (its ``meta.world``), or the path of its directory.
+        out_path: the bag: ``X.mcap`` (ROS 2 MCAP), ``X.db3`` or a directory (ROS 2
+            SQLite), ``X.bag`` (ROS 1), as ``options.bag_format`` says.
+        options: a :class:`~routetools.render.RenderOptions` (image size, field of view,
+            dictionary, marker size, image and bag format...; ``None``: the defaults).
+        pass_number: render only the frames of this pass (the run's ``pass`` column).
+        force: replace an existing ``out_path`` that routetools wrote.
+        progress: called as ``progress(done, total)`` as frames are rendered.
+
+    Raises:
+        SimError: a run without a world, or without that pass.
+        RunFormatError: ``run`` is a path that is no readable run directory.
+        OutputExistsError: ``out_path`` exists and ``force`` is not given, or it is an input.
+    """
+    from routetools.render import render_run as render
+    from routetools.render import select_pass
+
+    _check_output(out_path, force, [run])
+    loaded = _run(run)
+    if pass_number is not None:
+        loaded = select_pass(loaded, pass_number)
+    return render(loaded, Path(out_path), options, force=force, progress=progress)
+
+
 @dataclass(frozen=True, slots=True)
 class Experiment:
     """The runs of an experiment (every world, ``runs`` headings each, per combination of
@@ -550,6 +702,8 @@ class Experiment:
     combinations: tuple[tuple[str, str], ...]
     """The (profile, ablation) pairs run; the first is the headline."""
     out_dir: Path | None = None
+    where: tuple[str, ...] = ()
+    """Which worker ran each run, as :attr:`rows` (``routetools.executor``)."""
 
     @property
     def results(self) -> pd.DataFrame:
@@ -614,11 +768,6 @@ class Experiment:
         return document
 
 
-def _names(value: str | Sequence[str]) -> list[str]:
-    parts = value.split(",") if isinstance(value, str) else list(value)
-    return list(dict.fromkeys(p.strip() for p in parts if p.strip()))
-
-
 def run_experiment(
     worlds: Iterable[World | PathLike] | World | PathLike,
     runs: int = 5,
@@ -636,14 +785,15 @@ def run_experiment(
     out_dir: PathLike | None = None,
     keep_runs: bool = False,
     force: bool = False,
-    on_done: Callable[[int], None] | None = None,
+    on_progress: Callable[[int, int], None] | None = None,
+    executor: Executor | None = None,
 ) -> Experiment:
     """Run the paper's experiment, as ``routetools sim experiment``: every world ``runs``
     times (evenly spaced start headings) per profile and ablation.
 
     Args:
         worlds: the worlds, or paths of their files (one, or several).
-        runs: runs per world, with evenly spaced start headings.
+        runs: runs per world (at least 1), with evenly spaced start headings.
         profile: the profiles: a name, a comma-separated list or a list.
         jobs: worker processes (default: every CPU).
         ablation: the ablations of homing, as ``profile``.
@@ -652,24 +802,25 @@ def run_experiment(
         out_dir: write the experiment directory (results.csv, table1.md, ablation.md...).
         keep_runs: also write every run directory under ``out_dir/runs/``.
         force: replace an existing ``out_dir`` that routetools wrote.
-        on_done: called as ``on_done(count)`` as runs finish.
+        on_progress: called as ``on_progress(done, total)`` as runs finish.
+        executor: run on this executor (``routetools.executor``) instead of a local pool.
 
     Raises:
-        SimError: no world, no profile or ablation, an unknown one, or a bad option.
+        SimError: no world, no profile or ablation, an unknown one, fewer than one run, or
+            a bad option.
         FileFormatError, ValidationError: a path to no valid world file.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
     from routetools.model.world import World
     from routetools.sim.config import SimOptions
+    from routetools.sim.experiment import check_runs, write_experiment
     from routetools.sim.experiment import run_experiment as run
-    from routetools.sim.experiment import write_experiment
-    from routetools.sim.profiles import ABLATIONS, PROFILES, check_choice
+    from routetools.sim.profiles import ABLATIONS, PROFILES, choices_of
 
     worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
-    profiles = [check_choice("profile", p, PROFILES) for p in _names(profile)]
-    ablations = [check_choice("ablation", a, ABLATIONS) for a in _names(ablation)]
-    if not profiles or not ablations:
-        raise SimError("an experiment needs at least one profile and one ablation.")
+    profiles = choices_of("profile", profile, PROFILES)
+    ablations = choices_of("ablation", ablation, ABLATIONS)
+    check_runs(runs)
     if not worlds:
         raise SimError("an experiment needs at least one world.")
     combinations = [(p, a) for p in profiles for a in ablations]
@@ -688,6 +839,8 @@ def run_experiment(
         displace_cells=displace_cells,
         base_view_cells=base_view_cells,
     )
+    total = len(loaded) * runs * len(combinations)
+    on_done = None if on_progress is None else (lambda done: on_progress(done, total))
     if out_dir is None:
         result = run(
             loaded,
@@ -697,6 +850,7 @@ def run_experiment(
             world_files=files,
             on_done=on_done,
             combinations=combinations,
+            executor=executor,
         )
     else:
         result = write_experiment(
@@ -710,9 +864,13 @@ def run_experiment(
             force=force,
             on_done=on_done,
             combinations=combinations,
+            executor=executor,
         )
     return Experiment(
-        result.results, tuple(combinations), None if out_dir is None else Path(out_dir)
+        result.results,
+        tuple(combinations),
+        None if out_dir is None else Path(out_dir),
+        result.where,
     )
 
 
@@ -765,11 +923,11 @@ def run_sensitivity(
     """
     from routetools.model.world import World
     from routetools.sim.config import SimOptions
-    from routetools.sim.profiles import ABLATIONS, check_choice
+    from routetools.sim.profiles import ABLATIONS, choices_of
     from routetools.sim.sensitivity import grid, parse_sweeps, write_sensitivity
 
     worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
-    ablations = [check_choice("ablation", a, ABLATIONS) for a in _names(ablation)]
+    ablations = choices_of("ablation", ablation, ABLATIONS)
     grid_of = (
         parse_sweeps(list(sweeps))
         if not isinstance(sweeps, Mapping)
@@ -834,3 +992,172 @@ def write_report(
     wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
     check_output(Path(out_dir), force, [path])
     return write(Path(path), Path(out_dir), wanted, force=force)
+
+
+def compare(
+    inputs: Sequence[PathLike],
+    out_dir: PathLike,
+    formats: str | Sequence[str] = "pdf,png,svg",
+    force: bool = False,
+) -> CompareSummary:
+    """Compare experiments, sweeps or replays against the first, as ``routetools compare``:
+    return rate, full success, route share (or routes followed) with Wilson intervals and
+    Fisher exact p-values; writes ``compare.md``, ``compare.csv``, the figure and
+    ``index.html`` into ``out_dir``.
+
+    Args:
+        inputs: experiment, sweep or replay directories; the first is the reference.
+        out_dir: the comparison directory to create.
+        formats: figure formats (``"pdf,png"`` or a list); PNG always.
+        force: replace an existing ``out_dir`` that routetools wrote.
+
+    Raises:
+        ReportError: an unknown format (``parameter`` names it), no input, or an input that
+            is no experiment, sweep or replay directory.
+        OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
+    """
+    from routetools.report import parse_formats
+    from routetools.report.compare import write_compare
+
+    wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
+    _check_output(out_dir, force, list(inputs))
+    return write_compare([Path(i) for i in inputs], Path(out_dir), wanted, force=force)
+
+
+def _beside(
+    run: Run | PathLike, given: Route | PathLike | None, name: str
+) -> Route | PathLike | None:
+    """``given``, else the route file ``name`` in the run's directory when the run is given
+    by a path and the file is there (ingest and sim write ``route.json``, ``back.json``)."""
+    if given is None and isinstance(run, str | os.PathLike) and (Path(run) / name).is_file():
+        return Path(run) / name
+    return given
+
+
+def export_foxglove(
+    run: Run | PathLike,
+    out_path: PathLike,
+    *,
+    bag: PathLike | None = None,
+    route: Route | PathLike | None = None,
+    back: Route | PathLike | None = None,
+    replay: PathLike | None = None,
+    force: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> FoxgloveSummary:
+    """Write a run as an MCAP file for Foxglove, as ``routetools export foxglove``: camera
+    frames with the sightings drawn, the trajectory, landmarks, the route's scenes and a
+    replay's verdicts (the topics in ``docs/export.md``).
+
+    Args:
+        run: the run, or the path of its directory.
+        out_path: the MCAP file to write.
+        bag: the bag the run was ingested from (its camera frames); ``None`` for a
+            simulated run, whose frames are rendered.
+        route: the memorised (direct) route, or its file; ``None``: ``RUN_DIR/route.json``
+            when ``run`` is a directory that has one.
+        back: the reverse route, or its file; ``None``: ``RUN_DIR/back.json`` likewise.
+        replay: a replay directory whose verdicts become a ``foxglove.Log`` topic.
+        force: replace an existing ``out_path`` that routetools wrote.
+        progress: called as ``progress(done, total)`` as camera frames are written.
+
+    Raises:
+        ExportError: the frames cannot be had (no bag for a recorded run, a bag without
+            them), or the run has no frames.
+        RunFormatError, FileFormatError, ValidationError: a path to no valid run, route or
+            replay directory.
+        OutputExistsError: ``out_path`` exists and ``force`` is not given, or it is an input.
+    """
+    from routetools.export import write_foxglove
+    from routetools.io.replayfile import read_replay_dir
+
+    route = _beside(run, route, "route.json")
+    back = _beside(run, back, "back.json")
+    _check_output(out_path, force, [run, bag, route, back, replay])
+    loaded = _run(run)
+    direct = None if route is None else _route(route)
+    reverse = None if back is None else _route(back)
+    replayed = read_replay_dir(Path(replay)) if replay is not None else None
+    return write_foxglove(
+        loaded,
+        Path(out_path),
+        bag=None if bag is None else Path(bag),
+        route=direct,
+        back=reverse,
+        replay=replayed,
+        force=force,
+        progress=progress,
+    )
+
+
+def export_frames(
+    run: Run | PathLike,
+    out_dir: PathLike,
+    *,
+    bag: PathLike | None = None,
+    every: int = 1,
+    force: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> FramesSummary:
+    """Write a run's camera frames as PNG files with the detected markers drawn (outline,
+    id, distance, edge and centre bearings), as ``routetools export frames``.
+
+    Args:
+        run: the run, or the path of its directory.
+        out_dir: the directory to create (``frame_<tick>.png``, ``meta.json``).
+        bag: the bag the run was ingested from; ``None`` for a simulated run (rendered).
+        every: write every ``every``-th frame.
+        force: replace an existing ``out_dir`` that routetools wrote.
+        progress: called as ``progress(done, total)`` as frames are written.
+
+    Raises:
+        ExportError: the frames cannot be had (no bag for a recorded run, a bag without
+            them).
+        RunFormatError: ``run`` is a path that is no readable run directory.
+        OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
+    """
+    from routetools.export import write_frames
+
+    _check_output(out_dir, force, [run, bag])
+    return write_frames(
+        _run(run),
+        Path(out_dir),
+        bag=None if bag is None else Path(bag),
+        every=every,
+        force=force,
+        progress=progress,
+    )
+
+
+def export_tum(run: Run | PathLike, out_path: PathLike, *, force: bool = False) -> int:
+    """Write a run's trajectory in the TUM format (``t x y z qx qy qz qw``: seconds,
+    metres, the yaw as a quaternion) for evo, as ``routetools export tum``; returns the
+    number of poses written.
+
+    Args:
+        run: the run, or the path of its directory.
+        out_path: the trajectory file to write.
+        force: replace an existing ``out_path`` that routetools wrote.
+
+    Raises:
+        ExportError: a run without poses.
+        RunFormatError: ``run`` is a path that is no readable run directory.
+        OutputExistsError: ``out_path`` exists and ``force`` is not given, or it is an input.
+    """
+    from routetools.export import write_tum
+
+    _check_output(out_path, force, [run])
+    return write_tum(_run(run), Path(out_path), force=force)
+
+
+_STAGE_RECORDS = {"Replay": "routetools.replay.files", "Sweep": "routetools.replay.sweep"}
+"""The results that live with their stage, by the module that defines them."""
+
+
+def __getattr__(name: str) -> object:
+    # a stage's result is imported when first asked for: the replay stage loads pandas
+    if name in _STAGE_RECORDS:
+        import importlib
+
+        return getattr(importlib.import_module(_STAGE_RECORDS[name]), name)
+    raise AttributeError(f"module 'routetools.api' has no attribute {name!r}")

@@ -62,12 +62,6 @@ ALLOWED: dict[str, set[str]] = {
 
 FRONT_END = {"api", "cli", "pipeline"}
 
-# Issue 23 item 1 (one front end) removes these: the pipeline names the API's Replay
-# record, and the callable routetools.replay package forwards to api.replay.
-KNOWN_UPWARD = {
-    ("routetools.pipeline", "routetools.api"),
-    ("routetools.replay", "routetools.api"),
-}
 
 Graph = dict[str, dict[str, int]]
 """module -> {module it imports: the line of the first such import}."""
@@ -250,8 +244,6 @@ def test_the_package_itself_loads_nothing() -> None:
 
 def test_no_import_cycle_even_through_imports_inside_functions() -> None:
     graph = import_graph(PACKAGE, lazy_packages())
-    for source, target in KNOWN_UPWARD:
-        graph[source].pop(target, None)
     edges = list(cycle_edges(graph))
     assert not edges, "import cycles:\n" + "\n".join(edges)
 
@@ -292,16 +284,30 @@ def test_no_stage_imports_the_front_end() -> None:
     package, whose names are the API), the API, the pipeline or the CLI depends on the
     front end above it."""
     graph = import_graph(PACKAGE, lazy_packages(), for_typing=True)
-    # replay/__init__.py makes the module callable (rt.replay(...)) through the package; it
-    # goes when rt.replay_route replaces it (issue 23 item 1)
-    known = {"routetools.replay"}
     offenders = [
         f"{module}:{line} imports {name}"
         for module, imported in sorted(graph.items())
-        if module != "routetools" and part_of(module) not in FRONT_END and module not in known
+        if module != "routetools" and part_of(module) not in FRONT_END
         for name, line in imported.items()
         if name == "routetools" or part_of(name) in FRONT_END
     ]
+    assert offenders == []
+
+
+def test_no_private_typer_imports():
+    """The CLI uses typer's public names (``typer.BadParameter``, ``typer.Exit``...): typer
+    bundles its own click as ``typer._click``, whose layout is typer's to change."""
+    offenders = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module or ""]
+            elif isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            else:
+                continue
+            if any(name.startswith("typer._") or name == "click" for name in names):
+                offenders.append(f"{path.relative_to(PACKAGE).as_posix()}:{node.lineno}")
     assert offenders == []
 
 
@@ -310,16 +316,17 @@ def test_no_stage_imports_the_front_end() -> None:
 MAX_MODULE_LINES = 600
 MAX_FUNCTION_LINES = 80
 
+_FRONT_END = "the front end (api.py, cli/, pipeline.py): issue 23 item 1's, not split here"
+
 LONG_MODULES = {
-    "api.py": "the front end, which issue 23 item 1 (one front end) rewrites",
+    "api.py": _FRONT_END,
     "sim/tables.py": "table data: the automata's transition tables",
 }
 """Modules (relative to the package) that may be longer than :data:`MAX_MODULE_LINES`."""
 
-# the front end (api.py, cli/, pipeline.py): issue 23 item 1 makes the commands thin callers
-# of one typed function each
-_FRONT_END = "the front end, which issue 23 item 1 (one front end) rewrites"
 LONG_FUNCTIONS = {
+    "api.py:replay_route": _FRONT_END,
+    "api.py:replay_sweep": _FRONT_END,
     "api.py:run_experiment": _FRONT_END,
     "api.py:run_sensitivity": _FRONT_END,
     "cli/ingest.py:batch": _FRONT_END,

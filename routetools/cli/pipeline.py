@@ -1,7 +1,7 @@
 """`routetools pipeline`: a recording in, a route, its reverse, their replays and a report out.
 
-The chain itself is :func:`routetools.pipeline.run_pipeline`; this module parses the options
-and prints what it made.
+The chain itself is ``rt.run_pipeline`` (:func:`routetools.pipeline.run_pipeline`); this
+module parses the options and prints what it made.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ def register(app: typer.Typer) -> None:
 
     @app.command()
     def pipeline(
-        recording: Annotated[
+        out_recording: Annotated[
             Path | None,
             typer.Argument(
                 metavar="OUT_RECORDING",
@@ -49,7 +49,7 @@ def register(app: typer.Typer) -> None:
         output: Annotated[Path, typer.Option("--output", "-o", help="Output directory.")] = Path(
             "pipeline-out"
         ),
-        config_path: Annotated[
+        config: Annotated[
             Path | None,
             typer.Option("--config", "-c", help="Scene configuration file (.toml or .yaml)."),
         ] = None,
@@ -75,7 +75,8 @@ def register(app: typer.Typer) -> None:
         With no recording it runs on the bundled sample (a rendered outbound leg and its
         return leg), which is what a newcomer runs first.
         """
-        from routetools.pipeline import run_pipeline, verdict
+        from routetools import api
+        from routetools.pipeline import verdict
 
         with usage_errors():
             options = ingest_cli.build_options(
@@ -98,11 +99,11 @@ def register(app: typer.Typer) -> None:
                     tasks[task] = bar.add_task(task, total=total, **unit)
                 bar.update(tasks[task], completed=done, total=total)
 
-            made = run_pipeline(
-                recording,
+            made = api.run_pipeline(
+                out_recording,
                 back_recording,
                 output,
-                config=config_path,
+                config=config,
                 min_period_ticks=min_period,
                 formats=formats,
                 force=force,

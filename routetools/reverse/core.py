@@ -276,7 +276,7 @@ def reverse_route(
     if now < 0:
         raise ReverseError(Param("now_tick"), f" must be a tick >= 0, got {now}.")
 
-    back, mirrored = _reversed_scenes(
+    back, mirrored, sources = _reversed_scenes(
         route,
         now,
         min_period_ticks,
@@ -292,6 +292,7 @@ def reverse_route(
         "now_tick": last.t_end_tick if now_tick is None else now_tick,
         "direct_scenes": len(route.scenes),
         "kept_scenes": len(back) - 1,
+        "sources": sources,
     }
     if method == "predicted":
         record.update(
@@ -356,9 +357,10 @@ def _reversed_scenes(
     fov_deg: float,
     range_cells: float,
     max_turn_deg: float,
-) -> tuple[list[Scene], int]:
-    """The reverse route's scenes, the base scene last, and how many of them ``predicted``
-    left mirrored (see :func:`reverse_route`)."""
+) -> tuple[list[Scene], int, list[int]]:
+    """The reverse route's scenes, the base scene last; how many of them ``predicted``
+    left mirrored; and the direct scene each kept reverse scene comes from (see
+    :func:`reverse_route`)."""
     last = route.scenes[-1]
     period2 = last.period_ticks
     heading2 = last.heading_deg
@@ -366,12 +368,14 @@ def _reversed_scenes(
     start = points[-1] if points else (0.0, 0.0)  # where the next reverse segment starts
     mirrored = 0
     back: list[Scene] = []
+    sources: list[int] = []  # the direct scene each kept reverse scene comes from
     for i in range(len(route.scenes) - 2, -1, -1):
         line = route.scenes[i]
         heading2 = wrap_heading_deg(heading2 + 180.0)
         heading1, period1 = line.heading_deg, line.period_ticks
         t = now + period2
         if period2 >= min_period_ticks:
+            sources.append(i)
             compass = wrap_heading_deg(line.compass_deg + 180.0)
             landmarks = None
             if method == "predicted":
@@ -412,4 +416,22 @@ def _reversed_scenes(
             landmarks=(Landmark(objects=(BASE_OBJECT,), bypass=Bypass.NONE),),
         )
     )
-    return back, mirrored
+    return back, mirrored, sources
+
+
+def reverse_sources(back: Route) -> tuple[int, ...]:
+    """For each non-base scene of a reverse route (in its order), the index of the direct
+    scene it was made from, as :func:`reverse_route` records it (``meta.reverse.sources``).
+
+    Raises:
+        ReverseError: ``back`` is not a reverse route made by :func:`reverse_route` that
+            records its sources.
+    """
+    record = back.meta.get("reverse") if back.kind is RouteKind.REVERSE else None
+    sources = record.get("sources") if isinstance(record, dict) else None
+    if not isinstance(sources, list) or len(sources) != len(back.scenes) - 1:
+        raise ReverseError(
+            "the route does not record which direct scene each reverse scene comes from "
+            "(meta.reverse.sources); reverse its direct route again with this version."
+        )
+    return tuple(int(i) for i in sources)

@@ -5,8 +5,9 @@ misspelt argument fails at once instead of taking another branch)."""
 from __future__ import annotations
 
 import enum
+from collections.abc import Sequence
 
-from routetools.errors import SimError
+from routetools.errors import Param, SimError
 
 
 class Profile(enum.StrEnum):
@@ -41,6 +42,23 @@ def check_choice(kind: str, value: str, choices: tuple[str, ...]) -> str:
             parameter=kind.replace(" ", "_"),
         )
     return value
+
+
+def choices_of(parameter: str, value: str | Sequence[str], choices: tuple[str, ...]) -> list[str]:
+    """The names of ``value`` (a name, a comma-separated list or a list; in order, no
+    repeats), each one of ``choices``; ``parameter`` names the value in errors.
+
+    Raises:
+        SimError: no name, or one that is not of ``choices``.
+    """
+    parts = value.split(",") if isinstance(value, str) else list(value)
+    names = list(dict.fromkeys(p.strip() for p in parts if p.strip()))
+    if not names:
+        raise SimError(Param(parameter), f" needs at least one of {', '.join(choices)}.")
+    for name in names:
+        if name not in choices:
+            raise SimError(Param(parameter), f" {name!r} is not one of {', '.join(choices)}.")
+    return names
 
 
 class PassKind(enum.StrEnum):

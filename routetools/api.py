@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 from routetools.errors import Param, SimError
 from routetools.io.samples import sample_path
 from routetools.pipeline import run_pipeline
+from routetools.scene.segmentation import DEFAULT_SEGMENTATION, Segmentation, check_segmentation
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -280,7 +281,7 @@ def _route(route: Route | PathLike) -> Route:
 def build_route(
     run: Run | PathLike,
     config: SceneConfig | PathLike | None = None,
-    segmentation: str = "scout",
+    segmentation: Segmentation | str = DEFAULT_SEGMENTATION,
     pass_number: int | None = None,
     *,
     settings: Mapping[str, str | float] | None = None,
@@ -312,9 +313,8 @@ def build_route(
     """
     from routetools.io.routefile import write_route
     from routetools.scene.build import build_route as build
-    from routetools.scene.build import check_segmentation
 
-    check_segmentation(segmentation)
+    segmentation = check_segmentation(segmentation)
     scene_config = _scene_config(config, settings)
     _check_output(out_path, force, [run, config])
     route = build(_run(run), scene_config, segmentation, pass_number)
@@ -326,7 +326,7 @@ def build_route(
 def build_routes(
     run: Run | PathLike,
     config: SceneConfig | PathLike | None = None,
-    segmentation: str = "scout",
+    segmentation: Segmentation | str = DEFAULT_SEGMENTATION,
     pass_number: int | None = None,
     *,
     settings: Mapping[str, str | float] | None = None,
@@ -350,9 +350,8 @@ def build_routes(
     """
     from routetools.io.routefile import write_legs_dir
     from routetools.scene.build import build_routes as build
-    from routetools.scene.build import check_segmentation
 
-    check_segmentation(segmentation)
+    segmentation = check_segmentation(segmentation)
     scene_config = _scene_config(config, settings)
     _check_output(out_dir, force, [run, config])
     routes = build(_run(run), scene_config, segmentation, pass_number)

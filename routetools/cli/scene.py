@@ -45,7 +45,7 @@ def _config(config: Path | None, settings: list[str] | None) -> SceneConfig:
 
 
 def _segmentation(name: str) -> None:
-    from routetools.scene.build import check_segmentation
+    from routetools.scene.segmentation import check_segmentation
 
     check_segmentation(name)
 

@@ -96,7 +96,7 @@ from routetools.scene.segmentation import (
 from routetools.scene.tracks import LandmarkTrack, track_landmarks
 from routetools.scene.window import Window, observe_window
 
-__all__ = ["build_route", "build_routes", "check_segmentation"]
+__all__ = ["build_route", "build_routes"]
 
 
 def build_route(

@@ -247,10 +247,7 @@ def replay_scout(
             frame = visits.detours[goal]
             continue
         view = seen.get(int(ticks[frame]), ())
-        gone = None
-        if out and out[-1].bypass is not Bypass.NONE:  # the previous scene's reference
-            memorised = seen.get(int(ticks[out[-1].frame]), ())[out[-1].index]
-            gone = (frozenset(id_key(obj.id) for obj in memorised.objects), out[-1].bypass)
+        gone = _gone(out[-1], ticks, seen) if out else None
         looks = steady[frame] or visits.resumed(frame)  # after a glimpse, at once
         in_view = resource_index(view)
         if looks and in_view is not None and _joins(ticks, visits, frame, approach, config):
@@ -286,6 +283,15 @@ def replay_scout(
 FLICKER_TICKS = 2
 """A followed landmark back in view within this many ticks was missed by the camera for
 a moment, it did not leave the view."""
+
+
+def _gone(last: Memorised, ticks: np.ndarray, seen: Seen) -> tuple[frozenset[str], Bypass] | None:
+    """The reference of the scene memorised last (its ids and bypass side), which the scout
+    does not take again near by on its other side; ``None`` for a resource scene."""
+    if last.bypass is Bypass.NONE:
+        return None
+    memorised = seen.get(int(ticks[last.frame]), ())[last.index]
+    return frozenset(id_key(obj.id) for obj in memorised.objects), last.bypass
 
 
 @dataclass(frozen=True, slots=True)

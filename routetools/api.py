@@ -28,7 +28,6 @@ from typing import TYPE_CHECKING, Any
 from routetools.errors import Param, SimError
 from routetools.io.samples import sample_path
 from routetools.pipeline import run_pipeline
-from routetools.scene.segmentation import DEFAULT_SEGMENTATION, Segmentation, check_segmentation
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -44,6 +43,7 @@ if TYPE_CHECKING:
     from routetools.report import ReportSummary
     from routetools.report.compare import CompareSummary
     from routetools.scene import SceneConfig
+    from routetools.scene.segmentation import Segmentation
     from routetools.sim.sensitivity import SensitivityStudy
     from routetools.sim.simulate import SimResult
 
@@ -281,7 +281,7 @@ def _route(route: Route | PathLike) -> Route:
 def build_route(
     run: Run | PathLike,
     config: SceneConfig | PathLike | None = None,
-    segmentation: Segmentation | str = DEFAULT_SEGMENTATION,
+    segmentation: Segmentation | str = "scout",
     pass_number: int | None = None,
     *,
     settings: Mapping[str, str | float] | None = None,
@@ -313,6 +313,7 @@ def build_route(
     """
     from routetools.io.routefile import write_route
     from routetools.scene.build import build_route as build
+    from routetools.scene.segmentation import check_segmentation
 
     segmentation = check_segmentation(segmentation)
     scene_config = _scene_config(config, settings)
@@ -326,7 +327,7 @@ def build_route(
 def build_routes(
     run: Run | PathLike,
     config: SceneConfig | PathLike | None = None,
-    segmentation: Segmentation | str = DEFAULT_SEGMENTATION,
+    segmentation: Segmentation | str = "scout",
     pass_number: int | None = None,
     *,
     settings: Mapping[str, str | float] | None = None,
@@ -350,6 +351,7 @@ def build_routes(
     """
     from routetools.io.routefile import write_legs_dir
     from routetools.scene.build import build_routes as build
+    from routetools.scene.segmentation import check_segmentation
 
     segmentation = check_segmentation(segmentation)
     scene_config = _scene_config(config, settings)

@@ -359,3 +359,14 @@ def test_pipeline_and_report_on_the_log(route, tmp_path):
         rt.run_pipeline(LOG, out_dir=tmp_path / "out")
     with pytest.raises(RouteToolsError, match="does not exist"):
         rt.run_pipeline(tmp_path / "missing.mcap", out_dir=tmp_path / "other")
+
+
+def test_the_api_builds_with_the_scene_package_default_segmentation() -> None:
+    import inspect
+
+    from routetools.scene.segmentation import DEFAULT_SEGMENTATION
+
+    for function in (rt.build_route, rt.build_routes):
+        assert (
+            inspect.signature(function).parameters["segmentation"].default == DEFAULT_SEGMENTATION
+        )

@@ -31,6 +31,14 @@ Argument = type[enum.StrEnum] | str | None
 :data:`AUTOMATON_NAME`."""
 
 
+class RowTag(enum.StrEnum):
+    """What a table row is for (:attr:`Transition.tags`)."""
+
+    BY_SCENES = "by-scenes"
+    """Homing follows the reverse route by a scene of it that matches the view: the rows
+    that ``no-reverse-route`` removes."""
+
+
 class Level(enum.IntEnum):
     """The three levels of the paper's control system."""
 
@@ -41,12 +49,15 @@ class Level(enum.IntEnum):
 
 @dataclass(frozen=True, slots=True)
 class Transition:
-    """One row: in ``state``, when ``condition`` holds, do ``actions``, go to ``next_state``."""
+    """One row: in ``state``, when ``condition`` holds, do ``actions``, go to ``next_state``.
+    ``tags`` say what the row is for, so that an ablation selects rows by them
+    (:class:`RowTag`); they change nothing in how the row runs."""
 
     state: str
     condition: str
     next_state: str
     actions: tuple[str, ...] = ()
+    tags: frozenset[RowTag] = frozenset()
 
 
 @dataclass(frozen=True, slots=True)

@@ -18,10 +18,11 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from routetools.sim.automata import ANY_STATE, SAME_STATE, Automaton, Level, Transition
+from routetools.sim.automata import ANY_STATE, SAME_STATE, Automaton, Level, RowTag, Transition
 from routetools.sim.choices import ABLATIONS
 
 T = Transition
+_BY_SCENES = frozenset({RowTag.BY_SCENES})
 
 # -- level 1 ---------------------------------------------------------------------------
 
@@ -286,6 +287,7 @@ PAPER_FORAGE = Automaton(
             "back_scene_in_leg",
             "homing_go",
             ("keep_match:near", "follow_match", *_P_GO),
+            tags=_BY_SCENES,
         ),
         T(
             "homing_leg",
@@ -300,6 +302,7 @@ PAPER_FORAGE = Automaton(
             "back_scene_matched",
             "homing_go",
             ("keep_match:near", "follow_match", *_P_GO),
+            tags=_BY_SCENES,
         ),
         T("homing_match", "always", "homing_scan", ("set_search:back", "start:search_landmark")),
         T("homing_scan", "sub_done", "homing_go", ("follow_match", *_P_GO)),
@@ -335,6 +338,7 @@ PAPER_FORAGE = Automaton(
             "later_back_scene_matched",
             "homing_go",
             ("keep_match:later", "follow_match", *_P_GO),
+            tags=_BY_SCENES,
         ),
         T("homing_fallback", "sub_finished", "homing_look", _P_LOOK),
         T("homing_look", "sub_done", "homing_final", _P_TO_BASE),
@@ -350,6 +354,7 @@ PAPER_FORAGE = Automaton(
             "later_back_scene_matched",
             "homing_go",
             ("keep_match:later", "follow_match", *_P_GO),
+            tags=_BY_SCENES,
         ),
         T("homing_onward", "sub_finished", "homing_look", _P_LOOK),
         T("homing_final", "at_base", "at_base", _REACHED_BASE),
@@ -479,6 +484,7 @@ ODOMETRY_FORAGE = Automaton(
             "back_scene_matched",
             "homing_go",
             ("keep_match:near", "follow_match", "start:go_around_landmark"),
+            tags=_BY_SCENES,
         ),
         T("homing_match", "always", "homing_scan", ("set_search:back", "start:search_landmark")),
         T("homing_scan", "sub_done", "homing_go", ("follow_match", "start:go_around_landmark")),
@@ -491,6 +497,7 @@ ODOMETRY_FORAGE = Automaton(
             "later_back_scene_matched",
             "homing_go",
             ("keep_match:later", "follow_match", "start:go_around_landmark"),
+            tags=_BY_SCENES,
         ),
         T(
             "homing_vector",
@@ -515,6 +522,7 @@ ODOMETRY_FORAGE = Automaton(
             "later_back_scene_matched",
             "homing_go",
             ("keep_match:later", "follow_match", "start:go_around_landmark"),
+            tags=_BY_SCENES,
         ),
         T(
             "homing_spiral",
@@ -585,6 +593,10 @@ ODOMETRY_AUTOMATA: dict[str, Automaton] = {
 }
 """The ``odometry`` profile's automata by name, the behaviour first."""
 
+_BOOKKEEPING = frozenset({"event", "end_pass", "close_scene", "begin_pass"})
+"""The actions (by name) that record a pass and its events: a homing pass that
+``no-reverse-route`` starts on the fallback keeps them and drops the rest."""
+
 _FALLBACK_ENTRY = {"paper": "homing_fallback", "odometry": "homing_vector"}
 _FIRST_HOMING = {"paper": "homing_leg", "odometry": "homing_orient"}
 
@@ -600,14 +612,10 @@ def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict
         # every homing pass begins with the fallback; no reverse-route scene is followed
         start = ("start_leg:fallback", "start:move_on_heading") if profile == "paper" else _TO_HOME
         for row in forage.transitions:
-            if "back_scene" in row.condition:
+            if RowTag.BY_SCENES in row.tags:
                 continue
             if row.next_state == _FIRST_HOMING[profile] and row.state != row.next_state:
-                keep = tuple(
-                    a
-                    for a in row.actions
-                    if a.startswith(("event:", "end_pass", "close_scene", "begin"))
-                )
+                keep = tuple(a for a in row.actions if a.split(":")[0] in _BOOKKEEPING)
                 row = T(row.state, row.condition, fallback, (*keep, *start))
             rows.append(row)
     elif ablation == "no-fallback":
@@ -631,6 +639,7 @@ def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict
                 "later_back_scene_matched",
                 "homing_go",
                 ("keep_match:later", "follow_match", "start:go_around_landmark"),
+                tags=_BY_SCENES,
             ),
             T("homing_stranded", "sub_finished", SAME_STATE, stranded),
         ]

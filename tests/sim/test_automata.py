@@ -6,7 +6,7 @@ import pytest
 from typer.testing import CliRunner
 
 from routetools.cli.main import app
-from routetools.sim.automata import Automaton, Level, Machine, Transition, table_problems
+from routetools.sim.automata import Automaton, Level, Machine, RowTag, Transition, table_problems
 from routetools.sim.profiles import (
     ABLATIONS,
     PROFILES,
@@ -68,6 +68,25 @@ def test_ablations_take_rows_out():
             "homing_stranded"
         }
         assert reachable(full) & fallback == fallback - {"homing_stranded"}
+
+
+SCENE_CONDITIONS = {"back_scene_in_leg", "back_scene_matched", "later_back_scene_matched"}
+"""The conditions that match a scene of the reverse route (by name, independently of the
+tags the tables carry)."""
+
+
+def condition_names(condition: str) -> set[str]:
+    return {part.lstrip("!") for part in condition.split("&")}
+
+
+def test_the_rows_that_follow_the_reverse_route_are_tagged_and_no_others():
+    # no-reverse-route removes the rows tagged BY_SCENES: each row that matches a reverse
+    # scene must carry the tag (a new such row without it would survive the ablation)
+    for tables in (PAPER_AUTOMATA, ODOMETRY_AUTOMATA):
+        for automaton in tables.values():
+            for row in automaton.transitions:
+                by_scene = bool(condition_names(row.condition) & SCENE_CONDITIONS)
+                assert (RowTag.BY_SCENES in row.tags) == by_scene, (automaton.name, row)
 
 
 def reachable(automaton):

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from routetools.model import Edge, Landmark, ObjectKind, Scene, wrap_dir_deg
 from routetools.scene.config import SceneConfig
@@ -279,6 +279,16 @@ def match_scene(
     return best
 
 
+@dataclass(slots=True)
+class _Why:
+    """What a match says of itself: the failures that reject it, and its reasons (the
+    per-relation details only when ``explaining``; the verdict and the failures always)."""
+
+    explaining: bool
+    reasons: list[str] = field(default_factory=list)
+    failures: list[str] = field(default_factory=list)
+
+
 def _evaluate(
     memorised: Scene,
     mem: list[_View],
@@ -290,15 +300,12 @@ def _evaluate(
     config: SceneConfig,
     explain: bool,
 ) -> MatchResult:
-    reasons: list[str] = []
-    failures: list[str] = []
+    why = _Why(explain)
     matched_pairs = [(i, j) for i, j in enumerate(assignment) if j is not None]
     reference_index = assignment[ref] if ref is not None else None
-    presence, clutter = _presence(
-        mem, obs, ref, assignment, similarity, matched_pairs, explain, reasons, failures
-    )
-    order, relations = _relations(mem, obs, matched_pairs, config, explain, reasons, failures)
-    categories = _categories(mem, obs, matched_pairs, config, explain, reasons)
+    presence, clutter = _presence(mem, obs, ref, assignment, similarity, matched_pairs, why)
+    order, relations = _relations(mem, obs, matched_pairs, config, why)
+    categories = _categories(mem, obs, matched_pairs, config, why)
     terms: list[tuple[str, float, float]] = [
         ("presence", presence, config.weight_presence),
         ("clutter", clutter, config.weight_clutter),
@@ -306,7 +313,7 @@ def _evaluate(
         ("relations", relations, config.weight_relations),
         ("categories", categories, config.weight_categories),
     ]
-    compass = _compass(compass_deg, memorised.compass_deg, config, explain, reasons, failures)
+    compass = _compass(compass_deg, memorised.compass_deg, config, why)
     if compass is not None:
         terms.append(("compass", compass, config.weight_compass))
 
@@ -314,18 +321,18 @@ def _evaluate(
     score = sum(v * w for _, v, w in terms) / total_weight if total_weight > 0 else 0.0
     score = min(1.0, max(0.0, score))
     if score < config.match_threshold:
-        failures.append(f"score {score:.2f} below threshold {config.match_threshold:g}")
-    matched = not failures
+        why.failures.append(f"score {score:.2f} below threshold {config.match_threshold:g}")
+    matched = not why.failures
     if matched:
-        reasons.append(f"matched: score {score:.2f} >= threshold {config.match_threshold:g}")
+        why.reasons.append(f"matched: score {score:.2f} >= threshold {config.match_threshold:g}")
     else:
-        reasons.append(f"not matched: {'; '.join(failures)}")
+        why.reasons.append(f"not matched: {'; '.join(why.failures)}")
     return MatchResult(
         matched=matched,
         score=score,
         correspondence=tuple(enumerate(assignment)),
         reference_index=reference_index,
-        reasons=tuple(reasons),
+        reasons=tuple(why.reasons),
         terms=tuple((name, value) for name, value, _ in terms),
     )
 
@@ -337,29 +344,27 @@ def _presence(
     assignment: list[int | None],
     similarity: list[list[float]],
     matched_pairs: list[tuple[int, int]],
-    explain: bool,
-    reasons: list[str],
-    failures: list[str],
+    why: _Why,
 ) -> tuple[float, float]:
     """Presence (the memorised landmarks found, by similarity) and clutter (the share of
     what is seen that the scene holds); the reference landmark must be found."""
     if ref is None:
-        failures.append("the memorised scene has no reference landmark")
+        why.failures.append("the memorised scene has no reference landmark")
     elif assignment[ref] is None:
-        failures.append(f"reference landmark {mem[ref].label} not found")
-    if explain:
+        why.failures.append(f"reference landmark {mem[ref].label} not found")
+    if why.explaining:
         for i, j in enumerate(assignment):
             what = "reference landmark" if i == ref else "landmark"
             if j is None:
                 if i != ref:
-                    reasons.append(f"{what} {mem[i].label} not seen")
+                    why.reasons.append(f"{what} {mem[i].label} not seen")
             else:
                 partial = "" if similarity[i][j] >= 1.0 else f" (similarity {similarity[i][j]:.2f})"
-                reasons.append(f"{what} {mem[i].label} found as observed #{j}{partial}")
+                why.reasons.append(f"{what} {mem[i].label} found as observed #{j}{partial}")
         used = {j for _, j in matched_pairs}
         for j, view in enumerate(obs):
             if j not in used:
-                reasons.append(f"observed #{j} {view.label} is not in the memorised scene")
+                why.reasons.append(f"observed #{j} {view.label} is not in the memorised scene")
     m = len(mem)
     presence = sum(similarity[i][j] for i, j in matched_pairs) / m if m else 0.0
     extra = len(obs) - len(matched_pairs)
@@ -372,9 +377,7 @@ def _relations(
     obs: list[_View],
     matched_pairs: list[tuple[int, int]],
     config: SceneConfig,
-    explain: bool,
-    reasons: list[str],
-    failures: list[str],
+    why: _Why,
 ) -> tuple[float, float]:
     """Pairwise relations of the matched landmarks: left-of / right-of (the order) and
     nearer / farther; each the share of pairs that held (1 when there is no pair)."""
@@ -396,11 +399,11 @@ def _relations(
             mem_side = "left" if mem_diff >= 0 else "right"
             if ok:
                 order_held += 1
-                if explain:
-                    reasons.append(f"order {a_i.label} {mem_side} of {a_k.label} held")
+                if why.explaining:
+                    why.reasons.append(f"order {a_i.label} {mem_side} of {a_k.label} held")
             else:
                 obs_side = "left" if obs_diff >= 0 else "right"
-                reasons.append(
+                why.reasons.append(
                     f"order {a_i.label} {mem_side} of {a_k.label} failed: observed #{j} is "
                     f"{obs_side} of #{h} (swapped left-right)"
                 )
@@ -409,20 +412,20 @@ def _relations(
             obs_rel = _sign(q_j.dist_index - q_h.dist_index)
             if mem_rel * obs_rel >= 0:
                 rel_held += 1
-            elif explain:
+            elif why.explaining:
                 word = "nearer" if mem_rel < 0 else "farther"
-                reasons.append(
+                why.reasons.append(
                     f"nearer/farther failed: memorised {a_i.label} {word} than {a_k.label}, "
                     f"observed the other way round"
                 )
     order_violations = order_pairs - order_held
     if order_violations > config.max_order_violations:
-        failures.append(
+        why.failures.append(
             f"{order_violations} left-right order violation{'s' if order_violations != 1 else ''}"
             f" (at most {config.max_order_violations} allowed)"
         )
-    if explain and rel_pairs:
-        reasons.append(f"nearer/farther: {rel_held} of {rel_pairs} pairs held")
+    if why.explaining and rel_pairs:
+        why.reasons.append(f"nearer/farther: {rel_held} of {rel_pairs} pairs held")
     order = order_held / order_pairs if order_pairs else 1.0
     relations = rel_held / rel_pairs if rel_pairs else 1.0
     return order, relations
@@ -433,8 +436,7 @@ def _categories(
     obs: list[_View],
     matched_pairs: list[tuple[int, int]],
     config: SceneConfig,
-    explain: bool,
-    reasons: list[str],
+    why: _Why,
 ) -> float:
     """How far each matched landmark moved on the direction and distance scales (0 steps:
     1, 4 or more: 0), averaged."""
@@ -446,8 +448,8 @@ def _categories(
             continue
         moved = _direction_steps(a.dir_index, b.dir_index) + abs(a.dist_index - b.dist_index)
         steps.append(max(0.0, 1.0 - moved / 4.0))
-        if explain and moved:
-            reasons.append(
+        if why.explaining and moved:
+            why.reasons.append(
                 f"landmark {mem[i].label}: memorised {config.direction_category(a.dir_deg)}, "
                 f"{config.distance_category(a.dist_cells)}; observed "
                 f"{config.direction_category(b.dir_deg)}, {config.distance_category(b.dist_cells)}"
@@ -459,15 +461,13 @@ def _compass(
     now: float | None,
     then: float | None,
     config: SceneConfig,
-    explain: bool,
-    reasons: list[str],
-    failures: list[str],
+    why: _Why,
 ) -> float | None:
     """The compass term (``None`` when either reading is unknown: not checked); a reading
     beyond the tolerance fails the match."""
     if now is None or then is None or _is_unknown(now) or _is_unknown(then):
         side = "observed" if _is_unknown(now) else "memorised"
-        reasons.append(f"compass unknown ({side} reading missing), not checked")
+        why.reasons.append(f"compass unknown ({side} reading missing), not checked")
         return None
     diff = abs(wrap_dir_deg(now - then))
     within = diff <= config.compass_tolerance_deg
@@ -476,10 +476,10 @@ def _compass(
         f"{'within' if within else 'beyond'} tolerance {config.compass_tolerance_deg:g}"
     )
     if within:
-        if explain:
-            reasons.append(text)
+        if why.explaining:
+            why.reasons.append(text)
     else:
-        failures.append(text)
+        why.failures.append(text)
     return 1.0 - diff / 180.0
 
 

@@ -32,26 +32,46 @@ K0_CASES = [
 ]
 
 
+# Six decimals: NumPy's vectorised sin, cos and exp differ in the last bit from one CPU to
+# another (AVX-512 or not), so full-precision text is the same run only on the same machine.
+# Rounded, a last-bit difference shows only for a value within 1e-15 of a rounding edge.
+DIGITS = 6
+
+
 def _sha(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _as_before(back):
-    """A reverse route without ``meta.reverse.sources``, which reverse routes record since
-    issue 23 (the fingerprints were made before): the rest must be the same bytes."""
-    reverse = {k: v for k, v in back.meta["reverse"].items() if k != "sources"}
-    return replace(back, meta={**back.meta, "reverse": reverse})
+def _rounded(value: object) -> object:
+    """A JSON value with its floats rounded to DIGITS, without ``sources`` (which reverse
+    routes record since issue 23; the fingerprints were made before)."""
+    if isinstance(value, float):
+        return round(value, DIGITS) + 0.0  # + 0.0: no "-0.0"
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items() if k != "sources"}
+    if isinstance(value, list):
+        return [_rounded(v) for v in value]
+    return value
+
+
+def _json(document: object) -> str:
+    return json.dumps(_rounded(document), sort_keys=True)
+
+
+def _route_sha(route) -> str | None:
+    return _sha(_json(json.loads(dumps_route(route)))) if route else None
 
 
 def fingerprint(result) -> dict:
-    """What a run produced, hashed from its full-precision text (no file writer involved)."""
+    """What a run produced, hashed from its text with floats rounded to DIGITS (no file
+    writer involved)."""
     o = result.outcome
     return {
-        "frames": _sha(result.frames.to_csv(index=False)),
-        "sightings": _sha(result.sightings.to_csv(index=False)),
-        "events": _sha("\n".join(json.dumps(e.document(), sort_keys=True) for e in result.events)),
-        "direct": _sha(dumps_route(result.direct)) if result.direct else None,
-        "back": _sha(dumps_route(_as_before(result.back))) if result.back else None,
+        "frames": _sha(result.frames.round(DIGITS).to_csv(index=False)),
+        "sightings": _sha(result.sightings.round(DIGITS).to_csv(index=False)),
+        "events": _sha("\n".join(_json(e.document()) for e in result.events)),
+        "direct": _route_sha(result.direct),
+        "back": _route_sha(result.back),
         "outcome": [
             o.passes,
             o.round_trips,
@@ -68,7 +88,8 @@ def fingerprint(result) -> dict:
 @pytest.mark.parametrize(("name", "seed", "heading", "profile"), K0_CASES)
 def test_noise_scale_zero_is_the_ideal_animat_of_before(name, seed, heading, profile) -> None:
     """k0_fingerprints.json was made by the simulator of 2026-12-22 before the error model
-    existed (commit 2e7865d); noise scale 0 must give the very same run."""
+    existed (commit 2e7865d, with this file's fingerprint); noise scale 0 must give the very
+    same run."""
     expected = json.loads((Path(__file__).parent / "k0_fingerprints.json").read_text())
     world = load_world(WORLDS / f"{name}.yaml")
     options = SimOptions(seed=seed, heading_deg=heading, profile=profile, noise_scale=0.0)

@@ -9,7 +9,7 @@ from routetools.errors import SceneError
 from routetools.model import Bypass, Scene
 from routetools.scene.config import SceneConfig
 from routetools.scene.scout import memorised_at_once, replay_scout
-from routetools.scene.segmentation import ReferenceRecord
+from routetools.scene.segmentation import ReferenceRecord, ReferenceRule
 from routetools.scene.window import Window, compass_of, heading_of, running_median, with_reference
 
 __all__ = ["scout_scenes"]
@@ -70,7 +70,9 @@ def scout_scenes(
         references.append(
             ReferenceRecord(
                 len(references),
-                "goal" if scene.bypass is Bypass.NONE else "choose_reference",
+                ReferenceRule.GOAL
+                if scene.bypass is Bypass.NONE
+                else ReferenceRule.CHOOSE_REFERENCE,
                 tuple(obj.id for obj in landmarks[scene.index].objects),
                 scene.bypass,
             )

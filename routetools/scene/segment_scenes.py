@@ -25,7 +25,7 @@ from routetools.scene.scout import (
     side_of,
 )
 from routetools.scene.segment_passing import approached_in, seen_again
-from routetools.scene.segmentation import ReferenceRecord
+from routetools.scene.segmentation import ReferenceRecord, ReferenceRule
 from routetools.scene.tracks import LandmarkTrack
 from routetools.scene.window import Window, compass_of, heading_of, with_reference
 
@@ -210,20 +210,23 @@ def _scene(
         # the scene is memorised where the scout would see its reference
         memorise, index, bypass = reference
         landmarks = window.view(memorise)
-        rule = "closest"
+        rule = ReferenceRule.CLOSEST
     else:
         frame_ticks = [int(t) for t in window.ticks[memorise : end_index + 1]]
         keep = list(range(len(landmarks)))
         if tracks is not None:
             keep = open_indices(landmarks, float(window.headings[memorise]), left, config)
-        index, bypass, rule = _choose_passed(
+        chosen = _choose_passed(
             tuple(landmarks[i] for i in keep),
             frame_ticks,
             window.seen,
             config,
             closest_first=tracks is None,
         )
-        index = None if index is None else keep[index]
+        index = None
+        if chosen is not None:
+            position, bypass, rule = chosen
+            index = keep[position]
     if index is None:
         used = [i for ref in references for i in ref.ids]
         if tracks is None:
@@ -238,9 +241,9 @@ def _scene(
                     break
         if index is None:
             index = choose_reference(landmarks, config, goal_kind=None)
-        rule = "choose_reference"
+        rule = ReferenceRule.CHOOSE_REFERENCE
         if index is None:
-            index, rule = 0, "first"
+            index, rule = 0, ReferenceRule.FIRST
         where = landmark_bearing(landmarks[index])
         bypass = side_of(where.dir_deg) if where is not None else Bypass.LEFT
     assert bypass is not None
@@ -274,7 +277,7 @@ def _goal_scene(
     references.append(
         ReferenceRecord(
             len(references),
-            "goal",
+            ReferenceRule.GOAL,
             tuple(obj.id for obj in landmarks[goal_index].objects),
             Bypass.NONE,
         )
@@ -294,8 +297,9 @@ def _choose_passed(
     seen: dict[int, tuple[Landmark, ...]],
     config: SceneConfig,
     closest_first: bool = True,
-) -> tuple[int | None, Bypass | None, str]:
-    """The landmark the run shows being gone around, its bypass side, and the rule that chose.
+) -> tuple[int, Bypass, ReferenceRule] | None:
+    """The landmark the run shows being gone around, its bypass side, and the rule that chose
+    it; ``None`` when none was.
 
     With ``closest_first``: of the landmarks approached (distance fallen by
     ``APPROACH_CELLS``) to within "close", the one that came closest (rule ``closest``).
@@ -341,14 +345,14 @@ def _choose_passed(
             approached.append((nearest, index, side_of(nearest_dir)))
     if close and closest_first:
         _, index, side = min(close)
-        return index, side, "closest"
+        return index, side, ReferenceRule.CLOSEST
     if passed:
         _, _, index, side = min(passed)
-        return index, side, "passed"
+        return index, side, ReferenceRule.PASSED
     if approached:
         _, index, side = min(approached)
-        return index, side, "approached"
-    return None, None, "none"
+        return index, side, ReferenceRule.APPROACHED
+    return None
 
 
 @dataclass(slots=True)

@@ -57,14 +57,30 @@ def check_segmentation(segmentation: str) -> Segmentation:
     return Segmentation(segmentation)
 
 
+class ReferenceRule(enum.StrEnum):
+    """The rule that chose a built scene's reference (``meta.references[].rule``)."""
+
+    GOAL = "goal"
+    """The goal's scene: the resource is the reference."""
+    CLOSEST = "closest"
+    """The landmark the robot came closest to (a track, or the run's nearest approach)."""
+    PASSED = "passed"
+    """The landmark that left the view at the side after it was approached."""
+    APPROACHED = "approached"
+    """The landmark that was approached by at least Delta."""
+    CHOOSE_REFERENCE = "choose_reference"
+    """The scout's choice of a reference in view (method.md)."""
+    FIRST = "first"
+    """No rule chose one: the first landmark in view."""
+
+
 @dataclass(frozen=True, slots=True)
 class ReferenceRecord:
     """The reference a built route's scene was given: the scene's index, the rule that
-    chose it (``goal``, ``closest``, ``passed``, ``approached``, ``choose_reference`` or
-    ``first``), the reference's object ids and its bypass side."""
+    chose it, the reference's object ids and its bypass side."""
 
     scene: int
-    rule: str
+    rule: ReferenceRule
     ids: tuple[ObjectId, ...]
     bypass: Bypass
 
@@ -72,7 +88,7 @@ class ReferenceRecord:
         """The record as the route's ``meta.references`` holds it."""
         return {
             "scene": self.scene,
-            "rule": self.rule,
+            "rule": self.rule.value,
             "ids": list(self.ids),
             "bypass": self.bypass.value,
         }

@@ -60,7 +60,13 @@ from routetools.model import Route, Run
 from routetools.model.outcome import RunResult, table1
 from routetools.model.world import World
 from routetools.replay import ReplayConfig, replay_route, select_frames
-from routetools.reverse import REVERSE_METHODS, landmark_point, reverse_route, reverse_sources
+from routetools.reverse import (
+    ReverseMethod,
+    landmark_point,
+    method_named,
+    reverse_route,
+    reverse_sources,
+)
 from routetools.scene import default_scene_config, landmark_label
 from routetools.scene.build import build_route
 from routetools.scene.segmentation import DEFAULT_SEGMENTATION, SEGMENTATIONS
@@ -120,7 +126,7 @@ def _pass_of(result, kind: str, found: bool) -> int | None:
 
 def predicted_options(world: World) -> dict[str, float]:
     """The animat's speed (cells per tick), field of view and locator range, as
-    ``reverse_route(..., method="predicted")`` takes them."""
+    ``Predicted`` takes them."""
     animat = world.animat
     return {
         "speed_cells_per_tick": animat.speed_cells_per_tick,
@@ -304,8 +310,7 @@ def compare_reverse(cases: Sequence[Case], method: str) -> ReverseCount:
             case.scout,
             min_period_ticks=min_period,
             now_tick=int(case.homing.frames["tick"].iloc[0]),
-            method=method,
-            **case.animat,
+            method=method_named(method, **case.animat),
         )
         result = replay_route(back, case.homing, config, replay_config)
         seen = {r.scene for r in result.recognised}
@@ -380,7 +385,7 @@ def report_reverse(by_method: dict[str, list[Case]]) -> None:
     )
     print("|---|---|---|---|---|")
     for homed, cases in by_method.items():
-        for method in REVERSE_METHODS:
+        for method in ReverseMethod:
             n = compare_reverse(cases, method)
             print(
                 f"| {homed} | {method} | {n.runs} | {n.recognised}/{n.scenes} "

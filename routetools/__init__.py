@@ -3,8 +3,9 @@
 ``import routetools as rt`` gives the stages as functions (:mod:`routetools.api`):
 ``rt.ingest_bag``, ``rt.build_route``, ``rt.reverse_route``, ``rt.replay_route``,
 ``rt.simulate``, ``rt.run_experiment``, ``rt.run_pipeline``, ``rt.write_report``,
-``rt.compare``, ``rt.export_foxglove``... Each name is imported when first used, so
-``import routetools`` itself costs nothing.
+``rt.compare``, ``rt.export_foxglove``..., and the records they take (``rt.Mirror()`` and
+``rt.Predicted(speed_cells_per_tick=0.5)``, ``rt.reverse_route``'s methods). Each name is
+imported when first used, so ``import routetools`` itself costs nothing.
 """
 
 from __future__ import annotations
@@ -15,7 +16,11 @@ TYPE_CHECKING = False  # (not typing's: importing typing alone costs more than t
 
 __all__ = [
     "Experiment",
+    "Method",
+    "Mirror",
+    "Predicted",
     "Replay",
+    "ReverseMethod",
     "Sweep",
     "__version__",
     "build_route",
@@ -52,7 +57,11 @@ API_NAMES = frozenset(__all__) - {"__version__"}
 if TYPE_CHECKING:
     from routetools.api import (
         Experiment,
+        Method,
+        Mirror,
+        Predicted,
         Replay,
+        ReverseMethod,
         Sweep,
         build_route,
         build_routes,

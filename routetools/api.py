@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING, Any
 from routetools.errors import Param, SimError
 from routetools.io.samples import sample_path
 from routetools.pipeline import run_pipeline
+from routetools.reverse.method import Method, Mirror, Predicted, ReverseMethod
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -51,7 +52,11 @@ PathLike = str | os.PathLike[str]
 
 __all__ = [
     "Experiment",
+    "Method",
+    "Mirror",
+    "Predicted",
     "Replay",
+    "ReverseMethod",
     "Sweep",
     "build_route",
     "build_routes",
@@ -365,9 +370,8 @@ def build_routes(
 def reverse_route(
     route: Route | PathLike,
     min_period_ticks: int = 50,
-    method: str = "mirror",
+    method: Method = Mirror(),
     now_tick: int | None = None,
-    speed_cells_per_tick: float = 0.5,
     *,
     out_path: PathLike | None = None,
     force: bool = False,
@@ -377,11 +381,10 @@ def reverse_route(
     Args:
         route: the direct route, or the path of its file.
         min_period_ticks: reverse scenes whose assigned period is shorter are skipped.
-        method: ``mirror`` (the paper's mirrored views) or ``predicted`` (the views
-            expected where each reverse segment starts).
+        method: ``Mirror()`` (the paper's mirrored views) or ``Predicted(...)`` (the views
+            expected where each reverse segment starts, from the animat's speed: by default
+            0.5 cells per tick, the simulator's calibrated animat).
         now_tick: the model time the return starts (default: the last scene's end).
-        speed_cells_per_tick: the animat's speed, for ``method="predicted"`` (0.5: the
-            simulator's calibrated animat).
         out_path: write the reverse route file there too.
         force: replace an existing ``out_path``.
 
@@ -395,13 +398,7 @@ def reverse_route(
     from routetools.reverse import reverse_route as reverse
 
     _check_output(out_path, force, [route])
-    back = reverse(
-        _route(route),
-        min_period_ticks=min_period_ticks,
-        now_tick=now_tick,
-        method=method,
-        speed_cells_per_tick=speed_cells_per_tick,
-    )
+    back = reverse(_route(route), min_period_ticks, now_tick, method=method)
     if out_path is not None:
         write_route(Path(out_path), back, force=force)
     return back

@@ -326,16 +326,14 @@ def _ingest(
 
 def _routes(run: Run, scene_config: SceneConfig, min_period_ticks: int) -> dict[str, Route]:
     """The direct route of the outbound run and its two reverse routes, by file name."""
-    from routetools.reverse import reverse_route
+    from routetools.reverse import Mirror, Predicted, reverse_route
     from routetools.scene.build import build_route
 
     direct = build_route(run, scene_config)
     return {
         "route.json": direct,
-        "back.json": reverse_route(direct, min_period_ticks=min_period_ticks),
-        "back-predicted.json": reverse_route(
-            direct, min_period_ticks=min_period_ticks, method="predicted"
-        ),
+        "back.json": reverse_route(direct, min_period_ticks, method=Mirror()),
+        "back-predicted.json": reverse_route(direct, min_period_ticks, method=Predicted()),
     }
 
 

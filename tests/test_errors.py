@@ -106,10 +106,10 @@ def test_a_library_call_names_the_parameter(make, parameter, message):
 
 def test_reverse_route_names_its_keywords():
     from routetools.api import load_route, sample_path
-    from routetools.reverse import reverse_route
+    from routetools.reverse import Predicted, reverse_route
 
     route = load_route(sample_path("route.json"))
-    err = _raised(lambda: reverse_route(route, method="predicted", speed_cells_per_tick=0.0))
+    err = _raised(lambda: Predicted(speed_cells_per_tick=0.0))
     assert isinstance(err, ReverseError) and err.parameter == "speed_cells_per_tick"
     err = _raised(lambda: reverse_route(route, now_tick=-1))
     assert err.parameter == "now_tick" and str(err) == "now_tick must be a tick >= 0, got -1."

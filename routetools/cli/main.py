@@ -15,6 +15,7 @@ from routetools.cli.common import (
     FORCE_OPTION,
     JSON_OPTION,
     RouteToolsGroup,
+    UsageProblem,
     counted,
     finite_positive,
     json_to_stdout,
@@ -126,25 +127,31 @@ def reverse(
         ),
     ] = "mirror",
     speed: Annotated[
-        float,
+        float | None,
         typer.Option(
-            help="With --method predicted: the animat's speed, cells per tick.",
+            help="With --method predicted: the animat's speed, cells per tick [default: 0.5].",
             callback=finite_positive,
         ),
-    ] = 0.5,
+    ] = None,
     force: bool = FORCE_OPTION,
     json_output: bool = JSON_OPTION,
 ) -> None:
     """Compute the reverse route (back to base) of a direct route."""
-    from routetools import api
-
     json_to_stdout(json_output, output)
+    if method == "mirror" and speed is not None:
+        raise UsageProblem(
+            "--speed applies only with --method predicted (a mirrored view walks no "
+            "distance); add --method predicted or drop --speed."
+        )
+    from routetools import api
+    from routetools.reverse import method_named
+
+    predicted = {} if speed is None else {"speed_cells_per_tick": speed}
     back = api.reverse_route(
         route,
         min_period_ticks=min_period,
-        method=method,
+        method=method_named(method, **predicted),
         now_tick=now,
-        speed_cells_per_tick=speed,
         out_path=None if output == "-" else output,
         force=force,
     )

@@ -19,7 +19,9 @@ from routetools.errors import Param, ReplayError, ValidationError
 from routetools.reverse import (
     DEFAULT_MIN_PERIOD_TICKS,
     DEFAULT_SPEED_CELLS_PER_TICK,
-    REVERSE_METHODS,
+    Method,
+    ReverseMethod,
+    method_named,
 )
 from routetools.scene import SceneConfig, config_with_overrides
 from routetools.scene.config import field_names as scene_field_names
@@ -81,10 +83,15 @@ class ReplayConfig:
         if problems:
             raise ValidationError("the replay configuration", problems)
 
+    def reversal_method(self) -> Method:
+        """How ``--reverse`` makes the reverse scenes: ``reverse_method``, at
+        ``speed_cells_per_tick`` when it is ``predicted``."""
+        return method_named(self.reverse_method, speed_cells_per_tick=self.speed_cells_per_tick)
+
 
 _INT_FIELDS = ("lost_after_ticks", "passed_gap_ticks", "min_period_ticks")
 _BOOL_FIELDS = ("goal_events", "stop_at_loss")
-_CHOICE_FIELDS: dict[str, tuple[str, ...]] = {"reverse_method": REVERSE_METHODS}
+_CHOICE_FIELDS: dict[str, tuple[str, ...]] = {"reverse_method": tuple(ReverseMethod)}
 REVERSE_KEYS = ("min_period_ticks", "reverse_method", "speed_cells_per_tick")
 """Settings that apply only when the replay reverses the route itself (``--reverse``)."""
 KEY_ALIASES: dict[str, str] = {"min_period": "min_period_ticks"}

@@ -131,12 +131,7 @@ def prepare_route(route: Route, reverse: bool, config: ReplayConfig) -> Route:
             Param("reverse", True),
             " to replay it as it is.",
         )
-    return reverse_route(
-        route,
-        min_period_ticks=config.min_period_ticks,
-        method=config.reverse_method,
-        speed_cells_per_tick=config.speed_cells_per_tick,
-    )
+    return reverse_route(route, config.min_period_ticks, method=config.reversal_method())
 
 
 @functools.lru_cache(maxsize=4)

@@ -3,8 +3,6 @@
 from routetools.reverse.core import (
     BASE_OBJECT,
     DEFAULT_MIN_PERIOD_TICKS,
-    DEFAULT_SPEED_CELLS_PER_TICK,
-    REVERSE_METHODS,
     landmark_point,
     mirror_landmark,
     mirror_landmarks,
@@ -13,13 +11,25 @@ from routetools.reverse.core import (
     reverse_sources,
     route_positions,
 )
+from routetools.reverse.method import (
+    DEFAULT_SPEED_CELLS_PER_TICK,
+    Method,
+    Mirror,
+    Predicted,
+    ReverseMethod,
+    method_named,
+)
 
 __all__ = [
     "BASE_OBJECT",
     "DEFAULT_MIN_PERIOD_TICKS",
     "DEFAULT_SPEED_CELLS_PER_TICK",
-    "REVERSE_METHODS",
+    "Method",
+    "Mirror",
+    "Predicted",
+    "ReverseMethod",
     "landmark_point",
+    "method_named",
     "mirror_landmark",
     "mirror_landmarks",
     "predicted_landmarks",

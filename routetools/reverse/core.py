@@ -1,30 +1,30 @@
 """The reverse-route algorithm of ``method.md`` as a pure function.
 
-Two ways to make a reverse scene from a direct one (``method``):
+Two ways to make a reverse scene from a direct one (``method``, see
+:mod:`routetools.reverse.method`):
 
-- ``mirror`` (the paper's): the direct scene's landmarks mirrored left to right, bypass
-  sides swapped, compass turned by 180 degrees;
-- ``predicted`` (beyond the paper): the view expected where the reverse segment *starts*.
-  The direct route is laid out by dead reckoning from its own data (scene ``j`` memorised
-  at ``P_j``; ``P_{j+1} = P_j + speed * period_j`` along ``heading_j``; the route ends at
-  ``P_L``), and so is the walk home: the first reverse segment starts at ``P_L``, and each
-  starts where the one before ends, ``speed * period`` along its heading (the animat walks
-  each kept reverse segment; the segments of skipped scenes are not walked). There the
-  animat walks on the segment's heading and is expected to face that scene's reference
-  landmark, turned from the heading by at most ``max_turn_deg`` (default 30, the matcher's
-  compass tolerance: the scene can match while the animat walks). Every edge point of the
-  direct scene's objects (bearing relative to its compass reading, distance) is placed in
-  that layout and seen again from there; objects whose centre falls outside the field of
-  view or beyond the locator's range are dropped, landmarks with no object left are
-  dropped, and the rest are ordered left to right. When the reference is not in view there,
-  the view is predicted from the first point of the reverse segment (in steps of 2 cells)
-  where it is. The reference keeps its landmark (but a scene whose reference is the
-  resource, a glimpse the scout memorised on the way, takes its landmark nearest where the
-  reverse segment starts: the way home goes around no resource); its bypass side is the
+- ``mirror`` (the paper's, :class:`Mirror`): the direct scene's landmarks mirrored left
+  to right, bypass sides swapped, compass turned by 180 degrees;
+- ``predicted`` (beyond the paper, :class:`Predicted`): the view expected where the reverse
+  segment *starts*. The direct route is laid out by dead reckoning from its own data (scene
+  ``j`` memorised at ``P_j``; ``P_{j+1} = P_j + speed * period_j`` along ``heading_j``; the
+  route ends at ``P_L``), and so is the walk home: the first reverse segment starts at
+  ``P_L``, and each starts where the one before ends, ``speed * period`` along its heading
+  (the animat walks each kept reverse segment; the segments of skipped scenes are not
+  walked). There the animat walks on the segment's heading and is expected to face that
+  scene's reference landmark, turned from the heading by at most ``max_turn_deg`` (default
+  30, the matcher's compass tolerance: the scene can match while the animat walks). Every
+  edge point of the direct scene's objects (bearing relative to its compass reading,
+  distance) is placed in that layout and seen again from there; objects whose centre falls
+  outside the field of view or beyond the locator's range are dropped, landmarks with no
+  object left are dropped, and the rest are ordered left to right. When the reference is not
+  in view there, the view is predicted from the first point of the reverse segment (in steps
+  of 2 cells) where it is. The reference keeps its landmark (but a scene whose reference is
+  the resource, a glimpse the scout memorised on the way, takes its landmark nearest where
+  the reverse segment starts: the way home goes around no resource); its bypass side is the
   side of the movement direction where it lies (on the right -> kept on the right ->
-  ``left``). The
-  scene's compass reading is the facing. When the reference is out of view all along the
-  segment, that scene is mirrored instead (``meta.reverse.mirrored_scenes``).
+  ``left``). The scene's compass reading is the facing. When the reference is out of view
+  all along the segment, that scene is mirrored instead (``meta.reverse.mirrored_scenes``).
 """
 
 from __future__ import annotations
@@ -46,19 +46,9 @@ from routetools.model import (
     wrap_dir_deg,
     wrap_heading_deg,
 )
+from routetools.reverse.method import Method, Mirror, Predicted
 
 DEFAULT_MIN_PERIOD_TICKS = 50
-
-REVERSE_METHODS = ("mirror", "predicted")
-"""How reverse scenes are made: the paper's mirrored view, or the predicted one."""
-
-DEFAULT_MAX_TURN_DEG = 30.0
-"""``predicted``: how far the expected facing may turn from the reverse segment's heading
-towards the reference (the scene matcher's default compass tolerance)."""
-
-DEFAULT_SPEED_CELLS_PER_TICK = 0.5
-"""The simulator's calibrated animat speed (the world format's default): the default of
-``predicted``'s dead reckoning."""
 
 BASE_OBJECT = SceneObject(id="base", kind=ObjectKind.BASE, left=None, center=None, right=None)
 
@@ -206,24 +196,24 @@ def _predict(
     start: Point,
     heading_deg: float,
     length_cells: float,
-    fov_deg: float,
-    range_cells: float,
-    max_turn_deg: float,
+    predicted: Predicted,
 ) -> tuple[tuple[Landmark, ...] | None, float]:
     """The predicted view of ``line`` (memorised at ``origin``) for a reverse segment from
-    ``start`` on ``heading_deg``, facing the reference as far as ``max_turn_deg`` from the
-    heading allows: where the segment starts, or as soon after (every 2 cells) as the
-    reference is in view; and the facing. ``None`` when the reference is never in view."""
+    ``start`` on ``heading_deg``, facing the reference as far as ``predicted.max_turn_deg``
+    from the heading allows: where the segment starts, or as soon after (every 2 cells) as
+    the reference is in view; and the facing. ``None`` when the reference is never in
+    view."""
     target = landmark_point(line, line.reference, origin)
     if target is None:
         return None, heading_deg
     for step in range(0, max(1, math.ceil(length_cells)) + 1, 2):
         viewer = _ahead(start, heading_deg, min(step, length_cells))
         towards = math.degrees(math.atan2(target[0] - viewer[0], target[1] - viewer[1]))
-        turn = max(-max_turn_deg, min(max_turn_deg, wrap_dir_deg(towards - heading_deg)))
+        max_turn = predicted.max_turn_deg
+        turn = max(-max_turn, min(max_turn, wrap_dir_deg(towards - heading_deg)))
         facing = heading_deg + turn
         landmarks = predicted_landmarks(
-            line, origin, viewer, facing, fov_deg, range_cells, heading_deg
+            line, origin, viewer, facing, predicted.fov_deg, predicted.range_cells, heading_deg
         )
         if landmarks is not None:
             return landmarks, facing
@@ -235,11 +225,7 @@ def reverse_route(
     min_period_ticks: int = DEFAULT_MIN_PERIOD_TICKS,
     now_tick: int | None = None,
     *,
-    method: str = "mirror",
-    speed_cells_per_tick: float = DEFAULT_SPEED_CELLS_PER_TICK,
-    fov_deg: float = 120.0,
-    range_cells: float = 60.0,
-    max_turn_deg: float = DEFAULT_MAX_TURN_DEG,
+    method: Method = Mirror(),
 ) -> Route:
     """Compute the reverse route (home to base) of a direct route.
 
@@ -253,89 +239,36 @@ def reverse_route(
         route: a direct route with at least one scene.
         min_period_ticks: scenes whose assigned period is shorter than this are skipped.
         now_tick: the model time the return starts at; default ``t_end`` of the last scene.
-        method: ``mirror`` (the paper's) or ``predicted`` (the view expected where each
-            reverse segment starts, see the module docstring).
-        speed_cells_per_tick: with ``predicted``, the animat's speed (cells per tick) that
-            turns the segments' periods into distances.
-        fov_deg: with ``predicted``, the field of view; landmarks expected outside it are
-            dropped.
-        range_cells: with ``predicted``, the locator's range; landmarks expected farther are
-            dropped, and when the reference is, the view is predicted from where, along the
-            reverse segment, it first comes within range.
-        max_turn_deg: with ``predicted``, how far the expected facing may turn from the
-            reverse segment's heading towards the reference.
+        method: :class:`Mirror` (the paper's) or :class:`Predicted` (the view expected where
+            each reverse segment starts, see the module docstring), with its parameters.
 
     Raises:
         ReverseError: the route is empty, already a reverse route, or a parameter is bad.
     """
-    _check_arguments(
-        route, min_period_ticks, method, speed_cells_per_tick, fov_deg, range_cells, max_turn_deg
-    )
+    _check_arguments(route, min_period_ticks)
     last = route.scenes[-1]
     now = last.t_end_tick if now_tick is None else now_tick
     if now < 0:
         raise ReverseError(Param("now_tick"), f" must be a tick >= 0, got {now}.")
 
-    back, mirrored, sources = _reversed_scenes(
-        route,
-        now,
-        min_period_ticks,
-        method,
-        speed_cells_per_tick,
-        fov_deg,
-        range_cells,
-        max_turn_deg,
-    )
+    back, mirrored, sources = _reversed_scenes(route, now, min_period_ticks, method)
     record: dict[str, object] = {
-        "method": method,
+        "method": method.name.value,
         "min_period_ticks": min_period_ticks,
         "now_tick": last.t_end_tick if now_tick is None else now_tick,
         "direct_scenes": len(route.scenes),
         "kept_scenes": len(back) - 1,
         "sources": sources,
     }
-    if method == "predicted":
-        record.update(
-            speed_cells_per_tick=speed_cells_per_tick,
-            fov_deg=fov_deg,
-            range_cells=range_cells,
-            max_turn_deg=max_turn_deg,
-            mirrored_scenes=mirrored,
-        )
+    if isinstance(method, Predicted):
+        record.update(dataclasses.asdict(method), mirrored_scenes=mirrored)
     meta = {**route.meta, "reverse": record}
     return Route(kind=RouteKind.REVERSE, goal=Goal.BASE, scenes=tuple(back), meta=meta)
 
 
-def _check_arguments(
-    route: Route,
-    min_period_ticks: int,
-    method: str,
-    speed_cells_per_tick: float,
-    fov_deg: float,
-    range_cells: float,
-    max_turn_deg: float,
-) -> None:
+def _check_arguments(route: Route, min_period_ticks: int) -> None:
     """Raise :class:`ReverseError` unless :func:`reverse_route` can reverse ``route`` with
-    these arguments."""
-    if method not in REVERSE_METHODS:
-        raise ReverseError(
-            Param("method"), f" must be one of {', '.join(REVERSE_METHODS)}, got {method!r}."
-        )
-    if not (speed_cells_per_tick > 0 and math.isfinite(speed_cells_per_tick)):
-        raise ReverseError(
-            Param("speed_cells_per_tick"),
-            f" must be a number of cells per tick > 0, got {speed_cells_per_tick!r}.",
-        )
-    if not 0 < fov_deg <= 360:
-        raise ReverseError(Param("fov_deg"), f" must be in (0, 360] degrees, got {fov_deg!r}.")
-    if not range_cells > 0:
-        raise ReverseError(
-            Param("range_cells"), f" must be a number of cells > 0, got {range_cells!r}."
-        )
-    if not 0 <= max_turn_deg <= 180:
-        raise ReverseError(
-            Param("max_turn_deg"), f" must be in [0, 180] degrees, got {max_turn_deg!r}."
-        )
+    ``min_period_ticks`` (a method checks its own parameters)."""
     if route.kind is not RouteKind.DIRECT:
         raise ReverseError(
             "this route is already a reverse route; reverse the direct route it came from."
@@ -349,14 +282,7 @@ def _check_arguments(
 
 
 def _reversed_scenes(
-    route: Route,
-    now: int,
-    min_period_ticks: int,
-    method: str,
-    speed_cells_per_tick: float,
-    fov_deg: float,
-    range_cells: float,
-    max_turn_deg: float,
+    route: Route, now: int, min_period_ticks: int, method: Method
 ) -> tuple[list[Scene], int, list[int]]:
     """The reverse route's scenes, the base scene last; how many of them ``predicted``
     left mirrored; and the direct scene each kept reverse scene comes from (see
@@ -364,7 +290,8 @@ def _reversed_scenes(
     last = route.scenes[-1]
     period2 = last.period_ticks
     heading2 = last.heading_deg
-    points = route_positions(route, speed_cells_per_tick) if method == "predicted" else []
+    predicted = method if isinstance(method, Predicted) else None
+    points = [] if predicted is None else route_positions(route, predicted.speed_cells_per_tick)
     start = points[-1] if points else (0.0, 0.0)  # where the next reverse segment starts
     mirrored = 0
     back: list[Scene] = []
@@ -378,17 +305,15 @@ def _reversed_scenes(
             sources.append(i)
             compass = wrap_heading_deg(line.compass_deg + 180.0)
             landmarks = None
-            if method == "predicted":
-                length = speed_cells_per_tick * period2
+            if predicted is not None:
+                length = predicted.speed_cells_per_tick * period2
                 landmarks, facing = _predict(
                     _landmark_reference(line, points[i], start),
                     points[i],
                     start,
                     heading2,
                     length,
-                    fov_deg,
-                    range_cells,
-                    max_turn_deg,
+                    predicted,
                 )
                 start = _ahead(start, heading2, length)
                 if landmarks is None:

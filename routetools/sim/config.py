@@ -7,7 +7,7 @@ from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from routetools.errors import Param, SimError
-from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS
+from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS, Method, ReverseMethod, method_named
 from routetools.sim.choices import ABLATIONS, PROFILES, Ablation, Profile, check_choice
 from routetools.sim.robot import RobotErrors
 
@@ -130,8 +130,6 @@ class SimOptions:
     (with noise scale 0: as far as the locator reaches)."""
 
     def __post_init__(self) -> None:
-        from routetools.reverse import REVERSE_METHODS
-
         if not isinstance(self.seed, int) or self.seed < 0:
             raise SimError(Param("seed"), f" must be an integer >= 0, got {self.seed!r}.")
         if not 0 <= self.heading_deg < 360:
@@ -156,17 +154,17 @@ class SimOptions:
         # the choices as enums (equal to their names: documents and tables read the same)
         object.__setattr__(self, "profile", Profile(self.profile))
         object.__setattr__(self, "ablation", Ablation(self.ablation))
-        check_choice("reverse method", self.reverse_method, REVERSE_METHODS)
+        check_choice("reverse method", self.reverse_method, tuple(ReverseMethod))
 
-    def reverse_options(self, animat: AnimatConfig) -> dict[str, Any]:
-        """The keyword arguments of ``reverse_route`` for these options and ``animat``."""
-        return {
-            "min_period_ticks": self.control.min_period_ticks,
-            "method": self.reverse_method,
-            "speed_cells_per_tick": animat.speed_cells_per_tick,
-            "fov_deg": animat.fov_deg,
-            "range_cells": animat.range_cells,
-        }
+    def reverse_method_for(self, animat: AnimatConfig) -> Method:
+        """Homing's reverse method for ``animat``: ``predicted`` expects the views of its
+        speed, field of view and range."""
+        return method_named(
+            self.reverse_method,
+            speed_cells_per_tick=animat.speed_cells_per_tick,
+            fov_deg=animat.fov_deg,
+            range_cells=animat.range_cells,
+        )
 
     def document(self) -> dict[str, Any]:
         """The options as a plain dict (for ``meta.json``)."""

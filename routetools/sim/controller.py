@@ -101,7 +101,7 @@ class BaseController(Movement):
         self.turn_rate = world.animat.turn_deg_per_tick
         self.speed = world.animat.speed_cells_per_tick
         self.fov_half_deg = world.animat.fov_deg / 2.0
-        self.reverse_options = options.reverse_options(world.animat)
+        self.reverse_method = options.reverse_method_for(world.animat)
         self.view = View(field_, scene_config)
         self.id_strings = field_.id_strings
         self.record_events = record_events
@@ -217,7 +217,9 @@ class BaseController(Movement):
             mem.back = (
                 None
                 if source is None
-                else reverse_route(source, now_tick=self.tick, **self.reverse_options)
+                else reverse_route(
+                    source, self.cc.min_period_ticks, self.tick, method=self.reverse_method
+                )
             )
             mem.back_index = 0
             mem.lost = 0

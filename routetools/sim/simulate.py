@@ -217,7 +217,11 @@ def _result(
     mem = controller.mem
     direct = mem.direct
     back = (
-        reverse_route(direct, **options.reverse_options(world.animat))
+        reverse_route(
+            direct,
+            options.control.min_period_ticks,
+            method=options.reverse_method_for(world.animat),
+        )
         if direct is not None
         else None
     )

@@ -55,7 +55,7 @@ def test_a_library_error_reads_with_the_command_flag():
     from routetools.errors import ReverseError
 
     with pytest.raises(ReverseError) as caught:
-        rt.reverse_route(ROUTE, method="predicted", speed_cells_per_tick=0.0)
+        rt.Predicted(speed_cells_per_tick=0.0)
     reverse = _all_commands()[("reverse",)]
     assert (
         str(caught.value) == "speed_cells_per_tick must be a number of cells per tick > 0, got 0.0."

@@ -75,6 +75,8 @@ def commands() -> dict[tuple[str, ...], Any]:
 def _plain(value: object) -> object:
     if isinstance(value, os.PathLike):
         return os.fspath(value)
+    if isinstance(value, rt.Mirror | rt.Predicted):  # a reverse method: by its name
+        return value.name.value
     if isinstance(value, Enum):
         return value.value
     return value
@@ -135,16 +137,15 @@ def test_the_render_options_default_to_the_library_options(commands):
     assert render_options(**{name: flags[name] for name in names}) == RenderOptions()
 
 
-def test_reverse_speed_is_the_simulators_animat():
+def test_reverse_speed_is_the_simulators_animat(commands):
     """``reverse --method predicted`` once defaulted to --speed 1.0 against the function's
-    0.5: the simulator's calibrated animat speed, the stage's default (the pipeline's
-    predicted route uses it)."""
-    from routetools.reverse import reverse_route as stage
-
-    def speed(function: Any) -> object:
-        return inspect.signature(function).parameters["speed_cells_per_tick"].default
-
-    assert speed(rt.reverse_route) == speed(stage) == 0.5  # the README's
+    0.5: the simulator's calibrated animat speed, the default of ``Predicted`` (the
+    pipeline's predicted route uses it). ``--speed`` is given only with that method, so the
+    command leaves it unset and says the default in its help."""
+    (speed,) = (p for p in commands[("reverse",)].params if p.name == "speed")
+    assert speed.default is None
+    assert rt.Predicted().speed_cells_per_tick == 0.5  # the README's
+    assert f"[default: {rt.Predicted().speed_cells_per_tick:g}]" in speed.help
 
 
 def test_the_commands_import_the_api_only_when_they_run():

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from routetools.cli.main import app
 from routetools.io.routefile import dumps_route
-from routetools.reverse import reverse_route
+from routetools.reverse import Mirror, Predicted, reverse_route
 from tests.factories.replay import SAMPLE_ROUTE
 
 runner = CliRunner()
@@ -237,7 +237,7 @@ def test_reverse_method_is_a_replay_setting_used_with_reverse(
     tmp_path, sample_route, build_following
 ):
     run = build_following(tmp_path / "run", sample_route)
-    for method in ("mirror", "predicted"):
+    for method, made_by in {"mirror": Mirror(), "predicted": Predicted()}.items():
         out = tmp_path / method
         result = invoke(
             "replay",
@@ -253,7 +253,7 @@ def test_reverse_method_is_a_replay_setting_used_with_reverse(
         assert result.exit_code == 0, result.output
         followed = json.loads((out / "route.json").read_text())
         assert followed["meta"]["reverse"]["method"] == method
-        expected = reverse_route(sample_route, method=method)
+        expected = reverse_route(sample_route, method=made_by)
         assert (out / "route.json").read_text() == dumps_route(expected)
     refused = invoke(
         "replay",

@@ -25,7 +25,7 @@ import pytest
 
 from routetools.errors import ReverseError
 from routetools.io.routefile import parse_route, route_to_document
-from routetools.reverse import reverse_route, reverse_sources
+from routetools.reverse import Mirror, reverse_route, reverse_sources
 
 
 def obj(id_, left, center, right, kind="landmark"):
@@ -171,6 +171,21 @@ def test_handworked_reversal_field_for_field():
     assert back["meta"]["reverse"]["min_period_ticks"] == 50
     # by hand (above): the kept reverse scenes come from S4, S3 and S2 (indices 3, 2, 1)
     assert back["meta"]["reverse"]["sources"] == [3, 2, 1]
+
+
+def test_the_mirror_method_given_is_the_hand_worked_reversal():
+    route = parse_route(json.dumps(DIRECT), "hand")
+    back = route_to_document(reverse_route(route, method=Mirror()))
+    assert back["scenes"] == EXPECTED_SCENES
+    # the record, key for key and in order (by hand: now = S5's end, 3 of 5 scenes kept)
+    assert list(back["meta"]["reverse"].items()) == [
+        ("method", "mirror"),
+        ("min_period_ticks", 50),
+        ("now_tick", 400),
+        ("direct_scenes", 5),
+        ("kept_scenes", 3),
+        ("sources", [3, 2, 1]),
+    ]
 
 
 def test_min_period_zero_keeps_every_scene_and_now_shifts_ticks():

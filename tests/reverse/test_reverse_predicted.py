@@ -1,4 +1,4 @@
-"""``reverse_route(..., method="predicted")`` against geometry worked out by hand.
+"""``reverse_route(..., method=Predicted(...))`` against geometry worked out by hand.
 
 Direct route, speed 1 cell per tick, laid out from P0 = (0, 0) (x east, y north):
   S0 [0,10]  heading 0 (north), compass 0, from P0 = (0, 0):
@@ -44,7 +44,7 @@ from routetools.model import (
     Scene,
     SceneObject,
 )
-from routetools.reverse import reverse_route, route_positions
+from routetools.reverse import Mirror, Predicted, method_named, reverse_route, route_positions
 from routetools.scene import landmark_label
 
 
@@ -109,7 +109,7 @@ def test_the_layout_by_dead_reckoning() -> None:
 
 
 def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
-    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", speed_cells_per_tick=1.0)
+    back = reverse_route(DIRECT, min_period_ticks=0, method=Predicted(speed_cells_per_tick=1.0))
     # the base scene: S0's heading turned round
     assert [s.heading_deg for s in back.scenes] == [270.0, 270.0, 180.0]
     first, second, base = back.scenes
@@ -134,9 +134,20 @@ def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
         obj = landmark.objects[0]
         assert obj.left.dir_deg < obj.center.dir_deg < obj.right.dir_deg
     assert base.landmarks[0].objects[0].kind is ObjectKind.BASE
-    assert back.meta["reverse"]["method"] == "predicted"
-    assert back.meta["reverse"]["speed_cells_per_tick"] == 1.0
-    assert back.meta["reverse"]["mirrored_scenes"] == 0
+    # the record, key for key and in order: the method's parameters after the paper's
+    assert list(back.meta["reverse"].items()) == [
+        ("method", "predicted"),
+        ("min_period_ticks", 0),
+        ("now_tick", 40),  # the last scene's end
+        ("direct_scenes", 3),
+        ("kept_scenes", 2),
+        ("sources", [1, 0]),
+        ("speed_cells_per_tick", 1.0),
+        ("fov_deg", 120.0),
+        ("range_cells", 60.0),
+        ("max_turn_deg", 30.0),
+        ("mirrored_scenes", 0),
+    ]
     # Ticks and periods are those of the paper's algorithm, whatever the method.
     mirror = reverse_route(DIRECT, min_period_ticks=0)
     assert [(s.t_start_tick, s.t_end_tick) for s in back.scenes] == [
@@ -146,14 +157,14 @@ def test_predicted_scenes_match_the_hand_worked_geometry() -> None:
 
 def test_the_turn_towards_the_reference_may_be_unlimited() -> None:
     back = reverse_route(
-        DIRECT, min_period_ticks=0, method="predicted", speed_cells_per_tick=1.0, max_turn_deg=180
+        DIRECT, min_period_ticks=0, method=Predicted(speed_cells_per_tick=1.0, max_turn_deg=180)
     )
     first = back.scenes[0]
     assert first.compass_deg == pytest.approx(360 - math.degrees(math.atan2(5, 4)))  # 308.66
     assert centres(first)[0][1] == pytest.approx(0.0, abs=1e-9)
     assert back.meta["reverse"]["max_turn_deg"] == 180
     with pytest.raises(ReverseError, match=r"^max_turn_deg must be in \[0, 180\] degrees"):
-        reverse_route(DIRECT, method="predicted", max_turn_deg=-1)
+        Predicted(max_turn_deg=-1)
 
 
 def test_a_skipped_scene_is_not_walked() -> None:
@@ -162,7 +173,7 @@ def test_a_skipped_scene_is_not_walked() -> None:
     # azimuth 360 - atan2(20, 2) = 275.711 (+5.711 right of 270: faced fully), distance
     # sqrt(404); B is 40 west and 7.3205 north, +4.660 right of the facing; C is due south of
     # P3 (behind): dropped.
-    back = reverse_route(DIRECT, min_period_ticks=15, method="predicted", speed_cells_per_tick=1.0)
+    back = reverse_route(DIRECT, min_period_ticks=15, method=Predicted(speed_cells_per_tick=1.0))
     kept, base = back.scenes
     facing = 360 - math.degrees(math.atan2(20, 2))
     assert kept.compass_deg == pytest.approx(facing)
@@ -189,7 +200,7 @@ def test_mirror_is_the_default_and_differs() -> None:
 
 def test_speed_scales_the_layout() -> None:
     # At 2 cells per tick P3 = (60, 10): D is 35 west and 4 north, 6.5 deg right of west.
-    back = reverse_route(DIRECT, min_period_ticks=0, method="predicted", speed_cells_per_tick=2.0)
+    back = reverse_route(DIRECT, min_period_ticks=0, method=Predicted(speed_cells_per_tick=2.0))
     [(_, _, dist)] = centres(back.scenes[0])
     assert dist == pytest.approx(math.hypot(35, 4))
     assert back.scenes[0].compass_deg == pytest.approx(360 - math.degrees(math.atan2(35, 4)))
@@ -200,7 +211,7 @@ def test_a_reference_beyond_range_is_predicted_from_where_it_comes_into_range() 
     # 6 cells on (steps of 2), at (14, 10), it is sqrt(20) = 4.47 away, and B (25.1 away)
     # is dropped. D, 6.4 cells from P3, is 5 cells away 2 cells on, at (28, 10).
     back = reverse_route(
-        DIRECT, min_period_ticks=0, method="predicted", range_cells=5.0, speed_cells_per_tick=1.0
+        DIRECT, min_period_ticks=0, method=Predicted(range_cells=5.0, speed_cells_per_tick=1.0)
     )
     first, second, _ = back.scenes
     assert [lm.objects[0].id for lm in second.landmarks] == [1]
@@ -209,7 +220,7 @@ def test_a_reference_beyond_range_is_predicted_from_where_it_comes_into_range() 
     assert back.meta["reverse"]["mirrored_scenes"] == 0
     # With a 1-cell range nothing is ever in range: both scenes are mirrored.
     never = reverse_route(
-        DIRECT, min_period_ticks=0, method="predicted", range_cells=1.0, speed_cells_per_tick=1.0
+        DIRECT, min_period_ticks=0, method=Predicted(range_cells=1.0, speed_cells_per_tick=1.0)
     )
     mirror = reverse_route(DIRECT, min_period_ticks=0)
     assert never.scenes[:2] == mirror.scenes[:2]
@@ -217,12 +228,14 @@ def test_a_reference_beyond_range_is_predicted_from_where_it_comes_into_range() 
 
 
 def test_bad_method_and_speed_are_refused() -> None:
-    with pytest.raises(ReverseError, match="method must be one of mirror, predicted"):
-        reverse_route(DIRECT, method="flip")
+    with pytest.raises(ReverseError, match="method must be one of mirror, predicted") as caught:
+        method_named("flip")
+    assert caught.value.parameter == "method"
     with pytest.raises(
         ReverseError, match=r"^speed_cells_per_tick must be a number of cells per tick > 0"
-    ):
-        reverse_route(DIRECT, method="predicted", speed_cells_per_tick=0.0)
+    ) as caught:
+        Predicted(speed_cells_per_tick=0)
+    assert caught.value.parameter == "speed_cells_per_tick"
 
 
 def test_the_reverse_command_takes_the_method(tmp_path) -> None:
@@ -234,27 +247,13 @@ def test_the_reverse_command_takes_the_method(tmp_path) -> None:
     direct = tmp_path / "direct.json"
     direct.write_text(dumps_route(DIRECT), encoding="utf-8")
     runner = CliRunner()
-    for method in ("mirror", "predicted"):
-        out = tmp_path / f"{method}.json"
-        result = runner.invoke(
-            app,
-            [
-                "reverse",
-                str(direct),
-                "-o",
-                str(out),
-                "--min-period",
-                "0",
-                "--method",
-                method,
-                "--speed",
-                "1",
-            ],
-        )
+    methods = {"mirror": ([], Mirror()), "predicted": (["--speed", "1"], Predicted(1.0))}
+    for name, (speed, method) in methods.items():
+        out = tmp_path / f"{name}.json"
+        args = ["reverse", str(direct), "-o", str(out), "--min-period", "0", "--method", name]
+        result = runner.invoke(app, [*args, *speed])
         assert result.exit_code == 0, result.output
-        expected = reverse_route(
-            load_route(direct), min_period_ticks=0, method=method, speed_cells_per_tick=1.0
-        )
+        expected = reverse_route(load_route(direct), min_period_ticks=0, method=method)
         assert out.read_text(encoding="utf-8") == dumps_route(expected)
     bad = runner.invoke(
         app, ["reverse", str(direct), "-o", str(tmp_path / "x.json"), "--method", "flip"]
@@ -262,6 +261,27 @@ def test_the_reverse_command_takes_the_method(tmp_path) -> None:
     # a bad option value is a usage error, refused by the parser
     assert bad.exit_code == 2 and "'flip' is not one of 'mirror', 'predicted'" in bad.output
     assert not (tmp_path / "x.json").exists()
+
+
+def test_the_reverse_command_refuses_a_speed_for_the_mirror(tmp_path) -> None:
+    """``--speed`` is the predicted method's: given with the mirror (the default method),
+    it would change nothing, so the command says so instead of ignoring it."""
+    from typer.testing import CliRunner
+
+    from routetools.cli.main import app
+    from routetools.io.routefile import dumps_route
+
+    direct = tmp_path / "direct.json"
+    direct.write_text(dumps_route(DIRECT), encoding="utf-8")
+    for method in ([], ["--method", "mirror"]):
+        args = ["reverse", str(direct), "-o", str(tmp_path / "x.json"), *method, "--speed", "1"]
+        result = CliRunner().invoke(app, args)
+        assert result.exit_code == 2 and "Traceback" not in result.output
+        assert (
+            "--speed applies only with --method predicted (a mirrored view walks no distance); "
+            "add --method predicted or drop --speed."
+        ) in " ".join(result.stderr.split())
+        assert not (tmp_path / "x.json").exists()
 
 
 def test_a_scene_of_the_resource_on_the_way_gets_a_landmark_for_the_way_home() -> None:
@@ -291,7 +311,7 @@ def test_a_scene_of_the_resource_on_the_way_gets_a_landmark_for_the_way_home() -
         ),
     )
     direct = Route(DIRECT.kind, DIRECT.goal, (glimpse, *DIRECT.scenes[1:]), DIRECT.meta)
-    back = reverse_route(direct, min_period_ticks=0, method="predicted", speed_cells_per_tick=1.0)
+    back = reverse_route(direct, min_period_ticks=0, method=Predicted(speed_cells_per_tick=1.0))
     second = back.scenes[1]
     north = 20 * math.cos(math.radians(30)) - 10
     facing = 360 - math.degrees(math.atan2(30, north))

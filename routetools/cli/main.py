@@ -140,8 +140,8 @@ def reverse(
     json_to_stdout(json_output, output)
     if method == "mirror" and speed is not None:
         raise UsageProblem(
-            "--speed applies only with --method predicted (a mirrored view walks no "
-            "distance); add --method predicted or drop --speed."
+            "--speed applies only with --method predicted (the mirrored views need no "
+            "speed); add --method predicted or drop --speed."
         )
     from routetools import api
     from routetools.reverse import method_named

@@ -278,7 +278,7 @@ def test_the_reverse_command_refuses_a_speed_for_the_mirror(tmp_path) -> None:
         result = CliRunner().invoke(app, args)
         assert result.exit_code == 2 and "Traceback" not in result.output
         assert (
-            "--speed applies only with --method predicted (a mirrored view walks no distance); "
+            "--speed applies only with --method predicted (the mirrored views need no speed); "
             "add --method predicted or drop --speed."
         ) in " ".join(result.stderr.split())
         assert not (tmp_path / "x.json").exists()

@@ -3,6 +3,8 @@ options, the replay settings), with the parameters that only ``predicted`` takes
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from routetools.errors import ReverseError
@@ -14,6 +16,7 @@ from routetools.sim.config import SimOptions
 
 def test_each_method_has_its_name_and_only_predicted_has_parameters():
     assert Mirror().name is ReverseMethod.MIRROR and Mirror().name == "mirror"
+    assert dataclasses.fields(Mirror) == ()
     assert Predicted().name is ReverseMethod.PREDICTED and Predicted().name == "predicted"
     # the defaults: the simulator's calibrated animat, its 120 degree view and 60 cell range,
     # and the matcher's 30 degree compass tolerance

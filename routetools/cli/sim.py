@@ -21,6 +21,8 @@ from routetools.cli.common import (
     print_json,
     progress_bar,
 )
+from routetools.reverse.method import ReverseMethod
+from routetools.sim.choices import Ablation, Profile
 
 app = command_group("The animat simulator: runs, experiments, automata, rendered recordings.")
 
@@ -52,8 +54,6 @@ BASE_VIEW_OPTION = typer.Option(
     help="See the base only from this near (cells; default: as its marker through the camera "
     "model).",
 )
-Profile = Literal["paper", "odometry"]
-Ablation = Literal["none", "no-reverse-route", "no-fallback"]
 PROFILE_HELP = (
     "Which animat: paper (the paper's sensors: locator, compass, timer, range finders; no "
     "odometer) or odometry (the extension with path integration)."
@@ -102,11 +102,11 @@ def run_command(
     ] = 0.0,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
-    profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = "paper",
+    profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = Profile.PAPER,
     ablate: Annotated[
         Ablation, typer.Option(help="Leave out of homing: none, no-reverse-route or no-fallback.")
-    ] = "none",
-    reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
+    ] = Ablation.NONE,
+    reverse_method: Annotated[ReverseMethod, REVERSE_METHOD_OPTION] = ReverseMethod.MIRROR,
     noise_scale: Annotated[float, NOISE_SCALE_OPTION] = 1.0,
     displace_cells: Annotated[float, DISPLACE_OPTION] = 0.0,
     base_view_cells: Annotated[float | None, BASE_VIEW_OPTION] = None,
@@ -178,7 +178,7 @@ def experiment_command(
             callback=checked_by(_ablations),
         ),
     ] = "none",
-    reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
+    reverse_method: Annotated[ReverseMethod, REVERSE_METHOD_OPTION] = ReverseMethod.MIRROR,
     noise_scale: Annotated[float, NOISE_SCALE_OPTION] = 1.0,
     displace_cells: Annotated[float, DISPLACE_OPTION] = 0.0,
     base_view_cells: Annotated[float | None, BASE_VIEW_OPTION] = None,
@@ -270,8 +270,8 @@ def sensitivity_command(
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
     seed: Annotated[int, SEED_OPTION] = 0,
-    profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = "paper",
-    reverse_method: Annotated[Literal["mirror", "predicted"], REVERSE_METHOD_OPTION] = "mirror",
+    profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = Profile.PAPER,
+    reverse_method: Annotated[ReverseMethod, REVERSE_METHOD_OPTION] = ReverseMethod.MIRROR,
     noise_scale: Annotated[float, NOISE_SCALE_OPTION] = 1.0,
     displace_cells: Annotated[float, DISPLACE_OPTION] = 0.0,
     base_view_cells: Annotated[float | None, BASE_VIEW_OPTION] = None,
@@ -342,7 +342,7 @@ def automata_command(
         Literal["table", "dot", "mermaid"],
         typer.Option("--format", help="Output: table, dot or mermaid."),
     ] = "table",
-    profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = "paper",
+    profile: Annotated[Profile, typer.Option(help=PROFILE_HELP)] = Profile.PAPER,
     automaton: Annotated[
         str | None,
         typer.Option(

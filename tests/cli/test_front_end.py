@@ -148,6 +148,27 @@ def test_reverse_speed_is_the_simulators_animat(commands):
     assert f"[default: {rt.Predicted().speed_cells_per_tick:g}]" in speed.help
 
 
+def test_the_choices_a_command_offers_are_the_librarys(commands):
+    """An option that offers a fixed list of names offers exactly its library enum's (a
+    command written before an enum grew a member would refuse the new one)."""
+    from routetools.sim.choices import Ablation, Profile
+
+    enums: dict[str, type[Enum]] = {
+        "method": rt.ReverseMethod,
+        "reverse_method": rt.ReverseMethod,
+        "profile": Profile,
+        "ablate": Ablation,
+    }
+    checked = 0
+    for path, command in commands.items():
+        for param in command.params:
+            choices = getattr(param.type, "choices", None)
+            if param.name in enums and choices is not None:
+                checked += 1
+                assert list(choices) == [e.value for e in enums[param.name]], (path, param.name)
+    assert checked >= 5  # reverse --method; sim run/sensitivity/automata --profile, ...
+
+
 def test_the_commands_import_the_api_only_when_they_run():
     """Start-up: building the command line (``--help`` of every command) loads neither the
     API nor pandas."""

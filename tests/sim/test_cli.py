@@ -269,13 +269,17 @@ def test_sim_run_homes_by_a_predicted_reverse_route(tmp_path):
 
 
 def test_sim_run_takes_one_profile_and_the_parser_knows_them_all(tmp_path):
-    import typing
+    import typer
 
-    from routetools.cli import sim as sim_cli
     from routetools.sim.profiles import ABLATIONS, PROFILES
 
-    assert typing.get_args(sim_cli.Profile) == PROFILES
-    assert typing.get_args(sim_cli.Ablation) == ABLATIONS
+    root = typer.main.get_command(app)
+    with typer.Context(root) as ctx:
+        command = root.get_command(ctx, "sim").get_command(ctx, "run")  # type: ignore[attr-defined]
+    choices = {p.name: tuple(getattr(p.type, "choices", ())) for p in command.params}
+    assert choices["profile"] == PROFILES
+    assert choices["ablate"] == ABLATIONS
+    assert choices["reverse_method"] == ("mirror", "predicted")
     world = world_file(tmp_path)
     out = tmp_path / "run"
     both = runner.invoke(

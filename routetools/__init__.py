@@ -15,6 +15,7 @@ TYPE_CHECKING = False  # (not typing's: importing typing alone costs more than t
 
 __all__ = [
     "Experiment",
+    "Inspection",
     "Replay",
     "Sweep",
     "__version__",
@@ -25,8 +26,10 @@ __all__ = [
     "export_frames",
     "export_tum",
     "ingest_bag",
+    "ingest_batch",
     "ingest_images",
     "ingest_log",
+    "inspect_recording",
     "load_route",
     "load_world",
     "read_run",
@@ -52,6 +55,7 @@ API_NAMES = frozenset(__all__) - {"__version__"}
 if TYPE_CHECKING:
     from routetools.api import (
         Experiment,
+        Inspection,
         Replay,
         Sweep,
         build_route,
@@ -61,8 +65,10 @@ if TYPE_CHECKING:
         export_frames,
         export_tum,
         ingest_bag,
+        ingest_batch,
         ingest_images,
         ingest_log,
+        inspect_recording,
         load_route,
         load_world,
         read_run,

@@ -212,7 +212,6 @@ def run_pipeline(
     force: bool = False,
     options: IngestOptions | None = None,
     progress: Progress | None = None,
-    **ingest_options: Any,
 ) -> PipelineResult:
     """Ingest the recordings, build the direct route, reverse it by both methods (``mirror``,
     the paper's, and ``predicted``), replay the direct route on its leg and both reverse
@@ -229,10 +228,9 @@ def run_pipeline(
         min_period_ticks: the reverse route skips scenes shorter than this.
         formats: figure formats of the reports (PNG always).
         force: replace an existing ``out_dir`` that routetools wrote.
-        options: the ingest options, as an :class:`~routetools.ingest.IngestOptions`.
+        options: the ingest options of the recordings that are bags or logs, as an
+            :class:`~routetools.ingest.IngestOptions` (``None``: the defaults).
         progress: see :data:`Progress`.
-        ingest_options: or the ingest options by the ingest commands' parameter names
-            (``ids="1-9"``, ``jobs=2``...).
 
     Raises:
         MissingRecordingError: a recording does not exist (also a
@@ -240,13 +238,13 @@ def run_pipeline(
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
         RouteToolsError: bad settings or input (the stage's error); nothing is written then.
     """
-    from routetools.ingest.options import resolve_options
+    from routetools.ingest import IngestOptions
     from routetools.io.files import atomic_directory, check_output, dump_json
     from routetools.replay import Replay
     from routetools.report import parse_formats
     from routetools.scene import SceneConfig, load_scene_config
 
-    options = resolve_options(options, ingest_options)
+    options = options or IngestOptions()
     legs = _legs(out_recording, back_recording)
     wanted = parse_formats(formats if isinstance(formats, str) else ",".join(formats))
     output = Path(out_dir)

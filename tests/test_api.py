@@ -107,13 +107,80 @@ def test_ingest_log_counts_and_options(tmp_path):
     assert rt.ingest_log(LOG, ids=[1, 2, 3]).sightings.equals(kept)
 
 
-def test_ingest_bag_options_by_keyword():
+def test_ingest_bag_takes_typed_options():
+    from routetools.ingest import IngestOptions, parse_ids
+
     # the sample is stamped with the simulation clock, 0.1 s a frame from 0: 0.0 ... 1.0 s
-    run = rt.ingest_bag(rt.sample_path("recordings/out.mcap"), end=1.0, ids="1-9")
+    options = IngestOptions(end_s=1.0, ids=parse_ids("1-9"))
+    run = rt.ingest_bag(rt.sample_path("recordings/out.mcap"), options=options)
     assert len(run.frames) == 11
     assert run.frames["compass_deg"].notna().all()
-    with pytest.raises(IngestError, match="unknown ingest option 'marker'"):
-        rt.ingest_bag(rt.sample_path("recordings/out.mcap"), marker=0.5)
+    with pytest.raises(TypeError):
+        rt.ingest_bag(rt.sample_path("recordings/out.mcap"), end=1.0)  # no keyword bag
+
+
+def test_ingest_batch_ingests_resumes_and_reports(tmp_path):
+    import shutil
+
+    from routetools.ingest import IngestOptions
+    from routetools.ingest.batch import BatchStatus
+
+    bags = tmp_path / "bags"
+    bags.mkdir()
+    for name in ("day1", "day2"):
+        shutil.copy(rt.sample_path("recordings/out.mcap"), bags / f"{name}.mcap")
+    (bags / "broken.mcap").write_bytes(b"\x89MCAP0\r\n but then nothing")
+    options = IngestOptions(end_s=1.0)  # 11 frames of 0.1 s each
+    started: list[int] = []
+    done: list[str] = []
+    batch = rt.ingest_batch(
+        bags / "*.mcap",
+        tmp_path / "batch",
+        options=options,
+        jobs=1,
+        on_start=started.append,
+        on_done=lambda item: done.append(item.run),
+    )
+    assert started == [3] and sorted(done) == ["broken", "day1", "day2"]
+    assert [(i.run, i.status, i.frames) for i in batch.items] == [
+        ("broken", BatchStatus.FAILED, None),
+        ("day1", BatchStatus.INGESTED, 11),
+        ("day2", BatchStatus.INGESTED, 11),
+    ]
+    assert (batch.count(BatchStatus.INGESTED), batch.count(BatchStatus.FAILED)) == (2, 1)
+    with batch.manifest.open(newline="", encoding="utf-8") as handle:
+        assert [r["status"] for r in csv.DictReader(handle)] == ["failed", "ingested", "ingested"]
+    assert len(rt.read_run(tmp_path / "batch" / "day1").frames) == 11
+    again = rt.ingest_batch(
+        [bags / "day1.mcap", bags / "day2.mcap"], tmp_path / "batch", options=options, jobs=1
+    )
+    assert [i.status for i in again.items] == [BatchStatus.SKIPPED, BatchStatus.SKIPPED]
+    with pytest.raises(IngestError, match="other options"):
+        rt.ingest_batch(bags / "day1.mcap", tmp_path / "batch", jobs=1)
+
+
+def test_inspect_recording_lists_the_samples_topics():
+    # the sample's README: 502 frames, each with camera info, compass, odometry and a
+    # velocity command, and one render-info message
+    inspection = rt.inspect_recording(rt.sample_path("recordings/out.mcap"))
+    listing = inspection.listing
+    assert inspection.survey is None
+    assert listing.messages == 5 * 502 + 1
+    assert {t.topic: t.count for t in listing.topics}["/camera/image/compressed"] == 502
+    assert (listing.camera, listing.camera_info, listing.compass, listing.odom) == (
+        "/camera/image/compressed",
+        "/camera/camera_info",
+        "/imu/data",
+        "/odom",
+    )
+
+
+def test_inspect_recording_finds_the_dictionary():
+    # rendered with DICT_4X4_50, a prefix of the 4x4 family the survey tries
+    survey = rt.inspect_recording(rt.sample_path("recordings/out.mcap"), detect=True).survey
+    assert survey is not None and survey.sampled_frames == 30
+    assert survey.best is not None and survey.best.dictionary == "DICT_4X4_1000"
+    assert {1, 2, 48} <= set(survey.best.ids)  # landmarks and the resource
 
 
 def test_build_route_is_what_scene_build_writes(route, tmp_path):

@@ -217,7 +217,6 @@ def test_errors_are_of_their_stage():
 
 
 def test_unknown_keywords_are_the_parameter():
-    from routetools.ingest.options import options_from_keywords
     from routetools.replay import ReplayConfig, split_overrides
     from routetools.scene import SceneConfig, config_with_overrides
 
@@ -230,9 +229,6 @@ def test_unknown_keywords_are_the_parameter():
     # given by the CLI's --set (the parameter settings), the error is about that parameter
     err = _raised(lambda: config_with_overrides(SceneConfig(), {"bogus": 1}))
     assert err.parameter == "settings"
-    err = _raised(lambda: options_from_keywords(ids="1-9", bogus=2))
-    assert isinstance(err, IngestError) and err.parameter == "bogus"
-    assert "unknown ingest option 'bogus'" in str(err)
     back = pickle.loads(pickle.dumps(ValidationError("the settings", ["x: bad"], key="x")))
     assert back.parameter == "x" and back.problems == ["x: bad"]
 

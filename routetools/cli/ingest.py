@@ -19,19 +19,15 @@ from routetools.cli.common import (
     check_scheduler_jobs,
     checked_by,
     command_group,
-    counted,
     finite_non_negative,
     finite_positive,
     flag_of,
-    print_json,
     usage_errors,
 )
+from routetools.cli.ingest_output import finish, print_batch, print_inspection
 
 if TYPE_CHECKING:  # the library is imported by the commands that run (start-up time)
-    from rich.console import Console
-
     from routetools.ingest import IngestOptions
-    from routetools.ingest.readers.bag import BagListing
     from routetools.model import Run
 
 app = command_group("Turn ROS bags, MCAP files, image folders and simulation logs into runs.")
@@ -147,12 +143,50 @@ IMAGES_WINDOW = window_options("the first frame")
 LOG_WINDOW = window_options("the log's first tick")
 
 
-def build_options(**kwargs: Any) -> IngestOptions:
-    """The ``IngestOptions`` of a command's parameters (``**locals()``: the ones that are no
-    ingest option, such as ``path`` or ``force``, are left out)."""
-    from routetools.ingest.options import OPTION_KEYWORDS, options_from_keywords
+def ingest_options(
+    *,
+    dictionary: str | None = None,
+    ids: str | None = None,
+    resource_ids: str | None = None,
+    base_ids: str | None = None,
+    marker_size: str | None = None,
+    camera_info: Path | None = None,
+    cell_size: float | None = None,
+    tick: float | None = None,
+    jobs: int = 1,
+    start: float | None = None,
+    end: float | None = None,
+    camera_topic: str | None = None,
+    camera_info_topic: str | None = None,
+    compass_topic: str | None = None,
+    odom_topic: str | None = None,
+    timestamps: Path | None = None,
+) -> IngestOptions:
+    """The :class:`~routetools.ingest.IngestOptions` of an ingest command's flags (a flag
+    left out, or one the command does not have, gives the library's default)."""
+    from routetools.ingest.options import (
+        IngestOptions,
+        TopicChoice,
+        parse_goal_ids,
+        parse_ids,
+        parse_marker_size,
+    )
 
-    return options_from_keywords(**{k: v for k, v in kwargs.items() if k in OPTION_KEYWORDS})
+    return IngestOptions(
+        dictionary=dictionary,
+        ids=parse_ids(ids),
+        resource_ids=parse_goal_ids(resource_ids, "resource_ids"),
+        base_ids=parse_goal_ids(base_ids, "base_ids"),
+        marker_sizes=parse_marker_size(marker_size) if marker_size else None,
+        camera_info=camera_info,
+        cell_m=cell_size,
+        tick_s=tick,
+        jobs=jobs,
+        start_s=start,
+        end_s=end,
+        topics=TopicChoice(camera_topic, camera_info_topic, compass_topic, odom_topic),
+        timestamps=timestamps,
+    )
 
 
 @contextmanager
@@ -199,33 +233,6 @@ def _hint(kind: str, path: Path, options: IngestOptions, run: Run, command: Any)
         return dictionary_hint(kind, path, options, run, flag_of(command))
 
 
-def _finish(run: Run, output: Path, hint: str | None = None, json_output: bool = False) -> None:
-    """What the written run holds: one line on stderr (and the hint), or ``--json``."""
-    counts = run.meta["counts"]
-    failed = f", {counts['frames_failed']} failed to decode" if counts["frames_failed"] else ""
-    typer.echo(
-        f"wrote {output}: {counted(counts['frames_read'], 'frame')}{failed}, "
-        f"{counted(counts['sightings'], 'sighting')}, {counted(len(run.frames), 'tick')} of "
-        f"{run.meta['tick_s']:g} s, cell "
-        f"{run.meta['cell_m']:g} m",
-        err=True,
-    )
-    if hint:
-        typer.echo(f"note: {hint}", err=True)
-    if json_output:
-        print_json(
-            {
-                "output": str(output),
-                "ticks": len(run.frames),
-                "tick_s": run.meta["tick_s"],
-                "cell_m": run.meta["cell_m"],
-                "counts": counts,
-                "source": run.meta["source"],
-                "note": hint,
-            }
-        )
-
-
 @app.command()
 def bag(
     ctx: typer.Context,
@@ -254,14 +261,30 @@ def bag(
     from routetools import api
 
     with usage_errors():  # options checked together (e.g. --start after --end)
-        options = build_options(**locals())
+        options = ingest_options(
+            dictionary=dictionary,
+            ids=ids,
+            resource_ids=resource_ids,
+            base_ids=base_ids,
+            marker_size=marker_size,
+            camera_info=camera_info,
+            cell_size=cell_size,
+            tick=tick,
+            jobs=jobs,
+            start=start,
+            end=end,
+            camera_topic=camera_topic,
+            camera_info_topic=camera_info_topic,
+            compass_topic=compass_topic,
+            odom_topic=odom_topic,
+        )
     run = _with_progress(
         quiet,
         lambda progress: api.ingest_bag(
             path, output, options=options, force=force, progress=progress
         ),
     )
-    _finish(run, output, _hint("bag", path, options, run, ctx.command), json_output)
+    finish(run, output, _hint("bag", path, options, run, ctx.command), json_output)
 
 
 @app.command()
@@ -309,19 +332,34 @@ def batch(
     reported and the others go on; the exit status is 1 if any failed."""
     import os
 
+    from routetools import api
     from routetools.cli.common import progress_bar
     from routetools.executor import open_executor
-    from routetools.ingest.batch import MANIFEST_FILE, expand_inputs, ingest_batch
+    from routetools.ingest.batch import MANIFEST_FILE, BatchItem, BatchStatus
     from routetools.io.signals import Interrupted
 
     check_scheduler_jobs(scheduler, jobs)
     with usage_errors():
-        options = build_options(**{**locals(), "jobs": 1})
-    inputs = expand_inputs(paths)
+        options = ingest_options(
+            dictionary=dictionary,
+            ids=ids,
+            resource_ids=resource_ids,
+            base_ids=base_ids,
+            marker_size=marker_size,
+            camera_info=camera_info,
+            cell_size=cell_size,
+            tick=tick,
+            start=start,
+            end=end,
+            camera_topic=camera_topic,
+            camera_info_topic=camera_info_topic,
+            compass_topic=compass_topic,
+            odom_topic=odom_topic,
+        )
     written: list[str] = []
 
-    def done(item: Any) -> None:
-        if item.status == "ingested":
+    def done(item: BatchItem) -> None:
+        if item.status is BatchStatus.INGESTED:
             written.append(item.run)
         bar.update(task, advance=1)
 
@@ -330,9 +368,15 @@ def batch(
             open_executor(scheduler, jobs or os.cpu_count() or 1, clean=True) as executor,
             progress_bar(quiet, unit="bags") as bar,
         ):
-            task = bar.add_task("ingesting", total=len(inputs))
-            items = ingest_batch(
-                inputs, output, options, force=force, executor=executor, on_done=done
+            task = bar.add_task("ingesting", total=None)
+            batch = api.ingest_batch(
+                paths,
+                output,
+                options=options,
+                force=force,
+                executor=executor,
+                on_start=lambda total: bar.update(task, total=total),
+                on_done=done,
             )
     except Interrupted as err:
         if written or (output / MANIFEST_FILE).exists():  # each run is whole: resumable
@@ -343,43 +387,7 @@ def batch(
                 "meta.json are kept, and the same command resumes the batch"
             )
         raise
-    counts = {
-        status: sum(item.status == status for item in items)
-        for status in ("ingested", "skipped", "failed")
-    }
-    for item in items:
-        for message in item.warnings:
-            typer.echo(f"warning: {item.input}: {message}", err=True)
-        if item.status == "failed":
-            typer.echo(f"failed: {item.input}: {item.error}", err=True)
-    typer.echo(
-        f"wrote {output / 'manifest.csv'}: {len(items)} input{'s' * (len(items) != 1)}, "
-        f"{counts['ingested']} "
-        f"ingested, {counts['skipped']} skipped (complete), {counts['failed']} failed",
-        err=True,
-    )
-    if json_output:
-        print_json(
-            {
-                "output": str(output),
-                "manifest": str(output / "manifest.csv"),
-                **counts,
-                "inputs": [
-                    {
-                        "input": item.input,
-                        "run": item.run,
-                        "status": item.status,
-                        "frames": item.frames,
-                        "sightings": item.sightings,
-                        "error": item.error or None,
-                        "warnings": list(item.warnings),
-                    }
-                    for item in items
-                ],
-            }
-        )
-    if counts["failed"]:
-        raise typer.Exit(1)
+    print_batch(batch, json_output)
 
 
 @app.command()
@@ -423,7 +431,20 @@ def images(
     from routetools import api
 
     with usage_errors():  # options checked together (e.g. --start after --end)
-        options = build_options(**locals())
+        options = ingest_options(
+            dictionary=dictionary,
+            ids=ids,
+            resource_ids=resource_ids,
+            base_ids=base_ids,
+            marker_size=marker_size,
+            camera_info=camera_info,
+            cell_size=cell_size,
+            tick=tick,
+            jobs=jobs,
+            start=start,
+            end=end,
+            timestamps=timestamps,
+        )
     run = _with_progress(
         quiet,
         lambda progress: api.ingest_images(
@@ -439,7 +460,7 @@ def images(
             "the compass is unknown (a CSV of file,t_s,compass_deg gives them).",
             err=True,
         )
-    _finish(run, output, hint, json_output)
+    finish(run, output, hint, json_output)
 
 
 @app.command()
@@ -464,11 +485,11 @@ def log(
     from routetools import api
 
     with usage_errors():  # options checked together (e.g. --start after --end)
-        build_options(ids=ids, cell_size=cell_size, tick=tick, start=start, end=end)
+        ingest_options(ids=ids, cell_size=cell_size, tick=tick, start=start, end=end)
     run = api.ingest_log(
         path, output, force=force, ids=ids, cell_size=cell_size, tick=tick, start=start, end=end
     )
-    _finish(run, output, json_output=json_output)
+    finish(run, output, json_output=json_output)
 
 
 @app.command()
@@ -484,72 +505,8 @@ def inspect(
     ] = False,
 ) -> None:
     """List a bag's topics, types, counts and duration, and what ingest would use."""
-    from rich.table import Table
-
-    from routetools.cli.common import stdout_console
-    from routetools.ingest import inspect_bag
+    from routetools import api
 
     with one_line_warnings():
-        listing = inspect_bag(path)
-    console = stdout_console()
-    console.print(
-        f"{listing.path}: {listing.storage}, {listing.messages} messages, "
-        f"{listing.duration_s:.2f} s"
-    )
-    table = Table("topic", "type", "messages", "used as")
-    roles = {
-        listing.camera: "camera",
-        listing.camera_info: "camera info",
-        listing.odom: "odometry (pose)",
-    }
-    for info in listing.topics:
-        used = []
-        if roles.get(info.topic):
-            used.append(roles[info.topic])
-        if info.topic == listing.compass:
-            used.append("compass (heading)")
-        table.add_row(info.topic, info.msgtype, str(info.count), ", ".join(used))
-    console.print(table)
-    for role, value in (
-        ("camera", listing.camera),
-        ("camera info", listing.camera_info),
-        ("compass", listing.compass),
-        ("odometry", listing.odom),
-    ):
-        console.print(f"{role}: {value or 'none found'}")
-    if detect:
-        _print_survey(console, path, listing)
-
-
-def _print_survey(console: Console, path: Path, listing: BagListing) -> None:
-    from rich.table import Table
-
-    from routetools.errors import IngestError
-    from routetools.ingest import IngestOptions
-    from routetools.ingest.readers import READERS
-    from routetools.ingest.survey import survey_dictionaries
-
-    if listing.camera is None:
-        raise IngestError(f"{path} has no camera topic, so there is nothing to detect.")
-    with READERS["bag"](path, IngestOptions()) as reader:
-        total = next(i.count for i in listing.topics if i.topic == listing.camera)
-        survey = survey_dictionaries(reader.frames(), total)
-    table = Table("dictionary", "frames with markers", "ids seen")
-    for count in survey.counts:
-        ids = ", ".join(str(i) for i in count.ids[:12]) + (" ..." if len(count.ids) > 12 else "")
-        table.add_row(
-            count.dictionary, f"{count.frames_with_markers} of {survey.sampled_frames}", ids or "-"
-        )
-    console.print(table)
-    best = survey.best
-    if best is None:
-        console.print(
-            f"no predefined ArUco dictionary finds a marker in the "
-            f"{survey.sampled_frames} sampled frames."
-        )
-    else:
-        console.print(
-            f"{best.dictionary} finds markers in {best.frames_with_markers} of "
-            f"{survey.sampled_frames} sampled frames: ingest with --dictionary "
-            f"{best.dictionary}"
-        )
+        inspection = api.inspect_recording(path, detect=detect)
+    print_inspection(inspection)

@@ -79,7 +79,7 @@ def register(app: typer.Typer) -> None:
         from routetools.pipeline import verdict
 
         with usage_errors():
-            options = ingest_cli.build_options(
+            options = ingest_cli.ingest_options(
                 dictionary=dictionary,
                 ids=ids,
                 resource_ids=resource_ids,

@@ -27,6 +27,7 @@ import time
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, replace
+from enum import StrEnum
 from pathlib import Path
 from typing import Any
 
@@ -43,18 +44,47 @@ WRITE_EVERY_S = 1.0
 """Shortest time between two rewrites of the manifest while the batch runs."""
 
 
+class BatchStatus(StrEnum):
+    """Where an input of a batch stands: the ``status`` column of ``manifest.csv``."""
+
+    INGESTED = "ingested"
+    SKIPPED = "skipped"
+    """Complete from an earlier batch."""
+    FAILED = "failed"
+    PENDING = "pending"
+    """Not ingested yet, while the batch runs."""
+
+
 @dataclass(frozen=True, slots=True)
 class BatchItem:
     """One row of ``manifest.csv`` (see the module docs), and the warnings of its ingest."""
 
     input: str
     run: str
-    status: str
+    status: BatchStatus
     frames: int | None = None
     sightings: int | None = None
     seconds: float | None = None
     error: str = ""
     warnings: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True, slots=True)
+class IngestBatch:
+    """A batch that was ingested: its directory and the rows of its ``manifest.csv``."""
+
+    out_dir: Path
+    items: tuple[BatchItem, ...]
+    """One row per input, in the order given."""
+
+    @property
+    def manifest(self) -> Path:
+        """The batch's ``manifest.csv``."""
+        return self.out_dir / MANIFEST_FILE
+
+    def count(self, status: BatchStatus) -> int:
+        """How many inputs have this status."""
+        return sum(item.status is status for item in self.items)
 
 
 def expand_inputs(items: Sequence[str]) -> list[Path]:
@@ -254,7 +284,7 @@ def ingest_batch(
     write_file_atomic(manifest, manifest_csv(items), force=True)
     if on_done is not None:
         for item in items:
-            if item.status == "skipped":
+            if item.status is BatchStatus.SKIPPED:
                 on_done(item)
     written = time.monotonic()
     paths = [os.path.abspath(inputs[i]) for i in todo]
@@ -285,12 +315,16 @@ def _first_items(
     for index, (path, name) in enumerate(zip(inputs, names, strict=True)):
         counts = None if force else _complete(out_dir / name)
         if counts is None:
-            items.append(BatchItem(str(path), name, "pending"))
+            items.append(BatchItem(str(path), name, BatchStatus.PENDING))
             todo.append(index)
         else:
             items.append(
                 BatchItem(
-                    str(path), name, "skipped", counts.get("frames_read"), counts.get("sightings")
+                    str(path),
+                    name,
+                    BatchStatus.SKIPPED,
+                    counts.get("frames_read"),
+                    counts.get("sightings"),
                 )
             )
     return items, todo
@@ -314,11 +348,13 @@ def _finish(
         except RouteToolsError as err:
             run, error = None, " ".join(str(err).split())
     if run is None:
-        return replace(item, status="failed", seconds=seconds, error=error, warnings=caught)
+        return replace(
+            item, status=BatchStatus.FAILED, seconds=seconds, error=error, warnings=caught
+        )
     counts = run.meta["counts"]
     return replace(
         item,
-        status="ingested",
+        status=BatchStatus.INGESTED,
         frames=counts["frames_read"],
         sightings=counts["sightings"],
         seconds=seconds,

@@ -4,10 +4,8 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
 
 from routetools.errors import IngestError, Param
 from routetools.ingest.defaults import (
@@ -304,6 +302,8 @@ class IngestOptions:
                 Param("start_s", self.start_s),
                 " (seconds from the recording's start).",
             )
+        if self.resource_ids is not None and self.base_ids is not None:
+            self.goals()  # the two sets must not share an id
 
     def resolved(
         self,
@@ -332,106 +332,3 @@ class IngestOptions:
             pick(self.resource_ids, "resource_marker_ids", DEFAULT_RESOURCE_MARKER_IDS),
             pick(self.base_ids, "base_marker_ids", DEFAULT_BASE_MARKER_IDS),
         )
-
-
-OPTION_KEYWORDS = (
-    "dictionary",
-    "ids",
-    "resource_ids",
-    "base_ids",
-    "marker_size",
-    "camera_info",
-    "cell_size",
-    "tick",
-    "jobs",
-    "start",
-    "end",
-    "camera_topic",
-    "camera_info_topic",
-    "compass_topic",
-    "odom_topic",
-    "timestamps",
-)
-"""The keywords of :func:`options_from_keywords`: the ingest commands' options, by their
-parameter names."""
-
-
-def _text(value: object) -> str | None:
-    """An id list or a size as the commands take it: ``7`` -> ``"7"``, ``[1, 2]`` -> ``"1,2"``."""
-    if value is None or isinstance(value, str):
-        return value
-    if isinstance(value, list | tuple | set | frozenset | range):
-        return ",".join(str(v) for v in sorted(value))
-    return str(value)
-
-
-def options_from_keywords(**keywords: Any) -> IngestOptions:
-    """The :class:`IngestOptions` of the ingest commands' options, given by their parameter
-    names (:data:`OPTION_KEYWORDS`; ``ids="1-9"``, ``marker_size=0.1``, ``tick=0.2``...).
-
-    Id lists and marker sizes may be written as on the command line or as numbers / lists
-    of numbers; an option left out takes the command's default.
-
-    Raises:
-        IngestError: an unknown keyword, or a value the command would refuse.
-    """
-    unknown = sorted(set(keywords) - set(OPTION_KEYWORDS))
-    if unknown:
-        raise IngestError(
-            f"unknown ingest option {unknown[0]!r}; the options are {', '.join(OPTION_KEYWORDS)}.",
-            parameter=unknown[0],
-        )
-    get = keywords.get
-
-    def path(name: str) -> Path | None:
-        value = get(name)
-        return None if value is None else Path(str(value))
-
-    ids, jobs = get("ids"), get("jobs")
-    marker_size = get("marker_size")
-    resource_ids, base_ids = get("resource_ids"), get("base_ids")
-    options = IngestOptions(
-        dictionary=_text(get("dictionary")),
-        ids=ids if isinstance(ids, IdFilter) else parse_ids(_text(ids)),
-        resource_ids=resource_ids
-        if isinstance(resource_ids, MarkerIds)
-        else parse_goal_ids(_text(resource_ids), "resource_ids"),
-        base_ids=base_ids
-        if isinstance(base_ids, MarkerIds)
-        else parse_goal_ids(_text(base_ids), "base_ids"),
-        marker_sizes=marker_size
-        if isinstance(marker_size, MarkerSizes)
-        else parse_marker_size(_text(marker_size))
-        if marker_size
-        else None,
-        camera_info=path("camera_info"),
-        cell_m=get("cell_size"),
-        tick_s=get("tick"),
-        jobs=1 if jobs is None else jobs,
-        start_s=get("start"),
-        end_s=get("end"),
-        topics=TopicChoice(
-            camera=_text(get("camera_topic")),
-            camera_info=_text(get("camera_info_topic")),
-            compass=_text(get("compass_topic")),
-            odom=_text(get("odom_topic")),
-        ),
-        timestamps=path("timestamps"),
-    )
-    if options.resource_ids is not None and options.base_ids is not None:
-        options.goals()  # the two lists must not share an id
-    return options
-
-
-def resolve_options(options: IngestOptions | None, keywords: Mapping[str, Any]) -> IngestOptions:
-    """The ingest options given as ``options``, or by keyword (:func:`options_from_keywords`;
-    none: the defaults), not both.
-
-    Raises:
-        IngestError: both given, an unknown keyword or a bad value.
-    """
-    if options is None:
-        return options_from_keywords(**keywords)
-    if keywords:
-        raise IngestError("give the ingest options either as options= or by keyword, not both.")
-    return options

@@ -2,8 +2,8 @@
 
 A command's option and the function's parameter it sets have the same name, or the name
 that ``OPTION_OF_PARAMETER`` gives (``min_period_ticks`` -> ``min_period``); the ingest
-options, which the functions take as keywords, must give the library's own
-``IngestOptions`` when left at the command's default.
+options, which the functions take as one ``IngestOptions``, must give the library's own
+``IngestOptions`` when left at the command's defaults.
 """
 
 from __future__ import annotations
@@ -42,6 +42,8 @@ FUNCTIONS: dict[tuple[str, ...], tuple[str, ...]] = {
     ("ingest", "bag"): ("ingest_bag",),
     ("ingest", "images"): ("ingest_images",),
     ("ingest", "log"): ("ingest_log",),
+    ("ingest", "batch"): ("ingest_batch",),
+    ("ingest", "inspect"): ("inspect_recording",),
 }
 """Each command and the ``rt`` functions it calls."""
 
@@ -51,8 +53,6 @@ NO_FUNCTION = {
     ("scene", "show"),  # prints a route
     ("scene", "config"),  # prints a configuration
     ("sim", "automata"),  # prints the automata
-    ("ingest", "inspect"),  # prints a bag's topics
-    ("ingest", "batch"),  # many bags, resumable, with a manifest
 }
 """The commands that are no use case of ``rt`` (they print, or check files)."""
 
@@ -109,19 +109,80 @@ def test_a_command_and_its_functions_share_every_default(commands, path):
     assert shared, f"{path} shares no default with its function"
 
 
-@pytest.mark.parametrize("path", [("ingest", "bag"), ("ingest", "images"), ("pipeline",)])
-def test_the_ingest_options_default_to_the_library_options(commands, path):
-    """The functions take the ingest options as keywords (``jobs=2``); at the command's
-    defaults they are the library's defaults."""
-    from routetools.ingest.options import OPTION_KEYWORDS, options_from_keywords
+INGEST_COMMANDS = [
+    ("ingest", "bag"),
+    ("ingest", "batch"),
+    ("ingest", "images"),
+    ("ingest", "log"),
+    ("pipeline",),
+]
+"""The commands that build an ``IngestOptions`` from their flags (``cli.ingest.ingest_options``)."""
 
-    given = {
-        p.name: p.default
-        for p in commands[path].params
-        if p.name in OPTION_KEYWORDS and p.default is not None
-    }
-    assert given  # --jobs 1
-    assert options_from_keywords(**given) == options_from_keywords()
+OWN_JOBS = {("ingest", "batch")}
+"""Commands whose ``--jobs`` is their function's own ``jobs`` (bags at once), not the
+options' threads."""
+
+FIELD_OF_FLAG = {
+    "dictionary": "dictionary",
+    "camera_info": "camera_info",
+    "cell_size": "cell_m",
+    "tick": "tick_s",
+    "jobs": "jobs",
+    "start": "start_s",
+    "end": "end_s",
+    "timestamps": "timestamps",
+}
+"""The flags that set one field of ``IngestOptions`` as they are (the others are parsed)."""
+
+
+@pytest.mark.parametrize("path", INGEST_COMMANDS)
+def test_the_ingest_flags_default_to_the_library_options(commands, path):
+    """At the command's defaults, its flags give the library's ``IngestOptions()``; a flag
+    that is a field defaults to the field's default."""
+    import dataclasses
+
+    from routetools.cli.ingest import ingest_options
+    from routetools.ingest import IngestOptions
+
+    names = set(inspect.signature(ingest_options).parameters) - (
+        {"jobs"} if path in OWN_JOBS else set()
+    )
+    flags = {p.name: p.default for p in commands[path].params if p.name in names}
+    assert "ids" in flags and "cell_size" in flags
+    assert ingest_options(**flags) == IngestOptions()
+    fields = {f.name: f.default for f in dataclasses.fields(IngestOptions)}
+    for flag, field in FIELD_OF_FLAG.items():
+        if flag in flags:
+            assert _plain(flags[flag]) == _plain(fields[field]), (path, flag)
+
+
+def test_the_ingest_options_of_flags():
+    """Text flags parsed as the commands take them, the others set as they are."""
+    from pathlib import Path
+
+    from routetools.cli.ingest import ingest_options
+    from routetools.ingest.options import MarkerIds
+
+    options = ingest_options(
+        ids="1-3",
+        marker_size="0.1",
+        resource_ids="48",
+        base_ids="none",
+        camera_info=Path("cal.yaml"),
+        cell_size=0.2,
+        tick=0.5,
+        jobs=2,
+        start=1.0,
+        end=3.0,
+        odom_topic="/odom",
+    )
+    assert [i for i in range(6) if options.ids.accepts(i)] == [1, 2, 3]
+    assert options.marker_sizes is not None and options.marker_sizes.size_m(7) == 0.1
+    assert options.resource_ids == MarkerIds(((48, 48),))
+    assert options.base_ids == MarkerIds()  # none: no base marker
+    assert options.camera_info == Path("cal.yaml")
+    assert (options.cell_m, options.tick_s, options.jobs) == (0.2, 0.5, 2)
+    assert (options.start_s, options.end_s, options.topics.odom) == (1.0, 3.0, "/odom")
 
 
 def test_the_render_options_default_to_the_library_options(commands):

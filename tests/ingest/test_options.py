@@ -6,6 +6,7 @@ import pytest
 
 from routetools.errors import IngestError
 from routetools.ingest import IngestOptions, parse_ids, parse_marker_size
+from routetools.ingest.options import MarkerIds
 
 
 def test_ids_ranges_and_lists():
@@ -52,36 +53,9 @@ def test_option_ranges_are_checked():
     assert caught.value.parameter == "cell_m"
 
 
-def test_options_by_keyword():
-    """The ingest commands' options by their parameter names, as text or as numbers."""
-    from pathlib import Path
-
-    from routetools.ingest.options import options_from_keywords
-
-    options = options_from_keywords(
-        ids=[3, 1, 2],
-        marker_size=0.1,
-        resource_ids=48,
-        base_ids="none",
-        camera_info="cal.yaml",
-        cell_size=0.2,
-        tick=0.5,
-        jobs=2,
-        start=1.0,
-        end=3.0,
-        odom_topic="/odom",
-    )
-    assert [i for i in range(6) if options.ids.accepts(i)] == [1, 2, 3]
-    assert options.marker_sizes.size_m(7) == 0.1
-    assert options.resource_ids.ids() == [48]
-    assert options.base_ids.ids() == []  # none: no base marker
-    assert options.camera_info == Path("cal.yaml")
-    assert (options.cell_m, options.tick_s, options.jobs) == (0.2, 0.5, 2)
-    assert (options.start_s, options.end_s, options.topics.odom) == (1.0, 3.0, "/odom")
-    assert options_from_keywords() == IngestOptions()  # nothing given: the defaults
-    with pytest.raises(IngestError, match="unknown ingest option 'size'"):
-        options_from_keywords(size=0.1)
-    with pytest.raises(IngestError):
-        options_from_keywords(resource_ids=5, base_ids=5)  # one marker, two goals
+def test_options_checked_together():
+    """The goal ids and the time range are checked when the options are made."""
+    with pytest.raises(IngestError, match=r"share an id"):
+        IngestOptions(resource_ids=MarkerIds.of([5]), base_ids=MarkerIds.of([5]))
     with pytest.raises(IngestError, match=r"end_s=1\.0 must be after start_s=3\.0"):
-        options_from_keywords(start=3.0, end=1.0)
+        IngestOptions(start_s=3.0, end_s=1.0)

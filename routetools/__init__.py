@@ -16,6 +16,7 @@ TYPE_CHECKING = False  # (not typing's: importing typing alone costs more than t
 
 __all__ = [
     "Experiment",
+    "Inspection",
     "Method",
     "Mirror",
     "Predicted",
@@ -30,8 +31,10 @@ __all__ = [
     "export_frames",
     "export_tum",
     "ingest_bag",
+    "ingest_batch",
     "ingest_images",
     "ingest_log",
+    "inspect_recording",
     "load_route",
     "load_world",
     "read_run",
@@ -57,6 +60,7 @@ API_NAMES = frozenset(__all__) - {"__version__"}
 if TYPE_CHECKING:
     from routetools.api import (
         Experiment,
+        Inspection,
         Method,
         Mirror,
         Predicted,
@@ -70,8 +74,10 @@ if TYPE_CHECKING:
         export_frames,
         export_tum,
         ingest_bag,
+        ingest_batch,
         ingest_images,
         ingest_log,
+        inspect_recording,
         load_route,
         load_world,
         read_run,

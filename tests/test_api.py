@@ -66,7 +66,7 @@ def test_no_module_is_callable():
     import routetools.replay
 
     assert type(routetools.replay) is types.ModuleType and not callable(routetools.replay)
-    assert rt.replay_route.__module__ == "routetools.api" and "replay" not in rt.__all__
+    assert rt.replay_route.__module__ == "routetools.api.routes" and "replay" not in rt.__all__
     assert rt.Replay is routetools.replay.Replay and rt.Sweep is routetools.replay.Sweep
 
 

@@ -316,19 +316,18 @@ def test_no_private_typer_imports():
 MAX_MODULE_LINES = 600
 MAX_FUNCTION_LINES = 80
 
-_FRONT_END = "the front end (api.py, cli/, pipeline.py): issue 23 item 1's, not split here"
+_FRONT_END = "the front end's (api/, cli/, pipeline.py): a use case's parameters, documented"
 
 LONG_MODULES = {
-    "api.py": _FRONT_END,
     "sim/tables.py": "table data: the automata's transition tables",
 }
 """Modules (relative to the package) that may be longer than :data:`MAX_MODULE_LINES`."""
 
 LONG_FUNCTIONS = {
-    "api.py:replay_route": _FRONT_END,
-    "api.py:replay_sweep": _FRONT_END,
-    "api.py:run_experiment": _FRONT_END,
-    "api.py:run_sensitivity": _FRONT_END,
+    "api/routes.py:replay_route": _FRONT_END,
+    "api/routes.py:replay_sweep": _FRONT_END,
+    "api/sim.py:run_experiment": _FRONT_END,
+    "api/sim.py:run_sensitivity": _FRONT_END,
     "cli/ingest.py:batch": _FRONT_END,
     "cli/pipeline.py:register": _FRONT_END,
     "cli/pipeline.py:register.pipeline": _FRONT_END,

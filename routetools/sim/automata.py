@@ -5,16 +5,23 @@ input condition holds fires, its output actions are executed and the machine mov
 row's next state. Conditions and actions are only *named* in the tables; the controller
 supplies the functions (conditions are pure functions of the sensors and the memory).
 
-A condition is a name, ``!name`` (negation), ``a&b`` (conjunction) or ``always``. A row
-whose state is ``*`` applies in every non-final state before that state's own rows; a
-next state ``=`` keeps the current state. Actions are ``name`` or ``name:argument``; the
-registry says which argument each action takes (none, a value of an enum, or an
-automaton's name), and :func:`table_problems` checks every row against it.
+A condition is ``name`` or ``name:argument``, ``!condition`` (negation), ``a&b``
+(conjunction) or ``always``. A row whose state is ``*`` applies in every non-final state
+before that state's own rows; a next state ``=`` keeps the current state. Actions are
+``name`` or ``name:argument``; the registry says which argument each condition and action
+takes (none, a value of an enum, or an automaton's name), and :func:`table_problems` checks
+every row against it.
+
+The grammar names a few things itself: a meta-automaton ends in :data:`DONE` or
+:data:`FAILED`, the behaviour is the set's one level-3 automaton, and the basic automaton
+:data:`STANDING` is the one the engine (:mod:`routetools.sim.engine`) starts on and every
+meta-automaton it starts begins from.
 """
 
 from __future__ import annotations
 
 import enum
+import functools
 import itertools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
@@ -22,12 +29,20 @@ from dataclasses import dataclass
 ANY_STATE = "*"
 SAME_STATE = "="
 ALWAYS = "always"
+DONE = "done"
+"""The final state of a meta-automaton that did what it is for."""
+FAILED = "failed"
+"""The final state of a meta-automaton that gave up."""
+STANDING = "stop"
+"""The basic automaton that stands still: the engine starts on it, and a meta-automaton
+that is started or pushed begins on it."""
 
 AUTOMATON_NAME = "automaton"
-"""The argument kind of ``start``, ``push`` and ``basic``: an automaton of the set."""
+"""The argument kind of ``start``, ``push``, ``basic`` and ``running``: an automaton of the
+set."""
 
 Argument = type[enum.StrEnum] | str | None
-"""What an action takes: ``None`` (nothing), an enum (one of its values) or
+"""What a condition or an action takes: ``None`` (nothing), an enum (one of its values) or
 :data:`AUTOMATON_NAME`."""
 
 
@@ -92,11 +107,17 @@ class Automaton:
         return wild + tuple(r for r in self.transitions if r.state == state)
 
 
-def condition_names(condition: str) -> tuple[str, ...]:
-    """The plain condition names used in a condition expression."""
+def condition_terms(condition: str) -> tuple[str, ...]:
+    """The terms of a condition expression, each ``name`` or ``name:argument`` without its
+    negation."""
     if condition == ALWAYS:
         return ()
     return tuple(part.strip().lstrip("!") for part in condition.split("&"))
+
+
+def condition_names(condition: str) -> tuple[str, ...]:
+    """The plain condition names used in a condition expression."""
+    return tuple(term.partition(":")[0] for term in condition_terms(condition))
 
 
 def action_name(action: str) -> str:
@@ -104,22 +125,26 @@ def action_name(action: str) -> str:
     return action.partition(":")[0]
 
 
-def compile_condition(
-    condition: str, conditions: Mapping[str, Callable[[object], bool]]
-) -> Callable[[object], bool]:
-    """Turn a condition expression into one function of the context."""
+Condition = Callable[[], bool]
+"""A compiled condition: a function of nothing (it reads the controller it is bound to)."""
+
+
+def compile_condition(condition: str, conditions: Mapping[str, Callable[..., bool]]) -> Condition:
+    """Turn a condition expression into one function (``name:argument`` calls the condition
+    with the argument)."""
     if condition == ALWAYS:
-        return lambda ctx: True
-    parts = []
+        return lambda: True
+    parts: list[tuple[bool, Condition]] = []
     for part in condition.split("&"):
         part = part.strip()
         negate = part.startswith("!")
-        fn = conditions[part.lstrip("!")]
-        parts.append((negate, fn))
+        name, sep, arg = part.lstrip("!").partition(":")
+        fn = conditions[name]
+        parts.append((negate, functools.partial(fn, arg) if sep else fn))
     if len(parts) == 1:
         negate, fn = parts[0]
-        return (lambda ctx: not fn(ctx)) if negate else fn
-    return lambda ctx: all(fn(ctx) != negate for negate, fn in parts)
+        return (lambda: not fn()) if negate else fn
+    return lambda: all(fn() != negate for negate, fn in parts)
 
 
 class Registry:
@@ -130,22 +155,30 @@ class Registry:
     them). :meth:`bind` gives the functions of one controller object.
     """
 
-    __slots__ = ("actions", "arguments", "conditions")
+    __slots__ = ("actions", "arguments", "condition_arguments", "conditions")
 
     def __init__(self, *parents: Registry) -> None:
         self.conditions: dict[str, Callable[..., bool]] = {}
         self.actions: dict[str, Callable[..., None]] = {}
         self.arguments: dict[str, Argument] = {}
+        """The argument each action takes."""
+        self.condition_arguments: dict[str, Argument] = {}
+        """The argument each condition takes."""
         for parent in parents:
             self.conditions.update(parent.conditions)
             self.actions.update(parent.actions)
             self.arguments.update(parent.arguments)
+            self.condition_arguments.update(parent.condition_arguments)
 
-    def condition(self, name: str) -> Callable[[Callable[..., bool]], Callable[..., bool]]:
-        """Register a condition method (``method(self, ctx) -> bool``, no side effects)."""
+    def condition(
+        self, name: str, argument: Argument = None
+    ) -> Callable[[Callable[..., bool]], Callable[..., bool]]:
+        """Register a condition method (``method(self) -> bool``, or ``method(self,
+        argument: str) -> bool`` when it takes ``argument``; no side effects)."""
 
         def register(fn: Callable[..., bool]) -> Callable[..., bool]:
             self.conditions[name] = fn
+            self.condition_arguments[name] = argument
             return fn
 
         return register
@@ -166,7 +199,7 @@ class Registry:
 
     def bind(
         self, owner: object
-    ) -> tuple[dict[str, Callable[[object], bool]], dict[str, Callable[[str], None]]]:
+    ) -> tuple[dict[str, Callable[..., bool]], dict[str, Callable[[str], None]]]:
         """The conditions and actions as functions bound to ``owner``."""
         return (
             {name: fn.__get__(owner) for name, fn in self.conditions.items()},
@@ -179,14 +212,10 @@ class Machine:
 
     __slots__ = ("_rows", "automaton", "state")
 
-    def __init__(
-        self,
-        automaton: Automaton,
-        conditions: Mapping[str, Callable[[object], bool]],
-    ) -> None:
+    def __init__(self, automaton: Automaton, conditions: Mapping[str, Callable[..., bool]]) -> None:
         self.automaton = automaton
         self.state = automaton.initial
-        self._rows: dict[str, list[tuple[Callable[[object], bool], Transition]]] = {}
+        self._rows: dict[str, list[tuple[Condition, Transition]]] = {}
         for state in automaton.states:
             self._rows[state] = [
                 (compile_condition(r.condition, conditions), r) for r in automaton.rows_for(state)
@@ -197,10 +226,10 @@ class Machine:
         """Whether the machine is in a final state."""
         return self.state in self.automaton.finals
 
-    def step(self, ctx: object, run_action: Callable[[str], None]) -> Transition | None:
+    def step(self, run_action: Callable[[str], None]) -> Transition | None:
         """Fire the first row of the current state whose condition holds."""
         for test, row in self._rows[self.state]:
-            if test(ctx):
+            if test():
                 for action in row.actions:
                     run_action(action)
                 if row.next_state != SAME_STATE:
@@ -209,17 +238,18 @@ class Machine:
         return None
 
 
-def argument_problem(action: str, argument: Argument) -> str | None:
-    """What is wrong with the argument of ``action`` for an action that takes
-    ``argument`` (see :meth:`Registry.action`), or ``None``."""
-    verb, sep, arg = action.partition(":")
+def argument_problem(term: str, argument: Argument, kind: str = "action") -> str | None:
+    """What is wrong with the argument of ``term`` (``name`` or ``name:argument``) for a
+    ``kind`` (action or condition) that takes ``argument`` (see :meth:`Registry.action`),
+    or ``None``."""
+    name, sep, arg = term.partition(":")
     if argument is None:
-        return f"action {verb!r} takes no argument, got {arg!r}" if sep else None
+        return f"{kind} {name!r} takes no argument, got {arg!r}" if sep else None
     if argument == AUTOMATON_NAME or isinstance(argument, str):
         return None  # the automaton is checked against the set by table_problems
     allowed = [member.value for member in argument]
     if arg not in allowed:
-        return f"action {action!r}: {arg!r} is not one of {', '.join(allowed)}"
+        return f"{kind} {term!r}: {arg!r} is not one of {', '.join(allowed)}"
     return None
 
 
@@ -229,18 +259,14 @@ def table_problems(
     actions: Mapping[str, object],
     starts: Mapping[str, Level] | None = None,
     arguments: Mapping[str, Argument] | None = None,
+    condition_arguments: Mapping[str, Argument] | None = None,
 ) -> list[str]:
     """Every problem of a set of tables: unknown conditions or actions, an argument the
-    action does not take (with ``arguments``, the registry's), missing states, states
-    without a way out, and ``start``/``push``/``basic`` actions naming an automaton that
+    condition or action does not take (with ``condition_arguments`` and ``arguments``, the
+    registry's), missing states, states without a way out, a condition naming an automaton
+    that does not exist, and ``start``/``push``/``basic`` actions naming an automaton that
     does not exist or sits on the wrong level."""
     problems: list[str] = []
-    child_level = {
-        "start": Level.META,
-        "push": Level.META,
-        "basic": Level.BASIC,
-        **(starts or {}),
-    }
     for name, automaton in automata.items():
         if automaton.name != name:
             problems.append(f"{name}: the automaton calls itself {automaton.name!r}")
@@ -251,28 +277,19 @@ def table_problems(
                 problems.append(f"{where}: unknown state {row.state!r}")
             if row.state in automaton.finals:
                 problems.append(f"{where}: a final state has no transitions")
-            for cond in condition_names(row.condition):
-                if cond not in conditions:
-                    problems.append(f"{where}: unknown condition {cond!r}")
+            problems += [
+                f"{where}: {p}"
+                for p in _condition_problems(
+                    row.condition, automata, conditions, condition_arguments
+                )
+            ]
             for action in row.actions:
-                verb, _, arg = action.partition(":")
-                if verb not in actions:
-                    problems.append(f"{where}: unknown action {verb!r}")
-                elif arguments is not None and verb in arguments:
-                    wrong = argument_problem(action, arguments[verb])
-                    if wrong is not None:
-                        problems.append(f"{where}: {wrong}")
-                if verb in child_level:
-                    target = automata.get(arg)
-                    if target is None:
-                        problems.append(f"{where}: action {action!r} names no automaton")
-                    elif target.level is not child_level[verb]:
-                        problems.append(
-                            f"{where}: action {action!r} starts a level {int(target.level)} "
-                            f"automaton, expected level {int(child_level[verb])}"
-                        )
-                    elif target.level >= automaton.level:
-                        problems.append(f"{where}: {action!r} starts an automaton of its level")
+                problems += [
+                    f"{where}: {p}"
+                    for p in _action_problems(
+                        action, automaton, automata, actions, starts, arguments
+                    )
+                ]
         for state in states:
             if state in automaton.finals:
                 continue
@@ -281,6 +298,59 @@ def table_problems(
                 problems.append(f"{name}: state {state!r} has no transitions")
             elif not any(r.condition == ALWAYS for r in rows) and automaton.level is Level.BASIC:
                 problems.append(f"{name}: basic state {state!r} has no 'always' row")
+    return problems
+
+
+def _condition_problems(
+    condition: str,
+    automata: Mapping[str, Automaton],
+    conditions: Mapping[str, object],
+    arguments: Mapping[str, Argument] | None,
+) -> list[str]:
+    """What is wrong with the terms of one row's condition."""
+    problems = []
+    for term in condition_terms(condition):
+        name, _, arg = term.partition(":")
+        if name not in conditions:
+            problems.append(f"unknown condition {name!r}")
+        elif arguments is not None and name in arguments:
+            wrong = argument_problem(term, arguments[name], "condition")
+            if wrong is not None:
+                problems.append(wrong)
+            elif arguments[name] == AUTOMATON_NAME and arg not in automata:
+                problems.append(f"condition {term!r} names no automaton")
+    return problems
+
+
+def _action_problems(
+    action: str,
+    automaton: Automaton,
+    automata: Mapping[str, Automaton],
+    actions: Mapping[str, object],
+    starts: Mapping[str, Level] | None,
+    arguments: Mapping[str, Argument] | None,
+) -> list[str]:
+    """What is wrong with one action of a row of ``automaton``."""
+    problems = []
+    child_level = {"start": Level.META, "push": Level.META, "basic": Level.BASIC, **(starts or {})}
+    verb, _, arg = action.partition(":")
+    if verb not in actions:
+        problems.append(f"unknown action {verb!r}")
+    elif arguments is not None and verb in arguments:
+        wrong = argument_problem(action, arguments[verb])
+        if wrong is not None:
+            problems.append(wrong)
+    if verb in child_level:
+        target = automata.get(arg)
+        if target is None:
+            problems.append(f"action {action!r} names no automaton")
+        elif target.level is not child_level[verb]:
+            problems.append(
+                f"action {action!r} starts a level {int(target.level)} "
+                f"automaton, expected level {int(child_level[verb])}"
+            )
+        elif target.level >= automaton.level:
+            problems.append(f"{action!r} starts an automaton of its level")
     return problems
 
 

@@ -126,3 +126,28 @@ class EventKind(enum.StrEnum):
     REACHED_BASE = "reached_base"
     SEARCH_FAILED = "search_failed"
     ROUTE_END = "route_end"
+
+
+class Counter(enum.StrEnum):
+    """What ``reset:<counter>`` sets to zero, on the row that starts the meta-automaton
+    that counts it: the degrees a scan has turned (``search_landmark``), the ticks rested
+    (``rest``)."""
+
+    SCAN = "scan"
+    REST = "rest"
+
+
+class Budget(enum.StrEnum):
+    """The budget of ticks ``budget:<kind>`` gives the meta-automaton just started under
+    ``paper`` (instead of ``move_timeout_ticks``): going around the reference landmark."""
+
+    AROUND = "around"
+
+
+class OdometryBudget(enum.StrEnum):
+    """The budget of ticks ``budget:<kind>`` gives the meta-automaton just started under
+    ``odometry`` (instead of ``move_timeout_ticks``): going around the reference landmark,
+    or moving to a place known by path integration only."""
+
+    AROUND = "around"
+    PLACE = "place"

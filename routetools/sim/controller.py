@@ -1,13 +1,14 @@
-"""The three-level engine and what both profiles' controllers share.
+"""What both profiles' controllers share: the behaviour that the engine runs.
 
 A controller runs a set of transition tables (:mod:`routetools.sim.tables`) on the
-animat's sensors: each tick the behaviour automaton (level 3) steps, then the running
-meta-automaton (level 2), then the basic one (level 1). Conditions and actions are methods
-registered by name with :class:`~routetools.sim.automata.Registry` decorators; conditions
-have no side effects (what a condition found, e.g. a matching scene, is cached for the
-tick by :class:`~routetools.sim.perception.View`, and the action that follows asks again).
+animat's sensors with the engine of :mod:`routetools.sim.engine` (each tick the behaviour
+automaton, then the running meta-automaton, then the basic one). Conditions and actions are
+methods registered by name with :class:`~routetools.sim.automata.Registry` decorators;
+conditions have no side effects (what a condition found, e.g. a matching scene, is cached
+for the tick by :class:`~routetools.sim.perception.View`, and the action that follows asks
+again).
 
-This module holds what does not depend on the profile: the engine, pass bookkeeping and
+This module holds what does not depend on the profile: the memory, pass bookkeeping and
 the behaviour's conditions and actions; turning, scanning, resting, obstacle avoidance by
 the range finder and the basic movements are :mod:`routetools.sim.movement`'s.
 :mod:`routetools.sim.paper` (the paper's animat: locator, compass, timer and range
@@ -21,7 +22,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any, ClassVar
 
-from routetools.errors import SimError
 from routetools.model import (
     Bypass,
     Event,
@@ -35,14 +35,13 @@ from routetools.model import (
 from routetools.model.world import World
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig
-from routetools.sim.automata import AUTOMATON_NAME, Automaton, Machine, Registry, table_problems
+from routetools.sim.automata import Automaton, Registry
 from routetools.sim.choices import Candidate, EventKind, PassKind, SearchMode
 from routetools.sim.config import SimOptions
 from routetools.sim.geometry import DiscKind, Field
 from routetools.sim.movement import Movement
 from routetools.sim.passes import PassBook
 from routetools.sim.perception import Percept, View
-from routetools.sim.tables import STOP
 
 
 @dataclass(slots=True)
@@ -57,8 +56,6 @@ class Memory:
     avoid_turned_deg: float = 0.0
     avoid_tick: int = -10_000
     sidestep_start: int = 0
-    meta_start: int = 0
-    meta_limit: int = 0
     rest_done: int = 0
     searches: int = 0
     search_start: int = 0
@@ -78,8 +75,9 @@ class Memory:
 
 
 class BaseController(Movement):
-    """The engine and the profile-independent conditions and actions (those that move the
-    animat from :class:`~routetools.sim.movement.Movement`)."""
+    """The profile-independent conditions and actions (those that move the animat from
+    :class:`~routetools.sim.movement.Movement`, the engine's from
+    :class:`~routetools.sim.engine.Engine`), the memory and the passes."""
 
     registry: ClassVar[Registry] = Registry(Movement.registry)
     fallback_states: ClassVar[frozenset[str]] = frozenset()
@@ -107,89 +105,32 @@ class BaseController(Movement):
         self.record_events = record_events
         self.events: list[Event] = []
         self.book = PassBook()
-        self.tick = 0
-        self.command = (0.0, 0.0)
-        self.conditions, self.actions = self.registry.bind(self)
-        self._machines = dict(automata)
-        problems = table_problems(
-            self._machines,
-            self.registry.conditions,
-            self.registry.actions,
-            arguments=self.registry.arguments,
-        )
-        if problems:
-            more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
-            raise SimError(f"the automata cannot run: {problems[0]}{more}.")
-        self.behaviour = Machine(self._machines["forage"], self.conditions)
-        self.meta: list[Machine] = []
-        self.basic = Machine(STOP, self.conditions)
-        self._basic_cache: dict[str, Machine] = {}
+        super().__init__(automata, budget_ticks=self.cc.move_timeout_ticks)
         self.mem.turn_target_deg = options.heading_deg
         self.begin_pass(PassKind.SCOUT)
 
-    # -- the engine ----------------------------------------------------------------------
     def step(self, tick: int, percept: Percept) -> tuple[float, float]:
-        """One tick: behaviour, then the running meta-automaton, then the basic one.
+        """One tick: see, step the automata, count the tick for the pass (a fallback tick
+        when the behaviour is in one of :attr:`fallback_states`).
 
         Returns the command ``(turn_deg, forward_cells)``.
         """
-        self.tick = tick
         self.view.update(percept)
-        self.command = (0.0, 0.0)
         current = self.book.current
         if current.kind == PassKind.HOMING and not current.base_seen:
             current.base_seen = self.view.kind_index(DiscKind.BASE) >= 0
-        self.behaviour.step(self, self._run)
+        command = self.step_automata(tick)
         self.book.count_tick(self.behaviour.state in self.fallback_states)
-        if self.meta:
-            top = self.meta[-1]
-            if top.finished and len(self.meta) > 1:
-                self.meta.pop()
-                top = self.meta[-1]
-            top.step(self, self._run)
-            if top.finished and len(self.meta) > 1:
-                self.meta.pop()
-        self.basic.step(self, self._run)
-        return self.command
-
-    def state_label(self) -> str:
-        """The active states, top level first (the ``state`` column)."""
-        meta = self.meta[-1] if self.meta else None
-        middle = f"{meta.automaton.name}:{meta.state}" if meta else "-"
-        return f"{self.behaviour.state}/{middle}/{self.basic.automaton.name}"
+        return command
 
     @property
     def finished(self) -> bool:
         """The task is done."""
         return self.mem.finished
 
-    def _run(self, action: str) -> None:
-        verb, _, arg = action.partition(":")
-        self.actions[verb](arg)
-
     def _event(self, event_type: str, **data: Any) -> None:
         if self.record_events:
             self.events.append(Event(self.tick, event_type, data))
-
-    def _meta_limit(self, name: str) -> int:
-        """The tick budget of a meta-automaton started now (profiles refine it)."""
-        return self.cc.move_timeout_ticks
-
-    def _start(self, name: str, push: bool) -> None:
-        machine = Machine(self._machines[name], self.conditions)
-        mem = self.mem
-        if push:
-            self.meta.append(machine)
-        else:
-            self.meta = [machine]
-            mem.meta_start = self.tick
-            mem.meta_limit = self._meta_limit(name)
-            if name == "search_landmark":
-                mem.scan_turned_deg = 0.0
-            if name == "rest":
-                mem.rest_done = 0
-        # a new meta-automaton starts from a standing basic automaton
-        self.act_basic("stop")
 
     # -- pass bookkeeping ----------------------------------------------------------------
     def begin_pass(self, kind: PassKind) -> None:
@@ -294,11 +235,14 @@ class BaseController(Movement):
             last = self.mem.scenes[-1]
             self.mem.scenes[-1] = replace(last, t_end_tick=max(self.tick, last.t_start_tick))
 
+    @registry.action("found")
+    def act_found(self, _: str = "") -> None:
+        """The pass under way has found the resource."""
+        self.book.current.found = True
+
     @registry.action("event", EventKind)
     def act_event(self, kind: str) -> None:
-        """Record an event of the run (``reached_resource`` also marks the pass found)."""
-        if kind == "reached_resource":
-            self.book.current.found = True
+        """Record an event of the run."""
         self._event(kind, **{"pass": self.book.number})
 
     @registry.action("lost")
@@ -316,45 +260,27 @@ class BaseController(Movement):
 
     # -- conditions: behaviour -----------------------------------------------------------
     @registry.condition("resource_seen")
-    def cond_resource_seen(self, _: object = None) -> bool:
+    def cond_resource_seen(self) -> bool:
         """The resource is in view."""
         return self.view.kind_index(DiscKind.RESOURCE) >= 0
 
     @registry.condition("base_seen")
-    def cond_base_seen(self, _: object = None) -> bool:
+    def cond_base_seen(self) -> bool:
         """The base is in view (and the animat is not on it)."""
         return not self.percept.at_base and self.view.kind_index(DiscKind.BASE) >= 0
 
     @registry.condition("at_resource")
-    def cond_at_resource(self, _: object = None) -> bool:
+    def cond_at_resource(self) -> bool:
         """Contact with the resource."""
         return self.percept.at_resource
 
     @registry.condition("at_base")
-    def cond_at_base(self, _: object = None) -> bool:
+    def cond_at_base(self) -> bool:
         """Standing on the base."""
         return self.percept.at_base
 
-    def _sub(self, state: str) -> bool:
-        return len(self.meta) == 1 and self.meta[0].state == state
-
-    @registry.condition("sub_done")
-    def cond_sub_done(self, _: object = None) -> bool:
-        """The meta-automaton started by the behaviour has finished successfully."""
-        return self._sub("done")
-
-    @registry.condition("sub_failed")
-    def cond_sub_failed(self, _: object = None) -> bool:
-        """The meta-automaton started by the behaviour has failed."""
-        return self._sub("failed")
-
-    @registry.condition("sub_finished")
-    def cond_sub_finished(self, _: object = None) -> bool:
-        """The meta-automaton has finished, either way."""
-        return self._sub("done") or self._sub("failed")
-
     @registry.condition("search_too_long")
-    def cond_search_too_long(self, _: object = None) -> bool:
+    def cond_search_too_long(self) -> bool:
         """The scout has walked too many segments or searched too long."""
         mem = self.mem
         return (
@@ -371,17 +297,17 @@ class BaseController(Movement):
         return self.tick % max(1, ticks) == 0
 
     @registry.condition("reference_available")
-    def cond_reference_available(self, _: object = None) -> bool:
+    def cond_reference_available(self) -> bool:
         """A landmark in view can be the reference (see ``_reference_choice``)."""
         return self._reference_choice() is not None
 
     @registry.condition("back_scene_matched")
-    def cond_back_scene_matched(self, _: object = None) -> bool:
+    def cond_back_scene_matched(self) -> bool:
         """The reverse route's current scene (or the next) matches the view."""
         return self._candidate(Candidate.NEAR) is not None
 
     @registry.condition("later_back_scene_matched")
-    def cond_later_back_scene_matched(self, _: object = None) -> bool:
+    def cond_later_back_scene_matched(self) -> bool:
         """Some scene of the reverse route not passed yet matches the view (checked every
         3 x ``match_every_ticks``: the animat is lost and looks for a way back onto the
         route)."""
@@ -390,12 +316,12 @@ class BaseController(Movement):
         return self._candidate(Candidate.LATER) is not None
 
     @registry.condition("scene_matched")
-    def cond_scene_matched(self, _: object = None) -> bool:
+    def cond_scene_matched(self) -> bool:
         """The forager's current scene matches the view."""
         return self._candidate(Candidate.SCENE) is not None
 
     @registry.condition("target_in_view")
-    def cond_target_in_view(self, _: object = None) -> bool:
+    def cond_target_in_view(self) -> bool:
         """What the search looks for is in view (a scene is matched every
         ``match_every_ticks``)."""
         mode = self.mem.search_mode
@@ -413,45 +339,29 @@ class BaseController(Movement):
         )
 
     @registry.condition("back_route_left")
-    def cond_back_route_left(self, _: object = None) -> bool:
+    def cond_back_route_left(self) -> bool:
         """Scenes of the reverse route are left before its base scene."""
         back = self.mem.back
         return back is not None and self.mem.back_index < len(back.scenes) - 1
 
     @registry.condition("task_done")
-    def cond_task_done(self, _: object = None) -> bool:
+    def cond_task_done(self) -> bool:
         """The passes asked for are done."""
         return self.book.task_passes >= self.options.passes
 
     @registry.condition("route_known")
-    def cond_route_known(self, _: object = None) -> bool:
+    def cond_route_known(self) -> bool:
         """A direct route to the resource is memorised."""
         return self.mem.direct is not None
 
     @registry.condition("lost_budget")
-    def cond_lost_budget(self, _: object = None) -> bool:
+    def cond_lost_budget(self) -> bool:
         """The route was lost fewer times in this pass than it may be searched for:
         ``max_lost`` (forager) or ``homing_probes`` (homing) times."""
         homing = self.book.current.kind == PassKind.HOMING
         return self.mem.lost < (self.cc.homing_probes if homing else self.cc.max_lost)
 
-    # -- conditions: meta ----------------------------------------------------------------
-    @registry.condition("timeout")
-    def cond_timeout(self, _: object = None) -> bool:
-        """The running meta-automaton has taken too long."""
-        return self.tick - self.mem.meta_start > self.mem.meta_limit
-
     # -- actions: behaviour --------------------------------------------------------------
-    @registry.action("start", AUTOMATON_NAME)
-    def act_start(self, name: str) -> None:
-        """Start a meta-automaton in place of the running one."""
-        self._start(name, push=False)
-
-    @registry.action("push", AUTOMATON_NAME)
-    def act_push(self, name: str) -> None:
-        """Suspend the running meta-automaton and start another; it resumes afterwards."""
-        self._start(name, push=True)
-
     @registry.action("set_search", SearchMode)
     def act_set_search(self, mode: str) -> None:
         """Set what search_landmark looks for: a new landmark, the base, or a scene."""
@@ -492,18 +402,6 @@ class BaseController(Movement):
         direct = self.direct_route()
         mem.scene_index = min(mem.scene_index + 1, len(direct.scenes) - 1)
         mem.turn_target_deg = direct.scenes[mem.scene_index].compass_deg
-
-    # -- actions: meta ---------------------------------------------------------------------
-    @registry.action("basic", AUTOMATON_NAME)
-    def act_basic(self, name: str) -> None:
-        """Run a basic automaton (kept running if it already is)."""
-        if self.basic.automaton.name != name:
-            machine = self._basic_cache.get(name)
-            if machine is None:
-                machine = Machine(self._machines[name], self.conditions)
-                self._basic_cache[name] = machine
-            machine.state = machine.automaton.initial
-            self.basic = machine
 
 
 def route_of(scenes: list[Scene], tick: int) -> Route:

@@ -8,8 +8,10 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, ClassVar
 
 from routetools.model import wrap_dir_deg, wrap_heading_deg
-from routetools.sim.automata import Machine, Registry
+from routetools.sim.automata import Registry
+from routetools.sim.choices import Counter
 from routetools.sim.config import ControlConfig
+from routetools.sim.engine import Engine
 from routetools.sim.perception import Percept, View
 
 if TYPE_CHECKING:
@@ -18,21 +20,16 @@ if TYPE_CHECKING:
 __all__ = ["Movement"]
 
 
-class Movement:
+class Movement(Engine):
     """The profile-independent conditions and actions that move the animat: they read the
-    sensors and the memory, and set the heading it steers to and the motor command. The
-    engine (:class:`~routetools.sim.controller.BaseController`) sets the state they read."""
+    sensors and the memory, and set the heading it steers to and the motor command."""
 
-    registry: ClassVar[Registry] = Registry()
+    registry: ClassVar[Registry] = Registry(Engine.registry)
     mem: Memory
     cc: ControlConfig
     view: View
-    basic: Machine
-    meta: list[Machine]
-    tick: int
     speed: float
     turn_rate: float
-    command: tuple[float, float]
 
     @property
     def percept(self) -> Percept:
@@ -40,58 +37,49 @@ class Movement:
         return self.view.percept
 
     # -- conditions ----------------------------------------------------------------------
-    @registry.condition("obstacle_ahead")
-    def cond_obstacle_ahead(self, _: object = None) -> bool:
-        """Moving, and something solid is close ahead (range finder)."""
-        if self.basic.automaton.name != "move":
-            return False
-        if self.meta and self.meta[-1].automaton.name == "go_around_obstacle":
-            return False
-        return self.percept.free_ahead_cells < self.cc.obstacle_trigger_cells
-
     @registry.condition("path_clear")
-    def cond_path_clear(self, _: object = None) -> bool:
+    def cond_path_clear(self) -> bool:
         """The range finder sees free space ahead."""
         return self.percept.free_ahead_cells >= self.cc.obstacle_clear_cells
 
     @registry.condition("obstacle_close")
-    def cond_obstacle_close(self, _: object = None) -> bool:
+    def cond_obstacle_close(self) -> bool:
         """Something solid is close ahead."""
         return self.percept.free_ahead_cells < self.cc.obstacle_trigger_cells
 
     @registry.condition("sidestep_done")
-    def cond_sidestep_done(self, _: object = None) -> bool:
+    def cond_sidestep_done(self) -> bool:
         """The side-step after turning away is long enough."""
         return self.tick - self.mem.sidestep_start >= self.cc.sidestep_cells / self.speed
 
     @registry.condition("departed")
-    def cond_departed(self, _: object = None) -> bool:
+    def cond_departed(self) -> bool:
         """The animat has moved on clear of the landmark it passed."""
         return self.tick - self.mem.sidestep_start >= self.cc.depart_cells / self.speed
 
     @registry.condition("turned_too_far")
-    def cond_turned_too_far(self, _: object = None) -> bool:
+    def cond_turned_too_far(self) -> bool:
         """Turning away has gone almost all the way round (boxed in)."""
         return self.mem.avoid_turned_deg >= 300.0
 
     @registry.condition("full_turn")
-    def cond_full_turn(self, _: object = None) -> bool:
+    def cond_full_turn(self) -> bool:
         """The scan has turned a full circle."""
         return self.mem.scan_turned_deg >= 360.0
 
     @registry.condition("aligned")
-    def cond_aligned(self, _: object = None) -> bool:
+    def cond_aligned(self) -> bool:
         """The compass shows the heading turned to."""
         error = wrap_dir_deg(self.mem.turn_target_deg - self.percept.compass_deg)
         return abs(error) <= self.cc.aligned_deg
 
     @registry.condition("rest_over")
-    def cond_rest_over(self, _: object = None) -> bool:
+    def cond_rest_over(self) -> bool:
         """The rest at the base is over."""
         return self.mem.rest_done >= self.cc.rest_ticks
 
     @registry.condition("blocked")
-    def cond_blocked(self, _: object = None) -> bool:
+    def cond_blocked(self) -> bool:
         """The bump sensor: the last move was blocked."""
         return self.percept.blocked
 
@@ -159,9 +147,20 @@ class Movement:
     def act_turn(self, _: str = "") -> None:
         """Turn on the spot towards the desired heading."""
         error = wrap_dir_deg(self.mem.desired_deg - self.percept.compass_deg)
-        if self.basic.automaton.name == "move":  # bumped: turn away by the avoidance side
-            error = self.mem.avoid_side * self.turn_rate
         self.command = (max(-self.turn_rate, min(self.turn_rate, error)), 0.0)
+
+    @registry.action("turn_aside")
+    def act_turn_aside(self, _: str = "") -> None:
+        """Turn on the spot by one step to the avoidance side (bumped while moving)."""
+        self.command = (self.mem.avoid_side * self.turn_rate, 0.0)
+
+    @registry.action("reset", Counter)
+    def act_reset(self, counter: str) -> None:
+        """Set a counter to zero: the degrees a scan has turned, or the ticks rested."""
+        if counter == Counter.SCAN:
+            self.mem.scan_turned_deg = 0.0
+        else:
+            self.mem.rest_done = 0
 
     @registry.action("count_rest")
     def act_count_rest(self, _: str = "") -> None:

@@ -43,7 +43,7 @@ from routetools.reverse import reverse_sources
 from routetools.scene import choose_reference
 from routetools.scene.observe import id_key
 from routetools.sim.automata import Registry
-from routetools.sim.choices import Candidate, Goal, LegKind, PassKind
+from routetools.sim.choices import Budget, Candidate, Goal, LegKind, PassKind
 from routetools.sim.controller import BaseController, Memory
 from routetools.sim.geometry import DiscKind, azimuth_deg
 from routetools.sim.perception import Sighting, landmark_extent
@@ -228,7 +228,7 @@ class PaperController(BaseController):
 
     # -- conditions --------------------------------------------------------------------------
     @registry.condition("back_scene_in_leg")
-    def cond_back_scene_in_leg(self, _: object = None) -> bool:
+    def cond_back_scene_in_leg(self) -> bool:
         """On the leg to a reverse scene, far enough along it, the scene (or the next)
         matches the view (checked every few ticks)."""
         mem = self.mem
@@ -239,7 +239,7 @@ class PaperController(BaseController):
         return self._candidate(Candidate.NEAR) is not None
 
     @registry.condition("scene_in_probe")
-    def cond_scene_in_probe(self, _: object = None) -> bool:
+    def cond_scene_in_probe(self) -> bool:
         """Searching for a lost scene on a heading, that scene or the next matches the view
         (checked every few ticks)."""
         if not self._every(self.cc.match_every_ticks):
@@ -248,18 +248,18 @@ class PaperController(BaseController):
         return self._candidate(which) is not None
 
     @registry.condition("leg_over")
-    def cond_leg_over(self, _: object = None) -> bool:
+    def cond_leg_over(self) -> bool:
         """The leg's ticks are used up."""
         go = self.mem.leg_go_tick
         return go is not None and self.tick - go >= self.mem.leg_ticks
 
     @registry.condition("onward_left")
-    def cond_onward_left(self, _: object = None) -> bool:
+    def cond_onward_left(self) -> bool:
         """The base may still be looked for a little farther on the presumed bearing."""
         return self.mem.onward_done < self.cc.onward_tries
 
     @registry.condition("reference_passed")
-    def cond_reference_passed(self, _: object = None) -> bool:
+    def cond_reference_passed(self) -> bool:
         """The reference landmark has left the view on its bypass side: it is gone around."""
         track = self.mem.track
         if track is None:
@@ -270,28 +270,22 @@ class PaperController(BaseController):
         return side * track.dir_deg >= self.fov_half_deg - self.cc.pass_margin_deg
 
     @registry.condition("reference_lost")
-    def cond_reference_lost(self, _: object = None) -> bool:
+    def cond_reference_lost(self) -> bool:
         """The reference landmark has been out of view too long (and was not passed)."""
         track = self.mem.track
         return track is not None and self.tick - track.seen_tick > self.cc.lost_sight_ticks
 
     @registry.condition("goal_contact")
-    def cond_goal_contact(self, _: object = None) -> bool:
+    def cond_goal_contact(self) -> bool:
         """Touching the goal (the base or the resource)."""
         return self.percept.at_base if self.mem.goal == "base" else self.percept.at_resource
 
     @registry.condition("goal_out_of_sight")
-    def cond_goal_out_of_sight(self, _: object = None) -> bool:
+    def cond_goal_out_of_sight(self) -> bool:
         """The goal has been out of view too long."""
         return self.tick - self.mem.goal_seen_tick > self.cc.lost_sight_ticks
 
     # -- pass hooks -------------------------------------------------------------------------
-    def _meta_limit(self, name: str) -> int:
-        track = self.mem.track
-        if name == "go_around_landmark" and track is not None:
-            return int(4 * track.dist_cells / self.speed) + self.cc.go_around_slack_ticks
-        return self.cc.move_timeout_ticks
-
     def prepare_pass(self, kind: PassKind) -> None:
         """Forget the last pass's track and match; set the presumed position for the
         pass: the base for a forager, the walked segments' sum for homing."""
@@ -434,6 +428,17 @@ class PaperController(BaseController):
         mem.leg_ticks = int(ticks)
         mem.leg_go_tick = None
         mem.leg_open = True
+
+    @registry.action("budget", Budget)
+    def act_budget(self, kind: str) -> None:
+        """Give the meta-automaton just started its budget of ticks: ``around`` (going
+        around the tracked landmark: 4 x its distance / speed + ``go_around_slack_ticks``;
+        the default budget when no landmark is tracked)."""
+        track = self.mem.track
+        if track is not None:
+            self.budget_ticks = (
+                int(4 * track.dist_cells / self.speed) + self.cc.go_around_slack_ticks
+            )
 
     @registry.action("leg_go")
     def act_leg_go(self, _: str = "") -> None:

@@ -31,7 +31,7 @@ from routetools.model import (
 )
 from routetools.scene import choose_reference
 from routetools.sim.automata import Registry
-from routetools.sim.choices import Candidate, OdometryGoal, PassKind
+from routetools.sim.choices import Candidate, OdometryBudget, OdometryGoal, PassKind
 from routetools.sim.controller import BaseController, Memory
 from routetools.sim.geometry import DiscKind, wrap_dir
 
@@ -210,12 +210,12 @@ class OdometryController(BaseController):
 
     # -- conditions ------------------------------------------------------------------------
     @registry.condition("can_relax")
-    def cond_can_relax(self, _: object = None) -> bool:
+    def cond_can_relax(self) -> bool:
         """Landmarks tried in earlier searches are still excluded (they may be used again)."""
         return not self.mem.relaxed and bool(self.mem.tried)
 
     @registry.condition("goal_reached")
-    def cond_goal_reached(self, _: object = None) -> bool:
+    def cond_goal_reached(self) -> bool:
         """The goal of move_on_bearing is reached."""
         mem = self.mem
         if mem.goal == "resource" and self.percept.at_resource:
@@ -227,7 +227,7 @@ class OdometryController(BaseController):
         return math.hypot(gx - mem.ex, gy - mem.ey) < reach
 
     @registry.condition("abeam")
-    def cond_abeam(self, _: object = None) -> bool:
+    def cond_abeam(self) -> bool:
         """The reference landmark is beside the animat: it has been gone around."""
         track = self.mem.track
         if track is None:
@@ -238,19 +238,6 @@ class OdometryController(BaseController):
         return rel >= 80.0
 
     # -- actions ---------------------------------------------------------------------------
-    def _meta_limit(self, name: str) -> int:
-        mem = self.mem
-        if name == "go_around_landmark" and mem.track is not None:
-            cx, cy, _ = mem.track.disc()
-            return int(4 * math.hypot(cx - mem.ex, cy - mem.ey) / self.speed) + 200
-        if name == "move_on_bearing" and mem.goal in ("home", "next_place", "spiral"):
-            # a place known by path integration only may be out of reach (inside a
-            # landmark, say): give up after about twice the way there
-            gx, gy = mem.goal_xy
-            dist = math.hypot(gx - mem.ex, gy - mem.ey)
-            return min(self.cc.move_timeout_ticks, int(2 * dist / self.speed) + 100)
-        return self.cc.move_timeout_ticks
-
     def prepare_pass(self, kind: PassKind) -> None:
         """Set the scout's exclusions, or homing's first turn."""
         mem = self.mem
@@ -271,6 +258,23 @@ class OdometryController(BaseController):
             mem.ex = mem.ey = 0.0
         elif kind == PassKind.SCOUT and mem.direct is not None and not mem.direct_places:
             mem.direct_places = list(mem.places)
+
+    @registry.action("budget", OdometryBudget)
+    def act_budget(self, kind: str) -> None:
+        """Give the meta-automaton just started its budget of ticks: ``around`` (going
+        around the tracked landmark: 4 x its distance / speed + 200; the default budget
+        when no landmark is tracked) or ``place`` (to the goal's place: about twice the
+        way there, at most the default budget)."""
+        mem = self.mem
+        if kind == OdometryBudget.AROUND and mem.track is not None:
+            cx, cy, _ = mem.track.disc()
+            self.budget_ticks = int(4 * math.hypot(cx - mem.ex, cy - mem.ey) / self.speed) + 200
+        elif kind == OdometryBudget.PLACE:
+            # a place known by path integration only may be out of reach (inside a
+            # landmark, say): give up after about twice the way there
+            gx, gy = mem.goal_xy
+            dist = math.hypot(gx - mem.ex, gy - mem.ey)
+            self.budget_ticks = min(self.cc.move_timeout_ticks, int(2 * dist / self.speed) + 100)
 
     @registry.action("relax")
     def act_relax(self, _: str = "") -> None:

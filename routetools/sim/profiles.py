@@ -65,6 +65,7 @@ def profile_problems(profile: str, ablation: str = "none") -> list[str]:
         registry.conditions,
         registry.actions,
         arguments=registry.arguments,
+        condition_arguments=registry.condition_arguments,
     )
 
 

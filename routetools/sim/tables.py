@@ -35,7 +35,7 @@ MOVE = Automaton(
         T("move", "blocked", "bumped", ("halt",)),
         T("move", "always", SAME_STATE, ("forward",)),
         T("bumped", "!blocked", "move", ("forward",)),
-        T("bumped", "always", SAME_STATE, ("turn",)),
+        T("bumped", "always", SAME_STATE, ("turn_aside",)),
     ),
     description="Steer towards the desired heading while moving forward.",
 )
@@ -194,6 +194,14 @@ GO_TO_GOAL = Automaton(
 # -- level 3 ---------------------------------------------------------------------------
 
 _REACHED_BASE = ("event:reached_base", "end_pass")
+_OBSTACLE_AHEAD = T(
+    ANY_STATE,
+    "running:move&!running:go_around_obstacle&obstacle_close",
+    SAME_STATE,
+    ("push:go_around_obstacle",),
+)
+"""Moving, and not already going around an obstacle, something solid is close ahead: go
+around it (in any behaviour state)."""
 _AT_BASE = T(ANY_STATE, "at_base", "at_base", _REACHED_BASE)
 
 
@@ -216,7 +224,15 @@ def _base_rows(home_start: tuple[str, ...]) -> tuple[Transition, ...]:
             "forager_orient",
             ("begin_pass:forager", "start:turn_to_heading"),
         ),
-        T("at_base", "always", "resting", ("start:rest",)),
+        T(
+            "at_base",
+            "always",
+            "resting",
+            (
+                "reset:rest",
+                "start:rest",
+            ),
+        ),
         T(
             "resting",
             "sub_finished",
@@ -231,9 +247,12 @@ def _base_rows(home_start: tuple[str, ...]) -> tuple[Transition, ...]:
 _P_HOME = ("begin_pass:homing", "start_leg:back", "start:move_on_heading")
 _P_TO_BASE = ("set_goal:base", "start:go_to_goal")
 _P_TO_RESOURCE = ("set_goal:resource", "start:go_to_goal")
-_P_GO = ("start:go_around_landmark",)
+_P_GO = (
+    "start:go_around_landmark",
+    "budget:around",
+)
 _P_FALLBACK = ("start_leg:fallback", "start:move_on_heading")
-_P_LOOK = ("set_search:base", "start:search_landmark")
+_P_LOOK = ("set_search:base", "reset:scan", "start:search_landmark")
 _P_HOMING_STATES = (
     "homing_leg",
     "homing_orient",
@@ -253,7 +272,7 @@ PAPER_FORAGE = Automaton(
     initial="scout_look",
     finals=("finished",),
     transitions=(
-        T(ANY_STATE, "obstacle_ahead", SAME_STATE, ("push:go_around_obstacle",)),
+        _OBSTACLE_AHEAD,
         # scout: memorise a scene per segment, go around its reference, look for the resource
         T("scout_look", "resource_seen", "scout_to_resource", ("memorise_scene", *_P_TO_RESOURCE)),
         T(
@@ -263,7 +282,12 @@ PAPER_FORAGE = Automaton(
             ("event:search_failed", "end_pass", *_P_HOME),
         ),
         T("scout_look", "reference_available", "scout_go", ("memorise_scene", *_P_GO)),
-        T("scout_look", "always", "scout_scan", ("set_search:new", "start:search_landmark")),
+        T(
+            "scout_look",
+            "always",
+            "scout_scan",
+            ("set_search:new", "reset:scan", "start:search_landmark"),
+        ),
         T("scout_scan", "resource_seen", "scout_look", ()),
         T("scout_scan", "sub_done", "scout_look", ()),
         T("scout_scan", "sub_failed", "homing_leg", ("event:search_failed", "end_pass", *_P_HOME)),
@@ -273,7 +297,7 @@ PAPER_FORAGE = Automaton(
             "scout_to_resource",
             "at_resource",
             "homing_leg",
-            ("close_scene", "event:reached_resource", "end_pass", *_P_HOME),
+            ("close_scene", "found", "event:reached_resource", "end_pass", *_P_HOME),
         ),
         T("scout_to_resource", "sub_finished", "scout_look", ("close_scene",)),
         # homing: the reverse route as the paper computes it. Each scene's leg is walked on
@@ -304,7 +328,12 @@ PAPER_FORAGE = Automaton(
             ("keep_match:near", "follow_match", *_P_GO),
             tags=_BY_SCENES,
         ),
-        T("homing_match", "always", "homing_scan", ("set_search:back", "start:search_landmark")),
+        T(
+            "homing_match",
+            "always",
+            "homing_scan",
+            ("set_search:back", "reset:scan", "start:search_landmark"),
+        ),
         T("homing_scan", "sub_done", "homing_go", ("follow_match", *_P_GO)),
         # not found by a full scan: search for it as a lost ant does, moving a little on
         # the scene's compass bearing and scanning again, before the fallback
@@ -325,10 +354,15 @@ PAPER_FORAGE = Automaton(
             "homing_probe",
             "sub_finished",
             "homing_scan",
-            ("set_search:back", "start:search_landmark"),
+            ("set_search:back", "reset:scan", "start:search_landmark"),
         ),
         T("homing_go", "sub_done", "homing_leg", ("start_leg:back", "start:move_on_heading")),
-        T("homing_go", "sub_failed", "homing_scan", ("set_search:back", "start:search_landmark")),
+        T(
+            "homing_go",
+            "sub_failed",
+            "homing_scan",
+            ("set_search:back", "reset:scan", "start:search_landmark"),
+        ),
         T("homing_end", "sub_done", "homing_final", _P_TO_BASE),
         T("homing_end", "sub_failed", "homing_fallback", _P_FALLBACK),
         # lost: towards where the base presumably is (the route's compass readings x
@@ -375,7 +409,7 @@ PAPER_FORAGE = Automaton(
             "forager_match",
             "always",
             "forager_search",
-            ("set_search:scene", "start:search_landmark"),
+            ("set_search:scene", "reset:scan", "start:search_landmark"),
         ),
         T("forager_search", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
         T("forager_search", "sub_done", "forager_go", ("follow_match", *_P_GO)),
@@ -410,13 +444,13 @@ PAPER_FORAGE = Automaton(
             "forager_go",
             "sub_failed",
             "forager_search",
-            ("set_search:scene", "start:search_landmark"),
+            ("set_search:scene", "reset:scan", "start:search_landmark"),
         ),
         T(
             "forager_to_resource",
             "at_resource",
             "homing_leg",
-            ("event:reached_resource", "end_pass", *_P_HOME),
+            ("found", "event:reached_resource", "end_pass", *_P_HOME),
         ),
         T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),
@@ -425,7 +459,7 @@ PAPER_FORAGE = Automaton(
 
 # the odometry extension -------------------------------------------------------------------
 _HOME = ("begin_pass:homing", "start:turn_to_heading")
-_TO_HOME = ("set_goal:home", "start:move_on_bearing")
+_TO_HOME = ("set_goal:home", "start:move_on_bearing", "budget:place")
 _TO_BASE = ("set_goal:base", "start:move_on_bearing")
 _TO_RESOURCE = ("set_goal:resource", "start:move_on_bearing")
 _O_HOMING_STATES = (
@@ -443,7 +477,7 @@ ODOMETRY_FORAGE = Automaton(
     initial="scout_look",
     finals=("finished",),
     transitions=(
-        T(ANY_STATE, "obstacle_ahead", SAME_STATE, ("push:go_around_obstacle",)),
+        _OBSTACLE_AHEAD,
         # scout: memorise a scene per segment, pass its reference, search for the resource
         T("scout_look", "resource_seen", "scout_to_resource", ("memorise_scene", *_TO_RESOURCE)),
         T(
@@ -456,9 +490,14 @@ ODOMETRY_FORAGE = Automaton(
             "scout_look",
             "reference_available",
             "scout_go",
-            ("memorise_scene", "start:go_around_landmark"),
+            ("memorise_scene", "start:go_around_landmark", "budget:around"),
         ),
-        T("scout_look", "always", "scout_scan", ("set_search:new", "start:search_landmark")),
+        T(
+            "scout_look",
+            "always",
+            "scout_scan",
+            ("set_search:new", "reset:scan", "start:search_landmark"),
+        ),
         T("scout_scan", "resource_seen", "scout_look", ()),
         T("scout_scan", "sub_done", "scout_look", ()),
         T("scout_scan", "sub_failed&can_relax", "scout_look", ("relax",)),
@@ -469,7 +508,7 @@ ODOMETRY_FORAGE = Automaton(
             "scout_to_resource",
             "at_resource",
             "homing_orient",
-            ("close_scene", "event:reached_resource", "end_pass", *_HOME),
+            ("close_scene", "found", "event:reached_resource", "end_pass", *_HOME),
         ),
         T("scout_to_resource", "sub_finished", "scout_look", ("close_scene",)),
         # homing: the reverse route scene by scene (turn to the scene's compass reading,
@@ -483,27 +522,42 @@ ODOMETRY_FORAGE = Automaton(
             "homing_match",
             "back_scene_matched",
             "homing_go",
-            ("keep_match:near", "follow_match", "start:go_around_landmark"),
+            ("keep_match:near", "follow_match", "start:go_around_landmark", "budget:around"),
             tags=_BY_SCENES,
         ),
-        T("homing_match", "always", "homing_scan", ("set_search:back", "start:search_landmark")),
-        T("homing_scan", "sub_done", "homing_go", ("follow_match", "start:go_around_landmark")),
+        T(
+            "homing_match",
+            "always",
+            "homing_scan",
+            ("set_search:back", "reset:scan", "start:search_landmark"),
+        ),
+        T(
+            "homing_scan",
+            "sub_done",
+            "homing_go",
+            ("follow_match", "start:go_around_landmark", "budget:around"),
+        ),
         T("homing_scan", "sub_failed", "homing_vector", ("lost", *_TO_HOME)),
         T("homing_go", "sub_done", "homing_orient", ("next_back_scene", "start:turn_to_heading")),
-        T("homing_go", "sub_failed", "homing_scan", ("set_search:back", "start:search_landmark")),
+        T(
+            "homing_go",
+            "sub_failed",
+            "homing_scan",
+            ("set_search:back", "reset:scan", "start:search_landmark"),
+        ),
         # the fallback: the home vector, watching for a later scene of the route
         T(
             "homing_vector",
             "later_back_scene_matched",
             "homing_go",
-            ("keep_match:later", "follow_match", "start:go_around_landmark"),
+            ("keep_match:later", "follow_match", "start:go_around_landmark", "budget:around"),
             tags=_BY_SCENES,
         ),
         T(
             "homing_vector",
             "sub_finished",
             "homing_search",
-            ("set_search:base", "start:search_landmark"),
+            ("set_search:base", "reset:scan", "start:search_landmark"),
         ),
         T("homing_final", "at_base", "at_base", _REACHED_BASE),
         T("homing_final", "sub_finished", "homing_vector", _TO_HOME),
@@ -513,7 +567,7 @@ ODOMETRY_FORAGE = Automaton(
             "homing_search",
             "sub_failed",
             "homing_spiral",
-            ("set_goal:spiral", "start:move_on_bearing"),
+            ("set_goal:spiral", "start:move_on_bearing", "budget:place"),
         ),
         # not in view from where it should be: a square spiral around that place,
         # scanning for the base at every corner (as a lost ant searches for its nest)
@@ -521,14 +575,14 @@ ODOMETRY_FORAGE = Automaton(
             "homing_spiral",
             "later_back_scene_matched",
             "homing_go",
-            ("keep_match:later", "follow_match", "start:go_around_landmark"),
+            ("keep_match:later", "follow_match", "start:go_around_landmark", "budget:around"),
             tags=_BY_SCENES,
         ),
         T(
             "homing_spiral",
             "sub_finished",
             "homing_search",
-            ("set_search:base", "start:search_landmark"),
+            ("set_search:base", "reset:scan", "start:search_landmark"),
         ),
         *_base_rows(_HOME),
         # forager: repeat the direct route scene by scene
@@ -538,21 +592,26 @@ ODOMETRY_FORAGE = Automaton(
             "forager_match",
             "scene_matched",
             "forager_go",
-            ("keep_match:scene", "follow_match", "start:go_around_landmark"),
+            ("keep_match:scene", "follow_match", "start:go_around_landmark", "budget:around"),
         ),
         T(
             "forager_match",
             "always",
             "forager_search",
-            ("set_search:scene", "start:search_landmark"),
+            ("set_search:scene", "reset:scan", "start:search_landmark"),
         ),
         T("forager_search", "resource_seen", "forager_to_resource", _TO_RESOURCE),
-        T("forager_search", "sub_done", "forager_go", ("follow_match", "start:go_around_landmark")),
+        T(
+            "forager_search",
+            "sub_done",
+            "forager_go",
+            ("follow_match", "start:go_around_landmark", "budget:around"),
+        ),
         T(
             "forager_search",
             "sub_failed&lost_budget",
             "forager_probe",
-            ("lost", "set_goal:next_place", "start:move_on_bearing"),
+            ("lost", "set_goal:next_place", "start:move_on_bearing", "budget:place"),
         ),
         T(
             "forager_search",
@@ -568,13 +627,13 @@ ODOMETRY_FORAGE = Automaton(
             "forager_go",
             "sub_failed",
             "forager_search",
-            ("set_search:scene", "start:search_landmark"),
+            ("set_search:scene", "reset:scan", "start:search_landmark"),
         ),
         T(
             "forager_to_resource",
             "at_resource",
             "homing_orient",
-            ("event:reached_resource", "end_pass", *_HOME),
+            ("found", "event:reached_resource", "end_pass", *_HOME),
         ),
         T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),
@@ -593,7 +652,7 @@ ODOMETRY_AUTOMATA: dict[str, Automaton] = {
 }
 """The ``odometry`` profile's automata by name, the behaviour first."""
 
-_BOOKKEEPING = frozenset({"event", "end_pass", "close_scene", "begin_pass"})
+_BOOKKEEPING = frozenset({"event", "found", "end_pass", "close_scene", "begin_pass"})
 """The actions (by name) that record a pass and its events: a homing pass that
 ``no-reverse-route`` starts on the fallback keeps them and drops the rest."""
 
@@ -620,7 +679,7 @@ def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict
             rows.append(row)
     elif ablation == "no-fallback":
         # lost, the animat scans on the spot again and again
-        stranded = ("set_search:base", "start:search_landmark")
+        stranded = ("set_search:base", "reset:scan", "start:search_landmark")
         for row in forage.transitions:
             if row.next_state in _FALLBACK_ENTRY.values() and row.state != row.next_state:
                 keep = tuple(a for a in row.actions if a in ("lost", "event:route_end"))
@@ -638,7 +697,7 @@ def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict
                 "homing_stranded",
                 "later_back_scene_matched",
                 "homing_go",
-                ("keep_match:later", "follow_match", "start:go_around_landmark"),
+                ("keep_match:later", "follow_match", "start:go_around_landmark", "budget:around"),
                 tags=_BY_SCENES,
             ),
             T("homing_stranded", "sub_finished", SAME_STATE, stranded),

@@ -137,16 +137,16 @@ def test_engine_fires_the_first_matching_row_and_runs_its_actions():
         ),
     )
     flags = {"go": False, "tired": False, "alarm": False}
-    conditions = {name: (lambda ctx, n=name: flags[n]) for name in flags}
+    conditions = {name: (lambda n=name: flags[n]) for name in flags}
     done: list[str] = []
     machine = Machine(table, conditions)
-    machine.step(None, done.append)
+    machine.step(done.append)
     assert (machine.state, done) == ("idle", ["wait"])
     flags["go"] = True
-    machine.step(None, done.append)
+    machine.step(done.append)
     assert (machine.state, done[-2:]) == ("busy", ["start", "log"])
     flags["alarm"] = True
-    machine.step(None, done.append)
+    machine.step(done.append)
     assert (machine.state, done[-1]) == ("busy", "beep")
 
 

@@ -377,6 +377,9 @@ def automata_command(
         for table in automata.values():
             typer.echo(f"# {table.name} (level {int(table.level)}): {table.description}")
             typer.echo(f"initial: {table.initial}; final: {', '.join(table.finals) or '-'}")
+            for tag in dict.fromkeys(t for _, t in table.state_tags):
+                tagged = [state for state, t in table.state_tags if t is tag]
+                typer.echo(f"{tag.value}: {', '.join(tagged)}")
             for row in table.transitions:
                 actions = ", ".join(row.actions) or "-"
                 typer.echo(

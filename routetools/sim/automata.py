@@ -54,6 +54,14 @@ class RowTag(enum.StrEnum):
     that ``no-reverse-route`` removes."""
 
 
+class StateTag(enum.StrEnum):
+    """What a state is for (:attr:`Automaton.state_tags`)."""
+
+    FALLBACK = "fallback"
+    """A behaviour state of homing without the route: a return that enters one is not by
+    the route, and its ticks are fallback ticks."""
+
+
 class Level(enum.IntEnum):
     """The three levels of the paper's control system."""
 
@@ -85,6 +93,13 @@ class Automaton:
     finals: tuple[str, ...]
     transitions: tuple[Transition, ...]
     description: str = ""
+    state_tags: tuple[tuple[str, StateTag], ...] = ()
+    """``(state, tag)`` pairs: what some states are for; they change nothing in how the
+    table runs."""
+
+    def tagged(self, tag: StateTag) -> frozenset[str]:
+        """The states tagged ``tag``."""
+        return frozenset(state for state, t in self.state_tags if t is tag)
 
     @property
     def states(self) -> tuple[str, ...]:
@@ -290,6 +305,9 @@ def table_problems(
                         action, automaton, automata, actions, starts, arguments
                     )
                 ]
+        for state, tag in automaton.state_tags:
+            if state not in states:
+                problems.append(f"{name}: state {state!r} tagged {tag.value!r} is not in the table")
         for state in states:
             if state in automaton.finals:
                 continue
@@ -393,7 +411,10 @@ def to_dot(automata: Mapping[str, Automaton]) -> str:
         lines.append(f'    label="{name} (level {int(automaton.level)})";')
         for state in automaton.states:
             shape = "doublecircle" if state in automaton.finals else "ellipse"
-            lines.append(f'    "{name}.{state}" [label="{state}", shape={shape}];')
+            label = state + "".join(
+                f"\\n({t.value})" for s, t in automaton.state_tags if s == state
+            )
+            lines.append(f'    "{name}.{state}" [label="{label}", shape={shape}];')
         if any(row.state == ANY_STATE for row in automaton.transitions):
             lines.append(
                 f'    "{name}.{ANY_STATE}" [label="{ANY_LABEL}", shape=box, style=dashed];'
@@ -443,6 +464,8 @@ def to_mermaid_diagram(automaton: Automaton) -> str:
         lines.append(f"    {source} --> {target}: {label.replace(':', '#58;')}")
     for final in automaton.finals:
         lines.append(f"    {final} --> [*]")
+    for state, tag in automaton.state_tags:
+        lines.append(f"    note right of {state}: {tag.value}")
     return "\n".join(lines) + "\n"
 
 

@@ -35,7 +35,7 @@ from routetools.model import (
 from routetools.model.world import World
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig
-from routetools.sim.automata import Automaton, Registry
+from routetools.sim.automata import Automaton, Registry, StateTag
 from routetools.sim.choices import Candidate, EventKind, PassKind, SearchMode
 from routetools.sim.config import SimOptions
 from routetools.sim.geometry import DiscKind, Field
@@ -80,8 +80,6 @@ class BaseController(Movement):
     :class:`~routetools.sim.engine.Engine`), the memory and the passes."""
 
     registry: ClassVar[Registry] = Registry(Movement.registry)
-    fallback_states: ClassVar[frozenset[str]] = frozenset()
-    """Behaviour states in which the return is not by the route (counted as fallback)."""
     mem: Memory
 
     def __init__(
@@ -106,6 +104,8 @@ class BaseController(Movement):
         self.events: list[Event] = []
         self.book = PassBook()
         super().__init__(automata, budget_ticks=self.cc.move_timeout_ticks)
+        self.fallback_states = self.behaviour.automaton.tagged(StateTag.FALLBACK)
+        """The behaviour's states in which the return is not by the route."""
         self.mem.turn_target_deg = options.heading_deg
         self.begin_pass(PassKind.SCOUT)
 

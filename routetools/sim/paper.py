@@ -115,9 +115,6 @@ class PaperController(BaseController):
     """Scout, homing and forager of the paper's animat (``--profile paper``)."""
 
     registry: ClassVar[Registry] = Registry(BaseController.registry)
-    fallback_states: ClassVar[frozenset[str]] = frozenset(
-        {"homing_fallback", "homing_look", "homing_onward", "homing_stranded"}
-    )
     mem: PaperMemory
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:

@@ -89,9 +89,6 @@ class OdometryController(BaseController):
     """Scout, homing and forager with a path-integration frame (``--profile odometry``)."""
 
     registry: ClassVar[Registry] = Registry(BaseController.registry)
-    fallback_states: ClassVar[frozenset[str]] = frozenset(
-        {"homing_vector", "homing_search", "homing_spiral", "homing_stranded"}
-    )
     mem: OdometryMemory
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:

@@ -18,11 +18,25 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from routetools.sim.automata import ANY_STATE, SAME_STATE, Automaton, Level, RowTag, Transition
+from routetools.sim.automata import (
+    ANY_STATE,
+    SAME_STATE,
+    Automaton,
+    Level,
+    RowTag,
+    StateTag,
+    Transition,
+)
 from routetools.sim.choices import ABLATIONS
 
 T = Transition
 _BY_SCENES = frozenset({RowTag.BY_SCENES})
+
+
+def _fallback(*states: str) -> tuple[tuple[str, StateTag], ...]:
+    """``states`` tagged as the behaviour's fallback states."""
+    return tuple((state, StateTag.FALLBACK) for state in states)
+
 
 # -- level 1 ---------------------------------------------------------------------------
 
@@ -455,6 +469,7 @@ PAPER_FORAGE = Automaton(
         T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),
     description="Scout, homing and forager behaviour of the paper's animat: the foraging task.",
+    state_tags=_fallback("homing_fallback", "homing_look", "homing_onward"),
 )
 
 # the odometry extension -------------------------------------------------------------------
@@ -638,6 +653,7 @@ ODOMETRY_FORAGE = Automaton(
         T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),
     description="Scout, homing and forager behaviour with path integration: the foraging task.",
+    state_tags=_fallback("homing_vector", "homing_search", "homing_spiral"),
 )
 
 _SHARED = (GO_AROUND_OBSTACLE, SEARCH_LANDMARK, TURN_TO_HEADING, REST, MOVE, TURN, STOP, SERVICE)
@@ -667,6 +683,7 @@ def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict
     forage = automata["forage"]
     fallback = _FALLBACK_ENTRY[profile]
     rows: list[Transition] = []
+    tags = forage.state_tags
     if ablation == "no-reverse-route":
         # every homing pass begins with the fallback; no reverse-route scene is followed
         start = ("start_leg:fallback", "start:move_on_heading") if profile == "paper" else _TO_HOME
@@ -702,6 +719,7 @@ def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict
             ),
             T("homing_stranded", "sub_finished", SAME_STATE, stranded),
         ]
+        tags += _fallback("homing_stranded")
     else:
         raise ValueError(f"unknown ablation {ablation!r}; expected one of {', '.join(ABLATIONS)}")
-    return {**automata, "forage": replace(forage, transitions=tuple(rows))}
+    return {**automata, "forage": replace(forage, transitions=tuple(rows), state_tags=tags)}

@@ -6,7 +6,15 @@ import pytest
 from typer.testing import CliRunner
 
 from routetools.cli.main import app
-from routetools.sim.automata import Automaton, Level, Machine, RowTag, Transition, table_problems
+from routetools.sim.automata import (
+    Automaton,
+    Level,
+    Machine,
+    RowTag,
+    StateTag,
+    Transition,
+    table_problems,
+)
 from routetools.sim.profiles import (
     ABLATIONS,
     PROFILES,
@@ -63,7 +71,7 @@ def test_ablations_take_rows_out():
         no_route = profile_automata(profile, "no-reverse-route")["forage"]
         assert not [r for r in no_route.transitions if "back_scene" in r.condition]
         assert any("back_scene" in r.condition for r in full.transitions)
-        fallback = controller_class(profile).fallback_states
+        fallback = profile_automata(profile, "no-fallback")["forage"].tagged(StateTag.FALLBACK)
         assert reachable(profile_automata(profile, "no-fallback")["forage"]) & fallback == {
             "homing_stranded"
         }

@@ -130,16 +130,6 @@ def condition_terms(condition: str) -> tuple[str, ...]:
     return tuple(part.strip().lstrip("!") for part in condition.split("&"))
 
 
-def condition_names(condition: str) -> tuple[str, ...]:
-    """The plain condition names used in a condition expression."""
-    return tuple(term.partition(":")[0] for term in condition_terms(condition))
-
-
-def action_name(action: str) -> str:
-    """The name of an action (``start:move_on_bearing`` -> ``start``)."""
-    return action.partition(":")[0]
-
-
 Condition = Callable[[], bool]
 """A compiled condition: a function of nothing (it reads the controller it is bound to)."""
 

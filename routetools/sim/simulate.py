@@ -105,8 +105,8 @@ def simulate(
 
     ``options.profile`` picks the controller (``paper``: no odometer is even built;
     ``odometry``: it gets the odometer's readings every tick) and ``options.ablation`` the
-    tables; ``automata`` replaces the tables outright (the behaviour is the one named
-    ``forage``).
+    tables; ``automata`` replaces the tables outright (the behaviour is its one level-3
+    automaton).
 
     Everything random (compass, locator and odometry noise) comes from one generator
     seeded with ``options.seed``: the same world, seed and options give the same result.

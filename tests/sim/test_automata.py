@@ -6,7 +6,15 @@ import pytest
 from typer.testing import CliRunner
 
 from routetools.cli.main import app
-from routetools.sim.automata import Automaton, Level, Machine, RowTag, Transition, table_problems
+from routetools.sim.automata import (
+    Automaton,
+    Level,
+    Machine,
+    RowTag,
+    StateTag,
+    Transition,
+    table_problems,
+)
 from routetools.sim.profiles import (
     ABLATIONS,
     PROFILES,
@@ -63,7 +71,7 @@ def test_ablations_take_rows_out():
         no_route = profile_automata(profile, "no-reverse-route")["forage"]
         assert not [r for r in no_route.transitions if "back_scene" in r.condition]
         assert any("back_scene" in r.condition for r in full.transitions)
-        fallback = controller_class(profile).fallback_states
+        fallback = profile_automata(profile, "no-fallback")["forage"].tagged(StateTag.FALLBACK)
         assert reachable(profile_automata(profile, "no-fallback")["forage"]) & fallback == {
             "homing_stranded"
         }
@@ -137,16 +145,16 @@ def test_engine_fires_the_first_matching_row_and_runs_its_actions():
         ),
     )
     flags = {"go": False, "tired": False, "alarm": False}
-    conditions = {name: (lambda ctx, n=name: flags[n]) for name in flags}
+    conditions = {name: (lambda n=name: flags[n]) for name in flags}
     done: list[str] = []
     machine = Machine(table, conditions)
-    machine.step(None, done.append)
+    machine.step(done.append)
     assert (machine.state, done) == ("idle", ["wait"])
     flags["go"] = True
-    machine.step(None, done.append)
+    machine.step(done.append)
     assert (machine.state, done[-2:]) == ("busy", ["start", "log"])
     flags["alarm"] = True
-    machine.step(None, done.append)
+    machine.step(done.append)
     assert (machine.state, done[-1]) == ("busy", "beep")
 
 

@@ -104,17 +104,24 @@ def verdict(route: Route, result: ReplayResult) -> str:
     followed = "followed" if result.followed else "not followed"
     if result.reached_goal:
         text = f"{followed}; the log reached the {route.goal.value} at tick {result.goal_tick}"
-        if result.lost is not None:
-            text += f", lost on the way at scene {result.lost.scene}, tick {result.lost.tick}"
-        return text
+        if result.lost is None:
+            return text
+        where = f"scene {result.lost.scene}, tick {result.lost.tick}"
+        if result.followed:  # lost, then recognised again up to the goal
+            return f"{text} (the route was lost at {where} and found again)"
+        return f"{text}, but the route was lost at {where}"
     if result.lost is not None:
         return f"{followed}; lost at scene {result.lost.scene}, tick {result.lost.tick}"
     return f"{followed}; the log ended before the goal"
 
 
 def where_lost(result: ReplayResult) -> str:
-    """Where a replay was lost (``-`` when it never was): scene and tick."""
-    return "-" if result.lost is None else f"scene {result.lost.scene}, tick {result.lost.tick}"
+    """Where a replay was first lost (``-`` when it never was): scene and tick, and whether
+    the route was found again (a followed replay)."""
+    if result.lost is None:
+        return "-"
+    again = " (found again)" if result.followed else ""
+    return f"scene {result.lost.scene}, tick {result.lost.tick}{again}"
 
 
 def methods_sentence(mirror: ReplayResult, predicted: ReplayResult) -> str:

@@ -189,3 +189,42 @@ def test_help_shows_the_recordings_defaults():
     assert "[default: the bundled sample out.mcap]" in text
     assert "[default with the bundled sample: its back.mcap]" in text
     assert "[OUT_RECORDING] [BACK_RECORDING]" in text
+
+
+def _result(followed: bool, losses: tuple[tuple[int, int], ...]) -> object:
+    from routetools.replay.records import Ending, Loss, ReplayResult
+
+    return ReplayResult(
+        scene_count=5,
+        timeline=(),
+        recognised=(),
+        ending=Ending.REACHED_GOAL,
+        goal_tick=678,
+        goal_how="event",
+        losses=tuple(Loss(scene, tick, "why") for scene, tick in losses),
+        followed=followed,
+    )
+
+
+def test_a_verdict_says_whether_a_lost_route_was_found_again():
+    """The demo's predicted route, lost at scene 0 and recognised again up to the base, once
+    read "followed; ... lost on the way at scene 0": the words now say which it was."""
+    from routetools.model import Goal, Route, RouteKind
+    from routetools.pipeline import verdict, where_lost
+
+    back = Route(kind=RouteKind.REVERSE, goal=Goal.BASE, scenes=())
+    again = _result(True, ((0, 61),))
+    assert verdict(back, again) == (
+        "followed; the log reached the base at tick 678 (the route was lost at scene 0, "
+        "tick 61 and found again)"
+    )
+    assert where_lost(again) == "scene 0, tick 61 (found again)"
+    lost = _result(False, ((2, 674),))
+    assert verdict(back, lost) == (
+        "not followed; the log reached the base at tick 678, but the route was lost at "
+        "scene 2, tick 674"
+    )
+    assert where_lost(lost) == "scene 2, tick 674"
+    clean = _result(True, ())
+    assert verdict(back, clean) == "followed; the log reached the base at tick 678"
+    assert where_lost(clean) == "-"

@@ -12,7 +12,14 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 from routetools.sim.automata import Automaton
-from routetools.sim.choices import ABLATIONS, PROFILES, check_choice, choices_of
+from routetools.sim.choices import (
+    ABLATIONS,
+    PROFILES,
+    Ablation,
+    Profile,
+    check_choice,
+    choices_of,
+)
 from routetools.sim.tables import ODOMETRY_AUTOMATA, PAPER_AUTOMATA, ablated
 
 if TYPE_CHECKING:
@@ -36,8 +43,7 @@ __all__ = [
 
 def controller_class(profile: str) -> type[BaseController]:
     """The controller class of ``profile``."""
-    check_choice("profile", profile, PROFILES)
-    if profile == "paper":
+    if Profile(check_choice("profile", profile, PROFILES)) is Profile.PAPER:
         from routetools.sim.paper import PaperController
 
         return PaperController
@@ -48,10 +54,9 @@ def controller_class(profile: str) -> type[BaseController]:
 
 def profile_automata(profile: str, ablation: str = "none") -> dict[str, Automaton]:
     """The tables of ``profile`` with ``ablation`` applied."""
-    check_choice("profile", profile, PROFILES)
-    check_choice("ablation", ablation, ABLATIONS)
-    base = PAPER_AUTOMATA if profile == "paper" else ODOMETRY_AUTOMATA
-    return ablated(base, profile, ablation)
+    choice = Profile(check_choice("profile", profile, PROFILES))
+    base = PAPER_AUTOMATA if choice is Profile.PAPER else ODOMETRY_AUTOMATA
+    return ablated(base, choice, Ablation(check_choice("ablation", ablation, ABLATIONS)))
 
 
 def profile_problems(profile: str, ablation: str = "none") -> list[str]:

@@ -16,7 +16,7 @@ not the engine.
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 from routetools.sim.automata import (
     ANY_STATE,
@@ -27,7 +27,7 @@ from routetools.sim.automata import (
     StateTag,
     Transition,
 )
-from routetools.sim.choices import ABLATIONS
+from routetools.sim.choices import Ablation, Profile, SearchMode
 
 T = Transition
 _BY_SCENES = frozenset({RowTag.BY_SCENES})
@@ -206,8 +206,39 @@ GO_TO_GOAL = Automaton(
 )
 
 # -- level 3 ---------------------------------------------------------------------------
+# Both profiles' behaviour is built from the row builders below: each takes what differs
+# between the profiles (a profile's moves, its own rows) and returns the rows of one part of
+# the behaviour, in the order they are tried.
+
+
+@dataclass(frozen=True, slots=True)
+class _Moves:
+    """How a profile's behaviour starts what both profiles' rows do: homing, going to the
+    base or the resource in view, the next scene of the reverse route, the fallback."""
+
+    home: tuple[str, ...]
+    """The actions that begin a homing pass."""
+    homing_start: str
+    """The behaviour state a homing pass begins in (and each reverse scene's approach)."""
+    to_scene: tuple[str, ...]
+    """The actions that head for the reverse route's next scene (from ``homing_start``)."""
+    to_base: tuple[str, ...]
+    """The actions that go to the base in view."""
+    to_resource: tuple[str, ...]
+    """The actions that go to the resource in view."""
+    fallback_start: str
+    """The first state of homing without the route."""
+    to_fallback: tuple[str, ...]
+    """The actions that enter it."""
+    route_end: str
+    """Where homing goes when the reverse route has no scene left, or the base it was
+    going to is out of view again."""
+    to_route_end: tuple[str, ...]
+    """The actions that go there."""
+
 
 _REACHED_BASE = ("event:reached_base", "end_pass")
+_GO_AROUND = ("start:go_around_landmark", "budget:around")
 _OBSTACLE_AHEAD = T(
     ANY_STATE,
     "running:move&!running:go_around_obstacle&obstacle_close",
@@ -216,19 +247,113 @@ _OBSTACLE_AHEAD = T(
 )
 """Moving, and not already going around an obstacle, something solid is close ahead: go
 around it (in any behaviour state)."""
-_AT_BASE = T(ANY_STATE, "at_base", "at_base", _REACHED_BASE)
 
 
-def _homing_guard(states: tuple[str, ...], to_base: tuple[str, ...]) -> tuple[Transition, ...]:
+def _scan(mode: SearchMode) -> tuple[str, ...]:
+    """The actions that scan on the spot for what ``mode`` says."""
+    return (f"set_search:{mode}", "reset:scan", "start:search_landmark")
+
+
+def _search_failed(moves: _Moves, state: str, condition: str) -> Transition:
+    """In ``state``, when ``condition`` holds, the search has failed: the pass ends, homing
+    begins."""
+    return T(state, condition, moves.homing_start, ("event:search_failed", "end_pass", *moves.home))
+
+
+def _rejoin(state: str) -> Transition:
+    """Lost in ``state``, a later scene of the reverse route matches: go around its
+    reference, back on the route."""
+    return T(
+        state,
+        "later_back_scene_matched",
+        "homing_go",
+        ("keep_match:later", "follow_match", *_GO_AROUND),
+        tags=_BY_SCENES,
+    )
+
+
+def _homing_guard(moves: _Moves, states: tuple[str, ...]) -> tuple[Transition, ...]:
     """In each homing state: on the base -> arrived; the base in view -> go to it."""
     rows: list[Transition] = []
     for state in states:
         rows.append(T(state, "at_base", "at_base", _REACHED_BASE))
-        rows.append(T(state, "base_seen", "homing_final", to_base))
+        rows.append(T(state, "base_seen", "homing_final", moves.to_base))
     return tuple(rows)
 
 
-def _base_rows(home_start: tuple[str, ...]) -> tuple[Transition, ...]:
+def _scout(
+    moves: _Moves, relax: tuple[Transition, ...] = (), leave: tuple[str, ...] = ()
+) -> tuple[Transition, ...]:
+    """The scout: memorise a scene per segment, go around its reference, look for the
+    resource; ``relax`` are the profile's rows for a failed scan before it gives up,
+    ``leave`` its actions on leaving a reference."""
+    return (
+        T(
+            "scout_look",
+            "resource_seen",
+            "scout_to_resource",
+            ("memorise_scene", *moves.to_resource),
+        ),
+        _search_failed(moves, "scout_look", "search_too_long"),
+        T("scout_look", "reference_available", "scout_go", ("memorise_scene", *_GO_AROUND)),
+        T("scout_look", "always", "scout_scan", _scan(SearchMode.NEW)),
+        T("scout_scan", "resource_seen", "scout_look", ()),
+        T("scout_scan", "sub_done", "scout_look", ()),
+        *relax,
+        _search_failed(moves, "scout_scan", "sub_failed"),
+        T("scout_go", "resource_seen", "scout_look", ("close_scene", *leave)),
+        T("scout_go", "sub_finished", "scout_look", ("close_scene", *leave)),
+        T(
+            "scout_to_resource",
+            "at_resource",
+            moves.homing_start,
+            ("close_scene", "found", "event:reached_resource", "end_pass", *moves.home),
+        ),
+        T("scout_to_resource", "sub_finished", "scout_look", ("close_scene",)),
+    )
+
+
+def _homing_by_scenes(
+    moves: _Moves, probe_start: tuple[Transition, ...] = (), probe: tuple[Transition, ...] = ()
+) -> tuple[Transition, ...]:
+    """Homing by the reverse route's scenes: facing a scene's compass reading, match it (or
+    the next) or scan for it, then go around its reference landmark; a full scan that fails
+    is lost (the profile's ``probe_start`` rows first, its probe state's ``probe`` rows
+    after)."""
+    return (
+        T("homing_orient", "sub_finished", "homing_match", ()),
+        T(
+            "homing_match",
+            "!back_route_left",
+            moves.route_end,
+            ("event:route_end", *moves.to_route_end),
+        ),
+        T(
+            "homing_match",
+            "back_scene_matched",
+            "homing_go",
+            ("keep_match:near", "follow_match", *_GO_AROUND),
+            tags=_BY_SCENES,
+        ),
+        T("homing_match", "always", "homing_scan", _scan(SearchMode.BACK)),
+        T("homing_scan", "sub_done", "homing_go", ("follow_match", *_GO_AROUND)),
+        *probe_start,
+        T("homing_scan", "sub_failed", moves.fallback_start, ("lost", *moves.to_fallback)),
+        *probe,
+        T("homing_go", "sub_done", moves.homing_start, moves.to_scene),
+        T("homing_go", "sub_failed", "homing_scan", _scan(SearchMode.BACK)),
+    )
+
+
+def _homing_final(moves: _Moves) -> tuple[Transition, ...]:
+    """Going to the base in view: arrived, or it is out of view again."""
+    return (
+        T("homing_final", "at_base", "at_base", _REACHED_BASE),
+        T("homing_final", "sub_finished", moves.route_end, moves.to_route_end),
+    )
+
+
+def _base_rows() -> tuple[Transition, ...]:
     """At the base: finish, repeat the route, or rest and search again."""
     return (
         T("at_base", "task_done", "finished", ("finish",)),
@@ -238,15 +363,7 @@ def _base_rows(home_start: tuple[str, ...]) -> tuple[Transition, ...]:
             "forager_orient",
             ("begin_pass:forager", "start:turn_to_heading"),
         ),
-        T(
-            "at_base",
-            "always",
-            "resting",
-            (
-                "reset:rest",
-                "start:rest",
-            ),
-        ),
+        T("at_base", "always", "resting", ("reset:rest", "start:rest")),
         T(
             "resting",
             "sub_finished",
@@ -257,16 +374,57 @@ def _base_rows(home_start: tuple[str, ...]) -> tuple[Transition, ...]:
     )
 
 
+def _forager(
+    moves: _Moves, probe: tuple[str, ...], probe_rows: tuple[Transition, ...]
+) -> tuple[Transition, ...]:
+    """The forager: repeat the direct route scene by scene; lost (within its budget), the
+    ``probe`` actions search on for the scene, and the probe state's ``probe_rows`` say
+    what then."""
+    to_resource = moves.to_resource
+    return (
+        T("forager_orient", "sub_finished", "forager_match", ()),
+        T("forager_match", "resource_seen", "forager_to_resource", to_resource),
+        T(
+            "forager_match",
+            "scene_matched",
+            "forager_go",
+            ("keep_match:scene", "follow_match", *_GO_AROUND),
+        ),
+        T("forager_match", "always", "forager_search", _scan(SearchMode.SCENE)),
+        T("forager_search", "resource_seen", "forager_to_resource", to_resource),
+        T("forager_search", "sub_done", "forager_go", ("follow_match", *_GO_AROUND)),
+        T("forager_search", "sub_failed&lost_budget", "forager_probe", ("lost", *probe)),
+        _search_failed(moves, "forager_search", "sub_failed"),
+        T("forager_probe", "resource_seen", "forager_to_resource", to_resource),
+        *probe_rows,
+        T("forager_go", "resource_seen", "forager_to_resource", to_resource),
+        T("forager_go", "sub_done", "forager_orient", ("next_scene", "start:turn_to_heading")),
+        T("forager_go", "sub_failed", "forager_search", _scan(SearchMode.SCENE)),
+        T(
+            "forager_to_resource",
+            "at_resource",
+            moves.homing_start,
+            ("found", "event:reached_resource", "end_pass", *moves.home),
+        ),
+        T("forager_to_resource", "sub_finished", "forager_match", ()),
+    )
+
+
 # the paper's animat ----------------------------------------------------------------------
-_P_HOME = ("begin_pass:homing", "start_leg:back", "start:move_on_heading")
-_P_TO_BASE = ("set_goal:base", "start:go_to_goal")
-_P_TO_RESOURCE = ("set_goal:resource", "start:go_to_goal")
-_P_GO = (
-    "start:go_around_landmark",
-    "budget:around",
+_P_LOOK = _scan(SearchMode.BASE)
+_PAPER = _Moves(
+    home=("begin_pass:homing", "start_leg:back", "start:move_on_heading"),
+    homing_start="homing_leg",
+    to_scene=("start_leg:back", "start:move_on_heading"),
+    to_base=("set_goal:base", "start:go_to_goal"),
+    to_resource=("set_goal:resource", "start:go_to_goal"),
+    fallback_start="homing_fallback",
+    to_fallback=("start_leg:fallback", "start:move_on_heading"),
+    route_end="homing_end",
+    to_route_end=_P_LOOK,
 )
-_P_FALLBACK = ("start_leg:fallback", "start:move_on_heading")
-_P_LOOK = ("set_search:base", "reset:scan", "start:search_landmark")
+"""The ``paper`` profile's moves: legs on a heading for a number of ticks, goals by their
+bearing in view; at the route's end it scans for the base."""
 _P_HOMING_STATES = (
     "homing_leg",
     "homing_orient",
@@ -287,44 +445,18 @@ PAPER_FORAGE = Automaton(
     finals=("finished",),
     transitions=(
         _OBSTACLE_AHEAD,
-        # scout: memorise a scene per segment, go around its reference, look for the resource
-        T("scout_look", "resource_seen", "scout_to_resource", ("memorise_scene", *_P_TO_RESOURCE)),
-        T(
-            "scout_look",
-            "search_too_long",
-            "homing_leg",
-            ("event:search_failed", "end_pass", *_P_HOME),
-        ),
-        T("scout_look", "reference_available", "scout_go", ("memorise_scene", *_P_GO)),
-        T(
-            "scout_look",
-            "always",
-            "scout_scan",
-            ("set_search:new", "reset:scan", "start:search_landmark"),
-        ),
-        T("scout_scan", "resource_seen", "scout_look", ()),
-        T("scout_scan", "sub_done", "scout_look", ()),
-        T("scout_scan", "sub_failed", "homing_leg", ("event:search_failed", "end_pass", *_P_HOME)),
-        T("scout_go", "resource_seen", "scout_look", ("close_scene", "note_passed")),
-        T("scout_go", "sub_finished", "scout_look", ("close_scene", "note_passed")),
-        T(
-            "scout_to_resource",
-            "at_resource",
-            "homing_leg",
-            ("close_scene", "found", "event:reached_resource", "end_pass", *_P_HOME),
-        ),
-        T("scout_to_resource", "sub_finished", "scout_look", ("close_scene",)),
+        *_scout(_PAPER, leave=("note_passed",)),
         # homing: the reverse route as the paper computes it. Each scene's leg is walked on
         # the heading the reversal assigns, for its period (by the timer), looking for the
         # scene; at the leg's end the animat turns to the scene's compass reading, matches
         # it, scans for it (or the next), and goes around its reference landmark on the
         # mirrored side. The base scene ends it: the base in view is gone to.
-        *_homing_guard(_P_HOMING_STATES, _P_TO_BASE),
+        *_homing_guard(_PAPER, _P_HOMING_STATES),
         T(
             "homing_leg",
             "back_scene_in_leg",
             "homing_go",
-            ("keep_match:near", "follow_match", *_P_GO),
+            ("keep_match:near", "follow_match", *_GO_AROUND),
             tags=_BY_SCENES,
         ),
         T(
@@ -333,150 +465,86 @@ PAPER_FORAGE = Automaton(
             "homing_orient",
             ("face_back_scene", "start:turn_to_heading"),
         ),
-        T("homing_orient", "sub_finished", "homing_match", ()),
-        T("homing_match", "!back_route_left", "homing_end", ("event:route_end", *_P_LOOK)),
-        T(
-            "homing_match",
-            "back_scene_matched",
-            "homing_go",
-            ("keep_match:near", "follow_match", *_P_GO),
-            tags=_BY_SCENES,
+        *_homing_by_scenes(
+            _PAPER,
+            # not found by a full scan: search for it as a lost ant does, moving a little on
+            # the scene's compass bearing and scanning again, before the fallback
+            probe_start=(
+                T(
+                    "homing_scan",
+                    "sub_failed&lost_budget",
+                    "homing_probe",
+                    ("lost", "start_leg:probe_back", "start:move_on_heading"),
+                ),
+            ),
+            probe=(
+                T(
+                    "homing_probe",
+                    "scene_in_probe",
+                    "homing_go",
+                    ("keep_match:near", "follow_match", *_GO_AROUND),
+                ),
+                T("homing_probe", "sub_finished", "homing_scan", _scan(SearchMode.BACK)),
+            ),
         ),
-        T(
-            "homing_match",
-            "always",
-            "homing_scan",
-            ("set_search:back", "reset:scan", "start:search_landmark"),
-        ),
-        T("homing_scan", "sub_done", "homing_go", ("follow_match", *_P_GO)),
-        # not found by a full scan: search for it as a lost ant does, moving a little on
-        # the scene's compass bearing and scanning again, before the fallback
-        T(
-            "homing_scan",
-            "sub_failed&lost_budget",
-            "homing_probe",
-            ("lost", "start_leg:probe_back", "start:move_on_heading"),
-        ),
-        T("homing_scan", "sub_failed", "homing_fallback", ("lost", *_P_FALLBACK)),
-        T(
-            "homing_probe",
-            "scene_in_probe",
-            "homing_go",
-            ("keep_match:near", "follow_match", *_P_GO),
-        ),
-        T(
-            "homing_probe",
-            "sub_finished",
-            "homing_scan",
-            ("set_search:back", "reset:scan", "start:search_landmark"),
-        ),
-        T("homing_go", "sub_done", "homing_leg", ("start_leg:back", "start:move_on_heading")),
-        T(
-            "homing_go",
-            "sub_failed",
-            "homing_scan",
-            ("set_search:back", "reset:scan", "start:search_landmark"),
-        ),
-        T("homing_end", "sub_done", "homing_final", _P_TO_BASE),
-        T("homing_end", "sub_failed", "homing_fallback", _P_FALLBACK),
+        T("homing_end", "sub_done", "homing_final", _PAPER.to_base),
+        T("homing_end", "sub_failed", "homing_fallback", _PAPER.to_fallback),
         # lost: towards where the base presumably is (the route's compass readings x
         # timers), watching for a later scene of the route; scan there, walk on, scan again
-        T(
-            "homing_fallback",
-            "later_back_scene_matched",
-            "homing_go",
-            ("keep_match:later", "follow_match", *_P_GO),
-            tags=_BY_SCENES,
-        ),
+        _rejoin("homing_fallback"),
         T("homing_fallback", "sub_finished", "homing_look", _P_LOOK),
-        T("homing_look", "sub_done", "homing_final", _P_TO_BASE),
+        T("homing_look", "sub_done", "homing_final", _PAPER.to_base),
         T(
             "homing_look",
             "sub_failed&onward_left",
             "homing_onward",
             ("start_leg:onward", "start:move_on_heading"),
         ),
-        T("homing_look", "sub_failed", "homing_fallback", _P_FALLBACK),
-        T(
-            "homing_onward",
-            "later_back_scene_matched",
-            "homing_go",
-            ("keep_match:later", "follow_match", *_P_GO),
-            tags=_BY_SCENES,
-        ),
+        T("homing_look", "sub_failed", "homing_fallback", _PAPER.to_fallback),
+        _rejoin("homing_onward"),
         T("homing_onward", "sub_finished", "homing_look", _P_LOOK),
-        T("homing_final", "at_base", "at_base", _REACHED_BASE),
-        T("homing_final", "sub_finished", "homing_end", _P_LOOK),
-        *_base_rows(_P_HOME),
-        # forager: repeat the direct route scene by scene; lost, search for the reference
-        # landmark of the current or the next scene: scan, then move on the lost scene's
-        # heading for its period and look again
-        T("forager_orient", "sub_finished", "forager_match", ()),
-        T("forager_match", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
-        T(
-            "forager_match",
-            "scene_matched",
-            "forager_go",
-            ("keep_match:scene", "follow_match", *_P_GO),
+        *_homing_final(_PAPER),
+        *_base_rows(),
+        # forager: lost, search for the reference landmark of the current or the next
+        # scene: scan, then move on the lost scene's heading for its period and look again
+        *_forager(
+            _PAPER,
+            probe=("start_leg:probe", "start:move_on_heading"),
+            probe_rows=(
+                T(
+                    "forager_probe",
+                    "scene_in_probe",
+                    "forager_go",
+                    ("keep_match:either", "follow_match", *_GO_AROUND),
+                ),
+                T(
+                    "forager_probe",
+                    "sub_finished",
+                    "forager_orient",
+                    ("next_scene", "start:turn_to_heading"),
+                ),
+            ),
         ),
-        T(
-            "forager_match",
-            "always",
-            "forager_search",
-            ("set_search:scene", "reset:scan", "start:search_landmark"),
-        ),
-        T("forager_search", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
-        T("forager_search", "sub_done", "forager_go", ("follow_match", *_P_GO)),
-        T(
-            "forager_search",
-            "sub_failed&lost_budget",
-            "forager_probe",
-            ("lost", "start_leg:probe", "start:move_on_heading"),
-        ),
-        T(
-            "forager_search",
-            "sub_failed",
-            "homing_leg",
-            ("event:search_failed", "end_pass", *_P_HOME),
-        ),
-        T("forager_probe", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
-        T(
-            "forager_probe",
-            "scene_in_probe",
-            "forager_go",
-            ("keep_match:either", "follow_match", *_P_GO),
-        ),
-        T(
-            "forager_probe",
-            "sub_finished",
-            "forager_orient",
-            ("next_scene", "start:turn_to_heading"),
-        ),
-        T("forager_go", "resource_seen", "forager_to_resource", _P_TO_RESOURCE),
-        T("forager_go", "sub_done", "forager_orient", ("next_scene", "start:turn_to_heading")),
-        T(
-            "forager_go",
-            "sub_failed",
-            "forager_search",
-            ("set_search:scene", "reset:scan", "start:search_landmark"),
-        ),
-        T(
-            "forager_to_resource",
-            "at_resource",
-            "homing_leg",
-            ("found", "event:reached_resource", "end_pass", *_P_HOME),
-        ),
-        T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),
     description="Scout, homing and forager behaviour of the paper's animat: the foraging task.",
     state_tags=_fallback("homing_fallback", "homing_look", "homing_onward"),
 )
 
 # the odometry extension -------------------------------------------------------------------
-_HOME = ("begin_pass:homing", "start:turn_to_heading")
 _TO_HOME = ("set_goal:home", "start:move_on_bearing", "budget:place")
-_TO_BASE = ("set_goal:base", "start:move_on_bearing")
-_TO_RESOURCE = ("set_goal:resource", "start:move_on_bearing")
+_ODOMETRY = _Moves(
+    home=("begin_pass:homing", "start:turn_to_heading"),
+    homing_start="homing_orient",
+    to_scene=("next_back_scene", "start:turn_to_heading"),
+    to_base=("set_goal:base", "start:move_on_bearing"),
+    to_resource=("set_goal:resource", "start:move_on_bearing"),
+    fallback_start="homing_vector",
+    to_fallback=_TO_HOME,
+    route_end="homing_vector",
+    to_route_end=_TO_HOME,
+)
+"""The ``odometry`` profile's moves: goals and places by path integration; without the
+route it follows the home vector."""
 _O_HOMING_STATES = (
     "homing_orient",
     "homing_match",
@@ -493,91 +561,21 @@ ODOMETRY_FORAGE = Automaton(
     finals=("finished",),
     transitions=(
         _OBSTACLE_AHEAD,
-        # scout: memorise a scene per segment, pass its reference, search for the resource
-        T("scout_look", "resource_seen", "scout_to_resource", ("memorise_scene", *_TO_RESOURCE)),
-        T(
-            "scout_look",
-            "search_too_long",
-            "homing_orient",
-            ("event:search_failed", "end_pass", *_HOME),
+        *_scout(
+            _ODOMETRY, relax=(T("scout_scan", "sub_failed&can_relax", "scout_look", ("relax",)),)
         ),
-        T(
-            "scout_look",
-            "reference_available",
-            "scout_go",
-            ("memorise_scene", "start:go_around_landmark", "budget:around"),
-        ),
-        T(
-            "scout_look",
-            "always",
-            "scout_scan",
-            ("set_search:new", "reset:scan", "start:search_landmark"),
-        ),
-        T("scout_scan", "resource_seen", "scout_look", ()),
-        T("scout_scan", "sub_done", "scout_look", ()),
-        T("scout_scan", "sub_failed&can_relax", "scout_look", ("relax",)),
-        T("scout_scan", "sub_failed", "homing_orient", ("event:search_failed", "end_pass", *_HOME)),
-        T("scout_go", "resource_seen", "scout_look", ("close_scene",)),
-        T("scout_go", "sub_finished", "scout_look", ("close_scene",)),
-        T(
-            "scout_to_resource",
-            "at_resource",
-            "homing_orient",
-            ("close_scene", "found", "event:reached_resource", "end_pass", *_HOME),
-        ),
-        T("scout_to_resource", "sub_finished", "scout_look", ("close_scene",)),
         # homing: the reverse route scene by scene (turn to the scene's compass reading,
         # match it, go around its reference landmark); the base scene ends it. Lost (a
         # full scan finds neither the scene nor the next), it heads to where the base
         # should be by path integration and rejoins the route when a later scene matches.
-        *_homing_guard(_O_HOMING_STATES, _TO_BASE),
-        T("homing_orient", "sub_finished", "homing_match", ()),
-        T("homing_match", "!back_route_left", "homing_vector", ("event:route_end", *_TO_HOME)),
-        T(
-            "homing_match",
-            "back_scene_matched",
-            "homing_go",
-            ("keep_match:near", "follow_match", "start:go_around_landmark", "budget:around"),
-            tags=_BY_SCENES,
-        ),
-        T(
-            "homing_match",
-            "always",
-            "homing_scan",
-            ("set_search:back", "reset:scan", "start:search_landmark"),
-        ),
-        T(
-            "homing_scan",
-            "sub_done",
-            "homing_go",
-            ("follow_match", "start:go_around_landmark", "budget:around"),
-        ),
-        T("homing_scan", "sub_failed", "homing_vector", ("lost", *_TO_HOME)),
-        T("homing_go", "sub_done", "homing_orient", ("next_back_scene", "start:turn_to_heading")),
-        T(
-            "homing_go",
-            "sub_failed",
-            "homing_scan",
-            ("set_search:back", "reset:scan", "start:search_landmark"),
-        ),
+        *_homing_guard(_ODOMETRY, _O_HOMING_STATES),
+        *_homing_by_scenes(_ODOMETRY),
         # the fallback: the home vector, watching for a later scene of the route
-        T(
-            "homing_vector",
-            "later_back_scene_matched",
-            "homing_go",
-            ("keep_match:later", "follow_match", "start:go_around_landmark", "budget:around"),
-            tags=_BY_SCENES,
-        ),
-        T(
-            "homing_vector",
-            "sub_finished",
-            "homing_search",
-            ("set_search:base", "reset:scan", "start:search_landmark"),
-        ),
-        T("homing_final", "at_base", "at_base", _REACHED_BASE),
-        T("homing_final", "sub_finished", "homing_vector", _TO_HOME),
+        _rejoin("homing_vector"),
+        T("homing_vector", "sub_finished", "homing_search", _scan(SearchMode.BASE)),
+        *_homing_final(_ODOMETRY),
         T("homing_search", "at_base", "at_base", _REACHED_BASE),
-        T("homing_search", "sub_done", "homing_final", _TO_BASE),
+        T("homing_search", "sub_done", "homing_final", _ODOMETRY.to_base),
         T(
             "homing_search",
             "sub_failed",
@@ -586,71 +584,16 @@ ODOMETRY_FORAGE = Automaton(
         ),
         # not in view from where it should be: a square spiral around that place,
         # scanning for the base at every corner (as a lost ant searches for its nest)
-        T(
-            "homing_spiral",
-            "later_back_scene_matched",
-            "homing_go",
-            ("keep_match:later", "follow_match", "start:go_around_landmark", "budget:around"),
-            tags=_BY_SCENES,
+        _rejoin("homing_spiral"),
+        T("homing_spiral", "sub_finished", "homing_search", _scan(SearchMode.BASE)),
+        *_base_rows(),
+        *_forager(
+            _ODOMETRY,
+            probe=("set_goal:next_place", "start:move_on_bearing", "budget:place"),
+            probe_rows=(
+                T("forager_probe", "sub_finished", "forager_orient", ("start:turn_to_heading",)),
+            ),
         ),
-        T(
-            "homing_spiral",
-            "sub_finished",
-            "homing_search",
-            ("set_search:base", "reset:scan", "start:search_landmark"),
-        ),
-        *_base_rows(_HOME),
-        # forager: repeat the direct route scene by scene
-        T("forager_orient", "sub_finished", "forager_match", ()),
-        T("forager_match", "resource_seen", "forager_to_resource", _TO_RESOURCE),
-        T(
-            "forager_match",
-            "scene_matched",
-            "forager_go",
-            ("keep_match:scene", "follow_match", "start:go_around_landmark", "budget:around"),
-        ),
-        T(
-            "forager_match",
-            "always",
-            "forager_search",
-            ("set_search:scene", "reset:scan", "start:search_landmark"),
-        ),
-        T("forager_search", "resource_seen", "forager_to_resource", _TO_RESOURCE),
-        T(
-            "forager_search",
-            "sub_done",
-            "forager_go",
-            ("follow_match", "start:go_around_landmark", "budget:around"),
-        ),
-        T(
-            "forager_search",
-            "sub_failed&lost_budget",
-            "forager_probe",
-            ("lost", "set_goal:next_place", "start:move_on_bearing", "budget:place"),
-        ),
-        T(
-            "forager_search",
-            "sub_failed",
-            "homing_orient",
-            ("event:search_failed", "end_pass", *_HOME),
-        ),
-        T("forager_probe", "resource_seen", "forager_to_resource", _TO_RESOURCE),
-        T("forager_probe", "sub_finished", "forager_orient", ("start:turn_to_heading",)),
-        T("forager_go", "resource_seen", "forager_to_resource", _TO_RESOURCE),
-        T("forager_go", "sub_done", "forager_orient", ("next_scene", "start:turn_to_heading")),
-        T(
-            "forager_go",
-            "sub_failed",
-            "forager_search",
-            ("set_search:scene", "reset:scan", "start:search_landmark"),
-        ),
-        T(
-            "forager_to_resource",
-            "at_resource",
-            "homing_orient",
-            ("found", "event:reached_resource", "end_pass", *_HOME),
-        ),
-        T("forager_to_resource", "sub_finished", "forager_match", ()),
     ),
     description="Scout, homing and forager behaviour with path integration: the foraging task.",
     state_tags=_fallback("homing_vector", "homing_search", "homing_spiral"),
@@ -672,54 +615,45 @@ _BOOKKEEPING = frozenset({"event", "found", "end_pass", "close_scene", "begin_pa
 """The actions (by name) that record a pass and its events: a homing pass that
 ``no-reverse-route`` starts on the fallback keeps them and drops the rest."""
 
-_FALLBACK_ENTRY = {"paper": "homing_fallback", "odometry": "homing_vector"}
-_FIRST_HOMING = {"paper": "homing_leg", "odometry": "homing_orient"}
+_KEPT_WHEN_STRANDED = frozenset({"lost", "event:route_end"})
+"""The actions that record why homing is lost: a row that ``no-fallback`` sends to the
+stranded state keeps them and drops the rest."""
+
+_MOVES = {Profile.PAPER: _PAPER, Profile.ODOMETRY: _ODOMETRY}
+"""Each profile's moves, for the ablations."""
 
 
-def ablated(automata: dict[str, Automaton], profile: str, ablation: str) -> dict[str, Automaton]:
+def ablated(
+    automata: dict[str, Automaton], profile: Profile, ablation: Ablation
+) -> dict[str, Automaton]:
     """The table set ``automata`` of ``profile`` with ``ablation`` applied (a new dict)."""
-    if ablation == "none":
+    if ablation is Ablation.NONE:
         return dict(automata)
     forage = automata["forage"]
-    fallback = _FALLBACK_ENTRY[profile]
+    moves = _MOVES[profile]
     rows: list[Transition] = []
     tags = forage.state_tags
-    if ablation == "no-reverse-route":
+    if ablation is Ablation.NO_REVERSE_ROUTE:
         # every homing pass begins with the fallback; no reverse-route scene is followed
-        start = ("start_leg:fallback", "start:move_on_heading") if profile == "paper" else _TO_HOME
         for row in forage.transitions:
             if RowTag.BY_SCENES in row.tags:
                 continue
-            if row.next_state == _FIRST_HOMING[profile] and row.state != row.next_state:
+            if row.next_state == moves.homing_start and row.state != row.next_state:
                 keep = tuple(a for a in row.actions if a.split(":")[0] in _BOOKKEEPING)
-                row = T(row.state, row.condition, fallback, (*keep, *start))
+                row = T(row.state, row.condition, moves.fallback_start, (*keep, *moves.to_fallback))
             rows.append(row)
-    elif ablation == "no-fallback":
+    else:
         # lost, the animat scans on the spot again and again
-        stranded = ("set_search:base", "reset:scan", "start:search_landmark")
+        stranded = _scan(SearchMode.BASE)
         for row in forage.transitions:
-            if row.next_state in _FALLBACK_ENTRY.values() and row.state != row.next_state:
-                keep = tuple(a for a in row.actions if a in ("lost", "event:route_end"))
+            if row.next_state == moves.fallback_start and row.state != row.next_state:
+                keep = tuple(a for a in row.actions if a in _KEPT_WHEN_STRANDED)
                 row = T(row.state, row.condition, "homing_stranded", (*keep, *stranded))
             rows.append(row)
         rows += [
-            T("homing_stranded", "at_base", "at_base", _REACHED_BASE),
-            T(
-                "homing_stranded",
-                "base_seen",
-                "homing_final",
-                _P_TO_BASE if profile == "paper" else _TO_BASE,
-            ),
-            T(
-                "homing_stranded",
-                "later_back_scene_matched",
-                "homing_go",
-                ("keep_match:later", "follow_match", "start:go_around_landmark", "budget:around"),
-                tags=_BY_SCENES,
-            ),
+            *_homing_guard(moves, ("homing_stranded",)),
+            _rejoin("homing_stranded"),
             T("homing_stranded", "sub_finished", SAME_STATE, stranded),
         ]
         tags += _fallback("homing_stranded")
-    else:
-        raise ValueError(f"unknown ablation {ablation!r}; expected one of {', '.join(ABLATIONS)}")
     return {**automata, "forage": replace(forage, transitions=tuple(rows), state_tags=tags)}

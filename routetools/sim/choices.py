@@ -91,6 +91,14 @@ class Candidate(enum.StrEnum):
     EITHER = "either"
 
 
+class RouteName(enum.StrEnum):
+    """Which of the animat's routes a matched or lost scene is of (an event's ``route``):
+    the direct route out to the resource, or the reverse route back to the base."""
+
+    DIRECT = "direct"
+    BACK = "back"
+
+
 class LegKind(enum.StrEnum):
     """The leg ``start_leg:<kind>`` sets up for ``move_on_heading`` (``paper``)."""
 

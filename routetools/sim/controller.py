@@ -36,7 +36,7 @@ from routetools.model.world import World
 from routetools.reverse import reverse_route
 from routetools.scene import SceneConfig
 from routetools.sim.automata import Automaton, Registry, StateTag
-from routetools.sim.choices import Candidate, EventKind, PassKind, SearchMode
+from routetools.sim.choices import Candidate, EventKind, PassKind, RouteName, SearchMode
 from routetools.sim.config import SimOptions
 from routetools.sim.geometry import DiscKind, Field
 from routetools.sim.movement import Movement
@@ -256,7 +256,7 @@ class BaseController(Movement):
         self._event(
             "lost",
             scene=mem.back_index if homing else mem.scene_index,
-            route="back" if homing else "direct",
+            route=RouteName.BACK if homing else RouteName.DIRECT,
             why="the scene and the next were not found by a full scan",
         )
 

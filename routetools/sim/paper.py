@@ -43,7 +43,7 @@ from routetools.reverse import reverse_sources
 from routetools.scene import choose_reference
 from routetools.scene.observe import id_key
 from routetools.sim.automata import Registry
-from routetools.sim.choices import Budget, Candidate, Goal, LegKind, PassKind
+from routetools.sim.choices import Budget, Candidate, Goal, LegKind, PassKind, RouteName
 from routetools.sim.controller import BaseController, Memory
 from routetools.sim.geometry import DiscKind, azimuth_deg
 from routetools.sim.perception import Sighting, landmark_extent
@@ -68,7 +68,7 @@ class ViewTrack:
 class FoundScene:
     """A memorised scene that matches the view, with its reference landmark as seen."""
 
-    route: str
+    route: RouteName
     index: int
     score: float
     landmark: Landmark
@@ -82,7 +82,7 @@ class PaperMemory(Memory):
 
     track: ViewTrack | None = None
     found: FoundScene | None = None
-    goal: str = "base"
+    goal: Goal = Goal.BASE
     goal_abs_deg: float = 0.0
     goal_seen_tick: int = 0
     leg_heading_deg: float = 0.0
@@ -186,7 +186,7 @@ class PaperController(BaseController):
 
         return self.view.cached("tracked", compute)
 
-    def _found(self, route: Route, index: int, which: str) -> FoundScene | None:
+    def _found(self, route: Route, index: int, which: RouteName) -> FoundScene | None:
         result = self.view.match(route, index)
         if result is None or result.reference_index is None:
             return None
@@ -207,13 +207,13 @@ class PaperController(BaseController):
                 if mem.back is None:
                     return None
                 stop = mem.back_index + 2 if which == Candidate.NEAR else len(mem.back.scenes)
-                route, name = mem.back, "back"
+                route, name = mem.back, RouteName.BACK
                 indices = range(mem.back_index, min(stop, len(mem.back.scenes) - 1))
             else:
                 if mem.direct is None:
                     return None
                 stop = mem.scene_index + (2 if which == Candidate.EITHER else 1)
-                route, name = mem.direct, "direct"
+                route, name = mem.direct, RouteName.DIRECT
                 indices = range(mem.scene_index, min(stop, len(mem.direct.scenes)))
             for index in indices:
                 found = self._found(route, index, name)
@@ -275,7 +275,7 @@ class PaperController(BaseController):
     @registry.condition("goal_contact")
     def cond_goal_contact(self) -> bool:
         """Touching the goal (the base or the resource)."""
-        return self.percept.at_base if self.mem.goal == "base" else self.percept.at_resource
+        return self.percept.at_base if self.mem.goal is Goal.BASE else self.percept.at_resource
 
     @registry.condition("goal_out_of_sight")
     def cond_goal_out_of_sight(self) -> bool:
@@ -362,7 +362,7 @@ class PaperController(BaseController):
         if found is None:
             return
         mem.track = self._track(found.landmark, found.bypass)
-        if found.route == "back":
+        if found.route is RouteName.BACK:
             self.note_back_match(found.index)
             mem.back_index = found.index + 1
             source = mem.back_sources[found.index] if found.index < len(mem.back_sources) else -1
@@ -397,27 +397,28 @@ class PaperController(BaseController):
         distance), ``onward`` (on along the same bearing) or ``probe`` (the lost direct
         scene's heading and period)."""
         mem = self.mem
+        leg = LegKind(kind)
         self._close_leg()
         heading, ticks = self.percept.compass_deg, 0
-        if kind == "back":
+        if leg is LegKind.BACK:
             if mem.back is not None and mem.back_index < len(mem.back.scenes):
                 scene = mem.back.scenes[mem.back_index]
                 heading, ticks = scene.heading_deg, scene.period_ticks
-        elif kind == "fallback":
+        elif leg is LegKind.FALLBACK:
             dx, dy = -mem.presumed_x, -mem.presumed_y
             dist = math.hypot(dx, dy)
             if dist > 0:
                 heading = azimuth_deg(dx, dy)
             ticks = min(self.cc.move_timeout_ticks, round(dist / self.speed))
             mem.onward_done = 0
-        elif kind == "onward":
+        elif leg is LegKind.ONWARD:
             heading = mem.leg_heading_deg
             ticks = round(self.cc.onward_cells / self.speed)
             mem.onward_done += 1
-        elif kind == "probe":
+        elif leg is LegKind.PROBE:
             scene = self.direct_route().scenes[mem.scene_index]
             heading, ticks = scene.heading_deg, scene.period_ticks
-        elif kind == "probe_back" and mem.back is not None:
+        elif leg is LegKind.PROBE_BACK and mem.back is not None:
             heading = mem.back.scenes[min(mem.back_index, len(mem.back.scenes) - 1)].compass_deg
             ticks = round(self.cc.probe_cells / self.speed)
         mem.leg_heading_deg = wrap_heading_deg(heading)
@@ -474,7 +475,7 @@ class PaperController(BaseController):
     def act_set_goal(self, kind: str) -> None:
         """Go to the base or the resource (in view now) by its bearing."""
         mem = self.mem
-        mem.goal = kind
+        mem.goal = Goal(kind)
         mem.goal_seen_tick = self.tick
         mem.goal_abs_deg = self.percept.compass_deg
         self.act_aim_goal()
@@ -483,7 +484,7 @@ class PaperController(BaseController):
     def act_aim_goal(self, _: str = "") -> None:
         """Aim at the goal's bearing in view (its last bearing while it is out of view)."""
         mem = self.mem
-        where = self.view.sighting_of(DiscKind.BASE if mem.goal == "base" else DiscKind.RESOURCE)
+        where = self.view.sighting_of(DiscKind.BASE if mem.goal is Goal.BASE else DiscKind.RESOURCE)
         if where is not None:
             mem.goal_abs_deg = wrap_heading_deg(self.percept.compass_deg + where.dir_deg)
             mem.goal_seen_tick = self.tick

@@ -31,9 +31,13 @@ from routetools.model import (
 )
 from routetools.scene import choose_reference
 from routetools.sim.automata import Registry
-from routetools.sim.choices import Candidate, OdometryBudget, OdometryGoal, PassKind
+from routetools.sim.choices import Candidate, OdometryBudget, OdometryGoal, PassKind, RouteName
 from routetools.sim.controller import BaseController, Memory
 from routetools.sim.geometry import DiscKind, wrap_dir
+
+_IN_VIEW = {OdometryGoal.RESOURCE: DiscKind.RESOURCE, OdometryGoal.BASE: DiscKind.BASE}
+"""The goals that are gone to as seen (by the kind of their disc); the others are places
+known by path integration only."""
 
 
 @dataclass(slots=True)
@@ -61,7 +65,7 @@ class Track:
 class MatchRecord:
     """A scene that matched: which, how well, and where its reference landmark is."""
 
-    route: str
+    route: RouteName
     scene_index: int
     score: float
     track: Track | None
@@ -74,7 +78,7 @@ class OdometryMemory(Memory):
     ex: float = 0.0
     ey: float = 0.0
     found: MatchRecord | None = None
-    goal: str = "home"
+    goal: OdometryGoal = OdometryGoal.HOME
     goal_xy: tuple[float, float] = (0.0, 0.0)
     track: Track | None = None
     places: list[tuple[float, float]] = field(default_factory=list)
@@ -154,7 +158,7 @@ class OdometryController(BaseController):
 
         return self.view.cached("reference", compute)
 
-    def _match(self, route: Route, index: int, which: str) -> MatchRecord | None:
+    def _match(self, route: Route, index: int, which: RouteName) -> MatchRecord | None:
         def compute() -> MatchRecord | None:
             result = self.view.match(route, index)
             if result is None:
@@ -177,7 +181,7 @@ class OdometryController(BaseController):
         if back is None:
             return None
         for index in range(max(0, first), min(stop, len(back.scenes) - 1)):
-            record = self._match(back, index, "back")
+            record = self._match(back, index, RouteName.BACK)
             if record is not None and record.track is not None:
                 return record
         return None
@@ -186,9 +190,9 @@ class OdometryController(BaseController):
         direct = self.mem.direct
         if direct is None:
             return None
-        record = self._match(direct, self.mem.scene_index, "direct")
+        record = self._match(direct, self.mem.scene_index, RouteName.DIRECT)
         if record is None and include_next:
-            record = self._match(direct, self.mem.scene_index + 1, "direct")
+            record = self._match(direct, self.mem.scene_index + 1, RouteName.DIRECT)
         if record is not None and record.track is None:
             return None
         return record
@@ -215,12 +219,12 @@ class OdometryController(BaseController):
     def cond_goal_reached(self) -> bool:
         """The goal of move_on_bearing is reached."""
         mem = self.mem
-        if mem.goal == "resource" and self.percept.at_resource:
+        if mem.goal is OdometryGoal.RESOURCE and self.percept.at_resource:
             return True
-        if mem.goal == "base" and self.percept.at_base:
+        if mem.goal is OdometryGoal.BASE and self.percept.at_base:
             return True
         gx, gy = mem.goal_xy
-        reach = 1.5 if mem.goal in ("home", "next_place", "spiral") else 0.5
+        reach = 0.5 if mem.goal in _IN_VIEW else 1.5
         return math.hypot(gx - mem.ex, gy - mem.ey) < reach
 
     @registry.condition("abeam")
@@ -286,7 +290,7 @@ class OdometryController(BaseController):
         if record is None:
             return
         mem.track = record.track
-        if record.route == "back":
+        if record.route is RouteName.BACK:
             self.note_back_match(record.scene_index)
             mem.back_index = record.scene_index + 1
         else:
@@ -334,20 +338,20 @@ class OdometryController(BaseController):
     def act_set_goal(self, kind: str) -> None:
         """Set the goal of move_on_bearing."""
         mem = self.mem
-        mem.goal = kind
-        if kind == "home":
+        goal = mem.goal = OdometryGoal(kind)
+        if goal is OdometryGoal.HOME:
             mem.goal_xy = (0.0, 0.0)
-        elif kind in ("resource", "base"):
-            index = self.view.kind_index(DiscKind.RESOURCE if kind == "resource" else DiscKind.BASE)
+        elif goal in _IN_VIEW:
+            index = self.view.kind_index(_IN_VIEW[goal])
             if index >= 0:
                 px, py, _radius = self._seen_positions()
                 mem.goal_xy = (float(px[index]), float(py[index]))
-            elif kind == "base":
+            elif goal is OdometryGoal.BASE:
                 mem.goal_xy = (0.0, 0.0)
-        elif kind == "spiral":
+        elif goal is OdometryGoal.SPIRAL:
             mem.spiral += 1
             mem.goal_xy = spiral_corner(mem.spiral, self.cc.spiral_step_cells)
-        elif kind == "next_place":
+        elif goal is OdometryGoal.NEXT_PLACE:
             # the lost scene is skipped: go where the scout memorised the next one
             places = mem.direct_places
             mem.scene_index = min(mem.scene_index + 1, len(places) - 1)
@@ -368,10 +372,9 @@ class OdometryController(BaseController):
     def act_aim_goal(self, _: str = "") -> None:
         """Aim at the goal (refreshing the place of a goal object in view)."""
         mem = self.mem
-        if mem.goal in ("resource", "base"):
-            index = self.view.kind_index(
-                DiscKind.RESOURCE if mem.goal == "resource" else DiscKind.BASE
-            )
+        disc = _IN_VIEW.get(mem.goal)
+        if disc is not None:
+            index = self.view.kind_index(disc)
             if index >= 0:
                 px, py, _radius = self._seen_positions()
                 mem.goal_xy = (float(px[index]), float(py[index]))

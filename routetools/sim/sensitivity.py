@@ -16,6 +16,7 @@ return rate and of full success against the ablation ``none`` at the same point.
 from __future__ import annotations
 
 import csv
+import enum
 import io
 import itertools
 import math
@@ -37,6 +38,7 @@ from routetools.model.outcome import (
     proportion_text,
 )
 from routetools.model.world import AnimatConfig, World
+from routetools.sim.choices import Ablation
 from routetools.sim.config import ControlConfig, SimOptions
 from routetools.sim.experiment import RunSpec, results_csv, run_specs
 from routetools.sim.robot import RobotErrors
@@ -51,13 +53,22 @@ Point = tuple[tuple[str, float], ...]
 """A grid point: ``(key, value)`` pairs in the order of the sweeps."""
 
 
-def setting_keys() -> dict[str, str]:
-    """Every key a sweep may name, with where it is set (``run``, ``robot``, ``control``
-    or ``animat``)."""
-    keys = {k: "run" for k in RUN_KEYS}
-    for where, record in (("robot", RobotErrors), ("control", ControlConfig)):
+class SettingPlace(enum.StrEnum):
+    """Where a key a sweep names is set: the run's options, the robot error model, the
+    control settings or the world's animat."""
+
+    RUN = "run"
+    ROBOT = "robot"
+    CONTROL = "control"
+    ANIMAT = "animat"
+
+
+def setting_keys() -> dict[str, SettingPlace]:
+    """Every key a sweep may name, with where it is set."""
+    keys = dict.fromkeys(RUN_KEYS, SettingPlace.RUN)
+    for where, record in ((SettingPlace.ROBOT, RobotErrors), (SettingPlace.CONTROL, ControlConfig)):
         keys.update({f.name: where for f in fields(record)})
-    keys.update({f.name: "animat" for f in fields(AnimatConfig)})
+    keys.update(dict.fromkeys((f.name for f in fields(AnimatConfig)), SettingPlace.ANIMAT))
     return keys
 
 
@@ -116,12 +127,12 @@ def apply_point(world: World, options: SimOptions, point: Point) -> tuple[World,
     where = setting_keys()
     for key, value in point:
         changes: dict[str, Any] = {key: value}
-        if where[key] == "run":
+        if where[key] is SettingPlace.RUN:
             options = replace(options, **changes)
-        elif where[key] == "robot":
+        elif where[key] is SettingPlace.ROBOT:
             changes = {key: _typed(options.errors, key, value)}
             options = replace(options, errors=replace(options.errors, **changes))
-        elif where[key] == "control":
+        elif where[key] is SettingPlace.CONTROL:
             changes = {key: _typed(options.control, key, value)}
             options = replace(options, control=replace(options.control, **changes))
         else:
@@ -160,7 +171,7 @@ class SensitivityStudy:
         for index, point in enumerate(self.points):
             # runs come by ablation within a point, so the table's rows are in their order
             figures = ablation_table([r for i, r in self.runs if i == index])
-            none = next((f for f in figures if f.ablation == "none"), None)
+            none = next((f for f in figures if f.ablation == Ablation.NONE), None)
             for row in figures:
                 if none is None or row is none:
                     out.append(SensitivityRow(point, row, None, None))

@@ -21,6 +21,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
+from routetools.sim.choices import PassKind, Profile, RouteName
 from routetools.sim.simulate import SimResult
 
 _ROUTE_HOMING = ("homing_orient", "homing_match", "homing_scan", "homing_go")
@@ -32,9 +33,9 @@ _FORAGER = {
     "forager_to_resource": "goal",
 }
 
-PARTS: dict[str, dict[str, dict[str, str]]] = {
-    "paper": {
-        "homing": {
+PARTS: dict[Profile, dict[PassKind, dict[str, str]]] = {
+    Profile.PAPER: {
+        PassKind.HOMING: {
             **dict.fromkeys((*_ROUTE_HOMING, "homing_leg", "homing_probe"), "route"),
             **dict.fromkeys(("homing_final", "homing_end"), "goal"),
             **dict.fromkeys(
@@ -43,15 +44,15 @@ PARTS: dict[str, dict[str, dict[str, str]]] = {
             ),
         },
         # the lost forager's search on the scene's heading is the paper's own rule
-        "forager": {**_FORAGER, "forager_probe": "route"},
+        PassKind.FORAGER: {**_FORAGER, "forager_probe": "route"},
     },
-    "odometry": {
-        "homing": {
+    Profile.ODOMETRY: {
+        PassKind.HOMING: {
             **dict.fromkeys(_ROUTE_HOMING, "route"),
             **dict.fromkeys(("homing_final", "homing_search"), "goal"),
             **dict.fromkeys(("homing_vector", "homing_spiral", "homing_stranded"), "fallback"),
         },
-        "forager": {**_FORAGER, "forager_probe": "fallback"},
+        PassKind.FORAGER: {**_FORAGER, "forager_probe": "fallback"},
     },
 }
 """Profile -> pass kind -> behaviour state -> part."""
@@ -62,7 +63,7 @@ class PassUsage:
     """One homing or forager pass: its ticks per part and its scene matches."""
 
     number: int
-    kind: str
+    kind: PassKind
     after_found: bool
     """Homing: the outbound leg before it reached the resource. Forager: always true."""
     ticks: dict[str, int]
@@ -79,12 +80,12 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
     behaviour = frames["state"].str.split("/", n=1).str[0].to_numpy()
     passes = frames["pass"].to_numpy()
     ticks_of = frames["tick"].to_numpy()
-    parts = PARTS[result.options.profile]
+    parts = PARTS[Profile(result.options.profile)]
     starts = {e.payload["pass"]: e.payload for e in result.events if e.type == "pass_start"}
     reached = {e.payload["pass"] for e in result.events if e.type == "reached_resource"}
     out = []
     for number in sorted(starts):
-        kind = starts[number]["kind"]
+        kind = PassKind(starts[number]["kind"])
         if kind not in parts:
             continue
         mine = passes == number
@@ -95,12 +96,12 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
             part = parts[kind].get(str(state))
             if part is not None:
                 counts[part] += 1
-        route = "back" if kind == "homing" else "direct"
+        route = RouteName.BACK if kind is PassKind.HOMING else RouteName.DIRECT
         out.append(
             PassUsage(
                 number=number,
                 kind=kind,
-                after_found=kind == "forager" or (number - 1) in reached,
+                after_found=kind is PassKind.FORAGER or (number - 1) in reached,
                 ticks=counts,
                 route_scenes=int(starts[number].get("route_scenes", 0)),
                 matches=sum(
@@ -137,7 +138,7 @@ class UsageSummary:
     def add(self, usages: Iterable[PassUsage]) -> None:
         """Count passes in: homing passes after a found resource, and forager passes."""
         for u in usages:
-            if u.kind == "homing" and u.after_found:
+            if u.kind is PassKind.HOMING and u.after_found:
                 for k, v in u.ticks.items():
                     self.homing_ticks[k] += v
                 self.homing_passes += 1
@@ -145,7 +146,7 @@ class UsageSummary:
                 self.homing_scenes += u.route_scenes
                 self.homing_lost += u.lost
                 self.homing_no_match += u.matches == 0 and u.route_scenes > 0
-            elif u.kind == "forager":
+            elif u.kind is PassKind.FORAGER:
                 for k, v in u.ticks.items():
                     self.forager_ticks[k] += v
                 self.forager_passes += 1

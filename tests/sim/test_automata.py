@@ -264,3 +264,57 @@ def test_a_misspelt_action_argument_is_rejected() -> None:
         make_controller(
             "paper", world, Field(world), SimOptions(), default_scene_config(), automata=broken
         )
+
+
+@pytest.mark.parametrize(
+    ("profile", "action", "problem"),
+    [
+        ("paper", "set_goal:bse", "action 'set_goal:bse': 'bse' is not one of base, resource"),
+        # the odometry profile's goal: the paper's animat has no home vector
+        ("paper", "set_goal:home", "action 'set_goal:home': 'home' is not one of base, resource"),
+        (
+            "paper",
+            "start_leg:bakc",
+            "action 'start_leg:bakc': 'bakc' is not one of back, probe_back, fallback, onward, "
+            "probe",
+        ),
+        ("paper", "budget:place", "action 'budget:place': 'place' is not one of around"),
+        (
+            "odometry",
+            "set_goal:next_plase",
+            "action 'set_goal:next_plase': 'next_plase' is not one of base, resource, home, "
+            "spiral, next_place",
+        ),
+        ("odometry", "budget:plac", "action 'budget:plac': 'plac' is not one of around, place"),
+        ("odometry", "start_leg:back", "unknown action 'start_leg'"),
+    ],
+)
+def test_a_misspelt_goal_leg_or_budget_fails_when_the_tables_are_built(
+    profile: str, action: str, problem: str
+) -> None:
+    """Each profile's goals, legs and budgets are its own enums: a misspelt one (or the
+    other profile's) is a problem of the table set, and no controller is built on it."""
+    import re
+    from dataclasses import replace as replace_row
+
+    from routetools.errors import SimError
+    from routetools.scene import default_scene_config
+    from routetools.sim.config import SimOptions
+    from routetools.sim.geometry import Field
+    from routetools.sim.profiles import make_controller
+    from tests.factories.sim import STRAIGHT, make_world
+
+    automata = profile_automata(profile)
+    forage = automata["forage"]
+    rows = (*forage.transitions, Transition("scout_look", "always", "scout_look", (action,)))
+    broken = {**automata, "forage": replace_row(forage, transitions=rows)}
+    registry = controller_class(profile).registry
+    problems = table_problems(
+        broken, registry.conditions, registry.actions, arguments=registry.arguments
+    )
+    assert problems == [f"forage.transitions[{len(rows) - 1}]: {problem}"]
+    world = make_world(**STRAIGHT)
+    with pytest.raises(SimError, match=re.escape(problem)):
+        make_controller(
+            profile, world, Field(world), SimOptions(), default_scene_config(), automata=broken
+        )

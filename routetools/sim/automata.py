@@ -191,9 +191,10 @@ class Registry:
     def action(
         self, name: str, argument: Argument = None
     ) -> Callable[[Callable[..., None]], Callable[..., None]]:
-        """Register an action method (``method(self, argument: str) -> None``) and the
-        argument it takes (``None``: none; an enum: one of its values;
-        :data:`AUTOMATON_NAME`: an automaton of the set)."""
+        """Register an action method (``method(self, argument) -> None``) and the
+        argument it takes (``None``: none, it is given ``""``; an enum: one of its values,
+        given as the enum's member; :data:`AUTOMATON_NAME`: an automaton of the set, given
+        by its name)."""
 
         def register(fn: Callable[..., None]) -> Callable[..., None]:
             self.actions[name] = fn

@@ -186,9 +186,9 @@ class BaseController(Movement):
         return self.mem.direct
 
     @registry.action("begin_pass", PassKind)
-    def act_begin_pass(self, kind: str) -> None:
+    def act_begin_pass(self, kind: PassKind) -> None:
         """Start a leg: scout search, homing or forager."""
-        self.begin_pass(PassKind(kind))
+        self.begin_pass(kind)
 
     @registry.action("end_pass")
     def act_end_pass(self, _: str = "") -> None:
@@ -243,7 +243,7 @@ class BaseController(Movement):
         self.book.current.found = True
 
     @registry.action("event", EventKind)
-    def act_event(self, kind: str) -> None:
+    def act_event(self, kind: EventKind) -> None:
         """Record an event of the run."""
         self._event(kind, **{"pass": self.book.number})
 
@@ -365,9 +365,9 @@ class BaseController(Movement):
 
     # -- actions: behaviour --------------------------------------------------------------
     @registry.action("set_search", SearchMode)
-    def act_set_search(self, mode: str) -> None:
+    def act_set_search(self, mode: SearchMode) -> None:
         """Set what search_landmark looks for: a new landmark, the base, or a scene."""
-        self.mem.search_mode = SearchMode(mode)
+        self.mem.search_mode = mode
 
     @registry.action("set_heading")
     def act_set_heading(self, _: str = "") -> None:
@@ -384,9 +384,9 @@ class BaseController(Movement):
         raise NotImplementedError
 
     @registry.action("keep_match", Candidate)
-    def act_keep_match(self, which: str) -> None:
+    def act_keep_match(self, which: Candidate) -> None:
         """Keep the scene that matches now (see :meth:`_candidate`) for ``follow_match``."""
-        self.mem.found = self._candidate(Candidate(which))
+        self.mem.found = self._candidate(which)
 
     @registry.action("keep_target")
     def act_keep_target(self, _: str = "") -> None:

@@ -17,7 +17,8 @@ ended) and ``timeout`` (the started meta-automaton's budget of ticks is used up)
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import functools
+from collections.abc import Callable, Mapping
 from typing import ClassVar
 
 from routetools.errors import SimError
@@ -86,6 +87,12 @@ class Engine:
         if problems:
             more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
             raise SimError(f"the automata cannot run: {problems[0]}{more}.")
+        self._calls = {
+            action: self._call(action)
+            for automaton in self._machines.values()
+            for row in automaton.transitions
+            for action in row.actions
+        }
         self.tick = 0
         self.command = (0.0, 0.0)
         self.default_budget_ticks = budget_ticks
@@ -120,9 +127,16 @@ class Engine:
         middle = f"{meta.automaton.name}:{meta.state}" if meta else "-"
         return f"{self.behaviour.state}/{middle}/{self.basic.automaton.name}"
 
-    def _run(self, action: str) -> None:
+    def _call(self, action: str) -> Callable[[], None]:
+        """``action`` of a table as a call of its function with its argument: the value of
+        the enum the registry names for it (so the function is given a ``PassKind``, not
+        the text ``homing``), else the text (an automaton's name, or ``""``)."""
         verb, _, arg = action.partition(":")
-        self.actions[verb](arg)
+        kind = self.registry.arguments[verb]
+        return functools.partial(self.actions[verb], kind(arg) if isinstance(kind, type) else arg)
+
+    def _run(self, action: str) -> None:
+        self._calls[action]()
 
     def _basic_machine(self, name: str) -> Machine:
         """The basic automaton ``name`` in its initial state (each is compiled once)."""

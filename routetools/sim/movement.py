@@ -155,9 +155,9 @@ class Movement(Engine):
         self.command = (self.mem.avoid_side * self.turn_rate, 0.0)
 
     @registry.action("reset", Counter)
-    def act_reset(self, counter: str) -> None:
+    def act_reset(self, counter: Counter) -> None:
         """Set a counter to zero: the degrees a scan has turned, or the ticks rested."""
-        if counter == Counter.SCAN:
+        if counter is Counter.SCAN:
             self.mem.scan_turned_deg = 0.0
         else:
             self.mem.rest_done = 0

@@ -390,35 +390,34 @@ class PaperController(BaseController):
             mem.turn_target_deg = mem.back.scenes[mem.back_index].compass_deg
 
     @registry.action("start_leg", LegKind)
-    def act_start_leg(self, kind: str) -> None:
+    def act_start_leg(self, kind: LegKind) -> None:
         """Set the heading and ticks of the next ``move_on_heading``: ``back`` (the reverse
         scene's heading and period), ``probe_back`` (a little on the reverse scene's compass
         bearing), ``fallback`` (towards the presumed base, for its
         distance), ``onward`` (on along the same bearing) or ``probe`` (the lost direct
         scene's heading and period)."""
         mem = self.mem
-        leg = LegKind(kind)
         self._close_leg()
         heading, ticks = self.percept.compass_deg, 0
-        if leg is LegKind.BACK:
+        if kind is LegKind.BACK:
             if mem.back is not None and mem.back_index < len(mem.back.scenes):
                 scene = mem.back.scenes[mem.back_index]
                 heading, ticks = scene.heading_deg, scene.period_ticks
-        elif leg is LegKind.FALLBACK:
+        elif kind is LegKind.FALLBACK:
             dx, dy = -mem.presumed_x, -mem.presumed_y
             dist = math.hypot(dx, dy)
             if dist > 0:
                 heading = azimuth_deg(dx, dy)
             ticks = min(self.cc.move_timeout_ticks, round(dist / self.speed))
             mem.onward_done = 0
-        elif leg is LegKind.ONWARD:
+        elif kind is LegKind.ONWARD:
             heading = mem.leg_heading_deg
             ticks = round(self.cc.onward_cells / self.speed)
             mem.onward_done += 1
-        elif leg is LegKind.PROBE:
+        elif kind is LegKind.PROBE:
             scene = self.direct_route().scenes[mem.scene_index]
             heading, ticks = scene.heading_deg, scene.period_ticks
-        elif leg is LegKind.PROBE_BACK and mem.back is not None:
+        elif kind is LegKind.PROBE_BACK and mem.back is not None:
             heading = mem.back.scenes[min(mem.back_index, len(mem.back.scenes) - 1)].compass_deg
             ticks = round(self.cc.probe_cells / self.speed)
         mem.leg_heading_deg = wrap_heading_deg(heading)
@@ -428,7 +427,7 @@ class PaperController(BaseController):
         mem.leg_open = True
 
     @registry.action("budget", Budget)
-    def act_budget(self, kind: str) -> None:
+    def act_budget(self, kind: Budget) -> None:
         """Give the meta-automaton just started its budget of ticks: ``around`` (going
         around the tracked landmark: 4 x its distance / speed + ``go_around_slack_ticks``;
         the default budget when no landmark is tracked)."""
@@ -472,10 +471,10 @@ class PaperController(BaseController):
         self.mem.desired_deg = wrap_heading_deg(track.abs_deg + sign * offset)
 
     @registry.action("set_goal", Goal)
-    def act_set_goal(self, kind: str) -> None:
+    def act_set_goal(self, kind: Goal) -> None:
         """Go to the base or the resource (in view now) by its bearing."""
         mem = self.mem
-        mem.goal = Goal(kind)
+        mem.goal = kind
         mem.goal_seen_tick = self.tick
         mem.goal_abs_deg = self.percept.compass_deg
         self.act_aim_goal()

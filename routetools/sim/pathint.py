@@ -261,7 +261,7 @@ class OdometryController(BaseController):
             mem.direct_places = list(mem.places)
 
     @registry.action("budget", OdometryBudget)
-    def act_budget(self, kind: str) -> None:
+    def act_budget(self, kind: OdometryBudget) -> None:
         """Give the meta-automaton just started its budget of ticks: ``around`` (going
         around the tracked landmark: 4 x its distance / speed + 200; the default budget
         when no landmark is tracked) or ``place`` (to the goal's place: about twice the
@@ -335,23 +335,23 @@ class OdometryController(BaseController):
         self.add_scene(observed, choice, bypass, heading)
 
     @registry.action("set_goal", OdometryGoal)
-    def act_set_goal(self, kind: str) -> None:
+    def act_set_goal(self, kind: OdometryGoal) -> None:
         """Set the goal of move_on_bearing."""
         mem = self.mem
-        goal = mem.goal = OdometryGoal(kind)
-        if goal is OdometryGoal.HOME:
+        mem.goal = kind
+        if kind is OdometryGoal.HOME:
             mem.goal_xy = (0.0, 0.0)
-        elif goal in _IN_VIEW:
-            index = self.view.kind_index(_IN_VIEW[goal])
+        elif kind in _IN_VIEW:
+            index = self.view.kind_index(_IN_VIEW[kind])
             if index >= 0:
                 px, py, _radius = self._seen_positions()
                 mem.goal_xy = (float(px[index]), float(py[index]))
-            elif goal is OdometryGoal.BASE:
+            elif kind is OdometryGoal.BASE:
                 mem.goal_xy = (0.0, 0.0)
-        elif goal is OdometryGoal.SPIRAL:
+        elif kind is OdometryGoal.SPIRAL:
             mem.spiral += 1
             mem.goal_xy = spiral_corner(mem.spiral, self.cc.spiral_step_cells)
-        elif goal is OdometryGoal.NEXT_PLACE:
+        elif kind is OdometryGoal.NEXT_PLACE:
             # the lost scene is skipped: go where the scout memorised the next one
             places = mem.direct_places
             mem.scene_index = min(mem.scene_index + 1, len(places) - 1)

@@ -642,7 +642,7 @@ def ablated(
                 keep = tuple(a for a in row.actions if a.split(":")[0] in _BOOKKEEPING)
                 row = T(row.state, row.condition, moves.fallback_start, (*keep, *moves.to_fallback))
             rows.append(row)
-    else:
+    else:  # Ablation.NO_FALLBACK
         # lost, the animat scans on the spot again and again
         stranded = _scan(SearchMode.BASE)
         for row in forage.transitions:

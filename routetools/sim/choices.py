@@ -1,6 +1,7 @@
-"""The simulator's choices as enums: the profiles and ablations a run is made with, and the
+"""The simulator's choices as enums: the profiles and ablations a run is made with, the
 arguments the automata tables give their actions (checked when a table set is used, so a
-misspelt argument fails at once instead of taking another branch)."""
+misspelt argument fails at once instead of taking another branch), and which route a
+matched or lost scene is of."""
 
 from __future__ import annotations
 

@@ -33,6 +33,19 @@ def test_the_worked_example_runs(tmp_path, monkeypatch, capsys):
     assert (tmp_path / "report" / "index.html").is_file()
 
 
+def test_the_readme_example_runs(tmp_path, monkeypatch):
+    """README.md's Python example runs as it stands and gives what its comments say."""
+    readme = DOC.parents[1] / "README.md"
+    (block,) = python_blocks(readme.read_text(encoding="utf-8"))
+    monkeypatch.chdir(tmp_path)
+    namespace: dict[str, object] = {"__name__": "readme"}
+    exec(compile(block, "README.md", "exec"), namespace)
+    result, back = namespace["result"], namespace["back"]
+    assert result.reached_goal and result.followed  # type: ignore[attr-defined]
+    assert back.kind.value == "reverse" and back.goal.value == "base"  # type: ignore[attr-defined]
+    assert list(tmp_path.iterdir()) == []  # it writes nothing
+
+
 def _section(doc: str, title: str) -> list[str]:
     """The names of a Google-style docstring section's entries (``a, b: text`` -> a, b)."""
     lines = doc.splitlines()

@@ -26,13 +26,13 @@ if TYPE_CHECKING:
         wrap_heading_deg,
     )
     from routetools.model.run import (
-        EVENT_TYPES,
         FRAME_COLUMNS,
         FRAME_OPTIONAL_COLUMNS,
         RUN_FORMAT,
         RUN_VERSION,
         SIGHTING_COLUMNS,
         Event,
+        EventType,
         Run,
         empty_sightings,
     )
@@ -55,13 +55,13 @@ _EXPORTS = exports(
             "wrap_heading_deg",
         ),
         "routetools.model.run": (
-            "EVENT_TYPES",
             "FRAME_COLUMNS",
             "FRAME_OPTIONAL_COLUMNS",
             "RUN_FORMAT",
             "RUN_VERSION",
             "SIGHTING_COLUMNS",
             "Event",
+            "EventType",
             "Run",
             "empty_sightings",
         ),
@@ -70,7 +70,6 @@ _EXPORTS = exports(
 )
 
 __all__ = [
-    "EVENT_TYPES",
     "FRAME_COLUMNS",
     "FRAME_OPTIONAL_COLUMNS",
     "RUN_FORMAT",
@@ -81,6 +80,7 @@ __all__ = [
     "Disc",
     "Edge",
     "Event",
+    "EventType",
     "Goal",
     "Landmark",
     "ObjectId",

@@ -11,6 +11,7 @@ consume. On disk it is a directory (see :mod:`routetools.io.rundir`):
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -58,27 +59,57 @@ SIGHTING_GEOMETRY_COLUMNS: tuple[str, ...] = tuple(
 """The six geometry columns of a sighting: left edge, centre and right edge, each as a
 bearing (``*_dir_deg``) and a distance (``*_dist``)."""
 
-EVENT_TYPES = (
-    "scene_memorised",
-    "scene_matched",
-    "lost",
-    "reached_resource",
-    "reached_base",
-)
-"""Event types with a documented meaning; other types are allowed and kept."""
+
+class EventType(enum.StrEnum):
+    """The types of event that routetools records and reads (``events.jsonl``'s ``type``).
+
+    The simulator records them all; scene building reads ``scene_memorised``, replay and
+    route building ``reached_resource`` and ``reached_base``, the report ``pass_start``,
+    ``scene_memorised`` and ``scene_matched``. A run from another tool may have types of
+    its own: they are kept as their text (:attr:`Event.type`).
+    """
+
+    PASS_START = "pass_start"
+    """A pass begins (``pass``, ``kind``, ``route_scenes``: the scenes it has to follow)."""
+    PASS_END = "pass_end"
+    """A pass ends (``pass``, ``kind``)."""
+    SCENE_MEMORISED = "scene_memorised"
+    """The scout memorised a scene (``scene``, ``pass``): route building's segments."""
+    SCENE_MATCHED = "scene_matched"
+    """A memorised scene was recognised (``scene``, ``score``, ``route``)."""
+    LOST = "lost"
+    """The scene and the next were not found (``scene``, ``route``, ``why``)."""
+    SEARCH_FAILED = "search_failed"
+    """The search gave up: the pass ends and homing begins (``pass``)."""
+    REACHED_RESOURCE = "reached_resource"
+    """The resource was reached (``pass``)."""
+    REACHED_BASE = "reached_base"
+    """The base was reached (``pass``)."""
+    ROUTE_END = "route_end"
+    """Homing has no scene of the reverse route left to follow (``pass``)."""
+
+
+def event_type(name: str) -> EventType | str:
+    """The :class:`EventType` called ``name``, or ``name`` itself when routetools does not
+    know it (another tool's own type, kept as it is)."""
+    try:
+        return EventType(name)
+    except ValueError:
+        return name
 
 
 @dataclass(frozen=True, slots=True)
 class Event:
     """One line of ``events.jsonl``: what happened at a tick.
 
-    ``payload`` holds the event's other fields (``scene``, ``route``, ``pass``, ``kind``...)
-    as they were written; :meth:`document` gives the line back with ``tick`` and ``type``
-    first.
+    ``type`` is an :class:`EventType` when routetools knows it, else the text as written
+    (types of other tools are allowed and kept: no type is refused). ``payload`` holds the
+    event's other fields (``scene``, ``route``, ``pass``, ``kind``...) as they were written;
+    :meth:`document` gives the line back with ``tick`` and ``type`` first.
     """
 
     tick: int
-    type: str
+    type: EventType | str
     payload: Mapping[str, Any] = field(default_factory=dict)
 
     def document(self) -> dict[str, Any]:
@@ -90,7 +121,7 @@ class Event:
         """The event of a JSON object with an integer ``tick`` and a string ``type``
         (checked by :func:`routetools.io.rundir.validate_events`)."""
         payload = {k: v for k, v in document.items() if k not in ("tick", "type")}
-        return cls(int(document["tick"]), str(document["type"]), payload)
+        return cls(int(document["tick"]), event_type(str(document["type"])), payload)
 
 
 @dataclass(frozen=True, slots=True)

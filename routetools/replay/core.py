@@ -54,7 +54,7 @@ from typing import Any
 import numpy as np
 
 from routetools.errors import Param, ReplayError
-from routetools.model import Bypass, Goal, Landmark, Route, RouteKind, Run, SceneObject
+from routetools.model import Bypass, EventType, Goal, Landmark, Route, RouteKind, Run, SceneObject
 from routetools.replay.config import ReplayConfig
 from routetools.replay.records import (
     TIMELINE_COLUMNS,
@@ -100,7 +100,7 @@ __all__ = [
 
 PROGRESS_EVERY = 500
 
-GOAL_EVENTS = {Goal.RESOURCE: "reached_resource", Goal.BASE: "reached_base"}
+GOAL_EVENTS = {Goal.RESOURCE: EventType.REACHED_RESOURCE, Goal.BASE: EventType.REACHED_BASE}
 
 
 def prepare_observations(run: Run) -> Observations:
@@ -112,10 +112,10 @@ def prepare_observations(run: Run) -> Observations:
     compass = frames["compass_deg"].to_numpy(dtype=float)
     by_tick = objects_by_tick(run.sightings)  # one pass over the table
     objects = [by_tick.get(int(t), ()) for t in ticks.tolist()]
-    events: dict[str, list[int]] = {}
+    events: dict[EventType, list[int]] = {}
     for event in run.events:
         if event.type in GOAL_EVENTS.values():
-            events.setdefault(event.type, []).append(event.tick)
+            events.setdefault(EventType(event.type), []).append(event.tick)
     return Observations(
         ticks=tuple(int(t) for t in ticks),
         compass_deg=tuple(float(c) for c in compass),

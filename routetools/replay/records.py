@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import pandas as pd
 
-from routetools.model import SceneObject
+from routetools.model import EventType, SceneObject
 
 __all__ = [
     "TIMELINE_COLUMNS",
@@ -69,7 +69,7 @@ class Observations:
     ticks: tuple[int, ...]
     compass_deg: tuple[float, ...]
     objects: tuple[tuple[SceneObject, ...], ...]
-    goal_event_ticks: dict[str, tuple[int, ...]]
+    goal_event_ticks: dict[EventType, tuple[int, ...]]
     source: str = "the run"
 
 

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from routetools.model import Run
+from routetools.model import EventType, Run
 from routetools.report.style import GREY, OKABE_ITO
 
 if TYPE_CHECKING:
@@ -62,7 +62,7 @@ def pass_kinds(run: Run) -> dict[int, str]:
     out = {}
     for event in run.events:
         number = event.payload.get("pass")
-        if event.type == "pass_start" and isinstance(number, int):
+        if event.type == EventType.PASS_START and isinstance(number, int):
             out[number] = str(event.payload.get("kind", ""))
     return out
 

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from routetools.model import Route, Run
+from routetools.model import EventType, Route, Run
 from routetools.report.labels import MapLabel, place_labels, scale_bar
 from routetools.report.mapobjects import (
     draw_objects,
@@ -41,7 +41,7 @@ __all__ = ["plot_run_map"]
 
 def _memorised_ticks(run: Run, route: Route | None) -> list[tuple[int, int]]:
     """(scene index, tick) of each memorised direct scene."""
-    events = [e for e in run.events if e.type == "scene_memorised"]
+    events = [e for e in run.events if e.type == EventType.SCENE_MEMORISED]
     if events:
         out = []
         for number, event in enumerate(events):
@@ -225,7 +225,7 @@ def _draw_homed(ax: Axes, run: Run, markers: list[tuple[float, float, float]]) -
     homed = [
         e.tick
         for e in run.events
-        if e.type == "scene_matched"
+        if e.type == EventType.SCENE_MATCHED
         and e.payload.get("route") == "back"
         and isinstance(e.payload.get("scene"), int)
     ]

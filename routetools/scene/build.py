@@ -80,7 +80,7 @@ from typing import Any
 import numpy as np
 
 from routetools.errors import SceneError
-from routetools.model import Goal, Route, RouteKind, Run
+from routetools.model import EventType, Goal, Route, RouteKind, Run
 from routetools.scene.config import SceneConfig, config_to_dict
 from routetools.scene.legs import Leg, outbound_legs, route_leg
 from routetools.scene.scout import resource_index, resource_visits
@@ -178,7 +178,7 @@ def _segment_window(
         {
             e.tick
             for e in run.events
-            if e.type == "scene_memorised" and ticks[0] <= e.tick <= ticks[-1]
+            if e.type == EventType.SCENE_MEMORISED and ticks[0] <= e.tick <= ticks[-1]
         }
     )
     if memorised:

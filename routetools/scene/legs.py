@@ -35,7 +35,7 @@ import numpy as np
 import pandas as pd
 
 from routetools.errors import Param, SceneError
-from routetools.model import ObjectKind, Run
+from routetools.model import EventType, ObjectKind, Run
 from routetools.scene.config import SceneConfig
 
 __all__ = ["Leg", "outbound_legs", "route_leg"]
@@ -63,7 +63,7 @@ def _nearest(run: Run, ticks: np.ndarray, kind: ObjectKind) -> np.ndarray:
     return out
 
 
-def _at_event(ticks: np.ndarray, run: Run, kind: str) -> np.ndarray:
+def _at_event(ticks: np.ndarray, run: Run, kind: EventType) -> np.ndarray:
     """Per frame: 0 at the last frame at or before an event of type ``kind``, else ``inf``."""
     out = np.full(ticks.size, np.inf)
     for event in run.events:
@@ -101,9 +101,9 @@ def _legs_of(
     if ticks.size == 0:
         return []
     compass = None
-    if any(e.type in ("reached_resource", "reached_base") for e in run.events):
-        at_resource = _at_event(ticks, run, "reached_resource") == 0
-        base = _at_event(ticks, run, "reached_base")
+    if any(e.type in (EventType.REACHED_RESOURCE, EventType.REACHED_BASE) for e in run.events):
+        at_resource = _at_event(ticks, run, EventType.REACHED_RESOURCE) == 0
+        base = _at_event(ticks, run, EventType.REACHED_BASE)
         gap = 0
     else:
         at_resource = _nearest(run, ticks, ObjectKind.RESOURCE) <= config.delta_cells
@@ -226,7 +226,7 @@ def _starts_at_base(run: Run, frames: pd.DataFrame, config: SceneConfig) -> bool
     (seen so, or by position). A way home after a failed search does not."""
     first = frames.iloc[:1]
     tick = int(first["tick"].iloc[0])
-    if any(e.type == "reached_base" and tick - 1 <= e.tick <= tick for e in run.events):
+    if any(e.type == EventType.REACHED_BASE and tick - 1 <= e.tick <= tick for e in run.events):
         return True
     ticks = first["tick"].to_numpy().astype(np.int64)
     dist = min(_nearest(run, ticks, ObjectKind.BASE)[0], _from_start(first, run)[0])

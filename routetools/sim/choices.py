@@ -9,6 +9,7 @@ import enum
 from collections.abc import Sequence
 
 from routetools.errors import Param, SimError
+from routetools.model.run import EventType
 
 
 class Profile(enum.StrEnum):
@@ -129,12 +130,15 @@ class OdometryGoal(enum.StrEnum):
 
 
 class EventKind(enum.StrEnum):
-    """The events a table records with ``event:<kind>``."""
+    """The events a table records with ``event:<kind>``: the run format's
+    :class:`~routetools.model.run.EventType` values that a row of the tables records (the
+    controller records the others: a pass's start and end, a memorised or matched scene, a
+    loss)."""
 
-    REACHED_RESOURCE = "reached_resource"
-    REACHED_BASE = "reached_base"
-    SEARCH_FAILED = "search_failed"
-    ROUTE_END = "route_end"
+    REACHED_RESOURCE = EventType.REACHED_RESOURCE.value
+    REACHED_BASE = EventType.REACHED_BASE.value
+    SEARCH_FAILED = EventType.SEARCH_FAILED.value
+    ROUTE_END = EventType.ROUTE_END.value
 
 
 class Counter(enum.StrEnum):

@@ -25,6 +25,7 @@ from typing import Any, ClassVar
 from routetools.model import (
     Bypass,
     Event,
+    EventType,
     Goal,
     Landmark,
     Route,
@@ -128,7 +129,7 @@ class BaseController(Movement):
         """The task is done."""
         return self.mem.finished
 
-    def _event(self, event_type: str, **data: Any) -> None:
+    def _event(self, event_type: EventType, **data: Any) -> None:
         if self.record_events:
             self.events.append(Event(self.tick, event_type, data))
 
@@ -167,7 +168,9 @@ class BaseController(Movement):
             scenes = len(mem.back.scenes) - 1 if mem.back is not None else 0
         self.prepare_pass(kind)
         # route_scenes: scenes to follow (the reverse route's without its base scene)
-        self._event("pass_start", **{"pass": record.number, "kind": kind, "route_scenes": scenes})
+        self._event(
+            EventType.PASS_START, **{"pass": record.number, "kind": kind, "route_scenes": scenes}
+        )
 
     def prepare_pass(self, kind: PassKind) -> None:
         """Profile hook: called when a pass of ``kind`` begins, after the shared set-up."""
@@ -198,7 +201,7 @@ class BaseController(Movement):
         if current.kind == PassKind.SCOUT and current.found and mem.direct is None:
             mem.direct = route_of(mem.scenes, self.tick)
         self.book.end(self.tick, route_known=mem.direct is not None)
-        self._event("pass_end", **{"pass": current.number, "kind": current.kind})
+        self._event(EventType.PASS_END, **{"pass": current.number, "kind": current.kind})
         self.pass_ended(current.kind)
 
     def pass_ended(self, kind: PassKind) -> None:
@@ -228,7 +231,9 @@ class BaseController(Movement):
             )
         )
         mem.segments += 1
-        self._event("scene_memorised", scene=len(mem.scenes) - 1, **{"pass": self.book.number})
+        self._event(
+            EventType.SCENE_MEMORISED, scene=len(mem.scenes) - 1, **{"pass": self.book.number}
+        )
 
     @registry.action("close_scene")
     def act_close_scene(self, _: str = "") -> None:
@@ -245,7 +250,7 @@ class BaseController(Movement):
     @registry.action("event", EventKind)
     def act_event(self, kind: EventKind) -> None:
         """Record an event of the run."""
-        self._event(kind, **{"pass": self.book.number})
+        self._event(EventType(kind), **{"pass": self.book.number})
 
     @registry.action("lost")
     def act_lost(self, _: str = "") -> None:
@@ -254,7 +259,7 @@ class BaseController(Movement):
         homing = self.book.current.kind == PassKind.HOMING
         mem.lost += 1
         self._event(
-            "lost",
+            EventType.LOST,
             scene=mem.back_index if homing else mem.scene_index,
             route=RouteName.BACK if homing else RouteName.DIRECT,
             why="the scene and the next were not found by a full scan",

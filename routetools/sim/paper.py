@@ -32,6 +32,7 @@ from typing import Any, ClassVar
 
 from routetools.model import (
     Bypass,
+    EventType,
     Landmark,
     ObjectKind,
     Route,
@@ -372,7 +373,10 @@ class PaperController(BaseController):
             mem.scene_index = found.index
             self._presume(self._segments(self.direct_route().scenes, found.index))
         self._event(
-            "scene_matched", scene=found.index, score=round(found.score, 6), route=found.route
+            EventType.SCENE_MATCHED,
+            scene=found.index,
+            score=round(found.score, 6),
+            route=found.route,
         )
 
     @registry.action("next_scene")

@@ -23,6 +23,7 @@ import numpy as np
 
 from routetools.model import (
     Bypass,
+    EventType,
     Landmark,
     ObjectKind,
     Route,
@@ -296,7 +297,7 @@ class OdometryController(BaseController):
         else:
             mem.scene_index = record.scene_index
         self._event(
-            "scene_matched",
+            EventType.SCENE_MATCHED,
             scene=record.scene_index,
             score=round(record.score, 6),
             route=record.route,

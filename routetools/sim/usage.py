@@ -21,6 +21,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
+from routetools.model.run import EventType
 from routetools.sim.choices import PassKind, Profile, RouteName
 from routetools.sim.simulate import SimResult
 
@@ -81,8 +82,8 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
     passes = frames["pass"].to_numpy()
     ticks_of = frames["tick"].to_numpy()
     parts = PARTS[Profile(result.options.profile)]
-    starts = {e.payload["pass"]: e.payload for e in result.events if e.type == "pass_start"}
-    reached = {e.payload["pass"] for e in result.events if e.type == "reached_resource"}
+    starts = {e.payload["pass"]: e.payload for e in result.events if e.type == EventType.PASS_START}
+    reached = {e.payload["pass"] for e in result.events if e.type == EventType.REACHED_RESOURCE}
     out = []
     for number in sorted(starts):
         kind = PassKind(starts[number]["kind"])
@@ -107,9 +108,9 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
                 matches=sum(
                     1
                     for e in events
-                    if e.type == "scene_matched" and e.payload.get("route") == route
+                    if e.type == EventType.SCENE_MATCHED and e.payload.get("route") == route
                 ),
-                lost=sum(1 for e in events if e.type == "lost"),
+                lost=sum(1 for e in events if e.type == EventType.LOST),
             )
         )
     return tuple(out)

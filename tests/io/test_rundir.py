@@ -16,7 +16,7 @@ import pytest
 
 from routetools.errors import RouteToolsError, RunFormatError
 from routetools.io.rundir import read_run, write_run
-from routetools.model import Event, Run
+from routetools.model import Event, EventType, Run
 from tests.factories.runs import hand_run
 
 
@@ -297,3 +297,14 @@ def test_an_events_payload_keeps_its_keys_in_order(tmp_path: Path) -> None:
     assert list(event.payload) == ["route", "scene", "why"]
     write_run(tmp_path / "r", replace(good_run(), events=(event,)))
     assert (tmp_path / "r" / "events.jsonl").read_text() == line
+
+
+def test_known_event_types_are_read_as_members_and_others_kept_as_text(tmp_path: Path) -> None:
+    lines = '{"tick":1,"type":"reached_base","pass":2}\n{"tick":4,"type":"battery_low"}\n'
+    write_run(tmp_path / "r", good_run())
+    (tmp_path / "r" / "events.jsonl").write_text(lines)
+    known, other = read_run(tmp_path / "r").events
+    assert known.type is EventType.REACHED_BASE
+    assert type(other.type) is str and other.type == "battery_low"
+    write_run(tmp_path / "again", replace(good_run(), events=(known, other)))
+    assert (tmp_path / "again" / "events.jsonl").read_text() == lines

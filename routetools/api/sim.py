@@ -17,6 +17,8 @@ from routetools.api._common import (
     run_of,
 )
 from routetools.errors import Param, SimError
+from routetools.reverse.method import ReverseMethod
+from routetools.sim.choices import Ablation, Profile, check_choice, choices_of
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -33,13 +35,13 @@ if TYPE_CHECKING:
 def simulate(
     world: World | PathLike,
     seed: int = 0,
-    profile: str = "paper",
+    profile: Profile | str = Profile.PAPER,
     *,
     heading_deg: float = 0.0,
     ticks: int = 20000,
     passes: int = 4,
-    ablation: str = "none",
-    reverse_method: str = "mirror",
+    ablation: Ablation | str = Ablation.NONE,
+    reverse_method: ReverseMethod | str = ReverseMethod.MIRROR,
     noise_scale: float = 1.0,
     displace_cells: float = 0.0,
     base_view_cells: float | None = None,
@@ -87,9 +89,9 @@ def simulate(
         ticks=ticks,
         passes=passes,
         record=record or out_dir is not None,
-        profile=profile,
-        ablation=ablation,
-        reverse_method=reverse_method,
+        profile=check_choice("profile", profile, Profile),
+        ablation=check_choice("ablation", ablation, Ablation),
+        reverse_method=check_choice("reverse method", reverse_method, ReverseMethod),
         noise_scale=noise_scale,
         displace_cells=displace_cells,
         base_view_cells=base_view_cells,
@@ -219,14 +221,14 @@ class Experiment:
 def run_experiment(
     worlds: Iterable[World | PathLike] | World | PathLike,
     runs: int = 5,
-    profile: str | Sequence[str] = "paper",
+    profile: Profile | str | Sequence[Profile | str] = Profile.PAPER,
     jobs: int | None = None,
     *,
-    ablation: str | Sequence[str] = "none",
+    ablation: Ablation | str | Sequence[Ablation | str] = Ablation.NONE,
     seed: int = 0,
     ticks: int = 20000,
     passes: int = 4,
-    reverse_method: str = "mirror",
+    reverse_method: ReverseMethod | str = ReverseMethod.MIRROR,
     noise_scale: float = 1.0,
     displace_cells: float = 0.0,
     base_view_cells: float | None = None,
@@ -263,11 +265,10 @@ def run_experiment(
     from routetools.sim.config import SimOptions
     from routetools.sim.experiment import check_runs, write_experiment
     from routetools.sim.experiment import run_experiment as run
-    from routetools.sim.profiles import ABLATIONS, PROFILES, choices_of
 
     worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
-    profiles = choices_of("profile", profile, PROFILES)
-    ablations = choices_of("ablation", ablation, ABLATIONS)
+    profiles = choices_of("profile", profile, Profile)
+    ablations = choices_of("ablation", ablation, Ablation)
     check_runs(runs)
     if not worlds:
         raise SimError("an experiment needs at least one world.")
@@ -282,7 +283,7 @@ def run_experiment(
         record=False,
         profile=profiles[0],
         ablation=ablations[0],
-        reverse_method=reverse_method,
+        reverse_method=check_choice("reverse method", reverse_method, ReverseMethod),
         noise_scale=noise_scale,
         displace_cells=displace_cells,
         base_view_cells=base_view_cells,
@@ -327,13 +328,13 @@ def run_sensitivity(
     out_dir: PathLike,
     sweeps: Sequence[str] | Mapping[str, Sequence[float]],
     *,
-    ablation: str | Sequence[str] = "none",
+    ablation: Ablation | str | Sequence[Ablation | str] = Ablation.NONE,
     runs: int = 5,
     ticks: int = 20000,
     passes: int = 4,
     seed: int = 0,
-    profile: str = "paper",
-    reverse_method: str = "mirror",
+    profile: Profile | str = Profile.PAPER,
+    reverse_method: ReverseMethod | str = ReverseMethod.MIRROR,
     noise_scale: float = 1.0,
     displace_cells: float = 0.0,
     base_view_cells: float | None = None,
@@ -371,11 +372,10 @@ def run_sensitivity(
     """
     from routetools.model.world import World
     from routetools.sim.config import SimOptions
-    from routetools.sim.profiles import ABLATIONS, choices_of
     from routetools.sim.sensitivity import grid, parse_sweeps, write_sensitivity
 
     worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
-    ablations = choices_of("ablation", ablation, ABLATIONS)
+    ablations = choices_of("ablation", ablation, Ablation)
     grid_of = (
         parse_sweeps(list(sweeps))
         if not isinstance(sweeps, Mapping)
@@ -388,8 +388,8 @@ def run_sensitivity(
         ticks=ticks,
         passes=passes,
         record=False,
-        profile=profile,
-        reverse_method=reverse_method,
+        profile=check_choice("profile", profile, Profile),
+        reverse_method=check_choice("reverse method", reverse_method, ReverseMethod),
         noise_scale=noise_scale,
         displace_cells=displace_cells,
         base_view_cells=base_view_cells,

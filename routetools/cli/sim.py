@@ -61,15 +61,15 @@ PROFILE_HELP = (
 
 
 def _profiles(text: str) -> None:
-    from routetools.sim.profiles import PROFILES, choices_of
+    from routetools.sim.profiles import choices_of
 
-    choices_of("profile", text, PROFILES)
+    choices_of("profile", text, Profile)
 
 
 def _ablations(text: str) -> None:
-    from routetools.sim.profiles import ABLATIONS, choices_of
+    from routetools.sim.profiles import choices_of
 
-    choices_of("ablation", text, ABLATIONS)
+    choices_of("ablation", text, Ablation)
 
 
 def _runs(runs: int) -> None:

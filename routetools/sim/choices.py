@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import enum
 from collections.abc import Sequence
+from typing import TypeVar
 
 from routetools.errors import Param, SimError
 from routetools.model.run import EventType
@@ -29,38 +30,38 @@ class Ablation(enum.StrEnum):
     NO_FALLBACK = "no-fallback"
 
 
-PROFILES = tuple(p.value for p in Profile)
-"""The profiles' names, the default first."""
-
-ABLATIONS = tuple(a.value for a in Ablation)
-"""The ablations' names, ``none`` first."""
+Choice = TypeVar("Choice", bound=enum.StrEnum)
+"""An enum of choices, such as :class:`Profile`."""
 
 
-def check_choice(kind: str, value: str, choices: tuple[str, ...]) -> str:
-    """``value`` when it is one of ``choices``; otherwise a :class:`SimError` naming them."""
-    if value not in choices:
+def check_choice(kind: str, value: str, choices: type[Choice]) -> Choice:
+    """The member of ``choices`` that ``value`` is or names; otherwise a :class:`SimError`
+    naming them (``kind`` says what is chosen: ``reverse method``)."""
+    try:
+        return choices(value)
+    except ValueError:
         raise SimError(
             f"unknown {kind} {value!r}; expected one of {', '.join(choices)}.",
             parameter=kind.replace(" ", "_"),
-        )
-    return value
+        ) from None
 
 
-def choices_of(parameter: str, value: str | Sequence[str], choices: tuple[str, ...]) -> list[str]:
-    """The names of ``value`` (a name, a comma-separated list or a list; in order, no
-    repeats), each one of ``choices``; ``parameter`` names the value in errors.
+def choices_of(parameter: str, value: str | Sequence[str], choices: type[Choice]) -> list[Choice]:
+    """The members of ``choices`` that ``value`` names (a name, a comma-separated list or a
+    list; in order, no repeats); ``parameter`` names the value in errors.
 
     Raises:
         SimError: no name, or one that is not of ``choices``.
     """
     parts = value.split(",") if isinstance(value, str) else list(value)
     names = list(dict.fromkeys(p.strip() for p in parts if p.strip()))
+    known = tuple(choices)
     if not names:
-        raise SimError(Param(parameter), f" needs at least one of {', '.join(choices)}.")
+        raise SimError(Param(parameter), f" needs at least one of {', '.join(known)}.")
     for name in names:
-        if name not in choices:
-            raise SimError(Param(parameter), f" {name!r} is not one of {', '.join(choices)}.")
-    return names
+        if name not in known:
+            raise SimError(Param(parameter), f" {name!r} is not one of {', '.join(known)}.")
+    return [choices(name) for name in names]
 
 
 class PassKind(enum.StrEnum):

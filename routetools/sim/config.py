@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 from routetools.errors import Param, SimError
 from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS, Method, ReverseMethod, method_named
-from routetools.sim.choices import ABLATIONS, PROFILES, Ablation, Profile, check_choice
+from routetools.sim.choices import Ablation, Profile, check_choice
 from routetools.sim.robot import RobotErrors
 
 if TYPE_CHECKING:
@@ -100,7 +100,13 @@ class ControlConfig:
 
 @dataclass(frozen=True, slots=True)
 class SimOptions:
-    """Options of one simulated run."""
+    """Options of one simulated run. A choice (``profile``, ``ablation``,
+    ``reverse_method``) may be given by its name and is kept as its enum's member.
+
+    Raises:
+        SimError: an option out of its range, or a name that is no choice (``parameter``
+            names the option).
+    """
 
     seed: int = 0
     heading_deg: float = 0.0
@@ -108,11 +114,11 @@ class SimOptions:
     passes: int = 4
     record: bool = True
     """Keep frames, sightings and events (off in experiments, which need only outcomes)."""
-    profile: str = "paper"
+    profile: Profile = Profile.PAPER
     """Which animat: ``paper`` (no odometer) or ``odometry`` (the extension)."""
-    ablation: str = "none"
+    ablation: Ablation = Ablation.NONE
     """What homing leaves out: ``none``, ``no-reverse-route`` or ``no-fallback``."""
-    reverse_method: str = "mirror"
+    reverse_method: ReverseMethod = ReverseMethod.MIRROR
     """How homing's reverse route is computed: ``mirror`` (the paper's) or ``predicted``
     (the views expected where each reverse segment starts, from the animat's speed, view
     and range; beyond the paper, see ``docs/method.md``)."""
@@ -149,12 +155,12 @@ class SimOptions:
             raise SimError(
                 Param("base_view_cells"), f" must be a number > 0 (cells), got {view!r}."
             )
-        check_choice("profile", self.profile, PROFILES)
-        check_choice("ablation", self.ablation, ABLATIONS)
-        # the choices as enums (equal to their names: documents and tables read the same)
-        object.__setattr__(self, "profile", Profile(self.profile))
-        object.__setattr__(self, "ablation", Ablation(self.ablation))
-        check_choice("reverse method", self.reverse_method, tuple(ReverseMethod))
+        # a choice given by its name becomes its member (equal to the name: documents and
+        # tables read the same)
+        object.__setattr__(self, "profile", check_choice("profile", self.profile, Profile))
+        object.__setattr__(self, "ablation", check_choice("ablation", self.ablation, Ablation))
+        method = check_choice("reverse method", self.reverse_method, ReverseMethod)
+        object.__setattr__(self, "reverse_method", method)
 
     def reverse_method_for(self, animat: AnimatConfig) -> Method:
         """Homing's reverse method for ``animat``: ``predicted`` expects the views of its

@@ -29,6 +29,7 @@ from routetools.model.outcome import (
     table1_markdown,
 )
 from routetools.model.world import World
+from routetools.sim.choices import Ablation, Profile
 from routetools.sim.config import SimOptions
 from routetools.sim.simulate import SimResult, simulate
 
@@ -114,7 +115,7 @@ def write_sim_run(
     write_run(path, recorded, extra_files=extra, force=force)
 
 
-Combination = tuple[str, str]
+Combination = tuple[Profile, Ablation]
 """A (profile, ablation) pair."""
 
 

@@ -12,14 +12,7 @@ from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 from routetools.sim.automata import Automaton
-from routetools.sim.choices import (
-    ABLATIONS,
-    PROFILES,
-    Ablation,
-    Profile,
-    check_choice,
-    choices_of,
-)
+from routetools.sim.choices import Ablation, Profile, check_choice, choices_of
 from routetools.sim.tables import ODOMETRY_AUTOMATA, PAPER_AUTOMATA, ablated
 
 if TYPE_CHECKING:
@@ -30,8 +23,6 @@ if TYPE_CHECKING:
     from routetools.sim.geometry import Field
 
 __all__ = [
-    "ABLATIONS",
-    "PROFILES",
     "check_choice",
     "choices_of",
     "controller_class",
@@ -41,9 +32,9 @@ __all__ = [
 ]
 
 
-def controller_class(profile: str) -> type[BaseController]:
+def controller_class(profile: Profile | str) -> type[BaseController]:
     """The controller class of ``profile``."""
-    if Profile(check_choice("profile", profile, PROFILES)) is Profile.PAPER:
+    if check_choice("profile", profile, Profile) is Profile.PAPER:
         from routetools.sim.paper import PaperController
 
         return PaperController
@@ -52,14 +43,16 @@ def controller_class(profile: str) -> type[BaseController]:
     return OdometryController
 
 
-def profile_automata(profile: str, ablation: str = "none") -> dict[str, Automaton]:
+def profile_automata(
+    profile: Profile | str, ablation: Ablation | str = Ablation.NONE
+) -> dict[str, Automaton]:
     """The tables of ``profile`` with ``ablation`` applied."""
-    choice = Profile(check_choice("profile", profile, PROFILES))
+    choice = check_choice("profile", profile, Profile)
     base = PAPER_AUTOMATA if choice is Profile.PAPER else ODOMETRY_AUTOMATA
-    return ablated(base, choice, Ablation(check_choice("ablation", ablation, ABLATIONS)))
+    return ablated(base, choice, check_choice("ablation", ablation, Ablation))
 
 
-def profile_problems(profile: str, ablation: str = "none") -> list[str]:
+def profile_problems(profile: Profile | str, ablation: Ablation | str = Ablation.NONE) -> list[str]:
     """Every problem of the profile's tables (with ``ablation``) against the conditions and
     actions its controller registers (:func:`~routetools.sim.automata.table_problems`)."""
     from routetools.sim.automata import table_problems
@@ -75,7 +68,7 @@ def profile_problems(profile: str, ablation: str = "none") -> list[str]:
 
 
 def make_controller(
-    profile: str,
+    profile: Profile | str,
     world: World,
     field_: Field,
     options: SimOptions,

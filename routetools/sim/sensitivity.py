@@ -158,7 +158,7 @@ class SensitivityStudy:
 
     keys: tuple[str, ...]
     points: tuple[Point, ...]
-    ablations: tuple[str, ...]
+    ablations: tuple[Ablation, ...]
     runs: tuple[tuple[int, RunResult], ...]
     """``(index of the grid point, result)``, by point, ablation, world and run."""
     where: tuple[str, ...] = ()
@@ -192,7 +192,7 @@ class _Context:
     worlds: tuple[World, ...]
     options: SimOptions
     points: tuple[Point, ...]
-    ablations: tuple[str, ...]
+    ablations: tuple[Ablation, ...]
 
 
 _Task = tuple[int, int, RunSpec]
@@ -218,7 +218,7 @@ def run_sensitivity(
     worlds: Sequence[World],
     options: SimOptions,
     sweeps: Mapping[str, Sequence[float]],
-    ablations: Sequence[str] = ("none",),
+    ablations: Sequence[Ablation] = (Ablation.NONE,),
     runs: int = 5,
     jobs: int | None = None,
     on_done: Callable[[int], None] | None = None,
@@ -349,7 +349,7 @@ def write_sensitivity(
     world_files: Sequence[str | None],
     options: SimOptions,
     sweeps: Mapping[str, Sequence[float]],
-    ablations: Sequence[str] = ("none",),
+    ablations: Sequence[Ablation] = (Ablation.NONE,),
     runs: int = 5,
     jobs: int | None = None,
     force: bool = False,

@@ -15,13 +15,8 @@ from routetools.sim.automata import (
     Transition,
     table_problems,
 )
-from routetools.sim.profiles import (
-    ABLATIONS,
-    PROFILES,
-    controller_class,
-    profile_automata,
-    profile_problems,
-)
+from routetools.sim.choices import Ablation, Profile
+from routetools.sim.profiles import controller_class, profile_automata, profile_problems
 from routetools.sim.tables import ODOMETRY_AUTOMATA, PAPER_AUTOMATA
 
 AUTOMATA = PAPER_AUTOMATA
@@ -32,8 +27,8 @@ def registries(profile="paper"):
     return registry.conditions, registry.actions
 
 
-@pytest.mark.parametrize("profile", PROFILES)
-@pytest.mark.parametrize("ablation", ABLATIONS)
+@pytest.mark.parametrize("profile", list(Profile))
+@pytest.mark.parametrize("ablation", list(Ablation))
 def test_every_table_set_is_well_formed(profile, ablation):
     assert profile_problems(profile, ablation) == []
     automata = profile_automata(profile, ablation)
@@ -66,7 +61,7 @@ def test_each_profile_has_its_own_tables():
 
 
 def test_ablations_take_rows_out():
-    for profile in PROFILES:
+    for profile in Profile:
         full = profile_automata(profile)["forage"]
         no_route = profile_automata(profile, "no-reverse-route")["forage"]
         assert not [r for r in no_route.transitions if "back_scene" in r.condition]

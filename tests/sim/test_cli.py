@@ -268,17 +268,47 @@ def test_sim_run_homes_by_a_predicted_reverse_route(tmp_path):
         SimOptions(reverse_method="guessed")
 
 
+def test_sim_options_make_a_choices_name_its_member_and_refuse_another_name():
+    from routetools.errors import SimError
+    from routetools.reverse import ReverseMethod
+    from routetools.sim.choices import Ablation, Profile
+    from routetools.sim.config import SimOptions
+
+    options = SimOptions(profile="odometry", ablation="no-fallback", reverse_method="predicted")
+    assert options.profile is Profile.ODOMETRY
+    assert options.ablation is Ablation.NO_FALLBACK
+    assert options.reverse_method is ReverseMethod.PREDICTED
+    document = options.document()
+    assert json.dumps([document["profile"], document["ablation"], document["reverse_method"]]) == (
+        '["odometry", "no-fallback", "predicted"]'
+    )
+    for name, value, sentence in [
+        ("profile", "paperr", "unknown profile 'paperr'; expected one of paper, odometry."),
+        (
+            "ablation",
+            "no-route",
+            "unknown ablation 'no-route'; expected one of none, no-reverse-route, no-fallback.",
+        ),
+        (
+            "reverse_method",
+            "guessed",
+            "unknown reverse method 'guessed'; expected one of mirror, predicted.",
+        ),
+    ]:
+        with pytest.raises(SimError) as caught:
+            SimOptions(**{name: value})
+        assert str(caught.value) == sentence and caught.value.parameter == name
+
+
 def test_sim_run_takes_one_profile_and_the_parser_knows_them_all(tmp_path):
     import typer
-
-    from routetools.sim.profiles import ABLATIONS, PROFILES
 
     root = typer.main.get_command(app)
     with typer.Context(root) as ctx:
         command = root.get_command(ctx, "sim").get_command(ctx, "run")  # type: ignore[attr-defined]
     choices = {p.name: tuple(getattr(p.type, "choices", ())) for p in command.params}
-    assert choices["profile"] == PROFILES
-    assert choices["ablate"] == ABLATIONS
+    assert choices["profile"] == ("paper", "odometry")
+    assert choices["ablate"] == ("none", "no-reverse-route", "no-fallback")
     assert choices["reverse_method"] == ("mirror", "predicted")
     world = world_file(tmp_path)
     out = tmp_path / "run"

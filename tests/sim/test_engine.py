@@ -22,8 +22,9 @@ from routetools.sim.automata import (
     Transition,
     table_problems,
 )
+from routetools.sim.choices import Ablation, Profile
 from routetools.sim.engine import Engine
-from routetools.sim.profiles import ABLATIONS, PROFILES, controller_class, profile_automata
+from routetools.sim.profiles import controller_class, profile_automata
 from routetools.sim.tables import ODOMETRY_AUTOMATA, PAPER_AUTOMATA
 
 T = Transition
@@ -126,8 +127,8 @@ def rows_of(automata: dict[str, Automaton]):
         yield from automaton.transitions
 
 
-@pytest.mark.parametrize("profile", PROFILES)
-@pytest.mark.parametrize("ablation", ABLATIONS)
+@pytest.mark.parametrize("profile", list(Profile))
+@pytest.mark.parametrize("ablation", list(Ablation))
 def test_what_starting_an_automaton_does_is_in_its_row(profile: str, ablation: str) -> None:
     for row in rows_of(profile_automata(profile, ablation)):
         actions = list(row.actions)

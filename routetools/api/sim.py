@@ -58,7 +58,9 @@ def simulate(
     Args:
         world: a world, or the path of its file.
         seed: the seed of everything random.
-        profile: the animat, ``paper`` or ``odometry``.
+        profile: the animat, ``paper`` or ``odometry`` (a :class:`Profile` or its name; so
+            are ``ablation`` and ``reverse_method``, an :class:`Ablation` and a
+            :class:`~routetools.reverse.ReverseMethod`).
         heading_deg: the start heading, degrees clockwise from north.
         ticks: the most ticks the run lasts.
         passes: the passes of the task once a route is memorised.
@@ -244,7 +246,8 @@ def run_experiment(
     Args:
         worlds: the worlds, or paths of their files (one, or several).
         runs: runs per world (at least 1), with evenly spaced start headings.
-        profile: the profiles: a name, a comma-separated list or a list.
+        profile: the profiles: one (a :class:`Profile` or its name), a comma-separated
+            list or a list.
         jobs: worker processes (default: every CPU).
         ablation: the ablations of homing, as ``profile``.
         seed, ticks, passes, reverse_method: as :func:`simulate`'s.

@@ -155,8 +155,6 @@ class SimOptions:
             raise SimError(
                 Param("base_view_cells"), f" must be a number > 0 (cells), got {view!r}."
             )
-        # a choice given by its name becomes its member (equal to the name: documents and
-        # tables read the same)
         object.__setattr__(self, "profile", check_choice("profile", self.profile, Profile))
         object.__setattr__(self, "ablation", check_choice("ablation", self.ablation, Ablation))
         method = check_choice("reverse method", self.reverse_method, ReverseMethod)

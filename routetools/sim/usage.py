@@ -81,7 +81,7 @@ def pass_usage(result: SimResult) -> tuple[PassUsage, ...]:
     behaviour = frames["state"].str.split("/", n=1).str[0].to_numpy()
     passes = frames["pass"].to_numpy()
     ticks_of = frames["tick"].to_numpy()
-    parts = PARTS[Profile(result.options.profile)]
+    parts = PARTS[result.options.profile]
     starts = {e.payload["pass"]: e.payload for e in result.events if e.type == EventType.PASS_START}
     reached = {e.payload["pass"] for e in result.events if e.type == EventType.REACHED_RESOURCE}
     out = []

@@ -22,7 +22,7 @@ The steps (documented in ``docs/scene.md``):
      (:func:`routetools.scene.segment_passing.passing_starts`). The landmark just gone
      around, seen again with the same ids within ``2 * passed_max_cells``, does not count
      again, nor does one the scout would not take for a reference
-     (:func:`routetools.scene.scout.behind`).
+     (:func:`routetools.scene.scout_rules.behind`).
    - ``heading``: the heading (``yaw_deg`` where known, else ``compass_deg``) is smoothed
      by a running median of ``heading_smooth_ticks`` frames; a change of course of more
      than ``heading_change_deg`` from the segment's heading ends the segment, and the next
@@ -55,7 +55,7 @@ The steps (documented in ``docs/scene.md``):
    side) that came closest; failing that, the approached one that came closest; failing
    that, :func:`routetools.scene.reference.choose_reference`, excluding the ids of the
    earlier references (without events: every rule leaves out the landmarks the scout would
-   not take, :func:`routetools.scene.scout.behind`, instead). The side it left the view on
+   not take, :func:`routetools.scene.scout_rules.behind`, instead). The side it left the view on
    gives the bypass: lost on the right ->
    the animat kept it on its right -> ``left``; lost on the left -> ``right`` (when it did
    not leave at a side: its side at the closest approach; for a chosen one: its side when

@@ -57,9 +57,29 @@ _DIRECTION_BY_INDEX = {
 }
 
 
+PASSED_CONE_DEG = 60.0
+"""The default of the scout's ``passed_cone_deg`` (:func:`routetools.scene.scout_rules.behind`),
+both the animat's (``ControlConfig``) and route building's (:class:`SceneConfig`)."""
+LOST_SIGHT_TICKS = 40
+"""The default of the scout's ``lost_sight_ticks`` (:func:`routetools.scene.scout_rules.lost`),
+both the animat's and route building's."""
+TRACK_GATE_DEG = 30.0
+"""The default of the scout's ``track_gate_deg`` (:func:`routetools.scene.scout_rules.follow`),
+both the animat's and route building's."""
+PASS_MARGIN_DEG = 15.0
+"""The default of the scout's ``pass_margin_deg`` (:func:`routetools.scene.scout_rules.at_edge`),
+both the animat's and route building's."""
+
+
 @dataclass(frozen=True, slots=True)
 class SceneConfig:
     """Ordinal scales, matcher and segmentation parameters (all documented defaults).
+
+    ``passed_cone_deg``, ``lost_sight_ticks``, ``track_gate_deg`` and ``pass_margin_deg``
+    are the scout's rules (:mod:`routetools.scene.scout_rules`) as route building replays
+    them; the simulated animat has its own four, of the same names and defaults
+    (``routetools.sim.config.ControlConfig``, recorded in a run's ``meta.json`` under
+    ``control``): changing one here changes route building, not the animat.
 
     Attributes:
         delta_cells: Delta, the upper bound of "very close" and the grouping distance: two
@@ -136,10 +156,10 @@ class SceneConfig:
     depart_ticks: int = 18
     fov_deg: float = 120.0
     reference_max_dir_deg: float = 45.0
-    passed_cone_deg: float = 60.0
-    lost_sight_ticks: int = 40
-    track_gate_deg: float = 30.0
-    pass_margin_deg: float = 15.0
+    passed_cone_deg: float = PASSED_CONE_DEG
+    lost_sight_ticks: int = LOST_SIGHT_TICKS
+    track_gate_deg: float = TRACK_GATE_DEG
+    pass_margin_deg: float = PASS_MARGIN_DEG
 
     def __post_init__(self) -> None:
         problems = config_problems(self)

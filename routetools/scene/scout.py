@@ -11,7 +11,8 @@ the next scene. The resource in view makes it leave its scene and go to the reso
 Everything here works on frames alone (ticks, headings, the landmarks seen at each tick):
 no events, no positions. :func:`replay_scout` replays the whole of it (the ``scout``
 segmentation of ``scene build``); the other segmentations use the pieces
-(:func:`resource_visits`, :func:`behind`, :func:`choose_open`).
+(:func:`resource_visits`, :func:`choose_open`). The rules the animat applies too are
+:mod:`routetools.scene.scout_rules`'s.
 """
 
 from __future__ import annotations
@@ -22,68 +23,44 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from routetools.model import Bypass, Landmark, ObjectKind, wrap_dir_deg, wrap_heading_deg
+from routetools.model import Bypass, Landmark, ObjectKind, wrap_dir_deg
 from routetools.scene.config import SceneConfig
-from routetools.scene.observe import id_key, landmark_bearing, landmark_kind
+from routetools.scene.observe import landmark_bearing, landmark_kind
 from routetools.scene.reference import choose_reference
-
-Left = tuple[frozenset[str], float]
-"""A reference gone around: its ids and the compass direction back to it (the heading the
-animat left it on, turned by 180 degrees)."""
+from routetools.scene.scout_rules import (
+    Passed,
+    at_edge,
+    follow,
+    landmark_ids,
+    lost,
+    open_indices,
+    side_of,
+    way_back_deg,
+)
 
 Seen = Mapping[int, tuple[Landmark, ...]]
 """The landmarks seen at each tick."""
 
 
-def side_of(dir_deg: float) -> Bypass:
-    """The bypass side of a landmark at bearing ``dir_deg``: on the right (kept on the
-    animat's right) -> it passes the landmark's left side, ``left``; else ``right``."""
-    return Bypass.LEFT if dir_deg >= 0 else Bypass.RIGHT
-
-
 def back_deg(headings: np.ndarray, frame: int) -> float:
-    """The way back to a landmark left at ``frame``: the heading there turned by 180."""
-    return wrap_heading_deg(float(headings[min(frame, headings.size - 1)]) + 180.0)
-
-
-def behind(
-    ids: frozenset[str], azimuth_deg: float, left: Sequence[Left], config: SceneConfig
-) -> bool:
-    """Whether the scout would not take a landmark (its ids, seen in compass direction
-    ``azimuth_deg``) for a reference: it shares an id with a reference gone around and
-    lies within ``passed_cone_deg`` of the way back to it."""
-    return config.passed_cone_deg > 0 and any(
-        ids & keys and abs(wrap_dir_deg(azimuth_deg - back)) <= config.passed_cone_deg
-        for keys, back in left
-    )
-
-
-def open_indices(
-    landmarks: tuple[Landmark, ...], heading_deg: float, left: Sequence[Left], config: SceneConfig
-) -> list[int]:
-    """The indices of ``landmarks`` (seen on ``heading_deg``) that are not :func:`behind`."""
-    keep = []
-    for index, landmark in enumerate(landmarks):
-        where = landmark_bearing(landmark)
-        keys = frozenset(id_key(obj.id) for obj in landmark.objects)
-        if where is None or not behind(keys, heading_deg + where.dir_deg, left, config):
-            keep.append(index)
-    return keep
+    """The way back to a landmark left at ``frame`` (:func:`way_back_deg` of the heading)."""
+    return way_back_deg(float(headings[min(frame, headings.size - 1)]))
 
 
 def choose_open(
     landmarks: tuple[Landmark, ...],
     heading_deg: float,
-    left: Sequence[Left],
+    left: Sequence[Passed],
     config: SceneConfig,
     gone: tuple[frozenset[str], Bypass] | None = None,
 ) -> int | None:
     """The scout's reference choice: :func:`choose_reference` among the landmarks seen on
-    ``heading_deg`` that are not :func:`behind` (``None``: none may be taken), and not the
+    ``heading_deg`` that are :func:`~routetools.scene.scout_rules.open_indices`
+    (``passed_cone_deg``; ``None``: none may be taken), and not the
     previous scene's reference (``gone``: its ids and bypass) seen again near by on its
     other side: a landmark gone around on one side is not the next scene's reference on
     the other (:func:`_other_side`)."""
-    keep = open_indices(landmarks, heading_deg, left, config)
+    keep = open_indices(landmarks, heading_deg, left, config.passed_cone_deg)
     if gone is not None:
         keep = [i for i in keep if not _other_side(landmarks[i], *gone, config)]
     index = choose_reference([landmarks[i] for i in keep], config, goal_kind=None)
@@ -98,10 +75,9 @@ def _other_side(
     passed, not another with the same id farther off) and lies on the side that would give
     it the other bypass."""
     where = landmark_bearing(landmark)
-    keys = frozenset(id_key(obj.id) for obj in landmark.objects)
     return (
         where is not None
-        and bool(keys & ids)
+        and bool(landmark_ids(landmark) & ids)
         and where.dist_cells <= config.close_max_cells
         and side_of(where.dir_deg) is not bypass
     )
@@ -157,7 +133,7 @@ def resource_visits(ticks: np.ndarray, seen: Seen, config: SceneConfig) -> Visit
                 going = [index, index]
         elif visible[index]:
             going[1] = index
-        elif ticks[index] - ticks[going[1]] > config.lost_sight_ticks:
+        elif lost(int(ticks[going[1]]), int(ticks[index]), config.lost_sight_ticks):
             stretches.append((going[0], index))
             going = None
     if going is not None:
@@ -184,8 +160,8 @@ def _joins(
     if approach >= ticks.size:
         return False
     shown = [frame, *(g - 1 for g in visits.glimpses if frame < g - 1 < approach), approach]
-    return all(
-        int(ticks[b]) - int(ticks[a]) <= config.lost_sight_ticks
+    return not any(
+        lost(int(ticks[a]), int(ticks[b]), config.lost_sight_ticks)
         for a, b in itertools.pairwise(shown)
     )
 
@@ -234,7 +210,7 @@ def replay_scout(
         n if visits.approach_tick is None else int(np.searchsorted(ticks, visits.approach_tick))
     )
     out: list[Memorised] = []
-    left: list[Left] = []
+    left: list[Passed] = []
     frame = 0
     while frame < n:
         if frame >= approach or frame in visits.detours:
@@ -275,8 +251,7 @@ def replay_scout(
                 (f for f in (approach, *visits.detours, *visits.glimpses) if f >= end), default=n
             )
             frame = min(_departed(ticks, headings, end, config), resource)
-        ids = frozenset(id_key(obj.id) for obj in landmark.objects)
-        left.append((ids, back_deg(headings, frame)))
+        left.append((landmark_ids(landmark), back_deg(headings, frame)))
     return out
 
 
@@ -290,8 +265,7 @@ def _gone(last: Memorised, ticks: np.ndarray, seen: Seen) -> tuple[frozenset[str
     does not take again near by on its other side; ``None`` for a resource scene."""
     if last.bypass is Bypass.NONE:
         return None
-    memorised = seen.get(int(ticks[last.frame]), ())[last.index]
-    return frozenset(id_key(obj.id) for obj in memorised.objects), last.bypass
+    return landmark_ids(seen.get(int(ticks[last.frame]), ())[last.index]), last.bypass
 
 
 @dataclass(frozen=True, slots=True)
@@ -328,26 +302,28 @@ def _go_around(
     (a missed detection: the scout takes that for gone around too); otherwise it is gone
     around (wide) when it left on its bypass side, and followed on when it left on the
     other side. Out of view for more than ``lost_sight_ticks``, it is lost."""
-    ids = frozenset(id_key(obj.id) for obj in landmark.objects)
+    ids = landmark_ids(landmark)
     where = landmark_bearing(landmark)
     assert where is not None
     last_dir, seen_tick = where.dir_deg, int(ticks[frame])
     nearest, central = where.dist_cells, abs(where.dir_deg)
     azimuth = float(headings[frame]) + where.dir_deg
-    edge = config.fov_deg / 2 - config.pass_margin_deg
     side = side_of(where.dir_deg)
     for index in range(frame + 1, ticks.size):
         if index >= approach or index in visits.detours or index in visits.glimpses:
             return _Followed(index, None)
         heading = float(headings[index])
-        pos = _sighting(seen.get(int(ticks[index]), ()), ids, heading, azimuth, config)
-        if pos is not None:
-            last_dir, seen_tick = pos[0], int(ticks[index])
-            nearest, central = min(nearest, pos[1]), min(central, abs(pos[0]))
+        found = follow(
+            seen.get(int(ticks[index]), ()), ids, heading, azimuth, config.track_gate_deg
+        )
+        if found is not None:
+            pos = found[1]
+            last_dir, seen_tick = pos.dir_deg, int(ticks[index])
+            nearest, central = min(nearest, pos.dist_cells), min(central, abs(pos.dir_deg))
             azimuth = heading + last_dir
             continue
         near = nearest <= config.close_max_cells
-        if abs(last_dir) >= edge:
+        if at_edge(last_dir, side_of(last_dir), config.fov_deg, config.pass_margin_deg):
             if near:
                 return _Followed(index, side_of(last_dir))
             towards = central <= abs(where.dir_deg) - config.ahead_max_deg
@@ -357,7 +333,7 @@ def _go_around(
                 return _Followed(index, None, dropped=True)
             if side_of(last_dir) is side:
                 return _Followed(index, side)
-        if ticks[index] - seen_tick > config.lost_sight_ticks:
+        if lost(seen_tick, int(ticks[index]), config.lost_sight_ticks):
             return _Followed(index, None)
     return _Followed(ticks.size, None)
 
@@ -377,34 +353,12 @@ def _back_in_view(
         if ticks[later] - ticks[index] > FLICKER_TICKS:
             return False
         view = seen.get(int(ticks[later]), ())
-        if _sighting(view, ids, float(headings[later]), azimuth_deg, config) is not None:
+        if (
+            follow(view, ids, float(headings[later]), azimuth_deg, config.track_gate_deg)
+            is not None
+        ):
             return True
     return False
-
-
-def _sighting(
-    view: tuple[Landmark, ...],
-    ids: frozenset[str],
-    heading_deg: float,
-    azimuth_deg: float,
-    config: SceneConfig,
-) -> tuple[float, float] | None:
-    """The followed landmark in ``view`` (seen on ``heading_deg``): the landmark sharing
-    an id with ``ids`` whose compass direction is nearest ``azimuth_deg``, within
-    ``track_gate_deg``; its bearing and distance (``None``: not in view)."""
-    best: tuple[float, float, float] | None = None  # gap, bearing, distance
-    for candidate in view:
-        pos = landmark_bearing(candidate)
-        if (
-            pos is None
-            or landmark_kind(candidate) is not ObjectKind.LANDMARK
-            or not ids & {id_key(obj.id) for obj in candidate.objects}
-        ):
-            continue
-        gap = abs(wrap_dir_deg(heading_deg + pos.dir_deg - azimuth_deg))
-        if gap <= config.track_gate_deg and (best is None or gap < best[0]):
-            best = (gap, pos.dir_deg, pos.dist_cells)
-    return None if best is None else (best[1], best[2])
 
 
 APPROACH_CELLS = 2.0
@@ -425,14 +379,16 @@ def memorised_at_once(
         return False
     where = landmark_bearing(first[index])
     assert where is not None
-    ids = frozenset(id_key(obj.id) for obj in first[index].objects)
+    ids = landmark_ids(first[index])
     azimuth, dists = float(headings[0]) + where.dir_deg, []
     for frame in range(min(last, ticks.size - 1) + 1):
         heading = float(headings[frame])
-        pos = _sighting(seen.get(int(ticks[frame]), ()), ids, heading, azimuth, config)
-        if pos is not None:
-            azimuth = heading + pos[0]
-            dists.append(pos[1])
+        found = follow(
+            seen.get(int(ticks[frame]), ()), ids, heading, azimuth, config.track_gate_deg
+        )
+        if found is not None:
+            azimuth = heading + found[1].dir_deg
+            dists.append(found[1].dist_cells)
     return len(dists) >= 6 and float(np.median(dists[:3]) - np.median(dists[-3:])) >= APPROACH_CELLS
 
 

@@ -9,7 +9,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from routetools.scene.config import SceneConfig
-from routetools.scene.scout import APPROACH_CELLS, Left, back_deg, behind
+from routetools.scene.scout import APPROACH_CELLS, back_deg
+from routetools.scene.scout_rules import Passed, behind
 from routetools.scene.tracks import LandmarkTrack
 
 __all__ = ["approached_in", "passing_starts", "seen_again"]
@@ -42,7 +43,7 @@ def passing_starts(
     )
     starts = [0]
     passed: frozenset[str] = frozenset()
-    left: list[Left] = []
+    left: list[Passed] = []
     for last, track in exits:
         start = starts[-1]
         if last < start:
@@ -53,7 +54,7 @@ def passing_starts(
             nearest <= config.passed_max_cells
             and approached_in(track, span)
             and not seen_again(track, span, passed, config)
-            and not behind(track.keys, track.azimuths[span[0]], left, config)
+            and not behind(track.keys, track.azimuths[span[0]], left, config.passed_cone_deg)
         ):
             starts.append(last + 1)
             passed = track.keys

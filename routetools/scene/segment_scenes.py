@@ -14,16 +14,8 @@ from routetools.model import Bypass, Landmark, ObjectKind, Scene, wrap_dir_deg
 from routetools.scene.config import SceneConfig
 from routetools.scene.observe import id_key, landmark_bearing, landmark_kind
 from routetools.scene.reference import choose_reference
-from routetools.scene.scout import (
-    APPROACH_CELLS,
-    Left,
-    back_deg,
-    behind,
-    choose_open,
-    open_indices,
-    resource_index,
-    side_of,
-)
+from routetools.scene.scout import APPROACH_CELLS, back_deg, choose_open, resource_index
+from routetools.scene.scout_rules import Passed, behind, open_indices, side_of
 from routetools.scene.segment_passing import approached_in, seen_again
 from routetools.scene.segmentation import ReferenceRecord, ReferenceRule
 from routetools.scene.tracks import LandmarkTrack
@@ -71,7 +63,7 @@ def segment_scenes(
     final_index = ticks.size - 1
     scenes: list[Scene] = []
     references: list[ReferenceRecord] = []
-    left: list[Left] = []
+    left: list[Passed] = []
     goal_at = [resource_index(window.view(memorise)) is not None for *_, memorise in segments]
     for k, (start, end, memorise) in enumerate(segments):
         landmarks = window.view(memorise)
@@ -132,7 +124,7 @@ def _scenes_of(
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
     references: list[ReferenceRecord],
-    left: list[Left],
+    left: list[Passed],
     tracks: Sequence[LandmarkTrack] | None,
 ) -> list[Scene]:
     """The scene of a segment, or two when its reference is taken again (:func:`_retaken`)."""
@@ -169,7 +161,9 @@ def _gone_around(window: Window, start: int, references: list[ReferenceRecord]) 
     return frozenset() if window.resumed(start) else _passed_keys(references)
 
 
-def _leave(window: Window, start: int, references: list[ReferenceRecord], left: list[Left]) -> None:
+def _leave(
+    window: Window, start: int, references: list[ReferenceRecord], left: list[Passed]
+) -> None:
     """A segment starts at frame ``start``: the last reference chosen was left there."""
     if len(left) < len(references):
         left.append((_passed_keys(references), back_deg(window.headings, start)))
@@ -188,7 +182,7 @@ def _scene(
     landmarks: tuple[Landmark, ...],
     config: SceneConfig,
     references: list[ReferenceRecord],
-    left: list[Left],
+    left: list[Passed],
     tracks: Sequence[LandmarkTrack] | None,
     reference: _Reference | None = None,
 ) -> Scene:
@@ -215,7 +209,7 @@ def _scene(
         frame_ticks = [int(t) for t in window.ticks[memorise : end_index + 1]]
         keep = list(range(len(landmarks)))
         if tracks is not None:
-            keep = open_indices(landmarks, float(window.headings[memorise]), left, config)
+            keep = open_indices(landmarks, window.headings[memorise], left, config.passed_cone_deg)
         chosen = _choose_passed(
             tuple(landmarks[i] for i in keep),
             frame_ticks,
@@ -414,10 +408,10 @@ def _closest_track(
     last: int,
     config: SceneConfig,
     passed: frozenset[str] = frozenset(),
-    left: Sequence[Left] = (),
+    left: Sequence[Passed] = (),
 ) -> tuple[LandmarkTrack, int, Bypass] | None:
     """The landmark that came closest in frames ``first..last``, if it came within "close"
-    (leaving out those the scout would not take, :func:`~routetools.scene.scout.behind`).
+    (leaving out those the scout would not take, :func:`~routetools.scene.scout_rules.behind`).
 
     Returns its track, the position (into the track's lists) of its first sighting in that
     span, and its bypass side: the side where it left the view (when it did so at a side
@@ -434,7 +428,7 @@ def _closest_track(
             track.dists[nearest] > config.close_max_cells
             or not approached_in(track, span)
             or seen_again(track, span, passed, config)
-            or behind(track.keys, track.azimuths[span[0]], left, config)
+            or behind(track.keys, track.azimuths[span[0]], left, config.passed_cone_deg)
         ):
             continue
         end = span[-1]
@@ -468,7 +462,7 @@ def _retaken(
     last: int,
     config: SceneConfig,
     passed: frozenset[str],
-    left: Sequence[Left],
+    left: Sequence[Passed],
 ) -> tuple[int, _Reference] | None:
     """Where the segment's reference is taken again after it left the view at its edge.
 

@@ -8,6 +8,12 @@ from typing import TYPE_CHECKING, Any
 
 from routetools.errors import Param, SimError
 from routetools.reverse import DEFAULT_MIN_PERIOD_TICKS, Method, ReverseMethod, method_named
+from routetools.scene.config import (
+    LOST_SIGHT_TICKS,
+    PASS_MARGIN_DEG,
+    PASSED_CONE_DEG,
+    TRACK_GATE_DEG,
+)
 from routetools.sim.choices import ABLATIONS, PROFILES, Ablation, Profile, check_choice
 from routetools.sim.robot import RobotErrors
 
@@ -57,17 +63,25 @@ class ControlConfig:
     track_gate_cells: float = 3.0
     """``odometry``: a sighting updates a tracked object when it is this near to the
     prediction."""
-    track_gate_deg: float = 30.0
+    track_gate_deg: float = TRACK_GATE_DEG
     """``paper``: a landmark in view is the one being gone around when it shares an id and
-    its compass direction is within this of where it was last seen."""
-    pass_margin_deg: float = 15.0
+    its compass direction is within this of where it was last seen
+    (:func:`~routetools.scene.scout_rules.follow`). The animat's; route building has its
+    own, ``SceneConfig.track_gate_deg``, with the same default."""
+    pass_margin_deg: float = PASS_MARGIN_DEG
     """``paper``: the reference is gone around when it leaves the view within this of the
-    view's edge on its bypass side."""
-    passed_cone_deg: float = 60.0
+    view's edge on its bypass side (:func:`~routetools.scene.scout_rules.at_edge`). The
+    animat's; route building has its own, ``SceneConfig.pass_margin_deg``, with the same
+    default."""
+    passed_cone_deg: float = PASSED_CONE_DEG
     """``paper``: a landmark is not taken as a new reference when it shares an id with a
-    reference passed in this search and lies within this of the way back to it."""
-    lost_sight_ticks: int = 40
-    """``paper``: a reference or goal out of view this long is lost."""
+    reference passed in this search and lies within this of the way back to it (0: off;
+    :func:`~routetools.scene.scout_rules.behind`). The animat's; route building has its
+    own, ``SceneConfig.passed_cone_deg``, with the same default."""
+    lost_sight_ticks: int = LOST_SIGHT_TICKS
+    """``paper``: a reference or goal out of view longer than this is lost
+    (:func:`~routetools.scene.scout_rules.lost`). The animat's; route building has its
+    own, ``SceneConfig.lost_sight_ticks``, with the same default."""
     go_around_slack_ticks: int = 200
     """Going around a landmark may take 4 x its distance / speed + this many ticks."""
     leg_match_fraction: float = 0.3

@@ -96,7 +96,7 @@ class BaseController(Movement):
         self.scene_config = scene_config
         self.turn_rate = world.animat.turn_deg_per_tick
         self.speed = world.animat.speed_cells_per_tick
-        self.fov_half_deg = world.animat.fov_deg / 2.0
+        self.fov_deg = world.animat.fov_deg
         self.reverse_method = options.reverse_method_for(world.animat)
         self.view = View(field_, scene_config)
         self.id_strings = field_.id_strings

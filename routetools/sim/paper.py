@@ -36,12 +36,20 @@ from routetools.model import (
     ObjectKind,
     Route,
     Scene,
-    wrap_dir_deg,
     wrap_heading_deg,
 )
 from routetools.reverse import reverse_sources
 from routetools.scene import choose_reference
-from routetools.scene.observe import id_key
+from routetools.scene.scout_rules import (
+    Passed,
+    at_edge,
+    follow,
+    landmark_ids,
+    lost,
+    open_indices,
+    side_of,
+    way_back_deg,
+)
 from routetools.sim.automata import Registry
 from routetools.sim.choices import Budget, Candidate, Goal, LegKind, PassKind
 from routetools.sim.controller import BaseController, Memory
@@ -92,7 +100,7 @@ class PaperMemory(Memory):
     presumed_x: float = 0.0
     presumed_y: float = 0.0
     onward_done: int = 0
-    passed: list[tuple[frozenset[str], float]] = field(default_factory=list)
+    passed: list[Passed] = field(default_factory=list)
     """The references passed in this search: their ids, and the compass direction back
     towards them when they were left."""
     back_sources: tuple[int, ...] = ()
@@ -144,45 +152,36 @@ class PaperController(BaseController):
         """The reference for a new scene: the scene module's choice among the landmarks in
         view, leaving out any that shares an id with a reference passed in this search and
         lies back the way the animat came from it (within ``passed_cone_deg`` of the
-        compass heading it left that reference on, turned by 180 degrees)."""
+        compass heading it left that reference on, turned by 180 degrees:
+        :func:`~routetools.scene.scout_rules.open_indices`)."""
 
         def compute() -> int | None:
             observed = self.view.observed()
-            keep = []
-            for index, landmark in enumerate(observed):
-                where = landmark_extent(landmark)
-                ids = {id_key(o.id) for o in landmark.objects}
-                if where is not None and any(
-                    ids & passed_ids
-                    and abs(wrap_dir_deg(self.percept.compass_deg + where.dir_deg - back_deg))
-                    <= self.cc.passed_cone_deg
-                    for passed_ids, back_deg in self.mem.passed
-                ):
-                    continue
-                keep.append(index)
+            keep = open_indices(
+                observed, self.percept.compass_deg, self.mem.passed, self.cc.passed_cone_deg
+            )
             choice = choose_reference([observed[i] for i in keep], self.scene_config)
             return None if choice is None else keep[choice]
 
         return self.view.cached("reference", compute)
 
-    def _reference_sighting(self) -> tuple[Landmark, Sighting] | None:
-        """The tracked landmark in view now: sharing an id, nearest the last bearing."""
+    def _reference_sighting(self) -> Sighting | None:
+        """Where the tracked landmark is in view now: sharing an id, its compass direction
+        nearest the last, within ``track_gate_deg``
+        (:func:`~routetools.scene.scout_rules.follow`)."""
 
-        def compute() -> tuple[Landmark, Sighting] | None:
+        def compute() -> Sighting | None:
             track = self.mem.track
             if track is None:
                 return None
-            best: tuple[float, Landmark, Sighting] | None = None
-            for landmark in self.view.observed():
-                if not any(id_key(o.id) in track.ids for o in landmark.objects):
-                    continue
-                where = landmark_extent(landmark)
-                if where is None:
-                    continue
-                gap = abs(wrap_dir_deg(self.percept.compass_deg + where.dir_deg - track.abs_deg))
-                if gap <= self.cc.track_gate_deg and (best is None or gap < best[0]):
-                    best = (gap, landmark, where)
-            return None if best is None else (best[1], best[2])
+            found = follow(
+                self.view.observed(),
+                track.ids,
+                self.percept.compass_deg,
+                track.abs_deg,
+                self.cc.track_gate_deg,
+            )
+            return None if found is None else landmark_extent(found[0])
 
         return self.view.cached("tracked", compute)
 
@@ -263,14 +262,13 @@ class PaperController(BaseController):
             return True
         if self._reference_sighting() is not None:
             return False
-        side = 1.0 if track.bypass is Bypass.LEFT else -1.0
-        return side * track.dir_deg >= self.fov_half_deg - self.cc.pass_margin_deg
+        return at_edge(track.dir_deg, track.bypass, self.fov_deg, self.cc.pass_margin_deg)
 
     @registry.condition("reference_lost")
     def cond_reference_lost(self) -> bool:
         """The reference landmark has been out of view too long (and was not passed)."""
         track = self.mem.track
-        return track is not None and self.tick - track.seen_tick > self.cc.lost_sight_ticks
+        return track is not None and lost(track.seen_tick, self.tick, self.cc.lost_sight_ticks)
 
     @registry.condition("goal_contact")
     def cond_goal_contact(self) -> bool:
@@ -280,7 +278,7 @@ class PaperController(BaseController):
     @registry.condition("goal_out_of_sight")
     def cond_goal_out_of_sight(self) -> bool:
         """The goal has been out of view too long."""
-        return self.tick - self.mem.goal_seen_tick > self.cc.lost_sight_ticks
+        return lost(self.mem.goal_seen_tick, self.tick, self.cc.lost_sight_ticks)
 
     # -- pass hooks -------------------------------------------------------------------------
     def prepare_pass(self, kind: PassKind) -> None:
@@ -310,7 +308,7 @@ class PaperController(BaseController):
         if where is None:
             return None
         return ViewTrack(
-            ids=frozenset(id_key(o.id) for o in landmark.objects),
+            ids=landmark_ids(landmark),
             bypass=bypass,
             dir_deg=where.dir_deg,
             abs_deg=wrap_heading_deg(self.percept.compass_deg + where.dir_deg),
@@ -335,7 +333,7 @@ class PaperController(BaseController):
             bypass = Bypass.NONE
             heading = self.percept.compass_deg + where.dir_deg
         else:
-            bypass = Bypass.LEFT if where.dir_deg >= 0 else Bypass.RIGHT
+            bypass = side_of(where.dir_deg)
             reach = where.radius_cells + self.cc.clearance_cells
             offset = math.degrees(math.asin(min(1.0, reach / max(where.dist_cells, 1e-6))))
             heading = (
@@ -351,7 +349,7 @@ class PaperController(BaseController):
         """The scout has left its reference: remember its ids and the way back to it."""
         track = self.mem.track
         if track is not None:
-            self.mem.passed.append((track.ids, wrap_heading_deg(self.percept.compass_deg + 180.0)))
+            self.mem.passed.append((track.ids, way_back_deg(self.percept.compass_deg)))
 
     @registry.action("follow_match")
     def act_follow_match(self, _: str = "") -> None:
@@ -446,10 +444,9 @@ class PaperController(BaseController):
     def act_follow_reference(self, _: str = "") -> None:
         """Update the tracked landmark from where it is in view now (if it is)."""
         track = self.mem.track
-        seen = self._reference_sighting()
-        if track is None or seen is None:
+        where = self._reference_sighting()
+        if track is None or where is None:
             return
-        where = seen[1]
         track.dir_deg = where.dir_deg
         track.abs_deg = wrap_heading_deg(self.percept.compass_deg + where.dir_deg)
         track.dist_cells = where.dist_cells

@@ -22,7 +22,13 @@ from typing import TypeVar
 import numpy as np
 
 from routetools.model import Edge, Landmark, ObjectKind, Route, SceneObject
-from routetools.scene import MatchResult, SceneConfig, group_landmarks, match_scene
+from routetools.scene import (
+    MatchResult,
+    SceneConfig,
+    group_landmarks,
+    landmark_bearing,
+    match_scene,
+)
 from routetools.sim.geometry import EMPTY_SEEN, DiscKind, Field, Seen
 
 T = TypeVar("T")
@@ -55,17 +61,17 @@ class Sighting:
 
 
 def landmark_extent(landmark: Landmark) -> Sighting | None:
-    """Centre bearing, nearest centre distance and apparent radius of a seen landmark.
+    """Centre bearing, nearest centre distance (the scene module's
+    :func:`~routetools.scene.landmark_bearing`) and apparent radius of a seen landmark.
 
     The radius is what the angular width from the leftmost to the rightmost edge subtends
     at that distance: ``dist * sin(width / 2)``. ``None`` for a landmark without geometry.
     """
-    objects = [o for o in landmark.objects if o.center is not None]
-    centres = [o.center for o in objects if o.center is not None]
-    if not centres:
+    where = landmark_bearing(landmark)
+    if where is None:
         return None
-    centre = sum(c.dir_deg for c in centres) / len(centres)
-    dist = min(c.dist_cells for c in centres)
+    centre, dist = where.dir_deg, where.dist_cells
+    objects = [o for o in landmark.objects if o.center is not None]
     left = min((o.left.dir_deg for o in objects if o.left is not None), default=centre)
     right = max((o.right.dir_deg for o in objects if o.right is not None), default=centre)
     radius = dist * math.sin(math.radians(min(179.0, abs(right - left)) / 2.0))

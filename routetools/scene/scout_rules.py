@@ -78,16 +78,23 @@ def follow(
     heading_deg: float,
     azimuth_deg: float,
     gate_deg: float,
+    *,
+    goals_too: bool = False,
 ) -> tuple[Landmark, Edge] | None:
     """The followed reference in ``view`` (seen on ``heading_deg``) and where it is: the
     landmark-kind landmark sharing an id with ``ids`` whose compass direction is nearest
-    ``azimuth_deg`` (where it was last seen), within ``gate_deg``; ``None``: not in view."""
+    ``azimuth_deg`` (where it was last seen), within ``gate_deg``; ``None``: not in view.
+
+    ``goals_too``: a goal object (the resource) sharing an id is a candidate too. That is
+    the simulated animat's rule as it has always been; it differs from route building's
+    only where a goal object and a landmark share an id (in the simulator: a landmark
+    that a world names ``resource``)."""
     best: tuple[float, Landmark, Edge] | None = None  # gap, landmark, where
     for candidate in view:
         where = landmark_bearing(candidate)
         if (
             where is None
-            or landmark_kind(candidate) is not ObjectKind.LANDMARK
+            or not (goals_too or landmark_kind(candidate) is ObjectKind.LANDMARK)
             or not ids & landmark_ids(candidate)
         ):
             continue

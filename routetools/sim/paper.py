@@ -180,6 +180,7 @@ class PaperController(BaseController):
                 self.percept.compass_deg,
                 track.abs_deg,
                 self.cc.track_gate_deg,
+                goals_too=True,
             )
             return None if found is None else landmark_extent(found[0])
 

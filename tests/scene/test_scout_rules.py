@@ -74,6 +74,8 @@ def test_follow_takes_the_landmark_nearest_where_it_was_within_the_gate() -> Non
     # across north: heading 350, bearing 10 is at 0; last seen at 355 is 5 off
     assert follow((right,), ids, 350.0, 355.0, 30.0) == (right, Edge(10.0, 8.0))
     assert follow(view, frozenset({"9"}), 100.0, 105.0, 30.0) is None
+    # the animat's rule takes a goal object sharing the id too: the resource at 105, gap 0
+    assert follow(view, ids, 100.0, 105.0, 30.0, goals_too=True) == (resource, Edge(5.0, 6.0))
 
 
 def test_at_edge_of_the_view_on_the_bypass_side() -> None:

@@ -49,6 +49,13 @@ class Bypass(enum.StrEnum):
     RIGHT = "right"
     NONE = "none"
 
+    @classmethod
+    def of_bearing(cls, dir_deg: float) -> Bypass:
+        """The side a landmark at bearing ``dir_deg`` (degrees, + to the right of where the
+        animat goes) is gone around on: on the right, kept on the animat's right, it passes
+        the landmark's left side (``LEFT``); else ``RIGHT``."""
+        return cls.LEFT if dir_deg >= 0 else cls.RIGHT
+
     def mirrored(self) -> Bypass:
         """The side as seen in the mirrored (reverse) view."""
         if self is Bypass.LEFT:

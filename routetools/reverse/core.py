@@ -141,7 +141,7 @@ def predicted_landmarks(
             if bypass is not Bypass.NONE:
                 moving = facing_deg if heading_deg is None else heading_deg
                 side = wrap_dir_deg(bearing + facing_deg - moving)
-                bypass = Bypass.LEFT if side >= 0 else Bypass.RIGHT
+                bypass = Bypass.of_bearing(side)
         out.append((bearing, Landmark(objects=tuple(objects), bypass=bypass)))
     if not reference_kept:
         return None

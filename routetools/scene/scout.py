@@ -34,7 +34,6 @@ from routetools.scene.scout_rules import (
     landmark_ids,
     lost,
     open_indices,
-    side_of,
     way_back_deg,
 )
 
@@ -79,7 +78,7 @@ def _other_side(
         where is not None
         and bool(landmark_ids(landmark) & ids)
         and where.dist_cells <= config.close_max_cells
-        and side_of(where.dir_deg) is not bypass
+        and Bypass.of_bearing(where.dir_deg) is not bypass
     )
 
 
@@ -241,7 +240,7 @@ def replay_scout(
         if followed.dropped:  # not the robot's reference: it looks again at once
             frame = end
             continue
-        bypass = side_of(where.dir_deg) if followed.passed is None else followed.passed
+        bypass = Bypass.of_bearing(where.dir_deg) if followed.passed is None else followed.passed
         out.append(Memorised(frame, index, bypass))
         if end >= n:
             break
@@ -308,7 +307,7 @@ def _go_around(
     last_dir, seen_tick = where.dir_deg, int(ticks[frame])
     nearest, central = where.dist_cells, abs(where.dir_deg)
     azimuth = float(headings[frame]) + where.dir_deg
-    side = side_of(where.dir_deg)
+    side = Bypass.of_bearing(where.dir_deg)
     for index in range(frame + 1, ticks.size):
         if index >= approach or index in visits.detours or index in visits.glimpses:
             return _Followed(index, None)
@@ -323,15 +322,15 @@ def _go_around(
             azimuth = heading + last_dir
             continue
         near = nearest <= config.close_max_cells
-        if at_edge(last_dir, side_of(last_dir), config.fov_deg, config.pass_margin_deg):
+        if at_edge(last_dir, Bypass.of_bearing(last_dir), config.fov_deg, config.pass_margin_deg):
             if near:
-                return _Followed(index, side_of(last_dir))
+                return _Followed(index, Bypass.of_bearing(last_dir))
             towards = central <= abs(where.dir_deg) - config.ahead_max_deg
             if not towards and not _back_in_view(
                 ticks, headings, seen, ids, azimuth, index, config
             ):
                 return _Followed(index, None, dropped=True)
-            if side_of(last_dir) is side:
+            if Bypass.of_bearing(last_dir) is side:
                 return _Followed(index, side)
         if lost(seen_tick, int(ticks[index]), config.lost_sight_ticks):
             return _Followed(index, None)

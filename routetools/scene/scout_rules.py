@@ -14,7 +14,7 @@ it needs, which each caller takes from its own configuration: the animat's
 - the reference is followed from view to view by its ids and compass direction
   (:func:`follow`, ``track_gate_deg``);
 - it is gone around when it leaves the view near the edge on its bypass side
-  (:func:`at_edge`, ``pass_margin_deg``), on the side :func:`side_of` gives;
+  (:func:`at_edge`, ``pass_margin_deg``), on the side ``Bypass.of_bearing`` gives;
 - it is lost when out of view too long (:func:`lost`, ``lost_sight_ticks``).
 """
 
@@ -33,12 +33,6 @@ Passed = tuple[frozenset[str], float]
 def landmark_ids(landmark: Landmark) -> frozenset[str]:
     """The ids of a landmark's objects, as compared (:func:`~routetools.scene.observe.id_key`)."""
     return frozenset(id_key(obj.id) for obj in landmark.objects)
-
-
-def side_of(dir_deg: float) -> Bypass:
-    """The bypass side of a landmark at bearing ``dir_deg``: on the right (kept on the
-    animat's right) -> it passes the landmark's left side, ``left``; else ``right``."""
-    return Bypass.LEFT if dir_deg >= 0 else Bypass.RIGHT
 
 
 def way_back_deg(heading_deg: float) -> float:

@@ -15,7 +15,7 @@ from routetools.scene.config import SceneConfig
 from routetools.scene.observe import id_key, landmark_bearing, landmark_kind
 from routetools.scene.reference import choose_reference
 from routetools.scene.scout import APPROACH_CELLS, back_deg, choose_open, resource_index
-from routetools.scene.scout_rules import Passed, behind, open_indices, side_of
+from routetools.scene.scout_rules import Passed, behind, open_indices
 from routetools.scene.segment_passing import approached_in, seen_again
 from routetools.scene.segmentation import ReferenceRecord, ReferenceRule
 from routetools.scene.tracks import LandmarkTrack
@@ -239,7 +239,7 @@ def _scene(
         if index is None:
             index, rule = 0, ReferenceRule.FIRST
         where = landmark_bearing(landmarks[index])
-        bypass = side_of(where.dir_deg) if where is not None else Bypass.LEFT
+        bypass = Bypass.of_bearing(where.dir_deg) if where is not None else Bypass.LEFT
     assert bypass is not None
     heading = heading_of(window.headings, memorise, end_index, config)
     references.append(
@@ -332,11 +332,13 @@ def _choose_passed(
                 k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
             )
             if gone and abs(track.dirs[k]) >= side_limit:
-                passed.append((-(start_dist - nearest), tick, index, side_of(track.dirs[k])))
+                passed.append(
+                    (-(start_dist - nearest), tick, index, Bypass.of_bearing(track.dirs[k]))
+                )
                 exit_found = True
                 break
         if not exit_found and start_dist - nearest >= config.delta_cells:
-            approached.append((nearest, index, side_of(nearest_dir)))
+            approached.append((nearest, index, Bypass.of_bearing(nearest_dir)))
     if close and closest_first:
         _, index, side = min(close)
         return index, side, ReferenceRule.CLOSEST
@@ -398,8 +400,8 @@ def _exit_side(track: _Track, next_tick: dict[int, int], config: SceneConfig) ->
             k + 1 >= len(track.ticks) or track.ticks[k + 1] != following
         )
         if gone and abs(track.dirs[k]) >= config.fov_deg / 4:
-            return side_of(track.dirs[k])
-    return side_of(track.dirs[int(np.argmin(track.dists))])
+            return Bypass.of_bearing(track.dirs[k])
+    return Bypass.of_bearing(track.dirs[int(np.argmin(track.dists))])
 
 
 def _closest_track(
@@ -433,7 +435,7 @@ def _closest_track(
             continue
         end = span[-1]
         left_view = end == len(track.frames) - 1 and abs(track.dirs[end]) >= side_limit
-        side = side_of(track.dirs[end] if left_view else track.dirs[nearest])
+        side = Bypass.of_bearing(track.dirs[end] if left_view else track.dirs[nearest])
         key = (track.dists[nearest], track.frames[span[0]], track.members[span[0]])
         if best is None or key < best[:3]:
             best = (*key, side, track, span[0])
@@ -504,7 +506,11 @@ def _retaken(
             and not seen_again(earlier, span, passed, config)
         ):
             seen = span[0]
-            return split, (earlier.frames[seen], earlier.members[seen], side_of(earlier.dirs[end]))
+            return split, (
+                earlier.frames[seen],
+                earlier.members[seen],
+                Bypass.of_bearing(earlier.dirs[end]),
+            )
     return None
 
 

@@ -48,7 +48,6 @@ from routetools.scene.scout_rules import (
     landmark_ids,
     lost,
     open_indices,
-    side_of,
     way_back_deg,
 )
 from routetools.sim.automata import Registry
@@ -335,7 +334,7 @@ class PaperController(BaseController):
             bypass = Bypass.NONE
             heading = self.percept.compass_deg + where.dir_deg
         else:
-            bypass = side_of(where.dir_deg)
+            bypass = Bypass.of_bearing(where.dir_deg)
             reach = where.radius_cells + self.cc.clearance_cells
             offset = math.degrees(math.asin(min(1.0, reach / max(where.dist_cells, 1e-6))))
             heading = (

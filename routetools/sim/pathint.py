@@ -31,7 +31,6 @@ from routetools.model import (
     wrap_dir_deg,
 )
 from routetools.scene import choose_reference
-from routetools.scene.scout_rules import side_of
 from routetools.sim.automata import Registry
 from routetools.sim.choices import Candidate, OdometryBudget, OdometryGoal, PassKind, RouteName
 from routetools.sim.controller import BaseController, Memory
@@ -320,7 +319,7 @@ class OdometryController(BaseController):
             bypass = Bypass.NONE
             heading = self.percept.compass_deg + centre_dir
         else:
-            bypass = side_of(centre_dir)
+            bypass = Bypass.of_bearing(centre_dir)
             track = self._track_of(reference, bypass)
             cx, cy, radius = track.disc()
             dist = max(math.hypot(cx - mem.ex, cy - mem.ey), 1e-6)

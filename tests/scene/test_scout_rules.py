@@ -16,7 +16,6 @@ from routetools.scene.scout_rules import (
     landmark_ids,
     lost,
     open_indices,
-    side_of,
     way_back_deg,
 )
 from routetools.sim.config import ControlConfig
@@ -30,11 +29,11 @@ def seen(
     return Landmark(objects=(SceneObject(object_id, kind, point, point, point),))
 
 
-def test_side_of_and_the_way_back() -> None:
+def test_the_bypass_side_of_a_bearing_and_the_way_back() -> None:
     # on the right (or straight ahead) it is kept on the right: its left side is passed
-    assert side_of(10.0) is Bypass.LEFT
-    assert side_of(0.0) is Bypass.LEFT
-    assert side_of(-0.5) is Bypass.RIGHT
+    assert Bypass.of_bearing(10.0) is Bypass.LEFT
+    assert Bypass.of_bearing(0.0) is Bypass.LEFT
+    assert Bypass.of_bearing(-0.5) is Bypass.RIGHT
     # left on heading 90 (east), it lies back to the west, 270; 270 -> 90; 180 -> 0
     assert way_back_deg(90.0) == 270.0
     assert way_back_deg(270.0) == 90.0

@@ -81,6 +81,8 @@ class BaseController(Movement):
     :class:`~routetools.sim.engine.Engine`), the memory and the passes."""
 
     registry: ClassVar[Registry] = Registry(Movement.registry)
+    memory_type: ClassVar[type[Memory]] = Memory
+    """The memory a controller starts with (a profile's adds its own fields)."""
     mem: Memory
 
     def __init__(
@@ -92,6 +94,7 @@ class BaseController(Movement):
         automata: Mapping[str, Automaton],
         record_events: bool = True,
     ) -> None:
+        self.mem = self.memory_type()
         self.options = options
         self.cc = options.control
         self.scene_config = scene_config

@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar
 
 from routetools.model import (
     Bypass,
@@ -123,11 +123,8 @@ class PaperController(BaseController):
     """Scout, homing and forager of the paper's animat (``--profile paper``)."""
 
     registry: ClassVar[Registry] = Registry(BaseController.registry)
+    memory_type: ClassVar[type[Memory]] = PaperMemory
     mem: PaperMemory
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        self.mem = PaperMemory()
-        super().__init__(*args, **kwargs)
 
     # -- the presumed position (compass x timer) -------------------------------------------
     def _segments(self, scenes: Sequence[Scene], stop: int) -> tuple[float, float]:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
@@ -94,11 +94,8 @@ class OdometryController(BaseController):
     """Scout, homing and forager with a path-integration frame (``--profile odometry``)."""
 
     registry: ClassVar[Registry] = Registry(BaseController.registry)
+    memory_type: ClassVar[type[Memory]] = OdometryMemory
     mem: OdometryMemory
-
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        self.mem = OdometryMemory()
-        super().__init__(*args, **kwargs)
 
     def odometry(self, moved_cells: float, heading_deg: float) -> None:
         """Path integration of one tick's movement (the odometer's reading)."""

@@ -3,8 +3,8 @@
 
 The hand-laid ``corner`` recording of ``tests/factories/robot_runs.py`` (a robot driven
 north past landmark 3, through a turn on the move to the east, and east past landmark 5 to
-the resource; no events or passes, a noisy compass, and the positions of its odometry so
-that the report draws the map) as a run directory
+the resource; no events or passes, a noisy compass, and the positions and yaw of its
+odometry, so that the report draws the map and places the landmarks) as a run directory
 (``run/``), the route ``routetools scene build`` makes of it (``run/route.json``, also
 ``route.json``), ``routetools scene show`` of that route (``scene-show.txt``) and the run's
 report (``report/``: the map with the route's scenes, references and bypass sides). The
@@ -38,18 +38,18 @@ def main() -> None:
     OUT.mkdir(parents=True)
     write_run(OUT / "run", robot.run, extra_files={"route.json": text})
     (OUT / "route.json").write_text(text, encoding="utf-8")
+    # run from the example's folder with relative paths: the report names its source "run",
+    # not the checkout it was made in
     cli = [sys.executable, "-m", "routetools.cli.main"]
     show = subprocess.run(
-        [*cli, "scene", "show", str(OUT / "route.json"), "--plain"],
+        [*cli, "scene", "show", "route.json", "--plain"],
         check=True,
         capture_output=True,
         text=True,
+        cwd=OUT,
     )
     (OUT / "scene-show.txt").write_text(show.stdout, encoding="utf-8")
-    subprocess.run(
-        [*cli, "report", str(OUT / "run"), "-o", str(OUT / "report"), "--format", "png"],
-        check=True,
-    )
+    subprocess.run([*cli, "report", "run", "-o", "report", "--format", "png"], check=True, cwd=OUT)
 
 
 if __name__ == "__main__":

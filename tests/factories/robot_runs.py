@@ -74,13 +74,15 @@ def _recording(
     poses: Sequence[Pose], discs: Sequence[Disc], seed: int, odometry: bool = False
 ) -> Run:
     """The run as a robot records it: compass with 1.5 degrees of noise (seeded), no yaw,
-    no positions (with ``odometry``: the true positions, as a robot's odometry gives them
-    over a short run)."""
-    run = make_run(poses, discs, with_yaw=False)
+    no positions (with ``odometry``: the true positions and yaw, as a robot's odometry gives
+    them over a short run)."""
+    run = make_run(poses, discs, with_yaw=odometry)
     rng = np.random.default_rng(seed)
     compass = (run.frames["compass_deg"] + rng.normal(0.0, 1.5, len(run.frames))) % 360.0
     frames = run.frames.assign(compass_deg=compass)
-    if not odometry:
+    if odometry:  # the run format's type (the poses' headings are whole degrees)
+        frames = frames.astype({"yaw_deg": "float64"})
+    else:
         frames = frames.drop(columns=["x", "y"])
     return dataclasses.replace(run, frames=frames)
 

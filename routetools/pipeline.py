@@ -267,14 +267,7 @@ def run_pipeline(
         results = _replay(legs, runs, routes, scene_config, min_period_ticks, tmp, output, report)
         _write_reports(tmp, [leg.name for leg in legs] + list(results), wanted, output, report)
         compared = _compared(results) if "back" in runs else None
-        (tmp / "report" / "index.html").write_text(
-            index_page(
-                f"routetools pipeline: {legs[0].source.name}",
-                index_lines(legs, results),
-                compared,
-            ),
-            encoding="utf-8",
-        )
+        _write_index(tmp, legs, results, compared)
         summary = summary_document(legs, routes, min_period_ticks, results, compared)
         (tmp / "summary.json").write_text(dump_json(summary), encoding="utf-8")
 
@@ -408,6 +401,23 @@ def _write_reports(
     for number, part in enumerate(parts, start=1):
         write_report(tmp / part, tmp / "report" / part, formats, located_at=output / part)
         report("report", number, len(parts))
+
+
+def _write_index(
+    tmp: Path,
+    legs: Sequence[Leg],
+    results: Replayed,
+    compared: list[tuple[str, ReplayResult]] | None,
+) -> None:
+    """Write ``report/index.html``: the page that links every leg's and replay's report."""
+    (tmp / "report" / "index.html").write_text(
+        index_page(
+            f"routetools pipeline: {legs[0].source.name}",
+            index_lines(legs, results),
+            compared,
+        ),
+        encoding="utf-8",
+    )
 
 
 def _compared(results: Replayed) -> list[tuple[str, ReplayResult]]:

@@ -337,7 +337,6 @@ LONG_FUNCTIONS = {
     "cli/scene.py:build": _FRONT_END,
     "cli/sim.py:experiment_command": _FRONT_END,
     "cli/sim.py:sensitivity_command": _FRONT_END,
-    "pipeline.py:run_pipeline": _FRONT_END,
 }
 """Functions (``module:qualified name``) that may be longer than :data:`MAX_FUNCTION_LINES`."""
 

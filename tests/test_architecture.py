@@ -324,8 +324,6 @@ LONG_MODULES = {
 """Modules (relative to the package) that may be longer than :data:`MAX_MODULE_LINES`."""
 
 LONG_FUNCTIONS = {
-    "api/routes.py:replay_route": _FRONT_END,
-    "api/routes.py:replay_sweep": _FRONT_END,
     "api/sim.py:run_experiment": _FRONT_END,
     "api/sim.py:run_sensitivity": _FRONT_END,
     "cli/ingest.py:batch": _FRONT_END,

@@ -19,7 +19,7 @@ from routetools.reverse.method import Method, Mirror
 if TYPE_CHECKING:
     from routetools.executor import Executor
     from routetools.model import Route, Run
-    from routetools.replay import Replay, ReplayConfig, Setting, Sweep
+    from routetools.replay import FrameWindow, Replay, ReplayConfig, Setting, Sweep, SweepRow
     from routetools.scene import SceneConfig
     from routetools.scene.segmentation import Segmentation
 
@@ -191,32 +191,14 @@ def replay_route(
         RunFormatError, FileFormatError: a path to no valid run or route.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
-    from routetools.replay import (
-        FrameWindow,
-        Replay,
-        ReplayConfig,
-        apply_settings,
-        replay_run,
-        replay_to_dir,
-    )
+    from routetools.replay import FrameWindow, Replay, replay_to_dir
 
-    scene, replay_config = apply_settings(
-        scene_config_of(scene_config), config or ReplayConfig(), settings or {}, reverse=reverse
-    )
+    scene, replay_config = _configs(scene_config, config, settings or {}, None, reverse)
     window = FrameWindow(pass_number, from_tick, to_tick)
     if out_dir is None:
-        followed, result = replay_run(
-            route_of(route),
-            run_of(run),
-            scene,
-            replay_config,
-            reverse=reverse,
-            window=window,
-            explain=explain,
-            on_start=on_start,
-            progress=progress,
+        return _replay_in_memory(
+            route, run, scene, replay_config, window, reverse, explain, on_start, progress
         )
-        return Replay(followed, result)
     check_output_path(out_dir, force, [route, run, scene_config])
     followed, result = replay_to_dir(
         route,
@@ -277,22 +259,10 @@ def replay_sweep(
         RunFormatError, FileFormatError: a path to no valid run or route.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
-    from routetools.replay import (
-        FrameWindow,
-        ReplayConfig,
-        Sweep,
-        apply_settings,
-        combinations,
-        run_sweep,
-        sweep_csv,
-        sweep_meta,
-        write_sweep_dir,
-    )
+    from routetools.replay import FrameWindow, Sweep, combinations, run_sweep
 
     given = settings or {}
-    scene, replay_config = apply_settings(
-        scene_config_of(scene_config), config or ReplayConfig(), given, sweeps, reverse
-    )
+    scene, replay_config = _configs(scene_config, config, given, sweeps, reverse)
     check_output_path(out_dir, force, [route, *runs, scene_config])
     window = FrameWindow(pass_number, from_tick, to_tick)
     names = [os.fspath(r) for r in runs]
@@ -309,9 +279,7 @@ def replay_sweep(
         executor=executor,
     )
     if out_dir is not None:
-        source = os.fspath(route) if isinstance(route, str | os.PathLike) else None
-        meta = sweep_meta(source, names, reverse, window, given, sweeps, len(rows))
-        write_sweep_dir(Path(out_dir), sweep_csv(list(sweeps), rows), meta, force=force)
+        _write_sweep(Path(out_dir), route, names, reverse, window, given, sweeps, rows, force)
     return Sweep(
         tuple(sweeps),
         tuple(rows),
@@ -319,3 +287,67 @@ def replay_sweep(
         len(combinations(sweeps)),
         None if out_dir is None else Path(out_dir),
     )
+
+
+def _configs(
+    scene_config: SceneConfig | PathLike | None,
+    config: ReplayConfig | None,
+    settings: Mapping[str, Setting],
+    sweeps: Mapping[str, Sequence[str]] | None,
+    reverse: bool,
+) -> tuple[SceneConfig, ReplayConfig]:
+    """The scene and replay configurations of a replay or sweep (``None``: the defaults),
+    with ``settings`` applied and every swept value checked (``apply_settings``)."""
+    from routetools.replay import ReplayConfig, apply_settings
+
+    return apply_settings(
+        scene_config_of(scene_config), config or ReplayConfig(), settings, sweeps, reverse
+    )
+
+
+def _replay_in_memory(
+    route: Route | PathLike,
+    run: Run | PathLike,
+    scene: SceneConfig,
+    config: ReplayConfig,
+    window: FrameWindow,
+    reverse: bool,
+    explain: bool,
+    on_start: Callable[[int], None] | None,
+    progress: Callable[[int], None] | None,
+) -> Replay:
+    """:func:`replay_route` without an output directory: the replay, written nowhere."""
+    from routetools.replay import Replay, replay_run
+
+    followed, result = replay_run(
+        route_of(route),
+        run_of(run),
+        scene,
+        config,
+        reverse=reverse,
+        window=window,
+        explain=explain,
+        on_start=on_start,
+        progress=progress,
+    )
+    return Replay(followed, result)
+
+
+def _write_sweep(
+    out_dir: Path,
+    route: Route | PathLike,
+    names: list[str],
+    reverse: bool,
+    window: FrameWindow,
+    settings: Mapping[str, Setting],
+    sweeps: Mapping[str, Sequence[str]],
+    rows: Sequence[SweepRow],
+    force: bool,
+) -> None:
+    """Write :func:`replay_sweep`'s directory: ``sweep.csv`` of ``rows`` and ``sweep.json``
+    (the route's file when it was given as one, the runs, the window and the settings)."""
+    from routetools.replay import sweep_csv, sweep_meta, write_sweep_dir
+
+    source = os.fspath(route) if isinstance(route, str | os.PathLike) else None
+    meta = sweep_meta(source, names, reverse, window, settings, sweeps, len(rows))
+    write_sweep_dir(out_dir, sweep_csv(list(sweeps), rows), meta, force=force)

@@ -316,7 +316,7 @@ def test_no_private_typer_imports():
 MAX_MODULE_LINES = 600
 MAX_FUNCTION_LINES = 80
 
-_FRONT_END = "the front end's (api/, cli/, pipeline.py): a use case's parameters, documented"
+_FRONT_END = "the CLI's commands (cli/): a use case's flags, documented"
 
 LONG_MODULES = {
     "sim/tables.py": "table data: the automata's transition tables",
@@ -324,8 +324,6 @@ LONG_MODULES = {
 """Modules (relative to the package) that may be longer than :data:`MAX_MODULE_LINES`."""
 
 LONG_FUNCTIONS = {
-    "api/sim.py:run_experiment": _FRONT_END,
-    "api/sim.py:run_sensitivity": _FRONT_END,
     "cli/ingest.py:batch": _FRONT_END,
     "cli/pipeline.py:register": _FRONT_END,
     "cli/pipeline.py:register.pipeline": _FRONT_END,

@@ -28,6 +28,8 @@ if TYPE_CHECKING:
     from routetools.model.outcome import RunResult, Table1
     from routetools.model.world import World
     from routetools.render import RenderOptions, RenderSummary
+    from routetools.sim.config import SimOptions
+    from routetools.sim.experiment import Combination
     from routetools.sim.sensitivity import SensitivityStudy
     from routetools.sim.simulate import SimResult
 
@@ -264,65 +266,35 @@ def run_experiment(
         FileFormatError, ValidationError: a path to no valid world file.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
-    from routetools.model.world import World
     from routetools.sim.config import SimOptions
-    from routetools.sim.experiment import check_runs, write_experiment
-    from routetools.sim.experiment import run_experiment as run
 
-    worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
-    profiles = choices_of("profile", profile, Profile)
-    ablations = choices_of("ablation", ablation, Ablation)
-    check_runs(runs)
-    if not worlds:
-        raise SimError("an experiment needs at least one world.")
-    combinations = [(p, a) for p in profiles for a in ablations]
+    worlds, combinations = _experiment_plan(worlds, profile, ablation, runs)
     check_output_path(out_dir, force, list(worlds))
-    loaded = [load_world(w) if isinstance(w, str | os.PathLike) else w for w in worlds]
-    files = [os.fspath(w) if isinstance(w, str | os.PathLike) else None for w in worlds]
+    loaded, files = _loaded(worlds)
     options = SimOptions(
         seed=seed,
         ticks=ticks,
         passes=passes,
         record=False,
-        profile=profiles[0],
-        ablation=ablations[0],
+        profile=combinations[0][0],
+        ablation=combinations[0][1],
         reverse_method=check_choice("reverse method", reverse_method, ReverseMethod),
         noise_scale=noise_scale,
         displace_cells=displace_cells,
         base_view_cells=base_view_cells,
     )
-    total = len(loaded) * runs * len(combinations)
-    on_done = None if on_progress is None else (lambda done: on_progress(done, total))
-    if out_dir is None:
-        result = run(
-            loaded,
-            options,
-            runs=runs,
-            jobs=jobs,
-            world_files=files,
-            on_done=on_done,
-            combinations=combinations,
-            executor=executor,
-        )
-    else:
-        result = write_experiment(
-            Path(out_dir),
-            loaded,
-            files,
-            options,
-            runs=runs,
-            jobs=jobs,
-            keep_runs=keep_runs,
-            force=force,
-            on_done=on_done,
-            combinations=combinations,
-            executor=executor,
-        )
-    return Experiment(
-        result.results,
-        tuple(combinations),
-        None if out_dir is None else Path(out_dir),
-        result.where,
+    return _experiment(
+        out_dir,
+        loaded,
+        files,
+        options,
+        runs,
+        jobs,
+        keep_runs,
+        force,
+        on_progress,
+        combinations,
+        executor,
     )
 
 
@@ -373,19 +345,12 @@ def run_sensitivity(
         FileFormatError, ValidationError: a path to no valid world file.
         OutputExistsError: ``out_dir`` exists and ``force`` is not given, or it is an input.
     """
-    from routetools.model.world import World
     from routetools.sim.config import SimOptions
-    from routetools.sim.sensitivity import grid, parse_sweeps, write_sensitivity
+    from routetools.sim.sensitivity import grid, write_sensitivity
 
-    worlds = [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
+    worlds = _world_list(worlds)
     ablations = choices_of("ablation", ablation, Ablation)
-    grid_of = (
-        parse_sweeps(list(sweeps))
-        if not isinstance(sweeps, Mapping)
-        else {k: tuple(float(v) for v in vs) for k, vs in sweeps.items()}
-    )
-    if not grid_of:
-        raise SimError(Param("sweeps"), " needs at least one KEY=V1,V2,... to sweep.")
+    grid_of = _sweep_grid(sweeps)
     options = SimOptions(
         seed=seed,
         ticks=ticks,
@@ -398,8 +363,7 @@ def run_sensitivity(
         base_view_cells=base_view_cells,
     )
     check_output_path(out_dir, force, list(worlds))
-    loaded = [load_world(w) if isinstance(w, str | os.PathLike) else w for w in worlds]
-    files = [os.fspath(w) if isinstance(w, str | os.PathLike) else None for w in worlds]
+    loaded, files = _loaded(worlds)
     total = len(grid(grid_of)) * len(ablations) * len(loaded) * runs
     return write_sensitivity(
         Path(out_dir),
@@ -411,6 +375,122 @@ def run_sensitivity(
         runs,
         jobs=jobs,
         force=force,
-        on_done=None if on_progress is None else (lambda done: on_progress(done, total)),
+        on_done=_on_done(on_progress, total),
         executor=executor,
     )
+
+
+def _world_list(worlds: Iterable[World | PathLike] | World | PathLike) -> list[World | PathLike]:
+    """The worlds of an experiment or a study as a list: ``worlds`` itself when it is one."""
+    from routetools.model.world import World
+
+    return [worlds] if isinstance(worlds, str | os.PathLike | World) else list(worlds)
+
+
+def _loaded(worlds: Sequence[World | PathLike]) -> tuple[list[World], list[str | None]]:
+    """The worlds, each read when it is a path, and each one's file (``None``: given as a
+    world)."""
+    loaded = [load_world(w) if isinstance(w, str | os.PathLike) else w for w in worlds]
+    files = [os.fspath(w) if isinstance(w, str | os.PathLike) else None for w in worlds]
+    return loaded, files
+
+
+def _on_done(
+    on_progress: Callable[[int, int], None] | None, total: int
+) -> Callable[[int], None] | None:
+    """``on_progress`` as the stages call it, ``on_done(done)``, with the ``total`` of runs."""
+    return None if on_progress is None else (lambda done: on_progress(done, total))
+
+
+def _experiment_plan(
+    worlds: Iterable[World | PathLike] | World | PathLike,
+    profile: Profile | str | Sequence[Profile | str],
+    ablation: Ablation | str | Sequence[Ablation | str],
+    runs: int,
+) -> tuple[list[World | PathLike], list[Combination]]:
+    """:func:`run_experiment`'s worlds and its (profile, ablation) combinations, checked.
+
+    Raises:
+        SimError: no world, no profile or ablation, an unknown one, or fewer than one run.
+    """
+    from routetools.sim.experiment import check_runs
+
+    worlds = _world_list(worlds)
+    profiles = choices_of("profile", profile, Profile)
+    ablations = choices_of("ablation", ablation, Ablation)
+    check_runs(runs)
+    if not worlds:
+        raise SimError("an experiment needs at least one world.")
+    return worlds, [(p, a) for p in profiles for a in ablations]
+
+
+def _experiment(
+    out_dir: PathLike | None,
+    worlds: Sequence[World],
+    files: Sequence[str | None],
+    options: SimOptions,
+    runs: int,
+    jobs: int | None,
+    keep_runs: bool,
+    force: bool,
+    on_progress: Callable[[int, int], None] | None,
+    combinations: Sequence[Combination],
+    executor: Executor | None,
+) -> Experiment:
+    """Run :func:`run_experiment`'s runs (and write its directory when ``out_dir`` is
+    given): the :class:`Experiment` of them."""
+    from routetools.sim.experiment import run_experiment as run
+    from routetools.sim.experiment import write_experiment
+
+    on_done = _on_done(on_progress, len(worlds) * runs * len(combinations))
+    if out_dir is None:
+        result = run(
+            worlds,
+            options,
+            runs=runs,
+            jobs=jobs,
+            world_files=files,
+            on_done=on_done,
+            combinations=combinations,
+            executor=executor,
+        )
+    else:
+        result = write_experiment(
+            Path(out_dir),
+            worlds,
+            files,
+            options,
+            runs=runs,
+            jobs=jobs,
+            keep_runs=keep_runs,
+            force=force,
+            on_done=on_done,
+            combinations=combinations,
+            executor=executor,
+        )
+    return Experiment(
+        result.results,
+        tuple(combinations),
+        None if out_dir is None else Path(out_dir),
+        result.where,
+    )
+
+
+def _sweep_grid(
+    sweeps: Sequence[str] | Mapping[str, Sequence[float]],
+) -> dict[str, tuple[float, ...]]:
+    """A study's swept values by key, from ``KEY=V1,V2,...`` strings or a mapping.
+
+    Raises:
+        SimError: a bad sweep, or none.
+    """
+    from routetools.sim.sensitivity import parse_sweeps
+
+    grid_of = (
+        parse_sweeps(list(sweeps))
+        if not isinstance(sweeps, Mapping)
+        else {k: tuple(float(v) for v in vs) for k, vs in sweeps.items()}
+    )
+    if not grid_of:
+        raise SimError(Param("sweeps"), " needs at least one KEY=V1,V2,... to sweep.")
+    return grid_of

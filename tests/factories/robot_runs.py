@@ -81,9 +81,7 @@ def _recording(
     compass = (run.frames["compass_deg"] + rng.normal(0.0, 1.5, len(run.frames))) % 360.0
     frames = run.frames.assign(compass_deg=compass)
     # with odometry, yaw as the run format types it (the poses' headings are whole degrees)
-    frames = (
-        frames.astype({"yaw_deg": "float64"}) if odometry else frames.drop(columns=["x", "y"])
-    )
+    frames = frames.astype({"yaw_deg": "float64"}) if odometry else frames.drop(columns=["x", "y"])
     return dataclasses.replace(run, frames=frames)
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 import typer
 
@@ -85,6 +85,50 @@ def render_options(
     )
 
 
+def _goal_id_option(goal: str, default: int) -> Any:
+    """``--resource-id`` or ``--base-id`` (``goal``: resource or base)."""
+    return typer.Option(
+        help=f"ArUco id drawn on the {goal}, or none [default: {default}].",
+        callback=checked_by(lambda text: _goal_id(text, goal)),
+    )
+
+
+BagOutput = Annotated[
+    Path,
+    typer.Option(
+        "--output",
+        "-o",
+        help="The bag: X.mcap (ros2-mcap), X.db3 or a directory (ros2-sqlite3), X.bag (ros1).",
+    ),
+]
+Fov = Annotated[
+    float | None,
+    typer.Option(
+        min=1,
+        max=170,
+        help="Horizontal field of view, degrees [default: the world's animat fov_deg].",
+    ),
+]
+MaxRange = Annotated[
+    float | None,
+    typer.Option(
+        help="Draw landmarks up to this many cells away [default: the animat's range; inf = all].",
+        callback=positive,
+    ),
+]
+RenderedPass = Annotated[
+    int | None,
+    typer.Option(
+        "--pass",
+        min=1,
+        help="Render only the frames of this pass (the run's 'pass' column: "
+        "1 = first outbound leg, 2 = first way home...).",
+    ),
+]
+ResourceId = Annotated[str | None, _goal_id_option("resource", 48)]
+BaseId = Annotated[str | None, _goal_id_option("base", 49)]
+
+
 def register(app: typer.Typer) -> None:
     """Add the `render` command to the `sim` app."""
     app.command(name="render")(render)
@@ -92,16 +136,7 @@ def register(app: typer.Typer) -> None:
 
 def render(
     run_dir: Annotated[Path, typer.Argument(help="A simulated run directory (meta.world).")],
-    output: Annotated[
-        Path,
-        typer.Option(
-            "--output",
-            "-o",
-            help=(
-                "The bag: X.mcap (ros2-mcap), X.db3 or a directory (ros2-sqlite3), X.bag (ros1)."
-            ),
-        ),
-    ],
+    output: BagOutput,
     format: Annotated[
         Literal["ros2-mcap", "ros2-sqlite3", "ros1"],
         typer.Option("--format", help="ros2-mcap, ros2-sqlite3 or ros1."),
@@ -109,14 +144,7 @@ def render(
     size: Annotated[
         str, typer.Option(help="Image size WIDTHxHEIGHT in pixels.", callback=checked_by(_size))
     ] = "640x480",
-    fov: Annotated[
-        float | None,
-        typer.Option(
-            min=1,
-            max=170,
-            help="Horizontal field of view, degrees [default: the world's animat fov_deg].",
-        ),
-    ] = None,
+    fov: Fov = None,
     dictionary: Annotated[
         str, typer.Option(help="ArUco dictionary.", callback=checked_by(_dictionary))
     ] = "DICT_4X4_50",
@@ -132,37 +160,10 @@ def render(
         int,
         typer.Option(min=0, max=9, help="PNG compression level, 0..9 (1 is fast, 9 is smallest)."),
     ] = 1,
-    max_range: Annotated[
-        float | None,
-        typer.Option(
-            help="Draw landmarks up to this many cells away [default: the animat's range; "
-            "inf = all].",
-            callback=positive,
-        ),
-    ] = None,
-    pass_number: Annotated[
-        int | None,
-        typer.Option(
-            "--pass",
-            min=1,
-            help="Render only the frames of this pass (the run's 'pass' column: "
-            "1 = first outbound leg, 2 = first way home...).",
-        ),
-    ] = None,
-    resource_id: Annotated[
-        str | None,
-        typer.Option(
-            help="ArUco id drawn on the resource, or none [default: 48].",
-            callback=checked_by(lambda text: _goal_id(text, "resource")),
-        ),
-    ] = None,
-    base_id: Annotated[
-        str | None,
-        typer.Option(
-            help="ArUco id drawn on the base, or none [default: 49].",
-            callback=checked_by(lambda text: _goal_id(text, "base")),
-        ),
-    ] = None,
+    max_range: MaxRange = None,
+    pass_number: RenderedPass = None,
+    resource_id: ResourceId = None,
+    base_id: BaseId = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
     json_output: bool = JSON_OPTION,

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Literal, TypeVar
 
 import typer
 
@@ -23,6 +24,9 @@ from routetools.cli.common import (
 )
 from routetools.reverse.method import ReverseMethod
 from routetools.sim.choices import Ablation, Profile
+
+if TYPE_CHECKING:  # imported by the commands when they run (start-up time)
+    from routetools.executor import Executor
 
 app = command_group("The animat simulator: runs, experiments, automata, rendered recordings.")
 
@@ -81,6 +85,72 @@ def _runs(runs: int) -> None:
 RUNS_OPTION = typer.Option(
     help="Runs per world, evenly spaced headings.", callback=checked_by(_runs)
 )
+Workers = Annotated[
+    int | None, typer.Option(min=1, help="Worker processes (default: the number of CPUs).")
+]
+"""``--jobs`` of the commands that simulate many runs."""
+ABLATIONS_HELP = "none, no-reverse-route, no-fallback."
+ExperimentProfiles = Annotated[
+    str,
+    typer.Option(
+        help=PROFILE_HELP + " A comma-separated list runs each.", callback=checked_by(_profiles)
+    ),
+]
+ExperimentAblations = Annotated[
+    str,
+    typer.Option(
+        help="Comma-separated ablations of homing to run for every profile: " + ABLATIONS_HELP,
+        callback=checked_by(_ablations),
+    ),
+]
+SensitivityAblations = Annotated[
+    str,
+    typer.Option(
+        help="Comma-separated ablations to run at every grid point: " + ABLATIONS_HELP,
+        callback=checked_by(_ablations),
+    ),
+]
+SettingSweeps = Annotated[
+    list[str],
+    typer.Option(
+        "--sweep",
+        metavar="KEY=V1,V2,...",
+        help="A run setting and its values (repeatable; the grid is their product): "
+        "noise_scale, displace_cells, base_view_cells, a robot error, a control or an "
+        "animat setting.",
+    ),
+]
+KeepRuns = Annotated[
+    bool, typer.Option("--keep-runs", help="Also write every run directory under runs/.")
+]
+
+Study = TypeVar("Study")
+
+
+def _simulate_many(
+    scheduler: str | None,
+    jobs: int | None,
+    quiet: bool,
+    study: Callable[[Executor, Callable[[int, int], None]], Study],
+) -> tuple[Study, str, float]:
+    """``study(executor, on_progress)`` on the executor of ``--scheduler`` and ``--jobs``,
+    with a bar of the runs done: its result, where it ran, and its seconds."""
+    from routetools.executor import open_executor
+
+    check_scheduler_jobs(scheduler, jobs)
+    start = time.monotonic()
+    with (
+        open_executor(scheduler, jobs or os.cpu_count() or 1) as executor,
+        progress_bar(quiet, unit="runs") as bar,
+    ):
+        task = bar.add_task("simulating", total=None)
+
+        def done(count: int, total: int) -> None:
+            bar.update(task, completed=count, total=total)
+
+        result = study(executor, done)
+        ran_on = executor.describe()
+    return result, ran_on, time.monotonic() - start
 
 
 def _heading(heading_deg: float) -> None:
@@ -156,28 +226,10 @@ def experiment_command(
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
     seed: Annotated[int, SEED_OPTION] = 0,
-    jobs: Annotated[
-        int | None, typer.Option(min=1, help="Worker processes (default: the number of CPUs).")
-    ] = None,
-    keep_runs: Annotated[
-        bool, typer.Option("--keep-runs", help="Also write every run directory under runs/.")
-    ] = False,
-    profile: Annotated[
-        str,
-        typer.Option(
-            help=PROFILE_HELP + " A comma-separated list runs each.", callback=checked_by(_profiles)
-        ),
-    ] = "paper",
-    ablate: Annotated[
-        str,
-        typer.Option(
-            help=(
-                "Comma-separated ablations of homing to run for every profile: none, "
-                "no-reverse-route, no-fallback."
-            ),
-            callback=checked_by(_ablations),
-        ),
-    ] = "none",
+    jobs: Workers = None,
+    keep_runs: KeepRuns = False,
+    profile: ExperimentProfiles = "paper",
+    ablate: ExperimentAblations = "none",
     reverse_method: Annotated[ReverseMethod, REVERSE_METHOD_OPTION] = ReverseMethod.MIRROR,
     noise_scale: Annotated[float, NOISE_SCALE_OPTION] = 1.0,
     displace_cells: Annotated[float, DISPLACE_OPTION] = 0.0,
@@ -190,21 +242,14 @@ def experiment_command(
     """Run the paper's experiment: every world --runs times per profile and ablation; write
     results.csv, table1.md (the first combination) and ablation.md / ablation.csv."""
     from routetools import api
-    from routetools.executor import count_where, open_executor
+    from routetools.executor import count_where
     from routetools.model.outcome import ablation_table
 
-    check_scheduler_jobs(scheduler, jobs)
-    start = time.monotonic()
-    with (
-        open_executor(scheduler, jobs or os.cpu_count() or 1) as executor,
-        progress_bar(quiet, unit="runs") as bar,
-    ):
-        task = bar.add_task("simulating", total=None)
-
-        def done(count: int, total: int) -> None:
-            bar.update(task, completed=count, total=total)
-
-        experiment = api.run_experiment(
+    experiment, ran_on, seconds = _simulate_many(
+        scheduler,
+        jobs,
+        quiet,
+        lambda executor, done: api.run_experiment(
             worlds,
             runs,
             profile,
@@ -221,12 +266,10 @@ def experiment_command(
             force=force,
             on_progress=done,
             executor=executor,
-        )
-        ran_on = executor.describe()
+        ),
+    )
     typer.echo(
-        f"wrote {output}: {counted(len(experiment.rows), 'run')} in "
-        f"{time.monotonic() - start:.1f} s",
-        err=True,
+        f"wrote {output}: {counted(len(experiment.rows), 'run')} in {seconds:.1f} s", err=True
     )
     typer.echo(f"  ran on {ran_on}: {count_where(experiment.where)}", err=True)
     for row in ablation_table(experiment.rows):
@@ -248,24 +291,8 @@ def experiment_command(
 def sensitivity_command(
     worlds: Annotated[list[Path], typer.Argument(help="World files.")],
     output: Annotated[Path, typer.Option("--output", "-o", help="Study directory.")],
-    sweep: Annotated[
-        list[str],
-        typer.Option(
-            "--sweep",
-            metavar="KEY=V1,V2,...",
-            help="A run setting and its values (repeatable; the grid is their product): "
-            "noise_scale, displace_cells, base_view_cells, a robot error, a control or an "
-            "animat setting.",
-        ),
-    ],
-    ablate: Annotated[
-        str,
-        typer.Option(
-            help="Comma-separated ablations to run at every grid point: none, "
-            "no-reverse-route, no-fallback.",
-            callback=checked_by(_ablations),
-        ),
-    ] = "none",
+    sweep: SettingSweeps,
+    ablate: SensitivityAblations = "none",
     runs: Annotated[int, RUNS_OPTION] = 5,
     ticks: Annotated[int, TICKS_OPTION] = 20000,
     passes: Annotated[int, PASSES_OPTION] = 4,
@@ -275,9 +302,7 @@ def sensitivity_command(
     noise_scale: Annotated[float, NOISE_SCALE_OPTION] = 1.0,
     displace_cells: Annotated[float, DISPLACE_OPTION] = 0.0,
     base_view_cells: Annotated[float | None, BASE_VIEW_OPTION] = None,
-    jobs: Annotated[
-        int | None, typer.Option(min=1, help="Worker processes (default: the number of CPUs).")
-    ] = None,
+    jobs: Workers = None,
     scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
@@ -287,20 +312,13 @@ def sensitivity_command(
     sensitivity.csv / .md (rates, Wilson intervals, Fisher p against none) and the
     sensitivity figure."""
     from routetools.api import run_sensitivity
-    from routetools.executor import count_where, open_executor
+    from routetools.executor import count_where
 
-    check_scheduler_jobs(scheduler, jobs)
-    start = time.monotonic()
-    with (
-        open_executor(scheduler, jobs or os.cpu_count() or 1) as executor,
-        progress_bar(quiet, unit="runs") as bar,
-    ):
-        task = bar.add_task("simulating", total=None)
-
-        def done(count: int, total: int) -> None:
-            bar.update(task, completed=count, total=total)
-
-        study = run_sensitivity(
+    study, ran_on, seconds = _simulate_many(
+        scheduler,
+        jobs,
+        quiet,
+        lambda executor, done: run_sensitivity(
             worlds,
             output,
             sweep,
@@ -317,11 +335,11 @@ def sensitivity_command(
             force=force,
             on_progress=done,
             executor=executor,
-        )
-        ran_on = executor.describe()
+        ),
+    )
     typer.echo(
         f"wrote {output}: {len(study.runs)} runs over {len(study.points)} grid points in "
-        f"{time.monotonic() - start:.1f} s",
+        f"{seconds:.1f} s",
         err=True,
     )
     typer.echo(f"  ran on {ran_on}: {count_where(study.where)}", err=True)

@@ -316,7 +316,7 @@ def test_no_private_typer_imports():
 MAX_MODULE_LINES = 600
 MAX_FUNCTION_LINES = 80
 
-_FRONT_END = "the front end's (api/, cli/, pipeline.py): a use case's parameters, documented"
+_FRONT_END = "the front end's (api/, pipeline.py): a use case's parameters, documented"
 
 LONG_MODULES = {
     "sim/tables.py": "table data: the automata's transition tables",
@@ -328,15 +328,6 @@ LONG_FUNCTIONS = {
     "api/routes.py:replay_sweep": _FRONT_END,
     "api/sim.py:run_experiment": _FRONT_END,
     "api/sim.py:run_sensitivity": _FRONT_END,
-    "cli/ingest.py:batch": _FRONT_END,
-    "cli/pipeline.py:register": _FRONT_END,
-    "cli/pipeline.py:register.pipeline": _FRONT_END,
-    "cli/render.py:render": _FRONT_END,
-    "cli/replay.py:register": _FRONT_END,
-    "cli/replay.py:register.replay": _FRONT_END,
-    "cli/scene.py:build": _FRONT_END,
-    "cli/sim.py:experiment_command": _FRONT_END,
-    "cli/sim.py:sensitivity_command": _FRONT_END,
     "pipeline.py:run_pipeline": _FRONT_END,
 }
 """Functions (``module:qualified name``) that may be longer than :data:`MAX_FUNCTION_LINES`."""

@@ -28,6 +28,7 @@ from routetools.cli.ingest_output import finish, print_batch, print_inspection
 
 if TYPE_CHECKING:  # the library is imported by the commands that run (start-up time)
     from routetools.ingest import IngestOptions
+    from routetools.ingest.batch import IngestBatch
     from routetools.model import Run
 
 app = command_group("Turn ROS bags, MCAP files, image folders and simulation logs into runs.")
@@ -287,21 +288,32 @@ def bag(
     finish(run, output, _hint("bag", path, options, run, ctx.command), json_output)
 
 
+BagsOrGlobs = Annotated[
+    list[str],
+    typer.Argument(
+        metavar="BAG_OR_GLOB...",
+        help="Bags (as for `ingest bag`) or glob patterns of them ('bags/*.mcap').",
+    ),
+]
+BatchOutput = Annotated[
+    Path,
+    typer.Option(
+        "--output", "-o", help="The batch directory: DIR/<name>/ runs and DIR/manifest.csv."
+    ),
+]
+BatchJobs = Annotated[
+    int | None,
+    typer.Option(min=1, help="Recordings ingested at once (default: the number of CPUs)."),
+]
+BATCH_FORCE = typer.Option(
+    False, "--force", "-f", help="Ingest again the inputs whose run is already complete."
+)
+
+
 @app.command()
 def batch(
-    paths: Annotated[
-        list[str],
-        typer.Argument(
-            metavar="BAG_OR_GLOB...",
-            help="Bags (as for `ingest bag`) or glob patterns of them ('bags/*.mcap').",
-        ),
-    ],
-    output: Annotated[
-        Path,
-        typer.Option(
-            "--output", "-o", help="The batch directory: DIR/<name>/ runs and DIR/manifest.csv."
-        ),
-    ],
+    paths: BagsOrGlobs,
+    output: BatchOutput,
     camera_topic: Annotated[str | None, CAMERA_TOPIC] = None,
     camera_info_topic: Annotated[str | None, CAMERA_INFO_TOPIC] = None,
     compass_topic: Annotated[str | None, COMPASS_TOPIC] = None,
@@ -314,30 +326,17 @@ def batch(
     camera_info: Annotated[Path | None, CAMERA_INFO] = None,
     cell_size: Annotated[float | None, CELL_SIZE] = None,
     tick: Annotated[float | None, TICK] = None,
-    jobs: Annotated[
-        int | None,
-        typer.Option(min=1, help="Recordings ingested at once (default: the number of CPUs)."),
-    ] = None,
+    jobs: BatchJobs = None,
     start: Annotated[float | None, START] = None,
     end: Annotated[float | None, END] = None,
     scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
-    force: bool = typer.Option(
-        False, "--force", "-f", help="Ingest again the inputs whose run is already complete."
-    ),
+    force: bool = BATCH_FORCE,
     quiet: bool = QUIET_OPTION,
     json_output: bool = JSON_OPTION,
 ) -> None:
     """Ingest many bags into DIR/<name>/ runs and DIR/manifest.csv (status, frames,
     sightings, seconds, error per input). Inputs already complete are skipped; a bad bag is
     reported and the others go on; the exit status is 1 if any failed."""
-    import os
-
-    from routetools import api
-    from routetools.cli.common import progress_bar
-    from routetools.executor import open_executor
-    from routetools.ingest.batch import MANIFEST_FILE, BatchItem, BatchStatus
-    from routetools.io.signals import Interrupted
-
     check_scheduler_jobs(scheduler, jobs)
     with usage_errors():
         options = ingest_options(
@@ -356,6 +355,28 @@ def batch(
             compass_topic=compass_topic,
             odom_topic=odom_topic,
         )
+    print_batch(_ingest_batch(paths, output, options, scheduler, jobs, force, quiet), json_output)
+
+
+def _ingest_batch(
+    paths: list[str],
+    output: Path,
+    options: IngestOptions,
+    scheduler: str | None,
+    jobs: int | None,
+    force: bool,
+    quiet: bool,
+) -> IngestBatch:
+    """``rt.ingest_batch`` on the executor of ``--scheduler`` and ``--jobs``, with a bar of
+    the bags done; when interrupted, the error says what was kept and how to resume."""
+    import os
+
+    from routetools import api
+    from routetools.cli.common import progress_bar
+    from routetools.executor import open_executor
+    from routetools.ingest.batch import MANIFEST_FILE, BatchItem, BatchStatus
+    from routetools.io.signals import Interrupted
+
     written: list[str] = []
 
     def done(item: BatchItem) -> None:
@@ -369,7 +390,7 @@ def batch(
             progress_bar(quiet, unit="bags") as bar,
         ):
             task = bar.add_task("ingesting", total=None)
-            batch = api.ingest_batch(
+            return api.ingest_batch(
                 paths,
                 output,
                 options=options,
@@ -387,7 +408,6 @@ def batch(
                 "meta.json are kept, and the same command resumes the batch"
             )
         raise
-    print_batch(batch, json_output)
 
 
 @app.command()

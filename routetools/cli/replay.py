@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, TypeVar
 
 import typer
 
@@ -24,119 +25,113 @@ if TYPE_CHECKING:  # imported by the command when it runs (start-up time)
     from rich.console import Console
 
     from routetools.model import Route
-    from routetools.replay import ReplayResult
+    from routetools.replay import Replay, ReplayResult, Sweep
+
+
+RoutePath = Annotated[
+    Path, typer.Argument(metavar="ROUTE", help="The route to follow (routetools.route).")
+]
+RunDirs = Annotated[
+    list[Path], typer.Argument(metavar="RUN_DIR...", help="Run directories to replay on.")
+]
+Reverse = Annotated[
+    bool,
+    typer.Option("--reverse", help="Reverse the (direct) route first; min_period is then a key."),
+]
+PassNumber = Annotated[
+    int | None,
+    typer.Option("--pass", min=1, help="Replay only this pass (leg, 1-based) of each run."),
+]
+SceneConfigPath = Annotated[
+    Path | None, typer.Option("--config", help="Scene configuration file (.toml or .yaml).")
+]
+SetItems = Annotated[
+    list[str] | None,
+    typer.Option("--set", metavar="KEY=VALUE", help="Override a setting (repeatable)."),
+]
+SweepItems = Annotated[
+    list[str] | None,
+    typer.Option("--sweep", metavar="KEY=V1,V2,...", help="Sweep a setting (repeatable)."),
+]
+Jobs = Annotated[
+    int | None, typer.Option("--jobs", "-j", min=1, help="Worker processes (default: all cores).")
+]
+Explain = Annotated[
+    bool, typer.Option("--explain", help="Record every relation checked in reasons.")
+]
+
+Replayed = TypeVar("Replayed")
 
 
 def register(app: typer.Typer) -> None:
     """Add the `replay` command to the root app."""
+    app.command()(replay)
 
-    @app.command()
-    def replay(
-        route_path: Annotated[
-            Path, typer.Argument(metavar="ROUTE", help="The route to follow (routetools.route).")
-        ],
-        runs: Annotated[
-            list[Path], typer.Argument(metavar="RUN_DIR...", help="Run directories to replay on.")
-        ],
-        output: Annotated[Path, typer.Option("--output", "-o", help="Output directory.")],
-        reverse: Annotated[
-            bool,
-            typer.Option(
-                "--reverse", help="Reverse the (direct) route first; min_period is then a key."
+
+def replay(
+    route_path: RoutePath,
+    runs: RunDirs,
+    output: Annotated[Path, typer.Option("--output", "-o", help="Output directory.")],
+    reverse: Reverse = False,
+    pass_number: PassNumber = None,
+    from_tick: Annotated[int | None, typer.Option(min=0, help="First tick to replay.")] = None,
+    to_tick: Annotated[int | None, typer.Option(min=0, help="Last tick to replay.")] = None,
+    scene_config: SceneConfigPath = None,
+    set_items: SetItems = None,
+    sweep_items: SweepItems = None,
+    jobs: Jobs = None,
+    explain: Explain = False,
+    scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
+    quiet: bool = QUIET_OPTION,
+    force: bool = FORCE_OPTION,
+    json_output: bool = JSON_OPTION,
+) -> None:
+    """Follow a route over runs' logged observations; with --sweep, tune settings.
+
+    One run and no --sweep: OUT_DIR gets timeline.parquet, outcome.json and route.json,
+    and a summary is printed. Several runs or --sweep: OUT_DIR/sweep.csv has one row per
+    combination of settings and run.
+    """
+    from routetools import api
+    from routetools.replay import combinations
+
+    check_scheduler_jobs(scheduler, jobs)
+    settings, sweeps = _settings(scene_config, set_items, sweep_items, reverse)
+    if len(runs) == 1 and not sweeps:
+        replayed = _with_bar(
+            quiet,
+            "ticks",
+            "replaying",
+            None,
+            lambda start, advance: api.replay_route(
+                route_path,
+                runs[0],
+                scene_config=scene_config,
+                settings=settings,
+                reverse=reverse,
+                explain=explain,
+                out_dir=output,
+                force=force,
+                on_start=start,
+                progress=advance,
+                pass_number=pass_number,
+                from_tick=from_tick,
+                to_tick=to_tick,
             ),
-        ] = False,
-        pass_number: Annotated[
-            int | None,
-            typer.Option("--pass", min=1, help="Replay only this pass (leg, 1-based) of each run."),
-        ] = None,
-        from_tick: Annotated[int | None, typer.Option(min=0, help="First tick to replay.")] = None,
-        to_tick: Annotated[int | None, typer.Option(min=0, help="Last tick to replay.")] = None,
-        scene_config: Annotated[
-            Path | None,
-            typer.Option("--config", help="Scene configuration file (.toml or .yaml)."),
-        ] = None,
-        set_items: Annotated[
-            list[str] | None,
-            typer.Option("--set", metavar="KEY=VALUE", help="Override a setting (repeatable)."),
-        ] = None,
-        sweep_items: Annotated[
-            list[str] | None,
-            typer.Option("--sweep", metavar="KEY=V1,V2,...", help="Sweep a setting (repeatable)."),
-        ] = None,
-        jobs: Annotated[
-            int | None,
-            typer.Option("--jobs", "-j", min=1, help="Worker processes (default: all cores)."),
-        ] = None,
-        explain: Annotated[
-            bool, typer.Option("--explain", help="Record every relation checked in reasons.")
-        ] = False,
-        scheduler: Annotated[str | None, SCHEDULER_OPTION] = None,
-        quiet: bool = QUIET_OPTION,
-        force: bool = FORCE_OPTION,
-        json_output: bool = JSON_OPTION,
-    ) -> None:
-        """Follow a route over runs' logged observations; with --sweep, tune settings.
-
-        One run and no --sweep: OUT_DIR gets timeline.parquet, outcome.json and route.json,
-        and a summary is printed. Several runs or --sweep: OUT_DIR/sweep.csv has one row per
-        combination of settings and run.
-        """
-        from routetools import api
-        from routetools.replay import (
-            ReplayConfig,
-            apply_settings,
-            combinations,
-            parse_assignments,
-            parse_sweeps,
         )
-        from routetools.scene import load_scene_config
+        _print_replay(replayed, route_path, runs[0], output, json_output)
+        return
 
-        check_scheduler_jobs(scheduler, jobs)
-        base = load_scene_config(scene_config)  # --set and --sweep apply over it
-        with usage_errors():  # every --set / --sweep key and value, before any input is read
-            settings = parse_assignments(set_items or [])
-            sweeps = parse_sweeps(sweep_items or [])
-            apply_settings(base, ReplayConfig(), settings, sweeps, reverse)
+    from routetools.executor import open_executor
 
-        if len(runs) == 1 and not sweeps:
-            with progress_bar(quiet, unit="ticks") as bar:
-                task = bar.add_task("replaying", total=None)
-                replayed = api.replay_route(
-                    route_path,
-                    runs[0],
-                    scene_config=scene_config,
-                    settings=settings,
-                    reverse=reverse,
-                    explain=explain,
-                    out_dir=output,
-                    force=force,
-                    on_start=lambda total: bar.update(task, total=total),
-                    progress=lambda n: bar.update(task, advance=n),
-                    pass_number=pass_number,
-                    from_tick=from_tick,
-                    to_tick=to_tick,
-                )
-            if json_output:
-                from routetools.replay.files import route_summary
-
-                print_json(
-                    {
-                        "output": str(output),
-                        **replayed.document(),
-                        "route": route_summary(replayed.route, str(route_path)),
-                        "run": str(runs[0]),
-                    }
-                )
-            else:
-                _print_summary(stdout_console(), replayed.route, replayed.result, output)
-            return
-
-        from routetools.executor import open_executor
-
-        total = len(runs) * len(combinations(sweeps))
-        with open_executor(scheduler, jobs) as executor, progress_bar(quiet, unit="replays") as bar:
-            task = bar.add_task("sweeping", total=total)
-            sweep = api.replay_sweep(
+    total = len(runs) * len(combinations(sweeps))
+    with open_executor(scheduler, jobs) as executor:
+        sweep = _with_bar(
+            quiet,
+            "replays",
+            "sweeping",
+            total,
+            lambda _, advance: api.replay_sweep(
                 route_path,
                 runs,
                 sweeps,
@@ -146,29 +141,89 @@ def register(app: typer.Typer) -> None:
                 reverse=reverse,
                 executor=executor,
                 force=force,
-                progress=lambda n: bar.update(task, advance=n),
+                progress=advance,
                 pass_number=pass_number,
                 from_tick=from_tick,
                 to_tick=to_tick,
-            )
-        if json_output:
-            print_json(
-                {
-                    "output": str(output),
-                    "rows": len(sweep.rows),
-                    "combinations": sweep.combinations,
-                    "runs": len(runs),
-                    "followed": sweep.followed,
-                    "reached_goal": sweep.reached_goal,
-                }
-            )
-            return
-        stdout_console().print(
-            f"wrote {output}/sweep.csv: {counted(len(sweep.rows), 'row')} "
-            f"({counted(sweep.combinations, 'combination')} x "
-            f"{counted(len(runs), 'run')}); route followed to the goal in {sweep.followed}; "
-            f"the log reached the goal in {sweep.reached_goal}."
+            ),
         )
+    _print_sweep(sweep, len(runs), output, json_output)
+
+
+def _settings(
+    scene_config: Path | None,
+    set_items: list[str] | None,
+    sweep_items: list[str] | None,
+    reverse: bool,
+) -> tuple[dict[str, str], dict[str, tuple[str, ...]]]:
+    """The ``--set`` settings and the ``--sweep`` values, every key and value checked over
+    the ``--config`` file (a usage error) before any input is read."""
+    from routetools.replay import ReplayConfig, apply_settings, parse_assignments, parse_sweeps
+    from routetools.scene import load_scene_config
+
+    base = load_scene_config(scene_config)  # --set and --sweep apply over it
+    with usage_errors():
+        settings = parse_assignments(set_items or [])
+        sweeps = parse_sweeps(sweep_items or [])
+        apply_settings(base, ReplayConfig(), settings, sweeps, reverse)
+    return settings, sweeps
+
+
+def _with_bar(
+    quiet: bool,
+    unit: str,
+    description: str,
+    total: int | None,
+    work: Callable[[Callable[[int], None], Callable[[int], None]], Replayed],
+) -> Replayed:
+    """``work(on_start, advance)`` with a progress bar of ``total`` (``on_start`` sets it)
+    ``unit`` on stderr."""
+    with progress_bar(quiet, unit=unit) as bar:
+        task = bar.add_task(description, total=total)
+        return work(
+            lambda total: bar.update(task, total=total), lambda n: bar.update(task, advance=n)
+        )
+
+
+def _print_replay(
+    replayed: Replay, route_path: Path, run: Path, output: Path, json_output: bool
+) -> None:
+    """One replay's ``--json`` document on stdout, or its summary."""
+    if json_output:
+        from routetools.replay.files import route_summary
+
+        print_json(
+            {
+                "output": str(output),
+                **replayed.document(),
+                "route": route_summary(replayed.route, str(route_path)),
+                "run": str(run),
+            }
+        )
+    else:
+        _print_summary(stdout_console(), replayed.route, replayed.result, output)
+
+
+def _print_sweep(sweep: Sweep, runs: int, output: Path, json_output: bool) -> None:
+    """A sweep's ``--json`` counts on stdout, or its line."""
+    if json_output:
+        print_json(
+            {
+                "output": str(output),
+                "rows": len(sweep.rows),
+                "combinations": sweep.combinations,
+                "runs": runs,
+                "followed": sweep.followed,
+                "reached_goal": sweep.reached_goal,
+            }
+        )
+        return
+    stdout_console().print(
+        f"wrote {output}/sweep.csv: {counted(len(sweep.rows), 'row')} "
+        f"({counted(sweep.combinations, 'combination')} x "
+        f"{counted(runs, 'run')}); route followed to the goal in {sweep.followed}; "
+        f"the log reached the goal in {sweep.reached_goal}."
+    )
 
 
 def _print_summary(console: Console, route: Route, result: ReplayResult, output: Path) -> None:

@@ -22,6 +22,7 @@ from routetools.cli.common import (
 )
 
 if TYPE_CHECKING:
+    from routetools.model import Route
     from routetools.scene import SceneConfig
 
 app = command_group("Scenes: build a direct route from a run, show a route.")
@@ -50,44 +51,50 @@ def _segmentation(name: str) -> None:
     check_segmentation(name)
 
 
+RouteOutput = Annotated[
+    str,
+    typer.Option(
+        "--output", "-o", help="Route file, or - for stdout (with --all-legs: a directory)."
+    ),
+]
+SegmentationChoice = Annotated[
+    str,
+    typer.Option(
+        "--segmentation",
+        help="Without scene_memorised events: replay the scout's own rules on the "
+        "frames (scout), start segments where a landmark was gone around (passing), at "
+        "sustained changes of course (heading), or both of the last two (both).",
+        callback=checked_by(_segmentation),
+    ),
+]
+BuiltPass = Annotated[
+    int | None,
+    typer.Option(
+        "--pass",
+        min=1,
+        help="Build the route from this pass (leg, 1-based) of a simulated run; by "
+        "default the first pass that reaches the resource.",
+    ),
+]
+AllLegs = Annotated[
+    bool,
+    typer.Option(
+        "--all-legs",
+        help="One route per outbound leg that reaches the resource: -o is a directory "
+        "and gets route-1.json, route-2.json, ...",
+    ),
+]
+
+
 @app.command("build")
 def build(
     run_dir: Annotated[Path, typer.Argument(help="A routetools.run directory.")],
-    output: Annotated[
-        str,
-        typer.Option(
-            "--output", "-o", help="Route file, or - for stdout (with --all-legs: a directory)."
-        ),
-    ],
+    output: RouteOutput,
     config: Annotated[Path | None, CONFIG_OPTION] = None,
     settings: Annotated[list[str] | None, SET_OPTION] = None,
-    segmentation: Annotated[
-        str,
-        typer.Option(
-            "--segmentation",
-            help="Without scene_memorised events: replay the scout's own rules on the "
-            "frames (scout), start segments where a landmark was gone around (passing), at "
-            "sustained changes of course (heading), or both of the last two (both).",
-            callback=checked_by(_segmentation),
-        ),
-    ] = "scout",
-    pass_number: Annotated[
-        int | None,
-        typer.Option(
-            "--pass",
-            min=1,
-            help="Build the route from this pass (leg, 1-based) of a simulated run; by "
-            "default the first pass that reaches the resource.",
-        ),
-    ] = None,
-    all_legs: Annotated[
-        bool,
-        typer.Option(
-            "--all-legs",
-            help="One route per outbound leg that reaches the resource: -o is a directory "
-            "and gets route-1.json, route-2.json, ...",
-        ),
-    ] = False,
+    segmentation: SegmentationChoice = "scout",
+    pass_number: BuiltPass = None,
+    all_legs: AllLegs = False,
     force: bool = FORCE_OPTION,
     quiet: bool = QUIET_OPTION,
     json_output: bool = JSON_OPTION,
@@ -95,7 +102,7 @@ def build(
     """Build the direct route a run shows: segments, scenes, references, bypass sides."""
     from routetools import api
     from routetools.cli.common import print_text
-    from routetools.io.routefile import dumps_route, leg_file_names
+    from routetools.io.routefile import dumps_route
     from routetools.scene import parse_set_options
 
     json_to_stdout(json_output, output)
@@ -133,18 +140,7 @@ def build(
     if output == "-":
         print_text(dumps_route(routes[0]))
     else:
-        for name, route in zip(leg_file_names(len(routes)), routes, strict=True):
-            refs = ", ".join(
-                f"{'{' + ','.join(str(i) for i in r['ids']) + '}'} {r['bypass']}"
-                for r in route.meta["references"]
-            )
-            first, last = route.meta["window_ticks"]
-            where = f"{output}/{name}" if all_legs else output
-            typer.echo(
-                f"wrote {where}: {counted(len(route.scenes), 'scene')}, ticks {first}..{last} "
-                f"(segments from {route.meta['segmentation']}); references: {refs}",
-                err=True,
-            )
+        _print_built(routes, output, all_legs)
     if json_output:
         documents = [
             {
@@ -161,6 +157,24 @@ def build(
             {"output": output, "routes": documents}
             if all_legs
             else {"output": output, **documents[0]}
+        )
+
+
+def _print_built(routes: list[Route], output: str, all_legs: bool) -> None:
+    """A line on stderr per route written to ``output``: its scenes, ticks and references."""
+    from routetools.io.routefile import leg_file_names
+
+    for name, route in zip(leg_file_names(len(routes)), routes, strict=True):
+        refs = ", ".join(
+            f"{'{' + ','.join(str(i) for i in r['ids']) + '}'} {r['bypass']}"
+            for r in route.meta["references"]
+        )
+        first, last = route.meta["window_ticks"]
+        where = f"{output}/{name}" if all_legs else output
+        typer.echo(
+            f"wrote {where}: {counted(len(route.scenes), 'scene')}, ticks {first}..{last} "
+            f"(segments from {route.meta['segmentation']}); references: {refs}",
+            err=True,
         )
 
 

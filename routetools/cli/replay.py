@@ -34,7 +34,7 @@ RoutePath = Annotated[
 RunDirs = Annotated[
     list[Path], typer.Argument(metavar="RUN_DIR...", help="Run directories to replay on.")
 ]
-Reverse = Annotated[
+ReverseFirst = Annotated[
     bool,
     typer.Option("--reverse", help="Reverse the (direct) route first; min_period is then a key."),
 ]
@@ -72,7 +72,7 @@ def replay(
     route_path: RoutePath,
     runs: RunDirs,
     output: Annotated[Path, typer.Option("--output", "-o", help="Output directory.")],
-    reverse: Reverse = False,
+    reverse: ReverseFirst = False,
     pass_number: PassNumber = None,
     from_tick: Annotated[int | None, typer.Option(min=0, help="First tick to replay.")] = None,
     to_tick: Annotated[int | None, typer.Option(min=0, help="Last tick to replay.")] = None,
@@ -176,8 +176,8 @@ def _with_bar(
     total: int | None,
     work: Callable[[Callable[[int], None], Callable[[int], None]], Replayed],
 ) -> Replayed:
-    """``work(on_start, advance)`` with a progress bar of ``total`` (``on_start`` sets it)
-    ``unit`` on stderr."""
+    """``work(on_start, advance)`` with a progress bar on stderr: ``total`` items of
+    ``unit`` (or the total that ``on_start`` is given), ``advance`` counting those done."""
     with progress_bar(quiet, unit=unit) as bar:
         task = bar.add_task(description, total=total)
         return work(

@@ -316,24 +316,12 @@ def test_no_private_typer_imports():
 MAX_MODULE_LINES = 600
 MAX_FUNCTION_LINES = 80
 
-_FRONT_END = "the CLI's commands (cli/): a use case's flags, documented"
-
 LONG_MODULES = {
     "sim/tables.py": "table data: the automata's transition tables",
 }
 """Modules (relative to the package) that may be longer than :data:`MAX_MODULE_LINES`."""
 
-LONG_FUNCTIONS = {
-    "cli/ingest.py:batch": _FRONT_END,
-    "cli/pipeline.py:register": _FRONT_END,
-    "cli/pipeline.py:register.pipeline": _FRONT_END,
-    "cli/render.py:render": _FRONT_END,
-    "cli/replay.py:register": _FRONT_END,
-    "cli/replay.py:register.replay": _FRONT_END,
-    "cli/scene.py:build": _FRONT_END,
-    "cli/sim.py:experiment_command": _FRONT_END,
-    "cli/sim.py:sensitivity_command": _FRONT_END,
-}
+LONG_FUNCTIONS: dict[str, str] = {}
 """Functions (``module:qualified name``) that may be longer than :data:`MAX_FUNCTION_LINES`."""
 
 

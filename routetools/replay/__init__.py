@@ -27,14 +27,6 @@ from routetools.replay.config import (
     split_overrides,
 )
 from routetools.replay.core import (
-    TIMELINE_COLUMNS,
-    Ending,
-    Loss,
-    Observations,
-    Recognition,
-    ReplayResult,
-    TickRecord,
-    Verdict,
     outcome_document,
     prepare_observations,
     replay_observations,
@@ -52,6 +44,16 @@ from routetools.replay.files import (
     settings_document,
     sweep_meta,
     write_sweep_dir,
+)
+from routetools.replay.records import (
+    TIMELINE_COLUMNS,
+    Ending,
+    Loss,
+    Observations,
+    Recognition,
+    ReplayResult,
+    TickRecord,
+    Verdict,
 )
 from routetools.replay.sweep import (
     SWEEP_RESULT_COLUMNS,

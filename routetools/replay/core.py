@@ -57,7 +57,6 @@ from routetools.errors import Param, ReplayError
 from routetools.model import Bypass, EventType, Goal, Landmark, Route, RouteKind, Run, SceneObject
 from routetools.replay.config import ReplayConfig
 from routetools.replay.records import (
-    TIMELINE_COLUMNS,
     Ending,
     Loss,
     Observations,
@@ -75,18 +74,9 @@ from routetools.scene import (
 )
 from routetools.scene.observe import id_key
 
-# the package (replay/__init__.py) imports TIMELINE_COLUMNS and the records from here
 __all__ = [
     "GOAL_EVENTS",
     "PROGRESS_EVERY",
-    "TIMELINE_COLUMNS",
-    "Ending",
-    "Loss",
-    "Observations",
-    "Recognition",
-    "ReplayResult",
-    "TickRecord",
-    "Verdict",
     "last_route_scene",
     "loss_limit_ticks",
     "outcome_document",

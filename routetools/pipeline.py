@@ -35,7 +35,7 @@ from routetools.io.samples import sample_path
 if TYPE_CHECKING:
     from routetools.ingest import IngestOptions
     from routetools.model import Route, Run
-    from routetools.replay import Replay, ReplayResult
+    from routetools.replay import Loss, Replay, ReplayResult
     from routetools.scene import SceneConfig
 
 PIPELINE_FORMAT = "routetools.pipeline"
@@ -102,16 +102,16 @@ def read_leg(
 def verdict(route: Route, result: ReplayResult) -> str:
     """One line on a replay: followed or not, where the log reached the goal or was lost."""
     followed = "followed" if result.followed else "not followed"
+    lost = result.lost
     if result.reached_goal:
         text = f"{followed}; the log reached the {route.goal.value} at tick {result.goal_tick}"
-        if result.lost is None:
+        if lost is None:
             return text
-        where = f"scene {result.lost.scene}, tick {result.lost.tick}"
         if result.followed:  # lost, then recognised again up to the goal
-            return f"{text} (the route was lost at {where} and found again)"
-        return f"{text}, but the route was lost at {where}"
-    if result.lost is not None:
-        return f"{followed}; lost at scene {result.lost.scene}, tick {result.lost.tick}"
+            return f"{text} (the route was lost at {_place(lost)} and found again)"
+        return f"{text}, but the route was lost at {_place(lost)}"
+    if lost is not None:
+        return f"{followed}; lost at {_place(lost)}"
     return f"{followed}; the log ended before the goal"
 
 
@@ -121,7 +121,12 @@ def where_lost(result: ReplayResult) -> str:
     if result.lost is None:
         return "-"
     again = " (found again)" if result.followed else ""
-    return f"scene {result.lost.scene}, tick {result.lost.tick}{again}"
+    return f"{_place(result.lost)}{again}"
+
+
+def _place(loss: Loss) -> str:
+    """Where a route was lost, as the verdicts say it: ``scene S, tick T``."""
+    return f"scene {loss.scene}, tick {loss.tick}"
 
 
 def methods_sentence(mirror: ReplayResult, predicted: ReplayResult) -> str:
